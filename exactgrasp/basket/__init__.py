@@ -1,0 +1,1 @@
+"""Basket grasps: depth (paper section III, Theorem 1) and drop-off (section V)."""

@@ -1,0 +1,335 @@
+"""Basket depth, exactly (paper section III, Theorem 1, extended to escape).
+
+The depth of a basket grasp is the least rise of the centre of mass that lets
+the part *escape* the fingers.  Theorem 1 gives the first *puncture* of the
+basket's cavity: ``min{h-, h+, h_1, h_2} - h_0``, where ``h-, h+`` are the
+heights of the first two-finger equilibria met along both directions of the
+basket's sigma0-contour (local maxima of the height there) and ``h_i`` the
+lowest single-finger saddle of finger ``i`` on the boundary it sweeps along
+that contour piece.  When that puncture opens into *another basket* (the part
+rolls over a maximum of the contour into a neighbouring local minimum), the
+part has not escaped; so exactgrasp continues as a minimax (Dijkstra) search
+over the baskets strung along the same sigma0-contour: from each basket the
+exits are its two contour barriers and its single-finger saddles; going over
+a contour barrier leads down the contour to the next basket, or to escape when
+the contour's next minimum is not held by compressive forces.  The escape
+height is the smallest possible maximum along such a chain.  Both numbers are
+reported: ``depth`` (escape) and ``first_puncture`` (Theorem 1); they agree
+whenever the first puncture lets the part fall.
+
+Choices the paper leaves open, all made so a depth is never over-stated:
+
+* Strict local minima passed while climbing to a barrier belong to the same
+  basin; stationary points without compressive multipliers are not
+  equilibria; a minimum of that kind (the part leaves the two-finger stratum)
+  and a degenerate (neutral) barrier count as escape.
+* Single-finger saddles are exits to escape.  The swept boundary of finger
+  ``i`` is the set of contacts it actually visits along the contour piece (a
+  superset of ``[s_i-, s_i+]`` when the contact moves back and forth).
+* A single-finger stance counts only if the other finger is outside the part
+  at that pose (a configuration of the free space) and it lies above the basket.
+"""
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass, field
+from itertools import count
+from typing import Any, List, Optional, Tuple
+
+from ..contact.arc import M_POLY
+from ..contact.contour import ContourPoint, ContourStance, ContourTracer, Segment, Trace, _t_from_rotation
+from ..contact.exact import compare, quadratic_roots, to_algebraic
+from ..contact.upoly import pscale, psub
+from ..errors import NotAGraspError
+from ..numbers import Algebraic, Rational
+from ..statics.grasp import GraspStatus, grasp_status
+from .single import SingleStance, single_finger_stances
+
+
+@dataclass
+class Candidate:
+    """An exit of a basket: a contour barrier or a single-finger saddle."""
+
+    source: str  # "contour-" / "contour+" / "finger1" / "finger2"
+    height: Any
+    stance: Any
+
+
+@dataclass
+class DepthResult:
+    """Result of :func:`depth`.
+
+    Attributes
+    ----------
+    basket : bool
+        False when the fingers do not form a basket grasp (then ``reason`` says why).
+    depth : exact number or None
+        ``min(candidates) - h0``.
+    sigma0 : Algebraic
+        Inter-finger distance.
+    h0 : Rational
+        Centre-of-mass height at the grasp.
+    traces : list of Trace
+        The contour followed in the two directions (``-`` and ``+``).
+    single : list of SingleStance
+        Every single-finger saddle considered, with ``free`` and ``swept`` flags.
+    candidates : list of Candidate
+        Heights that entered the minimum.
+    limiting : list of Candidate
+        The exit(s) whose height is the escape level (the highest point of
+        the best escape route; several on exact ties).
+    first_puncture : exact number
+        Theorem 1's value ``min{h-, h+, h_1, h_2} - h_0`` (relative height).
+    path : list
+        The baskets and barriers along the best escape route.
+    """
+
+    basket: bool
+    reason: str
+    grasp: GraspStatus
+    depth: Any = None
+    sigma0: Any = None
+    h0: Any = None
+    traces: List[Trace] = field(default_factory=list)
+    single: List[Tuple[SingleStance, bool]] = field(default_factory=list)
+    candidates: List[Candidate] = field(default_factory=list)
+    limiting: List[Candidate] = field(default_factory=list)
+    first_puncture: Any = None
+    first_puncture_stance: Optional[Candidate] = None
+    path: List[Any] = field(default_factory=list)
+    explored: List[Segment] = field(default_factory=list)
+    notes: List[str] = field(default_factory=list)
+    tracer: Any = None
+
+
+def swept(tracer: ContourTracer, segments: List[Segment], finger: int, edge: int, u: Any) -> bool:
+    """Whether finger ``finger`` visits contact ``(edge, u)`` along the given contour segments."""
+    n = tracer.P.n
+    targets = [(edge % n, u)]
+    if u == 0:
+        targets.append(((edge - 1) % n, Rational(1)))
+    for seg in segments:
+        e = seg.j if finger == 0 else seg.k
+        for te, tu in targets:
+            if e % n == te and _segment_visits(tracer, seg, finger, tu):
+                return True
+    return False
+
+
+def _segment_visits(tracer: ContourTracer, seg: Segment, finger: int, u: Any) -> bool:
+    ua = seg.start.contact(finger)[1]
+    ub = seg.end.contact(finger)[1]
+    if compare(ua, u) == 0 or compare(ub, u) == 0:
+        return True
+    if seg.kind == "line":
+        return (compare(ua, u) < 0) != (compare(ub, u) < 0)
+    a = tracer.arc(seg.j, seg.k)
+    f = psub(a.N1 if finger == 0 else a.N2, pscale(u * a.D, M_POLY))
+    lo, hi = (seg.t_start, seg.t_end) if seg.direction > 0 else (seg.t_end, seg.t_start)
+    for r, _ in quadratic_roots(f):
+        if compare(r, lo) >= 0 and compare(r, hi) <= 0:
+            return True
+    return False
+
+
+
+
+class _Level:
+    """Heap key ordering exact heights (ties broken by insertion order)."""
+
+    __slots__ = ("h",)
+
+    def __init__(self, h: Any) -> None:
+        self.h = h
+
+    def __lt__(self, other: "_Level") -> bool:
+        return compare(self.h, other.h) < 0
+
+
+def _climb(gen, segs: List[Segment]):
+    """Consume a walk up to its next exit: a barrier, a minimum that leaves the stratum, or the end.
+
+    Returns ``(kind, stance, path_max_stance)`` with kind ``"saddle"``,
+    ``"escape"`` or ``"end"``; feasible minima and infeasible maxima passed are
+    part of the same basin.
+    """
+    top = None
+    for what, item in gen:
+        if what == "segment":
+            segs.append(item)
+            continue
+        st: ContourStance = item
+        if st.is_saddle:
+            return "saddle", st, top
+        if not st.feasible and st.role == "min":
+            return "escape", st, top
+        if not st.feasible and st.role == "max" and (top is None or compare(st.height, top.height) > 0):
+            top = st
+    return "end", None, top
+
+
+def _descend(gen, segs: List[Segment]):
+    """Consume a walk down from a barrier to the basin it opens into."""
+    for what, item in gen:
+        if what == "segment":
+            segs.append(item)
+            continue
+        st: ContourStance = item
+        if st.is_basket:
+            return "basket", st
+        if st.role == "min" or st.is_saddle:
+            return "escape", st
+    return "end", None
+
+
+def start_walks(tracer: ContourTracer, scene):
+    """Two walks of the sigma0-contour away from the scene's grasp point."""
+    c1, c2 = scene.fingers
+    start = ContourPoint((c1.edge, c1.u), (c2.edge, c2.u), Rational(1), Rational(0))
+    if not c1.is_vertex and not c2.is_vertex:
+        j, k = c1.edge, c2.edge
+        if tracer.is_linear(j, k):
+            raise NotAGraspError("the grasp point lies on a linear contour segment (parallel edges)",
+                                 edges=(j, k))
+        a = tracer.arc(j, k)
+        t0 = _t_from_rotation(a.chart, Rational(1), Rational(0))
+        return [(label, tracer.walk(j, k, d, t0, start, start, (j, k, t0))) for label, d in (("-", -1), ("+", 1))]
+    entries = tracer.entries(start)
+    if len(entries) != 2:
+        raise NotAGraspError(f"the sigma0-contour does not pass regularly through the grasp point "
+                             f"({len(entries)} branches leave it)", branches=len(entries))
+    out = []
+    for label, (j, k, d, t, (u1, u2)) in zip(("-", "+"), entries):
+        pt = ContourPoint((j, u1), (k, u2), start.c, start.s)
+        out.append((label, tracer.walk(j, k, d, t, pt, start)))
+    return out
+
+
+def depth(scene) -> DepthResult:
+    """Exact depth of the basket grasp formed by the scene's fingers.
+
+    Parameters
+    ----------
+    scene : Scene
+        With two fingers (point fingers).
+
+    Returns
+    -------
+    DepthResult
+        ``basket=False`` with the layout's reason when the fingers do not form
+        a basket grasp; otherwise the exact escape depth, Theorem 1's first
+        puncture, and the stances behind them.
+
+    Notes
+    -----
+    Paper section III, Theorem 1 and Eq. (1), extended to escape as described
+    in this module's docstring; the contour polynomials are checked in
+    ``proofs/proof_contour_equilibrium.py`` and the single-finger saddles in
+    ``proofs/proof_single_finger.py``.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> r = depth(s)
+    >>> r.basket, r.depth.to_decimal(10)
+    (True, '0.4142135624')
+    """
+    status = grasp_status(scene)
+    if not status.basket:
+        return DepthResult(False, status.reason, status)
+    P, b = scene.polygon, scene.center_of_mass
+    x1, x2 = scene.finger_points
+    tracer = ContourTracer(P, b, x1, x2)
+    h0 = b[1]
+    res = DepthResult(True, status.reason, status, sigma0=Algebraic.sqrt(scene.sigma0_squared), h0=h0,
+                      tracer=tracer)
+    singles = [(i, st) for i, (xi, xo) in enumerate(((x1, x2), (x2, x1)))
+               for st in single_finger_stances(P, b, xi, xo, i)]
+    tick = count()
+    heap: list = []
+    visited: List[ContourPoint] = []
+
+    def push(level, item):
+        heapq.heappush(heap, (_Level(level), next(tick), item))
+
+    def expand(level, argmax, basin_pt, walks, back_segs, depth_index):
+        """Exits of one basin: its contour barriers (one per walk) and single-finger saddles."""
+        segs = list(back_segs)
+        exits = []
+        for label, gen in walks:
+            part: List[Segment] = []
+            kind, st, top = _climb(gen, part)
+            segs.extend(part)
+            if depth_index == 0:
+                res.traces.append(Trace(label, part, [], st if kind == "saddle" else None, kind == "end"))
+            if kind == "end":
+                continue
+            bar = st if top is None or compare(st.height, top.height) >= 0 else top
+            exits.append((Candidate("contour" + label, bar.height, bar), kind, st, gen, label))
+        basin_h = h0 if depth_index == 0 else basin_pt.height
+        closed = depth_index == 0 and any(t.closed for t in res.traces)
+        for i, st in singles:
+            sw = closed or swept(tracer, segs, i, st.feature, st.u)
+            if depth_index == 0:
+                res.single.append((st, sw))
+            if sw and st.free and compare(st.height, basin_h) > 0:
+                exits.append((Candidate(f"finger{i + 1}", st.height, st), "escape", st, None, ""))
+        res.explored.extend(segs)
+        for cand, kind, st, gen, label in exits:
+            if depth_index == 0:
+                res.candidates.append(cand)
+            new_arg = argmax
+            new_level = level
+            if compare(cand.height, level) > 0:
+                new_level, new_arg = cand.height, cand
+            if kind == "saddle" and st.role == "max":
+                push(new_level, ("saddle", new_arg, st, gen, label, depth_index))
+            else:
+                push(new_level, ("escape", new_arg, st, None, label, depth_index))
+
+    visited.append(None)
+    expand(h0, None, None, start_walks(tracer, scene), [], 0)
+    if res.candidates:
+        best = min(res.candidates, key=lambda c: _Level(c.height))
+        res.first_puncture = to_algebraic(best.height) - h0
+        res.first_puncture_stance = best
+    for tr in res.traces:
+        if tr.closed:
+            res.notes.append(f"the sigma0-contour closes on itself in direction {tr.label} "
+                             "without a barrier")
+    escape_level = None
+    while heap:
+        key, _, item = heapq.heappop(heap)
+        kind, arg, st, gen, label, di = item
+        if escape_level is not None:
+            if compare(key.h, escape_level) > 0:
+                break
+            if kind == "escape" and arg is not None and all(arg is not c for c in res.limiting):
+                res.limiting.append(arg)
+            continue
+        if kind == "escape":
+            escape_level = key.h
+            res.limiting = [arg] if arg is not None else []
+            continue
+        # Over a contour barrier: down the contour to the next basin.
+        segs: List[Segment] = []
+        what, nxt = _descend(gen, segs)
+        res.explored.extend(segs)
+        if what == "escape":
+            push(key.h, ("escape", arg, nxt, None, label, di))
+            continue
+        if what == "end" or any(v is not None and tracer._same_point(v, nxt.point) for v in visited):
+            continue
+        visited.append(nxt.point)
+        res.path.append(nxt)
+        expand(key.h, arg, nxt, [(label, gen)], segs, di + 1)
+    if escape_level is None:
+        res.notes.append("no route lets the part escape at any height: the depth is unbounded")
+        return res
+    res.depth = to_algebraic(escape_level) - h0
+    if compare(res.depth, res.first_puncture) != 0:
+        res.notes.append("the first puncture (Theorem 1) opens into another basket; the depth is the "
+                         "height at which the part can escape from there")
+    return res

@@ -1,0 +1,476 @@
+"""Drop-off: the critical finger opening ``sigma1`` and the safety margin (paper section V).
+
+The fingers open along their fixed line.  In contact space the drop-off is
+the lowest saddle of ``sigma(s1, s2)`` met by *water filling* from the basket:
+the region ``W_c`` = component of ``{sigma0 <= sigma <= c}`` that contains the
+basket's sigma0-contour grows with ``c`` until it first contains a saddle.
+
+Exact method (an exact version of Allen's contact-space search):
+
+* In every rectangle ``sigma^2`` is a convex quadratic, so ``{sigma <= c}`` is
+  convex there and every component of ``{sigma0 <= sigma <= c}`` inside a
+  rectangle reaches the rectangle's boundary.  Going around the boundary loop
+  of a rectangle, the parts where ``sigma >= sigma0`` form *pieces*; within a
+  rectangle all points of one piece with ``sigma <= c`` are connected (the
+  ``c``-level chords bridge the parts above ``c``), and pieces are never
+  connected inside the rectangle (a low arc ``sigma < sigma0`` separates
+  them).  Hence the connectivity of ``W_c`` is that of a union-find over
+  pieces, merged along shared bounding-line intervals and rectangle corners
+  at the exact value ``min sigma^2`` over the shared set.
+* Saddles of ``sigma`` (frictionless antipodal equilibrium grasps) are:
+  vertex-edge points at the foot of the perpendicular where moving the
+  vertex finger onto either adjacent edge decreases ``sigma`` (at most one per
+  bounding-line segment); corner points where both moves of one finger
+  decrease and both moves of the other increase ``sigma`` (convex vertex
+  against concave vertex); and, for parallel edge pairs, the degenerate
+  segment of antipodal grasps across the two edges whose both ends descend
+  (a part with parallel sides slipping through at its width).
+* Every event value is a rational ``sigma^2``; events are processed in exact
+  order, merges before saddles on ties.  ``sigma1`` is the first saddle that
+  touches the basket's class; saddles tied at that value are all reported.
+
+``proofs/proof_sigma_critical.py`` derives the critical points.  Zero-slope
+(degenerate) vertex configurations other than the parallel-edge segments are
+treated as regular points.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple
+
+from ..contact.contour import ContourPoint, ContourTracer, _t_from_rotation
+from ..contact.exact import compare, equal, quadratic_roots, sign
+from ..geometry.polygon import Polygon
+from ..geometry.vector import Vec, cross, dot, norm2, sub
+from ..numbers import Algebraic, Quadratic, Rational
+from ..statics.grasp import GraspStatus, grasp_status
+
+PieceId = Tuple[int, int, int]  # (j, k, index of the piece in rectangle (j, k))
+
+
+@dataclass
+class Saddle:
+    """A saddle of sigma: the frictionless antipodal grasp where the part drops through."""
+
+    kind: str
+    features: Tuple[Tuple[str, int], Tuple[str, int]]
+    sigma2: Rational
+    contacts: Tuple[Tuple[int, Any], Tuple[int, Any]]  # (edge, u) of finger 1 and finger 2
+    pieces: List[PieceId] = field(default_factory=list)
+    segment: Optional[Tuple[Tuple[Any, Any], Tuple[Any, Any]]] = None  # parallel case: (u1, u2) ends
+
+    @property
+    def sigma(self):
+        return Algebraic.sqrt(self.sigma2)
+
+
+@dataclass
+class DropOffResult:
+    """Result of :func:`drop_off`.
+
+    Attributes
+    ----------
+    basket : bool
+    reason : str
+    sigma0, sigma1 : Algebraic
+        Opening at the grasp and at drop-off.
+    margin : Algebraic
+        ``sigma1 - sigma0``.
+    saddles : list of Saddle
+        The saddle(s) reached first (several on exact ties).
+    pose : dict
+        The part's orientation ``(c, s)`` relative to the grasp pose at the
+        first saddle, with the finger line kept (fingers at ``sigma1``).
+    """
+
+    basket: bool
+    reason: str
+    grasp: GraspStatus
+    sigma0: Any = None
+    sigma1: Any = None
+    margin: Any = None
+    saddles: List[Saddle] = field(default_factory=list)
+    pose: Optional[Dict[str, Any]] = None
+    notes: List[str] = field(default_factory=list)
+    events: int = 0
+
+
+class _UF:
+    def __init__(self) -> None:
+        self.parent: Dict[Any, Any] = {}
+
+    def find(self, x):
+        p = self.parent.setdefault(x, x)
+        while p != self.parent.setdefault(p, p):
+            self.parent[p] = self.parent[self.parent[p]]
+            p = self.parent[p]
+        self.parent[x] = p
+        return p
+
+    def union(self, a, b) -> None:
+        ra, rb = self.find(a), self.find(b)
+        if ra != rb:
+            self.parent[ra] = rb
+
+
+class ContactSpaceSigma:
+    """sigma^2 on the bounding lines of contact space, and the pieces of each rectangle."""
+
+    def __init__(self, polygon: Polygon, sigma0_sq: Rational) -> None:
+        self.P = polygon
+        self.s0 = sigma0_sq
+        self._pieces: Dict[Tuple[int, int], List[Tuple[Any, Any]]] = {}
+
+    # sides of rectangle (j, k): 0 bottom H(j,k) u1=s; 1 right V(j+1,k) u2=s;
+    # 2 top H(j,k+1) u1=1-s; 3 left V(j,k) u2=1-s.
+    def side_poly(self, j: int, k: int, side: int) -> Tuple[List[Rational], bool]:
+        """``sigma^2`` on a side as a quadratic in the side's own ``u``, and whether ``s = 1 - u``."""
+        P = self.P
+        if side in (0, 2):
+            v = k if side == 0 else k + 1
+            A = sub(P.vertex(j), P.vertex(v))
+            B = P.edge_vector(j)
+        else:
+            v = j + 1 if side == 1 else j
+            A = sub(P.vertex(v), P.vertex(k))
+            B = (-P.edge_vector(k)[0], -P.edge_vector(k)[1])
+        return [norm2(A), 2 * dot(A, B), norm2(B)], side in (2, 3)
+
+    def high_intervals(self, poly: List[Rational]) -> List[Tuple[Any, Any, bool, bool]]:
+        """Sub-intervals of ``[0, 1]`` where ``poly(u) >= sigma0^2``, with flags "ends at a crossing"."""
+        f = [poly[0] - self.s0, poly[1], poly[2]]
+        roots = [r for r, _ in quadratic_roots(f)]
+        if len(roots) < 2:
+            # f >= 0 everywhere (a tangency counts as high).
+            return [(Rational(0), Rational(1), False, False)]
+        r1, r2 = roots
+        out = []
+        if compare(r1, 0) > 0:
+            out.append((Rational(0), r1 if compare(r1, 1) < 0 else Rational(1), False, compare(r1, 1) < 0))
+        elif compare(r1, 0) == 0:
+            out.append((Rational(0), Rational(0), True, True))
+        if compare(r2, 1) < 0:
+            out.append((r2 if compare(r2, 0) > 0 else Rational(0), Rational(1), compare(r2, 0) > 0, False))
+        elif compare(r2, 1) == 0:
+            out.append((Rational(1), Rational(1), True, True))
+        return out
+
+    def pieces(self, j: int, k: int) -> List[Tuple[Any, Any]]:
+        """Pieces of rectangle ``(j, k)``'s boundary loop (loop coordinate in ``[0, 4)``).
+
+        A piece ``(a, b)`` runs counter-clockwise from ``a`` to ``b``; ``(0, 4)`` is the whole loop.
+        """
+        key = (j, k)
+        got = self._pieces.get(key)
+        if got is not None:
+            return got
+        arcs: List[List[Any]] = []
+        for side in range(4):
+            poly, rev = self.side_poly(j, k, side)
+            ivs = self.high_intervals(poly)
+            loc = []
+            for a, b, _, _ in ivs:
+                if rev:
+                    a, b = 1 - b, 1 - a
+                loc.append([side + a, side + b])
+            loc.sort(key=lambda ab: _Key(ab[0]))
+            for ab in loc:
+                if arcs and equal(arcs[-1][1], ab[0]):
+                    arcs[-1][1] = ab[1]
+                else:
+                    arcs.append(ab)
+        if not arcs:
+            self._pieces[key] = []
+            return []
+        if len(arcs) == 1 and equal(arcs[0][0], 0) and equal(arcs[0][1], 4):
+            res = [(Rational(0), Rational(4))]
+        else:
+            if len(arcs) > 1 and equal(arcs[0][0], 0) and equal(arcs[-1][1], 4):
+                first = arcs.pop(0)
+                arcs[-1][1] = first[1] + 4
+            res = [(a, b) for a, b in arcs]
+        self._pieces[key] = res
+        return res
+
+    def piece_at(self, j: int, k: int, pos: Any) -> Optional[int]:
+        """Index of the piece of rectangle ``(j, k)`` containing loop coordinate ``pos``."""
+        for i, (a, b) in enumerate(self.pieces(j, k)):
+            for p in (pos, pos + 4):
+                if compare(a, p) <= 0 and compare(p, b) <= 0:
+                    return i
+        return None
+
+
+def _loop_coord(side: int, u: Any) -> Any:
+    return side + (u if side in (0, 1) else 1 - u)
+
+
+def _rect_coord(P: Polygon, j: int, k: int, u1: Any, u2: Any) -> Any:
+    """Loop coordinate of a boundary point ``(u1, u2)`` of rectangle ``(j, k)``."""
+    if equal(u2, 0):
+        return _loop_coord(0, u1)
+    if equal(u1, 1):
+        return _loop_coord(1, u2)
+    if equal(u2, 1):
+        return _loop_coord(2, u1)
+    if equal(u1, 0):
+        return _loop_coord(3, u2)
+    raise ValueError("not on the rectangle boundary")
+
+
+class _Key:
+    __slots__ = ("v",)
+
+    def __init__(self, v):
+        self.v = v
+
+    def __lt__(self, other):
+        return compare(self.v, other.v) < 0
+
+
+def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
+    n = P.n
+    out: List[Saddle] = []
+    # Vertex-edge and edge-vertex foot saddles.
+    for v in range(n):
+        V = P.vertex(v)
+        a, bdir = P.edge_vector(v), P.edge_vector(v - 1)
+        bdir = (-bdir[0], -bdir[1])
+        for k in range(n):
+            if k == v or (k + 1) % n == v:
+                continue
+            Pk, Vk = P.vertex(k), P.edge_vector(k)
+            u = Rational(dot(sub(V, Pk), Vk)) / norm2(Vk)
+            if not 0 < u < 1:
+                continue
+            r = sub(V, P.point(k, u))
+            if dot(r, a) < 0 and dot(r, bdir) < 0:
+                s2 = norm2(r)
+                if s2 >= s0:
+                    out.append(Saddle("vertex-edge", (("vertex", v), ("edge", k)), s2,
+                                      ((v, Rational(0)), (k, u)), [(v, k, _loop_coord(3, u)), (v - 1, k, _loop_coord(1, u))]))
+                    out.append(Saddle("edge-vertex", (("edge", k), ("vertex", v)), s2,
+                                      ((k, u), (v, Rational(0))), [(k, v, _loop_coord(0, u)), (k, v - 1, _loop_coord(2, u))]))
+    # Corner saddles.
+    for v1 in range(n):
+        for v2 in range(n):
+            if v1 == v2:
+                continue
+            r = sub(P.vertex(v1), P.vertex(v2))
+            s2 = norm2(r)
+            if s2 < s0:
+                continue
+            s1a = sign(dot(r, P.edge_vector(v1)))
+            s1b = sign(-dot(r, P.edge_vector(v1 - 1)))
+            s2a = sign(-dot(r, P.edge_vector(v2)))
+            s2b = sign(dot(r, P.edge_vector(v2 - 1)))
+            if s1a != 0 and s1a == s1b == -s2a == -s2b:
+                out.append(Saddle("vertex-vertex", (("vertex", v1), ("vertex", v2)), s2,
+                                  ((v1, Rational(0)), (v2, Rational(0))),
+                                  [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
+                                   (v1, v2 - 1, Rational(3))]))
+    # Parallel-edge antipodal segments.
+    for j in range(n):
+        Vj = P.edge_vector(j)
+        for k in range(n):
+            if j == k:
+                continue
+            Vk = P.edge_vector(k)
+            if cross(Vj, Vk) != 0:
+                continue
+            seg = _valley(P, j, k)
+            if seg is None:
+                continue
+            e0, e1 = seg
+            if not (_beyond_descends(P, j, k, e0) and _beyond_descends(P, j, k, e1)):
+                continue
+            s2 = Rational(cross(Vj, sub(P.vertex(k), P.vertex(j)))) ** 2 / norm2(Vj)
+            if s2 < s0:
+                continue
+            sd = Saddle("edge-edge", (("edge", j), ("edge", k)), s2, ((j, e0[0]), (k, e0[1])),
+                        [(j, k, _rect_coord(P, j, k, *e0)), (j, k, _rect_coord(P, j, k, *e1))],
+                        segment=(e0, e1))
+            out.append(sd)
+    return out
+
+
+def _valley(P: Polygon, j: int, k: int):
+    """The segment of (u1, u2) in [0,1]^2 where p1 - p2 is perpendicular to the parallel edges."""
+    Vj, Vk = P.edge_vector(j), P.edge_vector(k)
+    A = sub(P.vertex(j), P.vertex(k))
+    # (A + u1 Vj - u2 Vk) . Vj = 0  ->  a u1 + b u2 = c
+    a, b, c = norm2(Vj), -dot(Vk, Vj), -dot(A, Vj)
+    lo = max(Rational(0), (c - b) / a if b > 0 else c / a)
+    hi = min(Rational(1), c / a if b > 0 else (c - b) / a)
+    if lo >= hi:
+        return None
+    return ((lo, (c - a * lo) / b), (hi, (c - a * hi) / b))
+
+
+def _beyond_descends(P: Polygon, j: int, k: int, e) -> bool:
+    """Whether sigma decreases when the parallel-edge grasp at ``e`` slides past its rectangle."""
+    u1, u2 = e
+    p1, p2 = P.point(j, u1), P.point(k, u2)
+    moves = []
+    if u1 == 0:
+        moves.append(dot(sub(P.vertex(j), p2), (-P.edge_vector(j - 1)[0], -P.edge_vector(j - 1)[1])))
+    if u1 == 1:
+        moves.append(dot(sub(P.vertex(j + 1), p2), P.edge_vector(j + 1)))
+    if u2 == 0:
+        moves.append(dot(sub(P.vertex(k), p1), (-P.edge_vector(k - 1)[0], -P.edge_vector(k - 1)[1])))
+    if u2 == 1:
+        moves.append(dot(sub(P.vertex(k + 1), p1), P.edge_vector(k + 1)))
+    return bool(moves) and all(m < 0 for m in moves)
+
+
+def drop_off(scene) -> DropOffResult:
+    """Exact drop-off opening ``sigma1`` and safety margin ``sigma1 - sigma0``.
+
+    Parameters
+    ----------
+    scene : Scene
+        With two fingers forming a basket grasp.
+
+    Returns
+    -------
+    DropOffResult
+
+    Notes
+    -----
+    Paper section V; the method is described in this module's docstring and
+    the critical points are derived in ``proofs/proof_sigma_critical.py``.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> r = drop_off(s)
+    >>> r.sigma1.to_decimal(8), r.saddles[0].kind
+    ('2.8284271', 'edge-edge')
+    """
+    status = grasp_status(scene)
+    if not status.basket:
+        return DropOffResult(False, status.reason, status)
+    P = scene.polygon
+    s0 = scene.sigma0_squared
+    x1, x2 = scene.finger_points
+    cs = ContactSpaceSigma(P, s0)
+    tracer = ContourTracer(P, scene.center_of_mass, x1, x2)
+    res = DropOffResult(True, status.reason, status, sigma0=Algebraic.sqrt(s0))
+    uf = _UF()
+    seeds = _seed_pieces(P, cs, tracer, scene)
+    if not seeds:
+        res.notes.append("the basket's contour has no rising side: no region to flood")
+        return res
+    n = P.n
+    events: List[Tuple[Rational, int, Any]] = []  # (sigma^2, order, payload); merges order 0
+    for j in range(n):
+        for k in range(n):
+            pcs = cs.pieces(j, k)
+            if not pcs:
+                continue
+            # Bottom side H(j, k) is shared with rectangle (j, k-1)'s top side.
+            for side, other in ((0, (j, k - 1, 2)), (3, (j - 1, k, 1))):
+                poly, rev = cs.side_poly(j, k, side)
+                for a, b, ca, cb in cs.high_intervals(poly):
+                    mid = (a + b) / 2
+                    here = cs.piece_at(j, k, _loop_coord(side, mid))
+                    oj, ok_, oside = other
+                    there = cs.piece_at(oj % n, ok_ % n, _loop_coord(oside, mid))
+                    if here is None or there is None:
+                        continue
+                    val = s0 if (ca or cb) else _min_on(poly, a, b)
+                    events.append((val, 0, ((j, k, here), (oj % n, ok_ % n, there))))
+            # Corner (0, 0) of this rectangle: shared by four rectangles.
+            corner = norm2(sub(P.vertex(j), P.vertex(k)))
+            if j != k and corner >= s0:
+                around = [(j, k, 0), (j - 1, k, 1), (j - 1, k - 1, 2), (j, k - 1, 3)]
+                ids = []
+                for rj, rk, pos in around:
+                    pi = cs.piece_at(rj % n, rk % n, Rational(pos))
+                    if pi is not None:
+                        ids.append((rj % n, rk % n, pi))
+                for a_, b_ in zip(ids, ids[1:]):
+                    events.append((corner, 0, (a_, b_)))
+    for sd in _saddles(P, s0):
+        ids = []
+        for rj, rk, pos in sd.pieces:
+            pi = cs.piece_at(rj % n, rk % n, pos)
+            if pi is not None:
+                ids.append((rj % n, rk % n, pi))
+        sd.pieces = ids
+        events.append((sd.sigma2, 1, sd))
+    events.sort(key=lambda e: (e[0], e[1]))
+    res.events = len(events)
+    root = seeds[0]
+    for s in seeds[1:]:
+        uf.union(root, s)
+    found: List[Saddle] = []
+    level = None
+    for val, kind, payload in events:
+        if level is not None and val > level:
+            break
+        if kind == 0:
+            uf.union(payload[0], payload[1])
+            continue
+        if any(uf.find(p) == uf.find(root) for p in payload.pieces):
+            found.append(payload)
+            level = val
+    if not found:
+        res.notes.append("no saddle of sigma is reachable from the basket: the flooded region "
+                         "ends at local maxima of sigma (the fingers can open without dropping the part)")
+        return res
+    res.saddles = found
+    res.sigma1 = found[0].sigma
+    res.margin = res.sigma1 - res.sigma0
+    res.pose = _pose(P, scene, found[0])
+    return res
+
+
+def _min_on(poly: List[Rational], a: Any, b: Any) -> Rational:
+    c0, c1, c2 = poly
+    cands = [a, b]
+    if c2 != 0:
+        u = -c1 / (2 * c2)
+        if compare(a, u) < 0 and compare(u, b) < 0:
+            cands.append(u)
+    return min(c0 + c1 * u + c2 * u * u for u in cands)
+
+
+def _seed_pieces(P: Polygon, cs: ContactSpaceSigma, tracer: ContourTracer, scene) -> List[PieceId]:
+    """Pieces on the rising side of the basket's sigma0-contour arcs."""
+    c1, c2 = scene.fingers
+    start = ContourPoint((c1.edge, c1.u), (c2.edge, c2.u), Rational(1), Rational(0))
+    n = P.n
+    out: List[PieceId] = []
+    if not c1.is_vertex and not c2.is_vertex and not tracer.is_linear(c1.edge, c2.edge):
+        a = tracer.arc(c1.edge, c2.edge)
+        t0 = _t_from_rotation(a.chart, Rational(1), Rational(0))
+        starts = [(c1.edge, c2.edge, d, t0) for d in (1, -1)]
+    else:
+        starts = [(j, k, d, t) for j, k, d, t, _ in tracer.entries(start) if t is not None]
+    for j, k, d, t in starts:
+        arc, t_exit, leaving, _, _ = tracer.step_arc(j, k, d, t, start)
+        pt = tracer.point_on_arc(arc, t_exit)
+        u = [pt.f1[1], pt.f2[1]]
+        for i, val in leaving:
+            u[i] = Rational(val)
+        pos = _rect_coord(P, j, k, u[0], u[1])
+        pi = cs.piece_at(j % n, k % n, pos)
+        if pi is not None:
+            out.append((j % n, k % n, pi))
+    return out
+
+
+def _pose(P: Polygon, scene, sd: Saddle) -> Dict[str, Any]:
+    (e1, u1), (e2, u2) = sd.contacts
+    p1, p2 = P.point(e1, u1), P.point(e2, u2)
+    x1, x2 = scene.finger_points
+    w = sub(x1, x2)
+    d = sub(p1, p2)
+    # Rotation taking the body chord p1 - p2 onto the finger direction w.
+    scale = Quadratic.sqrt(norm2(d) * norm2(w))
+    c = Rational(dot(d, w)) / scale
+    s = Rational(cross(d, w)) / scale
+    return {"rotation": (c, s), "contacts": sd.contacts, "points_body": (p1, p2)}

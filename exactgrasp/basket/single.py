@@ -1,0 +1,132 @@
+"""Single-finger saddle stances of the potential (paper Theorem 1, remark).
+
+With one finger at ``x`` the part's configurations in contact form a 2-D
+surface ``S_i``; its critical points of the centre-of-mass height are
+
+* an **edge** ``e_j`` turned so that its inward normal points up, with the
+  centre of mass straight above (or below) the contact: sliding along the
+  edge is level and rotating mixes with it, so the Hessian is
+  ``[[0, m], [m, -H]]`` with ``m != 0``: always a saddle;
+* a **vertex** ``v`` with the centre of mass straight above or below it and the
+  upward direction inside the cone of the two adjacent inward normals.
+  Rotation about the vertex lowers the height iff the centre of mass is
+  above; sliding onto either edge raises it iff the vertex is concave.  So a
+  concave vertex with the centre of mass above, or a convex vertex with it
+  below, is a saddle; a convex vertex with it above is a local maximum and a
+  concave vertex with the centre of mass below a local minimum -- neither can
+  be a puncture point (they are not index-1 critical points).
+
+``proofs/proof_single_finger.py`` derives the heights and Hessians.  The
+heights are ``x_y + (n_j . (b - P_j)) / |n_j|`` and ``x_y +- |b - V|``: exact
+numbers in a quadratic field.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, List, Optional, Tuple
+
+from ..geometry.polygon import Polygon, point_in_polygon
+from ..geometry.vector import Vec, add, cross, dot, norm2, sub
+from ..numbers import Quadratic, Rational
+
+
+@dataclass(frozen=True)
+class SingleStance:
+    """A single-finger saddle stance of finger ``finger`` (0 or 1).
+
+    Attributes
+    ----------
+    kind : str
+        ``"edge"`` or ``"vertex"``.
+    feature : int
+        Edge or vertex index.
+    u : Rational
+        Contact parameter on the edge (0 for a vertex).
+    height : Quadratic
+        Centre-of-mass height at the stance.
+    rotation : tuple
+        ``(c, s)`` of the part's orientation there (exact, quadratic field).
+    other_finger_body : tuple
+        The other finger in body coordinates at that pose.
+    free : bool
+        Whether the other finger is outside the part's interior (the stance is
+        a configuration of the free space); only free stances count.
+    """
+
+    finger: int
+    kind: str
+    feature: int
+    u: Rational
+    height: Any
+    rotation: Tuple[Any, Any]
+    other_finger_body: Tuple[Any, Any]
+    free: bool
+    cm_above: bool
+
+
+def _pose_check(P: Polygon, up_body: Vec, contact: Vec, x_i: Vec, x_o: Vec):
+    """Rotation sending ``up_body`` to +y, and the other finger in body coordinates."""
+    n2 = norm2(up_body)
+    root = Quadratic.sqrt(n2)
+    c = up_body[1] / root
+    s = up_body[0] / root
+    rel = sub(x_o, x_i)
+    # p_o = R^T (x_o - x_i) + contact
+    p_o = (c * rel[0] + s * rel[1] + contact[0], -s * rel[0] + c * rel[1] + contact[1])
+    free = not point_in_polygon(P.vertices, p_o, strict=True)
+    return (c, s), p_o, free
+
+
+def _in_cone(a: Vec, c: Vec, r: Vec) -> bool:
+    if cross(a, c) < 0:
+        a, c = c, a
+    return cross(a, r) >= 0 and cross(r, c) >= 0
+
+
+def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -> List[SingleStance]:
+    """All single-finger saddle stances of finger ``finger`` at ``x_i`` (free or not).
+
+    Examples
+    --------
+    A square resting on one finger: its bottom edge turned horizontal with the
+    centre straight above is a saddle at height 1/2 above the finger.
+
+    >>> from exactgrasp.numbers import Rational as Q
+    >>> P = Polygon.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> st = single_finger_stances(P, (Q(1, 2), Q(1, 2)), (Q(0), Q(0)), (Q(5), Q(0)), 0)
+    >>> [(s.kind, s.feature, str(s.height)) for s in st][:1]
+    [('edge', 0, '1/2')]
+    """
+    out: List[SingleStance] = []
+    for j in range(P.n):
+        Pj, Vj = P.vertex(j), P.edge_vector(j)
+        rel = sub(b, Pj)
+        u = Rational(dot(rel, Vj)) / norm2(Vj)
+        if not 0 <= u <= 1:
+            continue
+        n = P.inward_normal(j)
+        above = cross(Vj, rel)  # = n . (b - P_j)
+        if above == 0:
+            continue
+        contact = P.point(j, u)
+        rot, p_o, free = _pose_check(P, n, contact, x_i, x_o)
+        height = x_i[1] + Quadratic(0, Rational(above) / norm2(Vj), norm2(Vj))
+        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, free, above > 0))
+    for v in range(P.n):
+        V = P.vertex(v)
+        r = sub(b, V)
+        if norm2(r) == 0:
+            continue
+        a, c = P.inward_normal(v - 1), P.inward_normal(v)
+        concave = P.turn(v) < 0
+        for above in (True, False):
+            up = r if above else (-r[0], -r[1])
+            if not _in_cone(a, c, up):
+                continue
+            if concave != above:
+                continue  # a local maximum (convex, above) or minimum (concave, below)
+            rot, p_o, free = _pose_check(P, up, V, x_i, x_o)
+            dist = Quadratic.sqrt(norm2(r))
+            height = x_i[1] + (dist if above else -dist)
+            out.append(SingleStance(finger, "vertex", v, Rational(0), height, rot, p_o, free, above))
+    return out

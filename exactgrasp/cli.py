@@ -1,0 +1,151 @@
+"""The ``exactgrasp`` command line.
+
+Every :class:`~exactgrasp.errors.ExactGraspError` (bad input, a grasp that is
+not what the command needs) becomes one line on stderr and exit status 2;
+``--json`` output uses the tool-wide number convention of
+:mod:`exactgrasp.io.report`.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any, Dict, List, Optional
+
+from . import __version__
+from .errors import ExactGraspError
+
+
+def _print_json(obj: Any) -> None:
+    print(json.dumps(obj, indent=2))
+
+
+def _dec(x: Dict[str, Any]) -> str:
+    return x["decimal"] if isinstance(x, dict) else str(x)
+
+
+def cmd_check(args) -> int:
+    from .io.report import scene_summary
+    from .scene import load_scene
+
+    scene = load_scene(args.scene)
+    out = scene_summary(scene)
+    if args.json:
+        _print_json(out)
+        return 0
+    print(f"scene: {args.scene}")
+    print(f"  vertices: {out['vertices']} ({out['orientation']}, {'convex' if out['convex'] else 'non-convex'})")
+    print(f"  area: {out['area']['exact']}   centroid: ({out['centroid'][0]['exact']}, {out['centroid'][1]['exact']})")
+    print(f"  centre of mass: ({out['center_of_mass'][0]['exact']}, {out['center_of_mass'][1]['exact']})")
+    print(f"  perimeter: {out['perimeter']}")
+    for i, f in enumerate(out.get("fingers", [])):
+        where = f"vertex {f['vertex']}" if "vertex" in f else f"edge {f['edge']}"
+        print(f"  finger {i + 1}: {where}, u = {f['u']['exact']}, s = {f['s']}")
+    if "sigma0" in out:
+        print(f"  sigma0 = sqrt({out['sigma0_squared']['exact']}) = {out['sigma0']['decimal']}")
+    for note in out["notes"]:
+        print(f"  note: {note}")
+    return 0
+
+
+def cmd_layout(args) -> int:
+    from .io.report import grasp_json, layout_json
+    from .scene import load_scene
+    from .statics.grasp import grasp_status
+    from .statics.layout import layout
+
+    scene = load_scene(args.scene)
+    L = layout(scene)
+    g = grasp_json(grasp_status(scene)) if scene.fingers is not None else None
+    out = layout_json(L, g)
+    if args.json:
+        _print_json(out)
+        return 0
+    print(f"layout of {args.scene}: {len(L.pieces)} stance pieces "
+          + ", ".join(f"{v} {k}" for k, v in sorted(out["counts"].items())))
+    for p in out["stances"]:
+        a, b = p["from"], p["to"]
+        feats = " / ".join(f"{k} {i}" for k, i in p["features"])
+        print(f"  {p['kind']:<14} {feats:<22} {p['stability']:<10} "
+              f"u1 {a['finger1']['u']['exact']} .. {b['finger1']['u']['exact']}, "
+              f"u2 {a['finger2']['u']['exact']} .. {b['finger2']['u']['exact']}")
+    if g is not None:
+        print(f"grasp: {g['reason']}")
+    return 0
+
+
+def cmd_depth(args) -> int:
+    from .basket.depth import depth
+    from .io.report import depth_json
+    from .scene import load_scene
+
+    scene = load_scene(args.scene)
+    res = depth(scene)
+    out = depth_json(res)
+    if args.certificate:
+        from .io.certificate import depth_certificate
+
+        with open(args.certificate, "w", encoding="utf-8") as fh:
+            json.dump(depth_certificate(scene, res), fh, indent=2)
+    if args.json:
+        _print_json(out)
+        return 0
+    if not out["basket"]:
+        print(f"not a basket grasp: {out['reason']}")
+        return 0
+    print(f"basket grasp of {args.scene}")
+    print(f"  sigma0 = {out['sigma0']['decimal'][:20]}   h0 = {out['h0']['exact']}")
+    if out["depth"] is None:
+        print("  depth: unbounded (no stance bounds the cavity)")
+    else:
+        print(f"  depth = {out['depth']['decimal']}")
+        print(f"        = {out['depth']['exact']}")
+    print("  candidates (relative height, kind, features):")
+    for c in sorted(out["stances"], key=lambda c: c["relative_height"]["float"]):
+        feats = " / ".join(f"{k} {i}" for k, i in c["features"])
+        mark = "  <- limiting" if c["relative_height"] == out["depth"] else ""
+        print(f"    {c['relative_height']['decimal'][:14]:>14}  {c['kind']:<22} {feats}{mark}")
+    for note in out["notes"]:
+        print(f"  note: {note}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="exactgrasp", description=(
+        "Exact certification of two-finger basket grasps of polygons: layout of equilibrium "
+        "stances, basket depth and drop-off, computed in contact space."))
+    p.add_argument("--version", action="version", version=f"exactgrasp {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    c = sub.add_parser("check", help="validate a scene file and summarise it")
+    c.add_argument("scene")
+    c.add_argument("--json", action="store_true", help="machine-readable output")
+    c.set_defaults(func=cmd_check)
+    c = sub.add_parser("layout", help="every two-finger equilibrium stance at the scene's pose")
+    c.add_argument("scene")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=cmd_layout)
+    c = sub.add_parser("depth", help="exact depth of the basket grasp formed by the scene's fingers")
+    c.add_argument("scene")
+    c.add_argument("--json", action="store_true")
+    c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
+    c.set_defaults(func=cmd_depth)
+    return p
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "command", None):
+        parser.print_help()
+        return 2
+    try:
+        return args.func(args)
+    except ExactGraspError as exc:
+        print(f"exactgrasp: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

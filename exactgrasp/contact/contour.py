@@ -1,0 +1,529 @@
+"""Tracing the sigma0-contour of the inter-finger distance through contact space.
+
+Paper section III, Lemma III.1 and Eq. (1).  The fingers are fixed supports
+at ``x1, x2``; a point of the contour is a pair of contacts ``(s1, s2)`` with
+``|p(s1) - p(s2)| = sigma0`` together with the unique part orientation that
+brings them onto the fingers.  Inside a rectangle ``R_jk`` of non-parallel
+edges the contour is an elliptic arc, parametrised by ``t = tan(phi/2)`` in a
+quarter-turn chart (:mod:`exactgrasp.contact.arc`); for parallel or
+same-edge pairs it is a straight segment at fixed orientation.  Arcs end on
+bounding lines (a finger reaching a vertex) at roots of rational quadratics,
+so every crossing point is exact in a quadratic field; the stationary points
+of the centre-of-mass height inside an arc are roots of a quartic.
+
+Degenerate passages are handled explicitly: through a rectangle corner (both
+fingers reach vertices at once), tangent to a bounding line from inside (a
+*touch*: the finger visits a vertex without leaving the edge), along a
+linear segment at constant height (a neutral *plateau*).  A contour cannot run
+along a bounding line for point fingers on straight edges (the distance from
+a vertex to a line is not constant).  When the level set branches (a
+critical point of sigma lies exactly on the contour) the tracer raises
+:class:`DegenerateContourError` instead of guessing.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from ..errors import ExactGraspError
+from ..geometry.polygon import Polygon
+from ..geometry.vector import Vec, cross, dot, norm2, sub
+from ..numbers import Rational, real_roots
+from ..statics.wrench import contact_wrench, solve_multipliers
+from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
+from .exact import (compare, equal, poly_sign_at, quadratic_roots, ratfun_at, sign, sign_beside,
+                    vanishing_order)
+from .upoly import pmul, pscale, psub, trim
+
+
+class DegenerateContourError(ExactGraspError, ArithmeticError):
+    """The contour meets a configuration the tracer does not resolve (a branch point)."""
+
+
+@dataclass(frozen=True)
+class ContourPoint:
+    """A point of the contour: both contacts ``(edge, u)`` and the part rotation ``(c, s)``.
+
+    ``u`` values are exact (rational, Quadratic or Algebraic); a contact with
+    ``u == 0`` is at vertex ``edge``.  ``c, s`` are cosine and sine of the part's
+    orientation relative to the grasp pose.
+    """
+
+    f1: Tuple[int, Any]
+    f2: Tuple[int, Any]
+    c: Any
+    s: Any
+
+    def contact(self, i: int) -> Tuple[int, Any]:
+        return self.f1 if i == 0 else self.f2
+
+
+@dataclass
+class Segment:
+    """One traversed piece of the contour inside one rectangle."""
+
+    j: int
+    k: int
+    kind: str  # "arc" or "line"
+    direction: int
+    start: ContourPoint
+    end: ContourPoint
+    chart: int = 0
+    t_start: Any = None
+    t_end: Any = None
+    # line segments: u-values advance by delta * (du1, du2), delta in [0, delta_end]
+    du: Tuple[Any, Any] = (0, 0)
+    delta_end: Any = None
+
+
+@dataclass
+class ContourStance:
+    """A two-finger equilibrium met on the contour (or a neutral plateau)."""
+
+    kind: str
+    features: Tuple[Tuple[str, int], Tuple[str, int]]
+    point: ContourPoint
+    height: Any
+    role: str  # "max", "min" or "degenerate"
+    multipliers: Tuple[Any, ...]
+    t: Any = None
+    chart: int = 0
+    segment_index: int = -1
+    slopes: Tuple[int, int] = (0, 0)
+    feasible: bool = True
+    notes: List[str] = field(default_factory=list)
+
+    @property
+    def is_saddle(self) -> bool:
+        """A feasible equilibrium that is not a strict minimum along the contour (a barrier)."""
+        return self.feasible and self.role in ("max", "degenerate")
+
+    @property
+    def is_basket(self) -> bool:
+        return self.feasible and self.role == "min"
+
+
+@dataclass
+class Trace:
+    """The contour walked from one basket in one direction up to a barrier (or closure)."""
+
+    label: str
+    segments: List[Segment] = field(default_factory=list)
+    passed: List[ContourStance] = field(default_factory=list)
+    stop: Optional[ContourStance] = None
+    closed: bool = False
+    notes: List[str] = field(default_factory=list)
+
+
+def _rotation_from_t(chart: int, t: Any) -> Tuple[Any, Any]:
+    m = 1 + t * t
+    cphi = (1 - t * t) / m
+    sphi = (2 * t) / m
+    cq, sq = QUARTER[chart]
+    return (cq * cphi - sq * sphi, sq * cphi + cq * sphi)
+
+
+def _t_from_rotation(chart: int, c: Any, s: Any) -> Any:
+    cp, sp = quarter_inverse_apply(chart, (c, s))
+    return sp / (1 + cp)
+
+
+class ContourTracer:
+    """Follows the sigma0-contour of one grasp; see the module docstring.
+
+    Parameters
+    ----------
+    polygon : Polygon
+    com : vector
+        Centre of mass (body frame = world frame at the grasp pose).
+    x1, x2 : vectors
+        The fixed finger points (world).
+    """
+
+    def __init__(self, polygon: Polygon, com: Vec, x1: Vec, x2: Vec) -> None:
+        self.P = polygon
+        self.b = com
+        self.x1 = x1
+        self.x2 = x2
+        self.w = sub(x1, x2)
+        self.sigma2 = norm2(self.w)
+        self._arcs: Dict[Tuple[int, int], ArcPolynomials] = {}
+        self.max_segments = 8 * polygon.n * polygon.n + 32
+
+    # -- rectangles ------------------------------------------------------------------
+    def is_linear(self, j: int, k: int) -> bool:
+        return cross(self.P.edge_vector(k), self.P.edge_vector(j)) == 0
+
+    def chart_for(self, j: int, k: int) -> int:
+        """A quarter-turn chart whose singular orientation the rectangle's contour avoids.
+
+        Exact: chart ``q`` is singular at ``theta = q pi/2 + pi`` where
+        ``p1 - p2 = -R0^T w``; it is usable iff that vector is outside the
+        parallelogram of differences of points of the two edges.  The
+        admissible orientations of one rectangle span less than ``pi``, so
+        at least two charts are always usable.
+        """
+        Pj, Vj = self.P.vertex(j), self.P.edge_vector(j)
+        Pk, Vk = self.P.vertex(k), self.P.edge_vector(k)
+        D = cross(Vk, Vj)
+        for q in (0, 1, 3, 2):
+            x = quarter_inverse_apply(q, self.w)
+            y = sub((-x[0], -x[1]), sub(Pj, Pk))
+            a = cross(y, (-Vk[0], -Vk[1])) / D
+            bb = cross(Vj, y) / D
+            if not (0 <= a <= 1 and 0 <= bb <= 1):
+                return q
+        raise AssertionError("no usable chart")  # impossible: see docstring
+
+    def arc(self, j: int, k: int) -> ArcPolynomials:
+        key = (j, k)
+        a = self._arcs.get(key)
+        if a is None:
+            q = self.chart_for(j, k)
+            a = arc_polynomials(self.P.vertex(j), self.P.edge_vector(j), self.P.vertex(k),
+                                self.P.edge_vector(k), self.w, self.b, self.x1[1], q, j, k)
+            self._arcs[key] = a
+        return a
+
+    # -- points ----------------------------------------------------------------------
+    def height(self, pt: ContourPoint) -> Any:
+        """Centre-of-mass height ``x1_y + (R (b - p1))_y`` at a contour point."""
+        j, u = pt.f1
+        p1 = self.P.point(j, u)
+        rel = sub(self.b, p1)
+        return self.x1[1] + pt.s * rel[0] + pt.c * rel[1]
+
+    def point_on_arc(self, a: ArcPolynomials, t: Any) -> ContourPoint:
+        den = pscale(a.D, M_POLY)
+        u1 = ratfun_at(a.N1, den, t)
+        u2 = ratfun_at(a.N2, den, t)
+        c, s = _rotation_from_t(a.chart, t) if not _is_alg(t) else (
+            ratfun_at(_c_num(a.chart), M_POLY, t), ratfun_at(_s_num(a.chart), M_POLY, t))
+        return ContourPoint((a.j, u1), (a.k, u2), c, s)
+
+    def _options(self, contact: Tuple[int, Any]) -> List[Tuple[int, Any]]:
+        """The rectangle coordinates a contact can take: a vertex is the end of two edges."""
+        e, u = contact
+        n = self.P.n
+        if u == 0:
+            return [(e % n, Rational(0)), ((e - 1) % n, Rational(1))]
+        if u == 1:
+            return [((e + 1) % n, Rational(0)), (e % n, Rational(1))]
+        return [(e % n, u)]
+
+    def entries(self, pt: ContourPoint) -> List[Tuple[int, int, int, Any, Tuple[Any, Any]]]:
+        """Every ``(j, k, direction, t, (u1, u2))`` along which the contour leaves ``pt`` into a rectangle."""
+        out = []
+        for j, u1 in self._options(pt.f1):
+            for k, u2 in self._options(pt.f2):
+                if j == k and equal(u1, u2):
+                    continue
+                for d in (1, -1):
+                    t = self._enters(j, k, d, pt, u1, u2)
+                    if t is not False:
+                        out.append((j, k, d, t, (u1, u2)))
+        return out
+
+    def _enters(self, j: int, k: int, d: int, pt: ContourPoint, u1: Any, u2: Any):
+        if self.is_linear(j, k):
+            du = self._line_direction(j, k, d)
+            for u, dv in ((u1, du[0]), (u2, du[1])):
+                if u == 0 and not dv > 0:
+                    return False
+                if u == 1 and not dv < 0:
+                    return False
+            return None
+        a = self.arc(j, k)
+        t = _t_from_rotation(a.chart, pt.c, pt.s)
+        sD = sign(a.D)
+        for i, u in ((0, u1), (1, u2)):
+            if u == 0 and sign_beside(a.exit_polynomial(i, 0), t, d) * sD <= 0:
+                return False
+            if u == 1 and sign_beside(a.exit_polynomial(i, 1), t, d) * sD >= 0:
+                return False
+        return t
+
+    def _line_direction(self, j: int, k: int, d: int) -> Tuple[Any, Any]:
+        Vj, Vk = self.P.edge_vector(j), self.P.edge_vector(k)
+        mu = Rational(dot(Vk, Vj)) / norm2(Vj)
+        return (d * mu, Rational(d))
+
+    # -- stepping --------------------------------------------------------------------
+    def step_arc(self, j: int, k: int, d: int, t_in: Any, start: ContourPoint):
+        """Follow the arc of ``R_jk`` from ``t_in`` in direction ``d`` to its exit.
+
+        Returns ``(t_exit, exiting_fingers, touches, stationary)`` where
+        ``touches`` are tangencies to a bounding line strictly inside and
+        ``stationary`` the real roots of ``Q`` strictly between entry and exit.
+        """
+        a = self.arc(j, k)
+        exits: List[Tuple[Any, int, int]] = []
+        touches: List[Tuple[Any, int, int]] = []
+        for i in (0, 1):
+            for val in (0, 1):
+                for r, mult in quadratic_roots(a.exit_polynomial(i, val)):
+                    if compare(r, t_in) * d <= 0:
+                        continue
+                    (touches if mult == 2 else exits).append((r, i, val))
+        if not exits:
+            raise DegenerateContourError(f"the contour in rectangle ({j}, {k}) has no exit", j=j, k=k)
+        first = exits[0][0]
+        for r, _, _ in exits[1:]:
+            if compare(r, first) * d < 0:
+                first = r
+        t_exit = first
+        leaving = sorted({(i, val) for r, i, val in exits if equal(r, t_exit)})
+        touches = [(r, i, val) for r, i, val in touches if compare(r, t_exit) * d < 0]
+        stationary = []
+        if trim(a.Q):
+            lo, hi = (t_in, t_exit) if d > 0 else (t_exit, t_in)
+            for r in real_roots(a.Q):
+                if compare(r, lo) > 0 and compare(r, hi) < 0:
+                    stationary.append(r)
+            if d < 0:
+                stationary.reverse()
+        return a, t_exit, leaving, touches, stationary
+
+    def slope_after(self, a: ArcPolynomials, t: Any, d: int) -> int:
+        """Sign of d(height)/d(travel) just after ``t`` moving in direction ``d``."""
+        return d * sign(a.D) * sign_beside(a.Q, t, d)
+
+    def slope_before(self, a: ArcPolynomials, t: Any, d: int) -> int:
+        """Sign of d(height)/d(travel) just before arriving at ``t`` in direction ``d``."""
+        return d * sign(a.D) * sign_beside(a.Q, t, -d)
+
+    # -- equilibrium at a point with a vertex contact --------------------------------
+    def vertex_equilibrium(self, pt: ContourPoint) -> Optional[List[Any]]:
+        """Feasible multipliers for the point's contacts (vertex cones), or ``None``."""
+        cols = []
+        for e, u in (pt.f1, pt.f2):
+            if u == 0 or u == 1:
+                v = e if u == 0 else e + 1
+                V = self.P.vertex(v)
+                cols.append(contact_wrench(V, self.P.inward_normal(v - 1), self.b))
+                cols.append(contact_wrench(V, self.P.inward_normal(v), self.b))
+            else:
+                cols.append(contact_wrench(self.P.point(e, u), self.P.inward_normal(e), self.b))
+        zero = 0 * pt.c
+        return solve_multipliers(cols, (pt.s, pt.c, zero))
+
+    def features_of(self, pt: ContourPoint) -> Tuple[Tuple[str, int], Tuple[str, int]]:
+        out = []
+        for e, u in (pt.f1, pt.f2):
+            if u == 0:
+                out.append(("vertex", e % self.P.n))
+            elif u == 1:
+                out.append(("vertex", (e + 1) % self.P.n))
+            else:
+                out.append(("edge", e % self.P.n))
+        return tuple(out)
+
+    def kind_of(self, feats) -> str:
+        return f"{feats[0][0]}-{feats[1][0]}"
+
+    # -- the walk -------------------------------------------------------------------
+    def walk(self, j: int, k: int, d: int, t_in: Any, start: ContourPoint, origin: ContourPoint,
+             origin_interior: Optional[Tuple[int, int, Any]] = None):
+        """Walk the contour from ``start`` into rectangle ``(j, k)`` in direction ``d``.
+
+        A generator of ``("segment", Segment)`` and ``("event", ContourStance)``
+        items in the order met.  Segments are split at events, so the items
+        between two events describe exactly the contour piece between them.
+        Events are the stationary points of the height inside arcs (feasible
+        or not: ``feasible`` says whether compressive multipliers hold the
+        stance), vertex contacts (crossings and touches) where the vertex
+        cone balances gravity or where the height has a kink minimum, and
+        neutral plateaus.  The walk ends when it returns to ``origin``.
+        """
+        pt = start
+        cur = (j, k, d, t_in)
+        count = 0
+        while True:
+            count += 1
+            if count > self.max_segments:
+                raise DegenerateContourError("contour tracing did not terminate", segments=count)
+            j, k, d, t_in = cur
+            if self.is_linear(j, k):
+                seg, plateau, exit_pt, _ = self._walk_line(j, k, d, pt, count)
+                yield ("segment", seg)
+                if plateau is not None:
+                    yield ("event", plateau)
+                prev_end_slope = self._line_slope(j, seg.du, pt)
+            else:
+                a, t_exit, leaving, touches, stationary = self.step_arc(j, k, d, t_in, pt)
+                t_stop = t_exit
+                closing = False
+                if origin_interior is not None and (j, k) == origin_interior[:2] and count > 1:
+                    t0 = origin_interior[2]
+                    if compare(t0, t_in) * d > 0 and compare(t0, t_exit) * d <= 0:
+                        t_stop, closing = t0, True
+                events: List[Tuple[Any, str, Any]] = [(r, "stat", None) for r in stationary
+                                                      if compare(r, t_stop) * d < 0]
+                events += [(r, "touch", (i, val)) for r, i, val in touches if compare(r, t_stop) * d < 0]
+                events.sort(key=_OrderKey(d))
+                t_prev, p_prev = t_in, pt
+                for r, what, info in events:
+                    if what == "stat":
+                        st = self._stationary_stance(a, r, count)
+                    else:
+                        tpt = self.point_on_arc(a, r)
+                        st = self._vertex_stance(tpt, self.slope_before(a, r, d), self.slope_after(a, r, d), count)
+                        if st is not None:
+                            st.t, st.chart = r, a.chart
+                    if st is None:
+                        continue
+                    yield ("segment", Segment(j, k, "arc", d, p_prev, st.point, a.chart, t_prev, r))
+                    yield ("event", st)
+                    t_prev, p_prev = r, st.point
+                if closing:
+                    yield ("segment", Segment(j, k, "arc", d, p_prev, origin, a.chart, t_prev, t_stop))
+                    return
+                exit_pt = self.point_on_arc(a, t_exit)
+                f = [exit_pt.f1, exit_pt.f2]
+                for i, val in leaving:
+                    f[i] = (f[i][0], Rational(val))
+                exit_pt = ContourPoint(f[0], f[1], exit_pt.c, exit_pt.s)
+                yield ("segment", Segment(j, k, "arc", d, p_prev, exit_pt, a.chart, t_prev, t_exit))
+                prev_end_slope = self.slope_before(a, t_exit, d)
+            if origin_interior is None and self._same_point(exit_pt, origin):
+                return
+            entries = [e for e in self.entries(exit_pt) if not (e[0] == j and e[1] == k and e[2] == -d)]
+            if not entries:
+                raise DegenerateContourError(
+                    "the contour ends at a point of a bounding line: sigma0 equals a critical value of sigma",
+                    point=exit_pt)
+            nj, nk, nd, nt, (u1, u2) = entries[0]
+            nxt = ContourPoint((nj, u1), (nk, u2), exit_pt.c, exit_pt.s)
+            slope_out = self._start_slope(nj, nk, nd, nt, nxt)
+            st = self._vertex_stance(exit_pt, prev_end_slope, slope_out, count)
+            if st is not None:
+                if len(entries) > 1:
+                    st.notes.append(f"branch point: the level set continues in {len(entries)} ways")
+                yield ("event", st)
+            elif len(entries) > 1:
+                raise DegenerateContourError(
+                    f"the sigma0-contour branches at a vertex contact ({len(entries)} continuations): "
+                    "sigma0 equals a critical value of sigma there", point=exit_pt)
+            pt = nxt
+            cur = (nj, nk, nd, nt)
+
+    def _same_point(self, p: ContourPoint, q: ContourPoint) -> bool:
+        def norm(c):
+            e, u = c
+            if u == 1:
+                return ((e + 1) % self.P.n, 0)
+            return (e % self.P.n, u)
+
+        a1, a2, b1, b2 = norm(p.f1), norm(p.f2), norm(q.f1), norm(q.f2)
+        return a1[0] == b1[0] and a2[0] == b2[0] and equal(a1[1], b1[1]) and equal(a2[1], b2[1])
+
+    def _start_slope(self, j: int, k: int, d: int, t: Any, pt: ContourPoint) -> int:
+        if self.is_linear(j, k):
+            du = self._line_direction(j, k, d)
+            return self._line_slope(j, du, pt)
+        return self.slope_after(self.arc(j, k), t, d)
+
+    def _line_slope(self, j: int, du: Tuple[Any, Any], pt: ContourPoint) -> int:
+        Vj = self.P.edge_vector(j)
+        # h = x1_y + g.(b - P_j - u1 V_j), g = (s, c): dh/d(delta) = -(g.V_j) du1
+        return -sign(pt.s * Vj[0] + pt.c * Vj[1]) * sign(du[0])
+
+    def _walk_line(self, j: int, k: int, d: int, pt: ContourPoint, idx: int):
+        du = self._line_direction(j, k, d)
+        u1, u2 = pt.f1[1], pt.f2[1]
+        limits = []
+        for i, (u, dv) in enumerate(((u1, du[0]), (u2, du[1]))):
+            target = 1 if dv > 0 else 0
+            limits.append(((target - u) / dv, i, target))
+        delta = limits[0][0] if compare(limits[0][0], limits[1][0]) <= 0 else limits[1][0]
+        leaving = [(i, tv) for dl, i, tv in limits if equal(dl, delta)]
+        new = [u1 + delta * du[0], u2 + delta * du[1]]
+        for i, tv in leaving:
+            new[i] = Rational(tv)
+        exit_pt = ContourPoint((j, new[0]), (k, new[1]), pt.c, pt.s)
+        seg = Segment(j, k, "line", d, pt, exit_pt, du=du, delta_end=delta)
+        slope = self._line_slope(j, du, pt)
+        stop = None
+        if slope == 0:
+            mid = ContourPoint((j, u1 + delta * du[0] / 2), (k, u2 + delta * du[1] / 2), pt.c, pt.s)
+            lam = self.vertex_equilibrium(mid)
+            if lam is not None:
+                stop = ContourStance("degenerate", (("edge", j), ("edge", k)), mid, self.height(mid),
+                                     "degenerate", tuple(lam), segment_index=idx)
+        return seg, stop, exit_pt, slope
+
+    def _stationary_stance(self, a: ArcPolynomials, r: Any, idx: int) -> Optional[ContourStance]:
+        sDn = sign(a.Dn)
+        s1 = poly_sign_at(a.L1, r) * sDn
+        s2 = poly_sign_at(a.L2, r) * sDn
+        # A stationary point that no compressive forces hold is not an
+        # equilibrium; it is kept (feasible=False) because a minimum of that
+        # kind is where the part leaves the two-finger stratum.
+        feasible = s1 >= 0 and s2 >= 0
+        k, s = vanishing_order(a.Q, r)
+        if k % 2 == 0:
+            role = "degenerate"  # an inflection of the height along the contour
+        else:
+            role = "max" if s * sign(a.D) < 0 else "min"
+        pt = self.point_on_arc(a, r)
+        den = pmul(M_POLY, pscale(a.Dn, [1]))
+        lam = (ratfun_at(a.L1, den, r), ratfun_at(a.L2, den, r))
+        h = a.x1_y + ratfun_at(a.H, pscale(a.D, pmul(M_POLY, M_POLY)), r)
+        slopes = (1, -1) if role == "max" else ((-1, 1) if role == "min" else (0, 0))
+        return ContourStance("edge-edge", (("edge", a.j), ("edge", a.k)), pt, h, role, lam, r, a.chart,
+                             idx, slopes, feasible)
+
+    def _vertex_stance(self, pt: ContourPoint, slope_in: int, slope_out: int, idx: int) -> Optional[ContourStance]:
+        lam = self.vertex_equilibrium(pt)
+        if lam is None:
+            if slope_in < 0 and slope_out > 0:
+                # A kink minimum of the height that the vertex cone cannot hold.
+                feats = self.features_of(pt)
+                return ContourStance(self.kind_of(feats), feats, pt, self.height(pt), "min", (),
+                                     segment_index=idx, slopes=(slope_in, slope_out), feasible=False)
+            return None
+        if slope_in > 0 and slope_out < 0:
+            role = "max"
+        elif slope_in < 0 and slope_out > 0:
+            role = "min"
+        else:
+            role = "degenerate"
+        feats = self.features_of(pt)
+        return ContourStance(self.kind_of(feats), feats, pt, self.height(pt), role, tuple(lam),
+                             segment_index=idx, slopes=(slope_in, slope_out))
+
+
+def _is_alg(t: Any) -> bool:
+    from ..numbers import Algebraic
+
+    return isinstance(t, Algebraic) and not t.is_rational
+
+
+def _c_num(chart: int):
+    cq, sq = QUARTER[chart]
+    return trim([cq, -2 * sq, -cq])  # cq (1 - t^2) - sq (2t)
+
+
+def _s_num(chart: int):
+    cq, sq = QUARTER[chart]
+    return trim([sq, 2 * cq, -sq])  # sq (1 - t^2) + cq (2t)
+
+
+class _OrderKey:
+    """Sort key ordering exact numbers along the travel direction."""
+
+    def __init__(self, d: int) -> None:
+        self.d = d
+
+    def __call__(self, ev):
+        return _Cmp(ev[0], self.d)
+
+
+class _Cmp:
+    __slots__ = ("v", "d")
+
+    def __init__(self, v, d):
+        self.v, self.d = v, d
+
+    def __lt__(self, other):
+        return compare(self.v, other.v) * self.d < 0

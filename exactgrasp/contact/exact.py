@@ -1,0 +1,158 @@
+"""Uniform exact operations over the three number types the engine meets.
+
+Contact-space computations produce rationals (``gmpy2.mpq``), quadratic
+irrationals (:class:`~exactgrasp.numbers.Quadratic`, e.g. a finger reaching a
+vertex: a root of a rational quadratic) and general real algebraic numbers
+(:class:`~exactgrasp.numbers.Algebraic`, e.g. a root of the degree-4 moment
+polynomial).  This module decides signs and comparisons across them without
+ever rounding: same-field quadratics are compared in their field, anything
+else through the filtered comparisons of :class:`Algebraic`.
+"""
+from __future__ import annotations
+
+from typing import Any, List, Sequence, Tuple
+
+from ..numbers import Algebraic, Quadratic, Rational
+from .upoly import Poly, pderiv, peval, trim
+
+
+def is_rat(x: Any) -> bool:
+    return isinstance(x, int) or type(x) is type(Rational(0))
+
+
+def to_algebraic(x: Any) -> Algebraic:
+    """Convert a rational, Quadratic or Algebraic to :class:`Algebraic`."""
+    if isinstance(x, Algebraic):
+        return x
+    if isinstance(x, Quadratic):
+        return x.to_algebraic()
+    return Algebraic.from_rational(Rational(x))
+
+
+def sign(x: Any) -> int:
+    """Exact sign (-1, 0, 1).
+
+    Examples
+    --------
+    >>> sign(Rational(-1, 3)), sign(Quadratic(1, -1, 2))
+    (-1, -1)
+    """
+    if is_rat(x):
+        return (x > 0) - (x < 0)
+    return int(x.sign())
+
+
+def compare(a: Any, b: Any) -> int:
+    """Exact three-way comparison of any two engine numbers.
+
+    Examples
+    --------
+    >>> compare(Quadratic.sqrt(2), Rational(3, 2)), compare(Quadratic.sqrt(8), 2 * Quadratic.sqrt(2))
+    (-1, 0)
+    """
+    if is_rat(a) and is_rat(b):
+        return (a > b) - (a < b)
+    if isinstance(a, Quadratic) and isinstance(b, Quadratic) and (a.d == b.d or a.is_rational or b.is_rational):
+        return sign(a - b)
+    if (isinstance(a, Quadratic) and is_rat(b)) or (is_rat(a) and isinstance(b, Quadratic)):
+        return sign(a - b)
+    x, y = to_algebraic(a), to_algebraic(b)
+    return (x > y) - (x < y)
+
+
+def equal(a: Any, b: Any) -> bool:
+    return compare(a, b) == 0
+
+
+def poly_at(p: Sequence, x: Any) -> Any:
+    """Value of a rational polynomial at ``x`` (rational, Quadratic or Algebraic)."""
+    if isinstance(x, Algebraic):
+        if x.is_rational:
+            return peval(p, x.as_rational())
+        return x.apply_rational_function(list(p) or [0], [1])
+    return peval(p, x)
+
+
+def ratfun_at(num: Sequence, den: Sequence, x: Any) -> Any:
+    """``num(x) / den(x)`` exactly."""
+    if isinstance(x, Algebraic):
+        if x.is_rational:
+            return peval(num, x.as_rational()) / peval(den, x.as_rational())
+        return x.apply_rational_function(list(num) or [0], list(den))
+    return peval(num, x) / peval(den, x)
+
+
+def poly_sign_at(p: Sequence, x: Any) -> int:
+    return sign(poly_at(p, x)) if trim(p) else 0
+
+
+def sign_beside(p: Sequence, x: Any, direction: int) -> int:
+    """Sign of ``p`` just beside ``x`` on the side ``direction`` (+1 right, -1 left).
+
+    Uses the first non-vanishing derivative: ``p(x + d eps) ~ p^(k)(x) (d eps)^k / k!``.
+
+    Examples
+    --------
+    >>> sign_beside([0, 0, 1], Rational(0), -1), sign_beside([0, 0, 0, 1], Rational(0), -1)
+    (1, -1)
+    """
+    q = trim(p)
+    k = 0
+    while q:
+        s = poly_sign_at(q, x)
+        if s != 0:
+            return s * (direction ** k)
+        q = pderiv(q)
+        k += 1
+    return 0
+
+
+def vanishing_order(p: Sequence, x: Any) -> Tuple[int, int]:
+    """``(k, s)``: the first ``k`` with ``p^(k)(x) != 0`` and that value's sign (``(-1, 0)`` for p == 0)."""
+    q = trim(p)
+    k = 0
+    while q:
+        s = poly_sign_at(q, x)
+        if s != 0:
+            return k, s
+        q = pderiv(q)
+        k += 1
+    return -1, 0
+
+
+def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
+    """Real roots of a rational polynomial of degree <= 2 with multiplicities, ascending.
+
+    Roots are rationals or :class:`Quadratic` numbers of one field.
+
+    Examples
+    --------
+    >>> quadratic_roots([Rational(-2), 0, 1])[1][0] == Quadratic.sqrt(2)
+    True
+    >>> quadratic_roots([1, 2, 1])
+    [(mpq(-1,1), 2)]
+    """
+    q = trim(p)
+    if len(q) > 3:
+        raise ValueError("degree > 2")
+    if len(q) <= 1:
+        return []
+    if len(q) == 2:
+        return [(Rational(-q[0]) / q[1], 1)]
+    c, b, a = (Rational(v) for v in q)
+    disc = b * b - 4 * a * c
+    if disc < 0:
+        return []
+    if disc == 0:
+        return [(-b / (2 * a), 1 + 1)]
+    r1 = Quadratic(-b / (2 * a), -1 / (2 * a), disc)
+    r2 = Quadratic(-b / (2 * a), 1 / (2 * a), disc)
+    if r1.is_rational:
+        r1, r2 = Rational(r1.a), Rational(r2.a)
+    # r1 = m - k sqrt(disc), r2 = m + k sqrt(disc) with k = 1/(2a): ordered by the sign of a.
+    lo, hi = (r1, r2) if a > 0 else (r2, r1)
+    return [(lo, 1), (hi, 1)]
+
+
+def to_float(x: Any) -> float:
+    return float(x)

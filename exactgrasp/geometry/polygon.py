@@ -1,0 +1,344 @@
+"""Validated simple polygons with exact rational vertices.
+
+Conventions (paper section II): vertices are counter-clockwise, edge ``j``
+runs from vertex ``j`` to vertex ``j+1`` (indices mod ``n``), and its inward
+normal is ``rot90(P[j+1] - P[j])`` -- a rational, non-unit perpendicular, so
+no square root is ever taken to classify or solve anything.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import List, Sequence, Tuple
+
+from ..errors import InvalidSceneError
+from ..numbers import Rational
+from .vector import Vec, cross, dot, norm2, rot90, sub
+
+
+def orientation(a: Vec, b: Vec, c: Vec) -> int:
+    """Sign of the turn ``a -> b -> c`` (+1 left, -1 right, 0 collinear), exact.
+
+    Examples
+    --------
+    >>> orientation((0, 0), (1, 0), (1, 1))
+    1
+    """
+    v = cross(sub(b, a), sub(c, a))
+    return (v > 0) - (v < 0)
+
+
+def _on_segment(a: Vec, b: Vec, p: Vec) -> bool:
+    return min(a[0], b[0]) <= p[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= p[1] <= max(a[1], b[1])
+
+
+def segments_intersect(a: Vec, b: Vec, c: Vec, d: Vec) -> bool:
+    """Whether closed segments ``ab`` and ``cd`` share a point (exact).
+
+    Examples
+    --------
+    >>> segments_intersect((0, 0), (2, 2), (0, 2), (2, 0))
+    True
+    >>> segments_intersect((0, 0), (1, 0), (2, 0), (3, 0))
+    False
+    """
+    o1, o2 = orientation(a, b, c), orientation(a, b, d)
+    o3, o4 = orientation(c, d, a), orientation(c, d, b)
+    if o1 != o2 and o3 != o4 and 0 not in (o1, o2, o3, o4):
+        return True
+    if o1 == 0 and _on_segment(a, b, c):
+        return True
+    if o2 == 0 and _on_segment(a, b, d):
+        return True
+    if o3 == 0 and _on_segment(c, d, a):
+        return True
+    if o4 == 0 and _on_segment(c, d, b):
+        return True
+    if o1 != o2 and o3 != o4:
+        # One endpoint touches the other segment's line but not inside it.
+        return False
+    return False
+
+
+def signed_area2(vertices: Sequence[Vec]) -> Rational:
+    """Twice the signed area (positive for counter-clockwise), exact.
+
+    Examples
+    --------
+    >>> signed_area2([(0, 0), (1, 0), (0, 1)])
+    1
+    """
+    n = len(vertices)
+    return sum((cross(vertices[i], vertices[(i + 1) % n]) for i in range(n)), Rational(0))
+
+
+def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
+    """Pairs of non-adjacent edges whose bounding boxes may overlap.
+
+    A float prefilter with a generous relative margin, so it can only report
+    too many pairs, never too few; each candidate is then decided exactly.
+    """
+    import numpy as np
+
+    n = len(vertices)
+    xy = np.array([[float(x), float(y)] for x, y in vertices])
+    nxt = np.roll(xy, -1, axis=0)
+    lo = np.minimum(xy, nxt)
+    hi = np.maximum(xy, nxt)
+    margin = 1e-9 * (1.0 + np.abs(xy).max())
+    lo -= margin
+    hi += margin
+    pairs: List[Tuple[int, int]] = []
+    order = np.argsort(lo[:, 0], kind="stable")
+    # Sweep over x: only edges whose x-ranges overlap are compared.
+    active: List[int] = []
+    for j in order:
+        active = [k for k in active if hi[k, 0] >= lo[j, 0]]
+        for k in active:
+            if lo[k, 1] <= hi[j, 1] and lo[j, 1] <= hi[k, 1]:
+                a, b = (int(j), int(k)) if j < k else (int(k), int(j))
+                if b - a not in (1, n - 1):
+                    pairs.append((a, b))
+        active.append(int(j))
+    return sorted(pairs)
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """A simple counter-clockwise polygon with exact rational vertices.
+
+    Construct with :meth:`Polygon.from_vertices`, which validates and
+    normalises (orientation, collinear vertices) and records what it changed
+    in ``notes``.
+
+    Examples
+    --------
+    >>> P = Polygon.from_vertices([(0, 0), (2, 0), (2, 1), (0, 1)])
+    >>> P.n, P.area, P.centroid
+    (4, mpq(2,1), (mpq(1,1), mpq(1,2)))
+    >>> P.inward_normal(0)
+    (mpq(0,1), mpq(2,1))
+    """
+
+    vertices: Tuple[Vec, ...]
+    notes: Tuple[str, ...] = field(default=(), compare=False)
+
+    @staticmethod
+    def from_vertices(points: Sequence[Sequence], field_name: str = "vertices") -> "Polygon":
+        """Validate and normalise a vertex list into a simple CCW polygon.
+
+        Raises
+        ------
+        InvalidSceneError
+            Fewer than 3 vertices, repeated consecutive vertices, a spike
+            (an edge folding back on its predecessor), zero area, or a
+            self-intersection (the error names both edges).
+        """
+        pts = [(Rational(p[0]), Rational(p[1])) for p in points]
+        notes: List[str] = []
+        if len(pts) < 3:
+            raise InvalidSceneError(f"a polygon needs at least 3 vertices, got {len(pts)}",
+                                    field=field_name, count=len(pts))
+        for i in range(len(pts)):
+            if pts[i] == pts[(i + 1) % len(pts)]:
+                j = (i + 1) % len(pts)
+                raise InvalidSceneError(
+                    f"vertices {i} and {j} are the same point ({_fmt(pts[i])})",
+                    field=f"{field_name}[{j}]", index=j)
+        # Merge straight-through collinear vertices (they are not features of
+        # the part: a finger there is on an edge); a fold-back is an error.
+        merged = list(range(len(pts)))
+        changed = True
+        while changed and len(merged) >= 3:
+            changed = False
+            m = len(merged)
+            for pos in range(m):
+                i_prev, i, i_next = merged[pos - 1], merged[pos], merged[(pos + 1) % m]
+                a, b, c = pts[i_prev], pts[i], pts[i_next]
+                if cross(sub(b, a), sub(c, b)) == 0:
+                    if dot(sub(b, a), sub(c, b)) < 0:
+                        raise InvalidSceneError(
+                            f"the boundary folds back on itself at vertex {i} ({_fmt(b)})",
+                            field=f"{field_name}[{i}]", index=i)
+                    notes.append(f"vertex {i} ({_fmt(b)}) is collinear with its neighbours "
+                                 f"{i_prev} and {i_next}; merged into one edge")
+                    del merged[pos]
+                    changed = True
+                    break
+        if len(merged) < 3:
+            raise InvalidSceneError("the polygon has zero area", field=field_name)
+        index_map = merged
+        pts = [pts[i] for i in merged]
+        for a, b in _candidate_pairs(pts):
+            n = len(pts)
+            if segments_intersect(pts[a], pts[(a + 1) % n], pts[b], pts[(b + 1) % n]):
+                ia = (index_map[a], index_map[(a + 1) % n])
+                ib = (index_map[b], index_map[(b + 1) % n])
+                raise InvalidSceneError(
+                    f"the polygon is not simple: edge {ia[0]}-{ia[1]} meets edge {ib[0]}-{ib[1]}",
+                    field=field_name, edges=(ia, ib))
+        area2 = signed_area2(pts)
+        if area2 == 0:
+            raise InvalidSceneError("the polygon has zero area", field=field_name)
+        if area2 < 0:
+            pts.reverse()
+            notes.append("vertices were clockwise; reversed to counter-clockwise")
+        return Polygon(tuple(pts), tuple(notes))
+
+    # -- combinatorics -------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        return len(self.vertices)
+
+    def vertex(self, i: int) -> Vec:
+        return self.vertices[i % self.n]
+
+    def edge(self, j: int) -> Tuple[Vec, Vec]:
+        return self.vertex(j), self.vertex(j + 1)
+
+    def edge_vector(self, j: int) -> Vec:
+        """``P[j+1] - P[j]`` (not unit)."""
+        return sub(self.vertex(j + 1), self.vertex(j))
+
+    def inward_normal(self, j: int) -> Vec:
+        """Inward normal of edge ``j``, ``rot90(P[j+1] - P[j])``, with ``|n| = |edge|``."""
+        return rot90(self.edge_vector(j))
+
+    def edge_length2(self, j: int) -> Rational:
+        return norm2(self.edge_vector(j))
+
+    def turn(self, i: int) -> Rational:
+        """``cross(e_{i-1}, e_i)``: > 0 at a convex vertex, < 0 at a concave (reflex) one."""
+        return cross(self.edge_vector(i - 1), self.edge_vector(i))
+
+    def is_convex_vertex(self, i: int) -> bool:
+        return self.turn(i) > 0
+
+    @cached_property
+    def is_convex(self) -> bool:
+        return all(self.turn(i) > 0 for i in range(self.n))
+
+    @cached_property
+    def area(self) -> Rational:
+        return signed_area2(self.vertices) / 2
+
+    @cached_property
+    def centroid(self) -> Vec:
+        """Exact area centroid."""
+        cx = Rational(0)
+        cy = Rational(0)
+        for i in range(self.n):
+            (x0, y0), (x1, y1) = self.edge(i)
+            w = x0 * y1 - x1 * y0
+            cx += (x0 + x1) * w
+            cy += (y0 + y1) * w
+        a6 = 6 * self.area
+        return (cx / a6, cy / a6)
+
+    def point(self, j: int, u) -> Vec:
+        """The boundary point at affine parameter ``u`` of edge ``j``."""
+        (x0, y0), (x1, y1) = self.edge(j)
+        return (x0 + u * (x1 - x0), y0 + u * (y1 - y0))
+
+    # -- membership ----------------------------------------------------------------
+    def locate_on_boundary(self, p: Vec) -> List[Tuple[int, Rational]]:
+        """All ``(edge, u)`` with ``u`` in ``[0, 1)`` such that ``p`` is that boundary point.
+
+        Exact; a vertex is reported once, as ``(i, 0)``.
+
+        Examples
+        --------
+        >>> P = Polygon.from_vertices([(0, 0), (2, 0), (2, 1), (0, 1)])
+        >>> P.locate_on_boundary((1, 0)), P.locate_on_boundary((2, 0))
+        ([(0, mpq(1,2))], [(1, mpq(0,1))])
+        """
+        hits = []
+        for j in range(self.n):
+            a, b = self.edge(j)
+            v = sub(b, a)
+            w = sub(p, a)
+            if cross(v, w) != 0:
+                continue
+            u = Rational(dot(w, v)) / norm2(v)
+            if 0 <= u < 1:
+                hits.append((j, u))
+        return hits
+
+    def contains(self, p: Vec, strict: bool = True) -> bool:
+        """Point membership (exact for any ordered field): ``strict`` excludes the boundary.
+
+        Examples
+        --------
+        >>> P = Polygon.from_vertices([(0, 0), (2, 0), (2, 1), (0, 1)])
+        >>> P.contains((1, 1/2)), P.contains((1, 0)), P.contains((1, 0), strict=False)
+        (True, False, True)
+        """
+        return point_in_polygon(self.vertices, p, strict)
+
+    def distance2_to_boundary(self, p: Vec) -> Rational:
+        """Squared distance from ``p`` to the boundary, exact for rational ``p``."""
+        best = None
+        for j in range(self.n):
+            a, b = self.edge(j)
+            v = sub(b, a)
+            w = sub(p, a)
+            u = dot(w, v) / norm2(v)
+            if u <= 0:
+                d2 = norm2(w)
+            elif u >= 1:
+                d2 = norm2(sub(p, b))
+            else:
+                d2 = cross(v, w) ** 2 / norm2(v)
+            best = d2 if best is None or d2 < best else best
+        return Rational(best)
+
+    def convex_hull_contains(self, p: Vec) -> bool:
+        """Whether ``p`` lies in the closed convex hull of the vertices (exact)."""
+        hull = convex_hull(self.vertices)
+        return all(orientation(hull[i], hull[(i + 1) % len(hull)], p) >= 0 for i in range(len(hull)))
+
+
+def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True) -> bool:
+    """Crossing-number membership test, generic over ordered fields.
+
+    Only comparisons and ``+ - *`` are used, so it is exact for rationals and
+    quadratic/algebraic numbers.  Boundary points are inside iff not ``strict``.
+    """
+    n = len(vertices)
+    inside = False
+    px, py = p
+    for i in range(n):
+        a = vertices[i]
+        b = vertices[(i + 1) % n]
+        c = cross(sub(b, a), sub(p, a))
+        if c == 0 and min(a[0], b[0]) <= px <= max(a[0], b[0]) and min(a[1], b[1]) <= py <= max(a[1], b[1]):
+            return not strict
+        if (a[1] > py) != (b[1] > py):
+            # Edge straddles the horizontal line through p: does it cross to the right?
+            if (c > 0) == (b[1] > a[1]):
+                inside = not inside
+    return inside
+
+
+def convex_hull(points: Sequence[Vec]) -> List[Vec]:
+    """Counter-clockwise convex hull (monotone chain), exact, collinear points dropped."""
+    pts = sorted(set(points))
+    if len(pts) <= 2:
+        return pts
+    lower: List[Vec] = []
+    for p in pts:
+        while len(lower) >= 2 and orientation(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: List[Vec] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and orientation(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def _fmt(p: Vec) -> str:
+    from ..numbers import rational_to_text
+
+    return f"({rational_to_text(p[0])}, {rational_to_text(p[1])})"

@@ -1,0 +1,1 @@
+"""Input/output: JSON reports in the tool-wide number convention, certificates."""

@@ -1,0 +1,181 @@
+"""JSON reports of exactgrasp results in the tool-wide number convention.
+
+Every number is ``{"exact": ..., "decimal": ..., "float": ...}``
+(:func:`exactgrasp.numbers.number_to_json`): ``exact`` is ``p/q`` for a
+rational and ``root([c0, ..., cn], [lo, hi])`` for an irrational algebraic
+number (integer coefficients low to high degree, rational isolating interval).
+"""
+from __future__ import annotations
+
+from typing import Any, Dict, List
+
+from ..contact.exact import to_algebraic
+from ..contact.space import arclength_decimal, perimeter_decimal
+from ..numbers import Algebraic, Quadratic, number_to_json, rational_to_text
+
+
+def num(x: Any) -> Dict[str, Any]:
+    """A number in the tool-wide convention."""
+    if isinstance(x, Quadratic) and not x.is_rational:
+        x = x.to_algebraic()
+    return number_to_json(x)
+
+
+def features_json(feats) -> List[List[Any]]:
+    return [[kind, int(idx)] for kind, idx in feats]
+
+
+def contact_json(polygon, edge: int, u: Any) -> Dict[str, Any]:
+    n = polygon.n
+    e = edge % n
+    if _is_one(u):
+        e, u = (e + 1) % n, 0
+    out = {"edge": e, "u": num(u), "s": arclength_decimal(polygon, e, u, 20)}
+    if _is_zero(u):
+        out["vertex"] = e
+    return out
+
+
+def _is_zero(u):
+    try:
+        return u == 0
+    except Exception:  # noqa: BLE001 - exotic types compare via algebraic
+        return to_algebraic(u).sign() == 0
+
+
+def _is_one(u):
+    try:
+        return u == 1
+    except Exception:  # noqa: BLE001
+        return to_algebraic(u) == 1
+
+
+def scene_summary(scene) -> Dict[str, Any]:
+    """What ``exactgrasp check`` prints."""
+    P = scene.polygon
+    out: Dict[str, Any] = {
+        "vertices": P.n,
+        "orientation": "counter-clockwise",
+        "convex": P.is_convex,
+        "area": num(P.area),
+        "centroid": [num(v) for v in P.centroid],
+        "center_of_mass": [num(v) for v in scene.center_of_mass],
+        "perimeter": perimeter_decimal(P, 30),
+        "notes": list(scene.notes),
+    }
+    if scene.fingers is not None:
+        out["fingers"] = [dict(contact_json(P, c.edge, c.u), point=[num(v) for v in p])
+                          for c, p in zip(scene.fingers, scene.finger_points)]
+        out["sigma0"] = num(Algebraic.sqrt(scene.sigma0_squared))
+        out["sigma0_squared"] = num(scene.sigma0_squared)
+    return out
+
+
+def grasp_json(g) -> Dict[str, Any]:
+    out = {"equilibrium": g.equilibrium, "basket": g.basket, "stability": g.stability, "kind": g.kind,
+           "features": features_json(g.features), "reason": g.reason}
+    if g.multipliers is not None:
+        out["multipliers"] = [num(x) for x in g.multipliers]
+    if g.net_wrench is not None:
+        out["net_wrench"] = [num(x) for x in g.net_wrench]
+    if g.lemma_value is not None:
+        out["lemma_II2"] = num(g.lemma_value)
+    return out
+
+
+def layout_json(L, grasp=None) -> Dict[str, Any]:
+    P = L.polygon
+    stances = []
+    for p in L.pieces:
+        d = {"kind": p.kind, "features": features_json(p.features),
+             "from": _pair(P, p.start), "to": _pair(P, p.end), "stability": p.stability}
+        if p.multipliers:
+            d["multipliers"] = [num(x) for x in p.multipliers]
+        if p.region:
+            d["region_u"] = [[num(a), num(b)] for a, b in p.region]
+        stances.append(d)
+    out: Dict[str, Any] = {"stances": stances, "counts": _counts(L)}
+    if grasp is not None:
+        out["grasp"] = grasp
+    return out
+
+
+def _counts(L) -> Dict[str, int]:
+    c: Dict[str, int] = {}
+    for p in L.pieces:
+        c[p.stability] = c.get(p.stability, 0) + 1
+    return c
+
+
+def _pair(P, pos) -> Dict[str, Any]:
+    return {"finger1": contact_json(P, *pos[0]), "finger2": contact_json(P, *pos[1])}
+
+
+def stance_json(tracer, st) -> Dict[str, Any]:
+    """A contour stance (two-finger) as JSON."""
+    P = tracer.P
+    pt = st.point
+    out = {"kind": st.kind, "features": features_json(st.features), "role": st.role,
+           "height": num(st.height),
+           "finger1": contact_json(P, *pt.f1), "finger2": contact_json(P, *pt.f2),
+           "rotation": {"cos": num(pt.c), "sin": num(pt.s), "degrees": _deg(pt)},
+           "multipliers": [num(x) for x in st.multipliers]}
+    if st.t is not None:
+        out["t"] = num(st.t)
+        out["chart"] = st.chart
+    return out
+
+
+def single_json(st, swept: bool, h0) -> Dict[str, Any]:
+    return {"kind": f"single-finger-{st.kind}", "finger": st.finger + 1,
+            "features": [[st.kind, st.feature]], "u": num(st.u), "height": num(st.height),
+            "rotation": {"cos": num(st.rotation[0]), "sin": num(st.rotation[1]),
+                         "degrees": _deg_cs(*st.rotation)},
+            "cm_above_contact": st.cm_above, "other_finger_free": st.free, "swept": swept,
+            "counted": bool(swept and st.free and to_algebraic(st.height) > to_algebraic(h0))}
+
+
+def _deg(pt) -> float:
+    return _deg_cs(pt.c, pt.s)
+
+
+def _deg_cs(c, s) -> float:
+    import math
+
+    return math.degrees(math.atan2(float(s), float(c)))
+
+
+def depth_json(res) -> Dict[str, Any]:
+    if not res.basket:
+        return {"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}
+    tracer = res.tracer
+    out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0), "h0": num(res.h0)}
+    out["depth"] = num(res.depth) if res.depth is not None else None
+    lim = []
+    for c in res.limiting:
+        lim.append(_candidate_json(tracer, c, res.h0))
+    out["limiting"] = lim[0] if len(lim) == 1 else (lim[0] if lim else None)
+    if len(lim) > 1:
+        out["ties"] = lim
+    out["contour"] = []
+    for tr in res.traces:
+        d = {"direction": tr.label, "closed": tr.closed, "segments": len(tr.segments),
+             "stop": stance_json(tracer, tr.stop) if tr.stop is not None else None,
+             "passed": [stance_json(tracer, s) for s in tr.passed]}
+        out["contour"].append(d)
+    out["stances"] = [_candidate_json(tracer, c, res.h0) for c in res.candidates]
+    out["single_finger"] = [single_json(st, sw, res.h0) for st, sw in res.single]
+    out["grasp"] = grasp_json(res.grasp)
+    out["notes"] = list(res.notes)
+    return out
+
+
+def _candidate_json(tracer, c, h0) -> Dict[str, Any]:
+    if c.source.startswith("contour"):
+        d = stance_json(tracer, c.stance)
+        d["source"] = f"two-finger stance, contour direction {c.source[-1]}"
+    else:
+        d = single_json(c.stance, True, h0)
+        d["source"] = f"single-finger stance of finger {c.source[-1]}"
+    d["relative_height"] = num(to_algebraic(c.height) - h0)
+    return d

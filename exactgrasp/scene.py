@@ -1,0 +1,329 @@
+"""Scenes: a part (polygon + centre of mass) and two fingers, validated and exact.
+
+The public input format is JSON (see the README, "Scene files").  Every number
+is read exactly: strings hold integers, decimals or fractions, and JSON numbers
+are read from their decimal text, never through a binary float.
+"""
+from __future__ import annotations
+
+import difflib
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
+
+from .errors import InvalidNumberError, InvalidSceneError
+from .geometry.polygon import Polygon
+from .geometry.vector import Vec, norm2, sub
+from .numbers import Rational, parse_rational, rational_to_text
+
+TOP_LEVEL_KEYS = ("vertices", "center_of_mass", "fingers", "finger_radius", "name", "description")
+
+
+class _JsonNumber(str):
+    """The decimal text of a JSON number, kept so it can be read exactly."""
+
+
+def _reject_constant(name: str):
+    raise InvalidSceneError(f"{name} is not a finite number", field="", constant=name)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A finger contact on the part boundary at the grasp pose.
+
+    ``edge`` and ``u`` locate the point ``P[edge] + u (P[edge+1] - P[edge])`` with
+    ``0 <= u < 1``; ``u == 0`` is a *vertex contact* at vertex ``edge``.
+
+    Examples
+    --------
+    >>> c = Contact(edge=2, u=Rational(0))
+    >>> c.is_vertex, c.vertex
+    (True, 2)
+    """
+
+    edge: int
+    u: Rational
+
+    @property
+    def is_vertex(self) -> bool:
+        return self.u == 0
+
+    @property
+    def vertex(self) -> int:
+        if not self.is_vertex:
+            raise ValueError("not a vertex contact")
+        return self.edge
+
+    def features(self) -> Tuple[str, int]:
+        return ("vertex", self.edge) if self.is_vertex else ("edge", self.edge)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene: the part at its grasp pose and (optionally) two fingers.
+
+    World coordinates equal body coordinates at the grasp pose; gravity is -y.
+
+    Attributes
+    ----------
+    polygon : Polygon
+        Counter-clockwise simple polygon.
+    center_of_mass : tuple of Rational
+        ``b_cm`` (body = world frame at the grasp pose).
+    fingers : tuple of Contact, or None
+        The two contacts ``(finger 1, finger 2)``.
+    finger_points : tuple of (Rational, Rational), or None
+        The contact points in the world frame.
+    finger_radius : tuple of Rational
+        ``(r1, r2)``, both ``>= 0``.
+    notes : tuple of str
+        What validation changed (orientation reversed, vertices merged, ...).
+    """
+
+    polygon: Polygon
+    center_of_mass: Vec
+    fingers: Optional[Tuple[Contact, Contact]]
+    finger_points: Optional[Tuple[Vec, Vec]]
+    finger_radius: Tuple[Rational, Rational] = (Rational(0), Rational(0))
+    notes: Tuple[str, ...] = ()
+    name: str = ""
+
+    @property
+    def has_fingers(self) -> bool:
+        return self.fingers is not None
+
+    def require_fingers(self) -> Tuple[Contact, Contact]:
+        if self.fingers is None:
+            raise InvalidSceneError("this operation needs two fingers", field="fingers")
+        return self.fingers
+
+    @property
+    def sigma0_squared(self) -> Rational:
+        """Squared inter-finger distance ``sigma0**2`` (exact rational)."""
+        a, b = self.finger_points
+        return norm2(sub(a, b))
+
+    def to_mapping(self) -> dict:
+        """The scene in the public JSON format (exact strings), as validated."""
+        out = {
+            "vertices": [[rational_to_text(x), rational_to_text(y)] for x, y in self.polygon.vertices],
+            "center_of_mass": [rational_to_text(v) for v in self.center_of_mass],
+        }
+        if self.fingers is not None:
+            out["fingers"] = [{"edge": c.edge, "u": rational_to_text(c.u)} for c in self.fingers]
+        r1, r2 = self.finger_radius
+        if r1 != 0 or r2 != 0:
+            out["finger_radius"] = rational_to_text(r1) if r1 == r2 else [rational_to_text(r1), rational_to_text(r2)]
+        if self.name:
+            out["name"] = self.name
+        return out
+
+    def transformed(self, fn) -> "Scene":
+        """A new scene with ``fn`` (an exact affine map of points) applied to everything.
+
+        ``fn`` must be a similarity; orientation-reversing maps are fine (the
+        polygon is re-oriented by validation).  Used by invariance tests.
+        """
+        m = self.to_mapping()
+        m["vertices"] = [[rational_to_text(c) for c in fn((Rational(x), Rational(y)))]
+                         for x, y in self.polygon.vertices]
+        m["center_of_mass"] = [rational_to_text(c) for c in fn(self.center_of_mass)]
+        if self.finger_points is not None:
+            m["fingers"] = [[rational_to_text(c) for c in fn(p)] for p in self.finger_points]
+        return load_scene(m)
+
+
+def _number(value: Any, where: str) -> Rational:
+    if isinstance(value, bool) or value is None or isinstance(value, (list, dict)):
+        raise InvalidSceneError(f"expected a number, got {json.dumps(value)}", field=where, value=value)
+    if isinstance(value, float):
+        raise InvalidSceneError("binary floats are not exact; pass the number as a string or JSON text",
+                                field=where, value=value)
+    try:
+        return parse_rational(str(value) if isinstance(value, _JsonNumber) else value)
+    except InvalidNumberError as exc:
+        raise InvalidSceneError(f"not a number: {exc}", field=where, value=value) from None
+
+
+def _point(value: Any, where: str) -> Vec:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise InvalidSceneError(f"expected a point [x, y], got {json.dumps(value, default=str)}",
+                                field=where, value=value)
+    return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
+
+
+def _check_keys(mapping: Mapping, allowed: Sequence[str], where: str) -> None:
+    for key in mapping:
+        if key not in allowed:
+            close = difflib.get_close_matches(str(key), allowed, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            path = f"{where}.{key}" if where else str(key)
+            raise InvalidSceneError(f"unknown key {key!r}{hint}; allowed: {', '.join(allowed)}",
+                                    field=path, key=key)
+
+
+def _contact(polygon: Polygon, value: Any, where: str, index_map) -> Tuple[Contact, Vec]:
+    if isinstance(value, Mapping):
+        if "center" in value:
+            raise InvalidSceneError("a disc-centre contact {'center': ...} needs finger_radius > 0 "
+                                    "and is not supported by this version", field=where)
+        _check_keys(value, ("edge", "u"), where)
+        for key in ("edge", "u"):
+            if key not in value:
+                raise InvalidSceneError(f"missing key {key!r} in contact form {{'edge': j, 'u': t}}",
+                                        field=f"{where}.{key}")
+        edge = value["edge"]
+        if isinstance(edge, _JsonNumber):
+            try:
+                edge = int(str(edge))
+            except ValueError:
+                raise InvalidSceneError(f"edge index must be an integer, got {edge}",
+                                        field=f"{where}.edge") from None
+        if isinstance(edge, bool) or not isinstance(edge, int):
+            raise InvalidSceneError(f"edge index must be an integer, got {json.dumps(edge, default=str)}",
+                                    field=f"{where}.edge")
+        n_in = len(index_map)
+        if not 0 <= edge < n_in:
+            raise InvalidSceneError(f"edge index {edge} out of range 0..{n_in - 1}", field=f"{where}.edge")
+        u = _number(value["u"], f"{where}.u")
+        if not 0 <= u <= 1:
+            raise InvalidSceneError(f"u must lie in [0, 1], got {rational_to_text(u)}", field=f"{where}.u")
+        a, b = index_map[edge]
+        p = (a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]))
+    else:
+        p = _point(value, where)
+    hits = polygon.locate_on_boundary(p)
+    if not hits:
+        from .numbers import Algebraic
+
+        d2 = polygon.distance2_to_boundary(p)
+        d = Algebraic.sqrt(d2)
+        inside = "inside" if polygon.contains(p) else "outside"
+        raise InvalidSceneError(
+            f"finger at ({rational_to_text(p[0])}, {rational_to_text(p[1])}) is not on the boundary: "
+            f"it is {inside} the part at distance sqrt({rational_to_text(d2)}) = {d.to_decimal(12)}",
+            field=where, distance2=d2, point=p)
+    j, u = hits[0]
+    return Contact(j, u), p
+
+
+def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
+    """Load and validate a scene from a JSON file path, JSON text or a mapping.
+
+    Parameters
+    ----------
+    source : path, str or mapping
+        A path to a ``.json`` file, a JSON document (a string starting with
+        ``{``), or an already parsed mapping in the same format.
+
+    Returns
+    -------
+    Scene
+        Exact, validated; ``notes`` lists any normalisation.
+
+    Raises
+    ------
+    InvalidSceneError
+        With ``field`` naming the offending entry and a one-line message.
+
+    Examples
+    --------
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["0", "3"]],
+    ...                 "fingers": [["1", "0"], ["0", "1"]]})
+    >>> s.center_of_mass, s.fingers[0], s.sigma0_squared
+    ((mpq(4,3), mpq(1,1)), Contact(edge=0, u=mpq(1,4)), mpq(2,1))
+    """
+    data = _read(source)
+    name = ""
+    if not isinstance(data, Mapping):
+        raise InvalidSceneError("a scene must be a JSON object with a 'vertices' key", field="")
+    _check_keys(data, TOP_LEVEL_KEYS, "")
+    if "vertices" not in data:
+        raise InvalidSceneError("missing required key 'vertices'", field="vertices")
+    raw_vertices = data["vertices"]
+    if not isinstance(raw_vertices, (list, tuple)):
+        raise InvalidSceneError("expected a list of [x, y] points", field="vertices")
+    pts = [_point(v, f"vertices[{i}]") for i, v in enumerate(raw_vertices)]
+    polygon = Polygon.from_vertices(pts)
+    notes: List[str] = list(polygon.notes)
+    n_in = len(pts)
+    index_map = [(pts[i], pts[(i + 1) % n_in]) for i in range(n_in)]
+
+    if data.get("center_of_mass") is not None:
+        com = _point(data["center_of_mass"], "center_of_mass")
+        if not polygon.convex_hull_contains(com):
+            raise InvalidSceneError(
+                f"centre of mass ({rational_to_text(com[0])}, {rational_to_text(com[1])}) lies outside "
+                "the part's convex hull, which no mass distribution of the part allows",
+                field="center_of_mass", point=com)
+    else:
+        com = polygon.centroid
+
+    radius = (Rational(0), Rational(0))
+    if data.get("finger_radius") is not None:
+        raw = data["finger_radius"]
+        if isinstance(raw, (list, tuple)):
+            if len(raw) != 2:
+                raise InvalidSceneError("expected one radius or a pair [r1, r2]", field="finger_radius")
+            radius = (_number(raw[0], "finger_radius[0]"), _number(raw[1], "finger_radius[1]"))
+        else:
+            r = _number(raw, "finger_radius")
+            radius = (r, r)
+        for i, r in enumerate(radius):
+            if r < 0:
+                raise InvalidSceneError(f"finger radius must be >= 0, got {rational_to_text(r)}",
+                                        field="finger_radius", radius=r)
+        if radius[0] != 0 or radius[1] != 0:
+            raise InvalidSceneError("disc fingers (finger_radius > 0) are not supported by this version; "
+                                    "use point fingers (radius 0)", field="finger_radius")
+
+    fingers = None
+    finger_points = None
+    if data.get("fingers") is not None:
+        raw = data["fingers"]
+        if not isinstance(raw, (list, tuple)) or len(raw) != 2:
+            raise InvalidSceneError("expected exactly two fingers", field="fingers")
+        c1, p1 = _contact(polygon, raw[0], "fingers[0]", index_map)
+        c2, p2 = _contact(polygon, raw[1], "fingers[1]", index_map)
+        if p1 == p2:
+            raise InvalidSceneError(
+                f"both fingers are at the same point ({rational_to_text(p1[0])}, {rational_to_text(p1[1])})",
+                field="fingers[1]", point=p1)
+        fingers = (c1, c2)
+        finger_points = (p1, p2)
+    if "name" in data:
+        name = str(data["name"])
+    return Scene(polygon, com, fingers, finger_points, radius, tuple(notes), name)
+
+
+def _read(source: Union[str, os.PathLike, Mapping]) -> Any:
+    if isinstance(source, Mapping):
+        return _normalise(source)
+    text: str
+    if isinstance(source, str) and source.lstrip().startswith("{"):
+        text = source
+        origin = "<string>"
+    else:
+        path = os.fspath(source)
+        if not os.path.exists(path):
+            raise InvalidSceneError(f"no such file: {path}", field="", path=path)
+        if os.path.isdir(path):
+            raise InvalidSceneError(f"{path} is a directory, not a scene file", field="", path=path)
+        try:
+            with open(path, encoding="utf-8") as fh:
+                text = fh.read()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InvalidSceneError(f"cannot read {path}: {exc}", field="", path=path) from None
+        origin = path
+    try:
+        return json.loads(text, parse_float=_JsonNumber, parse_int=_JsonNumber,
+                          parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise InvalidSceneError(f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
+                                field="", path=origin, line=exc.lineno, column=exc.colno) from None
+
+
+def _normalise(value: Any) -> Any:
+    """Mappings given from Python: floats are rejected later, ints kept as ints."""
+    return value

@@ -1,0 +1,1 @@
+"""Statics: equilibrium (force and moment balance) and stability of stances."""

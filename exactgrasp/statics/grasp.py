@@ -1,0 +1,131 @@
+"""Is a given pair of finger contacts an equilibrium, and is it a basket grasp?
+
+Paper Definition 2 and Lemma II.2.  The contacts are those of the scene at
+its grasp pose; vertex contacts push in the cone of the adjacent normals.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Optional, Tuple
+
+from ..geometry.vector import cross, sub
+from ..numbers import Rational
+from .layout import E_UP, UP_WRENCH, _det3
+from .stability import classify_lemma_value, lemma_II2_value
+from .wrench import contact_wrench, net_wrench, solve_multipliers
+
+
+@dataclass(frozen=True)
+class GraspStatus:
+    """Equilibrium and stability of the scene's finger contacts.
+
+    Attributes
+    ----------
+    equilibrium : bool
+    basket : bool
+    stability : str
+        ``basket``, ``unstable``, ``degenerate`` or ``not-equilibrium``.
+    kind : str
+        ``edge-edge``, ``vertex-edge``, ``edge-vertex`` or ``vertex-vertex``.
+    features : tuple
+    multipliers : tuple or None
+        Multipliers on the non-unit normals (two per vertex contact).
+    net_wrench : tuple or None
+        For a non-equilibrium edge-edge pair: the unbalanced wrench
+        ``(f_x, f_y, moment)`` left when the force part is balanced; otherwise None.
+    lemma_value : exact or None
+        Lemma II.2's expression for edge-edge stances.
+    reason : str
+        One sentence for a person.
+    """
+
+    equilibrium: bool
+    basket: bool
+    stability: str
+    kind: str
+    features: Tuple[Tuple[str, int], Tuple[str, int]]
+    multipliers: Optional[Tuple[Any, ...]]
+    net_wrench: Optional[Tuple[Any, Any, Any]]
+    lemma_value: Any
+    reason: str
+
+
+def grasp_status(scene) -> GraspStatus:
+    """Classify the scene's two finger contacts (paper Definition 2).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> g = grasp_status(s)
+    >>> g.equilibrium, g.basket, g.kind
+    (True, True, 'edge-edge')
+    """
+    P = scene.polygon
+    b = scene.center_of_mass
+    c1, c2 = scene.require_fingers()
+    feats = (c1.features(), c2.features())
+    kind = f"{feats[0][0]}-{feats[1][0]}"
+    cols = []
+    for c in (c1, c2):
+        if c.is_vertex:
+            V = P.vertex(c.edge)
+            cols.append(contact_wrench(V, P.inward_normal(c.edge - 1), b))
+            cols.append(contact_wrench(V, P.inward_normal(c.edge), b))
+        else:
+            cols.append(contact_wrench(P.point(c.edge, c.u), P.inward_normal(c.edge), b))
+    lam = solve_multipliers(cols, UP_WRENCH)
+    if lam is None:
+        residual = None
+        if kind == "edge-edge":
+            n1, n2 = P.inward_normal(c1.edge), P.inward_normal(c2.edge)
+            dn = cross(n1, n2)
+            if dn != 0:
+                l1 = cross(E_UP, n2) / dn
+                l2 = cross(n1, E_UP) / dn
+                residual = net_wrench(cols, [l1, l2], UP_WRENCH)
+                why = ("the contact normals cannot push the part up with compressive forces "
+                       f"(force balance needs multipliers {_t(l1)}, {_t(l2)})") if (l1 < 0 or l2 < 0) else (
+                    f"forces balance but the moment does not (net moment {_t(residual[2])}): the normal "
+                    "lines do not meet on the vertical through the centre of mass")
+            else:
+                why = "parallel contact normals cannot balance gravity here"
+        else:
+            why = "no compressive contact forces in the vertex cones balance gravity"
+        return GraspStatus(False, False, "not-equilibrium", kind, feats, None, residual, None,
+                           f"not an equilibrium: {why}")
+    lam = tuple(lam)
+    lemma = None
+    if kind == "edge-edge":
+        n1, n2 = P.inward_normal(c1.edge), P.inward_normal(c2.edge)
+        if cross(n1, n2) == 0:
+            stab, why = "degenerate", "both fingers on horizontal edges: the part can slide at constant height"
+        elif lam[0] == 0 or lam[1] == 0:
+            stab, why = "unstable", "one finger carries the whole load on a horizontal edge (a saddle)"
+        else:
+            lemma = lemma_II2_value(P.point(c1.edge, c1.u), n1, P.point(c2.edge, c2.u), n2, lam[0], lam[1], b)
+            stab = classify_lemma_value(lemma)
+            why = {"basket": "Lemma II.2 value is negative: a strict local minimum of the potential",
+                   "unstable": "Lemma II.2 value is positive: the part can roll off (a local maximum)",
+                   "degenerate": "Lemma II.2 value is zero: second-order degenerate"}[stab]
+    else:
+        vertices = [c.edge for c in (c1, c2) if c.is_vertex]
+        concave = all(P.turn(v) < 0 for v in vertices)
+        independent = len(cols) != 3 or _det3(*cols) != 0
+        if not concave:
+            stab, why = "unstable", "a point finger at a convex vertex does not hold a local minimum"
+        elif all(x > 0 for x in lam) and independent:
+            stab, why = "basket", "strictly inside the force cone of a concave vertex: a strict minimum"
+        elif len(lam) == 4 and sum(1 for x in lam if x > 0) >= 3:
+            stab, why = "basket", "both fingers in concave corners with balancing forces"
+        else:
+            stab, why = "degenerate", "on the boundary of the vertex force cone (a zero multiplier)"
+    return GraspStatus(True, stab == "basket", stab, kind, feats, lam, None, lemma,
+                       ("a basket grasp: " if stab == "basket" else "an equilibrium but not a basket: ") + why)
+
+
+def _t(x) -> str:
+    from ..numbers import rational_to_text
+
+    return rational_to_text(Rational(x))

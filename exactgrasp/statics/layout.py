@@ -1,0 +1,397 @@
+"""Layout: every two-finger equilibrium stance of the part at its pose (paper section II).
+
+At the fixed pose the fingers may sit anywhere on the boundary; contact space
+``U = [0, L]^2`` is tiled by rectangles ``R_jk`` (finger 1 on edge ``j``,
+finger 2 on edge ``k``) whose bounding lines are vertex contacts.  We list
+
+* **edge-edge** pieces (Lemma II.1): the force part ``lam_1 n_j + lam_2 n_k = e``
+  fixes ``lam`` per rectangle; the moment part is linear in ``(u1, u2)``, so
+  the stances form a segment with rational endpoints, split by Lemma II.2 at
+  one exact point into basket / unstable parts;
+* **vertex-edge** / **edge-vertex** pieces: a finger at vertex ``v`` pushes in the
+  cone of the two adjacent inward normals; feasibility in ``u`` of the other
+  finger is an interval union with rational endpoints (exact breakpoints of a
+  parametric 3x3 system);
+* **vertex-vertex** corner stances;
+* **degenerate** sets: both fingers on upward horizontal edges (or an upward
+  and a downward one), where the part can slide at constant height; they are
+  reported as convex polygons in ``(u1, u2)`` and never as minima or maxima.
+
+A stance with a zero multiplier on an edge contact (one finger on an upward
+horizontal edge carrying the whole load, the other touching with zero force)
+is unstable: the single-finger saddle of the loaded finger gives a descent
+direction along which the unloaded finger separates.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, List, Optional, Sequence, Tuple
+
+from ..geometry.polygon import Polygon
+from ..geometry.vector import Vec, cross, dot, norm2, sub
+from ..numbers import Rational
+from .stability import classify_lemma_value, lemma_II2_value
+from .wrench import contact_wrench, solve_multipliers
+
+E_UP = (Rational(0), Rational(1))
+UP_WRENCH = (Rational(0), Rational(1), Rational(0))
+
+
+@dataclass(frozen=True)
+class StancePiece:
+    """One connected piece of equilibrium stances in contact space.
+
+    Attributes
+    ----------
+    kind : str
+        ``edge-edge``, ``vertex-edge``, ``edge-vertex``, ``vertex-vertex`` or ``degenerate``.
+    features : tuple
+        ``(("edge", j) | ("vertex", i), ...)`` for finger 1 and finger 2.
+    start, end : tuple
+        Exact endpoints ``((edge1, u1), (edge2, u2))``; equal for a point piece.
+    stability : str
+        ``basket``, ``unstable`` or ``degenerate``.
+    multipliers : tuple
+        Contact multipliers on the non-unit inward normals at ``start`` (vertex
+        contacts contribute two, one per adjacent normal).
+    region : tuple
+        For degenerate 2-D sets, the polygon ``[(u1, u2), ...]`` (rectangle coordinates).
+    """
+
+    kind: str
+    features: Tuple[Tuple[str, int], Tuple[str, int]]
+    start: Tuple[Tuple[int, Any], Tuple[int, Any]]
+    end: Tuple[Tuple[int, Any], Tuple[int, Any]]
+    stability: str
+    multipliers: Tuple[Any, ...] = ()
+    region: Tuple[Tuple[Any, Any], ...] = ()
+    end_multipliers: Tuple[Any, ...] = ()
+
+    def mirrored(self) -> "StancePiece":
+        kinds = {"vertex-edge": "edge-vertex", "edge-vertex": "vertex-edge"}
+        return StancePiece(kinds.get(self.kind, self.kind), (self.features[1], self.features[0]),
+                           (self.start[1], self.start[0]), (self.end[1], self.end[0]), self.stability,
+                           _swap_multipliers(self), tuple((b, a) for a, b in self.region),
+                           _swap_multipliers(self, end=True))
+
+
+def _swap_multipliers(p: StancePiece, end: bool = False) -> Tuple[Any, ...]:
+    lam = p.end_multipliers if end else p.multipliers
+    if not lam:
+        return lam
+    n1 = 2 if p.features[0][0] == "vertex" else 1
+    return tuple(lam[n1:]) + tuple(lam[:n1])
+
+
+@dataclass
+class Layout:
+    """The layout of a part at its pose: all equilibrium pieces (both finger orders)."""
+
+    polygon: Polygon
+    center_of_mass: Vec
+    pieces: List[StancePiece] = field(default_factory=list)
+
+    def by_stability(self, stability: str) -> List[StancePiece]:
+        return [p for p in self.pieces if p.stability == stability]
+
+
+def _edge_edge(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
+    nj, nk = P.inward_normal(j), P.inward_normal(k)
+    dn = cross(nj, nk)
+    if dn == 0:
+        return []
+    lam1 = cross(E_UP, nk) / dn
+    lam2 = cross(nj, E_UP) / dn
+    if lam1 < 0 or lam2 < 0:
+        return []
+    Pj, Vj, Pk, Vk = P.vertex(j), P.edge_vector(j), P.vertex(k), P.edge_vector(k)
+    alpha = lam1 * norm2(Vj)
+    beta = lam2 * norm2(Vk)
+    gamma = -(lam1 * cross(sub(Pj, b), nj) + lam2 * cross(sub(Pk, b), nk))
+    # alpha u1 + beta u2 = gamma on the unit square.
+    if alpha == 0:
+        u2 = gamma / beta
+        if not 0 <= u2 <= 1:
+            return []
+        ends = [((Rational(0)), u2), (Rational(1), u2)]
+    elif beta == 0:
+        u1 = gamma / alpha
+        if not 0 <= u1 <= 1:
+            return []
+        ends = [(u1, Rational(0)), (u1, Rational(1))]
+    else:
+        lo = max(Rational(0), (gamma - beta) / alpha)
+        hi = min(Rational(1), gamma / alpha)
+        if lo > hi:
+            return []
+        ends = [(lo, (gamma - alpha * lo) / beta), (hi, (gamma - alpha * hi) / beta)]
+    lam = (lam1, lam2)
+    feats = (("edge", j), ("edge", k))
+
+    def piece(a, c, stab):
+        return StancePiece("edge-edge", feats, ((j, a[0]), (k, a[1])), ((j, c[0]), (k, c[1])), stab, lam,
+                           end_multipliers=lam)
+
+    if lam1 == 0 or lam2 == 0:
+        return [piece(ends[0], ends[1], "unstable")]
+
+    def L(uv):
+        c1, c2 = P.point(j, uv[0]), P.point(k, uv[1])
+        return lemma_II2_value(c1, nj, c2, nk, lam1, lam2, b)
+
+    l0, l1 = L(ends[0]), L(ends[1])
+    if (l0 < 0 and l1 < 0) or (l0 > 0 and l1 > 0) or (l0 == 0 and l1 == 0) or ends[0] == ends[1]:
+        return [piece(ends[0], ends[1], classify_lemma_value(l0 if l0 != 0 else l1))]
+    # L is affine along the segment: split at its exact zero.
+    f = l0 / (l0 - l1)
+    mid = (ends[0][0] + f * (ends[1][0] - ends[0][0]), ends[0][1] + f * (ends[1][1] - ends[0][1]))
+    out = []
+    if l0 != 0:
+        out.append(piece(ends[0], mid, classify_lemma_value(l0)))
+    out.append(piece(mid, mid, "degenerate"))
+    if l1 != 0:
+        out.append(piece(mid, ends[1], classify_lemma_value(l1)))
+    return out
+
+
+def _vertex_columns(P: Polygon, b: Vec, v: int):
+    V = P.vertex(v)
+    return [contact_wrench(V, P.inward_normal(v - 1), b), contact_wrench(V, P.inward_normal(v), b)]
+
+
+def _det3(a, b, c):
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
+            + c[0] * (a[1] * b[2] - a[2] * b[1]))
+
+
+def force_cone_contains_up(normals: Sequence[Vec]) -> bool:
+    """Whether ``e = +y`` is a non-negative combination of the 2-D ``normals`` (exact).
+
+    The force part of equilibrium alone; a cheap prune before the wrench LP.
+
+    Examples
+    --------
+    >>> force_cone_contains_up([(1, 1), (-1, 1)]), force_cone_contains_up([(1, 1), (2, 1)])
+    (True, False)
+    """
+    for a in normals:
+        if a[0] == 0 and a[1] > 0:
+            return True
+    for i, a in enumerate(normals):
+        for c in normals[i + 1:]:
+            d = cross(a, c)
+            if d == 0:
+                continue
+            la = cross(E_UP, c) / d
+            lc = cross(a, E_UP) / d
+            if la >= 0 and lc >= 0:
+                return True
+    return False
+
+
+def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
+    """Feasible intervals of finger 2's parameter on edge ``k`` with finger 1 at vertex ``v``."""
+    nk = P.inward_normal(k)
+    if not force_cone_contains_up([P.inward_normal(v - 1), P.inward_normal(v), nk]):
+        return []
+    cols_v = _vertex_columns(P, b, v)
+
+    def col_k(u):
+        return contact_wrench(P.point(k, u), nk, b)
+
+    def feasible(u):
+        return solve_multipliers(cols_v + [col_k(u)], UP_WRENCH)
+
+    # Breakpoints: zeros of the (affine in u) determinant and Cramer numerators.
+    rhs = UP_WRENCH
+    cand = {Rational(0), Rational(1)}
+    fns = [lambda u: _det3(cols_v[0], cols_v[1], col_k(u)),
+           lambda u: _det3(rhs, cols_v[1], col_k(u)),
+           lambda u: _det3(cols_v[0], rhs, col_k(u)),
+           lambda u: _det3(cols_v[0], cols_v[1], rhs)]
+    for fn in fns:
+        f0, f1 = fn(Rational(0)), fn(Rational(1))
+        if f0 != f1:
+            r = f0 / (f0 - f1)
+            if 0 < r < 1:
+                cand.add(r)
+    pts = sorted(cand)
+    # Exclude the diagonal point: finger 2 at vertex v itself.
+    excluded = set()
+    if k % P.n == v % P.n:
+        excluded.add(Rational(0))
+    if (k + 1) % P.n == v % P.n:
+        excluded.add(Rational(1))
+    samples: List[Tuple[Any, Optional[list]]] = []
+    for i, u in enumerate(pts):
+        samples.append((u, None if u in excluded else feasible(u)))
+        if i + 1 < len(pts):
+            m = (u + pts[i + 1]) / 2
+            samples.append((m, feasible(m)))
+    concave = P.turn(v) < 0
+    pieces: List[StancePiece] = []
+    run: List[Tuple[Any, list]] = []
+
+    def flush():
+        if not run:
+            return
+        a, la = run[0]
+        c, lc = run[-1]
+        interior_positive = any(all(x > 0 for x in lam) for _, lam in run)
+        stab = "basket" if concave and interior_positive else ("unstable" if not concave else "degenerate")
+        if not concave and _convex_is_min(lam_list=[lam for _, lam in run]):
+            stab = "degenerate"
+        pieces.append(StancePiece("vertex-edge", (("vertex", v % P.n), ("edge", k % P.n)),
+                                  ((v % P.n, Rational(0)), (k % P.n, a)),
+                                  ((v % P.n, Rational(0)), (k % P.n, c)), stab, tuple(la),
+                                  end_multipliers=tuple(lc)))
+        run.clear()
+
+    for u, lam in samples:
+        if lam is None:
+            flush()
+        else:
+            run.append((u, lam))
+    flush()
+    return pieces
+
+
+def _convex_is_min(lam_list) -> bool:
+    # A convex-vertex stance would be a minimum only if equilibrium held with
+    # each adjacent normal alone; that shows as a zero multiplier on the vertex.
+    return any(lam[0] == 0 and lam[1] == 0 for lam in lam_list)
+
+
+def _vertex_vertex(P: Polygon, b: Vec, v1: int, v2: int) -> Optional[StancePiece]:
+    if not force_cone_contains_up([P.inward_normal(v1 - 1), P.inward_normal(v1),
+                                   P.inward_normal(v2 - 1), P.inward_normal(v2)]):
+        return None
+    cols = _vertex_columns(P, b, v1) + _vertex_columns(P, b, v2)
+    lam = solve_multipliers(cols, UP_WRENCH)
+    if lam is None:
+        return None
+    both_concave = P.turn(v1) < 0 and P.turn(v2) < 0
+    support = sum(1 for x in lam if x > 0)
+    stab = "basket" if both_concave and support >= 3 else ("unstable" if not both_concave else "degenerate")
+    pos = ((v1, Rational(0)), (v2, Rational(0)))
+    return StancePiece("vertex-vertex", (("vertex", v1), ("vertex", v2)), pos, pos, stab, tuple(lam),
+                       end_multipliers=tuple(lam))
+
+
+def _clip(poly: List[Tuple[Any, Any]], a: Any, bcoef: Any, c: Any) -> List[Tuple[Any, Any]]:
+    """Clip a convex polygon in (u1, u2) to the half-plane ``a u1 + b u2 <= c`` (exact)."""
+    out = []
+    n = len(poly)
+    for i in range(n):
+        p, q = poly[i], poly[(i + 1) % n]
+        fp = a * p[0] + bcoef * p[1] - c
+        fq = a * q[0] + bcoef * q[1] - c
+        if fp <= 0:
+            out.append(p)
+        if (fp < 0 < fq) or (fq < 0 < fp):
+            s = fp / (fp - fq)
+            out.append((p[0] + s * (q[0] - p[0]), p[1] + s * (q[1] - p[1])))
+    dedup = []
+    for p in out:
+        if not dedup or dedup[-1] != p:
+            dedup.append(p)
+    if len(dedup) > 1 and dedup[0] == dedup[-1]:
+        dedup.pop()
+    return dedup
+
+
+def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
+    """Degenerate sets of two fingers on horizontal edges (up/up or up/down)."""
+    Vj, Vk = P.edge_vector(j), P.edge_vector(k)
+    if Vj[1] != 0 or Vk[1] != 0:
+        return []
+    up_j, up_k = Vj[0] > 0, Vk[0] > 0
+    if not (up_j or up_k):
+        return []
+    Pj, Pk = P.vertex(j), P.vertex(k)
+    # p1x = Pj_x + u1 Vj_x, p2x = Pk_x + u2 Vk_x.
+    square = [(Rational(0), Rational(0)), (Rational(1), Rational(0)), (Rational(1), Rational(1)),
+              (Rational(0), Rational(1))]
+    halfplanes: List[List[Tuple[Any, Any, Any]]] = []
+    if up_j and up_k:
+        # CM horizontally between the two supports: p1x <= bx <= p2x, or the reverse.
+        halfplanes.append([(Vj[0], 0, b[0] - Pj[0]), (0, -Vk[0], Pk[0] - b[0])])
+        halfplanes.append([(-Vj[0], 0, Pj[0] - b[0]), (0, Vk[0], b[0] - Pk[0])])
+    else:
+        # One upward support, one downward push: (p1x - bx) (p2x - p1x) >= 0 with the up finger as 1.
+        if not up_j:
+            return [p.mirrored() for p in _horizontal_pair(P, b, k, j)]
+        # p1x >= bx and p2x >= p1x, or p1x <= bx and p2x <= p1x
+        halfplanes.append([(-Vj[0], 0, Pj[0] - b[0]), (Vj[0], -Vk[0], Pk[0] - Pj[0])])
+        halfplanes.append([(Vj[0], 0, b[0] - Pj[0]), (-Vj[0], Vk[0], Pj[0] - Pk[0])])
+    pieces = []
+    for hp in halfplanes:
+        region = list(square)
+        for a, bc, c in hp:
+            region = _clip(region, a, bc, c)
+            if not region:
+                break
+        if len(region) >= 1:
+            if j == k:
+                region = [r for r in region]
+            lo = min(region)
+            hi = max(region)
+            pieces.append(StancePiece("degenerate", (("edge", j), ("edge", k)), ((j, lo[0]), (k, lo[1])),
+                                      ((j, hi[0]), (k, hi[1])), "degenerate", region=tuple(region)))
+    return pieces
+
+
+def layout(scene) -> Layout:
+    """All two-finger equilibrium stances of the part at its pose, classified.
+
+    Parameters
+    ----------
+    scene : Scene
+        The part (fingers are not needed; see :func:`exactgrasp.grasp` for them).
+
+    Returns
+    -------
+    Layout
+        Pieces for both finger orders (the layout of ``U`` is symmetric under
+        swapping ``s1, s2``).
+
+    Notes
+    -----
+    Paper section II, Lemmas II.1 and II.2; derivations in
+    ``proofs/proof_lemma_II1.py`` and ``proofs/proof_lemma_II2.py``.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]})
+    >>> L = layout(s)
+    >>> sorted({(p.kind, p.stability) for p in L.pieces})[:2]
+    [('edge-edge', 'basket'), ('edge-edge', 'unstable')]
+    """
+    P: Polygon = scene.polygon
+    b = scene.center_of_mass
+    n = P.n
+    out = Layout(P, b)
+    ups = [j for j in range(n) if P.inward_normal(j)[1] > 0]
+    for j in range(n):
+        for k in range(j, n):
+            if j != k:
+                for pc in _edge_edge(P, b, j, k):
+                    out.pieces.append(pc)
+                    out.pieces.append(pc.mirrored())
+            for pc in _horizontal_pair(P, b, j, k):
+                out.pieces.append(pc)
+                if j != k:
+                    out.pieces.append(pc.mirrored())
+    for v in range(n):
+        for k in range(n):
+            for pc in _vertex_edge(P, b, v, k):
+                out.pieces.append(pc)
+                out.pieces.append(pc.mirrored())
+        for v2 in range(v + 1, n):
+            pc = _vertex_vertex(P, b, v, v2)
+            if pc is not None:
+                out.pieces.append(pc)
+                out.pieces.append(pc.mirrored())
+    del ups
+    return out

@@ -1,0 +1,99 @@
+"""Contact wrenches and the exact feasibility of frictionless equilibrium.
+
+A frictionless point contact at ``c`` pushing along the (non-unit) inward
+normal ``n`` exerts the wrench ``(n, (c - b_cm) x n)`` per unit multiplier.
+Gravity (``-y``, weight normalised to 1) is balanced when the multipliers
+``lambda >= 0`` solve ``sum lambda_i w_i = (g, 0)`` where ``g`` is the upward
+direction in the body frame.  A finger at a vertex may push along any
+direction of the cone of its two adjacent inward normals (the paper's
+small-disc model, section III), so it contributes two wrench columns.
+
+Everything here is generic over an ordered field: it uses only ``+ - * /``
+and comparisons, so rationals, quadratic numbers and floats all work.
+"""
+from __future__ import annotations
+
+from itertools import combinations
+from typing import Any, List, Optional, Sequence, Tuple
+
+from ..geometry.vector import Vec, cross, sub
+
+Wrench = Tuple[Any, Any, Any]
+
+
+def contact_wrench(point: Vec, normal: Vec, com: Vec) -> Wrench:
+    """Wrench ``(n_x, n_y, (c - b) x n)`` of a unit multiplier on ``normal`` at ``point``.
+
+    Examples
+    --------
+    >>> contact_wrench((1, 0), (0, 1), (0, 0))
+    (0, 1, 1)
+    """
+    return (normal[0], normal[1], cross(sub(point, com), normal))
+
+
+def _solve_square(cols: Sequence[Wrench], rows: Sequence[int], rhs: Sequence[Any]) -> Optional[List[Any]]:
+    """Solve the square system made of ``rows`` of the column wrenches (Gauss, exact)."""
+    m = len(cols)
+    a = [[cols[c][r] for c in range(m)] + [rhs[i]] for i, r in enumerate(rows)]
+    for col in range(m):
+        piv = next((r for r in range(col, m) if a[r][col] != 0), None)
+        if piv is None:
+            return None
+        a[col], a[piv] = a[piv], a[col]
+        for r in range(m):
+            if r != col and a[r][col] != 0:
+                f = a[r][col] / a[col][col]
+                a[r] = [x - f * y for x, y in zip(a[r], a[col])]
+    return [a[i][m] / a[i][i] for i in range(m)]
+
+
+def solve_multipliers(cols: Sequence[Wrench], target: Wrench) -> Optional[List[Any]]:
+    """A non-negative solution of ``sum lambda_i cols[i] == target``, or ``None``.
+
+    Exact linear-programming feasibility by Caratheodory: if any non-negative
+    solution exists, one exists supported on linearly independent columns, so
+    it suffices to try every independent subset of at most three columns.
+    Among feasible basic solutions the one with most non-zero multipliers is
+    returned (it shows an interior point of the cone when there is one).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational as Q
+    >>> solve_multipliers([(Q(0), Q(1), Q(-1)), (Q(0), Q(1), Q(1))], (Q(0), Q(1), Q(0)))
+    [mpq(1,2), mpq(1,2)]
+    >>> solve_multipliers([(Q(0), Q(1), Q(1))], (Q(0), Q(1), Q(0))) is None
+    True
+    """
+    m = len(cols)
+    best: Optional[List[Any]] = None
+    best_support = -1
+    for size in range(1, min(3, m) + 1):
+        for subset in combinations(range(m), size):
+            sub_cols = [cols[i] for i in subset]
+            sol = None
+            for rows in combinations(range(3), size):
+                cand = _solve_square(sub_cols, rows, [target[r] for r in rows])
+                if cand is None:
+                    continue
+                # The square subsystem is regular; the remaining rows must agree.
+                ok = all(sum((cand[i] * sub_cols[i][r] for i in range(size)), 0 * target[0]) == target[r]
+                         for r in range(3) if r not in rows)
+                if ok:
+                    sol = cand
+                break
+            if sol is None or any(x < 0 for x in sol):
+                continue
+            full = [0 * target[0]] * m
+            for i, x in zip(subset, sol):
+                full[i] = x
+            support = sum(1 for x in full if x != 0)
+            if support > best_support:
+                best, best_support = full, support
+    return best
+
+
+def net_wrench(cols: Sequence[Wrench], multipliers: Sequence[Any], target: Wrench) -> Wrench:
+    """``sum lambda_i cols[i] - target``: zero exactly at an equilibrium."""
+    return tuple(sum((l * c[r] for l, c in zip(multipliers, cols)), 0 * target[r]) - target[r]
+                 for r in range(3))

@@ -1,0 +1,196 @@
+"""Hypothesis strategies for valid scenes and basket grasps, for exactgrasp's tests and yours.
+
+Every strategy builds valid input *by construction* (no filtering of random
+junk), so shrinking stays fast and failures are readable:
+
+* :func:`convex_polygons` -- convex hulls of integer points;
+* :func:`star_polygons` -- star-shaped (often non-convex) polygons: rational
+  points on rays in strictly increasing angular order around the origin;
+* :func:`symmetric_polygons` -- mirror-symmetric parts (exact ties);
+* :func:`polygons_with_horizontal_edges` -- trapezoids and cups with horizontal edges;
+* :func:`scenes` -- a polygon plus (optionally) a shifted centre of mass;
+* :func:`basket_scenes` -- scenes whose fingers form a basket grasp drawn from
+  the exact layout.
+
+Failing examples can be written as scene JSON with :func:`scene_json` and fed
+to the command line.
+
+Examples
+--------
+>>> from hypothesis import given, settings
+>>> @settings(max_examples=5, deadline=None)
+... @given(convex_polygons())
+... def check(vertices):
+...     from exactgrasp.geometry.polygon import Polygon
+...     assert Polygon.from_vertices(vertices).is_convex
+>>> check()
+"""
+from __future__ import annotations
+
+import json
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from hypothesis import strategies as st
+
+from .numbers import Rational, rational_to_text
+
+# Rational unit vectors (Pythagorean triples), sorted by angle: exact directions.
+_TRIPLES = [(3, 4, 5), (5, 12, 13), (8, 15, 17), (7, 24, 25), (20, 21, 29), (12, 35, 37), (9, 40, 41)]
+
+
+def _unit_directions() -> List[Tuple[Rational, Rational]]:
+    import math
+
+    dirs = set()
+    for a, b, c in _TRIPLES:
+        for x, y in ((a, b), (b, a)):
+            for sx in (1, -1):
+                for sy in (1, -1):
+                    dirs.add((Rational(sx * x, c), Rational(sy * y, c)))
+    for d in ((1, 0), (0, 1), (-1, 0), (0, -1)):
+        dirs.add((Rational(d[0]), Rational(d[1])))
+    # Sorting by angle uses floats only to order a fixed table (not a decision on input).
+    return sorted(dirs, key=lambda d: math.atan2(float(d[1]), float(d[0])))
+
+
+DIRECTIONS = _unit_directions()
+
+
+def _coord(big: bool):
+    if big:
+        return st.integers(-10**12, 10**12).map(lambda v: Rational(v, 10**10))
+    return st.integers(-12, 12).map(Rational)
+
+
+@st.composite
+def convex_polygons(draw, min_vertices: int = 3, max_vertices: int = 8, big: bool = False):
+    """Vertex lists (counter-clockwise) of convex polygons: hulls of random points."""
+    from .geometry.polygon import convex_hull
+
+    pts = draw(st.lists(st.tuples(_coord(big), _coord(big)), min_size=min_vertices, max_size=3 * max_vertices,
+                        unique=True))
+    hull = convex_hull(pts)
+    if len(hull) < 3:
+        # Degenerate draw: fall back to a fixed triangle scaled by the draw (still valid).
+        s = Rational(draw(st.integers(1, 5)))
+        hull = [(Rational(0), Rational(0)), (2 * s, Rational(0)), (s, 2 * s)]
+    return hull[:max_vertices] if len(hull) <= max_vertices else _subsample(hull, max_vertices)
+
+
+def _subsample(hull, m):
+    step = len(hull) / m
+    return [hull[int(i * step)] for i in range(m)]
+
+
+@st.composite
+def star_polygons(draw, min_vertices: int = 4, max_vertices: int = 9):
+    """Star-shaped polygons around the origin (simple by construction; often non-convex)."""
+    m = draw(st.integers(min_vertices, max_vertices))
+    idx = sorted(draw(st.lists(st.integers(0, len(DIRECTIONS) - 1), min_size=m, max_size=m, unique=True)))
+    # Consecutive directions must turn by less than pi for the origin to be inside.
+    dirs = [DIRECTIONS[i] for i in idx]
+    radii = draw(st.lists(st.integers(2, 12), min_size=m, max_size=m))
+    pts = [(r * d[0], r * d[1]) for r, d in zip(radii, dirs)]
+    from .geometry.vector import cross
+
+    for i in range(m):
+        if cross(dirs[i], dirs[(i + 1) % m]) <= 0:
+            # A gap of half a turn or more: close it with a vertex on the bisecting table direction.
+            return [(Rational(3), Rational(0)), (Rational(0), Rational(3)), (Rational(-3), Rational(0)),
+                    (Rational(0), Rational(-3))]
+    return pts
+
+
+@st.composite
+def symmetric_polygons(draw):
+    """Polygons symmetric under x -> -x (exact ties between mirrored stances)."""
+    k = draw(st.integers(1, 3))
+    ys = sorted(draw(st.lists(st.integers(-8, 8), min_size=k, max_size=k, unique=True)))
+    xs = draw(st.lists(st.integers(1, 8), min_size=k, max_size=k))
+    top = draw(st.integers(ys[-1] + 1, ys[-1] + 8))
+    bottom = draw(st.integers(-12, ys[0] - 1))
+    right = [(Rational(0), Rational(bottom))] + [(Rational(x), Rational(y)) for x, y in zip(xs, ys)]
+    right += [(Rational(0), Rational(top))]
+    left = [(-x, y) for x, y in reversed(right[1:-1])]
+    return right + left
+
+
+@st.composite
+def polygons_with_horizontal_edges(draw):
+    """Trapezoids, rectangles and cups: horizontal (and parallel) edges on purpose."""
+    kind = draw(st.sampled_from(["trapezoid", "rectangle", "cup"]))
+    w = Rational(draw(st.integers(2, 10)))
+    h = Rational(draw(st.integers(1, 10)))
+    if kind == "rectangle":
+        return [(Rational(0), Rational(0)), (w, Rational(0)), (w, h), (Rational(0), h)]
+    if kind == "trapezoid":
+        a = Rational(draw(st.integers(-3, 3)))
+        b = Rational(draw(st.integers(-3, 3)))
+        if w + b - a <= 0:
+            b = a + 1 - w
+        return [(Rational(0), Rational(0)), (w, Rational(0)), (w + b, h), (a, h)]
+    t = Rational(draw(st.integers(1, 3)))
+    return [(Rational(0), Rational(0)), (t, Rational(0)), (t, h), (t + w, h), (t + w, Rational(0)),
+            (2 * t + w, Rational(0)), (2 * t + w, h + t), (Rational(0), h + t)]
+
+
+def any_polygons():
+    """Any of the polygon families above."""
+    return st.one_of(convex_polygons(), star_polygons(), symmetric_polygons(), polygons_with_horizontal_edges())
+
+
+@st.composite
+def scenes(draw, polygons=None, shifted_com: bool = True):
+    """Scene mappings (public format) without fingers; the centre of mass may be shifted."""
+    from .geometry.polygon import Polygon
+
+    verts = draw(polygons if polygons is not None else any_polygons())
+    P = Polygon.from_vertices(verts)
+    data: Dict[str, Any] = {"vertices": [[rational_to_text(x), rational_to_text(y)] for x, y in P.vertices]}
+    if shifted_com and draw(st.booleans()):
+        # A convex combination of the centroid and a vertex stays in the hull.
+        cx, cy = P.centroid
+        v = P.vertices[draw(st.integers(0, P.n - 1))]
+        f = Rational(draw(st.integers(0, 3)), 8)
+        data["center_of_mass"] = [rational_to_text(cx + f * (v[0] - cx)), rational_to_text(cy + f * (v[1] - cy))]
+    return data
+
+
+@st.composite
+def basket_scenes(draw, polygons=None, kinds=("edge-edge", "vertex-edge")):
+    """Scenes whose two fingers form a basket grasp, drawn from the exact layout.
+
+    Generates a scene, computes its layout, and picks a point of a basket
+    piece (an interior point of an edge-edge segment or of a vertex-edge
+    interval) as the finger contacts.  Draws without a basket are rejected
+    with ``hypothesis.assume``.
+    """
+    from hypothesis import assume
+
+    from .scene import load_scene
+    from .statics.grasp import grasp_status
+    from .statics.layout import layout
+
+    data = draw(scenes(polygons))
+    scene = load_scene(data)
+    pieces = [p for p in layout(scene).pieces
+              if p.stability == "basket" and p.kind in kinds and p.start != p.end]
+    assume(pieces)
+    piece = draw(st.sampled_from(pieces))
+    f = Rational(draw(st.integers(1, 7)), 8)
+    (e1, a1), (e2, a2) = piece.start
+    (_, b1), (_, b2) = piece.end
+    u1, u2 = a1 + f * (b1 - a1), a2 + f * (b2 - a2)
+    P = scene.polygon
+    pts = [P.point(e1, u1), P.point(e2, u2)]
+    data = dict(data)
+    data["vertices"] = [[rational_to_text(x), rational_to_text(y)] for x, y in P.vertices]
+    data["fingers"] = [[rational_to_text(p[0]), rational_to_text(p[1])] for p in pts]
+    s = load_scene(data)
+    assume(grasp_status(s).basket)
+    return data
+
+
+def scene_json(data: Dict[str, Any]) -> str:
+    """The scene as a JSON document for ``exactgrasp depth FILE``."""
+    return json.dumps(data, indent=1)

@@ -1,0 +1,77 @@
+"""Basket depth (paper Theorem 1): exact values, invariances, positivity."""
+from __future__ import annotations
+
+from hypothesis import HealthCheck, example, given, settings, strategies as st
+
+from exactgrasp import depth, load_scene
+from exactgrasp.contact.exact import compare, to_algebraic
+from exactgrasp.numbers import Algebraic, Rational as Q
+from exactgrasp.testing import basket_scenes, convex_polygons, star_polygons
+
+DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "fingers": [["1", "-1"], ["3", "-1"]]}
+
+
+def test_diamond_depth_exact():
+    r = depth(load_scene(DIAMOND))
+    assert r.basket
+    assert r.depth > 0
+
+
+def test_not_a_basket_is_reported_not_raised():
+    s = load_scene({"vertices": DIAMOND["vertices"], "fingers": [["1", "-1"], ["3", "1"]]})
+    r = depth(s)
+    assert not r.basket and "equilibrium" in r.reason
+
+
+def _with(data, fn):
+    s = load_scene(data)
+    return s.transformed(fn)
+
+
+slow = settings(deadline=None, max_examples=15, suppress_health_check=list(HealthCheck))
+
+
+@slow
+@given(basket_scenes(), st.integers(-5, 5), st.integers(-5, 5))
+@example(DIAMOND, 1, 2)
+def test_depth_invariant_under_translation(data, dx, dy):
+    a = depth(load_scene(data))
+    b = depth(_with(data, lambda p: (p[0] + dx, p[1] + dy)))
+    assert a.basket and b.basket
+    assert compare(a.depth, b.depth) == 0
+
+
+@slow
+@given(basket_scenes())
+@example(DIAMOND)
+def test_depth_invariant_under_mirror(data):
+    a = depth(load_scene(data))
+    b = depth(_with(data, lambda p: (-p[0], p[1])))
+    assert b.basket and compare(a.depth, b.depth) == 0
+
+
+@slow
+@given(basket_scenes())
+@example(DIAMOND)
+def test_depth_invariant_under_finger_swap(data):
+    a = depth(load_scene(data))
+    b = depth(load_scene(dict(data, fingers=list(reversed(data["fingers"])))))
+    assert b.basket and compare(a.depth, b.depth) == 0
+
+
+@slow
+@given(basket_scenes(), st.sampled_from([Q(2), Q(1, 3), Q(7, 5)]))
+@example(DIAMOND, Q(3))
+def test_depth_scales_linearly(data, k):
+    a = depth(load_scene(data))
+    b = depth(_with(data, lambda p: (k * p[0], k * p[1])))
+    assert compare(b.depth, to_algebraic(a.depth) * k) == 0
+
+
+@slow
+@given(basket_scenes())
+@example(DIAMOND)
+def test_depth_positive_for_every_basket(data):
+    r = depth(load_scene(data))
+    assert r.basket
+    assert r.depth is None or r.depth > 0

@@ -1,0 +1,65 @@
+"""Geometry: polygons, exact rigid motions, membership."""
+from __future__ import annotations
+
+from hypothesis import given, strategies as st
+
+from exactgrasp.geometry.motion import RigidMotion, Rotation
+from exactgrasp.geometry.polygon import Polygon, convex_hull, point_in_polygon, segments_intersect
+from exactgrasp.numbers import Rational as Q
+from exactgrasp.testing import convex_polygons, star_polygons
+
+rats = st.fractions(min_value=-50, max_value=50, max_denominator=30).map(lambda f: Q(f.numerator, f.denominator))
+
+
+@given(rats)
+def test_pythagorean_rotation_is_exact(t):
+    r = Rotation.from_half_angle_tangent(t)
+    assert r.c * r.c + r.s * r.s == 1
+    assert r.half_angle_tangent() == t
+
+
+@given(rats, rats, rats, rats, rats)
+def test_rigid_motion_roundtrip(t, dx, dy, px, py):
+    m = RigidMotion(Rotation.from_half_angle_tangent(t), (dx, dy))
+    assert m.apply_inverse(m.apply((px, py))) == (px, py)
+
+
+@given(convex_polygons())
+def test_convex_hulls_are_convex_ccw(verts):
+    P = Polygon.from_vertices(verts)
+    assert P.is_convex and P.area > 0
+    assert P.contains(P.centroid)
+
+
+@given(star_polygons())
+def test_star_polygons_are_simple_and_contain_origin(verts):
+    P = Polygon.from_vertices(verts)
+    assert P.area > 0
+    assert point_in_polygon(P.vertices, (Q(0), Q(0)), strict=True)
+
+
+def test_concave_vertex_classification():
+    cup = Polygon.from_vertices([(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)])
+    concave = [i for i in range(cup.n) if not cup.is_convex_vertex(i)]
+    assert [cup.vertex(i) for i in concave] == [(2, 1), (1, 1)]
+
+
+def test_centroid_exact():
+    P = Polygon.from_vertices([(0, 0), (3, 0), (0, 3)])
+    assert P.centroid == (1, 1) and P.area == Q(9, 2)
+
+
+def test_segment_intersection_touching():
+    assert segments_intersect((0, 0), (2, 0), (1, 0), (1, 5))
+    assert not segments_intersect((0, 0), (1, 1), (2, 0), (3, 5))
+
+
+def test_boundary_location_and_distance():
+    P = Polygon.from_vertices([(0, 0), (4, 0), (4, 2), (0, 2)])
+    assert P.locate_on_boundary((4, 1)) == [(1, Q(1, 2))]
+    assert P.distance2_to_boundary((2, 1)) == 1
+    assert P.distance2_to_boundary((5, 3)) == 2
+
+
+def test_convex_hull_drops_collinear():
+    assert convex_hull([(0, 0), (1, 0), (2, 0), (1, 1)]) == [(0, 0), (2, 0), (1, 1)]

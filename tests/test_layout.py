@@ -1,0 +1,186 @@
+"""Layout (paper section II): exact equilibria, Lemma II.2 vs the contour's second derivative."""
+from __future__ import annotations
+
+from hypothesis import example, given, settings, strategies as st
+
+from exactgrasp import grasp_status, layout, load_scene
+from exactgrasp.contact.arc import arc_polynomials
+from exactgrasp.contact.exact import sign
+from exactgrasp.contact.upoly import pderiv, peval
+from exactgrasp.geometry.vector import sub
+from exactgrasp.numbers import Rational as Q, rational_to_text
+from exactgrasp.statics.layout import UP_WRENCH
+from exactgrasp.statics.stability import lemma_II2_value
+from exactgrasp.statics.wrench import contact_wrench, net_wrench
+from exactgrasp.testing import any_polygons, scenes, symmetric_polygons
+
+DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}
+CUP = {"vertices": [["-3", "0"], ["-2", "0"], ["-2", "3"], ["2", "3"], ["2", "0"], ["3", "0"], ["3", "5"],
+                    ["-3", "5"]], "center_of_mass": ["0", "4"]}
+
+
+def _columns(P, b, pos, features):
+    cols = []
+    for (e, u), (kind, idx) in zip(pos, features):
+        if kind == "vertex":
+            V = P.vertex(idx)
+            cols += [contact_wrench(V, P.inward_normal(idx - 1), b), contact_wrench(V, P.inward_normal(idx), b)]
+        else:
+            cols.append(contact_wrench(P.point(e, u), P.inward_normal(e), b))
+    return cols
+
+
+def check_equilibria(data):
+    s = load_scene(data)
+    L = layout(s)
+    P, b = s.polygon, s.center_of_mass
+    for p in L.pieces:
+        if p.kind == "degenerate":
+            continue
+        for pos, lam in ((p.start, p.multipliers), (p.end, p.end_multipliers)):
+            cols = _columns(P, b, pos, p.features)
+            assert all(x >= 0 for x in lam)
+            assert net_wrench(cols, lam, UP_WRENCH) == (0, 0, 0), p
+    return s, L
+
+
+@settings(deadline=None)
+@given(scenes())
+@example(DIAMOND)
+@example(CUP)
+def test_every_stance_is_an_exact_equilibrium(data):
+    check_equilibria(data)
+
+
+def second_derivative_sign(P, b, j, u1, k, u2):
+    """sign of h''(theta) at theta = 0 along the contour through (u1, u2), via the arc polynomials."""
+    c1, c2 = P.point(j, u1), P.point(k, u2)
+    a = arc_polynomials(P.vertex(j), P.edge_vector(j), P.vertex(k), P.edge_vector(k), sub(c1, c2), b, c1[1])
+    assert peval(a.Q, 0) == 0  # the stance is stationary along its contour
+    return sign(peval(pderiv(a.Q), 0)) * sign(a.D)
+
+
+@settings(deadline=None)
+@given(scenes())
+@example(DIAMOND)
+@example(CUP)
+def test_lemma_II2_agrees_with_second_derivative(data):
+    s = load_scene(data)
+    P, b = s.polygon, s.center_of_mass
+    for p in layout(s).pieces:
+        if p.kind != "edge-edge" or p.start == p.end or 0 in p.multipliers:
+            continue
+        (j, a1), (k, a2) = p.start
+        (_, b1), (_, b2) = p.end
+        u1, u2 = (a1 + b1) / 2, (a2 + b2) / 2
+        L = lemma_II2_value(P.point(j, u1), P.inward_normal(j), P.point(k, u2), P.inward_normal(k),
+                            p.multipliers[0], p.multipliers[1], b)
+        assert sign(L) == -second_derivative_sign(P, b, j, u1, k, u2)
+        assert p.stability == {-1: "basket", 1: "unstable", 0: "degenerate"}[sign(L)]
+
+
+def _signature(s, L, fn=lambda p: p):
+    P = s.polygon
+    out = []
+    for p in L.pieces:
+        pts = tuple(fn(P.point(e, u)) for e, u in (p.start[0], p.start[1]))
+        pts2 = tuple(fn(P.point(e, u)) for e, u in (p.end[0], p.end[1]))
+        out.append((p.kind, p.stability, frozenset([pts, pts2])))
+    return sorted(out, key=repr)
+
+
+@settings(deadline=None)
+@given(scenes(shifted_com=False), st.integers(0, 20))
+@example(DIAMOND, 1)
+def test_layout_invariant_under_relabeling(data, shift):
+    s = load_scene(data)
+    n = len(data["vertices"])
+    rot = dict(data, vertices=data["vertices"][shift % n:] + data["vertices"][:shift % n])
+    s2 = load_scene(rot)
+    assert _signature(s, layout(s)) == _signature(s2, layout(s2))
+
+
+@settings(deadline=None)
+@given(scenes())
+@example(DIAMOND)
+@example(CUP)
+def test_layout_invariant_under_mirror(data):
+    s = load_scene(data)
+    m = s.transformed(lambda p: (-p[0], p[1]))
+    mirror = lambda p: (-p[0], p[1])  # noqa: E731
+    a = {(k, st_, frozenset(frozenset(mirror(q) for q in pair) for pair in pts)) for k, st_, pts in
+         [(x[0], x[1], x[2]) for x in _signature(s, layout(s))]}
+    b = {(k, st_, frozenset(frozenset(pair) for pair in pts)) for k, st_, pts in
+         [(x[0], x[1], x[2]) for x in _signature(m, layout(m))]}
+    # Mirroring swaps the roles of the two neighbouring edges but not the set of contact points.
+    strip = lambda S: sorted((k.replace("edge-vertex", "vertex-edge"), st_, p) for k, st_, p in S)  # noqa: E731
+    assert sorted(map(repr, strip(a))) == sorted(map(repr, strip(b)))
+
+
+@settings(deadline=None)
+@given(scenes())
+@example(DIAMOND)
+def test_moving_a_finger_off_a_stance_breaks_equilibrium(data):
+    s = load_scene(data)
+    P = s.polygon
+    for p in layout(s).pieces:
+        if p.kind != "edge-edge" or p.start == p.end or 0 in p.multipliers:
+            continue
+        (j, a1), (k, a2) = p.start
+        (_, b1), (_, b2) = p.end
+        u1, u2 = (a1 + b1) / 2, (a2 + b2) / 2
+        for du in (Q(1, 97), -Q(1, 97)):
+            v2 = u2 + du * min(u2, 1 - u2)
+            if not 0 < v2 < 1:
+                continue
+            pts = [P.point(j, u1), P.point(k, v2)]
+            moved = dict(data, vertices=[[rational_to_text(x), rational_to_text(y)] for x, y in P.vertices],
+                         fingers=[[rational_to_text(c) for c in q] for q in pts])
+            g = grasp_status(load_scene(moved))
+            assert not g.equilibrium and g.net_wrench is not None and g.net_wrench[2] != 0
+        break
+
+
+def test_diamond_layout_pieces():
+    s = load_scene(DIAMOND)
+    L = layout(s)
+    kinds = {(p.kind, p.features, p.stability) for p in L.pieces}
+    # The two lower edges hold a basket segment; the convex bottom vertex with a side is not a minimum.
+    assert ("edge-edge", (("edge", 0), ("edge", 1)), "basket") in kinds
+    assert not any(p.stability == "basket" and p.kind != "edge-edge" for p in L.pieces)
+
+
+def test_cup_concave_vertex_edge_is_basket():
+    s = load_scene(CUP)
+    L = layout(s)
+    concave = [p for p in L.pieces if p.kind == "vertex-edge" and P_concave(s, p.features[0][1])]
+    assert concave and all(p.stability in ("basket", "degenerate") for p in concave)
+    assert any(p.stability == "basket" for p in concave)
+    convex = [p for p in L.pieces if p.kind == "vertex-edge" and not P_concave(s, p.features[0][1])]
+    assert all(p.stability != "basket" for p in convex)
+
+
+def P_concave(s, v):
+    return s.polygon.turn(v) < 0
+
+
+def test_horizontal_edges_give_degenerate_patches():
+    s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "1"], ["0", "1"]]})
+    L = layout(s)
+    deg = [p for p in L.pieces if p.kind == "degenerate"]
+    assert deg and all(p.stability == "degenerate" for p in deg)
+    # Both fingers on the bottom edge, centre of mass between them.
+    assert any(p.features == (("edge", 0), ("edge", 0)) for p in deg)
+    g = grasp_status(load_scene(dict(s.to_mapping(), fingers=[["1", "0"], ["3", "0"]])))
+    assert g.equilibrium and g.stability == "degenerate"
+
+
+@settings(deadline=None)
+@given(symmetric_polygons())
+def test_symmetric_parts_have_mirror_symmetric_layouts(verts):
+    data = {"vertices": [[rational_to_text(x), rational_to_text(y)] for x, y in verts]}
+    s = load_scene(data)
+    sig = _signature(s, layout(s))
+    mirrored = _signature(s, layout(s), lambda p: (-p[0], p[1]))
+    assert sorted(map(repr, [(k.replace("edge-vertex", "vertex-edge"), st_) for k, st_, _ in sig])) == \
+        sorted(map(repr, [(k.replace("edge-vertex", "vertex-edge"), st_) for k, st_, _ in mirrored]))
