@@ -80,13 +80,20 @@ def test_lemma_II2_agrees_with_second_derivative(data):
 
 
 def _signature(s, L, fn=lambda p: p):
+    """Pieces as (kind, stability, set of world contact-point pairs): independent of labels."""
     P = s.polygon
     out = []
     for p in L.pieces:
-        pts = tuple(fn(P.point(e, u)) for e, u in (p.start[0], p.start[1]))
-        pts2 = tuple(fn(P.point(e, u)) for e, u in (p.end[0], p.end[1]))
-        out.append((p.kind, p.stability, frozenset([pts, pts2])))
-    return sorted(out, key=repr)
+        kind = p.kind.replace("edge-vertex", "vertex-edge")
+        if p.region:
+            (e1, _), (e2, _) = p.start
+            pairs = [(fn(P.point(e1, a)), fn(P.point(e2, b))) for a, b in p.region]
+        else:
+            pairs = [(fn(P.point(*p.start[0])), fn(P.point(*p.start[1]))),
+                     (fn(P.point(*p.end[0])), fn(P.point(*p.end[1])))]
+        # Unordered in the finger labels: the layout lists both orders of every piece.
+        out.append(repr((kind, p.stability, sorted(map(repr, (frozenset(q) for q in pairs))))))
+    return sorted(out)
 
 
 @settings(deadline=None)
@@ -94,9 +101,9 @@ def _signature(s, L, fn=lambda p: p):
 @example(DIAMOND, 1)
 def test_layout_invariant_under_relabeling(data, shift):
     s = load_scene(data)
-    n = len(data["vertices"])
-    rot = dict(data, vertices=data["vertices"][shift % n:] + data["vertices"][:shift % n])
-    s2 = load_scene(rot)
+    verts = [[rational_to_text(x), rational_to_text(y)] for x, y in s.polygon.vertices]
+    n = len(verts)
+    s2 = load_scene(dict(data, vertices=verts[shift % n:] + verts[:shift % n]))
     assert _signature(s, layout(s)) == _signature(s2, layout(s2))
 
 
@@ -107,14 +114,7 @@ def test_layout_invariant_under_relabeling(data, shift):
 def test_layout_invariant_under_mirror(data):
     s = load_scene(data)
     m = s.transformed(lambda p: (-p[0], p[1]))
-    mirror = lambda p: (-p[0], p[1])  # noqa: E731
-    a = {(k, st_, frozenset(frozenset(mirror(q) for q in pair) for pair in pts)) for k, st_, pts in
-         [(x[0], x[1], x[2]) for x in _signature(s, layout(s))]}
-    b = {(k, st_, frozenset(frozenset(pair) for pair in pts)) for k, st_, pts in
-         [(x[0], x[1], x[2]) for x in _signature(m, layout(m))]}
-    # Mirroring swaps the roles of the two neighbouring edges but not the set of contact points.
-    strip = lambda S: sorted((k.replace("edge-vertex", "vertex-edge"), st_, p) for k, st_, p in S)  # noqa: E731
-    assert sorted(map(repr, strip(a))) == sorted(map(repr, strip(b)))
+    assert _signature(s, layout(s), lambda p: (-p[0], p[1])) == _signature(m, layout(m))
 
 
 @settings(deadline=None)
@@ -178,9 +178,6 @@ def test_horizontal_edges_give_degenerate_patches():
 @settings(deadline=None)
 @given(symmetric_polygons())
 def test_symmetric_parts_have_mirror_symmetric_layouts(verts):
-    data = {"vertices": [[rational_to_text(x), rational_to_text(y)] for x, y in verts]}
-    s = load_scene(data)
-    sig = _signature(s, layout(s))
-    mirrored = _signature(s, layout(s), lambda p: (-p[0], p[1]))
-    assert sorted(map(repr, [(k.replace("edge-vertex", "vertex-edge"), st_) for k, st_, _ in sig])) == \
-        sorted(map(repr, [(k.replace("edge-vertex", "vertex-edge"), st_) for k, st_, _ in mirrored]))
+    s = load_scene({"vertices": [[rational_to_text(x), rational_to_text(y)] for x, y in verts]})
+    L = layout(s)
+    assert _signature(s, L) == _signature(s, L, lambda p: (-p[0], p[1]))

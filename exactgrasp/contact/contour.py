@@ -476,11 +476,14 @@ class ContourTracer:
     def _vertex_stance(self, pt: ContourPoint, slope_in: int, slope_out: int, idx: int) -> Optional[ContourStance]:
         lam = self.vertex_equilibrium(pt)
         if lam is None:
-            if slope_in < 0 and slope_out > 0:
-                # A kink minimum of the height that the vertex cone cannot hold.
+            if slope_in * slope_out < 0:
+                # A kink extremum of the height that the vertex cone cannot hold:
+                # kept so the walk knows the highest point it passed and where
+                # the part leaves the two-finger stratum.
                 feats = self.features_of(pt)
-                return ContourStance(self.kind_of(feats), feats, pt, self.height(pt), "min", (),
-                                     segment_index=idx, slopes=(slope_in, slope_out), feasible=False)
+                return ContourStance(self.kind_of(feats), feats, pt, self.height(pt),
+                                     "min" if slope_in < 0 else "max", (), segment_index=idx,
+                                     slopes=(slope_in, slope_out), feasible=False)
             return None
         if slope_in > 0 and slope_out < 0:
             role = "max"

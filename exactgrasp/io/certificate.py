@@ -16,9 +16,17 @@ tracing code (see :mod:`exactgrasp.verify`).  Format ``exactgrasp-certificate/1`
     (two per vertex contact, in the order previous edge, next edge), and the
     centre-of-mass height.  Two-finger stances also carry the orientation
     parameter ``t`` and chart when they are roots of the contour quartic.
+``first_puncture``
+    Theorem 1's value: ``min`` over the basket's exits (the ``stances`` whose
+    ``exit_of`` is ``"basket"``) of the height, minus ``h0``.
+``path``
+    The best escape route: ids of the stances passed in order (barriers and
+    the baskets between them); its highest stance is ``limiting``.
 ``depth``
-    The exact depth, ``limiting`` the ids achieving the minimum and ``order``
-    all ids sorted by height (ties grouped).
+    The exact escape depth ``height(limiting) - h0``; ``order`` lists all ids
+    sorted by height (ties grouped in sub-lists).
+``drop_off`` (optional)
+    ``sigma1_squared``, the saddle(s) as contacts ``(edge, u)`` and ``margin``.
 
 Exact numbers use the tool-wide text form: ``p/q`` or
 ``root([c0, ..., cn], [lo, hi])``.
@@ -42,11 +50,37 @@ def exact_text(x: Any) -> str:
 
 
 def _contact(e: int, u: Any, n: int) -> Dict[str, Any]:
+    if not isinstance(u, (Algebraic, Quadratic)) and u == 1:
+        e, u = e + 1, 0
     return {"edge": int(e) % n, "u": exact_text(u)}
 
 
-def depth_certificate(scene, res) -> Dict[str, Any]:
-    """Build the certificate of a :class:`~exactgrasp.basket.depth.DepthResult`."""
+def _contour_stance(sid: str, st, n: int) -> Dict[str, Any]:
+    pt = st.point
+    d = {"id": sid, "kind": st.kind, "role": st.role,
+         "features": [[k, int(i)] for k, i in st.features],
+         "finger1": _contact(*pt.f1, n), "finger2": _contact(*pt.f2, n),
+         "rotation": [exact_text(pt.c), exact_text(pt.s)],
+         "multipliers": [exact_text(x) for x in st.multipliers],
+         "height": exact_text(st.height)}
+    if st.t is not None:
+        d["t"] = exact_text(st.t)
+        d["chart"] = st.chart
+    return d
+
+
+def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
+    """Build the certificate of a :class:`~exactgrasp.basket.depth.DepthResult`.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, depth
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> c = depth_certificate(s, depth(s))
+    >>> c["depth"], c["limiting"][:1]
+    ('root([-1, 2, 1], [2/5, 3/7])', ['contour-'])
+    """
     from ..numbers import rational_to_text
 
     n = scene.polygon.n
@@ -60,30 +94,59 @@ def depth_certificate(scene, res) -> Dict[str, Any]:
     cert["h0"] = rational_to_text(res.h0)
     stances: List[Dict[str, Any]] = []
     ids = []
+    by_obj = {}
     for c in res.candidates:
         st = c.stance
         if c.source.startswith("contour"):
-            pt = st.point
-            d = {"id": f"contour{c.source[-1]}", "kind": st.kind, "role": st.role,
-                 "features": [[k, int(i)] for k, i in st.features],
-                 "finger1": _contact(*pt.f1, n), "finger2": _contact(*pt.f2, n),
-                 "rotation": [exact_text(pt.c), exact_text(pt.s)],
-                 "multipliers": [exact_text(x) for x in st.multipliers],
-                 "height": exact_text(st.height)}
-            if st.t is not None:
-                d["t"] = exact_text(st.t)
-                d["chart"] = st.chart
+            d = _contour_stance(f"contour{c.source[-1]}", st, n)
         else:
             d = {"id": f"finger{st.finger + 1}-{st.kind}-{st.feature}", "kind": f"single-finger-{st.kind}",
                  "finger": st.finger + 1, "features": [[st.kind, st.feature]],
                  "contact": {"edge": st.feature, "u": exact_text(st.u)},
                  "rotation": [exact_text(st.rotation[0]), exact_text(st.rotation[1])],
                  "height": exact_text(st.height)}
+        d["exit_of"] = "basket"
         stances.append(d)
         ids.append((d["id"], c.height))
+        by_obj[id(st)] = d["id"]
+    path = []
+    for i, st in enumerate(res.path):
+        sid = f"basket{i + 1}"
+        d = _contour_stance(sid, st, n)
+        d["exit_of"] = None
+        stances.append(d)
+        by_obj[id(st)] = sid
+        path.append(sid)
+    for c in res.limiting:
+        if id(c.stance) not in by_obj:
+            sid = f"barrier{len(stances)}"
+            d = _contour_stance(sid, c.stance, n) if c.source.startswith("contour") else {
+                "id": sid, "kind": f"single-finger-{c.stance.kind}", "finger": c.stance.finger + 1,
+                "features": [[c.stance.kind, c.stance.feature]],
+                "contact": {"edge": c.stance.feature, "u": exact_text(c.stance.u)},
+                "rotation": [exact_text(c.stance.rotation[0]), exact_text(c.stance.rotation[1])],
+                "height": exact_text(c.stance.height)}
+            d["exit_of"] = "path"
+            stances.append(d)
+            by_obj[id(c.stance)] = sid
+            ids.append((sid, c.height))
     cert["stances"] = stances
+    cert["first_puncture"] = exact_text(res.first_puncture) if res.first_puncture is not None else None
     cert["depth"] = exact_text(res.depth) if res.depth is not None else None
-    order = sorted(ids, key=lambda x: to_algebraic(x[1]))
-    cert["order"] = [i for i, _ in order]
-    cert["limiting"] = [i for i, h in ids if res.limiting and compare(h, res.limiting[0].height) == 0]
+    cert["limiting"] = [by_obj[id(c.stance)] for c in res.limiting]
+    cert["path"] = path + [cert["limiting"][0]] if cert["limiting"] else path
+    order: List[Any] = []
+    for sid, h in sorted(ids, key=lambda x: to_algebraic(x[1])):
+        if order and compare(h, order[-1][1]) == 0:
+            order[-1][0].append(sid)
+        else:
+            order.append(([sid], h))
+    cert["order"] = [group for group, _ in order]
+    if dropoff is not None and dropoff.basket and dropoff.sigma1 is not None:
+        cert["drop_off"] = {
+            "sigma1_squared": rational_to_text(dropoff.saddles[0].sigma2),
+            "margin": exact_text(dropoff.margin),
+            "saddles": [{"kind": sd.kind, "features": [[k, int(i)] for k, i in sd.features],
+                         "finger1": _contact(*sd.contacts[0], n), "finger2": _contact(*sd.contacts[1], n)}
+                        for sd in dropoff.saddles]}
     return cert
