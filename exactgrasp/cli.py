@@ -66,11 +66,54 @@ def cmd_layout(args) -> int:
     for p in out["stances"]:
         a, b = p["from"], p["to"]
         feats = " / ".join(f"{k} {i}" for k, i in p["features"])
-        print(f"  {p['kind']:<14} {feats:<22} {p['stability']:<10} "
-              f"u1 {a['finger1']['u']['exact']} .. {b['finger1']['u']['exact']}, "
-              f"u2 {a['finger2']['u']['exact']} .. {b['finger2']['u']['exact']}")
+        span = f"{_where(a['finger1'])} .. {_where(b['finger1'])}  x  {_where(a['finger2'])} .. {_where(b['finger2'])}"
+        print(f"  {p['kind']:<14} {feats:<22} {p['stability']:<10} {span}")
     if g is not None:
         print(f"grasp: {g['reason']}")
+    return 0
+
+
+def _where(c: Dict[str, Any]) -> str:
+    return f"v{c['vertex']}" if "vertex" in c else f"e{c['edge']}@{c['u']['exact']}"
+
+
+def _dropoff_human(out: Dict[str, Any]) -> None:
+    if not out["basket"]:
+        print(f"not a basket grasp: {out['reason']}")
+        return
+    if out.get("sigma1") is None:
+        print(f"  drop-off: {'; '.join(out.get('notes', []))}")
+        return
+    print(f"  drop-off opening sigma1 = {out['sigma1']['decimal']}")
+    print(f"  safety margin sigma1 - sigma0 = {out['margin']['decimal']}")
+    for sd in out["saddles"]:
+        feats = " / ".join(f"{k} {i}" for k, i in sd["features"])
+        print(f"  saddle: {sd['kind']} ({feats}) at {_where(sd['finger1'])}, {_where(sd['finger2'])}")
+
+
+def cmd_drop_off(args) -> int:
+    from .basket.dropoff import drop_off
+    from .io.report import dropoff_json
+    from .scene import load_scene
+
+    scene = load_scene(args.scene)
+    out = dropoff_json(drop_off(scene))
+    if args.json:
+        _print_json(out)
+        return 0
+    print(f"drop-off of {args.scene}: sigma0 = {out.get('sigma0', {}).get('decimal', '?')}")
+    _dropoff_human(out)
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .plots import plot_depth, plot_drop_off, plot_layout
+    from .scene import load_scene
+
+    scene = load_scene(args.scene)
+    fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off}[args.what]
+    path = fn(scene, args.output)
+    print(f"wrote {path}")
     return 0
 
 
@@ -82,11 +125,18 @@ def cmd_depth(args) -> int:
     scene = load_scene(args.scene)
     res = depth(scene)
     out = depth_json(res)
+    dres = None
+    if args.drop_off:
+        from .basket.dropoff import drop_off
+        from .io.report import dropoff_json
+
+        dres = drop_off(scene)
+        out["drop_off"] = dropoff_json(dres)
     if args.certificate:
         from .io.certificate import depth_certificate
 
         with open(args.certificate, "w", encoding="utf-8") as fh:
-            json.dump(depth_certificate(scene, res), fh, indent=2)
+            json.dump(depth_certificate(scene, res, dres), fh, indent=2)
     if args.json:
         _print_json(out)
         return 0
@@ -105,8 +155,13 @@ def cmd_depth(args) -> int:
         feats = " / ".join(f"{k} {i}" for k, i in c["features"])
         mark = "  <- limiting" if c["relative_height"] == out["depth"] else ""
         print(f"    {c['relative_height']['decimal'][:14]:>14}  {c['kind']:<22} {feats}{mark}")
+    if out.get("first_puncture") is not None and out["first_puncture"] != out["depth"]:
+        print(f"  first puncture (Theorem 1) = {out['first_puncture']['decimal']}: it opens into another "
+              "basket, so the part has not escaped there")
     for note in out["notes"]:
         print(f"  note: {note}")
+    if args.drop_off:
+        _dropoff_human(out["drop_off"])
     return 0
 
 
@@ -128,7 +183,17 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("scene")
     c.add_argument("--json", action="store_true")
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
+    c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
     c.set_defaults(func=cmd_depth)
+    c = sub.add_parser("drop-off", help="critical finger opening sigma1 and safety margin sigma1 - sigma0")
+    c.add_argument("scene")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=cmd_drop_off)
+    c = sub.add_parser("plot", help="draw contact space and the part like the paper's figures")
+    c.add_argument("what", choices=["layout", "depth", "drop-off"])
+    c.add_argument("scene")
+    c.add_argument("-o", "--output", required=True, metavar="FILE.png")
+    c.set_defaults(func=cmd_plot)
     return p
 
 

@@ -93,6 +93,7 @@ class DropOffResult:
     pose: Optional[Dict[str, Any]] = None
     notes: List[str] = field(default_factory=list)
     events: int = 0
+    polygon: Optional[Polygon] = None
 
 
 class _UF:
@@ -357,7 +358,7 @@ def drop_off(scene) -> DropOffResult:
     x1, x2 = scene.finger_points
     cs = ContactSpaceSigma(P, s0)
     tracer = ContourTracer(P, scene.center_of_mass, x1, x2)
-    res = DropOffResult(True, status.reason, status, sigma0=Algebraic.sqrt(s0))
+    res = DropOffResult(True, status.reason, status, sigma0=Algebraic.sqrt(s0), polygon=P)
     uf = _UF()
     seeds = _seed_pieces(P, cs, tracer, scene)
     if not seeds:

@@ -165,8 +165,36 @@ def depth_json(res) -> Dict[str, Any]:
         out["contour"].append(d)
     out["stances"] = [_candidate_json(tracer, c, res.h0) for c in res.candidates]
     out["single_finger"] = [single_json(st, sw, res.h0) for st, sw in res.single]
+    out["first_puncture"] = num(res.first_puncture) if res.first_puncture is not None else None
+    out["path"] = [stance_json(tracer, st) for st in res.path]
     out["grasp"] = grasp_json(res.grasp)
     out["notes"] = list(res.notes)
+    return out
+
+
+def dropoff_json(res) -> Dict[str, Any]:
+    """Drop-off result in the tool-wide number convention."""
+    if not res.basket:
+        return {"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}
+    out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0),
+                           "sigma1": num(res.sigma1) if res.sigma1 is not None else None,
+                           "margin": num(res.margin) if res.margin is not None else None,
+                           "notes": list(res.notes)}
+    sads = []
+    for sd in res.saddles:
+        d = {"kind": sd.kind, "features": features_json(sd.features), "sigma_squared": num(sd.sigma2),
+             "finger1": contact_json(res.polygon, *sd.contacts[0]),
+             "finger2": contact_json(res.polygon, *sd.contacts[1])}
+        if sd.segment is not None:
+            d["parallel_segment_u"] = [[num(a), num(b)] for a, b in sd.segment]
+        sads.append(d)
+    out["saddles"] = sads
+    out["saddle"] = sads[0] if sads else None
+    if res.pose is not None:
+        c, s = res.pose["rotation"]
+        out["pose"] = {"rotation": {"cos": num(c), "sin": num(s), "degrees": _deg_cs(c, s)},
+                       "note": "part orientation relative to the grasp pose when it slips between the fingers, "
+                               "which keep their line and are sigma1 apart"}
     return out
 
 

@@ -306,7 +306,7 @@ def plot_drop_off(scene, path: str, result=None) -> str:
         p1 = np.array([float(p1[0]), float(p1[1])])
         d = f1 - np.array([c * p1[0] - s * p1[1], s * p1[0] + c * p1[1]])
         _draw_part(ax2, scene.polygon, scene.center_of_mass, (f1, f2), rotation=(c, s), d=d)
-        _draw_part(ax2, scene.polygon, scene.center_of_mass, scene.finger_points, color="#bbbbbb", alpha=0.15)
+        _draw_part(ax2, scene.polygon, scene.center_of_mass, (), color="#bbbbbb", alpha=0.15)
         ax2.set_title(f"drop-off pose: σ₁ = {float(res.sigma1):.6g}, margin {float(res.margin):.4g}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
