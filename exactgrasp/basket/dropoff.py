@@ -245,7 +245,9 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
             if not 0 < u < 1:
                 continue
             r = sub(V, P.point(k, u))
-            if dot(r, a) < 0 and dot(r, bdir) < 0:
+            # A saddle of sigma (both moves off the vertex shorten the chord) that is also a
+            # frictionless squeezing equilibrium: the vertex lies on the inner side of edge k.
+            if dot(r, a) < 0 and dot(r, bdir) < 0 and dot(r, P.inward_normal(k)) > 0:
                 s2 = norm2(r)
                 if s2 >= s0:
                     out.append(Saddle("vertex-edge", (("vertex", v), ("edge", k)), s2,
@@ -265,7 +267,7 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
             s1b = sign(-dot(r, P.edge_vector(v1 - 1)))
             s2a = sign(-dot(r, P.edge_vector(v2)))
             s2b = sign(dot(r, P.edge_vector(v2 - 1)))
-            if s1a != 0 and s1a == s1b == -s2a == -s2b:
+            if s1a != 0 and s1a == s1b == -s2a == -s2b and _squeezes(P, v1, v2):
                 out.append(Saddle("vertex-vertex", (("vertex", v1), ("vertex", v2)), s2,
                                   ((v1, Rational(0)), (v2, Rational(0))),
                                   [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
@@ -279,6 +281,8 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
             Vk = P.edge_vector(k)
             if cross(Vj, Vk) != 0:
                 continue
+            if dot(P.inward_normal(j), sub(P.vertex(k), P.vertex(j))) <= 0:
+                continue  # the edges do not face each other across the part
             seg = _valley(P, j, k)
             if seg is None:
                 continue
@@ -293,6 +297,20 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
                         segment=(e0, e1))
             out.append(sd)
     return out
+
+
+def _in_inward_cone(P: Polygon, v: int, d: Vec) -> bool:
+    """Whether a finger at vertex ``v`` can push along ``d``: ``d`` in the cone of the adjacent inward normals."""
+    a, c = P.inward_normal(v - 1), P.inward_normal(v)
+    if cross(a, c) < 0:
+        a, c = c, a
+    return cross(a, d) >= 0 and cross(d, c) >= 0
+
+
+def _squeezes(P: Polygon, v1: int, v2: int) -> bool:
+    """Frictionless squeezing equilibrium of two vertex contacts: each pushes along the chord."""
+    r = sub(P.vertex(v2), P.vertex(v1))
+    return _in_inward_cone(P, v1, r) and _in_inward_cone(P, v2, (-r[0], -r[1]))
 
 
 def _valley(P: Polygon, j: int, k: int):

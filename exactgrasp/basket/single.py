@@ -105,13 +105,11 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
         if not 0 <= u <= 1:
             continue
         n = P.inward_normal(j)
-        above = cross(Vj, rel)  # = n . (b - P_j)
-        if above == 0:
-            continue
+        above = cross(Vj, rel)  # = n . (b - P_j); zero when the centre of mass is on the edge's line
         contact = P.point(j, u)
         rot, p_o, free = _pose_check(P, n, contact, x_i, x_o)
         height = x_i[1] + Quadratic(0, Rational(above) / norm2(Vj), norm2(Vj))
-        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, free, above > 0))
+        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, free, above >= 0))
     for v in range(P.n):
         V = P.vertex(v)
         r = sub(b, V)

@@ -10,8 +10,9 @@ centre of mass above ``p``, the stance is a local minimum of the potential iff
 
 With the engine's non-unit rational normals ``n~_i = |n_i| n_i`` the products
 ``lam_i rho_i = lam~_i rho~_i |n~_i|^2`` are rational, so ``L`` is exact.
-``proofs/proof_lemma_II2.py`` shows ``h''(theta) = -4 L`` along the contour
-for point fingers: the lemma and the second-derivative test are one statement.
+``proofs/proof_lemma_II2.py`` shows ``d^2h/dtheta^2 = -L`` along the contour
+(``d^2h/dt^2 = -4 L / m(t0)^2`` in the chart parameter) for point and disc
+fingers: the lemma and the second-derivative test are one statement.
 
 Vertex stances are decided from the force cone: at a concave (reflex) vertex
 the finger sits in a corner and the free space is locally an intersection of

@@ -1,0 +1,116 @@
+"""Drop-off opening (paper section V): exact saddles, the convex min-width law, brute force."""
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+from hypothesis import HealthCheck, example, given, settings, strategies as st
+
+from exactgrasp import load_scene
+from exactgrasp.basket.dropoff import drop_off
+from exactgrasp.contact.exact import compare, to_algebraic
+from exactgrasp.geometry.vector import cross, norm2, sub
+from exactgrasp.numbers import Rational as Q
+from exactgrasp.testing import basket_scenes, convex_polygons
+
+DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "fingers": [["1", "-1"], ["3", "-1"]]}
+EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "examples")
+
+
+def min_width2(P):
+    """Squared minimum width of a convex polygon: min over edges of the farthest vertex from its line."""
+    best = None
+    for j in range(P.n):
+        V = P.edge_vector(j)
+        far = max(cross(V, sub(P.vertex(i), P.vertex(j))) ** 2 / norm2(V) for i in range(P.n))
+        best = far if best is None or far < best else best
+    return best
+
+
+def test_diamond_drops_at_its_width():
+    r = drop_off(load_scene(DIAMOND))
+    assert r.basket and r.saddles[0].sigma2 == 8
+    assert compare(r.margin, to_algebraic(r.sigma1) - 2) == 0
+    assert {sd.kind for sd in r.saddles} == {"edge-edge"}  # parallel sides: ties reported
+    assert len(r.saddles) >= 2
+
+
+slow = settings(deadline=None, max_examples=25, suppress_health_check=list(HealthCheck))
+
+
+@slow
+@given(basket_scenes(convex_polygons()))
+@example(DIAMOND)
+def test_convex_parts_drop_at_their_minimum_width(data):
+    s = load_scene(data)
+    w2 = min_width2(s.polygon)
+    r = drop_off(s)
+    assert r.basket
+    if s.sigma0_squared < w2:
+        assert r.sigma1 is not None and r.saddles[0].sigma2 == w2
+
+
+def _t(data, fn):
+    return load_scene(data).transformed(fn)
+
+
+@slow
+@given(basket_scenes(), st.integers(-4, 4), st.integers(-4, 4))
+@example(DIAMOND, 1, -3)
+def test_sigma1_invariances(data, dx, dy):
+    a = drop_off(load_scene(data))
+    if a.sigma1 is None:
+        return
+    for fn in (lambda p: (p[0] + dx, p[1] + dy), lambda p: (-p[0], p[1])):
+        b = drop_off(_t(data, fn))
+        assert b.sigma1 is not None and b.saddles[0].sigma2 == a.saddles[0].sigma2
+    swapped = drop_off(load_scene(dict(data, fingers=list(reversed(data["fingers"])))))
+    assert swapped.saddles[0].sigma2 == a.saddles[0].sigma2
+    k = Q(3, 2)
+    scaled = drop_off(_t(data, lambda p: (k * p[0], k * p[1])))
+    assert scaled.saddles[0].sigma2 == k * k * a.saddles[0].sigma2
+
+
+def test_not_a_basket_has_no_drop_off():
+    r = drop_off(load_scene(os.path.join(EXAMPLES, "not-a-basket.json")))
+    assert not r.basket and "equilibrium" in r.reason
+
+
+bf = pytest.importorskip("bruteforce")
+
+
+@pytest.mark.parametrize("scene", [
+    DIAMOND,
+    {"vertices": [["0", "0"], ["16/5", "12/5"], ["2", "4"], ["-6/5", "8/5"]], "fingers": None},
+])
+def test_brute_force_cannot_pass_below_and_can_pass_above_sigma1(scene):
+    """Independent voxel search (no gravity): the part cannot pass between fingers opened to
+    0.92 sigma1 and can at 1.10 sigma1 (the voxel resolution needs the margin) (convex parts with sigma0 below their width, where the
+    voxel formalisation of passing between the fingers is exact; see tests/bruteforce.py)."""
+    if scene["fingers"] is None:
+        s = load_scene(scene)
+        from exactgrasp import layout
+
+        from exactgrasp.numbers import rational_to_text as T
+
+        # The basket stance with the smallest finger distance (below the part's width).
+        best = None
+        for p in layout(s).pieces:
+            if p.stability != "basket" or p.start == p.end:
+                continue
+            (e1, a1), (e2, a2) = p.start
+            (_, b1), (_, b2) = p.end
+            for f in (Q(1, 8), Q(1, 2), Q(7, 8)):
+                pts = [s.polygon.point(e1, a1 + f * (b1 - a1)), s.polygon.point(e2, a2 + f * (b2 - a2))]
+                d2 = norm2(sub(pts[0], pts[1]))
+                if best is None or d2 < best[0]:
+                    best = (d2, pts)
+        scene = dict(scene, fingers=[[T(c) for c in p] for p in best[1]])
+    s = load_scene(scene)
+    r = drop_off(s)
+    assert s.sigma0_squared < min_width2(s.polygon)
+    s1 = float(r.sigma1)
+    com = [float(c) for c in s.center_of_mass]
+    assert not bf.brute_force_passes(scene["vertices"], scene["fingers"], 0.92 * s1, cells=32, com=com)
+    assert bf.brute_force_passes(scene["vertices"], scene["fingers"], 1.10 * s1, cells=32, com=com)
