@@ -54,7 +54,7 @@ def test_exact_depth_inside_brute_force_bracket_fine(name):
 
 def test_limiting_kinds_are_all_covered():
     kinds = {SCENES[k]["limiting_kind"] for k in AGREE}
-    assert {"edge-edge", "vertex-edge", "edge-vertex", "single-edge"} <= kinds
+    assert {"edge-edge", "vertex-edge", "edge-vertex", "single-edge", "single-vertex"} <= kinds
 
 
 def test_caged_pinch_is_a_conservative_lower_bound():

@@ -49,14 +49,41 @@ _mpq = gmpy2.mpq
 _ZERO = _mpq(0)
 
 
+_SMALL_PRIMES = [p for p in range(2, 1000) if all(p % q for q in range(2, int(p ** 0.5) + 1))]
+
+
 @lru_cache(maxsize=4096)
 def _squarefree_int(n: int) -> tuple:
+    """``n = square**2 * free``.
+
+    Radicands here are discriminants with dozens of digits, which a full
+    factorisation can take seconds on; so square factors are removed by trial
+    division by the primes below 1000 and a final perfect-square test.  A
+    leftover square of a large prime is harmless: ``free`` is then not
+    square-free, ``is_rational`` is still exact (a perfect square is always
+    detected), and values of the same field with different radicands are
+    compared through :class:`~exactgrasp.numbers.Algebraic`.
+    """
     square, free = 1, 1
-    for prime, exp in fmpz(n).factor():
-        prime = int(prime)
+    m = n
+    for prime in _SMALL_PRIMES:
+        if prime * prime > m:
+            break
+        if m % prime:
+            continue
+        exp = 0
+        while m % prime == 0:
+            m //= prime
+            exp += 1
         square *= prime ** (exp // 2)
         if exp % 2:
             free *= prime
+    if m > 1:
+        root, exact = gmpy2.iroot(gmpy2.mpz(m), 2)
+        if exact:
+            square *= int(root)
+        else:
+            free *= m
     return square, free
 
 
@@ -247,7 +274,13 @@ class Quadratic:
         other = _coerce(other)
         if other is NotImplemented:
             return NotImplemented
-        return (self._a, self._b, self._d) == (other._a, other._b, other._d)
+        if (self._a, self._b, self._d) == (other._a, other._b, other._d):
+            return True
+        if self._d == other._d or self._b == 0 or other._b == 0:
+            return False
+        # Radicands are square-free only up to trial division (see _squarefree_int):
+        # the same number may carry two radicands, so decide exactly.
+        return self._compare(other) == 0
 
     def __ne__(self, other):
         equal = self.__eq__(other)

@@ -365,8 +365,8 @@ def layout(scene) -> Layout:
     >>> from exactgrasp import load_scene
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]})
     >>> L = layout(s)
-    >>> sorted({(p.kind, p.stability) for p in L.pieces})[:2]
-    [('edge-edge', 'basket'), ('edge-edge', 'unstable')]
+    >>> [(p.features, p.stability) for p in L.pieces if p.stability == "basket"]
+    [((('edge', 0), ('edge', 1)), 'basket'), ((('edge', 1), ('edge', 0)), 'basket')]
     """
     P: Polygon = scene.polygon
     b = scene.center_of_mass

@@ -1,0 +1,256 @@
+"""Exact test vectors for other implementations (``exactgrasp vectors OUT_DIR``).
+
+:func:`write_vectors` writes one JSON file per scene -- the bundled examples
+(``examples/*.json`` next to the package, when present) and basket scenes
+drawn from :func:`exactgrasp.testing.basket_scenes` with fixed seeds -- plus
+``index.json`` and a ``README.md`` that documents the format.  The output is
+deterministic: the same library and hypothesis versions write the same bytes.
+
+Examples
+--------
+>>> import tempfile, os
+>>> from exactgrasp.io.vectors import write_vectors
+>>> with tempfile.TemporaryDirectory() as d:                      # doctest: +SKIP
+...     paths = write_vectors(d, seeds=range(2))
+...     sorted(os.path.basename(p) for p in paths)[-2:]
+['index.json', 'README.md']
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Dict, Iterable, List, Optional, Tuple
+
+FORMAT = "exactgrasp-vectors/1"
+
+NUMBER_CONVENTION = (
+    "Every number in 'layout', 'depth' and 'drop_off' is an object {\"exact\": text, \"decimal\": text, "
+    "\"float\": double}; only \"exact\" is the value.  The exact text is \"p/q\" (or an integer) for a rational, "
+    "and \"root([c0, c1, ..., cn], [lo, hi])\" for an irrational real algebraic number: c0..cn are the integer "
+    "coefficients, lowest degree first, of its minimal polynomial (irreducible, primitive, cn > 0) and "
+    "[lo, hi] is a closed rational interval holding exactly one real root of it.  \"decimal\" is the value "
+    "correctly rounded to 30 significant digits, \"float\" the nearest double (null beyond its range).  The "
+    "certificate and the scene use the exact text alone."
+)
+
+
+def _repo_examples() -> List[Path]:
+    root = Path(__file__).resolve().parent.parent.parent
+    ex = root / "examples"
+    if not ex.is_dir():
+        return []
+    return sorted(ex.glob("*.json"))
+
+
+def generated_scene(seed: int) -> Optional[Dict[str, Any]]:
+    """The basket scene that :func:`exactgrasp.testing.basket_scenes` draws first with seed ``seed``.
+
+    Deterministic: hypothesis runs with ``@seed(seed)``, ``derandomize=True``,
+    no example database and only the generate phase.  Returns ``None`` when
+    no basket scene can be drawn.
+    """
+    from hypothesis import HealthCheck, Phase, given, settings
+    from hypothesis import seed as hseed
+    from hypothesis.errors import Unsatisfiable
+
+    from ..testing import basket_scenes
+
+    found: List[Dict[str, Any]] = []
+
+    @hseed(seed)
+    @settings(max_examples=1, derandomize=True, database=None, deadline=None, phases=[Phase.generate],
+              suppress_health_check=list(HealthCheck), print_blob=False)
+    @given(basket_scenes())
+    def collect(data):
+        if not found:
+            found.append(data)
+
+    try:
+        collect()
+    except Unsatisfiable:
+        return None
+    return found[0] if found else None
+
+
+def vector(scene, name: str, source: str) -> Dict[str, Any]:
+    """All exact results for one scene, in the vector format (see the README)."""
+    from ..basket.depth import depth
+    from ..basket.dropoff import drop_off
+    from ..statics.grasp import grasp_status
+    from ..statics.layout import layout
+    from .certificate import depth_certificate
+    from .report import depth_json, dropoff_json, grasp_json, layout_json
+
+    status = grasp_status(scene)
+    lay = layout(scene)
+    res = depth(scene)
+    dres = drop_off(scene)
+    return {
+        "format": FORMAT,
+        "name": name,
+        "source": source,
+        "scene": scene.to_mapping(),
+        "layout": layout_json(lay, grasp_json(status)),
+        "depth": depth_json(res),
+        "drop_off": dropoff_json(dres),
+        "certificate": depth_certificate(scene, res, dres),
+    }
+
+
+def _summary(v: Dict[str, Any], fname: str) -> Dict[str, Any]:
+    cert = v["certificate"]
+    d = v["drop_off"]
+    return {
+        "file": fname, "name": v["name"], "source": v["source"],
+        "vertices": len(v["scene"]["vertices"]),
+        "basket": bool(cert.get("basket")),
+        "depth": cert.get("depth"),
+        "first_puncture": cert.get("first_puncture"),
+        "sigma0_squared": cert.get("sigma0_squared"),
+        "sigma1_squared": (cert.get("drop_off") or {}).get("sigma1_squared"),
+        "margin": (d.get("margin") or {}).get("exact") if d.get("basket") else None,
+    }
+
+
+def _dump(path: Path, obj: Any) -> None:
+    text = json.dumps(obj, indent=1, ensure_ascii=True) + "\n"
+    with open(path, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(text)
+
+
+def _sources(seeds: Iterable[int]) -> Iterable[Tuple[str, str, Any]]:
+    for path in _repo_examples():
+        yield f"example-{path.stem}", f"examples/{path.name}", path
+    for s in seeds:
+        yield f"generated-{int(s):03d}", f"exactgrasp.testing.basket_scenes(), hypothesis seed {int(s)}", int(s)
+
+
+def write_vectors(out_dir, seeds: Iterable[int] = range(20)) -> List[str]:
+    """Write the exact test vectors into ``out_dir`` (created if needed).
+
+    Parameters
+    ----------
+    out_dir : path
+    seeds : iterable of int
+        Hypothesis seeds of the generated basket scenes (one scene each;
+        a scene equal to an earlier one is skipped).
+
+    Returns
+    -------
+    list of str
+        The paths written: one ``<name>.json`` per scene, then
+        ``index.json`` and ``README.md``.
+    """
+    from ..errors import ExactGraspError
+    from ..scene import load_scene
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written: List[str] = []
+    entries: List[Dict[str, Any]] = []
+    skipped: List[Dict[str, Any]] = []
+    seen = set()
+    for name, source, origin in _sources(seeds):
+        if isinstance(origin, int):
+            data = generated_scene(origin)
+            if data is None:
+                skipped.append({"name": name, "source": source, "reason": "no basket scene drawn"})
+                continue
+            scene = load_scene(data)
+        else:
+            scene = load_scene(origin)
+        key = json.dumps(scene.to_mapping() | {"name": ""}, sort_keys=True)
+        if key in seen:
+            skipped.append({"name": name, "source": source, "reason": "same scene as an earlier vector"})
+            continue
+        seen.add(key)
+        try:
+            v = vector(scene, name, source)
+        except ExactGraspError as exc:
+            skipped.append({"name": name, "source": source,
+                            "reason": f"{type(exc).__name__}: {exc}"})
+            continue
+        fname = f"{name}.json"
+        _dump(out / fname, v)
+        written.append(str(out / fname))
+        entries.append(_summary(v, fname))
+    index = {"format": FORMAT, "number_convention": NUMBER_CONVENTION,
+             "certificate_format": "exactgrasp-certificate/1", "vectors": entries, "skipped": skipped}
+    _dump(out / "index.json", index)
+    written.append(str(out / "index.json"))
+    with open(out / "README.md", "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(README)
+    written.append(str(out / "README.md"))
+    return written
+
+
+README = """\
+# exactgrasp exact test vectors (`exactgrasp-vectors/1`)
+
+Exact results of exactgrasp for a set of scenes, meant to test other
+implementations of the paper *Geometric Characterization of Two-Finger Basket
+Grasps of 2-D Objects: Contact Space Formulation* (layout of the two-finger
+equilibria, basket depth, critical drop-off opening).
+
+## Files
+
+* `example-<name>.json`: the scenes bundled in the repository's `examples/`.
+* `generated-<seed>.json`: basket scenes drawn by the hypothesis strategy
+  `exactgrasp.testing.basket_scenes()` with `@seed(<seed>)`,
+  `derandomize=True`, no example database, generate phase only (the first
+  scene drawn).  A scene equal to an earlier one is skipped.
+* `index.json`: `{"format", "number_convention", "certificate_format",
+  "vectors": [...], "skipped": [...]}`; each vector entry repeats the file
+  name, source, vertex count, whether the fingers form a basket and the exact
+  texts of `depth`, `first_puncture`, `sigma0_squared`, `sigma1_squared`
+  and `margin`; `skipped` lists scenes left out, with the reason.
+
+The files are deterministic: rerunning `exactgrasp vectors OUT_DIR` with the
+same versions of exactgrasp and hypothesis writes the same bytes.
+
+## One vector
+
+```
+{
+ "format": "exactgrasp-vectors/1",
+ "name": "...", "source": "...",
+ "scene": {...},        # the input, validated (counter-clockwise, collinear vertices merged)
+ "layout": {...},       # exactgrasp layout --json
+ "depth": {...},        # exactgrasp depth --json
+ "drop_off": {...},     # exactgrasp drop-off --json
+ "certificate": {...}   # exactgrasp-certificate/1, checkable by `exactgrasp verify`
+}
+```
+
+* `scene`: `vertices` (exact strings, counter-clockwise), `center_of_mass`,
+  `fingers` as contacts `{"edge": j, "u": t}` meaning the boundary point
+  `P[j] + t (P[j+1] - P[j])` with `0 <= t < 1` (`t == 0` is vertex `j`).
+  Body frame = world frame at the grasp pose; gravity is `-y`.
+* `layout`: every two-finger equilibrium stance piece of the part at the
+  grasp pose: `kind`, `features`, `from`/`to` contact pairs, `stability`
+  (`basket` = local minimum of the centre-of-mass height), `multipliers` on
+  the non-unit inward normals `rot90(P[j+1] - P[j])`; `grasp` is the status
+  of the scene's own fingers.
+* `depth`: `h0` (centre-of-mass height at the grasp), `sigma0`, `depth` (the
+  escape depth, relative to `h0`), `first_puncture` (Theorem 1's value), the
+  `limiting` stance(s), the contour walked in both directions (`contour`),
+  all exit `stances`, every `single_finger` saddle considered and the
+  `path` of further baskets met on the way out.
+* `drop_off`: `sigma0`, `sigma1` (critical finger opening), `margin =
+  sigma1 - sigma0`, the `saddles` (frictionless antipodal grasps where the
+  part slips between the opening fingers) with `sigma_squared` and the
+  contacts, and the part's `pose` there.
+* `certificate`: every claim behind the depth and drop-off with its exact
+  numbers; see `exactgrasp/io/certificate.py` and `exactgrasp/verify.py`
+  for the format and the checks.
+
+## Number convention
+
+""" + NUMBER_CONVENTION + """
+
+Example: `root([-2, 0, 1], [7/5, 10/7])` is the square root of 2.  Contact
+parameters, rotations `(cos, sin)` of the part relative to the grasp pose,
+multipliers and heights are exact; angles in `degrees` are floats for
+display only.
+"""

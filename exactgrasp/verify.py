@@ -1,0 +1,689 @@
+"""Independent checker of depth certificates (``exactgrasp-certificate/1``).
+
+:func:`verify` re-checks, with exact arithmetic only, every claim of a
+certificate written by :func:`exactgrasp.io.certificate.depth_certificate`.
+It deliberately does *not* import the engine that produced the certificate
+(``exactgrasp.contact``, ``exactgrasp.basket``, ``exactgrasp.statics``): it
+uses the scene loader, the geometry helpers and the exact number kernel, and
+re-derives everything else from the paper's definitions (sections II, III
+and V of ``Geometric Characterization of Two-Finger Basket Grasps of 2-D
+Objects: Contact Space Formulation``).
+
+Conventions (body frame = world frame at the grasp pose, gravity ``-y``):
+
+* a contact ``(edge, u)`` is ``p = P[edge] + u (P[edge+1] - P[edge])``;
+  ``u == 0`` (or ``u == 1``) is a vertex contact;
+* the rotation ``(c, s)`` is ``R = [[c, -s], [s, c]]``; the part at a stance
+  has the body point ``q`` at ``R q + d`` in the world, so the up direction
+  in the body frame is ``g = R^T e = (s, c)``;
+* inward normals are ``n_j = rot90(P[j+1] - P[j])`` (not unit);
+* a two-finger stance's multipliers are the coefficients of the contact
+  wrenches ``(n, (p - b) x n)``: one column per edge contact, two per vertex
+  contact (previous edge's normal, then next edge's), finger 1 first.
+
+Claims checked (in this order; the report's ``failure`` is the first that
+does not hold):
+
+``scene``
+    It loads (:func:`exactgrasp.scene.load_scene`), has two fingers, and is
+    in normal form (validation kept the vertex list, so edge indices mean
+    what they say).
+``sigma0_squared``, ``h0``
+    ``|x1 - x2|^2`` of the fingers and the centre-of-mass height.
+numbers
+    Every exact number parses; a ``root(...)`` interval isolates exactly one
+    root of its squarefree polynomial (:meth:`Algebraic.from_text`).
+two-finger stances
+    ``0 <= u <= 1``; features agree with ``u``; ``c^2 + s^2 == 1``;
+    ``R (p1 - p2) == x1 - x2``; ``height == x1_y + (R (b - p1))_y``; ``t`` and
+    ``chart`` (when given) reproduce the rotation
+    (``R = rot(chart * 90 deg) rot(2 atan t)``); the multipliers solve force
+    (``sum lam_i n_i == g``) and moment (``sum lam_i (p_i - b) x n_i == 0``)
+    balance exactly.  Multipliers ``>= 0`` make a compressive equilibrium;
+    the engine also records, as exits, stationary points without compressive
+    forces (a negative multiplier, or no multipliers at a vertex kink of the
+    height): for those the balance is checked and, for an empty list, that no
+    non-negative multipliers exist.  Baskets on the path must be compressive
+    (all multipliers ``>= 0``) minima (``role == "min"``).
+single-finger stances
+    The rotation turns the stated up direction (the edge's inward normal, or
+    ``+-(b - V)`` inside the vertex's normal cone) to ``+y``; the centre of
+    mass is straight above or below the contact; ``height == x_y + (R (b -
+    p))_y``; the stance is a saddle (an edge with the centre of mass off the
+    contact's level, a concave vertex with the centre of mass above or a
+    convex one with it below); the other finger is not strictly inside the
+    rotated part; an exit of the basket lies above it (``height > h0``).
+``order``
+    Lists each exit stance (``exit_of`` ``"basket"`` or ``"path"``; or every
+    stance, baskets included) exactly once, tied heights exactly equal inside a group, groups strictly
+    increasing.
+``path``, ``limiting``, ``depth``, ``first_puncture``
+    Ids exist; the path is the baskets (every ``exit_of: null`` stance) then
+    ``limiting[0]``; the limiting stances are exits with one common height,
+    the highest on the path; ``depth == height(limiting) - h0``;
+    ``first_puncture == min(height - h0)`` over the exits of the basket;
+    every exit of the basket lies above it; ``first_puncture <= depth <=``
+    every single-finger exit of the basket (those always let the part fall).
+``drop_off``
+    ``sigma1_squared == |p1 - p2|^2`` for every saddle; ``sigma1 >= sigma0``;
+    ``margin == sqrt(sigma1^2) - sqrt(sigma0^2)``; each saddle is a
+    frictionless antipodal equilibrium that squeezes the part (the fingers
+    open and the part slips between them): ``p2 - p1`` lies in the cone of
+    the inward normals at ``p1`` and ``p1 - p2`` in the cone at ``p2``; for an
+    ``edge-edge`` (parallel edges) saddle the chord is perpendicular to both
+    edges and points inward from both.
+
+Not checkable from the certificate (listed in ``VerifyReport.unchecked``):
+that the contour barriers are the *first* equilibria met along the contour,
+that no other single-finger saddle was swept, that the escape route from the
+last basket exists below the limiting height, and that the drop-off saddle is
+the lowest one reachable by water filling.
+
+Examples
+--------
+>>> from exactgrasp.verify import verify
+>>> verify({"format": "exactgrasp-certificate/1", "basket": False, "reason": "no",
+...         "scene": {"vertices": [["0", "0"], ["1", "0"], ["0", "1"]]}}).ok
+False
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import combinations
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from .errors import InvalidCertificateError, InvalidNumberError, InvalidSceneError
+from .geometry.polygon import point_in_polygon
+from .geometry.vector import cross, dot, norm2, rot90, sub
+from .numbers import Algebraic, parse_rational, rational_to_text
+from .scene import load_scene
+
+FORMAT = "exactgrasp-certificate/1"
+TWO_FINGER_KINDS = ("edge-edge", "vertex-edge", "edge-vertex", "vertex-vertex", "degenerate")
+SINGLE_FINGER_KINDS = ("single-finger-edge", "single-finger-vertex")
+ROLES = ("max", "min", "degenerate")
+EXITS = ("basket", "path")
+SADDLE_KINDS = ("vertex-edge", "edge-vertex", "vertex-vertex", "edge-edge")
+_QUARTER = ((1, 0), (0, 1), (-1, 0), (0, -1))
+
+#: Claims a certificate in this format cannot substantiate (reported on success).
+UNCHECKABLE = [
+    "the two contour exits of the basket are the first equilibria met along the sigma0-contour "
+    "(needs the contour trace)",
+    "the single-finger exits are all the free single-finger saddles swept by the fingers (needs the trace)",
+    "the part escapes from the last basket of the path at or below the limiting height "
+    "(the route's final exit is not recorded)",
+    "the baskets on the path are the basins reached over the barriers (the barrier crossed into "
+    "each basket is not recorded)",
+    "the drop-off saddle is the lowest saddle of sigma reachable from the basket (water filling)",
+    "Lemma II.2 (local-minimum) classification of the stances' role",
+]
+
+
+@dataclass
+class VerifyReport:
+    """Outcome of :func:`verify`.
+
+    Attributes
+    ----------
+    ok : bool
+        Whether every checked claim holds.
+    checked : list of str
+        The claims verified, in order.
+    failure : str or None
+        The first claim that fails (with the stance id and what is wrong).
+    unchecked : list of str
+        Claims of the result that the certificate does not allow checking.
+    """
+
+    ok: bool
+    checked: List[str] = field(default_factory=list)
+    failure: Optional[str] = None
+    unchecked: List[str] = field(default_factory=list)
+
+    def to_json(self) -> Dict[str, Any]:
+        return {"ok": self.ok, "failure": self.failure, "checked": list(self.checked),
+                "unchecked": list(self.unchecked)}
+
+
+class _ClaimFailed(Exception):
+    pass
+
+
+def _text(x: Any) -> str:
+    if isinstance(x, Algebraic):
+        return f"{x.to_text()} ~ {x.to_decimal(12)}"
+    return rational_to_text(x)
+
+
+def _malformed(message: str, where: str) -> InvalidCertificateError:
+    return InvalidCertificateError(f"{where}: {message}" if where else message, field=where)
+
+
+def _get(m: Mapping, key: str, types, where: str, optional: bool = False):
+    if key not in m:
+        if optional:
+            return None
+        raise _malformed(f"missing key {key!r}", where)
+    v = m[key]
+    if optional and v is None:
+        return None
+    if isinstance(v, bool) and bool not in (types if isinstance(types, tuple) else (types,)):
+        raise _malformed(f"{key!r} must be {_tname(types)}, got {v!r}", where)
+    if not isinstance(v, types):
+        raise _malformed(f"{key!r} must be {_tname(types)}, got {type(v).__name__}", where)
+    return v
+
+
+def _tname(types) -> str:
+    types = types if isinstance(types, tuple) else (types,)
+    return " or ".join(t.__name__ for t in types)
+
+
+class _Checker:
+    def __init__(self, cert: Mapping) -> None:
+        self.cert = cert
+        self.checked: List[str] = []
+
+    # -- claims and numbers ---------------------------------------------------------
+    def claim(self, name: str, holds: bool, why: str = "") -> None:
+        if not holds:
+            raise _ClaimFailed(f"{name}: {why}" if why else name)
+        self.checked.append(name)
+
+    def num(self, value: Any, where: str):
+        """An exact number (text); rationals come back as ``mpq``."""
+        if isinstance(value, bool) or not isinstance(value, str):
+            raise _malformed(f"an exact number must be a string, got {value!r}", where)
+        try:
+            a = Algebraic.from_text(value)
+        except InvalidNumberError as exc:
+            raise _ClaimFailed(f"{where}: not a valid exact number: {exc}") from None
+        return a.as_rational() if a.is_rational else a
+
+    # -- scene ------------------------------------------------------------------------
+    def scene(self) -> None:
+        m = _get(self.cert, "scene", dict, "")
+        try:
+            s = load_scene(m)
+        except InvalidSceneError as exc:
+            raise _ClaimFailed(f"scene: does not load: {exc}") from None
+        self.claim("scene loads", True)
+        self.claim("scene has two fingers", s.fingers is not None, "the scene has no 'fingers'")
+        given = [(parse_rational(x), parse_rational(y)) for x, y in m["vertices"]]
+        self.claim("scene is in normal form (edge indices refer to its vertex list)",
+                   tuple(given) == s.polygon.vertices and not s.notes,
+                   "validation changed the polygon: " + "; ".join(s.notes))
+        self.s = s
+        self.P = s.polygon
+        self.n = s.polygon.n
+        self.b = s.center_of_mass
+        self.x = s.finger_points
+
+    # -- geometry helpers -----------------------------------------------------------
+    def contact(self, c: Any, where: str) -> Tuple[int, Any]:
+        """``(edge, u)`` of a contact mapping, checked to lie on the closed edge."""
+        if not isinstance(c, dict):
+            raise _malformed(f"a contact must be an object {{'edge': j, 'u': t}}, got {c!r}", where)
+        e = _get(c, "edge", int, where)
+        u = self.num(_get(c, "u", str, where), f"{where}.u")
+        self.claim(f"{where}: edge index in range", 0 <= e < self.n, f"edge {e} not in 0..{self.n - 1}")
+        self.claim(f"{where}: 0 <= u <= 1", 0 <= u <= 1, f"u = {_text(u)}")
+        return e, u
+
+    def feature(self, e: int, u: Any) -> Tuple[str, int]:
+        if u == 0:
+            return ("vertex", e)
+        if u == 1:
+            return ("vertex", (e + 1) % self.n)
+        return ("edge", e)
+
+    def point(self, e: int, u: Any):
+        a, b = self.P.vertex(e), self.P.vertex(e + 1)
+        return (a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]))
+
+    def normals(self, e: int, u: Any) -> List[Tuple[Any, Any]]:
+        kind, i = self.feature(e, u)
+        if kind == "vertex":
+            return [self.P.inward_normal(i - 1), self.P.inward_normal(i)]
+        return [self.P.inward_normal(e)]
+
+    def in_cone(self, d, normals) -> bool:
+        """Whether ``d`` is a non-negative combination of the contact's normal(s)."""
+        if len(normals) == 1:
+            n = normals[0]
+            return cross(n, d) == 0 and dot(n, d) > 0
+        a, c = normals
+        det = cross(a, c)
+        alpha = cross(d, c) / det
+        beta = cross(a, d) / det
+        return alpha >= 0 and beta >= 0 and (alpha > 0 or beta > 0)
+
+    def rotation(self, st: Mapping, where: str):
+        rot = _get(st, "rotation", list, where)
+        if len(rot) != 2:
+            raise _malformed("'rotation' must be [cos, sin]", where)
+        c = self.num(rot[0], f"{where}.rotation[0]")
+        s = self.num(rot[1], f"{where}.rotation[1]")
+        self.claim(f"{where}: rotation has cos^2 + sin^2 == 1", c * c + s * s == 1,
+                   f"cos^2 + sin^2 = {_text(c * c + s * s)}")
+        return c, s
+
+    def features(self, st: Mapping, where: str, count: int) -> List[Tuple[str, int]]:
+        feats = _get(st, "features", list, where)
+        out = []
+        for f in feats:
+            if (not isinstance(f, list) or len(f) != 2 or f[0] not in ("edge", "vertex")
+                    or isinstance(f[1], bool) or not isinstance(f[1], int)):
+                raise _malformed(f"a feature must be ['edge'|'vertex', index], got {f!r}", where)
+            out.append((f[0], f[1]))
+        if len(out) != count:
+            raise _malformed(f"expected {count} feature(s), got {len(out)}", where)
+        return out
+
+    # -- stances --------------------------------------------------------------------
+    def stances(self) -> None:
+        raw = _get(self.cert, "stances", list, "")
+        self.by_id: Dict[str, Dict[str, Any]] = {}
+        for i, st in enumerate(raw):
+            if not isinstance(st, dict):
+                raise _malformed("a stance must be an object", f"stances[{i}]")
+            sid = _get(st, "id", str, f"stances[{i}]")
+            self.claim(f"stance id {sid!r} is unique", sid not in self.by_id, "duplicate id")
+            kind = _get(st, "kind", str, f"stance {sid!r}")
+            exit_of = st.get("exit_of", "missing")
+            if exit_of not in (None,) + EXITS:
+                raise _malformed(f"'exit_of' must be 'basket', 'path' or null, got {exit_of!r}", f"stance {sid!r}")
+            where = f"stance {sid!r}"
+            if kind in TWO_FINGER_KINDS:
+                h = self.two_finger(st, where, kind, exit_of)
+            elif kind in SINGLE_FINGER_KINDS:
+                if exit_of is None:
+                    raise _malformed("a single-finger stance cannot be a basket (exit_of null)", where)
+                h = self.single_finger(st, where, kind, exit_of)
+            else:
+                raise _malformed(f"unknown stance kind {kind!r}", where)
+            self.by_id[sid] = {"height": h, "kind": kind, "exit_of": exit_of, "role": st.get("role")}
+
+    def two_finger(self, st: Mapping, where: str, kind: str, exit_of) -> Any:
+        role = _get(st, "role", str, where)
+        if role not in ROLES:
+            raise _malformed(f"unknown role {role!r}", where)
+        (e1, u1) = self.contact(_get(st, "finger1", dict, where), f"{where}.finger1")
+        (e2, u2) = self.contact(_get(st, "finger2", dict, where), f"{where}.finger2")
+        feats = self.features(st, where, 2)
+        actual = [self.feature(e1, u1), self.feature(e2, u2)]
+        self.claim(f"{where}: features agree with the contacts' u", feats == actual,
+                   f"stated {feats}, but the contacts are {actual}")
+        expect = f"{actual[0][0]}-{actual[1][0]}"
+        self.claim(f"{where}: kind agrees with the features",
+                   kind == expect or (kind == "degenerate" and expect == "edge-edge"),
+                   f"kind {kind!r} for features {expect!r}")
+        c, s = self.rotation(st, where)
+        p1, p2 = self.point(e1, u1), self.point(e2, u2)
+        x1, x2 = self.x
+        d = sub(p1, p2)
+        rd = (c * d[0] - s * d[1], s * d[0] + c * d[1])
+        w = sub(x1, x2)
+        self.claim(f"{where}: the rotation maps the contacts onto the fingers, R (p1 - p2) == x1 - x2",
+                   rd[0] == w[0] and rd[1] == w[1],
+                   f"R (p1 - p2) = ({_text(rd[0])}, {_text(rd[1])}), x1 - x2 = ({_text(w[0])}, {_text(w[1])})")
+        h = self.num(_get(st, "height", str, where), f"{where}.height")
+        g = (s, c)
+        expect_h = x1[1] + dot(g, sub(self.b, p1))
+        self.claim(f"{where}: height == x1_y + (R (b - p1))_y", h == expect_h,
+                   f"stated {_text(h)}, computed {_text(expect_h)}")
+        if st.get("t") is not None:
+            t = self.num(st["t"], f"{where}.t")
+            chart = _get(st, "chart", int, where)
+            m = 1 + t * t
+            cp, sp = (1 - t * t) / m, (2 * t) / m
+            cq, sq = _QUARTER[chart % 4]
+            rc, rs = cq * cp - sq * sp, sq * cp + cq * sp
+            self.claim(f"{where}: t and chart reproduce the rotation (R = rot(chart 90deg) rot(2 atan t))",
+                       rc == c and rs == s, f"t gives ({_text(rc)}, {_text(rs)})")
+        # Statics.
+        cols = []
+        for e, u, p in ((e1, u1, p1), (e2, u2, p2)):
+            for nv in self.normals(e, u):
+                cols.append((nv[0], nv[1], cross(sub(p, self.b), nv)))
+        raw = _get(st, "multipliers", list, where)
+        lam = [self.num(v, f"{where}.multipliers[{i}]") for i, v in enumerate(raw)]
+        target = (s, c, 0)
+        if not lam:
+            self.claim(f"{where}: no multipliers stated, and no compressive multipliers exist "
+                       "(a stationary point that is not an equilibrium)",
+                       exit_of is not None and not _cone_feasible(cols, target),
+                       "a basket needs multipliers" if exit_of is None
+                       else "non-negative multipliers balancing gravity exist")
+            return h
+        self.claim(f"{where}: one multiplier per contact normal ({len(cols)})", len(lam) == len(cols),
+                   f"{len(lam)} multipliers for {len(cols)} contact normals")
+        force = [sum((l * col[r] for l, col in zip(lam, cols)), 0) for r in range(2)]
+        moment = sum((l * col[2] for l, col in zip(lam, cols)), 0)
+        self.claim(f"{where}: force balance sum lam_i n_i == R^T e",
+                   force[0] == target[0] and force[1] == target[1],
+                   f"sum lam_i n_i = ({_text(force[0])}, {_text(force[1])}), "
+                   f"R^T e = ({_text(target[0])}, {_text(target[1])})")
+        self.claim(f"{where}: moment balance sum lam_i (p_i - b) x n_i == 0", moment == 0,
+                   f"net moment {_text(moment)}")
+        compressive = all(l >= 0 for l in lam)
+        if exit_of is None:
+            self.claim(f"{where}: the basket's multipliers are >= 0 (compressive equilibrium)", compressive,
+                       "multipliers " + ", ".join(_text(l) for l in lam))
+            self.claim(f"{where}: the basket is a minimum (role 'min')", role == "min", f"role {role!r}")
+        elif compressive:
+            self.claim(f"{where}: multipliers >= 0 (compressive equilibrium)", True)
+        else:
+            self.claim(f"{where}: a negative multiplier: a stationary point of the height that no "
+                       "compressive forces hold (kept as a barrier)", True)
+        return h
+
+    def single_finger(self, st: Mapping, where: str, kind: str, exit_of) -> Any:
+        finger = _get(st, "finger", int, where)
+        if finger not in (1, 2):
+            raise _malformed(f"'finger' must be 1 or 2, got {finger}", where)
+        fk = kind[len("single-finger-"):]
+        (e, u) = self.contact(_get(st, "contact", dict, where), f"{where}.contact")
+        feats = self.features(st, where, 1)
+        self.claim(f"{where}: features agree with the contact",
+                   feats == [(fk, e)] and (fk == "edge" or u == 0),
+                   f"features {feats} for a {fk} contact {(e, _text(u))}")
+        c, s = self.rotation(st, where)
+        g = (s, c)  # R^T e, the up direction in the body frame
+        p = self.point(e, u)
+        if fk == "edge":
+            nv = self.P.inward_normal(e)
+            self.claim(f"{where}: the rotation turns the edge's inward normal to +y",
+                       cross(nv, g) == 0 and dot(nv, g) > 0, "R n is not a positive multiple of +y")
+        else:
+            self.claim(f"{where}: the up direction lies in the vertex's cone of inward normals",
+                       self.in_cone(g, [self.P.inward_normal(e - 1), self.P.inward_normal(e)]),
+                       "the finger cannot push the part up at this pose")
+        w = sub(self.b, p)
+        horiz = c * w[0] - s * w[1]  # (R (b - p))_x
+        self.claim(f"{where}: the centre of mass is straight above/below the contact", horiz == 0,
+                   f"(R (b - p))_x = {_text(horiz)}")
+        xi, xo = (self.x[0], self.x[1]) if finger == 1 else (self.x[1], self.x[0])
+        vert = dot(g, w)  # (R (b - p))_y
+        h = self.num(_get(st, "height", str, where), f"{where}.height")
+        self.claim(f"{where}: height == x{finger}_y + (R (b - p))_y", h == xi[1] + vert,
+                   f"stated {_text(h)}, computed {_text(xi[1] + vert)}")
+        if fk == "edge":
+            self.claim(f"{where}: the centre of mass is off the contact's level (a saddle)", vert != 0,
+                       "vertical distance 0")
+        else:
+            concave = self.P.turn(e) < 0
+            above = vert > 0
+            self.claim(f"{where}: a saddle (concave vertex with the centre of mass above, or convex below)",
+                       concave == above and vert != 0,
+                       f"{'concave' if concave else 'convex'} vertex with the centre of mass "
+                       f"{'above' if above else 'below'} (a local {'minimum' if concave else 'maximum'})")
+        rel = sub(xo, xi)
+        po = (c * rel[0] + s * rel[1] + p[0], -s * rel[0] + c * rel[1] + p[1])
+        self.claim(f"{where}: the other finger is not strictly inside the part",
+                   not point_in_polygon(self.P.vertices, po, strict=True),
+                   f"finger {3 - finger} is inside the part at body point ({_text(po[0])}, {_text(po[1])})")
+        return h
+
+    # -- order, path, depth ---------------------------------------------------------
+    def ids(self, key: str) -> List[str]:
+        v = _get(self.cert, key, list, "")
+        for sid in v:
+            if not isinstance(sid, str):
+                raise _malformed(f"ids must be strings, got {sid!r}", key)
+        return v
+
+    def known(self, key: str, ids: Sequence[str]) -> None:
+        missing = [i for i in ids if i not in self.by_id]
+        self.claim(f"{key}: references only stances of the certificate", not missing,
+                   f"unknown stance id(s) {missing} (no such entry in 'stances')")
+
+    def order(self) -> None:
+        groups = _get(self.cert, "order", list, "")
+        flat = []
+        for g in groups:
+            if not isinstance(g, list) or not g or not all(isinstance(i, str) for i in g):
+                raise _malformed("each group must be a non-empty list of ids", "order")
+            flat.extend(g)
+        self.known("order", flat)
+        dup = sorted({i for i in flat if flat.count(i) > 1})
+        self.claim("order: lists each stance once", not dup, f"repeated {dup}")
+        exits = {sid for sid, d in self.by_id.items() if d["exit_of"] in EXITS}
+        every = set(self.by_id)
+        # The writer lists the exits; listing the path's baskets as well is accepted.
+        self.claim("order: lists exactly the exit stances (exit_of 'basket' or 'path')",
+                   set(flat) in (exits, every),
+                   f"missing {sorted(exits - set(flat))}, extra {sorted(set(flat) - every)}"
+                   if not exits <= set(flat) or not set(flat) <= every
+                   else f"lists some baskets but not all: {sorted(every - set(flat))} missing")
+        prev = None
+        for gi, g in enumerate(groups):
+            h = self.by_id[g[0]]["height"]
+            for sid in g[1:]:
+                self.claim(f"order: group {gi} is an exact tie", self.by_id[sid]["height"] == h,
+                           f"height({sid!r}) = {_text(self.by_id[sid]['height'])} != height({g[0]!r}) = {_text(h)}")
+            if prev is not None:
+                self.claim(f"order: group {gi} is higher than group {gi - 1}", h > prev[1],
+                           f"height({g[0]!r}) = {_text(h)} is not above height({prev[0]!r}) = {_text(prev[1])}")
+            prev = (g[0], h)
+        self.claim("order: heights sorted, ties exactly equal", True)
+
+    def depth(self) -> None:
+        h0 = self.h0
+        path = self.ids("path")
+        limiting = self.ids("limiting")
+        self.known("path", path)
+        self.known("limiting", limiting)
+        depth_t = self.cert.get("depth", "missing")
+        fp_t = self.cert.get("first_puncture", "missing")
+        if depth_t == "missing" or fp_t == "missing":
+            raise _malformed("missing key 'depth' or 'first_puncture'", "")
+        depth = None if depth_t is None else self.num(depth_t, "depth")
+        fp = None if fp_t is None else self.num(fp_t, "first_puncture")
+        baskets = [sid for sid, d in self.by_id.items() if d["exit_of"] is None]
+        basket_exits = [sid for sid, d in self.by_id.items() if d["exit_of"] == "basket"]
+        for sid in basket_exits:
+            hs = self.by_id[sid]["height"]
+            self.claim(f"stance {sid!r}: an exit of the basket lies above it (height > h0)", hs > h0,
+                       f"height {_text(hs)} <= h0 = {_text(h0)}")
+        if basket_exits:
+            low = min((self.by_id[sid]["height"] for sid in basket_exits), key=_Key)
+            self.claim("first_puncture == min(height - h0) over the exits of the basket",
+                       fp is not None and fp == low - h0,
+                       f"stated {fp_t}, computed {_text(low - h0)}")
+        else:
+            self.claim("first_puncture is null (the basket has no exits)", fp is None, f"stated {fp_t}")
+        nb = len(path) - (1 if limiting else 0)
+        self.claim("path: the baskets (every exit_of null stance), then limiting[0]",
+                   path[:nb] == baskets and (not limiting or (len(path) == nb + 1 and path[-1] == limiting[0])),
+                   f"path {path}, baskets {baskets}, limiting {limiting}")
+        if depth is None:
+            self.claim("depth is null only without a limiting stance", not limiting,
+                       f"limiting {limiting} but no depth")
+            return
+        self.claim("limiting is not empty (a depth needs a limiting stance)", bool(limiting))
+        bad = [sid for sid in limiting if self.by_id[sid]["exit_of"] not in EXITS]
+        self.claim("limiting stances are exits (exit_of 'basket' or 'path')", not bad, f"{bad}")
+        hl = self.by_id[limiting[0]]["height"]
+        for sid in limiting[1:]:
+            self.claim(f"limiting: {sid!r} ties with {limiting[0]!r}", self.by_id[sid]["height"] == hl,
+                       f"height {_text(self.by_id[sid]['height'])} != {_text(hl)}")
+        for sid in path:
+            self.claim(f"path: {sid!r} is not above the limiting height", self.by_id[sid]["height"] <= hl,
+                       f"height {_text(self.by_id[sid]['height'])} > {_text(hl)}")
+        self.claim("depth == height(limiting) - h0", depth == hl - h0,
+                   f"stated {_text(depth)}, computed {_text(hl - h0)}")
+        self.claim("depth >= first_puncture", fp is not None and depth >= fp,
+                   f"depth {_text(depth)} < first_puncture {fp_t}")
+        for sid in basket_exits:
+            if self.by_id[sid]["kind"] in SINGLE_FINGER_KINDS:
+                hs = self.by_id[sid]["height"]
+                self.claim(f"depth <= height({sid!r}) - h0 (a single-finger exit lets the part fall)",
+                           depth <= hs - h0, f"depth {_text(depth)} > {_text(hs - h0)}")
+
+    # -- drop-off -------------------------------------------------------------------
+    def drop_off(self) -> None:
+        d = self.cert.get("drop_off")
+        if d is None:
+            return
+        if not isinstance(d, dict):
+            raise _malformed("'drop_off' must be an object", "drop_off")
+        s1 = self.num(_get(d, "sigma1_squared", str, "drop_off"), "drop_off.sigma1_squared")
+        margin = self.num(_get(d, "margin", str, "drop_off"), "drop_off.margin")
+        saddles = _get(d, "saddles", list, "drop_off")
+        if not saddles:
+            raise _malformed("'saddles' must not be empty", "drop_off")
+        s0 = self.sigma0_sq
+        self.claim("drop_off: sigma1 >= sigma0", s1 >= s0,
+                   f"sigma1^2 = {_text(s1)} < sigma0^2 = {_text(s0)}")
+        for i, sd in enumerate(saddles):
+            where = f"drop_off.saddles[{i}]"
+            if not isinstance(sd, dict):
+                raise _malformed("a saddle must be an object", where)
+            kind = _get(sd, "kind", str, where)
+            if kind not in SADDLE_KINDS:
+                raise _malformed(f"unknown saddle kind {kind!r}", where)
+            feats = self.features(sd, where, 2)
+            e1, u1 = self.contact(_get(sd, "finger1", dict, where), f"{where}.finger1")
+            e2, u2 = self.contact(_get(sd, "finger2", dict, where), f"{where}.finger2")
+            p1, p2 = self.point(e1, u1), self.point(e2, u2)
+            chord = sub(p1, p2)
+            self.claim(f"{where} ({kind}): sigma1_squared == |p1 - p2|^2", norm2(chord) == s1,
+                       f"|p1 - p2|^2 = {_text(norm2(chord))}, stated sigma1^2 = {_text(s1)}")
+            if kind == "edge-edge":
+                ok = all(f[0] == "edge" for f in feats)
+                self.claim(f"{where}: edge-edge features are two edges", ok, f"{feats}")
+                (_, j), (_, k) = feats
+                on = [_on_edge(self.P, j, p1), _on_edge(self.P, k, p2)]
+                self.claim(f"{where}: the contacts lie on the stated edges", all(on),
+                           f"finger1 on edge {j}: {on[0]}, finger2 on edge {k}: {on[1]}")
+                vj, vk = self.P.edge_vector(j), self.P.edge_vector(k)
+                self.claim(f"{where}: the chord is perpendicular to both parallel edges",
+                           cross(vj, vk) == 0 and dot(chord, vj) == 0 and dot(chord, vk) == 0,
+                           "the edges are not parallel or the chord is not perpendicular to them")
+                n1, n2 = [self.P.inward_normal(j)], [self.P.inward_normal(k)]
+            else:
+                actual = [self.feature(e1, u1), self.feature(e2, u2)]
+                self.claim(f"{where}: features agree with the contacts' u", feats == actual,
+                           f"stated {feats}, but the contacts are {actual}")
+                self.claim(f"{where}: kind agrees with the features",
+                           kind == f"{actual[0][0]}-{actual[1][0]}", f"kind {kind!r}")
+                n1, n2 = self.normals(e1, u1), self.normals(e2, u2)
+            self.claim(f"{where}: frictionless antipodal equilibrium squeezing the part "
+                       "(p2 - p1 in the normal cone at p1, p1 - p2 in the cone at p2)",
+                       self.in_cone(sub(p2, p1), n1) and self.in_cone(chord, n2),
+                       "the contact normals do not point along the chord towards the other finger")
+        expect = Algebraic.sqrt(s1) - Algebraic.sqrt(s0)
+        self.claim("drop_off: margin == sqrt(sigma1^2) - sqrt(sigma0^2)", margin == expect,
+                   f"stated {_text(margin)}, computed {_text(expect)}")
+
+    # -- driver ---------------------------------------------------------------------
+    def run(self) -> None:
+        fmt = self.cert.get("format")
+        if fmt != FORMAT:
+            raise _malformed(f"unknown certificate format {fmt!r} (expected {FORMAT!r})", "format")
+        self.scene()
+        basket = _get(self.cert, "basket", bool, "")
+        if not basket:
+            _get(self.cert, "reason", str, "")
+            return
+        self.sigma0_sq = self.num(_get(self.cert, "sigma0_squared", str, ""), "sigma0_squared")
+        x1, x2 = self.x
+        s0 = norm2(sub(x1, x2))
+        self.claim("sigma0_squared == |x1 - x2|^2", self.sigma0_sq == s0,
+                   f"stated {_text(self.sigma0_sq)}, computed {_text(s0)}")
+        self.h0 = self.num(_get(self.cert, "h0", str, ""), "h0")
+        self.claim("h0 is the centre-of-mass height", self.h0 == self.b[1],
+                   f"stated {_text(self.h0)}, centre of mass y = {_text(self.b[1])}")
+        self.stances()
+        self.order()
+        self.depth()
+        self.drop_off()
+
+
+class _Key:
+    """Sort key for exact numbers of mixed types."""
+
+    __slots__ = ("v",)
+
+    def __init__(self, v: Any) -> None:
+        self.v = v
+
+    def __lt__(self, other: "_Key") -> bool:
+        return self.v < other.v
+
+
+def _on_edge(P, j: int, p) -> bool:
+    a, b = P.vertex(j), P.vertex(j + 1)
+    v, w = sub(b, a), sub(p, a)
+    return cross(v, w) == 0 and 0 <= dot(v, w) <= norm2(v)
+
+
+def _cone_feasible(cols: Sequence[Tuple[Any, Any, Any]], target: Tuple[Any, Any, Any]) -> bool:
+    """Whether ``sum lam_i cols[i] == target`` has a solution ``lam >= 0`` (exact).
+
+    By Caratheodory a feasible system has a basic solution on linearly
+    independent columns: try every subset of at most three columns.
+    """
+    for size in range(1, min(3, len(cols)) + 1):
+        for subset in combinations(cols, size):
+            for rows in combinations(range(3), size):
+                sol = _solve(subset, rows, target)
+                if sol is None:
+                    continue
+                if all(sum((x * col[r] for x, col in zip(sol, subset)), 0) == target[r] for r in range(3)) \
+                        and all(x >= 0 for x in sol):
+                    return True
+    return False
+
+
+def _solve(cols, rows, target) -> Optional[List[Any]]:
+    m = len(cols)
+    a = [[cols[c][r] for c in range(m)] + [target[r]] for r in rows]
+    for col in range(m):
+        piv = next((r for r in range(col, m) if a[r][col] != 0), None)
+        if piv is None:
+            return None
+        a[col], a[piv] = a[piv], a[col]
+        for r in range(m):
+            if r != col and a[r][col] != 0:
+                f = a[r][col] / a[col][col]
+                a[r] = [x - f * y for x, y in zip(a[r], a[col])]
+    return [a[i][m] / a[i][i] for i in range(m)]
+
+
+def verify(cert: Mapping) -> VerifyReport:
+    """Check every claim of a depth certificate exactly.
+
+    Parameters
+    ----------
+    cert : mapping
+        A parsed ``exactgrasp-certificate/1`` document.
+
+    Returns
+    -------
+    VerifyReport
+        ``ok`` with the list of claims checked, or the first failing claim.
+
+    Raises
+    ------
+    InvalidCertificateError
+        When the certificate is malformed (not an object, unknown format,
+        missing keys, wrong types, unknown kinds); ``field`` names the entry.
+    """
+    if not isinstance(cert, Mapping):
+        raise InvalidCertificateError("a certificate must be a JSON object", field="")
+    ch = _Checker(cert)
+    try:
+        ch.run()
+    except _ClaimFailed as exc:
+        return VerifyReport(False, ch.checked, str(exc))
+    if cert.get("basket") is False:
+        unchecked = ["the fingers do not form a basket grasp (a negative claim; the certificate "
+                     "carries no evidence for it)"]
+    else:
+        unchecked = list(UNCHECKABLE)
+        if cert.get("drop_off") is None:
+            unchecked = unchecked[:-2] + unchecked[-1:]
+    return VerifyReport(True, ch.checked, None, unchecked)
