@@ -56,7 +56,10 @@ def cmd_layout(args) -> int:
 
     scene = load_scene(args.scene)
     L = layout(scene)
-    g = grasp_json(grasp_status(scene)) if scene.fingers is not None else None
+    g = None
+    if scene.fingers is not None:
+        g = grasp_json(grasp_status(scene))
+        g["pieces"] = L.pieces_holding(*scene.fingers)
     out = layout_json(L, g)
     if args.json:
         _print_json(out)
@@ -69,7 +72,8 @@ def cmd_layout(args) -> int:
         span = f"{_where(a['finger1'])} .. {_where(b['finger1'])}  x  {_where(a['finger2'])} .. {_where(b['finger2'])}"
         print(f"  {p['kind']:<14} {feats:<22} {p['stability']:<10} {span}")
     if g is not None:
-        print(f"grasp: {g['reason']}")
+        held = f" (stance piece {', '.join(map(str, g['pieces']))})" if g["pieces"] else ""
+        print(f"grasp: {g['reason']}{held}")
     return 0
 
 

@@ -181,3 +181,45 @@ def test_symmetric_parts_have_mirror_symmetric_layouts(verts):
     s = load_scene({"vertices": [[rational_to_text(x), rational_to_text(y)] for x, y in verts]})
     L = layout(s)
     assert _signature(s, L) == _signature(s, L, lambda p: (-p[0], p[1]))
+
+
+def _vertex_piece_slopes(s, p, f):
+    """One-sided slopes of the CM height along the two contour arcs through a point of a piece."""
+    from exactgrasp.contact.contour import ContourPoint, ContourTracer
+    from exactgrasp.numbers import Rational as R
+
+    P = s.polygon
+    (e1, a1), (e2, a2) = p.start
+    (_, b1), (_, b2) = p.end
+    u1, u2 = a1 + f * (b1 - a1), a2 + f * (b2 - a2)
+    x1, x2 = P.point(e1, u1), P.point(e2, u2)
+    tracer = ContourTracer(P, s.center_of_mass, x1, x2)
+    start = ContourPoint((e1, u1), (e2, u2), R(1), R(0))
+    entries = tracer.entries(start)
+    assert len(entries) == 2
+    return [tracer._start_slope(j, k, d, t, ContourPoint((j, v1), (k, v2), start.c, start.s))
+            for j, k, d, t, (v1, v2) in entries]
+
+
+@settings(deadline=None, max_examples=30)
+@given(scenes())
+@example(CUP)
+def test_vertex_stances_force_cone_agrees_with_one_sided_derivatives(data):
+    """Concave vertex-edge baskets rise along both contour arcs (a minimum along S); feasible
+    convex vertex-edge stances are never minima, and fall along both arcs when the whole cone is
+    loaded (a maximum): the paper's classification, checked against exact one-sided derivatives."""
+    s = load_scene(data)
+    P = s.polygon
+    for p in layout(s).pieces:
+        if p.kind != "vertex-edge" or p.start == p.end or p.stability == "degenerate":
+            continue
+        v = p.features[0][1]
+        for f in (Q(1, 3), Q(2, 3)):
+            slopes = _vertex_piece_slopes(s, p, f)
+            if P.turn(v) < 0 and p.stability == "basket":
+                assert slopes == [1, 1], (p, slopes)
+            elif P.turn(v) > 0:
+                # Never a minimum along S; strictly a maximum when the cone multipliers are positive.
+                assert min(slopes) < 0, (p, slopes)
+                if all(x > 0 for x in p.multipliers) and all(x > 0 for x in p.end_multipliers):
+                    assert slopes == [-1, -1], (p, slopes)

@@ -206,9 +206,10 @@ def plot_depth(scene, path: str, result=None) -> str:
         raise NotAGraspError(f"no depth plot: {res.reason}")
     tracer = res.tracer
     B = _Boundary(scene.polygon)
-    lim = res.limiting
+    lim = res.limiting[:2]
+    ties = len(res.limiting) - len(lim)
     ncols = 1 + 1 + max(1, len(lim))
-    fig, axes = plt.subplots(1, ncols, figsize=(5.2 * ncols, 5.2))
+    fig, axes = plt.subplots(1, ncols, figsize=(5.2 * ncols, 5.6))
     ax = axes[0]
     S1, S2, sig = _sigma_field(B)
     ax.contour(S1, S2, sig, levels=12, colors="#dde4ee", linewidths=0.5)
@@ -248,7 +249,8 @@ def plot_depth(scene, path: str, result=None) -> str:
             _draw_part(axp, scene.polygon, scene.center_of_mass, (x1, x2), rotation=(c, s), d=d)
             what = f"single-finger {st.kind} stance (finger {st.finger + 1})"
         _draw_part(axp, scene.polygon, scene.center_of_mass, (), color="#bbbbbb", alpha=0.15)
-        axp.set_title(f"limiting: {what}\ndepth = {float(res.depth):.6g}", fontsize=10)
+        more = f" (+{ties} tied)" if ties and i == len(lim) - 1 else ""
+        axp.set_title(f"limiting: {what}{more}\ndepth = {float(res.depth):.6g}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

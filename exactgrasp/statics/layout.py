@@ -94,6 +94,27 @@ class Layout:
     def by_stability(self, stability: str) -> List[StancePiece]:
         return [p for p in self.pieces if p.stability == stability]
 
+    def pieces_holding(self, c1, c2) -> List[int]:
+        """Indices of the pieces that contain the contact pair ``(c1, c2)`` (``Contact`` objects)."""
+        feats = (c1.features(), c2.features())
+        out = []
+        for i, p in enumerate(self.pieces):
+            if p.features != feats:
+                continue
+            q = (c1.u, c2.u)
+            if p.region:
+                from ..geometry.polygon import point_in_polygon
+
+                if point_in_polygon(list(p.region), q, strict=False):
+                    out.append(i)
+                continue
+            a = (p.start[0][1], p.start[1][1])
+            b = (p.end[0][1], p.end[1][1])
+            if cross(sub(b, a), sub(q, a)) == 0 and min(a[0], b[0]) <= q[0] <= max(a[0], b[0]) \
+                    and min(a[1], b[1]) <= q[1] <= max(a[1], b[1]):
+                out.append(i)
+        return out
+
 
 def _edge_edge(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
     nj, nk = P.inward_normal(j), P.inward_normal(k)
