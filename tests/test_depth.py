@@ -75,3 +75,15 @@ def test_depth_positive_for_every_basket(data):
     r = depth(load_scene(data))
     assert r.basket
     assert r.depth is None or r.depth > 0
+
+
+def test_vertex_vertex_basket_with_isolated_contour_uses_the_corner_saddles():
+    """Both fingers in concave corners at a strict extremum of sigma: the sigma0-contour is a
+    single point, so only single-finger stances at the two grasp vertices can bound the cavity."""
+    data = {"vertices": [["80/29", "-210/29"], ["16/5", "-3"], ["280/41", "-81/41"], ["72/13", "15/13"],
+                         ["0", "8"], ["-48/13", "55/13"], ["-11", "0"]],
+            "fingers": [["16/5", "-3"], ["-48/13", "55/13"]]}
+    r = depth(load_scene(data))
+    assert r.basket and not r.traces
+    assert r.limiting and r.limiting[0].stance.kind == "vertex" and r.limiting[0].stance.feature == 1
+    assert r.depth > 0

@@ -195,6 +195,10 @@ def start_walks(tracer: ContourTracer, scene):
         t0 = _t_from_rotation(a.chart, Rational(1), Rational(0))
         return [(label, tracer.walk(j, k, d, t0, start, start, (j, k, t0))) for label, d in (("-", -1), ("+", 1))]
     entries = tracer.entries(start)
+    if not entries and c1.is_vertex and c2.is_vertex:
+        # Both fingers in vertex corners where sigma has a strict local extremum: the
+        # sigma0-contour is this single point and the part cannot move keeping both contacts.
+        return []
     if len(entries) != 2:
         raise NotAGraspError(f"the sigma0-contour does not pass regularly through the grasp point "
                              f"({len(entries)} branches leave it)", branches=len(entries))
@@ -254,8 +258,21 @@ def depth(scene) -> DepthResult:
     def push(level, item):
         heapq.heappush(heap, (_Level(level), next(tick), item))
 
+    c1, c2 = scene.fingers
+    start_vertices = {0: c1.edge if c1.is_vertex else None, 1: c2.edge if c2.is_vertex else None}
+
+    def at_start(i, st) -> bool:
+        """A single-finger stance whose contact is the grasp contact of its finger (isolated contour)."""
+        v = start_vertices[i]
+        if v is None:
+            return False
+        if st.kind == "vertex":
+            return st.feature == v
+        return (st.feature == v and st.u == 0) or ((st.feature + 1) % P.n == v and st.u == 1)
+
     def expand(level, argmax, basin_pt, walks, back_segs, depth_index):
         """Exits of one basin: its contour barriers (one per walk) and single-finger saddles."""
+        isolated = depth_index == 0 and not walks
         segs = list(back_segs)
         exits = []
         for label, gen in walks:
@@ -271,7 +288,7 @@ def depth(scene) -> DepthResult:
         basin_h = h0 if depth_index == 0 else basin_pt.height
         closed = depth_index == 0 and any(t.closed for t in res.traces)
         for i, st in singles:
-            sw = closed or swept(tracer, segs, i, st.feature, st.u)
+            sw = closed or (at_start(i, st) if isolated else swept(tracer, segs, i, st.feature, st.u))
             if depth_index == 0:
                 res.single.append((st, sw))
             if sw and st.free and compare(st.height, basin_h) > 0:
@@ -290,7 +307,12 @@ def depth(scene) -> DepthResult:
                 push(new_level, ("escape", new_arg, st, None, label, depth_index))
 
     visited.append(None)
-    expand(h0, None, None, start_walks(tracer, scene), [], 0)
+    walks = start_walks(tracer, scene)
+    if not walks:
+        res.notes.append("the sigma0-contour through the grasp is a single point (both fingers in vertex "
+                         "corners at a strict extremum of sigma): only single-finger exits at the grasp "
+                         "contacts bound the cavity")
+    expand(h0, None, None, walks, [], 0)
     if res.candidates:
         best = min(res.candidates, key=lambda c: _Level(c.height))
         res.first_puncture = to_algebraic(best.height) - h0
