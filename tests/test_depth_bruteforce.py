@@ -20,7 +20,7 @@ bf = pytest.importorskip("bruteforce")
 with open(os.path.join(os.path.dirname(__file__), "data", "depth_scenes.json"), encoding="utf-8") as fh:
     SCENES = json.load(fh)
 
-AGREE = [k for k in SCENES if k != "star-single-vertex"]
+AGREE = [k for k in SCENES if k not in ("star-single-vertex", "hanging-cup")]
 
 
 def _limiting_kind(r):
@@ -61,3 +61,12 @@ def test_caged_pinch_is_a_conservative_lower_bound():
     r, b = _compare("star-single-vertex", 40)
     assert _limiting_kind(r) == "single-vertex"
     assert float(r.depth) <= b["depth_high"]
+
+
+def test_hanging_inside_a_cup_is_a_lower_bound():
+    """A documented limitation (exactgrasp/basket/depth.py): the single-finger stratum is not
+    followed, so a part that can hang on one finger inside its cavity gets a depth below the
+    true escape height -- never above it."""
+    r, b = _compare("hanging-cup", 40)
+    assert float(r.depth) <= b["depth_high"]
+    assert float(r.depth) < b["depth_low"]  # the known gap; if this fails the limitation is lifted

@@ -23,7 +23,11 @@ Choices the paper leaves open, all made so a depth is never over-stated:
   basin; stationary points without compressive multipliers are not
   equilibria; a minimum of that kind (the part leaves the two-finger stratum)
   and a degenerate (neutral) barrier count as escape.
-* Single-finger saddles are exits to escape.  The swept boundary of finger
+* Single-finger saddles are exits to escape, also *hanging* ones (centre of
+  mass below the contact, the finger under an overhang as inside an upturned
+  cup), although going over those the part may swing on the finger into a
+  concave corner and hang there, still caught: the depth is then a lower
+  bound (the search does not follow the single-finger stratum).  The swept boundary of finger
   ``i`` is the set of contacts it actually visits along the contour piece (a
   superset of ``[s_i-, s_i+]`` when the contact moves back and forth).
 * A single-finger stance counts only if the other finger is outside the part
@@ -81,7 +85,12 @@ class DepthResult:
     first_puncture : exact number
         Theorem 1's value ``min{h-, h+, h_1, h_2} - h_0`` (relative height).
     path : list
-        The baskets and barriers along the best escape route.
+        The best escape route in order: the barriers crossed (contour stances or a
+        single-finger saddle), the baskets between them, and the final exit (the
+        last barrier, or the contour minimum where the part leaves the
+        two-finger stratum).
+    baskets : list
+        Every basket visited by the search besides the grasp's own.
     """
 
     basket: bool
@@ -97,6 +106,7 @@ class DepthResult:
     first_puncture: Any = None
     first_puncture_stance: Optional[Candidate] = None
     path: List[Any] = field(default_factory=list)
+    baskets: List[Any] = field(default_factory=list)
     explored: List[Segment] = field(default_factory=list)
     notes: List[str] = field(default_factory=list)
     tracer: Any = None
@@ -270,7 +280,7 @@ def depth(scene) -> DepthResult:
             return st.feature == v
         return (st.feature == v and st.u == 0) or ((st.feature + 1) % P.n == v and st.u == 1)
 
-    def expand(level, argmax, basin_pt, walks, back_segs, depth_index):
+    def expand(level, argmax, basin_pt, walks, back_segs, depth_index, route=()):
         """Exits of one basin: its contour barriers (one per walk) and single-finger saddles."""
         isolated = depth_index == 0 and not walks
         segs = list(back_segs)
@@ -284,7 +294,8 @@ def depth(scene) -> DepthResult:
             if kind == "end":
                 continue
             bar = st if top is None or compare(st.height, top.height) >= 0 else top
-            exits.append((Candidate("contour" + label, bar.height, bar), kind, st, gen, label))
+            passed = (bar, st) if bar is not st else (st,)
+            exits.append((Candidate("contour" + label, bar.height, bar), kind, st, gen, label, passed))
         basin_h = h0 if depth_index == 0 else basin_pt.height
         closed = depth_index == 0 and any(t.closed for t in res.traces)
         for i, st in singles:
@@ -292,9 +303,9 @@ def depth(scene) -> DepthResult:
             if depth_index == 0:
                 res.single.append((st, sw))
             if sw and st.free and compare(st.height, basin_h) > 0:
-                exits.append((Candidate(f"finger{i + 1}", st.height, st), "escape", st, None, ""))
+                exits.append((Candidate(f"finger{i + 1}", st.height, st), "escape", st, None, "", (st,)))
         res.explored.extend(segs)
-        for cand, kind, st, gen, label in exits:
+        for cand, kind, st, gen, label, passed in exits:
             if depth_index == 0:
                 res.candidates.append(cand)
             new_arg = argmax
@@ -302,9 +313,9 @@ def depth(scene) -> DepthResult:
             if compare(cand.height, level) > 0:
                 new_level, new_arg = cand.height, cand
             if kind == "saddle" and st.role == "max":
-                push(new_level, ("saddle", new_arg, st, gen, label, depth_index))
+                push(new_level, ("saddle", new_arg, st, gen, label, depth_index, route + passed))
             else:
-                push(new_level, ("escape", new_arg, st, None, label, depth_index))
+                push(new_level, ("escape", new_arg, st, None, label, depth_index, route + passed))
 
     visited.append(None)
     walks = start_walks(tracer, scene)
@@ -324,7 +335,7 @@ def depth(scene) -> DepthResult:
     escape_level = None
     while heap:
         key, _, item = heapq.heappop(heap)
-        kind, arg, st, gen, label, di = item
+        kind, arg, st, gen, label, di, route = item
         if escape_level is not None:
             if compare(key.h, escape_level) > 0:
                 break
@@ -334,19 +345,20 @@ def depth(scene) -> DepthResult:
         if kind == "escape":
             escape_level = key.h
             res.limiting = [arg] if arg is not None else []
+            res.path = list(route)
             continue
         # Over a contour barrier: down the contour to the next basin.
         segs: List[Segment] = []
         what, nxt = _descend(gen, segs)
         res.explored.extend(segs)
         if what == "escape":
-            push(key.h, ("escape", arg, nxt, None, label, di))
+            push(key.h, ("escape", arg, nxt, None, label, di, route + (nxt,)))
             continue
         if what == "end" or any(v is not None and tracer._same_point(v, nxt.point) for v in visited):
             continue
         visited.append(nxt.point)
-        res.path.append(nxt)
-        expand(key.h, arg, nxt, [(label, gen)], segs, di + 1)
+        res.baskets.append(nxt)
+        expand(key.h, arg, nxt, [(label, gen)], segs, di + 1, route + (nxt,))
     if escape_level is None:
         res.notes.append("no route lets the part escape at any height: the depth is unbounded")
         return res

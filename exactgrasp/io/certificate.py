@@ -20,8 +20,11 @@ tracing code (see :mod:`exactgrasp.verify`).  Format ``exactgrasp-certificate/1`
     Theorem 1's value: ``min`` over the basket's exits (the ``stances`` whose
     ``exit_of`` is ``"basket"``) of the height, minus ``h0``.
 ``path``
-    The best escape route: ids of the stances passed in order (barriers and
-    the baskets between them); its highest stance is ``limiting``.
+    The best escape route: ids of the stances passed in order -- the barriers
+    crossed, the baskets between them and the final exit (a barrier, a
+    single-finger saddle, or a ``leave`` point: a contour minimum that no
+    compressive forces hold, marked ``"feasible": false``); its highest
+    stance is ``limiting``.
 ``depth``
     The exact escape depth ``height(limiting) - h0``; ``order`` lists all ids
     sorted by height (ties grouped in sub-lists).
@@ -109,23 +112,40 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
         stances.append(d)
         ids.append((d["id"], c.height))
         by_obj[id(st)] = d["id"]
+    def single_entry(sid, st):
+        return {"id": sid, "kind": f"single-finger-{st.kind}", "finger": st.finger + 1,
+                "features": [[st.kind, st.feature]], "contact": {"edge": st.feature, "u": exact_text(st.u)},
+                "rotation": [exact_text(st.rotation[0]), exact_text(st.rotation[1])],
+                "height": exact_text(st.height)}
+
     path = []
-    for i, st in enumerate(res.path):
-        sid = f"basket{i + 1}"
-        d = _contour_stance(sid, st, n)
-        d["exit_of"] = None
+    for st in res.path:
+        if id(st) in by_obj:
+            path.append(by_obj[id(st)])
+            continue
+        if not hasattr(st, "point"):
+            sid = f"barrier{len(stances)}"
+            d = single_entry(sid, st)
+        elif st.is_basket:
+            sid = f"basket{len(stances)}"
+            d = _contour_stance(sid, st, n)
+        elif st.feasible:
+            sid = f"barrier{len(stances)}"
+            d = _contour_stance(sid, st, n)
+        else:
+            # Where the part leaves the two-finger stratum (no compressive forces hold it).
+            sid = f"leave{len(stances)}"
+            d = _contour_stance(sid, st, n)
+            d["feasible"] = False
+        d["exit_of"] = "path"
         stances.append(d)
         by_obj[id(st)] = sid
         path.append(sid)
+        ids.append((sid, st.height))
     for c in res.limiting:
         if id(c.stance) not in by_obj:
             sid = f"barrier{len(stances)}"
-            d = _contour_stance(sid, c.stance, n) if c.source.startswith("contour") else {
-                "id": sid, "kind": f"single-finger-{c.stance.kind}", "finger": c.stance.finger + 1,
-                "features": [[c.stance.kind, c.stance.feature]],
-                "contact": {"edge": c.stance.feature, "u": exact_text(c.stance.u)},
-                "rotation": [exact_text(c.stance.rotation[0]), exact_text(c.stance.rotation[1])],
-                "height": exact_text(c.stance.height)}
+            d = _contour_stance(sid, c.stance, n) if c.source.startswith("contour") else single_entry(sid, c.stance)
             d["exit_of"] = "path"
             stances.append(d)
             by_obj[id(c.stance)] = sid
@@ -134,7 +154,7 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     cert["first_puncture"] = exact_text(res.first_puncture) if res.first_puncture is not None else None
     cert["depth"] = exact_text(res.depth) if res.depth is not None else None
     cert["limiting"] = [by_obj[id(c.stance)] for c in res.limiting]
-    cert["path"] = path + [cert["limiting"][0]] if cert["limiting"] else path
+    cert["path"] = path
     order: List[Any] = []
     for sid, h in sorted(ids, key=lambda x: to_algebraic(x[1])):
         if order and compare(h, order[-1][1]) == 0:

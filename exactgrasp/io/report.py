@@ -166,7 +166,8 @@ def depth_json(res) -> Dict[str, Any]:
     out["stances"] = [_candidate_json(tracer, c, res.h0) for c in res.candidates]
     out["single_finger"] = [single_json(st, sw, res.h0) for st, sw in res.single]
     out["first_puncture"] = num(res.first_puncture) if res.first_puncture is not None else None
-    out["path"] = [stance_json(tracer, st) for st in res.path]
+    out["path"] = [stance_json(tracer, st) if hasattr(st, "point") else single_json(st, True, res.h0)
+                   for st in res.path]
     out["grasp"] = grasp_json(res.grasp)
     out["notes"] = list(res.notes)
     return out

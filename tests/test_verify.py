@@ -1,0 +1,405 @@
+"""The independent certificate checker :func:`exactgrasp.verify.verify`."""
+from __future__ import annotations
+
+import ast
+import copy
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from exactgrasp import InvalidCertificateError, depth, load_scene
+from exactgrasp.basket.dropoff import drop_off
+from exactgrasp.io.certificate import depth_certificate
+from exactgrasp.numbers import Algebraic
+from exactgrasp.verify import VerifyReport, verify
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = sorted((ROOT / "examples").glob("*.json"))
+PACKAGE = ROOT / "exactgrasp"
+# Hypothesis seeds of generated basket scenes (fast ones; see exactgrasp.io.vectors.generated_scene).
+GENERATED_SEEDS = [12, 13, 14, 15, 17, 18, 19, 20, 21, 22, 24, 25]
+
+
+def _certificate(scene):
+    # Through JSON, as a third party would read it.
+    return json.loads(json.dumps(depth_certificate(scene, depth(scene), drop_off(scene))))
+
+
+@pytest.fixture(scope="module")
+def example_certs():
+    return {p.stem: _certificate(load_scene(p)) for p in EXAMPLES}
+
+
+@pytest.fixture(scope="module")
+def generated_certs():
+    from exactgrasp.io.vectors import generated_scene
+
+    out = {}
+    for s in GENERATED_SEEDS:
+        data = generated_scene(s)
+        if data is not None:
+            out[s] = _certificate(load_scene(data))
+    return out
+
+
+def _fails(cert, *words):
+    r = verify(cert)
+    assert isinstance(r, VerifyReport)
+    assert not r.ok, "tampering was not caught"
+    assert r.failure is not None
+    for w in words:
+        assert w in r.failure, (w, r.failure)
+    return r
+
+
+def _stance(cert, sid):
+    return next(s for s in cert["stances"] if s["id"] == sid)
+
+
+def _other_number(text):
+    """A valid exact number different from ``text``."""
+    return (Algebraic.from_text(text) + Algebraic.from_text("1/1000")).to_text()
+
+
+# -- genuine certificates verify ---------------------------------------------------------
+
+def test_examples_exist():
+    assert {p.stem for p in EXAMPLES} >= {"hexagon", "diamond", "cup", "notched-block", "not-a-basket"}
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_example_certificates_verify(example_certs, name):
+    r = verify(example_certs[name])
+    assert r.ok, r.failure
+    assert r.failure is None
+    assert "scene loads" in r.checked
+
+
+def test_basket_example_checks_every_claim_family(example_certs):
+    r = verify(example_certs["notched-block"])
+    assert r.ok, r.failure
+    text = "\n".join(r.checked)
+    for claim in ("sigma0_squared == |x1 - x2|^2", "h0 is the centre-of-mass height",
+                  "cos^2 + sin^2 == 1", "R (p1 - p2) == x1 - x2", "force balance", "moment balance",
+                  "the other finger is not strictly inside the part", "order: heights sorted",
+                  "depth == height(limiting) - h0", "first_puncture == min", "sigma1_squared == |p1 - p2|^2",
+                  "margin == sqrt(sigma1^2) - sqrt(sigma0^2)", "frictionless antipodal equilibrium",
+                  "the basket is a minimum", "single-finger exit lets the part fall"):
+        assert claim in text, claim
+    assert r.unchecked  # what the format cannot substantiate is reported
+
+
+def test_not_a_basket_certificate(example_certs):
+    cert = example_certs["not-a-basket"]
+    assert cert["basket"] is False
+    r = verify(cert)
+    assert r.ok and r.unchecked
+
+
+def test_generated_certificates_verify(generated_certs):
+    assert len(generated_certs) >= 10
+    baskets = 0
+    for s, cert in generated_certs.items():
+        r = verify(cert)
+        assert r.ok, (s, r.failure)
+        baskets += bool(cert.get("basket"))
+    assert baskets >= 10
+
+
+# -- tampering is caught ------------------------------------------------------------------
+
+def test_changed_height(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "contour-")
+    st["height"] = _other_number(st["height"])
+    _fails(c, "contour-", "height")
+
+
+def test_changed_single_finger_height(example_certs):
+    c = copy.deepcopy(example_certs["notched-block"])
+    st = _stance(c, "finger2-edge-3")
+    st["height"] = _other_number(st["height"])
+    _fails(c, "finger2-edge-3", "height")
+
+
+def test_changed_multiplier(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "contour+")
+    st["multipliers"][1] = _other_number(st["multipliers"][1])
+    _fails(c, "contour+", "force balance")
+
+
+def test_changed_basket_multiplier_moment(example_certs):
+    # Scaling all multipliers keeps neither balance: caught at the force part.
+    c = copy.deepcopy(example_certs["notched-block"])
+    st = _stance(c, "basket1")
+    st["multipliers"] = [(Algebraic.from_text(m) * 2).to_text() for m in st["multipliers"]]
+    _fails(c, "basket1", "balance")
+
+
+def test_changed_u(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "contour+")
+    st["finger1"]["u"] = _other_number(st["finger1"]["u"])
+    _fails(c, "contour+", "R (p1 - p2) == x1 - x2")
+
+
+def test_changed_single_finger_u(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "finger1-edge-0")
+    st["contact"]["u"] = "1/2"
+    _fails(c, "finger1-edge-0", "straight above/below")
+
+
+def test_u_out_of_range_and_features(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    _stance(c, "contour+")["finger2"]["u"] = "3/2"
+    _fails(c, "contour+", "0 <= u <= 1")
+    c = copy.deepcopy(example_certs["hexagon"])
+    _stance(c, "contour+")["features"][1] = ["edge", 2]
+    _fails(c, "contour+", "features agree")
+
+
+def test_changed_depth(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["depth"] = _other_number(c["depth"])
+    _fails(c, "depth == height(limiting) - h0")
+
+
+def test_changed_first_puncture(example_certs):
+    c = copy.deepcopy(example_certs["notched-block"])
+    c["first_puncture"] = "1/13"
+    _fails(c, "first_puncture")
+
+
+def test_wrong_limiting(example_certs):
+    # A higher limiting stance (with a matching depth) is caught when a single-finger exit of the
+    # basket is lower: that exit lets the part fall, so the depth cannot exceed it.
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["limiting"] = ["finger1-edge-0"]
+    c["path"] = ["basket1", "finger1-edge-0"]
+    c["depth"] = (Algebraic.from_text(_stance(c, "finger1-edge-0")["height"])
+                  - Algebraic.from_text(c["h0"])).to_text()
+    _fails(c, "finger2-edge-2", "single-finger exit lets the part fall")
+    # A basket is not an exit.
+    c = copy.deepcopy(example_certs["notched-block"])
+    c["limiting"] = ["basket1"]
+    c["path"] = ["basket1", "basket1"]
+    _fails(c, "path")
+    # The path's last stance must be the limiting one.
+    c = copy.deepcopy(example_certs["notched-block"])
+    c["path"] = ["basket1", "contour+"]
+    _fails(c, "path: the baskets")
+
+
+def test_dropped_stance(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["stances"] = [s for s in c["stances"] if s["id"] != "contour+"]
+    _fails(c, "order", "contour+", "no such entry in 'stances'")
+    c = copy.deepcopy(example_certs["notched-block"])
+    c["stances"] = [s for s in c["stances"] if s["id"] != "basket1"]
+    _fails(c, "path", "basket1")
+
+
+def test_swapped_order(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    o = c["order"]
+    o[0], o[1] = o[1], o[0]
+    _fails(c, "order: group 1 is higher than group 0")
+
+
+def test_broken_tie(example_certs):
+    c = copy.deepcopy(example_certs["diamond"])
+    g = c["order"][0]
+    c["order"] = [g[:1], g[1:]]
+    _fails(c, "order: group 1 is higher")
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["order"] = [c["order"][0] + c["order"][1]] + c["order"][2:]
+    _fails(c, "order: group 0 is an exact tie")
+
+
+def test_order_missing_an_exit(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["order"] = c["order"][:-1]
+    _fails(c, "order: lists exactly the exit stances")
+
+
+def test_not_a_rotation(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "basket1")
+    st["rotation"] = [(Algebraic.from_text(x) * Algebraic.from_text("6/5")).to_text() for x in st["rotation"]]
+    _fails(c, "basket1", "cos^2 + sin^2 == 1")
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "finger2-edge-2")
+    st["rotation"] = ["3/5", "4/5"]  # a rotation, but not the stance's
+    _fails(c, "finger2-edge-2", "inward normal to +y")
+
+
+def test_rotation_and_t_disagree(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "basket1")
+    st["chart"] = (st["chart"] + 1) % 4
+    _fails(c, "basket1", "t and chart")
+
+
+def test_wrong_sigma1(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["drop_off"]["sigma1_squared"] = "61"
+    _fails(c, "sigma1_squared == |p1 - p2|^2")
+
+
+def test_wrong_margin(example_certs):
+    c = copy.deepcopy(example_certs["cup"])
+    c["drop_off"]["margin"] = "1"
+    _fails(c, "margin == sqrt(sigma1^2) - sqrt(sigma0^2)")
+
+
+def test_non_antipodal_saddle(example_certs):
+    # The hexagon's saddle is edge 0 against vertex 4; move the edge contact (keeping sigma1
+    # consistent): the chord no longer lies along the contact normals.
+    from exactgrasp.geometry.vector import norm2, sub
+    from exactgrasp.numbers import Rational, rational_to_text
+
+    c = copy.deepcopy(example_certs["hexagon"])
+    sd = c["drop_off"]["saddles"][0]
+    assert sd["features"] == [["edge", 0], ["vertex", 4]]
+    sd["finger1"]["u"] = "1/2"
+    P = load_scene(c["scene"]).polygon
+    c["drop_off"]["sigma1_squared"] = rational_to_text(norm2(sub(P.point(0, Rational(1, 2)), P.vertex(4))))
+    _fails(c, "drop_off.saddles[0]", "antipodal")
+
+
+def test_scene_tampering(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["scene"]["center_of_mass"] = ["33/83", "-1/9"]
+    _fails(c, "h0")
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["sigma0_squared"] = "50"
+    _fails(c, "sigma0_squared")
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["scene"]["vertices"] = c["scene"]["vertices"][::-1]  # clockwise: indices would change meaning
+    _fails(c, "normal form")
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["scene"]["vertices"][1] = c["scene"]["vertices"][0]
+    _fails(c, "scene: does not load")
+
+
+def test_invalid_root_number(example_certs):
+    c = copy.deepcopy(example_certs["hexagon"])
+    st = _stance(c, "contour-")
+    st["height"] = "root([-2, 0, 1], [-2, 2])"  # the interval holds two roots
+    _fails(c, "contour-", "not a valid exact number")
+    st["height"] = "root([-2, 0, 1], [0, 1])"  # no root
+    _fails(c, "contour-", "not a valid exact number")
+
+
+def test_malformed_certificates_raise(example_certs):
+    with pytest.raises(InvalidCertificateError):
+        verify([])
+    c = copy.deepcopy(example_certs["hexagon"])
+    c["format"] = "something-else"
+    with pytest.raises(InvalidCertificateError):
+        verify(c)
+    c = copy.deepcopy(example_certs["hexagon"])
+    del c["stances"]
+    with pytest.raises(InvalidCertificateError):
+        verify(c)
+    c = copy.deepcopy(example_certs["hexagon"])
+    _stance(c, "contour-")["height"] = 0.5
+    with pytest.raises(InvalidCertificateError):
+        verify(c)
+    c = copy.deepcopy(example_certs["hexagon"])
+    _stance(c, "contour-")["kind"] = "three-finger"
+    with pytest.raises(InvalidCertificateError) as info:
+        verify(c)
+    assert "contour-" in str(info.value)
+
+
+def test_report_json(example_certs):
+    r = verify(example_certs["cup"]).to_json()
+    assert r["ok"] is True and r["failure"] is None and r["checked"]
+    json.dumps(r)
+
+
+# -- independence from the engine ----------------------------------------------------------
+
+ENGINE = ("exactgrasp.contact", "exactgrasp.basket", "exactgrasp.statics")
+
+
+def test_verify_source_imports_no_engine_module():
+    tree = ast.parse((PACKAGE / "verify.py").read_text(encoding="utf-8"))
+    names = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            mod = ("." * node.level) + (node.module or "")
+            names.append(mod.replace(".", "exactgrasp.", 1) if node.level == 1 else mod)
+            names += [f"{names[-1]}.{a.name}" for a in node.names]
+        elif isinstance(node, ast.Import):
+            names += [a.name for a in node.names]
+    bad = [n for n in names if n.replace("exactgrasp.", "", 1).split(".")[0] in ("contact", "basket", "statics")
+           or n.startswith(ENGINE)]
+    assert not bad, bad
+
+
+_PROBE = r"""
+import json, sys, types
+pkg = types.ModuleType("exactgrasp")
+pkg.__path__ = [sys.argv[1]]   # the package without its __init__ (which imports the whole engine)
+sys.modules["exactgrasp"] = pkg
+from exactgrasp.verify import verify
+report = verify(json.load(open(sys.argv[2])))
+print(json.dumps({"ok": report.ok, "failure": report.failure,
+                  "modules": sorted(m for m in sys.modules if m.startswith("exactgrasp"))}))
+"""
+
+
+def test_verify_runs_without_the_engine(example_certs, tmp_path):
+    cert = tmp_path / "cert.json"
+    cert.write_text(json.dumps(example_certs["notched-block"]), encoding="utf-8")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    out = subprocess.run([sys.executable, "-c", _PROBE, str(PACKAGE), str(cert)], capture_output=True,
+                         text=True, env=env, check=True)
+    res = json.loads(out.stdout)
+    assert res["ok"], res["failure"]
+    assert "exactgrasp.verify" in res["modules"]
+    leaked = [m for m in res["modules"] if m.startswith(ENGINE) or m == "exactgrasp.statics.layout"]
+    assert not leaked, leaked
+
+
+def test_dropping_multipliers_of_an_equilibrium_is_caught(example_certs):
+    # An empty multiplier list claims "no compressive forces hold this stance": refuted exactly.
+    c = copy.deepcopy(example_certs["hexagon"])
+    _stance(c, "contour-")["multipliers"] = []
+    _fails(c, "contour-", "no compressive multipliers exist")
+    c = copy.deepcopy(example_certs["notched-block"])
+    _stance(c, "basket1")["multipliers"] = []
+    _fails(c, "basket1", "a basket needs multipliers")
+
+
+def test_cone_feasibility_kernel():
+    from exactgrasp.numbers import Rational as Q
+    from exactgrasp.verify import _cone_feasible
+
+    cols = [(Q(1), Q(0), Q(0)), (Q(0), Q(1), Q(0)), (Q(1), Q(1), Q(1))]
+    assert _cone_feasible(cols, (Q(2), Q(3), Q(0)))
+    assert _cone_feasible(cols, (Q(1), Q(1), Q(1)))
+    assert not _cone_feasible(cols, (Q(-1), Q(1), Q(0)))
+    assert not _cone_feasible(cols, (Q(0), Q(0), Q(-1)))
+
+
+def test_drop_off_at_a_concave_vertex_is_rejected():
+    """A certificate the engine wrote (basket_scenes seed 206) whose drop-off 'saddle' is edge 7
+    against the *concave* vertex 6: a saddle of sigma in contact space, but the normal cone at a
+    concave vertex points away from the other finger, so no frictionless antipodal grasp squeezes
+    the part there (paper section V: drop-off saddles involve a convex vertex).  Everything else in
+    the certificate holds."""
+    cert = json.loads((Path(__file__).parent / "data" / "concave-vertex-dropoff.cert.json")
+                      .read_text(encoding="utf-8"))
+    r = _fails(cert, "drop_off.saddles[0]", "antipodal")
+    assert any("depth == height(limiting) - h0" in c for c in r.checked)
+    del cert["drop_off"]
+    assert verify(cert).ok
