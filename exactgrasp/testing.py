@@ -28,7 +28,7 @@ Examples
 from __future__ import annotations
 
 import json
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Tuple
 
 from hypothesis import strategies as st
 

@@ -7,7 +7,7 @@ from exactgrasp import load_scene
 from exactgrasp.basket.depth import start_walks
 from exactgrasp.contact.contour import ContourTracer
 from exactgrasp.contact.exact import compare, equal
-from exactgrasp.geometry.vector import norm2, sub
+from exactgrasp.geometry.vector import sub
 from exactgrasp.testing import basket_scenes
 
 DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "fingers": [["1", "-1"], ["3", "-1"]]}

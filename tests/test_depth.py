@@ -5,8 +5,8 @@ from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 from exactgrasp import depth, load_scene
 from exactgrasp.contact.exact import compare, to_algebraic
-from exactgrasp.numbers import Algebraic, Rational as Q
-from exactgrasp.testing import basket_scenes, convex_polygons, star_polygons
+from exactgrasp.numbers import Rational as Q
+from exactgrasp.testing import basket_scenes
 
 DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "fingers": [["1", "-1"], ["3", "-1"]]}
 

@@ -1,7 +1,6 @@
 """Drop-off opening (paper section V): exact saddles, the convex min-width law, brute force."""
 from __future__ import annotations
 
-import json
 import os
 
 import pytest

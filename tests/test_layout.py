@@ -12,7 +12,7 @@ from exactgrasp.numbers import Rational as Q, rational_to_text
 from exactgrasp.statics.layout import UP_WRENCH
 from exactgrasp.statics.stability import lemma_II2_value
 from exactgrasp.statics.wrench import contact_wrench, net_wrench
-from exactgrasp.testing import any_polygons, scenes, symmetric_polygons
+from exactgrasp.testing import scenes, symmetric_polygons
 
 DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}
 CUP = {"vertices": [["-3", "0"], ["-2", "0"], ["-2", "3"], ["2", "3"], ["2", "0"], ["3", "0"], ["3", "5"],

@@ -23,10 +23,10 @@ numbers in a quadratic field.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, List, Optional, Tuple
+from typing import Any, List, Tuple
 
 from ..geometry.polygon import Polygon, point_in_polygon
-from ..geometry.vector import Vec, add, cross, dot, norm2, sub
+from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Quadratic, Rational
 
 

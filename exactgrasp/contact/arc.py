@@ -27,10 +27,10 @@ The builders are generic over the coefficient field (rationals or floats).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, List, Tuple
+from typing import Any, Tuple
 
 from ..geometry.vector import Vec, cross, sub
-from .upoly import Poly, const, padd, pderiv, pmul, pscale, psub, trim
+from .upoly import Poly, padd, pderiv, pmul, pscale, psub, trim
 
 # The quarter-turn charts R0 = rot(q * 90 deg): cos and sin, exact integers.
 QUARTER = ((1, 0), (0, 1), (-1, 0), (0, -1))

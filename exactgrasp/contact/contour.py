@@ -23,7 +23,7 @@ critical point of sigma lies exactly on the contour) the tracer raises
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 from ..errors import ExactGraspError
 from ..geometry.polygon import Polygon
@@ -33,7 +33,7 @@ from ..statics.wrench import contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
 from .exact import (compare, equal, poly_sign_at, quadratic_roots, ratfun_at, sign, sign_beside,
                     vanishing_order)
-from .upoly import pmul, pscale, psub, trim
+from .upoly import pmul, pscale, trim
 
 
 class DegenerateContourError(ExactGraspError, ArithmeticError):

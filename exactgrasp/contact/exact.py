@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Any, List, Sequence, Tuple
 
 from ..numbers import Algebraic, Quadratic, Rational
-from .upoly import Poly, pderiv, peval, trim
+from .upoly import pderiv, peval, trim
 
 
 def is_rat(x: Any) -> bool:

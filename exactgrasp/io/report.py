@@ -11,7 +11,7 @@ from typing import Any, Dict, List
 
 from ..contact.exact import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
-from ..numbers import Algebraic, Quadratic, number_to_json, rational_to_text
+from ..numbers import Algebraic, Quadratic, number_to_json
 
 
 def num(x: Any) -> Dict[str, Any]:

@@ -26,7 +26,7 @@ from functools import lru_cache
 
 import gmpy2
 
-from exactgrasp.numbers._flint import fmpz, fmpz_poly
+from exactgrasp.numbers._flint import fmpz_poly
 from exactgrasp.numbers._poly import irrational_hash, sign_at
 from exactgrasp.numbers._rounding import decimal_from_enclosure, float_from_enclosure
 from exactgrasp.numbers.errors import (

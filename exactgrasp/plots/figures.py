@@ -1,12 +1,10 @@
 """Figure builders (see the package docstring)."""
 from __future__ import annotations
 
-import math
-from typing import Any, List, Optional, Sequence, Tuple
+from typing import Any
 
 import numpy as np
 
-from ..contact.arc import M_POLY
 from ..contact.space import edge_lengths
 from ..contact.upoly import peval
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Optional, Tuple
 
-from ..geometry.vector import cross, sub
+from ..geometry.vector import cross
 from ..numbers import Rational
 from .layout import E_UP, UP_WRENCH, _det3
 from .stability import classify_lemma_value, lemma_II2_value

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any, List, Optional, Sequence, Tuple
 
 from ..geometry.polygon import Polygon
-from ..geometry.vector import Vec, cross, dot, norm2, sub
+from ..geometry.vector import Vec, cross, norm2, sub
 from ..numbers import Rational
 from .stability import classify_lemma_value, lemma_II2_value
 from .wrench import contact_wrench, solve_multipliers
