@@ -10,9 +10,9 @@ from typing import Any, Optional, Tuple
 
 from ..geometry.vector import cross
 from ..numbers import Rational
-from .layout import E_UP, UP_WRENCH, _det3
+from .layout import E_UP, UP_WRENCH
 from .stability import classify_lemma_value, lemma_II2_value
-from .wrench import contact_wrench, net_wrench, solve_multipliers
+from .wrench import _det3, contact_wrench, net_wrench, solve_multipliers
 
 
 @dataclass(frozen=True)

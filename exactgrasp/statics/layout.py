@@ -31,7 +31,7 @@ from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, norm2, sub
 from ..numbers import Rational
 from .stability import classify_lemma_value, lemma_II2_value
-from .wrench import contact_wrench, solve_multipliers
+from .wrench import _det3, contact_wrench, solve_multipliers
 
 E_UP = (Rational(0), Rational(1))
 UP_WRENCH = (Rational(0), Rational(1), Rational(0))
@@ -178,11 +178,6 @@ def _edge_edge(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
 def _vertex_columns(P: Polygon, b: Vec, v: int):
     V = P.vertex(v)
     return [contact_wrench(V, P.inward_normal(v - 1), b), contact_wrench(V, P.inward_normal(v), b)]
-
-
-def _det3(a, b, c):
-    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
-            + c[0] * (a[1] * b[2] - a[2] * b[1]))
 
 
 def force_cone_contains_up(normals: Sequence[Vec]) -> bool:

@@ -32,6 +32,12 @@ def contact_wrench(point: Vec, normal: Vec, com: Vec) -> Wrench:
     return (normal[0], normal[1], cross(sub(point, com), normal))
 
 
+def _det3(a: Wrench, b: Wrench, c: Wrench) -> Any:
+    """``det [a b c]`` of three column wrenches."""
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
+            + c[0] * (a[1] * b[2] - a[2] * b[1]))
+
+
 def _solve_square(cols: Sequence[Wrench], rows: Sequence[int], rhs: Sequence[Any]) -> Optional[List[Any]]:
     """Solve the square system made of ``rows`` of the column wrenches (Gauss, exact)."""
     m = len(cols)
@@ -66,6 +72,14 @@ def solve_multipliers(cols: Sequence[Wrench], target: Wrench) -> Optional[List[A
     True
     """
     m = len(cols)
+    if m == 3:
+        # Three independent wrenches in 3-D: the solution is unique (Cramer), and
+        # feasible iff non-negative; only a singular system needs the subsets.
+        a, b, c = cols
+        det = _det3(a, b, c)
+        if det != 0:
+            sol = [_det3(target, b, c) / det, _det3(a, target, c) / det, _det3(a, b, target) / det]
+            return sol if all(x >= 0 for x in sol) else None
     best: Optional[List[Any]] = None
     best_support = -1
     for size in range(1, min(3, m) + 1):
