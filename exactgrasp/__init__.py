@@ -21,9 +21,36 @@ __version__ = "0.1.0"
 from .errors import (ExactGraspError, InvalidCertificateError, InvalidNumberError, InvalidSceneError,
                      NotAGraspError, UncertainPredicateError)
 from .scene import Contact, Scene, load_scene
-from .statics.grasp import GraspStatus, grasp_status
-from .statics.layout import Layout, StancePiece, layout
-from .basket.depth import DepthResult, depth
+
+# The engine is imported on first use (PEP 562), so that ``exactgrasp.verify``
+# can check certificates without loading the tracing and search modules.
+_LAZY = {
+    "GraspStatus": ("statics.grasp", "GraspStatus"),
+    "grasp_status": ("statics.grasp", "grasp_status"),
+    "Layout": ("statics.layout", "Layout"),
+    "StancePiece": ("statics.layout", "StancePiece"),
+    "layout": ("statics.layout", "layout"),
+    "DepthResult": ("basket.depth", "DepthResult"),
+    "depth": ("basket.depth", "depth"),
+    "DropOffResult": ("basket.dropoff", "DropOffResult"),
+    "drop_off": ("basket.dropoff", "drop_off"),
+    "verify": ("verify", "verify"),
+}
+
+
+def __getattr__(name: str):
+    target = _LAZY.get(name)
+    if target is None:
+        raise AttributeError(f"module 'exactgrasp' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".{target[0]}", __name__), target[1])
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_LAZY))
 
 __all__ = [
     "__version__",
@@ -43,4 +70,7 @@ __all__ = [
     "layout",
     "DepthResult",
     "depth",
+    "DropOffResult",
+    "drop_off",
+    "verify",
 ]

@@ -121,6 +121,38 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_verify(args) -> int:
+    from .errors import InvalidCertificateError
+    from .verify import verify
+
+    try:
+        with open(args.certificate, encoding="utf-8") as fh:
+            cert = json.load(fh)
+    except FileNotFoundError:
+        raise InvalidCertificateError(f"no such file: {args.certificate}", field="") from None
+    except json.JSONDecodeError as exc:
+        raise InvalidCertificateError(f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
+                                      field="") from None
+    rep = verify(cert)
+    if args.json:
+        _print_json(rep.to_json())
+    elif rep.ok:
+        print(f"certificate verified: {len(rep.checked)} claims hold exactly")
+        for claim in rep.unchecked:
+            print(f"  not checkable from the certificate alone: {claim}")
+    else:
+        print(f"certificate REJECTED: {rep.failure}")
+    return 0 if rep.ok else 1
+
+
+def cmd_vectors(args) -> int:
+    from .io.vectors import write_vectors
+
+    paths = write_vectors(args.out_dir)
+    print(f"wrote {len(paths)} files to {args.out_dir}")
+    return 0
+
+
 def cmd_depth(args) -> int:
     from .basket.depth import depth
     from .io.report import depth_json
@@ -193,6 +225,13 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("scene")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=cmd_drop_off)
+    c = sub.add_parser("verify", help="re-check a depth/drop-off certificate exactly (exit 1 if a claim fails)")
+    c.add_argument("certificate")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=cmd_verify)
+    c = sub.add_parser("vectors", help="write exact test vectors (scenes with layout, depth, drop-off)")
+    c.add_argument("out_dir")
+    c.set_defaults(func=cmd_vectors)
     c = sub.add_parser("plot", help="draw contact space and the part like the paper's figures")
     c.add_argument("what", choices=["layout", "depth", "drop-off"])
     c.add_argument("scene")
@@ -214,6 +253,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        # Output piped into a command that stopped reading (``| head``): not an error.
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -40,11 +40,10 @@ two-finger stances
     (``R = rot(chart * 90 deg) rot(2 atan t)``); the multipliers solve force
     (``sum lam_i n_i == g``) and moment (``sum lam_i (p_i - b) x n_i == 0``)
     balance exactly.  Multipliers ``>= 0`` make a compressive equilibrium;
-    the engine also records, as exits, stationary points without compressive
-    forces (a negative multiplier, or no multipliers at a vertex kink of the
-    height): for those the balance is checked and, for an empty list, that no
-    non-negative multipliers exist.  Baskets on the path must be compressive
-    (all multipliers ``>= 0``) minima (``role == "min"``).
+    the engine also records stationary points of the height that no
+    compressive forces hold (a negative multiplier, or no multipliers at a
+    vertex kink: then it is checked that no non-negative multipliers exist);
+    ``feasible``, when given, must agree.
 single-finger stances
     The rotation turns the stated up direction (the edge's inward normal, or
     ``+-(b - V)`` inside the vertex's normal cone) to ``+y``; the centre of
@@ -52,18 +51,23 @@ single-finger stances
     p))_y``; the stance is a saddle (an edge with the centre of mass off the
     contact's level, a concave vertex with the centre of mass above or a
     convex one with it below); the other finger is not strictly inside the
-    rotated part; an exit of the basket lies above it (``height > h0``).
+    rotated part.
 ``order``
-    Lists each exit stance (``exit_of`` ``"basket"`` or ``"path"``; or every
-    stance, baskets included) exactly once, tied heights exactly equal inside a group, groups strictly
-    increasing.
-``path``, ``limiting``, ``depth``, ``first_puncture``
-    Ids exist; the path is the baskets (every ``exit_of: null`` stance) then
-    ``limiting[0]``; the limiting stances are exits with one common height,
-    the highest on the path; ``depth == height(limiting) - h0``;
-    ``first_puncture == min(height - h0)`` over the exits of the basket;
-    every exit of the basket lies above it; ``first_puncture <= depth <=``
-    every single-finger exit of the basket (those always let the part fall).
+    Lists every stance exactly once, tied heights exactly equal inside a
+    group, groups strictly increasing.
+``first_puncture``
+    The exits of the basket (``exit_of == "basket"``) lie above it and are not
+    baskets; ``first_puncture == min(height - h0)`` over them.
+``path``, ``limiting``, ``depth``
+    The path is an escape route: it starts with an exit of the basket; every
+    basket on it (a compressive minimum) is entered over the compressive
+    maximum just before it, which is higher, and is not the route's end; a
+    single-finger exit on it lies above the basket it leaves; it ends where
+    the part escapes (a single-finger exit, a stance no compressive forces
+    hold, or a neutral barrier); ``limiting[0]``
+    is on it and is its highest stance; the limiting stances tie;
+    ``depth == height(limiting) - h0``; ``first_puncture <= depth <=`` every
+    single-finger exit of the basket (those let the part fall).
 ``drop_off``
     ``sigma1_squared == |p1 - p2|^2`` for every saddle; ``sigma1 >= sigma0``;
     ``margin == sqrt(sigma1^2) - sqrt(sigma0^2)``; each saddle is a
@@ -75,9 +79,10 @@ single-finger stances
 
 Not checkable from the certificate (listed in ``VerifyReport.unchecked``):
 that the contour barriers are the *first* equilibria met along the contour,
-that no other single-finger saddle was swept, that the escape route from the
-last basket exists below the limiting height, and that the drop-off saddle is
-the lowest one reachable by water filling.
+that no other single-finger saddle was swept, that consecutive stances of the
+path are joined by the contour, that no other route escapes lower, the
+stances' roles (``min``/``max``), and that the drop-off saddle is the lowest
+one reachable by water filling.
 
 Examples
 --------
@@ -94,7 +99,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from .errors import InvalidCertificateError, InvalidNumberError, InvalidSceneError
 from .geometry.polygon import point_in_polygon
-from .geometry.vector import cross, dot, norm2, rot90, sub
+from .geometry.vector import cross, dot, norm2, sub
 from .numbers import Algebraic, parse_rational, rational_to_text
 from .scene import load_scene
 
@@ -111,12 +116,10 @@ UNCHECKABLE = [
     "the two contour exits of the basket are the first equilibria met along the sigma0-contour "
     "(needs the contour trace)",
     "the single-finger exits are all the free single-finger saddles swept by the fingers (needs the trace)",
-    "the part escapes from the last basket of the path at or below the limiting height "
-    "(the route's final exit is not recorded)",
-    "the baskets on the path are the basins reached over the barriers (the barrier crossed into "
-    "each basket is not recorded)",
+    "consecutive stances of the path are joined by the sigma0-contour (needs the trace)",
+    "no other route escapes lower (the exits of the baskets off the route are not recorded)",
     "the drop-off saddle is the lowest saddle of sigma reachable from the basket (water filling)",
-    "Lemma II.2 (local-minimum) classification of the stances' role",
+    "the stances' roles (min / max / degenerate; Lemma II.2 second-order data is not recorded)",
 ]
 
 
@@ -296,16 +299,15 @@ class _Checker:
                 raise _malformed(f"'exit_of' must be 'basket', 'path' or null, got {exit_of!r}", f"stance {sid!r}")
             where = f"stance {sid!r}"
             if kind in TWO_FINGER_KINDS:
-                h = self.two_finger(st, where, kind, exit_of)
+                info = self.two_finger(st, where, kind)
             elif kind in SINGLE_FINGER_KINDS:
-                if exit_of is None:
-                    raise _malformed("a single-finger stance cannot be a basket (exit_of null)", where)
-                h = self.single_finger(st, where, kind, exit_of)
+                info = self.single_finger(st, where, kind)
             else:
                 raise _malformed(f"unknown stance kind {kind!r}", where)
-            self.by_id[sid] = {"height": h, "kind": kind, "exit_of": exit_of, "role": st.get("role")}
+            info.update(kind=kind, exit_of=exit_of, single=kind in SINGLE_FINGER_KINDS)
+            self.by_id[sid] = info
 
-    def two_finger(self, st: Mapping, where: str, kind: str, exit_of) -> Any:
+    def two_finger(self, st: Mapping, where: str, kind: str) -> Dict[str, Any]:
         role = _get(st, "role", str, where)
         if role not in ROLES:
             raise _malformed(f"unknown role {role!r}", where)
@@ -350,36 +352,37 @@ class _Checker:
         raw = _get(st, "multipliers", list, where)
         lam = [self.num(v, f"{where}.multipliers[{i}]") for i, v in enumerate(raw)]
         target = (s, c, 0)
+        feasible = st.get("feasible")
+        if feasible is not None and not isinstance(feasible, bool):
+            raise _malformed(f"'feasible' must be true or false, got {feasible!r}", where)
         if not lam:
             self.claim(f"{where}: no multipliers stated, and no compressive multipliers exist "
-                       "(a stationary point that is not an equilibrium)",
-                       exit_of is not None and not _cone_feasible(cols, target),
-                       "a basket needs multipliers" if exit_of is None
-                       else "non-negative multipliers balancing gravity exist")
-            return h
-        self.claim(f"{where}: one multiplier per contact normal ({len(cols)})", len(lam) == len(cols),
-                   f"{len(lam)} multipliers for {len(cols)} contact normals")
-        force = [sum((l * col[r] for l, col in zip(lam, cols)), 0) for r in range(2)]
-        moment = sum((l * col[2] for l, col in zip(lam, cols)), 0)
-        self.claim(f"{where}: force balance sum lam_i n_i == R^T e",
-                   force[0] == target[0] and force[1] == target[1],
-                   f"sum lam_i n_i = ({_text(force[0])}, {_text(force[1])}), "
-                   f"R^T e = ({_text(target[0])}, {_text(target[1])})")
-        self.claim(f"{where}: moment balance sum lam_i (p_i - b) x n_i == 0", moment == 0,
-                   f"net moment {_text(moment)}")
-        compressive = all(l >= 0 for l in lam)
-        if exit_of is None:
-            self.claim(f"{where}: the basket's multipliers are >= 0 (compressive equilibrium)", compressive,
-                       "multipliers " + ", ".join(_text(l) for l in lam))
-            self.claim(f"{where}: the basket is a minimum (role 'min')", role == "min", f"role {role!r}")
-        elif compressive:
-            self.claim(f"{where}: multipliers >= 0 (compressive equilibrium)", True)
+                       "(a stationary point of the height that is not an equilibrium)",
+                       not _cone_feasible(cols, target),
+                       "non-negative multipliers balancing gravity exist")
+            compressive = False
         else:
-            self.claim(f"{where}: a negative multiplier: a stationary point of the height that no "
-                       "compressive forces hold (kept as a barrier)", True)
-        return h
+            self.claim(f"{where}: one multiplier per contact normal ({len(cols)})", len(lam) == len(cols),
+                       f"{len(lam)} multipliers for {len(cols)} contact normals")
+            force = [sum((l * col[r] for l, col in zip(lam, cols)), 0) for r in range(2)]
+            moment = sum((l * col[2] for l, col in zip(lam, cols)), 0)
+            self.claim(f"{where}: force balance sum lam_i n_i == R^T e",
+                       force[0] == target[0] and force[1] == target[1],
+                       f"sum lam_i n_i = ({_text(force[0])}, {_text(force[1])}), "
+                       f"R^T e = ({_text(target[0])}, {_text(target[1])})")
+            self.claim(f"{where}: moment balance sum lam_i (p_i - b) x n_i == 0", moment == 0,
+                       f"net moment {_text(moment)}")
+            compressive = all(l >= 0 for l in lam)
+            self.claim(f"{where}: multipliers >= 0 (compressive equilibrium)" if compressive else
+                       f"{where}: a negative multiplier (a stationary point that no compressive forces hold)",
+                       True)
+        if feasible is not None:
+            self.claim(f"{where}: 'feasible' agrees with the multipliers", feasible == compressive,
+                       f"stated feasible={feasible}, but the multipliers are "
+                       f"{'compressive' if compressive else 'not compressive'}")
+        return {"height": h, "role": role, "compressive": compressive}
 
-    def single_finger(self, st: Mapping, where: str, kind: str, exit_of) -> Any:
+    def single_finger(self, st: Mapping, where: str, kind: str) -> Dict[str, Any]:
         finger = _get(st, "finger", int, where)
         if finger not in (1, 2):
             raise _malformed(f"'finger' must be 1 or 2, got {finger}", where)
@@ -424,7 +427,7 @@ class _Checker:
         self.claim(f"{where}: the other finger is not strictly inside the part",
                    not point_in_polygon(self.P.vertices, po, strict=True),
                    f"finger {3 - finger} is inside the part at body point ({_text(po[0])}, {_text(po[1])})")
-        return h
+        return {"height": h, "role": None, "compressive": True}
 
     # -- order, path, depth ---------------------------------------------------------
     def ids(self, key: str) -> List[str]:
@@ -449,14 +452,9 @@ class _Checker:
         self.known("order", flat)
         dup = sorted({i for i in flat if flat.count(i) > 1})
         self.claim("order: lists each stance once", not dup, f"repeated {dup}")
-        exits = {sid for sid, d in self.by_id.items() if d["exit_of"] in EXITS}
         every = set(self.by_id)
-        # The writer lists the exits; listing the path's baskets as well is accepted.
-        self.claim("order: lists exactly the exit stances (exit_of 'basket' or 'path')",
-                   set(flat) in (exits, every),
-                   f"missing {sorted(exits - set(flat))}, extra {sorted(set(flat) - every)}"
-                   if not exits <= set(flat) or not set(flat) <= every
-                   else f"lists some baskets but not all: {sorted(every - set(flat))} missing")
+        self.claim("order: lists every stance", set(flat) == every,
+                   f"missing {sorted(every - set(flat))}")
         prev = None
         for gi, g in enumerate(groups):
             h = self.by_id[g[0]]["height"]
@@ -468,6 +466,10 @@ class _Checker:
                            f"height({g[0]!r}) = {_text(h)} is not above height({prev[0]!r}) = {_text(prev[1])}")
             prev = (g[0], h)
         self.claim("order: heights sorted, ties exactly equal", True)
+
+    def is_basket(self, sid: str) -> bool:
+        d = self.by_id[sid]
+        return not d["single"] and d["role"] == "min" and d["compressive"]
 
     def depth(self) -> None:
         h0 = self.h0
@@ -481,46 +483,63 @@ class _Checker:
             raise _malformed("missing key 'depth' or 'first_puncture'", "")
         depth = None if depth_t is None else self.num(depth_t, "depth")
         fp = None if fp_t is None else self.num(fp_t, "first_puncture")
-        baskets = [sid for sid, d in self.by_id.items() if d["exit_of"] is None]
+        H = {sid: d["height"] for sid, d in self.by_id.items()}
         basket_exits = [sid for sid, d in self.by_id.items() if d["exit_of"] == "basket"]
         for sid in basket_exits:
-            hs = self.by_id[sid]["height"]
-            self.claim(f"stance {sid!r}: an exit of the basket lies above it (height > h0)", hs > h0,
-                       f"height {_text(hs)} <= h0 = {_text(h0)}")
+            self.claim(f"stance {sid!r}: an exit of the basket lies above it (height > h0)", H[sid] > h0,
+                       f"height {_text(H[sid])} <= h0 = {_text(h0)}")
+            self.claim(f"stance {sid!r}: an exit of the basket is not itself a basket",
+                       not self.is_basket(sid), "a compressive minimum")
         if basket_exits:
-            low = min((self.by_id[sid]["height"] for sid in basket_exits), key=_Key)
+            low = min((H[sid] for sid in basket_exits), key=_Key)
             self.claim("first_puncture == min(height - h0) over the exits of the basket",
                        fp is not None and fp == low - h0,
                        f"stated {fp_t}, computed {_text(low - h0)}")
         else:
             self.claim("first_puncture is null (the basket has no exits)", fp is None, f"stated {fp_t}")
-        nb = len(path) - (1 if limiting else 0)
-        self.claim("path: the baskets (every exit_of null stance), then limiting[0]",
-                   path[:nb] == baskets and (not limiting or (len(path) == nb + 1 and path[-1] == limiting[0])),
-                   f"path {path}, baskets {baskets}, limiting {limiting}")
         if depth is None:
             self.claim("depth is null only without a limiting stance", not limiting,
                        f"limiting {limiting} but no depth")
             return
         self.claim("limiting is not empty (a depth needs a limiting stance)", bool(limiting))
-        bad = [sid for sid in limiting if self.by_id[sid]["exit_of"] not in EXITS]
-        self.claim("limiting stances are exits (exit_of 'basket' or 'path')", not bad, f"{bad}")
-        hl = self.by_id[limiting[0]]["height"]
+        hl = H[limiting[0]]
         for sid in limiting[1:]:
-            self.claim(f"limiting: {sid!r} ties with {limiting[0]!r}", self.by_id[sid]["height"] == hl,
-                       f"height {_text(self.by_id[sid]['height'])} != {_text(hl)}")
-        for sid in path:
-            self.claim(f"path: {sid!r} is not above the limiting height", self.by_id[sid]["height"] <= hl,
-                       f"height {_text(self.by_id[sid]['height'])} > {_text(hl)}")
+            self.claim(f"limiting: {sid!r} ties with {limiting[0]!r}", H[sid] == hl,
+                       f"height {_text(H[sid])} != {_text(hl)}")
         self.claim("depth == height(limiting) - h0", depth == hl - h0,
                    f"stated {_text(depth)}, computed {_text(hl - h0)}")
+        # The escape route.
+        self.claim("path: starts with an exit of the basket", bool(path) and path[0] in basket_exits,
+                   f"path {path}")
+        self.claim("path: passes the limiting stance", limiting[0] in path, f"{limiting[0]!r} not in {path}")
+        basin, basin_h = "the grasp", h0
+        for i, sid in enumerate(path):
+            if self.is_basket(sid):
+                prev = path[i - 1] if i else None
+                ok = prev is not None and not self.by_id[prev]["single"] and \
+                    self.by_id[prev]["role"] == "max" and self.by_id[prev]["compressive"] and H[sid] < H[prev]
+                self.claim(f"path: basket {sid!r} is entered over a barrier (a compressive maximum above it)", ok,
+                           f"preceded by {prev!r}")
+                self.claim(f"path: basket {sid!r} is not the end of the route", i + 1 < len(path),
+                           "the route ends in a basket, not an escape")
+                basin, basin_h = sid, H[sid]
+            elif self.by_id[sid]["single"]:
+                self.claim(f"path: single-finger exit {sid!r} lies above the basket it leaves ({basin})",
+                           H[sid] > basin_h, f"height {_text(H[sid])} <= {_text(basin_h)}")
+        last = self.by_id[path[-1]]
+        self.claim("path: ends where the part escapes (a single-finger exit, a stance that no compressive "
+                   "forces hold, or a neutral (degenerate) barrier)",
+                   last["single"] or not last["compressive"] or last["role"] == "degenerate",
+                   f"the route ends at {path[-1]!r}, a compressive {last['role']} of the contour")
+        top = max((H[sid] for sid in path), key=_Key)
+        self.claim("path: limiting is the highest stance on the route", top == hl,
+                   f"the route reaches {_text(top)} above height(limiting) = {_text(hl)}")
         self.claim("depth >= first_puncture", fp is not None and depth >= fp,
                    f"depth {_text(depth)} < first_puncture {fp_t}")
         for sid in basket_exits:
-            if self.by_id[sid]["kind"] in SINGLE_FINGER_KINDS:
-                hs = self.by_id[sid]["height"]
+            if self.by_id[sid]["single"]:
                 self.claim(f"depth <= height({sid!r}) - h0 (a single-finger exit lets the part fall)",
-                           depth <= hs - h0, f"depth {_text(depth)} > {_text(hs - h0)}")
+                           depth <= H[sid] - h0, f"depth {_text(depth)} > {_text(H[sid] - h0)}")
 
     # -- drop-off -------------------------------------------------------------------
     def drop_off(self) -> None:
@@ -685,5 +704,5 @@ def verify(cert: Mapping) -> VerifyReport:
     else:
         unchecked = list(UNCHECKABLE)
         if cert.get("drop_off") is None:
-            unchecked = unchecked[:-2] + unchecked[-1:]
+            unchecked = [u for u in unchecked if "drop-off" not in u]
     return VerifyReport(True, ch.checked, None, unchecked)

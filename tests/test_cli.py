@@ -101,3 +101,24 @@ def test_version_and_help():
     assert r.returncode == 0 and r.stdout.startswith("exactgrasp ")
     r = subprocess.run([sys.executable, "-m", "exactgrasp", "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "depth" in r.stdout and "drop-off" in r.stdout
+
+
+def test_verify_accepts_and_rejects(capsys, tmp_path):
+    cert = tmp_path / "c.json"
+    assert run(capsys, "depth", os.path.join(EX, "cup.json"), "--drop-off", "--certificate", str(cert))[0] == 0
+    rc, out, _ = run(capsys, "verify", str(cert))
+    assert rc == 0 and "certificate verified" in out
+    c = json.loads(cert.read_text())
+    c["depth"] = "1/3"
+    cert.write_text(json.dumps(c))
+    rc, out, _ = run(capsys, "verify", str(cert))
+    assert rc == 1 and "REJECTED" in out and "depth" in out
+    rc, _, err = run(capsys, "verify", str(tmp_path / "missing.json"))
+    assert rc == 2 and "no such file" in err
+
+
+def test_vectors_command(capsys, tmp_path):
+    rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"))
+    assert rc == 0 and "wrote" in out
+    index = json.loads((tmp_path / "v" / "index.json").read_text())
+    assert index["vectors"] and all(v["verified"] for v in index["vectors"])

@@ -55,6 +55,7 @@ def test_every_certificate_verifies(written):
         cert = v["certificate"]
         r = verify(cert)
         assert r.ok, (entry["file"], r.failure)
+        assert entry["verified"] is True and entry["verify_failure"] is None
         assert v["scene"] == cert["scene"]
         assert entry["depth"] == cert.get("depth")
         if cert["basket"] and cert["depth"] is not None:

@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.json"))
 PACKAGE = ROOT / "exactgrasp"
 # Hypothesis seeds of generated basket scenes (fast ones; see exactgrasp.io.vectors.generated_scene).
-GENERATED_SEEDS = [12, 13, 14, 15, 17, 18, 19, 20, 21, 22, 24, 25]
+GENERATED_SEEDS = [12, 13, 14, 15, 17, 19, 20, 21, 22, 24, 25, 26]
 
 
 def _certificate(scene):
@@ -60,6 +60,16 @@ def _stance(cert, sid):
     return next(s for s in cert["stances"] if s["id"] == sid)
 
 
+def _basket(cert):
+    """Id of the first basket on the escape route (a compressive minimum after the first barrier)."""
+    for sid in cert["path"]:
+        st = _stance(cert, sid)
+        if (st.get("role") == "min" and st.get("multipliers")
+                and all(Algebraic.from_text(m) >= 0 for m in st["multipliers"])):
+            return sid
+    raise AssertionError("no basket on the path")
+
+
 def _other_number(text):
     """A valid exact number different from ``text``."""
     return (Algebraic.from_text(text) + Algebraic.from_text("1/1000")).to_text()
@@ -88,7 +98,9 @@ def test_basket_example_checks_every_claim_family(example_certs):
                   "the other finger is not strictly inside the part", "order: heights sorted",
                   "depth == height(limiting) - h0", "first_puncture == min", "sigma1_squared == |p1 - p2|^2",
                   "margin == sqrt(sigma1^2) - sqrt(sigma0^2)", "frictionless antipodal equilibrium",
-                  "the basket is a minimum", "single-finger exit lets the part fall"):
+                  "is entered over a barrier", "single-finger exit lets the part fall",
+                  "ends where the part escapes", "limiting is the highest stance on the route",
+                  "'feasible' agrees with the multipliers", "no compressive multipliers exist"):
         assert claim in text, claim
     assert r.unchecked  # what the format cannot substantiate is reported
 
@@ -136,9 +148,10 @@ def test_changed_multiplier(example_certs):
 def test_changed_basket_multiplier_moment(example_certs):
     # Scaling all multipliers keeps neither balance: caught at the force part.
     c = copy.deepcopy(example_certs["notched-block"])
-    st = _stance(c, "basket1")
+    b = _basket(c)
+    st = _stance(c, b)
     st["multipliers"] = [(Algebraic.from_text(m) * 2).to_text() for m in st["multipliers"]]
-    _fails(c, "basket1", "balance")
+    _fails(c, b, "balance")
 
 
 def test_changed_u(example_certs):
@@ -176,24 +189,47 @@ def test_changed_first_puncture(example_certs):
     _fails(c, "first_puncture")
 
 
+def _relative(cert, sid):
+    return (Algebraic.from_text(_stance(cert, sid)["height"]) - Algebraic.from_text(cert["h0"])).to_text()
+
+
 def test_wrong_limiting(example_certs):
-    # A higher limiting stance (with a matching depth) is caught when a single-finger exit of the
-    # basket is lower: that exit lets the part fall, so the depth cannot exceed it.
-    c = copy.deepcopy(example_certs["hexagon"])
+    base = example_certs["hexagon"]
+    assert base["limiting"] == ["contour+"] and base["path"][0] == "contour+"
+    # A higher single-finger escape (consistent depth and route) is caught when a lower
+    # single-finger exit of the basket exists: that one lets the part fall, so the depth cannot exceed it.
+    c = copy.deepcopy(base)
     c["limiting"] = ["finger1-edge-0"]
-    c["path"] = ["basket1", "finger1-edge-0"]
-    c["depth"] = (Algebraic.from_text(_stance(c, "finger1-edge-0")["height"])
-                  - Algebraic.from_text(c["h0"])).to_text()
+    c["path"] = ["finger1-edge-0"]
+    c["depth"] = _relative(c, "finger1-edge-0")
     _fails(c, "finger2-edge-2", "single-finger exit lets the part fall")
-    # A basket is not an exit.
-    c = copy.deepcopy(example_certs["notched-block"])
-    c["limiting"] = ["basket1"]
-    c["path"] = ["basket1", "basket1"]
-    _fails(c, "path")
-    # The path's last stance must be the limiting one.
-    c = copy.deepcopy(example_certs["notched-block"])
-    c["path"] = ["basket1", "contour+"]
-    _fails(c, "path: the baskets")
+    # A route ending at a compressive barrier does not say how the part escapes.
+    c = copy.deepcopy(base)
+    c["limiting"] = ["contour-"]
+    c["path"] = ["contour-"]
+    c["depth"] = _relative(c, "contour-")
+    _fails(c, "path: ends where the part escapes")
+    # The limiting stance must top the route.
+    c = copy.deepcopy(base)
+    b = _basket(c)
+    c["limiting"] = [b]
+    c["depth"] = _relative(c, b)
+    _fails(c, "path: limiting is the highest stance on the route")
+    # The route starts at the grasp's basket.
+    c = copy.deepcopy(base)
+    c["path"] = c["path"][1:]
+    _fails(c, "path: starts with an exit of the basket")
+    # A basket is entered over a barrier.
+    c = copy.deepcopy(base)
+    c["path"][0] = "finger2-edge-2"
+    c["limiting"] = ["finger2-edge-2"]
+    c["depth"] = _relative(c, "finger2-edge-2")
+    _fails(c, "is entered over a barrier")
+    # The limiting stance must be on the route.
+    c = copy.deepcopy(base)
+    c["limiting"] = ["contour-"]
+    c["depth"] = _relative(c, "contour-")
+    _fails(c, "path: passes the limiting stance")
 
 
 def test_dropped_stance(example_certs):
@@ -201,8 +237,14 @@ def test_dropped_stance(example_certs):
     c["stances"] = [s for s in c["stances"] if s["id"] != "contour+"]
     _fails(c, "order", "contour+", "no such entry in 'stances'")
     c = copy.deepcopy(example_certs["notched-block"])
-    c["stances"] = [s for s in c["stances"] if s["id"] != "basket1"]
-    _fails(c, "path", "basket1")
+    b = _basket(c)
+    c["stances"] = [s for s in c["stances"] if s["id"] != b]
+    _fails(c, b, "no such entry in 'stances'")
+    c = copy.deepcopy(example_certs["notched-block"])
+    b = _basket(c)
+    c["stances"] = [s for s in c["stances"] if s["id"] != b]
+    c["order"] = [g for g in ([i for i in g if i != b] for g in c["order"]) if g]
+    _fails(c, "path: references only stances", b)
 
 
 def test_swapped_order(example_certs):
@@ -225,14 +267,15 @@ def test_broken_tie(example_certs):
 def test_order_missing_an_exit(example_certs):
     c = copy.deepcopy(example_certs["hexagon"])
     c["order"] = c["order"][:-1]
-    _fails(c, "order: lists exactly the exit stances")
+    _fails(c, "order: lists every stance")
 
 
 def test_not_a_rotation(example_certs):
     c = copy.deepcopy(example_certs["hexagon"])
-    st = _stance(c, "basket1")
+    b = _basket(c)
+    st = _stance(c, b)
     st["rotation"] = [(Algebraic.from_text(x) * Algebraic.from_text("6/5")).to_text() for x in st["rotation"]]
-    _fails(c, "basket1", "cos^2 + sin^2 == 1")
+    _fails(c, b, "cos^2 + sin^2 == 1")
     c = copy.deepcopy(example_certs["hexagon"])
     st = _stance(c, "finger2-edge-2")
     st["rotation"] = ["3/5", "4/5"]  # a rotation, but not the stance's
@@ -241,9 +284,11 @@ def test_not_a_rotation(example_certs):
 
 def test_rotation_and_t_disagree(example_certs):
     c = copy.deepcopy(example_certs["hexagon"])
-    st = _stance(c, "basket1")
+    b = _basket(c)
+    st = _stance(c, b)
+    assert "t" in st
     st["chart"] = (st["chart"] + 1) % 4
-    _fails(c, "basket1", "t and chart")
+    _fails(c, b, "t and chart")
 
 
 def test_wrong_sigma1(example_certs):
@@ -376,8 +421,20 @@ def test_dropping_multipliers_of_an_equilibrium_is_caught(example_certs):
     _stance(c, "contour-")["multipliers"] = []
     _fails(c, "contour-", "no compressive multipliers exist")
     c = copy.deepcopy(example_certs["notched-block"])
-    _stance(c, "basket1")["multipliers"] = []
-    _fails(c, "basket1", "a basket needs multipliers")
+    b = _basket(c)
+    _stance(c, b)["multipliers"] = []
+    _fails(c, b, "no compressive multipliers exist")
+
+
+def test_feasible_flag_must_agree(example_certs):
+    c = copy.deepcopy(example_certs["cup"])
+    leave = c["path"][-1]
+    assert _stance(c, leave).get("feasible") is False
+    _stance(c, leave)["feasible"] = True
+    _fails(c, leave, "'feasible' agrees")
+    c = copy.deepcopy(example_certs["cup"])
+    _stance(c, "contour-")["feasible"] = False
+    _fails(c, "contour-", "'feasible' agrees")
 
 
 def test_cone_feasibility_kernel():
@@ -403,3 +460,14 @@ def test_drop_off_at_a_concave_vertex_is_rejected():
     assert any("depth == height(limiting) - h0" in c for c in r.checked)
     del cert["drop_off"]
     assert verify(cert).ok
+
+
+def test_route_climbing_above_the_limiting_height_is_rejected():
+    """A certificate the engine wrote (basket_scenes seed 18): over the barrier 'contour-' the
+    contour descends to a zero-slope same-edge segment (height 3.92, not recorded), then climbs to
+    the neutral stance 'barrier2' at 6.42, which the route gives as its final exit, while the
+    depth is that of 'contour-' (5.15).  The route does not justify the depth."""
+    cert = json.loads((Path(__file__).parent / "data" / "route-above-limiting.cert.json")
+                      .read_text(encoding="utf-8"))
+    assert cert["path"] == ["contour-", "barrier2"] and cert["limiting"][0] == "contour-"
+    _fails(cert, "path: limiting is the highest stance on the route")

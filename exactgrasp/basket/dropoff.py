@@ -245,9 +245,9 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
             if not 0 < u < 1:
                 continue
             r = sub(V, P.point(k, u))
-            # A saddle of sigma (both moves off the vertex shorten the chord) that is also a
-            # frictionless squeezing equilibrium: the vertex lies on the inner side of edge k.
-            if dot(r, a) < 0 and dot(r, bdir) < 0 and dot(r, P.inward_normal(k)) > 0:
+            # A saddle of sigma (both moves off a convex vertex shorten the chord) that is also
+            # a frictionless squeezing equilibrium: the vertex lies on the inner side of edge k.
+            if P.turn(v) > 0 and dot(r, a) < 0 and dot(r, bdir) < 0 and dot(r, P.inward_normal(k)) > 0:
                 s2 = norm2(r)
                 if s2 >= s0:
                     out.append(Saddle("vertex-edge", (("vertex", v), ("edge", k)), s2,

@@ -450,6 +450,11 @@ class ContourTracer:
             if lam is not None:
                 stop = ContourStance("degenerate", (("edge", j), ("edge", k)), mid, self.height(mid),
                                      "degenerate", tuple(lam), segment_index=idx)
+            else:
+                # A level stretch that no compressive forces hold: the part leaves the
+                # two-finger stratum here (recorded like a minimum that cannot hold).
+                stop = ContourStance("degenerate", (("edge", j), ("edge", k)), mid, self.height(mid),
+                                     "min", (), segment_index=idx, feasible=False)
         return seg, stop, exit_pt, slope
 
     def _stationary_stance(self, a: ArcPolynomials, r: Any, idx: int) -> Optional[ContourStance]:

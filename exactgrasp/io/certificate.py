@@ -31,6 +31,10 @@ tracing code (see :mod:`exactgrasp.verify`).  Format ``exactgrasp-certificate/1`
 ``drop_off`` (optional)
     ``sigma1_squared``, the saddle(s) as contacts ``(edge, u)`` and ``margin``.
 
+Rotations are ``(cos, sin)`` of the part's orientation relative to the grasp
+pose; a two-finger stance that is a root of the contour quartic also carries
+``t`` and ``chart`` with ``R = rot(chart * 90 deg) rot(2 atan t)``.  Every
+contour stance says whether compressive multipliers hold it (``feasible``).
 Exact numbers use the tool-wide text form: ``p/q`` or
 ``root([c0, ..., cn], [lo, hi])``.
 """
@@ -65,10 +69,19 @@ def _contour_stance(sid: str, st, n: int) -> Dict[str, Any]:
          "finger1": _contact(*pt.f1, n), "finger2": _contact(*pt.f2, n),
          "rotation": [exact_text(pt.c), exact_text(pt.s)],
          "multipliers": [exact_text(x) for x in st.multipliers],
-         "height": exact_text(st.height)}
+         "height": exact_text(st.height), "feasible": bool(st.feasible)}
     if st.t is not None:
         d["t"] = exact_text(st.t)
         d["chart"] = st.chart
+    return d
+
+
+def _saddle_entry(sd, n: int) -> Dict[str, Any]:
+    d = {"kind": sd.kind, "features": [[k, int(i)] for k, i in sd.features],
+         "finger1": _contact(*sd.contacts[0], n), "finger2": _contact(*sd.contacts[1], n)}
+    if sd.segment is not None:
+        # Parallel-edge saddle: the segment of antipodal grasps, as (u1, u2) on the feature edges.
+        d["segment"] = [[exact_text(a), exact_text(b)] for a, b in sd.segment]
     return d
 
 
@@ -89,8 +102,11 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     n = scene.polygon.n
     cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": scene.to_mapping()}
     if not res.basket:
+        from .report import grasp_json
+
         cert["basket"] = False
         cert["reason"] = res.reason
+        cert["grasp"] = grasp_json(res.grasp)
         return cert
     cert["basket"] = True
     cert["sigma0_squared"] = rational_to_text(scene.sigma0_squared)
@@ -166,7 +182,8 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
         cert["drop_off"] = {
             "sigma1_squared": rational_to_text(dropoff.saddles[0].sigma2),
             "margin": exact_text(dropoff.margin),
-            "saddles": [{"kind": sd.kind, "features": [[k, int(i)] for k, i in sd.features],
-                         "finger1": _contact(*sd.contacts[0], n), "finger2": _contact(*sd.contacts[1], n)}
-                        for sd in dropoff.saddles]}
+            "saddles": [_saddle_entry(sd, n) for sd in dropoff.saddles]}
+        if dropoff.pose is not None:
+            c, s_ = dropoff.pose["rotation"]
+            cert["drop_off"]["rotation"] = [exact_text(c), exact_text(s_)]
     return cert

@@ -18,7 +18,6 @@ Examples
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Optional, Tuple
 
@@ -99,8 +98,11 @@ def vector(scene, name: str, source: str) -> Dict[str, Any]:
 
 
 def _summary(v: Dict[str, Any], fname: str) -> Dict[str, Any]:
+    from ..verify import verify
+
     cert = v["certificate"]
     d = v["drop_off"]
+    report = verify(json.loads(json.dumps(cert)))
     return {
         "file": fname, "name": v["name"], "source": v["source"],
         "vertices": len(v["scene"]["vertices"]),
@@ -110,6 +112,8 @@ def _summary(v: Dict[str, Any], fname: str) -> Dict[str, Any]:
         "sigma0_squared": cert.get("sigma0_squared"),
         "sigma1_squared": (cert.get("drop_off") or {}).get("sigma1_squared"),
         "margin": (d.get("margin") or {}).get("exact") if d.get("basket") else None,
+        "verified": report.ok,
+        "verify_failure": report.failure,
     }
 
 
@@ -204,7 +208,10 @@ equilibria, basket depth, critical drop-off opening).
   "vectors": [...], "skipped": [...]}`; each vector entry repeats the file
   name, source, vertex count, whether the fingers form a basket and the exact
   texts of `depth`, `first_puncture`, `sigma0_squared`, `sigma1_squared`
-  and `margin`; `skipped` lists scenes left out, with the reason.
+  and `margin`, and whether the certificate passes the independent checker
+  (`verified`; `verify_failure` names the first claim that does not hold --
+  such a vector records a known discrepancy of exactgrasp, do not use it as
+  ground truth); `skipped` lists scenes left out, with the reason.
 
 The files are deterministic: rerunning `exactgrasp vectors OUT_DIR` with the
 same versions of exactgrasp and hypothesis writes the same bytes.
@@ -235,8 +242,8 @@ same versions of exactgrasp and hypothesis writes the same bytes.
 * `depth`: `h0` (centre-of-mass height at the grasp), `sigma0`, `depth` (the
   escape depth, relative to `h0`), `first_puncture` (Theorem 1's value), the
   `limiting` stance(s), the contour walked in both directions (`contour`),
-  all exit `stances`, every `single_finger` saddle considered and the
-  `path` of further baskets met on the way out.
+  all exit `stances` of the basket, every `single_finger` saddle considered
+  and the escape `path` (barriers crossed, baskets between them, final exit).
 * `drop_off`: `sigma0`, `sigma1` (critical finger opening), `margin =
   sigma1 - sigma0`, the `saddles` (frictionless antipodal grasps where the
   part slips between the opening fingers) with `sigma_squared` and the
