@@ -41,9 +41,15 @@ def test_depth_invariant_under_translation(data, dx, dy):
     assert compare(a.depth, b.depth) == 0
 
 
+LOOP = {"vertices": [["-80/41", "-18/41"], ["-40/29", "-42/29"], ["2", "0"], ["360/41", "81/41"], ["45/17", "24/17"]],
+        "fingers": [["77191042033289/36598708835574", "775739984013/24399139223716"],
+                    ["217477893820157/130860101649366", "22142547886573/21810016941561"]]}
+
+
 @slow
 @given(basket_scenes())
 @example(DIAMOND)
+@example(LOOP)
 def test_depth_invariant_under_mirror(data):
     a = depth(load_scene(data))
     b = depth(_with(data, lambda p: (-p[0], p[1])))
@@ -87,3 +93,11 @@ def test_vertex_vertex_basket_with_isolated_contour_uses_the_corner_saddles():
     assert r.basket and not r.traces
     assert r.limiting and r.limiting[0].stance.kind == "vertex" and r.limiting[0].stance.feature == 1
     assert r.depth > 0
+
+
+def test_no_route_found_falls_back_to_the_first_puncture():
+    """Every contour barrier leads back into visited baskets and no single-finger exit is swept:
+    the depth reported is Theorem 1's first puncture, a lower bound, never 'unbounded'."""
+    r = depth(load_scene(LOOP))
+    assert r.depth is not None and compare(r.depth, r.first_puncture) == 0
+    assert any("lower bound" in n for n in r.notes)

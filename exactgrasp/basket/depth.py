@@ -302,7 +302,7 @@ def depth(scene) -> DepthResult:
             sw = closed or (at_start(i, st) if isolated else swept(tracer, segs, i, st.feature, st.u))
             if depth_index == 0:
                 res.single.append((st, sw))
-            if sw and st.free and compare(st.height, basin_h) > 0:
+            if sw and compare(st.height, basin_h) > 0 and st.free:
                 exits.append((Candidate(f"finger{i + 1}", st.height, st), "escape", st, None, "", (st,)))
         res.explored.extend(segs)
         for cand, kind, st, gen, label, passed in exits:
@@ -360,8 +360,18 @@ def depth(scene) -> DepthResult:
         res.baskets.append(nxt)
         expand(key.h, arg, nxt, [(label, gen)], segs, di + 1, route + (nxt,))
     if escape_level is None:
-        res.notes.append("no route lets the part escape at any height: the depth is unbounded")
-        return res
+        if res.first_puncture_stance is None:
+            res.notes.append("no stance bounds the basket's cavity: the depth is not determined")
+            return res
+        # Every barrier on the contour leads back into visited baskets and no single-finger
+        # exit is swept: the search cannot see where the part leaves.  Theorem 1's first
+        # puncture still bounds the escape height from below (every escape leaves the
+        # basket's cavity over one of its exits), so it is reported -- never an over-statement.
+        res.notes.append("the escape search found no route out along the sigma0-contour; the depth "
+                         "reported is Theorem 1's first puncture, a lower bound of the escape height")
+        escape_level = res.first_puncture_stance.height
+        res.limiting = [res.first_puncture_stance]
+        res.path = [res.first_puncture_stance.stance]
     res.depth = to_algebraic(escape_level) - h0
     if compare(res.depth, res.first_puncture) != 0:
         res.notes.append("the first puncture (Theorem 1) opens into another basket; the depth is the "

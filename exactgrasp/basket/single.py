@@ -23,14 +23,14 @@ numbers in a quadratic field.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, List, Tuple
+from typing import Any, List, Optional, Tuple
 
 from ..geometry.polygon import Polygon, point_in_polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Quadratic, Rational
 
 
-@dataclass(frozen=True)
+@dataclass
 class SingleStance:
     """A single-finger saddle stance of finger ``finger`` (0 or 1).
 
@@ -60,12 +60,21 @@ class SingleStance:
     height: Any
     rotation: Tuple[Any, Any]
     other_finger_body: Tuple[Any, Any]
-    free: bool
+    polygon: Polygon
     cm_above: bool
+    _free: Optional[bool] = None
+
+    @property
+    def free(self) -> bool:
+        # Computed on demand: the exact point-in-polygon test costs O(n), and the
+        # depth search asks only for the stances the fingers actually sweep.
+        if self._free is None:
+            self._free = not point_in_polygon(self.polygon.vertices, self.other_finger_body, strict=True)
+        return self._free
 
 
 def _pose_check(P: Polygon, up_body: Vec, contact: Vec, x_i: Vec, x_o: Vec):
-    """Rotation sending ``up_body`` to +y, and the other finger in body coordinates."""
+    """Rotation sending ``up_body`` to +y, and the other finger in body coordinates there."""
     n2 = norm2(up_body)
     root = Quadratic.sqrt(n2)
     c = up_body[1] / root
@@ -73,8 +82,7 @@ def _pose_check(P: Polygon, up_body: Vec, contact: Vec, x_i: Vec, x_o: Vec):
     rel = sub(x_o, x_i)
     # p_o = R^T (x_o - x_i) + contact
     p_o = (c * rel[0] + s * rel[1] + contact[0], -s * rel[0] + c * rel[1] + contact[1])
-    free = not point_in_polygon(P.vertices, p_o, strict=True)
-    return (c, s), p_o, free
+    return (c, s), p_o
 
 
 def _in_cone(a: Vec, c: Vec, r: Vec) -> bool:
@@ -107,9 +115,9 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
         n = P.inward_normal(j)
         above = cross(Vj, rel)  # = n . (b - P_j); zero when the centre of mass is on the edge's line
         contact = P.point(j, u)
-        rot, p_o, free = _pose_check(P, n, contact, x_i, x_o)
+        rot, p_o = _pose_check(P, n, contact, x_i, x_o)
         height = x_i[1] + Quadratic(0, Rational(above) / norm2(Vj), norm2(Vj))
-        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, free, above >= 0))
+        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, P, above >= 0))
     for v in range(P.n):
         V = P.vertex(v)
         r = sub(b, V)
@@ -123,8 +131,8 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
                 continue
             if concave != above:
                 continue  # a local maximum (convex, above) or minimum (concave, below)
-            rot, p_o, free = _pose_check(P, up, V, x_i, x_o)
+            rot, p_o = _pose_check(P, up, V, x_i, x_o)
             dist = Quadratic.sqrt(norm2(r))
             height = x_i[1] + (dist if above else -dist)
-            out.append(SingleStance(finger, "vertex", v, Rational(0), height, rot, p_o, free, above))
+            out.append(SingleStance(finger, "vertex", v, Rational(0), height, rot, p_o, P, above))
     return out

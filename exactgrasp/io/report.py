@@ -131,7 +131,9 @@ def single_json(st, swept: bool, h0) -> Dict[str, Any]:
             "features": [[st.kind, st.feature]], "u": num(st.u), "height": num(st.height),
             "rotation": {"cos": num(st.rotation[0]), "sin": num(st.rotation[1]),
                          "degrees": _deg_cs(*st.rotation)},
-            "cm_above_contact": st.cm_above, "other_finger_free": st.free, "swept": swept,
+            "cm_above_contact": st.cm_above,
+            # Only swept stances are tested for the other finger (the test is O(n)).
+            "other_finger_free": st.free if swept else None, "swept": swept,
             "counted": bool(swept and st.free and to_algebraic(st.height) > to_algebraic(h0))}
 
 
