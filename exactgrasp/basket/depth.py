@@ -156,12 +156,12 @@ class _Level:
         return compare(self.h, other.h) < 0
 
 
-def _climb(gen, segs: List[Segment]):
+def _climb(gen, segs: List[Segment], passed: Optional[List[ContourStance]] = None):
     """Consume a walk up to its next exit: a barrier, a minimum that leaves the stratum, or the end.
 
     Returns ``(kind, stance, path_max_stance)`` with kind ``"saddle"``,
     ``"escape"`` or ``"end"``; feasible minima and infeasible maxima passed are
-    part of the same basin.
+    part of the same basin (and are appended to ``passed``).
     """
     top = None
     for what, item in gen:
@@ -173,6 +173,8 @@ def _climb(gen, segs: List[Segment]):
             return "saddle", st, top
         if not st.feasible and st.role == "min":
             return "escape", st, top
+        if passed is not None:
+            passed.append(st)
         if not st.feasible and st.role == "max" and (top is None or compare(st.height, top.height) > 0):
             top = st
     return "end", None, top
@@ -287,10 +289,11 @@ def depth(scene) -> DepthResult:
         exits = []
         for label, gen in walks:
             part: List[Segment] = []
-            kind, st, top = _climb(gen, part)
+            passed: List[ContourStance] = []
+            kind, st, top = _climb(gen, part, passed)
             segs.extend(part)
             if depth_index == 0:
-                res.traces.append(Trace(label, part, [], st if kind == "saddle" else None, kind == "end"))
+                res.traces.append(Trace(label, part, passed, st if kind == "saddle" else None, kind == "end"))
             if kind == "end":
                 continue
             bar = st if top is None or compare(st.height, top.height) >= 0 else top

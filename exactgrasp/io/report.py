@@ -163,7 +163,7 @@ def depth_json(res) -> Dict[str, Any]:
     for tr in res.traces:
         d = {"direction": tr.label, "closed": tr.closed, "segments": len(tr.segments),
              "stop": stance_json(tracer, tr.stop) if tr.stop is not None else None,
-             "passed": [stance_json(tracer, s) for s in tr.passed]}
+             "passed": [dict(stance_json(tracer, s), feasible=s.feasible) for s in tr.passed]}
         out["contour"].append(d)
     out["stances"] = [_candidate_json(tracer, c, res.h0) for c in res.candidates]
     out["single_finger"] = [single_json(st, sw, res.h0) for st, sw in res.single]
