@@ -113,8 +113,8 @@ _QUARTER = ((1, 0), (0, 1), (-1, 0), (0, -1))
 
 #: Claims a certificate in this format cannot substantiate (reported on success).
 UNCHECKABLE = [
-    "the two contour exits of the basket are the first equilibria met along the sigma0-contour "
-    "(needs the contour trace)",
+    "no vertex contact met at a junction of the traced contour pieces is an equilibrium barrier "
+    "before the exit (the trace is checked for continuity and for equilibria inside its arcs only)",
     "the single-finger exits are all the free single-finger saddles swept by the fingers (needs the trace)",
     "consecutive stances of the path are joined by the sigma0-contour (needs the trace)",
     "no other route escapes lower (the exits of the baskets off the route are not recorded)",
@@ -380,7 +380,7 @@ class _Checker:
             self.claim(f"{where}: 'feasible' agrees with the multipliers", feasible == compressive,
                        f"stated feasible={feasible}, but the multipliers are "
                        f"{'compressive' if compressive else 'not compressive'}")
-        return {"height": h, "role": role, "compressive": compressive}
+        return {"height": h, "role": role, "compressive": compressive, "point": (p1, p2, c, s)}
 
     def single_finger(self, st: Mapping, where: str, kind: str) -> Dict[str, Any]:
         finger = _get(st, "finger", int, where)
@@ -618,7 +618,126 @@ class _Checker:
         self.stances()
         self.order()
         self.depth()
+        self.trace()
         self.drop_off()
+
+    # -- the traced contour ------------------------------------------------------------
+    def trace_point(self, pt: Any, where: str):
+        """Contacts and rotation of a trace point, checked to lie on the sigma0-contour."""
+        if not isinstance(pt, dict):
+            raise _malformed("a trace point must be an object", where)
+        e1, u1 = self.contact(_get(pt, "finger1", dict, where), f"{where}.finger1")
+        e2, u2 = self.contact(_get(pt, "finger2", dict, where), f"{where}.finger2")
+        c, s = self.rotation(pt, where)
+        p1, p2 = self.point(e1, u1), self.point(e2, u2)
+        d = sub(p1, p2)
+        w = sub(*self.x)
+        self.claim(f"{where}: on the sigma0-contour, R (p1 - p2) == x1 - x2",
+                   (c * d[0] - s * d[1], s * d[0] + c * d[1]) == w, "the contacts do not reach the fingers")
+        return (p1, p2, c, s)
+
+    def trace(self) -> None:
+        """Re-check each traced contour piece: continuity from the grasp to its exit, and no
+        compressive equilibrium other than a strict minimum strictly inside any arc."""
+        traces = self.cert.get("trace")
+        if traces is None:
+            return
+        if not isinstance(traces, list):
+            raise _malformed("'trace' must be a list", "trace")
+        x1, x2 = self.x
+        for ti, tr in enumerate(traces):
+            where = f"trace[{ti}]"
+            segs = _get(tr, "segments", list, where)
+            prev = (x1, x2, 1, 0)
+            for si, seg in enumerate(segs):
+                sw = f"{where}.segments[{si}]"
+                a = self.trace_point(_get(seg, "start", dict, sw), f"{sw}.start")
+                b = self.trace_point(_get(seg, "end", dict, sw), f"{sw}.end")
+                self.claim(f"{sw}: starts where the previous piece ended (the grasp for the first)",
+                           a == prev, "the contour pieces do not connect")
+                if _get(seg, "kind", str, sw) == "arc":
+                    self.arc_interior(seg, sw, a, b)
+                prev = b
+            exit_id = tr.get("exit")
+            if exit_id is not None and segs:
+                info = self.by_id.get(exit_id)
+                self.claim(f"{where}: ends at its exit stance {exit_id!r}", info is not None and
+                           "point" in info and info["point"] == prev, "the last piece does not end there")
+
+    def arc_interior(self, seg: Mapping, where: str, a, b) -> None:
+        import sympy as sp
+
+        j, k = _get(seg, "rect", list, where)
+        q = _get(seg, "chart", int, where)
+        t0, t1 = (self.num(v, f"{where}.t") for v in _get(seg, "t", list, where))
+        P = self.P
+        Pj, Vj, Pk, Vk = P.vertex(j), P.edge_vector(j), P.vertex(k), P.edge_vector(k)
+        t = sp.Symbol("t")
+        R = lambda v: sp.Rational(int(v.numerator), int(v.denominator))  # noqa: E731
+        cq, sq = _QUARTER[q % 4]
+        cphi, sphi = (1 - t ** 2) / (1 + t ** 2), 2 * t / (1 + t ** 2)
+        c, s = cq * cphi - sq * sphi, sq * cphi + cq * sphi
+        for tv, (_, _, cc, ss) in ((t0, a), (t1, b)):
+            cnum, snum, mden = [cq, -2 * sq, -cq], [sq, 2 * cq, -sq], [1, 0, 1]
+            val = (_rat_at(cnum, mden, tv), _rat_at(snum, mden, tv))
+            self.claim(f"{where}: the chart parameter t reproduces the rotation at the arc's ends",
+                       val[0] == cc and val[1] == ss, "it does not")
+        w = sub(*self.x)
+        rx = c * R(w[0]) + s * R(w[1]) - R(Pj[0] - Pk[0])
+        ry = -s * R(w[0]) + c * R(w[1]) - R(Pj[1] - Pk[1])
+        det = R(Vk[0] * Vj[1] - Vk[1] * Vj[0])
+        u1 = (rx * (-R(Vk[1])) - ry * (-R(Vk[0]))) / det
+        p1 = (R(Pj[0]) + u1 * R(Vj[0]), R(Pj[1]) + u1 * R(Vj[1]))
+        h = s * (R(self.b[0]) - p1[0]) + c * (R(self.b[1]) - p1[1])
+        num, den = sp.fraction(sp.together(sp.diff(h, t)))
+        num = sp.Poly(sp.expand(num), t)
+        coeffs = [int(x) if x.is_Integer else parse_rational(str(x)) for x in reversed(num.all_coeffs())]
+        lo, hi = (t0, t1) if t0 <= t1 else (t1, t0)
+        from .numbers import real_roots_in
+
+        nj, nk = P.inward_normal(j), P.inward_normal(k)
+        dn = cross(nj, nk)
+        for r in real_roots_in(coeffs, lo, hi, closed=False):
+            # Multipliers on the normals balancing the body-frame up direction (s, c) at r.
+            sv = sp.together(s)
+            cv = sp.together(c)
+            g = [_ratfun_at(sv, t, r), _ratfun_at(cv, t, r)]
+            lam1 = (g[0] * nk[1] - g[1] * nk[0]) / dn
+            lam2 = (nj[0] * g[1] - nj[1] * g[0]) / dn
+            if lam1 < 0 or lam2 < 0:
+                continue
+            dd = sp.Poly(sp.expand(sp.diff(num.as_expr(), t) * den), t)
+            curv = _poly_at(dd, r)
+            self.claim(f"{where}: every compressive equilibrium strictly inside the arc is a strict "
+                       "minimum of the height (the exit is the first barrier)", curv > 0,
+                       f"an equilibrium that is not a minimum lies at t ~ {float(r):.6g}")
+
+
+def _rat_at(num, den, x):
+    """``num(x) / den(x)`` exactly, for a rational or algebraic ``x``."""
+    if isinstance(x, Algebraic) and not x.is_rational:
+        return x.apply_rational_function(num, den)
+    v = x.as_rational() if isinstance(x, Algebraic) else x
+    ev = lambda cs: sum(cf * v ** i for i, cf in enumerate(cs))  # noqa: E731
+    return ev(num) / ev(den)
+
+
+def _poly_at(poly, r):
+    coeffs = [parse_rational(str(c)) for c in reversed(poly.all_coeffs())]
+    if isinstance(r, Algebraic) and not r.is_rational:
+        return r.apply_rational_function(coeffs, [1])
+    v = r.as_rational() if isinstance(r, Algebraic) else r
+    acc = 0
+    for cf in reversed(coeffs):
+        acc = acc * v + cf
+    return acc
+
+
+def _ratfun_at(expr, t, r):
+    import sympy as sp
+
+    num, den = sp.fraction(expr)
+    return _poly_at(sp.Poly(sp.expand(num), t), r) / _poly_at(sp.Poly(sp.expand(den), t), r)
 
 
 class _Key:

@@ -471,3 +471,32 @@ def test_route_climbing_above_the_limiting_height_is_rejected():
                       .read_text(encoding="utf-8"))
     assert cert["path"] == ["contour-", "barrier2"] and cert["limiting"][0] == "contour-"
     _fails(cert, "path: limiting is the highest stance on the route")
+
+
+def test_trace_past_a_barrier_is_rejected():
+    """Extend the traced arc that ends at an edge-edge maximum a little beyond it: the checker
+    finds the compressive non-minimum equilibrium strictly inside the arc."""
+    import json as _json
+
+    from exactgrasp import depth, load_scene
+    from exactgrasp.io.certificate import _point_entry, depth_certificate, exact_text
+    from exactgrasp.numbers import Rational
+
+    with open(os.path.join(os.path.dirname(__file__), "data", "depth_scenes.json"), encoding="utf-8") as fh:
+        scene = _json.load(fh)["star-edge-edge"]["scene"]
+    s = load_scene(scene)
+    r = depth(s)
+    cert = _json.loads(_json.dumps(depth_certificate(s, r)))
+    assert verify(cert).ok
+    tr_i, tr = next((i, t) for i, t in enumerate(r.traces) if t.stop is not None and t.stop.kind == "edge-edge")
+    seg = tr.segments[-1]
+    arc = r.tracer.arc(seg.j, seg.k)
+    t_new = Rational(seg.t_end.enclosure(40)[0] if seg.direction < 0 else seg.t_end.enclosure(40)[1])
+    t_new += Rational(seg.direction, 10 ** 6)
+    end = r.tracer.point_on_arc(arc, t_new)
+    entry = cert["trace"][tr_i]["segments"][-1]
+    entry["t"][1] = exact_text(t_new)
+    entry["end"] = _point_entry(end, s.polygon.n)
+    cert["trace"][tr_i]["exit"] = None
+    rep = verify(cert)
+    assert not rep.ok and "strictly inside the arc" in rep.failure

@@ -28,6 +28,12 @@ tracing code (see :mod:`exactgrasp.verify`).  Format ``exactgrasp-certificate/1`
 ``depth``
     The exact escape depth ``height(limiting) - h0``; ``order`` lists all ids
     sorted by height (ties grouped in sub-lists).
+``trace``
+    For each direction, the sigma0-contour from the grasp to its first barrier
+    (``exit``): segments with their rectangle ``[j, k]``, ``kind`` (``arc`` with
+    ``chart`` and the ``t`` range, or ``line``) and exact end points (contacts
+    and rotation), so the claim "the barrier is the first equilibrium met" can
+    be re-checked.
 ``drop_off`` (optional)
     ``sigma1_squared``, the saddle(s) as contacts ``(edge, u)`` and ``margin``.
 
@@ -74,6 +80,25 @@ def _contour_stance(sid: str, st, n: int) -> Dict[str, Any]:
         d["t"] = exact_text(st.t)
         d["chart"] = st.chart
     return d
+
+
+def _point_entry(pt, n: int) -> Dict[str, Any]:
+    return {"finger1": _contact(*pt.f1, n), "finger2": _contact(*pt.f2, n),
+            "rotation": [exact_text(pt.c), exact_text(pt.s)]}
+
+
+def _trace_entry(tr, n: int, by_obj) -> Dict[str, Any]:
+    """The contour walked from the grasp to one of its exits, segment by segment."""
+    segs = []
+    for seg in tr.segments:
+        d = {"rect": [seg.j % n, seg.k % n], "kind": seg.kind, "start": _point_entry(seg.start, n),
+             "end": _point_entry(seg.end, n)}
+        if seg.kind == "arc":
+            d["chart"] = seg.chart
+            d["t"] = [exact_text(seg.t_start), exact_text(seg.t_end)]
+        segs.append(d)
+    return {"direction": tr.label, "closed": tr.closed,
+            "exit": by_obj.get(id(tr.stop)) if tr.stop is not None else None, "segments": segs}
 
 
 def _saddle_entry(sd, n: int) -> Dict[str, Any]:
@@ -178,6 +203,7 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
         else:
             order.append(([sid], h))
     cert["order"] = [group for group, _ in order]
+    cert["trace"] = [_trace_entry(tr, n, by_obj) for tr in res.traces]
     if dropoff is not None and dropoff.basket and dropoff.sigma1 is not None:
         cert["drop_off"] = {
             "sigma1_squared": rational_to_text(dropoff.saddles[0].sigma2),
