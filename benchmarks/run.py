@@ -1,0 +1,883 @@
+#!/usr/bin/env python
+"""exactgrasp benchmark suite.
+
+Usage::
+
+    python benchmarks/run.py [--sizes 8 32 128 ...] [--repeat R] [--budget SECONDS]
+                             [--out benchmarks/results.json] [--smoke] [--profile [SPEC]]
+
+Workloads (each per mode in ``MODES``), on seeded convex and star-shaped scenes
+(:mod:`scenes`) of the given sizes and on the bundled basket examples:
+
+``layout``               ``exactgrasp.layout(scene)``
+``depth``                ``exactgrasp.depth(scene)``
+``drop-off``             ``exactgrasp.basket.dropoff.drop_off(scene)``
+``depth+drop-off+cert``  depth, drop-off and ``depth_certificate`` serialised with ``json.dumps``
+                         (what ``exactgrasp depth --drop-off --certificate`` does)
+``brute-force``          ``tests/bruteforce.py: brute_force_depth(..., cells=40)`` (float voxel
+                         reference, no mode) on scenes with ``n <= 32`` and the examples
+
+Timing: ``time.perf_counter`` around the call only; a *fresh* ``Scene`` is built with
+``exactgrasp.load_scene`` (untimed) before every call, and every ``functools.lru_cache`` found
+in the loaded ``exactgrasp`` modules is cleared before every call.  exactgrasp keeps no other
+global state: the only caches are two ``lru_cache``s in the number kernel
+(``numbers.algebraic._isolated``, ``numbers.quadratic._squarefree_int``) and per-object
+``cached_property`` values on ``Polygon`` (new with every scene).  The median over the calls
+is reported.
+
+Budget: a per-call budget in seconds.  A size is skipped (and reported with the reason) when
+the previous size of the same workload and family took longer than the budget, or - unless
+``--no-predict`` - when the time extrapolated from the last two sizes exceeds the budget.
+Repeats stop early once the calls of one cell have used up the budget (at least one call).
+
+Modes: ``MODES`` lists the modes benchmarked (only ``exact`` today).  :func:`call_with_mode`
+passes ``mode=`` when the API function accepts a ``mode`` parameter (detected with
+``inspect.signature``), so adding ``"auto"``/``"float"`` to ``MODES`` (or ``--modes``) is all
+that is needed once the engine has them; a mode that the API does not accept is reported as
+skipped.
+"""
+from __future__ import annotations
+
+import argparse
+import cProfile
+import gc
+import inspect
+import io
+import json
+import math
+import os
+import platform
+import pstats
+import resource
+import statistics
+import subprocess
+import sys
+import time
+import tracemalloc
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+for p in (str(HERE), str(ROOT / "tests")):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+
+import exactgrasp  # noqa: E402
+from exactgrasp.basket.dropoff import drop_off  # noqa: E402
+from exactgrasp.io.certificate import depth_certificate  # noqa: E402
+
+import scenes as scene_gen  # noqa: E402
+
+def _source_digest() -> str:
+    """sha256 over the exactgrasp sources as imported (no git needed to tell versions apart)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    pkg = Path(exactgrasp.__file__).resolve().parent
+    for f in sorted(pkg.rglob("*.py")):
+        h.update(str(f.relative_to(pkg)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+SOURCE_DIGEST = _source_digest()
+
+MODES: List[str] = ["exact"]
+KNOWN_MODES = ("exact", "auto", "float")
+WORKLOADS = ("layout", "depth", "drop-off", "depth+drop-off+cert")
+BRUTE = "brute-force"
+BRUTE_CELLS = 40
+BRUTE_MAX_N = 32
+DEFAULT_SIZES = [8, 32, 128, 512]
+DEFAULT_OUT = HERE / "results.json"
+
+
+# --------------------------------------------------------------------------- modes
+class ModeUnsupported(Exception):
+    """The API function has no ``mode`` parameter and a mode other than ``exact`` was asked."""
+
+
+def supports_mode(fn: Callable) -> bool:
+    """Whether ``fn`` accepts a ``mode`` argument (keyword or ``**kwargs``)."""
+    try:
+        params = inspect.signature(fn).parameters
+    except (TypeError, ValueError):
+        return False
+    return "mode" in params or any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
+
+
+def call_with_mode(fn: Callable, scene, mode: str):
+    """``fn(scene, mode=mode)`` when supported; ``fn(scene)`` for ``exact`` otherwise."""
+    if supports_mode(fn):
+        return fn(scene, mode=mode)
+    if mode == "exact":
+        return fn(scene)
+    raise ModeUnsupported(f"{fn.__module__}.{fn.__qualname__} has no 'mode' parameter "
+                          f"(mode {mode!r} not implemented)")
+
+
+def mode_support() -> Dict[str, bool]:
+    return {"layout": supports_mode(exactgrasp.layout), "depth": supports_mode(exactgrasp.depth),
+            "drop_off": supports_mode(drop_off)}
+
+
+def _api_fns(workload: str) -> List[Callable]:
+    return {"layout": [exactgrasp.layout], "depth": [exactgrasp.depth], "drop-off": [drop_off],
+            "depth+drop-off+cert": [exactgrasp.depth, drop_off]}[workload]
+
+
+def check_mode(workload: str, mode: str) -> Optional[str]:
+    """None if ``workload`` can run in ``mode``, else the reason it cannot."""
+    if mode == "exact":
+        return None
+    for fn in _api_fns(workload):
+        if not supports_mode(fn):
+            return f"mode {mode!r} not implemented: {fn.__module__}.{fn.__qualname__} has no 'mode' parameter"
+    return None
+
+
+# --------------------------------------------------------------------------- workloads
+def run_layout(scene, mode: str):
+    return call_with_mode(exactgrasp.layout, scene, mode)
+
+
+def run_depth(scene, mode: str):
+    return call_with_mode(exactgrasp.depth, scene, mode)
+
+
+def run_dropoff(scene, mode: str):
+    return call_with_mode(drop_off, scene, mode)
+
+
+def run_full(scene, mode: str):
+    d = call_with_mode(exactgrasp.depth, scene, mode)
+    o = call_with_mode(drop_off, scene, mode)
+    cert = depth_certificate(scene, d, o)
+    return d, o, json.dumps(cert)
+
+
+RUNNERS: Dict[str, Callable] = {"layout": run_layout, "depth": run_depth, "drop-off": run_dropoff,
+                                "depth+drop-off+cert": run_full}
+
+
+def run_brute(mapping: Dict):
+    import bruteforce
+
+    return bruteforce.brute_force_depth(mapping["vertices"], mapping.get("center_of_mass"),
+                                        mapping["fingers"], cells=BRUTE_CELLS)
+
+
+def clear_caches() -> List[str]:
+    """Clear every ``functools.lru_cache`` in the loaded exactgrasp modules; their names."""
+    names = []
+    for modname, mod in list(sys.modules.items()):
+        if not modname.startswith("exactgrasp") or mod is None:
+            continue
+        for attr, obj in list(vars(mod).items()):
+            if callable(getattr(obj, "cache_clear", None)) and callable(getattr(obj, "cache_info", None)):
+                if getattr(obj, "__module__", modname) != modname:
+                    continue  # re-exported: cleared where it is defined
+                obj.cache_clear()
+                names.append(f"{modname}.{attr}")
+    return sorted(set(names))
+
+
+def fresh_scene(mapping: Dict):
+    return exactgrasp.load_scene(scene_gen.scene_input(mapping))
+
+
+# --------------------------------------------------------------------------- results
+@dataclass
+class Cell:
+    workload: str
+    mode: str
+    family: str
+    n: int
+    scene: str
+    status: str = "ok"  # ok | skipped | error
+    reason: str = ""
+    times: List[float] = field(default_factory=list)
+    median: Optional[float] = None
+    min: Optional[float] = None
+    info: Dict[str, Any] = field(default_factory=dict)
+
+
+def _summary(workload: str, out: Any) -> Dict[str, Any]:
+    """A few facts about a result, to show the work done is real (and comparable)."""
+    try:
+        if workload == "layout":
+            return {"pieces": len(out.pieces), "baskets": len(out.by_stability("basket"))}
+        if workload == "depth":
+            return {"basket": out.basket, "depth": None if out.depth is None else float(out.depth.to_decimal(17)),
+                    "segments": sum(len(t.segments) for t in out.traces) if out.traces else 0}
+        if workload == "drop-off":
+            return {"basket": out.basket,
+                    "sigma1": None if out.sigma1 is None else float(out.sigma1.to_decimal(17))}
+        if workload == "depth+drop-off+cert":
+            d, o, text = out
+            return {"depth": None if d.depth is None else float(d.depth.to_decimal(17)),
+                    "sigma1": None if o.sigma1 is None else float(o.sigma1.to_decimal(17)),
+                    "certificate_bytes": len(text)}
+        if workload == BRUTE:
+            return {"depth": out["depth"], "depth_low": out["depth_low"], "depth_high": out["depth_high"],
+                    "grid_shape": list(out["grid_shape"])}
+    except Exception as exc:  # pragma: no cover - summaries are best effort
+        return {"summary_error": repr(exc)}
+    return {}
+
+
+def measure(workload: str, mode: str, mapping: Dict, repeat: int, budget: float) -> Tuple[List[float], Any]:
+    """Median-ready call times of one workload on one scene (fresh scene and caches per call)."""
+    times: List[float] = []
+    out = None
+    for _ in range(max(1, repeat)):
+        if workload == BRUTE:
+            arg = mapping
+            fn: Callable = run_brute
+        else:
+            arg = fresh_scene(mapping)
+            runner = RUNNERS[workload]
+            fn = lambda s, _r=runner: _r(s, mode)  # noqa: E731
+        out = None  # the previous call's result must not stay alive (memory, GC scans)
+        clear_caches()
+        gc.collect()
+        t0 = time.perf_counter()
+        out = fn(arg)
+        times.append(time.perf_counter() - t0)
+        if sum(times) + times[-1] > budget:
+            break
+    return times, out
+
+
+def fit_exponent(points: Sequence[Tuple[int, float]]) -> Optional[float]:
+    """Least-squares slope of log(time) against log(n)."""
+    pts = [(math.log(n), math.log(t)) for n, t in points if t and t > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(x for x, _ in pts) / len(pts)
+    my = sum(y for _, y in pts) / len(pts)
+    sxx = sum((x - mx) ** 2 for x, _ in pts)
+    if sxx == 0:
+        return None
+    return sum((x - mx) * (y - my) for x, y in pts) / sxx
+
+
+def reference_exponent(sizes: Sequence[int], fn: Callable[[float], float]) -> Optional[float]:
+    """The exponent :func:`fit_exponent` would report for a cost exactly ``fn(n)`` on ``sizes``."""
+    return fit_exponent([(n, fn(n)) for n in sizes])
+
+
+def run_family(family: str, scenes_by_n: Dict[int, Dict], workloads: Sequence[str], modes: Sequence[str],
+               repeat: int, budget: float, predict: float, log) -> List[Cell]:
+    """All cells of one family.  ``predict``: skip when the extrapolated time exceeds
+    ``predict * budget`` (0 disables the extrapolation)."""
+    cells: List[Cell] = []
+    for workload in workloads:
+        for mode in (modes if workload != BRUTE else ["-"]):
+            reason_mode = check_mode(workload, mode) if workload != BRUTE else None
+            done: List[Tuple[int, float]] = []
+            stop_reason = ""
+            for n in sorted(scenes_by_n):
+                m = scenes_by_n[n]
+                cell = Cell(workload, mode, family, n, m.get("name", f"{family}-{n}"))
+                if workload == BRUTE and family != "example" and n > BRUTE_MAX_N:
+                    continue
+                if reason_mode:
+                    cell.status, cell.reason = "skipped", reason_mode
+                elif stop_reason:
+                    cell.status, cell.reason = "skipped", stop_reason
+                elif done and family != "example":
+                    n_prev, t_prev = done[-1]
+                    if t_prev > budget:
+                        cell.status = "skipped"
+                        cell.reason = (f"previous size n={n_prev} took {fmt_time(t_prev)} > budget "
+                                       f"{fmt_time(budget)}")
+                    elif predict and len(done) >= 2:
+                        k = max(1.0, fit_exponent(done[-2:]) or 1.0)
+                        guess = t_prev * (n / n_prev) ** k
+                        if guess > predict * budget:
+                            cell.status = "skipped"
+                            cell.reason = (f"extrapolated {fmt_time(guess)} per call (n^{k:.2f} from "
+                                           f"n={done[-2][0]}, {n_prev}) > {predict:g} x budget "
+                                           f"{fmt_time(budget)}")
+                if cell.status == "skipped":
+                    if not reason_mode:
+                        stop_reason = stop_reason or f"a smaller size was skipped ({cell.reason})"
+                    log(f"  skip {workload:<20} {mode:<6} {family:<8} n={n:<5} {cell.reason}")
+                    cells.append(cell)
+                    continue
+                try:
+                    times, out = measure(workload, mode, m, repeat, budget)
+                except ModeUnsupported as exc:
+                    cell.status, cell.reason = "skipped", str(exc)
+                    cells.append(cell)
+                    continue
+                except Exception as exc:
+                    cell.status, cell.reason = "error", f"{type(exc).__name__}: {exc}"
+                    log(f"  ERROR {workload} {mode} {family} n={n}: {cell.reason}")
+                    cells.append(cell)
+                    continue
+                cell.times = times
+                cell.median = statistics.median(times)
+                cell.min = min(times)
+                cell.info = _summary(workload, out)
+                done.append((n, cell.median))
+                log(f"  {workload:<20} {mode:<6} {family:<8} n={n:<5} median {fmt_time(cell.median):>9} "
+                    f"({len(times)} call{'s' if len(times) != 1 else ''})")
+                cells.append(cell)
+    return cells
+
+
+# --------------------------------------------------------------------------- memory / profile
+def _vm_hwm_kib() -> Optional[int]:
+    """This process's own peak resident set (``VmHWM``, Linux), in KiB; None elsewhere.
+
+    ``resource.getrusage(RUSAGE_SELF).ru_maxrss`` is reported too, but on Linux a child
+    started by ``subprocess`` inherits the parent's high-water mark through ``exec`` (vfork
+    shares the parent's memory map until then), so in a child of a large benchmark process it
+    says more about the parent than about the layout.  ``VmHWM`` belongs to the new memory map.
+    """
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def memory_child(family: str, n: int, seed: int, kind: str) -> Dict[str, Any]:
+    """Run one layout in this (fresh) process; peak memory by tracemalloc or by peak RSS."""
+    m = _scene_for(family, n, seed)
+    scene = fresh_scene(m)
+    gc.collect()
+    out: Dict[str, Any] = {"family": family, "n": n, "kind": kind,
+                           "vm_hwm_before_kib": _vm_hwm_kib(),
+                           "ru_maxrss_before_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}
+    if kind == "tracemalloc":
+        tracemalloc.start()
+        t0 = time.perf_counter()
+        L = exactgrasp.layout(scene)
+        out["seconds_traced"] = time.perf_counter() - t0
+        cur, peak = tracemalloc.get_traced_memory()
+        out["tracemalloc_peak_bytes"] = peak
+        out["tracemalloc_result_bytes"] = cur  # held while the Layout object is alive
+        out["pieces"] = len(L.pieces)
+        del L
+        gc.collect()
+        out["tracemalloc_after_free_bytes"] = tracemalloc.get_traced_memory()[0]
+        tracemalloc.stop()
+    else:
+        t0 = time.perf_counter()
+        L = exactgrasp.layout(scene)
+        out["seconds"] = time.perf_counter() - t0
+        out["pieces"] = len(L.pieces)
+    out["vm_hwm_after_kib"] = _vm_hwm_kib()
+    out["ru_maxrss_after_kib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return out
+
+
+def measure_memory(family: str, n: int, seed: int, kinds: Sequence[str], log) -> Dict[str, Any]:
+    res: Dict[str, Any] = {"family": family, "n": n, "workload": "layout"}
+    for kind in kinds:
+        cmd = [sys.executable, str(Path(__file__).resolve()), "--memory-child", family, str(n), str(seed), kind]
+        log(f"  memory ({kind}): layout {family} n={n} in a child process")
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            res[kind] = {"error": proc.stderr.strip().splitlines()[-1:] or ["failed"]}
+            continue
+        res[kind] = json.loads(proc.stdout.strip().splitlines()[-1])
+    return res
+
+
+def profile_cell(workload: str, mode: str, family: str, n: int, mapping: Dict, top: int = 15) -> Dict[str, Any]:
+    scene = fresh_scene(mapping)
+    clear_caches()
+    prof = cProfile.Profile()
+    fn = (lambda: run_brute(mapping)) if workload == BRUTE else (lambda: RUNNERS[workload](scene, mode))
+    t0 = time.perf_counter()
+    prof.runcall(fn)
+    wall = time.perf_counter() - t0
+    st = pstats.Stats(prof)
+    rows = []
+    for (filename, line, func), (cc, nc, tt, ct, _callers) in st.stats.items():
+        rows.append({"function": func, "where": f"{_short_path(filename)}:{line}", "ncalls": nc,
+                     "primitive_calls": cc, "tottime": tt, "cumtime": ct})
+    rows.sort(key=lambda r: r["tottime"], reverse=True)
+    by_cum = sorted(rows, key=lambda r: r["cumtime"], reverse=True)
+    return {"workload": workload, "mode": mode, "family": family, "n": n, "wall_seconds_profiled": wall,
+            "total_tottime": sum(r["tottime"] for r in rows), "top_tottime": rows[:top],
+            "top_cumtime": by_cum[:top]}
+
+
+def _short_path(filename: str) -> str:
+    f = filename.replace("\\", "/")
+    for marker in ("/exactgrasp/", "/tests/", "/benchmarks/"):
+        if marker in f:
+            return marker.strip("/") + "/" + f.split(marker, 1)[1]
+    if f.startswith("~") or f.startswith("<"):
+        return f
+    parts = f.split("/")
+    return "/".join(parts[-2:])
+
+
+# --------------------------------------------------------------------------- report
+def fmt_time(t: Optional[float]) -> str:
+    if t is None:
+        return "-"
+    if t < 1e-3:
+        return f"{t * 1e6:.0f} us"
+    if t < 1:
+        return f"{t * 1e3:.1f} ms" if t < 0.1 else f"{t * 1e3:.0f} ms"
+    if t < 100:
+        return f"{t:.2f} s" if t < 10 else f"{t:.1f} s"
+    return f"{t:.0f} s"
+
+
+def _fmt_bytes(b: Optional[float]) -> str:
+    if b is None:
+        return "-"
+    return f"{b / 2 ** 20:.1f} MiB"
+
+
+def columns(modes: Sequence[str], with_brute: bool) -> List[Tuple[str, str]]:
+    cols = [(w, m) for w in WORKLOADS for m in modes]
+    if with_brute:
+        cols.append((BRUTE, "-"))
+    return cols
+
+
+def growth_table(cells: Sequence[Cell]) -> List[Dict[str, Any]]:
+    out = []
+    keys = sorted({(c.workload, c.mode, c.family) for c in cells if c.family != "example"},
+                  key=lambda k: (WORKLOADS.index(k[0]) if k[0] in WORKLOADS else 99, k[1], k[2]))
+    for w, m, f in keys:
+        pts = [(c.n, c.median) for c in cells if (c.workload, c.mode, c.family) == (w, m, f)
+               and c.status == "ok" and c.median]
+        pts.sort()
+        sizes = [n for n, _ in pts]
+        out.append({"workload": w, "mode": m, "family": f, "sizes": sizes,
+                    "exponent": fit_exponent(pts), "exponent_last_two": fit_exponent(pts[-2:]),
+                    "ref_n_log_n": reference_exponent(sizes, lambda n: n * math.log(n)) if len(sizes) > 1 else None,
+                    "ref_n2": 2.0 if len(sizes) > 1 else None})
+    return out
+
+
+def ratio_rows(cells: Sequence[Cell]) -> List[Dict[str, Any]]:
+    """brute-force / exact-mode depth time, per scene where both ran."""
+    idx = {(c.workload, c.mode, c.scene): c for c in cells}
+    rows = []
+    for c in cells:
+        if c.workload != BRUTE or c.status != "ok":
+            continue
+        ex = idx.get(("depth", "exact", c.scene))
+        if ex is None or ex.status != "ok":
+            continue
+        bf = c.info
+        exact_depth = ex.info.get("depth")
+        rows.append({"family": c.family, "n": c.n, "scene": c.scene, "brute_seconds": c.median,
+                     "exact_depth_seconds": ex.median, "ratio": c.median / ex.median,
+                     "exact_depth": exact_depth, "brute_depth": bf.get("depth"),
+                     "brute_bracket": [bf.get("depth_low"), bf.get("depth_high")],
+                     "in_bracket": (None if exact_depth is None or bf.get("depth_low") is None else
+                                    bf["depth_low"] - 1e-9 <= exact_depth <= bf["depth_high"] + 1e-9)})
+    return rows
+
+
+def mode_ratios(cells: Sequence[Cell], num: str, den: str) -> List[Dict[str, Any]]:
+    idx = {(c.workload, c.mode, c.family, c.n): c for c in cells if c.status == "ok"}
+    rows = []
+    for (w, m, f, n), c in idx.items():
+        if m != num:
+            continue
+        d = idx.get((w, den, f, n))
+        if d is not None and d.median:
+            rows.append({"workload": w, "family": f, "n": n, "ratio": c.median / d.median})
+    return rows
+
+
+def targets(cells: Sequence[Cell], growth: Sequence[Dict[str, Any]]) -> List[Dict[str, str]]:
+    """Where each performance target stands, honestly (unimplemented modes say so)."""
+    sup = mode_support()
+    idx = {(c.workload, c.mode, c.family, c.n): c for c in cells}
+
+    def worst(workload, mode, n):
+        vals = [c for (w, m, f, nn), c in idx.items() if (w, m, nn) == (workload, mode, n) and c.status == "ok"
+                and f != "example"]
+        return max(vals, key=lambda c: c.median) if vals else None
+
+    def exact_note(workload, n):
+        c = worst(workload, "exact", n)
+        if c is None:
+            return f"exact mode at n={n}: not measured in this run"
+        return f"exact mode at n={n}: {fmt_time(c.median)} (worst family: {c.family})"
+
+    out = []
+
+    def add(target, status, detail):
+        out.append({"target": target, "status": status, "detail": detail})
+
+    # depth, auto, 128
+    c = worst("depth", "auto", 128)
+    if not sup["depth"]:
+        add("depth, auto mode, 128 edges <= 20 ms", "not measurable (no auto mode)",
+            exact_note("depth", 128) + f"; {_x(worst('depth', 'exact', 128), 0.020)}")
+    elif c is None:
+        add("depth, auto mode, 128 edges <= 20 ms", "not measured", "run with --modes exact auto float")
+    else:
+        add("depth, auto mode, 128 edges <= 20 ms", "met" if c.median <= 0.020 else "not met",
+            f"{fmt_time(c.median)} ({c.family})")
+    c = worst("layout", "float", 512)
+    if not sup["layout"]:
+        add("layout, float mode, 512 edges <= 0.5 s", "not measurable (no float mode)",
+            exact_note("layout", 512) + f"; {_x(worst('layout', 'exact', 512), 0.5)}")
+    elif c is None:
+        add("layout, float mode, 512 edges <= 0.5 s", "not measured", "run with --modes exact auto float")
+    else:
+        add("layout, float mode, 512 edges <= 0.5 s", "met" if c.median <= 0.5 else "not met",
+            f"{fmt_time(c.median)} ({c.family})")
+    for num, den, lim in (("auto", "float", 5.0), ("exact", "float", 50.0)):
+        rows = mode_ratios(cells, num, den)
+        name = f"{num}/{den} time <= {lim:g}x"
+        if not rows:
+            add(name, "not measurable (no float mode)" if not any(sup.values()) else "not measured",
+                "only exact mode exists; no ratio can be formed")
+        else:
+            r = max(rows, key=lambda r: r["ratio"])
+            add(name, "met" if r["ratio"] <= lim else "not met",
+                f"worst {r['ratio']:.1f}x ({r['workload']}, {r['family']}, n={r['n']})")
+    for workload, ref, label in (("depth", "ref_n_log_n", "n log n"), ("layout", "ref_n2", "n^2")):
+        gs = [g for g in growth if g["workload"] == workload and g["mode"] == "exact" and g["exponent"] is not None]
+        if not gs:
+            add(f"{workload} growth about {label}", "not measured", "fewer than two sizes")
+            continue
+        parts = []
+        ok = True
+        for g in gs:
+            r = g[ref]
+            parts.append(f"{g['family']}: n^{g['exponent']:.2f} over n={g['sizes'][0]}..{g['sizes'][-1]} "
+                         f"(last two sizes n^{g['exponent_last_two']:.2f}; {label} fits as n^{r:.2f})")
+            ok = ok and g["exponent"] <= r + 0.3 and g["exponent_last_two"] <= r + 0.3
+        add(f"{workload} growth about {label} (exact mode)", "met" if ok else "not met", "; ".join(parts))
+    return out
+
+
+def _x(c: Optional[Cell], target: float) -> str:
+    if c is None:
+        return "no exact-mode number"
+    return f"{c.median / target:.0f}x the target in exact mode"
+
+
+def markdown(report: Dict[str, Any]) -> str:
+    cells = [Cell(**c) for c in report["results"]]
+    modes = report["meta"]["modes"]
+    with_brute = any(c.workload == BRUTE for c in cells)
+    cols = columns(modes, with_brute)
+    idx = {(c.workload, c.mode, c.scene): c for c in cells}
+    rows_keys = sorted({(c.family, c.n, c.scene) for c in cells},
+                       key=lambda k: (k[0] == "example", k[0], k[1], k[2]))
+    head = ["family", "n"] + [w if m == "-" else (w if len(modes) == 1 else f"{w} [{m}]") for w, m in cols]
+    if with_brute:
+        head.append("brute/exact depth")
+    lines = []
+    lines.append("Median wall time per call (" + ", ".join(f"mode {m}" for m in modes) +
+                 f"; brute force: cells={BRUTE_CELLS}). `skip`: see the notes below.")
+    lines.append("")
+    lines.append("| " + " | ".join(head) + " |")
+    lines.append("|" + "|".join(["---"] * 2 + ["---:"] * (len(head) - 2)) + "|")
+    notes: List[str] = []
+    for fam, n, name in rows_keys:
+        row = [fam if fam != "example" else f"example `{name}`", str(n)]
+        for w, m in cols:
+            c = idx.get((w, m, name))
+            if c is None:
+                row.append("")
+            elif c.status == "ok":
+                row.append(fmt_time(c.median))
+            elif c.status == "skipped":
+                row.append("skip")
+                notes.append(f"{w} {m if m != '-' else ''} {fam} n={n}: {c.reason}".replace("  ", " "))
+            else:
+                row.append("error")
+                notes.append(f"{w} {m} {fam} n={n}: ERROR {c.reason}")
+        if with_brute:
+            r = next((r for r in report["ratios"] if r["scene"] == name), None)
+            row.append(f"{r['ratio']:.1f}x" if r else "")
+        lines.append("| " + " | ".join(row) + " |")
+    if notes:
+        lines.append("")
+        lines.append("Skipped / failed:")
+        lines.append("")
+        lines.extend(f"* {s}" for s in notes)
+    lines.append("")
+    lines.append("Growth exponents (least-squares slope of log time vs log n; `n log n` on the same sizes "
+                 "fits as the exponent in the last column):")
+    lines.append("")
+    lines.append("| workload | mode | family | sizes | exponent | last two sizes | n log n ref |")
+    lines.append("|---|---|---|---|---:|---:|---:|")
+    for g in report["growth"]:
+        if g["exponent"] is None:
+            continue
+        lines.append(f"| {g['workload']} | {g['mode']} | {g['family']} | {', '.join(map(str, g['sizes']))} | "
+                     f"{g['exponent']:.2f} | {g['exponent_last_two']:.2f} | {g['ref_n_log_n']:.2f} |")
+    if report["ratios"]:
+        lines.append("")
+        lines.append("Brute force vs exact depth (same scene):")
+        lines.append("")
+        lines.append("| scene | n | brute force | exact depth | ratio | exact depth value | brute depth [bracket] | exact in bracket |")
+        lines.append("|---|---:|---:|---:|---:|---:|---:|---|")
+        for r in report["ratios"]:
+            lo, hi = r["brute_bracket"]
+            lines.append(f"| {r['scene']} | {r['n']} | {fmt_time(r['brute_seconds'])} | "
+                         f"{fmt_time(r['exact_depth_seconds'])} | {r['ratio']:.1f}x | "
+                         f"{_f(r['exact_depth'])} | {_f(r['brute_depth'])} [{_f(lo)}, {_f(hi)}] | "
+                         f"{'yes' if r['in_bracket'] else 'no' if r['in_bracket'] is not None else '-'} |")
+    mem = report.get("memory")
+    if mem:
+        lines.append("")
+        tm = mem.get("tracemalloc", {})
+        rs = mem.get("rss", {})
+        parts = [f"Peak memory of the largest layout that fit the budget ({mem['family']}, n={mem['n']}):"]
+        if "tracemalloc_peak_bytes" in tm:
+            parts.append(f"tracemalloc peak {_fmt_bytes(tm['tracemalloc_peak_bytes'])} of Python "
+                         f"allocations, of which the returned Layout holds "
+                         f"{_fmt_bytes(tm['tracemalloc_result_bytes'])} ({tm['pieces']} pieces; the layout "
+                         f"took {fmt_time(tm['seconds_traced'])} under tracemalloc);")
+        if rs.get("vm_hwm_after_kib") is not None:
+            parts.append(f"peak RSS of the child process (VmHWM) {rs['vm_hwm_after_kib'] / 1024:.1f} MiB, "
+                         f"{rs['vm_hwm_before_kib'] / 1024:.1f} MiB of it before the layout (interpreter, "
+                         f"exactgrasp, numpy, scene), so +"
+                         f"{(rs['vm_hwm_after_kib'] - rs['vm_hwm_before_kib']) / 1024:.1f} MiB for the "
+                         f"layout ({fmt_time(rs['seconds'])} untraced);")
+        if "ru_maxrss_after_kib" in rs:
+            parts.append(f"getrusage ru_maxrss {rs['ru_maxrss_after_kib'] / 1024:.1f} MiB (on Linux this "
+                         "includes the high-water mark inherited from the parent benchmark process).")
+        lines.append(" ".join(parts))
+    tg = report.get("targets")
+    if tg:
+        lines.append("")
+        lines.append("| target | status | detail |")
+        lines.append("|---|---|---|")
+        for t in tg:
+            lines.append(f"| {t['target']} | {t['status']} | {t['detail']} |")
+    prof = report.get("profile")
+    if prof:
+        lines.append("")
+        lines.append(profile_markdown(prof))
+    return "\n".join(lines)
+
+
+def profile_markdown(prof: Dict[str, Any]) -> str:
+    lines = [f"cProfile of `{prof['workload']}` ({prof['mode']}) on {prof['family']} n={prof['n']}: "
+             f"{fmt_time(prof['wall_seconds_profiled'])} under the profiler; top {len(prof['top_tottime'])} "
+             "functions by own time (tottime):", "",
+             "| # | function | where | calls | tottime | % | cumtime |", "|---:|---|---|---:|---:|---:|---:|"]
+    tot = prof["total_tottime"] or 1.0
+    for i, r in enumerate(prof["top_tottime"], 1):
+        lines.append(f"| {i} | `{r['function']}` | {r['where']} | {r['ncalls']} | {fmt_time(r['tottime'])} | "
+                     f"{100 * r['tottime'] / tot:.1f} | {fmt_time(r['cumtime'])} |")
+    chain = [r for r in prof.get("top_cumtime", []) if not r["where"].startswith("benchmarks/")][:8]
+    if chain:
+        lines += ["", "By cumulative time (where the time is spent from the top down):", "",
+                  "| function | where | calls | cumtime | % |", "|---|---|---:|---:|---:|"]
+        for r in chain:
+            lines.append(f"| `{r['function']}` | {r['where']} | {r['ncalls']} | {fmt_time(r['cumtime'])} | "
+                         f"{100 * r['cumtime'] / tot:.1f} |")
+    return "\n".join(lines)
+
+
+def _f(x) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float) and math.isinf(x):
+        return "inf"
+    return f"{x:.4f}"
+
+
+# --------------------------------------------------------------------------- main
+def build_scenes(families: Sequence[str], sizes: Sequence[int], seed: int) -> Dict[str, Dict[int, Dict]]:
+    return {f: {n: scene_gen.verified_scene(f, n, seed) for n in sizes} for f in families}
+
+
+def parse_args(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
+    ap = argparse.ArgumentParser(description="exactgrasp benchmark suite", prog="python benchmarks/run.py")
+    ap.add_argument("--sizes", type=int, nargs="+", default=None,
+                    help=f"polygon sizes (edges); default {' '.join(map(str, DEFAULT_SIZES))}")
+    ap.add_argument("--repeat", type=int, default=5, help="calls per cell (median reported); default 5")
+    ap.add_argument("--budget", type=float, default=60.0, help="per-call time budget in seconds; default 60")
+    ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="JSON output file")
+    ap.add_argument("--markdown", type=Path, default=None, help="also write the markdown report here")
+    ap.add_argument("--families", nargs="+", default=list(scene_gen.FAMILIES), choices=scene_gen.FAMILIES)
+    ap.add_argument("--modes", nargs="+", default=None, choices=KNOWN_MODES,
+                    help=f"modes to benchmark; default {' '.join(MODES)}")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--no-examples", action="store_true", help="skip the bundled examples")
+    ap.add_argument("--no-brute", action="store_true", help="skip the brute-force reference")
+    ap.add_argument("--predict-factor", type=float, default=4.0, metavar="F",
+                    help="also skip a size when the time extrapolated from the last two sizes exceeds "
+                         "F x budget; 0 disables (default 4)")
+    ap.add_argument("--memory", choices=("both", "tracemalloc", "rss", "none"), default="both",
+                    help="peak memory of the largest layout measured (child processes); default both")
+    ap.add_argument("--profile", nargs="?", const="auto", default=None, metavar="SPEC",
+                    help="cProfile the slowest workload at the largest size ('auto', the default "
+                         "when no SPEC is given), or WORKLOAD:FAMILY:N[:MODE]")
+    ap.add_argument("--profile-only", default=None, metavar="SPEC",
+                    help="only profile WORKLOAD:FAMILY:N[:MODE] (no benchmark run); print its table")
+    ap.add_argument("--smoke", action="store_true",
+                    help="smallest size only, repeat 1, brute force on the diamond example only")
+    ap.add_argument("--dump-scenes", type=Path, default=None, metavar="DIR",
+                    help="write the generated scenes as scene JSON files (e.g. benchmarks/cache, "
+                         "gitignored) for the CLI: exactgrasp depth DIR/star-512.json")
+    ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--memory-child", nargs=4, metavar=("FAMILY", "N", "SEED", "KIND"), help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    return args
+
+
+def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
+    args = parse_args(argv)
+    if args.memory_child:
+        fam, n, seed, kind = args.memory_child
+        print(json.dumps(memory_child(fam, int(n), int(seed), kind)))
+        return {}
+    log = (lambda *_: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
+    if args.profile_only:
+        w, fam, n, mode = _profile_spec(args.profile_only, [], args.modes or MODES)
+        mapping = _scene_for(fam, n, args.seed)
+        warm_up(log)
+        prof = profile_cell(w, mode, fam, n, mapping)
+        if args.out and args.out != DEFAULT_OUT:
+            args.out.write_text(json.dumps({"profile": prof}, indent=1, default=str) + "\n")
+        print(profile_markdown(prof))
+        return {"profile": prof}
+    modes = args.modes or list(MODES)
+    sizes = sorted(set(args.sizes or DEFAULT_SIZES))
+    if args.smoke:
+        sizes = sizes[:1] if args.sizes else [min(scene_gen.SIZES)]
+        args.repeat = 1
+    command = "python benchmarks/run.py " + " ".join(sys.argv[1:] if argv is None else list(argv))
+    t_start = time.perf_counter()
+    log(f"exactgrasp {exactgrasp.__version__}: sizes {sizes}, modes {modes}, repeat {args.repeat}, "
+        f"budget {args.budget:g} s")
+    scenes = build_scenes(args.families, sizes, args.seed)
+    if args.dump_scenes:
+        args.dump_scenes.mkdir(parents=True, exist_ok=True)
+        for fam in scenes:
+            for n, m in scenes[fam].items():
+                (args.dump_scenes / f"{m['name']}.json").write_text(
+                    json.dumps(scene_gen.scene_input(m), indent=1) + "\n")
+    warm_up(log)
+    examples = [] if args.no_examples else list(scene_gen.example_scenes())
+    if args.smoke:
+        examples = [e for e in examples if e["name"] == "diamond"]
+    cells: List[Cell] = []
+    for fam in args.families:
+        workloads = list(WORKLOADS) + ([] if args.no_brute or args.smoke else [BRUTE])
+        cells += run_family(fam, scenes[fam], workloads, modes, args.repeat, args.budget,
+                            args.predict_factor, log)
+    for ex in examples:
+        workloads = list(WORKLOADS) + ([] if args.no_brute else [BRUTE])
+        cells += run_family("example", {ex["n"]: ex}, workloads, modes, args.repeat, args.budget,
+                            args.predict_factor, log)
+    growth = growth_table(cells)
+    report: Dict[str, Any] = {
+        "meta": {
+            "command": command,
+            "exactgrasp_version": exactgrasp.__version__,
+            "exactgrasp_source_sha256": SOURCE_DIGEST,
+            "python": sys.version.split()[0],
+            "platform": platform.platform(),
+            "machine": platform.machine(),
+            "processor": _cpu_name(),
+            "cpus": os.cpu_count(),
+            "sizes": sizes,
+            "families": list(args.families),
+            "modes": modes,
+            "mode_support": mode_support(),
+            "repeat": args.repeat,
+            "budget_seconds": args.budget,
+            "predict_factor": args.predict_factor,
+            "seed": args.seed,
+            "brute_cells": BRUTE_CELLS,
+            "caches_cleared_per_call": clear_caches(),
+            "caching_note": ("a fresh Scene per call; exactgrasp keeps no global state except the "
+                             "lru_caches of the number kernel, cleared before every call"),
+            "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+        },
+        "results": [asdict(c) for c in cells],
+        "growth": growth,
+        "ratios": ratio_rows(cells),
+    }
+    if args.memory != "none":
+        lay = [c for c in cells if c.workload == "layout" and c.status == "ok" and c.family != "example"]
+        if lay:
+            big = max(lay, key=lambda c: (c.n, c.median))
+            kinds = {"both": ["rss", "tracemalloc"], "rss": ["rss"], "tracemalloc": ["tracemalloc"]}[args.memory]
+            report["memory"] = measure_memory(big.family, big.n, args.seed, kinds, log)
+    report["targets"] = targets(cells, growth)
+    if args.profile:
+        spec = _profile_spec(args.profile, cells, modes)
+        if spec:
+            w, fam, n, mode = spec
+            mapping = scenes.get(fam, {}).get(n) or _scene_for(fam, n, args.seed)
+            log(f"  profiling {w} {mode} {fam} n={n}")
+            report["profile"] = profile_cell(w, mode, fam, n, mapping)
+    report["meta"]["suite_seconds"] = time.perf_counter() - t_start
+    md = markdown(report)
+    report["markdown"] = md
+    if args.out:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(json.dumps(report, indent=1, default=str) + "\n")
+    if args.markdown:
+        args.markdown.write_text(md + "\n")
+    print(md)
+    log(f"suite took {fmt_time(report['meta']['suite_seconds'])}; JSON written to {args.out}")
+    return report
+
+
+def warm_up(log) -> None:
+    """One untimed pass of every workload on a small scene: lazy imports and first-use set-up
+    of the number kernel (python-flint) do not land in the first timed cell."""
+    m = scene_gen.make_scene("convex", 8, 0)
+    for w in WORKLOADS:
+        RUNNERS[w](fresh_scene(m), "exact")
+    clear_caches()
+    log("  warm-up done")
+
+
+def _scene_for(family: str, n: int, seed: int) -> Dict:
+    if family == "example":
+        for ex in scene_gen.example_scenes():
+            if ex["n"] == n or ex["name"] == str(n):
+                return ex
+        raise SystemExit(f"no bundled example with n={n}")
+    return scene_gen.verified_scene(family, n, seed)
+
+
+def _profile_spec(spec: str, cells: Sequence[Cell], modes: Sequence[str]):
+    if spec != "auto":
+        parts = spec.split(":")
+        w, fam, n = parts[0], parts[1], int(parts[2])
+        return w, fam, n, parts[3] if len(parts) > 3 else modes[0]
+    ok = [c for c in cells if c.status == "ok" and c.family != "example" and c.workload != BRUTE]
+    if not ok:
+        return None
+    nmax = max(c.n for c in ok)
+    c = max((c for c in ok if c.n == nmax), key=lambda c: c.median)
+    return c.workload, c.family, c.n, c.mode
+
+
+def _cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,279 @@
+"""Seeded benchmark scenes: convex and star-shaped polygons with a basket grasp, exact.
+
+Every scene is a plain mapping in the public scene format (exact rational strings), so it
+can be fed to :func:`exactgrasp.load_scene` (a fresh :class:`~exactgrasp.Scene` per timed
+call), written to JSON, or given to the brute-force reference.
+
+Construction (all arithmetic in :class:`fractions.Fraction`, nothing rounded after the
+vertices are fixed):
+
+* **Directions.**  Vertex ``i`` of the upper arc lies on the ray at a strictly increasing
+  angle.  The direction is an *exact rational unit vector*, the Pythagorean point
+  ``((1 - t^2) / (1 + t^2), 2t / (1 + t^2))`` of the rational ``t`` nearest (denominator
+  ``16 n``) to ``tan(phi / 2)`` for a jittered target angle, rotated by 90 degrees so the
+  arc runs over the top of the part and ``t`` stays bounded.  ``t`` is strictly increasing,
+  hence so is the angle.
+* **convex**: arc vertices ``(a x, b y)`` on an ellipse (an affine image of points on the
+  unit circle: strictly convex position).  **star**: arc vertices ``r_i (x, y)`` with
+  seeded rational radii ``r_i`` in ``[0.55, 1]``: strictly increasing angles around the
+  origin make a simple, star-shaped (and generically non-convex) polygon.
+* **Basket.**  The part's bottom is a ``V`` of two long edges: the polygon's vertex 0 is
+  ``(0, -h)`` below the origin, joined to the two ends of the arc at ``-90 +- beta``
+  degrees.  Finger 1 goes on the left ``V`` edge (edge ``n - 1``), finger 2 on the right
+  one (edge ``0``).  For point fingers on two edges the equilibria form a segment
+  ``alpha u1 + beta u2 = gamma`` (paper Lemma II.1: the force balance fixes the
+  multipliers, the moment balance is affine in the edge parameters); the generator scans
+  ``u1`` over a rational grid, solves ``u2`` exactly, evaluates Lemma II.2's expression
+  ``L`` (negative = basket) exactly, and takes the middle of the basket run.  The result is
+  re-checked with ``exactgrasp.grasp_status(scene).basket`` and the exact vertex count
+  (no collinear vertex merged) by :func:`verified_scene`.
+
+No ``O(n^2)`` layout is needed to find the grasp, so generating a 2048-edge scene takes
+milliseconds.  ``exactgrasp.layout`` on small scenes lists the same edge-edge basket piece
+(``tests/test_benchmarks_smoke.py`` checks this for the smallest size).
+"""
+from __future__ import annotations
+
+import json
+import math
+import random
+from fractions import Fraction
+from pathlib import Path
+from typing import Dict, Iterator, List, Sequence, Tuple
+
+FAMILIES = ("convex", "star")
+SIZES = (8, 32, 128, 512, 2048)
+GENERATOR_VERSION = 1
+EXAMPLES_DIR = Path(__file__).resolve().parent.parent / "examples"
+
+Point = Tuple[Fraction, Fraction]
+ORIGIN: Point = (Fraction(0), Fraction(0))
+
+
+# --------------------------------------------------------------------------- exact helpers
+def _text(x: Fraction) -> str:
+    x = Fraction(x)
+    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
+
+def _cross(a: Point, b: Point) -> Fraction:
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def _sub(a: Point, b: Point) -> Point:
+    return (a[0] - b[0], a[1] - b[1])
+
+
+def _rot90(v: Point) -> Point:
+    return (-v[1], v[0])
+
+
+def _pyth(t: Fraction) -> Point:
+    """Exact rational point of the unit circle at angle ``2 atan(t)``."""
+    d = 1 + t * t
+    return ((1 - t * t) / d, 2 * t / d)
+
+
+def area_centroid(vertices: Sequence[Point]) -> Point:
+    """Exact area centroid of a counter-clockwise polygon."""
+    n = len(vertices)
+    a2 = Fraction(0)
+    cx = Fraction(0)
+    cy = Fraction(0)
+    for i in range(n):
+        (x0, y0), (x1, y1) = vertices[i], vertices[(i + 1) % n]
+        w = x0 * y1 - x1 * y0
+        a2 += w
+        cx += (x0 + x1) * w
+        cy += (y0 + y1) * w
+    if a2 <= 0:
+        raise ValueError("polygon is not counter-clockwise")
+    return (cx / (3 * a2), cy / (3 * a2))
+
+
+def is_strictly_convex(vertices: Sequence[Point]) -> bool:
+    n = len(vertices)
+    return all(_cross(_sub(vertices[i], vertices[i - 1]), _sub(vertices[(i + 1) % n], vertices[i])) > 0
+               for i in range(n))
+
+
+def has_collinear_triple(vertices: Sequence[Point]) -> bool:
+    n = len(vertices)
+    return any(_cross(_sub(vertices[i], vertices[i - 1]), _sub(vertices[(i + 1) % n], vertices[i])) == 0
+               for i in range(n))
+
+
+def angles_increasing(vertices: Sequence[Point], centre: Point = (Fraction(0), Fraction(0))) -> bool:
+    """Exact check that the vertices wind once around ``centre`` with strictly increasing angle.
+
+    Consecutive vertices must make a strict left turn as seen from ``centre`` (each step
+    less than 180 degrees) and the steps must add up to exactly one turn; the latter is
+    checked with floats, which is safe because the sum is an integer multiple of 2 pi and
+    every step is bounded away from both 0 and pi.
+    """
+    n = len(vertices)
+    total = 0.0
+    for i in range(n):
+        a, b = _sub(vertices[i], centre), _sub(vertices[(i + 1) % n], centre)
+        if _cross(a, b) <= 0:
+            return False
+        total += math.atan2(float(_cross(a, b)), float(a[0] * b[0] + a[1] * b[1]))
+    return abs(total - 2 * math.pi) < 1e-6
+
+
+# --------------------------------------------------------------------------- polygons
+def _directions(rng: random.Random, m: int, beta: float) -> List[Point]:
+    """Exact unit vectors from the lower right (-90 + beta deg) over the top to the lower left."""
+    denom = 16 * max(m, 8)
+    step = (2 * math.pi - 2 * beta) / (m - 1)
+    ts: List[Fraction] = []
+    for i in range(m):
+        jitter = 0.0 if i in (0, m - 1) else rng.uniform(-0.3, 0.3)
+        # phi: world angle from -90 + beta up to 270 - beta (degrees); psi = phi - 90 in (-pi, pi).
+        phi = -math.pi / 2 + beta + (i + jitter) * step
+        psi = phi - math.pi / 2
+        ts.append(Fraction(round(math.tan(psi / 2) * denom), denom))
+    ts[-1] = -ts[0]  # exactly symmetric ends: the V is symmetric about x = 0
+    if any(b <= a for a, b in zip(ts, ts[1:])):
+        raise ValueError("direction parameters are not strictly increasing; use a larger denominator")
+    # pyth(t) is at angle psi; rotating by +90 deg gives angle phi = psi + 90.
+    return [_rot90(_pyth(t)) for t in ts]
+
+
+def _polygon(family: str, n: int, rng: random.Random) -> List[Point]:
+    if n < 5:
+        raise ValueError("n must be at least 5")
+    m = n - 1  # arc vertices; vertex 0 is the bottom of the V
+    beta = math.radians(45)
+    dirs = _directions(rng, m, beta)
+    if family == "convex":
+        a, b = Fraction(3, 2), Fraction(1)
+        arc = [(a * x, b * y) for x, y in dirs]
+    elif family == "star":
+        arc = [(r * x, r * y) for (x, y), r in
+               zip(dirs, (Fraction(rng.randint(55, 100), 100) for _ in range(m)))]
+        # Both ends of the V at the full radius so the V edges are long.
+        arc[0] = dirs[0]
+        arc[-1] = dirs[-1]
+    else:
+        raise ValueError(f"unknown family {family!r}; expected one of {FAMILIES}")
+    # The V's bottom.  Convex: between the ellipse and the meeting point of its tangents at
+    # the arc's ends (y = -sqrt 2 for -90 +- 45 deg), so both ends stay strictly convex.
+    # Star: a deeper V (any depth keeps the angles increasing around the origin).
+    bottom = (Fraction(0), Fraction(-7, 5) if family == "convex" else Fraction(-8, 5))
+    return [bottom] + arc
+
+
+def _edge_pair_equilibria(V: Sequence[Point], com: Point, j: int, k: int, grid: int = 64):
+    """Exact edge-edge equilibria ``(u1, u2, L)`` on edges ``j`` (finger 1) and ``k`` (finger 2).
+
+    Force balance ``lam1 n_j + lam2 n_k = (0, 1)`` with the non-unit inward normals, moment
+    balance ``alpha u1 + beta u2 = gamma`` (paper Lemma II.1); ``L`` is Lemma II.2's value
+    (negative: basket).  ``u1`` is scanned over ``i / grid``.
+    """
+    n = len(V)
+    Pj, Pk = V[j], V[k]
+    Vj, Vk = _sub(V[(j + 1) % n], Pj), _sub(V[(k + 1) % n], Pk)
+    nj, nk = _rot90(Vj), _rot90(Vk)
+    dn = _cross(nj, nk)
+    up = (Fraction(0), Fraction(1))
+    lam1, lam2 = _cross(up, nk) / dn, _cross(nj, up) / dn
+    if lam1 <= 0 or lam2 <= 0:
+        return []
+    alpha = lam1 * (Vj[0] ** 2 + Vj[1] ** 2)
+    beta = lam2 * (Vk[0] ** 2 + Vk[1] ** 2)
+    gamma = -(lam1 * _cross(_sub(Pj, com), nj) + lam2 * _cross(_sub(Pk, com), nk))
+    out = []
+    for i in range(1, grid):
+        u1 = Fraction(i, grid)
+        u2 = (gamma - alpha * u1) / beta
+        if not 0 < u2 < 1:
+            continue
+        c1 = (Pj[0] + u1 * Vj[0], Pj[1] + u1 * Vj[1])
+        c2 = (Pk[0] + u2 * Vk[0], Pk[1] + u2 * Vk[1])
+        d = _sub(c2, c1)
+        rho1 = _cross(d, nk) / dn
+        rho2 = -_cross(nj, d) / dn
+        p_y = c1[1] + rho1 * nj[1]
+        L = (-lam1 * rho1 * (nj[0] ** 2 + nj[1] ** 2) - lam2 * rho2 * (nk[0] ** 2 + nk[1] ** 2)
+             + (com[1] - p_y))
+        out.append((u1, u2, c1, c2, L))
+    return out
+
+
+def make_scene(family: str, n: int, seed: int = 0) -> Dict:
+    """A seeded scene mapping: ``family`` polygon with ``n`` edges and a basket grasp on its V."""
+    rng = random.Random(f"{family}-{n}-{seed}-v{GENERATOR_VERSION}")
+    for _attempt in range(20):
+        V = _polygon(family, n, rng)
+        if has_collinear_triple(V) or not angles_increasing(V):
+            continue
+        if family == "convex" and not is_strictly_convex(V):
+            raise AssertionError("convex generator produced a non-convex polygon")
+        com = ORIGIN
+        eq = _edge_pair_equilibria(V, com, n - 1, 0)
+        baskets = [e for e in eq if e[4] < 0]
+        if not baskets:
+            continue
+        u1, u2, c1, c2, L = baskets[len(baskets) // 2]
+        return {
+            "name": f"{family}-{n}",
+            "description": f"seeded {family} polygon, {n} edges, basket grasp on its bottom V "
+                           f"(seed {seed}, generator v{GENERATOR_VERSION})",
+            "family": family,
+            "n": n,
+            "seed": seed,
+            "vertices": [[_text(x), _text(y)] for x, y in V],
+            "center_of_mass": [_text(com[0]), _text(com[1])],
+            "fingers": [[_text(c1[0]), _text(c1[1])], [_text(c2[0]), _text(c2[1])]],
+            "lemma_value": _text(L),
+        }
+    raise RuntimeError(f"no basket scene found for {family} n={n} seed={seed}")
+
+
+SCENE_KEYS = ("vertices", "center_of_mass", "fingers", "finger_radius", "name")
+
+
+def scene_input(mapping: Dict) -> Dict:
+    """The mapping restricted to the keys that :func:`exactgrasp.load_scene` accepts."""
+    return {k: v for k, v in mapping.items() if k in SCENE_KEYS}
+
+
+def verified_scene(family: str, n: int, seed: int = 0) -> Dict:
+    """:func:`make_scene`, checked with exactgrasp: exact vertex count and a basket grasp."""
+    import exactgrasp
+
+    m = make_scene(family, n, seed)
+    s = exactgrasp.load_scene(scene_input(m))
+    if s.polygon.n != n:
+        raise AssertionError(f"{m['name']}: exactgrasp sees {s.polygon.n} edges, expected {n}")
+    if family == "convex" and not s.polygon.is_convex:
+        raise AssertionError(f"{m['name']}: not convex")
+    st = exactgrasp.grasp_status(s)
+    if not st.basket:
+        raise AssertionError(f"{m['name']}: fingers are not a basket grasp: {st.reason}")
+    return m
+
+
+def example_scenes(directory: Path = EXAMPLES_DIR) -> Iterator[Dict]:
+    """The bundled examples that are basket grasps (family ``example``)."""
+    import exactgrasp
+
+    for path in sorted(Path(directory).glob("*.json")):
+        m = json.loads(path.read_text())
+        s = exactgrasp.load_scene(scene_input(m))
+        if not s.has_fingers or not exactgrasp.grasp_status(s).basket:
+            continue
+        m = dict(m)
+        m.setdefault("name", path.stem)
+        m["family"] = "example"
+        m["n"] = s.polygon.n
+        yield m
+
+
+if __name__ == "__main__":  # pragma: no cover - manual inspection
+    import sys
+
+    fam = sys.argv[1] if len(sys.argv) > 1 else "convex"
+    size = int(sys.argv[2]) if len(sys.argv) > 2 else 8
+    print(json.dumps(verified_scene(fam, size), indent=1))

@@ -1,0 +1,118 @@
+"""Smoke test of the benchmark suite (``benchmarks/run.py --smoke``), so it never rots.
+
+Runs the real command in a child process (smallest size, one call per cell, brute force on
+the ``diamond`` example only, memory children and the profiler included) and checks that it
+prints the markdown table and writes finite times; plus quick checks of the scene
+generators and of the helpers that the full run relies on.  Takes a few seconds.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+BENCH = ROOT / "benchmarks"
+
+
+def _load(name: str):
+    """Import ``benchmarks/<name>.py`` (not a package) under a private module name, once."""
+    key = f"_exactgrasp_bench_{name}"
+    if key in sys.modules:
+        return sys.modules[key]
+    if str(BENCH) not in sys.path:
+        sys.path.insert(0, str(BENCH))
+    spec = importlib.util.spec_from_file_location(key, BENCH / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[key] = mod  # dataclasses resolve annotations through sys.modules
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench") / "results.json"
+    proc = subprocess.run([sys.executable, str(BENCH / "run.py"), "--smoke", "--profile", "--out", str(out)],
+                          capture_output=True, text=True, timeout=120, cwd=str(ROOT))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return proc.stdout, json.loads(out.read_text())
+
+
+def test_smoke_prints_table(smoke):
+    stdout, _ = smoke
+    assert "| family | n | layout | depth | drop-off | depth+drop-off+cert | brute-force | brute/exact depth |" in stdout
+    for row in ("| convex | 8 |", "| star | 8 |", "| example `diamond` | 4 |"):
+        assert row in stdout
+    assert "| target | status | detail |" in stdout
+    assert "cProfile of" in stdout
+
+
+def test_smoke_times_are_finite(smoke):
+    _, report = smoke
+    run = _load("run")
+    cells = report["results"]
+    assert report["meta"]["sizes"] == [8]
+    for fam in ("convex", "star", "example"):
+        for w in run.WORKLOADS:
+            got = [c for c in cells if c["family"] == fam and c["workload"] == w and c["mode"] == "exact"]
+            assert got, (fam, w)
+            for c in got:
+                assert c["status"] == "ok", c
+                assert len(c["times"]) == 1
+                assert all(math.isfinite(t) and t > 0 for t in c["times"])
+                assert math.isfinite(c["median"]) and c["median"] > 0
+    brute = [c for c in cells if c["workload"] == "brute-force"]
+    assert [c["scene"] for c in brute] == ["diamond"]
+    (ratio,) = report["ratios"]
+    assert math.isfinite(ratio["ratio"]) and ratio["ratio"] > 0
+    assert ratio["in_bracket"] is True  # exact depth sqrt(2) - 1 inside the voxel bracket
+    assert report["memory"]["rss"]["ru_maxrss_after_kib"] > 0
+    hwm = report["memory"]["rss"]["vm_hwm_after_kib"]  # Linux only
+    assert hwm is None or hwm > 0
+    assert report["memory"]["tracemalloc"]["tracemalloc_peak_bytes"] > 0
+    assert report["profile"]["top_tottime"]
+
+
+def test_scenes_are_exact_baskets():
+    import exactgrasp
+
+    scenes = _load("scenes")
+    for fam in scenes.FAMILIES:
+        m = scenes.verified_scene(fam, 8)
+        assert m == scenes.make_scene(fam, 8)  # seeded: reproducible
+        s = exactgrasp.load_scene(scenes.scene_input(m))
+        assert s.polygon.n == 8
+        assert s.polygon.is_convex == (fam == "convex")
+        # The constructed grasp is one of the layout's edge-edge basket pieces.
+        baskets = [p for p in exactgrasp.layout(s).by_stability("basket")
+                   if p.features == (("edge", 7), ("edge", 0))]
+        assert baskets
+        (c1, c2) = s.fingers
+        assert any(p.start[0][1] <= c1.u <= p.end[0][1] or p.end[0][1] <= c1.u <= p.start[0][1]
+                   for p in baskets)
+    big = scenes.make_scene("star", 128)
+    s = exactgrasp.load_scene(scenes.scene_input(big))
+    assert s.polygon.n == 128 and not s.polygon.is_convex
+
+
+def test_mode_dispatch_and_fit():
+    run = _load("run")
+    assert run.MODES == ["exact"]
+
+    def no_mode(scene):
+        return ("plain", scene)
+
+    def with_mode(scene, mode="exact"):
+        return (mode, scene)
+
+    assert run.call_with_mode(no_mode, 1, "exact") == ("plain", 1)
+    with pytest.raises(run.ModeUnsupported):
+        run.call_with_mode(no_mode, 1, "float")
+    assert run.call_with_mode(with_mode, 1, "float") == ("float", 1)
+    assert run.fit_exponent([(8, 1.0), (16, 4.0), (32, 16.0)]) == pytest.approx(2.0)
+    assert run.fit_exponent([(8, 1.0)]) is None
