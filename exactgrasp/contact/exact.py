@@ -153,6 +153,3 @@ def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
     lo, hi = (r1, r2) if a > 0 else (r2, r1)
     return [(lo, 1), (hi, 1)]
 
-
-def to_float(x: Any) -> float:
-    return float(x)

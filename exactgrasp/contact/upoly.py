@@ -108,23 +108,3 @@ def peval(a: Sequence, x: Any) -> Any:
 def degree(a: Sequence) -> int:
     """Degree, ``-1`` for the zero polynomial."""
     return len(trim(a)) - 1
-
-
-def vcross(a: Sequence[Sequence], b: Sequence[Sequence]) -> Poly:
-    """``a x b`` for 2-vectors of polynomials (or constants wrapped as ``[c]``)."""
-    return psub(pmul(a[0], b[1]), pmul(a[1], b[0]))
-
-
-def vdot(a: Sequence[Sequence], b: Sequence[Sequence]) -> Poly:
-    """``a . b`` for 2-vectors of polynomials."""
-    return padd(pmul(a[0], b[0]), pmul(a[1], b[1]))
-
-
-def const(v: Any) -> Poly:
-    """The constant polynomial ``v`` (``[]`` for zero)."""
-    return trim([v])
-
-
-def vconst(v: Sequence) -> List[Poly]:
-    """A constant 2-vector as a vector of polynomials."""
-    return [const(v[0]), const(v[1])]
