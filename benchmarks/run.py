@@ -42,7 +42,6 @@ import argparse
 import cProfile
 import gc
 import inspect
-import io
 import json
 import math
 import os
@@ -408,6 +407,7 @@ def profile_cell(workload: str, mode: str, family: str, n: int, mapping: Dict, t
     rows.sort(key=lambda r: r["tottime"], reverse=True)
     by_cum = sorted(rows, key=lambda r: r["cumtime"], reverse=True)
     return {"workload": workload, "mode": mode, "family": family, "n": n, "wall_seconds_profiled": wall,
+            "exactgrasp_source_sha256": SOURCE_DIGEST,
             "total_tottime": sum(r["tottime"] for r in rows), "top_tottime": rows[:top],
             "top_cumtime": by_cum[:top]}
 
@@ -442,8 +442,8 @@ def _fmt_bytes(b: Optional[float]) -> str:
     return f"{b / 2 ** 20:.1f} MiB"
 
 
-def columns(modes: Sequence[str], with_brute: bool) -> List[Tuple[str, str]]:
-    cols = [(w, m) for w in WORKLOADS for m in modes]
+def columns(modes: Sequence[str], with_brute: bool, present: Sequence[str] = WORKLOADS) -> List[Tuple[str, str]]:
+    cols = [(w, m) for w in WORKLOADS if w in present for m in modes]
     if with_brute:
         cols.append((BRUTE, "-"))
     return cols
@@ -574,7 +574,7 @@ def markdown(report: Dict[str, Any]) -> str:
     cells = [Cell(**c) for c in report["results"]]
     modes = report["meta"]["modes"]
     with_brute = any(c.workload == BRUTE for c in cells)
-    cols = columns(modes, with_brute)
+    cols = columns(modes, with_brute, {c.workload for c in cells})
     idx = {(c.workload, c.mode, c.scene): c for c in cells}
     rows_keys = sorted({(c.family, c.n, c.scene) for c in cells},
                        key=lambda k: (k[0] == "example", k[0], k[1], k[2]))
@@ -681,10 +681,10 @@ def profile_markdown(prof: Dict[str, Any]) -> str:
     chain = [r for r in prof.get("top_cumtime", []) if not r["where"].startswith("benchmarks/")][:8]
     if chain:
         lines += ["", "By cumulative time (where the time is spent from the top down):", "",
-                  "| function | where | calls | cumtime | % |", "|---|---|---:|---:|---:|"]
+                  "| function | where | calls | cumtime | % of wall |", "|---|---|---:|---:|---:|"]
         for r in chain:
             lines.append(f"| `{r['function']}` | {r['where']} | {r['ncalls']} | {fmt_time(r['cumtime'])} | "
-                         f"{100 * r['cumtime'] / tot:.1f} |")
+                         f"{100 * r['cumtime'] / (prof['wall_seconds_profiled'] or 1.0):.1f} |")
     return "\n".join(lines)
 
 
@@ -712,6 +712,8 @@ def parse_args(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
     ap.add_argument("--families", nargs="+", default=list(scene_gen.FAMILIES), choices=scene_gen.FAMILIES)
     ap.add_argument("--modes", nargs="+", default=None, choices=KNOWN_MODES,
                     help=f"modes to benchmark; default {' '.join(MODES)}")
+    ap.add_argument("--workloads", nargs="+", default=list(WORKLOADS) + [BRUTE],
+                    choices=list(WORKLOADS) + [BRUTE], help="workloads to run; default all")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-examples", action="store_true", help="skip the bundled examples")
     ap.add_argument("--no-brute", action="store_true", help="skip the brute-force reference")
@@ -772,13 +774,15 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
     examples = [] if args.no_examples else list(scene_gen.example_scenes())
     if args.smoke:
         examples = [e for e in examples if e["name"] == "diamond"]
+    chosen = [w for w in WORKLOADS if w in args.workloads]
+    want_brute = BRUTE in args.workloads
     cells: List[Cell] = []
     for fam in args.families:
-        workloads = list(WORKLOADS) + ([] if args.no_brute or args.smoke else [BRUTE])
+        workloads = list(chosen) + ([] if args.no_brute or args.smoke or not want_brute else [BRUTE])
         cells += run_family(fam, scenes[fam], workloads, modes, args.repeat, args.budget,
                             args.predict_factor, log)
     for ex in examples:
-        workloads = list(WORKLOADS) + ([] if args.no_brute else [BRUTE])
+        workloads = list(chosen) + ([] if args.no_brute or not want_brute else [BRUTE])
         cells += run_family("example", {ex["n"]: ex}, workloads, modes, args.repeat, args.budget,
                             args.predict_factor, log)
     growth = growth_table(cells)

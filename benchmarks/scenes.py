@@ -17,10 +17,14 @@ vertices are fixed):
   unit circle: strictly convex position).  **star**: arc vertices ``r_i (x, y)`` with
   seeded rational radii ``r_i`` in ``[0.55, 1]``: strictly increasing angles around the
   origin make a simple, star-shaped (and generically non-convex) polygon.
+* **Centre of mass**: given explicitly at the origin (inside the part; a non-uniform
+  mass distribution).  The area centroid would work too, but its denominators grow with
+  ``n`` and would give the fingers 50-digit coordinates at ``n = 2048``, turning the
+  benchmark into one of bignum arithmetic.
 * **Basket.**  The part's bottom is a ``V`` of two long edges: the polygon's vertex 0 is
   ``(0, -h)`` below the origin, joined to the two ends of the arc at ``-90 +- beta``
-  degrees.  Finger 1 goes on the left ``V`` edge (edge ``n - 1``), finger 2 on the right
-  one (edge ``0``).  For point fingers on two edges the equilibria form a segment
+  degrees (exactly symmetric about ``x = 0``).  Finger 1 goes on the left ``V`` edge
+  (edge ``n - 1``), finger 2 on the right one (edge ``0``).  For point fingers on two edges the equilibria form a segment
   ``alpha u1 + beta u2 = gamma`` (paper Lemma II.1: the force balance fixes the
   multipliers, the moment balance is affine in the edge parameters); the generator scans
   ``u1`` over a rational grid, solves ``u2`` exactly, evaluates Lemma II.2's expression
@@ -28,8 +32,8 @@ vertices are fixed):
   re-checked with ``exactgrasp.grasp_status(scene).basket`` and the exact vertex count
   (no collinear vertex merged) by :func:`verified_scene`.
 
-No ``O(n^2)`` layout is needed to find the grasp, so generating a 2048-edge scene takes
-milliseconds.  ``exactgrasp.layout`` on small scenes lists the same edge-edge basket piece
+No ``O(n^2)`` layout is needed to find the grasp, so generating and verifying a 2048-edge
+scene takes well under a second.  ``exactgrasp.layout`` on small scenes lists the same edge-edge basket piece
 (``tests/test_benchmarks_smoke.py`` checks this for the smallest size).
 """
 from __future__ import annotations
@@ -72,23 +76,6 @@ def _pyth(t: Fraction) -> Point:
     """Exact rational point of the unit circle at angle ``2 atan(t)``."""
     d = 1 + t * t
     return ((1 - t * t) / d, 2 * t / d)
-
-
-def area_centroid(vertices: Sequence[Point]) -> Point:
-    """Exact area centroid of a counter-clockwise polygon."""
-    n = len(vertices)
-    a2 = Fraction(0)
-    cx = Fraction(0)
-    cy = Fraction(0)
-    for i in range(n):
-        (x0, y0), (x1, y1) = vertices[i], vertices[(i + 1) % n]
-        w = x0 * y1 - x1 * y0
-        a2 += w
-        cx += (x0 + x1) * w
-        cy += (y0 + y1) * w
-    if a2 <= 0:
-        raise ValueError("polygon is not counter-clockwise")
-    return (cx / (3 * a2), cy / (3 * a2))
 
 
 def is_strictly_convex(vertices: Sequence[Point]) -> bool:
