@@ -223,3 +223,12 @@ def test_vertex_stances_force_cone_agrees_with_one_sided_derivatives(data):
                 assert min(slopes) < 0, (p, slopes)
                 if all(x > 0 for x in p.multipliers) and all(x > 0 for x in p.end_multipliers):
                     assert slopes == [-1, -1], (p, slopes)
+
+
+def test_vertex_contact_not_in_equilibrium_reports_a_net_wrench():
+    hexagon = [["-4", "0"], ["-2", "-3"], ["3", "-3"], ["5", "-1"], ["4", "2"], ["-3", "3"]]
+    s = load_scene({"vertices": hexagon, "fingers": [["-4", "0"], ["-1/3", "-3"]]})
+    g = grasp_status(s)
+    assert not g.equilibrium and g.kind == "vertex-edge"
+    assert g.net_wrench == (0, 0, Q(-182, 249))
+    assert "net moment -182/249" in g.reason

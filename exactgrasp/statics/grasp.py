@@ -93,6 +93,9 @@ def grasp_status(scene) -> GraspStatus:
                 why = "parallel contact normals cannot balance gravity here"
         else:
             why = "no compressive contact forces in the vertex cones balance gravity"
+            residual = _vertex_residual(cols)
+            if residual is not None:
+                why += f" (balancing the forces alone leaves a net moment {_t(residual[2])})"
         return GraspStatus(False, False, "not-equilibrium", kind, feats, None, residual, None,
                            f"not an equilibrium: {why}")
     lam = tuple(lam)
@@ -123,6 +126,34 @@ def grasp_status(scene) -> GraspStatus:
             stab, why = "degenerate", "on the boundary of the vertex force cone (a zero multiplier)"
     return GraspStatus(True, stab == "basket", stab, kind, feats, lam, None, lemma,
                        ("a basket grasp: " if stab == "basket" else "an equilibrium but not a basket: ") + why)
+
+
+def _vertex_residual(cols):
+    """The smallest net moment left by compressive forces that balance the force part alone.
+
+    With a vertex contact the force part can be balanced by several pairs of
+    columns (one per finger); each non-negative solution leaves a net wrench
+    ``(0, 0, moment)``.  The one with the smallest ``|moment|`` is reported (exact);
+    ``None`` when no compressive forces balance even the force part.
+    """
+    best = None
+    for i in range(len(cols)):
+        for k in range(i + 1, len(cols)):
+            a, c = cols[i], cols[k]
+            d = a[0] * c[1] - a[1] * c[0]
+            if d == 0:
+                continue
+            # Cramer on la * a + lc * c = (0, 1) (force part only).
+            la = -c[0] / d
+            lc = a[0] / d
+            if la < 0 or lc < 0:
+                continue
+            lam = [0] * len(cols)
+            lam[i], lam[k] = la, lc
+            w = net_wrench(cols, lam, UP_WRENCH)
+            if best is None or abs(w[2]) < abs(best[2]):
+                best = w
+    return best
 
 
 def _t(x) -> str:
