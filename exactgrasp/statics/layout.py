@@ -253,10 +253,14 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
             return
         a, la = run[0]
         c, lc = run[-1]
-        interior_positive = any(all(x > 0 for x in lam) for _, lam in run)
-        stab = "basket" if concave and interior_positive else ("unstable" if not concave else "degenerate")
-        if not concave and _convex_is_min(lam_list=[lam for _, lam in run]):
-            stab = "degenerate"
+        if concave:
+            interior_positive = any(all(x > 0 for x in lam) for _, lam in run)
+            stab = "basket" if interior_positive else "degenerate"
+        else:
+            # A convex vertex holds no minimum; if it carries no load at all the stance is the
+            # other finger's alone (a neutral, degenerate case), not a vertex stance.
+            unloaded = any(lam[0] == 0 and lam[1] == 0 for _, lam in run)
+            stab = "degenerate" if unloaded else "unstable"
         pieces.append(StancePiece("vertex-edge", (("vertex", v % P.n), ("edge", k % P.n)),
                                   ((v % P.n, Rational(0)), (k % P.n, a)),
                                   ((v % P.n, Rational(0)), (k % P.n, c)), stab, tuple(la),
@@ -270,12 +274,6 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
             run.append((u, lam))
     flush()
     return pieces
-
-
-def _convex_is_min(lam_list) -> bool:
-    # A convex-vertex stance would be a minimum only if equilibrium held with
-    # each adjacent normal alone; that shows as a zero multiplier on the vertex.
-    return any(lam[0] == 0 and lam[1] == 0 for lam in lam_list)
 
 
 def _vertex_vertex(P: Polygon, b: Vec, v1: int, v2: int) -> Optional[StancePiece]:
@@ -348,8 +346,6 @@ def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
             if not region:
                 break
         if len(region) >= 1:
-            if j == k:
-                region = [r for r in region]
             lo = min(region)
             hi = max(region)
             pieces.append(StancePiece("degenerate", (("edge", j), ("edge", k)), ((j, lo[0]), (k, lo[1])),
@@ -388,7 +384,6 @@ def layout(scene) -> Layout:
     b = scene.center_of_mass
     n = P.n
     out = Layout(P, b)
-    ups = [j for j in range(n) if P.inward_normal(j)[1] > 0]
     for j in range(n):
         for k in range(j, n):
             if j != k:
@@ -409,5 +404,4 @@ def layout(scene) -> Layout:
             if pc is not None:
                 out.pieces.append(pc)
                 out.pieces.append(pc.mirrored())
-    del ups
     return out
