@@ -30,7 +30,9 @@ the previous size of the same workload and family took longer than the budget, o
 ``--no-predict`` - when the time extrapolated from the last two sizes exceeds the budget.
 Repeats stop early once the calls of one cell have used up the budget (at least one call).
 
-Modes: ``MODES`` lists the modes benchmarked (only ``exact`` today).  :func:`call_with_mode`
+Modes: ``MODES`` lists the modes benchmarked (``exact``, ``auto``, ``float``; see
+``exactgrasp.modes``); in ``float`` mode the certificate workload times depth and drop-off only
+(a certificate holds exact numbers), and an uncertain float result is reported as such.  :func:`call_with_mode`
 passes ``mode=`` when the API function accepts a ``mode`` parameter (detected with
 ``inspect.signature``), so adding ``"auto"``/``"float"`` to ``MODES`` (or ``--modes``) is all
 that is needed once the engine has them; a mode that the API does not accept is reported as
@@ -83,7 +85,7 @@ def _source_digest() -> str:
 
 SOURCE_DIGEST = _source_digest()
 
-MODES: List[str] = ["exact"]
+MODES: List[str] = ["exact", "auto", "float"]
 KNOWN_MODES = ("exact", "auto", "float")
 WORKLOADS = ("layout", "depth", "drop-off", "depth+drop-off+cert")
 BRUTE = "brute-force"
@@ -153,6 +155,13 @@ def run_dropoff(scene, mode: str):
 def run_full(scene, mode: str):
     d = call_with_mode(exactgrasp.depth, scene, mode)
     o = call_with_mode(drop_off, scene, mode)
+    if mode == "float":
+        # A certificate holds exact numbers; float mode has none to give.
+        return d, o, None
+    if mode == "auto":
+        from exactgrasp.modes import exactify
+
+        d, o = exactify(d), exactify(o)
     cert = depth_certificate(scene, d, o)
     return d, o, json.dumps(cert)
 
@@ -209,16 +218,16 @@ def _summary(workload: str, out: Any) -> Dict[str, Any]:
         if workload == "layout":
             return {"pieces": len(out.pieces), "baskets": len(out.by_stability("basket"))}
         if workload == "depth":
-            return {"basket": out.basket, "depth": None if out.depth is None else float(out.depth.to_decimal(17)),
+            return {"basket": out.basket, "depth": None if out.depth is None else float(out.depth),
                     "segments": sum(len(t.segments) for t in out.traces) if out.traces else 0}
         if workload == "drop-off":
             return {"basket": out.basket,
-                    "sigma1": None if out.sigma1 is None else float(out.sigma1.to_decimal(17))}
+                    "sigma1": None if out.sigma1 is None else float(out.sigma1)}
         if workload == "depth+drop-off+cert":
             d, o, text = out
-            return {"depth": None if d.depth is None else float(d.depth.to_decimal(17)),
-                    "sigma1": None if o.sigma1 is None else float(o.sigma1.to_decimal(17)),
-                    "certificate_bytes": len(text)}
+            return {"depth": None if d.depth is None else float(d.depth),
+                    "sigma1": None if o.sigma1 is None else float(o.sigma1),
+                    "certificate_bytes": None if text is None else len(text)}
         if workload == BRUTE:
             return {"depth": out["depth"], "depth_low": out["depth_low"], "depth_high": out["depth_high"],
                     "grid_shape": list(out["grid_shape"])}
@@ -243,7 +252,10 @@ def measure(workload: str, mode: str, mapping: Dict, repeat: int, budget: float)
         clear_caches()
         gc.collect()
         t0 = time.perf_counter()
-        out = fn(arg)
+        try:
+            out = fn(arg)
+        except exactgrasp.errors.UncertainPredicateError as exc:
+            out = {"uncertain": str(exc)}  # float mode declined to guess: timed, and reported
         times.append(time.perf_counter() - t0)
         if sum(times) + times[-1] > budget:
             break
@@ -490,8 +502,8 @@ def mode_ratios(cells: Sequence[Cell], num: str, den: str) -> List[Dict[str, Any
     idx = {(c.workload, c.mode, c.family, c.n): c for c in cells if c.status == "ok"}
     rows = []
     for (w, m, f, n), c in idx.items():
-        if m != num:
-            continue
+        if m != num or (w == "depth+drop-off+cert" and "float" in (num, den)):
+            continue  # float mode writes no certificate: not the same work
         d = idx.get((w, den, f, n))
         if d is not None and d.median:
             rows.append({"workload": w, "family": f, "n": n, "ratio": c.median / d.median})

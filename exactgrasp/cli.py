@@ -13,7 +13,7 @@ import sys
 from typing import Any, Dict, List, Optional
 
 from . import __version__
-from .errors import ExactGraspError
+from .errors import ExactGraspError, UncertainPredicateError
 
 
 def _print_json(obj: Any) -> None:
@@ -43,6 +43,7 @@ def cmd_check(args) -> int:
         print(f"  finger {i + 1}: {where}, u = {f['u']['exact']}, s = {f['s']}")
     if "sigma0" in out:
         print(f"  sigma0 = sqrt({out['sigma0_squared']['exact']}) = {out['sigma0']['decimal']}")
+    _disc_human(out)
     for note in out["notes"]:
         print(f"  note: {note}")
     return 0
@@ -55,12 +56,13 @@ def cmd_layout(args) -> int:
     from .statics.layout import layout
 
     scene = load_scene(args.scene)
-    L = layout(scene)
+    L = layout(scene, mode=args.mode)
     g = None
     if scene.fingers is not None:
-        g = grasp_json(grasp_status(scene))
+        g = grasp_json(grasp_status(scene, mode=args.mode))
         g["pieces"] = L.pieces_holding(*scene.fingers)
     out = layout_json(L, g)
+    _mode_fields(out, args, L)
     if args.json:
         _print_json(out)
         return 0
@@ -75,6 +77,37 @@ def cmd_layout(args) -> int:
         held = f" (stance piece {', '.join(map(str, g['pieces']))})" if g["pieces"] else ""
         print(f"grasp: {g['reason']}{held}")
     return 0
+
+
+def _mode_fields(out: Dict[str, Any], args, *results) -> None:
+    """Record the number mode (and with ``--stats`` the filter counts) in a JSON report."""
+    out["mode"] = args.mode
+    out["certain"] = True
+    stats: Dict[str, int] = {}
+    for r in results:
+        for k, v in (getattr(r, "filter", None) or {}).items():
+            stats[k] = stats.get(k, 0) + v
+    out["fell_back"] = stats.get("fallback", 0) > 0
+    if getattr(args, "stats", False):
+        out["filter"] = stats
+        if not args.json:
+            print(f"mode {args.mode}: {stats.get('certified', 0)} predicates certified by intervals, "
+                  f"{stats.get('fallback', 0)} re-decided exactly, {stats.get('uncertain', 0)} uncertain")
+
+
+def _add_mode_options(c) -> None:
+    c.add_argument("--mode", choices=["auto", "exact", "float"], default="auto",
+                   help="number field: auto (filtered intervals, exact fallback; default), exact, "
+                        "or float (intervals only: an undecidable sign reports the result as uncertain)")
+    c.add_argument("--stats", action="store_true", help="report how the interval filters decided")
+
+
+def _disc_human(out: Dict[str, Any]) -> None:
+    d = out.get("disc")
+    if d:
+        lb = f"; depth >= {d['depth_lower_bound']['decimal'][:14]} (point fingers)" if "depth_lower_bound" in d else ""
+        print(f"  disc fingers r = {d['radius']}: point fingers on a {d['polygon_vertices']}-gon approximating "
+              f"B + D_r, eta = {d['eta']} (see 'disc' in --json){lb}")
 
 
 def _where(c: Dict[str, Any]) -> str:
@@ -101,12 +134,15 @@ def cmd_drop_off(args) -> int:
     from .scene import load_scene
 
     scene = load_scene(args.scene)
-    out = dropoff_json(drop_off(scene))
+    res = drop_off(scene, mode=args.mode)
+    out = dropoff_json(res)
+    _mode_fields(out, args, res)
     if args.json:
         _print_json(out)
         return 0
     print(f"drop-off of {args.scene}: sigma0 = {out.get('sigma0', {}).get('decimal', '?')}")
     _dropoff_human(out)
+    _disc_human(out)
     return 0
 
 
@@ -159,16 +195,24 @@ def cmd_depth(args) -> int:
     from .scene import load_scene
 
     scene = load_scene(args.scene)
-    res = depth(scene)
+    if args.certificate and args.mode == "float":
+        raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
+    res = depth(scene, mode=args.mode)
     out = depth_json(res)
     dres = None
     if args.drop_off:
         from .basket.dropoff import drop_off
         from .io.report import dropoff_json
 
-        dres = drop_off(scene)
+        dres = drop_off(scene, mode=args.mode)
         out["drop_off"] = dropoff_json(dres)
+    _mode_fields(out, args, res, dres)
     if args.certificate:
+        if args.mode == "auto":  # the certificate holds exact numbers: the balls' shadows
+            from .modes import exactify
+
+            res = exactify(res)
+            dres = exactify(dres) if dres is not None else None
         from .io.certificate import depth_certificate
 
         with open(args.certificate, "w", encoding="utf-8") as fh:
@@ -196,6 +240,7 @@ def cmd_depth(args) -> int:
               "basket, so the part has not escaped there")
     for note in out["notes"]:
         print(f"  note: {note}")
+    _disc_human(out)
     if args.drop_off:
         _dropoff_human(out["drop_off"])
     return 0
@@ -214,16 +259,19 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("layout", help="every two-finger equilibrium stance at the scene's pose")
     c.add_argument("scene")
     c.add_argument("--json", action="store_true")
+    _add_mode_options(c)
     c.set_defaults(func=cmd_layout)
     c = sub.add_parser("depth", help="exact depth of the basket grasp formed by the scene's fingers")
     c.add_argument("scene")
     c.add_argument("--json", action="store_true")
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
+    _add_mode_options(c)
     c.set_defaults(func=cmd_depth)
     c = sub.add_parser("drop-off", help="critical finger opening sigma1 and safety margin sigma1 - sigma0")
     c.add_argument("scene")
     c.add_argument("--json", action="store_true")
+    _add_mode_options(c)
     c.set_defaults(func=cmd_drop_off)
     c = sub.add_parser("verify", help="re-check a depth/drop-off certificate exactly (exit 1 if a claim fails)")
     c.add_argument("certificate")
@@ -248,6 +296,19 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     try:
         return args.func(args)
+    except UncertainPredicateError as exc:
+        if getattr(args, "mode", "") == "float":
+            # Not an error of the input: the float path declines to guess (exit 3).
+            from .modes import uncertain_report
+
+            if getattr(args, "json", False):
+                _print_json(uncertain_report(args.mode, exc))
+            else:
+                print(f"uncertain: the float path could not certify this result ({exc}); "
+                      "rerun with --mode auto or --mode exact")
+            return 3
+        print(f"exactgrasp: error: {exc}", file=sys.stderr)
+        return 2
     except ExactGraspError as exc:
         print(f"exactgrasp: error: {exc}", file=sys.stderr)
         return 2

@@ -14,10 +14,11 @@ from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .errors import InvalidNumberError, InvalidSceneError
 from .geometry.polygon import Polygon
-from .geometry.vector import Vec, norm2, sub
+from .geometry.vector import Vec, dot, norm2, sub
 from .numbers import Rational, parse_rational, rational_to_text
 
-TOP_LEVEL_KEYS = ("vertices", "center_of_mass", "fingers", "finger_radius", "name", "description")
+TOP_LEVEL_KEYS = ("vertices", "center_of_mass", "fingers", "finger_radius", "disc_tolerance", "name",
+                  "description")
 
 
 class _JsonNumber(str):
@@ -76,7 +77,7 @@ class Scene:
     finger_points : tuple of (Rational, Rational), or None
         The contact points in the world frame.
     finger_radius : tuple of Rational
-        ``(r1, r2)``, both ``>= 0``.
+        ``(r1, r2)``, both ``>= 0`` and equal (disc fingers, see :mod:`exactgrasp.disc`).
     notes : tuple of str
         What validation changed (orientation reversed, vertices merged, ...).
     """
@@ -88,6 +89,11 @@ class Scene:
     finger_radius: Tuple[Rational, Rational] = (Rational(0), Rational(0))
     notes: Tuple[str, ...] = ()
     name: str = ""
+    #: Disc centres of fingers given in the ``{"center": [x, y]}`` form (``None`` entries for the
+    #: contact-point form, whose centre is ``r`` out along the edge normal).
+    finger_centers: Optional[Tuple[Optional[Vec], Optional[Vec]]] = None
+    #: Tolerance of the polygonal approximation of the disc c-obstacle (``None``: ``r / 100``).
+    disc_tolerance: Optional[Rational] = None
 
     @property
     def has_fingers(self) -> bool:
@@ -112,9 +118,14 @@ class Scene:
         }
         if self.fingers is not None:
             out["fingers"] = [{"edge": c.edge, "u": rational_to_text(c.u)} for c in self.fingers]
+            for i, cen in enumerate(self.finger_centers or ()):
+                if cen is not None:
+                    out["fingers"][i] = {"center": [rational_to_text(cen[0]), rational_to_text(cen[1])]}
         r1, r2 = self.finger_radius
         if r1 != 0 or r2 != 0:
             out["finger_radius"] = rational_to_text(r1) if r1 == r2 else [rational_to_text(r1), rational_to_text(r2)]
+        if self.disc_tolerance is not None:
+            out["disc_tolerance"] = rational_to_text(self.disc_tolerance)
         if self.name:
             out["name"] = self.name
         return out
@@ -131,6 +142,9 @@ class Scene:
         m["center_of_mass"] = [rational_to_text(c) for c in fn(self.center_of_mass)]
         if self.finger_points is not None:
             m["fingers"] = [[rational_to_text(c) for c in fn(p)] for p in self.finger_points]
+            for i, cen in enumerate(self.finger_centers or ()):
+                if cen is not None:
+                    m["fingers"][i] = {"center": [rational_to_text(c) for c in fn(cen)]}
         return load_scene(m)
 
 
@@ -163,11 +177,16 @@ def _check_keys(mapping: Mapping, allowed: Sequence[str], where: str) -> None:
                                     field=path, key=key)
 
 
-def _contact(polygon: Polygon, value: Any, where: str, index_map) -> Tuple[Contact, Vec]:
+def _contact(polygon: Polygon, value: Any, where: str, index_map,
+             radius: Rational = Rational(0)) -> Tuple[Contact, Vec, Optional[Vec]]:
     if isinstance(value, Mapping):
         if "center" in value:
-            raise InvalidSceneError("a disc-centre contact {'center': ...} needs finger_radius > 0 "
-                                    "and is not supported by this version", field=where)
+            _check_keys(value, ("center",), where)
+            if radius == 0:
+                raise InvalidSceneError("a disc-centre contact {'center': [x, y]} needs finger_radius > 0",
+                                        field=where)
+            c, p = _disc_center_contact(polygon, _point(value["center"], f"{where}.center"), radius, where)
+            return c, p, _point(value["center"], f"{where}.center")
         _check_keys(value, ("edge", "u"), where)
         for key in ("edge", "u"):
             if key not in value:
@@ -205,7 +224,56 @@ def _contact(polygon: Polygon, value: Any, where: str, index_map) -> Tuple[Conta
             f"it is {inside} the part at distance sqrt({rational_to_text(d2)}) = {d.to_decimal(12)}",
             field=where, distance2=d2, point=p)
     j, u = hits[0]
-    return Contact(j, u), p
+    if radius > 0 and u == 0:
+        raise InvalidSceneError(
+            f"a disc finger touching vertex {j} has no unique contact normal: give the disc centre instead, "
+            "{'center': [x, y]} (at distance finger_radius from the vertex, in its outward normal cone)",
+            field=where, vertex=j)
+    return Contact(j, u), p, None
+
+
+def _disc_center_contact(polygon: Polygon, c: Vec, r: Rational, where: str) -> Tuple[Contact, Vec]:
+    """The contact of a disc of radius ``r`` centred at ``c`` touching the part (exact)."""
+    from .disc import _pt_seg_d2
+
+    if polygon.contains(c, strict=False):
+        raise InvalidSceneError(f"disc centre ({rational_to_text(c[0])}, {rational_to_text(c[1])}) lies in the part",
+                                field=f"{where}.center", point=c)
+    d2 = polygon.distance2_to_boundary(c)
+    if d2 != r * r:
+        raise InvalidSceneError(
+            f"disc centre ({rational_to_text(c[0])}, {rational_to_text(c[1])}) is at distance "
+            f"sqrt({rational_to_text(d2)}) from the part, not finger_radius = {rational_to_text(r)} "
+            f"({'the disc overlaps the part' if d2 < r * r else 'the disc does not touch the part'})",
+            field=f"{where}.center", distance2=d2, point=c)
+    feet = []
+    for j in range(polygon.n):
+        a, b = polygon.edge(j)
+        if _pt_seg_d2(c, a, b) == d2:
+            v = sub(b, a)
+            u = Rational(dot(sub(c, a), v)) / norm2(v)
+            u = min(max(u, Rational(0)), Rational(1))
+            foot = (a[0] + u * v[0], a[1] + u * v[1])
+            if foot not in [f for f, _ in feet]:
+                feet.append((foot, (j, u) if u < 1 else ((j + 1) % polygon.n, Rational(0))))
+    if len(feet) == 1:
+        foot, (j, u) = feet[0]
+        return Contact(j, u), foot
+    n = polygon.n
+    for v in range(n):
+        if polygon.turn(v) < 0 and {f for f, _ in feet} == {_foot(polygon, j, c) for j in (v - 1, v)}:
+            return Contact(v, Rational(0)), polygon.vertex(v)
+    raise InvalidSceneError(f"the disc centred at ({rational_to_text(c[0])}, {rational_to_text(c[1])}) touches "
+                            f"the part at {len(feet)} separate points; a finger must have one contact (or sit "
+                            "in a concave corner touching its two edges)", field=f"{where}.center", point=c)
+
+
+def _foot(polygon: Polygon, j: int, c: Vec) -> Vec:
+    a, b = polygon.edge(j)
+    v = sub(b, a)
+    u = Rational(dot(sub(c, a), v)) / norm2(v)
+    u = min(max(u, Rational(0)), Rational(1))
+    return (a[0] + u * v[0], a[1] + u * v[1])
 
 
 def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
@@ -274,27 +342,65 @@ def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
             if r < 0:
                 raise InvalidSceneError(f"finger radius must be >= 0, got {rational_to_text(r)}",
                                         field="finger_radius", radius=r)
-        if radius[0] != 0 or radius[1] != 0:
-            raise InvalidSceneError("disc fingers (finger_radius > 0) are not supported by this version; "
-                                    "use point fingers (radius 0)", field="finger_radius")
+        if radius[0] != radius[1]:
+            raise InvalidSceneError(
+                "fingers of different radii are not supported: each radius gives its own c-space object "
+                "B + D_r and contact space needs one boundary; use one radius", field="finger_radius",
+                radius=radius)
+    tolerance = None
+    if data.get("disc_tolerance") is not None:
+        tolerance = _number(data["disc_tolerance"], "disc_tolerance")
+        if not 0 < tolerance < radius[0]:
+            raise InvalidSceneError(f"disc_tolerance must lie in (0, finger_radius), got {rational_to_text(tolerance)}",
+                                    field="disc_tolerance", tolerance=tolerance)
 
     fingers = None
     finger_points = None
+    centers = None
     if data.get("fingers") is not None:
         raw = data["fingers"]
         if not isinstance(raw, (list, tuple)) or len(raw) != 2:
             raise InvalidSceneError("expected exactly two fingers", field="fingers")
-        c1, p1 = _contact(polygon, raw[0], "fingers[0]", index_map)
-        c2, p2 = _contact(polygon, raw[1], "fingers[1]", index_map)
+        c1, p1, k1 = _contact(polygon, raw[0], "fingers[0]", index_map, radius[0])
+        c2, p2, k2 = _contact(polygon, raw[1], "fingers[1]", index_map, radius[1])
+        if k1 is not None or k2 is not None:
+            centers = (k1, k2)
         if p1 == p2:
             raise InvalidSceneError(
                 f"both fingers are at the same point ({rational_to_text(p1[0])}, {rational_to_text(p1[1])})",
                 field="fingers[1]", point=p1)
         fingers = (c1, c2)
         finger_points = (p1, p2)
+        if radius[0] > 0:
+            _check_discs(polygon, fingers, finger_points, centers, radius[0])
     if "name" in data:
         name = str(data["name"])
-    return Scene(polygon, com, fingers, finger_points, radius, tuple(notes), name)
+    return Scene(polygon, com, fingers, finger_points, radius, tuple(notes), name, centers, tolerance)
+
+
+def _check_discs(polygon: Polygon, fingers, points, centers, r: Rational) -> None:
+    """Exact: every disc clear of the part's interior, and the two discs not overlapping."""
+    from .disc import _pt_seg_d2
+    from .numbers import Algebraic
+
+    ws = []
+    for i in range(2):
+        if centers is not None and centers[i] is not None:
+            ws.append(centers[i])
+            continue
+        c = fingers[i]
+        V = polygon.edge_vector(c.edge)
+        o = (V[1], -V[0])
+        s = Algebraic.sqrt(norm2(o))
+        w = (points[i][0] + r * o[0] / s, points[i][1] + r * o[1] / s)
+        for j in range(polygon.n):
+            if j != c.edge and _pt_seg_d2(w, *polygon.edge(j)) < r * r:
+                raise InvalidSceneError(f"finger {i + 1}'s disc (radius {rational_to_text(r)}, centre r out along "
+                                        f"edge {c.edge}'s normal) overlaps edge {j} of the part",
+                                        field=f"fingers[{i}]", edge=j)
+        ws.append(w)
+    if norm2(sub(ws[0], ws[1])) < 4 * r * r:
+        raise InvalidSceneError("the two finger discs overlap (centres closer than 2 r)", field="fingers[1]")
 
 
 def _read(source: Union[str, os.PathLike, Mapping]) -> Any:

@@ -8,12 +8,15 @@ junk), so shrinking stays fast and failures are readable:
   points on rays in strictly increasing angular order around the origin;
 * :func:`symmetric_polygons` -- mirror-symmetric parts (exact ties);
 * :func:`polygons_with_horizontal_edges` -- trapezoids and cups with horizontal edges;
+* :func:`polygons_with_collinear_vertices` -- extra vertices on edges (merged by validation);
 * :func:`scenes` -- a polygon plus (optionally) a shifted centre of mass;
 * :func:`basket_scenes` -- scenes whose fingers form a basket grasp drawn from
   the exact layout.
 
 Failing examples can be written as scene JSON with :func:`scene_json` and fed
-to the command line.
+to the command line.  :func:`assert_agree` compares a fast-path (``auto`` /
+``float``) result with the exact one; use it to property-test the fast path,
+or with exactgrasp as the oracle for another grasp planner.
 
 Examples
 --------
@@ -134,9 +137,23 @@ def polygons_with_horizontal_edges(draw):
             (2 * t + w, Rational(0)), (2 * t + w, h + t), (Rational(0), h + t)]
 
 
+@st.composite
+def polygons_with_collinear_vertices(draw, polygons=None):
+    """A polygon with extra vertices inserted on its edges (validation merges them back)."""
+    verts = list(draw(polygons if polygons is not None else convex_polygons()))
+    for _ in range(draw(st.integers(1, 2))):
+        i = draw(st.integers(0, len(verts) - 1))
+        a, b = verts[i], verts[(i + 1) % len(verts)]
+        f = Rational(draw(st.integers(1, 7)), 8)
+        verts.insert(i + 1, (Rational(a[0]) + f * (Rational(b[0]) - Rational(a[0])),
+                             Rational(a[1]) + f * (Rational(b[1]) - Rational(a[1]))))
+    return verts
+
+
 def any_polygons():
-    """Any of the polygon families above."""
-    return st.one_of(convex_polygons(), star_polygons(), symmetric_polygons(), polygons_with_horizontal_edges())
+    """Any of the polygon families above (small and huge coordinates)."""
+    return st.one_of(convex_polygons(), convex_polygons(big=True), star_polygons(), symmetric_polygons(),
+                     polygons_with_horizontal_edges(), polygons_with_collinear_vertices())
 
 
 @st.composite
@@ -194,3 +211,88 @@ def basket_scenes(draw, polygons=None, kinds=("edge-edge", "vertex-edge")):
 def scene_json(data: Dict[str, Any]) -> str:
     """The scene as a JSON document for ``exactgrasp depth FILE``."""
     return json.dumps(data, indent=1)
+
+
+# ----------------------------------------------------------------------------- agreement
+def _num_agree(exact: Any, other: Any, rel_tol: float, where: str) -> None:
+    """``other`` equals ``exact`` (exact or auto numbers) or encloses it (float balls)."""
+    from .contact.exact import compare
+    from .numbers.ball import Ball
+
+    if exact is None or other is None:
+        assert exact is None and other is None, f"{where}: {exact!r} vs {other!r}"
+        return
+    if isinstance(other, Ball) and not other.has_exact:
+        lo, hi = other.bounds()
+        assert compare(lo, exact) <= 0 <= compare(hi, exact), \
+            f"{where}: float enclosure {other!r} misses the exact value {float(exact)!r}"
+        scale = max(1.0, abs(float(exact)))
+        assert abs(float(other) - float(exact)) <= rel_tol * scale, \
+            f"{where}: {float(other)!r} vs exact {float(exact)!r}"
+        return
+    if isinstance(other, Ball):
+        other = other.exact()
+    assert compare(exact, other) == 0, f"{where}: {exact} != {other}"
+
+
+def _contacts_agree(a, b, rel_tol: float, where: str) -> None:
+    for i, (ca, cb) in enumerate(zip(a, b)):
+        assert ca[0] == cb[0], f"{where}: finger {i + 1} edge {ca[0]} vs {cb[0]}"
+        _num_agree(ca[1], cb[1], rel_tol, f"{where} finger {i + 1} u")
+
+
+def assert_agree(exact_result: Any, other_result: Any, rel_tol: float = 1e-9) -> None:
+    """Assert that a fast-path result agrees with the exact path's result.
+
+    Works for :func:`~exactgrasp.layout`, :func:`~exactgrasp.depth`,
+    :func:`~exactgrasp.drop_off` and :func:`~exactgrasp.grasp_status` results.
+    The combinatorics must be identical (stance kinds, features, stabilities,
+    the limiting stance, the saddle); numbers must be *exactly* equal when the
+    other result carries exact values (``auto`` mode) and, for ``float``
+    results, the interval must contain the exact value and its midpoint be
+    within ``rel_tol`` (relative, absolute below 1).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, depth
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1/2", "-1/2"], ["7/2", "-1/2"]]})
+    >>> assert_agree(depth(s), depth(s, mode="auto"))
+    """
+    from .basket.depth import DepthResult
+    from .basket.dropoff import DropOffResult
+    from .statics.grasp import GraspStatus
+    from .statics.layout import Layout
+
+    e, o = exact_result, other_result
+    assert type(e) is type(o), f"result types differ: {type(e).__name__} vs {type(o).__name__}"
+    if isinstance(e, Layout):
+        ke = [(p.kind, p.features, p.stability) for p in e.pieces]
+        ko = [(p.kind, p.features, p.stability) for p in o.pieces]
+        assert ke == ko, f"layout pieces differ: {sorted(set(ke) ^ set(ko))[:4]}"
+        for i, (pe, po) in enumerate(zip(e.pieces, o.pieces)):
+            _contacts_agree(pe.start, po.start, rel_tol, f"piece {i} start")
+            _contacts_agree(pe.end, po.end, rel_tol, f"piece {i} end")
+        return
+    if isinstance(e, GraspStatus):
+        assert (e.stability, e.kind, e.features, e.equilibrium, e.basket) == \
+               (o.stability, o.kind, o.features, o.equilibrium, o.basket), "grasp status differs"
+        if e.lemma_value is not None or o.lemma_value is not None:
+            _num_agree(e.lemma_value, o.lemma_value, rel_tol, "lemma value")
+        return
+    assert e.basket == o.basket, f"basket: {e.basket} vs {o.basket}"
+    if isinstance(e, DepthResult):
+        for name in ("depth", "first_puncture", "h0", "sigma0"):
+            _num_agree(getattr(e, name), getattr(o, name), rel_tol, name)
+        le = [(c.source, getattr(c.stance, "kind", None), getattr(c.stance, "features", None)) for c in e.limiting]
+        lo = [(c.source, getattr(c.stance, "kind", None), getattr(c.stance, "features", None)) for c in o.limiting]
+        assert le == lo, f"limiting stances differ: {le} vs {lo}"
+        return
+    if isinstance(e, DropOffResult):
+        for name in ("sigma0", "sigma1", "margin"):
+            _num_agree(getattr(e, name), getattr(o, name), rel_tol, name)
+        se = [(s.kind, s.features) for s in e.saddles]
+        so = [(s.kind, s.features) for s in o.saddles]
+        assert se == so, f"saddles differ: {se} vs {so}"
+        return
+    raise TypeError(f"assert_agree does not know {type(e).__name__}")

@@ -1084,8 +1084,93 @@ def _bar_covered(grid, Vc, Wk, u_body_shrink, tol, mask=None):
     return out
 
 
+def _line_hits(grid, Vc, mid, u, iy, k, ix):
+    """Sorted parameters lam (world length, from the fixed midpoint ``mid`` along ``u``) where
+    the finger line meets the boundary of the part moved to the voxel centres (iy, k, ix);
+    NaN padded, shape (len(iy), n).  Edges are half-open [C, D) so that a transversal
+    crossing at a vertex counts once (voxel centres are in general position)."""
+    th = grid.thetas[k]
+    c, s = np.cos(th), np.sin(th)
+    ax, ay = mid[0] - grid.xs[ix], mid[1] - grid.ys[iy]
+    mx, my = c * ax + s * ay, -s * ax + c * ay          # body frame R^T (mid - e)
+    ux, uy = c * u[0] + s * u[1], -s * u[0] + c * u[1]  # body frame R^T u
+    n = len(Vc)
+    lam = np.full((len(iy), n), np.nan)
+    for i in range(n):
+        cx, cy = Vc[i]
+        qx, qy = Vc[(i + 1) % n][0] - cx, Vc[(i + 1) % n][1] - cy
+        den = ux * qy - uy * qx
+        rx, ry = cx - mx, cy - my
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (rx * qy - ry * qx) / den
+            w = (rx * uy - ry * ux) / den
+        ok = (np.abs(den) > 1e-14) & (w >= 0.0) & (w < 1.0)
+        lam[:, i] = np.where(ok, t, np.nan)
+    lam.sort(axis=1)
+    return lam
+
+
+def _some_opening(lo, hi, fs, fe):
+    """Whether [lo, hi] (arrays) contains a point outside every open interval (fs, fe)
+    (arrays of shape (N, m), rows sorted by fs, unused slots fs = +inf)."""
+    cur = lo.copy()
+    ok = np.zeros(lo.shape, dtype=bool)
+    for j in range(fs.shape[1]):
+        gap = fs[:, j] >= cur
+        ok |= gap & (cur <= hi)
+        cur = np.where(gap, cur, np.maximum(cur, fe[:, j]))
+    ok |= cur <= hi
+    return ok & (lo <= hi)
+
+
+def _carried_allowed(grid, Vc, mid, u, ranges, sigma0, ext, tol, pen, plus, chunk=400_000):
+    """Allowed voxels of the "carried" drop-off search, shape (len(ranges),) + grid.shape.
+
+    A voxel (e, theta) is allowed in slice k iff some opening s in ranges[k] gives either
+    (carried) both fingers outside the part and a chord >= sigma0 - tol spanned by the bar
+    extended by ``ext`` at both ends, or (released) both fingers outside the part while the
+    reference point lies in H- (``plus`` False).  The fingers sit at mid -+ (s/2) u."""
+    ns = len(ranges)
+    out = np.zeros((ns,) + grid.shape, dtype=bool)
+    ny, nt, nx = grid.shape
+    idx = np.arange(ny * nt * nx)
+    n = len(Vc)
+    for a0 in range(0, len(idx), chunk):
+        sl = idx[a0:a0 + chunk]
+        iy, k, ix = np.unravel_index(sl, grid.shape)
+        lam = _line_hits(grid, Vc, mid, u, iy, k, ix)
+        # inside intervals (lam_1, lam_2), (lam_3, lam_4), ... -> forbidden openings
+        a_, b_ = lam[:, 0::2], lam[:, 1::2]
+        m = b_.shape[1]
+        a_ = a_[:, :m]
+        fs = np.concatenate([2 * a_, -2 * b_], axis=1) + 2 * pen
+        fe = np.concatenate([2 * b_, -2 * a_], axis=1) - 2 * pen
+        bad = ~np.isfinite(fs) | ~np.isfinite(fe) | (fe <= 0) | (fe <= fs)
+        fs = np.where(bad, np.inf, fs)
+        fe = np.where(bad, np.inf, fe)
+        order = np.argsort(fs, axis=1)
+        fs = np.take_along_axis(fs, order, axis=1)
+        fe = np.take_along_axis(fe, order, axis=1)
+        # smallest opening at which the extended bar spans a chord >= sigma0 - tol
+        sc = np.full(len(sl), np.inf)
+        for i in range(n):
+            for j in range(i + 1, n):
+                okp = (lam[:, j] - lam[:, i]) >= sigma0 - tol
+                need = 2 * np.maximum(lam[:, j], -lam[:, i]) - 2 * ext
+                sc = np.where(okp & (need < sc), need, sc)
+        pl = plus[iy, k, ix]
+        for kk, (lo, hi) in enumerate(ranges):
+            lo_a = np.full(len(sl), lo)
+            hi_a = np.full(len(sl), hi)
+            okc = _some_opening(np.maximum(lo_a, sc), hi_a, fs, fe)
+            okf = _some_opening(lo_a, hi_a, fs, fe) & ~pl
+            out[kk].reshape(-1)[sl] = okc | okf
+    return out
+
+
 def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
-                       n_theta=None, details=False, max_word=4, mode="global"):
+                       n_theta=None, details=False, max_word=4, mode="global", carry_ext=1.5,
+                       carry_tol=2.0, carry_pen=0.75):
     """Drop-off test (paper section V, no gravity): can the part pass BETWEEN the two
     fingers once they are opened symmetrically to distance ``sigma``?
 
@@ -1132,6 +1217,43 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     drop-off puncture of the paper (a passage that opens *between* the two finger
     c-obstacles next to the basket grasp).
 
+    mode="carried" is the paper's section V model (the contact-space water filling over
+    {sigma0 <= sigma(s1, s2) <= sigma}).  A configuration (q, s) of the part and the opening is
+    *carried* when both fingers are outside the part and the bar [f1, f2] spans a chord of the
+    part at least sigma0 long: the first and the last point where the bar meets the part's
+    boundary are >= sigma0 apart.  These two points p(s1), p(s2) are a point of contact space
+    with sigma0 <= sigma(s1, s2) <= s, and over every such point the carried configurations
+    form a convex set of (slide along the bar, opening) containing the two-finger contact with
+    opening sigma(s1, s2); so the carried set is, up to the resolution and the exception below,
+    the water-filling region of the paper thickened by slack, and it excludes exactly what the
+    paper's model excludes: chords shorter than sigma0 (the part lifted off the fingers or
+    hanging on a short chord) and the part leaving the fingers to go around or thread through.
+    The search: the part stays carried while its reference point b* is in H+ (basket side);
+    once b* has crossed to H- it may leave the fingers (released); it passes iff it reaches a
+    configuration entirely in H- with reduced crossing word exactly "S".  So below the paper's
+    sigma1 the part cannot pass, and above it, it passes (for a convex part with sigma0 below
+    its width, both happen at the width: the same answer as mode="global").
+    The opening is searched per slice k over a range around sigma_k (ranges of neighbouring
+    slices overlap by 2 cells): a voxel (e, theta) is allowed in slice k if some opening s of the
+    range makes its centre configuration carried (or released); this is decided exactly per
+    voxel centre from the sorted intersections of the finger line with the moved part.
+    Tolerances (all in cells h, parameters): the bar is extended by ``carry_ext`` beyond each
+    finger when the chord is measured, the chord may be short by ``carry_tol``, and a finger
+    may be up to ``carry_pen`` inside the part along the finger line (so that the thin carried
+    set stays connected on the grid).  Limits of "carried": (a) point fingers only; (b) the
+    released phase is triggered by the reference point: on a non-convex part whose carried
+    chords reach b* before sigma1 the search could release early (not seen on the tested
+    scenes); (c) the "jump" of the outermost chord when the bar touches the part from outside
+    between a finger and the chord (the bar bridging an exterior pocket) connects contact
+    points that the paper's region may not connect; (d) walls thinner than about 2 carry_pen
+    cells along the finger line are not resolved; (e) answers within a few cells of the
+    critical opening are not reliable.  Important: the paper's model itself has a gap that this
+    mode exposes rather than hides: on some non-convex parts (examples/notched-block.json,
+    examples/cup.json) the basket's own sigma0-contour already leads, with no opening, to
+    two-finger contacts where the part hangs below the fingers (both fingers on a convex-hull
+    edge of length >= sigma0), so the part passes at about sigma0 although the first saddle
+    of sigma is higher.
+
     Limits: (1) nominal voxel-centre test: the answer can be wrong when sigma is within O(h)
     of the critical opening or when the part has walls thinner than about a cell.  (2) For
     non-convex parts the word is that of b*; when int B meets H+ in several pieces at q0,
@@ -1146,6 +1268,8 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     for which "dropping between the fingers" in the covered sense is not defined; and it
     treats the covered/not-covered boundary at a resolution of about one cell.  (5) Reduced
     words longer than ``max_word`` letters are not explored.
+
+    ``details="debug"`` returns the internal arrays (for diagnosis).
 
     Returns a bool, or (with details=True) a dict with passes, sigma0, the opening slices,
     the reachable words and timings.
@@ -1178,12 +1302,14 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     grid.k0 = 0
     ny, nt, nx = grid.shape
     ns = len(sigmas)
-    if mode not in ("global", "covered"):
-        raise ValueError("mode must be 'global' or 'covered'")
-    free = np.empty((ns,) + grid.shape, dtype=bool)
+    if mode not in ("global", "covered", "carried"):
+        raise ValueError("mode must be 'global', 'covered' or 'carried'")
+    free = np.empty((ns,) + grid.shape, dtype=bool) if mode != "carried" else None
     covered = np.empty((ns,) + grid.shape, dtype=bool) if mode == "covered" else None
     t0 = time.perf_counter()
     for k, s in enumerate(sigmas):
+        if mode == "carried":
+            break
         Wk = np.array([mid - s / 2 * u, mid + s / 2 * u]) - c
         free[k] = _classify(grid, Vc, Wk, r, ("nom",))["nom"]
         if mode == "covered":
@@ -1213,10 +1339,19 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     ENDQ = (nrm[1] * (c[1] + grid.ys - mid[1]))[:, None, None] + g[None, :, None] + \
         (nrm[0] * (c[0] + grid.xs - mid[0]))[None, None, :] < 0
 
-    slice0 = free[k_start].copy()
+    slice0 = free[k_start].copy() if free is not None else None
     if mode == "covered":
         free &= covered | ENDQ[None]
         del covered
+    elif mode == "carried":
+        if r != 0.0:
+            raise ValueError("mode='carried' supports point fingers only")
+        half = 0.5 * (sigmas[1] - sigmas[0]) if ns > 1 else 0.0
+        ranges = [(max(smin, sk - half - h), min(smax, sk + half + h)) for sk in sigmas]
+        free = _carried_allowed(grid, Vc, mid - c, u, ranges, sigma0, carry_ext * h,
+                                carry_tol * h, carry_pen * h, plus)
+        slice0 = free[k_start].copy()
+        t_classify = time.perf_counter() - t0
     t0 = time.perf_counter()
     fp = free & plus[None]
     fm = free & ~plus[None]
@@ -1303,6 +1438,9 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
         frontier = nxt
     passes = (0,) in reached_end_words
     t_search = time.perf_counter() - t0
+    if details == "debug":
+        return dict(passes=passes, grid=grid, sigmas=sigmas, free=free, plus=plus, labp=labp,
+                    labm=labm, start=start, seen=seen, ENDQ=ENDQ, c=c, bstar=bstar)
     if not details:
         return passes
     return {"passes": passes, "sigma0": sigma0, "sigmas": sigmas.tolist(),

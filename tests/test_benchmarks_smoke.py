@@ -45,7 +45,9 @@ def smoke(tmp_path_factory):
 
 def test_smoke_prints_table(smoke):
     stdout, _ = smoke
-    assert "| family | n | layout | depth | drop-off | depth+drop-off+cert | brute-force | brute/exact depth |" in stdout
+    head = "| family | n | " + " | ".join(f"{w} [{m}]" for w in ("layout", "depth", "drop-off", "depth+drop-off+cert")
+                                         for m in ("exact", "auto", "float")) + " | brute-force | brute/exact depth |"
+    assert head in stdout
     for row in ("| convex | 8 |", "| star | 8 |", "| example `diamond` | 4 |"):
         assert row in stdout
     assert "| target | status | detail |" in stdout
@@ -102,7 +104,8 @@ def test_scenes_are_exact_baskets():
 
 def test_mode_dispatch_and_fit():
     run = _load("run")
-    assert run.MODES == ["exact"]
+    assert run.MODES == ["exact", "auto", "float"]
+    assert all(run.supports_mode(f) for f in run._api_fns("depth+drop-off+cert"))
 
     def no_mode(scene):
         return ("plain", scene)

@@ -232,3 +232,14 @@ def test_vertex_contact_not_in_equilibrium_reports_a_net_wrench():
     assert not g.equilibrium and g.kind == "vertex-edge"
     assert g.net_wrench == (0, 0, Q(-182, 249))
     assert "net moment -182/249" in g.reason
+
+
+@given(scenes())
+@example({"vertices": [["0", "0"], ["4", "0"], ["4", "3"], ["3", "3"], ["3", "1"], ["1", "1"], ["1", "3"], ["0", "3"]]})
+@example({"vertices": [["0", "0"], ["1/3", "-1/3"], ["2/3", "0"], ["1/3", "1/3"]]})
+def test_certified_pruning_changes_nothing(data):
+    # statics/prefilter.py drops only pairs the doubles prove cannot balance gravity.
+    s = load_scene(data)
+    a, b = layout(s), layout(s, prune=False)
+    assert [(p.kind, p.features, p.stability, p.start, p.end) for p in a.pieces] == \
+           [(p.kind, p.features, p.stability, p.start, p.end) for p in b.pieces]

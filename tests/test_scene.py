@@ -172,3 +172,11 @@ def test_scene_from_json_text_and_roundtrip():
     s = load_scene(text)
     again = load_scene(s.to_mapping())
     assert again.polygon == s.polygon and again.fingers == s.fingers
+
+
+def test_positive_radius_and_centre_form_accepted():
+    s = load_scene(scene(fingers=[{"center": ["1", "-1/2"]}, ["2", "1"]], finger_radius="1/2"))
+    assert s.finger_radius == (Q(1, 2), Q(1, 2)) and s.finger_centers[0] == (Q(1), Q(-1, 2))
+    again = load_scene(s.to_mapping())
+    assert again.fingers == s.fingers and again.finger_centers == s.finger_centers
+    assert "different radii" in str(err(scene(finger_radius=["1/2", "1/4"])))

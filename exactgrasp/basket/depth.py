@@ -42,12 +42,14 @@ from typing import Any, List, Optional, Tuple
 
 from ..contact.arc import M_POLY
 from ..contact.contour import ContourPoint, ContourStance, ContourTracer, Segment, Trace, _t_from_rotation
-from ..contact.exact import compare, quadratic_roots, to_algebraic
+from ..contact.exact import compare, quadratic_roots, sqrt, to_algebraic
 from ..contact.upoly import pscale, psub
 from ..errors import NotAGraspError
+from ..modes import in_mode
 from ..numbers import Algebraic, Rational
 from ..statics.grasp import GraspStatus, grasp_status
 from .single import SingleStance, single_finger_stances
+from .. import disc
 
 
 @dataclass
@@ -221,6 +223,7 @@ def start_walks(tracer: ContourTracer, scene):
     return out
 
 
+@in_mode(headline=("depth", "first_puncture", "h0", "sigma0"))
 def depth(scene) -> DepthResult:
     """Exact depth of the basket grasp formed by the scene's fingers.
 
@@ -252,6 +255,8 @@ def depth(scene) -> DepthResult:
     >>> r.basket, r.depth.to_decimal(10)
     (True, '0.4142135624')
     """
+    if disc.has_discs(scene):  # disc fingers: point fingers on B + D_r (exactgrasp/disc.py)
+        return disc.with_discs(depth, scene)
     status = grasp_status(scene)
     if not status.basket:
         return DepthResult(False, status.reason, status)
@@ -259,7 +264,7 @@ def depth(scene) -> DepthResult:
     x1, x2 = scene.finger_points
     tracer = ContourTracer(P, b, x1, x2)
     h0 = b[1]
-    res = DepthResult(True, status.reason, status, sigma0=Algebraic.sqrt(scene.sigma0_squared), h0=h0,
+    res = DepthResult(True, status.reason, status, sigma0=sqrt(scene.sigma0_squared, Algebraic), h0=h0,
                       tracer=tracer)
     singles = [(i, st) for i, (xi, xo) in enumerate(((x1, x2), (x2, x1)))
                for st in single_finger_stances(P, b, xi, xo, i)]
@@ -376,7 +381,9 @@ def depth(scene) -> DepthResult:
         res.limiting = [res.first_puncture_stance]
         res.path = [res.first_puncture_stance.stance]
     res.depth = to_algebraic(escape_level) - h0
-    if compare(res.depth, res.first_puncture) != 0:
+    if res.first_puncture_stance is not None and escape_level is res.first_puncture_stance.height:
+        res.depth = res.first_puncture  # the same stance: the same number, no comparison needed
+    elif compare(res.depth, res.first_puncture) != 0:
         res.notes.append("the first puncture (Theorem 1) opens into another basket; the depth is the "
                          "height at which the part can escape from there")
     return res

@@ -25,7 +25,14 @@ Exact method (an exact version of Allen's contact-space search):
   against concave vertex); and, for parallel edge pairs, the degenerate
   segment of antipodal grasps across the two edges whose both ends descend
   (a part with parallel sides slipping through at its width).
-* Every event value is a rational ``sigma^2``; events are processed in exact
+* Besides saddles, the flooded region can reach *hanging* pairs: both contacts
+  on one supporting line of the part (a convex-hull edge) with the part below
+  the finger line, i.e. the part has already passed.  A non-convex part's own
+  sigma0-contour can lead there with no saddle of sigma (found by the
+  brute-force passage search in the tests); then ``sigma1 = sigma0`` and the
+  margin is 0.  The paper's rule assumes this cannot happen.
+* Every event value is a rational ``sigma^2`` (hull edges of the part: ``sigma0^2``;
+  hull edges bridging a pocket: the squared lid length); events are processed in exact
   order, merges before saddles on ties.  ``sigma1`` is the first saddle that
   touches the basket's class; saddles tied at that value are all reported.
 
@@ -39,11 +46,14 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
 
 from ..contact.contour import ContourPoint, ContourTracer, _t_from_rotation
-from ..contact.exact import compare, equal, quadratic_roots, sign
+from ..contact.exact import compare, equal, quadratic_roots, sign, sqrt
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Algebraic, Quadratic, Rational
+from ..errors import UncertainPredicateError
+from ..modes import in_mode
 from ..statics.grasp import GraspStatus, grasp_status
+from .. import disc
 
 PieceId = Tuple[int, int, int]  # (j, k, index of the piece in rectangle (j, k))
 
@@ -61,7 +71,7 @@ class Saddle:
 
     @property
     def sigma(self):
-        return Algebraic.sqrt(self.sigma2)
+        return sqrt(self.sigma2, Algebraic)
 
 
 @dataclass
@@ -194,12 +204,36 @@ class ContactSpaceSigma:
         return res
 
     def piece_at(self, j: int, k: int, pos: Any) -> Optional[int]:
-        """Index of the piece of rectangle ``(j, k)`` containing loop coordinate ``pos``."""
-        for i, (a, b) in enumerate(self.pieces(j, k)):
-            for p in (pos, pos + 4):
-                if compare(a, p) <= 0 and compare(p, b) <= 0:
-                    return i
-        return None
+        """Index of the piece of rectangle ``(j, k)`` containing loop coordinate ``pos``.
+
+        ``pos`` is a point of the sigma0-contour, so it is one of the pieces' ends
+        (they are all the boundary points at sigma0); on balls, a unique end whose
+        enclosure meets ``pos`` is therefore that end, certified.
+        """
+        try:
+            for i, (a, b) in enumerate(self.pieces(j, k)):
+                for p in (pos, pos + 4):
+                    if compare(a, p) <= 0 and compare(p, b) <= 0:
+                        return i
+            return None
+        except UncertainPredicateError:
+            hits = {i for i, ends in enumerate(self.pieces(j, k)) for e in ends for p in (pos, pos + 4)
+                    if _overlap(e, p)}
+            if len(hits) != 1:
+                raise
+            from ..numbers.ball import FILTER_STATS
+
+            FILTER_STATS["uncertain"] -= 1  # decided after all, by the structure
+            FILTER_STATS["fallback"] += 1
+            return hits.pop()
+
+
+def _overlap(a: Any, b: Any) -> bool:
+    from ..numbers.ball import Ball
+
+    va = a.v if isinstance(a, Ball) else Ball.lazy(a).v
+    vb = b.v if isinstance(b, Ball) else Ball.lazy(b).v
+    return bool(va.overlaps(vb))
 
 
 def _loop_coord(side: int, u: Any) -> Any:
@@ -241,7 +275,7 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
             if k == v or (k + 1) % n == v:
                 continue
             Pk, Vk = P.vertex(k), P.edge_vector(k)
-            u = Rational(dot(sub(V, Pk), Vk)) / norm2(Vk)
+            u = dot(sub(V, Pk), Vk) / norm2(Vk)
             if not 0 < u < 1:
                 continue
             r = sub(V, P.point(k, u))
@@ -289,13 +323,65 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
             e0, e1 = seg
             if not (_beyond_descends(P, j, k, e0) and _beyond_descends(P, j, k, e1)):
                 continue
-            s2 = Rational(cross(Vj, sub(P.vertex(k), P.vertex(j)))) ** 2 / norm2(Vj)
+            s2 = cross(Vj, sub(P.vertex(k), P.vertex(j))) ** 2 / norm2(Vj)
             if s2 < s0:
                 continue
             sd = Saddle("edge-edge", (("edge", j), ("edge", k)), s2, ((j, e0[0]), (k, e0[1])),
                         [(j, k, _rect_coord(P, j, k, *e0)), (j, k, _rect_coord(P, j, k, *e1))],
                         segment=(e0, e1))
             out.append(sd)
+    return out
+
+
+def _hanging(P: Polygon, s0: Any, w: Vec) -> List[Saddle]:
+    """Contact pairs where the part hangs entirely below the fingers: it has passed.
+
+    Both contacts lie on one supporting line of the part (a convex-hull edge)
+    with the part on the gravity side of the finger line (``w = x2 - x1``).
+    The paper's water filling looks only for saddles of sigma; but a basket's
+    sigma0-contour component can itself reach such pairs (found by the
+    brute-force passage search of ``tests/test_dropoff_bruteforce.py``), and
+    then the part passes with no saddle at all.  A hull edge that is an edge
+    ``e`` of the part with ``|e| >= sigma0`` gives the event at ``sigma0``
+    (rectangle ``(e, e)``); a hull edge bridging a pocket ("lid") between
+    vertices ``a, b`` gives it at ``|ab|^2`` (the corner ``(a, b)``).
+    """
+    from ..contact.exact import sqrt
+    from ..geometry.polygon import convex_hull
+    from ..modes import exact_value
+
+    wx = sign(w[0])
+    if wx == 0:
+        return []  # a vertical finger line has no side to fall to
+    n = P.n
+    exact_pts = [(exact_value(x), exact_value(y)) for x, y in P.vertices]
+    index = {p: i for i, p in enumerate(exact_pts)}
+    hull = [index[p] for p in convex_hull(exact_pts)]
+    out: List[Saddle] = []
+    for a, b in zip(hull, hull[1:] + hull[:1]):
+        # The part lies left of a -> b; it hangs below when it is right of x2 - x1 (wx > 0),
+        # i.e. finger 1 at the end b-side, finger 2 towards a.
+        if (a + 1) % n == b:
+            e, V = a, P.edge_vector(a)
+            if norm2(V) < s0:
+                continue
+            f = sqrt(s0 / norm2(V))
+            if wx > 0:
+                contacts, corner = ((e, Rational(1)), (e, 1 - f)), 1
+            else:
+                contacts, corner = ((e, Rational(0)), (e, f)), 3
+            feats = tuple(("vertex", (e + 1) % n) if c[1] == 1 else ("vertex", e) if c[1] == 0 else ("edge", e)
+                          for c in contacts)
+            out.append(Saddle("hanging", feats, s0, contacts, [(e, e, Rational(corner))]))
+        else:
+            s2 = norm2(sub(P.vertex(a), P.vertex(b)))
+            if s2 < s0:
+                continue
+            v1, v2 = (b, a) if wx > 0 else (a, b)
+            out.append(Saddle("hanging", (("vertex", v1), ("vertex", v2)), s2,
+                              ((v1, Rational(0)), (v2, Rational(0))),
+                              [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
+                               (v1, v2 - 1, Rational(3))]))
     return out
 
 
@@ -342,6 +428,7 @@ def _beyond_descends(P: Polygon, j: int, k: int, e) -> bool:
     return bool(moves) and all(m < 0 for m in moves)
 
 
+@in_mode(headline=("sigma0", "sigma1", "margin"))
 def drop_off(scene) -> DropOffResult:
     """Exact drop-off opening ``sigma1`` and safety margin ``sigma1 - sigma0``.
 
@@ -368,6 +455,8 @@ def drop_off(scene) -> DropOffResult:
     >>> r.sigma1.to_decimal(8), r.saddles[0].kind
     ('2.8284271', 'edge-edge')
     """
+    if disc.has_discs(scene):  # disc fingers: point fingers on B + D_r (exactgrasp/disc.py)
+        return disc.with_discs(drop_off, scene)
     status = grasp_status(scene)
     if not status.basket:
         return DropOffResult(False, status.reason, status)
@@ -376,7 +465,7 @@ def drop_off(scene) -> DropOffResult:
     x1, x2 = scene.finger_points
     cs = ContactSpaceSigma(P, s0)
     tracer = ContourTracer(P, scene.center_of_mass, x1, x2)
-    res = DropOffResult(True, status.reason, status, sigma0=Algebraic.sqrt(s0), polygon=P)
+    res = DropOffResult(True, status.reason, status, sigma0=sqrt(s0, Algebraic), polygon=P)
     uf = _UF()
     seeds = _seed_pieces(P, cs, tracer, scene)
     if not seeds:
@@ -412,7 +501,7 @@ def drop_off(scene) -> DropOffResult:
                         ids.append((rj % n, rk % n, pi))
                 for a_, b_ in zip(ids, ids[1:]):
                     events.append((corner, 0, (a_, b_)))
-    for sd in _saddles(P, s0):
+    for sd in _saddles(P, s0) + _hanging(P, s0, sub(x2, x1)):
         ids = []
         for rj, rk, pos in sd.pieces:
             pi = cs.piece_at(rj % n, rk % n, pos)
@@ -489,7 +578,10 @@ def _pose(P: Polygon, scene, sd: Saddle) -> Dict[str, Any]:
     w = sub(x1, x2)
     d = sub(p1, p2)
     # Rotation taking the body chord p1 - p2 onto the finger direction w.
-    scale = Quadratic.sqrt(norm2(d) * norm2(w))
-    c = Rational(dot(d, w)) / scale
-    s = Rational(cross(d, w)) / scale
+    d2 = norm2(d)
+    if isinstance(d2, Quadratic) and d2.is_rational:  # a hanging pair at sigma0 on one edge
+        d2 = d2.a
+    scale = sqrt(d2 * norm2(w))
+    c = dot(d, w) / scale
+    s = cross(d, w) / scale
     return {"rotation": (c, s), "contacts": sd.contacts, "points_body": (p1, p2)}

@@ -27,7 +27,8 @@ from typing import Any, List, Optional, Tuple
 
 from ..geometry.polygon import Polygon, point_in_polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
-from ..numbers import Quadratic, Rational
+from ..contact.exact import sqrt, times_sqrt
+from ..numbers import Rational
 
 
 @dataclass
@@ -63,20 +64,24 @@ class SingleStance:
     polygon: Polygon
     cm_above: bool
     _free: Optional[bool] = None
+    #: ``(edge, t)`` when the other finger lies on that edge's line by construction
+    #: (an edge stance with level fingers: the edge is horizontal there).
+    on_edge_line: Optional[Tuple[int, Any]] = None
 
     @property
     def free(self) -> bool:
         # Computed on demand: the exact point-in-polygon test costs O(n), and the
         # depth search asks only for the stances the fingers actually sweep.
         if self._free is None:
-            self._free = not point_in_polygon(self.polygon.vertices, self.other_finger_body, strict=True)
+            self._free = not point_in_polygon(self.polygon.vertices, self.other_finger_body, strict=True,
+                                              on_line=self.on_edge_line)
         return self._free
 
 
 def _pose_check(P: Polygon, up_body: Vec, contact: Vec, x_i: Vec, x_o: Vec):
     """Rotation sending ``up_body`` to +y, and the other finger in body coordinates there."""
     n2 = norm2(up_body)
-    root = Quadratic.sqrt(n2)
+    root = sqrt(n2)
     c = up_body[1] / root
     s = up_body[0] / root
     rel = sub(x_o, x_i)
@@ -109,15 +114,19 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
     for j in range(P.n):
         Pj, Vj = P.vertex(j), P.edge_vector(j)
         rel = sub(b, Pj)
-        u = Rational(dot(rel, Vj)) / norm2(Vj)
+        u = dot(rel, Vj) / norm2(Vj)
         if not 0 <= u <= 1:
             continue
         n = P.inward_normal(j)
         above = cross(Vj, rel)  # = n . (b - P_j); zero when the centre of mass is on the edge's line
         contact = P.point(j, u)
         rot, p_o = _pose_check(P, n, contact, x_i, x_o)
-        height = x_i[1] + Quadratic(0, Rational(above) / norm2(Vj), norm2(Vj))
-        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, P, above >= 0))
+        height = x_i[1] + times_sqrt(above / norm2(Vj), norm2(Vj))
+        line = None
+        if x_i[1] == x_o[1]:
+            # Level fingers: edge j is horizontal at this pose, so the other finger is on its line.
+            line = (j, dot(sub(p_o, Pj), Vj) / norm2(Vj))
+        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, P, above >= 0, on_edge_line=line))
     for v in range(P.n):
         V = P.vertex(v)
         r = sub(b, V)
@@ -132,7 +141,7 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
             if concave != above:
                 continue  # a local maximum (convex, above) or minimum (concave, below)
             rot, p_o = _pose_check(P, up, V, x_i, x_o)
-            dist = Quadratic.sqrt(norm2(r))
+            dist = sqrt(norm2(r))
             height = x_i[1] + (dist if above else -dist)
             out.append(SingleStance(finger, "vertex", v, Rational(0), height, rot, p_o, P, above))
     return out

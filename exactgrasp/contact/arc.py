@@ -148,7 +148,10 @@ def arc_polynomials(P_j: Vec, V_j: Vec, P_k: Vec, V_k: Vec, w: Vec, com: Vec, x1
     g_dot_rel = padd(pscale(rel[0], G[0]), pscale(rel[1], G[1]))
     g_dot_v = padd(pscale(V_j[0], G[0]), pscale(V_j[1], G[1]))
     H = psub(pmul(pscale(D, g_dot_rel), M_POLY), pmul(g_dot_v, N1))
-    Q = psub(pmul(pderiv(H), M_POLY), pmul([0, 4], H))
+    # deg Q <= 4: the t^5 terms of H' m and 4 t H cancel identically
+    # (proofs/proof_contour_equilibrium.py); dropping the term by construction
+    # keeps a ball-valued t^5 coefficient from posing as an uncertain zero.
+    Q = psub(pmul(pderiv(H), M_POLY), pmul([0, 4], H))[:5]
     n_j = (-V_j[1], V_j[0])
     n_k = (-V_k[1], V_k[0])
     Dn = cross(n_j, n_k)

@@ -28,10 +28,11 @@ from typing import Any, Dict, List, Optional, Tuple
 from ..errors import ExactGraspError
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
-from ..numbers import Rational, real_roots
+from ..numbers import Rational
+from ..numbers.ball import Ball
 from ..statics.wrench import contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
-from .exact import (compare, equal, poly_sign_at, quadratic_roots, ratfun_at, sign, sign_beside,
+from .exact import (compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign, sign_beside,
                     vanishing_order)
 from .upoly import pmul, pscale, trim
 
@@ -236,16 +237,17 @@ class ContourTracer:
         a = self.arc(j, k)
         t = _t_from_rotation(a.chart, pt.c, pt.s)
         sD = sign(a.D)
+        # A finger at u == 0 / 1 puts t on that bounding line: the exit polynomial vanishes there.
         for i, u in ((0, u1), (1, u2)):
-            if u == 0 and sign_beside(a.exit_polynomial(i, 0), t, d) * sD <= 0:
+            if u == 0 and sign_beside(a.exit_polynomial(i, 0), t, d, vanishes=True) * sD <= 0:
                 return False
-            if u == 1 and sign_beside(a.exit_polynomial(i, 1), t, d) * sD >= 0:
+            if u == 1 and sign_beside(a.exit_polynomial(i, 1), t, d, vanishes=True) * sD >= 0:
                 return False
         return t
 
     def _line_direction(self, j: int, k: int, d: int) -> Tuple[Any, Any]:
         Vj, Vk = self.P.edge_vector(j), self.P.edge_vector(k)
-        mu = Rational(dot(Vk, Vj)) / norm2(Vj)
+        mu = dot(Vk, Vj) / norm2(Vj)
         return (d * mu, Rational(d))
 
     # -- stepping --------------------------------------------------------------------
@@ -261,7 +263,11 @@ class ContourTracer:
         touches: List[Tuple[Any, int, int]] = []
         for i in (0, 1):
             for val in (0, 1):
-                for r, mult in quadratic_roots(a.exit_polynomial(i, val)):
+                roots = quadratic_roots(a.exit_polynomial(i, val))
+                at_entry = start.contact(i)[1] == val and t_in is not None
+                for r, mult in roots:
+                    if at_entry and _is_entry_root(r, t_in, roots):
+                        continue
                     if compare(r, t_in) * d <= 0:
                         continue
                     (touches if mult == 2 else exits).append((r, i, val))
@@ -501,10 +507,31 @@ class ContourTracer:
                              segment_index=idx, slopes=(slope_in, slope_out))
 
 
+def _is_entry_root(r: Any, t_in: Any, roots) -> bool:
+    """Whether ``r`` is the root at the entry ``t_in`` (known to be a root: the finger starts there).
+
+    Exact numbers compare; on balls, a unique root whose enclosure meets ``t_in``
+    is that root (certified: ``t_in`` is one of the roots).
+    """
+    if type(r) is not Ball and type(t_in) is not Ball:
+        return equal(r, t_in)
+    near = [x for x, _ in roots if _meets(x, t_in)]
+    if len(near) == 1:
+        return near[0] is r
+    return equal(r, t_in)
+
+
+def _meets(x: Any, y: Any) -> bool:
+    vx = x.v if type(x) is Ball else Ball.lazy(x).v
+    vy = y.v if type(y) is Ball else Ball.lazy(y).v
+    return bool(vx.overlaps(vy))
+
+
 def _is_alg(t: Any) -> bool:
     from ..numbers import Algebraic
 
-    return isinstance(t, Algebraic) and not t.is_rational
+    # Irrational parameters (and balls) go through one rational function: cheaper and exact.
+    return type(t) is Ball or (isinstance(t, Algebraic) and not t.is_rational)
 
 
 def _c_num(chart: int):

@@ -7,12 +7,21 @@ vertex: a root of a rational quadratic) and general real algebraic numbers
 polynomial).  This module decides signs and comparisons across them without
 ever rounding: same-field quadratics are compared in their field, anything
 else through the filtered comparisons of :class:`Algebraic`.
+
+On the fast path the same functions receive :class:`~exactgrasp.numbers.ball.Ball`
+numbers (interval enclosures) and decide by their filtered predicates; the
+engine code above this module never asks which field it runs in.
 """
 from __future__ import annotations
 
 from typing import Any, List, Sequence, Tuple
 
+import gmpy2
+
 from ..numbers import Algebraic, Quadratic, Rational
+from ..numbers import real_roots as _exact_real_roots
+from ..numbers import ball as _ball
+from ..numbers.ball import Ball, ball_quadratic_roots, ball_ratfun, ball_real_roots, ball_sqrt
 from .upoly import pderiv, peval, trim
 
 
@@ -21,8 +30,8 @@ def is_rat(x: Any) -> bool:
 
 
 def to_algebraic(x: Any) -> Algebraic:
-    """Convert a rational, Quadratic or Algebraic to :class:`Algebraic`."""
-    if isinstance(x, Algebraic):
+    """Convert a rational, Quadratic or Algebraic to :class:`Algebraic` (a Ball stays a Ball)."""
+    if isinstance(x, (Algebraic, Ball)):
         return x
     if isinstance(x, Quadratic):
         return x.to_algebraic()
@@ -52,6 +61,12 @@ def compare(a: Any, b: Any) -> int:
     """
     if is_rat(a) and is_rat(b):
         return (a > b) - (a < b)
+    if a is b:
+        return 0
+    if type(a) is Ball:
+        return a._cmp(b)
+    if type(b) is Ball:
+        return -b._cmp(a)
     if isinstance(a, Quadratic) and isinstance(b, Quadratic) and (a.d == b.d or a.is_rational or b.is_rational):
         return sign(a - b)
     if (isinstance(a, Quadratic) and is_rat(b)) or (is_rat(a) and isinstance(b, Quadratic)):
@@ -65,7 +80,9 @@ def equal(a: Any, b: Any) -> bool:
 
 
 def poly_at(p: Sequence, x: Any) -> Any:
-    """Value of a rational polynomial at ``x`` (rational, Quadratic or Algebraic)."""
+    """Value of a rational polynomial at ``x`` (rational, Quadratic, Algebraic or Ball)."""
+    if type(x) is Ball:
+        return ball_ratfun(list(p) or [0], [1], x)
     if isinstance(x, Algebraic):
         if x.is_rational:
             return peval(p, x.as_rational())
@@ -74,7 +91,9 @@ def poly_at(p: Sequence, x: Any) -> Any:
 
 
 def ratfun_at(num: Sequence, den: Sequence, x: Any) -> Any:
-    """``num(x) / den(x)`` exactly."""
+    """``num(x) / den(x)`` exactly (a Ball ``x``: an enclosure with an exact recipe)."""
+    if type(x) is Ball:
+        return ball_ratfun(list(num) or [0], list(den), x)
     if isinstance(x, Algebraic):
         if x.is_rational:
             return peval(num, x.as_rational()) / peval(den, x.as_rational())
@@ -83,13 +102,30 @@ def ratfun_at(num: Sequence, den: Sequence, x: Any) -> Any:
 
 
 def poly_sign_at(p: Sequence, x: Any) -> int:
+    if type(x) is Ball and x.root is not None and _same_poly(p, x.root[0]):
+        return 0  # a polynomial at its own isolated root
     return sign(poly_at(p, x)) if trim(p) else 0
 
 
-def sign_beside(p: Sequence, x: Any, direction: int) -> int:
+def _same_poly(p: Sequence, q: Sequence) -> bool:
+    """The same coefficient list (identical objects, or equal exact rationals)."""
+    p, q = trim(list(p)), list(q)
+    return len(p) == len(q) and all(a is b or (_leaf(a) is not None and _leaf(a) == _leaf(b))
+                                    for a, b in zip(p, q))
+
+
+def _leaf(c: Any) -> Any:
+    if type(c) is Ball:
+        return c._x if c._op is None and c.has_exact else None
+    return c if is_rat(c) else None
+
+
+def sign_beside(p: Sequence, x: Any, direction: int, vanishes: bool = False) -> int:
     """Sign of ``p`` just beside ``x`` on the side ``direction`` (+1 right, -1 left).
 
     Uses the first non-vanishing derivative: ``p(x + d eps) ~ p^(k)(x) (d eps)^k / k!``.
+    ``vanishes=True`` states that ``p(x) == 0`` is known by construction (the
+    value is then not tested: on balls that test could only be uncertain).
 
     Examples
     --------
@@ -98,6 +134,9 @@ def sign_beside(p: Sequence, x: Any, direction: int) -> int:
     """
     q = trim(p)
     k = 0
+    if vanishes and q:
+        q = pderiv(q)
+        k = 1
     while q:
         s = poly_sign_at(q, x)
         if s != 0:
@@ -137,6 +176,8 @@ def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
         raise ValueError("degree > 2")
     if len(q) <= 1:
         return []
+    if any(type(c) is Ball for c in q):
+        return ball_quadratic_roots(q)
     if len(q) == 2:
         return [(Rational(-q[0]) / q[1], 1)]
     c, b, a = (Rational(v) for v in q)
@@ -145,6 +186,9 @@ def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
         return []
     if disc == 0:
         return [(-b / (2 * a), 1 + 1)]
+    if _ball.FIELD_MODE != "exact" and not gmpy2.is_square(disc.numerator * disc.denominator):
+        # Fast path: an irrational pair of roots becomes two balls (rational roots stay exact).
+        return ball_quadratic_roots([Ball.lazy(v) for v in q])
     r1 = Quadratic(-b / (2 * a), -1 / (2 * a), disc)
     r2 = Quadratic(-b / (2 * a), 1 / (2 * a), disc)
     if r1.is_rational:
@@ -153,3 +197,40 @@ def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
     lo, hi = (r1, r2) if a > 0 else (r2, r1)
     return [(lo, 1), (hi, 1)]
 
+
+
+def real_roots(p: Sequence) -> List[Any]:
+    """Distinct real roots, ascending, of a polynomial over the current field.
+
+    Rational coefficients: exact :class:`Algebraic` roots.  Ball coefficients:
+    certified enclosures (:func:`~exactgrasp.numbers.ball.ball_real_roots`).
+    """
+    if any(type(c) is Ball for c in p) or _ball.FIELD_MODE != "exact":
+        return ball_real_roots([c if type(c) is Ball else Ball.lazy(Rational(c)) for c in p])
+    return _exact_real_roots(p)
+
+
+def sqrt(q: Any, exact_type: Any = Quadratic) -> Any:
+    """``sqrt(q)`` of a non-negative rational (``exact_type.sqrt``: Quadratic or Algebraic) or Ball."""
+    if type(q) is Ball:
+        return ball_sqrt(q)
+    if _ball.FIELD_MODE != "exact" and not _is_square(q):
+        return ball_sqrt(Rational(q))
+    return exact_type.sqrt(q)
+
+
+def times_sqrt(a: Any, d: Any) -> Any:
+    """``a * sqrt(d)`` for rationals ``a``, ``d >= 0`` (a Quadratic) or balls."""
+    if type(a) is Ball or type(d) is Ball or (_ball.FIELD_MODE != "exact" and not _is_square(d)):
+        return a * ball_sqrt(d)
+    return Quadratic(0, a, d)
+
+
+def _is_square(q: Any) -> bool:
+    q = Rational(q)
+    return q >= 0 and gmpy2.is_square(q.numerator) and gmpy2.is_square(q.denominator)
+
+
+def is_exact_zero(x: Any) -> bool:
+    """``x`` is the exact constant 0 (a structural zero, not a computed one)."""
+    return type(x) is not Ball and x == 0

@@ -16,7 +16,12 @@ from ..geometry.polygon import Polygon
 
 def _mp(x: Any, dps: int):
     from ..numbers import Algebraic, Quadratic
+    from ..numbers.ball import Ball
 
+    if isinstance(x, Ball):
+        if not x.has_exact:
+            return mpmath.mpf(float(x))  # float mode: display value only
+        x = x.exact()
     if isinstance(x, (Algebraic, Quadratic)):
         return mpmath.mpf(x.to_decimal(dps + 5))
     return mpmath.mpf(int(x.numerator)) / int(x.denominator) if hasattr(x, "numerator") else mpmath.mpf(x)

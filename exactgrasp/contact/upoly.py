@@ -73,7 +73,7 @@ def pmul(a: Sequence, b: Sequence) -> Poly:
         return []
     out = [0] * (len(a) + len(b) - 1)
     for i, x in enumerate(a):
-        if x == 0:
+        if type(x) is int and x == 0:  # skip structural zeros only: no sign test on a ball
             continue
         for j, y in enumerate(b):
             out[i + j] = out[i + j] + x * y

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import List, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 from ..errors import InvalidSceneError
 from ..numbers import Rational
@@ -298,16 +298,26 @@ class Polygon:
         return all(orientation(hull[i], hull[(i + 1) % len(hull)], p) >= 0 for i in range(len(hull)))
 
 
-def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True) -> bool:
+def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True,
+                     on_line: Optional[Tuple[int, Any]] = None) -> bool:
     """Crossing-number membership test, generic over ordered fields.
 
     Only comparisons and ``+ - *`` are used, so it is exact for rationals and
     quadratic/algebraic numbers.  Boundary points are inside iff not ``strict``.
+    ``on_line = (j, t)`` states that ``p`` lies on the line of edge ``j`` at
+    parameter ``t`` (known by construction): edge ``j`` is then decided from
+    ``t`` alone -- on the boundary iff ``0 <= t <= 1``, otherwise it meets the
+    ray only at ``p``'s own line point outside the segment, i.e. not at all --
+    instead of by a cross product that is exactly zero (undecidable on balls).
     """
     n = len(vertices)
     inside = False
     px, py = p
     for i in range(n):
+        if on_line is not None and i == on_line[0] % n:
+            if 0 <= on_line[1] <= 1:
+                return not strict
+            continue
         a = vertices[i]
         b = vertices[(i + 1) % n]
         c = cross(sub(b, a), sub(p, a))

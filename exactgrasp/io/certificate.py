@@ -122,8 +122,10 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     >>> c["depth"], c["limiting"][:1]
     ('root([-1, 2, 1], [2/5, 3/7])', ['contour-'])
     """
+    from ..disc import reduce_disc_scene
     from ..numbers import rational_to_text
 
+    scene = reduce_disc_scene(scene)  # disc fingers: the certificate is of the point-finger problem on P
     n = scene.polygon.n
     cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": scene.to_mapping()}
     if not res.basket:

@@ -15,7 +15,19 @@ from ..numbers import Algebraic, Quadratic, number_to_json
 
 
 def num(x: Any) -> Dict[str, Any]:
-    """A number in the tool-wide convention."""
+    """A number in the tool-wide convention.
+
+    A ball from ``auto`` mode is written by its exact value; a ``float``-mode
+    ball has ``"exact": null`` and its certified enclosure ``"interval"``.
+    """
+    from ..numbers.ball import Ball
+
+    if isinstance(x, Ball):
+        if not x.has_exact:
+            lo, hi = x.bounds()
+            return {"exact": None, "decimal": x.to_decimal(16), "float": float(x),
+                    "interval": [float(lo), float(hi)]}
+        x = x.exact()
     if isinstance(x, Quadratic) and not x.is_rational:
         x = x.to_algebraic()
     return number_to_json(x)
@@ -68,6 +80,16 @@ def scene_summary(scene) -> Dict[str, Any]:
                           for c, p in zip(scene.fingers, scene.finger_points)]
         out["sigma0"] = num(Algebraic.sqrt(scene.sigma0_squared))
         out["sigma0_squared"] = num(scene.sigma0_squared)
+    if scene.finger_radius[0] != 0:
+        from ..disc import reduce_disc_scene
+
+        red = reduce_disc_scene(scene)
+        out["finger_radius"] = num(scene.finger_radius[0])
+        out["disc_centers"] = [[num(v) for v in p] for p in red.finger_points]
+        out["sigma0"] = num(Algebraic.sqrt(red.sigma0_squared))
+        out["sigma0_squared"] = num(red.sigma0_squared)
+        out.update(disc_json(red))
+        out["notes"].append("disc fingers: sigma0 is the distance of the disc centres used (within eta of exact)")
     return out
 
 
@@ -97,6 +119,7 @@ def layout_json(L, grasp=None) -> Dict[str, Any]:
     out: Dict[str, Any] = {"stances": stances, "counts": _counts(L)}
     if grasp is not None:
         out["grasp"] = grasp
+    out.update(disc_json(L))
     return out
 
 
@@ -147,9 +170,30 @@ def _deg_cs(c, s) -> float:
     return math.degrees(math.atan2(float(s), float(c)))
 
 
+def disc_json(res) -> Dict[str, Any]:
+    """How disc fingers were handled (``res.disc``, :mod:`exactgrasp.disc`), or ``{}``."""
+    info = getattr(res, "disc", None)
+    if info is None:
+        return {}
+    out = info.summary()
+    out["note"] = ("contacts, edges and vertices in this report refer to the expanded polygon P (B + D_r "
+                   "approximated); part_features maps them to the part's features")
+    out["part_features"] = [[k, int(i)] for k, i in info.features]
+    lb = getattr(res, "disc_lower_bound", None)
+    if lb is not None:
+        out["depth_lower_bound"] = num(lb)
+        out["depth_lower_bound_note"] = "point-finger depth at the same contacts (rigorous lower bound)"
+    est = getattr(res, "disc_error_estimate", None)
+    if est is not None:
+        out["depth_first_order_error"] = est
+    if hasattr(res, "sigma1"):
+        out["sigma1_first_order_error"] = 2 * float(info.eta)
+    return {"disc": out}
+
+
 def depth_json(res) -> Dict[str, Any]:
     if not res.basket:
-        return {"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}
+        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res))
     tracer = res.tracer
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0), "h0": num(res.h0)}
     out["depth"] = num(res.depth) if res.depth is not None else None
@@ -172,13 +216,14 @@ def depth_json(res) -> Dict[str, Any]:
                    for st in res.path]
     out["grasp"] = grasp_json(res.grasp)
     out["notes"] = list(res.notes)
+    out.update(disc_json(res))
     return out
 
 
 def dropoff_json(res) -> Dict[str, Any]:
     """Drop-off result in the tool-wide number convention."""
     if not res.basket:
-        return {"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}
+        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res))
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0),
                            "sigma1": num(res.sigma1) if res.sigma1 is not None else None,
                            "margin": num(res.margin) if res.margin is not None else None,
@@ -198,6 +243,7 @@ def dropoff_json(res) -> Dict[str, Any]:
         out["pose"] = {"rotation": {"cos": num(c), "sin": num(s), "degrees": _deg_cs(c, s)},
                        "note": "part orientation relative to the grasp pose when it slips between the fingers, "
                                "which keep their line and are sigma1 apart"}
+    out.update(disc_json(res))
     return out
 
 

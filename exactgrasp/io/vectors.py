@@ -79,8 +79,10 @@ def vector(scene, name: str, source: str) -> Dict[str, Any]:
     from ..statics.grasp import grasp_status
     from ..statics.layout import layout
     from .certificate import depth_certificate
+    from ..disc import reduce_disc_scene
     from .report import depth_json, dropoff_json, grasp_json, layout_json
 
+    scene = reduce_disc_scene(scene)  # disc fingers: the vector is of the exact point-finger problem on P
     status = grasp_status(scene)
     lay = layout(scene)
     res = depth(scene)

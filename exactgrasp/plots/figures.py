@@ -73,9 +73,14 @@ def _contact_axes(ax, B: _Boundary, title: str) -> None:
 
 
 def _draw_part(ax, polygon, com, fingers=(), rotation=(1.0, 0.0), d=(0.0, 0.0), normals=False,
-               color="#4575b4", alpha=0.35, label=None, radius=0.0) -> None:
+               color="#4575b4", alpha=0.35, label=None, radius=0.0, disc=None) -> None:
     c, s = float(rotation[0]), float(rotation[1])
     R = np.array([[c, -s], [s, c]])
+    if disc is not None:
+        # Disc fingers (exactgrasp.disc): draw the part B, the expanded polygon P dashed, the discs.
+        Vp = np.array([[float(x), float(y)] for x, y in polygon.vertices]) @ R.T + np.array(d, dtype=float)
+        ax.plot(np.append(Vp[:, 0], Vp[0, 0]), np.append(Vp[:, 1], Vp[0, 1]), color=color, lw=0.7, ls="--")
+        polygon, radius = disc.source.polygon, float(disc.radius)
     V = np.array([[float(x), float(y)] for x, y in polygon.vertices]) @ R.T + np.array(d, dtype=float)
     ax.fill(V[:, 0], V[:, 1], color=color, alpha=alpha, label=label)
     ax.plot(np.append(V[:, 0], V[0, 0]), np.append(V[:, 1], V[0, 1]), color=color, lw=1.2)
@@ -116,8 +121,10 @@ def plot_layout(scene, path: str, layout=None) -> str:
     >>> os.path.getsize(out) > 0
     True
     """
+    from ..disc import reduce_disc_scene
     from ..statics.layout import layout as compute_layout
 
+    scene = reduce_disc_scene(scene)
     plt = _plt()
     L = layout if layout is not None else compute_layout(scene)
     B = _Boundary(scene.polygon)
@@ -147,7 +154,8 @@ def plot_layout(scene, path: str, layout=None) -> str:
         ax.plot(B.s(c1.edge, c1.u), B.s(c2.edge, c2.u), marker="*", color="gold", mec="black", ms=14,
                 label="scene's fingers")
     ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
-    _draw_part(ax2, scene.polygon, scene.center_of_mass, scene.finger_points or (), normals=True)
+    _draw_part(ax2, scene.polygon, scene.center_of_mass, scene.finger_points or (), normals=True,
+               disc=getattr(scene, "disc", None))
     ax2.set_title("the part at its pose (gravity −y)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -196,8 +204,11 @@ def plot_depth(scene, path: str, result=None) -> str:
     True
     """
     from ..basket.depth import depth as compute_depth
+    from ..disc import reduce_disc_scene
     from ..errors import NotAGraspError
 
+    scene = reduce_disc_scene(scene)
+    dsc = getattr(scene, "disc", None)
     plt = _plt()
     res = result if result is not None else compute_depth(scene)
     if not res.basket:
@@ -229,13 +240,13 @@ def plot_depth(scene, path: str, result=None) -> str:
             ax.annotate(f"{num} ({tr.label})", xy, textcoords="offset points", xytext=(6, 6), fontsize=8)
             num += 1
     x1, x2 = scene.finger_points
-    _draw_part(axes[1], scene.polygon, scene.center_of_mass, (x1, x2))
+    _draw_part(axes[1], scene.polygon, scene.center_of_mass, (x1, x2), disc=dsc)
     axes[1].set_title(f"1: basket grasp, h₀ = {float(res.h0):.4g}", fontsize=10)
     for i, cand in enumerate(lim):
         axp = axes[2 + i]
         if cand.source.startswith("contour"):
             rot, d = _pose_of(tracer, cand.stance.point)
-            _draw_part(axp, scene.polygon, scene.center_of_mass, (x1, x2), rotation=rot, d=d)
+            _draw_part(axp, scene.polygon, scene.center_of_mass, (x1, x2), rotation=rot, d=d, disc=dsc)
             what = f"{cand.stance.kind} stance"
         else:
             st = cand.stance
@@ -244,7 +255,7 @@ def plot_depth(scene, path: str, result=None) -> str:
             p = scene.polygon.point(st.feature, st.u) if st.kind == "edge" else scene.polygon.vertex(st.feature)
             p = (float(p[0]), float(p[1]))
             d = (float(xi[0]) - (c * p[0] - s * p[1]), float(xi[1]) - (s * p[0] + c * p[1]))
-            _draw_part(axp, scene.polygon, scene.center_of_mass, (x1, x2), rotation=(c, s), d=d)
+            _draw_part(axp, scene.polygon, scene.center_of_mass, (x1, x2), rotation=(c, s), d=d, disc=dsc)
             what = f"single-finger {st.kind} stance (finger {st.finger + 1})"
         _draw_part(axp, scene.polygon, scene.center_of_mass, (), color="#bbbbbb", alpha=0.15)
         more = f" (+{ties} tied)" if ties and i == len(lim) - 1 else ""
@@ -259,8 +270,10 @@ def plot_drop_off(scene, path: str, result=None) -> str:
     """The flooded region of contact space up to the saddle (Fig. 12), and the part at the
     drop-off pose between the opened fingers (Fig. 11(c))."""
     from ..basket.dropoff import drop_off
+    from ..disc import reduce_disc_scene
     from ..errors import NotAGraspError
 
+    scene = reduce_disc_scene(scene)
     plt = _plt()
     res = result if result is not None else drop_off(scene)
     if not res.basket:
@@ -305,7 +318,8 @@ def plot_drop_off(scene, path: str, result=None) -> str:
         p1 = res.pose["points_body"][0]
         p1 = np.array([float(p1[0]), float(p1[1])])
         d = f1 - np.array([c * p1[0] - s * p1[1], s * p1[0] + c * p1[1]])
-        _draw_part(ax2, scene.polygon, scene.center_of_mass, (f1, f2), rotation=(c, s), d=d)
+        _draw_part(ax2, scene.polygon, scene.center_of_mass, (f1, f2), rotation=(c, s), d=d,
+                   disc=getattr(scene, "disc", None))
         _draw_part(ax2, scene.polygon, scene.center_of_mass, (), color="#bbbbbb", alpha=0.15)
         ax2.set_title(f"drop-off pose: σ₁ = {float(res.sigma1):.6g}, margin {float(res.margin):.4g}", fontsize=10)
     fig.tight_layout()

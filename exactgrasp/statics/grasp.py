@@ -9,10 +9,12 @@ from dataclasses import dataclass
 from typing import Any, Optional, Tuple
 
 from ..geometry.vector import cross
+from ..modes import in_mode
 from ..numbers import Rational
 from .layout import E_UP, UP_WRENCH
 from .stability import classify_lemma_value, lemma_II2_value
 from .wrench import _det3, contact_wrench, net_wrench, solve_multipliers
+from .. import disc
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,7 @@ class GraspStatus:
     reason: str
 
 
+@in_mode(headline=("lemma_value",))
 def grasp_status(scene) -> GraspStatus:
     """Classify the scene's two finger contacts (paper Definition 2).
 
@@ -62,6 +65,8 @@ def grasp_status(scene) -> GraspStatus:
     >>> g.equilibrium, g.basket, g.kind
     (True, True, 'edge-edge')
     """
+    if disc.status_applies(scene):  # disc fingers: decided exactly on B (exactgrasp/disc.py)
+        return disc.disc_grasp_status(scene)
     P = scene.polygon
     b = scene.center_of_mass
     c1, c2 = scene.require_fingers()
@@ -158,5 +163,8 @@ def _vertex_residual(cols):
 
 def _t(x) -> str:
     from ..numbers import rational_to_text
+    from ..numbers.ball import Ball
 
+    if isinstance(x, Ball):
+        return rational_to_text(x.exact()) if x.has_exact else f"~{x.to_decimal(12)}"
     return rational_to_text(Rational(x))

@@ -25,13 +25,18 @@ direction along which the unloaded finger separates.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+
+import numpy as np
 from typing import Any, List, Optional, Sequence, Tuple
 
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, norm2, sub
+from ..modes import in_mode
 from ..numbers import Rational
+from .prefilter import pair_filter
 from .stability import classify_lemma_value, lemma_II2_value
 from .wrench import _det3, contact_wrench, solve_multipliers
+from .. import disc
 
 E_UP = (Rational(0), Rational(1))
 UP_WRENCH = (Rational(0), Rational(1), Rational(0))
@@ -220,7 +225,7 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
 
     # Breakpoints: zeros of the (affine in u) determinant and Cramer numerators.
     rhs = UP_WRENCH
-    cand = {Rational(0), Rational(1)}
+    cand = [Rational(0), Rational(1)]  # a list: field elements need not be hashable
     fns = [lambda u: _det3(cols_v[0], cols_v[1], col_k(u)),
            lambda u: _det3(rhs, cols_v[1], col_k(u)),
            lambda u: _det3(cols_v[0], rhs, col_k(u)),
@@ -229,15 +234,15 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
         f0, f1 = fn(Rational(0)), fn(Rational(1))
         if f0 != f1:
             r = f0 / (f0 - f1)
-            if 0 < r < 1:
-                cand.add(r)
+            if 0 < r < 1 and not any(r == c for c in cand):
+                cand.append(r)
     pts = sorted(cand)
     # Exclude the diagonal point: finger 2 at vertex v itself.
-    excluded = set()
+    excluded = []
     if k % P.n == v % P.n:
-        excluded.add(Rational(0))
+        excluded.append(Rational(0))
     if (k + 1) % P.n == v % P.n:
-        excluded.add(Rational(1))
+        excluded.append(Rational(1))
     samples: List[Tuple[Any, Optional[list]]] = []
     for i, u in enumerate(pts):
         samples.append((u, None if u in excluded else feasible(u)))
@@ -353,13 +358,18 @@ def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
     return pieces
 
 
-def layout(scene) -> Layout:
+@in_mode()
+def layout(scene, prune: bool = True) -> Layout:
     """All two-finger equilibrium stances of the part at its pose, classified.
 
     Parameters
     ----------
     scene : Scene
         The part (fingers are not needed; see :func:`exactgrasp.grasp` for them).
+    prune : bool
+        Skip the pairs that a certified double-precision test proves cannot
+        balance gravity (:mod:`exactgrasp.statics.prefilter`); the result is
+        identical either way, ``False`` only for testing that.
 
     Returns
     -------
@@ -380,28 +390,42 @@ def layout(scene) -> Layout:
     >>> [(p.features, p.stability) for p in L.pieces if p.stability == "basket"]
     [((('edge', 0), ('edge', 1)), 'basket'), ((('edge', 1), ('edge', 0)), 'basket')]
     """
+    if disc.has_discs(scene):  # disc fingers: point fingers on B + D_r (exactgrasp/disc.py)
+        return disc.with_discs(layout, scene)
     P: Polygon = scene.polygon
     b = scene.center_of_mass
     n = P.n
     out = Layout(P, b)
+    # Certified pruning (statics/prefilter.py): only pairs the doubles cannot rule out
+    # reach the exact tests; the result is the same, in the same order.
+    filt = pair_filter(P) if prune else None
+    if filt is not None and not filt.valid:
+        filt = None
     for j in range(n):
-        for k in range(j, n):
-            if j != k:
+        for k in _candidates(filt.edge_pair[j] | filt.horizontal[j] if filt is not None else None, j, n):
+            if j != k and (filt is None or filt.edge_pair[j, k]):
                 for pc in _edge_edge(P, b, j, k):
                     out.pieces.append(pc)
                     out.pieces.append(pc.mirrored())
-            for pc in _horizontal_pair(P, b, j, k):
-                out.pieces.append(pc)
-                if j != k:
-                    out.pieces.append(pc.mirrored())
+            if filt is None or (filt.horizontal[j] and filt.horizontal[k]):
+                for pc in _horizontal_pair(P, b, j, k):
+                    out.pieces.append(pc)
+                    if j != k:
+                        out.pieces.append(pc.mirrored())
     for v in range(n):
-        for k in range(n):
+        for k in _candidates(filt.vertex_edge(v) if filt is not None else None, 0, n):
             for pc in _vertex_edge(P, b, v, k):
                 out.pieces.append(pc)
                 out.pieces.append(pc.mirrored())
-        for v2 in range(v + 1, n):
+        for v2 in _candidates(filt.vertex_vertex(v) if filt is not None else None, v + 1, n):
             pc = _vertex_vertex(P, b, v, v2)
             if pc is not None:
                 out.pieces.append(pc)
                 out.pieces.append(pc.mirrored())
     return out
+
+
+def _candidates(mask, start: int, n: int):
+    if mask is None:
+        return range(start, n)
+    return [int(k) for k in np.flatnonzero(mask[start:]) + start]

@@ -1,0 +1,661 @@
+"""Disc fingers: the part expanded by the finger radius, as an exact rational polygon.
+
+A disc finger of radius ``r`` centred at ``w`` is clear of the part ``B`` iff
+``dist(w, B) >= r``, i.e. iff the *point* ``w`` is not in the interior of
+``C = B + D_r`` (Minkowski sum with the closed disc).  So the disc-finger
+problem is the point-finger problem for the c-space object ``C`` with the
+point fingers at the disc centres (paper section III, "Extension to disc
+fingers").  ``C`` is bounded by the edges of ``B`` moved out by ``r`` and by
+circular arcs of radius ``r`` at the convex vertices.
+
+:func:`reduce_disc_scene` builds a **rational** polygon ``P`` with
+
+    B + D_(r - delta)  ⊂  P  ⊂  B + D_(r + delta),      delta = tolerance / 2,
+
+and rational disc centres ``x_i`` on ``P``'s boundary with ``|x_i - w_i| <= eps
+= tolerance / 4`` (``w_i`` the exact, generally irrational, centres):
+
+* every edge ``j`` of ``B`` becomes the rational line ``o_j . x = kappa_j``
+  (``o_j`` the outward non-unit normal, ``|o_j| = |edge|`` irrational in general):
+  ``kappa_j = o_j . a_j + r Q_j`` with ``Q_j`` a rational approximation of
+  ``|o_j|`` (exact when ``|o_j|`` is rational or a disc centre is given on it);
+  an edge-form finger at ``p`` gets the rational centre ``x = p + s o_j`` on
+  that line (``s = r Q_j / |o_j|^2``), so ``|x - w| = r |Q_j / |o_j| - 1|``;
+* every arc (convex vertex ``v``, between the outward normals of its edges) is
+  replaced by its circumscribed polygonal arc: tangent lines
+  ``u . x = u . v + r`` at *Pythagorean* rational unit directions
+  ``u = ((1 - t^2)/(1 + t^2), 2 t/(1 + t^2))``, angular steps chosen from the
+  tolerance (``k`` segments per arc), plus the exact direction of a disc
+  centre given at that vertex (``u = (c - v) / r``, rational), so that centre
+  lies exactly on ``P``;
+* at concave vertices the two offset lines meet.
+
+``P``'s vertices are exact rational intersections.  The sandwich is
+*certified* exactly after construction (every edge of ``P`` within
+``r + delta`` of its generating feature, at distance ``>= r - delta`` from
+every edge of ``B``, ``B`` inside ``P``, ``P`` simple; see
+``proofs/disc_bound.md`` for why these checks imply it), and the engine then
+runs unchanged on the point-finger scene ``(P, x)``.
+
+What the approximation implies for the reported numbers is proved in
+``proofs/disc_bound.md``: with ``eta = delta + eps`` the free configuration
+space of the computed problem is sandwiched between those of the exact
+problem with the disc radii ``r + eta`` and ``r - eta`` (rigorous); the exact
+disc depth is never below the point-finger depth at the same contacts
+(rigorous, reported as ``lower_bound``); and, under a non-degeneracy
+hypothesis stated there, the reported depth and ``sigma1`` differ from the
+exact ones by ``Lambda eta + O(eta^2)`` and ``2 eta + O(eta^2)`` respectively.
+No unconditional two-sided bound is claimed: the exact depth is not a
+continuous function of the radius in general.
+
+The *stability* of the grasp itself is decided exactly on ``B`` (no
+approximation): Lemma II.2 with its radius term for edge contacts, and for a
+disc at a convex vertex the curved-obstacle term
+``lam (rho (rho + r) / r)`` (``proofs/proof_disc_vertex.py``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any, Dict, List, Optional, Tuple
+
+import gmpy2
+
+from .errors import InvalidSceneError
+from .geometry.polygon import Polygon, segments_intersect
+from .geometry.vector import Vec, cross, dot, norm2, sub
+from .numbers import Algebraic, Rational, rational_to_text
+from .scene import Contact, Scene
+
+__all__ = ["DiscReduction", "DiscReducedScene", "reduce_disc_scene", "has_discs", "disc_grasp_status",
+           "default_tolerance", "exact_disc_center", "with_discs", "status_applies"]
+
+DEFAULT_RELATIVE_TOLERANCE = Rational(1, 100)
+
+
+def default_tolerance(r: Rational) -> Rational:
+    """The tolerance used when the scene gives none: ``r / 100``."""
+    return r * DEFAULT_RELATIVE_TOLERANCE
+
+
+def has_discs(scene) -> bool:
+    """Whether the scene has disc fingers (``r > 0``) not yet reduced to point fingers."""
+    r = getattr(scene, "finger_radius", (0, 0))
+    return getattr(scene, "disc", None) is None and (_ex(r[0]) != 0 or _ex(r[1]) != 0)
+
+
+def _ex(x):
+    return x.exact() if hasattr(x, "exact") else x
+
+
+def _exv(v):
+    return (Rational(_ex(v[0])), Rational(_ex(v[1])))
+
+
+@dataclass(frozen=True)
+class DiscReduction:
+    """How a disc-finger scene was turned into a point-finger scene (attached to results as ``.disc``).
+
+    Attributes
+    ----------
+    source : Scene
+        The disc scene (part ``B``, contacts on ``B``, radius).
+    radius, tolerance : Rational
+        ``r`` and the user tolerance ``tau``.
+    delta : Rational
+        Certified sandwich half-width: ``B + D_(r-delta) ⊂ P ⊂ B + D_(r+delta)`` (``tau / 2``).
+    epsilon : Rational
+        Certified bound on ``|x_i - w_i|`` (rational centres used vs exact centres), ``tau / 4``.
+    eta : Rational
+        ``delta + epsilon``: the free space of ``(P, x)`` lies between the exact ones with radii
+        ``r + eta`` and ``r - eta``.
+    polygon : Polygon
+        ``P``.
+    features : tuple
+        Per edge of ``P``: ``("offset", j)`` (edge ``j`` of ``B`` moved out) or ``("arc", v)``.
+    centers : tuple
+        The rational disc centres ``x_1, x_2`` used (on ``P``'s boundary).
+    exact_centers : tuple of bool
+        Whether ``x_i`` is the exact disc centre (centre-form contacts, rational normals).
+    arc_segments : dict
+        Convex vertex -> number ``k`` of segments of its polygonal arc.
+    """
+
+    source: Any
+    radius: Rational
+    tolerance: Rational
+    delta: Rational
+    epsilon: Rational
+    eta: Rational
+    polygon: Polygon
+    features: Tuple[Tuple[str, int], ...]
+    centers: Tuple[Vec, Vec]
+    exact_centers: Tuple[bool, bool]
+    arc_segments: Dict[int, int] = field(default_factory=dict)
+    exact_status: Any = None
+    approx_status: Any = None
+
+    def summary(self) -> Dict[str, Any]:
+        """JSON-ready description (exact rationals as text, plus decimals)."""
+        def t(q):
+            return rational_to_text(q)
+
+        return {
+            "method": "polygonal approximation of the c-space object B + D_r (offset edges, circumscribed "
+                      "polygonal arcs at convex vertices, rational tangent directions)",
+            "radius": t(self.radius), "tolerance": t(self.tolerance),
+            "delta": t(self.delta), "epsilon": t(self.epsilon), "eta": t(self.eta),
+            "polygon_vertices": self.polygon.n,
+            "arc_segments": {str(v): k for v, k in sorted(self.arc_segments.items())},
+            "centers_used": [[t(c[0]), t(c[1])] for c in self.centers],
+            "centers_exact": list(self.exact_centers),
+            "bound": ("certified: B+D_(r-delta) ⊂ P ⊂ B+D_(r+delta) and |x_i - w_i| <= epsilon, so the free "
+                      "configuration space computed lies between the exact ones for radii r+eta and r-eta; the "
+                      "exact disc depth is >= the point-finger depth at the same contacts; under the "
+                      "non-degeneracy hypothesis of proofs/disc_bound.md |depth - exact| <= Lambda*eta + O(eta^2) "
+                      "(Lambda = sum of unit contact multipliers at the limiting stance, 1 for a single-finger "
+                      "exit) and |sigma1 - exact| <= 2*eta + O(eta^2)"),
+            "stability": "decided exactly on B (Lemma II.2 with radius terms; curved term at convex vertices)",
+        }
+
+
+@dataclass(frozen=True)
+class DiscReducedScene(Scene):
+    """The point-finger scene ``(P, x)`` standing for a disc scene; ``disc`` says how."""
+
+    disc: Any = None
+
+
+# ----------------------------------------------------------------------------- exact helpers
+def _rot90(a: Vec) -> Vec:
+    return (-a[1], a[0])
+
+
+def _outward(P: Polygon, j: int) -> Vec:
+    V = P.edge_vector(j)
+    return (V[1], -V[0])
+
+
+def _sqrt_exact(q: Rational) -> Optional[Rational]:
+    q = Rational(q)
+    n, d = gmpy2.mpz(q.numerator), gmpy2.mpz(q.denominator)
+    if gmpy2.is_square(n) and gmpy2.is_square(d):
+        return Rational(gmpy2.isqrt(n), gmpy2.isqrt(d))
+    return None
+
+
+def _sqrt_approx(q: Rational, abs_err: Rational) -> Rational:
+    """A rational within ``abs_err`` of ``sqrt(q)`` (exact when ``q`` is a rational square)."""
+    e = _sqrt_exact(q)
+    if e is not None:
+        return e
+    D = gmpy2.mpz(1)
+    while Rational(1, D) > abs_err:
+        D *= 2
+    D *= 2
+    return Rational(gmpy2.isqrt(gmpy2.mpz(gmpy2.floor(Rational(q) * D * D))), D)
+
+
+def _pt_seg_d2(p: Vec, a: Vec, b: Vec) -> Rational:
+    v = sub(b, a)
+    w = sub(p, a)
+    vv = norm2(v)
+    if vv == 0:
+        return norm2(w)
+    u = dot(w, v) / vv
+    if u <= 0:
+        return norm2(w)
+    if u >= 1:
+        return norm2(sub(p, b))
+    return cross(v, w) ** 2 / vv
+
+
+def _seg_seg_d2(a: Vec, b: Vec, c: Vec, d: Vec) -> Rational:
+    if segments_intersect(a, b, c, d):
+        return Rational(0)
+    return min(_pt_seg_d2(a, c, d), _pt_seg_d2(b, c, d), _pt_seg_d2(c, a, b), _pt_seg_d2(d, a, b))
+
+
+def _meet(l1, l2) -> Vec:
+    (a1, b1), c1 = l1
+    (a2, b2), c2 = l2
+    det = a1 * b2 - a2 * b1
+    if det == 0:
+        raise InvalidSceneError("disc offset: two consecutive boundary lines are parallel", field="finger_radius")
+    return ((c1 * b2 - c2 * b1) / det, (a1 * c2 - a2 * c1) / det)
+
+
+def _pythagorean(beta: float, den: int) -> Vec:
+    """A rational unit vector at angle close to ``beta``."""
+    flip = math.cos(beta) < 0
+    if flip:
+        beta -= math.pi
+    t = Fraction(math.tan(beta / 2)).limit_denominator(den)
+    t = Rational(t.numerator, t.denominator)
+    m = 1 + t * t
+    u = ((1 - t * t) / m, 2 * t / m)
+    return (-u[0], -u[1]) if flip else u
+
+
+def exact_disc_center(scene, i: int):
+    """Finger ``i``'s exact disc centre: ``("rational", c)`` or ``("offset", p, o, r)`` with
+    ``w = p + r o / |o|`` (``o`` the rational outward normal)."""
+    cen = getattr(scene, "finger_centers", None)
+    if cen is not None and cen[i] is not None:
+        return ("rational", _exv(cen[i]))
+    c = scene.fingers[i]
+    P = scene.polygon
+    p = _exv(scene.finger_points[i])
+    o = _exv(_outward(P, c.edge))
+    return ("offset", p, o, Rational(_ex(scene.finger_radius[i])))
+
+
+# ----------------------------------------------------------------------------- reduction
+def reduce_disc_scene(scene, tolerance=None):
+    """The point-finger scene ``(P, x)`` of a disc scene; any other scene unchanged.
+
+    Parameters
+    ----------
+    scene : Scene
+    tolerance : rational, optional
+        ``tau``; default the scene's ``disc_tolerance`` or ``r / 100``.
+
+    Returns
+    -------
+    Scene
+        A :class:`DiscReducedScene` (``.disc`` a :class:`DiscReduction`) for a disc scene.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
+    ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2"})
+    >>> red = reduce_disc_scene(s)
+    >>> red.finger_points[0], red.disc.eta
+    ((mpq(1,1), mpq(-1,2)), mpq(3,800))
+    """
+    if not has_discs(scene):
+        return scene
+    mode = getattr(scene, "number_mode", "exact")
+    r1, r2 = (Rational(_ex(x)) for x in scene.finger_radius)
+    if r1 != r2:
+        raise InvalidSceneError(
+            "disc fingers of different radii (r1 != r2) have different c-space objects B + D_r1 and B + D_r2, "
+            "which one contact-space boundary cannot represent; use equal radii", field="finger_radius",
+            radius=(r1, r2))
+    r = r1
+    tau = tolerance if tolerance is not None else getattr(scene, "disc_tolerance", None)
+    tau = default_tolerance(r) if tau is None else Rational(_ex(tau))
+    if not 0 < tau < r:
+        raise InvalidSceneError(f"disc tolerance must lie in (0, r) = (0, {rational_to_text(r)}), "
+                                f"got {rational_to_text(tau)}", field="disc_tolerance", tolerance=tau)
+    B = Polygon(tuple(_exv(v) for v in scene.polygon.vertices), scene.polygon.notes)
+    b = _exv(scene.center_of_mass)
+    fingers = scene.require_fingers()
+    delta, eps = tau / 2, tau / 4
+    n = B.n
+    # Offset lines of the edges.
+    lines: Dict[int, Tuple[Vec, Rational]] = {}
+    fixed: Dict[int, Rational] = {}
+    vertex_dirs: Dict[int, List[Vec]] = {}
+    kinds = []
+    for i in range(2):
+        kind = exact_disc_center(scene, i)
+        kinds.append(kind)
+        if kind[0] == "rational":
+            c = kind[1]
+            ct = fingers[i]
+            if ct.is_vertex:
+                v = ct.edge
+                foot = _concave_feet(B, v, c, r)
+                if foot:
+                    for j in (v - 1, v):
+                        fixed[j % n] = dot(_outward(B, j), c)
+                else:
+                    u = ((c[0] - B.vertex(v)[0]) / r, (c[1] - B.vertex(v)[1]) / r)
+                    vertex_dirs.setdefault(v % n, []).append(u)
+            else:
+                fixed[ct.edge % n] = dot(_outward(B, ct.edge), c)
+    for j in range(n):
+        o = _outward(B, j)
+        if j in fixed:
+            lines[j] = (o, fixed[j])
+        else:
+            N = norm2(o)
+            # r |Q - |o|| / |o| <= eps/2  <=  |Q - |o|| <= eps |o| / (2 r); |o| >= a rational lower bound.
+            lo = _sqrt_approx(N, Rational(1, 10 ** 6)) - Rational(1, 10 ** 6)
+            Q = _sqrt_approx(N, eps * lo / (2 * r))
+            lines[j] = (o, dot(o, B.vertex(j)) + r * Q)
+    # Angular step of the arcs: (r + eps/2) sec(phi/2) <= r + delta, with a margin.
+    phi = 2 * math.acos(float((r + eps / 2) / (r + delta))) * 0.9
+    cycle: List[Tuple[Tuple[Vec, Rational], Tuple[str, int]]] = []
+    arc_k: Dict[int, int] = {}
+    for v in range(n):
+        if B.turn(v) > 0:
+            a, c_ = _outward(B, v - 1), _outward(B, v)
+            dirs = _arc_directions(a, c_, vertex_dirs.get(v, []), phi)
+            arc_k[v] = len(dirs) + 1
+            V = B.vertex(v)
+            for u in dirs:
+                cycle.append(((u, dot(u, V) + r), ("arc", v)))
+        elif v in vertex_dirs:
+            raise InvalidSceneError(f"a disc centre at concave vertex {v} must touch both of its edges",
+                                    field="fingers")
+        cycle.append((lines[v], ("offset", v)))
+    M = len(cycle)
+    verts = [_meet(cycle[k - 1][0], cycle[k][0]) for k in range(M)]
+    for k in range(M):
+        e = sub(verts[(k + 1) % M], verts[k])
+        if dot(e, _rot90(cycle[k][0][0])) <= 0:
+            f = cycle[k][1]
+            raise InvalidSceneError(
+                f"the part expanded by the finger radius is not a simple local offset: the boundary piece "
+                f"from {f[0]} {f[1]} vanishes (an edge too short or a notch narrower than 2 r); "
+                "not supported", field="finger_radius", feature=f)
+    try:
+        P = Polygon.from_vertices(verts, field_name="finger_radius")
+    except InvalidSceneError as exc:
+        raise InvalidSceneError(f"the part expanded by the finger radius is not simple ({exc.message}); "
+                                "not supported", field="finger_radius") from None
+    if len(P.vertices) != M or P.vertices[0] != verts[0]:
+        raise InvalidSceneError("disc offset: unexpected normalisation of the expanded polygon",
+                                field="finger_radius")
+    _certify(B, P, verts, cycle, r, delta)
+    # Disc centres on P.
+    centers = []
+    exact = []
+    contacts = []
+    for i in range(2):
+        kind = kinds[i]
+        if kind[0] == "rational":
+            x = kind[1]
+            exact.append(True)
+        else:
+            _, p, o, _r = kind
+            line = lines[fingers[i].edge % n]
+            s = (line[1] - dot(o, p)) / norm2(o)
+            x = (p[0] + s * o[0], p[1] + s * o[1])
+            # |x - w| = |s |o| - r| <= eps, checked exactly.
+            if not (s >= 0 and (r - eps) ** 2 <= s * s * norm2(o) <= (r + eps) ** 2):
+                raise AssertionError("disc centre rounding not certified")
+            exact.append(s * s * norm2(o) == r * r)
+        hits = P.locate_on_boundary(x)
+        if not hits:
+            raise InvalidSceneError(
+                f"finger {i + 1}'s disc (radius {rational_to_text(r)}) overlaps the part: its centre is not on the "
+                "boundary of the part expanded by r (it is closer than r to another edge)", field=f"fingers[{i}]")
+        j, u = hits[0]
+        contacts.append(Contact(j, u))
+        centers.append(x)
+    if centers[0] == centers[1]:
+        raise InvalidSceneError("both discs have the same centre", field="fingers[1]")
+    feats = tuple(f for _, f in cycle)
+    plain = Scene(P, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)),
+                  tuple(scene.notes) + (f"disc fingers r = {rational_to_text(r)} reduced to point fingers on "
+                                        f"a {P.n}-gon within eta = {rational_to_text(delta + eps)}",),
+                  scene.name)
+    info = DiscReduction(scene, r, tau, delta, eps, delta + eps, P, feats, tuple(centers), tuple(exact), arc_k)
+    from .statics.grasp import grasp_status
+
+    exact_status = disc_grasp_status(scene)
+    approx_status = grasp_status(plain)
+    object.__setattr__(info, "exact_status", exact_status)
+    object.__setattr__(info, "approx_status", approx_status)
+    red = DiscReducedScene(P, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)), plain.notes,
+                           scene.name, disc=info)
+    if mode != "exact":
+        from .modes import scene_in_mode
+
+        red = scene_in_mode(red, mode)
+    return red
+
+
+def _concave_feet(B: Polygon, v: int, c: Vec, r: Rational) -> bool:
+    """Whether the disc centre ``c`` sits in the concave corner at ``v`` touching both edges."""
+    if B.turn(v) >= 0:
+        return False
+    return all(_pt_seg_d2(c, *B.edge(j)) == r * r for j in (v - 1, v))
+
+
+def _arc_directions(a: Vec, c: Vec, fixed: List[Vec], phi: float) -> List[Vec]:
+    """Rational unit tangent directions strictly between outward normals ``a`` and ``c`` (CCW)."""
+    ang = lambda w: math.atan2(float(w[1]), float(w[0]))  # noqa: E731
+    a0 = ang(a)
+    span = (ang(c) - a0) % (2 * math.pi)
+    marks = []
+    for u in fixed:
+        if cross(a, u) < 0 or cross(u, c) < 0:
+            raise InvalidSceneError("a disc centre at a vertex must lie in the vertex's outward normal cone "
+                                    "(between the outward normals of its two edges)", field="fingers")
+        if cross(a, u) == 0 or cross(u, c) == 0:
+            continue  # on an edge's offset line: already on P
+        marks.append(((ang(u) - a0) % (2 * math.pi), u))
+    marks.sort(key=lambda m: m[0])
+    stops = [(0.0, None)] + marks + [(span, None)]
+    out: List[Vec] = []
+    den = 10 ** 6
+    for (s0, u0), (s1, u1) in zip(stops, stops[1:]):
+        m = max(1, math.ceil((s1 - s0) / phi))
+        prev = u0 if u0 is not None else a
+        nxt = u1 if u1 is not None else c
+        for i in range(1, m):
+            u = _pythagorean(a0 + s0 + (s1 - s0) * i / m, den)
+            if cross(prev, u) > 0 and cross(u, nxt) > 0:
+                out.append(u)
+                prev = u
+        if u1 is not None and (not out or out[-1] != u1):
+            out.append(u1)
+    return out
+
+
+def _certify(B: Polygon, P: Polygon, verts, cycle, r: Rational, delta: Rational) -> None:
+    """Exact checks behind ``B + D_(r-delta) ⊂ P ⊂ B + D_(r+delta)`` (proofs/disc_bound.md, Lemma 1)."""
+    hi2 = (r + delta) ** 2
+    lo2 = (r - delta) ** 2
+    M = len(verts)
+    for k in range(M):
+        kind, idx = cycle[k][1]
+        a, c = verts[k], verts[(k + 1) % M]
+        for y in (a, c):
+            d2 = _pt_seg_d2(y, *B.edge(idx)) if kind == "offset" else norm2(sub(y, B.vertex(idx)))
+            if d2 > hi2:
+                raise AssertionError(f"disc offset: a vertex of P is farther than r + delta from {kind} {idx}")
+        for j in range(B.n):
+            if _seg_seg_d2(a, c, *B.edge(j)) < lo2:
+                raise InvalidSceneError(
+                    f"the part expanded by the finger radius is not a simple local offset: the piece from "
+                    f"{kind} {idx} comes closer than r to edge {j} (a notch or gap narrower than 2 r); not "
+                    "supported", field="finger_radius", feature=(kind, idx), edge=j)
+    if not P.contains(B.vertex(0)):
+        raise AssertionError("disc offset: the part is not inside its expansion")
+
+
+def status_applies(scene) -> bool:
+    """Whether :func:`exactgrasp.grasp_status` must answer with :func:`disc_grasp_status`."""
+    return has_discs(scene) or getattr(scene, "disc", None) is not None
+
+
+def with_discs(fn, scene, *args, **kw):
+    """Run the engine entry point ``fn`` on the reduced scene; the result gets ``.disc``.
+
+    ``depth`` results also get ``.disc_lower_bound``: the point-finger depth at the same
+    contacts, a rigorous lower bound of the exact disc depth (``proofs/disc_bound.md``,
+    Lemma 3), or ``None`` where that lemma does not apply (a disc wedged in a corner).
+    """
+    red = reduce_disc_scene(scene)
+    res = fn(red, *args, **kw)
+    object.__setattr__(res, "disc", red.disc)
+    if fn.__name__ == "depth" and getattr(res, "basket", False):
+        object.__setattr__(res, "disc_lower_bound", _point_lower_bound(fn, red.disc.source, *args, **kw))
+        object.__setattr__(res, "disc_error_estimate", _first_order(res, red.disc))
+    return res
+
+
+def _point_lower_bound(fn, src, *args, **kw):
+    B = Polygon(tuple(_exv(v) for v in src.polygon.vertices), src.polygon.notes)
+    cs = src.require_fingers()
+    for i, c in enumerate(cs):
+        if c.is_vertex and _concave_feet(B, c.edge, exact_disc_center(src, i)[1], Rational(_ex(src.finger_radius[0]))):
+            return None
+    pts = tuple(_exv(p) for p in src.finger_points)
+    point = Scene(B, _exv(src.center_of_mass), tuple(Contact(c.edge, Rational(_ex(c.u))) for c in cs), pts)
+    kw = dict(kw)
+    mode = getattr(src, "number_mode", "exact")
+    if mode != "exact":
+        kw.setdefault("mode", mode)
+    r = fn(point, *args, **kw)
+    if not r.basket or r.depth is None:
+        return Rational(0)
+    return r.depth
+
+
+def _first_order(res, info):
+    """``Lambda * eta`` (float): the first-order error term of proofs/disc_bound.md, Theorem 4."""
+    if not res.limiting:
+        return None
+    lam = 0.0
+    for c in res.limiting:
+        if c.source.startswith("contour"):
+            st = c.stance
+            P = info.polygon
+            feats = st.features
+            mult = list(st.multipliers)
+            tot = 0.0
+            k = 0
+            for kind, idx in feats:
+                normals = [P.inward_normal(idx - 1), P.inward_normal(idx)] if kind == "vertex" else [P.inward_normal(idx)]
+                for nrm in normals:
+                    if k < len(mult):
+                        tot += abs(float(mult[k])) * math.hypot(float(nrm[0]), float(nrm[1]))
+                    k += 1
+            lam = max(lam, tot)
+        else:
+            lam = max(lam, 1.0)
+    return lam * float(info.eta)
+
+
+# ----------------------------------------------------------------------------- exact stability
+def disc_grasp_status(scene):
+    """Equilibrium and stability of disc-finger contacts, decided exactly on the part ``B``.
+
+    A reduced scene (``.disc`` set) gets the status of its source, reconciled with the
+    approximation: if the exact test says basket but the approximation at this tolerance
+    does not hold the grasp, the approximation's status is returned with an explanation.
+    """
+    from .statics.grasp import GraspStatus
+
+    info = getattr(scene, "disc", None)
+    if info is not None:
+        ex, ap = info.exact_status, info.approx_status
+        if ex.basket and not ap.basket:
+            return GraspStatus(False, False, ap.stability, ex.kind, ex.features, ex.multipliers, None,
+                               ex.lemma_value,
+                               f"{ex.reason}; but the polygonal approximation at tolerance "
+                               f"{rational_to_text(info.tolerance)} does not hold it ({ap.reason}): "
+                               "decrease disc_tolerance")
+        return ex
+    return _exact_status(scene)
+
+
+def _exact_status(scene):
+    from .statics.grasp import GraspStatus
+    from .statics.layout import UP_WRENCH
+    from .statics.stability import classify_lemma_value
+    from .statics.wrench import _det3, contact_wrench, solve_multipliers
+
+    B = Polygon(tuple(_exv(v) for v in scene.polygon.vertices), scene.polygon.notes)
+    b = _exv(scene.center_of_mass)
+    r = Rational(_ex(scene.finger_radius[0]))
+    cs = scene.require_fingers()
+    feats = (cs[0].features(), cs[1].features())
+    kind = f"{feats[0][0]}-{feats[1][0]}"
+    # Per finger: a list of (point on B, inward normal, type) force directions.
+    dirs = []
+    for i, c in enumerate(cs):
+        k = exact_disc_center(scene, i)
+        if not c.is_vertex:
+            dirs.append([(B.point(c.edge, Rational(_ex(c.u))), B.inward_normal(c.edge), "edge")])
+        elif _concave_feet(B, c.edge, k[1], r):
+            v = c.edge
+            fe = []
+            for j in (v - 1, v):
+                a, e = B.edge(j)
+                V = sub(e, a)
+                u = dot(sub(k[1], a), V) / norm2(V)
+                fe.append((B.point(j, u), B.inward_normal(j), "corner"))
+            dirs.append(fe)
+        else:
+            V = B.vertex(c.edge)
+            dirs.append([(V, ((V[0] - k[1][0]) / r, (V[1] - k[1][1]) / r), "arc")])
+    cols = [contact_wrench(p, nrm, b) for d in dirs for p, nrm, _ in d]
+    lam = solve_multipliers(cols, UP_WRENCH)
+    if lam is None:
+        return GraspStatus(False, False, "not-equilibrium", kind, feats, None, None, None,
+                           "not an equilibrium: no compressive disc-contact forces along the contact normals "
+                           "balance gravity")
+    lam = tuple(lam)
+    lemma = None
+    if len(cols) == 2:
+        (p1, n1, t1), (p2, n2, t2) = dirs[0][0], dirs[1][0]
+        if cross(n1, n2) == 0:
+            stab, why = "degenerate", "parallel contact normals: the part can slide at constant height"
+        elif lam[0] == 0 or lam[1] == 0:
+            stab, why = "unstable", "one finger carries the whole load (a saddle)"
+        else:
+            lemma = disc_lemma_value(p1, n1, t1, p2, n2, t2, lam[0], lam[1], b, r)
+            stab = classify_lemma_value(lemma)
+            why = {"basket": "Lemma II.2 with the disc radius terms is negative: a strict local minimum",
+                   "unstable": "Lemma II.2 with the disc radius terms is positive: a local maximum"
+                               + (" (a disc at a convex vertex: the paper's footnote, typically not a minimum)"
+                                  if "arc" in (t1, t2) else ""),
+                   "degenerate": "Lemma II.2 with the disc radius terms is zero: second-order degenerate"}[stab]
+    else:
+        independent = len(cols) != 3 or _det3(*cols) != 0
+        single = [d[0][2] for d in dirs if len(d) == 1]
+        if "arc" in single:
+            stab, why = "unstable", ("a disc at a convex vertex against a corner-wedged disc: not decided by this "
+                                     "version, reported as not a basket")
+        elif all(x > 0 for x in lam) and independent:
+            stab, why = "basket", "a disc wedged in a concave corner, forces strictly inside its cone: a strict minimum"
+        elif len(lam) == 4 and sum(1 for x in lam if x > 0) >= 3:
+            stab, why = "basket", "both discs wedged in concave corners with balancing forces"
+        else:
+            stab, why = "degenerate", "on the boundary of a corner's force cone (a zero multiplier)"
+    return GraspStatus(True, stab == "basket", stab, kind, feats, lam, None, lemma,
+                       ("a basket grasp: " if stab == "basket" else "an equilibrium but not a basket: ") + why)
+
+
+def disc_lemma_value(c1, n1, t1, c2, n2, t2, lam1, lam2, com, r):
+    """Lemma II.2 for disc fingers of radius ``r``, exactly (negative: local minimum).
+
+    ``c_i`` the contact points on ``B``, ``n_i`` inward normals (non-unit for edges, unit for
+    arcs), ``lam_i`` their multipliers, ``t_i`` ``"edge"`` or ``"arc"``.  With unit normals
+    ``n^_i``, ``lam^_i = lam_i |n_i|`` and ``rho_i`` the signed distance of ``c_i`` from the
+    normals' intersection: an edge contributes ``-lam^_i (rho_i + r)`` (the paper's term), a
+    disc at a convex vertex ``+lam^_i rho_i (rho_i + r) / r`` (the c-obstacle is an arc of
+    radius ``r`` there; ``proofs/proof_disc_vertex.py``); plus ``y_cm``.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational as Q
+    >>> disc_lemma_value((Q(0), Q(0)), (Q(1), Q(1)), "edge", (Q(2), Q(0)), (Q(-1), Q(1)), "edge",
+    ...                  Q(1, 2), Q(1, 2), (Q(1), Q(-5)), Q(0))
+    mpq(-8,1)
+    """
+    dn = cross(n1, n2)
+    d = sub(c2, c1)
+    rho1 = cross(d, n2) / dn  # p = c_i + rho~_i n_i (non-unit)
+    rho2 = -cross(n1, d) / dn
+    y_cm = com[1] - (c1[1] + rho1 * n1[1])
+    total: Any = y_cm
+    for lam, rho, nn, t in ((lam1, rho1, n1, t1), (lam2, rho2, n2, t2)):
+        N = norm2(nn)
+        lr = lam * rho * N  # lam^ rho^
+        if t == "arc":  # |n| = 1
+            total = total + lam * rho * (rho + r) / r
+        else:
+            root = _sqrt_exact(N)
+            lam_hat = lam * root if root is not None else lam * Algebraic.sqrt(N)
+            total = total - lr - lam_hat * r if r != 0 else total - lr
+    return total

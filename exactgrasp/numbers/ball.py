@@ -1,0 +1,686 @@
+"""Filtered numbers for the fast path: a 53-bit arb ball with an optional exact shadow.
+
+A :class:`Ball` is an interval enclosure of a real number (an arb ball at the
+double-precision working precision, so every operation is rounded outward and
+the enclosure is rigorous).  Arithmetic on balls is as cheap as on doubles
+plus the Python call; a *sign* or *comparison* on a ball is decided only when
+the ball excludes zero.  When it does not, the ball either
+
+* re-decides it **exactly** (``auto`` mode): the ball remembers how it was
+  computed (a small expression DAG, CGAL's ``Lazy_exact_nt``), so its exact
+  value is rebuilt on demand from the exact inputs with the same operations
+  the exact path would have done; or
+* raises :class:`~exactgrasp.errors.UncertainPredicateError` (``float``
+  mode), so the caller can report the result as uncertain rather than guess.
+
+In ``float`` mode the shadow is kept only through *rational* operations on
+the input (so predicates that are polynomials in the input coordinates, such
+as "is this contact pair an equilibrium", are always decided, as in CGAL's
+filtered predicates); an algebraic construction (a square root, a root of a
+quartic) is a float enclosure without shadow, and an undecided sign on it
+raises.  :data:`ALGEBRAIC_SHADOW` switches between the two (set by
+:mod:`exactgrasp.modes` around each call).
+
+The engine's algorithms are written once over "the number field": they see
+rationals on the exact path and balls on the fast path, and call the same
+``sign`` / ``compare`` / root functions of :mod:`exactgrasp.contact.exact`.
+
+:data:`FILTER_STATS` counts the decisions: ``certified`` (the ball decided),
+``fallback`` (re-decided exactly), ``uncertain`` (raised).
+
+Examples
+--------
+>>> from exactgrasp.numbers import Rational
+>>> x = Ball.lazy(Rational(1, 3))
+>>> y = 3 * x - 1                      # exactly zero, but the ball cannot tell
+>>> y.sign()                           # re-decided from the exact shadow
+0
+>>> Ball.float(Rational(1, 3)) * 3 > 0
+True
+"""
+from __future__ import annotations
+
+from typing import Any, Callable, Dict, List, Sequence, Tuple
+
+import gmpy2
+
+from ..errors import UncertainPredicateError
+from .errors import IncompatibleFieldsError
+from ._flint import acb, arb, arb_bounds, exact_arb_to_mpq, fmpq, workprec
+
+__all__ = ["Ball", "FILTER_STATS", "reset_filter_stats", "filter_stats", "is_ball",
+           "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun"]
+
+_mpq = gmpy2.mpq
+_MPQ = type(_mpq(0))
+_NA = object()  # "no exact value known yet"
+
+#: Whether algebraic constructions keep an exact shadow (``auto``) or not (``float``).
+ALGEBRAIC_SHADOW = True
+
+#: The number field of the running engine call: ``"exact"``, ``"auto"`` or ``"float"``.
+#: In the two ball modes the irrational constructions of the kernel (square roots,
+#: roots of quadratics and quartics) return balls; rationals stay exact.
+FIELD_MODE = "exact"
+
+
+def set_algebraic_shadow(flag: bool) -> bool:
+    """Set :data:`ALGEBRAIC_SHADOW`; returns the previous value."""
+    global ALGEBRAIC_SHADOW
+    old, ALGEBRAIC_SHADOW = ALGEBRAIC_SHADOW, bool(flag)
+    return old
+
+
+def set_field_mode(mode: str) -> str:
+    """Set :data:`FIELD_MODE` (and :data:`ALGEBRAIC_SHADOW`); returns the previous mode."""
+    global FIELD_MODE
+    old, FIELD_MODE = FIELD_MODE, mode
+    set_algebraic_shadow(mode != "float")
+    return old
+
+
+def balls_on() -> bool:
+    return FIELD_MODE != "exact"
+
+#: How the ball predicates were decided since the last reset.
+FILTER_STATS: Dict[str, int] = {"certified": 0, "fallback": 0, "uncertain": 0}
+
+
+def reset_filter_stats() -> None:
+    for k in FILTER_STATS:
+        FILTER_STATS[k] = 0
+
+
+def filter_stats() -> Dict[str, int]:
+    """A copy of :data:`FILTER_STATS`."""
+    return dict(FILTER_STATS)
+
+
+_ARB_CACHE: Dict[Any, arb] = {}
+
+
+def _arb_of(x: Any) -> arb:
+    """Enclosure of an exact constant (int, mpq, Quadratic, Algebraic) at 53 bits."""
+    if type(x) is int:
+        return arb(x)
+    if type(x) is _MPQ:
+        a = _ARB_CACHE.get(x)
+        if a is None:
+            a = arb(fmpq(int(x.numerator), int(x.denominator)))
+            if len(_ARB_CACHE) < 4096:
+                _ARB_CACHE[x] = a
+        return a
+    if hasattr(x, "to_arb"):
+        return x.to_arb(53)
+    lo, hi = x.enclosure(53)
+    return arb(fmpq(int(lo.numerator), int(lo.denominator))).union(
+        arb(fmpq(int(hi.numerator), int(hi.denominator))))
+
+
+def is_ball(x: Any) -> bool:
+    return type(x) is Ball
+
+
+class Ball:
+    """An arb enclosure plus (in ``auto`` mode) the recipe for its exact value.
+
+    Build inputs with :meth:`lazy` (exact shadow kept) or :meth:`float` (none).
+    Results of arithmetic keep a shadow iff all ball operands have one.
+    """
+
+    __slots__ = ("v", "_x", "_op", "_args", "root")
+
+    def __init__(self, v: arb, x: Any = _NA, op: Any = None, args: Tuple = ()) -> None:
+        self.v = v
+        self._x = x
+        self._op = op
+        self._args = args
+        #: For a simple root of a polynomial with rational (shadowed) coefficients:
+        #: ``(coefficients, lo, hi)``, ``[lo, hi]`` holding exactly that root.
+        self.root = None
+
+    # -- construction --------------------------------------------------------------
+    @classmethod
+    def lazy(cls, x: Any) -> "Ball":
+        """A ball for the exact number ``x`` that can fall back to ``x``."""
+        return cls(_arb_of(x), x)
+
+    @classmethod
+    def float(cls, x: Any) -> "Ball":
+        """A ball enclosing ``x`` with no exact shadow (uncertain signs raise)."""
+        return cls(_arb_of(x))
+
+    @property
+    def has_exact(self) -> bool:
+        return self._x is not _NA or self._op is not None
+
+    # -- exact shadow ---------------------------------------------------------------
+    def exact(self) -> Any:
+        """The exact value (rational, Quadratic or Algebraic), rebuilt from the recipe.
+
+        Raises
+        ------
+        UncertainPredicateError
+            If the ball was built in ``float`` mode (no exact shadow).
+        """
+        if self._x is not _NA:
+            return self._x
+        if self._op is None:
+            raise UncertainPredicateError("no exact value: this number was computed in float mode",
+                                          value=self.v)
+        global FIELD_MODE
+        old, FIELD_MODE = FIELD_MODE, "exact"  # the recipe replays the exact path's own operations
+        try:
+            return self._replay()
+        finally:
+            FIELD_MODE = old
+
+    def _replay(self) -> Any:
+        # Iterative post-order: recipes can be long chains (a contour walk).
+        stack: List[Ball] = [self]
+        while stack:
+            node = stack[-1]
+            if node._x is not _NA:
+                stack.pop()
+                continue
+            pending = [a for a in _ball_args(node) if a._x is _NA]
+            if pending:
+                for a in pending:
+                    if a._op is None:
+                        raise UncertainPredicateError(
+                            "no exact value: this number was computed in float mode", value=a.v)
+                stack.extend(pending)
+                continue
+            node._x = _EVAL[node._op](*[_ex(a) for a in node._args])
+            node._args = ()  # the recipe is no longer needed
+            stack.pop()
+        return self._x
+
+    # -- predicates ----------------------------------------------------------------
+    def sign(self) -> int:
+        """Sign, certified by the ball or re-decided exactly (see module docstring)."""
+        v = self.v
+        if v > 0:
+            FILTER_STATS["certified"] += 1
+            return 1
+        if v < 0:
+            FILTER_STATS["certified"] += 1
+            return -1
+        if v.is_zero():
+            FILTER_STATS["certified"] += 1
+            return 0
+        if not self.has_exact:
+            FILTER_STATS["uncertain"] += 1
+            raise UncertainPredicateError("a floating-point sign could not be certified",
+                                          value=str(v))
+        FILTER_STATS["fallback"] += 1
+        x = self.exact()
+        if type(x) is _MPQ or type(x) is int:
+            return (x > 0) - (x < 0)
+        return int(x.sign())
+
+    def _cmp(self, other: Any) -> int:
+        if other is self:
+            return 0
+        d = self - other
+        v = d.v
+        if (v > 0 or v < 0 or v.is_zero()) or d.has_exact:
+            return d.sign()
+        # A root against a rational: decided by exact signs of the root's polynomial at
+        # rational points (CGAL's algebraic kernel), no algebraic arithmetic needed.
+        if self.root is not None and _rational_shadow(other) is not None:
+            FILTER_STATS["fallback"] += 1
+            return _root_vs_rational(self.root, _rational_shadow(other))
+        if type(other) is Ball and other.root is not None and _rational_shadow(self) is not None:
+            FILTER_STATS["fallback"] += 1
+            return -_root_vs_rational(other.root, _rational_shadow(self))
+        return d.sign()  # raises: uncertain
+
+    def __lt__(self, other):
+        return self._cmp(other) < 0
+
+    def __le__(self, other):
+        return self._cmp(other) <= 0
+
+    def __gt__(self, other):
+        return self._cmp(other) > 0
+
+    def __ge__(self, other):
+        return self._cmp(other) >= 0
+
+    def __eq__(self, other):
+        if not isinstance(other, (Ball, int, _MPQ)) and not hasattr(other, "enclosure"):
+            return NotImplemented
+        return self._cmp(other) == 0
+
+    def __ne__(self, other):
+        r = self.__eq__(other)
+        return r if r is NotImplemented else not r
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __bool__(self) -> bool:
+        return self.sign() != 0
+
+    # -- arithmetic -----------------------------------------------------------------
+    def _bin(self, other: Any, op: str, f: Callable[[arb, arb], arb], swap: bool = False) -> "Ball":
+        if type(other) is Ball:
+            ov = other.v
+            keep = self.has_exact and other.has_exact
+        else:
+            ov = _arb_of(other)
+            keep = self.has_exact
+            if keep:
+                other = Ball(ov, other)
+        a, b = (ov, self.v) if swap else (self.v, ov)
+        v = f(a, b)
+        if not keep:
+            return Ball(v)
+        return Ball(v, _NA, op, (other, self) if swap else (self, other))
+
+    def __add__(self, o):
+        return self._bin(o, "+", _add)
+
+    def __radd__(self, o):
+        return self._bin(o, "+", _add, True)
+
+    def __sub__(self, o):
+        return self._bin(o, "-", _sub)
+
+    def __rsub__(self, o):
+        return self._bin(o, "-", _sub, True)
+
+    def __mul__(self, o):
+        return self._bin(o, "*", _mul)
+
+    def __rmul__(self, o):
+        return self._bin(o, "*", _mul, True)
+
+    def __truediv__(self, o):
+        return self._bin(o, "/", _div)
+
+    def __rtruediv__(self, o):
+        return self._bin(o, "/", _div, True)
+
+    def __neg__(self):
+        if not self.has_exact:
+            return Ball(-self.v)
+        return Ball(-self.v, _NA, "neg", (self,))
+
+    def __pos__(self):
+        return self
+
+    def __pow__(self, k: int):
+        if not isinstance(k, int) or k < 0:
+            return NotImplemented
+        out: Any = 1
+        for _ in range(k):
+            out = self * out
+        return out
+
+    def __abs__(self):
+        return -self if self.sign() < 0 else self
+
+    # -- conversions -----------------------------------------------------------------
+    def __float__(self) -> float:
+        return float(self.v.mid())
+
+    def bounds(self) -> Tuple[Any, Any]:
+        """Exact rational lower and upper ends of the enclosure."""
+        return arb_bounds(self.v)
+
+    def to_decimal(self, digits: int = 15) -> str:
+        return self.v.mid().str(min(digits, 16), radius=False)
+
+    def __repr__(self) -> str:
+        tag = "" if self.has_exact else ", float"
+        return f"Ball({self.v.str(17)}{tag})"
+
+
+def _rational_shadow(x: Any):
+    if type(x) is int or type(x) is _MPQ:
+        return _mpq(x)
+    if type(x) is Ball and x.has_exact and x.root is None:
+        try:
+            e = x.exact()
+        except UncertainPredicateError:
+            return None
+        if type(e) is _MPQ or type(e) is int:
+            return _mpq(e)
+    return None
+
+
+def _psign(cs: Sequence[Any], q) -> int:
+    acc = _mpq(0)
+    for c in reversed(cs):
+        acc = acc * q + c
+    return (acc > 0) - (acc < 0)
+
+
+def _root_vs_rational(root: Tuple, q) -> int:
+    """Sign of ``(the root) - q`` for a simple root isolated in ``[lo, hi]``."""
+    coeffs, lo, hi = root
+    if q < lo:
+        return 1
+    if q > hi:
+        return -1
+    cs = [_exact_of(c) for c in coeffs]
+    s = _psign(cs, q)
+    if s == 0:
+        return 0
+    s_lo = _psign(cs, lo)
+    if s_lo == 0:
+        return -1  # the root is lo itself, below q
+    return -1 if s_lo * s < 0 else 1
+
+
+def _add(a, b):
+    return a + b
+
+
+def _sub(a, b):
+    return a - b
+
+
+def _mul(a, b):
+    return a * b
+
+
+def _div(a, b):
+    return a / b
+
+
+def _ex(a: Any) -> Any:
+    return a._x if type(a) is Ball else (
+        [_ex(c) for c in a] if type(a) is list else a)
+
+
+def _ball_args(node: Ball) -> List[Ball]:
+    out = []
+    for a in node._args:
+        if type(a) is Ball:
+            out.append(a)
+        elif type(a) is list:
+            out.extend(c for c in a if type(c) is Ball)
+    return out
+
+
+def _eval_ratfun(num, den, x):
+    from ..contact.exact import ratfun_at  # the exact path's own evaluation
+
+    return ratfun_at(num, den, x)
+
+
+def _eval_qroot(coeffs, index):
+    from ..contact.exact import quadratic_roots
+
+    return quadratic_roots(coeffs)[index][0]
+
+
+def _eval_root(coeffs, lo, hi):
+    from .algebraic import real_roots_in
+
+    roots = real_roots_in(coeffs, lo, hi, closed=True)
+    if len(roots) != 1:  # impossible: the isolation was certified for every coefficient vector
+        raise AssertionError(f"isolating interval holds {len(roots)} exact roots")
+    r = roots[0]
+    return r.as_rational() if r.is_rational else r
+
+
+def _eval_sqrt(q):
+    from .algebraic import Algebraic
+    from .quadratic import Quadratic
+
+    # The engine takes square roots of rationals only (some computed as a
+    # rational-valued quadratic or algebraic number).
+    if isinstance(q, Quadratic) and q.is_rational:
+        q = q.a
+    elif isinstance(q, Algebraic) and q.is_rational:
+        q = q.as_rational()
+    r = Quadratic.sqrt(q)
+    return r.a if r.is_rational else r
+
+
+def _mixed(f: Callable) -> Callable:
+    """``f`` on exact values; two quadratic fields meet in the algebraic numbers (as in ``compare``)."""
+
+    def g(a, b):
+        try:
+            return f(a, b)
+        except IncompatibleFieldsError:
+            return f(_as_algebraic(a), _as_algebraic(b))
+
+    return g
+
+
+def _as_algebraic(x):
+    from .algebraic import Algebraic
+
+    if isinstance(x, Algebraic):
+        return x
+    if hasattr(x, "to_algebraic"):
+        return x.to_algebraic()
+    return Algebraic.from_rational(x)
+
+
+_EVAL: Dict[str, Callable] = {
+    "+": _mixed(lambda a, b: a + b),
+    "-": _mixed(lambda a, b: a - b),
+    "*": _mixed(lambda a, b: a * b),
+    "/": _mixed(lambda a, b: a / b),
+    "neg": lambda a: -a,
+    "ratfun": _eval_ratfun,
+    "qroot": _eval_qroot,
+    "root": _eval_root,
+    "sqrt": _eval_sqrt,
+}
+
+
+# ----------------------------------------------------------------------------- functions
+def _lift(x: Any, like: Sequence[Any]) -> Any:
+    """``x`` as a Ball that keeps a shadow iff every ball in ``like`` does."""
+    if type(x) is Ball:
+        return x
+    if all(b.has_exact for b in like if type(b) is Ball):
+        return Ball.lazy(x)
+    return Ball.float(x)
+
+
+def _arbs(coeffs: Sequence[Any]) -> List[arb]:
+    return [c.v if type(c) is Ball else _arb_of(c) for c in coeffs]
+
+
+def _keeps(items: Sequence[Any]) -> bool:
+    return all(c.has_exact for c in items if type(c) is Ball)
+
+
+def _keeps_algebraic(items: Sequence[Any]) -> bool:
+    return ALGEBRAIC_SHADOW and _keeps(items)
+
+
+def _horner(cs: Sequence[arb], x):
+    acc = arb(0) if not isinstance(x, acb) else acb(0)
+    for c in reversed(cs):
+        acc = acc * x + c
+    return acc
+
+
+def ball_ratfun(num: Sequence[Any], den: Sequence[Any], x: Ball) -> Ball:
+    """``num(x) / den(x)`` for a ball ``x``: one enclosure, one exact recipe."""
+    v = _horner(_arbs(num), x.v) / _horner(_arbs(den), x.v)
+    items = list(num) + list(den) + [x]
+    if not _keeps(items):
+        return Ball(v)
+    return Ball(v, _NA, "ratfun", (list(num), list(den), x))
+
+
+def ball_sqrt(q: Any) -> Ball:
+    """``sqrt(q)`` for ``q >= 0`` (decided); ``q`` a ball or an exact rational."""
+    qb = q if type(q) is Ball else None
+    v = (qb.v if qb is not None else _arb_of(q)).sqrt()
+    if not _keeps_algebraic([q]):
+        return Ball(v)
+    return Ball(v, _NA, "sqrt", (q,))
+
+
+def ball_quadratic_roots(q: Sequence[Any]) -> List[Tuple[Any, int]]:
+    """Real roots with multiplicities of a trimmed polynomial of degree 1 or 2 with ball coefficients.
+
+    Mirrors :func:`exactgrasp.contact.exact.quadratic_roots`; the signs of the
+    discriminant and of the leading coefficient are filtered predicates.
+    """
+    if len(q) == 2:
+        return [(-_lift(q[0], q) / q[1], 1)]
+    c, b, a = q
+    disc = _lift(b * b - 4 * a * c, q)
+    s = disc.sign()
+    if s < 0:
+        return []
+    if s == 0:
+        return [(-b / (2 * a), 2)]
+    if not disc.v > 0:
+        # Only the exact fallback saw disc > 0: enclose the exact roots.
+        roots = _eval_qroot_exact(q)
+        if not ALGEBRAIC_SHADOW:
+            return [(Ball(_arb_of(r)), 1) for r in roots]
+        return [(Ball(_arb_of(r), r), 1) for r in roots]
+    sq = disc.v.sqrt()
+    av, bv = _arbs([a, b])
+    r_minus = (-bv - sq) / (2 * av)
+    r_plus = (-bv + sq) / (2 * av)
+    lo, hi = (r_minus, r_plus) if _lift(a, q).sign() > 0 else (r_plus, r_minus)
+    cs = list(q)
+    if not _keeps_algebraic(q):
+        out = [Ball(lo), Ball(hi)]
+    else:
+        out = [Ball(lo, _NA, "qroot", (cs, 0)), Ball(hi, _NA, "qroot", (cs, 1))]
+    if _keeps(q) and not lo.overlaps(hi):
+        for b in out:
+            b.root = (cs,) + arb_bounds(b.v)
+    return [(out[0], 1), (out[1], 1)]
+
+
+def _eval_qroot_exact(q):
+    global FIELD_MODE
+    from ..contact.exact import quadratic_roots
+
+    cs = [_exact_of(c) for c in q]
+    old, FIELD_MODE = FIELD_MODE, "exact"
+    try:
+        return [r for r, _ in quadratic_roots(cs)]
+    finally:
+        FIELD_MODE = old
+
+
+def _exact_of(c: Any) -> Any:
+    return c.exact() if type(c) is Ball else c
+
+
+def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
+    """Certified real roots (ascending) of a polynomial with ball coefficients.
+
+    Each approximate root ``z_i`` (numpy) gets the Weierstrass inclusion disc
+    of radius ``n |p(z_i) / (a_n prod_{j != i} (z_i - z_j))|``, evaluated in
+    complex ball arithmetic over the whole coefficient box; if the discs are
+    pairwise disjoint each holds exactly one root of every polynomial in the
+    box (Braess-Hadeler inclusion theorem), and a disc centred on the real
+    axis holds a real root (the roots of a real polynomial come in conjugate
+    pairs).  When that cannot be certified the roots are re-decided exactly
+    (auto) or the call raises :class:`UncertainPredicateError` (float).
+    Near-real approximations are snapped onto the axis before the test.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> [round(float(r), 12) for r in ball_real_roots([Ball.float(Rational(-2)), 0, 1])]
+    [-1.414213562373, 1.414213562373]
+    """
+    import numpy as np
+
+    cs = list(coeffs)
+    while cs and type(cs[-1]) is not Ball and cs[-1] == 0:
+        cs.pop()
+    n = len(cs) - 1
+    if n <= 0:
+        return []
+    if n == 1:
+        return [-_lift(cs[0], cs) / cs[1]]
+    av = _arbs(cs)
+    lead = av[-1]
+    reals = None
+    if lead > 0 or lead < 0:
+        z = np.roots([float(a.mid()) for a in reversed(av)])
+        if len(z) == n and np.all(np.isfinite(z)):
+            centres = [complex(w.real, 0.0) if abs(w.imag) <= 1e-7 * (1 + abs(w)) else complex(w)
+                       for w in z]
+            radii = _inclusion_radii(av, centres, n)
+            if radii is not None:
+                reals = _real_discs(centres, radii)
+    if reals is None:
+        return _exact_real_roots(cs)
+    FILTER_STATS["certified"] += 1
+    keep = _keeps_algebraic(cs)
+    out = []
+    rational = _keeps(cs)
+    for c, r in sorted(reals):
+        v = arb(c, r)
+        lo, hi = arb_bounds(v)
+        b = Ball(v, _NA, "root", (list(cs), lo, hi)) if keep else Ball(v)
+        if rational:
+            b.root = (list(cs), lo, hi)
+        out.append(b)
+    return out
+
+
+def _real_discs(centres: List[complex], radii: List[float]):
+    """The real discs ``(centre, radius)`` if all discs are disjoint and each is decidedly real or not."""
+    n = len(centres)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if abs(centres[i] - centres[j]) <= (radii[i] + radii[j]) * (1 + 2.0 ** -40):
+                return None
+    out = []
+    for c, r in zip(centres, radii):
+        if c.imag == 0.0:
+            out.append((c.real, r))
+        elif abs(c.imag) <= r * (1 + 2.0 ** -40):
+            return None
+    return out
+
+
+def _inclusion_radii(av: List[arb], centres: List[complex], n: int):
+    lead = av[-1]
+    radii = []
+    with workprec(53):
+        for i, zi in enumerate(centres):
+            den = acb(1)
+            for j, zj in enumerate(centres):
+                if j != i:
+                    den *= acb(zi.real, zi.imag) - acb(zj.real, zj.imag)
+            val = _horner(av, acb(zi.real, zi.imag)) / (lead * den)
+            r = abs(val) * n
+            if not r.is_finite():
+                return None
+            # Round the radius up past the double conversion.
+            radii.append(float(r.upper()) * (1 + 2.0 ** -40) + 5e-324)
+    return radii
+
+
+def _exact_real_roots(cs: List[Any]) -> List[Ball]:
+    if not _keeps_algebraic(cs):
+        FILTER_STATS["uncertain"] += 1
+        raise UncertainPredicateError("real roots of a float polynomial could not be certified",
+                                      coefficients=[str(_arbs([c])[0]) for c in cs])
+    FILTER_STATS["fallback"] += 1
+    from .algebraic import real_roots
+
+    out = []
+    for r in real_roots([_exact_of(c) for c in cs]):
+        x = r.as_rational() if r.is_rational else r
+        out.append(Ball(_arb_of(x), x))
+    return out
+
+
+def exact_rational_of_arb(a: arb):
+    """Exact value of a zero-radius arb (re-export for tests)."""
+    return exact_arb_to_mpq(a)

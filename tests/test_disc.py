@@ -1,0 +1,247 @@
+"""Disc fingers (issue #9): scene forms, exact stability with the radius terms, the polygonal
+c-obstacle, convergence to point fingers, the brute-force reference, invariances, CLI.
+
+The depth and drop-off of disc fingers are computed on a rational polygon P approximating
+B + D_r (exactgrasp/disc.py); proofs/disc_bound.md states what is proved about the error.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+
+import pytest
+
+from exactgrasp import InvalidSceneError, depth, drop_off, grasp_status, layout, load_scene
+from exactgrasp.disc import exact_disc_center, reduce_disc_scene
+from exactgrasp.numbers import Rational as Q
+
+bf = pytest.importorskip("bruteforce")
+
+DIAMOND = [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]
+SQUARE = [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]]
+
+# Four scenes for the brute-force comparison: edge contacts (irrational centres), a disc wedged
+# in a concave corner (centre form), a convex hexagon, and a disc inside a cup's corner.
+SCENES = {
+    "diamond": {"vertices": DIAMOND, "fingers": [["1", "-1"], ["3", "-1"]], "finger_radius": "1/4"},
+    "hexagon": {"vertices": [["-4", "0"], ["-2", "-3"], ["3", "-3"], ["5", "-1"], ["4", "2"], ["-3", "3"]],
+                "fingers": [["-3487/1079", "-2487/2158"], ["3817/996", "-2159/996"]], "finger_radius": "1/5"},
+    "notched-block": {"vertices": [["5/13", "12/13"], ["29/13", "2/13"], ["24/13", "-10/13"], ["72/13", "-30/13"],
+                                   ["87/13", "6/13"], ["15/13", "36/13"]],
+                      "fingers": [{"center": ["128/65", "3/65"]}, ["13/2", "0"]],
+                      "center_of_mass": ["111/26", "-2/13"], "finger_radius": "1/5"},
+    "cup": {"vertices": [["-4", "0"], ["-3", "0"], ["-3", "3"], ["3", "3"], ["3", "0"], ["4", "0"], ["4", "5"],
+                         ["-4", "5"]],
+            "fingers": [{"center": ["-5/2", "5/2"]}, ["3", "3/4"]], "finger_radius": "1/2"},
+}
+
+
+def err(data) -> InvalidSceneError:
+    with pytest.raises(InvalidSceneError) as ei:
+        load_scene(data)
+    assert "\n" not in str(ei.value)
+    return ei.value
+
+
+def centers_float(s):
+    out = []
+    for i in range(2):
+        k = exact_disc_center(s, i)
+        if k[0] == "rational":
+            out.append([float(k[1][0]), float(k[1][1])])
+        else:
+            _, p, o, r = k
+            n = math.hypot(float(o[0]), float(o[1]))
+            out.append([float(p[0]) + float(r) * float(o[0]) / n, float(p[1]) + float(r) * float(o[1]) / n])
+    return out
+
+
+# ----------------------------------------------------------------------------- scene forms
+def test_edge_contact_form_with_radius():
+    s = load_scene({"vertices": SQUARE, "fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2"})
+    assert s.finger_radius == (Q(1, 2), Q(1, 2)) and s.finger_centers is None
+    red = reduce_disc_scene(s)
+    # Axis-aligned edges: the centres r out along the normals are rational and exact.
+    assert red.finger_points == ((Q(1), Q(-1, 2)), (Q(3), Q(-1, 2)))
+    assert red.disc.exact_centers == (True, True)
+
+
+def test_centre_form_at_convex_vertex():
+    s = load_scene({"vertices": DIAMOND, "fingers": [{"center": ["17/10", "-12/5"]}, ["3", "-1"]],
+                    "finger_radius": "1/2", "center_of_mass": ["20/7", "0"]})
+    assert s.fingers[0].is_vertex and s.fingers[0].vertex == 1
+    assert s.finger_centers[0] == (Q(17, 10), Q(-12, 5)) and s.finger_centers[1] is None
+    red = reduce_disc_scene(s)
+    assert red.finger_points[0] == (Q(17, 10), Q(-12, 5))  # exact, on a tangent edge of P
+    again = load_scene(s.to_mapping())
+    assert again.finger_centers == s.finger_centers and again.fingers == s.fingers
+
+
+def test_centre_form_on_edge_and_in_concave_corner():
+    s = load_scene({"vertices": SQUARE, "fingers": [{"center": ["1", "-1/2"]}, ["3", "0"]], "finger_radius": "1/2"})
+    assert s.fingers[0].edge == 0 and s.fingers[0].u == Q(1, 4)
+    c = load_scene(SCENES["cup"])
+    assert c.fingers[0].is_vertex and c.fingers[0].vertex == 2  # the disc touches both corner edges
+
+
+@pytest.mark.parametrize("data, words", [
+    ({"fingers": [["0", "0"], ["3", "0"]], "finger_radius": "1/2"}, "give the disc centre"),
+    ({"fingers": [{"center": ["1", "-1"]}, ["3", "0"]]}, "needs finger_radius > 0"),
+    ({"fingers": [{"center": ["1", "-1"]}, ["3", "0"]], "finger_radius": "1/2"}, "not finger_radius"),
+    ({"fingers": [{"center": ["1", "-1/4"]}, ["3", "0"]], "finger_radius": "1/2"}, "overlaps the part"),
+    ({"fingers": [{"center": ["1", "1"]}, ["3", "0"]], "finger_radius": "1/2"}, "lies in the part"),
+    ({"fingers": [{"center": ["1", "-1/2"], "edge": 0}, ["3", "0"]], "finger_radius": "1/2"}, "unknown key"),
+    ({"fingers": [["1", "0"], ["3", "0"]], "finger_radius": ["1/2", "1/4"]}, "different radii"),
+    ({"fingers": [["1", "0"], ["3/2", "0"]], "finger_radius": "1/2"}, "discs overlap"),
+    ({"fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2", "disc_tolerance": "1"}, "disc_tolerance"),
+])
+def test_disc_scene_errors(data, words):
+    e = err(dict({"vertices": SQUARE}, **data))
+    assert words in str(e), str(e)
+
+
+def test_disc_overlapping_a_neighbouring_edge():
+    cup = SCENES["cup"]["vertices"]
+    # On the cavity ceiling 1/4 from the corner: the disc of radius 1/2 hits the cavity wall.
+    e = err({"vertices": cup, "fingers": [["-11/4", "3"], ["3", "3/4"]], "finger_radius": "1/2"})
+    assert "overlaps edge" in str(e)
+
+
+# ----------------------------------------------------------------------------- stability (exact, on B)
+def test_radius_term_makes_a_point_maximum_a_disc_basket():
+    """Lemma II.2: -lam1 (rho1 + r) - lam2 (rho2 + r) + y_cm; for this tall diamond L = 1 for
+    point fingers and 1 - sqrt(2) for discs of radius 1 -- and the brute force agrees."""
+    base = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "6"]], "center_of_mass": ["2", "3"],
+            "fingers": [["1", "-1"], ["3", "-1"]]}
+    gp = grasp_status(load_scene(base))
+    assert gp.stability == "unstable" and gp.lemma_value == 1
+    sd = load_scene(dict(base, finger_radius="1"))
+    gd = grasp_status(sd)
+    assert gd.basket and abs(float(gd.lemma_value) - (1 - math.sqrt(2))) < 1e-12
+    b = bf.brute_force_depth(base["vertices"], [2.0, 3.0], centers_float(sd), radius=1.0, cells=20)
+    assert b["local_min_status"] == "strict"
+    b0 = bf.brute_force_depth(base["vertices"], [2.0, 3.0], base["fingers"], cells=20, bracket=False)
+    assert b0["local_min_status"] == "not_min"
+
+
+def test_disc_at_convex_vertex_is_not_a_minimum():
+    """The paper's footnote: the c-obstacle is an arc there; its curvature term
+    +lam rho (rho + r) / r makes this stance a maximum, although a flat contact with the same
+    normal (the tangent edge of the polygonal arc) would hold it."""
+    s = load_scene({"vertices": DIAMOND, "fingers": [{"center": ["17/10", "-12/5"]}, ["3", "-1"]],
+                    "finger_radius": "1/2", "center_of_mass": ["20/7", "0"]})
+    g = grasp_status(s)
+    assert g.equilibrium and g.stability == "unstable" and g.lemma_value > 0
+    assert "convex vertex" in g.reason
+    red = reduce_disc_scene(s)
+    assert red.disc.approx_status.basket  # the flat tangent edge alone would say basket
+    assert not depth(s).basket and not drop_off(s).basket
+    b = bf.brute_force_depth(DIAMOND, [20 / 7, 0.0], centers_float(s), radius=0.5, cells=20)
+    assert b["local_min_status"] == "not_min"
+
+
+# ----------------------------------------------------------------------------- r -> 0
+def test_converges_to_point_fingers_as_radius_shrinks():
+    point = load_scene({"vertices": DIAMOND, "fingers": [["1", "-1"], ["3", "-1"]]})
+    d0, s0 = float(depth(point).depth), float(drop_off(point).sigma1)
+    errs = []
+    radii = ("1/8", "1/32", "1/128")
+    for r in radii:
+        s = load_scene({"vertices": DIAMOND, "fingers": [["1", "-1"], ["3", "-1"]], "finger_radius": r})
+        d = depth(s)
+        assert d.basket and float(d.disc_lower_bound) == pytest.approx(d0)
+        assert float(d.depth) >= d0 - 1e-12  # Lemma 3: never below the point-finger depth
+        errs.append((abs(float(d.depth) - d0), abs(float(drop_off(s).sigma1) - s0)))
+    # Linear in r: the depth grows by ~0.2929 r (1 - 1/sqrt 2 within the error terms), and
+    # sigma1 by 2 r (the parallel sides' width plus two radii).
+    for (e_d, e_s), r in zip(errs, radii):
+        r = float(Q(r))
+        assert abs(e_d / r - (1 - 1 / math.sqrt(2))) < 1e-3
+        assert abs(e_s - 2 * r) <= 2 * 0.0075 * r
+
+
+def test_tolerance_convergence():
+    s = load_scene(SCENES["hexagon"])
+    vals = []
+    for tol in (Q(1, 50), Q(1, 500)):
+        import dataclasses
+
+        d = depth(dataclasses.replace(s, disc_tolerance=tol))
+        vals.append((float(d.depth), d.disc_error_estimate))
+    # The two approximations agree within their first-order error terms.
+    assert abs(vals[0][0] - vals[1][0]) <= vals[0][1] + vals[1][1]
+
+
+# ----------------------------------------------------------------------------- brute force
+def _bf_compare(name, cells):
+    s = load_scene(SCENES[name])
+    d = depth(s)
+    assert d.basket
+    b = bf.brute_force_depth(SCENES[name]["vertices"], [float(c) for c in s.center_of_mass], centers_float(s),
+                             radius=float(s.finger_radius[0]), cells=cells)
+    return d, b
+
+
+@pytest.mark.parametrize("name", sorted(SCENES))
+def test_depth_inside_brute_force_bracket(name):
+    t = time.perf_counter()
+    d, b = _bf_compare(name, 30)
+    assert b["depth_low"] <= float(d.depth) <= b["depth_high"], (name, float(d.depth), b)
+    assert time.perf_counter() - t < 10
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(SCENES))
+def test_depth_inside_brute_force_bracket_fine(name):
+    d, b = _bf_compare(name, 80)
+    assert b["depth_low"] <= float(d.depth) <= b["depth_high"], (name, float(d.depth), b)
+
+
+# ----------------------------------------------------------------------------- invariances
+def test_translation_invariance_is_exact():
+    s = load_scene(SCENES["notched-block"])
+    t = s.transformed(lambda p: (p[0] + Q(7, 3), p[1] - Q(5, 2)))
+    assert depth(t).depth == depth(s).depth
+    assert drop_off(t).sigma1 == drop_off(s).sigma1
+
+
+def test_finger_relabelling():
+    m = dict(SCENES["hexagon"])
+    m["fingers"] = list(reversed(m["fingers"]))
+    a, b = load_scene(SCENES["hexagon"]), load_scene(m)
+    assert depth(a).depth == depth(b).depth
+    assert drop_off(a).sigma1 == drop_off(b).sigma1
+
+
+def test_mirror_invariance_within_the_error_terms():
+    s = load_scene(SCENES["diamond"])
+    m = s.transformed(lambda p: (-p[0], p[1]))
+    a, b = depth(s), depth(m)
+    assert abs(float(a.depth) - float(b.depth)) <= a.disc_error_estimate + b.disc_error_estimate
+    assert abs(float(drop_off(s).sigma1) - float(drop_off(m).sigma1)) <= 4 * float(a.disc.eta)
+
+
+# ----------------------------------------------------------------------------- layout, reports, CLI
+def test_layout_and_reports_carry_the_disc_block():
+    from exactgrasp.io.report import depth_json, dropoff_json, layout_json
+
+    s = load_scene(SCENES["diamond"])
+    L = layout(s)
+    assert L.disc.polygon.n == L.polygon.n > 4
+    assert "disc" in layout_json(L)
+    dj = depth_json(depth(s))
+    assert dj["disc"]["eta"] == "3/1600" and "depth_lower_bound" in dj["disc"]
+    assert "sigma1_first_order_error" in dropoff_json(drop_off(s))["disc"]
+
+
+def test_bundled_disc_example_cli(capsys):
+    from exactgrasp.cli import main
+
+    path = os.path.join(os.path.dirname(__file__), "..", "examples", "disc-notched-block.json")
+    assert main(["depth", path, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["basket"] and out["disc"]["radius"] == "1/5"
+    assert main(["depth", path]) == 0
+    assert "disc fingers r = 1/5" in capsys.readouterr().out

@@ -1,0 +1,179 @@
+"""Fast path (modes ``auto`` / ``float``) against the exact path: property tests.
+
+``auto`` must equal ``exact`` exactly (same combinatorics, same exact numbers);
+``float`` must agree whenever it claims to be certain (its enclosures contain
+the exact values), on generic and on degenerate strategies (symmetric parts,
+horizontal edges, contours through corners).  A failing example is printed as
+scene JSON (``note``) that can be fed to ``exactgrasp depth``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import example, given, note
+
+from exactgrasp import depth, drop_off, grasp_status, layout, load_scene
+from exactgrasp.errors import UncertainPredicateError
+from exactgrasp.modes import InvalidModeError
+from exactgrasp.testing import (assert_agree, basket_scenes, polygons_with_horizontal_edges, scene_json,
+                                scenes, symmetric_polygons)
+
+DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+           "fingers": [["1/2", "-1/2"], ["7/2", "-1/2"]]}
+# A cup: horizontal edges, a contour through rectangle corners.
+CUP = {"vertices": [["0", "0"], ["4", "0"], ["4", "3"], ["3", "3"], ["3", "1"], ["1", "1"], ["1", "3"], ["0", "3"]],
+       "fingers": [["1", "2"], ["3", "2"]]}
+TILTED = {"vertices": [["-24/13", "-10/13"], ["48/25", "14/25"], ["70/37", "24/37"], ["108/13", "45/13"],
+                       ["45/17", "24/17"]],
+          "fingers": [["70/37", "24/37"], ["235584305257027217631/139185723418859088400",
+                                           "66006564090968461247/69592861709429544200"]]}
+
+ENGINE = (grasp_status, depth, drop_off)
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+TOTALS = {"examples": 0, "calls": 0, "float_certain": 0, "float_uncertain": 0}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _report_totals():
+    """With EXACTGRASP_MODES_STATS=FILE, write the run's totals (examples, filter counts) there."""
+    from exactgrasp.numbers.ball import filter_stats
+
+    before = filter_stats()
+    yield
+    path = os.environ.get("EXACTGRASP_MODES_STATS")
+    if path:
+        after = filter_stats()
+        out = dict(TOTALS, filter={k: after[k] - before[k] for k in after})
+        Path(path).write_text(json.dumps(out, indent=1))
+
+
+def _check(data, fns=ENGINE):
+    note(scene_json(data))
+    scene = load_scene(data)
+    TOTALS["examples"] += 1
+    certain = 0
+    for fn in fns:
+        exact = fn(scene)
+        auto = fn(scene, mode="auto")
+        assert auto.mode == "auto" and set(auto.filter) == {"certified", "fallback", "uncertain"}
+        assert_agree(exact, auto)
+        TOTALS["calls"] += 1
+        try:
+            fl = fn(scene, mode="float")
+        except UncertainPredicateError:
+            TOTALS["float_uncertain"] += 1
+            continue
+        assert fl.mode == "float" and fl.filter["uncertain"] == 0
+        assert_agree(exact, fl, rel_tol=1e-6)
+        TOTALS["float_certain"] += 1
+        certain += 1
+    return certain
+
+
+@given(basket_scenes())
+@example(DIAMOND)
+@example(CUP)
+@example(TILTED)
+def test_auto_equals_exact_and_float_agrees_when_certain(data):
+    _check(data)
+
+
+@given(basket_scenes(polygons=symmetric_polygons()))
+@example(DIAMOND)
+def test_symmetric_parts_never_certain_and_wrong(data):
+    _check(data)
+
+
+@given(basket_scenes(polygons=polygons_with_horizontal_edges()))
+@example(CUP)
+def test_horizontal_edges_never_certain_and_wrong(data):
+    _check(data)
+
+
+@given(scenes())
+@example({"vertices": DIAMOND["vertices"]})
+@example({"vertices": CUP["vertices"]})
+def test_layout_auto_equals_exact(data):
+    note(scene_json(data))
+    s = load_scene(data)
+    exact = layout(s)
+    assert_agree(exact, layout(s, mode="auto"))
+    try:
+        fl = layout(s, mode="float")
+    except UncertainPredicateError:
+        return
+    assert_agree(exact, fl, rel_tol=1e-6)
+
+
+def test_auto_headline_numbers_are_exact_values():
+    s = load_scene(DIAMOND)
+    e, a = depth(s), depth(s, mode="auto")
+    assert type(a.depth) is type(e.depth) and a.depth == e.depth
+    d_e, d_a = drop_off(s), drop_off(s, mode="auto")
+    assert d_a.sigma1 == d_e.sigma1 and d_a.margin == d_e.margin
+
+
+def test_float_mode_enclosures_contain_the_exact_values():
+    from exactgrasp.contact.exact import compare
+
+    s = load_scene(EXAMPLES / "hexagon.json")
+    e, f = depth(s), depth(s, mode="float")
+    lo, hi = f.depth.bounds()
+    assert compare(lo, e.depth) <= 0 <= compare(hi, e.depth) and lo < hi
+    assert_agree(e, f, rel_tol=1e-12)
+
+
+def test_fallbacks_are_counted_on_ties():
+    # The diamond is mirror-symmetric: exact ties the intervals cannot decide.
+    r = depth(load_scene(DIAMOND), mode="auto")
+    assert r.filter["fallback"] > 0 and r.filter["uncertain"] == 0
+    with pytest.raises(UncertainPredicateError):
+        depth(load_scene(DIAMOND), mode="float")
+
+
+def test_exact_mode_does_not_filter():
+    r = depth(load_scene(DIAMOND), mode="exact")
+    assert r.mode == "exact" and r.filter == {"certified": 0, "fallback": 0, "uncertain": 0}
+
+
+def test_unknown_mode_is_rejected():
+    with pytest.raises(InvalidModeError) as ei:
+        depth(load_scene(DIAMOND), mode="fast")
+    assert ei.value.mode == "fast" and isinstance(ei.value, ValueError)
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "exactgrasp", *args], capture_output=True, text=True)
+
+
+def test_cli_float_mode_reports_uncertain_not_a_guess(tmp_path):
+    path = tmp_path / "diamond.json"
+    path.write_text(json.dumps(DIAMOND))
+    r = _cli("depth", str(path), "--mode", "float", "--json")
+    assert r.returncode == 3, r.stderr
+    out = json.loads(r.stdout)
+    assert out["certain"] is False and out["mode"] == "float"
+    r = _cli("depth", str(path), "--mode", "auto", "--json", "--stats")
+    out = json.loads(r.stdout)
+    assert r.returncode == 0 and out["mode"] == "auto" and out["fell_back"] is True
+    assert out["filter"]["fallback"] > 0
+    exact = json.loads(_cli("depth", str(path), "--mode", "exact", "--json").stdout)
+    assert exact["depth"] == out["depth"]  # bit for bit in the exact fields
+
+
+def test_cli_float_mode_certain_result():
+    path = EXAMPLES / "cup.json"
+    r = _cli("drop-off", str(path), "--mode", "float", "--json", "--stats")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["certain"] is True and out["sigma1"]["exact"] is None
+    lo, hi = out["sigma1"]["interval"]
+    exact = json.loads(_cli("drop-off", str(path), "--mode", "exact", "--json").stdout)
+    assert lo <= exact["sigma1"]["float"] <= hi

@@ -1,0 +1,83 @@
+"""The filtered number type of the fast path (exactgrasp.numbers.ball)."""
+from __future__ import annotations
+
+import pytest
+from hypothesis import example, given, strategies as st
+
+from exactgrasp.errors import UncertainPredicateError
+from exactgrasp.numbers import Algebraic, Rational, real_roots
+from exactgrasp.numbers.ball import (FILTER_STATS, Ball, ball_quadratic_roots, ball_real_roots,
+                                     set_algebraic_shadow)
+
+small = st.fractions(min_value=-50, max_value=50, max_denominator=40).map(lambda f: Rational(f.numerator, f.denominator))
+
+
+def test_enclosure_and_exact_shadow():
+    x = Ball.lazy(Rational(1, 3))
+    y = (x * 3 - 1) / 7
+    assert y.v.contains(0) and y.exact() == 0
+    before = FILTER_STATS["fallback"]
+    assert y.sign() == 0 and FILTER_STATS["fallback"] == before + 1
+
+
+def test_float_ball_without_shadow_raises_on_an_undecidable_sign():
+    x = Ball.float(Rational(1, 3))
+    y = x * 3 - 1
+    with pytest.raises(UncertainPredicateError):
+        y.sign()
+    assert (x * 3 - Rational(1, 2)).sign() == 1
+
+
+@given(small, small, small)
+@example(Rational(1, 3), Rational(1, 3), Rational(0))
+def test_arithmetic_encloses_exact_values(a, b, c):
+    A, B, C = Ball.lazy(a), Ball.lazy(b), Ball.lazy(c)
+    expr = (A * B - C) * (A - B) + 3
+    exact = (a * b - c) * (a - b) + 3
+    lo, hi = expr.bounds()
+    assert lo <= exact <= hi
+    assert expr.exact() == exact
+    assert (expr > c) == (exact > c) and (expr == exact)
+
+
+@given(st.lists(small, min_size=2, max_size=5).filter(lambda cs: cs[-1] != 0))
+@example([Rational(1), Rational(-2), Rational(1)])          # a double root: must fall back
+@example([Rational(-2), Rational(0), Rational(1)])          # sqrt 2
+@example([Rational(0), Rational(-1), Rational(0), Rational(1)])
+def test_real_roots_certified_or_exact(cs):
+    exact = real_roots(cs)
+    balls = ball_real_roots([Ball.lazy(c) for c in cs])
+    assert len(balls) == len(exact)
+    for b, e in zip(balls, exact):
+        lo, hi = b.bounds()
+        assert Algebraic.from_rational(lo) <= e <= Algebraic.from_rational(hi)
+        x = b.exact()
+        assert (x if isinstance(x, Algebraic) else Algebraic.from_rational(x)) == e
+
+
+def test_double_root_in_float_mode_is_uncertain():
+    old = set_algebraic_shadow(False)
+    try:
+        with pytest.raises(UncertainPredicateError):
+            ball_real_roots([Ball.lazy(Rational(c)) for c in (1, -2, 1)])
+    finally:
+        set_algebraic_shadow(old)
+
+
+def test_root_against_rational_is_decided_without_algebraic_arithmetic():
+    old = set_algebraic_shadow(False)
+    try:
+        # x^2 - 2x - 1 = 0 has root 1 + sqrt 2; compare with rationals near it and with 1 (not a root).
+        (lo, _), (hi, _) = ball_quadratic_roots([Ball.lazy(Rational(c)) for c in (-1, -2, 1)])
+        assert hi.root is not None and not hi.has_exact
+        assert hi > Ball.lazy(Rational(2)) and hi < Ball.lazy(Rational(5, 2))
+        # x^2 - 3x + 2: roots 1 and 2 exactly; a tie with the rational 2 is decided.
+        (r1, _), (r2, _) = ball_quadratic_roots([Ball.lazy(Rational(c)) for c in (2, -3, 1)])
+        assert r2 == Ball.lazy(Rational(2)) and r1 < Ball.lazy(Rational(2))
+    finally:
+        set_algebraic_shadow(old)
+
+
+def test_balls_are_not_hashable():
+    with pytest.raises(TypeError):
+        hash(Ball.lazy(Rational(1)))
