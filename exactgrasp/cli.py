@@ -226,7 +226,8 @@ def cmd_depth(args) -> int:
     print(f"basket grasp of {args.scene}")
     print(f"  sigma0 = {out['sigma0']['decimal'][:20]}   h0 = {out['h0']['exact']}")
     if out["depth"] is None:
-        print("  depth: unbounded (no stance bounds the cavity)")
+        print("  depth: not determined (the sigma0-contour closes without a barrier and no free "
+              "single-finger saddle lies above the grasp); see the notes")
     else:
         print(f"  depth = {out['depth']['decimal']}")
         print(f"        = {out['depth']['exact']}")

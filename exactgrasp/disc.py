@@ -559,10 +559,10 @@ def disc_grasp_status(scene):
 
 
 def _exact_status(scene):
-    from .statics.grasp import GraspStatus
+    from .statics.grasp import GraspStatus, corner_cone_position
     from .statics.layout import UP_WRENCH
     from .statics.stability import classify_lemma_value
-    from .statics.wrench import _det3, contact_wrench, solve_multipliers
+    from .statics.wrench import contact_wrench, solve_multipliers
 
     B = Polygon(tuple(_exv(v) for v in scene.polygon.vertices), scene.polygon.notes)
     b = _exv(scene.center_of_mass)
@@ -611,14 +611,14 @@ def _exact_status(scene):
                                   if "arc" in (t1, t2) else ""),
                    "degenerate": "Lemma II.2 with the disc radius terms is zero: second-order degenerate"}[stab]
     else:
-        independent = len(cols) != 3 or _det3(*cols) != 0
+        cone = corner_cone_position(lam, cols)
         single = [d[0][2] for d in dirs if len(d) == 1]
         if "arc" in single:
             stab, why = "unstable", ("a disc at a convex vertex against a corner-wedged disc: not decided by this "
                                      "version, reported as not a basket")
-        elif all(x > 0 for x in lam) and independent:
+        elif cone == "strict":
             stab, why = "basket", "a disc wedged in a concave corner, forces strictly inside its cone: a strict minimum"
-        elif len(lam) == 4 and sum(1 for x in lam if x > 0) >= 3:
+        elif cone == "both":
             stab, why = "basket", "both discs wedged in concave corners with balancing forces"
         else:
             stab, why = "degenerate", "on the boundary of a corner's force cone (a zero multiplier)"

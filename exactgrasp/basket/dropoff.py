@@ -42,7 +42,9 @@ treated as regular points.
 """
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass, field
+from itertools import count
 from typing import Any, Dict, List, Optional, Tuple
 
 from ..contact.contour import ContourPoint, ContourTracer, _t_from_rotation
@@ -236,6 +238,64 @@ def _overlap(a: Any, b: Any) -> bool:
     return bool(va.overlaps(vb))
 
 
+class _Flood:
+    """The merges of water filling, generated per rectangle on demand (cached).
+
+    A merge joins two pieces along a shared bounding-line interval (at the
+    interval's minimum of ``sigma^2``, or ``sigma0^2`` where it ends at a crossing)
+    or around a rectangle corner (at the corner's ``sigma^2``).
+    """
+
+    def __init__(self, P: Polygon, cs: ContactSpaceSigma, s0: Any) -> None:
+        self.P, self.cs, self.s0, self.n = P, cs, s0, P.n
+        self._own: Dict[Tuple[int, int], List[Tuple[Any, PieceId, PieceId]]] = {}
+
+    def own(self, j: int, k: int) -> List[Tuple[Any, PieceId, PieceId]]:
+        """Merges across rectangle ``(j, k)``'s bottom and left sides and its corner ``(0, 0)``."""
+        n, cs, P = self.n, self.cs, self.P
+        j, k = j % n, k % n
+        got = self._own.get((j, k))
+        if got is not None:
+            return got
+        out: List[Tuple[Any, PieceId, PieceId]] = []
+        if cs.pieces(j, k):
+            for side, other in ((0, (j, k - 1, 2)), (3, (j - 1, k, 1))):
+                poly, rev = cs.side_poly(j, k, side)
+                for a, b, ca, cb in cs.high_intervals(poly):
+                    mid = (a + b) / 2
+                    here = cs.piece_at(j, k, _loop_coord(side, mid))
+                    oj, ok_, oside = other
+                    there = cs.piece_at(oj % n, ok_ % n, _loop_coord(oside, mid))
+                    if here is None or there is None:
+                        continue
+                    val = self.s0 if (ca or cb) else _min_on(poly, a, b)
+                    out.append((val, (j, k, here), (oj % n, ok_ % n, there)))
+            corner = norm2(sub(P.vertex(j), P.vertex(k)))
+            if j != k and corner >= self.s0:
+                around = [(j, k, 0), (j - 1, k, 1), (j - 1, k - 1, 2), (j, k - 1, 3)]
+                ids = []
+                for rj, rk, pos in around:
+                    pi = cs.piece_at(rj % n, rk % n, Rational(pos))
+                    if pi is not None:
+                        ids.append((rj % n, rk % n, pi))
+                for a_, b_ in zip(ids, ids[1:]):
+                    out.append((corner, a_, b_))
+        self._own[(j, k)] = out
+        return out
+
+    def merges_of(self, pid: PieceId):
+        """``(value, other piece)`` for every merge touching piece ``pid``."""
+        j, k, _ = pid
+        # Own sides 0 and 3 and corner (0, 0); sides 1 and 2 and the other corners
+        # belong to the neighbours' bookkeeping.
+        for rj, rk in ((j, k), (j + 1, k), (j, k + 1), (j + 1, k + 1)):
+            for val, a, b in self.own(rj, rk):
+                if a == pid:
+                    yield val, b
+                elif b == pid:
+                    yield val, a
+
+
 def _loop_coord(side: int, u: Any) -> Any:
     return side + (u if side in (0, 1) else 1 - u)
 
@@ -261,6 +321,10 @@ class _Key:
 
     def __lt__(self, other):
         return compare(self.v, other.v) < 0
+
+    def __eq__(self, other):
+        # Heap entries (key, order, ...) fall through to ``order`` on exact ties.
+        return compare(self.v, other.v) == 0
 
 
 def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
@@ -466,65 +530,65 @@ def drop_off(scene) -> DropOffResult:
     cs = ContactSpaceSigma(P, s0)
     tracer = ContourTracer(P, scene.center_of_mass, x1, x2)
     res = DropOffResult(True, status.reason, status, sigma0=sqrt(s0, Algebraic), polygon=P)
-    uf = _UF()
     seeds = _seed_pieces(P, cs, tracer, scene)
     if not seeds:
         res.notes.append("the basket's contour has no rising side: no region to flood")
         return res
     n = P.n
-    events: List[Tuple[Rational, int, Any]] = []  # (sigma^2, order, payload); merges order 0
-    for j in range(n):
-        for k in range(n):
-            pcs = cs.pieces(j, k)
-            if not pcs:
-                continue
-            # Bottom side H(j, k) is shared with rectangle (j, k-1)'s top side.
-            for side, other in ((0, (j, k - 1, 2)), (3, (j - 1, k, 1))):
-                poly, rev = cs.side_poly(j, k, side)
-                for a, b, ca, cb in cs.high_intervals(poly):
-                    mid = (a + b) / 2
-                    here = cs.piece_at(j, k, _loop_coord(side, mid))
-                    oj, ok_, oside = other
-                    there = cs.piece_at(oj % n, ok_ % n, _loop_coord(oside, mid))
-                    if here is None or there is None:
-                        continue
-                    val = s0 if (ca or cb) else _min_on(poly, a, b)
-                    events.append((val, 0, ((j, k, here), (oj % n, ok_ % n, there))))
-            # Corner (0, 0) of this rectangle: shared by four rectangles.
-            corner = norm2(sub(P.vertex(j), P.vertex(k)))
-            if j != k and corner >= s0:
-                around = [(j, k, 0), (j - 1, k, 1), (j - 1, k - 1, 2), (j, k - 1, 3)]
-                ids = []
-                for rj, rk, pos in around:
-                    pi = cs.piece_at(rj % n, rk % n, Rational(pos))
-                    if pi is not None:
-                        ids.append((rj % n, rk % n, pi))
-                for a_, b_ in zip(ids, ids[1:]):
-                    events.append((corner, 0, (a_, b_)))
-    for sd in _saddles(P, s0) + _hanging(P, s0, sub(x2, x1)):
+    by_piece: Dict[PieceId, List[Saddle]] = {}
+    all_saddles = _saddles(P, s0) + _hanging(P, s0, sub(x2, x1))
+    for sd in all_saddles:
         ids = []
         for rj, rk, pos in sd.pieces:
             pi = cs.piece_at(rj % n, rk % n, pos)
             if pi is not None:
                 ids.append((rj % n, rk % n, pi))
         sd.pieces = ids
-        events.append((sd.sigma2, 1, sd))
-    events.sort(key=lambda e: (e[0], e[1]))
-    res.events = len(events)
-    root = seeds[0]
-    for s in seeds[1:]:
-        uf.union(root, s)
+        for pid in ids:
+            by_piece.setdefault(pid, []).append(sd)
+    flood = _Flood(P, cs, s0)
+    # Water filling as a lazy minimax search (Prim's order): only the rectangles the
+    # flooded region reaches before sigma1 are ever examined.  The region at level c
+    # is the basket's class under all merges <= c, exactly as in a sweep over every
+    # event; a saddle counts only if its piece is in the region at its own level.
+    heap: List[Tuple[_Key, int, int, Any]] = []
+    tick = count()
+    region = set()
+    level = s0
+
+    def absorb(pid: PieceId, lvl: Any) -> None:
+        region.add(pid)
+        for val, other in flood.merges_of(pid):
+            if other not in region:
+                heapq.heappush(heap, (_Key(val), 0, next(tick), other))
+        for sd in by_piece.get(pid, ()):
+            if compare(sd.sigma2, lvl) >= 0:  # one below the level was passed before pid joined
+                heapq.heappush(heap, (_Key(sd.sigma2), 1, next(tick), sd))
+
+    for sd_pid in seeds:
+        if sd_pid not in region:
+            absorb(sd_pid, s0)
     found: List[Saddle] = []
-    level = None
-    for val, kind, payload in events:
-        if level is not None and val > level:
+    top = None
+    events = 0
+    while heap:
+        key, kind, _, payload = heapq.heappop(heap)
+        events += 1
+        val = key.v
+        if top is not None and compare(val, top) > 0:
             break
-        if kind == 0:
-            uf.union(payload[0], payload[1])
-            continue
-        if any(uf.find(p) == uf.find(root) for p in payload.pieces):
-            found.append(payload)
+        if compare(val, level) > 0:
             level = val
+        if kind == 0:
+            if payload not in region:
+                absorb(payload, level)
+            continue
+        if all(payload is not f for f in found):
+            found.append(payload)
+            top = payload.sigma2
+    res.events = events
+    rank = {id(sd): i for i, sd in enumerate(all_saddles)}
+    found.sort(key=lambda sd: rank[id(sd)])  # tied saddles in a fixed, documented order
     if not found:
         res.notes.append("no saddle of sigma is reachable from the basket: the flooded region "
                          "ends at local maxima of sigma (the fingers can open without dropping the part)")

@@ -25,8 +25,12 @@ from ..numbers.ball import Ball, ball_quadratic_roots, ball_ratfun, ball_real_ro
 from .upoly import pderiv, peval, trim
 
 
+_MPQ = type(Rational(0))
+
+
 def is_rat(x: Any) -> bool:
-    return isinstance(x, int) or type(x) is type(Rational(0))
+    t = type(x)
+    return t is _MPQ or t is int or isinstance(x, int)
 
 
 def to_algebraic(x: Any) -> Algebraic:
@@ -59,6 +63,9 @@ def compare(a: Any, b: Any) -> int:
     >>> compare(Quadratic.sqrt(2), Rational(3, 2)), compare(Quadratic.sqrt(8), 2 * Quadratic.sqrt(2))
     (-1, 0)
     """
+    ta, tb = type(a), type(b)
+    if (ta is _MPQ or ta is int) and (tb is _MPQ or tb is int):
+        return (a > b) - (a < b)
     if is_rat(a) and is_rat(b):
         return (a > b) - (a < b)
     if a is b:

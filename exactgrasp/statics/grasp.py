@@ -120,17 +120,31 @@ def grasp_status(scene) -> GraspStatus:
     else:
         vertices = [c.edge for c in (c1, c2) if c.is_vertex]
         concave = all(P.turn(v) < 0 for v in vertices)
-        independent = len(cols) != 3 or _det3(*cols) != 0
+        cone = corner_cone_position(lam, cols)
         if not concave:
             stab, why = "unstable", "a point finger at a convex vertex does not hold a local minimum"
-        elif all(x > 0 for x in lam) and independent:
+        elif cone == "strict":
             stab, why = "basket", "strictly inside the force cone of a concave vertex: a strict minimum"
-        elif len(lam) == 4 and sum(1 for x in lam if x > 0) >= 3:
+        elif cone == "both":
             stab, why = "basket", "both fingers in concave corners with balancing forces"
         else:
             stab, why = "degenerate", "on the boundary of the vertex force cone (a zero multiplier)"
     return GraspStatus(True, stab == "basket", stab, kind, feats, lam, None, lemma,
                        ("a basket grasp: " if stab == "basket" else "an equilibrium but not a basket: ") + why)
+
+
+def corner_cone_position(lam, cols) -> str:
+    """Where gravity's reaction sits in the force cone of contacts in concave corners.
+
+    ``"strict"``: every multiplier positive on independent wrenches (a strict
+    minimum); ``"both"``: two corner contacts with at least three positive
+    multipliers; ``"boundary"``: a zero multiplier (degenerate).
+    """
+    if all(x > 0 for x in lam) and (len(cols) != 3 or _det3(*cols) != 0):
+        return "strict"
+    if len(lam) == 4 and sum(1 for x in lam if x > 0) >= 3:
+        return "both"
+    return "boundary"
 
 
 def _vertex_residual(cols):
