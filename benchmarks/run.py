@@ -173,6 +173,9 @@ RUNNERS: Dict[str, Callable] = {"layout": run_layout, "depth": run_depth, "drop-
 def run_brute(mapping: Dict):
     import bruteforce
 
+    if mapping.get("finger_radius"):
+        raise ModeUnsupported("disc-finger scene: the reference is run on point-finger scenes only")
+
     return bruteforce.brute_force_depth(mapping["vertices"], mapping.get("center_of_mass"),
                                         mapping["fingers"], cells=BRUTE_CELLS)
 
@@ -204,7 +207,7 @@ class Cell:
     family: str
     n: int
     scene: str
-    status: str = "ok"  # ok | skipped | error
+    status: str = "ok"  # ok | skipped | error | uncertain (float mode declined)
     reason: str = ""
     times: List[float] = field(default_factory=list)
     median: Optional[float] = None
@@ -334,6 +337,12 @@ def run_family(family: str, scenes_by_n: Dict[int, Dict], workloads: Sequence[st
                 cell.median = statistics.median(times)
                 cell.min = min(times)
                 cell.info = _summary(workload, out)
+                if isinstance(out, dict) and "uncertain" in out:
+                    # float mode declined to guess: timed, but not a result to compare or fit
+                    cell.status, cell.reason = "uncertain", out["uncertain"]
+                    cells.append(cell)
+                    log(f"  {workload:<20} {mode:<6} {family:<8} n={n:<5} uncertain after {fmt_time(cell.median)}")
+                    continue
                 done.append((n, cell.median))
                 log(f"  {workload:<20} {mode:<6} {family:<8} n={n:<5} median {fmt_time(cell.median):>9} "
                     f"({len(times)} call{'s' if len(times) != 1 else ''})")
@@ -595,7 +604,9 @@ def markdown(report: Dict[str, Any]) -> str:
         head.append("brute/exact depth")
     lines = []
     lines.append("Median wall time per call (" + ", ".join(f"mode {m}" for m in modes) +
-                 f"; brute force: cells={BRUTE_CELLS}). `skip`: see the notes below.")
+                 f"; brute force: cells={BRUTE_CELLS}). `skip`: see the notes below; `uncertain (t)`: "
+                 "float mode declined to guess after t (an exact tie between algebraic numbers), "
+                 "left out of ratios and fits.")
     lines.append("")
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "|".join(["---"] * 2 + ["---:"] * (len(head) - 2)) + "|")
@@ -608,6 +619,8 @@ def markdown(report: Dict[str, Any]) -> str:
                 row.append("")
             elif c.status == "ok":
                 row.append(fmt_time(c.median))
+            elif c.status == "uncertain":
+                row.append(f"uncertain ({fmt_time(c.median)})")
             elif c.status == "skipped":
                 row.append("skip")
                 notes.append(f"{w} {m if m != '-' else ''} {fam} n={n}: {c.reason}".replace("  ", " "))

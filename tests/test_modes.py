@@ -177,3 +177,22 @@ def test_cli_float_mode_certain_result():
     lo, hi = out["sigma1"]["interval"]
     exact = json.loads(_cli("drop-off", str(path), "--mode", "exact", "--json").stdout)
     assert lo <= exact["sigma1"]["float"] <= hi
+
+
+@pytest.mark.parametrize("name", ["hexagon", "cup", "notched-block", "diamond"])
+def test_auto_certificates_equal_exact_ones(name):
+    from exactgrasp.io.certificate import depth_certificate
+    from exactgrasp.modes import exactify
+
+    s = load_scene(EXAMPLES / f"{name}.json")
+    exact = depth_certificate(s, depth(s), drop_off(s))
+    auto = depth_certificate(s, exactify(depth(s, mode="auto")), exactify(drop_off(s, mode="auto")))
+    assert json.dumps(auto, sort_keys=True) == json.dumps(exact, sort_keys=True)
+
+
+def test_exactify_refuses_float_results():
+    from exactgrasp.modes import exactify
+
+    r = drop_off(load_scene(EXAMPLES / "hexagon.json"), mode="float")
+    with pytest.raises(UncertainPredicateError):
+        exactify(r)
