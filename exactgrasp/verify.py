@@ -108,7 +108,7 @@ TWO_FINGER_KINDS = ("edge-edge", "vertex-edge", "edge-vertex", "vertex-vertex", 
 SINGLE_FINGER_KINDS = ("single-finger-edge", "single-finger-vertex")
 ROLES = ("max", "min", "degenerate")
 EXITS = ("basket", "path")
-SADDLE_KINDS = ("vertex-edge", "edge-vertex", "vertex-vertex", "edge-edge", "hanging")
+SADDLE_KINDS = ("vertex-edge", "edge-vertex", "vertex-vertex", "edge-edge")
 _QUARTER = ((1, 0), (0, 1), (-1, 0), (0, -1))
 
 #: Claims a certificate in this format cannot substantiate (reported on success).
@@ -568,20 +568,15 @@ class _Checker:
             e2, u2 = self.contact(_get(sd, "finger2", dict, where), f"{where}.finger2")
             p1, p2 = self.point(e1, u1), self.point(e2, u2)
             chord = sub(p1, p2)
-            self.claim(f"{where} ({kind}): sigma1_squared == |p1 - p2|^2", norm2(chord) == s1,
-                       f"|p1 - p2|^2 = {_text(norm2(chord))}, stated sigma1^2 = {_text(s1)}")
-            if kind == "hanging":
-                # The part hangs below the fingers: both contacts on one supporting line of the
-                # part, every vertex on the gravity side of the finger line (it has passed).
-                x1, x2 = self.x
-                wx = x2[0] - x1[0]
-                d = sub(p2, p1)
-                sides = [cross(d, sub(self.P.vertex(i), p1)) for i in range(self.n)]
-                ok = wx != 0 and all((sd_ <= 0) if wx > 0 else (sd_ >= 0) for sd_ in sides)
-                self.claim(f"{where}: the part lies entirely on the gravity side of the line through "
-                           "both contacts (it hangs below the fingers)", ok,
-                           "a vertex is on the upper side of the contact line, or the finger line is vertical")
-                continue
+            if "sigma_squared" in sd:
+                # A saddle the flooded region meets only above its own value (after a merge).
+                own = self.num(_get(sd, "sigma_squared", str, where), f"{where}.sigma_squared")
+                self.claim(f"{where} ({kind}): sigma_squared == |p1 - p2|^2 <= sigma1_squared",
+                           norm2(chord) == own and own <= s1,
+                           f"|p1 - p2|^2 = {_text(norm2(chord))}, stated {_text(own)}, sigma1^2 = {_text(s1)}")
+            else:
+                self.claim(f"{where} ({kind}): sigma1_squared == |p1 - p2|^2", norm2(chord) == s1,
+                           f"|p1 - p2|^2 = {_text(norm2(chord))}, stated sigma1^2 = {_text(s1)}")
             if kind == "edge-edge":
                 ok = all(f[0] == "edge" for f in feats)
                 self.claim(f"{where}: edge-edge features are two edges", ok, f"{feats}")

@@ -113,3 +113,41 @@ def test_brute_force_cannot_pass_below_and_can_pass_above_sigma1(scene):
     com = [float(c) for c in s.center_of_mass]
     assert not bf.brute_force_passes(scene["vertices"], scene["fingers"], 0.92 * s1, cells=32, com=com)
     assert bf.brute_force_passes(scene["vertices"], scene["fingers"], 1.10 * s1, cells=32, com=com)
+
+
+def test_a_saddle_met_only_after_a_merge_counts_at_the_merge_level(monkeypatch):
+    # A saddle in another component of {sigma0 <= sigma <= c} is met when that component
+    # merges with the basket's, above the saddle's own value: sigma1 is the merge level
+    # (a sweep that checks each saddle only at its own value would miss it).  No generated
+    # scene has one (2600 searched), so they are planted: copies of the real first saddle,
+    # valued sigma0^2, first on every piece (those met at sigma0 are the basket's own
+    # component), then only on the pieces outside it.
+    import exactgrasp.basket.dropoff as D
+
+    from pathlib import Path
+
+    s = load_scene(Path(__file__).resolve().parent.parent / "examples" / "hexagon.json")
+    real = drop_off(s)
+    orig = D._saddles
+    skip = set()
+
+    def planted(P, s0):
+        out = orig(P, s0)
+        cs = D.ContactSpaceSigma(P, s0)
+        first = real.saddles[0]
+        for j in range(P.n):
+            for k in range(P.n):
+                for i, (a, _) in enumerate(cs.pieces(j, k)):
+                    if (j, k, i) not in skip:
+                        out.append(D.Saddle(first.kind, first.features, s0, first.contacts, [(j, k, a)]))
+        return out
+
+    monkeypatch.setattr(D, "_saddles", planted)
+    r = drop_off(s)
+    assert r.sigma1 == r.sigma0 and all(sd.reached_at is None for sd in r.saddles)
+    skip.update(sd.pieces[0] for sd in r.saddles)
+    r = drop_off(s)
+    sd = r.saddles[0]
+    assert sd.sigma2 == s.sigma0_squared and sd.reached_at is not None
+    assert s.sigma0_squared < sd.reached_at <= real.sigma1 ** 2   # met above its own value
+    assert r.sigma1 ** 2 == sd.reached_at and any("merge level" in n for n in r.notes)

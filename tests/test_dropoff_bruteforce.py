@@ -81,16 +81,18 @@ def test_carried_agrees_with_global_on_a_convex_part():
         assert bf.brute_force_passes(v, f, 1.1 * s1, cells=20, com=com, mode=mode)
 
 
-def test_notched_block_hangs_below_the_fingers_at_sigma0():
-    # The basket's own sigma0-contour reaches pairs where the part hangs below the fingers on
-    # a hull edge: the part passes with no saddle of sigma (sigma1 = sigma0, margin 0).  The
-    # carried search confirms it can pass just above sigma0 and not much below the hull edge's
-    # alternative (a regression test for the engine's "hanging" events).
+def test_notched_block_rolls_over_the_fingers_at_sigma0_which_is_not_a_drop_off():
+    # The carried search lets the notched block pass just above sigma0: its sigma0-contour
+    # rolls it over the fingers until it hangs below them on a hull edge, with no saddle
+    # of sigma crossed.  A convex part can do the same in some orientations, and the
+    # issue's convex law (sigma1 = minimum width) excludes it from the drop-off, so the
+    # engine's sigma1 stays the first saddle reached by the water filling (paper section V).
+    # This pins both facts: the carried formalisation is wider than section V here.
     scene = load_scene(os.path.join(EXAMPLES, "notched-block.json"))
     with open(os.path.join(EXAMPLES, "notched-block.json")) as fh:
         data = json.load(fh)
     r = drop_off(scene)
-    assert r.saddles[0].kind == "hanging" and r.margin == 0 and r.sigma1 == r.sigma0
+    assert r.saddles[0].kind == "vertex-vertex" and r.sigma1 > r.sigma0
     com = [float(c) for c in scene.center_of_mass]
     assert bf.brute_force_passes(data["vertices"], data["fingers"], 1.02 * float(r.sigma0), cells=24,
                                  com=com, mode="carried")

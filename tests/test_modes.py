@@ -169,7 +169,7 @@ def test_cli_float_mode_reports_uncertain_not_a_guess(tmp_path):
 
 
 def test_cli_float_mode_certain_result():
-    path = EXAMPLES / "cup.json"
+    path = EXAMPLES / "hexagon.json"  # sigma1 = 28/13 sqrt(13): irrational, so a float enclosure
     r = _cli("drop-off", str(path), "--mode", "float", "--json", "--stats")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)

@@ -97,15 +97,12 @@ def test_basket_example_checks_every_claim_family(example_certs):
                   "cos^2 + sin^2 == 1", "R (p1 - p2) == x1 - x2", "force balance", "moment balance",
                   "the other finger is not strictly inside the part", "order: heights sorted",
                   "depth == height(limiting) - h0", "first_puncture == min", "sigma1_squared == |p1 - p2|^2",
-                  "margin == sqrt(sigma1^2) - sqrt(sigma0^2)", "it hangs below the fingers",
+                  "margin == sqrt(sigma1^2) - sqrt(sigma0^2)", "frictionless antipodal equilibrium",
                   "is entered over a barrier", "single-finger exit lets the part fall",
                   "ends where the part escapes", "limiting is the highest stance on the route",
                   "'feasible' agrees with the multipliers", "no compressive multipliers exist"):
         assert claim in text, claim
     assert r.unchecked  # what the format cannot substantiate is reported
-    # A part that drops through at an antipodal saddle (the hexagon) gets that claim instead.
-    r = verify(example_certs["hexagon"])
-    assert r.ok and any("frictionless antipodal equilibrium" in c for c in r.checked)
 
 
 def test_not_a_basket_certificate(example_certs):
@@ -503,14 +500,3 @@ def test_trace_past_a_barrier_is_rejected():
     cert["trace"][tr_i]["exit"] = None
     rep = verify(cert)
     assert not rep.ok and "strictly inside the arc" in rep.failure
-
-
-def test_hanging_drop_off_claim_is_checked(example_certs):
-    import copy
-
-    c = copy.deepcopy(example_certs["cup"])
-    sd = c["drop_off"]["saddles"][0]
-    assert sd["kind"] == "hanging"
-    # Swapping the fingers puts the part above the contact line: not hanging any more.
-    sd["finger1"], sd["finger2"] = sd["finger2"], sd["finger1"]
-    _fails(c, "hangs below the fingers")

@@ -25,14 +25,17 @@ Exact method (an exact version of Allen's contact-space search):
   against concave vertex); and, for parallel edge pairs, the degenerate
   segment of antipodal grasps across the two edges whose both ends descend
   (a part with parallel sides slipping through at its width).
-* Besides saddles, the flooded region can reach *hanging* pairs: both contacts
-  on one supporting line of the part (a convex-hull edge) with the part below
-  the finger line, i.e. the part has already passed.  A non-convex part's own
-  sigma0-contour can lead there with no saddle of sigma (found by the
-  brute-force passage search in the tests); then ``sigma1 = sigma0`` and the
-  margin is 0.  The paper's rule assumes this cannot happen.
-* Every event value is a rational ``sigma^2`` (hull edges of the part: ``sigma0^2``;
-  hull edges bridging a pocket: the squared lid length); events are processed in exact
+* The part can also *roll over* the fingers at the grasp opening: a non-convex
+  part's (or, in some orientations, a convex part's) own sigma0-contour can reach
+  pairs on one hull edge with the part on the gravity side, touching the bar along
+  that edge.  That is not slipping *between* the fingers (no saddle of sigma is
+  crossed; the issue's convex law sigma1 = minimum width rules it out), so it is not
+  a drop-off event here; the depth, not the opening, governs it.
+* A saddle lying in another component of ``{sigma0 <= sigma <= c}`` is met only
+  when that component merges with the basket's, at the merge level ``L`` above the
+  saddle's own value; then ``sigma1 = sqrt(L)`` and the saddle records
+  ``reached_at = L`` (the certificate states both values).
+* Every event value is a rational ``sigma^2``; events are processed in exact
   order, merges before saddles on ties.  ``sigma1`` is the first saddle that
   touches the basket's class; saddles tied at that value are all reported.
 
@@ -51,7 +54,7 @@ from ..contact.contour import ContourPoint, ContourTracer, _t_from_rotation
 from ..contact.exact import compare, equal, quadratic_roots, sign, sqrt
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
-from ..numbers import Algebraic, Quadratic, Rational
+from ..numbers import Algebraic, Rational
 from ..errors import UncertainPredicateError
 from ..modes import in_mode
 from ..statics.grasp import GraspStatus, grasp_status
@@ -70,6 +73,9 @@ class Saddle:
     contacts: Tuple[Tuple[int, Any], Tuple[int, Any]]  # (edge, u) of finger 1 and finger 2
     pieces: List[PieceId] = field(default_factory=list)
     segment: Optional[Tuple[Tuple[Any, Any], Tuple[Any, Any]]] = None  # parallel case: (u1, u2) ends
+    #: sigma^2 at which the flooded region first contains the saddle, when that is above
+    #: the saddle's own value (it lay in another component until a merge); else None.
+    reached_at: Any = None
 
     @property
     def sigma(self):
@@ -397,58 +403,6 @@ def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
     return out
 
 
-def _hanging(P: Polygon, s0: Any, w: Vec) -> List[Saddle]:
-    """Contact pairs where the part hangs entirely below the fingers: it has passed.
-
-    Both contacts lie on one supporting line of the part (a convex-hull edge)
-    with the part on the gravity side of the finger line (``w = x2 - x1``).
-    The paper's water filling looks only for saddles of sigma; but a basket's
-    sigma0-contour component can itself reach such pairs (found by the
-    brute-force passage search of ``tests/test_dropoff_bruteforce.py``), and
-    then the part passes with no saddle at all.  A hull edge that is an edge
-    ``e`` of the part with ``|e| >= sigma0`` gives the event at ``sigma0``
-    (rectangle ``(e, e)``); a hull edge bridging a pocket ("lid") between
-    vertices ``a, b`` gives it at ``|ab|^2`` (the corner ``(a, b)``).
-    """
-    from ..contact.exact import sqrt
-    from ..geometry.polygon import convex_hull
-    from ..modes import exact_value
-
-    wx = sign(w[0])
-    if wx == 0:
-        return []  # a vertical finger line has no side to fall to
-    n = P.n
-    exact_pts = [(exact_value(x), exact_value(y)) for x, y in P.vertices]
-    index = {p: i for i, p in enumerate(exact_pts)}
-    hull = [index[p] for p in convex_hull(exact_pts)]
-    out: List[Saddle] = []
-    for a, b in zip(hull, hull[1:] + hull[:1]):
-        # The part lies left of a -> b; it hangs below when it is right of x2 - x1 (wx > 0),
-        # i.e. finger 1 at the end b-side, finger 2 towards a.
-        if (a + 1) % n == b:
-            e, V = a, P.edge_vector(a)
-            if norm2(V) < s0:
-                continue
-            f = sqrt(s0 / norm2(V))
-            if wx > 0:
-                contacts, corner = ((e, Rational(1)), (e, 1 - f)), 1
-            else:
-                contacts, corner = ((e, Rational(0)), (e, f)), 3
-            feats = tuple(("vertex", (e + 1) % n) if c[1] == 1 else ("vertex", e) if c[1] == 0 else ("edge", e)
-                          for c in contacts)
-            out.append(Saddle("hanging", feats, s0, contacts, [(e, e, Rational(corner))]))
-        else:
-            s2 = norm2(sub(P.vertex(a), P.vertex(b)))
-            if s2 < s0:
-                continue
-            v1, v2 = (b, a) if wx > 0 else (a, b)
-            out.append(Saddle("hanging", (("vertex", v1), ("vertex", v2)), s2,
-                              ((v1, Rational(0)), (v2, Rational(0))),
-                              [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
-                               (v1, v2 - 1, Rational(3))]))
-    return out
-
-
 def _in_inward_cone(P: Polygon, v: int, d: Vec) -> bool:
     """Whether a finger at vertex ``v`` can push along ``d``: ``d`` in the cone of the adjacent inward normals."""
     a, c = P.inward_normal(v - 1), P.inward_normal(v)
@@ -536,7 +490,7 @@ def drop_off(scene) -> DropOffResult:
         return res
     n = P.n
     by_piece: Dict[PieceId, List[Saddle]] = {}
-    all_saddles = _saddles(P, s0) + _hanging(P, s0, sub(x2, x1))
+    all_saddles = _saddles(P, s0)
     for sd in all_saddles:
         ids = []
         for rj, rk, pos in sd.pieces:
@@ -562,8 +516,14 @@ def drop_off(scene) -> DropOffResult:
             if other not in region:
                 heapq.heappush(heap, (_Key(val), 0, next(tick), other))
         for sd in by_piece.get(pid, ()):
-            if compare(sd.sigma2, lvl) >= 0:  # one below the level was passed before pid joined
+            if compare(sd.sigma2, lvl) >= 0:
                 heapq.heappush(heap, (_Key(sd.sigma2), 1, next(tick), sd))
+            else:
+                # Below the water already: the region meets this saddle only now, when it
+                # merges with the saddle's component, so the part passes at this level.
+                # Ranked after the saddles met at their own value (those are the drop-off
+                # proper when both happen at one level).
+                heapq.heappush(heap, (_Key(lvl), 2, next(tick), sd))
 
     for sd_pid in seeds:
         if sd_pid not in region:
@@ -583,9 +543,12 @@ def drop_off(scene) -> DropOffResult:
             if payload not in region:
                 absorb(payload, level)
             continue
+        if kind == 2 and found:
+            continue
         if all(payload is not f for f in found):
             found.append(payload)
-            top = payload.sigma2
+            payload.reached_at = val if kind == 2 else None
+            top = val
     res.events = events
     rank = {id(sd): i for i, sd in enumerate(all_saddles)}
     found.sort(key=lambda sd: rank[id(sd)])  # tied saddles in a fixed, documented order
@@ -594,7 +557,10 @@ def drop_off(scene) -> DropOffResult:
                          "ends at local maxima of sigma (the fingers can open without dropping the part)")
         return res
     res.saddles = found
-    res.sigma1 = found[0].sigma
+    res.sigma1 = sqrt(top, Algebraic) if found[0].reached_at is not None else found[0].sigma
+    if found[0].reached_at is not None:
+        res.notes.append("the flooded region meets the drop-off saddle only when it merges with the "
+                         "saddle's own component, above the saddle's value: sigma1 is that merge level")
     res.margin = res.sigma1 - res.sigma0
     res.pose = _pose(P, scene, found[0])
     return res
@@ -642,10 +608,7 @@ def _pose(P: Polygon, scene, sd: Saddle) -> Dict[str, Any]:
     w = sub(x1, x2)
     d = sub(p1, p2)
     # Rotation taking the body chord p1 - p2 onto the finger direction w.
-    d2 = norm2(d)
-    if isinstance(d2, Quadratic) and d2.is_rational:  # a hanging pair at sigma0 on one edge
-        d2 = d2.a
-    scale = sqrt(d2 * norm2(w))
+    scale = sqrt(norm2(d) * norm2(w))
     c = dot(d, w) / scale
     s = cross(d, w) / scale
     return {"rotation": (c, s), "contacts": sd.contacts, "points_body": (p1, p2)}

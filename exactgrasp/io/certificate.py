@@ -104,6 +104,9 @@ def _trace_entry(tr, n: int, by_obj) -> Dict[str, Any]:
 def _saddle_entry(sd, n: int) -> Dict[str, Any]:
     d = {"kind": sd.kind, "features": [[k, int(i)] for k, i in sd.features],
          "finger1": _contact(*sd.contacts[0], n), "finger2": _contact(*sd.contacts[1], n)}
+    if getattr(sd, "reached_at", None) is not None:
+        # Met by the flooded region only above its own value (after a merge).
+        d["sigma_squared"] = rational_to_text(sd.sigma2)
     if sd.segment is not None:
         # Parallel-edge saddle: the segment of antipodal grasps, as (u1, u2) on the feature edges.
         d["segment"] = [[exact_text(a), exact_text(b)] for a, b in sd.segment]
@@ -208,7 +211,9 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     cert["trace"] = [_trace_entry(tr, n, by_obj) for tr in res.traces]
     if dropoff is not None and dropoff.basket and dropoff.sigma1 is not None:
         cert["drop_off"] = {
-            "sigma1_squared": rational_to_text(dropoff.saddles[0].sigma2),
+            "sigma1_squared": rational_to_text(dropoff.saddles[0].reached_at
+                                               if dropoff.saddles[0].reached_at is not None
+                                               else dropoff.saddles[0].sigma2),
             "margin": exact_text(dropoff.margin),
             "saddles": [_saddle_entry(sd, n) for sd in dropoff.saddles]}
         if dropoff.pose is not None:

@@ -231,6 +231,7 @@ def dropoff_json(res) -> Dict[str, Any]:
     sads = []
     for sd in res.saddles:
         d = {"kind": sd.kind, "features": features_json(sd.features), "sigma_squared": num(sd.sigma2),
+             "reached_at_squared": num(sd.reached_at) if getattr(sd, "reached_at", None) is not None else None,
              "finger1": contact_json(res.polygon, *sd.contacts[0]),
              "finger2": contact_json(res.polygon, *sd.contacts[1])}
         if sd.segment is not None:
