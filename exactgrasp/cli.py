@@ -91,8 +91,11 @@ def _mode_fields(out: Dict[str, Any], args, *results) -> None:
     if getattr(args, "stats", False):
         out["filter"] = stats
         if not args.json:
+            kinds = ", ".join(f"{k[len('fallback_'):]} {v}" for k, v in stats.items()
+                              if k.startswith("fallback_") and v)
             print(f"mode {args.mode}: {stats.get('certified', 0)} predicates certified by intervals, "
-                  f"{stats.get('fallback', 0)} re-decided exactly, {stats.get('uncertain', 0)} uncertain")
+                  f"{stats.get('fallback', 0)} re-decided exactly{f' ({kinds})' if kinds else ''}, "
+                  f"{stats.get('uncertain', 0)} uncertain")
 
 
 def _add_mode_options(c) -> None:

@@ -43,7 +43,7 @@ import inspect
 from typing import Any, Dict
 
 from .errors import ExactGraspError, UncertainPredicateError
-from .numbers.ball import FILTER_STATS, Ball, filter_stats, set_field_mode
+from .numbers.ball import Ball, filter_stats, set_field_mode
 
 __all__ = ["MODES", "check_mode", "scene_in_mode", "in_mode", "exact_value", "InvalidModeError"]
 
@@ -122,7 +122,7 @@ def in_mode(headline: tuple = ()):
                         v = getattr(res, name, None)
                         if isinstance(v, Ball):
                             object.__setattr__(res, name, _like_exact_path(name, v.exact()))
-            after = FILTER_STATS
+            after = filter_stats()
             stats = {k: after[k] - before[k] for k in after}
             object.__setattr__(res, "mode", mode)
             object.__setattr__(res, "filter", stats)

@@ -151,3 +151,11 @@ def test_a_saddle_met_only_after_a_merge_counts_at_the_merge_level(monkeypatch):
     assert sd.sigma2 == s.sigma0_squared and sd.reached_at is not None
     assert s.sigma0_squared < sd.reached_at <= real.sigma1 ** 2   # met above its own value
     assert r.sigma1 ** 2 == sd.reached_at and any("merge level" in n for n in r.notes)
+    # The certificate states both: sigma1^2 (the merge level) and the saddle's own sigma^2.
+    from exactgrasp import depth
+    from exactgrasp.io.certificate import depth_certificate
+    from exactgrasp.numbers import rational_to_text
+
+    cert = depth_certificate(s, depth(s), r)["drop_off"]
+    assert cert["sigma1_squared"] == rational_to_text(sd.reached_at)
+    assert cert["saddles"][0]["sigma_squared"] == rational_to_text(s.sigma0_squared)

@@ -62,7 +62,9 @@ def _check(data, fns=ENGINE):
     for fn in fns:
         exact = fn(scene)
         auto = fn(scene, mode="auto")
-        assert auto.mode == "auto" and set(auto.filter) == {"certified", "fallback", "uncertain"}
+        assert auto.mode == "auto" and {"certified", "fallback", "uncertain"} <= set(auto.filter)
+        # the fallbacks by filter add up to the total
+        assert sum(v for k, v in auto.filter.items() if k.startswith("fallback_")) == auto.filter["fallback"]
         assert_agree(exact, auto)
         TOTALS["calls"] += 1
         try:
@@ -140,7 +142,7 @@ def test_fallbacks_are_counted_on_ties():
 
 def test_exact_mode_does_not_filter():
     r = depth(load_scene(DIAMOND), mode="exact")
-    assert r.mode == "exact" and r.filter == {"certified": 0, "fallback": 0, "uncertain": 0}
+    assert r.mode == "exact" and set(r.filter.values()) == {0}
 
 
 def test_unknown_mode_is_rejected():

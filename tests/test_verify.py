@@ -500,3 +500,27 @@ def test_trace_past_a_barrier_is_rejected():
     cert["trace"][tr_i]["exit"] = None
     rep = verify(cert)
     assert not rep.ok and "strictly inside the arc" in rep.failure
+
+
+def test_certificate_of_a_saddle_met_after_a_merge_states_both_values(example_certs):
+    # A saddle met only at a merge level above its own value carries "sigma_squared" (its
+    # own chord) besides the certificate's sigma1_squared (the merge level): verify accepts
+    # own <= sigma1 with the chord matching, and rejects a forged own value.
+    import copy
+
+    from exactgrasp.numbers import Algebraic, rational_to_text
+
+    cert = copy.deepcopy(example_certs["hexagon"])
+    d = cert["drop_off"]
+    own = d["sigma1_squared"]
+    level = Algebraic.from_text(own).as_rational() + 1
+    d["sigma1_squared"] = rational_to_text(level)
+    d["margin"] = (Algebraic.sqrt(level) - Algebraic.sqrt(Algebraic.from_text(cert["sigma0_squared"]).as_rational())).to_text()
+    for sd in d["saddles"]:
+        sd["sigma_squared"] = own
+    rep = verify(cert)
+    assert rep.ok, rep.failure
+    assert any("sigma_squared == |p1 - p2|^2 <= sigma1_squared" in c for c in rep.checked)
+    bad = copy.deepcopy(cert)
+    bad["drop_off"]["saddles"][0]["sigma_squared"] = "1/7"
+    _fails(bad, "sigma_squared == |p1 - p2|^2")

@@ -229,10 +229,10 @@ class ContactSpaceSigma:
                     if _overlap(e, p)}
             if len(hits) != 1:
                 raise
-            from ..numbers.ball import FILTER_STATS
+            from ..numbers.ball import FILTER_STATS, count_fallback
 
             FILTER_STATS["uncertain"] -= 1  # decided after all, by the structure
-            FILTER_STATS["fallback"] += 1
+            count_fallback("structure")
             return hits.pop()
 
 

@@ -106,7 +106,7 @@ def _saddle_entry(sd, n: int) -> Dict[str, Any]:
          "finger1": _contact(*sd.contacts[0], n), "finger2": _contact(*sd.contacts[1], n)}
     if getattr(sd, "reached_at", None) is not None:
         # Met by the flooded region only above its own value (after a merge).
-        d["sigma_squared"] = rational_to_text(sd.sigma2)
+        d["sigma_squared"] = exact_text(sd.sigma2)
     if sd.segment is not None:
         # Parallel-edge saddle: the segment of antipodal grasps, as (u1, u2) on the feature edges.
         d["segment"] = [[exact_text(a), exact_text(b)] for a, b in sd.segment]

@@ -85,15 +85,29 @@ def balls_on() -> bool:
 #: How the ball predicates were decided since the last reset.
 FILTER_STATS: Dict[str, int] = {"certified": 0, "fallback": 0, "uncertain": 0}
 
+#: The fallbacks by filter: ``sign`` (a ball sign re-decided from its exact shadow),
+#: ``root-vs-rational`` (a root compared with a rational by exact polynomial signs),
+#: ``real-roots`` (root isolation redone exactly), ``structure`` (decided by a fact
+#: known by construction, e.g. a contour point is a piece end).
+FALLBACKS: Dict[str, int] = {"sign": 0, "root-vs-rational": 0, "real-roots": 0, "structure": 0}
+
+
+def count_fallback(kind: str) -> None:
+    FILTER_STATS["fallback"] += 1
+    FALLBACKS[kind] += 1
+
 
 def reset_filter_stats() -> None:
-    for k in FILTER_STATS:
-        FILTER_STATS[k] = 0
+    for d in (FILTER_STATS, FALLBACKS):
+        for k in d:
+            d[k] = 0
 
 
 def filter_stats() -> Dict[str, int]:
-    """A copy of :data:`FILTER_STATS`."""
-    return dict(FILTER_STATS)
+    """A copy of :data:`FILTER_STATS`, with the fallbacks by filter as ``fallback_<kind>``."""
+    out = dict(FILTER_STATS)
+    out.update({f"fallback_{k}": v for k, v in FALLBACKS.items()})
+    return out
 
 
 _ARB_CACHE: Dict[Any, arb] = {}
@@ -213,7 +227,7 @@ class Ball:
             FILTER_STATS["uncertain"] += 1
             raise UncertainPredicateError("a floating-point sign could not be certified",
                                           value=str(v))
-        FILTER_STATS["fallback"] += 1
+        count_fallback("sign")
         x = self.exact()
         if type(x) is _MPQ or type(x) is int:
             return (x > 0) - (x < 0)
@@ -229,10 +243,10 @@ class Ball:
         # A root against a rational: decided by exact signs of the root's polynomial at
         # rational points (CGAL's algebraic kernel), no algebraic arithmetic needed.
         if self.root is not None and _rational_shadow(other) is not None:
-            FILTER_STATS["fallback"] += 1
+            count_fallback("root-vs-rational")
             return _root_vs_rational(self.root, _rational_shadow(other))
         if type(other) is Ball and other.root is not None and _rational_shadow(self) is not None:
-            FILTER_STATS["fallback"] += 1
+            count_fallback("root-vs-rational")
             return -_root_vs_rational(other.root, _rational_shadow(self))
         return d.sign()  # raises: uncertain
 
@@ -671,7 +685,7 @@ def _exact_real_roots(cs: List[Any]) -> List[Ball]:
         FILTER_STATS["uncertain"] += 1
         raise UncertainPredicateError("real roots of a float polynomial could not be certified",
                                       coefficients=[str(_arbs([c])[0]) for c in cs])
-    FILTER_STATS["fallback"] += 1
+    count_fallback("real-roots")
     from .algebraic import real_roots
 
     out = []
