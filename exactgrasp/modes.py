@@ -51,10 +51,26 @@ MODES = ("exact", "auto", "float")
 
 
 class InvalidModeError(ExactGraspError, ValueError):
-    """An unknown mode name."""
+    """An unknown mode name (``.mode`` holds it).
+
+    Examples
+    --------
+    >>> try:
+    ...     check_mode("fast")
+    ... except ValueError as e:
+    ...     e.mode
+    'fast'
+    """
 
 
 def check_mode(mode: str) -> str:
+    """``mode`` if it is one of :data:`MODES`, else :class:`InvalidModeError`.
+
+    Examples
+    --------
+    >>> check_mode("auto")
+    'auto'
+    """
     if mode not in MODES:
         raise InvalidModeError(f"unknown mode {mode!r}; use one of {', '.join(MODES)}", mode=mode)
     return mode
@@ -68,6 +84,13 @@ def scene_in_mode(scene, mode: str):
     mode is the kernel's *irrational constructions* (square roots, roots of
     the contour's quadratics and quartics), which become balls; see
     :mod:`exactgrasp.numbers.ball`.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["1", "0"], ["0", "1"]]})
+    >>> scene_in_mode(s, "float").number_mode, scene_in_mode(s, "exact") is s
+    ('float', True)
     """
     check_mode(mode)
     if mode == "exact" or getattr(scene, "number_mode", "exact") == mode:
@@ -90,7 +113,14 @@ def _like_exact_path(name: str, x: Any) -> Any:
 
 
 def exact_value(x: Any) -> Any:
-    """The exact value of an engine number (a ball's shadow, or ``x`` itself)."""
+    """The exact value of an engine number (a ball's shadow, or ``x`` itself).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> exact_value(Ball.lazy(Rational(1, 3)) * 3), exact_value(Rational(2))
+    (mpq(1,1), mpq(2,1))
+    """
     return x.exact() if isinstance(x, Ball) else x
 
 
@@ -99,6 +129,13 @@ def in_mode(headline: tuple = ()):
 
     ``headline`` names the result attributes converted to exact values in
     ``auto`` mode (they are what users compare and print).
+
+    Examples
+    --------
+    >>> from exactgrasp import layout, load_scene
+    >>> L = layout(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}), mode="float")
+    >>> L.mode, L.filter["uncertain"]
+    ('float', 0)
     """
 
     def wrap(fn):
@@ -146,7 +183,13 @@ _MODE_DOC = """
 
 
 def uncertain_report(mode: str, err: UncertainPredicateError) -> Dict[str, Any]:
-    """The JSON the command line prints when the float path could not certify a result."""
+    """The JSON the command line prints when the float path could not certify a result.
+
+    Examples
+    --------
+    >>> uncertain_report("float", UncertainPredicateError("tie"))["certain"]
+    False
+    """
     return {"mode": mode, "certain": False, "uncertain": str(err),
             "hint": "rerun with --mode auto (exact fallback) or --mode exact"}
 
@@ -164,6 +207,15 @@ def exactify(obj: Any, scene=None, _memo: Dict[int, Any] = None) -> Any:
     ------
     UncertainPredicateError
         For a ``float``-mode result (no exact shadow).
+
+    Examples
+    --------
+    >>> from exactgrasp import depth, load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> r = exactify(depth(s, mode="auto"))
+    >>> r.path[0].height == depth(s).path[0].height
+    True
     """
     from .contact.contour import ContourTracer
     from .geometry.polygon import Polygon

@@ -46,10 +46,11 @@ import gmpy2
 
 from ..errors import UncertainPredicateError
 from .errors import IncompatibleFieldsError
-from ._flint import acb, arb, arb_bounds, exact_arb_to_mpq, fmpq, workprec
+from ._flint import acb, arb, arb_bounds, fmpq, workprec
 
-__all__ = ["Ball", "FILTER_STATS", "reset_filter_stats", "filter_stats", "is_ball",
-           "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun"]
+__all__ = ["Ball", "FILTER_STATS", "FALLBACKS", "reset_filter_stats", "filter_stats", "count_fallback",
+           "set_field_mode", "set_algebraic_shadow", "ball_real_roots", "ball_quadratic_roots", "ball_sqrt",
+           "ball_ratfun"]
 
 _mpq = gmpy2.mpq
 _MPQ = type(_mpq(0))
@@ -65,22 +66,34 @@ FIELD_MODE = "exact"
 
 
 def set_algebraic_shadow(flag: bool) -> bool:
-    """Set :data:`ALGEBRAIC_SHADOW`; returns the previous value."""
+    """Set :data:`ALGEBRAIC_SHADOW`; returns the previous value.
+
+    Examples
+    --------
+    >>> old = set_algebraic_shadow(False); set_algebraic_shadow(old)
+    False
+    """
     global ALGEBRAIC_SHADOW
     old, ALGEBRAIC_SHADOW = ALGEBRAIC_SHADOW, bool(flag)
     return old
 
 
 def set_field_mode(mode: str) -> str:
-    """Set :data:`FIELD_MODE` (and :data:`ALGEBRAIC_SHADOW`); returns the previous mode."""
+    """Set :data:`FIELD_MODE` (and :data:`ALGEBRAIC_SHADOW`); returns the previous mode.
+
+    :mod:`exactgrasp.modes` sets it around each engine call (not thread-safe:
+    one engine call per process at a time).
+
+    Examples
+    --------
+    >>> old = set_field_mode("auto"); set_field_mode(old)
+    'auto'
+    """
     global FIELD_MODE
     old, FIELD_MODE = FIELD_MODE, mode
     set_algebraic_shadow(mode != "float")
     return old
 
-
-def balls_on() -> bool:
-    return FIELD_MODE != "exact"
 
 #: How the ball predicates were decided since the last reset.
 FILTER_STATS: Dict[str, int] = {"certified": 0, "fallback": 0, "uncertain": 0}
@@ -93,18 +106,26 @@ FALLBACKS: Dict[str, int] = {"sign": 0, "root-vs-rational": 0, "real-roots": 0, 
 
 
 def count_fallback(kind: str) -> None:
+    """Count one predicate re-decided exactly, by filter ``kind`` (a key of :data:`FALLBACKS`)."""
     FILTER_STATS["fallback"] += 1
     FALLBACKS[kind] += 1
 
 
 def reset_filter_stats() -> None:
+    """Zero :data:`FILTER_STATS` and :data:`FALLBACKS`."""
     for d in (FILTER_STATS, FALLBACKS):
         for k in d:
             d[k] = 0
 
 
 def filter_stats() -> Dict[str, int]:
-    """A copy of :data:`FILTER_STATS`, with the fallbacks by filter as ``fallback_<kind>``."""
+    """A copy of :data:`FILTER_STATS`, with the fallbacks by filter as ``fallback_<kind>``.
+
+    Examples
+    --------
+    >>> sorted(filter_stats())[:3]
+    ['certified', 'fallback', 'fallback_real-roots']
+    """
     out = dict(FILTER_STATS)
     out.update({f"fallback_{k}": v for k, v in FALLBACKS.items()})
     return out
@@ -131,15 +152,18 @@ def _arb_of(x: Any) -> arb:
         arb(fmpq(int(hi.numerator), int(hi.denominator))))
 
 
-def is_ball(x: Any) -> bool:
-    return type(x) is Ball
-
-
 class Ball:
     """An arb enclosure plus (in ``auto`` mode) the recipe for its exact value.
 
     Build inputs with :meth:`lazy` (exact shadow kept) or :meth:`float` (none).
     Results of arithmetic keep a shadow iff all ball operands have one.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> x = Ball.lazy(Rational(2, 3))
+    >>> (x * x).exact(), x > Rational(1, 2), x.bounds()[0] <= Rational(2, 3) <= x.bounds()[1]
+    (mpq(4,9), True, True)
     """
 
     __slots__ = ("v", "_x", "_op", "_args", "root")
@@ -520,7 +544,15 @@ def _horner(cs: Sequence[arb], x):
 
 
 def ball_ratfun(num: Sequence[Any], den: Sequence[Any], x: Ball) -> Ball:
-    """``num(x) / den(x)`` for a ball ``x``: one enclosure, one exact recipe."""
+    """``num(x) / den(x)`` for a ball ``x``: one enclosure, one exact recipe.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> y = ball_ratfun([1, 0, 1], [0, 1], Ball.lazy(Rational(1, 3)))   # (1 + x^2) / x
+    >>> y.exact()
+    mpq(10,3)
+    """
     v = _horner(_arbs(num), x.v) / _horner(_arbs(den), x.v)
     items = list(num) + list(den) + [x]
     if not _keeps(items):
@@ -529,7 +561,14 @@ def ball_ratfun(num: Sequence[Any], den: Sequence[Any], x: Ball) -> Ball:
 
 
 def ball_sqrt(q: Any) -> Ball:
-    """``sqrt(q)`` for ``q >= 0`` (decided); ``q`` a ball or an exact rational."""
+    """``sqrt(q)`` for ``q >= 0`` (decided); ``q`` a ball or an exact rational.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> r = ball_sqrt(Rational(2)); r.exact().to_text(), (r * r - 2).sign()
+    ('root([-2, 0, 1], [7/5, 10/7])', 0)
+    """
     qb = q if type(q) is Ball else None
     v = (qb.v if qb is not None else _arb_of(q)).sqrt()
     if not _keeps_algebraic([q]):
@@ -542,6 +581,12 @@ def ball_quadratic_roots(q: Sequence[Any]) -> List[Tuple[Any, int]]:
 
     Mirrors :func:`exactgrasp.contact.exact.quadratic_roots`; the signs of the
     discriminant and of the leading coefficient are filtered predicates.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> [(round(float(r), 9), m) for r, m in ball_quadratic_roots([Ball.lazy(Rational(c)) for c in (-1, 0, 2)])]
+    [(-0.707106781, 1), (0.707106781, 1)]
     """
     if len(q) == 2:
         return [(-_lift(q[0], q) / q[1], 1)]
@@ -695,6 +740,3 @@ def _exact_real_roots(cs: List[Any]) -> List[Ball]:
     return out
 
 
-def exact_rational_of_arb(a: arb):
-    """Exact value of a zero-radius arb (re-export for tests)."""
-    return exact_arb_to_mpq(a)

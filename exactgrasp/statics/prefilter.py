@@ -108,7 +108,15 @@ class PairFilter:
 
 
 def pair_filter(polygon) -> PairFilter:
-    """The :class:`PairFilter` of a polygon in any number field (its exact input values)."""
+    """The :class:`PairFilter` of a polygon in any number field (its exact input values).
+
+    Examples
+    --------
+    >>> from exactgrasp.geometry.polygon import Polygon
+    >>> f = pair_filter(Polygon.from_vertices([(0, 0), (2, 0), (2, 1), (0, 1)]))
+    >>> bool(f.edge_pair[0, 1]), bool(f.edge_pair[1, 2])   # bottom + right side; right side + top
+    (True, False)
+    """
     from ..modes import exact_value
 
     return PairFilter([(exact_value(x), exact_value(y)) for x, y in polygon.vertices])
