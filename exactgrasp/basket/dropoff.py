@@ -55,8 +55,8 @@ from ..contact.exact import compare, equal, quadratic_roots, sign, sqrt
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Algebraic, Rational
-from ..errors import UncertainPredicateError
 from ..modes import in_mode
+from ..numbers.ball import Ball, count_fallback, enclosures_meet
 from ..statics.grasp import GraspStatus, grasp_status
 from .. import disc
 
@@ -211,37 +211,26 @@ class ContactSpaceSigma:
         self._pieces[key] = res
         return res
 
-    def piece_at(self, j: int, k: int, pos: Any) -> Optional[int]:
+    def piece_at(self, j: int, k: int, pos: Any, at_end: bool = False) -> Optional[int]:
         """Index of the piece of rectangle ``(j, k)`` containing loop coordinate ``pos``.
 
-        ``pos`` is a point of the sigma0-contour, so it is one of the pieces' ends
-        (they are all the boundary points at sigma0); on balls, a unique end whose
-        enclosure meets ``pos`` is therefore that end, certified.
+        ``at_end=True`` states that ``pos`` is a point of the sigma0-contour, so one of
+        the pieces' ends (they are all the boundary points at sigma0): on balls that
+        equality cannot be decided by intervals, and the unique end whose enclosure
+        meets ``pos`` is that end, certified by the construction.
         """
-        try:
-            for i, (a, b) in enumerate(self.pieces(j, k)):
-                for p in (pos, pos + 4):
-                    if compare(a, p) <= 0 and compare(p, b) <= 0:
-                        return i
-            return None
-        except UncertainPredicateError:
-            hits = {i for i, ends in enumerate(self.pieces(j, k)) for e in ends for p in (pos, pos + 4)
-                    if _overlap(e, p)}
-            if len(hits) != 1:
-                raise
-            from ..numbers.ball import FILTER_STATS, count_fallback
-
-            FILTER_STATS["uncertain"] -= 1  # decided after all, by the structure
-            count_fallback("structure")
-            return hits.pop()
-
-
-def _overlap(a: Any, b: Any) -> bool:
-    from ..numbers.ball import Ball
-
-    va = a.v if isinstance(a, Ball) else Ball.lazy(a).v
-    vb = b.v if isinstance(b, Ball) else Ball.lazy(b).v
-    return bool(va.overlaps(vb))
+        pieces = self.pieces(j, k)
+        if at_end and isinstance(pos, Ball):
+            hits = {i for i, ends in enumerate(pieces) for e in ends for p in (pos, pos + 4)
+                    if enclosures_meet(e, p)}
+            if len(hits) == 1:
+                count_fallback("structure")
+                return hits.pop()
+        for i, (a, b) in enumerate(pieces):
+            for p in (pos, pos + 4):
+                if compare(a, p) <= 0 and compare(p, b) <= 0:
+                    return i
+        return None
 
 
 class _Flood:
@@ -595,7 +584,7 @@ def _seed_pieces(P: Polygon, cs: ContactSpaceSigma, tracer: ContourTracer, scene
         for i, val in leaving:
             u[i] = Rational(val)
         pos = _rect_coord(P, j, k, u[0], u[1])
-        pi = cs.piece_at(j % n, k % n, pos)
+        pi = cs.piece_at(j % n, k % n, pos, at_end=True)
         if pi is not None:
             out.append((j % n, k % n, pi))
     return out

@@ -29,7 +29,7 @@ from ..errors import ExactGraspError
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
-from ..numbers.ball import Ball
+from ..numbers.ball import Ball, the_one_meeting
 from ..statics.wrench import contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
 from .exact import (compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign, sign_beside,
@@ -515,16 +515,10 @@ def _is_entry_root(r: Any, t_in: Any, roots) -> bool:
     """
     if type(r) is not Ball and type(t_in) is not Ball:
         return equal(r, t_in)
-    near = [x for x, _ in roots if _meets(x, t_in)]
-    if len(near) == 1:
-        return near[0] is r
+    i = the_one_meeting([x for x, _ in roots], t_in)
+    if i is not None:
+        return roots[i][0] is r
     return equal(r, t_in)
-
-
-def _meets(x: Any, y: Any) -> bool:
-    vx = x.v if type(x) is Ball else Ball.lazy(x).v
-    vy = y.v if type(y) is Ball else Ball.lazy(y).v
-    return bool(vx.overlaps(vy))
 
 
 def _is_alg(t: Any) -> bool:

@@ -193,7 +193,7 @@ def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
         return []
     if disc == 0:
         return [(-b / (2 * a), 1 + 1)]
-    if _ball.FIELD_MODE != "exact" and not gmpy2.is_square(disc.numerator * disc.denominator):
+    if _ball.FIELD_MODE != "exact" and not _is_square(disc):
         # Fast path: an irrational pair of roots becomes two balls (rational roots stay exact).
         return ball_quadratic_roots([Ball.lazy(v) for v in q])
     r1 = Quadratic(-b / (2 * a), -1 / (2 * a), disc)

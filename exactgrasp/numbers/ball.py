@@ -40,7 +40,7 @@ True
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, List, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import gmpy2
 
@@ -50,7 +50,7 @@ from ._flint import acb, arb, arb_bounds, fmpq, workprec
 
 __all__ = ["Ball", "FILTER_STATS", "FALLBACKS", "reset_filter_stats", "filter_stats", "count_fallback",
            "set_field_mode", "set_algebraic_shadow", "ball_real_roots", "ball_quadratic_roots", "ball_sqrt",
-           "ball_ratfun"]
+           "ball_ratfun", "enclosures_meet", "the_one_meeting"]
 
 _mpq = gmpy2.mpq
 _MPQ = type(_mpq(0))
@@ -522,6 +522,32 @@ def _lift(x: Any, like: Sequence[Any]) -> Any:
     if all(b.has_exact for b in like if type(b) is Ball):
         return Ball.lazy(x)
     return Ball.float(x)
+
+
+def enclosures_meet(x: Any, y: Any) -> bool:
+    """Whether the enclosures of two engine numbers (balls or exact) intersect."""
+    vx = x.v if type(x) is Ball else _arb_of(x)
+    vy = y.v if type(y) is Ball else _arb_of(y)
+    return bool(vx.overlaps(vy))
+
+
+def the_one_meeting(candidates: Sequence[Any], x: Any) -> Optional[int]:
+    """Index of the only candidate whose enclosure meets ``x``; ``None`` if none or several.
+
+    For a fact known by construction -- ``x`` *is* one of ``candidates`` (a contour
+    point is a piece end, an entry parameter is a root of the exit polynomial) -- the
+    unique candidate meeting ``x`` is the one equal to it: a certified decision where
+    the equality itself is undecidable on intervals.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> r = ball_sqrt(Rational(2))
+    >>> the_one_meeting([Rational(1), r, Rational(2)], ball_sqrt(Rational(8)) / 2)
+    1
+    """
+    hits = [i for i, c in enumerate(candidates) if enclosures_meet(c, x)]
+    return hits[0] if len(hits) == 1 else None
 
 
 def _arbs(coeffs: Sequence[Any]) -> List[arb]:
