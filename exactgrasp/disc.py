@@ -31,11 +31,16 @@ and rational disc centres ``x_i`` on ``P``'s boundary with ``|x_i - w_i| <= eps
 * at concave vertices the two offset lines meet.
 
 ``P``'s vertices are exact rational intersections.  The sandwich is
-*certified* exactly after construction (every edge of ``P`` within
-``r + delta`` of its generating feature, at distance ``>= r - delta`` from
-every edge of ``B``, ``B`` inside ``P``, ``P`` simple; see
-``proofs/disc_bound.md`` for why these checks imply it), and the engine then
-runs unchanged on the point-finger scene ``(P, x)``.
+*certified* exactly after construction, with no further hypothesis: the inner
+inclusion by the checks of :func:`_certify` (every edge of ``P`` at distance
+``>= r - delta`` from every edge of ``B``, ``B`` inside ``P``, ``P`` simple),
+the outer one by a **chain cover** (:func:`chain_cover`,
+:func:`verify_chain_cover`): triangles, each with its vertices within
+``r + delta`` of one edge or vertex of ``B``, whose oriented boundaries add up
+exactly to ``dP - dB``; a winding-number argument then puts every point of
+``P`` outside ``B`` in one of them.  ``proofs/disc_bound.md`` (Lemma 1) proves
+that these checks imply the sandwich.  The engine then runs unchanged on the
+point-finger scene ``(P, x)``.
 
 What the approximation implies for the reported numbers is proved in
 ``proofs/disc_bound.md``: with ``eta = delta + eps`` the free configuration
@@ -62,16 +67,29 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import gmpy2
 
-from .errors import InvalidSceneError
+from .errors import ExactGraspError, InvalidSceneError
 from .geometry.polygon import Polygon, segments_intersect
 from .geometry.vector import Vec, cross, dot, norm2, sub
 from .numbers import Algebraic, Rational, rational_to_text
 from .scene import Contact, Scene
 
 __all__ = ["DiscReduction", "DiscReducedScene", "reduce_disc_scene", "has_discs", "disc_grasp_status",
-           "default_tolerance", "exact_disc_center", "with_discs", "status_applies"]
+           "default_tolerance", "exact_disc_center", "with_discs", "status_applies", "chain_cover",
+           "verify_chain_cover", "DiscCertificateError"]
 
 DEFAULT_RELATIVE_TOLERANCE = Rational(1, 100)
+
+
+class DiscCertificateError(ExactGraspError, AssertionError):
+    """An exact check behind the disc sandwich (``proofs/disc_bound.md``, Lemma 1) failed.
+
+    The construction of :func:`reduce_disc_scene` is designed so that these checks hold; a
+    failure is an internal error, never a property of the input, so the class is also an
+    :class:`AssertionError` (as the construction's other invariant checks).  The attributes
+    name what failed: ``check`` (``"reach"``, ``"chain"``, ``"tag"``, ``"containment"``) and
+    the offending data (triangle index, feature, vertex, squared distances, or the residual
+    of the chain identity as ``(start, end, multiplicity)`` segments).
+    """
 
 
 def default_tolerance(r: Rational) -> Rational:
@@ -120,6 +138,9 @@ class DiscReduction:
         Whether ``x_i`` is the exact disc centre (centre-form contacts, rational normals).
     arc_segments : dict
         Convex vertex -> number ``k`` of segments of its polygonal arc.
+    chain_cover : tuple
+        The verified certificate of ``P ⊂ B + D_(r+delta)``: ``(triangle, tag)`` pairs,
+        ``tag`` ``("edge", j)`` or ``("vertex", v)`` of ``B`` (:func:`chain_cover`).
     """
 
     source: Any
@@ -133,6 +154,7 @@ class DiscReduction:
     centers: Tuple[Vec, Vec]
     exact_centers: Tuple[bool, bool]
     arc_segments: Dict[int, int] = field(default_factory=dict)
+    chain_cover: Tuple[Tuple[Tuple[Vec, Vec, Vec], Tuple[str, int]], ...] = ()
     exact_status: Any = None
     approx_status: Any = None
 
@@ -150,6 +172,12 @@ class DiscReduction:
             "arc_segments": {str(v): k for v, k in sorted(self.arc_segments.items())},
             "centers_used": [[t(c[0]), t(c[1])] for c in self.centers],
             "centers_exact": list(self.exact_centers),
+            "sandwich_certified": bool(self.chain_cover),
+            "chain_cover_triangles": len(self.chain_cover),
+            "sandwich_certificate": ("B+D_(r-delta) ⊂ P: every edge of P at distance >= r-delta from B, P simple "
+                                     "and containing B; P ⊂ B+D_(r+delta): a chain cover of P minus B by "
+                                     "triangles each within r+delta of one edge or vertex of B, boundaries "
+                                     "summing exactly to dP - dB (all checked in rational arithmetic)"),
             "bound": ("certified: B+D_(r-delta) ⊂ P ⊂ B+D_(r+delta) and |x_i - w_i| <= epsilon, so the free "
                       "configuration space computed lies between the exact ones for radii r+eta and r-eta; the "
                       "exact disc depth is >= the point-finger depth at the same contacts; under the "
@@ -362,6 +390,11 @@ def reduce_disc_scene(scene, tolerance=None):
         raise InvalidSceneError("disc offset: unexpected normalisation of the expanded polygon",
                                 field="finger_radius")
     _certify(B, P, verts, cycle, r, delta)
+    # The outer inclusion P ⊂ B + D_(r+delta) is certified by a chain cover built from the
+    # generating features and then *verified* independently of how it was built.
+    feats = tuple(f for _, f in cycle)
+    cover = chain_cover(B, verts, feats)
+    verify_chain_cover(B, P, cover, r + delta)
     # Disc centres on P.
     centers = []
     exact = []
@@ -390,12 +423,12 @@ def reduce_disc_scene(scene, tolerance=None):
         centers.append(x)
     if centers[0] == centers[1]:
         raise InvalidSceneError("both discs have the same centre", field="fingers[1]")
-    feats = tuple(f for _, f in cycle)
     plain = Scene(P, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)),
                   tuple(scene.notes) + (f"disc fingers r = {rational_to_text(r)} reduced to point fingers on "
                                         f"a {P.n}-gon within eta = {rational_to_text(delta + eps)}",),
                   scene.name)
-    info = DiscReduction(scene, r, tau, delta, eps, delta + eps, P, feats, tuple(centers), tuple(exact), arc_k)
+    info = DiscReduction(scene, r, tau, delta, eps, delta + eps, P, feats, tuple(centers), tuple(exact), arc_k,
+                         cover)
     from .statics.grasp import grasp_status
 
     exact_status = disc_grasp_status(scene)
@@ -450,7 +483,7 @@ def _arc_directions(a: Vec, c: Vec, fixed: List[Vec], phi: float) -> List[Vec]:
 
 
 def _certify(B: Polygon, P: Polygon, verts, cycle, r: Rational, delta: Rational) -> None:
-    """Exact checks behind ``B + D_(r-delta) ⊂ P ⊂ B + D_(r+delta)`` (proofs/disc_bound.md, Lemma 1)."""
+    """Exact checks (a)-(c) behind ``B + D_(r-delta) ⊂ P`` (proofs/disc_bound.md, Lemma 1)."""
     hi2 = (r + delta) ** 2
     lo2 = (r - delta) ** 2
     M = len(verts)
@@ -460,7 +493,9 @@ def _certify(B: Polygon, P: Polygon, verts, cycle, r: Rational, delta: Rational)
         for y in (a, c):
             d2 = _pt_seg_d2(y, *B.edge(idx)) if kind == "offset" else norm2(sub(y, B.vertex(idx)))
             if d2 > hi2:
-                raise AssertionError(f"disc offset: a vertex of P is farther than r + delta from {kind} {idx}")
+                raise DiscCertificateError(
+                    f"disc offset: a vertex of P is farther than r + delta from {kind} {idx}", check="reach",
+                    feature=(kind, idx), vertex=y, distance2=d2, bound2=hi2)
         for j in range(B.n):
             if _seg_seg_d2(a, c, *B.edge(j)) < lo2:
                 raise InvalidSceneError(
@@ -468,7 +503,192 @@ def _certify(B: Polygon, P: Polygon, verts, cycle, r: Rational, delta: Rational)
                     f"{kind} {idx} comes closer than r to edge {j} (a notch or gap narrower than 2 r); not "
                     "supported", field="finger_radius", feature=(kind, idx), edge=j)
     if not P.contains(B.vertex(0)):
-        raise AssertionError("disc offset: the part is not inside its expansion")
+        raise DiscCertificateError("disc offset: the part is not inside its expansion", check="containment",
+                                   vertex=B.vertex(0))
+
+
+# ----------------------------------------------------------------------------- chain cover
+def chain_cover(B: Polygon, vertices, features) -> Tuple[Tuple[Tuple[Vec, Vec, Vec], Tuple[str, int]], ...]:
+    """Triangles between ``B`` and its expansion ``P``, each tagged with the feature of ``B`` it hugs.
+
+    Edge ``k`` of ``P`` runs from ``vertices[k]`` to ``vertices[k + 1]`` and was generated by
+    ``features[k]``: ``("offset", j)`` (edge ``j`` of ``B`` moved out) gives the quadrilateral
+    ``(a_j, p_k, p_(k+1), b_j)`` split into two triangles tagged ``("edge", j)``;
+    ``("arc", v)`` gives the fan triangle ``(v, p_k, p_(k+1))`` tagged ``("vertex", v)``.
+    Consecutive pieces share their spokes (``p_k -> B-point``) with opposite orientations, so
+    the oriented boundaries add up to ``dP - dB``; at a concave vertex the two quadrilaterals
+    meet along the spoke from the meeting point of the offset lines to the corner.  The
+    triangles keep the orientation given by this vertex order (counter-clockwise for a
+    regular offset); :func:`verify_chain_cover` checks the result without trusting this.
+
+    Parameters
+    ----------
+    B : Polygon
+        The part (counter-clockwise).
+    vertices : sequence of Vec
+        ``P``'s vertices in counter-clockwise order.
+    features : sequence of (str, int)
+        The generating feature of each edge of ``P`` (as in ``DiscReduction.features``).
+
+    Returns
+    -------
+    tuple of ((Vec, Vec, Vec), (str, int))
+        ``(triangle, tag)`` pairs; ``tag`` is ``("edge", j)`` or ``("vertex", v)``.
+
+    Examples
+    --------
+    >>> from exactgrasp.geometry.polygon import Polygon
+    >>> B = Polygon.from_vertices([(0, 0), (1, 0), (0, 1)])
+    >>> P = [(0, -1), (1, -1), (2, 0), (1, 1), (-1, 1), (-1, 0)]  # a (crude) expansion of B
+    >>> cover = chain_cover(B, P, [("offset", 0), ("arc", 1), ("offset", 1), ("arc", 2), ("offset", 2), ("arc", 0)])
+    >>> len(cover), cover[0]
+    (9, (((mpq(0,1), mpq(0,1)), (0, -1), (1, -1)), ('edge', 0)))
+    >>> verify_chain_cover(B, Polygon.from_vertices(P), cover, 2)  # P ⊂ B + D_2: no error
+    """
+    M = len(vertices)
+    if len(features) != M:
+        raise DiscCertificateError("chain cover: one generating feature per edge of P is needed", check="tag",
+                                   vertices=M, features=len(features))
+    out = []
+    for k in range(M):
+        p0, p1 = vertices[k], vertices[(k + 1) % M]
+        kind, idx = features[k]
+        if kind == "offset":
+            a, b = B.edge(idx)
+            tag = ("edge", idx % B.n)
+            out.append(((a, p0, p1), tag))
+            out.append(((a, p1, b), tag))
+        elif kind == "arc":
+            out.append(((B.vertex(idx), p0, p1), ("vertex", idx % B.n)))
+        else:
+            raise DiscCertificateError(f"chain cover: unknown generating feature {kind!r}", check="tag",
+                                       feature=(kind, idx), edge=k)
+    return tuple(out)
+
+
+def _tag_d2(B: Polygon, tag, y: Vec) -> Rational:
+    """Squared distance from ``y`` to the tagged feature (edge segment or vertex) of ``B``."""
+    kind, idx = tag
+    if kind == "edge":
+        return _pt_seg_d2(y, *B.edge(idx))
+    if kind == "vertex":
+        return norm2(sub(y, B.vertex(idx)))
+    raise DiscCertificateError(f"chain cover: unknown tag {kind!r}", check="tag", tag=tag)
+
+
+def _line_key(a: Vec, b: Vec):
+    """``(line, parameter of a, parameter of b)``: an exact canonical key of the line through ``a != b``.
+
+    Non-vertical lines are keyed by slope and intercept and parametrised by ``x``; vertical
+    ones by ``x`` and parametrised by ``y``.  Equal keys mean the same line, so collinear
+    pieces of different edges meet in one ledger (this is what makes subdivided edges cancel).
+    """
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    if dx != 0:
+        m = Rational(dy) / dx
+        return ("x", m, a[1] - m * a[0]), a[0], b[0]
+    return ("y", Rational(a[0])), a[1], b[1]
+
+
+def _chain_residual(segments) -> List[Tuple[Vec, Vec, int]]:
+    """The 1-chain ``sum m [a, b]`` after exact cancellation, as disjoint ``(start, end, m)`` pieces.
+
+    On each line the chain is the step function ``mu(t)`` (multiplicity in the parameter
+    direction); it is kept as its jumps at the breakpoints, so subdivision and cancellation
+    of collinear, overlapping pieces are exact.  Empty iff the chain is zero.
+    """
+    jumps: Dict[Any, Dict[Any, int]] = {}
+    for a, b, m in segments:
+        if a == b or m == 0:
+            continue  # a point carries no 1-chain
+        key, ta, tb = _line_key(a, b)
+        if ta > tb:
+            ta, tb, m = tb, ta, -m
+        led = jumps.setdefault(key, {})
+        led[ta] = led.get(ta, 0) + m
+        led[tb] = led.get(tb, 0) - m
+    out: List[Tuple[Vec, Vec, int]] = []
+    for key, led in jumps.items():
+        if not any(led.values()):
+            continue
+        ts = sorted(led)
+        mu = 0
+        for t0, t1 in zip(ts, ts[1:]):
+            mu += led[t0]
+            if mu:
+                out.append((_line_point(key, t0), _line_point(key, t1), mu))
+    return out
+
+
+def _line_point(key, t) -> Vec:
+    if key[0] == "x":
+        return (t, key[1] * t + key[2])
+    return (key[1], t)
+
+
+def verify_chain_cover(B: Polygon, P: Polygon, cover, reach: Rational) -> None:
+    """Exactly verify that ``cover`` certifies ``P ⊂ B + D_reach`` (``proofs/disc_bound.md``, Lemma 1).
+
+    Two checks, in rational arithmetic: (1) every vertex of every triangle is within
+    ``reach`` of its tagged feature of ``B`` (squared point-segment or point-point distance
+    ``<= reach^2``), so the triangle lies in the convex set ``feature + D_reach``; (2) the
+    oriented boundaries of the triangles (in their given vertex order) add up to
+    ``dP - dB`` as 1-chains, both polygons counter-clockwise, with collinear pieces
+    subdivided and cancelled exactly.  Then every point of ``P`` outside ``B`` has nonzero
+    winding number about some triangle, hence lies in it.
+
+    Parameters
+    ----------
+    B, P : Polygon
+        The part and its expansion (simple, counter-clockwise).
+    cover : sequence of ((Vec, Vec, Vec), (str, int))
+        ``(triangle, tag)`` pairs, ``tag`` ``("edge", j)`` or ``("vertex", v)`` of ``B``.
+    reach : Rational
+        ``r + delta``.
+
+    Raises
+    ------
+    DiscCertificateError
+        ``check="reach"`` with ``triangle``, ``tag``, ``vertex``, ``distance2``, ``bound2``; or
+        ``check="chain"`` with ``residual``, the non-cancelling ``(start, end, multiplicity)``
+        pieces of ``sum dT_k - (dP - dB)``; or ``check="tag"`` for an unknown tag.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
+    ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2"})
+    >>> info = reduce_disc_scene(s).disc
+    >>> B = s.polygon
+    >>> verify_chain_cover(B, info.polygon, info.chain_cover, info.radius + info.delta)
+    >>> try:  # without one triangle, the boundaries no longer add up
+    ...     verify_chain_cover(B, info.polygon, info.chain_cover[1:], info.radius + info.delta)
+    ... except DiscCertificateError as e:
+    ...     print(e.check, len(e.residual))
+    chain 3
+    """
+    reach2 = Rational(reach) ** 2
+    segs: List[Tuple[Vec, Vec, int]] = []
+    for k, (tri, tag) in enumerate(cover):
+        if len(tri) != 3:
+            raise DiscCertificateError(f"chain cover: entry {k} is not a triangle", check="tag", triangle=k)
+        for y in tri:
+            d2 = _tag_d2(B, tag, y)
+            if d2 > reach2:
+                raise DiscCertificateError(
+                    f"chain cover: triangle {k} has a vertex farther than r + delta from {tag[0]} {tag[1]} of "
+                    "the part", check="reach", triangle=k, tag=tag, vertex=y, distance2=d2, bound2=reach2)
+        segs.extend(((tri[0], tri[1], 1), (tri[1], tri[2], 1), (tri[2], tri[0], 1)))
+    # sum dT_k - dP + dB must vanish.
+    segs.extend((a, b, -1) for a, b in (P.edge(j) for j in range(P.n)))
+    segs.extend((a, b, 1) for a, b in (B.edge(j) for j in range(B.n)))
+    residual = _chain_residual(segs)
+    if residual:
+        a, b, m = residual[0]
+        raise DiscCertificateError(
+            f"chain cover: the triangles' boundaries do not add up to dP - dB ({len(residual)} pieces left, "
+            f"e.g. multiplicity {m} on ({float(a[0]):.6g}, {float(a[1]):.6g})-({float(b[0]):.6g}, "
+            f"{float(b[1]):.6g}))", check="chain", residual=tuple(residual))
 
 
 def status_applies(scene) -> bool:

@@ -245,3 +245,213 @@ def test_bundled_disc_example_cli(capsys):
     assert out["basket"] and out["disc"]["radius"] == "1/5"
     assert main(["depth", path]) == 0
     assert "disc fingers r = 1/5" in capsys.readouterr().out
+
+
+# ----------------------------------------------------------------------------- the chain cover (P ⊂ B + D_(r+delta))
+from hypothesis import HealthCheck, assume, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from exactgrasp.disc import DiscCertificateError, chain_cover, verify_chain_cover  # noqa: E402
+from exactgrasp.geometry.polygon import Polygon, orientation  # noqa: E402
+from exactgrasp.geometry.vector import norm2, sub  # noqa: E402
+from exactgrasp.testing import convex_polygons, star_polygons  # noqa: E402
+
+EXAMPLE = os.path.join(os.path.dirname(__file__), "..", "examples", "disc-notched-block.json")
+# A C-shaped part whose mouth (width 1) is between 2(r - delta) = 0.988 and 2(r + delta) = 1.008:
+# B + D_(r+delta) closes the mouth and encloses the cavity as a hole, so the old hypothesis (T)
+# ("the complement of B + D_(r+delta) is connected") fails here; P must still go into the cavity.
+C_SHAPE = [["0", "0"], ["10", "0"], ["10", "10"], ["11/2", "10"], ["11/2", "8"], ["8", "8"], ["8", "2"], ["2", "2"],
+           ["2", "8"], ["9/2", "8"], ["9/2", "10"], ["0", "10"]]
+# A U-shaped part with a slot of width 1 (slot walls x = 5/2 and x = 7/2, floor y = 1).
+U_SHAPE = [["0", "0"], ["6", "0"], ["6", "4"], ["7/2", "4"], ["7/2", "1"], ["5/2", "1"], ["5/2", "4"], ["0", "4"]]
+
+
+def _cover_scenes():
+    out = {name: load_scene(data) for name, data in SCENES.items()}
+    with open(EXAMPLE) as fh:
+        out["example-disc-notched-block"] = load_scene(json.load(fh))
+    out["square"] = load_scene({"vertices": SQUARE, "fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2"})
+    out["diamond-vertex-centre"] = load_scene({"vertices": DIAMOND, "fingers": [{"center": ["17/10", "-12/5"]},
+                                                                                 ["3", "-1"]],
+                                               "finger_radius": "1/2", "center_of_mass": ["20/7", "0"]})
+    out["c-shape-mouth-between"] = load_scene({"vertices": C_SHAPE, "fingers": [["3", "0"], ["5", "0"]],
+                                               "finger_radius": "499/1000", "disc_tolerance": "1/100"})
+    return out
+
+
+COVER_SCENES = _cover_scenes()
+
+
+def _dist2_to_part(B: Polygon, y) -> Q:
+    """Exact squared distance from y to the closed part B (0 inside)."""
+    return Q(0) if B.contains(y, strict=False) else B.distance2_to_boundary(y)
+
+
+def _mutate_outward(info, k, factor=2):
+    """P's vertex k moved away from the part: its offset from the generating feature scaled by factor."""
+    B = info.source.polygon
+    verts = list(info.polygon.vertices)
+    kind, idx = info.features[k]
+    p = verts[k]
+    if kind == "arc":
+        foot = B.vertex(idx)
+    else:  # the foot on the offset edge's line
+        a, b = B.edge(idx)
+        d = sub(b, a)
+        u = ((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / norm2(d)
+        foot = (a[0] + u * d[0], a[1] + u * d[1])
+    verts[k] = (foot[0] + factor * (p[0] - foot[0]), foot[1] + factor * (p[1] - foot[1]))
+    return verts
+
+
+@pytest.mark.parametrize("name", sorted(COVER_SCENES))
+def test_chain_cover_verifies(name):
+    s = COVER_SCENES[name]
+    info = reduce_disc_scene(s).disc
+    B, P = s.polygon, info.polygon
+    # Two triangles per offset edge, one per arc edge; re-verified here (reduce_disc_scene did too).
+    n_off = sum(1 for k, _ in info.features if k == "offset")
+    assert len(info.chain_cover) == 2 * n_off + (P.n - n_off)
+    verify_chain_cover(B, P, info.chain_cover, info.radius + info.delta)
+    # On these scenes the cover is a genuine tiling of P minus B: no clockwise triangle, and (by
+    # the chain identity and Green's formula) the areas add up.
+    assert all(orientation(*tri) >= 0 for tri, _ in info.chain_cover)
+    area = sum((sub(t[1], t[0])[0] * sub(t[2], t[0])[1] - sub(t[1], t[0])[1] * sub(t[2], t[0])[0]) / 2
+               for t, _ in info.chain_cover)
+    assert area == P.area - B.area
+    summ = info.summary()
+    assert summ["sandwich_certified"] is True and summ["chain_cover_triangles"] == len(info.chain_cover)
+
+
+def test_chain_cover_rejects_a_vertex_moved_outward():
+    s = COVER_SCENES["diamond"]
+    info = reduce_disc_scene(s).disc
+    B, reach = s.polygon, info.radius + info.delta
+    for k in (0, next(i for i, f in enumerate(info.features) if f[0] == "arc")):
+        bad = _mutate_outward(info, k)
+        # A cover rebuilt on the mutated P satisfies the chain identity but not the reach bound ...
+        with pytest.raises(DiscCertificateError) as ei:
+            verify_chain_cover(B, Polygon(tuple(bad)), chain_cover(B, bad, info.features), reach)
+        assert ei.value.check == "reach" and ei.value.distance2 > ei.value.bound2
+        assert ei.value.vertex == bad[k]
+        # ... and the original cover does not fit the mutated P's boundary.
+        with pytest.raises(DiscCertificateError) as ei:
+            verify_chain_cover(B, Polygon(tuple(bad)), info.chain_cover, reach)
+        assert ei.value.check == "chain" and ei.value.residual
+    # A vertex between two arc pieces moved outward but still within r + delta keeps the cover
+    # valid: the check is no stricter than the bound it certifies.
+    k = next(i for i, f in enumerate(info.features) if f[0] == "arc" and info.features[i - 1][0] == "arc")
+    bad = _mutate_outward(info, k, factor=Q(1000001, 1000000))
+    assert norm2(sub(bad[k], B.vertex(info.features[k][1]))) <= reach ** 2
+    verify_chain_cover(B, Polygon(tuple(bad)), chain_cover(B, bad, info.features), reach)
+
+
+def test_chain_cover_rejects_a_dropped_or_retagged_triangle():
+    s = COVER_SCENES["notched-block"]
+    info = reduce_disc_scene(s).disc
+    B, P, reach = s.polygon, info.polygon, info.radius + info.delta
+    cov = list(info.chain_cover)
+    for k in (0, len(cov) // 2, len(cov) - 1):
+        with pytest.raises(DiscCertificateError) as ei:
+            verify_chain_cover(B, P, cov[:k] + cov[k + 1:], reach)
+        assert ei.value.check == "chain"
+        # The residual is exactly the dropped triangle's boundary (minus its sign).
+        assert sum(abs(m) for _, _, m in ei.value.residual) >= 3 or orientation(*cov[k][0]) == 0
+    # Tagged with a far feature, a triangle breaks the reach bound.
+    tri, (kind, j) = cov[0]
+    far = ("edge", (j + B.n // 2) % B.n)
+    with pytest.raises(DiscCertificateError) as ei:
+        verify_chain_cover(B, P, [(tri, far)] + cov[1:], reach)
+    assert ei.value.check == "reach" and ei.value.tag == far
+    # A triangle plus its reverse is the zero chain: adding both changes nothing.
+    verify_chain_cover(B, P, cov + [(tri, (kind, j)), ((tri[0], tri[2], tri[1]), (kind, j))], reach)
+    # Subdividing an edge of P (a collinear extra vertex) is handled by the exact line ledgers.
+    a, b = P.edge(0)
+    mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+    P2 = Polygon((a, mid) + P.vertices[1:])
+    verify_chain_cover(B, P2, cov, reach)
+    with pytest.raises(DiscCertificateError):
+        verify_chain_cover(B, P, cov, info.radius)  # r alone is too small for the polygonal arcs
+
+
+def test_reduction_raises_when_the_cover_fails(monkeypatch):
+    """The reduction never falls back silently: a cover that does not verify raises."""
+    import exactgrasp.disc as disc
+
+    real = disc.chain_cover
+    monkeypatch.setattr(disc, "chain_cover", lambda B, v, f: real(B, v, f)[1:])
+    with pytest.raises(DiscCertificateError, match="do not add up"):
+        reduce_disc_scene(COVER_SCENES["diamond"])
+    with pytest.raises(AssertionError):  # also an AssertionError, as the other invariant checks
+        reduce_disc_scene(COVER_SCENES["hexagon"])
+
+
+def test_mouth_between_the_two_radii_c_shape():
+    """(T) fails for this scene; the cover still proves P ⊂ B + D_(r+delta), and P keeps the cavity."""
+    s = COVER_SCENES["c-shape-mouth-between"]
+    info = reduce_disc_scene(s).disc
+    B, P = s.polygon, info.polygon
+    r, delta = info.radius, info.delta
+    assert 2 * (r - delta) < 1 < 2 * (r + delta)
+    centre = (Q(5), Q(5))  # the cavity's centre: 3 from the part, a hole of B + D_(r+delta)
+    assert _dist2_to_part(B, centre) > (r + delta) ** 2 and not P.contains(centre, strict=False)
+    # The conclusion itself, on an exact grid (through the mouth and across the cavity).
+    hi2, lo2 = (r + delta) ** 2, (r - delta) ** 2
+    for i in range(-4, 45):
+        for j in range(-4, 45):
+            y = (Q(i, 4), Q(j, 4))
+            d2 = _dist2_to_part(B, y)
+            if P.contains(y, strict=False):
+                assert d2 <= hi2, y
+            if d2 < lo2:
+                assert P.contains(y), y
+    # The mouth stays open for the engine: a thin channel (4.999 < x < 5.001) outside P.
+    assert not P.contains((Q(5), Q(9)), strict=False)
+    assert P.contains((Q(4998, 1000), Q(9))) and P.contains((Q(5002, 1000), Q(9)))
+
+
+@pytest.mark.parametrize("r, ok", [("499/1000", True), ("501/1000", False), ("1/2", False)])
+def test_u_slot_between_the_two_radii(r, ok):
+    """A slot of width 1 with 2(r - delta) < 1 < 2(r + delta): the reduction either verifies the
+    cover (2 r < 1: P enters the slot as a thin channel) or refuses clearly (2 r >= 1)."""
+    s = load_scene({"vertices": U_SHAPE, "fingers": [["1", "0"], ["5", "0"]], "finger_radius": r,
+                    "disc_tolerance": "1/100"})
+    rq, d = Q(r), Q(1, 200)
+    assert 2 * (rq - d) < 1 < 2 * (rq + d)
+    if ok:
+        info = reduce_disc_scene(s).disc
+        verify_chain_cover(s.polygon, info.polygon, info.chain_cover, rq + d)
+        # P enters the slot: a thin channel (2.999 < x < 3.001) down to y = 1.499 stays outside P.
+        assert not info.polygon.contains((Q(3), Q(2)), strict=False)
+        assert info.polygon.contains((Q(29, 10), Q(2))) and info.polygon.contains((Q(3), Q(14, 10)))
+    else:
+        with pytest.raises(InvalidSceneError, match="not a simple local offset|not simple"):
+            reduce_disc_scene(s)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(st.one_of(star_polygons(), convex_polygons()), st.sampled_from(["1/8", "1/3", "3/4"]),
+       st.sampled_from(["1/10", "1/100"]), st.data())
+def test_chain_cover_property(vertices, r, rel_tol, data):
+    """Random (often non-convex) parts: whenever the reduction succeeds its cover verifies, and
+    exact sample points of P lie within r + delta of the part."""
+    B = Polygon.from_vertices(vertices)
+    j = max(range(B.n), key=B.edge_length2)  # fingers on the longest edge, a quarter in from each end
+    pts = [[str(B.point(j, Q(u, 4))[0]), str(B.point(j, Q(u, 4))[1])] for u in (1, 3)]
+    try:
+        s = load_scene({"vertices": [[str(x), str(y)] for x, y in B.vertices], "fingers": pts,
+                        "finger_radius": r, "disc_tolerance": str(Q(r) * Q(rel_tol))})
+        info = reduce_disc_scene(s).disc
+    except InvalidSceneError:
+        assume(False)
+    reach = info.radius + info.delta
+    verify_chain_cover(s.polygon, info.polygon, info.chain_cover, reach)
+    P = info.polygon
+    for _ in range(20):
+        k = data.draw(st.integers(0, P.n - 1))
+        f = [Q(data.draw(st.integers(1, 8)), 9) for _ in range(2)]
+        a, b, c = info.chain_cover[k % len(info.chain_cover)][0]
+        y = (a[0] + f[0] * (b[0] - a[0]) + f[1] * (c[0] - a[0]) / 2,
+             a[1] + f[0] * (b[1] - a[1]) + f[1] * (c[1] - a[1]) / 2)
+        if P.contains(y, strict=False):
+            assert _dist2_to_part(s.polygon, y) <= reach ** 2

@@ -220,20 +220,28 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
     def col_k(u):
         return contact_wrench(P.point(k, u), nk, b)
 
-    def feasible(u):
-        return solve_multipliers(cols_v + [col_k(u)], UP_WRENCH)
-
-    # Breakpoints: zeros of the (affine in u) determinant and Cramer numerators.
+    # The determinant and Cramer numerators of [v's two columns, col_k(u)] are
+    # affine in u: their values at u = 0 and 1 give them everywhere, exactly.
     rhs = UP_WRENCH
+    c0, c1 = col_k(Rational(0)), col_k(Rational(1))
+    ends = [(_det3(cols_v[0], cols_v[1], c), _det3(rhs, cols_v[1], c), _det3(cols_v[0], rhs, c))
+            for c in (c0, c1)]
+    n3 = _det3(cols_v[0], cols_v[1], rhs)
+    affine = [(ends[0][i], ends[1][i] - ends[0][i]) for i in range(3)] + [(n3, n3 - n3)]
+
+    def feasible(u):
+        det, num1, num2, num3 = (a + u * d for a, d in affine)
+        if det == 0:
+            return solve_multipliers(cols_v + [col_k(u)], UP_WRENCH)
+        # solve_multipliers' Cramer branch, on the same exact values.
+        sol = [num1 / det, num2 / det, num3 / det]
+        return sol if all(x >= 0 for x in sol) else None
+
+    # Breakpoints: zeros of the determinant and the Cramer numerators.
     cand = [Rational(0), Rational(1)]  # a list: field elements need not be hashable
-    fns = [lambda u: _det3(cols_v[0], cols_v[1], col_k(u)),
-           lambda u: _det3(rhs, cols_v[1], col_k(u)),
-           lambda u: _det3(cols_v[0], rhs, col_k(u)),
-           lambda u: _det3(cols_v[0], cols_v[1], rhs)]
-    for fn in fns:
-        f0, f1 = fn(Rational(0)), fn(Rational(1))
-        if f0 != f1:
-            r = f0 / (f0 - f1)
+    for f0, df in affine:
+        if df != 0:
+            r = -f0 / df
             if 0 < r < 1 and not any(r == c for c in cand):
                 cand.append(r)
     pts = sorted(cand)
@@ -398,12 +406,12 @@ def layout(scene, prune: bool = True) -> Layout:
     out = Layout(P, b)
     # Certified pruning (statics/prefilter.py): only pairs the doubles cannot rule out
     # reach the exact tests; the result is the same, in the same order.
-    filt = pair_filter(P) if prune else None
+    filt = pair_filter(P, b) if prune else None
     if filt is not None and not filt.valid:
         filt = None
     for j in range(n):
-        for k in _candidates(filt.edge_pair[j] | filt.horizontal[j] if filt is not None else None, j, n):
-            if j != k and (filt is None or filt.edge_pair[j, k]):
+        for k in _candidates(filt.edge_edge[j] | filt.horizontal[j] if filt is not None else None, j, n):
+            if j != k and (filt is None or filt.edge_edge[j, k]):
                 for pc in _edge_edge(P, b, j, k):
                     out.pieces.append(pc)
                     out.pieces.append(pc.mirrored())

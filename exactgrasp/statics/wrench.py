@@ -80,6 +80,10 @@ def solve_multipliers(cols: Sequence[Wrench], target: Wrench) -> Optional[List[A
         if det != 0:
             sol = [_det3(target, b, c) / det, _det3(a, target, c) / det, _det3(a, b, target) / det]
             return sol if all(x >= 0 for x in sol) else None
+    if m == 4:
+        found = _four_columns(cols, target)
+        if found is not _SINGULAR:
+            return found
     best: Optional[List[Any]] = None
     best_support = -1
     for size in range(1, min(3, m) + 1):
@@ -111,3 +115,50 @@ def net_wrench(cols: Sequence[Wrench], multipliers: Sequence[Any], target: Wrenc
     """``sum lambda_i cols[i] - target``: zero exactly at an equilibrium."""
     return tuple(sum((l * c[r] for l, c in zip(multipliers, cols)), 0 * target[r]) - target[r]
                  for r in range(3))
+
+
+_SINGULAR = object()
+
+
+def _four_columns(cols: Sequence[Wrench], target: Wrench):
+    """:func:`solve_multipliers`'s answer for four columns from the four triples' Cramer solutions.
+
+    Returns ``_SINGULAR`` when that shortcut does not apply.  Why the answer is
+    the same as the subset search's: that search keeps the first basic feasible
+    solution of largest support, subsets taken by size and then in combinations
+    (lexicographic) order.  A strictly positive solution of a regular triple has
+    the largest possible support, 3, and singular triples yield none there, so the
+    first such triple is the answer.  When all four triples are regular, every
+    basic feasible solution (support on an independent set of at most 3 columns)
+    is the unique solution of each triple containing its support, so the basic
+    feasible solutions are exactly the non-negative triple solutions; the answer
+    is the one of largest support whose support comes first lexicographically.
+    """
+    zero = 0 * target[0]
+    solutions = []
+    regular = True
+    for tri in combinations(range(4), 3):
+        a, b, c = (cols[i] for i in tri)
+        det = _det3(a, b, c)
+        if det == 0:
+            regular = False
+            continue
+        sol = [_det3(target, b, c) / det, _det3(a, target, c) / det, _det3(a, b, target) / det]
+        if all(x > 0 for x in sol):
+            full = [zero] * 4
+            for i, x in zip(tri, sol):
+                full[i] = x
+            return full
+        if regular and all(x >= 0 for x in sol):
+            full = [zero] * 4
+            for i, x in zip(tri, sol):
+                full[i] = x
+            solutions.append(full)
+    if not regular:
+        return _SINGULAR
+    if not solutions:
+        return None
+    def rank(full):
+        support = tuple(i for i, x in enumerate(full) if x != 0)
+        return (-len(support), support)
+    return min(solutions, key=rank)
