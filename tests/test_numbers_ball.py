@@ -7,7 +7,7 @@ from hypothesis import example, given, strategies as st
 from exactgrasp.errors import UncertainPredicateError
 from exactgrasp.numbers import Algebraic, Rational, real_roots
 from exactgrasp.numbers.ball import (FILTER_STATS, Ball, ball_quadratic_roots, ball_real_roots,
-                                     set_algebraic_shadow)
+                                     no_root_between, set_algebraic_shadow)
 
 small = st.fractions(min_value=-50, max_value=50, max_denominator=40).map(lambda f: Rational(f.numerator, f.denominator))
 
@@ -81,3 +81,18 @@ def test_root_against_rational_is_decided_without_algebraic_arithmetic():
 def test_balls_are_not_hashable():
     with pytest.raises(TypeError):
         hash(Ball.lazy(Rational(1)))
+
+
+@given(st.lists(small, min_size=2, max_size=5).filter(lambda cs: cs[-1] != 0), small, small)
+@example([Rational(-2), Rational(0), Rational(1)], Rational(1), Rational(2))         # sqrt 2 inside
+@example([Rational(-1), Rational(0), Rational(1)], Rational(1), Rational(2))         # a root at an end
+@example([Rational(1), Rational(-2), Rational(1)], Rational(0), Rational(1, 10**9))  # near a double root
+def test_no_root_between_is_a_certificate(cs, a, b):
+    """``True`` only when no exact real root lies in the closed interval (ends exact or balls)."""
+    lo, hi = min(a, b), max(a, b)
+    inside = [r for r in real_roots(cs) if lo <= r <= hi]
+    for ends in ((lo, hi), (Ball.lazy(lo), Ball.lazy(hi))):
+        if no_root_between(cs, *ends):
+            assert not inside
+    if not inside and hi - lo < Rational(1, 10**6) and all(abs(r - lo) > 1 for r in real_roots(cs)):
+        assert no_root_between(cs, lo, hi)  # a short interval far from the roots is decided

@@ -35,3 +35,20 @@ def test_solutions_are_non_negative_and_balance(cols, target):
     if lam is not None:
         assert all(x >= 0 for x in lam)
         assert wrench.net_wrench(cols, lam, target) == (0, 0, 0)
+
+
+def _cramer_off(cols, target):
+    """The generic search alone for three columns (the Cramer path switched off by a fourth, zero column)."""
+    lam = _subset_search(list(cols) + [(Q(0), Q(0), Q(0))], target)
+    return None if lam is None else lam[:3]
+
+
+@given(st.lists(_COL, min_size=3, max_size=3), st.one_of(st.just(UP), _COL))
+@example([(Q(0), Q(1), Q(-1)), (Q(0), Q(1), Q(1)), (Q(1), Q(0), Q(0))], UP)   # interior of the cone
+@example([(Q(0), Q(1), Q(-1)), (Q(0), Q(1), Q(1)), (Q(1), Q(1), Q(0))], UP)   # on a face: one zero multiplier
+@example([(Q(0), Q(1), Q(1)), (Q(0), Q(1), Q(2)), (Q(1), Q(0), Q(0))], UP)    # infeasible
+def test_three_column_cramer_agrees_with_the_subset_search(cols, target):
+    """Regular 3x3 systems: the cofactor solution is the unique one, feasible iff non-negative."""
+    lam = wrench.solve_multipliers(cols, target)
+    if wrench._det3(*cols) != 0:
+        assert lam == _cramer_off(cols, target)

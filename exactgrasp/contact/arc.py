@@ -44,8 +44,17 @@ def quarter_inverse_apply(q: int, v: Vec) -> Vec:
     >>> quarter_inverse_apply(1, (0, 1))
     (1, 0)
     """
-    c, s = QUARTER[q % 4]
-    return (c * v[0] + s * v[1], -s * v[0] + c * v[1])
+    # Selection and negation only: on balls a multiplication by 0 or 1 is still an
+    # interval operation with a recipe node, and this runs at every contour vertex.
+    q %= 4
+    x, y = v
+    if q == 0:
+        return (x, y)
+    if q == 1:
+        return (y, -x)
+    if q == 2:
+        return (-x, -y)
+    return (-y, x)
 
 
 def rotated_inverse_numerator(v: Vec) -> Tuple[Poly, Poly]:

@@ -29,7 +29,7 @@ from ..errors import ExactGraspError
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
-from ..numbers.ball import Ball, the_one_meeting
+from ..numbers.ball import Ball, no_root_between, the_one_meeting
 from ..statics.wrench import contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
 from .exact import (compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign, sign_beside,
@@ -149,11 +149,16 @@ class ContourTracer:
         self.w = sub(x1, x2)
         self.sigma2 = norm2(self.w)
         self._arcs: Dict[Tuple[int, int], ArcPolynomials] = {}
+        self._linear: Dict[Tuple[int, int], bool] = {}
         self.max_segments = 8 * polygon.n * polygon.n + 32
 
     # -- rectangles ------------------------------------------------------------------
     def is_linear(self, j: int, k: int) -> bool:
-        return cross(self.P.edge_vector(k), self.P.edge_vector(j)) == 0
+        key = (j, k)
+        lin = self._linear.get(key)
+        if lin is None:
+            lin = self._linear[key] = cross(self.P.edge_vector(k), self.P.edge_vector(j)) == 0
+        return lin
 
     def chart_for(self, j: int, k: int) -> int:
         """A quarter-turn chart whose singular orientation the rectangle's contour avoids.
@@ -212,20 +217,25 @@ class ContourTracer:
             return [((e + 1) % n, Rational(0)), (e % n, Rational(1))]
         return [(e % n, u)]
 
-    def entries(self, pt: ContourPoint) -> List[Tuple[int, int, int, Any, Tuple[Any, Any]]]:
-        """Every ``(j, k, direction, t, (u1, u2))`` along which the contour leaves ``pt`` into a rectangle."""
+    def entries(self, pt: ContourPoint, skip: Optional[Tuple[int, int]] = None
+                ) -> List[Tuple[int, int, int, Any, Tuple[Any, Any]]]:
+        """Every ``(j, k, direction, t, (u1, u2))`` along which the contour leaves ``pt`` into a rectangle.
+
+        ``skip`` names a rectangle not to try (the one the walk arrives from).
+        """
         out = []
+        ts: Dict[int, Any] = {}  # the point's parameter in each chart, computed once
         for j, u1 in self._options(pt.f1):
             for k, u2 in self._options(pt.f2):
-                if j == k and equal(u1, u2):
+                if (j == k and equal(u1, u2)) or (j, k) == skip:
                     continue
                 for d in (1, -1):
-                    t = self._enters(j, k, d, pt, u1, u2)
+                    t = self._enters(j, k, d, pt, u1, u2, ts)
                     if t is not False:
                         out.append((j, k, d, t, (u1, u2)))
         return out
 
-    def _enters(self, j: int, k: int, d: int, pt: ContourPoint, u1: Any, u2: Any):
+    def _enters(self, j: int, k: int, d: int, pt: ContourPoint, u1: Any, u2: Any, ts: Optional[Dict] = None):
         if self.is_linear(j, k):
             du = self._line_direction(j, k, d)
             for u, dv in ((u1, du[0]), (u2, du[1])):
@@ -235,7 +245,11 @@ class ContourTracer:
                     return False
             return None
         a = self.arc(j, k)
-        t = _t_from_rotation(a.chart, pt.c, pt.s)
+        t = None if ts is None else ts.get(a.chart)
+        if t is None:
+            t = _t_from_rotation(a.chart, pt.c, pt.s)
+            if ts is not None:
+                ts[a.chart] = t
         sD = sign(a.D)
         # A finger at u == 0 / 1 puts t on that bounding line: the exit polynomial vanishes there.
         for i, u in ((0, u1), (1, u2)):
@@ -281,8 +295,10 @@ class ContourTracer:
         leaving = sorted({(i, val) for r, i, val in exits if equal(r, t_exit)})
         touches = [(r, i, val) for r, i, val in touches if compare(r, t_exit) * d < 0]
         stationary = []
-        if trim(a.Q):
-            lo, hi = (t_in, t_exit) if d > 0 else (t_exit, t_in)
+        lo, hi = (t_in, t_exit) if d > 0 else (t_exit, t_in)
+        # Most arcs have no stationary point: a certified interval evaluation of Q over the
+        # arc says so without isolating Q's roots (t_in is None only at the contour's start).
+        if trim(a.Q) and (t_in is None or not no_root_between(a.Q, lo, hi)):
             for r in real_roots(a.Q):
                 if compare(r, lo) > 0 and compare(r, hi) < 0:
                     stationary.append(r)
@@ -393,7 +409,9 @@ class ContourTracer:
                 prev_end_slope = self.slope_before(a, t_exit, d)
             if origin_interior is None and self._same_point(exit_pt, origin):
                 return
-            entries = [e for e in self.entries(exit_pt) if not (e[0] == j and e[1] == k and e[2] == -d)]
+            # The rectangle just left is not tried: backwards is where the walk came from,
+            # and forwards it ends here (its exit is a simple root of an exit polynomial).
+            entries = self.entries(exit_pt, skip=(j, k))
             if not entries:
                 raise DegenerateContourError(
                     "the contour ends at a point of a bounding line: sigma0 equals a critical value of sigma",

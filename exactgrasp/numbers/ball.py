@@ -48,7 +48,7 @@ from ..errors import UncertainPredicateError
 from .errors import IncompatibleFieldsError
 from ._flint import acb, arb, arb_bounds, fmpq, workprec
 
-__all__ = ["Ball", "FILTER_STATS", "FALLBACKS", "reset_filter_stats", "filter_stats", "count_fallback",
+__all__ = ["Ball", "FILTER_STATS", "FALLBACKS", "reset_filter_stats", "filter_stats", "count_fallback", "no_root_between",
            "set_field_mode", "set_algebraic_shadow", "ball_real_roots", "ball_quadratic_roots", "ball_sqrt",
            "ball_ratfun", "enclosures_meet", "the_one_meeting"]
 
@@ -302,16 +302,15 @@ class Ball:
 
     # -- arithmetic -----------------------------------------------------------------
     def _bin(self, other: Any, op: str, f: Callable[[arb, arb], arb], swap: bool = False) -> "Ball":
+        # The hot path of every filtered computation: has_exact is inlined, and a constant
+        # operand stays a plain number in the recipe (replay takes it as is).
+        keep = self._x is not _NA or self._op is not None
         if type(other) is Ball:
             ov = other.v
-            keep = self.has_exact and other.has_exact
+            keep = keep and (other._x is not _NA or other._op is not None)
         else:
             ov = _arb_of(other)
-            keep = self.has_exact
-            if keep:
-                other = Ball(ov, other)
-        a, b = (ov, self.v) if swap else (self.v, ov)
-        v = f(a, b)
+        v = f(ov, self.v) if swap else f(self.v, ov)
         if not keep:
             return Ball(v)
         return Ball(v, _NA, op, (other, self) if swap else (self, other))
@@ -529,6 +528,26 @@ def enclosures_meet(x: Any, y: Any) -> bool:
     vx = x.v if type(x) is Ball else _arb_of(x)
     vy = y.v if type(y) is Ball else _arb_of(y)
     return bool(vx.overlaps(vy))
+
+
+def no_root_between(coeffs: Sequence[Any], lo: Any, hi: Any) -> bool:
+    """Whether the polynomial certainly has no root in the closed interval ``[lo, hi]``.
+
+    A filter, never a decision by itself: interval Horner evaluation over the hull of
+    the two ends' enclosures; ``True`` only when that enclosure excludes zero (then no
+    root lies in ``[lo, hi]``, whatever the exact ends are).  ``False`` means "not
+    decided here": the caller isolates the roots.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> no_root_between([-2, 0, 1], Rational(0), Rational(1)), no_root_between([-2, 0, 1], Rational(1), Rational(2))
+    (True, False)
+    """
+    a = lo.v if type(lo) is Ball else _arb_of(lo)
+    b = hi.v if type(hi) is Ball else _arb_of(hi)
+    v = _horner(_arbs(coeffs), a.union(b))
+    return bool(v > 0 or v < 0)
 
 
 def the_one_meeting(candidates: Sequence[Any], x: Any) -> Optional[int]:

@@ -38,6 +38,14 @@ def _det3(a: Wrench, b: Wrench, c: Wrench) -> Any:
             + c[0] * (a[1] * b[2] - a[2] * b[1]))
 
 
+def _cross3(a: Wrench, b: Wrench) -> Wrench:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot3(a: Wrench, b: Wrench) -> Any:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
 def _solve_square(cols: Sequence[Wrench], rows: Sequence[int], rhs: Sequence[Any]) -> Optional[List[Any]]:
     """Solve the square system made of ``rows`` of the column wrenches (Gauss, exact)."""
     m = len(cols)
@@ -75,11 +83,17 @@ def solve_multipliers(cols: Sequence[Wrench], target: Wrench) -> Optional[List[A
     if m == 3:
         # Three independent wrenches in 3-D: the solution is unique (Cramer), and
         # feasible iff non-negative; only a singular system needs the subsets.
+        # Cramer through the cofactor vectors: they are built from the columns alone (exact
+        # rationals for a contour point), so only three dot products involve the target.
         a, b, c = cols
-        det = _det3(a, b, c)
+        cof = (_cross3(b, c), _cross3(c, a), _cross3(a, b))
+        det = _dot3(a, cof[0])
         if det != 0:
-            sol = [_det3(target, b, c) / det, _det3(a, target, c) / det, _det3(a, b, target) / det]
-            return sol if all(x >= 0 for x in sol) else None
+            num = [_dot3(target, k) for k in cof]
+            # Feasible iff no numerator has the sign opposite to det's: one comparison each.
+            if any((x < 0) for x in num) if det > 0 else any((x > 0) for x in num):
+                return None
+            return [x / det for x in num]
     if m == 4:
         found = _four_columns(cols, target)
         if found is not _SINGULAR:
