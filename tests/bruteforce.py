@@ -609,12 +609,19 @@ def _local_min_test(Vc, W, r, rho):
             status, witness = "flat", (float(E[k, 0]), float(E[k, 1]), float(TH[k]))
     tol_feat = 1e-9 * rho
     feats = [_features(Vc, w, r, tol_feat) for w in W]
+    def in_contact(e, th):
+        # A point of the two-contact curve through q0 keeps both fingers on the part's
+        # boundary; a solution of the two feature *lines* can be a far, contact-free
+        # configuration that is lower but not a local descent.
+        R = _rot(th)
+        return all(abs(_sd1(R.T @ (w - e), Vc) - r) <= 1e-7 * rho for w in W)
+
     for eth in (1e-3, 3e-4):
         for f1 in feats[0]:
             for f2 in feats[1]:
                 for th in (eth, -eth):
                     for e in _solve_two(f1, W[0], f2, W[1], th, r):
-                        if np.linalg.norm(e) < 1e3 * eth * rho:
+                        if np.linalg.norm(e) < 30 * eth * rho and in_contact(e, th):
                             check(e, th)
         # single-contact surfaces
         for fi, (fl, w) in enumerate(zip(feats, W)):

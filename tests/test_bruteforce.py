@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+from fractions import Fraction
 import os
 import sys
 from pathlib import Path
@@ -365,3 +366,22 @@ def test_scene_reference_full_resolution(name):
     res = bf.brute_force_depth(V, None, F, cells=100)
     assert res["depth_low"] <= refs["depth"] <= res["depth_high"]
     assert abs(res["depth"] - refs["depth"]) < 0.02
+
+
+# A finger in a reflex corner and the other on a nearly parallel wall: the two feature *lines*
+# meet again far away, at a lower but contact-free configuration.  That is no local descent;
+# the exact engine calls this stance a basket (depth ~0.538).
+REFLEX_NEAR_PARALLEL = {
+    "vertices": [["-48/25", "-14/25"], ["-6", "-8"], ["-63/41", "-280/41"], ["42/29", "-40/29"],
+                 ["60/37", "175/37"], ["-63/25", "216/25"], ["-72/37", "210/37"], ["-480/41", "108/41"],
+                 ["-6", "0"]],
+    "center_of_mass": ["-40107949480437/11012696421340", "-16610852023441/11012696421340"],
+    "fingers": [["-48/25", "-14/25"], ["-8743497/11834320", "-794773/147929"]],
+}
+
+
+def test_local_test_ignores_far_line_solutions():
+    com = [float(Fraction(c)) for c in REFLEX_NEAR_PARALLEL["center_of_mass"]]
+    b = bf.brute_force_depth(REFLEX_NEAR_PARALLEL["vertices"], com, REFLEX_NEAR_PARALLEL["fingers"], cells=30)
+    assert b["local_min"] and b["local_min_status"] == "strict", b["local_witness"]
+    assert b["depth_low"] <= 0.5382 <= b["depth_high"]

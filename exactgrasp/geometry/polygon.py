@@ -186,7 +186,7 @@ class Polygon:
         return Polygon(tuple(pts), tuple(notes))
 
     # -- combinatorics -------------------------------------------------------------
-    @property
+    @cached_property
     def n(self) -> int:
         return len(self.vertices)
 
@@ -196,13 +196,24 @@ class Polygon:
     def edge(self, j: int) -> Tuple[Vec, Vec]:
         return self.vertex(j), self.vertex(j + 1)
 
+    # The statics and the contour walk ask for the same edge vectors and normals
+    # millions of times on large parts; the polygon is immutable, so they are built once.
+    @cached_property
+    def _edge_vectors(self) -> Tuple[Vec, ...]:
+        V, n = self.vertices, len(self.vertices)
+        return tuple(sub(V[(j + 1) % n], V[j]) for j in range(n))
+
+    @cached_property
+    def _inward_normals(self) -> Tuple[Vec, ...]:
+        return tuple(rot90(e) for e in self._edge_vectors)
+
     def edge_vector(self, j: int) -> Vec:
         """``P[j+1] - P[j]`` (not unit)."""
-        return sub(self.vertex(j + 1), self.vertex(j))
+        return self._edge_vectors[j % self.n]
 
     def inward_normal(self, j: int) -> Vec:
         """Inward normal of edge ``j``, ``rot90(P[j+1] - P[j])``, with ``|n| = |edge|``."""
-        return rot90(self.edge_vector(j))
+        return self._inward_normals[j % self.n]
 
     def edge_length2(self, j: int) -> Rational:
         return norm2(self.edge_vector(j))

@@ -185,6 +185,21 @@ def _vertex_columns(P: Polygon, b: Vec, v: int):
     return [contact_wrench(V, P.inward_normal(v - 1), b), contact_wrench(V, P.inward_normal(v), b)]
 
 
+class _VertexColumns:
+    """Each vertex's two wrench columns, built once per layout (every vertex meets ~n partners)."""
+
+    def __init__(self, P: Polygon, b: Vec) -> None:
+        self.P, self.b = P, b
+        self._cols: dict = {}
+
+    def __call__(self, v: int):
+        v %= self.P.n
+        c = self._cols.get(v)
+        if c is None:
+            c = self._cols[v] = _vertex_columns(self.P, self.b, v)
+        return c
+
+
 def force_cone_contains_up(normals: Sequence[Vec]) -> bool:
     """Whether ``e = +y`` is a non-negative combination of the 2-D ``normals`` (exact).
 
@@ -210,12 +225,12 @@ def force_cone_contains_up(normals: Sequence[Vec]) -> bool:
     return False
 
 
-def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
+def _vertex_edge(P: Polygon, b: Vec, v: int, k: int, columns=None) -> List[StancePiece]:
     """Feasible intervals of finger 2's parameter on edge ``k`` with finger 1 at vertex ``v``."""
     nk = P.inward_normal(k)
     if not force_cone_contains_up([P.inward_normal(v - 1), P.inward_normal(v), nk]):
         return []
-    cols_v = _vertex_columns(P, b, v)
+    cols_v = columns(v) if columns is not None else _vertex_columns(P, b, v)
 
     def col_k(u):
         return contact_wrench(P.point(k, u), nk, b)
@@ -289,11 +304,12 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
     return pieces
 
 
-def _vertex_vertex(P: Polygon, b: Vec, v1: int, v2: int) -> Optional[StancePiece]:
+def _vertex_vertex(P: Polygon, b: Vec, v1: int, v2: int, columns=None) -> Optional[StancePiece]:
     if not force_cone_contains_up([P.inward_normal(v1 - 1), P.inward_normal(v1),
                                    P.inward_normal(v2 - 1), P.inward_normal(v2)]):
         return None
-    cols = _vertex_columns(P, b, v1) + _vertex_columns(P, b, v2)
+    columns = columns or _VertexColumns(P, b)
+    cols = columns(v1) + columns(v2)
     lam = solve_multipliers(cols, UP_WRENCH)
     if lam is None:
         return None
@@ -420,13 +436,14 @@ def layout(scene, prune: bool = True) -> Layout:
                     out.pieces.append(pc)
                     if j != k:
                         out.pieces.append(pc.mirrored())
+    columns = _VertexColumns(P, b)
     for v in range(n):
         for k in _candidates(filt.vertex_edge(v) if filt is not None else None, 0, n):
-            for pc in _vertex_edge(P, b, v, k):
+            for pc in _vertex_edge(P, b, v, k, columns):
                 out.pieces.append(pc)
                 out.pieces.append(pc.mirrored())
         for v2 in _candidates(filt.vertex_vertex(v) if filt is not None else None, v + 1, n):
-            pc = _vertex_vertex(P, b, v, v2)
+            pc = _vertex_vertex(P, b, v, v2, columns)
             if pc is not None:
                 out.pieces.append(pc)
                 out.pieces.append(pc.mirrored())

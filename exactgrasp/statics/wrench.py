@@ -151,22 +151,25 @@ def _four_columns(cols: Sequence[Wrench], target: Wrench):
     zero = 0 * target[0]
     solutions = []
     regular = True
+    # The four triples share their column pairs: six cross products give every
+    # determinant (a_i . (a_j x a_k)) and Cramer numerator (target . cofactor).
+    X = {(i, j): _cross3(cols[i], cols[j]) for i, j in combinations(range(4), 2)}
     for tri in combinations(range(4), 3):
-        a, b, c = (cols[i] for i in tri)
-        det = _det3(a, b, c)
+        i, j, k = tri
+        det = _dot3(cols[i], X[j, k])
         if det == 0:
             regular = False
             continue
-        sol = [_det3(target, b, c) / det, _det3(a, target, c) / det, _det3(a, b, target) / det]
+        sol = [_dot3(target, X[j, k]) / det, -_dot3(target, X[i, k]) / det, _dot3(target, X[i, j]) / det]
         if all(x > 0 for x in sol):
             full = [zero] * 4
-            for i, x in zip(tri, sol):
-                full[i] = x
+            for m, x in zip(tri, sol):
+                full[m] = x
             return full
         if regular and all(x >= 0 for x in sol):
             full = [zero] * 4
-            for i, x in zip(tri, sol):
-                full[i] = x
+            for m, x in zip(tri, sol):
+                full[m] = x
             solutions.append(full)
     if not regular:
         return _SINGULAR
