@@ -109,8 +109,13 @@ def _disc_human(out: Dict[str, Any]) -> None:
     d = out.get("disc")
     if d:
         lb = f"; depth >= {d['depth_lower_bound']['decimal'][:14]} (point fingers)" if "depth_lower_bound" in d else ""
-        print(f"  disc fingers r = {d['radius']}: point fingers on a {d['polygon_vertices']}-gon approximating "
-              f"B + D_r, eta = {d['eta']} (see 'disc' in --json){lb}")
+        if isinstance(d["radius"], list):  # unequal radii: one polygon per finger
+            (r1, r2), (n1, n2), (e1, e2) = d["radius"], d["polygon_vertices"], d["etas"]
+            print(f"  disc fingers r1 = {r1}, r2 = {r2}: point fingers on a {n1}-gon and a {n2}-gon approximating "
+                  f"B + D_r1 and B + D_r2, eta = {e1}, {e2} (see 'disc' in --json){lb}")
+        else:
+            print(f"  disc fingers r = {d['radius']}: point fingers on a {d['polygon_vertices']}-gon approximating "
+                  f"B + D_r, eta = {d['eta']} (see 'disc' in --json){lb}")
 
 
 def _where(c: Dict[str, Any]) -> str:

@@ -53,6 +53,14 @@ exact ones by ``Lambda eta + O(eta^2)`` and ``2 eta + O(eta^2)`` respectively.
 No unconditional two-sided bound is claimed: the exact depth is not a
 continuous function of the radius in general.
 
+Fingers of **unequal radii** ``r_1 != r_2`` see different c-space objects: finger ``i``
+is a point finger against ``C_i = B + D_(r_i)``.  Each ``C_i`` with ``r_i > 0`` is
+approximated and certified as above (with its own ``tau_i``, ``delta_i``, ``epsilon_i``,
+``eta_i``; the centre-form contacts of finger ``i`` alone fix lines of ``P_i``), ``P_i = B``
+exactly when ``r_i = 0``, and the engine runs on contact space ``dP_1 x dP_2`` (the reduced
+scene's :attr:`~exactgrasp.scene.Scene.polygons`).  With equal radii ``P_2 is P_1`` and
+nothing changes.
+
 The *stability* of the grasp itself is decided exactly on ``B`` (no
 approximation): Lemma II.2 with its radius term for edge contacts, and for a
 disc at a convex vertex the curved-obstacle term
@@ -141,6 +149,28 @@ class DiscReduction:
     chain_cover : tuple
         The verified certificate of ``P ⊂ B + D_(r+delta)``: ``(triangle, tag)`` pairs,
         ``tag`` ``("edge", j)`` or ``("vertex", v)`` of ``B`` (:func:`chain_cover`).
+    radii, tolerances, deltas, epsilons, etas : tuple of Rational
+        Per finger ``(finger 1, finger 2)``.  With unequal radii each finger has its own
+        c-obstacle ``P_i`` (``proofs/disc_bound.md``, Lemma 2 per finger); a finger of
+        radius 0 touches ``B`` itself (tolerance, delta, epsilon and eta 0).
+    polygons : tuple of Polygon
+        ``(P1, P2)``; ``P2 is P1`` when the radii are equal, ``P_i is`` ``B`` when ``r_i = 0``.
+    features_by_finger, arc_segments_by_finger, chain_covers : tuple
+        ``features``, ``arc_segments`` and ``chain_cover`` of each ``P_i`` (empty cover for ``B``).
+
+    The scalar fields ``radius``, ``tolerance``, ``polygon``, ``features``, ``arc_segments``
+    and ``chain_cover`` describe finger 1's ``P1`` (both fingers' when the radii are equal);
+    ``delta``, ``epsilon`` and ``eta`` are the larger of the two fingers' values, so a bound
+    stated with them holds for both.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
+    ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": ["0", "1/2"]})
+    >>> info = reduce_disc_scene(s).disc
+    >>> info.radii, info.etas, info.polygons[0].vertices == s.polygon.vertices, info.polygons[1].n > 4
+    ((mpq(0,1), mpq(1,2)), (mpq(0,1), mpq(3,800)), True, True)
     """
 
     source: Any
@@ -157,13 +187,32 @@ class DiscReduction:
     chain_cover: Tuple[Tuple[Tuple[Vec, Vec, Vec], Tuple[str, int]], ...] = ()
     exact_status: Any = None
     approx_status: Any = None
+    radii: Tuple[Rational, Rational] = ()
+    tolerances: Tuple[Rational, Rational] = ()
+    deltas: Tuple[Rational, Rational] = ()
+    epsilons: Tuple[Rational, Rational] = ()
+    etas: Tuple[Rational, Rational] = ()
+    polygons: Tuple[Polygon, Polygon] = ()
+    features_by_finger: Tuple[Tuple[Tuple[str, int], ...], ...] = ()
+    arc_segments_by_finger: Tuple[Dict[int, int], Dict[int, int]] = ()
+    chain_covers: Tuple[Any, Any] = ()
+
+    @property
+    def equal_radii(self) -> bool:
+        """Whether both fingers share one c-obstacle (``P2 is P1``)."""
+        return not self.radii or self.radii[0] == self.radii[1]
 
     def summary(self) -> Dict[str, Any]:
-        """JSON-ready description (exact rationals as text, plus decimals)."""
+        """JSON-ready description (exact rationals as text, plus decimals).
+
+        Equal radii: the scalar keys (``radius``, ``tolerance``, ``polygon_vertices``, ...).
+        Unequal radii: the same keys hold ``[finger 1, finger 2]`` lists (``delta``, ``epsilon``
+        and ``eta`` stay scalars, the larger value; ``etas`` lists both).
+        """
         def t(q):
             return rational_to_text(q)
 
-        return {
+        out = {
             "method": "polygonal approximation of the c-space object B + D_r (offset edges, circumscribed "
                       "polygonal arcs at convex vertices, rational tangent directions)",
             "radius": t(self.radius), "tolerance": t(self.tolerance),
@@ -186,6 +235,26 @@ class DiscReduction:
                       "exit) and |sigma1 - exact| <= 2*eta + O(eta^2)"),
             "stability": "decided exactly on B (Lemma II.2 with radius terms; curved term at convex vertices)",
         }
+        if not self.equal_radii:
+            out.update({
+                "method": "per finger i: polygonal approximation P_i of the c-space object B + D_(r_i) (as for "
+                          "equal radii), P_i = B for a point finger (r_i = 0); finger i touches P_i",
+                "radius": [t(r) for r in self.radii], "tolerance": [t(x) for x in self.tolerances],
+                "etas": [t(x) for x in self.etas],
+                "polygon_vertices": [P.n for P in self.polygons],
+                "arc_segments": [{str(v): k for v, k in sorted(a.items())} for a in self.arc_segments_by_finger],
+                "sandwich_certified": all(bool(c) or r == 0 for c, r in zip(self.chain_covers, self.radii)),
+                "chain_cover_triangles": [len(c) for c in self.chain_covers],
+                "sandwich_certificate": "for each finger with r_i > 0, as for equal radii with r_i and delta_i",
+                "bound": ("certified per finger: B+D_(r_i-delta_i) ⊂ P_i ⊂ B+D_(r_i+delta_i) and |x_i - w_i| <= "
+                          "epsilon_i, so the free configuration space computed lies between the exact ones for "
+                          "radii (r_1+eta_1, r_2+eta_2) and (r_1-eta_1, r_2-eta_2); the exact disc depth is >= the "
+                          "point-finger depth at the same contacts; under the non-degeneracy hypothesis of "
+                          "proofs/disc_bound.md |depth - exact| <= lam_1*eta_1 + lam_2*eta_2 + O(eta^2) (unit "
+                          "multipliers at the limiting stance; eta_i for a single-finger exit of finger i) and "
+                          "|sigma1 - exact| <= eta_1 + eta_2 + O(eta^2)"),
+            })
+        return out
 
 
 @dataclass(frozen=True)
@@ -287,7 +356,8 @@ def reduce_disc_scene(scene, tolerance=None):
     ----------
     scene : Scene
     tolerance : rational, optional
-        ``tau``; default the scene's ``disc_tolerance`` or ``r / 100``.
+        ``tau``; default the scene's ``disc_tolerance`` or ``r_i / 100`` per finger.  It must lie
+        in ``(0, r_i)`` for every finger with ``r_i > 0``.
 
     Returns
     -------
@@ -306,31 +376,126 @@ def reduce_disc_scene(scene, tolerance=None):
     if not has_discs(scene):
         return scene
     mode = getattr(scene, "number_mode", "exact")
-    r1, r2 = (Rational(_ex(x)) for x in scene.finger_radius)
-    if r1 != r2:
-        raise InvalidSceneError(
-            "disc fingers of different radii (r1 != r2) have different c-space objects B + D_r1 and B + D_r2, "
-            "which one contact-space boundary cannot represent; use equal radii", field="finger_radius",
-            radius=(r1, r2))
-    r = r1
-    tau = tolerance if tolerance is not None else getattr(scene, "disc_tolerance", None)
-    tau = default_tolerance(r) if tau is None else Rational(_ex(tau))
-    if not 0 < tau < r:
-        raise InvalidSceneError(f"disc tolerance must lie in (0, r) = (0, {rational_to_text(r)}), "
-                                f"got {rational_to_text(tau)}", field="disc_tolerance", tolerance=tau)
+    radii = tuple(Rational(_ex(x)) for x in scene.finger_radius)
+    tau_in = tolerance if tolerance is not None else getattr(scene, "disc_tolerance", None)
+    taus = []
+    for i, r in enumerate(radii):
+        if r == 0:
+            taus.append(Rational(0))  # a point finger: its c-obstacle is B itself, exactly
+            continue
+        tau = default_tolerance(r) if tau_in is None else Rational(_ex(tau_in))
+        if not 0 < tau < r:
+            raise InvalidSceneError(f"disc tolerance must lie in (0, r) = (0, {rational_to_text(r)}) for finger "
+                                    f"{i + 1}, got {rational_to_text(tau)}", field="disc_tolerance",
+                                    tolerance=tau, radius=r, finger=i + 1)
+        taus.append(tau)
     B = Polygon(tuple(_exv(v) for v in scene.polygon.vertices), scene.polygon.notes)
     b = _exv(scene.center_of_mass)
     fingers = scene.require_fingers()
+    kinds = [exact_disc_center(scene, i) for i in range(2)]
+    # One expansion per distinct radius: equal radii share one P (built with both fingers'
+    # centres, exactly as before), unequal ones get their own, each from its finger alone.
+    shared = radii[0] == radii[1]
+    expansions = []
+    for i in range(2):
+        if i == 1 and shared:
+            expansions.append(expansions[0])
+        elif radii[i] == 0:
+            expansions.append(None)
+        else:
+            owners = (0, 1) if shared else (i,)
+            expansions.append(_expand(B, fingers, kinds, owners, radii[i], taus[i]))
+    polys = tuple(B if e is None else e[0] for e in expansions)
+    centers = []
+    exact = []
+    contacts = []
+    for i in range(2):
+        r, P = radii[i], polys[i]
+        if r == 0:
+            x = _exv(scene.finger_points[i])
+            contacts.append(Contact(fingers[i].edge, Rational(_ex(fingers[i].u))))
+            centers.append(x)
+            exact.append(True)
+            continue
+        lines, eps = expansions[i][1], taus[i] / 4
+        kind = kinds[i]
+        if kind[0] == "rational":
+            x = kind[1]
+            exact.append(True)
+        else:
+            _, p, o, _r = kind
+            line = lines[fingers[i].edge % B.n]
+            s = (line[1] - dot(o, p)) / norm2(o)
+            x = (p[0] + s * o[0], p[1] + s * o[1])
+            # |x - w| = |s |o| - r| <= eps, checked exactly.
+            if not (s >= 0 and (r - eps) ** 2 <= s * s * norm2(o) <= (r + eps) ** 2):
+                raise AssertionError("disc centre rounding not certified")
+            exact.append(s * s * norm2(o) == r * r)
+        hits = P.locate_on_boundary(x)
+        if not hits:
+            raise InvalidSceneError(
+                f"finger {i + 1}'s disc (radius {rational_to_text(r)}) overlaps the part: its centre is not on the "
+                "boundary of the part expanded by r (it is closer than r to another edge)", field=f"fingers[{i}]",
+                radius=r)
+        j, u = hits[0]
+        contacts.append(Contact(j, u))
+        centers.append(x)
+    if centers[0] == centers[1]:
+        raise InvalidSceneError("both discs have the same centre", field="fingers[1]")
+    P1, P2 = polys
+    second = None if P2 is P1 else P2
+    deltas = tuple(t / 2 for t in taus)
+    epsilons = tuple(t / 4 for t in taus)
+    etas = tuple(d + e for d, e in zip(deltas, epsilons))
+    if shared:
+        note = (f"disc fingers r = {rational_to_text(radii[0])} reduced to point fingers on "
+                f"a {P1.n}-gon within eta = {rational_to_text(etas[0])}")
+    else:
+        note = (f"disc fingers r1 = {rational_to_text(radii[0])}, r2 = {rational_to_text(radii[1])} reduced to "
+                f"point fingers on a {P1.n}-gon (finger 1) and a {P2.n}-gon (finger 2) within eta = "
+                f"{rational_to_text(etas[0])}, {rational_to_text(etas[1])}")
+    plain = Scene(P1, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)),
+                  tuple(scene.notes) + (note,), scene.name, polygon2=second)
+    empty = ((), (), {}, ())
+    ex = [e if e is not None else (B, None) + empty for e in expansions]
+    feats = tuple(tuple(("edge", j) for j in range(B.n)) if e is None else e[2] for e in expansions)
+    info = DiscReduction(scene, radii[0], taus[0], max(deltas), max(epsilons), max(etas), P1, feats[0],
+                         tuple(centers), tuple(exact), ex[0][4], ex[0][5],
+                         radii=radii, tolerances=tuple(taus), deltas=deltas, epsilons=epsilons, etas=etas,
+                         polygons=polys, features_by_finger=feats,
+                         arc_segments_by_finger=(ex[0][4], ex[1][4]), chain_covers=(ex[0][5], ex[1][5]))
+    from .statics.grasp import grasp_status
+
+    exact_status = disc_grasp_status(scene)
+    approx_status = grasp_status(plain)
+    object.__setattr__(info, "exact_status", exact_status)
+    object.__setattr__(info, "approx_status", approx_status)
+    red = DiscReducedScene(P1, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)), plain.notes,
+                           scene.name, polygon2=second, disc=info)
+    if mode != "exact":
+        from .modes import scene_in_mode
+
+        red = scene_in_mode(red, mode)
+    return red
+
+
+def _expand(B: Polygon, fingers, kinds, owners, r: Rational, tau: Rational):
+    """The certified expansion ``P`` of ``B`` by radius ``r`` at tolerance ``tau``.
+
+    ``owners`` are the fingers of this radius: their centre-form contacts fix lines and arc
+    directions of ``P`` so that those centres lie exactly on it.  Returns
+    ``(P, lines, features, verts, arc_segments, chain_cover)``; raises
+    :class:`InvalidSceneError` when the offset is not simple, :class:`DiscCertificateError`
+    when a certificate check fails.
+    """
     delta, eps = tau / 2, tau / 4
     n = B.n
     # Offset lines of the edges.
     lines: Dict[int, Tuple[Vec, Rational]] = {}
     fixed: Dict[int, Rational] = {}
     vertex_dirs: Dict[int, List[Vec]] = {}
-    kinds = []
-    for i in range(2):
-        kind = exact_disc_center(scene, i)
-        kinds.append(kind)
+    for i in owners:
+        kind = kinds[i]
         if kind[0] == "rational":
             c = kind[1]
             ct = fingers[i]
@@ -395,53 +560,7 @@ def reduce_disc_scene(scene, tolerance=None):
     feats = tuple(f for _, f in cycle)
     cover = chain_cover(B, verts, feats)
     verify_chain_cover(B, P, cover, r + delta)
-    # Disc centres on P.
-    centers = []
-    exact = []
-    contacts = []
-    for i in range(2):
-        kind = kinds[i]
-        if kind[0] == "rational":
-            x = kind[1]
-            exact.append(True)
-        else:
-            _, p, o, _r = kind
-            line = lines[fingers[i].edge % n]
-            s = (line[1] - dot(o, p)) / norm2(o)
-            x = (p[0] + s * o[0], p[1] + s * o[1])
-            # |x - w| = |s |o| - r| <= eps, checked exactly.
-            if not (s >= 0 and (r - eps) ** 2 <= s * s * norm2(o) <= (r + eps) ** 2):
-                raise AssertionError("disc centre rounding not certified")
-            exact.append(s * s * norm2(o) == r * r)
-        hits = P.locate_on_boundary(x)
-        if not hits:
-            raise InvalidSceneError(
-                f"finger {i + 1}'s disc (radius {rational_to_text(r)}) overlaps the part: its centre is not on the "
-                "boundary of the part expanded by r (it is closer than r to another edge)", field=f"fingers[{i}]")
-        j, u = hits[0]
-        contacts.append(Contact(j, u))
-        centers.append(x)
-    if centers[0] == centers[1]:
-        raise InvalidSceneError("both discs have the same centre", field="fingers[1]")
-    plain = Scene(P, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)),
-                  tuple(scene.notes) + (f"disc fingers r = {rational_to_text(r)} reduced to point fingers on "
-                                        f"a {P.n}-gon within eta = {rational_to_text(delta + eps)}",),
-                  scene.name)
-    info = DiscReduction(scene, r, tau, delta, eps, delta + eps, P, feats, tuple(centers), tuple(exact), arc_k,
-                         cover)
-    from .statics.grasp import grasp_status
-
-    exact_status = disc_grasp_status(scene)
-    approx_status = grasp_status(plain)
-    object.__setattr__(info, "exact_status", exact_status)
-    object.__setattr__(info, "approx_status", approx_status)
-    red = DiscReducedScene(P, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)), plain.notes,
-                           scene.name, disc=info)
-    if mode != "exact":
-        from .modes import scene_in_mode
-
-        red = scene_in_mode(red, mode)
-    return red
+    return P, lines, feats, verts, arc_k, cover
 
 
 def _concave_feet(B: Polygon, v: int, c: Vec, r: Rational) -> bool:
@@ -716,7 +835,8 @@ def _point_lower_bound(fn, src, *args, **kw):
     B = Polygon(tuple(_exv(v) for v in src.polygon.vertices), src.polygon.notes)
     cs = src.require_fingers()
     for i, c in enumerate(cs):
-        if c.is_vertex and _concave_feet(B, c.edge, exact_disc_center(src, i)[1], Rational(_ex(src.finger_radius[0]))):
+        r = Rational(_ex(src.finger_radius[i]))
+        if r > 0 and c.is_vertex and _concave_feet(B, c.edge, exact_disc_center(src, i)[1], r):
             return None
     pts = tuple(_exv(p) for p in src.finger_points)
     point = Scene(B, _exv(src.center_of_mass), tuple(Contact(c.edge, Rational(_ex(c.u))) for c in cs), pts)
@@ -731,28 +851,36 @@ def _point_lower_bound(fn, src, *args, **kw):
 
 
 def _first_order(res, info):
-    """``Lambda * eta`` (float): the first-order error term of proofs/disc_bound.md, Theorem 4."""
+    """``Lambda * eta`` (float): the first-order error term of proofs/disc_bound.md, Theorem 5.
+
+    With unequal radii each contact's unit multiplier is weighted by its own finger's
+    ``eta_i`` (and a single-finger exit of finger ``i`` by ``eta_i``).
+    """
     if not res.limiting:
         return None
-    lam = 0.0
+    etas = [float(e) for e in (info.etas or (info.eta, info.eta))]
+    polys = info.polygons or (info.polygon, info.polygon)
+    worst = 0.0
     for c in res.limiting:
         if c.source.startswith("contour"):
             st = c.stance
-            P = info.polygon
-            feats = st.features
             mult = list(st.multipliers)
-            tot = 0.0
+            tot = weighted = 0.0
             k = 0
-            for kind, idx in feats:
+            for finger, (kind, idx) in enumerate(st.features):
+                P = polys[finger]
                 normals = [P.inward_normal(idx - 1), P.inward_normal(idx)] if kind == "vertex" else [P.inward_normal(idx)]
                 for nrm in normals:
                     if k < len(mult):
-                        tot += abs(float(mult[k])) * math.hypot(float(nrm[0]), float(nrm[1]))
+                        term = abs(float(mult[k])) * math.hypot(float(nrm[0]), float(nrm[1]))
+                        tot += term
+                        weighted += term * etas[finger]
                     k += 1
-            lam = max(lam, tot)
+            # Equal radii: Lambda * eta, computed as before (the same float).
+            worst = max(worst, tot * float(info.eta) if info.equal_radii else weighted)
         else:
-            lam = max(lam, 1.0)
-    return lam * float(info.eta)
+            worst = max(worst, float(info.eta) if info.equal_radii else etas[int(c.source[-1]) - 1])
+    return worst
 
 
 # ----------------------------------------------------------------------------- exact stability
@@ -786,15 +914,22 @@ def _exact_status(scene):
 
     B = Polygon(tuple(_exv(v) for v in scene.polygon.vertices), scene.polygon.notes)
     b = _exv(scene.center_of_mass)
-    r = Rational(_ex(scene.finger_radius[0]))
+    radii = tuple(Rational(_ex(x)) for x in scene.finger_radius)
     cs = scene.require_fingers()
     feats = (cs[0].features(), cs[1].features())
     kind = f"{feats[0][0]}-{feats[1][0]}"
     # Per finger: a list of (point on B, inward normal, type) force directions.
     dirs = []
+    point_at_convex = False
     for i, c in enumerate(cs):
         k = exact_disc_center(scene, i)
-        if not c.is_vertex:
+        r = radii[i]
+        if r == 0 and c.is_vertex:
+            # A point finger (r_i = 0) at a vertex pushes in the cone of the two edge normals.
+            v = c.edge
+            dirs.append([(B.vertex(v), B.inward_normal(j), "corner") for j in (v - 1, v)])
+            point_at_convex = point_at_convex or B.turn(v) > 0
+        elif not c.is_vertex:
             dirs.append([(B.point(c.edge, Rational(_ex(c.u))), B.inward_normal(c.edge), "edge")])
         elif _concave_feet(B, c.edge, k[1], r):
             v = c.edge
@@ -823,7 +958,7 @@ def _exact_status(scene):
         elif lam[0] == 0 or lam[1] == 0:
             stab, why = "unstable", "one finger carries the whole load (a saddle)"
         else:
-            lemma = disc_lemma_value(p1, n1, t1, p2, n2, t2, lam[0], lam[1], b, r)
+            lemma = disc_lemma_value(p1, n1, t1, p2, n2, t2, lam[0], lam[1], b, radii)
             stab = classify_lemma_value(lemma)
             why = {"basket": "Lemma II.2 with the disc radius terms is negative: a strict local minimum",
                    "unstable": "Lemma II.2 with the disc radius terms is positive: a local maximum"
@@ -833,7 +968,9 @@ def _exact_status(scene):
     else:
         cone = corner_cone_position(lam, cols)
         single = [d[0][2] for d in dirs if len(d) == 1]
-        if "arc" in single:
+        if point_at_convex:
+            stab, why = "unstable", "a point finger (radius 0) at a convex vertex does not hold a local minimum"
+        elif "arc" in single:
             stab, why = "unstable", ("a disc at a convex vertex against a corner-wedged disc: not decided by this "
                                      "version, reported as not a basket")
         elif cone == "strict":
@@ -848,6 +985,9 @@ def _exact_status(scene):
 
 def disc_lemma_value(c1, n1, t1, c2, n2, t2, lam1, lam2, com, r):
     """Lemma II.2 for disc fingers of radius ``r``, exactly (negative: local minimum).
+
+    ``r`` is one radius or a pair ``(r1, r2)`` (finger ``i``'s terms use its own ``r_i``;
+    the terms are per contact, so unequal radii simply enter separately).
 
     ``c_i`` the contact points on ``B``, ``n_i`` inward normals (non-unit for edges, unit for
     arcs), ``lam_i`` their multipliers, ``t_i`` ``"edge"`` or ``"arc"``.  With unit normals
@@ -869,7 +1009,8 @@ def disc_lemma_value(c1, n1, t1, c2, n2, t2, lam1, lam2, com, r):
     rho2 = -cross(n1, d) / dn
     y_cm = com[1] - (c1[1] + rho1 * n1[1])
     total: Any = y_cm
-    for lam, rho, nn, t in ((lam1, rho1, n1, t1), (lam2, rho2, n2, t2)):
+    rs = tuple(r) if isinstance(r, (tuple, list)) else (r, r)
+    for lam, rho, nn, t, r in ((lam1, rho1, n1, t1, rs[0]), (lam2, rho2, n2, t2, rs[1])):
         N = norm2(nn)
         lr = lam * rho * N  # lam^ rho^
         if t == "arc":  # |n| = 1

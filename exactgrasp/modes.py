@@ -235,7 +235,8 @@ def exactify(obj: Any, scene=None, _memo: Dict[int, Any] = None) -> Any:
         out = Polygon(tuple(exactify(v, scene, memo) for v in obj.vertices), obj.notes)
     elif isinstance(obj, ContourTracer):
         out = ContourTracer(exactify(obj.P, scene, memo), exactify(obj.b, scene, memo),
-                            exactify(obj.x1, scene, memo), exactify(obj.x2, scene, memo))
+                            exactify(obj.x1, scene, memo), exactify(obj.x2, scene, memo),
+                            exactify(obj.P2, scene, memo))
     elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         out = object.__new__(type(obj))
         memo[key] = out

@@ -77,7 +77,7 @@ class Scene:
     finger_points : tuple of (Rational, Rational), or None
         The contact points in the world frame.
     finger_radius : tuple of Rational
-        ``(r1, r2)``, both ``>= 0`` and equal (disc fingers, see :mod:`exactgrasp.disc`).
+        ``(r1, r2)``, each ``>= 0`` (disc fingers, see :mod:`exactgrasp.disc`); they may differ.
     notes : tuple of str
         What validation changed (orientation reversed, vertices merged, ...).
     """
@@ -94,6 +94,22 @@ class Scene:
     finger_centers: Optional[Tuple[Optional[Vec], Optional[Vec]]] = None
     #: Tolerance of the polygonal approximation of the disc c-obstacle (``None``: ``r / 100``).
     disc_tolerance: Optional[Rational] = None
+    #: Finger 2's c-obstacle when it differs from finger 1's (a disc reduction with unequal
+    #: radii); ``None``: both fingers touch ``polygon`` (see :attr:`polygons`).
+    polygon2: Optional[Polygon] = None
+
+    @property
+    def polygons(self) -> Tuple[Polygon, Polygon]:
+        """``(P1, P2)``: the boundary each finger touches (body frame); ``P2 is P1`` unless the
+        scene is a disc reduction with unequal radii.
+
+        Examples
+        --------
+        >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["0", "3"]]})
+        >>> s.polygons[1] is s.polygons[0] is s.polygon
+        True
+        """
+        return (self.polygon, self.polygon if self.polygon2 is None else self.polygon2)
 
     @property
     def has_fingers(self) -> bool:
@@ -340,19 +356,19 @@ def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
             radius = (r, r)
         for i, r in enumerate(radius):
             if r < 0:
+                where = f"finger_radius[{i}]" if isinstance(raw, (list, tuple)) else "finger_radius"
                 raise InvalidSceneError(f"finger radius must be >= 0, got {rational_to_text(r)}",
-                                        field="finger_radius", radius=r)
-        if radius[0] != radius[1]:
-            raise InvalidSceneError(
-                "fingers of different radii are not supported: each radius gives its own c-space object "
-                "B + D_r and contact space needs one boundary; use one radius", field="finger_radius",
-                radius=radius)
+                                        field=where, radius=r, finger=i + 1)
     tolerance = None
     if data.get("disc_tolerance") is not None:
         tolerance = _number(data["disc_tolerance"], "disc_tolerance")
-        if not 0 < tolerance < radius[0]:
-            raise InvalidSceneError(f"disc_tolerance must lie in (0, finger_radius), got {rational_to_text(tolerance)}",
-                                    field="disc_tolerance", tolerance=tolerance)
+        positive = [r for r in radius if r > 0]
+        # One tolerance serves every disc finger: it must be below each positive radius.
+        if not positive or not 0 < tolerance < min(positive):
+            bound = rational_to_text(min(positive)) if positive else "0 (no disc finger)"
+            raise InvalidSceneError(f"disc_tolerance must lie in (0, smallest positive finger_radius) = "
+                                    f"(0, {bound}), got {rational_to_text(tolerance)}",
+                                    field="disc_tolerance", tolerance=tolerance, radius=radius)
 
     fingers = None
     finger_points = None
@@ -371,22 +387,30 @@ def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
                 field="fingers[1]", point=p1)
         fingers = (c1, c2)
         finger_points = (p1, p2)
-        if radius[0] > 0:
-            _check_discs(polygon, fingers, finger_points, centers, radius[0])
+        if radius[0] > 0 or radius[1] > 0:
+            _check_discs(polygon, fingers, finger_points, centers, radius)
     if "name" in data:
         name = str(data["name"])
     return Scene(polygon, com, fingers, finger_points, radius, tuple(notes), name, centers, tolerance)
 
 
-def _check_discs(polygon: Polygon, fingers, points, centers, r: Rational) -> None:
-    """Exact: every disc clear of the part's interior, and the two discs not overlapping."""
+def _check_discs(polygon: Polygon, fingers, points, centers, radius: Tuple[Rational, Rational]) -> None:
+    """Exact: every disc clear of the part's interior, and the two discs not overlapping.
+
+    ``radius = (r1, r2)``; a finger of radius 0 is a point on the boundary (nothing to check
+    against the part), and the discs overlap when the centres are closer than ``r1 + r2``.
+    """
     from .disc import _pt_seg_d2
     from .numbers import Algebraic
 
     ws = []
     for i in range(2):
+        r = radius[i]
         if centers is not None and centers[i] is not None:
             ws.append(centers[i])
+            continue
+        if r == 0:
+            ws.append(points[i])
             continue
         c = fingers[i]
         V = polygon.edge_vector(c.edge)
@@ -397,10 +421,12 @@ def _check_discs(polygon: Polygon, fingers, points, centers, r: Rational) -> Non
             if j != c.edge and _pt_seg_d2(w, *polygon.edge(j)) < r * r:
                 raise InvalidSceneError(f"finger {i + 1}'s disc (radius {rational_to_text(r)}, centre r out along "
                                         f"edge {c.edge}'s normal) overlaps edge {j} of the part",
-                                        field=f"fingers[{i}]", edge=j)
+                                        field=f"fingers[{i}]", edge=j, radius=r)
         ws.append(w)
-    if norm2(sub(ws[0], ws[1])) < 4 * r * r:
-        raise InvalidSceneError("the two finger discs overlap (centres closer than 2 r)", field="fingers[1]")
+    reach = radius[0] + radius[1]
+    if norm2(sub(ws[0], ws[1])) < reach * reach:
+        raise InvalidSceneError(f"the two finger discs overlap (centres closer than r1 + r2 = {rational_to_text(reach)})",
+                                field="fingers[1]", radius=radius)
 
 
 def _read(source: Union[str, os.PathLike, Mapping]) -> Any:

@@ -48,6 +48,15 @@ SQRT1_2 = math.sqrt(0.5)
 
 
 # --------------------------------------------------------------------------- input helpers
+def _radii(radius):
+    """``(r1, r2)`` floats from one radius or a pair (finger i is a disc of radius r_i)."""
+    if isinstance(radius, (tuple, list)):
+        if len(radius) != 2:
+            raise ValueError("expected one radius or a pair (r1, r2)")
+        return (float(radius[0]), float(radius[1]))
+    return (float(radius), float(radius))
+
+
 def _num(v) -> float:
     if isinstance(v, str):
         return float(Fraction(v.strip()))
@@ -336,7 +345,7 @@ class _Grid:
             K = int(math.floor(theta_window / self.delta + 1e-9))
             self.thetas = np.arange(-K, K + 1) * self.delta
             self.wrap = False
-        M = self.rho + r + 2.0 * h + pad_extra
+        M = self.rho + max(_radii(r)) + 2.0 * h + pad_extra
         lo = W.min(axis=0) - M
         hi = W.max(axis=0) + M
         self.ix0 = int(math.floor(lo[0] / h))
@@ -372,8 +381,8 @@ def _classify(grid, Vc, W, r, kinds=("nom", "cert", "poss")):
     s2 = 2.0 * math.sin(grid.delta / 4.0)
     eps = 1e-9 * rho
     tiny = 1e-12 * rho
-    rcut = (rho + r + h * SQRT1_2 + eps) / (1.0 - s2) + 2.0 * h
-    for w in W:
+    for w, r in zip(W, _radii(r)):
+        rcut = (rho + r + h * SQRT1_2 + eps) / (1.0 - s2) + 2.0 * h
         ix0 = int(np.searchsorted(grid.xs, w[0] - rcut))
         ix1 = int(np.searchsorted(grid.xs, w[0] + rcut, side="right"))
         iy0 = int(np.searchsorted(grid.ys, w[1] - rcut))
@@ -419,7 +428,8 @@ def _lift_seeds(grid, free, Vc, W, r, ndir=48, max_cells=10.0):
     list of (iy, k, ix, cost) where cost = max of U - U0 along the certified motion."""
     h = grid.h
     tol = 1e-9 * grid.rho
-    crit = _crit_set(Vc, r)
+    rs = _radii(r)
+    crits = [_crit_set(Vc, ri) for ri in rs]
     ny, nt, nx = grid.shape
     seeds = {}
     phis = np.array([math.pi / 2] + [2 * math.pi * i / ndir + 1e-3 for i in range(ndir)])
@@ -441,7 +451,8 @@ def _lift_seeds(grid, free, Vc, W, r, ndir=48, max_cells=10.0):
                 if al == 0.0 and pi_ > 0:
                     continue
                 e_al = P - R @ P
-                if not all(_curve_clear("arc", (P, w, -al), Vc, r, crit, tol) for w in W):
+                if not all(_curve_clear("arc", (P, w, -al), Vc, ri, crit, tol)
+                           for w, ri, crit in zip(W, rs, crits)):
                     continue
                 aa = np.linspace(0.0, al, 201)
                 arc_u = float(np.max(P[1] - (np.sin(aa) * P[0] + np.cos(aa) * P[1])))
@@ -470,8 +481,8 @@ def _lift_seeds(grid, free, Vc, W, r, ndir=48, max_cells=10.0):
                         tmin = max(tmin, min(ta, tb))
                     te = min(max(tmin, 0.0), t)
                     vb = R.T @ v
-                    if te > 0 and not all(_curve_clear("seg", (pp, pp - te * vb), Vc, r, crit,
-                                                       tol) for pp in p0):
+                    if te > 0 and not all(_curve_clear("seg", (pp, pp - te * vb), Vc, ri, crit,
+                                                       tol) for pp, ri, crit in zip(p0, rs, crits)):
                         continue
                     cost = max(arc_u, e_al[1], e_al[1] + te * v[1])
                     key = (iy, k, ix)
@@ -507,10 +518,10 @@ def _features(Vc, w, r, tol):
 
 
 def _solve_two(f1, w1, f2, w2, th, r):
-    """Translations e with both fingers on their features at rotation th."""
+    """Translations e with both fingers on their features at rotation th (r: one radius or a pair)."""
     R = _rot(th)
     lines, circles = [], []
-    for f, w in ((f1, w1), (f2, w2)):
+    for f, w, r in ((f1, w1, _radii(r)[0]), (f2, w2, _radii(r)[1])):
         if f[0] == "edge":
             g = R @ f[2]
             lines.append((g, g @ w - (f[2] @ f[1] + r)))   # g.e = const
@@ -547,7 +558,7 @@ def _solve_two(f1, w1, f2, w2, th, r):
 
 def _config_free(Vc, W, r, e, th, tol):
     R = _rot(th)
-    for w in W:
+    for w, r in zip(W, _radii(r)):
         p = R.T @ (w - e)
         if _sd1(p, Vc) < r - tol:
             return False
@@ -587,10 +598,10 @@ def _local_min_test(Vc, W, r, rho):
     def free_many(E, TH):
         ok = np.ones(len(TH), dtype=bool)
         cth, sth = np.cos(TH), np.sin(TH)
-        for w in W:
+        for w, ri in zip(W, _radii(r)):
             ax = w[0] - E[:, 0]
             ay = w[1] - E[:, 1]
-            ok &= signed_distance(cth * ax + sth * ay, -sth * ax + cth * ay, Vc) >= r - tol_free
+            ok &= signed_distance(cth * ax + sth * ay, -sth * ax + cth * ay, Vc) >= ri - tol_free
         return ok
 
     for eps in (1e-3 * rho, 1e-4 * rho):
@@ -608,7 +619,7 @@ def _local_min_test(Vc, W, r, rho):
             k = int(np.flatnonzero(flat)[0])
             status, witness = "flat", (float(E[k, 0]), float(E[k, 1]), float(TH[k]))
     tol_feat = 1e-9 * rho
-    feats = [_features(Vc, w, r, tol_feat) for w in W]
+    feats = [_features(Vc, w, ri, tol_feat) for w, ri in zip(W, _radii(r))]
     for eth in (1e-3, 3e-4):
         for f1 in feats[0]:
             for f2 in feats[1]:
@@ -617,20 +628,20 @@ def _local_min_test(Vc, W, r, rho):
                         if np.linalg.norm(e) < 1e3 * eth * rho:
                             check(e, th)
         # single-contact surfaces
-        for fi, (fl, w) in enumerate(zip(feats, W)):
+        for fi, (fl, w, ri) in enumerate(zip(feats, W, _radii(r))):
             for f in fl:
                 for th in (eth, -eth, 0.0):
                     R = _rot(th)
                     if f[0] == "edge":
                         g = R @ f[2]
-                        cst = g @ w - (f[2] @ f[1] + r)
+                        cst = g @ w - (f[2] @ f[1] + ri)
                         tv = np.array([-g[1], g[0]])
                         for s in (-1.0, -0.3, 0.3, 1.0):
                             check(cst * g + s * eth * rho * tv, th)
                     else:
                         ctr = w - R @ f[1]
                         for ang in np.linspace(0, 2 * np.pi, 24, endpoint=False):
-                            check(ctr + r * np.array([math.cos(ang), math.sin(ang)]), th)
+                            check(ctr + ri * np.array([math.cos(ang), math.sin(ang)]), th)
         if status == "not_min":
             return status, witness
     return status, witness
@@ -752,10 +763,10 @@ def _escape_point(grid, free, seeds, J, Vc, W, r, level_of_row):
             for _ in range(30):
                 mid = 0.5 * (lo + hi)
                 ok = np.ones(len(th), bool)
-                for w in W:
+                for w, ri in zip(W, _radii(r)):
                     ax = w[0] - ex
                     ay = w[1] - mid
-                    ok &= signed_distance(cth * ax + sth * ay, -sth * ax + cth * ay, Vc) >= r
+                    ok &= signed_distance(cth * ax + sth * ay, -sth * ax + cth * ay, Vc) >= ri
                 hi = np.where(ok, mid, hi)
                 lo = np.where(ok, lo, mid)
             floor[cols] = hi
@@ -853,7 +864,8 @@ def brute_force_depth(vertices, com, fingers, radius=0.0, cells=100, n_theta=Non
     vertices : CCW polygon at the grasp pose (numbers or rational strings).
     com      : centre of mass (None -> area centroid).
     fingers  : the two finger points (disc centres when radius > 0).
-    radius   : finger radius r (0 = point fingers).
+    radius   : finger radius r (0 = point fingers), or a pair (r1, r2): finger i is blocked
+               where its centre is closer than its own r_i to the part.
     cells    : grid cells per part radius rho = max |vertex - com| in x and y (h = rho/cells).
     n_theta  : number of theta slices over a full turn; default 4*ceil(2 pi cells / 4), i.e.
                the farthest vertex moves about one cell (rho*dtheta <= h) per step.
@@ -924,7 +936,7 @@ def brute_force_depth(vertices, com, fingers, radius=0.0, cells=100, n_theta=Non
     if len(X) != 2:
         raise ValueError("two fingers expected")
     c = area_centroid(V) if com is None else np.array([_num(com[0]), _num(com[1])])
-    r = float(radius)
+    r = _radii(radius)
     Vc = V - c
     W = X - c
     U0 = float(c[1])

@@ -93,7 +93,10 @@ def test_centre_form_on_edge_and_in_concave_corner():
     ({"fingers": [{"center": ["1", "-1/4"]}, ["3", "0"]], "finger_radius": "1/2"}, "overlaps the part"),
     ({"fingers": [{"center": ["1", "1"]}, ["3", "0"]], "finger_radius": "1/2"}, "lies in the part"),
     ({"fingers": [{"center": ["1", "-1/2"], "edge": 0}, ["3", "0"]], "finger_radius": "1/2"}, "unknown key"),
-    ({"fingers": [["1", "0"], ["3", "0"]], "finger_radius": ["1/2", "1/4"]}, "different radii"),
+    ({"fingers": [["1", "0"], ["3", "0"]], "finger_radius": ["1/2", "-1/4"]}, "must be >= 0"),
+    ({"fingers": [["1", "0"], ["2", "0"]], "finger_radius": ["1/2", "3/4"]}, "centres closer than r1 + r2"),
+    ({"fingers": [["1", "0"], ["3", "0"]], "finger_radius": ["1/2", "1/8"], "disc_tolerance": "1/8"},
+     "smallest positive finger_radius"),
     ({"fingers": [["1", "0"], ["3/2", "0"]], "finger_radius": "1/2"}, "discs overlap"),
     ({"fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2", "disc_tolerance": "1"}, "disc_tolerance"),
 ])
@@ -455,3 +458,242 @@ def test_chain_cover_property(vertices, r, rel_tol, data):
              a[1] + f[0] * (b[1] - a[1]) + f[1] * (c[1] - a[1]) / 2)
         if P.contains(y, strict=False):
             assert _dist2_to_part(s.polygon, y) <= reach ** 2
+
+
+# ----------------------------------------------------------------------------- unequal radii (one c-obstacle per finger)
+import dataclasses  # noqa: E402
+
+HEXAGON = {k: v for k, v in SCENES["hexagon"].items() if k != "finger_radius"}
+DIAMOND_SCENE = {"vertices": DIAMOND, "fingers": [["1", "-1"], ["3", "-1"]]}
+
+# Brute-force scenes with unequal radii: two discs, a point finger next to a disc (both ways round),
+# a disc in a concave corner next to a smaller disc.
+UNEQUAL = {
+    "diamond-1/4-1/8": dict(DIAMOND_SCENE, finger_radius=["1/4", "1/8"]),
+    "diamond-0-1/4": dict(DIAMOND_SCENE, finger_radius=["0", "1/4"]),
+    "hexagon-1/5-1/10": dict(HEXAGON, finger_radius=["1/5", "1/10"]),
+    "notched-block-1/5-0": dict(SCENES["notched-block"], finger_radius=["1/5", "0"]),
+    "cup-1/2-1/4": dict(SCENES["cup"], finger_radius=["1/2", "1/4"]),
+}
+
+
+def test_unequal_radii_reduce_to_one_polygon_per_finger():
+    s = load_scene(UNEQUAL["hexagon-1/5-1/10"])
+    red = reduce_disc_scene(s)
+    info = red.disc
+    P1, P2 = red.polygons
+    assert P1 is not P2 and P1 is red.polygon and (P1, P2) == info.polygons
+    assert info.radii == (Q(1, 5), Q(1, 10)) and info.tolerances == (Q(1, 500), Q(1, 1000))
+    assert info.etas == (Q(3, 2000), Q(3, 4000)) and info.eta == max(info.etas)
+    for i in range(2):
+        P, r, d = info.polygons[i], info.radii[i], info.deltas[i]
+        verify_chain_cover(s.polygon, P, info.chain_covers[i], r + d)
+        with pytest.raises(DiscCertificateError):  # each cover certifies its own radius only
+            verify_chain_cover(s.polygon, P, info.chain_covers[i], info.radii[1] + info.deltas[1] if i == 0
+                               else info.radii[1] - info.deltas[1])
+        c = red.fingers[i]
+        assert P.point(c.edge, c.u) == red.finger_points[i]  # each centre on its own polygon
+    summ = info.summary()
+    assert summ["radius"] == ["1/5", "1/10"] and summ["polygon_vertices"] == [P1.n, P2.n]
+    assert summ["etas"] == ["3/2000", "3/4000"] and summ["sandwich_certified"] is True
+    # A point finger touches B itself: exact contact, no approximation for that finger.
+    z = reduce_disc_scene(load_scene(UNEQUAL["notched-block-1/5-0"]))
+    assert z.polygons[1].vertices == z.disc.source.polygon.vertices and z.disc.etas[1] == 0
+    assert z.fingers[1] == z.disc.source.fingers[1] and z.finger_points[1] == z.disc.source.finger_points[1]
+    assert z.disc.chain_covers[1] == () and z.disc.summary()["sandwich_certified"] is True
+
+
+def test_pair_of_equal_radii_is_the_scalar_radius():
+    for name in ("hexagon", "notched-block"):
+        a = load_scene(SCENES[name])
+        b = load_scene(dict(SCENES[name], finger_radius=[SCENES[name]["finger_radius"]] * 2))
+        ra, rb = reduce_disc_scene(a), reduce_disc_scene(b)
+        assert rb.polygons[1] is rb.polygons[0] and rb.polygon2 is None
+        assert rb.polygon.vertices == ra.polygon.vertices and rb.finger_points == ra.finger_points
+        assert rb.disc.summary() == ra.disc.summary()
+        da, db = depth(a), depth(b)
+        assert (da.depth, da.first_puncture, da.disc_lower_bound, da.disc_error_estimate) == \
+               (db.depth, db.first_puncture, db.disc_lower_bound, db.disc_error_estimate)
+        oa, ob = drop_off(a), drop_off(b)
+        assert (oa.sigma1, oa.margin) == (ob.sigma1, ob.margin)
+
+
+def _same_pieces(L, kinds=("edge-edge", "degenerate")):
+    return sorted(str((p.kind, p.features, tuple(sorted((p.start, p.end), key=str)), p.stability))
+                  for p in L.pieces if p.kind in kinds)
+
+
+@pytest.mark.parametrize("data", [DIAMOND_SCENE, HEXAGON])
+def test_two_polygon_path_on_a_copy_reproduces_the_one_polygon_path(data):
+    """Finger 2 on an equal but distinct polygon object runs every P2 code path (contour, single
+    finger saddles, drop-off rectangles and saddles, layout without the prefilter): same results."""
+    from exactgrasp.geometry.polygon import Polygon as Poly
+
+    s = load_scene(data)
+    c = dataclasses.replace(s, polygon2=Poly(s.polygon.vertices, s.polygon.notes))
+    assert c.polygons[1] is not c.polygons[0]
+    a, b = depth(s), depth(c)
+    assert a.depth == b.depth and a.first_puncture == b.first_puncture
+    assert [x.source for x in a.limiting] == [x.source for x in b.limiting]
+    assert drop_off(s).sigma1 == drop_off(c).sigma1
+    La, Lb = layout(s), layout(c)
+    assert _same_pieces(La) == _same_pieces(Lb)
+    # Vertex pieces: on a copy the two fingers may also meet at one point (the diagonal of a
+    # shared contact space, excluded there), so the copy's layout contains the shared one's.
+    assert {(p.kind, p.features, p.stability) for p in La.pieces} <= {(p.kind, p.features, p.stability)
+                                                                      for p in Lb.pieces}
+    assert grasp_status(s) == grasp_status(c)
+
+
+def test_continuity_as_the_radii_become_equal():
+    """[r, r + s] -> [r, r]: depth and sigma1 converge, linearly in s."""
+    for base, r in ((DIAMOND_SCENE, Q(1, 4)), (HEXAGON, Q(1, 5))):
+        s0 = load_scene(dict(base, finger_radius=str(r)))
+        d0, o0 = depth(s0), drop_off(s0)
+        gaps = []
+        for sd in (Q(1, 16), Q(1, 64), Q(1, 256)):
+            s = load_scene(dict(base, finger_radius=[str(r), str(r + sd)]))
+            d, o = depth(s), drop_off(s)
+            assert d.basket and o.basket
+            dd = abs(float(d.depth) - float(d0.depth))
+            # The opening grows by the extra radius (the fingers' centres slip past parallel sides).
+            assert abs(float(o.sigma1) - float(o0.sigma1) - float(sd)) <= float(d.disc.eta + d0.disc.eta)
+            assert dd <= float(sd)
+            gaps.append(dd)
+        assert gaps[2] <= gaps[0] / 8 or gaps[0] == 0
+
+
+def test_point_finger_next_to_a_shrinking_disc_converges_to_point_fingers():
+    """[0, r] -> point fingers as r -> 0, linearly; never below the point-finger depth (Lemma 3)."""
+    for base in (DIAMOND_SCENE, HEXAGON):
+        pt = load_scene(base)
+        dp, op = depth(pt), drop_off(pt)
+        for r in (Q(1, 8), Q(1, 32), Q(1, 128)):
+            s = load_scene(dict(base, finger_radius=["0", str(r)]))
+            d, o = depth(s), drop_off(s)
+            assert d.disc_lower_bound == dp.depth and float(d.depth) >= float(dp.depth) - 1e-12
+            assert float(d.depth) - float(dp.depth) <= float(r) / 4
+            assert abs(float(o.sigma1) - float(op.sigma1) - float(r)) <= 2 * float(d.disc.eta)
+    # The diamond's limiting exit is the point finger's own single-finger saddle on B: exact.
+    s = load_scene(dict(DIAMOND_SCENE, finger_radius=["0", "1/8"]))
+    assert depth(s).depth == depth(load_scene(DIAMOND_SCENE)).depth
+
+
+@pytest.mark.parametrize("name", sorted(UNEQUAL))
+def test_unequal_radii_inside_brute_force_bracket(name):
+    s = load_scene(UNEQUAL[name])
+    d = depth(s)
+    assert d.basket
+    b = bf.brute_force_depth(UNEQUAL[name]["vertices"], [float(c) for c in s.center_of_mass], centers_float(s),
+                             radius=tuple(float(r) for r in s.finger_radius), cells=30)
+    assert b["local_min_status"] == "strict"
+    assert b["depth_low"] <= float(d.depth) <= b["depth_high"], (name, float(d.depth), b)
+    if d.disc_lower_bound is not None:
+        assert float(d.disc_lower_bound) <= float(d.depth)
+
+
+def test_brute_force_blocks_each_finger_at_its_own_radius():
+    """The reference itself: a pair of equal radii is the scalar radius, and each finger rests on
+    the part only at its own radius (a disc that does not touch lets the part sink)."""
+    s = load_scene(SCENES["hexagon"])
+    args = (HEXAGON["vertices"], [float(c) for c in s.center_of_mass], centers_float(s))
+    a = bf.brute_force_depth(*args, radius=0.2, cells=20, bracket=False)
+    b = bf.brute_force_depth(*args, radius=(0.2, 0.2), cells=20, bracket=False)
+    assert a["local_min_status"] == "strict" and a["depth"] == b["depth"]
+    u = load_scene(UNEQUAL["hexagon-1/5-1/10"])
+    args = (HEXAGON["vertices"], [float(c) for c in u.center_of_mass], centers_float(u))
+    assert bf.brute_force_depth(*args, radius=(0.2, 0.1), cells=12, bracket=False)["local_min"]
+    for radius in ((0.2, 0.05), (0.1, 0.1)):
+        assert bf.brute_force_depth(*args, radius=radius, cells=12, bracket=False)["local_min_status"] == "not_min"
+
+
+def test_unequal_radii_invariances():
+    s = load_scene(UNEQUAL["hexagon-1/5-1/10"])
+    d, o = depth(s), drop_off(s)
+    # The interval path (balls, exact fallback) carries finger 2's polygon too.
+    assert depth(s, mode="auto").depth == d.depth and drop_off(s, mode="auto").sigma1 == o.sigma1
+    t = s.transformed(lambda p: (p[0] + Q(7, 3), p[1] - Q(5, 2)))
+    assert depth(t).depth == d.depth and drop_off(t).sigma1 == o.sigma1
+    # Relabelling the fingers swaps their radii: the same problem, the same exact numbers.
+    m = dict(UNEQUAL["hexagon-1/5-1/10"])
+    m["fingers"], m["finger_radius"] = list(reversed(m["fingers"])), list(reversed(m["finger_radius"]))
+    r = load_scene(m)
+    assert depth(r).depth == d.depth and drop_off(r).sigma1 == o.sigma1
+    # Swapping the radii alone is another problem.
+    other = load_scene(dict(UNEQUAL["hexagon-1/5-1/10"], finger_radius=["1/10", "1/5"]))
+    assert depth(other).depth != d.depth
+    mir = s.transformed(lambda p: (-p[0], p[1]))
+    dm = depth(mir)
+    assert mir.finger_radius == s.finger_radius
+    assert abs(float(dm.depth) - float(d.depth)) <= dm.disc_error_estimate + d.disc_error_estimate
+    assert abs(float(drop_off(mir).sigma1) - float(o.sigma1)) <= 2 * float(sum(d.disc.etas))
+
+
+def test_unequal_radii_stability_uses_each_radius():
+    """Lemma II.2's radius terms per finger: the tall diamond (a maximum for point fingers, a basket
+    for discs of radius 1) is a basket for [1, 1] and [0, 1] only when the disc terms outweigh
+    y_cm; the exact value matches the per-finger formula."""
+    base = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "6"]], "center_of_mass": ["2", "3"],
+            "fingers": [["1", "-1"], ["3", "-1"]]}
+    # Point value 1; each unit disc adds -lam_hat r = -(1/sqrt 2) r.
+    for radius, want in ((["1", "1"], 1 - math.sqrt(2)), (["0", "1"], 1 - math.sqrt(0.5)),
+                         (["2", "0"], 1 - math.sqrt(2))):
+        g = grasp_status(load_scene(dict(base, finger_radius=radius)))
+        assert abs(float(g.lemma_value) - want) < 1e-12, radius
+        assert g.basket == (want < 0)
+
+
+def test_unequal_radii_layout_reports_and_plots(tmp_path):
+    from exactgrasp.contact.space import arclength_decimal
+    from exactgrasp.io.certificate import depth_certificate
+    from exactgrasp.io.report import depth_json, dropoff_json, layout_json
+    from exactgrasp.plots import plot_depth, plot_drop_off, plot_layout
+
+    s = load_scene(UNEQUAL["diamond-1/4-1/8"])
+    red = reduce_disc_scene(s)
+    L = layout(s)
+    assert L.polygons == red.polygons
+    held = L.pieces_holding(*red.fingers)
+    assert held and all(L.pieces[i].stability == "basket" for i in held)
+    lj = layout_json(L)
+    assert lj["disc"]["radius"] == ["1/4", "1/8"] and len(lj["disc"]["part_features"]) == 2
+    d = depth(s)
+    dj = depth_json(d)
+    st = d.traces[0].stop
+    # Each finger's arclength is measured on its own polygon.
+    want = arclength_decimal(red.polygons[1], st.point.f2[0], st.point.f2[1], 20)
+    assert dj["contour"][0]["stop"]["finger2"]["s"] == want
+    assert want != arclength_decimal(red.polygons[0], st.point.f2[0], st.point.f2[1], 20)
+    oj = dropoff_json(drop_off(s))
+    assert oj["disc"]["sigma1_first_order_error"] == pytest.approx(float(sum(red.disc.etas)))
+    with pytest.raises(InvalidSceneError, match="unequal radii"):
+        depth_certificate(s, d)
+    for fn in (plot_layout, plot_depth, plot_drop_off):
+        assert os.path.getsize(fn(s, str(tmp_path / f"{fn.__name__}.png"))) > 0
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(convex_polygons(), st.sampled_from([("0", "1/3"), ("1/8", "1/3"), ("3/4", "1/8")]), st.booleans())
+def test_unequal_radii_property(vertices, radii, swap):
+    """Random convex parts, fingers on the longest edge: each finger's centre is on its own polygon,
+    each cover verifies, and relabelling the fingers (swapping the radii with them) keeps the status."""
+    B = Polygon.from_vertices(vertices)
+    j = max(range(B.n), key=B.edge_length2)
+    pts = [[str(B.point(j, Q(u, 4))[0]), str(B.point(j, Q(u, 4))[1])] for u in (1, 3)]
+    radii = list(reversed(radii)) if swap else list(radii)
+    data = {"vertices": [[str(x), str(y)] for x, y in B.vertices], "fingers": pts, "finger_radius": radii}
+    try:
+        s = load_scene(data)
+        red = reduce_disc_scene(s)
+    except InvalidSceneError:
+        assume(False)
+    info = red.disc
+    for i in range(2):
+        if info.radii[i] > 0:
+            verify_chain_cover(s.polygon, info.polygons[i], info.chain_covers[i], info.radii[i] + info.deltas[i])
+        assert red.polygons[i].locate_on_boundary(red.finger_points[i])
+    other = load_scene(dict(data, fingers=pts[::-1], finger_radius=radii[::-1]))
+    g, h = grasp_status(s), grasp_status(other)
+    assert (g.equilibrium, g.stability) == (h.equilibrium, h.stability)
+    if g.basket:
+        assert g.lemma_value == h.lemma_value

@@ -179,4 +179,32 @@ def test_positive_radius_and_centre_form_accepted():
     assert s.finger_radius == (Q(1, 2), Q(1, 2)) and s.finger_centers[0] == (Q(1), Q(-1, 2))
     again = load_scene(s.to_mapping())
     assert again.fingers == s.fingers and again.finger_centers == s.finger_centers
-    assert "different radii" in str(err(scene(finger_radius=["1/2", "1/4"])))
+
+
+@pytest.mark.parametrize("radius, want", [(["1/2", "1/4"], (Q(1, 2), Q(1, 4))), (["0", "1/2"], (Q(0), Q(1, 2))),
+                                          (["1/3", "0"], (Q(1, 3), Q(0)))])
+def test_unequal_radii_accepted_and_round_trip(radius, want):
+    s = load_scene(scene(fingers=[["1/2", "0"], ["3/2", "0"]], finger_radius=radius))
+    assert s.finger_radius == want
+    assert s.to_mapping()["finger_radius"] == radius
+    assert load_scene(s.to_mapping()).finger_radius == want
+
+
+def test_unequal_radii_errors_carry_data():
+    fingers = [["1/2", "0"], ["1", "0"]]  # 1/2 apart
+    e = err(scene(fingers=fingers, finger_radius=["1/4", "-1/8"]))
+    assert e.field == "finger_radius[1]" and e.radius == Q(-1, 8) and e.finger == 2
+    # The discs overlap when the centres are closer than r1 + r2 (not 2 max(r1, r2)).
+    load_scene(scene(fingers=fingers, finger_radius=["1/4", "1/4"]))
+    load_scene(scene(fingers=fingers, finger_radius=["1/3", "0"]))
+    e = err(scene(fingers=fingers, finger_radius=["1/3", "1/4"]))
+    assert "r1 + r2 = 7/12" in str(e) and e.radius == (Q(1, 3), Q(1, 4))
+    # One tolerance for both discs: below every positive radius; none without a disc.
+    load_scene(scene(fingers=[["1/2", "0"], ["3/2", "0"]], finger_radius=["0", "1/2"], disc_tolerance="1/4"))
+    e = err(scene(fingers=[["1/2", "0"], ["3/2", "0"]], finger_radius=["1/2", "1/4"], disc_tolerance="1/4"))
+    assert e.field == "disc_tolerance" and "(0, 1/4)" in str(e) and e.tolerance == Q(1, 4)
+    e = err(scene(finger_radius=["0", "0"], disc_tolerance="1/100"))
+    assert "no disc finger" in str(e)
+    # A point finger (r = 0) may sit at a vertex; a disc finger there needs its centre.
+    load_scene(scene(fingers=[["0", "0"], ["3/2", "0"]], finger_radius=["0", "1/4"]))
+    assert "give the disc centre" in str(err(scene(fingers=[["1/2", "0"], ["2", "0"]], finger_radius=["0", "1/4"])))

@@ -116,7 +116,7 @@ class DepthResult:
 
 def swept(tracer: ContourTracer, segments: List[Segment], finger: int, edge: int, u: Any) -> bool:
     """Whether finger ``finger`` visits contact ``(edge, u)`` along the given contour segments."""
-    n = tracer.P.n
+    n = tracer.polygon_of(finger).n
     targets = [(edge % n, u)]
     if u == 0:
         targets.append(((edge - 1) % n, Rational(1)))
@@ -260,14 +260,16 @@ def depth(scene) -> DepthResult:
     status = grasp_status(scene)
     if not status.basket:
         return DepthResult(False, status.reason, status)
-    P, b = scene.polygon, scene.center_of_mass
+    b = scene.center_of_mass
+    P1, P2 = scene.polygons
     x1, x2 = scene.finger_points
-    tracer = ContourTracer(P, b, x1, x2)
+    tracer = ContourTracer(P1, b, x1, x2, P2)
     h0 = b[1]
     res = DepthResult(True, status.reason, status, sigma0=sqrt(scene.sigma0_squared, Algebraic), h0=h0,
                       tracer=tracer)
-    singles = [(i, st) for i, (xi, xo) in enumerate(((x1, x2), (x2, x1)))
-               for st in single_finger_stances(P, b, xi, xo, i)]
+    # Finger i alone on its own polygon; the other finger must be clear of the other one.
+    singles = [(i, st) for i, (Pi, Po, xi, xo) in enumerate(((P1, P2, x1, x2), (P2, P1, x2, x1)))
+               for st in single_finger_stances(Pi, b, xi, xo, i, Po)]
     tick = count()
     heap: list = []
     visited: List[ContourPoint] = []
@@ -285,7 +287,7 @@ def depth(scene) -> DepthResult:
             return False
         if st.kind == "vertex":
             return st.feature == v
-        return (st.feature == v and st.u == 0) or ((st.feature + 1) % P.n == v and st.u == 1)
+        return (st.feature == v and st.u == 0) or ((st.feature + 1) % scene.polygons[i].n == v and st.u == 1)
 
     def expand(level, argmax, basin_pt, walks, back_segs, depth_index, route=()):
         """Exits of one basin: its contour barriers (one per walk) and single-finger saddles."""

@@ -112,6 +112,8 @@ class DropOffResult:
     notes: List[str] = field(default_factory=list)
     events: int = 0
     polygon: Optional[Polygon] = None
+    #: Finger 2's polygon when it differs from ``polygon`` (disc fingers of unequal radii).
+    polygon2: Optional[Polygon] = None
 
 
 class _UF:
@@ -135,8 +137,9 @@ class _UF:
 class ContactSpaceSigma:
     """sigma^2 on the bounding lines of contact space, and the pieces of each rectangle."""
 
-    def __init__(self, polygon: Polygon, sigma0_sq: Rational) -> None:
+    def __init__(self, polygon: Polygon, sigma0_sq: Rational, polygon2: Optional[Polygon] = None) -> None:
         self.P = polygon
+        self.P2 = polygon if polygon2 is None else polygon2  # finger 2's boundary (index k)
         self.s0 = sigma0_sq
         self._pieces: Dict[Tuple[int, int], List[Tuple[Any, Any]]] = {}
 
@@ -144,15 +147,15 @@ class ContactSpaceSigma:
     # 2 top H(j,k+1) u1=1-s; 3 left V(j,k) u2=1-s.
     def side_poly(self, j: int, k: int, side: int) -> Tuple[List[Rational], bool]:
         """``sigma^2`` on a side as a quadratic in the side's own ``u``, and whether ``s = 1 - u``."""
-        P = self.P
+        P, P2 = self.P, self.P2
         if side in (0, 2):
             v = k if side == 0 else k + 1
-            A = sub(P.vertex(j), P.vertex(v))
+            A = sub(P.vertex(j), P2.vertex(v))
             B = P.edge_vector(j)
         else:
             v = j + 1 if side == 1 else j
-            A = sub(P.vertex(v), P.vertex(k))
-            B = (-P.edge_vector(k)[0], -P.edge_vector(k)[1])
+            A = sub(P.vertex(v), P2.vertex(k))
+            B = (-P2.edge_vector(k)[0], -P2.edge_vector(k)[1])
         return [norm2(A), 2 * dot(A, B), norm2(B)], side in (2, 3)
 
     def high_intervals(self, poly: List[Rational]) -> List[Tuple[Any, Any, bool, bool]]:
@@ -243,12 +246,13 @@ class _Flood:
 
     def __init__(self, P: Polygon, cs: ContactSpaceSigma, s0: Any) -> None:
         self.P, self.cs, self.s0, self.n = P, cs, s0, P.n
+        self.P2, self.n2 = cs.P2, cs.P2.n  # finger 2's boundary: index k runs mod n2
         self._own: Dict[Tuple[int, int], List[Tuple[Any, PieceId, PieceId]]] = {}
 
     def own(self, j: int, k: int) -> List[Tuple[Any, PieceId, PieceId]]:
         """Merges across rectangle ``(j, k)``'s bottom and left sides and its corner ``(0, 0)``."""
-        n, cs, P = self.n, self.cs, self.P
-        j, k = j % n, k % n
+        n, n2, cs, P = self.n, self.n2, self.cs, self.P
+        j, k = j % n, k % n2
         got = self._own.get((j, k))
         if got is not None:
             return got
@@ -260,19 +264,20 @@ class _Flood:
                     mid = (a + b) / 2
                     here = cs.piece_at(j, k, _loop_coord(side, mid))
                     oj, ok_, oside = other
-                    there = cs.piece_at(oj % n, ok_ % n, _loop_coord(oside, mid))
+                    there = cs.piece_at(oj % n, ok_ % n2, _loop_coord(oside, mid))
                     if here is None or there is None:
                         continue
                     val = self.s0 if (ca or cb) else _min_on(poly, a, b)
-                    out.append((val, (j, k, here), (oj % n, ok_ % n, there)))
-            corner = norm2(sub(P.vertex(j), P.vertex(k)))
-            if j != k and corner >= self.s0:
+                    out.append((val, (j, k, here), (oj % n, ok_ % n2, there)))
+            corner = norm2(sub(P.vertex(j), self.P2.vertex(k)))
+            # j == k is both fingers at one vertex only when they share the polygon.
+            if (j != k or self.P2 is not P) and corner >= self.s0:
                 around = [(j, k, 0), (j - 1, k, 1), (j - 1, k - 1, 2), (j, k - 1, 3)]
                 ids = []
                 for rj, rk, pos in around:
-                    pi = cs.piece_at(rj % n, rk % n, Rational(pos))
+                    pi = cs.piece_at(rj % n, rk % n2, Rational(pos))
                     if pi is not None:
-                        ids.append((rj % n, rk % n, pi))
+                        ids.append((rj % n, rk % n2, pi))
                 for a_, b_ in zip(ids, ids[1:]):
                     out.append((corner, a_, b_))
         self._own[(j, k)] = out
@@ -322,71 +327,83 @@ class _Key:
         return compare(self.v, other.v) == 0
 
 
-def _saddles(P: Polygon, s0: Rational) -> List[Saddle]:
-    n = P.n
+def _saddles(P: Polygon, s0: Rational, P2: Optional[Polygon] = None) -> List[Saddle]:
+    """Every saddle of sigma with ``sigma^2 >= s0``; finger 1 on ``P``, finger 2 on ``P2`` (default ``P``)."""
+    P1 = P
+    P2 = P if P2 is None else P2
+    same = P2 is P1
+    n1, n2 = P1.n, P2.n
     out: List[Saddle] = []
-    # Vertex-edge and edge-vertex foot saddles.
-    for v in range(n):
-        V = P.vertex(v)
-        a, bdir = P.edge_vector(v), P.edge_vector(v - 1)
-        bdir = (-bdir[0], -bdir[1])
-        for k in range(n):
-            if k == v or (k + 1) % n == v:
-                continue
-            Pk, Vk = P.vertex(k), P.edge_vector(k)
-            u = dot(sub(V, Pk), Vk) / norm2(Vk)
-            if not 0 < u < 1:
-                continue
-            r = sub(V, P.point(k, u))
-            # A saddle of sigma (both moves off a convex vertex shorten the chord) that is also
-            # a frictionless squeezing equilibrium: the vertex lies on the inner side of edge k.
-            if P.turn(v) > 0 and dot(r, a) < 0 and dot(r, bdir) < 0 and dot(r, P.inward_normal(k)) > 0:
-                s2 = norm2(r)
-                if s2 >= s0:
-                    out.append(Saddle("vertex-edge", (("vertex", v), ("edge", k)), s2,
-                                      ((v, Rational(0)), (k, u)), [(v, k, _loop_coord(3, u)), (v - 1, k, _loop_coord(1, u))]))
-                    out.append(Saddle("edge-vertex", (("edge", k), ("vertex", v)), s2,
-                                      ((k, u), (v, Rational(0))), [(k, v, _loop_coord(0, u)), (k, v - 1, _loop_coord(2, u))]))
+    # Vertex-edge and edge-vertex foot saddles: the vertex finger on Pv, the edge finger on Pe.
+    for v_finger, Pv, Pe in ((0, P1, P2), (1, P2, P1)):
+        if same and v_finger == 1:
+            break  # one polygon: each foot saddle was recorded in both finger orders below
+        nv, ne = Pv.n, Pe.n
+        for v in range(nv):
+            V = Pv.vertex(v)
+            a, bdir = Pv.edge_vector(v), Pv.edge_vector(v - 1)
+            bdir = (-bdir[0], -bdir[1])
+            for k in range(ne):
+                if same and (k == v or (k + 1) % ne == v):
+                    continue
+                Pk, Vk = Pe.vertex(k), Pe.edge_vector(k)
+                u = dot(sub(V, Pk), Vk) / norm2(Vk)
+                if not 0 < u < 1:
+                    continue
+                r = sub(V, Pe.point(k, u))
+                # A saddle of sigma (both moves off a convex vertex shorten the chord) that is also
+                # a frictionless squeezing equilibrium: the vertex lies on the inner side of edge k.
+                if Pv.turn(v) > 0 and dot(r, a) < 0 and dot(r, bdir) < 0 and dot(r, Pe.inward_normal(k)) > 0:
+                    s2 = norm2(r)
+                    if s2 >= s0:
+                        if v_finger == 0:
+                            out.append(Saddle("vertex-edge", (("vertex", v), ("edge", k)), s2,
+                                              ((v, Rational(0)), (k, u)),
+                                              [(v, k, _loop_coord(3, u)), (v - 1, k, _loop_coord(1, u))]))
+                        if v_finger == 1 or same:
+                            out.append(Saddle("edge-vertex", (("edge", k), ("vertex", v)), s2,
+                                              ((k, u), (v, Rational(0))),
+                                              [(k, v, _loop_coord(0, u)), (k, v - 1, _loop_coord(2, u))]))
     # Corner saddles.
-    for v1 in range(n):
-        for v2 in range(n):
-            if v1 == v2:
+    for v1 in range(n1):
+        for v2 in range(n2):
+            if same and v1 == v2:
                 continue
-            r = sub(P.vertex(v1), P.vertex(v2))
+            r = sub(P1.vertex(v1), P2.vertex(v2))
             s2 = norm2(r)
             if s2 < s0:
                 continue
-            s1a = sign(dot(r, P.edge_vector(v1)))
-            s1b = sign(-dot(r, P.edge_vector(v1 - 1)))
-            s2a = sign(-dot(r, P.edge_vector(v2)))
-            s2b = sign(dot(r, P.edge_vector(v2 - 1)))
-            if s1a != 0 and s1a == s1b == -s2a == -s2b and _squeezes(P, v1, v2):
+            s1a = sign(dot(r, P1.edge_vector(v1)))
+            s1b = sign(-dot(r, P1.edge_vector(v1 - 1)))
+            s2a = sign(-dot(r, P2.edge_vector(v2)))
+            s2b = sign(dot(r, P2.edge_vector(v2 - 1)))
+            if s1a != 0 and s1a == s1b == -s2a == -s2b and _squeezes(P1, v1, v2, P2):
                 out.append(Saddle("vertex-vertex", (("vertex", v1), ("vertex", v2)), s2,
                                   ((v1, Rational(0)), (v2, Rational(0))),
                                   [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
                                    (v1, v2 - 1, Rational(3))]))
     # Parallel-edge antipodal segments.
-    for j in range(n):
-        Vj = P.edge_vector(j)
-        for k in range(n):
-            if j == k:
+    for j in range(n1):
+        Vj = P1.edge_vector(j)
+        for k in range(n2):
+            if same and j == k:
                 continue
-            Vk = P.edge_vector(k)
+            Vk = P2.edge_vector(k)
             if cross(Vj, Vk) != 0:
                 continue
-            if dot(P.inward_normal(j), sub(P.vertex(k), P.vertex(j))) <= 0:
+            if dot(P1.inward_normal(j), sub(P2.vertex(k), P1.vertex(j))) <= 0:
                 continue  # the edges do not face each other across the part
-            seg = _valley(P, j, k)
+            seg = _valley(P1, j, k, P2)
             if seg is None:
                 continue
             e0, e1 = seg
-            if not (_beyond_descends(P, j, k, e0) and _beyond_descends(P, j, k, e1)):
+            if not (_beyond_descends(P1, j, k, e0, P2) and _beyond_descends(P1, j, k, e1, P2)):
                 continue
-            s2 = cross(Vj, sub(P.vertex(k), P.vertex(j))) ** 2 / norm2(Vj)
+            s2 = cross(Vj, sub(P2.vertex(k), P1.vertex(j))) ** 2 / norm2(Vj)
             if s2 < s0:
                 continue
             sd = Saddle("edge-edge", (("edge", j), ("edge", k)), s2, ((j, e0[0]), (k, e0[1])),
-                        [(j, k, _rect_coord(P, j, k, *e0)), (j, k, _rect_coord(P, j, k, *e1))],
+                        [(j, k, _rect_coord(P1, j, k, *e0)), (j, k, _rect_coord(P1, j, k, *e1))],
                         segment=(e0, e1))
             out.append(sd)
     return out
@@ -400,16 +417,18 @@ def _in_inward_cone(P: Polygon, v: int, d: Vec) -> bool:
     return cross(a, d) >= 0 and cross(d, c) >= 0
 
 
-def _squeezes(P: Polygon, v1: int, v2: int) -> bool:
+def _squeezes(P: Polygon, v1: int, v2: int, P2: Optional[Polygon] = None) -> bool:
     """Frictionless squeezing equilibrium of two vertex contacts: each pushes along the chord."""
-    r = sub(P.vertex(v2), P.vertex(v1))
-    return _in_inward_cone(P, v1, r) and _in_inward_cone(P, v2, (-r[0], -r[1]))
+    P2 = P if P2 is None else P2
+    r = sub(P2.vertex(v2), P.vertex(v1))
+    return _in_inward_cone(P, v1, r) and _in_inward_cone(P2, v2, (-r[0], -r[1]))
 
 
-def _valley(P: Polygon, j: int, k: int):
+def _valley(P: Polygon, j: int, k: int, P2: Optional[Polygon] = None):
     """The segment of (u1, u2) in [0,1]^2 where p1 - p2 is perpendicular to the parallel edges."""
-    Vj, Vk = P.edge_vector(j), P.edge_vector(k)
-    A = sub(P.vertex(j), P.vertex(k))
+    P2 = P if P2 is None else P2
+    Vj, Vk = P.edge_vector(j), P2.edge_vector(k)
+    A = sub(P.vertex(j), P2.vertex(k))
     # (A + u1 Vj - u2 Vk) . Vj = 0  ->  a u1 + b u2 = c
     a, b, c = norm2(Vj), -dot(Vk, Vj), -dot(A, Vj)
     lo = max(Rational(0), (c - b) / a if b > 0 else c / a)
@@ -419,19 +438,20 @@ def _valley(P: Polygon, j: int, k: int):
     return ((lo, (c - a * lo) / b), (hi, (c - a * hi) / b))
 
 
-def _beyond_descends(P: Polygon, j: int, k: int, e) -> bool:
+def _beyond_descends(P: Polygon, j: int, k: int, e, P2: Optional[Polygon] = None) -> bool:
     """Whether sigma decreases when the parallel-edge grasp at ``e`` slides past its rectangle."""
+    P2 = P if P2 is None else P2
     u1, u2 = e
-    p1, p2 = P.point(j, u1), P.point(k, u2)
+    p1, p2 = P.point(j, u1), P2.point(k, u2)
     moves = []
     if u1 == 0:
         moves.append(dot(sub(P.vertex(j), p2), (-P.edge_vector(j - 1)[0], -P.edge_vector(j - 1)[1])))
     if u1 == 1:
         moves.append(dot(sub(P.vertex(j + 1), p2), P.edge_vector(j + 1)))
     if u2 == 0:
-        moves.append(dot(sub(P.vertex(k), p1), (-P.edge_vector(k - 1)[0], -P.edge_vector(k - 1)[1])))
+        moves.append(dot(sub(P2.vertex(k), p1), (-P2.edge_vector(k - 1)[0], -P2.edge_vector(k - 1)[1])))
     if u2 == 1:
-        moves.append(dot(sub(P.vertex(k + 1), p1), P.edge_vector(k + 1)))
+        moves.append(dot(sub(P2.vertex(k + 1), p1), P2.edge_vector(k + 1)))
     return bool(moves) and all(m < 0 for m in moves)
 
 
@@ -467,25 +487,26 @@ def drop_off(scene) -> DropOffResult:
     status = grasp_status(scene)
     if not status.basket:
         return DropOffResult(False, status.reason, status)
-    P = scene.polygon
+    P, P2 = scene.polygons  # finger 1 on P, finger 2 on P2 (one polygon unless unequal disc radii)
     s0 = scene.sigma0_squared
     x1, x2 = scene.finger_points
-    cs = ContactSpaceSigma(P, s0)
-    tracer = ContourTracer(P, scene.center_of_mass, x1, x2)
-    res = DropOffResult(True, status.reason, status, sigma0=sqrt(s0, Algebraic), polygon=P)
+    cs = ContactSpaceSigma(P, s0, P2)
+    tracer = ContourTracer(P, scene.center_of_mass, x1, x2, P2)
+    res = DropOffResult(True, status.reason, status, sigma0=sqrt(s0, Algebraic), polygon=P,
+                        polygon2=None if P2 is P else P2)
     seeds = _seed_pieces(P, cs, tracer, scene)
     if not seeds:
         res.notes.append("the basket's contour has no rising side: no region to flood")
         return res
-    n = P.n
+    n, n2 = P.n, P2.n
     by_piece: Dict[PieceId, List[Saddle]] = {}
-    all_saddles = _saddles(P, s0)
+    all_saddles = _saddles(P, s0) if P2 is P else _saddles(P, s0, P2)
     for sd in all_saddles:
         ids = []
         for rj, rk, pos in sd.pieces:
-            pi = cs.piece_at(rj % n, rk % n, pos)
+            pi = cs.piece_at(rj % n, rk % n2, pos)
             if pi is not None:
-                ids.append((rj % n, rk % n, pi))
+                ids.append((rj % n, rk % n2, pi))
         sd.pieces = ids
         for pid in ids:
             by_piece.setdefault(pid, []).append(sd)
@@ -551,7 +572,7 @@ def drop_off(scene) -> DropOffResult:
         res.notes.append("the flooded region meets the drop-off saddle only when it merges with the "
                          "saddle's own component, above the saddle's value: sigma1 is that merge level")
     res.margin = res.sigma1 - res.sigma0
-    res.pose = _pose(P, scene, found[0])
+    res.pose = _pose(P, scene, found[0], P2)
     return res
 
 
@@ -569,7 +590,7 @@ def _seed_pieces(P: Polygon, cs: ContactSpaceSigma, tracer: ContourTracer, scene
     """Pieces on the rising side of the basket's sigma0-contour arcs."""
     c1, c2 = scene.fingers
     start = ContourPoint((c1.edge, c1.u), (c2.edge, c2.u), Rational(1), Rational(0))
-    n = P.n
+    n, n2 = P.n, cs.P2.n
     out: List[PieceId] = []
     if not c1.is_vertex and not c2.is_vertex and not tracer.is_linear(c1.edge, c2.edge):
         a = tracer.arc(c1.edge, c2.edge)
@@ -584,15 +605,15 @@ def _seed_pieces(P: Polygon, cs: ContactSpaceSigma, tracer: ContourTracer, scene
         for i, val in leaving:
             u[i] = Rational(val)
         pos = _rect_coord(P, j, k, u[0], u[1])
-        pi = cs.piece_at(j % n, k % n, pos, at_end=True)
+        pi = cs.piece_at(j % n, k % n2, pos, at_end=True)
         if pi is not None:
-            out.append((j % n, k % n, pi))
+            out.append((j % n, k % n2, pi))
     return out
 
 
-def _pose(P: Polygon, scene, sd: Saddle) -> Dict[str, Any]:
+def _pose(P: Polygon, scene, sd: Saddle, P2: Optional[Polygon] = None) -> Dict[str, Any]:
     (e1, u1), (e2, u2) = sd.contacts
-    p1, p2 = P.point(e1, u1), P.point(e2, u2)
+    p1, p2 = P.point(e1, u1), (P if P2 is None else P2).point(e2, u2)
     x1, x2 = scene.finger_points
     w = sub(x1, x2)
     d = sub(p1, p2)

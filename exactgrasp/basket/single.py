@@ -50,8 +50,12 @@ class SingleStance:
     other_finger_body : tuple
         The other finger in body coordinates at that pose.
     free : bool
-        Whether the other finger is outside the part's interior (the stance is
-        a configuration of the free space); only free stances count.
+        Whether the other finger is outside the interior of *its* obstacle
+        (``other_polygon``; the stance is a configuration of the free space);
+        only free stances count.
+    other_polygon : Polygon or None
+        The other finger's obstacle when it differs from ``polygon`` (disc fingers of
+        unequal radii); ``None``: the same polygon.
     """
 
     finger: int
@@ -67,13 +71,15 @@ class SingleStance:
     #: ``(edge, t)`` when the other finger lies on that edge's line by construction
     #: (an edge stance with level fingers: the edge is horizontal there).
     on_edge_line: Optional[Tuple[int, Any]] = None
+    other_polygon: Optional[Polygon] = None
 
     @property
     def free(self) -> bool:
         # Computed on demand: the exact point-in-polygon test costs O(n), and the
         # depth search asks only for the stances the fingers actually sweep.
         if self._free is None:
-            self._free = not point_in_polygon(self.polygon.vertices, self.other_finger_body, strict=True,
+            obstacle = self.polygon if self.other_polygon is None else self.other_polygon
+            self._free = not point_in_polygon(obstacle.vertices, self.other_finger_body, strict=True,
                                               on_line=self.on_edge_line)
         return self._free
 
@@ -96,8 +102,12 @@ def _in_cone(a: Vec, c: Vec, r: Vec) -> bool:
     return cross(a, r) >= 0 and cross(r, c) >= 0
 
 
-def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -> List[SingleStance]:
+def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int,
+                          other_polygon: Optional[Polygon] = None) -> List[SingleStance]:
     """All single-finger saddle stances of finger ``finger`` at ``x_i`` (free or not).
+
+    Finger ``finger`` touches ``P``; the other finger (at ``x_o``) must be outside
+    ``other_polygon`` (default ``P``) for a stance to be free.
 
     Examples
     --------
@@ -110,6 +120,7 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
     >>> [(s.kind, s.feature, str(s.height)) for s in st][:1]
     [('edge', 0, '1/2')]
     """
+    other = None if other_polygon is None or other_polygon is P else other_polygon
     out: List[SingleStance] = []
     for j in range(P.n):
         Pj, Vj = P.vertex(j), P.edge_vector(j)
@@ -123,10 +134,12 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
         rot, p_o = _pose_check(P, n, contact, x_i, x_o)
         height = x_i[1] + times_sqrt(above / norm2(Vj), norm2(Vj))
         line = None
-        if x_i[1] == x_o[1]:
-            # Level fingers: edge j is horizontal at this pose, so the other finger is on its line.
+        if x_i[1] == x_o[1] and other is None:
+            # Level fingers: edge j is horizontal at this pose, so the other finger is on its line
+            # (a fact about P; the other finger's own polygon has no such edge by construction).
             line = (j, dot(sub(p_o, Pj), Vj) / norm2(Vj))
-        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, P, above >= 0, on_edge_line=line))
+        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, P, above >= 0, on_edge_line=line,
+                                other_polygon=other))
     for v in range(P.n):
         V = P.vertex(v)
         r = sub(b, V)
@@ -143,5 +156,6 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int) -
             rot, p_o = _pose_check(P, up, V, x_i, x_o)
             dist = sqrt(norm2(r))
             height = x_i[1] + (dist if above else -dist)
-            out.append(SingleStance(finger, "vertex", v, Rational(0), height, rot, p_o, P, above))
+            out.append(SingleStance(finger, "vertex", v, Rational(0), height, rot, p_o, P, above,
+                                    other_polygon=other))
     return out

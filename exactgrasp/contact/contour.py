@@ -135,25 +135,35 @@ class ContourTracer:
     Parameters
     ----------
     polygon : Polygon
+        The boundary finger 1 touches (body frame).
     com : vector
         Centre of mass (body frame = world frame at the grasp pose).
     x1, x2 : vectors
         The fixed finger points (world).
+    polygon2 : Polygon, optional
+        The boundary finger 2 touches, when it differs (disc fingers of unequal radii);
+        default ``polygon``.  Rectangle ``(j, k)`` is finger 1 on edge ``j`` of ``P`` and
+        finger 2 on edge ``k`` of ``P2``.
     """
 
-    def __init__(self, polygon: Polygon, com: Vec, x1: Vec, x2: Vec) -> None:
+    def __init__(self, polygon: Polygon, com: Vec, x1: Vec, x2: Vec, polygon2: Optional[Polygon] = None) -> None:
         self.P = polygon
+        self.P2 = polygon if polygon2 is None else polygon2
         self.b = com
         self.x1 = x1
         self.x2 = x2
         self.w = sub(x1, x2)
         self.sigma2 = norm2(self.w)
         self._arcs: Dict[Tuple[int, int], ArcPolynomials] = {}
-        self.max_segments = 8 * polygon.n * polygon.n + 32
+        self.max_segments = 8 * polygon.n * self.P2.n + 32
+
+    def polygon_of(self, finger: int) -> Polygon:
+        """The boundary finger ``finger`` (0 or 1) touches."""
+        return self.P if finger == 0 else self.P2
 
     # -- rectangles ------------------------------------------------------------------
     def is_linear(self, j: int, k: int) -> bool:
-        return cross(self.P.edge_vector(k), self.P.edge_vector(j)) == 0
+        return cross(self.P2.edge_vector(k), self.P.edge_vector(j)) == 0
 
     def chart_for(self, j: int, k: int) -> int:
         """A quarter-turn chart whose singular orientation the rectangle's contour avoids.
@@ -165,7 +175,7 @@ class ContourTracer:
         at least two charts are always usable.
         """
         Pj, Vj = self.P.vertex(j), self.P.edge_vector(j)
-        Pk, Vk = self.P.vertex(k), self.P.edge_vector(k)
+        Pk, Vk = self.P2.vertex(k), self.P2.edge_vector(k)
         D = cross(Vk, Vj)
         for q in (0, 1, 3, 2):
             x = quarter_inverse_apply(q, self.w)
@@ -181,8 +191,8 @@ class ContourTracer:
         a = self._arcs.get(key)
         if a is None:
             q = self.chart_for(j, k)
-            a = arc_polynomials(self.P.vertex(j), self.P.edge_vector(j), self.P.vertex(k),
-                                self.P.edge_vector(k), self.w, self.b, self.x1[1], q, j, k)
+            a = arc_polynomials(self.P.vertex(j), self.P.edge_vector(j), self.P2.vertex(k),
+                                self.P2.edge_vector(k), self.w, self.b, self.x1[1], q, j, k)
             self._arcs[key] = a
         return a
 
@@ -202,10 +212,10 @@ class ContourTracer:
             ratfun_at(_c_num(a.chart), M_POLY, t), ratfun_at(_s_num(a.chart), M_POLY, t))
         return ContourPoint((a.j, u1), (a.k, u2), c, s)
 
-    def _options(self, contact: Tuple[int, Any]) -> List[Tuple[int, Any]]:
+    def _options(self, contact: Tuple[int, Any], finger: int) -> List[Tuple[int, Any]]:
         """The rectangle coordinates a contact can take: a vertex is the end of two edges."""
         e, u = contact
-        n = self.P.n
+        n = self.polygon_of(finger).n
         if u == 0:
             return [(e % n, Rational(0)), ((e - 1) % n, Rational(1))]
         if u == 1:
@@ -215,9 +225,11 @@ class ContourTracer:
     def entries(self, pt: ContourPoint) -> List[Tuple[int, int, int, Any, Tuple[Any, Any]]]:
         """Every ``(j, k, direction, t, (u1, u2))`` along which the contour leaves ``pt`` into a rectangle."""
         out = []
-        for j, u1 in self._options(pt.f1):
-            for k, u2 in self._options(pt.f2):
-                if j == k and equal(u1, u2):
+        same = self.P2 is self.P
+        for j, u1 in self._options(pt.f1, 0):
+            for k, u2 in self._options(pt.f2, 1):
+                # Both fingers at one point of one boundary (meaningful only on a shared polygon).
+                if same and j == k and equal(u1, u2):
                     continue
                 for d in (1, -1):
                     t = self._enters(j, k, d, pt, u1, u2)
@@ -246,7 +258,7 @@ class ContourTracer:
         return t
 
     def _line_direction(self, j: int, k: int, d: int) -> Tuple[Any, Any]:
-        Vj, Vk = self.P.edge_vector(j), self.P.edge_vector(k)
+        Vj, Vk = self.P.edge_vector(j), self.P2.edge_vector(k)
         mu = dot(Vk, Vj) / norm2(Vj)
         return (d * mu, Rational(d))
 
@@ -302,26 +314,26 @@ class ContourTracer:
     def vertex_equilibrium(self, pt: ContourPoint) -> Optional[List[Any]]:
         """Feasible multipliers for the point's contacts (vertex cones), or ``None``."""
         cols = []
-        for e, u in (pt.f1, pt.f2):
+        for P, (e, u) in ((self.P, pt.f1), (self.P2, pt.f2)):
             if u == 0 or u == 1:
                 v = e if u == 0 else e + 1
-                V = self.P.vertex(v)
-                cols.append(contact_wrench(V, self.P.inward_normal(v - 1), self.b))
-                cols.append(contact_wrench(V, self.P.inward_normal(v), self.b))
+                V = P.vertex(v)
+                cols.append(contact_wrench(V, P.inward_normal(v - 1), self.b))
+                cols.append(contact_wrench(V, P.inward_normal(v), self.b))
             else:
-                cols.append(contact_wrench(self.P.point(e, u), self.P.inward_normal(e), self.b))
+                cols.append(contact_wrench(P.point(e, u), P.inward_normal(e), self.b))
         zero = 0 * pt.c
         return solve_multipliers(cols, (pt.s, pt.c, zero))
 
     def features_of(self, pt: ContourPoint) -> Tuple[Tuple[str, int], Tuple[str, int]]:
         out = []
-        for e, u in (pt.f1, pt.f2):
+        for n, (e, u) in ((self.P.n, pt.f1), (self.P2.n, pt.f2)):
             if u == 0:
-                out.append(("vertex", e % self.P.n))
+                out.append(("vertex", e % n))
             elif u == 1:
-                out.append(("vertex", (e + 1) % self.P.n))
+                out.append(("vertex", (e + 1) % n))
             else:
-                out.append(("edge", e % self.P.n))
+                out.append(("edge", e % n))
         return tuple(out)
 
     def kind_of(self, feats) -> str:
@@ -414,13 +426,14 @@ class ContourTracer:
             cur = (nj, nk, nd, nt)
 
     def _same_point(self, p: ContourPoint, q: ContourPoint) -> bool:
-        def norm(c):
+        def norm(c, n):
             e, u = c
             if u == 1:
-                return ((e + 1) % self.P.n, 0)
-            return (e % self.P.n, u)
+                return ((e + 1) % n, 0)
+            return (e % n, u)
 
-        a1, a2, b1, b2 = norm(p.f1), norm(p.f2), norm(q.f1), norm(q.f2)
+        n1, n2 = self.P.n, self.P2.n
+        a1, a2, b1, b2 = norm(p.f1, n1), norm(p.f2, n2), norm(q.f1, n1), norm(q.f2, n2)
         return a1[0] == b1[0] and a2[0] == b2[0] and equal(a1[1], b1[1]) and equal(a2[1], b2[1])
 
     def _start_slope(self, j: int, k: int, d: int, t: Any, pt: ContourPoint) -> int:

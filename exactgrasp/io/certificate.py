@@ -129,6 +129,14 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     from ..numbers import rational_to_text
 
     scene = reduce_disc_scene(scene)  # disc fingers: the certificate is of the point-finger problem on P
+    if scene.polygons[1] is not scene.polygons[0]:
+        from ..errors import InvalidSceneError
+
+        # The format holds one polygon that both fingers touch; P1 != P2 cannot be stated in it.
+        raise InvalidSceneError(
+            "certificates of disc fingers with unequal radii are not supported: the certificate format "
+            "(exactgrasp-certificate/1) has one polygon for both fingers", field="finger_radius",
+            radius=tuple(scene.disc.radii))
     n = scene.polygon.n
     cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": scene.to_mapping()}
     if not res.basket:

@@ -80,11 +80,12 @@ def scene_summary(scene) -> Dict[str, Any]:
                           for c, p in zip(scene.fingers, scene.finger_points)]
         out["sigma0"] = num(Algebraic.sqrt(scene.sigma0_squared))
         out["sigma0_squared"] = num(scene.sigma0_squared)
-    if scene.finger_radius[0] != 0:
+    r1, r2 = scene.finger_radius
+    if r1 != 0 or r2 != 0:
         from ..disc import reduce_disc_scene
 
         red = reduce_disc_scene(scene)
-        out["finger_radius"] = num(scene.finger_radius[0])
+        out["finger_radius"] = num(r1) if r1 == r2 else [num(r1), num(r2)]
         out["disc_centers"] = [[num(v) for v in p] for p in red.finger_points]
         out["sigma0"] = num(Algebraic.sqrt(red.sigma0_squared))
         out["sigma0_squared"] = num(red.sigma0_squared)
@@ -106,7 +107,7 @@ def grasp_json(g) -> Dict[str, Any]:
 
 
 def layout_json(L, grasp=None) -> Dict[str, Any]:
-    P = L.polygon
+    P = L.polygons
     stances = []
     for p in L.pieces:
         d = {"kind": p.kind, "features": features_json(p.features),
@@ -130,17 +131,17 @@ def _counts(L) -> Dict[str, int]:
     return c
 
 
-def _pair(P, pos) -> Dict[str, Any]:
-    return {"finger1": contact_json(P, *pos[0]), "finger2": contact_json(P, *pos[1])}
+def _pair(polys, pos) -> Dict[str, Any]:
+    """Both contacts; finger ``i``'s arclength is on its own polygon ``polys[i]``."""
+    return {"finger1": contact_json(polys[0], *pos[0]), "finger2": contact_json(polys[1], *pos[1])}
 
 
 def stance_json(tracer, st) -> Dict[str, Any]:
     """A contour stance (two-finger) as JSON."""
-    P = tracer.P
     pt = st.point
     out = {"kind": st.kind, "features": features_json(st.features), "role": st.role,
            "height": num(st.height),
-           "finger1": contact_json(P, *pt.f1), "finger2": contact_json(P, *pt.f2),
+           "finger1": contact_json(tracer.P, *pt.f1), "finger2": contact_json(tracer.P2, *pt.f2),
            "rotation": {"cos": num(pt.c), "sin": num(pt.s), "degrees": _deg(pt)},
            "multipliers": [num(x) for x in st.multipliers]}
     if st.t is not None:
@@ -176,9 +177,15 @@ def disc_json(res) -> Dict[str, Any]:
     if info is None:
         return {}
     out = info.summary()
-    out["note"] = ("contacts, edges and vertices in this report refer to the expanded polygon P (B + D_r "
-                   "approximated); part_features maps them to the part's features")
-    out["part_features"] = [[k, int(i)] for k, i in info.features]
+    if info.equal_radii:
+        out["note"] = ("contacts, edges and vertices in this report refer to the expanded polygon P (B + D_r "
+                       "approximated); part_features maps them to the part's features")
+        out["part_features"] = [[k, int(i)] for k, i in info.features]
+    else:
+        out["note"] = ("finger i's contacts, edges and vertices in this report refer to its own polygon P_i "
+                       "(B + D_(r_i) approximated, B itself for r_i = 0); part_features[i] maps them to the "
+                       "part's features")
+        out["part_features"] = [[[k, int(i)] for k, i in f] for f in info.features_by_finger]
     lb = getattr(res, "disc_lower_bound", None)
     if lb is not None:
         out["depth_lower_bound"] = num(lb)
@@ -187,7 +194,9 @@ def disc_json(res) -> Dict[str, Any]:
     if est is not None:
         out["depth_first_order_error"] = est
     if hasattr(res, "sigma1"):
-        out["sigma1_first_order_error"] = 2 * float(info.eta)
+        # Each finger's obstacle piece moves by <= delta_i and its centre by <= epsilon_i.
+        out["sigma1_first_order_error"] = (2 * float(info.eta) if info.equal_radii
+                                           else float(info.etas[0]) + float(info.etas[1]))
     return {"disc": out}
 
 
@@ -233,7 +242,7 @@ def dropoff_json(res) -> Dict[str, Any]:
         d = {"kind": sd.kind, "features": features_json(sd.features), "sigma_squared": num(sd.sigma2),
              "reached_at_squared": num(sd.reached_at) if getattr(sd, "reached_at", None) is not None else None,
              "finger1": contact_json(res.polygon, *sd.contacts[0]),
-             "finger2": contact_json(res.polygon, *sd.contacts[1])}
+             "finger2": contact_json(res.polygon2 or res.polygon, *sd.contacts[1])}
         if sd.segment is not None:
             d["parallel_segment_u"] = [[num(a), num(b)] for a, b in sd.segment]
         sads.append(d)

@@ -47,29 +47,36 @@ class _Boundary:
         return a + (b - a) * u[..., None]
 
 
-def _sigma_field(B: _Boundary, m: int = 220):
+def _sigma_field(B: _Boundary, m: int = 220, B2: _Boundary = None):
+    """sigma on a grid of contact space; ``B2`` is finger 2's boundary (default ``B``)."""
+    B2 = B if B2 is None else B2
     s = np.linspace(0, B.L, m)
+    s2 = s if B2 is B else np.linspace(0, B2.L, m)
     pts = B.point(s)
-    S1, S2 = np.meshgrid(s, s, indexing="xy")
-    d = pts[None, :, :] - pts[:, None, :]
+    pts2 = pts if B2 is B else B2.point(s2)
+    S1, S2 = np.meshgrid(s, s2, indexing="xy")
+    d = pts[None, :, :] - pts2[:, None, :]
     return S1, S2, np.hypot(d[..., 0], d[..., 1])
 
 
-def _contact_axes(ax, B: _Boundary, title: str) -> None:
+def _contact_axes(ax, B: _Boundary, title: str, B2: _Boundary = None) -> None:
+    B2 = B if B2 is None else B2
     for c in B.cum:
         ax.axvline(c, color="#cccccc", lw=0.6, zorder=0)
+    for c in B2.cum:
         ax.axhline(c, color="#cccccc", lw=0.6, zorder=0)
-    ax.plot([0, B.L], [0, B.L], color="black", lw=1.5, label="diagonal Δ (obstacle)")
+    if B2 is B:  # with two polygons the fingers never share a contact point: no diagonal
+        ax.plot([0, B.L], [0, B.L], color="black", lw=1.5, label="diagonal Δ (obstacle)")
     ax.set_xlim(0, B.L)
-    ax.set_ylim(0, B.L)
+    ax.set_ylim(0, B2.L)
     ax.set_aspect("equal")
     ax.set_xlabel("s₁ (finger 1 arclength)")
     ax.set_ylabel("s₂ (finger 2 arclength)")
     ax.set_title(title, fontsize=10)
-    ticks = [(B.cum[i] + B.cum[i + 1]) / 2 for i in range(B.P.n)]
-    if B.P.n <= 24:
-        ax.set_xticks(ticks, [f"e{i}" for i in range(B.P.n)], fontsize=7)
-        ax.set_yticks(ticks, [f"e{i}" for i in range(B.P.n)], fontsize=7)
+    for set_ticks, Bi in ((ax.set_xticks, B), (ax.set_yticks, B2)):
+        ticks = [(Bi.cum[i] + Bi.cum[i + 1]) / 2 for i in range(Bi.P.n)]
+        if Bi.P.n <= 24:
+            set_ticks(ticks, [f"e{i}" for i in range(Bi.P.n)], fontsize=7)
 
 
 def _draw_part(ax, polygon, com, fingers=(), rotation=(1.0, 0.0), d=(0.0, 0.0), normals=False,
@@ -77,10 +84,17 @@ def _draw_part(ax, polygon, com, fingers=(), rotation=(1.0, 0.0), d=(0.0, 0.0), 
     c, s = float(rotation[0]), float(rotation[1])
     R = np.array([[c, -s], [s, c]])
     if disc is not None:
-        # Disc fingers (exactgrasp.disc): draw the part B, the expanded polygon P dashed, the discs.
-        Vp = np.array([[float(x), float(y)] for x, y in polygon.vertices]) @ R.T + np.array(d, dtype=float)
-        ax.plot(np.append(Vp[:, 0], Vp[0, 0]), np.append(Vp[:, 1], Vp[0, 1]), color=color, lw=0.7, ls="--")
-        polygon, radius = disc.source.polygon, float(disc.radius)
+        # Disc fingers (exactgrasp.disc): draw the part B, the expanded polygon(s) P_i dashed, the discs.
+        polys = disc.polygons or (polygon,)
+        for k, Pk in enumerate(polys):
+            if k == 1 and (Pk is polys[0] or disc.radii[1] == 0):
+                continue
+            if k == 0 and disc.radii and disc.radii[0] == 0:
+                continue
+            Vp = np.array([[float(x), float(y)] for x, y in Pk.vertices]) @ R.T + np.array(d, dtype=float)
+            ax.plot(np.append(Vp[:, 0], Vp[0, 0]), np.append(Vp[:, 1], Vp[0, 1]), color=color, lw=0.7, ls="--")
+        polygon = disc.source.polygon
+        radius = tuple(float(r) for r in disc.radii) if disc.radii else float(disc.radius)
     V = np.array([[float(x), float(y)] for x, y in polygon.vertices]) @ R.T + np.array(d, dtype=float)
     ax.fill(V[:, 0], V[:, 1], color=color, alpha=alpha, label=label)
     ax.plot(np.append(V[:, 0], V[0, 0]), np.append(V[:, 1], V[0, 1]), color=color, lw=1.2)
@@ -97,10 +111,11 @@ def _draw_part(ax, polygon, com, fingers=(), rotation=(1.0, 0.0), d=(0.0, 0.0), 
             nn = np.array([-t[1], t[0]]) / (np.hypot(*t) or 1)
             ax.annotate("", mid + nn * scale, mid, arrowprops=dict(arrowstyle="->", color="#999999", lw=0.8))
             ax.annotate(f"e{j}", mid, textcoords="offset points", xytext=(-4, -10), fontsize=6, color="#555555")
-    for f in fingers:
+    radii = radius if isinstance(radius, tuple) else (radius, radius)
+    for f, rf in zip(fingers, radii):
         x, y = float(f[0]), float(f[1])
-        if radius > 0:
-            ax.add_patch(__import__("matplotlib.patches", fromlist=["Circle"]).Circle((x, y), radius,
+        if rf > 0:
+            ax.add_patch(__import__("matplotlib.patches", fromlist=["Circle"]).Circle((x, y), rf,
                                                                                   color="#d95f02", alpha=0.8))
         ax.plot(x, y, marker="^", color="#d95f02", ms=9, mec="black")
     ax.set_aspect("equal")
@@ -127,11 +142,11 @@ def plot_layout(scene, path: str, layout=None) -> str:
     scene = reduce_disc_scene(scene)
     plt = _plt()
     L = layout if layout is not None else compute_layout(scene)
-    B = _Boundary(scene.polygon)
+    B, B2 = _boundaries(scene)
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5.6), gridspec_kw={"width_ratios": [1.15, 1]})
-    S1, S2, sig = _sigma_field(B)
+    S1, S2, sig = _sigma_field(B, B2=B2)
     ax.contour(S1, S2, sig, levels=14, colors="#b0c4de", linewidths=0.5)
-    _contact_axes(ax, B, "contact space U: σ contours and equilibrium stances")
+    _contact_axes(ax, B, "contact space U: σ contours and equilibrium stances", B2)
     seen = set()
     for p in L.pieces:
         col = COLORS[p.stability]
@@ -140,18 +155,18 @@ def plot_layout(scene, path: str, layout=None) -> str:
         if p.region:
             (e1, _), (e2, _) = p.start
             xs = [B.s(e1, a) for a, _ in p.region]
-            ys = [B.s(e2, b) for _, b in p.region]
+            ys = [B2.s(e2, b) for _, b in p.region]
             ax.fill(xs, ys, color=col, alpha=0.45, label=lab)
             continue
-        a = (B.s(*p.start[0]), B.s(*p.start[1]))
-        b = (B.s(*p.end[0]), B.s(*p.end[1]))
+        a = (B.s(*p.start[0]), B2.s(*p.start[1]))
+        b = (B.s(*p.end[0]), B2.s(*p.end[1]))
         if a == b:
             ax.plot(*a, marker="o", color=col, ms=4, label=lab)
         else:
             ax.plot([a[0], b[0]], [a[1], b[1]], color=col, lw=2.4, label=lab)
     if scene.fingers is not None:
         c1, c2 = scene.fingers
-        ax.plot(B.s(c1.edge, c1.u), B.s(c2.edge, c2.u), marker="*", color="gold", mec="black", ms=14,
+        ax.plot(B.s(c1.edge, c1.u), B2.s(c2.edge, c2.u), marker="*", color="gold", mec="black", ms=14,
                 label="scene's fingers")
     ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
     _draw_part(ax2, scene.polygon, scene.center_of_mass, scene.finger_points or (), normals=True,
@@ -163,11 +178,19 @@ def plot_layout(scene, path: str, layout=None) -> str:
     return path
 
 
-def _segment_samples(tracer, seg, B: _Boundary, k: int = 60):
+def _boundaries(scene):
+    """Float arclength bookkeeping of finger 1's and finger 2's polygons (one object if shared)."""
+    P1, P2 = scene.polygons
+    B = _Boundary(P1)
+    return B, (B if P2 is P1 else _Boundary(P2))
+
+
+def _segment_samples(tracer, seg, B: _Boundary, k: int = 60, B2: _Boundary = None):
+    B2 = B if B2 is None else B2
     if seg.kind == "line":
         a = seg.start
         b = seg.end
-        return [(B.s(*a.f1), B.s(*a.f2)), (B.s(*b.f1), B.s(*b.f2))]
+        return [(B.s(*a.f1), B2.s(*a.f2)), (B.s(*b.f1), B2.s(*b.f2))]
     arc = tracer.arc(seg.j, seg.k)
     t0, t1 = float(seg.t_start), float(seg.t_end)
     D = float(arc.D)
@@ -176,7 +199,7 @@ def _segment_samples(tracer, seg, B: _Boundary, k: int = 60):
     out = []
     for t in np.linspace(t0, t1, k):
         m = 1 + t * t
-        out.append((B.s(seg.j, peval(N1, t) / (D * m)), B.s(seg.k, peval(N2, t) / (D * m))))
+        out.append((B.s(seg.j, peval(N1, t) / (D * m)), B2.s(seg.k, peval(N2, t) / (D * m))))
     return out
 
 
@@ -214,28 +237,28 @@ def plot_depth(scene, path: str, result=None) -> str:
     if not res.basket:
         raise NotAGraspError(f"no depth plot: {res.reason}")
     tracer = res.tracer
-    B = _Boundary(scene.polygon)
+    B, B2 = _boundaries(scene)
     lim = res.limiting[:2]
     ties = len(res.limiting) - len(lim)
     ncols = 1 + 1 + max(1, len(lim))
     fig, axes = plt.subplots(1, ncols, figsize=(5.2 * ncols, 5.6))
     ax = axes[0]
-    S1, S2, sig = _sigma_field(B)
+    S1, S2, sig = _sigma_field(B, B2=B2)
     ax.contour(S1, S2, sig, levels=12, colors="#dde4ee", linewidths=0.5)
     ax.contour(S1, S2, sig, levels=[float(res.sigma0)], colors="#9ecae1", linewidths=0.8, linestyles="dotted")
-    _contact_axes(ax, B, "σ₀-contour traced from the basket (dotted: full σ₀ level set)")
+    _contact_axes(ax, B, "σ₀-contour traced from the basket (dotted: full σ₀ level set)", B2)
     for tr in res.traces:
         for seg in tr.segments:
-            xy = np.array(_segment_samples(tracer, seg, B))
+            xy = np.array(_segment_samples(tracer, seg, B, B2=B2))
             ax.plot(xy[:, 0], xy[:, 1], color="#08519c", lw=2.2)
     c1, c2 = scene.fingers
-    ax.plot(B.s(c1.edge, c1.u), B.s(c2.edge, c2.u), "o", color=COLORS["basket"], ms=11, mec="black")
-    ax.annotate("1", (B.s(c1.edge, c1.u), B.s(c2.edge, c2.u)), textcoords="offset points", xytext=(6, 6))
+    ax.plot(B.s(c1.edge, c1.u), B2.s(c2.edge, c2.u), "o", color=COLORS["basket"], ms=11, mec="black")
+    ax.annotate("1", (B.s(c1.edge, c1.u), B2.s(c2.edge, c2.u)), textcoords="offset points", xytext=(6, 6))
     num = 2
     for tr in res.traces:
         if tr.stop is not None:
             pt = tr.stop.point
-            xy = (B.s(*pt.f1), B.s(*pt.f2))
+            xy = (B.s(*pt.f1), B2.s(*pt.f2))
             ax.plot(*xy, "o", color=COLORS["unstable"], ms=10, mec="black")
             ax.annotate(f"{num} ({tr.label})", xy, textcoords="offset points", xytext=(6, 6), fontsize=8)
             num += 1
@@ -252,7 +275,8 @@ def plot_depth(scene, path: str, result=None) -> str:
             st = cand.stance
             c, s = float(st.rotation[0]), float(st.rotation[1])
             xi = (x1, x2)[st.finger]
-            p = scene.polygon.point(st.feature, st.u) if st.kind == "edge" else scene.polygon.vertex(st.feature)
+            Pi = scene.polygons[st.finger]
+            p = Pi.point(st.feature, st.u) if st.kind == "edge" else Pi.vertex(st.feature)
             p = (float(p[0]), float(p[1]))
             d = (float(xi[0]) - (c * p[0] - s * p[1]), float(xi[1]) - (s * p[0] + c * p[1]))
             _draw_part(axp, scene.polygon, scene.center_of_mass, (x1, x2), rotation=(c, s), d=d, disc=dsc)
@@ -278,9 +302,9 @@ def plot_drop_off(scene, path: str, result=None) -> str:
     res = result if result is not None else drop_off(scene)
     if not res.basket:
         raise NotAGraspError(f"no drop-off plot: {res.reason}")
-    B = _Boundary(scene.polygon)
+    B, B2 = _boundaries(scene)
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.5, 5.4))
-    S1, S2, sig = _sigma_field(B, 260)
+    S1, S2, sig = _sigma_field(B, 260, B2)
     ax.contour(S1, S2, sig, levels=12, colors="#dde4ee", linewidths=0.5)
     s0 = float(res.sigma0)
     if res.sigma1 is not None:
@@ -291,7 +315,7 @@ def plot_drop_off(scene, path: str, result=None) -> str:
 
             lab, _ = ndimage.label(band)
             c1, c2 = scene.fingers
-            i = int(round(B.s(c2.edge, c2.u) / B.L * (sig.shape[0] - 1)))
+            i = int(round(B2.s(c2.edge, c2.u) / B2.L * (sig.shape[0] - 1)))
             jx = int(round(B.s(c1.edge, c1.u) / B.L * (sig.shape[1] - 1)))
             near = lab[max(0, i - 3):i + 4, max(0, jx - 3):jx + 4]
             ids = set(near[near > 0].ravel().tolist())
@@ -303,10 +327,10 @@ def plot_drop_off(scene, path: str, result=None) -> str:
         ax.contour(S1, S2, sig, levels=[s1], colors="#d73027", linewidths=0.8, linestyles="dashed")
         for sd in res.saddles:
             (e1, u1), (e2, u2) = sd.contacts
-            ax.plot(B.s(e1, u1), B.s(e2, u2), "X", color=COLORS["unstable"], ms=11, mec="black")
-    _contact_axes(ax, B, "flooded region σ₀ ≤ σ ≤ σ₁ (sampled, display only); X: saddle")
+            ax.plot(B.s(e1, u1), B2.s(e2, u2), "X", color=COLORS["unstable"], ms=11, mec="black")
+    _contact_axes(ax, B, "flooded region σ₀ ≤ σ ≤ σ₁ (sampled, display only); X: saddle", B2)
     c1, c2 = scene.fingers
-    ax.plot(B.s(c1.edge, c1.u), B.s(c2.edge, c2.u), "o", color=COLORS["basket"], ms=10, mec="black")
+    ax.plot(B.s(c1.edge, c1.u), B2.s(c2.edge, c2.u), "o", color=COLORS["basket"], ms=10, mec="black")
     if res.pose is not None:
         (c, s) = res.pose["rotation"]
         c, s = float(c), float(s)

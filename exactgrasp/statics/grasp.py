@@ -67,13 +67,13 @@ def grasp_status(scene) -> GraspStatus:
     """
     if disc.status_applies(scene):  # disc fingers: decided exactly on B (exactgrasp/disc.py)
         return disc.disc_grasp_status(scene)
-    P = scene.polygon
+    P1, P2 = scene.polygons  # finger i touches P_i (the same polygon unless unequal disc radii)
     b = scene.center_of_mass
     c1, c2 = scene.require_fingers()
     feats = (c1.features(), c2.features())
     kind = f"{feats[0][0]}-{feats[1][0]}"
     cols = []
-    for c in (c1, c2):
+    for P, c in ((P1, c1), (P2, c2)):
         if c.is_vertex:
             V = P.vertex(c.edge)
             cols.append(contact_wrench(V, P.inward_normal(c.edge - 1), b))
@@ -84,7 +84,7 @@ def grasp_status(scene) -> GraspStatus:
     if lam is None:
         residual = None
         if kind == "edge-edge":
-            n1, n2 = P.inward_normal(c1.edge), P.inward_normal(c2.edge)
+            n1, n2 = P1.inward_normal(c1.edge), P2.inward_normal(c2.edge)
             dn = cross(n1, n2)
             if dn != 0:
                 l1 = cross(E_UP, n2) / dn
@@ -106,20 +106,19 @@ def grasp_status(scene) -> GraspStatus:
     lam = tuple(lam)
     lemma = None
     if kind == "edge-edge":
-        n1, n2 = P.inward_normal(c1.edge), P.inward_normal(c2.edge)
+        n1, n2 = P1.inward_normal(c1.edge), P2.inward_normal(c2.edge)
         if cross(n1, n2) == 0:
             stab, why = "degenerate", "both fingers on horizontal edges: the part can slide at constant height"
         elif lam[0] == 0 or lam[1] == 0:
             stab, why = "unstable", "one finger carries the whole load on a horizontal edge (a saddle)"
         else:
-            lemma = lemma_II2_value(P.point(c1.edge, c1.u), n1, P.point(c2.edge, c2.u), n2, lam[0], lam[1], b)
+            lemma = lemma_II2_value(P1.point(c1.edge, c1.u), n1, P2.point(c2.edge, c2.u), n2, lam[0], lam[1], b)
             stab = classify_lemma_value(lemma)
             why = {"basket": "Lemma II.2 value is negative: a strict local minimum of the potential",
                    "unstable": "Lemma II.2 value is positive: the part can roll off (a local maximum)",
                    "degenerate": "Lemma II.2 value is zero: second-order degenerate"}[stab]
     else:
-        vertices = [c.edge for c in (c1, c2) if c.is_vertex]
-        concave = all(P.turn(v) < 0 for v in vertices)
+        concave = all(P.turn(c.edge) < 0 for P, c in ((P1, c1), (P2, c2)) if c.is_vertex)
         cone = corner_cone_position(lam, cols)
         if not concave:
             stab, why = "unstable", "a point finger at a convex vertex does not hold a local minimum"

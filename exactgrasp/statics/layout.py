@@ -95,6 +95,14 @@ class Layout:
     polygon: Polygon
     center_of_mass: Vec
     pieces: List[StancePiece] = field(default_factory=list)
+    #: Finger 2's polygon when it differs (disc fingers of unequal radii; then the pieces
+    #: are not symmetric under swapping the fingers and both orders are listed as computed).
+    polygon2: Optional[Polygon] = None
+
+    @property
+    def polygons(self) -> Tuple[Polygon, Polygon]:
+        """``(P1, P2)``: finger 1's and finger 2's polygon (the same object unless unequal radii)."""
+        return (self.polygon, self.polygon if self.polygon2 is None else self.polygon2)
 
     def by_stability(self, stability: str) -> List[StancePiece]:
         return [p for p in self.pieces if p.stability == stability]
@@ -121,8 +129,10 @@ class Layout:
         return out
 
 
-def _edge_edge(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
-    nj, nk = P.inward_normal(j), P.inward_normal(k)
+def _edge_edge(P: Polygon, b: Vec, j: int, k: int, P2: Optional[Polygon] = None) -> List[StancePiece]:
+    """Edge-edge stances: finger 1 on edge ``j`` of ``P``, finger 2 on edge ``k`` of ``P2`` (default ``P``)."""
+    P2 = P if P2 is None else P2
+    nj, nk = P.inward_normal(j), P2.inward_normal(k)
     dn = cross(nj, nk)
     if dn == 0:
         return []
@@ -130,7 +140,7 @@ def _edge_edge(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
     lam2 = cross(nj, E_UP) / dn
     if lam1 < 0 or lam2 < 0:
         return []
-    Pj, Vj, Pk, Vk = P.vertex(j), P.edge_vector(j), P.vertex(k), P.edge_vector(k)
+    Pj, Vj, Pk, Vk = P.vertex(j), P.edge_vector(j), P2.vertex(k), P2.edge_vector(k)
     alpha = lam1 * norm2(Vj)
     beta = lam2 * norm2(Vk)
     gamma = -(lam1 * cross(sub(Pj, b), nj) + lam2 * cross(sub(Pk, b), nk))
@@ -162,7 +172,7 @@ def _edge_edge(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
         return [piece(ends[0], ends[1], "unstable")]
 
     def L(uv):
-        c1, c2 = P.point(j, uv[0]), P.point(k, uv[1])
+        c1, c2 = P.point(j, uv[0]), P2.point(k, uv[1])
         return lemma_II2_value(c1, nj, c2, nk, lam1, lam2, b)
 
     l0, l1 = L(ends[0]), L(ends[1])
@@ -210,15 +220,20 @@ def force_cone_contains_up(normals: Sequence[Vec]) -> bool:
     return False
 
 
-def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
-    """Feasible intervals of finger 2's parameter on edge ``k`` with finger 1 at vertex ``v``."""
-    nk = P.inward_normal(k)
+def _vertex_edge(P: Polygon, b: Vec, v: int, k: int, P2: Optional[Polygon] = None) -> List[StancePiece]:
+    """Feasible intervals of finger 2's parameter on edge ``k`` with finger 1 at vertex ``v``.
+
+    Finger 1 on ``P``, finger 2 on ``P2`` (default ``P``).
+    """
+    same = P2 is None or P2 is P
+    P2 = P if P2 is None else P2
+    nk = P2.inward_normal(k)
     if not force_cone_contains_up([P.inward_normal(v - 1), P.inward_normal(v), nk]):
         return []
     cols_v = _vertex_columns(P, b, v)
 
     def col_k(u):
-        return contact_wrench(P.point(k, u), nk, b)
+        return contact_wrench(P2.point(k, u), nk, b)
 
     # The determinant and Cramer numerators of [v's two columns, col_k(u)] are
     # affine in u: their values at u = 0 and 1 give them everywhere, exactly.
@@ -247,9 +262,9 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
     pts = sorted(cand)
     # Exclude the diagonal point: finger 2 at vertex v itself.
     excluded = []
-    if k % P.n == v % P.n:
+    if same and k % P.n == v % P.n:
         excluded.append(Rational(0))
-    if (k + 1) % P.n == v % P.n:
+    if same and (k + 1) % P.n == v % P.n:
         excluded.append(Rational(1))
     samples: List[Tuple[Any, Optional[list]]] = []
     for i, u in enumerate(pts):
@@ -274,9 +289,9 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
             # other finger's alone (a neutral, degenerate case), not a vertex stance.
             unloaded = any(lam[0] == 0 and lam[1] == 0 for _, lam in run)
             stab = "degenerate" if unloaded else "unstable"
-        pieces.append(StancePiece("vertex-edge", (("vertex", v % P.n), ("edge", k % P.n)),
-                                  ((v % P.n, Rational(0)), (k % P.n, a)),
-                                  ((v % P.n, Rational(0)), (k % P.n, c)), stab, tuple(la),
+        pieces.append(StancePiece("vertex-edge", (("vertex", v % P.n), ("edge", k % P2.n)),
+                                  ((v % P.n, Rational(0)), (k % P2.n, a)),
+                                  ((v % P.n, Rational(0)), (k % P2.n, c)), stab, tuple(la),
                                   end_multipliers=tuple(lc)))
         run.clear()
 
@@ -289,15 +304,16 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int) -> List[StancePiece]:
     return pieces
 
 
-def _vertex_vertex(P: Polygon, b: Vec, v1: int, v2: int) -> Optional[StancePiece]:
+def _vertex_vertex(P: Polygon, b: Vec, v1: int, v2: int, P2: Optional[Polygon] = None) -> Optional[StancePiece]:
+    P2 = P if P2 is None else P2
     if not force_cone_contains_up([P.inward_normal(v1 - 1), P.inward_normal(v1),
-                                   P.inward_normal(v2 - 1), P.inward_normal(v2)]):
+                                   P2.inward_normal(v2 - 1), P2.inward_normal(v2)]):
         return None
-    cols = _vertex_columns(P, b, v1) + _vertex_columns(P, b, v2)
+    cols = _vertex_columns(P, b, v1) + _vertex_columns(P2, b, v2)
     lam = solve_multipliers(cols, UP_WRENCH)
     if lam is None:
         return None
-    both_concave = P.turn(v1) < 0 and P.turn(v2) < 0
+    both_concave = P.turn(v1) < 0 and P2.turn(v2) < 0
     support = sum(1 for x in lam if x > 0)
     stab = "basket" if both_concave and support >= 3 else ("unstable" if not both_concave else "degenerate")
     pos = ((v1, Rational(0)), (v2, Rational(0)))
@@ -327,15 +343,16 @@ def _clip(poly: List[Tuple[Any, Any]], a: Any, bcoef: Any, c: Any) -> List[Tuple
     return dedup
 
 
-def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
-    """Degenerate sets of two fingers on horizontal edges (up/up or up/down)."""
-    Vj, Vk = P.edge_vector(j), P.edge_vector(k)
+def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int, P2: Optional[Polygon] = None) -> List[StancePiece]:
+    """Degenerate sets of two fingers on horizontal edges (up/up or up/down); finger 2 on ``P2``."""
+    P2 = P if P2 is None else P2
+    Vj, Vk = P.edge_vector(j), P2.edge_vector(k)
     if Vj[1] != 0 or Vk[1] != 0:
         return []
     up_j, up_k = Vj[0] > 0, Vk[0] > 0
     if not (up_j or up_k):
         return []
-    Pj, Pk = P.vertex(j), P.vertex(k)
+    Pj, Pk = P.vertex(j), P2.vertex(k)
     # p1x = Pj_x + u1 Vj_x, p2x = Pk_x + u2 Vk_x.
     square = [(Rational(0), Rational(0)), (Rational(1), Rational(0)), (Rational(1), Rational(1)),
               (Rational(0), Rational(1))]
@@ -347,7 +364,8 @@ def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int) -> List[StancePiece]:
     else:
         # One upward support, one downward push: (p1x - bx) (p2x - p1x) >= 0 with the up finger as 1.
         if not up_j:
-            return [p.mirrored() for p in _horizontal_pair(P, b, k, j)]
+            return [p.mirrored() for p in (_horizontal_pair(P, b, k, j) if P2 is P
+                                           else _horizontal_pair(P2, b, k, j, P))]
         # p1x >= bx and p2x >= p1x, or p1x <= bx and p2x <= p1x
         halfplanes.append([(-Vj[0], 0, Pj[0] - b[0]), (Vj[0], -Vk[0], Pk[0] - Pj[0])])
         halfplanes.append([(Vj[0], 0, b[0] - Pj[0]), (-Vj[0], Vk[0], Pj[0] - Pk[0])])
@@ -400,8 +418,10 @@ def layout(scene, prune: bool = True) -> Layout:
     """
     if disc.has_discs(scene):  # disc fingers: point fingers on B + D_r (exactgrasp/disc.py)
         return disc.with_discs(layout, scene)
-    P: Polygon = scene.polygon
+    P, P2 = scene.polygons
     b = scene.center_of_mass
+    if P2 is not P:
+        return _layout_two(P, P2, b)
     n = P.n
     out = Layout(P, b)
     # Certified pruning (statics/prefilter.py): only pairs the doubles cannot rule out
@@ -430,6 +450,33 @@ def layout(scene, prune: bool = True) -> Layout:
             if pc is not None:
                 out.pieces.append(pc)
                 out.pieces.append(pc.mirrored())
+    return out
+
+
+def _layout_two(P1: Polygon, P2: Polygon, b: Vec) -> Layout:
+    """The layout when finger 1 touches ``P1`` and finger 2 ``P2`` (disc fingers of unequal radii).
+
+    Contact space is ``dP1 x dP2``: no finger-swap symmetry and no shared points, so every
+    ordered pair of features is tested (edge-vertex pieces are the vertex-edge pieces of the
+    swapped polygons, mirrored).  The prefilter is built for one polygon and is not used:
+    pruning never changes the result, only the time.
+    """
+    out = Layout(P1, b, polygon2=P2)
+    for j in range(P1.n):
+        for k in range(P2.n):
+            out.pieces.extend(_edge_edge(P1, b, j, k, P2))
+            out.pieces.extend(_horizontal_pair(P1, b, j, k, P2))
+    for v in range(P1.n):
+        for k in range(P2.n):
+            out.pieces.extend(_vertex_edge(P1, b, v, k, P2))
+    for v in range(P2.n):
+        for j in range(P1.n):
+            out.pieces.extend(pc.mirrored() for pc in _vertex_edge(P2, b, v, j, P1))
+    for v1 in range(P1.n):
+        for v2 in range(P2.n):
+            pc = _vertex_vertex(P1, b, v1, v2, P2)
+            if pc is not None:
+                out.pieces.append(pc)
     return out
 
 
