@@ -142,6 +142,7 @@ class ContactSpaceSigma:
         self.P2 = polygon if polygon2 is None else polygon2  # finger 2's boundary (index k)
         self.s0 = sigma0_sq
         self._pieces: Dict[Tuple[int, int], List[Tuple[Any, Any]]] = {}
+        self._lines: Dict[Tuple[str, int, int], Tuple[List[Rational], List[Tuple[Any, Any, bool, bool]]]] = {}
 
     # sides of rectangle (j, k): 0 bottom H(j,k) u1=s; 1 right V(j+1,k) u2=s;
     # 2 top H(j,k+1) u1=1-s; 3 left V(j,k) u2=1-s.
@@ -157,6 +158,22 @@ class ContactSpaceSigma:
             A = sub(P.vertex(v), P2.vertex(k))
             B = (-P2.edge_vector(k)[0], -P2.edge_vector(k)[1])
         return [norm2(A), 2 * dot(A, B), norm2(B)], side in (2, 3)
+
+    def side(self, j: int, k: int, side: int) -> Tuple[List[Rational], bool, List[Tuple[Any, Any, bool, bool]]]:
+        """``(poly, reversed, high intervals)`` of a side, cached per bounding line.
+
+        A bounding line is a side of two rectangles and is met again by the flood's merges;
+        its quadratic's roots (irrational in general) are isolated once.
+        """
+        if side in (0, 2):
+            key = ("H", j % self.P.n, (k if side == 0 else k + 1) % self.P2.n)
+        else:
+            key = ("V", (j + 1 if side == 1 else j) % self.P.n, k % self.P2.n)
+        got = self._lines.get(key)
+        if got is None:
+            poly, _ = self.side_poly(j, k, side)
+            got = self._lines[key] = (poly, self.high_intervals(poly))
+        return got[0], side in (2, 3), got[1]
 
     def high_intervals(self, poly: List[Rational]) -> List[Tuple[Any, Any, bool, bool]]:
         """Sub-intervals of ``[0, 1]`` where ``poly(u) >= sigma0^2``, with flags "ends at a crossing"."""
@@ -188,8 +205,7 @@ class ContactSpaceSigma:
             return got
         arcs: List[List[Any]] = []
         for side in range(4):
-            poly, rev = self.side_poly(j, k, side)
-            ivs = self.high_intervals(poly)
+            poly, rev, ivs = self.side(j, k, side)
             loc = []
             for a, b, _, _ in ivs:
                 if rev:
@@ -259,8 +275,8 @@ class _Flood:
         out: List[Tuple[Any, PieceId, PieceId]] = []
         if cs.pieces(j, k):
             for side, other in ((0, (j, k - 1, 2)), (3, (j - 1, k, 1))):
-                poly, rev = cs.side_poly(j, k, side)
-                for a, b, ca, cb in cs.high_intervals(poly):
+                poly, rev, ivs = cs.side(j, k, side)
+                for a, b, ca, cb in ivs:
                     mid = (a + b) / 2
                     here = cs.piece_at(j, k, _loop_coord(side, mid))
                     oj, ok_, oside = other
@@ -311,6 +327,25 @@ def _rect_coord(P: Polygon, j: int, k: int, u1: Any, u2: Any) -> Any:
     if equal(u1, 0):
         return _loop_coord(3, u2)
     raise ValueError("not on the rectangle boundary")
+
+
+class _Event:
+    """A heap entry of the flood: value, then kind and insertion order on exact ties.
+
+    One exact comparison per heap step (a tuple key would compare the values twice,
+    ``==`` then ``<``).
+    """
+
+    __slots__ = ("v", "kind", "tick", "payload")
+
+    def __init__(self, v, kind: int, tick: int, payload) -> None:
+        self.v, self.kind, self.tick, self.payload = v, kind, tick, payload
+
+    def __lt__(self, other: "_Event") -> bool:
+        c = compare(self.v, other.v)
+        if c:
+            return c < 0
+        return (self.kind, self.tick) < (other.kind, other.tick)
 
 
 class _Key:
@@ -515,7 +550,7 @@ def drop_off(scene) -> DropOffResult:
     # flooded region reaches before sigma1 are ever examined.  The region at level c
     # is the basket's class under all merges <= c, exactly as in a sweep over every
     # event; a saddle counts only if its piece is in the region at its own level.
-    heap: List[Tuple[_Key, int, int, Any]] = []
+    heap: List[_Event] = []
     tick = count()
     region = set()
     level = s0
@@ -524,16 +559,16 @@ def drop_off(scene) -> DropOffResult:
         region.add(pid)
         for val, other in flood.merges_of(pid):
             if other not in region:
-                heapq.heappush(heap, (_Key(val), 0, next(tick), other))
+                heapq.heappush(heap, _Event(val, 0, next(tick), other))
         for sd in by_piece.get(pid, ()):
             if compare(sd.sigma2, lvl) >= 0:
-                heapq.heappush(heap, (_Key(sd.sigma2), 1, next(tick), sd))
+                heapq.heappush(heap, _Event(sd.sigma2, 1, next(tick), sd))
             else:
                 # Below the water already: the region meets this saddle only now, when it
                 # merges with the saddle's component, so the part passes at this level.
                 # Ranked after the saddles met at their own value (those are the drop-off
                 # proper when both happen at one level).
-                heapq.heappush(heap, (_Key(lvl), 2, next(tick), sd))
+                heapq.heappush(heap, _Event(lvl, 2, next(tick), sd))
 
     for sd_pid in seeds:
         if sd_pid not in region:
@@ -542,9 +577,10 @@ def drop_off(scene) -> DropOffResult:
     top = None
     events = 0
     while heap:
-        key, kind, _, payload = heapq.heappop(heap)
+        ev = heapq.heappop(heap)
+        kind, payload = ev.kind, ev.payload
         events += 1
-        val = key.v
+        val = ev.v
         if top is not None and compare(val, top) > 0:
             break
         if compare(val, level) > 0:
