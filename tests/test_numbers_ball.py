@@ -7,7 +7,7 @@ from hypothesis import example, given, strategies as st
 from exactgrasp.errors import UncertainPredicateError
 from exactgrasp.numbers import Algebraic, Rational, real_roots
 from exactgrasp.numbers.ball import (FILTER_STATS, Ball, ball_quadratic_roots, ball_real_roots,
-                                     no_root_between, set_algebraic_shadow)
+                                     no_root_between, rational_quadratic_roots, set_algebraic_shadow)
 
 small = st.fractions(min_value=-50, max_value=50, max_denominator=40).map(lambda f: Rational(f.numerator, f.denominator))
 
@@ -96,3 +96,19 @@ def test_no_root_between_is_a_certificate(cs, a, b):
             assert not inside
     if not inside and hi - lo < Rational(1, 10**6) and all(abs(r - lo) > 1 for r in real_roots(cs)):
         assert no_root_between(cs, lo, hi)  # a short interval far from the roots is decided
+
+
+@given(small, small, small)
+@example(Rational(-2), Rational(0), Rational(1))          # sqrt 2
+@example(Rational(1), Rational(3), Rational(-1))          # negative leading coefficient
+@example(Rational(1, 10**6), Rational(1), Rational(1))    # roots far apart in magnitude
+def test_rational_quadratic_roots_match_the_lazy_ball_path(c, b, a):
+    disc = b * b - 4 * a * c
+    if a == 0 or disc <= 0 or real_roots([c, b, a])[0].is_rational:
+        return
+    fast = rational_quadratic_roots(c, b, a, disc)
+    slow = ball_quadratic_roots([Ball.lazy(v) for v in (c, b, a)])
+    exact = real_roots([c, b, a])
+    assert [x.exact() for x, _ in fast] == [x.exact() for x, _ in slow] == exact
+    for (x, m), r in zip(fast, exact):
+        assert m == 1 and x.bounds()[0] <= r <= x.bounds()[1]

@@ -21,7 +21,8 @@ import gmpy2
 from ..numbers import Algebraic, Quadratic, Rational
 from ..numbers import real_roots as _exact_real_roots
 from ..numbers import ball as _ball
-from ..numbers.ball import Ball, ball_quadratic_roots, ball_ratfun, ball_real_roots, ball_sqrt
+from ..numbers.ball import (Ball, ball_quadratic_roots, ball_ratfun, ball_real_roots, ball_sqrt,
+                            rational_quadratic_roots)
 from .upoly import pderiv, peval, trim
 
 
@@ -195,7 +196,7 @@ def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
         return [(-b / (2 * a), 1 + 1)]
     if _ball.FIELD_MODE != "exact" and not _is_square(disc):
         # Fast path: an irrational pair of roots becomes two balls (rational roots stay exact).
-        return ball_quadratic_roots([Ball.lazy(v) for v in q])
+        return rational_quadratic_roots(c, b, a, disc)
     r1 = Quadratic(-b / (2 * a), -1 / (2 * a), disc)
     r2 = Quadratic(-b / (2 * a), 1 / (2 * a), disc)
     if r1.is_rational:

@@ -48,7 +48,7 @@ from ..errors import UncertainPredicateError
 from .errors import IncompatibleFieldsError
 from ._flint import acb, arb, arb_bounds, fmpq, workprec
 
-__all__ = ["Ball", "FILTER_STATS", "FALLBACKS", "reset_filter_stats", "filter_stats", "count_fallback", "no_root_between",
+__all__ = ["Ball", "FILTER_STATS", "FALLBACKS", "reset_filter_stats", "filter_stats", "count_fallback", "no_root_between", "rational_quadratic_roots",
            "set_field_mode", "set_algebraic_shadow", "ball_real_roots", "ball_quadratic_roots", "ball_sqrt",
            "ball_ratfun", "enclosures_meet", "the_one_meeting"]
 
@@ -661,6 +661,37 @@ def ball_quadratic_roots(q: Sequence[Any]) -> List[Tuple[Any, int]]:
     if _keeps(q) and not lo.overlaps(hi):
         for b in out:
             b.root = (cs,) + arb_bounds(b.v)
+    return [(out[0], 1), (out[1], 1)]
+
+
+def rational_quadratic_roots(c: Any, b: Any, a: Any, disc: Any) -> List[Tuple["Ball", int]]:
+    """The two roots of ``a x^2 + b x + c`` (rational, ``disc = b^2 - 4ac > 0`` exact, not a square).
+
+    The same balls as :func:`ball_quadratic_roots` on lazy coefficients (lower root first,
+    recipe ``qroot`` on the exact coefficients, isolating data when the balls are disjoint),
+    without building balls for the coefficients: the discriminant's sign and the order of
+    the roots are already known exactly.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> lo, hi = rational_quadratic_roots(Rational(-2), Rational(0), Rational(1), Rational(8))
+    >>> round(float(lo[0]), 9), round(float(hi[0]), 9), hi[0].exact().to_text()
+    (-1.414213562, 1.414213562, 'root([-2, 0, 1], [7/5, 10/7])')
+    """
+    sq = _arb_of(disc).sqrt()
+    av, bv = _arb_of(a), _arb_of(b)
+    r_minus = (-bv - sq) / (2 * av)
+    r_plus = (-bv + sq) / (2 * av)
+    lo, hi = (r_minus, r_plus) if a > 0 else (r_plus, r_minus)
+    cs = [c, b, a]
+    if not ALGEBRAIC_SHADOW:
+        out = [Ball(lo), Ball(hi)]
+    else:
+        out = [Ball(lo, _NA, "qroot", (cs, 0)), Ball(hi, _NA, "qroot", (cs, 1))]
+    if not lo.overlaps(hi):
+        for x in out:
+            x.root = (cs,) + arb_bounds(x.v)
     return [(out[0], 1), (out[1], 1)]
 
 
