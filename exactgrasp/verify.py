@@ -1,4 +1,4 @@
-"""Independent checker of depth certificates (``exactgrasp-certificate/1``).
+"""Independent checker of depth certificates (``exactgrasp-certificate/1`` and ``/2``).
 
 :func:`verify` re-checks, with exact arithmetic only, every claim of a
 certificate written by :func:`exactgrasp.io.certificate.depth_certificate`.
@@ -13,6 +13,11 @@ Conventions (body frame = world frame at the grasp pose, gravity ``-y``):
 
 * a contact ``(edge, u)`` is ``p = P[edge] + u (P[edge+1] - P[edge])``;
   ``u == 0`` (or ``u == 1``) is a vertex contact;
+* ``P`` is the polygon of the contact's finger: format ``/1`` has one polygon
+  (``scene.vertices``) for both; format ``/2`` (disc fingers of unequal radii)
+  has ``P1 = scene.vertices`` for finger 1 and ``P2 = scene.finger2_vertices``
+  for finger 2, and every finger-2 contact, finger-2 single-finger stance,
+  trace rectangle ``k`` and second saddle feature is read on ``P2``;
 * the rotation ``(c, s)`` is ``R = [[c, -s], [s, c]]``; the part at a stance
   has the body point ``q`` at ``R q + d`` in the world, so the up direction
   in the body frame is ``g = R^T e = (s, c)``;
@@ -27,7 +32,11 @@ does not hold):
 ``scene``
     It loads (:func:`exactgrasp.scene.load_scene`), has two fingers, and is
     in normal form (validation kept the vertex list, so edge indices mean
-    what they say).
+    what they say).  Format ``/2``: ``P1`` and ``P2`` each load as a simple
+    polygon of exact rationals in normal form, the centre of mass lies in
+    ``P1``'s convex hull, both fingers are ``{"edge", "u"}`` contacts on their
+    own polygon (edge in range, rational ``0 <= u <= 1``) at distinct points,
+    and the polygons differ (one polygon is format ``/1``).
 ``sigma0_squared``, ``h0``
     ``|x1 - x2|^2`` of the fingers and the centre-of-mass height.
 numbers
@@ -51,7 +60,7 @@ single-finger stances
     p))_y``; the stance is a saddle (an edge with the centre of mass off the
     contact's level, a concave vertex with the centre of mass above or a
     convex one with it below); the other finger is not strictly inside the
-    rotated part.
+    rotated part (format ``/2``: the other finger's own polygon).
 ``order``
     Lists every stance exactly once, tied heights exactly equal inside a
     group, groups strictly increasing.
@@ -104,6 +113,11 @@ from .numbers import Algebraic, parse_rational, rational_to_text
 from .scene import load_scene
 
 FORMAT = "exactgrasp-certificate/1"
+#: Each finger on its own polygon (disc fingers of unequal radii): ``scene.finger2_vertices``.
+FORMAT2 = "exactgrasp-certificate/2"
+FORMATS = (FORMAT, FORMAT2)
+#: Keys of a format-/2 scene: the reduced point-finger problem has no radius to state.
+SCENE2_KEYS = ("vertices", "finger2_vertices", "center_of_mass", "fingers", "name", "description")
 TWO_FINGER_KINDS = ("edge-edge", "vertex-edge", "edge-vertex", "vertex-vertex", "degenerate")
 SINGLE_FINGER_KINDS = ("single-finger-edge", "single-finger-vertex")
 ROLES = ("max", "min", "degenerate")
@@ -207,6 +221,13 @@ class _Checker:
     # -- scene ------------------------------------------------------------------------
     def scene(self) -> None:
         m = _get(self.cert, "scene", dict, "")
+        if self.cert.get("format") == FORMAT2:
+            self.scene2(m)
+            return
+        self.claim("scene: one polygon for both fingers (format /1 has no 'finger2_vertices')",
+                   "finger2_vertices" not in m,
+                   f"'finger2_vertices' given but the format is {FORMAT!r}; a certificate with a polygon "
+                   f"per finger is {FORMAT2!r}")
         try:
             s = load_scene(m)
         except InvalidSceneError as exc:
@@ -218,38 +239,103 @@ class _Checker:
                    tuple(given) == s.polygon.vertices and not s.notes,
                    "validation changed the polygon: " + "; ".join(s.notes))
         self.s = s
-        self.P = s.polygon
-        self.n = s.polygon.n
+        self.Ps = (s.polygon, s.polygon)
         self.b = s.center_of_mass
         self.x = s.finger_points
 
+    def polygon_of(self, m: Mapping, key: str, com) -> Any:
+        """Polygon ``m[key]`` validated by the scene loader, unchanged by validation."""
+        raw = m[key]
+        data = {"vertices": raw} if com is None else {"vertices": raw, "center_of_mass": com}
+        try:
+            s = load_scene(data)
+        except InvalidSceneError as exc:
+            raise _ClaimFailed(f"scene: {key!r} does not load: {exc}") from None
+        self.claim(f"scene: {key!r} loads (a simple polygon of exact rationals)", True)
+        given = [(parse_rational(x), parse_rational(y)) for x, y in raw]
+        self.claim(f"scene: {key!r} is in normal form (edge indices refer to its vertex list)",
+                   tuple(given) == s.polygon.vertices and not s.notes,
+                   "validation changed the polygon: " + "; ".join(s.notes))
+        return s
+
+    def scene2(self, m: Mapping) -> None:
+        """Format /2: finger 1 on ``P1 = vertices``, finger 2 on ``P2 = finger2_vertices``."""
+        # Stated as a claim, not a malformed document: without P2 nothing of finger 2 can be read.
+        self.claim("scene: states finger 2's polygon ('finger2_vertices', format /2)",
+                   "finger2_vertices" in m,
+                   f"format {FORMAT2!r} needs scene.finger2_vertices (the polygon finger 2 touches)")
+        for key in m:
+            if key not in SCENE2_KEYS:
+                raise _malformed(f"unknown key {key!r} in a format /2 scene; allowed: {', '.join(SCENE2_KEYS)}",
+                                 f"scene.{key}")
+        for key in ("vertices", "finger2_vertices"):
+            v = _get(m, key, list, "scene")
+            if not all(isinstance(p, list) and len(p) == 2 for p in v):
+                raise _malformed(f"{key!r} must be a list of [x, y] points", f"scene.{key}")
+        # The loader checks the centre of mass against P1's hull; P2 is loaded on its own, since a
+        # centroid of finger 2's c-obstacle means nothing here.
+        s1 = self.polygon_of(m, "vertices", m.get("center_of_mass"))
+        s2 = self.polygon_of(m, "finger2_vertices", None)
+        P1, P2 = s1.polygon, s2.polygon
+        self.claim("scene: the fingers touch different polygons (one polygon is format /1)",
+                   P1.vertices != P2.vertices, "'finger2_vertices' repeats 'vertices'")
+        fingers = _get(m, "fingers", list, "scene")
+        if len(fingers) != 2:
+            raise _malformed("expected exactly two fingers", "scene.fingers")
+        self.Ps = (P1, P2)
+        x = []
+        for i, f in enumerate(fingers):
+            where = f"scene.fingers[{i}]"
+            if not isinstance(f, dict) or set(f) != {"edge", "u"}:
+                raise _malformed("a format /2 finger must be a contact {'edge': j, 'u': t} on its own polygon, "
+                                 f"got {f!r}", where)
+            e, u = self.contact(f, where, i)
+            self.claim(f"{where}: u is rational", not isinstance(u, Algebraic), f"u = {_text(u)}")
+            x.append(self.point(e, u, i))
+        self.claim("scene: the fingers are at different points", x[0] != x[1],
+                   f"both at ({_text(x[0][0])}, {_text(x[0][1])})")
+        self.s = s1
+        self.b = s1.center_of_mass
+        self.x = (x[0], x[1])
+
     # -- geometry helpers -----------------------------------------------------------
-    def contact(self, c: Any, where: str) -> Tuple[int, Any]:
-        """``(edge, u)`` of a contact mapping, checked to lie on the closed edge."""
+    def contact(self, c: Any, where: str, finger: int) -> Tuple[int, Any]:
+        """``(edge, u)`` of a contact mapping of ``finger`` (0 or 1), checked to lie on a closed
+        edge of that finger's polygon."""
         if not isinstance(c, dict):
             raise _malformed(f"a contact must be an object {{'edge': j, 'u': t}}, got {c!r}", where)
         e = _get(c, "edge", int, where)
         u = self.num(_get(c, "u", str, where), f"{where}.u")
-        self.claim(f"{where}: edge index in range", 0 <= e < self.n, f"edge {e} not in 0..{self.n - 1}")
+        n = self.Ps[finger].n
+        self.claim(f"{where}: edge index in range", 0 <= e < n,
+                   f"edge {e} not in 0..{n - 1}{self.on_whose(finger)}")
         self.claim(f"{where}: 0 <= u <= 1", 0 <= u <= 1, f"u = {_text(u)}")
         return e, u
 
-    def feature(self, e: int, u: Any) -> Tuple[str, int]:
+    def on_whose(self, finger: int) -> str:
+        """Which polygon an index refers to, for failure messages (format /2 only)."""
+        if self.Ps[0] is self.Ps[1]:
+            return ""
+        return f" (finger {finger + 1}'s polygon {'P1' if finger == 0 else 'P2'})"
+
+    def feature(self, e: int, u: Any, finger: int) -> Tuple[str, int]:
         if u == 0:
             return ("vertex", e)
         if u == 1:
-            return ("vertex", (e + 1) % self.n)
+            return ("vertex", (e + 1) % self.Ps[finger].n)
         return ("edge", e)
 
-    def point(self, e: int, u: Any):
-        a, b = self.P.vertex(e), self.P.vertex(e + 1)
+    def point(self, e: int, u: Any, finger: int):
+        P = self.Ps[finger]
+        a, b = P.vertex(e), P.vertex(e + 1)
         return (a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]))
 
-    def normals(self, e: int, u: Any) -> List[Tuple[Any, Any]]:
-        kind, i = self.feature(e, u)
+    def normals(self, e: int, u: Any, finger: int) -> List[Tuple[Any, Any]]:
+        P = self.Ps[finger]
+        kind, i = self.feature(e, u, finger)
         if kind == "vertex":
-            return [self.P.inward_normal(i - 1), self.P.inward_normal(i)]
-        return [self.P.inward_normal(e)]
+            return [P.inward_normal(i - 1), P.inward_normal(i)]
+        return [P.inward_normal(e)]
 
     def in_cone(self, d, normals) -> bool:
         """Whether ``d`` is a non-negative combination of the contact's normal(s)."""
@@ -311,10 +397,10 @@ class _Checker:
         role = _get(st, "role", str, where)
         if role not in ROLES:
             raise _malformed(f"unknown role {role!r}", where)
-        (e1, u1) = self.contact(_get(st, "finger1", dict, where), f"{where}.finger1")
-        (e2, u2) = self.contact(_get(st, "finger2", dict, where), f"{where}.finger2")
+        (e1, u1) = self.contact(_get(st, "finger1", dict, where), f"{where}.finger1", 0)
+        (e2, u2) = self.contact(_get(st, "finger2", dict, where), f"{where}.finger2", 1)
         feats = self.features(st, where, 2)
-        actual = [self.feature(e1, u1), self.feature(e2, u2)]
+        actual = [self.feature(e1, u1, 0), self.feature(e2, u2, 1)]
         self.claim(f"{where}: features agree with the contacts' u", feats == actual,
                    f"stated {feats}, but the contacts are {actual}")
         expect = f"{actual[0][0]}-{actual[1][0]}"
@@ -322,7 +408,7 @@ class _Checker:
                    kind == expect or (kind == "degenerate" and expect == "edge-edge"),
                    f"kind {kind!r} for features {expect!r}")
         c, s = self.rotation(st, where)
-        p1, p2 = self.point(e1, u1), self.point(e2, u2)
+        p1, p2 = self.point(e1, u1, 0), self.point(e2, u2, 1)
         x1, x2 = self.x
         d = sub(p1, p2)
         rd = (c * d[0] - s * d[1], s * d[0] + c * d[1])
@@ -346,8 +432,8 @@ class _Checker:
                        rc == c and rs == s, f"t gives ({_text(rc)}, {_text(rs)})")
         # Statics.
         cols = []
-        for e, u, p in ((e1, u1, p1), (e2, u2, p2)):
-            for nv in self.normals(e, u):
+        for f, e, u, p in ((0, e1, u1, p1), (1, e2, u2, p2)):
+            for nv in self.normals(e, u, f):
                 cols.append((nv[0], nv[1], cross(sub(p, self.b), nv)))
         raw = _get(st, "multipliers", list, where)
         lam = [self.num(v, f"{where}.multipliers[{i}]") for i, v in enumerate(raw)]
@@ -387,21 +473,23 @@ class _Checker:
         if finger not in (1, 2):
             raise _malformed(f"'finger' must be 1 or 2, got {finger}", where)
         fk = kind[len("single-finger-"):]
-        (e, u) = self.contact(_get(st, "contact", dict, where), f"{where}.contact")
+        # Finger i alone on its own polygon; the other finger must be clear of the other polygon.
+        P, Po = self.Ps[finger - 1], self.Ps[2 - finger]
+        (e, u) = self.contact(_get(st, "contact", dict, where), f"{where}.contact", finger - 1)
         feats = self.features(st, where, 1)
         self.claim(f"{where}: features agree with the contact",
                    feats == [(fk, e)] and (fk == "edge" or u == 0),
                    f"features {feats} for a {fk} contact {(e, _text(u))}")
         c, s = self.rotation(st, where)
         g = (s, c)  # R^T e, the up direction in the body frame
-        p = self.point(e, u)
+        p = self.point(e, u, finger - 1)
         if fk == "edge":
-            nv = self.P.inward_normal(e)
+            nv = P.inward_normal(e)
             self.claim(f"{where}: the rotation turns the edge's inward normal to +y",
                        cross(nv, g) == 0 and dot(nv, g) > 0, "R n is not a positive multiple of +y")
         else:
             self.claim(f"{where}: the up direction lies in the vertex's cone of inward normals",
-                       self.in_cone(g, [self.P.inward_normal(e - 1), self.P.inward_normal(e)]),
+                       self.in_cone(g, [P.inward_normal(e - 1), P.inward_normal(e)]),
                        "the finger cannot push the part up at this pose")
         w = sub(self.b, p)
         horiz = c * w[0] - s * w[1]  # (R (b - p))_x
@@ -416,7 +504,7 @@ class _Checker:
             self.claim(f"{where}: the centre of mass is off the contact's level (a saddle)", vert != 0,
                        "vertical distance 0")
         else:
-            concave = self.P.turn(e) < 0
+            concave = P.turn(e) < 0
             above = vert > 0
             self.claim(f"{where}: a saddle (concave vertex with the centre of mass above, or convex below)",
                        concave == above and vert != 0,
@@ -425,7 +513,7 @@ class _Checker:
         rel = sub(xo, xi)
         po = (c * rel[0] + s * rel[1] + p[0], -s * rel[0] + c * rel[1] + p[1])
         self.claim(f"{where}: the other finger is not strictly inside the part",
-                   not point_in_polygon(self.P.vertices, po, strict=True),
+                   not point_in_polygon(Po.vertices, po, strict=True),
                    f"finger {3 - finger} is inside the part at body point ({_text(po[0])}, {_text(po[1])})")
         return {"height": h, "role": None, "compressive": True}
 
@@ -564,9 +652,9 @@ class _Checker:
             if kind not in SADDLE_KINDS:
                 raise _malformed(f"unknown saddle kind {kind!r}", where)
             feats = self.features(sd, where, 2)
-            e1, u1 = self.contact(_get(sd, "finger1", dict, where), f"{where}.finger1")
-            e2, u2 = self.contact(_get(sd, "finger2", dict, where), f"{where}.finger2")
-            p1, p2 = self.point(e1, u1), self.point(e2, u2)
+            e1, u1 = self.contact(_get(sd, "finger1", dict, where), f"{where}.finger1", 0)
+            e2, u2 = self.contact(_get(sd, "finger2", dict, where), f"{where}.finger2", 1)
+            p1, p2 = self.point(e1, u1, 0), self.point(e2, u2, 1)
             chord = sub(p1, p2)
             if "sigma_squared" in sd:
                 # A saddle the flooded region meets only above its own value (after a merge).
@@ -581,21 +669,24 @@ class _Checker:
                 ok = all(f[0] == "edge" for f in feats)
                 self.claim(f"{where}: edge-edge features are two edges", ok, f"{feats}")
                 (_, j), (_, k) = feats
-                on = [_on_edge(self.P, j, p1), _on_edge(self.P, k, p2)]
+                P1, P2 = self.Ps
+                self.claim(f"{where}: the feature edges are in range", 0 <= j < P1.n and 0 <= k < P2.n,
+                           f"edges ({j}, {k}) for {P1.n}- and {P2.n}-gons")
+                on = [_on_edge(P1, j, p1), _on_edge(P2, k, p2)]
                 self.claim(f"{where}: the contacts lie on the stated edges", all(on),
                            f"finger1 on edge {j}: {on[0]}, finger2 on edge {k}: {on[1]}")
-                vj, vk = self.P.edge_vector(j), self.P.edge_vector(k)
+                vj, vk = P1.edge_vector(j), P2.edge_vector(k)
                 self.claim(f"{where}: the chord is perpendicular to both parallel edges",
                            cross(vj, vk) == 0 and dot(chord, vj) == 0 and dot(chord, vk) == 0,
                            "the edges are not parallel or the chord is not perpendicular to them")
-                n1, n2 = [self.P.inward_normal(j)], [self.P.inward_normal(k)]
+                n1, n2 = [P1.inward_normal(j)], [P2.inward_normal(k)]
             else:
-                actual = [self.feature(e1, u1), self.feature(e2, u2)]
+                actual = [self.feature(e1, u1, 0), self.feature(e2, u2, 1)]
                 self.claim(f"{where}: features agree with the contacts' u", feats == actual,
                            f"stated {feats}, but the contacts are {actual}")
                 self.claim(f"{where}: kind agrees with the features",
                            kind == f"{actual[0][0]}-{actual[1][0]}", f"kind {kind!r}")
-                n1, n2 = self.normals(e1, u1), self.normals(e2, u2)
+                n1, n2 = self.normals(e1, u1, 0), self.normals(e2, u2, 1)
             self.claim(f"{where}: frictionless antipodal equilibrium squeezing the part "
                        "(p2 - p1 in the normal cone at p1, p1 - p2 in the cone at p2)",
                        self.in_cone(sub(p2, p1), n1) and self.in_cone(chord, n2),
@@ -607,8 +698,8 @@ class _Checker:
     # -- driver ---------------------------------------------------------------------
     def run(self) -> None:
         fmt = self.cert.get("format")
-        if fmt != FORMAT:
-            raise _malformed(f"unknown certificate format {fmt!r} (expected {FORMAT!r})", "format")
+        if fmt not in FORMATS:
+            raise _malformed(f"unknown certificate format {fmt!r} (expected {FORMAT!r} or {FORMAT2!r})", "format")
         self.scene()
         basket = _get(self.cert, "basket", bool, "")
         if not basket:
@@ -633,10 +724,10 @@ class _Checker:
         """Contacts and rotation of a trace point, checked to lie on the sigma0-contour."""
         if not isinstance(pt, dict):
             raise _malformed("a trace point must be an object", where)
-        e1, u1 = self.contact(_get(pt, "finger1", dict, where), f"{where}.finger1")
-        e2, u2 = self.contact(_get(pt, "finger2", dict, where), f"{where}.finger2")
+        e1, u1 = self.contact(_get(pt, "finger1", dict, where), f"{where}.finger1", 0)
+        e2, u2 = self.contact(_get(pt, "finger2", dict, where), f"{where}.finger2", 1)
         c, s = self.rotation(pt, where)
-        p1, p2 = self.point(e1, u1), self.point(e2, u2)
+        p1, p2 = self.point(e1, u1, 0), self.point(e2, u2, 1)
         d = sub(p1, p2)
         w = sub(*self.x)
         self.claim(f"{where}: on the sigma0-contour, R (p1 - p2) == x1 - x2",
@@ -662,6 +753,7 @@ class _Checker:
                 b = self.trace_point(_get(seg, "end", dict, sw), f"{sw}.end")
                 self.claim(f"{sw}: starts where the previous piece ended (the grasp for the first)",
                            a == prev, "the contour pieces do not connect")
+                self.rect(seg, sw, a, b)
                 if _get(seg, "kind", str, sw) == "arc":
                     self.arc_interior(seg, sw, a, b)
                 prev = b
@@ -671,14 +763,28 @@ class _Checker:
                 self.claim(f"{where}: ends at its exit stance {exit_id!r}", info is not None and
                            "point" in info and info["point"] == prev, "the last piece does not end there")
 
+    def rect(self, seg: Mapping, where: str, a, b) -> None:
+        """The piece's rectangle ``[j, k]`` (finger 1 on edge ``j`` of P1, finger 2 on edge ``k``
+        of P2) holds both its end contacts: the arc equations are written on those edges."""
+        r = _get(seg, "rect", list, where)
+        if len(r) != 2 or not all(isinstance(i, int) and not isinstance(i, bool) for i in r):
+            raise _malformed(f"'rect' must be [j, k], got {r!r}", where)
+        j, k = r
+        P1, P2 = self.Ps
+        self.claim(f"{where}: rectangle edges in range", 0 <= j < P1.n and 0 <= k < P2.n,
+                   f"rect [{j}, {k}] for edge counts ({P1.n}, {P2.n})")
+        on = [_on_edge(P1, j, a[0]) and _on_edge(P1, j, b[0]), _on_edge(P2, k, a[1]) and _on_edge(P2, k, b[1])]
+        self.claim(f"{where}: the piece's end contacts lie on its rectangle's edges", all(on),
+                   f"finger 1 on edge {j}{self.on_whose(0)}: {on[0]}, finger 2 on edge {k}{self.on_whose(1)}: {on[1]}")
+
     def arc_interior(self, seg: Mapping, where: str, a, b) -> None:
         import sympy as sp
 
         j, k = _get(seg, "rect", list, where)
         q = _get(seg, "chart", int, where)
         t0, t1 = (self.num(v, f"{where}.t") for v in _get(seg, "t", list, where))
-        P = self.P
-        Pj, Vj, Pk, Vk = P.vertex(j), P.edge_vector(j), P.vertex(k), P.edge_vector(k)
+        P1, P2 = self.Ps
+        Pj, Vj, Pk, Vk = P1.vertex(j), P1.edge_vector(j), P2.vertex(k), P2.edge_vector(k)
         t = sp.Symbol("t")
         R = lambda v: sp.Rational(int(v.numerator), int(v.denominator))  # noqa: E731
         cq, sq = _QUARTER[q % 4]
@@ -702,7 +808,7 @@ class _Checker:
         lo, hi = (t0, t1) if t0 <= t1 else (t1, t0)
         from .numbers import real_roots_in
 
-        nj, nk = P.inward_normal(j), P.inward_normal(k)
+        nj, nk = P1.inward_normal(j), P2.inward_normal(k)
         dn = cross(nj, nk)
         for r in real_roots_in(coeffs, lo, hi, closed=False):
             # Multipliers on the normals balancing the body-frame up direction (s, c) at r.
@@ -804,7 +910,8 @@ def verify(cert: Mapping) -> VerifyReport:
     Parameters
     ----------
     cert : mapping
-        A parsed ``exactgrasp-certificate/1`` document.
+        A parsed ``exactgrasp-certificate/1`` (one polygon) or ``/2`` (a polygon
+        per finger, see :mod:`exactgrasp.io.certificate`) document.
 
     Returns
     -------
@@ -816,6 +923,21 @@ def verify(cert: Mapping) -> VerifyReport:
     InvalidCertificateError
         When the certificate is malformed (not an object, unknown format,
         missing keys, wrong types, unknown kinds); ``field`` names the entry.
+
+    Examples
+    --------
+    A format-/2 scene: finger 1 on edge 0 of the outer square, finger 2 on
+    edge 2 of the inner one (each finger's own polygon).
+
+    >>> cert = {"format": "exactgrasp-certificate/2", "basket": False, "reason": "no",
+    ...         "scene": {"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
+    ...                   "finger2_vertices": [["1", "1"], ["3", "1"], ["3", "3"], ["1", "3"]],
+    ...                   "fingers": [{"edge": 0, "u": "1/4"}, {"edge": 2, "u": "1/2"}]}}
+    >>> verify(cert).ok
+    True
+    >>> del cert["scene"]["finger2_vertices"]
+    >>> verify(cert).failure.startswith("scene: states finger 2's polygon")
+    True
     """
     if not isinstance(cert, Mapping):
         raise InvalidCertificateError("a certificate must be a JSON object", field="")

@@ -666,8 +666,10 @@ def test_unequal_radii_layout_reports_and_plots(tmp_path):
     assert want != arclength_decimal(red.polygons[0], st.point.f2[0], st.point.f2[1], 20)
     oj = dropoff_json(drop_off(s))
     assert oj["disc"]["sigma1_first_order_error"] == pytest.approx(float(sum(red.disc.etas)))
-    with pytest.raises(InvalidSceneError, match="unequal radii"):
-        depth_certificate(s, d)
+    from exactgrasp.verify import verify
+
+    cert = json.loads(json.dumps(depth_certificate(s, d)))
+    assert cert["format"] == "exactgrasp-certificate/2" and verify(cert).ok
     for fn in (plot_layout, plot_depth, plot_drop_off):
         assert os.path.getsize(fn(s, str(tmp_path / f"{fn.__name__}.png"))) > 0
 

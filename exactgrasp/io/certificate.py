@@ -1,10 +1,14 @@
 """Depth certificates: every claim of a depth result with its exact numbers.
 
 A certificate lets a third party re-check a depth without trusting the
-tracing code (see :mod:`exactgrasp.verify`).  Format ``exactgrasp-certificate/1``:
+tracing code (see :mod:`exactgrasp.verify`).  Format ``exactgrasp-certificate/1``
+(both fingers touch one polygon) or ``exactgrasp-certificate/2`` (each finger
+touches its own polygon, see *Two polygons* below):
 
 ``scene``
-    The validated scene in the public JSON format (exact strings).
+    The validated scene in the public JSON format (exact strings).  For disc
+    fingers it is the reduced point-finger scene (:func:`exactgrasp.disc.reduce_disc_scene`):
+    ``vertices`` is the c-obstacle polygon and the fingers are the disc centres.
 ``sigma0_squared``, ``h0``
     Exact rationals.
 ``stances``
@@ -43,10 +47,32 @@ pose; a two-finger stance that is a root of the contour quartic also carries
 contour stance says whether compressive multipliers hold it (``feasible``).
 Exact numbers use the tool-wide text form: ``p/q`` or
 ``root([c0, ..., cn], [lo, hi])``.
+
+Two polygons (``exactgrasp-certificate/2``)
+    Disc fingers of unequal radii reduce to point fingers on *different*
+    polygons ``P1`` (finger 1) and ``P2`` (finger 2), see
+    :attr:`exactgrasp.scene.Scene.polygons`.  The certificate then has the
+    format ``exactgrasp-certificate/2`` and ``scene`` carries one extra key,
+    ``finger2_vertices``: ``P2``'s vertices as exact strings, in normal form
+    (counter-clockwise, as validation leaves them), beside ``vertices``
+    (``P1``).  Both fingers are ``{"edge": j, "u": t}`` contacts,
+    ``fingers[0]`` on ``P1`` and ``fingers[1]`` on ``P2``.  Every other entry
+    keeps its meaning, with each finger's data read on its own polygon:
+    ``finger1`` contacts, finger-1 single-finger stances and a trace
+    rectangle's ``j`` on ``P1``; ``finger2`` contacts, finger-2 single-finger
+    stances and a trace rectangle's ``k`` on ``P2``; a drop-off saddle's first
+    feature and contact on ``P1``, its second on ``P2``.  A single-finger
+    stance's other finger must be clear of the *other* polygon.  The version
+    differs from ``/1`` so that a reader that knows only one polygon rejects
+    the certificate instead of reading finger 2's indices on ``P1`` (and
+    ``load_scene`` rejects ``finger2_vertices`` as an unknown key for the same
+    reason).  With one polygon (point fingers, or equal radii) the certificate
+    is ``/1`` and has no ``finger2_vertices``: those certificates are exactly
+    as before.
 """
 from __future__ import annotations
 
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Optional
 
 from ..contact.exact import compare, to_algebraic
 from ..numbers import Algebraic, Quadratic
@@ -68,11 +94,11 @@ def _contact(e: int, u: Any, n: int) -> Dict[str, Any]:
     return {"edge": int(e) % n, "u": exact_text(u)}
 
 
-def _contour_stance(sid: str, st, n: int) -> Dict[str, Any]:
+def _contour_stance(sid: str, st, n1: int, n2: int) -> Dict[str, Any]:
     pt = st.point
     d = {"id": sid, "kind": st.kind, "role": st.role,
          "features": [[k, int(i)] for k, i in st.features],
-         "finger1": _contact(*pt.f1, n), "finger2": _contact(*pt.f2, n),
+         "finger1": _contact(*pt.f1, n1), "finger2": _contact(*pt.f2, n2),
          "rotation": [exact_text(pt.c), exact_text(pt.s)],
          "multipliers": [exact_text(x) for x in st.multipliers],
          "height": exact_text(st.height), "feasible": bool(st.feasible)}
@@ -82,17 +108,19 @@ def _contour_stance(sid: str, st, n: int) -> Dict[str, Any]:
     return d
 
 
-def _point_entry(pt, n: int) -> Dict[str, Any]:
-    return {"finger1": _contact(*pt.f1, n), "finger2": _contact(*pt.f2, n),
+def _point_entry(pt, n1: int, n2: Optional[int] = None) -> Dict[str, Any]:
+    # n2 defaults to n1: one polygon for both fingers (the call of format /1).
+    n2 = n1 if n2 is None else n2
+    return {"finger1": _contact(*pt.f1, n1), "finger2": _contact(*pt.f2, n2),
             "rotation": [exact_text(pt.c), exact_text(pt.s)]}
 
 
-def _trace_entry(tr, n: int, by_obj) -> Dict[str, Any]:
+def _trace_entry(tr, n1: int, n2: int, by_obj) -> Dict[str, Any]:
     """The contour walked from the grasp to one of its exits, segment by segment."""
     segs = []
     for seg in tr.segments:
-        d = {"rect": [seg.j % n, seg.k % n], "kind": seg.kind, "start": _point_entry(seg.start, n),
-             "end": _point_entry(seg.end, n)}
+        d = {"rect": [seg.j % n1, seg.k % n2], "kind": seg.kind, "start": _point_entry(seg.start, n1, n2),
+             "end": _point_entry(seg.end, n1, n2)}
         if seg.kind == "arc":
             d["chart"] = seg.chart
             d["t"] = [exact_text(seg.t_start), exact_text(seg.t_end)]
@@ -101,9 +129,9 @@ def _trace_entry(tr, n: int, by_obj) -> Dict[str, Any]:
             "exit": by_obj.get(id(tr.stop)) if tr.stop is not None else None, "segments": segs}
 
 
-def _saddle_entry(sd, n: int) -> Dict[str, Any]:
+def _saddle_entry(sd, n1: int, n2: int) -> Dict[str, Any]:
     d = {"kind": sd.kind, "features": [[k, int(i)] for k, i in sd.features],
-         "finger1": _contact(*sd.contacts[0], n), "finger2": _contact(*sd.contacts[1], n)}
+         "finger1": _contact(*sd.contacts[0], n1), "finger2": _contact(*sd.contacts[1], n2)}
     if getattr(sd, "reached_at", None) is not None:
         # Met by the flooded region only above its own value (after a merge).
         d["sigma_squared"] = exact_text(sd.sigma2)
@@ -116,6 +144,23 @@ def _saddle_entry(sd, n: int) -> Dict[str, Any]:
 def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     """Build the certificate of a :class:`~exactgrasp.basket.depth.DepthResult`.
 
+    Parameters
+    ----------
+    scene : Scene
+        The scene ``res`` (and ``dropoff``) were computed for; disc fingers are
+        reduced to point fingers here, as the engine does.
+    res : DepthResult
+        Exact (an ``auto``-mode result must be exactified first).
+    dropoff : DropOffResult, optional
+        Adds the ``drop_off`` entry.
+
+    Returns
+    -------
+    dict
+        JSON-ready, format ``exactgrasp-certificate/1``, or ``/2`` when the two
+        fingers touch different polygons (unequal disc radii; see the module
+        docstring).
+
     Examples
     --------
     >>> from exactgrasp import load_scene, depth
@@ -124,21 +169,32 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     >>> c = depth_certificate(s, depth(s))
     >>> c["depth"], c["limiting"][:1]
     ('root([-1, 2, 1], [2/5, 3/7])', ['contour-'])
+
+    Discs of unequal radii: finger 2's polygon is stated beside finger 1's.
+
+    >>> u = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]], "finger_radius": ["1/4", "1/8"]})
+    >>> c = depth_certificate(u, depth(u))
+    >>> c["format"], len(c["scene"]["finger2_vertices"]) > 4
+    ('exactgrasp-certificate/2', True)
     """
     from ..disc import reduce_disc_scene
     from ..numbers import rational_to_text
 
     scene = reduce_disc_scene(scene)  # disc fingers: the certificate is of the point-finger problem on P
-    if scene.polygons[1] is not scene.polygons[0]:
-        from ..errors import InvalidSceneError
-
-        # The format holds one polygon that both fingers touch; P1 != P2 cannot be stated in it.
-        raise InvalidSceneError(
-            "certificates of disc fingers with unequal radii are not supported: the certificate format "
-            "(exactgrasp-certificate/1) has one polygon for both fingers", field="finger_radius",
-            radius=tuple(scene.disc.radii))
-    n = scene.polygon.n
-    cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": scene.to_mapping()}
+    P1, P2 = scene.polygons
+    n, n2 = P1.n, P2.n
+    mapping = scene.to_mapping()
+    if P2 is P1 or P2.vertices == P1.vertices:
+        # One polygon: format /1, byte for byte what it was before there were two.
+        cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": mapping}
+    else:
+        two = {}
+        for key, value in mapping.items():
+            two[key] = value
+            if key == "vertices":
+                two["finger2_vertices"] = [[rational_to_text(x), rational_to_text(y)] for x, y in P2.vertices]
+        cert = {"format": "exactgrasp-certificate/2", "scene": two}
     if not res.basket:
         from .report import grasp_json
 
@@ -155,7 +211,7 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     for c in res.candidates:
         st = c.stance
         if c.source.startswith("contour"):
-            d = _contour_stance(f"contour{c.source[-1]}", st, n)
+            d = _contour_stance(f"contour{c.source[-1]}", st, n, n2)
         else:
             d = {"id": f"finger{st.finger + 1}-{st.kind}-{st.feature}", "kind": f"single-finger-{st.kind}",
                  "finger": st.finger + 1, "features": [[st.kind, st.feature]],
@@ -182,14 +238,14 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
             d = single_entry(sid, st)
         elif st.is_basket:
             sid = f"basket{len(stances)}"
-            d = _contour_stance(sid, st, n)
+            d = _contour_stance(sid, st, n, n2)
         elif st.feasible:
             sid = f"barrier{len(stances)}"
-            d = _contour_stance(sid, st, n)
+            d = _contour_stance(sid, st, n, n2)
         else:
             # Where the part leaves the two-finger stratum (no compressive forces hold it).
             sid = f"leave{len(stances)}"
-            d = _contour_stance(sid, st, n)
+            d = _contour_stance(sid, st, n, n2)
             d["feasible"] = False
         d["exit_of"] = "path"
         stances.append(d)
@@ -199,7 +255,7 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     for c in res.limiting:
         if id(c.stance) not in by_obj:
             sid = f"barrier{len(stances)}"
-            d = _contour_stance(sid, c.stance, n) if c.source.startswith("contour") else single_entry(sid, c.stance)
+            d = _contour_stance(sid, c.stance, n, n2) if c.source.startswith("contour") else single_entry(sid, c.stance)
             d["exit_of"] = "path"
             stances.append(d)
             by_obj[id(c.stance)] = sid
@@ -216,14 +272,14 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
         else:
             order.append(([sid], h))
     cert["order"] = [group for group, _ in order]
-    cert["trace"] = [_trace_entry(tr, n, by_obj) for tr in res.traces]
+    cert["trace"] = [_trace_entry(tr, n, n2, by_obj) for tr in res.traces]
     if dropoff is not None and dropoff.basket and dropoff.sigma1 is not None:
         cert["drop_off"] = {
             "sigma1_squared": rational_to_text(dropoff.saddles[0].reached_at
                                                if dropoff.saddles[0].reached_at is not None
                                                else dropoff.saddles[0].sigma2),
             "margin": exact_text(dropoff.margin),
-            "saddles": [_saddle_entry(sd, n) for sd in dropoff.saddles]}
+            "saddles": [_saddle_entry(sd, n, n2) for sd in dropoff.saddles]}
         if dropoff.pose is not None:
             c, s_ = dropoff.pose["rotation"]
             cert["drop_off"]["rotation"] = [exact_text(c), exact_text(s_)]
