@@ -4,10 +4,14 @@
 Usage::
 
     python benchmarks/run.py [--sizes 8 32 128 ...] [--repeat R] [--budget SECONDS]
+                             [--families ...] [--memory both|rss|tracemalloc|none]
+                             [--memory-size N] [--memory-timeout S]
                              [--out benchmarks/results.json] [--smoke] [--profile [SPEC]]
 
 Workloads (each per mode in ``MODES``), on seeded convex and star-shaped scenes
-(:mod:`scenes`) of the given sizes and on the bundled basket examples:
+(:mod:`scenes`: the mirror-symmetric ``convex`` and ``star`` and the symmetry-free
+``convex-generic`` and ``star-generic``, on which float mode is certain) of the given sizes
+and on the bundled basket examples:
 
 ``layout``               ``exactgrasp.layout(scene)``
 ``depth``                ``exactgrasp.depth(scene)``
@@ -29,6 +33,13 @@ Budget: a per-call budget in seconds.  A size is skipped (and reported with the 
 the previous size of the same workload and family took longer than the budget, or - unless
 ``--no-predict`` - when the time extrapolated from the last two sizes exceeds the budget.
 Repeats stop early once the calls of one cell have used up the budget (at least one call).
+
+Memory: the peak memory of ``exactgrasp.layout`` at ``--memory-size`` edges (default 2048,
+whatever ``--sizes`` is), per family, in child processes with a time limit and an
+address-space limit; what does not fit is reported as "not measured: reason".
+
+Targets: :func:`targets` states where each of issue 7's targets stands, per family, from
+this run's cells only; the mode ratios are medians over the generic families.
 
 Modes: ``MODES`` lists the modes benchmarked (``exact``, ``auto``, ``float``; see
 ``exactgrasp.modes``); in ``float`` mode the certificate workload times depth and drop-off only
@@ -319,7 +330,7 @@ def run_family(family: str, scenes_by_n: Dict[int, Dict], workloads: Sequence[st
                 if cell.status == "skipped":
                     if not reason_mode:
                         stop_reason = stop_reason or f"a smaller size was skipped ({cell.reason})"
-                    log(f"  skip {workload:<20} {mode:<6} {family:<8} n={n:<5} {cell.reason}")
+                    log(f"  skip {workload:<20} {mode:<6} {family:<14} n={n:<5} {cell.reason}")
                     cells.append(cell)
                     continue
                 try:
@@ -341,10 +352,11 @@ def run_family(family: str, scenes_by_n: Dict[int, Dict], workloads: Sequence[st
                     # float mode declined to guess: timed, but not a result to compare or fit
                     cell.status, cell.reason = "uncertain", out["uncertain"]
                     cells.append(cell)
-                    log(f"  {workload:<20} {mode:<6} {family:<8} n={n:<5} uncertain after {fmt_time(cell.median)}")
+                    log(f"  {workload:<20} {mode:<6} {family:<14} n={n:<5} uncertain after {fmt_time(cell.median)}: "
+                        f"{cell.reason}")
                     continue
                 done.append((n, cell.median))
-                log(f"  {workload:<20} {mode:<6} {family:<8} n={n:<5} median {fmt_time(cell.median):>9} "
+                log(f"  {workload:<20} {mode:<6} {family:<14} n={n:<5} median {fmt_time(cell.median):>9} "
                     f"({len(times)} call{'s' if len(times) != 1 else ''})")
                 cells.append(cell)
     return cells
@@ -368,8 +380,18 @@ def _vm_hwm_kib() -> Optional[int]:
     return None
 
 
-def memory_child(family: str, n: int, seed: int, kind: str) -> Dict[str, Any]:
-    """Run one layout in this (fresh) process; peak memory by tracemalloc or by peak RSS."""
+def memory_child(family: str, n: int, seed: int, kind: str, limit_mib: int = 0) -> Dict[str, Any]:
+    """Run one layout in this (fresh) process; peak memory by tracemalloc or by peak RSS.
+
+    ``limit_mib`` > 0 caps the address space (``RLIMIT_AS``) so that a layout too large for
+    the machine fails with ``MemoryError`` (reported) instead of pushing it into swap/OOM.
+    """
+    if limit_mib > 0:
+        try:
+            lim = limit_mib * 2 ** 20
+            resource.setrlimit(resource.RLIMIT_AS, (lim, lim))
+        except (ValueError, OSError):  # pragma: no cover - platform without RLIMIT_AS
+            pass
     m = _scene_for(family, n, seed)
     scene = fresh_scene(m)
     gc.collect()
@@ -399,17 +421,95 @@ def memory_child(family: str, n: int, seed: int, kind: str) -> Dict[str, Any]:
     return out
 
 
-def measure_memory(family: str, n: int, seed: int, kinds: Sequence[str], log) -> Dict[str, Any]:
-    res: Dict[str, Any] = {"family": family, "n": n, "workload": "layout"}
+MEMORY_SIZE = 2048
+MEMORY_TIMEOUT = 600.0
+MEMORY_LIMIT_MIB = 8192
+TRACE_SLOWDOWN = 3.0  # tracemalloc / untraced layout time seen so far (180 s / 42 s at star 512)
+
+
+def measure_memory(family: str, n: int, seed: int, kinds: Sequence[str], log,
+                   timeout: float = MEMORY_TIMEOUT, limit_mib: int = MEMORY_LIMIT_MIB) -> Dict[str, Any]:
+    """Peak memory of ``exactgrasp.layout`` on ``family`` at ``n`` edges, one child process per
+    kind (exact mode, as the CLI's layout).  A kind that does not finish within ``timeout``
+    seconds or runs out of the ``limit_mib`` address space is reported as
+    ``{"not_measured": reason}``; a crash as ``{"error": [last stderr line]}``."""
+    res: Dict[str, Any] = {"family": family, "n": n, "workload": "layout",
+                           "timeout_seconds": timeout, "limit_mib": limit_mib}
     for kind in kinds:
-        cmd = [sys.executable, str(Path(__file__).resolve()), "--memory-child", family, str(n), str(seed), kind]
-        log(f"  memory ({kind}): layout {family} n={n} in a child process")
-        proc = subprocess.run(cmd, capture_output=True, text=True)
+        untraced = res.get("rss", {}).get("seconds")
+        if kind == "tracemalloc" and timeout > 0 and untraced is not None and TRACE_SLOWDOWN * untraced > timeout:
+            res[kind] = {"not_measured": f"skipped: the untraced layout took {fmt_time(untraced)}, and tracemalloc "
+                                         f"slows it about {TRACE_SLOWDOWN:g}x, past the time limit of "
+                                         f"{fmt_time(timeout)} (--memory-timeout)"}
+            log(f"    {kind}: {res[kind]['not_measured']}")
+            continue
+        cmd = [sys.executable, str(Path(__file__).resolve()), "--memory-child", family, str(n), str(seed), kind,
+               "--memory-limit-mib", str(limit_mib)]
+        log(f"  memory ({kind}): layout {family} n={n} in a child process (time limit {fmt_time(timeout)})")
+        t0 = time.perf_counter()
+        try:
+            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout if timeout > 0 else None)
+        except subprocess.TimeoutExpired:  # subprocess.run has killed the child
+            res[kind] = {"not_measured": f"the layout did not finish within the time limit of {fmt_time(timeout)} "
+                                         f"(--memory-timeout)"}
+            log(f"    {kind}: {res[kind]['not_measured']}")
+            continue
         if proc.returncode != 0:
-            res[kind] = {"error": proc.stderr.strip().splitlines()[-1:] or ["failed"]}
+            last = proc.stderr.strip().splitlines()[-1:] or ["failed"]
+            if any("MemoryError" in line for line in last):
+                res[kind] = {"not_measured": f"MemoryError: the layout needs more than the {limit_mib} MiB address "
+                                             f"space allowed (--memory-limit-mib), after "
+                                             f"{fmt_time(time.perf_counter() - t0)}"}
+            else:
+                res[kind] = {"error": last}
+            log(f"    {kind}: {res[kind]}")
             continue
         res[kind] = json.loads(proc.stdout.strip().splitlines()[-1])
     return res
+
+
+def memory_line(mem: Dict[str, Any]) -> str:
+    """One markdown sentence for one :func:`measure_memory` result."""
+    tm = mem.get("tracemalloc", {})
+    rs = mem.get("rss", {})
+    parts = [f"**{mem['family']}, n={mem['n']}**:"]
+    if "tracemalloc_peak_bytes" in tm:
+        parts.append(f"tracemalloc peak {_fmt_bytes(tm['tracemalloc_peak_bytes'])} of Python "
+                     f"allocations, of which the returned Layout holds "
+                     f"{_fmt_bytes(tm['tracemalloc_result_bytes'])} ({tm['pieces']} pieces; the layout "
+                     f"took {fmt_time(tm['seconds_traced'])} under tracemalloc);")
+    elif tm:
+        parts.append(f"tracemalloc not measured: {tm.get('not_measured') or 'error ' + ' '.join(tm.get('error', []))};")
+    if rs.get("vm_hwm_after_kib") is not None:
+        parts.append(f"peak RSS of the child process (VmHWM) {rs['vm_hwm_after_kib'] / 1024:.1f} MiB, "
+                     f"{rs['vm_hwm_before_kib'] / 1024:.1f} MiB of it before the layout (interpreter, "
+                     f"exactgrasp, numpy, scene), so +"
+                     f"{(rs['vm_hwm_after_kib'] - rs['vm_hwm_before_kib']) / 1024:.1f} MiB for the "
+                     f"layout ({rs['pieces']} pieces, {fmt_time(rs['seconds'])} untraced);")
+    elif rs and "ru_maxrss_after_kib" not in rs:
+        parts.append(f"RSS not measured: {rs.get('not_measured') or 'error ' + ' '.join(rs.get('error', []))};")
+    if "ru_maxrss_after_kib" in rs:
+        parts.append(f"getrusage ru_maxrss {rs['ru_maxrss_after_kib'] / 1024:.1f} MiB (on Linux this "
+                     "includes the high-water mark inherited from the parent benchmark process).")
+    return " ".join(parts)
+
+
+def memory_summary(mem: Dict[str, Any]) -> Tuple[bool, str]:
+    """(measured, short text) for the targets table."""
+    tm = mem.get("tracemalloc", {})
+    rs = mem.get("rss", {})
+    bits = []
+    if "tracemalloc_peak_bytes" in tm:
+        bits.append(f"{_fmt_bytes(tm['tracemalloc_peak_bytes'])} Python allocations")
+    if rs.get("vm_hwm_after_kib") is not None:
+        bits.append(f"+{(rs['vm_hwm_after_kib'] - rs['vm_hwm_before_kib']) / 1024:.1f} MiB RSS "
+                    f"({rs['pieces']} pieces)")
+    if bits:
+        missing = [f"{k} not measured ({d.get('not_measured') or 'error'})" for k, d in (("tracemalloc", tm), ("RSS", rs))
+                   if d and "not_measured" in d or d and "error" in d]
+        return True, f"{mem['family']}: " + ", ".join(bits + missing)
+    why = [d.get("not_measured") or ("error " + " ".join(d.get("error", []))) for d in (rs, tm) if d]
+    return False, f"{mem['family']}: not measured: " + ("; ".join(dict.fromkeys(why)) or "no measurement")
 
 
 def profile_cell(workload: str, mode: str, family: str, n: int, mapping: Dict, top: int = 15) -> Dict[str, Any]:
@@ -508,87 +608,156 @@ def ratio_rows(cells: Sequence[Cell]) -> List[Dict[str, Any]]:
 
 
 def mode_ratios(cells: Sequence[Cell], num: str, den: str) -> List[Dict[str, Any]]:
-    idx = {(c.workload, c.mode, c.family, c.n): c for c in cells if c.status == "ok"}
+    """``num``-mode time / ``den``-mode time per (workload, scene) where both are ``ok``.
+
+    Keyed by scene, not by (family, n): several bundled examples have the same n."""
+    idx = {(c.workload, c.mode, c.family, c.scene): c for c in cells if c.status == "ok"}
     rows = []
-    for (w, m, f, n), c in idx.items():
+    for (w, m, f, scene), c in idx.items():
         if m != num or (w == "depth+drop-off+cert" and "float" in (num, den)):
             continue  # float mode writes no certificate: not the same work
-        d = idx.get((w, den, f, n))
+        d = idx.get((w, den, f, scene))
         if d is not None and d.median:
-            rows.append({"workload": w, "family": f, "n": n, "ratio": c.median / d.median})
+            rows.append({"workload": w, "family": f, "n": c.n, "scene": scene, "ratio": c.median / d.median})
     return rows
 
 
-def targets(cells: Sequence[Cell], growth: Sequence[Dict[str, Any]]) -> List[Dict[str, str]]:
-    """Where each performance target stands, honestly (unimplemented modes say so)."""
+def _families_in(cells: Sequence[Cell]) -> List[str]:
+    order = list(scene_gen.FAMILIES)
+    fams = {c.family for c in cells if c.family != "example" and c.workload != BRUTE}
+    return sorted(fams, key=lambda f: (order.index(f) if f in order else 99, f))
+
+
+def _median(xs: Sequence[float]) -> Optional[float]:
+    return statistics.median(xs) if xs else None
+
+
+def targets(cells: Sequence[Cell], growth: Sequence[Dict[str, Any]],
+            memory: Optional[Dict[str, Any]] = None, memory_note: str = "") -> List[Dict[str, str]]:
+    """Where each performance target stands, honestly, per family; all from this run's cells.
+
+    ``memory``: the report's memory section (:func:`measure_memory` per family under
+    ``families``), or None with ``memory_note`` saying why it was not measured.
+    """
     sup = mode_support()
     idx = {(c.workload, c.mode, c.family, c.n): c for c in cells}
-
-    def worst(workload, mode, n):
-        vals = [c for (w, m, f, nn), c in idx.items() if (w, m, nn) == (workload, mode, n) and c.status == "ok"
-                and f != "example"]
-        return max(vals, key=lambda c: c.median) if vals else None
-
-    def exact_note(workload, n):
-        c = worst(workload, "exact", n)
-        if c is None:
-            return f"exact mode at n={n}: not measured in this run"
-        return f"exact mode at n={n}: {fmt_time(c.median)} (worst family: {c.family})"
-
+    fams = _families_in(cells)
+    generic = [f for f in fams if f in scene_gen.GENERIC_FAMILIES]
     out = []
 
     def add(target, status, detail):
         out.append({"target": target, "status": status, "detail": detail})
 
-    # depth, auto, 128
-    c = worst("depth", "auto", 128)
-    if not sup["depth"]:
-        add("depth, auto mode, 128 edges <= 20 ms", "not measurable (no auto mode)",
-            exact_note("depth", 128) + f"; {_x(worst('depth', 'exact', 128), 0.020)}")
-    elif c is None:
-        add("depth, auto mode, 128 edges <= 20 ms", "not measured", "run with --modes exact auto float")
-    else:
-        add("depth, auto mode, 128 edges <= 20 ms", "met" if c.median <= 0.020 else "not met",
-            f"{fmt_time(c.median)} ({c.family})")
-    c = worst("layout", "float", 512)
-    if not sup["layout"]:
-        add("layout, float mode, 512 edges <= 0.5 s", "not measurable (no float mode)",
-            exact_note("layout", 512) + f"; {_x(worst('layout', 'exact', 512), 0.5)}")
-    elif c is None:
-        add("layout, float mode, 512 edges <= 0.5 s", "not measured", "run with --modes exact auto float")
-    else:
-        add("layout, float mode, 512 edges <= 0.5 s", "met" if c.median <= 0.5 else "not met",
-            f"{fmt_time(c.median)} ({c.family})")
-    for num, den, lim in (("auto", "float", 5.0), ("exact", "float", 50.0)):
-        rows = mode_ratios(cells, num, den)
-        name = f"{num}/{den} time <= {lim:g}x"
-        if not rows:
-            add(name, "not measurable (no float mode)" if not any(sup.values()) else "not measured",
-                "only exact mode exists; no ratio can be formed")
+    def per_family(workload, mode, n, limit, name):
+        if not sup[{"drop-off": "drop_off"}.get(workload, workload)] and mode != "exact":
+            add(name, f"not measurable (no {mode} mode)", "the API function has no 'mode' parameter")
+            return
+        parts, met, measured = [], 0, 0
+        for f in fams:
+            c = idx.get((workload, mode, f, n))
+            if c is None:
+                parts.append(f"{f}: not measured (n={n} not in --sizes)")
+            elif c.status == "ok":
+                measured += 1
+                ok = c.median <= limit
+                met += ok
+                parts.append(f"{f}: {fmt_time(c.median)} ({'met' if ok else f'{c.median / limit:.1f}x the target'})")
+            elif c.status == "uncertain":
+                parts.append(f"{f}: float declined (uncertain after {fmt_time(c.median)})")
+            else:
+                parts.append(f"{f}: {c.status} ({c.reason})")
+        if not measured:
+            status = "not measured"
+        elif met == measured == len(fams):
+            status = "met"
+        elif met == 0:
+            status = "not met"
         else:
-            r = max(rows, key=lambda r: r["ratio"])
-            add(name, "met" if r["ratio"] <= lim else "not met",
-                f"worst {r['ratio']:.1f}x ({r['workload']}, {r['family']}, n={r['n']})")
+            status = f"met on {met} of {len(fams)} families"
+        add(name, status, "; ".join(parts))
+
+    per_family("depth", "auto", 128, 0.020, "depth, auto mode, 128 edges <= 20 ms")
+    per_family("layout", "float", 512, 0.5, "layout, float mode, 512 edges <= 0.5 s")
+
+    for num, den, lim in (("auto", "float", 5.0), ("exact", "float", 50.0)):
+        name = f"{num}/{den} time <= {lim:g}x (median over generic scenes)"
+        rows = mode_ratios(cells, num, den)
+        if not any(sup.values()):
+            add(name, "not measurable (no float mode)", "only exact mode exists; no ratio can be formed")
+            continue
+        gen = [r for r in rows if r["family"] in generic]
+        declined = sorted({(c.workload, c.family, c.n) for c in cells
+                           if c.mode == "float" and c.status == "uncertain"})
+        declined_gen = [d for d in declined if d[1] in generic]
+        if not generic:
+            add(name, "not measured", "no generic family in this run (--families "
+                + " ".join(scene_gen.GENERIC_FAMILIES) + ")")
+            continue
+        if not gen:
+            add(name, "not measured", f"no cell of the generic families has both {num} and float results"
+                + (f"; float declined on {len(declined_gen)} of them" if declined_gen else ""))
+            continue
+        med = _median([r["ratio"] for r in gen])
+        worst = max(gen, key=lambda r: r["ratio"])
+        by_w = []
+        for w in WORKLOADS:
+            ws = [r["ratio"] for r in gen if r["workload"] == w]
+            if ws:
+                by_w.append(f"{w} {_median(ws):.2f}x")
+        detail = (f"median {med:.2f}x over {len(gen)} cells ({', '.join(by_w)}; "
+                  f"workloads layout, depth, drop-off; sizes "
+                  f"{', '.join(map(str, sorted({r['n'] for r in gen})))}); worst {worst['ratio']:.2f}x "
+                  f"({worst['workload']}, {worst['family']}, n={worst['n']})")
+        if declined_gen:
+            detail += ("; float DECLINED on generic cells: "
+                       + ", ".join(f"{w} {f} n={n}" for w, f, n in declined_gen))
+        sym = [r["ratio"] for r in rows if r["family"] not in generic]
+        declined_sym = [d for d in declined if d[1] not in generic]
+        if sym or declined_sym:
+            detail += (f"; symmetric families and examples (not part of the target): "
+                       + (f"median {_median(sym):.2f}x where float is certain" if sym else "no ratio")
+                       + (f", float declined on {len(declined_sym)} cells (listed above the growth table)"
+                          if declined_sym else ""))
+        add(name, "met" if med <= lim else "not met", detail)
+
     for workload, ref, label in (("depth", "ref_n_log_n", "n log n"), ("layout", "ref_n2", "n^2")):
         gs = [g for g in growth if g["workload"] == workload and g["mode"] == "exact" and g["exponent"] is not None]
+        name = f"{workload} growth about {label} (exact mode)"
         if not gs:
-            add(f"{workload} growth about {label}", "not measured", "fewer than two sizes")
+            add(name, "not measured", "fewer than two sizes")
             continue
         parts = []
-        ok = True
+        good = 0
+        too_few = all(len(g["sizes"]) < 3 or g["sizes"][-1] < 128 for g in gs)
         for g in gs:
             r = g[ref]
+            ok = g["exponent"] <= r + 0.3 and g["exponent_last_two"] <= r + 0.3
+            good += ok
             parts.append(f"{g['family']}: n^{g['exponent']:.2f} over n={g['sizes'][0]}..{g['sizes'][-1]} "
-                         f"(last two sizes n^{g['exponent_last_two']:.2f}; {label} fits as n^{r:.2f})")
-            ok = ok and g["exponent"] <= r + 0.3 and g["exponent_last_two"] <= r + 0.3
-        add(f"{workload} growth about {label} (exact mode)", "met" if ok else "not met", "; ".join(parts))
+                         f"(last two sizes n^{g['exponent_last_two']:.2f}; {label} fits as n^{r:.2f})"
+                         + ("" if ok else " - steeper"))
+        status = "met" if good == len(gs) else "not met" if good == 0 else f"met on {good} of {len(gs)} families"
+        if too_few:
+            status = f"not measured (fits over fewer than 3 sizes or none above 128 edges; would read: {status})"
+        add(name, status, "; ".join(parts))
+
+    name = f"peak memory of the {MEMORY_SIZE}-edge layout (report)"
+    if memory is None:
+        add(name, "not measured", memory_note or "no memory measurement in this run")
+    else:
+        per = memory.get("families") or {memory.get("family"): memory}
+        parts, measured = [], 0
+        for f, mem in per.items():
+            ok, text = memory_summary(mem)
+            measured += ok
+            parts.append(text)
+        sizes = sorted({m.get("n") for m in per.values()})
+        if sizes != [MEMORY_SIZE]:
+            name = f"peak memory of the layout at n={', '.join(map(str, sizes))} (report; target size {MEMORY_SIZE})"
+        status = ("reported" if measured == len(per) else
+                  "not measured" if measured == 0 else f"reported for {measured} of {len(per)} families")
+        add(name, status, "; ".join(parts))
     return out
-
-
-def _x(c: Optional[Cell], target: float) -> str:
-    if c is None:
-        return "no exact-mode number"
-    return f"{c.median / target:.0f}x the target in exact mode"
 
 
 def markdown(report: Dict[str, Any]) -> str:
@@ -603,6 +772,8 @@ def markdown(report: Dict[str, Any]) -> str:
     if with_brute:
         head.append("brute/exact depth")
     lines = []
+    if report["meta"].get("warning"):
+        lines += [f"**Warning:** {report['meta']['warning']}.", ""]
     lines.append("Median wall time per call (" + ", ".join(f"mode {m}" for m in modes) +
                  f"; brute force: cells={BRUTE_CELLS}). `skip`: see the notes below; `uncertain (t)`: "
                  "float mode declined to guess after t (an exact tie between algebraic numbers), "
@@ -611,6 +782,7 @@ def markdown(report: Dict[str, Any]) -> str:
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "|".join(["---"] * 2 + ["---:"] * (len(head) - 2)) + "|")
     notes: List[str] = []
+    declined: Dict[str, List[str]] = {}
     for fam, n, name in rows_keys:
         row = [fam if fam != "example" else f"example `{name}`", str(n)]
         for w, m in cols:
@@ -621,6 +793,7 @@ def markdown(report: Dict[str, Any]) -> str:
                 row.append(fmt_time(c.median))
             elif c.status == "uncertain":
                 row.append(f"uncertain ({fmt_time(c.median)})")
+                declined.setdefault(c.reason, []).append(f"{w} {fam if fam != 'example' else name} n={n}")
             elif c.status == "skipped":
                 row.append("skip")
                 notes.append(f"{w} {m if m != '-' else ''} {fam} n={n}: {c.reason}".replace("  ", " "))
@@ -636,6 +809,12 @@ def markdown(report: Dict[str, Any]) -> str:
         lines.append("Skipped / failed:")
         lines.append("")
         lines.extend(f"* {s}" for s in notes)
+    if declined:
+        lines.append("")
+        lines.append("Float mode declined (`UncertainPredicateError`), by message:")
+        lines.append("")
+        for reason, where in declined.items():
+            lines.append(f"* {reason!r}: {', '.join(where)}")
     lines.append("")
     lines.append("Growth exponents (least-squares slope of log time vs log n; `n log n` on the same sizes "
                  "fits as the exponent in the last column):")
@@ -662,26 +841,21 @@ def markdown(report: Dict[str, Any]) -> str:
     mem = report.get("memory")
     if mem:
         lines.append("")
-        tm = mem.get("tracemalloc", {})
-        rs = mem.get("rss", {})
-        parts = [f"Peak memory of the largest layout that fit the budget ({mem['family']}, n={mem['n']}):"]
-        if "tracemalloc_peak_bytes" in tm:
-            parts.append(f"tracemalloc peak {_fmt_bytes(tm['tracemalloc_peak_bytes'])} of Python "
-                         f"allocations, of which the returned Layout holds "
-                         f"{_fmt_bytes(tm['tracemalloc_result_bytes'])} ({tm['pieces']} pieces; the layout "
-                         f"took {fmt_time(tm['seconds_traced'])} under tracemalloc);")
-        if rs.get("vm_hwm_after_kib") is not None:
-            parts.append(f"peak RSS of the child process (VmHWM) {rs['vm_hwm_after_kib'] / 1024:.1f} MiB, "
-                         f"{rs['vm_hwm_before_kib'] / 1024:.1f} MiB of it before the layout (interpreter, "
-                         f"exactgrasp, numpy, scene), so +"
-                         f"{(rs['vm_hwm_after_kib'] - rs['vm_hwm_before_kib']) / 1024:.1f} MiB for the "
-                         f"layout ({fmt_time(rs['seconds'])} untraced);")
-        if "ru_maxrss_after_kib" in rs:
-            parts.append(f"getrusage ru_maxrss {rs['ru_maxrss_after_kib'] / 1024:.1f} MiB (on Linux this "
-                         "includes the high-water mark inherited from the parent benchmark process).")
-        lines.append(" ".join(parts))
+        per = mem.get("families") or {mem["family"]: mem}
+        sizes = sorted({m["n"] for m in per.values()})
+        lines.append(f"Peak memory of `exactgrasp.layout` (exact mode) at n={', '.join(map(str, sizes))}, "
+                     "each in its own child process (time limit "
+                     f"{fmt_time(mem.get('timeout_seconds'))}, address space {mem.get('limit_mib', '-')} MiB):")
+        lines.append("")
+        lines.extend(f"* {memory_line(m)}" for m in per.values())
+    elif report.get("memory_note"):
+        lines.append("")
+        lines.append(f"Peak memory: not measured: {report['memory_note']}")
     tg = report.get("targets")
     if tg:
+        lines.append("")
+        lines.append(f"Targets (issue 7), all from this run (`{report['meta']['command']}`, "
+                     f"{report['meta']['date']}):")
         lines.append("")
         lines.append("| target | status | detail |")
         lines.append("|---|---|---|")
@@ -746,7 +920,16 @@ def parse_args(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
                     help="also skip a size when the time extrapolated from the last two sizes exceeds "
                          "F x budget; 0 disables (default 4)")
     ap.add_argument("--memory", choices=("both", "tracemalloc", "rss", "none"), default="both",
-                    help="peak memory of the largest layout measured (child processes); default both")
+                    help=f"peak memory of the layout at --memory-size edges, per family, in child processes "
+                         f"(whatever --sizes is); default both")
+    ap.add_argument("--memory-size", type=int, default=None, metavar="N",
+                    help=f"edges of the memory measurement; default {MEMORY_SIZE} (--smoke: the smoke size)")
+    ap.add_argument("--memory-families", nargs="+", default=None, choices=scene_gen.FAMILIES,
+                    help="families of the memory measurement; default those of --families")
+    ap.add_argument("--memory-timeout", type=float, default=MEMORY_TIMEOUT, metavar="SECONDS",
+                    help=f"time limit per memory child (0: none); default {MEMORY_TIMEOUT:g}")
+    ap.add_argument("--memory-limit-mib", type=int, default=MEMORY_LIMIT_MIB, metavar="MIB",
+                    help=f"address-space limit of a memory child (0: none); default {MEMORY_LIMIT_MIB}")
     ap.add_argument("--profile", nargs="?", const="auto", default=None, metavar="SPEC",
                     help="cProfile the slowest workload at the largest size ('auto', the default "
                          "when no SPEC is given), or WORKLOAD:FAMILY:N[:MODE]")
@@ -767,7 +950,7 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
     args = parse_args(argv)
     if args.memory_child:
         fam, n, seed, kind = args.memory_child
-        print(json.dumps(memory_child(fam, int(n), int(seed), kind)))
+        print(json.dumps(memory_child(fam, int(n), int(seed), kind, args.memory_limit_mib)))
         return {}
     log = (lambda *_: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
     if args.profile_only:
@@ -839,13 +1022,25 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
         "growth": growth,
         "ratios": ratio_rows(cells),
     }
-    if args.memory != "none":
-        lay = [c for c in cells if c.workload == "layout" and c.status == "ok" and c.family != "example"]
-        if lay:
-            big = max(lay, key=lambda c: (c.n, c.median))
-            kinds = {"both": ["rss", "tracemalloc"], "rss": ["rss"], "tracemalloc": ["tracemalloc"]}[args.memory]
-            report["memory"] = measure_memory(big.family, big.n, args.seed, kinds, log)
-    report["targets"] = targets(cells, growth)
+    memory_note = ""
+    if args.memory == "none":
+        memory_note = "--memory none"
+    else:
+        mem_n = args.memory_size or (sizes[0] if args.smoke else MEMORY_SIZE)
+        mem_fams = args.memory_families or list(args.families)
+        kinds = {"both": ["rss", "tracemalloc"], "rss": ["rss"], "tracemalloc": ["tracemalloc"]}[args.memory]
+        per = {f: measure_memory(f, mem_n, args.seed, kinds, log, args.memory_timeout, args.memory_limit_mib)
+               for f in mem_fams}
+        if per:
+            # Top level: the first family's measurement (the shape of earlier results.json files),
+            # every family under "families".
+            first = per[mem_fams[0]]
+            report["memory"] = dict(first, families=per)
+        else:
+            memory_note = "no family to measure"
+    if memory_note:
+        report["memory_note"] = memory_note
+    report["targets"] = targets(cells, growth, report.get("memory"), memory_note)
     if args.profile:
         spec = _profile_spec(args.profile, cells, modes)
         if spec:
@@ -854,6 +1049,15 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
             log(f"  profiling {w} {mode} {fam} n={n}")
             report["profile"] = profile_cell(w, mode, fam, n, mapping)
     report["meta"]["suite_seconds"] = time.perf_counter() - t_start
+    end_digest = _source_digest()
+    if end_digest != SOURCE_DIGEST:
+        # The modules were imported at the start, but lazy imports, the brute-force reference and
+        # the memory / profile children may have seen the newer sources.
+        report["meta"]["exactgrasp_source_sha256_end"] = end_digest
+        report["meta"]["warning"] = ("the exactgrasp sources changed during the run (sha256 "
+                                     f"{SOURCE_DIGEST} at the start, {end_digest} at the end): rerun "
+                                     "on a quiet tree before quoting these numbers")
+        log(f"  WARNING: {report['meta']['warning']}")
     md = markdown(report)
     report["markdown"] = md
     if args.out:
@@ -869,9 +1073,15 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
 def warm_up(log) -> None:
     """One untimed pass of every workload on a small scene: lazy imports and first-use set-up
     of the number kernel (python-flint) do not land in the first timed cell."""
-    m = scene_gen.make_scene("convex", 8, 0)
-    for w in WORKLOADS:
-        RUNNERS[w](fresh_scene(m), "exact")
+    m = scene_gen.make_scene("convex-generic", 8, 0)  # generic: float mode is certain here
+    for mode in MODES:
+        for w in WORKLOADS:
+            try:
+                call = RUNNERS[w]
+                if check_mode(w, mode) is None:
+                    call(fresh_scene(m), mode)
+            except exactgrasp.errors.UncertainPredicateError:
+                pass
     clear_caches()
     log("  warm-up done")
 

@@ -1,5 +1,8 @@
 """Seeded benchmark scenes: convex and star-shaped polygons with a basket grasp, exact.
 
+Families: ``convex`` and ``star`` (mirror-symmetric V, centre of mass on the axis) and
+``convex-generic`` and ``star-generic`` (no symmetry: float mode can be measured on them).
+
 Every scene is a plain mapping in the public scene format (exact rational strings), so it
 can be fed to :func:`exactgrasp.load_scene` (a fresh :class:`~exactgrasp.Scene` per timed
 call), written to JSON, or given to the brute-force reference.
@@ -32,6 +35,23 @@ vertices are fixed):
   re-checked with ``exactgrasp.grasp_status(scene).basket`` and the exact vertex count
   (no collinear vertex merged) by :func:`verified_scene`.
 
+* **Generic families** (``convex-generic``, ``star-generic``; ``GENERIC_FAMILIES``).  The
+  symmetric families make many predicates exact ties (two escape barriers of exactly the
+  same height), on which ``mode="float"`` declines by design; the generic ones are built the
+  same seeded, exact way with every symmetry broken: the V's upper ends are drawn
+  independently from short Pythagorean points (``_RIGHT_END_T``, ``_LEFT_END_T``, never
+  mirror images), so the two V edges have different slopes; the bottom vertex is off the
+  axis (convex: a seeded point of the triangle between the ends and the meeting point of
+  the ellipse's tangents there, on a 1/20 grid, strictly convex checked exactly; star: at
+  ``(+-k/20, -8/5)``); the centre of mass is a small off-axis rational ``(+-i/40, j/40)``
+  (strictly inside, not above the bottom vertex).  The edge-edge equilibria on the V are
+  solved exactly as above (:func:`_edge_pair_equilibria` is the general Lemma II.1/II.2
+  computation for any two edges and any centre of mass); finger 1 is on the ``u = i/64``
+  grid and finger 2 solved from the moment balance; from the middle third of the basket
+  run the point with the shortest second finger is taken, so coordinates stay short (V and
+  centre of mass: denominators below 10^4 at every n).  ``tests/test_benchmarks_smoke.py``
+  checks that float mode gives a result on them.
+
 No ``O(n^2)`` layout is needed to find the grasp, so generating and verifying a 2048-edge
 scene takes well under a second.  ``exactgrasp.layout`` on small scenes lists the same edge-edge basket piece
 (``tests/test_benchmarks_smoke.py`` checks this for the smallest size).
@@ -45,7 +65,9 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Dict, Iterator, List, Sequence, Tuple
 
-FAMILIES = ("convex", "star")
+SYMMETRIC_FAMILIES = ("convex", "star")
+GENERIC_FAMILIES = ("convex-generic", "star-generic")
+FAMILIES = SYMMETRIC_FAMILIES + GENERIC_FAMILIES
 SIZES = (8, 32, 128, 512, 2048)
 GENERATOR_VERSION = 1
 EXAMPLES_DIR = Path(__file__).resolve().parent.parent / "examples"
@@ -90,6 +112,23 @@ def has_collinear_triple(vertices: Sequence[Point]) -> bool:
                for i in range(n))
 
 
+def _inside(vertices: Sequence[Point], p: Point) -> bool:
+    """Whether ``p`` is strictly inside the simple polygon (exact even-odd ray cast; ``p``
+    on no edge)."""
+    inside = False
+    n = len(vertices)
+    for i in range(n):
+        a, b = vertices[i], vertices[(i + 1) % n]
+        if _cross(_sub(b, a), _sub(p, a)) == 0 and min(a[0], b[0]) <= p[0] <= max(a[0], b[0]) \
+                and min(a[1], b[1]) <= p[1] <= max(a[1], b[1]):
+            return False
+        if (a[1] > p[1]) != (b[1] > p[1]):
+            x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+            if x > p[0]:
+                inside = not inside
+    return inside
+
+
 def angles_increasing(vertices: Sequence[Point], centre: Point = (Fraction(0), Fraction(0))) -> bool:
     """Exact check that the vertices wind once around ``centre`` with strictly increasing angle.
 
@@ -127,9 +166,58 @@ def _directions(rng: random.Random, m: int, beta: float) -> List[Point]:
     return [_rot90(_pyth(t)) for t in ts]
 
 
+# Parameters t of the V's upper ends in the generic families: Pythagorean points with
+# hypotenuse 5, 29 or 73 (right end at -90 + 37..47 degrees) and 5, 29 or 97 (left end at
+# 270 - 44..53 degrees), so the V edges have short coordinates at every n.
+_RIGHT_END_T = (Fraction(-3), Fraction(-8, 3), Fraction(-5, 2), Fraction(-7, 3))
+_LEFT_END_T = (Fraction(2), Fraction(9, 4), Fraction(7, 3), Fraction(5, 2))
+
+
+def _generic_directions(rng: random.Random, m: int) -> List[Point]:
+    """Like :func:`_directions`, but with *different*, short ends and no symmetry.
+
+    The two ends (the upper ends of the V edges) are drawn independently from
+    ``_RIGHT_END_T`` and ``_LEFT_END_T`` (never mirror images), so the V edges have short
+    coordinates at every ``n`` and different slopes; the arc in between is jittered as in
+    :func:`_directions` (denominator ``16 n``).
+    """
+    denom = 16 * max(m, 8)
+    while True:
+        t0, t_last = rng.choice(_RIGHT_END_T), rng.choice(_LEFT_END_T)
+        if t_last != -t0:
+            break
+    psi0, psi1 = 2 * math.atan(float(t0)), 2 * math.atan(float(t_last))
+    step = (psi1 - psi0) / (m - 1)
+    ts: List[Fraction] = [t0]
+    for i in range(1, m - 1):
+        psi = psi0 + (i + rng.uniform(-0.3, 0.3)) * step
+        ts.append(Fraction(round(math.tan(psi / 2) * denom), denom))
+    ts.append(t_last)
+    if any(b <= a for a, b in zip(ts, ts[1:])):
+        raise ValueError("direction parameters are not strictly increasing; use a larger denominator")
+    return [_rot90(_pyth(t)) for t in ts]
+
+
+def _line_meet(p: Point, u: Point, q: Point, v: Point) -> Point:
+    """The intersection of the lines ``p + s u`` and ``q + r v`` (not parallel), exactly."""
+    s = _cross(_sub(q, p), v) / _cross(u, v)
+    return (p[0] + s * u[0], p[1] + s * u[1])
+
+
+def _height(p: Point) -> int:
+    """Bits in the point's coordinates (numerators and denominators)."""
+    return sum(x.numerator.bit_length() + x.denominator.bit_length() for x in p)
+
+
+def _round_to(x: Fraction, den: int) -> Fraction:
+    return Fraction(round(x * den), den)
+
+
 def _polygon(family: str, n: int, rng: random.Random) -> List[Point]:
     if n < 5:
         raise ValueError("n must be at least 5")
+    if family in GENERIC_FAMILIES:
+        return _generic_polygon(family, n, rng)
     m = n - 1  # arc vertices; vertex 0 is the bottom of the V
     beta = math.radians(45)
     dirs = _directions(rng, m, beta)
@@ -149,6 +237,45 @@ def _polygon(family: str, n: int, rng: random.Random) -> List[Point]:
     # Star: a deeper V (any depth keeps the angles increasing around the origin).
     bottom = (Fraction(0), Fraction(-7, 5) if family == "convex" else Fraction(-8, 5))
     return [bottom] + arc
+
+
+def _generic_polygon(family: str, n: int, rng: random.Random) -> List[Point]:
+    """The generic (symmetry-free) variants: different V ends, bottom vertex off the axis."""
+    m = n - 1
+    dirs = _generic_directions(rng, m)
+    if family == "convex-generic":
+        a, b = Fraction(3, 2), Fraction(1)
+        arc = [(a * x, b * y) for x, y in dirs]
+        # Bottom: on the segment from the chord's midpoint M to the meeting point T of the
+        # ellipse's tangents at the two ends (direction (-a y, b x) at (a x, b y)), at a seeded
+        # fraction s of the way, rounded to a 1/20 grid.  Strictly inside the triangle
+        # (ends, T) keeps all three corners strictly convex (checked exactly by the caller);
+        # T is off the axis because the ends are not mirror images.
+        (x0, y0), (x1, y1) = dirs[0], dirs[-1]
+        T = _line_meet(arc[0], (-a * y0, b * x0), arc[-1], (-a * y1, b * x1))
+        M = ((arc[0][0] + arc[-1][0]) / 2, (arc[0][1] + arc[-1][1]) / 2)
+        s = Fraction(rng.randint(70, 85), 100)
+        bottom = (_round_to(M[0] + s * (T[0] - M[0]), 20), _round_to(M[1] + s * (T[1] - M[1]), 20))
+    elif family == "star-generic":
+        arc = [(r * x, r * y) for (x, y), r in
+               zip(dirs, (Fraction(rng.randint(55, 100), 100) for _ in range(m)))]
+        arc[0] = dirs[0]
+        arc[-1] = dirs[-1]
+        # A deeper V whose bottom is offset sideways by a seeded +-(1/20 .. 1/5).
+        bottom = (Fraction(rng.choice((-1, 1)) * rng.randint(1, 4), 20), Fraction(-8, 5))
+    else:
+        raise ValueError(f"unknown family {family!r}; expected one of {FAMILIES}")
+    if bottom[0] == 0:
+        bottom = (Fraction(1, 40), bottom[1])
+    return [bottom] + arc
+
+
+def _generic_com(rng: random.Random, bottom: Point) -> Point:
+    """A centre of mass off the axis (and not above the V's bottom): small rational offsets."""
+    while True:
+        com = (Fraction(rng.choice((-1, 1)) * rng.randint(1, 6), 40), Fraction(rng.randint(-4, 4), 40))
+        if com[0] != 0 and com[0] != bottom[0]:
+            return com
 
 
 def _edge_pair_equilibria(V: Sequence[Point], com: Point, j: int, k: int, grid: int = 64):
@@ -197,12 +324,23 @@ def make_scene(family: str, n: int, seed: int = 0) -> Dict:
             continue
         if family == "convex" and not is_strictly_convex(V):
             raise AssertionError("convex generator produced a non-convex polygon")
-        com = ORIGIN
+        if family == "convex-generic" and not is_strictly_convex(V):
+            continue  # the rounded bottom fell outside the tangent triangle: draw again
+        com = _generic_com(rng, V[0]) if family in GENERIC_FAMILIES else ORIGIN
+        if family in GENERIC_FAMILIES and not _inside(V, com):
+            continue
         eq = _edge_pair_equilibria(V, com, n - 1, 0)
         baskets = [e for e in eq if e[4] < 0]
         if not baskets:
             continue
-        u1, u2, c1, c2, L = baskets[len(baskets) // 2]
+        if family in GENERIC_FAMILIES:
+            # Any interior point of the basket run is a basket; from its middle third take the
+            # one whose second finger has the shortest coordinates (u2 is solved, not chosen).
+            k = len(baskets)
+            middle = baskets[k // 3: max(k // 3 + 1, (2 * k) // 3)]
+            u1, u2, c1, c2, L = min(middle, key=lambda e: (_height(e[3]), abs(e[0] - middle[len(middle) // 2][0])))
+        else:
+            u1, u2, c1, c2, L = baskets[len(baskets) // 2]
         return {
             "name": f"{family}-{n}",
             "description": f"seeded {family} polygon, {n} edges, basket grasp on its bottom V "
@@ -234,7 +372,7 @@ def verified_scene(family: str, n: int, seed: int = 0) -> Dict:
     s = exactgrasp.load_scene(scene_input(m))
     if s.polygon.n != n:
         raise AssertionError(f"{m['name']}: exactgrasp sees {s.polygon.n} edges, expected {n}")
-    if family == "convex" and not s.polygon.is_convex:
+    if family.startswith("convex") and not s.polygon.is_convex:
         raise AssertionError(f"{m['name']}: not convex")
     st = exactgrasp.grasp_status(s)
     if not st.basket:

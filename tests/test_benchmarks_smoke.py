@@ -12,6 +12,7 @@ import json
 import math
 import subprocess
 import sys
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -48,7 +49,8 @@ def test_smoke_prints_table(smoke):
     head = "| family | n | " + " | ".join(f"{w} [{m}]" for w in ("layout", "depth", "drop-off", "depth+drop-off+cert")
                                          for m in ("exact", "auto", "float")) + " | brute-force | brute/exact depth |"
     assert head in stdout
-    for row in ("| convex | 8 |", "| star | 8 |", "| example `diamond` | 4 |"):
+    for row in ("| convex | 8 |", "| star | 8 |", "| convex-generic | 8 |", "| star-generic | 8 |",
+                "| example `diamond` | 4 |"):
         assert row in stdout
     assert "| target | status | detail |" in stdout
     assert "cProfile of" in stdout
@@ -59,7 +61,7 @@ def test_smoke_times_are_finite(smoke):
     run = _load("run")
     cells = report["results"]
     assert report["meta"]["sizes"] == [8]
-    for fam in ("convex", "star", "example"):
+    for fam in ("convex", "star", "convex-generic", "star-generic", "example"):
         for w in run.WORKLOADS:
             got = [c for c in cells if c["family"] == fam and c["workload"] == w and c["mode"] == "exact"]
             assert got, (fam, w)
@@ -77,19 +79,44 @@ def test_smoke_times_are_finite(smoke):
     hwm = report["memory"]["rss"]["vm_hwm_after_kib"]  # Linux only
     assert hwm is None or hwm > 0
     assert report["memory"]["tracemalloc"]["tracemalloc_peak_bytes"] > 0
+    assert sorted(report["memory"]["families"]) == sorted(report["meta"]["families"])
     assert report["profile"]["top_tottime"]
+
+
+def test_smoke_float_is_certain_on_generic_scenes(smoke):
+    """The generic families exist so that float mode can be measured: it must give a result
+    (not decline) there, and the auto/float and exact/float targets must be formed from them."""
+    _, report = smoke
+    run = _load("run")
+    scenes = _load("scenes")
+    cells = report["results"]
+    for fam in scenes.GENERIC_FAMILIES:
+        for w in run.WORKLOADS:
+            (c,) = [c for c in cells if c["family"] == fam and c["workload"] == w and c["mode"] == "float"]
+            assert c["status"] == "ok", c  # not "uncertain": float decided every predicate
+            assert c["n"] == 8 and math.isfinite(c["median"]) and c["median"] > 0
+        depth = {c["mode"]: c["info"]["depth"] for c in cells
+                 if c["family"] == fam and c["workload"] == "depth"}
+        assert depth["float"] == pytest.approx(depth["exact"], rel=1e-9, abs=1e-12)
+        assert depth["auto"] == depth["exact"]
+    by_target = {t["target"]: t for t in report["targets"]}
+    for key in ("auto/float", "exact/float"):
+        (t,) = [t for name, t in by_target.items() if name.startswith(key)]
+        assert t["status"] == "met", t
+        assert "DECLINED" not in t["detail"]
 
 
 def test_scenes_are_exact_baskets():
     import exactgrasp
 
     scenes = _load("scenes")
+    assert set(scenes.GENERIC_FAMILIES) <= set(scenes.FAMILIES)
     for fam in scenes.FAMILIES:
         m = scenes.verified_scene(fam, 8)
         assert m == scenes.make_scene(fam, 8)  # seeded: reproducible
         s = exactgrasp.load_scene(scenes.scene_input(m))
         assert s.polygon.n == 8
-        assert s.polygon.is_convex == (fam == "convex")
+        assert s.polygon.is_convex == fam.startswith("convex")
         # The constructed grasp is one of the layout's edge-edge basket pieces.
         baskets = [p for p in exactgrasp.layout(s).by_stability("basket")
                    if p.features == (("edge", 7), ("edge", 0))]
@@ -97,6 +124,18 @@ def test_scenes_are_exact_baskets():
         (c1, c2) = s.fingers
         assert any(p.start[0][1] <= c1.u <= p.end[0][1] or p.end[0][1] <= c1.u <= p.start[0][1]
                    for p in baskets)
+    for fam in scenes.GENERIC_FAMILIES:  # no symmetry left for float mode to tie on
+        m = scenes.make_scene(fam, 8)
+        V = [tuple(Fraction(x) for x in v) for v in m["vertices"]]
+        com = tuple(Fraction(x) for x in m["center_of_mass"])
+        (x1, y1), (x2, y2) = (tuple(Fraction(x) for x in f) for f in m["fingers"])
+        assert V[0][0] != 0 and com[0] != 0 and com[0] != V[0][0]  # bottom and com off the axis
+        right, left = (V[1][0] - V[0][0], V[1][1] - V[0][1]), (V[0][0] - V[-1][0], V[0][1] - V[-1][1])
+        assert right[1] * left[0] != -left[1] * right[0]  # the V edges' slopes are not mirror images
+        assert (x1 + x2, y1) != (2 * com[0], y2)  # fingers not mirror images about the com
+        assert Fraction(m["lemma_value"]) < 0
+        assert max(Fraction(x).denominator for v in m["vertices"][:2] + m["vertices"][-1:] + [m["center_of_mass"]]
+                   for x in v) < 10 ** 4  # short V and centre of mass
     big = scenes.make_scene("star", 128)
     s = exactgrasp.load_scene(scenes.scene_input(big))
     assert s.polygon.n == 128 and not s.polygon.is_convex
