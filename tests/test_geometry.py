@@ -1,7 +1,7 @@
 """Geometry: polygons, exact rigid motions, membership."""
 from __future__ import annotations
 
-from hypothesis import given, strategies as st
+from hypothesis import example, given, strategies as st
 
 from exactgrasp.geometry.motion import RigidMotion, Rotation
 from exactgrasp.geometry.polygon import Polygon, convex_hull, point_in_polygon, segments_intersect
@@ -63,3 +63,23 @@ def test_boundary_location_and_distance():
 
 def test_convex_hull_drops_collinear():
     assert convex_hull([(0, 0), (1, 0), (2, 0), (1, 1)]) == [(0, 0), (2, 0), (1, 1)]
+
+
+@given(st.one_of(convex_polygons(), star_polygons()), st.integers(-30, 30), st.integers(-30, 30),
+       st.integers(-3, 3), st.sampled_from([2, 3, 5]), st.booleans())
+@example([(0, 0), (4, 0), (4, 4), (0, 4)], 0, 2, 0, 2, True)   # on a vertical edge, rational y
+@example([(0, 0), (4, 0), (4, 4), (0, 4)], 4, 0, 1, 2, False)  # y = sqrt 2 on the edge x = 4
+def test_point_in_polygon_filter_matches_the_exact_loop(vertices, x, y, k, d, strict):
+    """The rational y-bounds filter for irrational points changes no answer."""
+    import exactgrasp.geometry.polygon as poly
+    from exactgrasp.numbers import Quadratic
+
+    P = Polygon.from_vertices(vertices)
+    p = (Q(x, 4), Quadratic(Q(y, 4), Q(k, 2), d))
+    fast = point_in_polygon(P.vertices, p, strict=strict)
+    saved = poly._rational_bounds
+    poly._rational_bounds = lambda v: (None, None)
+    try:
+        assert fast == point_in_polygon(P.vertices, p, strict=strict)
+    finally:
+        poly._rational_bounds = saved

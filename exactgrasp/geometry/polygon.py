@@ -324,6 +324,10 @@ def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True,
     n = len(vertices)
     inside = False
     px, py = p
+    # Rational bounds of an irrational py: an edge whose y-range misses them can neither
+    # hold p nor straddle p's horizontal line, decided with cheap rational comparisons
+    # (a quadratic-field cross product per edge dominated the single-finger tests).
+    ylo, yhi = _rational_bounds(py)
     for i in range(n):
         if on_line is not None and i == on_line[0] % n:
             if 0 <= on_line[1] <= 1:
@@ -331,6 +335,10 @@ def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True,
             continue
         a = vertices[i]
         b = vertices[(i + 1) % n]
+        if ylo is not None:
+            ay, by = a[1], b[1]
+            if (ay < ylo and by < ylo) or (ay > yhi and by > yhi):
+                continue
         c = cross(sub(b, a), sub(p, a))
         if c == 0 and min(a[0], b[0]) <= px <= max(a[0], b[0]) and min(a[1], b[1]) <= py <= max(a[1], b[1]):
             return not strict
@@ -339,6 +347,22 @@ def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True,
             if (c > 0) == (b[1] > a[1]):
                 inside = not inside
     return inside
+
+
+def _rational_bounds(x: Any) -> Tuple[Any, Any]:
+    """``(lo, hi)`` rationals around an irrational engine number, ``(None, None)`` otherwise.
+
+    Only types whose rational ends are exact certificates are used (quadratic and algebraic
+    numbers, and balls); plain rationals need no filter.
+    """
+    if type(x) is int or type(x) is Rational:
+        return None, None
+    if hasattr(x, "enclosure"):
+        lo, hi = x.enclosure(53)
+        return lo, hi
+    if hasattr(x, "bounds"):
+        return x.bounds()
+    return None, None
 
 
 def convex_hull(points: Sequence[Vec]) -> List[Vec]:
