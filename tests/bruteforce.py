@@ -1143,28 +1143,124 @@ def _some_opening(lo, hi, fs, fe):
     return ok & (lo <= hi)
 
 
-def _carried_allowed(grid, Vc, mid, u, ranges, sigma0, ext, tol, pen, plus, chunk=400_000):
+def _disc_line_hits(grid, Vc, mid, u, iy, k, ix, r, lam0=None):
+    """Like _line_hits, for a disc finger of radius ``r``: the sorted parameters where the finger
+    line meets the boundary of the (exact, rounded) c-obstacle {p : sd(p) < r} of the part moved
+    to the voxel centres, NaN padded; consecutive pairs are the inside intervals.  The obstacle
+    is the part's interior together with the open capsules {dist(p, edge) < r} of its edges; its
+    trace on the line is the union of the part's inside intervals (``lam0``, from _line_hits)
+    and one open interval per capsule (a capsule is convex: the union of the traces of its two
+    end discs and of its rectangle), merged.  r == 0 returns _line_hits itself."""
+    if lam0 is None:
+        lam0 = _line_hits(grid, Vc, mid, u, iy, k, ix)
+    if r == 0.0:
+        return lam0
+    th = grid.thetas[k]
+    c, s = np.cos(th), np.sin(th)
+    ax, ay = mid[0] - grid.xs[ix], mid[1] - grid.ys[iy]
+    mx, my = c * ax + s * ay, -s * ax + c * ay
+    ux, uy = c * u[0] + s * u[1], -s * u[0] + c * u[1]
+    N = len(iy)
+    n = len(Vc)
+    inf = np.inf
+    los, his = [], []
+
+    def disc_iv(cx, cy):
+        wx, wy = mx - cx, my - cy
+        b = wx * ux + wy * uy
+        dd = b * b - (wx * wx + wy * wy - r * r)
+        ok = dd > 0
+        sq = np.sqrt(np.where(ok, dd, 0.0))
+        return np.where(ok, -b - sq, inf), np.where(ok, -b + sq, -inf)
+
+    def clip(lo, hi, a, b, vmin, vmax):
+        # restrict (lo, hi) to {lam : vmin < a + lam b < vmax}
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1 = (vmin - a) / b
+            t2 = (vmax - a) / b
+        small = np.abs(b) <= 1e-15
+        inside = (a > vmin) & (a < vmax)
+        lo2 = np.where(small, np.where(inside, lo, inf), np.maximum(lo, np.minimum(t1, t2)))
+        hi2 = np.where(small, np.where(inside, hi, -inf), np.minimum(hi, np.maximum(t1, t2)))
+        return lo2, hi2
+
+    for i in range(n):
+        Cx, Cy = Vc[i]
+        Dx, Dy = Vc[(i + 1) % n]
+        ex, ey = Dx - Cx, Dy - Cy
+        L = math.hypot(ex, ey)
+        ex, ey = ex / L, ey / L
+        lo, hi = disc_iv(Cx, Cy)
+        lo_d, hi_d = disc_iv(Dx, Dy)
+        wx, wy = mx - Cx, my - Cy
+        rlo, rhi = clip(np.full(N, -inf), np.full(N, inf), wx * ex + wy * ey, ux * ex + uy * ey,
+                        0.0, L)
+        rlo, rhi = clip(rlo, rhi, wx * ey - wy * ex, ux * ey - uy * ex, -r, r)
+        rempty = rhi <= rlo
+        rlo, rhi = np.where(rempty, inf, rlo), np.where(rempty, -inf, rhi)
+        cl, ch = [lo], [hi]
+        for a_, b_ in ((lo_d, hi_d), (rlo, rhi)):
+            cl.append(a_)
+            ch.append(b_)
+        lo = np.minimum.reduce(cl)
+        hi = np.maximum.reduce(ch)
+        empty = hi <= lo
+        los.append(np.where(empty, inf, lo))
+        his.append(np.where(empty, inf, hi))
+    a_, b_ = lam0[:, 0::2], lam0[:, 1::2]
+    m = b_.shape[1]
+    a_ = a_[:, :m]
+    okb = np.isfinite(a_) & np.isfinite(b_) & (b_ > a_)
+    S = np.concatenate([np.stack(los, axis=1), np.where(okb, a_, inf)], axis=1)
+    E = np.concatenate([np.stack(his, axis=1), np.where(okb, b_, inf)], axis=1)
+    order = np.argsort(S, axis=1)
+    S = np.take_along_axis(S, order, axis=1)
+    E = np.take_along_axis(E, order, axis=1)
+    valid = np.isfinite(S)
+    M = np.maximum.accumulate(np.where(valid, E, -inf), axis=1)
+    newc = valid.copy()
+    newc[:, 1:] &= S[:, 1:] > M[:, :-1]
+    last = valid.copy()
+    last[:, :-1] &= newc[:, 1:] | ~valid[:, 1:]
+    pts = np.concatenate([np.where(newc, S, np.nan), np.where(last, M, np.nan)], axis=1)
+    pts.sort(axis=1)
+    ncol = int(np.isfinite(pts).sum(axis=1).max()) if len(pts) else 0
+    return pts[:, :ncol + (ncol % 2)]   # drop the all-NaN padding (pairs of points)
+
+
+def _carried_allowed(grid, Vc, mid, u, ranges, sigma0, ext, tol, pen, plus, chunk=400_000,
+                     radius=0.0):
     """Allowed voxels of the "carried" drop-off search, shape (len(ranges),) + grid.shape.
 
     A voxel (e, theta) is allowed in slice k iff some opening s in ranges[k] gives either
     (carried) both fingers outside the part and a chord >= sigma0 - tol spanned by the bar
     extended by ``ext`` at both ends, or (released) both fingers outside the part while the
-    reference point lies in H- (``plus`` False).  The fingers sit at mid -+ (s/2) u."""
+    reference point lies in H- (``plus`` False).  The fingers sit at mid -+ (s/2) u.
+
+    Disc fingers (``radius``: one radius or a pair): finger i is a point on the c-obstacle
+    P_i = {sd < r_i} (the part grown by its own radius, exact), so "outside the part" means
+    outside P_i and the chord runs from a point of the boundary of P_1 to a point of the
+    boundary of P_2 (its end on finger 1's side is on P_1, the other on P_2); with equal radii
+    this is the point-finger search on the one grown part."""
+    r1, r2 = _radii(radius)
     ns = len(ranges)
     out = np.zeros((ns,) + grid.shape, dtype=bool)
     ny, nt, nx = grid.shape
     idx = np.arange(ny * nt * nx)
-    n = len(Vc)
     for a0 in range(0, len(idx), chunk):
         sl = idx[a0:a0 + chunk]
         iy, k, ix = np.unravel_index(sl, grid.shape)
-        lam = _line_hits(grid, Vc, mid, u, iy, k, ix)
+        lam0 = _line_hits(grid, Vc, mid, u, iy, k, ix)
+        lam1 = _disc_line_hits(grid, Vc, mid, u, iy, k, ix, r1, lam0)
+        lam2 = lam1 if r2 == r1 else _disc_line_hits(grid, Vc, mid, u, iy, k, ix, r2, lam0)
         # inside intervals (lam_1, lam_2), (lam_3, lam_4), ... -> forbidden openings
-        a_, b_ = lam[:, 0::2], lam[:, 1::2]
-        m = b_.shape[1]
-        a_ = a_[:, :m]
-        fs = np.concatenate([2 * a_, -2 * b_], axis=1) + 2 * pen
-        fe = np.concatenate([2 * b_, -2 * a_], axis=1) - 2 * pen
+        # (finger 2 at +s/2 on P_2, finger 1 at -s/2 on P_1)
+        a1, b1 = lam1[:, 0::2], lam1[:, 1::2]
+        a1 = a1[:, :b1.shape[1]]
+        a2, b2 = lam2[:, 0::2], lam2[:, 1::2]
+        a2 = a2[:, :b2.shape[1]]
+        fs = np.concatenate([2 * a2, -2 * b1], axis=1) + 2 * pen
+        fe = np.concatenate([2 * b2, -2 * a1], axis=1) - 2 * pen
         bad = ~np.isfinite(fs) | ~np.isfinite(fe) | (fe <= 0) | (fe <= fs)
         fs = np.where(bad, np.inf, fs)
         fe = np.where(bad, np.inf, fe)
@@ -1173,11 +1269,15 @@ def _carried_allowed(grid, Vc, mid, u, ranges, sigma0, ext, tol, pen, plus, chun
         fe = np.take_along_axis(fe, order, axis=1)
         # smallest opening at which the extended bar spans a chord >= sigma0 - tol
         sc = np.full(len(sl), np.inf)
-        for i in range(n):
-            for j in range(i + 1, n):
-                okp = (lam[:, j] - lam[:, i]) >= sigma0 - tol
-                need = 2 * np.maximum(lam[:, j], -lam[:, i]) - 2 * ext
-                sc = np.where(okp & (need < sc), need, sc)
+        if lam2 is lam1:
+            n1 = lam1.shape[1]
+            pairs = ((i, j) for i in range(n1) for j in range(i + 1, n1))
+        else:
+            pairs = ((i, j) for i in range(lam1.shape[1]) for j in range(lam2.shape[1]))
+        for i, j in pairs:
+            okp = (lam2[:, j] - lam1[:, i]) >= sigma0 - tol
+            need = 2 * np.maximum(lam2[:, j], -lam1[:, i]) - 2 * ext
+            sc = np.where(okp & (need < sc), need, sc)
         pl = plus[iy, k, ix]
         for kk, (lo, hi) in enumerate(ranges):
             lo_a = np.full(len(sl), lo)
@@ -1193,6 +1293,15 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
                        carry_tol=2.0, carry_pen=0.75):
     """Drop-off test (paper section V, no gravity): can the part pass BETWEEN the two
     fingers once they are opened symmetrically to distance ``sigma``?
+
+    Disc fingers: ``radius`` is one radius or a pair (r1, r2) (finger i is a disc of radius
+    r_i centred at ``fingers[i]``; sigma and sigma0 are distances between the centres).  A
+    finger is blocked where its centre is closer than its own r_i to the part, i.e. finger i
+    is a point moving outside the exact grown part P_i = B + D_{r_i} (the engine uses a
+    certified polygon within eta_i of it).  In mode="carried" the chord is measured between
+    the boundaries of P_1 and P_2 (see below).  A pair of equal radii is the scalar radius
+    (same numbers); radius 0 (the default) is point fingers.  In mode="covered" the bar test
+    still looks at the part itself, not at P_i.
 
     Formalisation (mode="global", the default)
     -------------------------------------------
@@ -1241,7 +1350,9 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     {sigma0 <= sigma(s1, s2) <= sigma}).  A configuration (q, s) of the part and the opening is
     *carried* when both fingers are outside the part and the bar [f1, f2] spans a chord of the
     part at least sigma0 long: the first and the last point where the bar meets the part's
-    boundary are >= sigma0 apart.  These two points p(s1), p(s2) are a point of contact space
+    boundary are >= sigma0 apart (disc fingers: the line's first point on the boundary of P_1
+    and its last on the boundary of P_2, a point of the contact space of P_1 and P_2).  These
+    two points p(s1), p(s2) are a point of contact space
     with sigma0 <= sigma(s1, s2) <= s, and over every such point the carried configurations
     form a convex set of (slide along the bar, opening) containing the two-finger contact with
     opening sigma(s1, s2); so the carried set is, up to the resolution and the exception below,
@@ -1260,7 +1371,8 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     Tolerances (all in cells h, parameters): the bar is extended by ``carry_ext`` beyond each
     finger when the chord is measured, the chord may be short by ``carry_tol``, and a finger
     may be up to ``carry_pen`` inside the part along the finger line (so that the thin carried
-    set stays connected on the grid).  Limits of "carried": (a) point fingers only; (b) the
+    set stays connected on the grid).  Limits of "carried": (a) the finger line is the line of
+    the disc centres (the fingers open along it, as in the engine); (b) the
     released phase is triggered by the reference point: on a non-convex part whose carried
     chords reach b* before sigma1 the search could release early (not seen on the tested
     scenes); (c) the "jump" of the outermost chord when the bar touches the part from outside
@@ -1298,7 +1410,8 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     V = _pts(vertices)
     X = _pts(fingers)
     c = area_centroid(V) if com is None else np.array([_num(com[0]), _num(com[1])])
-    r = float(radius)
+    r = _radii(radius)
+    r = r[0] if r[0] == r[1] else r
     sigma = float(sigma)
     x1, x2 = X[0], X[1]
     sigma0 = float(np.linalg.norm(x2 - x1))
@@ -1364,12 +1477,10 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
         free &= covered | ENDQ[None]
         del covered
     elif mode == "carried":
-        if r != 0.0:
-            raise ValueError("mode='carried' supports point fingers only")
         half = 0.5 * (sigmas[1] - sigmas[0]) if ns > 1 else 0.0
         ranges = [(max(smin, sk - half - h), min(smax, sk + half + h)) for sk in sigmas]
         free = _carried_allowed(grid, Vc, mid - c, u, ranges, sigma0, carry_ext * h,
-                                carry_tol * h, carry_pen * h, plus)
+                                carry_tol * h, carry_pen * h, plus, radius=r)
         slice0 = free[k_start].copy()
         t_classify = time.perf_counter() - t0
     t0 = time.perf_counter()
