@@ -159,3 +159,37 @@ def test_a_saddle_met_only_after_a_merge_counts_at_the_merge_level(monkeypatch):
     cert = depth_certificate(s, depth(s), r)["drop_off"]
     assert cert["sigma1_squared"] == rational_to_text(sd.reached_at)
     assert cert["saddles"][0]["sigma_squared"] == rational_to_text(s.sigma0_squared)
+
+
+# A part with an L-shaped cavity: the cavity's ceiling (y = 6) lies over the left rim's
+# underside (y = 0) and the cavity's left wall (x = -6) faces the same way as the outer right
+# wall: parallel edges that face the same way make sigma critical but squeeze nothing.
+L_CAVITY = [(-8, 0), (-2, 0), (-2, 4), (-6, 4), (-6, 6), (2, 6), (2, 0), (8, 0), (8, 9), (-8, 9)]
+
+
+def test_parallel_edge_saddles_are_antipodal_squeezes():
+    from exactgrasp.basket.dropoff import _saddles
+    from exactgrasp.geometry.polygon import Polygon
+    from exactgrasp.geometry.vector import dot
+
+    P = Polygon.from_vertices(L_CAVITY)
+    pairs = set()
+    for sd in _saddles(P, Q(1)):
+        if sd.kind != "edge-edge":
+            continue
+        (_, j), (_, k) = sd.features
+        assert dot(P.edge_vector(j), P.edge_vector(k)) < 0, sd.features  # opposite inward normals
+        pairs.add((j, k))
+    assert pairs and all((k, j) in pairs for j, k in pairs)  # the same saddles for either finger order
+    assert (0, 4) not in pairs and (7, 3) not in pairs
+
+
+def test_same_facing_parallel_edges_of_two_polygons_are_no_drop_off():
+    """Unequal radii: finger 1's grown rim underside (y = -1) and the cup's ceiling (y = 6) face
+    the same way; sigma1 is the vertex-vertex squeeze (about 7.71), not sigma = 7 there."""
+    scene = {"vertices": [["-8", "0"], ["-2", "0"], ["-2", "6"], ["2", "6"], ["2", "0"], ["8", "0"], ["8", "9"],
+                          ["-8", "9"]],
+             "fingers": [{"center": ["-1", "5"]}, ["2", "9/2"]], "finger_radius": ["1", "0"]}
+    r = drop_off(load_scene(scene))
+    assert r.basket and r.saddles[0].kind == "vertex-vertex"
+    assert 7.7 < float(r.sigma1) < 7.72

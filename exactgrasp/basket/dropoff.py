@@ -426,8 +426,13 @@ def _saddles(P: Polygon, s0: Rational, P2: Optional[Polygon] = None) -> List[Sad
             Vk = P2.edge_vector(k)
             if cross(Vj, Vk) != 0:
                 continue
-            if dot(P1.inward_normal(j), sub(P2.vertex(k), P1.vertex(j))) <= 0:
-                continue  # the edges do not face each other across the part
+            # Antipodal squeeze: each edge lies on the inner side of the other, so the inward
+            # normals are opposite.  Parallel edges facing the same way (a rim's underside and
+            # a cavity's ceiling) make sigma critical too, but hold no frictionless squeeze and
+            # are no passage saddle.
+            if (dot(P1.inward_normal(j), sub(P2.vertex(k), P1.vertex(j))) <= 0
+                    or dot(P2.inward_normal(k), sub(P1.vertex(j), P2.vertex(k))) <= 0):
+                continue
             seg = _valley(P1, j, k, P2)
             if seg is None:
                 continue
