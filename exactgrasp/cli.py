@@ -244,6 +244,13 @@ def cmd_depth(args) -> int:
         feats = " / ".join(f"{k} {i}" for k, i in c["features"])
         mark = "  <- limiting" if c["relative_height"] == out["depth"] else ""
         print(f"    {c['relative_height']['decimal'][:14]:>14}  {c['kind']:<22} {feats}{mark}")
+    esc = out.get("escape") or {}
+    if out["depth"] is not None and esc.get("certified") is True:
+        print("  escape certified: past the limiting exit the part slides off both fingers level and falls")
+    elif out["depth"] is not None and esc.get("certified") is False:
+        ub = esc.get("depth_upper_bound")
+        print("  escape not certified: the depth is a lower bound"
+              + (f" (a certified escape route lies {ub['decimal'][:14]} above the grasp)" if ub else ""))
     if out.get("first_puncture") is not None and out["first_puncture"] != out["depth"]:
         print(f"  first puncture (Theorem 1) = {out['first_puncture']['decimal']}: it opens into another "
               "basket, so the part has not escaped there")

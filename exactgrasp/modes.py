@@ -101,7 +101,7 @@ def scene_in_mode(scene, mode: str):
 
 
 #: Headline numbers the exact path reports as :class:`Algebraic` (same type in auto mode).
-_ALGEBRAIC_FIELDS = ("depth", "first_puncture", "sigma0", "sigma1", "margin")
+_ALGEBRAIC_FIELDS = ("depth", "first_puncture", "sigma0", "sigma1", "margin", "depth_upper_bound")
 
 
 def _like_exact_path(name: str, x: Any) -> Any:

@@ -287,6 +287,11 @@ def assert_agree(exact_result: Any, other_result: Any, rel_tol: float = 1e-9) ->
         le = [(c.source, getattr(c.stance, "kind", None), getattr(c.stance, "features", None)) for c in e.limiting]
         lo = [(c.source, getattr(c.stance, "kind", None), getattr(c.stance, "features", None)) for c in o.limiting]
         assert le == lo, f"limiting stances differ: {le} vs {lo}"
+        # float mode leaves the escape certificate undecided (None); when both decided, they agree
+        if e.escape_certified is not None and o.escape_certified is not None:
+            assert e.escape_certified == o.escape_certified, "escape certificate differs"
+            if e.depth_upper_bound is not None or o.depth_upper_bound is not None:
+                _num_agree(e.depth_upper_bound, o.depth_upper_bound, rel_tol, "depth upper bound")
         return
     if isinstance(e, DropOffResult):
         for name in ("sigma0", "sigma1", "margin"):
@@ -296,3 +301,34 @@ def assert_agree(exact_result: Any, other_result: Any, rel_tol: float = 1e-9) ->
         assert se == so, f"saddles differ: {se} vs {so}"
         return
     raise TypeError(f"assert_agree does not know {type(e).__name__}")
+
+
+def disc_centers_float(scene) -> List[List[float]]:
+    """The two disc centres of a loaded scene as doubles (for float references such as a brute force).
+
+    A centre-form contact gives its rational centre; an edge contact ``p`` gives
+    ``p + r n / |n|`` with the edge's outward normal ``n`` (irrational in general, hence
+    doubles).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
+    ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2"})
+    >>> disc_centers_float(s)
+    [[1.0, -0.5], [3.0, -0.5]]
+    """
+    import math
+
+    from .disc import exact_disc_center
+
+    out = []
+    for i in range(2):
+        k = exact_disc_center(scene, i)
+        if k[0] == "rational":
+            out.append([float(k[1][0]), float(k[1][1])])
+        else:
+            _, p, o, r = k
+            n = math.hypot(float(o[0]), float(o[1]))
+            out.append([float(p[0]) + float(r) * float(o[0]) / n, float(p[1]) + float(r) * float(o[1]) / n])
+    return out

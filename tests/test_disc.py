@@ -14,7 +14,8 @@ import time
 import pytest
 
 from exactgrasp import InvalidSceneError, depth, drop_off, grasp_status, layout, load_scene
-from exactgrasp.disc import exact_disc_center, reduce_disc_scene
+from exactgrasp.disc import reduce_disc_scene
+from exactgrasp.testing import disc_centers_float
 from exactgrasp.numbers import Rational as Q
 
 bf = pytest.importorskip("bruteforce")
@@ -46,16 +47,7 @@ def err(data) -> InvalidSceneError:
 
 
 def centers_float(s):
-    out = []
-    for i in range(2):
-        k = exact_disc_center(s, i)
-        if k[0] == "rational":
-            out.append([float(k[1][0]), float(k[1][1])])
-        else:
-            _, p, o, r = k
-            n = math.hypot(float(o[0]), float(o[1]))
-            out.append([float(p[0]) + float(r) * float(o[0]) / n, float(p[1]) + float(r) * float(o[1]) / n])
-    return out
+    return disc_centers_float(s)
 
 
 # ----------------------------------------------------------------------------- scene forms

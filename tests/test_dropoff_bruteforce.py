@@ -27,6 +27,7 @@ import os
 import pytest
 
 from exactgrasp import drop_off, load_scene
+from exactgrasp.testing import disc_centers_float
 from exactgrasp.io.report import dropoff_json
 
 bf = pytest.importorskip("bruteforce")
@@ -116,7 +117,6 @@ def test_cannot_pass_below_and_can_pass_above_sigma1_fine(name):
 # Finger i is a disc of radius r_i; the engine reduces it to a point on a certified polygon P_i
 # within eta_i of B + D_{r_i} (exactgrasp/disc.py), the brute force blocks finger i where its centre
 # is closer than r_i to the part (the exact grown part, radius=(r1, r2)).
-from exactgrasp.disc import exact_disc_center  # noqa: E402
 
 _CUP, _STEP = SCENES["deep-cup"], SCENES["step-block"]
 UNEQUAL = {
@@ -145,16 +145,7 @@ RES_CELLS = 3.0
 
 def _centres(s):
     """Disc centres (floats) of a loaded scene: rational (centre form) or contact point + r n."""
-    out = []
-    for i in range(2):
-        k = exact_disc_center(s, i)
-        if k[0] == "rational":
-            out.append([float(k[1][0]), float(k[1][1])])
-        else:
-            _, p, o, r = k
-            n = math.hypot(float(o[0]), float(o[1]))
-            out.append([float(p[0]) + float(r) * float(o[0]) / n, float(p[1]) + float(r) * float(o[1]) / n])
-    return out
+    return disc_centers_float(s)
 
 
 def _disc_case(data, cells):

@@ -48,6 +48,7 @@ from ..errors import NotAGraspError
 from ..modes import in_mode
 from ..numbers import Algebraic, Rational
 from ..statics.grasp import GraspStatus, grasp_status
+from .escape import certify_exit
 from .single import SingleStance, single_finger_stances
 from .. import disc
 
@@ -109,6 +110,15 @@ class DepthResult:
     first_puncture_stance: Optional[Candidate] = None
     path: List[Any] = field(default_factory=list)
     baskets: List[Any] = field(default_factory=list)
+    #: Whether the escape at the reported level is certified (:mod:`exactgrasp.basket.escape`):
+    #: ``True`` -- the part slides off level and falls, so ``depth`` is the escape height;
+    #: ``False`` -- no limiting exit passes the test, ``depth`` is a lower bound (the part may be
+    #: caught again past it); ``None`` -- not decided (float mode, or no exit).
+    escape_certified: Optional[bool] = None
+    #: Height above ``h0`` of the lowest route that ends in a certified escape (an upper bound
+    #: of the escape height; equal to ``depth`` when ``escape_certified``), or ``None``.
+    depth_upper_bound: Any = None
+    upper_path: List[Any] = field(default_factory=list)
     explored: List[Segment] = field(default_factory=list)
     notes: List[str] = field(default_factory=list)
     tracer: Any = None
@@ -223,7 +233,7 @@ def start_walks(tracer: ContourTracer, scene):
     return out
 
 
-@in_mode(headline=("depth", "first_puncture", "h0", "sigma0"))
+@in_mode(headline=("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound"))
 def depth(scene) -> DepthResult:
     """Exact depth of the basket grasp formed by the scene's fingers.
 
@@ -342,21 +352,33 @@ def depth(scene) -> DepthResult:
         if tr.closed:
             res.notes.append(f"the sigma0-contour closes on itself in direction {tr.label} "
                              "without a barrier")
-    escape_level = None
+    escape_level = None  # the lowest exit: the reported depth (never over-stated)
+    upper = None  # the lowest exit whose escape route is certified: an upper bound
     while heap:
         key, _, item = heapq.heappop(heap)
         kind, arg, st, gen, label, di, route = item
-        if escape_level is not None:
-            if compare(key.h, escape_level) > 0:
+        if escape_level is not None and compare(key.h, escape_level) > 0:
+            # Past the escape level only to bound an uncertified escape from above.
+            if res.escape_certified is not False or (upper is not None and compare(key.h, upper) > 0):
                 break
-            if kind == "escape" and arg is not None and all(arg is not c for c in res.limiting):
-                res.limiting.append(arg)
-            continue
         if kind == "escape":
-            escape_level = key.h
-            res.limiting = [arg] if arg is not None else []
-            res.path = list(route)
+            ok = certify_exit(tracer, st)
+            if escape_level is None:
+                escape_level = key.h
+                res.limiting = [arg] if arg is not None else []
+                res.path = list(route)
+                res.escape_certified = ok
+            elif compare(key.h, escape_level) == 0:
+                if arg is not None and all(arg is not c for c in res.limiting):
+                    res.limiting.append(arg)
+                if ok or (ok is None and res.escape_certified is False):
+                    res.escape_certified = ok
+            if ok and upper is None:
+                upper = key.h
+                res.upper_path = list(route)
             continue
+        if escape_level is not None and res.escape_certified is not False:
+            continue  # a barrier at the escape level leads no lower
         # Over a contour barrier: down the contour to the next basin.
         segs: List[Segment] = []
         what, nxt = _descend(gen, segs)
@@ -383,6 +405,15 @@ def depth(scene) -> DepthResult:
         res.limiting = [res.first_puncture_stance]
         res.path = [res.first_puncture_stance.stance]
     res.depth = to_algebraic(escape_level) - h0
+    if upper is not None:
+        res.depth_upper_bound = res.depth if upper is escape_level or compare(upper, escape_level) == 0 \
+            else to_algebraic(upper) - h0
+    if res.escape_certified is False:
+        res.notes.append("the limiting exit leaves the two-finger stratum where the part cannot be shown to "
+                         "slide off level and fall free: it may be caught again (hanging on one finger, or "
+                         "landing on the other), so the depth is a lower bound"
+                         + ("" if res.depth_upper_bound is None else
+                            f"; a certified escape route exists {float(res.depth_upper_bound):.6g} above the grasp"))
     if res.first_puncture_stance is not None and escape_level is res.first_puncture_stance.height:
         res.depth = res.first_puncture  # the same stance: the same number, no comparison needed
     elif compare(res.depth, res.first_puncture) != 0:

@@ -207,6 +207,13 @@ class Polygon:
     def _inward_normals(self) -> Tuple[Vec, ...]:
         return tuple(rot90(e) for e in self._edge_vectors)
 
+    @cached_property
+    def vertices_float(self):
+        """The vertices as an ``(n, 2)`` array of doubles (for filters that bound their own error)."""
+        import numpy as np
+
+        return np.array([(float(x), float(y)) for x, y in self.vertices], dtype=float)
+
     def edge_vector(self, j: int) -> Vec:
         """``P[j+1] - P[j]`` (not unit)."""
         return self._edge_vectors[j % self.n]

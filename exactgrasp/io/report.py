@@ -223,6 +223,12 @@ def depth_json(res) -> Dict[str, Any]:
     out["first_puncture"] = num(res.first_puncture) if res.first_puncture is not None else None
     out["path"] = [stance_json(tracer, st) if hasattr(st, "point") else single_json(st, True, res.h0)
                    for st in res.path]
+    # Whether the part provably slides off level and falls past the limiting exit
+    # (exactgrasp/basket/escape.py): true -- depth is the escape height; false -- a lower
+    # bound, with the lowest certified route as an upper bound when one was found; null --
+    # not checked (a single-finger exit, float mode).
+    out["escape"] = {"certified": res.escape_certified,
+                     "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}
     out["grasp"] = grasp_json(res.grasp)
     out["notes"] = list(res.notes)
     out.update(disc_json(res))
