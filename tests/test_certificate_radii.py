@@ -10,10 +10,6 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
@@ -22,9 +18,8 @@ from exactgrasp.basket.dropoff import drop_off
 from exactgrasp.disc import reduce_disc_scene
 from exactgrasp.io.certificate import depth_certificate
 from exactgrasp.numbers import Algebraic, Rational, parse_rational, rational_to_text
-from exactgrasp.verify import FORMAT, FORMAT2, VerifyReport, verify
-
-ROOT = Path(__file__).resolve().parent.parent
+from exactgrasp.verify import FORMAT, FORMAT2, verify
+from test_verify import _certificate, _fails, _stance, verify_without_engine  # the same helpers
 
 DIAMOND = [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]
 NOTCHED = {"vertices": [["5/13", "12/13"], ["29/13", "2/13"], ["24/13", "-10/13"], ["72/13", "-30/13"],
@@ -38,28 +33,9 @@ UNEQUAL = {
 }
 
 
-def _certificate(data):
-    s = load_scene(data)
-    # Through JSON, as a third party would read it.
-    return json.loads(json.dumps(depth_certificate(s, depth(s), drop_off(s))))
-
-
 @pytest.fixture(scope="module")
 def certs():
-    return {name: _certificate(data) for name, data in UNEQUAL.items()}
-
-
-def _fails(cert, *words):
-    r = verify(cert)
-    assert isinstance(r, VerifyReport)
-    assert not r.ok, "tampering was not caught"
-    for w in words:
-        assert w in r.failure, (w, r.failure)
-    return r
-
-
-def _stance(cert, sid):
-    return next(s for s in cert["stances"] if s["id"] == sid)
+    return {name: _certificate(load_scene(data)) for name, data in UNEQUAL.items()}
 
 
 def _vertices(raw):
@@ -300,25 +276,8 @@ def test_cli_writes_and_verifies_an_unequal_radius_certificate(tmp_path, capsys)
     assert "certificate REJECTED: stance 'contour-'" in capsys.readouterr().out
 
 
-_PROBE = r"""
-import json, sys, types
-pkg = types.ModuleType("exactgrasp")
-pkg.__path__ = [sys.argv[1]]   # the package without its __init__ (which imports the whole engine)
-sys.modules["exactgrasp"] = pkg
-from exactgrasp.verify import verify
-report = verify(json.load(open(sys.argv[2])))
-print(json.dumps({"ok": report.ok, "failure": report.failure,
-                  "modules": sorted(m for m in sys.modules if m.startswith("exactgrasp"))}))
-"""
-
-
 def test_two_polygon_check_runs_without_the_engine(certs, tmp_path):
-    path = tmp_path / "cert.json"
-    path.write_text(json.dumps(certs["notched-block-1/5-0"]), encoding="utf-8")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    out = subprocess.run([sys.executable, "-c", _PROBE, str(ROOT / "exactgrasp"), str(path)],
-                         capture_output=True, text=True, env=env, check=True)
-    res = json.loads(out.stdout)
+    res = verify_without_engine(certs["notched-block-1/5-0"], tmp_path)
     assert res["ok"], res["failure"]
     leaked = [m for m in res["modules"] if m.startswith(("exactgrasp.contact", "exactgrasp.basket",
                                                          "exactgrasp.statics"))]

@@ -402,13 +402,19 @@ print(json.dumps({"ok": report.ok, "failure": report.failure,
 """
 
 
-def test_verify_runs_without_the_engine(example_certs, tmp_path):
-    cert = tmp_path / "cert.json"
-    cert.write_text(json.dumps(example_certs["notched-block"]), encoding="utf-8")
+def verify_without_engine(cert, tmp_path):
+    """Verify ``cert`` in a child process that loads ``exactgrasp.verify`` without the package
+    ``__init__``; returns ``{"ok", "failure", "modules"}`` (the exactgrasp modules it imported)."""
+    path = tmp_path / "cert.json"
+    path.write_text(json.dumps(cert), encoding="utf-8")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    out = subprocess.run([sys.executable, "-c", _PROBE, str(PACKAGE), str(cert)], capture_output=True,
+    out = subprocess.run([sys.executable, "-c", _PROBE, str(PACKAGE), str(path)], capture_output=True,
                          text=True, env=env, check=True)
-    res = json.loads(out.stdout)
+    return json.loads(out.stdout)
+
+
+def test_verify_runs_without_the_engine(example_certs, tmp_path):
+    res = verify_without_engine(example_certs["notched-block"], tmp_path)
     assert res["ok"], res["failure"]
     assert "exactgrasp.verify" in res["modules"]
     leaked = [m for m in res["modules"] if m.startswith(ENGINE) or m == "exactgrasp.statics.layout"]
