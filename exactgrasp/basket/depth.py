@@ -118,7 +118,6 @@ class DepthResult:
     #: Height above ``h0`` of the lowest route that ends in a certified escape (an upper bound
     #: of the escape height; equal to ``depth`` when ``escape_certified``), or ``None``.
     depth_upper_bound: Any = None
-    upper_path: List[Any] = field(default_factory=list)
     explored: List[Segment] = field(default_factory=list)
     notes: List[str] = field(default_factory=list)
     tracer: Any = None
@@ -362,7 +361,10 @@ def depth(scene) -> DepthResult:
             if res.escape_certified is not False or (upper is not None and compare(key.h, upper) > 0):
                 break
         if kind == "escape":
-            ok = certify_exit(tracer, st)
+            # Certified only while it can still matter: before the first exit, and at ties or
+            # above until a certified route has been found.
+            decided = escape_level is not None and (res.escape_certified is True or upper is not None)
+            ok = None if decided else certify_exit(tracer, st)
             if escape_level is None:
                 escape_level = key.h
                 res.limiting = [arg] if arg is not None else []
@@ -375,7 +377,6 @@ def depth(scene) -> DepthResult:
                     res.escape_certified = ok
             if ok and upper is None:
                 upper = key.h
-                res.upper_path = list(route)
             continue
         if escape_level is not None and res.escape_certified is not False:
             continue  # a barrier at the escape level leads no lower

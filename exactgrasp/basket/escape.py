@@ -70,11 +70,18 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
 
 
 def _radius(x: Any) -> float:
-    # The enclosure's relative width (balls), or a double's rounding for exact numbers.
+    # Absolute half-width bound of the double float(x): the ball's width plus a double's rounding.
     if type(x) is Ball:
         lo, hi = x.bounds()
         return float(hi - lo) + 2.0 ** -50 * abs(float(x))
     return 2.0 ** -50 * abs(float(x))
+
+
+def _ends_ahead(a: Vec, b: Vec, f: Vec, d: Vec) -> list:
+    """Ray parameters ``t > 0`` of the ends of a segment that lies on the ray's line."""
+    dd = d[0] * d[0] + d[1] * d[1]
+    ts = (((p[0] - f[0]) * d[0] + (p[1] - f[1]) * d[1]) / dd for p in (a, b))
+    return [t for t in ts if t > 0]
 
 
 def ray_leaves(P: Polygon, f: Vec, d: Vec, contact: Optional[Tuple[int, Any]] = None) -> bool:
@@ -106,26 +113,16 @@ def ray_leaves(P: Polygon, f: Vec, d: Vec, contact: Optional[Tuple[int, Any]] = 
         e = sub(b, a)
         af = sub(a, f)
         den = cross(d, e)
-        if j in through:
-            if den != 0:
-                continue  # the edge meets the ray's line only at f itself (t = 0)
-            dd = d[0] * d[0] + d[1] * d[1]
-            for p in (a, b):  # the ray runs along the edge: its ends are events
-                t = ((p[0] - f[0]) * d[0] + (p[1] - f[1]) * d[1]) / dd
-                if t > 0:
-                    events.append(t)
-            continue
-        if den != 0:
+        if den == 0:
+            # Parallel: the edge holds events only when the ray's line carries it (an edge
+            # through f does by construction), and then they are its ends.
+            if j in through or cross(af, d) == 0:
+                events.extend(_ends_ahead(a, b, f, d))
+        elif j not in through:  # an edge through f meets the ray's line only at f itself (t = 0)
             t = cross(af, e) / den
             u = cross(af, d) / den
             if t > 0 and 0 <= u <= 1:
                 events.append(t)
-        elif cross(af, d) == 0:  # the ray's line carries edge j: its ends are events
-            dd = d[0] * d[0] + d[1] * d[1]
-            for p in (a, b):
-                t = ((p[0] - f[0]) * d[0] + (p[1] - f[1]) * d[1]) / dd
-                if t > 0:
-                    events.append(t)
     events.sort()
     ts = [0 * d[0]] + events
     probes = [(ts[i] + ts[i + 1]) / 2 for i in range(len(ts) - 1) if ts[i + 1] != ts[i]]

@@ -648,19 +648,28 @@ def ball_quadratic_roots(q: Sequence[Any]) -> List[Tuple[Any, int]]:
         if not ALGEBRAIC_SHADOW:
             return [(Ball(_arb_of(r)), 1) for r in roots]
         return [(Ball(_arb_of(r), r), 1) for r in roots]
-    sq = disc.v.sqrt()
     av, bv = _arbs([a, b])
+    return _quadratic_root_balls(list(q), av, bv, disc.v.sqrt(), _lift(a, q).sign() > 0,
+                                 _keeps_algebraic(q), _keeps(q))
+
+
+def _quadratic_root_balls(cs: List[Any], av: arb, bv: arb, sq: arb, a_positive: bool, shadow: bool,
+                          isolate: bool) -> List[Tuple["Ball", int]]:
+    """The two simple roots ``(-b -+ sqrt(disc)) / 2a``, lower first, as balls.
+
+    ``shadow``: with the recipe ``qroot`` on the coefficients ``cs``; ``isolate``: record
+    the isolating data (coefficients and the ball's rational ends) when the balls are disjoint.
+    """
     r_minus = (-bv - sq) / (2 * av)
     r_plus = (-bv + sq) / (2 * av)
-    lo, hi = (r_minus, r_plus) if _lift(a, q).sign() > 0 else (r_plus, r_minus)
-    cs = list(q)
-    if not _keeps_algebraic(q):
+    lo, hi = (r_minus, r_plus) if a_positive else (r_plus, r_minus)
+    if not shadow:
         out = [Ball(lo), Ball(hi)]
     else:
         out = [Ball(lo, _NA, "qroot", (cs, 0)), Ball(hi, _NA, "qroot", (cs, 1))]
-    if _keeps(q) and not lo.overlaps(hi):
-        for b in out:
-            b.root = (cs,) + arb_bounds(b.v)
+    if isolate and not lo.overlaps(hi):
+        for x in out:
+            x.root = (cs,) + arb_bounds(x.v)
     return [(out[0], 1), (out[1], 1)]
 
 
@@ -679,20 +688,8 @@ def rational_quadratic_roots(c: Any, b: Any, a: Any, disc: Any) -> List[Tuple["B
     >>> round(float(lo[0]), 9), round(float(hi[0]), 9), hi[0].exact().to_text()
     (-1.414213562, 1.414213562, 'root([-2, 0, 1], [7/5, 10/7])')
     """
-    sq = _arb_of(disc).sqrt()
-    av, bv = _arb_of(a), _arb_of(b)
-    r_minus = (-bv - sq) / (2 * av)
-    r_plus = (-bv + sq) / (2 * av)
-    lo, hi = (r_minus, r_plus) if a > 0 else (r_plus, r_minus)
-    cs = [c, b, a]
-    if not ALGEBRAIC_SHADOW:
-        out = [Ball(lo), Ball(hi)]
-    else:
-        out = [Ball(lo, _NA, "qroot", (cs, 0)), Ball(hi, _NA, "qroot", (cs, 1))]
-    if not lo.overlaps(hi):
-        for x in out:
-            x.root = (cs,) + arb_bounds(x.v)
-    return [(out[0], 1), (out[1], 1)]
+    return _quadratic_root_balls([c, b, a], _arb_of(a), _arb_of(b), _arb_of(disc).sqrt(), a > 0,
+                                 ALGEBRAIC_SHADOW, True)
 
 
 def _eval_qroot_exact(q):

@@ -81,10 +81,9 @@ def solve_multipliers(cols: Sequence[Wrench], target: Wrench) -> Optional[List[A
     """
     m = len(cols)
     if m == 3:
-        # Three independent wrenches in 3-D: the solution is unique (Cramer), and
-        # feasible iff non-negative; only a singular system needs the subsets.
-        # Cramer through the cofactor vectors: they are built from the columns alone (exact
-        # rationals for a contour point), so only three dot products involve the target.
+        # Three independent wrenches in 3-D: the solution is unique (Cramer), and feasible
+        # iff non-negative; only a singular system needs the subsets.  The cofactor vectors
+        # come from the columns alone, so only three dot products involve the target.
         a, b, c = cols
         cof = (_cross3(b, c), _cross3(c, a), _cross3(a, b))
         det = _dot3(a, cof[0])
@@ -161,15 +160,12 @@ def _four_columns(cols: Sequence[Wrench], target: Wrench):
             regular = False
             continue
         sol = [_dot3(target, X[j, k]) / det, -_dot3(target, X[i, k]) / det, _dot3(target, X[i, j]) / det]
+        full = [zero] * 4
+        for m, x in zip(tri, sol):
+            full[m] = x
         if all(x > 0 for x in sol):
-            full = [zero] * 4
-            for m, x in zip(tri, sol):
-                full[m] = x
             return full
         if regular and all(x >= 0 for x in sol):
-            full = [zero] * 4
-            for m, x in zip(tri, sol):
-                full[m] = x
             solutions.append(full)
     if not regular:
         return _SINGULAR
