@@ -61,8 +61,11 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
     rad = max(_radius(v) for v in (f[0], f[1], d[0], d[1]))
     rx, ry = V[:, 0] - fx, V[:, 1] - fy
     side = dx * ry - dy * rx
-    mag = (abs(dx) + abs(dy) + rad) * (np.abs(V[:, 0]) + np.abs(V[:, 1]) + abs(fx) + abs(fy) + rad)
-    bound = mag * 2.0 ** -40 + 4 * rad * mag
+    # |error| <= (input perturbation rad in d) |r| + |d| (rad in f, rounding of V) + rounding:
+    # bounded for any |d|, with a wide margin over the few ulps of double rounding.
+    reach = np.abs(V[:, 0]) + np.abs(V[:, 1]) + abs(fx) + abs(fy) + rad
+    norm_d = abs(dx) + abs(dy) + rad
+    bound = norm_d * reach * 2.0 ** -40 + 4 * rad * reach * (1 + norm_d)
     sgn = np.where(side > bound, 1, np.where(side < -bound, -1, 0))
     nxt = np.roll(sgn, -1)
     keep = ~((sgn == nxt) & (sgn != 0))
