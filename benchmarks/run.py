@@ -77,7 +77,7 @@ for p in (str(HERE), str(ROOT / "tests")):
         sys.path.insert(0, p)
 
 import exactgrasp  # noqa: E402
-from exactgrasp.basket.dropoff import drop_off  # noqa: E402
+from exactgrasp import drop_off  # noqa: E402
 from exactgrasp.io.certificate import depth_certificate  # noqa: E402
 
 import scenes as scene_gen  # noqa: E402

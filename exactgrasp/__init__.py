@@ -2,9 +2,11 @@
 
 The pipeline mirrors the paper (``Geometric Characterization of Two-Finger
 Basket Grasps of 2-D Objects: Contact Space Formulation``): exact numbers
-(:mod:`exactgrasp.numbers`) -> geometry (:mod:`exactgrasp.geometry`) -> contact
-space (:mod:`exactgrasp.contact`) -> statics (:mod:`exactgrasp.statics`) ->
-basket depth and drop-off (:mod:`exactgrasp.basket`) -> io, cli, plots.
+(:mod:`exactgrasp.numbers`) -> geometry (:mod:`exactgrasp.geometry`) -> mechanics
+(:mod:`exactgrasp.mechanics`) -> contact space (:mod:`exactgrasp.contact`) -> statics
+(:mod:`exactgrasp.statics`) -> basket depth and drop-off (:mod:`exactgrasp.basket`) ->
+finger shapes reduced at the front door (:mod:`exactgrasp.fingers`) -> the API
+(:mod:`exactgrasp.api`) -> io, cli, plots.
 
 Examples
 --------
@@ -18,22 +20,24 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from .errors import (ExactGraspError, InvalidCertificateError, InvalidNumberError, InvalidSceneError,
-                     NotAGraspError, UncertainPredicateError)
+from .errors import (EngineError, EngineLimitError, ExactGraspError, InvalidCertificateError, InvalidNumberError,
+                     InvalidSceneError, NotAGraspError, UncertainPredicateError)
 from .scene import Contact, Scene, load_scene
 
 # The engine is imported on first use (PEP 562), so that ``exactgrasp.verify``
 # can check certificates without loading the tracing and search modules.
 _LAZY = {
     "GraspStatus": ("statics.grasp", "GraspStatus"),
-    "grasp_status": ("statics.grasp", "grasp_status"),
+    "grasp_status": ("api", "grasp_status"),
     "Layout": ("statics.layout", "Layout"),
     "StancePiece": ("statics.layout", "StancePiece"),
-    "layout": ("statics.layout", "layout"),
+    "layout": ("api", "layout"),
     "DepthResult": ("basket.depth", "DepthResult"),
-    "depth": ("basket.depth", "depth"),
+    "depth": ("api", "depth"),
     "DropOffResult": ("basket.dropoff", "DropOffResult"),
-    "drop_off": ("basket.dropoff", "drop_off"),
+    "drop_off": ("api", "drop_off"),
+    "Problem": ("geometry.problem", "Problem"),
+    "problem_of": ("api", "problem_of"),
     "verify": ("verify", "verify"),
 }
 
@@ -60,6 +64,8 @@ __all__ = [
     "InvalidCertificateError",
     "NotAGraspError",
     "UncertainPredicateError",
+    "EngineError",
+    "EngineLimitError",
     "Contact",
     "Scene",
     "load_scene",
@@ -72,5 +78,7 @@ __all__ = [
     "depth",
     "DropOffResult",
     "drop_off",
+    "Problem",
+    "problem_of",
     "verify",
 ]

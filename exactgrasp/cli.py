@@ -1,8 +1,9 @@
 """The ``exactgrasp`` command line.
 
-Every :class:`~exactgrasp.errors.ExactGraspError` (bad input, a grasp that is
-not what the command needs) becomes one line on stderr and exit status 2;
-``--json`` output uses the tool-wide number convention of
+Every :class:`~exactgrasp.errors.ExactGraspError` becomes one line on stderr and its
+exit status (:mod:`exactgrasp.errors`: 2 bad input, 3 float declined, 4 a limit of the
+engine or an internal failure); any other exception is an internal failure (exit 4,
+one line).  ``--json`` output uses the tool-wide number convention of
 :mod:`exactgrasp.io.report`.
 """
 from __future__ import annotations
@@ -50,12 +51,11 @@ def cmd_check(args) -> int:
 
 
 def cmd_layout(args) -> int:
+    from .api import grasp_status, layout, problem_of
     from .io.report import grasp_json, layout_json
     from .scene import load_scene
-    from .statics.grasp import grasp_status
-    from .statics.layout import layout
 
-    scene = load_scene(args.scene)
+    scene = problem_of(load_scene(args.scene))
     L = layout(scene, mode=args.mode)
     g = None
     if scene.fingers is not None:
@@ -137,11 +137,11 @@ def _dropoff_human(out: Dict[str, Any]) -> None:
 
 
 def cmd_drop_off(args) -> int:
-    from .basket.dropoff import drop_off
+    from .api import drop_off, problem_of
     from .io.report import dropoff_json
     from .scene import load_scene
 
-    scene = load_scene(args.scene)
+    scene = problem_of(load_scene(args.scene))
     res = drop_off(scene, mode=args.mode)
     out = dropoff_json(res)
     _mode_fields(out, args, res)
@@ -198,18 +198,18 @@ def cmd_vectors(args) -> int:
 
 
 def cmd_depth(args) -> int:
-    from .basket.depth import depth
+    from .api import depth, problem_of
     from .io.report import depth_json
     from .scene import load_scene
 
-    scene = load_scene(args.scene)
+    scene = problem_of(load_scene(args.scene))
     if args.certificate and args.mode == "float":
         raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
     res = depth(scene, mode=args.mode)
     out = depth_json(res)
     dres = None
     if args.drop_off:
-        from .basket.dropoff import drop_off
+        from .api import drop_off
         from .io.report import dropoff_json
 
         dres = drop_off(scene, mode=args.mode)
@@ -324,16 +324,22 @@ def main(argv: Optional[List[str]] = None) -> int:
                       "rerun with --mode auto or --mode exact")
             return 3
         print(f"exactgrasp: error: {exc}", file=sys.stderr)
-        return 2
+        return exc.exit_status
     except ExactGraspError as exc:
         print(f"exactgrasp: error: {exc}", file=sys.stderr)
-        return 2
+        return exc.exit_status
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:
         # Output piped into a command that stopped reading (``| head``): not an error.
         sys.stderr.close()
         return 0
+    except (RecursionError, MemoryError) as exc:
+        print(f"exactgrasp: error: engine limit: {type(exc).__name__}", file=sys.stderr)
+        return 4
+    except Exception as exc:  # noqa: BLE001 - an internal failure is reported, never a traceback
+        print(f"exactgrasp: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 4
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -3,6 +3,10 @@
 The public input format is JSON (see the README, "Scene files").  Every number
 is read exactly: strings hold integers, decimals or fractions, and JSON numbers
 are read from their decimal text, never through a binary float.
+
+A scene is what the user gave, fingers of any shape included; the front door
+(:func:`exactgrasp.fingers.reduce`) turns it into the point-finger
+:class:`~exactgrasp.geometry.problem.Problem` the engine computes on.
 """
 from __future__ import annotations
 
@@ -13,7 +17,8 @@ from dataclasses import dataclass
 from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .errors import InvalidNumberError, InvalidSceneError
-from .geometry.polygon import Polygon
+from .geometry.polygon import Polygon, point_segment_distance2
+from .geometry.problem import Contact
 from .geometry.vector import Vec, dot, norm2, sub
 from .numbers import Rational, parse_rational, rational_to_text
 
@@ -27,37 +32,6 @@ class _JsonNumber(str):
 
 def _reject_constant(name: str):
     raise InvalidSceneError(f"{name} is not a finite number", field="", constant=name)
-
-
-@dataclass(frozen=True)
-class Contact:
-    """A finger contact on the part boundary at the grasp pose.
-
-    ``edge`` and ``u`` locate the point ``P[edge] + u (P[edge+1] - P[edge])`` with
-    ``0 <= u < 1``; ``u == 0`` is a *vertex contact* at vertex ``edge``.
-
-    Examples
-    --------
-    >>> c = Contact(edge=2, u=Rational(0))
-    >>> c.is_vertex, c.vertex
-    (True, 2)
-    """
-
-    edge: int
-    u: Rational
-
-    @property
-    def is_vertex(self) -> bool:
-        return self.u == 0
-
-    @property
-    def vertex(self) -> int:
-        if not self.is_vertex:
-            raise ValueError("not a vertex contact")
-        return self.edge
-
-    def features(self) -> Tuple[str, int]:
-        return ("vertex", self.edge) if self.is_vertex else ("edge", self.edge)
 
 
 @dataclass(frozen=True)
@@ -77,7 +51,7 @@ class Scene:
     finger_points : tuple of (Rational, Rational), or None
         The contact points in the world frame.
     finger_radius : tuple of Rational
-        ``(r1, r2)``, each ``>= 0`` (disc fingers, see :mod:`exactgrasp.disc`); they may differ.
+        ``(r1, r2)``, each ``>= 0`` (disc fingers, see :mod:`exactgrasp.fingers.disc`); they may differ.
     notes : tuple of str
         What validation changed (orientation reversed, vertices merged, ...).
     """
@@ -94,22 +68,6 @@ class Scene:
     finger_centers: Optional[Tuple[Optional[Vec], Optional[Vec]]] = None
     #: Tolerance of the polygonal approximation of the disc c-obstacle (``None``: ``r / 100``).
     disc_tolerance: Optional[Rational] = None
-    #: Finger 2's c-obstacle when it differs from finger 1's (a disc reduction with unequal
-    #: radii); ``None``: both fingers touch ``polygon`` (see :attr:`polygons`).
-    polygon2: Optional[Polygon] = None
-
-    @property
-    def polygons(self) -> Tuple[Polygon, Polygon]:
-        """``(P1, P2)``: the boundary each finger touches (body frame); ``P2 is P1`` unless the
-        scene is a disc reduction with unequal radii.
-
-        Examples
-        --------
-        >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["0", "3"]]})
-        >>> s.polygons[1] is s.polygons[0] is s.polygon
-        True
-        """
-        return (self.polygon, self.polygon if self.polygon2 is None else self.polygon2)
 
     @property
     def has_fingers(self) -> bool:
@@ -250,8 +208,6 @@ def _contact(polygon: Polygon, value: Any, where: str, index_map,
 
 def _disc_center_contact(polygon: Polygon, c: Vec, r: Rational, where: str) -> Tuple[Contact, Vec]:
     """The contact of a disc of radius ``r`` centred at ``c`` touching the part (exact)."""
-    from .disc import _pt_seg_d2
-
     if polygon.contains(c, strict=False):
         raise InvalidSceneError(f"disc centre ({rational_to_text(c[0])}, {rational_to_text(c[1])}) lies in the part",
                                 field=f"{where}.center", point=c)
@@ -265,7 +221,7 @@ def _disc_center_contact(polygon: Polygon, c: Vec, r: Rational, where: str) -> T
     feet = []
     for j in range(polygon.n):
         a, b = polygon.edge(j)
-        if _pt_seg_d2(c, a, b) == d2:
+        if point_segment_distance2(c, a, b) == d2:
             v = sub(b, a)
             u = Rational(dot(sub(c, a), v)) / norm2(v)
             u = min(max(u, Rational(0)), Rational(1))
@@ -400,7 +356,6 @@ def _check_discs(polygon: Polygon, fingers, points, centers, radius: Tuple[Ratio
     ``radius = (r1, r2)``; a finger of radius 0 is a point on the boundary (nothing to check
     against the part), and the discs overlap when the centres are closer than ``r1 + r2``.
     """
-    from .disc import _pt_seg_d2
     from .numbers import Algebraic
 
     ws = []
@@ -418,7 +373,7 @@ def _check_discs(polygon: Polygon, fingers, points, centers, radius: Tuple[Ratio
         s = Algebraic.sqrt(norm2(o))
         w = (points[i][0] + r * o[0] / s, points[i][1] + r * o[1] / s)
         for j in range(polygon.n):
-            if j != c.edge and _pt_seg_d2(w, *polygon.edge(j)) < r * r:
+            if j != c.edge and point_segment_distance2(w, *polygon.edge(j)) < r * r:
                 raise InvalidSceneError(f"finger {i + 1}'s disc (radius {rational_to_text(r)}, centre r out along "
                                         f"edge {c.edge}'s normal) overlaps edge {j} of the part",
                                         field=f"fingers[{i}]", edge=j, radius=r)

@@ -184,9 +184,8 @@ def basket_scenes(draw, polygons=None, kinds=("edge-edge", "vertex-edge")):
     """
     from hypothesis import assume
 
+    from .api import grasp_status, layout
     from .scene import load_scene
-    from .statics.grasp import grasp_status
-    from .statics.layout import layout
 
     data = draw(scenes(polygons))
     scene = load_scene(data)
@@ -216,7 +215,7 @@ def scene_json(data: Dict[str, Any]) -> str:
 # ----------------------------------------------------------------------------- agreement
 def _num_agree(exact: Any, other: Any, rel_tol: float, where: str) -> None:
     """``other`` equals ``exact`` (exact or auto numbers) or encloses it (float balls)."""
-    from .contact.exact import compare
+    from .numbers.kernel import compare
     from .numbers.ball import Ball
 
     if exact is None or other is None:
@@ -320,7 +319,7 @@ def disc_centers_float(scene) -> List[List[float]]:
     """
     import math
 
-    from .disc import exact_disc_center
+    from .fingers.disc import exact_disc_center
 
     out = []
     for i in range(2):

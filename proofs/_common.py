@@ -259,7 +259,7 @@ def quadratic_sign_equal(engine_value: Any, expected: sp.Expr) -> bool:
     with the rational part: ``x - a`` must have the sign of ``b`` and square to
     ``b^2 d`` (so no knowledge of the ``Quadratic`` internals is needed).
     """
-    from exactgrasp.contact.exact import sign
+    from exactgrasp.numbers.kernel import sign
 
     expected = sp.nsimplify(expected) if not isinstance(expected, sp.Basic) else expected
     a, rest = sp.S(expected).as_coeff_Add()

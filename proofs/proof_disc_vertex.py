@@ -16,7 +16,7 @@ Along the 1-D stratum (both discs kept in contact, parametrised by the part's ro
 
 i.e. the vertex contributes ``+lam rho (rho + r) / r`` instead of the edge's
 ``-lam (rho + r)``: the c-obstacle there is an arc of radius ``r`` about ``v``.  The
-engine's :func:`exactgrasp.disc.disc_lemma_value` is this ``L`` (checked identically on
+engine's :func:`exactgrasp.fingers.disc.disc_lemma_value` is this ``L`` (checked identically on
 random exact instances with Pythagorean normals, so every quantity is rational), and
 :func:`exactgrasp.grasp_status` classifies such stances by its sign.  Since
 ``rho (rho + r) / r + (rho + r) = (rho + r)^2 / r >= 0``, a disc at a convex vertex is always
@@ -36,7 +36,7 @@ import sympy as sp
 
 from _common import mpq
 
-from exactgrasp.disc import disc_lemma_value
+from exactgrasp.fingers.disc import disc_lemma_value
 
 TH = sp.Symbol("theta")
 

@@ -21,7 +21,7 @@ Claims certified here
    Its solution set in ``[0, 1]^2`` is a segment (possibly a point or empty);
    the arclength ``s_i`` is affine in ``u_i``, so in ``U`` the stances form
    piecewise linear curves (Lemma II.1).
-3. Lemma II.2's ``L`` (:func:`~exactgrasp.statics.stability.lemma_II2_value`) is
+3. Lemma II.2's ``L`` (:func:`~exactgrasp.mechanics.stability.lemma_II2_value`) is
    affine in ``(u1, u2)``, so along a segment it changes sign at most once and
    the engine's single exact split point is correct.
 4. On random exact polygons, for every ordered pair of edges, the pieces
@@ -43,7 +43,7 @@ import sympy as sp
 
 from _common import (E_UP, S, Sv, cross, dot, is_zero, random_star_polygon, rot90, sub, symbols_vec)
 from exactgrasp.statics.layout import _edge_edge
-from exactgrasp.statics.stability import lemma_II2_value
+from exactgrasp.mechanics.stability import lemma_II2_value
 
 Pj, Vj, Pk, Vk, B = (symbols_vec(n) for n in ("Pj", "Vj", "Pk", "Vk", "b"))
 U1, U2 = sp.symbols("u1 u2", real=True)

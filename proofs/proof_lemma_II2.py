@@ -18,7 +18,7 @@ Claims certified here
 
        d^2 h / d theta^2 = -L,
 
-   where ``L`` is :func:`exactgrasp.statics.stability.lemma_II2_value` (engine's
+   where ``L`` is :func:`exactgrasp.mechanics.stability.lemma_II2_value` (engine's
    non-unit normals ``n~ = rot90(V)``); fully symbolic.  So ``L < 0`` iff the
    height has a strict local minimum along the contour (the 1-D stratum ``S``
    of the paper's Remark), and the Lemma and the tracer's second-derivative
@@ -57,7 +57,7 @@ import sympy as sp
 from _common import (E_UP, T, S, Sv, chart_cos_sin, com_height, d_dtheta, is_zero, mpq, poly, random_star_polygon,
                      rot90, scale, solve_two_finger_motion, sub, symbols_vec, unit_from_param)
 from exactgrasp.contact.arc import arc_polynomials
-from exactgrasp.statics.stability import lemma_II2_value
+from exactgrasp.mechanics.stability import lemma_II2_value
 
 C, Sn = sp.symbols("c s", real=True)
 AT0 = {C: 1, Sn: 0}

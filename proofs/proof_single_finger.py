@@ -191,7 +191,7 @@ def _first_principles_saddles(P, b, x):
 
 
 def test_engine_single_finger_stances_match_first_principles():
-    from exactgrasp.contact.exact import sign
+    from exactgrasp.numbers.kernel import sign
 
     rng = random.Random(5)
     kinds = set()

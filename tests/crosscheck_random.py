@@ -52,7 +52,7 @@ def check_depth(data, cells):
 def check_depth_disc(data, cells, radius):
     from fractions import Fraction
 
-    from exactgrasp.disc import reduce_disc_scene
+    from exactgrasp.fingers.disc import reduce as reduce_disc_scene
     from exactgrasp.errors import ExactGraspError
 
     data = dict(data, finger_radius=radius)
@@ -64,7 +64,7 @@ def check_depth_disc(data, cells, radius):
     if not r.basket or r.depth is None:
         return None
     d = float(r.depth)
-    info = reduce_disc_scene(s).disc
+    info = reduce_disc_scene(s).reduction
     slack = 3 * float(sum(info.etas))
     rad = tuple(float(Fraction(x)) for x in radius) if isinstance(radius, list) else float(Fraction(radius))
     b = bf.brute_force_depth(data["vertices"], [float(c) for c in s.center_of_mass], disc_centers_float(s), radius=rad,

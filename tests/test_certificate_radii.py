@@ -14,8 +14,8 @@ import json
 import pytest
 
 from exactgrasp import InvalidCertificateError, depth, load_scene
-from exactgrasp.basket.dropoff import drop_off
-from exactgrasp.disc import reduce_disc_scene
+from exactgrasp import drop_off
+from exactgrasp.fingers.disc import reduce as reduce_disc_scene
 from exactgrasp.io.certificate import depth_certificate
 from exactgrasp.numbers import Algebraic, Rational, parse_rational, rational_to_text
 from exactgrasp.verify import FORMAT, FORMAT2, verify
@@ -170,13 +170,13 @@ def test_tampered_p2_vertex(certs):
     # P2 itself must be a valid polygon in normal form.
     c = copy.deepcopy(certs["diamond-1/4-1/8"])
     c["scene"]["finger2_vertices"][1] = c["scene"]["finger2_vertices"][0]
-    _fails(c, "'finger2_vertices' does not load")
+    _fails(c, "'finger2_vertices' is not a simple polygon")
     c = copy.deepcopy(certs["diamond-1/4-1/8"])
     c["scene"]["finger2_vertices"] = c["scene"]["finger2_vertices"][::-1]
     _fails(c, "'finger2_vertices' is in normal form")
     c = copy.deepcopy(certs["diamond-1/4-1/8"])
     c["scene"]["finger2_vertices"][0][0] = "root([-2, 0, 1], [1, 2])"
-    _fails(c, "'finger2_vertices' does not load")
+    _fails(c, "the scene's coordinates are exact rationals")
 
 
 def test_swapped_polygons(certs):

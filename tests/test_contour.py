@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, example, given, settings
 from exactgrasp import load_scene
 from exactgrasp.basket.depth import start_walks
 from exactgrasp.contact.contour import ContourTracer
-from exactgrasp.contact.exact import compare, equal
+from exactgrasp.numbers.kernel import compare, equal
 from exactgrasp.geometry.vector import sub
 from exactgrasp.testing import basket_scenes
 

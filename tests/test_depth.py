@@ -4,7 +4,7 @@ from __future__ import annotations
 from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 from exactgrasp import depth, load_scene
-from exactgrasp.contact.exact import compare, to_algebraic
+from exactgrasp.numbers.kernel import compare, to_algebraic
 from exactgrasp.numbers import Rational as Q
 from exactgrasp.testing import basket_scenes
 

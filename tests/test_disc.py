@@ -14,7 +14,7 @@ import time
 import pytest
 
 from exactgrasp import InvalidSceneError, depth, drop_off, grasp_status, layout, load_scene
-from exactgrasp.disc import reduce_disc_scene
+from exactgrasp.fingers.disc import reduce as reduce_disc_scene
 from exactgrasp.testing import disc_centers_float
 from exactgrasp.numbers import Rational as Q
 
@@ -57,7 +57,7 @@ def test_edge_contact_form_with_radius():
     red = reduce_disc_scene(s)
     # Axis-aligned edges: the centres r out along the normals are rational and exact.
     assert red.finger_points == ((Q(1), Q(-1, 2)), (Q(3), Q(-1, 2)))
-    assert red.disc.exact_centers == (True, True)
+    assert red.reduction.exact_centers == (True, True)
 
 
 def test_centre_form_at_convex_vertex():
@@ -131,7 +131,7 @@ def test_disc_at_convex_vertex_is_not_a_minimum():
     assert g.equilibrium and g.stability == "unstable" and g.lemma_value > 0
     assert "convex vertex" in g.reason
     red = reduce_disc_scene(s)
-    assert red.disc.approx_status.basket  # the flat tangent edge alone would say basket
+    assert red.reduction.approx_status.basket  # the flat tangent edge alone would say basket
     assert not depth(s).basket and not drop_off(s).basket
     b = bf.brute_force_depth(DIAMOND, [20 / 7, 0.0], centers_float(s), radius=0.5, cells=20)
     assert b["local_min_status"] == "not_min"
@@ -146,7 +146,7 @@ def test_converges_to_point_fingers_as_radius_shrinks():
     for r in radii:
         s = load_scene({"vertices": DIAMOND, "fingers": [["1", "-1"], ["3", "-1"]], "finger_radius": r})
         d = depth(s)
-        assert d.basket and float(d.disc_lower_bound) == pytest.approx(d0)
+        assert d.basket and float(d.reduction.lower_bound) == pytest.approx(d0)
         assert float(d.depth) >= d0 - 1e-12  # Lemma 3: never below the point-finger depth
         errs.append((abs(float(d.depth) - d0), abs(float(drop_off(s).sigma1) - s0)))
     # Linear in r: the depth grows by ~0.2929 r (1 - 1/sqrt 2 within the error terms), and
@@ -164,7 +164,7 @@ def test_tolerance_convergence():
         import dataclasses
 
         d = depth(dataclasses.replace(s, disc_tolerance=tol))
-        vals.append((float(d.depth), d.disc_error_estimate))
+        vals.append((float(d.depth), d.reduction.depth_error))
     # The two approximations agree within their first-order error terms.
     assert abs(vals[0][0] - vals[1][0]) <= vals[0][1] + vals[1][1]
 
@@ -214,8 +214,8 @@ def test_mirror_invariance_within_the_error_terms():
     s = load_scene(SCENES["diamond"])
     m = s.transformed(lambda p: (-p[0], p[1]))
     a, b = depth(s), depth(m)
-    assert abs(float(a.depth) - float(b.depth)) <= a.disc_error_estimate + b.disc_error_estimate
-    assert abs(float(drop_off(s).sigma1) - float(drop_off(m).sigma1)) <= 4 * float(a.disc.eta)
+    assert abs(float(a.depth) - float(b.depth)) <= a.reduction.depth_error + b.reduction.depth_error
+    assert abs(float(drop_off(s).sigma1) - float(drop_off(m).sigma1)) <= 4 * float(a.reduction.info.eta)
 
 
 # ----------------------------------------------------------------------------- layout, reports, CLI
@@ -224,7 +224,7 @@ def test_layout_and_reports_carry_the_disc_block():
 
     s = load_scene(SCENES["diamond"])
     L = layout(s)
-    assert L.disc.polygon.n == L.polygon.n > 4
+    assert L.reduction.info.polygon.n == L.polygon.n > 4
     assert "disc" in layout_json(L)
     dj = depth_json(depth(s))
     assert dj["disc"]["eta"] == "3/1600" and "depth_lower_bound" in dj["disc"]
@@ -246,7 +246,7 @@ def test_bundled_disc_example_cli(capsys):
 from hypothesis import HealthCheck, assume, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from exactgrasp.disc import DiscCertificateError, chain_cover, verify_chain_cover  # noqa: E402
+from exactgrasp.fingers.disc import DiscCertificateError, chain_cover, verify_chain_cover  # noqa: E402
 from exactgrasp.geometry.polygon import Polygon, orientation  # noqa: E402
 from exactgrasp.geometry.vector import norm2, sub  # noqa: E402
 from exactgrasp.testing import convex_polygons, star_polygons  # noqa: E402
@@ -302,7 +302,7 @@ def _mutate_outward(info, k, factor=2):
 @pytest.mark.parametrize("name", sorted(COVER_SCENES))
 def test_chain_cover_verifies(name):
     s = COVER_SCENES[name]
-    info = reduce_disc_scene(s).disc
+    info = reduce_disc_scene(s).reduction
     B, P = s.polygon, info.polygon
     # Two triangles per offset edge, one per arc edge; re-verified here (reduce_disc_scene did too).
     n_off = sum(1 for k, _ in info.features if k == "offset")
@@ -320,7 +320,7 @@ def test_chain_cover_verifies(name):
 
 def test_chain_cover_rejects_a_vertex_moved_outward():
     s = COVER_SCENES["diamond"]
-    info = reduce_disc_scene(s).disc
+    info = reduce_disc_scene(s).reduction
     B, reach = s.polygon, info.radius + info.delta
     for k in (0, next(i for i, f in enumerate(info.features) if f[0] == "arc")):
         bad = _mutate_outward(info, k)
@@ -343,7 +343,7 @@ def test_chain_cover_rejects_a_vertex_moved_outward():
 
 def test_chain_cover_rejects_a_dropped_or_retagged_triangle():
     s = COVER_SCENES["notched-block"]
-    info = reduce_disc_scene(s).disc
+    info = reduce_disc_scene(s).reduction
     B, P, reach = s.polygon, info.polygon, info.radius + info.delta
     cov = list(info.chain_cover)
     for k in (0, len(cov) // 2, len(cov) - 1):
@@ -371,7 +371,7 @@ def test_chain_cover_rejects_a_dropped_or_retagged_triangle():
 
 def test_reduction_raises_when_the_cover_fails(monkeypatch):
     """The reduction never falls back silently: a cover that does not verify raises."""
-    import exactgrasp.disc as disc
+    import exactgrasp.fingers.disc as disc
 
     real = disc.chain_cover
     monkeypatch.setattr(disc, "chain_cover", lambda B, v, f: real(B, v, f)[1:])
@@ -384,7 +384,7 @@ def test_reduction_raises_when_the_cover_fails(monkeypatch):
 def test_mouth_between_the_two_radii_c_shape():
     """(T) fails for this scene; the cover still proves P ⊂ B + D_(r+delta), and P keeps the cavity."""
     s = COVER_SCENES["c-shape-mouth-between"]
-    info = reduce_disc_scene(s).disc
+    info = reduce_disc_scene(s).reduction
     B, P = s.polygon, info.polygon
     r, delta = info.radius, info.delta
     assert 2 * (r - delta) < 1 < 2 * (r + delta)
@@ -414,7 +414,7 @@ def test_u_slot_between_the_two_radii(r, ok):
     rq, d = Q(r), Q(1, 200)
     assert 2 * (rq - d) < 1 < 2 * (rq + d)
     if ok:
-        info = reduce_disc_scene(s).disc
+        info = reduce_disc_scene(s).reduction
         verify_chain_cover(s.polygon, info.polygon, info.chain_cover, rq + d)
         # P enters the slot: a thin channel (2.999 < x < 3.001) down to y = 1.499 stays outside P.
         assert not info.polygon.contains((Q(3), Q(2)), strict=False)
@@ -436,7 +436,7 @@ def test_chain_cover_property(vertices, r, rel_tol, data):
     try:
         s = load_scene({"vertices": [[str(x), str(y)] for x, y in B.vertices], "fingers": pts,
                         "finger_radius": r, "disc_tolerance": str(Q(r) * Q(rel_tol))})
-        info = reduce_disc_scene(s).disc
+        info = reduce_disc_scene(s).reduction
     except InvalidSceneError:
         assume(False)
     reach = info.radius + info.delta
@@ -472,7 +472,7 @@ UNEQUAL = {
 def test_unequal_radii_reduce_to_one_polygon_per_finger():
     s = load_scene(UNEQUAL["hexagon-1/5-1/10"])
     red = reduce_disc_scene(s)
-    info = red.disc
+    info = red.reduction
     P1, P2 = red.polygons
     assert P1 is not P2 and P1 is red.polygon and (P1, P2) == info.polygons
     assert info.radii == (Q(1, 5), Q(1, 10)) and info.tolerances == (Q(1, 500), Q(1, 1000))
@@ -490,9 +490,9 @@ def test_unequal_radii_reduce_to_one_polygon_per_finger():
     assert summ["etas"] == ["3/2000", "3/4000"] and summ["sandwich_certified"] is True
     # A point finger touches B itself: exact contact, no approximation for that finger.
     z = reduce_disc_scene(load_scene(UNEQUAL["notched-block-1/5-0"]))
-    assert z.polygons[1].vertices == z.disc.source.polygon.vertices and z.disc.etas[1] == 0
-    assert z.fingers[1] == z.disc.source.fingers[1] and z.finger_points[1] == z.disc.source.finger_points[1]
-    assert z.disc.chain_covers[1] == () and z.disc.summary()["sandwich_certified"] is True
+    assert z.polygons[1].vertices == z.reduction.source.polygon.vertices and z.reduction.etas[1] == 0
+    assert z.fingers[1] == z.reduction.source.fingers[1] and z.finger_points[1] == z.reduction.source.finger_points[1]
+    assert z.reduction.chain_covers[1] == () and z.reduction.summary()["sandwich_certified"] is True
 
 
 def test_pair_of_equal_radii_is_the_scalar_radius():
@@ -500,12 +500,12 @@ def test_pair_of_equal_radii_is_the_scalar_radius():
         a = load_scene(SCENES[name])
         b = load_scene(dict(SCENES[name], finger_radius=[SCENES[name]["finger_radius"]] * 2))
         ra, rb = reduce_disc_scene(a), reduce_disc_scene(b)
-        assert rb.polygons[1] is rb.polygons[0] and rb.polygon2 is None
+        assert rb.polygons[1] is rb.polygons[0] and rb.shared
         assert rb.polygon.vertices == ra.polygon.vertices and rb.finger_points == ra.finger_points
-        assert rb.disc.summary() == ra.disc.summary()
+        assert rb.reduction.summary() == ra.reduction.summary()
         da, db = depth(a), depth(b)
-        assert (da.depth, da.first_puncture, da.disc_lower_bound, da.disc_error_estimate) == \
-               (db.depth, db.first_puncture, db.disc_lower_bound, db.disc_error_estimate)
+        assert (da.depth, da.first_puncture, da.reduction.lower_bound, da.reduction.depth_error) == \
+               (db.depth, db.first_puncture, db.reduction.lower_bound, db.reduction.depth_error)
         oa, ob = drop_off(a), drop_off(b)
         assert (oa.sigma1, oa.margin) == (ob.sigma1, ob.margin)
 
@@ -521,8 +521,11 @@ def test_two_polygon_path_on_a_copy_reproduces_the_one_polygon_path(data):
     finger saddles, drop-off rectangles and saddles, layout without the prefilter): same results."""
     from exactgrasp.geometry.polygon import Polygon as Poly
 
+    from exactgrasp import problem_of
+
     s = load_scene(data)
-    c = dataclasses.replace(s, polygon2=Poly(s.polygon.vertices, s.polygon.notes))
+    p = problem_of(s)
+    c = dataclasses.replace(p, polygons=(p.polygon, Poly(s.polygon.vertices, s.polygon.notes)))
     assert c.polygons[1] is not c.polygons[0]
     a, b = depth(s), depth(c)
     assert a.depth == b.depth and a.first_puncture == b.first_puncture
@@ -549,7 +552,7 @@ def test_continuity_as_the_radii_become_equal():
             assert d.basket and o.basket
             dd = abs(float(d.depth) - float(d0.depth))
             # The opening grows by the extra radius (the fingers' centres slip past parallel sides).
-            assert abs(float(o.sigma1) - float(o0.sigma1) - float(sd)) <= float(d.disc.eta + d0.disc.eta)
+            assert abs(float(o.sigma1) - float(o0.sigma1) - float(sd)) <= float(d.reduction.info.eta + d0.reduction.info.eta)
             assert dd <= float(sd)
             gaps.append(dd)
         assert gaps[2] <= gaps[0] / 8 or gaps[0] == 0
@@ -563,9 +566,9 @@ def test_point_finger_next_to_a_shrinking_disc_converges_to_point_fingers():
         for r in (Q(1, 8), Q(1, 32), Q(1, 128)):
             s = load_scene(dict(base, finger_radius=["0", str(r)]))
             d, o = depth(s), drop_off(s)
-            assert d.disc_lower_bound == dp.depth and float(d.depth) >= float(dp.depth) - 1e-12
+            assert d.reduction.lower_bound == dp.depth and float(d.depth) >= float(dp.depth) - 1e-12
             assert float(d.depth) - float(dp.depth) <= float(r) / 4
-            assert abs(float(o.sigma1) - float(op.sigma1) - float(r)) <= 2 * float(d.disc.eta)
+            assert abs(float(o.sigma1) - float(op.sigma1) - float(r)) <= 2 * float(d.reduction.info.eta)
     # The diamond's limiting exit is the point finger's own single-finger saddle on B: exact.
     s = load_scene(dict(DIAMOND_SCENE, finger_radius=["0", "1/8"]))
     assert depth(s).depth == depth(load_scene(DIAMOND_SCENE)).depth
@@ -580,8 +583,8 @@ def test_unequal_radii_inside_brute_force_bracket(name):
                              radius=tuple(float(r) for r in s.finger_radius), cells=30)
     assert b["local_min_status"] == "strict"
     assert b["depth_low"] <= float(d.depth) <= b["depth_high"], (name, float(d.depth), b)
-    if d.disc_lower_bound is not None:
-        assert float(d.disc_lower_bound) <= float(d.depth)
+    if d.reduction.lower_bound is not None:
+        assert float(d.reduction.lower_bound) <= float(d.depth)
 
 
 def test_brute_force_blocks_each_finger_at_its_own_radius():
@@ -617,8 +620,8 @@ def test_unequal_radii_invariances():
     mir = s.transformed(lambda p: (-p[0], p[1]))
     dm = depth(mir)
     assert mir.finger_radius == s.finger_radius
-    assert abs(float(dm.depth) - float(d.depth)) <= dm.disc_error_estimate + d.disc_error_estimate
-    assert abs(float(drop_off(mir).sigma1) - float(o.sigma1)) <= 2 * float(sum(d.disc.etas))
+    assert abs(float(dm.depth) - float(d.depth)) <= dm.reduction.depth_error + d.reduction.depth_error
+    assert abs(float(drop_off(mir).sigma1) - float(o.sigma1)) <= 2 * float(sum(d.reduction.info.etas))
 
 
 def test_unequal_radii_stability_uses_each_radius():
@@ -657,7 +660,7 @@ def test_unequal_radii_layout_reports_and_plots(tmp_path):
     assert dj["contour"][0]["stop"]["finger2"]["s"] == want
     assert want != arclength_decimal(red.polygons[0], st.point.f2[0], st.point.f2[1], 20)
     oj = dropoff_json(drop_off(s))
-    assert oj["disc"]["sigma1_first_order_error"] == pytest.approx(float(sum(red.disc.etas)))
+    assert oj["disc"]["sigma1_first_order_error"] == pytest.approx(float(sum(red.reduction.etas)))
     from exactgrasp.verify import verify
 
     cert = json.loads(json.dumps(depth_certificate(s, d)))
@@ -681,7 +684,7 @@ def test_unequal_radii_property(vertices, radii, swap):
         red = reduce_disc_scene(s)
     except InvalidSceneError:
         assume(False)
-    info = red.disc
+    info = red.reduction
     for i in range(2):
         if info.radii[i] > 0:
             verify_chain_cover(s.polygon, info.polygons[i], info.chain_covers[i], info.radii[i] + info.deltas[i])

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 from exactgrasp import load_scene
-from exactgrasp.basket.dropoff import drop_off
-from exactgrasp.contact.exact import compare, to_algebraic
+from exactgrasp import drop_off
+from exactgrasp.numbers.kernel import compare, to_algebraic
 from exactgrasp.geometry.vector import cross, norm2, sub
 from exactgrasp.numbers import Rational as Q
 from exactgrasp.testing import basket_scenes, convex_polygons

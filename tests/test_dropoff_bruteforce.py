@@ -159,7 +159,7 @@ def _disc_case(data, cells):
     # engine reports: sigma1 is computed on polygons P_i within eta_i of B + D_{r_i}, which moves
     # sigma1 by at most eta1 + eta2 to first order (proofs/disc_bound.md; the ``disc`` summary's
     # sigma1_first_order_error).  Both are added, never fitted to the observed answers.
-    info = getattr(r, "disc", None)  # None: point fingers, no approximation
+    info = r.reduction.info if r.reduction is not None else None  # None: point fingers, no approximation
     eta = float(sum(info.etas)) if info is not None else 0.0
     if info is not None:
         assert eta == pytest.approx(dropoff_json(r)["disc"]["sigma1_first_order_error"])

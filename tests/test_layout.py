@@ -5,13 +5,13 @@ from hypothesis import example, given, settings, strategies as st
 
 from exactgrasp import grasp_status, layout, load_scene
 from exactgrasp.contact.arc import arc_polynomials
-from exactgrasp.contact.exact import sign
-from exactgrasp.contact.upoly import pderiv, peval
+from exactgrasp.numbers.kernel import sign
+from exactgrasp.numbers.upoly import pderiv, peval
 from exactgrasp.geometry.vector import sub
 from exactgrasp.numbers import Rational as Q, rational_to_text
-from exactgrasp.statics.layout import UP_WRENCH
-from exactgrasp.statics.stability import lemma_II2_value
-from exactgrasp.statics.wrench import contact_wrench, net_wrench
+from exactgrasp.mechanics.wrench import UP_WRENCH
+from exactgrasp.mechanics.stability import lemma_II2_value
+from exactgrasp.mechanics.wrench import contact_wrench, net_wrench
 from exactgrasp.testing import scenes, symmetric_polygons
 
 DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}

@@ -123,7 +123,7 @@ def test_auto_headline_numbers_are_exact_values():
 
 
 def test_float_mode_enclosures_contain_the_exact_values():
-    from exactgrasp.contact.exact import compare
+    from exactgrasp.numbers.kernel import compare
 
     s = load_scene(EXAMPLES / "hexagon.json")
     e, f = depth(s), depth(s, mode="float")

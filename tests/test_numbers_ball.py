@@ -6,8 +6,9 @@ from hypothesis import example, given, strategies as st
 
 from exactgrasp.errors import UncertainPredicateError
 from exactgrasp.numbers import Algebraic, Rational, real_roots
-from exactgrasp.numbers.ball import (FILTER_STATS, Ball, ball_quadratic_roots, ball_real_roots,
-                                     no_root_between, rational_quadratic_roots, set_algebraic_shadow)
+from exactgrasp.numbers.ball import (Ball, ball_quadratic_roots, ball_real_roots, filter_stats, no_root_between,
+                                     rational_quadratic_roots)
+from exactgrasp.numbers.field import FloatField, using
 
 small = st.fractions(min_value=-50, max_value=50, max_denominator=40).map(lambda f: Rational(f.numerator, f.denominator))
 
@@ -16,8 +17,8 @@ def test_enclosure_and_exact_shadow():
     x = Ball.lazy(Rational(1, 3))
     y = (x * 3 - 1) / 7
     assert y.v.contains(0) and y.exact() == 0
-    before = FILTER_STATS["fallback"]
-    assert y.sign() == 0 and FILTER_STATS["fallback"] == before + 1
+    before = filter_stats()["fallback"]
+    assert y.sign() == 0 and filter_stats()["fallback"] == before + 1
 
 
 def test_float_ball_without_shadow_raises_on_an_undecidable_sign():
@@ -56,17 +57,12 @@ def test_real_roots_certified_or_exact(cs):
 
 
 def test_double_root_in_float_mode_is_uncertain():
-    old = set_algebraic_shadow(False)
-    try:
-        with pytest.raises(UncertainPredicateError):
-            ball_real_roots([Ball.lazy(Rational(c)) for c in (1, -2, 1)])
-    finally:
-        set_algebraic_shadow(old)
+    with using(FloatField()), pytest.raises(UncertainPredicateError):
+        ball_real_roots([Ball.lazy(Rational(c)) for c in (1, -2, 1)])
 
 
 def test_root_against_rational_is_decided_without_algebraic_arithmetic():
-    old = set_algebraic_shadow(False)
-    try:
+    with using(FloatField()):
         # x^2 - 2x - 1 = 0 has root 1 + sqrt 2; compare with rationals near it and with 1 (not a root).
         (lo, _), (hi, _) = ball_quadratic_roots([Ball.lazy(Rational(c)) for c in (-1, -2, 1)])
         assert hi.root is not None and not hi.has_exact
@@ -74,8 +70,6 @@ def test_root_against_rational_is_decided_without_algebraic_arithmetic():
         # x^2 - 3x + 2: roots 1 and 2 exactly; a tie with the rational 2 is decided.
         (r1, _), (r2, _) = ball_quadratic_roots([Ball.lazy(Rational(c)) for c in (2, -3, 1)])
         assert r2 == Ball.lazy(Rational(2)) and r1 < Ball.lazy(Rational(2))
-    finally:
-        set_algebraic_shadow(old)
 
 
 def test_balls_are_not_hashable():

@@ -207,8 +207,8 @@ def test_docstring_examples_of_the_number_modules_run():
     import doctest
     import importlib
 
-    names = ["_flint", "_isolate", "_json", "_poly", "_resultant", "_rounding", "_stats", "_text",
-             "algebraic", "errors", "quadratic", "rational"]
+    names = ["_flint", "_isolate", "_json", "_poly", "_resultant", "_rounding", "_text", "stats", "context",
+             "algebraic", "errors", "quadratic", "rational", "exactops", "field", "kernel", "upoly"]
     for name in names:
         module = importlib.import_module(f"exactgrasp.numbers.{name}")
         failed, attempted = doctest.testmod(module, optionflags=doctest.ELLIPSIS)

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from exactgrasp import InvalidCertificateError, depth, load_scene
-from exactgrasp.basket.dropoff import drop_off
+from exactgrasp import drop_off
 from exactgrasp.io.certificate import depth_certificate
 from exactgrasp.numbers import Algebraic
 from exactgrasp.verify import VerifyReport, verify
@@ -86,7 +86,7 @@ def test_example_certificates_verify(example_certs, name):
     r = verify(example_certs[name])
     assert r.ok, r.failure
     assert r.failure is None
-    assert "scene loads" in r.checked
+    assert "scene: 'vertices' is a simple polygon of exact rationals" in r.checked
 
 
 def test_basket_example_checks_every_claim_family(example_certs):
@@ -330,7 +330,7 @@ def test_scene_tampering(example_certs):
     _fails(c, "normal form")
     c = copy.deepcopy(example_certs["hexagon"])
     c["scene"]["vertices"][1] = c["scene"]["vertices"][0]
-    _fails(c, "scene: does not load")
+    _fails(c, "scene: 'vertices' is not a simple polygon")
 
 
 def test_invalid_root_number(example_certs):
@@ -372,21 +372,27 @@ def test_report_json(example_certs):
 
 # -- independence from the engine ----------------------------------------------------------
 
-ENGINE = ("exactgrasp.contact", "exactgrasp.basket", "exactgrasp.statics")
+#: What the checker may import: the exact numbers, the geometry (scene loading included),
+#: the exceptions, and its own modules (the import-linter contract in pyproject.toml says the same).
+ALLOWED = ("exactgrasp.numbers", "exactgrasp.geometry", "exactgrasp.errors", "exactgrasp.verify")
 
 
 def test_verify_source_imports_no_engine_module():
-    tree = ast.parse((PACKAGE / "verify.py").read_text(encoding="utf-8"))
-    names = []
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom):
-            mod = ("." * node.level) + (node.module or "")
-            names.append(mod.replace(".", "exactgrasp.", 1) if node.level == 1 else mod)
-            names += [f"{names[-1]}.{a.name}" for a in node.names]
-        elif isinstance(node, ast.Import):
-            names += [a.name for a in node.names]
-    bad = [n for n in names if n.replace("exactgrasp.", "", 1).split(".")[0] in ("contact", "basket", "statics")
-           or n.startswith(ENGINE)]
+    bad = []
+    for path in sorted((PACKAGE / "verify").glob("*.py")):
+        here = ["exactgrasp", "verify"] + ([] if path.stem == "__init__" else [path.stem])
+        package = here if path.stem == "__init__" else here[:-1]
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                base = package[: len(package) - node.level + 1] if node.level else []
+                mod = ".".join(base + ([node.module] if node.module else []))
+                names = [mod] if node.module else [f"{mod}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            bad += [f"{path.name}: {n}" for n in names
+                    if n.startswith("exactgrasp") and not n.startswith(ALLOWED)]
     assert not bad, bad
 
 
@@ -417,7 +423,7 @@ def test_verify_runs_without_the_engine(example_certs, tmp_path):
     res = verify_without_engine(example_certs["notched-block"], tmp_path)
     assert res["ok"], res["failure"]
     assert "exactgrasp.verify" in res["modules"]
-    leaked = [m for m in res["modules"] if m.startswith(ENGINE) or m == "exactgrasp.statics.layout"]
+    leaked = [m for m in res["modules"] if not m.startswith(ALLOWED) and m != "exactgrasp"]
     assert not leaked, leaked
 
 

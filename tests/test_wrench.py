@@ -4,7 +4,7 @@ from __future__ import annotations
 from hypothesis import example, given, strategies as st
 
 from exactgrasp.numbers import Rational as Q
-from exactgrasp.statics import wrench
+from exactgrasp.mechanics import wrench
 
 _ENTRY = st.integers(-2, 2).map(Q)
 _COL = st.tuples(_ENTRY, _ENTRY, _ENTRY)
@@ -50,5 +50,5 @@ def _cramer_off(cols, target):
 def test_three_column_cramer_agrees_with_the_subset_search(cols, target):
     """Regular 3x3 systems: the cofactor solution is the unique one, feasible iff non-negative."""
     lam = wrench.solve_multipliers(cols, target)
-    if wrench._det3(*cols) != 0:
+    if wrench.det3(*cols) != 0:
         assert lam == _cramer_off(cols, target)

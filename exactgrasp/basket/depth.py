@@ -37,27 +37,58 @@ from __future__ import annotations
 
 import heapq
 from dataclasses import dataclass, field
+from enum import StrEnum
 from itertools import count
-from typing import Any, List, Optional, Tuple
+from typing import Any, Dict, Iterator, List, Optional, Tuple
 
 from ..contact.arc import M_POLY
 from ..contact.contour import ContourPoint, ContourStance, ContourTracer, Segment, Trace, _t_from_rotation
-from ..contact.exact import compare, quadratic_roots, sqrt, to_algebraic
-from ..contact.upoly import pscale, psub
 from ..errors import NotAGraspError
-from ..modes import in_mode
+from ..geometry.problem import Problem
 from ..numbers import Algebraic, Rational
+from ..numbers.kernel import OrderKey, compare, quadratic_roots, sqrt, to_algebraic
+from ..numbers.upoly import pscale, psub
 from ..statics.grasp import GraspStatus, grasp_status
 from .escape import certify_exit
 from .single import SingleStance, single_finger_stances
-from .. import disc
+
+
+class CandidateSource(StrEnum):
+    """Where an exit of a basket comes from: a contour direction, or one finger alone."""
+
+    CONTOUR_MINUS = "contour-"
+    CONTOUR_PLUS = "contour+"
+    FINGER1 = "finger1"
+    FINGER2 = "finger2"
+
+    @property
+    def is_contour(self) -> bool:
+        return self in (CandidateSource.CONTOUR_MINUS, CandidateSource.CONTOUR_PLUS)
+
+    @property
+    def direction(self) -> str:
+        """``"-"`` or ``"+"`` for a contour exit."""
+        return self.value[-1]
+
+    @property
+    def finger(self) -> int:
+        """1 or 2 for a single-finger exit."""
+        return int(self.value[-1])
+
+    @staticmethod
+    def contour(label: str) -> "CandidateSource":
+        return CandidateSource("contour" + label)
+
+    @staticmethod
+    def single(finger_index: int) -> "CandidateSource":
+        return CandidateSource(f"finger{finger_index + 1}")
 
 
 @dataclass
 class Candidate:
     """An exit of a basket: a contour barrier or a single-finger saddle."""
 
-    source: str  # "contour-" / "contour+" / "finger1" / "finger2"
+    source: CandidateSource
     height: Any
     stance: Any
 
@@ -94,6 +125,18 @@ class DepthResult:
         two-finger stratum).
     baskets : list
         Every basket visited by the search besides the grasp's own.
+    escape_certified : bool or None
+        Whether the escape at the reported level is certified (:mod:`exactgrasp.basket.escape`):
+        ``True`` -- the part slides off level and falls, so ``depth`` is the escape height;
+        ``False`` -- no limiting exit passes the test, ``depth`` is a lower bound (the part may
+        be caught again past it); ``None`` -- not decided (float mode, or no exit).
+    depth_upper_bound : exact number or None
+        Height above ``h0`` of the lowest route that ends in a certified escape (an upper
+        bound of the escape height; equal to ``depth`` when ``escape_certified``).
+    mode, filter : str, dict
+        The number field and how its predicates were decided.
+    reduction : object or None
+        How the problem was made from the user's fingers (set by the front door).
     """
 
     basket: bool
@@ -110,17 +153,14 @@ class DepthResult:
     first_puncture_stance: Optional[Candidate] = None
     path: List[Any] = field(default_factory=list)
     baskets: List[Any] = field(default_factory=list)
-    #: Whether the escape at the reported level is certified (:mod:`exactgrasp.basket.escape`):
-    #: ``True`` -- the part slides off level and falls, so ``depth`` is the escape height;
-    #: ``False`` -- no limiting exit passes the test, ``depth`` is a lower bound (the part may be
-    #: caught again past it); ``None`` -- not decided (float mode, or no exit).
     escape_certified: Optional[bool] = None
-    #: Height above ``h0`` of the lowest route that ends in a certified escape (an upper bound
-    #: of the escape height; equal to ``depth`` when ``escape_certified``), or ``None``.
     depth_upper_bound: Any = None
     explored: List[Segment] = field(default_factory=list)
     notes: List[str] = field(default_factory=list)
     tracer: Any = None
+    mode: str = "exact"
+    filter: Dict[str, int] = field(default_factory=dict)
+    reduction: Any = None
 
 
 def swept(tracer: ContourTracer, segments: List[Segment], finger: int, edge: int, u: Any) -> bool:
@@ -155,16 +195,38 @@ def _segment_visits(tracer: ContourTracer, seg: Segment, finger: int, u: Any) ->
 
 
 
-class _Level:
-    """Heap key ordering exact heights (ties broken by insertion order)."""
+@dataclass
+class _Exit:
+    """An exit of a basin waiting in the search's heap.
 
-    __slots__ = ("h",)
+    ``kind`` is ``"saddle"`` (over a contour maximum: the walk ``walk`` continues down the
+    other side) or ``"escape"``; ``argmax`` the candidate whose height is the route's level so
+    far; ``route`` the stances passed from the grasp.
+    """
 
-    def __init__(self, h: Any) -> None:
-        self.h = h
+    kind: str
+    argmax: Optional[Candidate]
+    stance: Any
+    walk: Optional[Iterator]
+    label: str
+    depth_index: int
+    route: Tuple[Any, ...]
 
-    def __lt__(self, other: "_Level") -> bool:
-        return compare(self.h, other.h) < 0
+
+class _Queued:
+    """A heap entry: an exit at its route level.
+
+    Ordered by the level alone (exact comparison): exactly tied levels pop in the heap's
+    own order, which is deterministic for a given sequence of pushes.
+    """
+
+    __slots__ = ("level", "tick", "exit")
+
+    def __init__(self, level: Any, tick: int, exit_: _Exit) -> None:
+        self.level, self.tick, self.exit = level, tick, exit_
+
+    def __lt__(self, other: "_Queued") -> bool:
+        return compare(self.level, other.level) < 0
 
 
 def _climb(gen, segs: List[Segment], passed: Optional[List[ContourStance]] = None):
@@ -232,74 +294,53 @@ def start_walks(tracer: ContourTracer, scene):
     return out
 
 
-@in_mode(headline=("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound"))
-def depth(scene) -> DepthResult:
-    """Exact depth of the basket grasp formed by the scene's fingers.
 
-    Parameters
-    ----------
-    scene : Scene
-        With two fingers (point fingers).
 
-    Returns
-    -------
-    DepthResult
-        ``basket=False`` with the layout's reason when the fingers do not form
-        a basket grasp; otherwise the exact escape depth, Theorem 1's first
-        puncture, and the stances behind them.
+class _EscapeSearch:
+    """The minimax search of the module docstring, in named steps.
 
-    Notes
-    -----
-    Paper section III, Theorem 1 and Eq. (1), extended to escape as described
-    in this module's docstring; the contour polynomials are checked in
-    ``proofs/proof_contour_equilibrium.py`` and the single-finger saddles in
-    ``proofs/proof_single_finger.py``.
-
-    Examples
-    --------
-    >>> from exactgrasp import load_scene
-    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
-    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
-    >>> r = depth(s)
-    >>> r.basket, r.depth.to_decimal(10)
-    (True, '0.4142135624')
+    :meth:`expand` lists the exits of one basin (its contour barriers and swept
+    single-finger saddles), :meth:`run` pops exits in order of their route level and either
+    certifies an escape (:meth:`_escape`) or goes over a barrier to the next basin
+    (:meth:`_over_barrier`), and :meth:`finish` turns the outcome into the result's numbers.
     """
-    if disc.has_discs(scene):  # disc fingers: point fingers on B + D_r (exactgrasp/disc.py)
-        return disc.with_discs(depth, scene)
-    status = grasp_status(scene)
-    if not status.basket:
-        return DepthResult(False, status.reason, status)
-    b = scene.center_of_mass
-    P1, P2 = scene.polygons
-    x1, x2 = scene.finger_points
-    tracer = ContourTracer(P1, b, x1, x2, P2)
-    h0 = b[1]
-    res = DepthResult(True, status.reason, status, sigma0=sqrt(scene.sigma0_squared, Algebraic), h0=h0,
-                      tracer=tracer)
-    # Finger i alone on its own polygon; the other finger must be clear of the other one.
-    singles = [(i, st) for i, (Pi, Po, xi, xo) in enumerate(((P1, P2, x1, x2), (P2, P1, x2, x1)))
-               for st in single_finger_stances(Pi, b, xi, xo, i, Po)]
-    tick = count()
-    heap: list = []
-    visited: List[ContourPoint] = []
 
-    def push(level, item):
-        heapq.heappush(heap, (_Level(level), next(tick), item))
+    def __init__(self, problem: Problem, res: DepthResult) -> None:
+        self.problem, self.res = problem, res
+        self.tracer: ContourTracer = res.tracer
+        self.h0 = res.h0
+        P1, P2 = problem.polygons
+        b = problem.center_of_mass
+        x1, x2 = problem.finger_points
+        # Finger i alone on its own polygon; the other finger must be clear of the other one.
+        self.singles = [(i, st) for i, (Pi, Po, xi, xo) in enumerate(((P1, P2, x1, x2), (P2, P1, x2, x1)))
+                        for st in single_finger_stances(Pi, b, xi, xo, i, Po)]
+        self.heap: List[_Queued] = []
+        self.tick = count()
+        self.visited: List[Optional[ContourPoint]] = [None]
+        c1, c2 = problem.fingers
+        self.start_vertices = {0: c1.edge if c1.is_vertex else None, 1: c2.edge if c2.is_vertex else None}
+        self.escape_level: Any = None  # the lowest exit: the reported depth (never over-stated)
+        self.upper: Any = None  # the lowest exit whose escape route is certified: an upper bound
 
-    c1, c2 = scene.fingers
-    start_vertices = {0: c1.edge if c1.is_vertex else None, 1: c2.edge if c2.is_vertex else None}
+    # -- basins -------------------------------------------------------------------------
+    def push(self, level: Any, exit_: _Exit) -> None:
+        heapq.heappush(self.heap, _Queued(level, next(self.tick), exit_))
 
-    def at_start(i, st) -> bool:
+    def at_start(self, i: int, st: SingleStance) -> bool:
         """A single-finger stance whose contact is the grasp contact of its finger (isolated contour)."""
-        v = start_vertices[i]
+        v = self.start_vertices[i]
         if v is None:
             return False
         if st.kind == "vertex":
             return st.feature == v
-        return (st.feature == v and st.u == 0) or ((st.feature + 1) % scene.polygons[i].n == v and st.u == 1)
+        n = self.problem.polygons[i].n
+        return (st.feature == v and st.u == 0) or ((st.feature + 1) % n == v and st.u == 1)
 
-    def expand(level, argmax, basin_pt, walks, back_segs, depth_index, route=()):
+    def expand(self, level: Any, argmax: Optional[Candidate], basin_pt: Optional[ContourStance], walks,
+               back_segs: List[Segment], depth_index: int, route: Tuple[Any, ...] = ()) -> None:
         """Exits of one basin: its contour barriers (one per walk) and single-finger saddles."""
+        res, tracer = self.res, self.tracer
         isolated = depth_index == 0 and not walks
         segs = list(back_segs)
         exits = []
@@ -313,111 +354,176 @@ def depth(scene) -> DepthResult:
             if kind == "end":
                 continue
             bar = st if top is None or compare(st.height, top.height) >= 0 else top
-            passed = (bar, st) if bar is not st else (st,)
-            exits.append((Candidate("contour" + label, bar.height, bar), kind, st, gen, label, passed))
-        basin_h = h0 if depth_index == 0 else basin_pt.height
+            passed_route = (bar, st) if bar is not st else (st,)
+            exits.append((Candidate(CandidateSource.contour(label), bar.height, bar), kind, st, gen, label,
+                          passed_route))
+        basin_h = self.h0 if depth_index == 0 else basin_pt.height
         closed = depth_index == 0 and any(t.closed for t in res.traces)
-        for i, st in singles:
-            sw = closed or (at_start(i, st) if isolated else swept(tracer, segs, i, st.feature, st.u))
+        for i, st in self.singles:
+            sw = closed or (self.at_start(i, st) if isolated else swept(tracer, segs, i, st.feature, st.u))
             if depth_index == 0:
                 res.single.append((st, sw))
             if sw and compare(st.height, basin_h) > 0 and st.free:
-                exits.append((Candidate(f"finger{i + 1}", st.height, st), "escape", st, None, "", (st,)))
+                exits.append((Candidate(CandidateSource.single(i), st.height, st), "escape", st, None, "", (st,)))
         res.explored.extend(segs)
-        for cand, kind, st, gen, label, passed in exits:
+        for cand, kind, st, gen, label, passed_route in exits:
             if depth_index == 0:
                 res.candidates.append(cand)
-            new_arg = argmax
-            new_level = level
+            new_arg, new_level = argmax, level
             if compare(cand.height, level) > 0:
                 new_level, new_arg = cand.height, cand
             if kind == "saddle" and st.role == "max":
-                push(new_level, ("saddle", new_arg, st, gen, label, depth_index, route + passed))
+                self.push(new_level, _Exit("saddle", new_arg, st, gen, label, depth_index, route + passed_route))
             else:
-                push(new_level, ("escape", new_arg, st, None, label, depth_index, route + passed))
+                self.push(new_level, _Exit("escape", new_arg, st, None, label, depth_index, route + passed_route))
 
-    visited.append(None)
-    walks = start_walks(tracer, scene)
+    def first_puncture(self) -> None:
+        """Theorem 1's value: the lowest exit of the grasp's own basin."""
+        res = self.res
+        if res.candidates:
+            best = min(res.candidates, key=lambda c: OrderKey(c.height))
+            res.first_puncture = to_algebraic(best.height) - self.h0
+            res.first_puncture_stance = best
+        for tr in res.traces:
+            if tr.closed:
+                res.notes.append(f"the sigma0-contour closes on itself in direction {tr.label} "
+                                 "without a barrier")
+
+    # -- the search ---------------------------------------------------------------------
+    def run(self) -> None:
+        res = self.res
+        while self.heap:
+            q = heapq.heappop(self.heap)
+            level, ex = q.level, q.exit
+            if self.escape_level is not None and compare(level, self.escape_level) > 0:
+                # Past the escape level only to bound an uncertified escape from above.
+                if res.escape_certified is not False or (self.upper is not None and compare(level, self.upper) > 0):
+                    break
+            if ex.kind == "escape":
+                self._escape(level, ex)
+                continue
+            if self.escape_level is not None and res.escape_certified is not False:
+                continue  # a barrier at the escape level leads no lower
+            self._over_barrier(level, ex)
+
+    def _escape(self, level: Any, ex: _Exit) -> None:
+        res = self.res
+        # Certified only while it can still matter: before the first exit, and at ties or
+        # above until a certified route has been found.
+        decided = self.escape_level is not None and (res.escape_certified is True or self.upper is not None)
+        ok = None if decided else certify_exit(self.tracer, ex.stance)
+        if self.escape_level is None:
+            self.escape_level = level
+            res.limiting = [ex.argmax] if ex.argmax is not None else []
+            res.path = list(ex.route)
+            res.escape_certified = ok
+        elif compare(level, self.escape_level) == 0:
+            if ex.argmax is not None and all(ex.argmax is not c for c in res.limiting):
+                res.limiting.append(ex.argmax)
+            if ok or (ok is None and res.escape_certified is False):
+                res.escape_certified = ok
+        if ok and self.upper is None:
+            self.upper = level
+
+    def _over_barrier(self, level: Any, ex: _Exit) -> None:
+        """Over a contour barrier: down the contour to the next basin."""
+        res, tracer = self.res, self.tracer
+        segs: List[Segment] = []
+        what, nxt = _descend(ex.walk, segs)
+        res.explored.extend(segs)
+        if what == "escape":
+            self.push(level, _Exit("escape", ex.argmax, nxt, None, ex.label, ex.depth_index, ex.route + (nxt,)))
+            return
+        if what == "end" or any(v is not None and tracer._same_point(v, nxt.point) for v in self.visited):
+            return
+        self.visited.append(nxt.point)
+        res.baskets.append(nxt)
+        self.expand(level, ex.argmax, nxt, [(ex.label, ex.walk)], segs, ex.depth_index + 1, ex.route + (nxt,))
+
+    # -- the result ---------------------------------------------------------------------
+    def finish(self) -> None:
+        res, h0 = self.res, self.h0
+        escape_level = self.escape_level
+        if escape_level is None:
+            if res.first_puncture_stance is None:
+                res.notes.append("no stance bounds the basket's cavity: the depth is not determined")
+                return
+            # Every barrier on the contour leads back into visited baskets and no single-finger
+            # exit is swept: the search cannot see where the part leaves.  Theorem 1's first
+            # puncture still bounds the escape height from below (every escape leaves the
+            # basket's cavity over one of its exits), so it is reported -- never an over-statement.
+            res.notes.append("the escape search found no route out along the sigma0-contour; the depth "
+                             "reported is Theorem 1's first puncture, a lower bound of the escape height")
+            escape_level = res.first_puncture_stance.height
+            res.limiting = [res.first_puncture_stance]
+            res.path = [res.first_puncture_stance.stance]
+        res.depth = to_algebraic(escape_level) - h0
+        upper = self.upper
+        if upper is not None:
+            res.depth_upper_bound = res.depth if upper is escape_level or compare(upper, escape_level) == 0 \
+                else to_algebraic(upper) - h0
+        if res.escape_certified is False:
+            res.notes.append("the limiting exit leaves the two-finger stratum where the part cannot be shown to "
+                             "slide off level and fall free: it may be caught again (hanging on one finger, or "
+                             "landing on the other), so the depth is a lower bound"
+                             + ("" if res.depth_upper_bound is None else
+                                f"; a certified escape route exists {float(res.depth_upper_bound):.6g} above the grasp"))
+        if res.first_puncture_stance is not None and escape_level is res.first_puncture_stance.height:
+            res.depth = res.first_puncture  # the same stance: the same number, no comparison needed
+        elif compare(res.depth, res.first_puncture) != 0:
+            res.notes.append("the first puncture (Theorem 1) opens into another basket; the depth is the "
+                             "height at which the part can escape from there")
+
+
+def depth(problem: Problem) -> DepthResult:
+    """Exact depth of the basket grasp formed by the problem's fingers (the fast escape search).
+
+    Parameters
+    ----------
+    problem : Problem
+        With two fingers; the public entry point :func:`exactgrasp.depth` builds it.
+
+    Returns
+    -------
+    DepthResult
+        ``basket=False`` with the layout's reason when the fingers do not form
+        a basket grasp; otherwise the escape depth of the contour search (see the module
+        docstring), Theorem 1's first puncture, and the stances behind them.
+
+    Notes
+    -----
+    Paper section III, Theorem 1 and Eq. (1), extended to escape as described
+    in this module's docstring; the contour polynomials are checked in
+    ``proofs/proof_contour_equilibrium.py`` and the single-finger saddles in
+    ``proofs/proof_single_finger.py``.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> from exactgrasp.geometry.problem import Problem
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> r = depth(Problem.of_points(s))
+    >>> r.basket, r.depth.to_decimal(10)
+    (True, '0.4142135624')
+    """
+    status = grasp_status(problem)
+    if not status.basket:
+        return DepthResult(False, status.reason, status)
+    P1, P2 = problem.polygons
+    b = problem.center_of_mass
+    x1, x2 = problem.finger_points
+    tracer = ContourTracer(P1, b, x1, x2, P2)
+    res = DepthResult(True, status.reason, status, sigma0=sqrt(problem.sigma0_squared, Algebraic), h0=b[1],
+                      tracer=tracer)
+    search = _EscapeSearch(problem, res)
+    walks = start_walks(tracer, problem)
     if not walks:
         res.notes.append("the sigma0-contour through the grasp is a single point (both fingers in vertex "
                          "corners at a strict extremum of sigma): only single-finger exits at the grasp "
                          "contacts bound the cavity")
-    expand(h0, None, None, walks, [], 0)
-    if res.candidates:
-        best = min(res.candidates, key=lambda c: _Level(c.height))
-        res.first_puncture = to_algebraic(best.height) - h0
-        res.first_puncture_stance = best
-    for tr in res.traces:
-        if tr.closed:
-            res.notes.append(f"the sigma0-contour closes on itself in direction {tr.label} "
-                             "without a barrier")
-    escape_level = None  # the lowest exit: the reported depth (never over-stated)
-    upper = None  # the lowest exit whose escape route is certified: an upper bound
-    while heap:
-        key, _, item = heapq.heappop(heap)
-        kind, arg, st, gen, label, di, route = item
-        if escape_level is not None and compare(key.h, escape_level) > 0:
-            # Past the escape level only to bound an uncertified escape from above.
-            if res.escape_certified is not False or (upper is not None and compare(key.h, upper) > 0):
-                break
-        if kind == "escape":
-            # Certified only while it can still matter: before the first exit, and at ties or
-            # above until a certified route has been found.
-            decided = escape_level is not None and (res.escape_certified is True or upper is not None)
-            ok = None if decided else certify_exit(tracer, st)
-            if escape_level is None:
-                escape_level = key.h
-                res.limiting = [arg] if arg is not None else []
-                res.path = list(route)
-                res.escape_certified = ok
-            elif compare(key.h, escape_level) == 0:
-                if arg is not None and all(arg is not c for c in res.limiting):
-                    res.limiting.append(arg)
-                if ok or (ok is None and res.escape_certified is False):
-                    res.escape_certified = ok
-            if ok and upper is None:
-                upper = key.h
-            continue
-        if escape_level is not None and res.escape_certified is not False:
-            continue  # a barrier at the escape level leads no lower
-        # Over a contour barrier: down the contour to the next basin.
-        segs: List[Segment] = []
-        what, nxt = _descend(gen, segs)
-        res.explored.extend(segs)
-        if what == "escape":
-            push(key.h, ("escape", arg, nxt, None, label, di, route + (nxt,)))
-            continue
-        if what == "end" or any(v is not None and tracer._same_point(v, nxt.point) for v in visited):
-            continue
-        visited.append(nxt.point)
-        res.baskets.append(nxt)
-        expand(key.h, arg, nxt, [(label, gen)], segs, di + 1, route + (nxt,))
-    if escape_level is None:
-        if res.first_puncture_stance is None:
-            res.notes.append("no stance bounds the basket's cavity: the depth is not determined")
-            return res
-        # Every barrier on the contour leads back into visited baskets and no single-finger
-        # exit is swept: the search cannot see where the part leaves.  Theorem 1's first
-        # puncture still bounds the escape height from below (every escape leaves the
-        # basket's cavity over one of its exits), so it is reported -- never an over-statement.
-        res.notes.append("the escape search found no route out along the sigma0-contour; the depth "
-                         "reported is Theorem 1's first puncture, a lower bound of the escape height")
-        escape_level = res.first_puncture_stance.height
-        res.limiting = [res.first_puncture_stance]
-        res.path = [res.first_puncture_stance.stance]
-    res.depth = to_algebraic(escape_level) - h0
-    if upper is not None:
-        res.depth_upper_bound = res.depth if upper is escape_level or compare(upper, escape_level) == 0 \
-            else to_algebraic(upper) - h0
-    if res.escape_certified is False:
-        res.notes.append("the limiting exit leaves the two-finger stratum where the part cannot be shown to "
-                         "slide off level and fall free: it may be caught again (hanging on one finger, or "
-                         "landing on the other), so the depth is a lower bound"
-                         + ("" if res.depth_upper_bound is None else
-                            f"; a certified escape route exists {float(res.depth_upper_bound):.6g} above the grasp"))
-    if res.first_puncture_stance is not None and escape_level is res.first_puncture_stance.height:
-        res.depth = res.first_puncture  # the same stance: the same number, no comparison needed
-    elif compare(res.depth, res.first_puncture) != 0:
-        res.notes.append("the first puncture (Theorem 1) opens into another basket; the depth is the "
-                         "height at which the part can escape from there")
+    search.expand(res.h0, None, None, walks, [], 0)
+    search.first_puncture()
+    search.run()
+    search.finish()
     return res

@@ -51,14 +51,14 @@ from itertools import count
 from typing import Any, Dict, List, Optional, Tuple
 
 from ..contact.contour import ContourPoint, ContourTracer, _t_from_rotation
-from ..contact.exact import compare, equal, quadratic_roots, sign, sqrt
 from ..geometry.polygon import Polygon
+from ..geometry.problem import Problem
 from ..geometry.vector import Vec, cross, dot, norm2, sub
+from ..mechanics.kinds import StanceKind
 from ..numbers import Algebraic, Rational
-from ..modes import in_mode
 from ..numbers.ball import Ball, count_fallback, enclosures_meet
+from ..numbers.kernel import OrderKey, compare, equal, quadratic_roots, sign, sqrt
 from ..statics.grasp import GraspStatus, grasp_status
-from .. import disc
 
 PieceId = Tuple[int, int, int]  # (j, k, index of the piece in rectangle (j, k))
 
@@ -67,7 +67,7 @@ PieceId = Tuple[int, int, int]  # (j, k, index of the piece in rectangle (j, k))
 class Saddle:
     """A saddle of sigma: the frictionless antipodal grasp where the part drops through."""
 
-    kind: str
+    kind: StanceKind
     features: Tuple[Tuple[str, int], Tuple[str, int]]
     sigma2: Rational
     contacts: Tuple[Tuple[int, Any], Tuple[int, Any]]  # (edge, u) of finger 1 and finger 2
@@ -112,8 +112,11 @@ class DropOffResult:
     notes: List[str] = field(default_factory=list)
     events: int = 0
     polygon: Optional[Polygon] = None
-    #: Finger 2's polygon when it differs from ``polygon`` (disc fingers of unequal radii).
+    #: Finger 2's polygon when it differs from ``polygon``.
     polygon2: Optional[Polygon] = None
+    mode: str = "exact"
+    filter: Dict[str, int] = field(default_factory=dict)
+    reduction: Any = None
 
 
 class _UF:
@@ -211,7 +214,7 @@ class ContactSpaceSigma:
                 if rev:
                     a, b = 1 - b, 1 - a
                 loc.append([side + a, side + b])
-            loc.sort(key=lambda ab: _Key(ab[0]))
+            loc.sort(key=lambda ab: OrderKey(ab[0]))
             for ab in loc:
                 if arcs and equal(arcs[-1][1], ab[0]):
                     arcs[-1][1] = ab[1]
@@ -348,20 +351,6 @@ class _Event:
         return (self.kind, self.tick) < (other.kind, other.tick)
 
 
-class _Key:
-    __slots__ = ("v",)
-
-    def __init__(self, v):
-        self.v = v
-
-    def __lt__(self, other):
-        return compare(self.v, other.v) < 0
-
-    def __eq__(self, other):
-        # Heap entries (key, order, ...) fall through to ``order`` on exact ties.
-        return compare(self.v, other.v) == 0
-
-
 def _saddles(P: Polygon, s0: Rational, P2: Optional[Polygon] = None) -> List[Saddle]:
     """Every saddle of sigma with ``sigma^2 >= s0``; finger 1 on ``P``, finger 2 on ``P2`` (default ``P``)."""
     P1 = P
@@ -392,11 +381,11 @@ def _saddles(P: Polygon, s0: Rational, P2: Optional[Polygon] = None) -> List[Sad
                     s2 = norm2(r)
                     if s2 >= s0:
                         if v_finger == 0:
-                            out.append(Saddle("vertex-edge", (("vertex", v), ("edge", k)), s2,
+                            out.append(Saddle(StanceKind.VERTEX_EDGE, (("vertex", v), ("edge", k)), s2,
                                               ((v, Rational(0)), (k, u)),
                                               [(v, k, _loop_coord(3, u)), (v - 1, k, _loop_coord(1, u))]))
                         if v_finger == 1 or same:
-                            out.append(Saddle("edge-vertex", (("edge", k), ("vertex", v)), s2,
+                            out.append(Saddle(StanceKind.EDGE_VERTEX, (("edge", k), ("vertex", v)), s2,
                                               ((k, u), (v, Rational(0))),
                                               [(k, v, _loop_coord(0, u)), (k, v - 1, _loop_coord(2, u))]))
     # Corner saddles.
@@ -413,7 +402,7 @@ def _saddles(P: Polygon, s0: Rational, P2: Optional[Polygon] = None) -> List[Sad
             s2a = sign(-dot(r, P2.edge_vector(v2)))
             s2b = sign(dot(r, P2.edge_vector(v2 - 1)))
             if s1a != 0 and s1a == s1b == -s2a == -s2b and _squeezes(P1, v1, v2, P2):
-                out.append(Saddle("vertex-vertex", (("vertex", v1), ("vertex", v2)), s2,
+                out.append(Saddle(StanceKind.VERTEX_VERTEX, (("vertex", v1), ("vertex", v2)), s2,
                                   ((v1, Rational(0)), (v2, Rational(0))),
                                   [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
                                    (v1, v2 - 1, Rational(3))]))
@@ -442,7 +431,7 @@ def _saddles(P: Polygon, s0: Rational, P2: Optional[Polygon] = None) -> List[Sad
             s2 = cross(Vj, sub(P2.vertex(k), P1.vertex(j))) ** 2 / norm2(Vj)
             if s2 < s0:
                 continue
-            sd = Saddle("edge-edge", (("edge", j), ("edge", k)), s2, ((j, e0[0]), (k, e0[1])),
+            sd = Saddle(StanceKind.EDGE_EDGE, (("edge", j), ("edge", k)), s2, ((j, e0[0]), (k, e0[1])),
                         [(j, k, _rect_coord(P1, j, k, *e0)), (j, k, _rect_coord(P1, j, k, *e1))],
                         segment=(e0, e1))
             out.append(sd)
@@ -495,14 +484,14 @@ def _beyond_descends(P: Polygon, j: int, k: int, e, P2: Optional[Polygon] = None
     return bool(moves) and all(m < 0 for m in moves)
 
 
-@in_mode(headline=("sigma0", "sigma1", "margin"))
-def drop_off(scene) -> DropOffResult:
+def drop_off(problem: Problem) -> DropOffResult:
     """Exact drop-off opening ``sigma1`` and safety margin ``sigma1 - sigma0``.
 
     Parameters
     ----------
-    scene : Scene
-        With two fingers forming a basket grasp.
+    problem : Problem
+        With two fingers forming a basket grasp; the public entry point
+        :func:`exactgrasp.drop_off` builds it.
 
     Returns
     -------
@@ -516,25 +505,24 @@ def drop_off(scene) -> DropOffResult:
     Examples
     --------
     >>> from exactgrasp import load_scene
+    >>> from exactgrasp.geometry.problem import Problem
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
-    >>> r = drop_off(s)
-    >>> r.sigma1.to_decimal(8), r.saddles[0].kind
+    >>> r = drop_off(Problem.of_points(s))
+    >>> r.sigma1.to_decimal(8), str(r.saddles[0].kind)
     ('2.8284271', 'edge-edge')
     """
-    if disc.has_discs(scene):  # disc fingers: point fingers on B + D_r (exactgrasp/disc.py)
-        return disc.with_discs(drop_off, scene)
-    status = grasp_status(scene)
+    status = grasp_status(problem)
     if not status.basket:
         return DropOffResult(False, status.reason, status)
-    P, P2 = scene.polygons  # finger 1 on P, finger 2 on P2 (one polygon unless unequal disc radii)
-    s0 = scene.sigma0_squared
-    x1, x2 = scene.finger_points
+    P, P2 = problem.polygons  # finger 1 on P, finger 2 on P2 (one polygon unless the reduction made two)
+    s0 = problem.sigma0_squared
+    x1, x2 = problem.finger_points
     cs = ContactSpaceSigma(P, s0, P2)
-    tracer = ContourTracer(P, scene.center_of_mass, x1, x2, P2)
+    tracer = ContourTracer(P, problem.center_of_mass, x1, x2, P2)
     res = DropOffResult(True, status.reason, status, sigma0=sqrt(s0, Algebraic), polygon=P,
                         polygon2=None if P2 is P else P2)
-    seeds = _seed_pieces(P, cs, tracer, scene)
+    seeds = _seed_pieces(P, cs, tracer, problem)
     if not seeds:
         res.notes.append("the basket's contour has no rising side: no region to flood")
         return res
@@ -613,7 +601,7 @@ def drop_off(scene) -> DropOffResult:
         res.notes.append("the flooded region meets the drop-off saddle only when it merges with the "
                          "saddle's own component, above the saddle's value: sigma1 is that merge level")
     res.margin = res.sigma1 - res.sigma0
-    res.pose = _pose(P, scene, found[0], P2)
+    res.pose = _pose(P, problem, found[0], P2)
     return res
 
 
@@ -627,9 +615,9 @@ def _min_on(poly: List[Rational], a: Any, b: Any) -> Rational:
     return min(c0 + c1 * u + c2 * u * u for u in cands)
 
 
-def _seed_pieces(P: Polygon, cs: ContactSpaceSigma, tracer: ContourTracer, scene) -> List[PieceId]:
+def _seed_pieces(P: Polygon, cs: ContactSpaceSigma, tracer: ContourTracer, problem: Problem) -> List[PieceId]:
     """Pieces on the rising side of the basket's sigma0-contour arcs."""
-    c1, c2 = scene.fingers
+    c1, c2 = problem.fingers
     start = ContourPoint((c1.edge, c1.u), (c2.edge, c2.u), Rational(1), Rational(0))
     n, n2 = P.n, cs.P2.n
     out: List[PieceId] = []
@@ -652,10 +640,10 @@ def _seed_pieces(P: Polygon, cs: ContactSpaceSigma, tracer: ContourTracer, scene
     return out
 
 
-def _pose(P: Polygon, scene, sd: Saddle, P2: Optional[Polygon] = None) -> Dict[str, Any]:
+def _pose(P: Polygon, problem: Problem, sd: Saddle, P2: Optional[Polygon] = None) -> Dict[str, Any]:
     (e1, u1), (e2, u2) = sd.contacts
     p1, p2 = P.point(e1, u1), (P if P2 is None else P2).point(e2, u2)
-    x1, x2 = scene.finger_points
+    x1, x2 = problem.finger_points
     w = sub(x1, x2)
     d = sub(p1, p2)
     # Rotation taking the body chord p1 - p2 onto the finger direction w.

@@ -36,6 +36,7 @@ from ..errors import UncertainPredicateError
 from ..geometry.polygon import Polygon, point_in_polygon
 from ..geometry.vector import Vec, cross, sub
 from ..numbers.ball import Ball
+from ..numbers.field import current, using
 
 __all__ = ["ray_leaves", "slides_off", "certify_exit"]
 
@@ -189,11 +190,10 @@ def certify_exit(tracer, stance) -> Optional[bool]:
     ...                       "fingers": [["1", "-1"], ["3", "-1"]]}))
     >>> exit_ = r.path[-1]  # the last stance of the escape route
     >>> exit_.kind, exit_.feasible, certify_exit(r.tracer, exit_), r.escape_certified
-    ('vertex-edge', True, True, True)
+    (<StanceKind.VERTEX_EDGE: 'vertex-edge'>, True, True, True)
     """
-    from ..numbers import ball
-
-    if ball.FIELD_MODE == "float":
+    checks = current().lazy_checks()
+    if checks is None:
         # Without exact values the ties by construction (a finger on its own edge) cannot be
         # decided; the float path reports no certificate rather than an uncertain one.
         return None
@@ -205,13 +205,7 @@ def certify_exit(tracer, stance) -> Optional[bool]:
         return None
     P1, P2 = tracer.polygon_of(0), tracer.polygon_of(1)
     body = (P1.point(*pt.f1), P2.point(*pt.f2))
-    if ball.FIELD_MODE != "exact":
+    # The test uses lazy exact balls (the same answers, faster) in the field the active one
+    # names for such checks: the exact field's own counts stay those of exact arithmetic.
+    with using(checks):
         return slides_off((P1, P2), body, (pt.c, pt.s), (pt.f1, pt.f2))
-    # The exact mode's own predicates are never filtered; this add-on test uses lazy exact
-    # balls (the same answers, faster) and leaves the call's filter counts as they were.
-    saved = {k: dict(v) for k, v in (("stats", ball.FILTER_STATS), ("fallbacks", ball.FALLBACKS))}
-    try:
-        return slides_off((P1, P2), body, (pt.c, pt.s), (pt.f1, pt.f2))
-    finally:
-        ball.FILTER_STATS.update(saved["stats"])
-        ball.FALLBACKS.update(saved["fallbacks"])

@@ -27,7 +27,7 @@ from typing import Any, List, Optional, Tuple
 
 from ..geometry.polygon import Polygon, point_in_polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
-from ..contact.exact import sqrt, times_sqrt
+from ..numbers.kernel import sqrt, times_sqrt
 from ..numbers import Rational
 
 

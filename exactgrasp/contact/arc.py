@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from typing import Any, Tuple
 
 from ..geometry.vector import Vec, cross, sub
-from .upoly import Poly, padd, pderiv, pmul, pscale, psub, trim
+from ..numbers.upoly import Poly, padd, pderiv, pmul, pscale, psub, trim
 
 # The quarter-turn charts R0 = rot(q * 90 deg): cos and sin, exact integers.
 QUARTER = ((1, 0), (0, 1), (-1, 0), (0, -1))
@@ -141,7 +141,7 @@ def arc_polynomials(P_j: Vec, V_j: Vec, P_k: Vec, V_k: Vec, w: Vec, com: Vec, x1
     >>> a = arc_polynomials((Q(0), Q(0)), (Q(1), Q(0)), (Q(0), Q(1)), (Q(0), Q(-1)),
     ...                     (Q(1), Q(-1)), (Q(1, 2), Q(1, 2)), Q(0))
     >>> a.D, a.N1, a.N2
-    (mpq(1,1), [mpq(1,1), mpq(-2,1), mpq(-1,1)], [mpq(1,1), mpq(2,1), mpq(-1,1)])
+    (mpq(1,1), [mpq(1,1), mpq(-2,1), mpq(-1,1)], [mpq(0,1), mpq(-2,1), mpq(2,1)])
     """
     wq = quarter_inverse_apply(chart, w)
     eq = quarter_inverse_apply(chart, (0 * w[0], 0 * w[0] + 1))

@@ -25,20 +25,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
 
-from ..errors import ExactGraspError
+from ..errors import DegenerateContourError
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
 from ..numbers.ball import Ball, no_root_between, the_one_meeting
-from ..statics.wrench import contact_wrench, solve_multipliers
+from ..mechanics.wrench import contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
-from .exact import (compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign, sign_beside,
-                    vanishing_order)
-from .upoly import pmul, pscale, trim
-
-
-class DegenerateContourError(ExactGraspError, ArithmeticError):
-    """The contour meets a configuration the tracer does not resolve (a branch point)."""
+from ..mechanics.kinds import Role, StanceKind
+from ..numbers.kernel import (OrderKey, compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign,
+                              sign_beside, vanishing_order)
+from ..numbers.upoly import pmul, pscale, trim
 
 
 @dataclass(frozen=True)
@@ -81,11 +78,11 @@ class Segment:
 class ContourStance:
     """A two-finger equilibrium met on the contour (or a neutral plateau)."""
 
-    kind: str
+    kind: StanceKind
     features: Tuple[Tuple[str, int], Tuple[str, int]]
     point: ContourPoint
     height: Any
-    role: str  # "max", "min" or "degenerate"
+    role: Role
     multipliers: Tuple[Any, ...]
     t: Any = None
     chart: int = 0
@@ -97,11 +94,11 @@ class ContourStance:
     @property
     def is_saddle(self) -> bool:
         """A feasible equilibrium that is not a strict minimum along the contour (a barrier)."""
-        return self.feasible and self.role in ("max", "degenerate")
+        return self.feasible and self.role in (Role.MAX, Role.DEGENERATE)
 
     @property
     def is_basket(self) -> bool:
-        return self.feasible and self.role == "min"
+        return self.feasible and self.role is Role.MIN
 
 
 @dataclass
@@ -352,8 +349,8 @@ class ContourTracer:
                 out.append(("edge", e % n))
         return tuple(out)
 
-    def kind_of(self, feats) -> str:
-        return f"{feats[0][0]}-{feats[1][0]}"
+    def kind_of(self, feats) -> StanceKind:
+        return StanceKind.of(*feats)
 
     # -- the walk -------------------------------------------------------------------
     def walk(self, j: int, k: int, d: int, t_in: Any, start: ContourPoint, origin: ContourPoint,
@@ -394,7 +391,7 @@ class ContourTracer:
                 events: List[Tuple[Any, str, Any]] = [(r, "stat", None) for r in stationary
                                                       if compare(r, t_stop) * d < 0]
                 events += [(r, "touch", (i, val)) for r, i, val in touches if compare(r, t_stop) * d < 0]
-                events.sort(key=_OrderKey(d))
+                events.sort(key=lambda ev: OrderKey(ev[0], d))
                 t_prev, p_prev = t_in, pt
                 for r, what, info in events:
                     if what == "stat":
@@ -485,13 +482,13 @@ class ContourTracer:
             mid = ContourPoint((j, u1 + delta * du[0] / 2), (k, u2 + delta * du[1] / 2), pt.c, pt.s)
             lam = self.vertex_equilibrium(mid)
             if lam is not None:
-                stop = ContourStance("degenerate", (("edge", j), ("edge", k)), mid, self.height(mid),
-                                     "degenerate", tuple(lam), segment_index=idx)
+                stop = ContourStance(StanceKind.DEGENERATE, (("edge", j), ("edge", k)), mid, self.height(mid),
+                                     Role.DEGENERATE, tuple(lam), segment_index=idx)
             else:
                 # A level stretch that no compressive forces hold: the part leaves the
                 # two-finger stratum here (recorded like a minimum that cannot hold).
-                stop = ContourStance("degenerate", (("edge", j), ("edge", k)), mid, self.height(mid),
-                                     "min", (), segment_index=idx, feasible=False)
+                stop = ContourStance(StanceKind.DEGENERATE, (("edge", j), ("edge", k)), mid, self.height(mid),
+                                     Role.MIN, (), segment_index=idx, feasible=False)
         return seg, stop, exit_pt, slope
 
     def _stationary_stance(self, a: ArcPolynomials, r: Any, idx: int) -> Optional[ContourStance]:
@@ -504,15 +501,15 @@ class ContourTracer:
         feasible = s1 >= 0 and s2 >= 0
         k, s = vanishing_order(a.Q, r)
         if k % 2 == 0:
-            role = "degenerate"  # an inflection of the height along the contour
+            role = Role.DEGENERATE  # an inflection of the height along the contour
         else:
-            role = "max" if s * sign(a.D) < 0 else "min"
+            role = Role.MAX if s * sign(a.D) < 0 else Role.MIN
         pt = self.point_on_arc(a, r)
         den = pmul(M_POLY, pscale(a.Dn, [1]))
         lam = (ratfun_at(a.L1, den, r), ratfun_at(a.L2, den, r))
         h = a.x1_y + ratfun_at(a.H, pscale(a.D, pmul(M_POLY, M_POLY)), r)
-        slopes = (1, -1) if role == "max" else ((-1, 1) if role == "min" else (0, 0))
-        return ContourStance("edge-edge", (("edge", a.j), ("edge", a.k)), pt, h, role, lam, r, a.chart,
+        slopes = (1, -1) if role is Role.MAX else ((-1, 1) if role is Role.MIN else (0, 0))
+        return ContourStance(StanceKind.EDGE_EDGE, (("edge", a.j), ("edge", a.k)), pt, h, role, lam, r, a.chart,
                              idx, slopes, feasible)
 
     def _vertex_stance(self, pt: ContourPoint, slope_in: int, slope_out: int, idx: int) -> Optional[ContourStance]:
@@ -524,15 +521,15 @@ class ContourTracer:
                 # the part leaves the two-finger stratum.
                 feats = self.features_of(pt)
                 return ContourStance(self.kind_of(feats), feats, pt, self.height(pt),
-                                     "min" if slope_in < 0 else "max", (), segment_index=idx,
+                                     Role.MIN if slope_in < 0 else Role.MAX, (), segment_index=idx,
                                      slopes=(slope_in, slope_out), feasible=False)
             return None
         if slope_in > 0 and slope_out < 0:
-            role = "max"
+            role = Role.MAX
         elif slope_in < 0 and slope_out > 0:
-            role = "min"
+            role = Role.MIN
         else:
-            role = "degenerate"
+            role = Role.DEGENERATE
         feats = self.features_of(pt)
         return ContourStance(self.kind_of(feats), feats, pt, self.height(pt), role, tuple(lam),
                              segment_index=idx, slopes=(slope_in, slope_out))
@@ -567,23 +564,3 @@ def _c_num(chart: int):
 def _s_num(chart: int):
     cq, sq = QUARTER[chart]
     return trim([sq, 2 * cq, -sq])  # sq (1 - t^2) + cq (2t)
-
-
-class _OrderKey:
-    """Sort key ordering exact numbers along the travel direction."""
-
-    def __init__(self, d: int) -> None:
-        self.d = d
-
-    def __call__(self, ev):
-        return _Cmp(ev[0], self.d)
-
-
-class _Cmp:
-    __slots__ = ("v", "d")
-
-    def __init__(self, v, d):
-        self.v, self.d = v, d
-
-    def __lt__(self, other):
-        return compare(self.v, other.v) * self.d < 0

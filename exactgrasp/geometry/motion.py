@@ -48,8 +48,9 @@ class Rotation:
 
         Examples
         --------
-        >>> Rotation.between((3, 4), (5, 0)).apply((3, 4))
-        (5.0, 0.0)
+        >>> from exactgrasp.numbers import Rational as Q
+        >>> Rotation.between((Q(3), Q(4)), (Q(5), Q(0))).apply((Q(3), Q(4)))
+        (mpq(5,1), mpq(0,1))
         """
         n = norm2(a)
         return Rotation(dot(a, b) / n, cross(a, b) / n)

@@ -60,13 +60,50 @@ def segments_intersect(a: Vec, b: Vec, c: Vec, d: Vec) -> bool:
     return False
 
 
+def point_segment_distance2(p: Vec, a: Vec, b: Vec) -> Any:
+    """Squared distance from ``p`` to the closed segment ``ab`` (exact for rationals).
+
+    Examples
+    --------
+    >>> point_segment_distance2((0, 2), (-1, 0), (1, 0)), point_segment_distance2((3, 0), (-1, 0), (1, 0))
+    (mpq(4,1), 4)
+    """
+    v = sub(b, a)
+    w = sub(p, a)
+    vv = norm2(v)
+    if vv == 0:
+        return norm2(w)
+    if isinstance(vv, int):
+        vv = Rational(vv)  # plain integer input: keep the division exact
+    u = dot(w, v) / vv
+    if u <= 0:
+        return norm2(w)
+    if u >= 1:
+        return norm2(sub(p, b))
+    return cross(v, w) ** 2 / vv
+
+
+def segment_distance2(a: Vec, b: Vec, c: Vec, d: Vec) -> Any:
+    """Squared distance between the closed segments ``ab`` and ``cd`` (exact; 0 when they meet).
+
+    Examples
+    --------
+    >>> segment_distance2((0, 0), (1, 0), (0, 2), (1, 3))
+    4
+    """
+    if segments_intersect(a, b, c, d):
+        return Rational(0)
+    return min(point_segment_distance2(a, c, d), point_segment_distance2(b, c, d),
+               point_segment_distance2(c, a, b), point_segment_distance2(d, a, b))
+
+
 def signed_area2(vertices: Sequence[Vec]) -> Rational:
     """Twice the signed area (positive for counter-clockwise), exact.
 
     Examples
     --------
     >>> signed_area2([(0, 0), (1, 0), (0, 1)])
-    1
+    mpq(1,1)
     """
     n = len(vertices)
     return sum((cross(vertices[i], vertices[(i + 1) % n]) for i in range(n)), Rational(0))
@@ -295,20 +332,7 @@ class Polygon:
 
     def distance2_to_boundary(self, p: Vec) -> Rational:
         """Squared distance from ``p`` to the boundary, exact for rational ``p``."""
-        best = None
-        for j in range(self.n):
-            a, b = self.edge(j)
-            v = sub(b, a)
-            w = sub(p, a)
-            u = dot(w, v) / norm2(v)
-            if u <= 0:
-                d2 = norm2(w)
-            elif u >= 1:
-                d2 = norm2(sub(p, b))
-            else:
-                d2 = cross(v, w) ** 2 / norm2(v)
-            best = d2 if best is None or d2 < best else best
-        return Rational(best)
+        return Rational(min(point_segment_distance2(p, *self.edge(j)) for j in range(self.n)))
 
     def convex_hull_contains(self, p: Vec) -> bool:
         """Whether ``p`` lies in the closed convex hull of the vertices (exact)."""

@@ -7,7 +7,7 @@ touches its own polygon, see *Two polygons* below):
 
 ``scene``
     The validated scene in the public JSON format (exact strings).  For disc
-    fingers it is the reduced point-finger scene (:func:`exactgrasp.disc.reduce_disc_scene`):
+    fingers it is the reduced point-finger scene (:func:`exactgrasp.fingers.reduce`):
     ``vertices`` is the c-obstacle polygon and the fingers are the disc centres.
 ``sigma0_squared``, ``h0``
     Exact rationals.
@@ -74,7 +74,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, List, Optional
 
-from ..contact.exact import compare, to_algebraic
+from ..numbers.kernel import compare, to_algebraic
 from ..numbers import Algebraic, Quadratic
 
 
@@ -132,13 +132,38 @@ def _trace_entry(tr, n1: int, n2: int, by_obj) -> Dict[str, Any]:
 def _saddle_entry(sd, n1: int, n2: int) -> Dict[str, Any]:
     d = {"kind": sd.kind, "features": [[k, int(i)] for k, i in sd.features],
          "finger1": _contact(*sd.contacts[0], n1), "finger2": _contact(*sd.contacts[1], n2)}
-    if getattr(sd, "reached_at", None) is not None:
+    if sd.reached_at is not None:
         # Met by the flooded region only above its own value (after a merge).
         d["sigma_squared"] = exact_text(sd.sigma2)
     if sd.segment is not None:
         # Parallel-edge saddle: the segment of antipodal grasps, as (u1, u2) on the feature edges.
         d["segment"] = [[exact_text(a), exact_text(b)] for a, b in sd.segment]
     return d
+
+
+def problem_mapping(problem) -> Dict[str, Any]:
+    """A point-finger problem in the public scene format (exact strings): finger 1's polygon as
+    ``vertices``, the contacts as ``{"edge", "u"}`` on their own polygons.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, problem_of
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["0", "3"]], "fingers": [["1", "0"], ["0", "1"]]})
+    >>> problem_mapping(problem_of(s))["fingers"]
+    [{'edge': 0, 'u': '1/4'}, {'edge': 2, 'u': '2/3'}]
+    """
+    from ..numbers import rational_to_text
+
+    P = problem.polygon
+    out: Dict[str, Any] = {
+        "vertices": [[rational_to_text(x), rational_to_text(y)] for x, y in P.vertices],
+        "center_of_mass": [rational_to_text(v) for v in problem.center_of_mass],
+    }
+    if problem.contacts is not None:
+        out["fingers"] = [{"edge": c.edge, "u": rational_to_text(c.u)} for c in problem.contacts]
+    if problem.name:
+        out["name"] = problem.name
+    return out
 
 
 def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
@@ -178,13 +203,13 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     >>> c["format"], len(c["scene"]["finger2_vertices"]) > 4
     ('exactgrasp-certificate/2', True)
     """
-    from ..disc import reduce_disc_scene
+    from ..api import problem_of
     from ..numbers import rational_to_text
 
-    scene = reduce_disc_scene(scene)  # disc fingers: the certificate is of the point-finger problem on P
-    P1, P2 = scene.polygons
+    problem = problem_of(scene)  # disc fingers: the certificate is of the point-finger problem on P
+    P1, P2 = problem.polygons
     n, n2 = P1.n, P2.n
-    mapping = scene.to_mapping()
+    mapping = problem_mapping(problem)
     if P2 is P1 or P2.vertices == P1.vertices:
         # One polygon: format /1, byte for byte what it was before there were two.
         cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": mapping}
@@ -203,15 +228,15 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
         cert["grasp"] = grasp_json(res.grasp)
         return cert
     cert["basket"] = True
-    cert["sigma0_squared"] = rational_to_text(scene.sigma0_squared)
+    cert["sigma0_squared"] = rational_to_text(problem.sigma0_squared)
     cert["h0"] = rational_to_text(res.h0)
     stances: List[Dict[str, Any]] = []
     ids = []
     by_obj = {}
     for c in res.candidates:
         st = c.stance
-        if c.source.startswith("contour"):
-            d = _contour_stance(f"contour{c.source[-1]}", st, n, n2)
+        if c.source.is_contour:
+            d = _contour_stance(str(c.source), st, n, n2)
         else:
             d = {"id": f"finger{st.finger + 1}-{st.kind}-{st.feature}", "kind": f"single-finger-{st.kind}",
                  "finger": st.finger + 1, "features": [[st.kind, st.feature]],
@@ -255,7 +280,7 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     for c in res.limiting:
         if id(c.stance) not in by_obj:
             sid = f"barrier{len(stances)}"
-            d = _contour_stance(sid, c.stance, n, n2) if c.source.startswith("contour") else single_entry(sid, c.stance)
+            d = _contour_stance(sid, c.stance, n, n2) if c.source.is_contour else single_entry(sid, c.stance)
             d["exit_of"] = "path"
             stances.append(d)
             by_obj[id(c.stance)] = sid

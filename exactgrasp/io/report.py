@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, List
 
-from ..contact.exact import to_algebraic
+from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
 from ..numbers import Algebraic, Quadratic, number_to_json
 
@@ -82,14 +82,15 @@ def scene_summary(scene) -> Dict[str, Any]:
         out["sigma0_squared"] = num(scene.sigma0_squared)
     r1, r2 = scene.finger_radius
     if r1 != 0 or r2 != 0:
-        from ..disc import reduce_disc_scene
+        from ..api import problem_of
+        from ..fingers.disc import DiscReport
 
-        red = reduce_disc_scene(scene)
+        red = problem_of(scene)
         out["finger_radius"] = num(r1) if r1 == r2 else [num(r1), num(r2)]
         out["disc_centers"] = [[num(v) for v in p] for p in red.finger_points]
         out["sigma0"] = num(Algebraic.sqrt(red.sigma0_squared))
         out["sigma0_squared"] = num(red.sigma0_squared)
-        out.update(disc_json(red))
+        out.update(disc_json(DiscReport(red.reduction)))
         out["notes"].append("disc fingers: sigma0 is the distance of the disc centres used (within eta of exact)")
     return out
 
@@ -120,7 +121,7 @@ def layout_json(L, grasp=None) -> Dict[str, Any]:
     out: Dict[str, Any] = {"stances": stances, "counts": _counts(L)}
     if grasp is not None:
         out["grasp"] = grasp
-    out.update(disc_json(L))
+    out.update(disc_json(L.reduction))
     return out
 
 
@@ -171,11 +172,14 @@ def _deg_cs(c, s) -> float:
     return math.degrees(math.atan2(float(s), float(c)))
 
 
-def disc_json(res) -> Dict[str, Any]:
-    """How disc fingers were handled (``res.disc``, :mod:`exactgrasp.disc`), or ``{}``."""
-    info = getattr(res, "disc", None)
-    if info is None:
+def disc_json(report) -> Dict[str, Any]:
+    """How disc fingers were handled (a result's ``reduction``, :mod:`exactgrasp.fingers.disc`), or ``{}``.
+
+    ``report`` is a :class:`~exactgrasp.fingers.disc.DiscReport` or ``None`` (point fingers).
+    """
+    if report is None:
         return {}
+    info = report.info
     out = info.summary()
     if info.equal_radii:
         out["note"] = ("contacts, edges and vertices in this report refer to the expanded polygon P (B + D_r "
@@ -186,23 +190,19 @@ def disc_json(res) -> Dict[str, Any]:
                        "(B + D_(r_i) approximated, B itself for r_i = 0); part_features[i] maps them to the "
                        "part's features")
         out["part_features"] = [[[k, int(i)] for k, i in f] for f in info.features_by_finger]
-    lb = getattr(res, "disc_lower_bound", None)
-    if lb is not None:
-        out["depth_lower_bound"] = num(lb)
+    if report.lower_bound is not None:
+        out["depth_lower_bound"] = num(report.lower_bound)
         out["depth_lower_bound_note"] = "point-finger depth at the same contacts (rigorous lower bound)"
-    est = getattr(res, "disc_error_estimate", None)
-    if est is not None:
-        out["depth_first_order_error"] = est
-    if hasattr(res, "sigma1"):
-        # Each finger's obstacle piece moves by <= delta_i and its centre by <= epsilon_i.
-        out["sigma1_first_order_error"] = (2 * float(info.eta) if info.equal_radii
-                                           else float(info.etas[0]) + float(info.etas[1]))
+    if report.depth_error is not None:
+        out["depth_first_order_error"] = report.depth_error
+    if report.sigma1_error is not None:
+        out["sigma1_first_order_error"] = report.sigma1_error
     return {"disc": out}
 
 
 def depth_json(res) -> Dict[str, Any]:
     if not res.basket:
-        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res))
+        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res.reduction))
     tracer = res.tracer
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0), "h0": num(res.h0)}
     out["depth"] = num(res.depth) if res.depth is not None else None
@@ -231,14 +231,14 @@ def depth_json(res) -> Dict[str, Any]:
                      "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}
     out["grasp"] = grasp_json(res.grasp)
     out["notes"] = list(res.notes)
-    out.update(disc_json(res))
+    out.update(disc_json(res.reduction))
     return out
 
 
 def dropoff_json(res) -> Dict[str, Any]:
     """Drop-off result in the tool-wide number convention."""
     if not res.basket:
-        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res))
+        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res.reduction))
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0),
                            "sigma1": num(res.sigma1) if res.sigma1 is not None else None,
                            "margin": num(res.margin) if res.margin is not None else None,
@@ -246,7 +246,7 @@ def dropoff_json(res) -> Dict[str, Any]:
     sads = []
     for sd in res.saddles:
         d = {"kind": sd.kind, "features": features_json(sd.features), "sigma_squared": num(sd.sigma2),
-             "reached_at_squared": num(sd.reached_at) if getattr(sd, "reached_at", None) is not None else None,
+             "reached_at_squared": num(sd.reached_at) if sd.reached_at is not None else None,
              "finger1": contact_json(res.polygon, *sd.contacts[0]),
              "finger2": contact_json(res.polygon2 or res.polygon, *sd.contacts[1])}
         if sd.segment is not None:
@@ -259,16 +259,16 @@ def dropoff_json(res) -> Dict[str, Any]:
         out["pose"] = {"rotation": {"cos": num(c), "sin": num(s), "degrees": _deg_cs(c, s)},
                        "note": "part orientation relative to the grasp pose when it slips between the fingers, "
                                "which keep their line and are sigma1 apart"}
-    out.update(disc_json(res))
+    out.update(disc_json(res.reduction))
     return out
 
 
 def _candidate_json(tracer, c, h0) -> Dict[str, Any]:
-    if c.source.startswith("contour"):
+    if c.source.is_contour:
         d = stance_json(tracer, c.stance)
-        d["source"] = f"two-finger stance, contour direction {c.source[-1]}"
+        d["source"] = f"two-finger stance, contour direction {c.source.direction}"
     else:
         d = single_json(c.stance, True, h0)
-        d["source"] = f"single-finger stance of finger {c.source[-1]}"
+        d["source"] = f"single-finger stance of finger {c.source.finger}"
     d["relative_height"] = num(to_algebraic(c.height) - h0)
     return d

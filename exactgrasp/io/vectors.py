@@ -74,28 +74,28 @@ def generated_scene(seed: int) -> Optional[Dict[str, Any]]:
 
 def vector(scene, name: str, source: str) -> Dict[str, Any]:
     """All exact results for one scene, in the vector format (see the README)."""
-    from ..basket.depth import depth
-    from ..basket.dropoff import drop_off
-    from ..statics.grasp import grasp_status
-    from ..statics.layout import layout
-    from .certificate import depth_certificate
-    from ..disc import reduce_disc_scene
+    import dataclasses
+
+    from ..api import depth, drop_off, grasp_status, layout, problem_of
+    from .certificate import depth_certificate, problem_mapping
     from .report import depth_json, dropoff_json, grasp_json, layout_json
 
-    scene = reduce_disc_scene(scene)  # disc fingers: the vector is of the exact point-finger problem on P
-    status = grasp_status(scene)
-    lay = layout(scene)
-    res = depth(scene)
-    dres = drop_off(scene)
+    # Disc fingers: the vector is of the exact point-finger problem on P (the grasp status stays
+    # the one decided on the part); its results say nothing about the reduction.
+    problem = dataclasses.replace(problem_of(scene), reduction=None)
+    status = grasp_status(problem)
+    lay = layout(problem)
+    res = depth(problem)
+    dres = drop_off(problem)
     return {
         "format": FORMAT,
         "name": name,
         "source": source,
-        "scene": scene.to_mapping(),
+        "scene": problem_mapping(problem),
         "layout": layout_json(lay, grasp_json(status)),
         "depth": depth_json(res),
         "drop_off": dropoff_json(dres),
-        "certificate": depth_certificate(scene, res, dres),
+        "certificate": depth_certificate(problem, res, dres),
     }
 
 

@@ -5,7 +5,14 @@
 * :class:`Algebraic`: any real algebraic number, with certified real root
   isolation (:func:`real_roots`), exact arithmetic and filtered comparisons
   (:data:`COMPARISON_STATS` counts how they were decided);
-* :func:`number_to_json` / :func:`number_from_json` for serialisation.
+* :func:`number_to_json` / :func:`number_from_json` for serialisation;
+* the fast path: :mod:`~exactgrasp.numbers.ball` (filtered intervals),
+  :mod:`~exactgrasp.numbers.field` (the number field of a call, a value held in a
+  context variable), :mod:`~exactgrasp.numbers.kernel` (the one sign and root
+  oracle over every field) and :mod:`~exactgrasp.numbers.stats` (how predicates
+  were decided).
+
+This package imports no other part of exactgrasp except :mod:`exactgrasp.errors`.
 
 Examples
 --------
@@ -30,6 +37,7 @@ from exactgrasp.numbers.errors import (
     NumberZeroDivisionError,
 )
 from exactgrasp.numbers.quadratic import Quadratic, sqrt_of_rational
+from exactgrasp.numbers import field as _field  # noqa: F401  (installs the default exact field)
 from exactgrasp.numbers.rational import (
     Rational,
     is_rational,

@@ -53,14 +53,13 @@ from exactgrasp.numbers._poly import (
 )
 from exactgrasp.numbers._resultant import rational_function_resultant, resultant_of
 from exactgrasp.numbers._rounding import decimal_from_enclosure, float_from_enclosure
-from exactgrasp.numbers._stats import ComparisonStats
+from exactgrasp.numbers.context import active_stats
 from exactgrasp.numbers._text import format_root, looks_like_root, parse_root, simplest_between
 from exactgrasp.numbers.errors import (
     InvalidNumberError,
     InvalidNumberTypeError,
     NumberZeroDivisionError,
 )
-from exactgrasp.numbers.quadratic import Quadratic
 from exactgrasp.numbers.rational import (
     Rational,
     _check_digits,
@@ -77,8 +76,52 @@ __all__ = [
     "COMPARISON_STATS",
 ]
 
-#: How comparisons were decided; see :class:`~._stats.ComparisonStats`.
-COMPARISON_STATS = ComparisonStats()
+
+
+class _ActiveComparisonStats:
+    """The comparison counters of the active number field (a live view, not a global).
+
+    Reads and ``reset`` act on :func:`exactgrasp.numbers.context.active_stats`, so each
+    engine call (and each thread) sees its own counts.
+    """
+
+    def _d(self):
+        return active_stats().comparisons
+
+    def __getitem__(self, key):
+        return self._d()[key]
+
+    def __iter__(self):
+        return iter(self._d())
+
+    def __len__(self):
+        return len(self._d())
+
+    def keys(self):
+        return self._d().keys()
+
+    def values(self):
+        return self._d().values()
+
+    def items(self):
+        return self._d().items()
+
+    def reset(self) -> None:
+        self._d().reset()
+
+    def total(self) -> int:
+        return self._d().total()
+
+    def __repr__(self) -> str:
+        return repr(self._d())
+
+
+#: How comparisons were decided in the active field; see :class:`~.stats.ComparisonStats`.
+COMPARISON_STATS = _ActiveComparisonStats()
+
+
+def _count(stage: str) -> None:
+    active_stats().comparisons[stage] += 1
 
 _mpq = gmpy2.mpq
 _MPQ = type(_mpq(1))
@@ -119,6 +162,7 @@ class Algebraic:
     ((-2, 0, 1), mpq(1,1), mpq(2,1), 2)
     >>> Algebraic([-4, 0, 1], 0, 5)          # reduced to the factor x - 2
     Algebraic.from_text('2')
+    >>> from exactgrasp.numbers.quadratic import Quadratic
     >>> x * x == 2, x > Rational(7, 5), x < Quadratic(0, 1, 3)
     (True, True, True)
     """
@@ -178,15 +222,16 @@ class Algebraic:
         return _irrational(f, lo, hi, sign_at(f, lo))
 
     @classmethod
-    def from_quadratic(cls, value: Quadratic) -> "Algebraic":
+    def from_quadratic(cls, value) -> "Algebraic":
         """Convert a :class:`~exactgrasp.numbers.quadratic.Quadratic`.
 
         Examples
         --------
+        >>> from exactgrasp.numbers.quadratic import Quadratic
         >>> Algebraic.from_quadratic(Quadratic(1, 1, 2)).poly
         (-1, -2, 1)
         """
-        if not isinstance(value, Quadratic):
+        if not _is_quadratic(value):
             raise InvalidNumberTypeError(
                 f"expected a Quadratic, got {type(value).__name__}",
                 text=repr(value), type_name=type(value).__name__,
@@ -512,7 +557,7 @@ class Algebraic:
         >>> t.apply_rational_function([1], [-2, 0, 1])
         Traceback (most recent call last):
         ...
-        exactgrasp.numbers.errors.NumberZeroDivisionError: the denominator D(x) = -2 + x^2 is zero at x = root([-2, 0, 1], [7/5, 10/7])
+        exactgrasp.errors.NumberZeroDivisionError: the denominator D(x) = -2 + x^2 is zero at x = root([-2, 0, 1], [7/5, 10/7])
         """
         num = rational_coeffs(num_coeffs)
         den = rational_coeffs(den_coeffs)
@@ -742,9 +787,15 @@ def _coerce(value):
         return q
     if isinstance(value, Algebraic):
         return value._q if value._q is not None else value
-    if isinstance(value, Quadratic):
+    if _is_quadratic(value):
         return value.a if value.is_rational else value.to_algebraic()
     return NotImplemented
+
+
+def _is_quadratic(value) -> bool:
+    # Quadratic numbers sit one layer above this module (they convert *to* Algebraic):
+    # recognised by their interface, so the two modules do not import each other.
+    return hasattr(value, "to_algebraic") and hasattr(value, "minimal_polynomial") and hasattr(value, "d")
 
 
 def _value(x: Algebraic):
@@ -839,12 +890,12 @@ def _div(x, y) -> Algebraic:
 def _compare_rational(x: Algebraic, q) -> int:
     """Sign of ``x - q`` for irrational ``x``."""
     if q < x._wlo:
-        COMPARISON_STATS["arb53"] += 1
+        _count("arb53")
         return 1
     if q > x._whi:
-        COMPARISON_STATS["arb53"] += 1
+        _count("arb53")
         return -1
-    COMPARISON_STATS["exact"] += 1
+    _count("exact")
     # q is not a root: the sign of f(q) tells on which side of x it lies,
     # and q becomes a tighter end of the working interval for free.
     if sign_at(x._f, q) == x._s:
@@ -881,7 +932,7 @@ def _compare(x: Algebraic, y) -> int:
     """Sign of ``x - y``; ``y`` is a Rational or an Algebraic."""
     if x._q is not None:
         if isinstance(y, _MPQ) or y._q is not None:
-            COMPARISON_STATS["rational"] += 1
+            _count("rational")
             other = y if isinstance(y, _MPQ) else y._q
             return (x._q > other) - (x._q < other)
         return -_compare_rational(y, x._q)
@@ -891,19 +942,19 @@ def _compare(x: Algebraic, y) -> int:
         return _compare_rational(x, y._q)
     a, b = x.to_arb(53), y.to_arb(53)
     if a < b:
-        COMPARISON_STATS["arb53"] += 1
+        _count("arb53")
         return -1
     if a > b:
-        COMPARISON_STATS["arb53"] += 1
+        _count("arb53")
         return 1
     a, b = x.to_arb(128), y.to_arb(128)
     if a < b:
-        COMPARISON_STATS["arb128"] += 1
+        _count("arb128")
         return -1
     if a > b:
-        COMPARISON_STATS["arb128"] += 1
+        _count("arb128")
         return 1
-    COMPARISON_STATS["exact"] += 1
+    _count("exact")
     if x._f == y._f and _same_root(x, y):
         return 0
     return _separate(x, y)
@@ -913,23 +964,23 @@ def _equal(x: Algebraic, y) -> bool:
     """Equality: exact tests first when they are cheaper than enclosures."""
     if isinstance(y, _MPQ):
         if x._q is not None:
-            COMPARISON_STATS["rational"] += 1
+            _count("rational")
             return x._q == y
-        COMPARISON_STATS["exact"] += 1
+        _count("exact")
         return False
     if x._q is not None or y._q is not None:
-        COMPARISON_STATS["rational" if x._q is not None and y._q is not None else "exact"] += 1
+        _count("rational" if x._q is not None and y._q is not None else "exact")
         return x._q == y._q
     if x is y:
-        COMPARISON_STATS["exact"] += 1
+        _count("exact")
         return True
     if x._f != y._f:
-        COMPARISON_STATS["exact"] += 1
+        _count("exact")
         return False
     if not x.to_arb(53).overlaps(y.to_arb(53)):
-        COMPARISON_STATS["arb53"] += 1
+        _count("arb53")
         return False
-    COMPARISON_STATS["exact"] += 1
+    _count("exact")
     return _same_root(x, y)
 
 

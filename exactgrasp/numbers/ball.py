@@ -18,14 +18,16 @@ the input (so predicates that are polynomials in the input coordinates, such
 as "is this contact pair an equilibrium", are always decided, as in CGAL's
 filtered predicates); an algebraic construction (a square root, a root of a
 quartic) is a float enclosure without shadow, and an undecided sign on it
-raises.  :data:`ALGEBRAIC_SHADOW` switches between the two (set by
-:mod:`exactgrasp.modes` around each call).
+raises.  Which of the two is the policy of the active number field
+(:mod:`exactgrasp.numbers.field`: ``LazyField`` keeps shadows, ``FloatField`` does not),
+read from the context (:mod:`exactgrasp.numbers.context`), never from a global flag.
 
 The engine's algorithms are written once over "the number field": they see
 rationals on the exact path and balls on the fast path, and call the same
-``sign`` / ``compare`` / root functions of :mod:`exactgrasp.contact.exact`.
+``sign`` / ``compare`` / root functions of :mod:`exactgrasp.numbers.kernel`.
 
-:data:`FILTER_STATS` counts the decisions: ``certified`` (the ball decided),
+The decisions are counted in the active field's statistics
+(:class:`~exactgrasp.numbers.stats.FilterStats`): ``certified`` (the ball decided),
 ``fallback`` (re-decided exactly), ``uncertain`` (raised).
 
 Examples
@@ -44,91 +46,39 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import gmpy2
 
-from ..errors import UncertainPredicateError
-from .errors import IncompatibleFieldsError
-from ._flint import acb, arb, arb_bounds, fmpq, workprec
+from ..errors import IncompatibleFieldsError, UncertainPredicateError
+from ._flint import acb, arb, arb_bounds, arb_from_interval, fmpq, workprec
+from .context import active, active_stats
+from .exactops import quadratic_roots_exact, ratfun_at_exact
 
-__all__ = ["Ball", "FILTER_STATS", "FALLBACKS", "reset_filter_stats", "filter_stats", "count_fallback", "no_root_between", "rational_quadratic_roots",
-           "set_field_mode", "set_algebraic_shadow", "ball_real_roots", "ball_quadratic_roots", "ball_sqrt",
-           "ball_ratfun", "enclosures_meet", "the_one_meeting"]
+__all__ = ["Ball", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots",
+           "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun", "enclosures_meet",
+           "the_one_meeting"]
 
 _mpq = gmpy2.mpq
 _MPQ = type(_mpq(0))
 _NA = object()  # "no exact value known yet"
 
-#: Whether algebraic constructions keep an exact shadow (``auto``) or not (``float``).
-ALGEBRAIC_SHADOW = True
-
-#: The number field of the running engine call: ``"exact"``, ``"auto"`` or ``"float"``.
-#: In the two ball modes the irrational constructions of the kernel (square roots,
-#: roots of quadratics and quartics) return balls; rationals stay exact.
-FIELD_MODE = "exact"
-
-
-def set_algebraic_shadow(flag: bool) -> bool:
-    """Set :data:`ALGEBRAIC_SHADOW`; returns the previous value.
-
-    Examples
-    --------
-    >>> old = set_algebraic_shadow(False); set_algebraic_shadow(old)
-    False
-    """
-    global ALGEBRAIC_SHADOW
-    old, ALGEBRAIC_SHADOW = ALGEBRAIC_SHADOW, bool(flag)
-    return old
-
-
-def set_field_mode(mode: str) -> str:
-    """Set :data:`FIELD_MODE` (and :data:`ALGEBRAIC_SHADOW`); returns the previous mode.
-
-    :mod:`exactgrasp.modes` sets it around each engine call (not thread-safe:
-    one engine call per process at a time).
-
-    Examples
-    --------
-    >>> old = set_field_mode("auto"); set_field_mode(old)
-    'auto'
-    """
-    global FIELD_MODE
-    old, FIELD_MODE = FIELD_MODE, mode
-    set_algebraic_shadow(mode != "float")
-    return old
-
-
-#: How the ball predicates were decided since the last reset.
-FILTER_STATS: Dict[str, int] = {"certified": 0, "fallback": 0, "uncertain": 0}
-
-#: The fallbacks by filter: ``sign`` (a ball sign re-decided from its exact shadow),
-#: ``root-vs-rational`` (a root compared with a rational by exact polynomial signs),
-#: ``real-roots`` (root isolation redone exactly), ``structure`` (decided by a fact
-#: known by construction, e.g. a contour point is a piece end).
-FALLBACKS: Dict[str, int] = {"sign": 0, "root-vs-rational": 0, "real-roots": 0, "structure": 0}
-
 
 def count_fallback(kind: str) -> None:
-    """Count one predicate re-decided exactly, by filter ``kind`` (a key of :data:`FALLBACKS`)."""
-    FILTER_STATS["fallback"] += 1
-    FALLBACKS[kind] += 1
-
-
-def reset_filter_stats() -> None:
-    """Zero :data:`FILTER_STATS` and :data:`FALLBACKS`."""
-    for d in (FILTER_STATS, FALLBACKS):
-        for k in d:
-            d[k] = 0
+    """Count one predicate re-decided exactly, by filter ``kind``, in the active field's statistics."""
+    active_stats().count_fallback(kind)
 
 
 def filter_stats() -> Dict[str, int]:
-    """A copy of :data:`FILTER_STATS`, with the fallbacks by filter as ``fallback_<kind>``.
+    """A copy of the active field's ball counters, with the fallbacks by filter as ``fallback_<kind>``.
 
     Examples
     --------
     >>> sorted(filter_stats())[:3]
     ['certified', 'fallback', 'fallback_real-roots']
     """
-    out = dict(FILTER_STATS)
-    out.update({f"fallback_{k}": v for k, v in FALLBACKS.items()})
-    return out
+    return active_stats().as_dict()
+
+
+def _shadows_algebraic() -> bool:
+    """Whether the active field keeps exact shadows through irrational constructions."""
+    return active().keeps_algebraic_shadow
 
 
 _ARB_CACHE: Dict[Any, arb] = {}
@@ -206,12 +156,8 @@ class Ball:
         if self._op is None:
             raise UncertainPredicateError("no exact value: this number was computed in float mode",
                                           value=self.v)
-        global FIELD_MODE
-        old, FIELD_MODE = FIELD_MODE, "exact"  # the recipe replays the exact path's own operations
-        try:
-            return self._replay()
-        finally:
-            FIELD_MODE = old
+        # The recipe replays the exact path's own operations (exactops builds no balls).
+        return self._replay()
 
     def _replay(self) -> Any:
         # Iterative post-order: recipes can be long chains (a contour walk).
@@ -238,20 +184,21 @@ class Ball:
     def sign(self) -> int:
         """Sign, certified by the ball or re-decided exactly (see module docstring)."""
         v = self.v
+        stats = active_stats()
         if v > 0:
-            FILTER_STATS["certified"] += 1
+            stats.certified += 1
             return 1
         if v < 0:
-            FILTER_STATS["certified"] += 1
+            stats.certified += 1
             return -1
         if v.is_zero():
-            FILTER_STATS["certified"] += 1
+            stats.certified += 1
             return 0
         if not self.has_exact:
-            FILTER_STATS["uncertain"] += 1
+            stats.uncertain += 1
             raise UncertainPredicateError("a floating-point sign could not be certified",
                                           value=str(v))
-        count_fallback("sign")
+        stats.count_fallback("sign")
         x = self.exact()
         if type(x) is _MPQ or type(x) is int:
             return (x > 0) - (x < 0)
@@ -373,6 +320,28 @@ class Ball:
         tag = "" if self.has_exact else ", float"
         return f"Ball({self.v.str(17)}{tag})"
 
+    def __reduce__(self):
+        # Results cross process boundaries (pools, distributed workers).  A ball with an
+        # exact shadow travels as its exact value; a float ball as its rational bounds
+        # (rebuilt outward, so it still encloses the number), with its isolating data.
+        if self.has_exact:
+            return (_lazy_ball, (self.exact(), self.root))
+        lo, hi = self.bounds()
+        return (_float_ball, (lo, hi, self.root))
+
+
+def _lazy_ball(x: Any, root: Any) -> "Ball":
+    b = Ball.lazy(x)
+    b.root = root
+    return b
+
+
+def _float_ball(lo: Any, hi: Any, root: Any) -> "Ball":
+    with workprec(53):
+        b = Ball(arb_from_interval(lo, hi))
+    b.root = root
+    return b
+
 
 def _rational_shadow(x: Any):
     if type(x) is int or type(x) is _MPQ:
@@ -443,15 +412,11 @@ def _ball_args(node: Ball) -> List[Ball]:
 
 
 def _eval_ratfun(num, den, x):
-    from ..contact.exact import ratfun_at  # the exact path's own evaluation
-
-    return ratfun_at(num, den, x)
+    return ratfun_at_exact(num, den, x)
 
 
 def _eval_qroot(coeffs, index):
-    from ..contact.exact import quadratic_roots
-
-    return quadratic_roots(coeffs)[index][0]
+    return quadratic_roots_exact(coeffs)[index][0]
 
 
 def _eval_root(coeffs, lo, hi):
@@ -578,7 +543,7 @@ def _keeps(items: Sequence[Any]) -> bool:
 
 
 def _keeps_algebraic(items: Sequence[Any]) -> bool:
-    return ALGEBRAIC_SHADOW and _keeps(items)
+    return _shadows_algebraic() and _keeps(items)
 
 
 def _horner(cs: Sequence[arb], x):
@@ -624,7 +589,7 @@ def ball_sqrt(q: Any) -> Ball:
 def ball_quadratic_roots(q: Sequence[Any]) -> List[Tuple[Any, int]]:
     """Real roots with multiplicities of a trimmed polynomial of degree 1 or 2 with ball coefficients.
 
-    Mirrors :func:`exactgrasp.contact.exact.quadratic_roots`; the signs of the
+    Mirrors :func:`exactgrasp.numbers.kernel.quadratic_roots`; the signs of the
     discriminant and of the leading coefficient are filtered predicates.
 
     Examples
@@ -645,7 +610,7 @@ def ball_quadratic_roots(q: Sequence[Any]) -> List[Tuple[Any, int]]:
     if not disc.v > 0:
         # Only the exact fallback saw disc > 0: enclose the exact roots.
         roots = _eval_qroot_exact(q)
-        if not ALGEBRAIC_SHADOW:
+        if not _shadows_algebraic():
             return [(Ball(_arb_of(r)), 1) for r in roots]
         return [(Ball(_arb_of(r), r), 1) for r in roots]
     av, bv = _arbs([a, b])
@@ -689,19 +654,11 @@ def rational_quadratic_roots(c: Any, b: Any, a: Any, disc: Any) -> List[Tuple["B
     (-1.414213562, 1.414213562, 'root([-2, 0, 1], [7/5, 10/7])')
     """
     return _quadratic_root_balls([c, b, a], _arb_of(a), _arb_of(b), _arb_of(disc).sqrt(), a > 0,
-                                 ALGEBRAIC_SHADOW, True)
+                                 _shadows_algebraic(), True)
 
 
 def _eval_qroot_exact(q):
-    global FIELD_MODE
-    from ..contact.exact import quadratic_roots
-
-    cs = [_exact_of(c) for c in q]
-    old, FIELD_MODE = FIELD_MODE, "exact"
-    try:
-        return [r for r, _ in quadratic_roots(cs)]
-    finally:
-        FIELD_MODE = old
+    return [r for r, _ in quadratic_roots_exact([_exact_of(c) for c in q])]
 
 
 def _exact_of(c: Any) -> Any:
@@ -750,7 +707,7 @@ def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
                 reals = _real_discs(centres, radii)
     if reals is None:
         return _exact_real_roots(cs)
-    FILTER_STATS["certified"] += 1
+    active_stats().certified += 1
     keep = _keeps_algebraic(cs)
     out = []
     rational = _keeps(cs)
@@ -800,7 +757,7 @@ def _inclusion_radii(av: List[arb], centres: List[complex], n: int):
 
 def _exact_real_roots(cs: List[Any]) -> List[Ball]:
     if not _keeps_algebraic(cs):
-        FILTER_STATS["uncertain"] += 1
+        active_stats().uncertain += 1
         raise UncertainPredicateError("real roots of a float polynomial could not be certified",
                                       coefficients=[str(_arbs([c])[0]) for c in cs])
     count_fallback("real-roots")

@@ -5,7 +5,7 @@ are square roots of rationals; arithmetic in Q(sqrt d) is closed and much
 cheaper than general :class:`~exactgrasp.numbers.algebraic.Algebraic`
 arithmetic.  Sums and products of numbers from two *different* fields are
 not quadratic: they raise
-:class:`~exactgrasp.numbers.errors.IncompatibleFieldsError` and the caller
+:class:`~exactgrasp.errors.IncompatibleFieldsError` and the caller
 converts with :meth:`Quadratic.to_algebraic`.  Comparisons work across
 fields.
 
@@ -26,6 +26,7 @@ from functools import lru_cache
 
 import gmpy2
 
+from exactgrasp.numbers.algebraic import Algebraic, _irrational
 from exactgrasp.numbers._flint import fmpz_poly
 from exactgrasp.numbers._poly import irrational_hash, sign_at
 from exactgrasp.numbers._rounding import decimal_from_enclosure, float_from_enclosure
@@ -452,10 +453,8 @@ class Quadratic:
         (-1, -2, 1)
         """
         if self._alg is None:
-            from exactgrasp.numbers import algebraic
-
             if self._b == 0:
-                self._alg = algebraic.Algebraic.from_rational(self._a)
+                self._alg = Algebraic.from_rational(self._a)
             else:
                 f = fmpz_poly(list(self.minimal_polynomial()))
                 bits = 8
@@ -466,7 +465,7 @@ class Quadratic:
                     if hi - lo < abs(self._b):
                         break
                     bits *= 2
-                self._alg = algebraic._irrational(f, lo, hi, sign_at(f, lo))
+                self._alg = _irrational(f, lo, hi, sign_at(f, lo))
         return self._alg
 
     def to_text(self) -> str:

@@ -136,7 +136,7 @@ def parse_rational(value) -> Rational:
     >>> parse_rational(0.1)
     Traceback (most recent call last):
     ...
-    exactgrasp.numbers.errors.InvalidNumberTypeError: 0.1 is a binary float, which is not exact; pass the number as text such as '0.1' or as a fraction
+    exactgrasp.errors.InvalidNumberTypeError: 0.1 is a binary float, which is not exact; pass the number as text such as '0.1' or as a fraction
     """
     if isinstance(value, bool):
         raise InvalidNumberTypeError(

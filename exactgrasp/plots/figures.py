@@ -6,7 +6,7 @@ from typing import Any
 import numpy as np
 
 from ..contact.space import edge_lengths
-from ..contact.upoly import peval
+from ..numbers.upoly import peval
 
 COLORS = {"basket": "#1a9850", "unstable": "#d73027", "degenerate": "#888888"}
 
@@ -84,7 +84,7 @@ def _draw_part(ax, polygon, com, fingers=(), rotation=(1.0, 0.0), d=(0.0, 0.0), 
     c, s = float(rotation[0]), float(rotation[1])
     R = np.array([[c, -s], [s, c]])
     if disc is not None:
-        # Disc fingers (exactgrasp.disc): draw the part B, the expanded polygon(s) P_i dashed, the discs.
+        # Disc fingers (exactgrasp.fingers.disc): draw the part B, the expanded polygon(s) P_i dashed, the discs.
         polys = disc.polygons or (polygon,)
         for k, Pk in enumerate(polys):
             if k == 1 and (Pk is polys[0] or disc.radii[1] == 0):
@@ -136,10 +136,10 @@ def plot_layout(scene, path: str, layout=None) -> str:
     >>> os.path.getsize(out) > 0
     True
     """
-    from ..disc import reduce_disc_scene
-    from ..statics.layout import layout as compute_layout
+    from ..api import layout as compute_layout
+    from ..api import problem_of
 
-    scene = reduce_disc_scene(scene)
+    scene = problem_of(scene)
     plt = _plt()
     L = layout if layout is not None else compute_layout(scene)
     B, B2 = _boundaries(scene)
@@ -170,7 +170,7 @@ def plot_layout(scene, path: str, layout=None) -> str:
                 label="scene's fingers")
     ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
     _draw_part(ax2, scene.polygon, scene.center_of_mass, scene.finger_points or (), normals=True,
-               disc=getattr(scene, "disc", None))
+               disc=scene.reduction)
     ax2.set_title("the part at its pose (gravity −y)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -226,12 +226,12 @@ def plot_depth(scene, path: str, result=None) -> str:
     >>> os.path.getsize(plot_depth(s, os.path.join(tempfile.mkdtemp(), "d.png"))) > 0
     True
     """
-    from ..basket.depth import depth as compute_depth
-    from ..disc import reduce_disc_scene
+    from ..api import depth as compute_depth
+    from ..api import problem_of
     from ..errors import NotAGraspError
 
-    scene = reduce_disc_scene(scene)
-    dsc = getattr(scene, "disc", None)
+    scene = problem_of(scene)
+    dsc = scene.reduction
     plt = _plt()
     res = result if result is not None else compute_depth(scene)
     if not res.basket:
@@ -267,7 +267,7 @@ def plot_depth(scene, path: str, result=None) -> str:
     axes[1].set_title(f"1: basket grasp, h₀ = {float(res.h0):.4g}", fontsize=10)
     for i, cand in enumerate(lim):
         axp = axes[2 + i]
-        if cand.source.startswith("contour"):
+        if cand.source.is_contour:
             rot, d = _pose_of(tracer, cand.stance.point)
             _draw_part(axp, scene.polygon, scene.center_of_mass, (x1, x2), rotation=rot, d=d, disc=dsc)
             what = f"{cand.stance.kind} stance"
@@ -293,11 +293,10 @@ def plot_depth(scene, path: str, result=None) -> str:
 def plot_drop_off(scene, path: str, result=None) -> str:
     """The flooded region of contact space up to the saddle (Fig. 12), and the part at the
     drop-off pose between the opened fingers (Fig. 11(c))."""
-    from ..basket.dropoff import drop_off
-    from ..disc import reduce_disc_scene
+    from ..api import drop_off, problem_of
     from ..errors import NotAGraspError
 
-    scene = reduce_disc_scene(scene)
+    scene = problem_of(scene)
     plt = _plt()
     res = result if result is not None else drop_off(scene)
     if not res.basket:
@@ -343,7 +342,7 @@ def plot_drop_off(scene, path: str, result=None) -> str:
         p1 = np.array([float(p1[0]), float(p1[1])])
         d = f1 - np.array([c * p1[0] - s * p1[1], s * p1[0] + c * p1[1]])
         _draw_part(ax2, scene.polygon, scene.center_of_mass, (f1, f2), rotation=(c, s), d=d,
-                   disc=getattr(scene, "disc", None))
+                   disc=scene.reduction)
         _draw_part(ax2, scene.polygon, scene.center_of_mass, (), color="#bbbbbb", alpha=0.15)
         ax2.set_title(f"drop-off pose: σ₁ = {float(res.sigma1):.6g}, margin {float(res.margin):.4g}", fontsize=10)
     fig.tight_layout()

@@ -5,16 +5,28 @@ its grasp pose; vertex contacts push in the cone of the adjacent normals.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Optional, Tuple
+from dataclasses import dataclass, field
+from typing import Any, Dict, Optional, Tuple
 
+from ..geometry.problem import Problem
 from ..geometry.vector import cross
-from ..modes import in_mode
+from ..mechanics.kinds import StanceKind
+from ..mechanics.stability import Stability, Why, corner_stability, edge_stability, lemma_II2_value
+from ..mechanics.wrench import E_UP, UP_WRENCH, contact_wrench, net_wrench, solve_multipliers
 from ..numbers import Rational
-from .layout import E_UP, UP_WRENCH
-from .stability import classify_lemma_value, lemma_II2_value
-from .wrench import _det3, contact_wrench, net_wrench, solve_multipliers
-from .. import disc
+
+#: How the point-finger status words each rule of the classifier.
+REASONS = {
+    Why.PARALLEL: "both fingers on horizontal edges: the part can slide at constant height",
+    Why.ONE_LOADED: "one finger carries the whole load on a horizontal edge (a saddle)",
+    Why.LEMMA_NEGATIVE: "Lemma II.2 value is negative: a strict local minimum of the potential",
+    Why.LEMMA_POSITIVE: "Lemma II.2 value is positive: the part can roll off (a local maximum)",
+    Why.LEMMA_ZERO: "Lemma II.2 value is zero: second-order degenerate",
+    Why.CONVEX_VERTEX: "a point finger at a convex vertex does not hold a local minimum",
+    Why.CONE_STRICT: "strictly inside the force cone of a concave vertex: a strict minimum",
+    Why.CONE_BOTH: "both fingers in concave corners with balancing forces",
+    Why.CONE_BOUNDARY: "on the boundary of the vertex force cone (a zero multiplier)",
+}
 
 
 @dataclass(frozen=True)
@@ -25,9 +37,9 @@ class GraspStatus:
     ----------
     equilibrium : bool
     basket : bool
-    stability : str
+    stability : Stability
         ``basket``, ``unstable``, ``degenerate`` or ``not-equilibrium``.
-    kind : str
+    kind : StanceKind
         ``edge-edge``, ``vertex-edge``, ``edge-vertex`` or ``vertex-vertex``.
     features : tuple
     multipliers : tuple or None
@@ -39,39 +51,49 @@ class GraspStatus:
         Lemma II.2's expression for edge-edge stances.
     reason : str
         One sentence for a person.
+    mode : str
+        The number field it was decided in.
+    filter : dict
+        How its predicates were decided.
     """
 
     equilibrium: bool
     basket: bool
-    stability: str
-    kind: str
+    stability: Stability
+    kind: StanceKind
     features: Tuple[Tuple[str, int], Tuple[str, int]]
     multipliers: Optional[Tuple[Any, ...]]
     net_wrench: Optional[Tuple[Any, Any, Any]]
     lemma_value: Any
     reason: str
+    mode: str = "exact"
+    filter: Dict[str, int] = field(default_factory=dict, compare=False)
 
 
-@in_mode(headline=("lemma_value",))
-def grasp_status(scene) -> GraspStatus:
-    """Classify the scene's two finger contacts (paper Definition 2).
+def grasp_status(problem: Problem) -> GraspStatus:
+    """Classify the problem's two finger contacts (paper Definition 2).
+
+    A problem whose reduction decided the status on the original part (disc fingers,
+    decided exactly on the part by :mod:`exactgrasp.fingers.disc`) carries it; otherwise
+    it is decided here on the point-finger problem.
 
     Examples
     --------
     >>> from exactgrasp import load_scene
+    >>> from exactgrasp.geometry.problem import Problem
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
-    >>> g = grasp_status(s)
-    >>> g.equilibrium, g.basket, g.kind
+    >>> g = grasp_status(Problem.of_points(s))
+    >>> g.equilibrium, g.basket, str(g.kind)
     (True, True, 'edge-edge')
     """
-    if disc.status_applies(scene):  # disc fingers: decided exactly on B (exactgrasp/disc.py)
-        return disc.disc_grasp_status(scene)
-    P1, P2 = scene.polygons  # finger i touches P_i (the same polygon unless unequal disc radii)
-    b = scene.center_of_mass
-    c1, c2 = scene.require_fingers()
+    if problem.grasp is not None:
+        return problem.grasp
+    P1, P2 = problem.polygons  # finger i touches P_i (the same polygon unless the reduction made two)
+    b = problem.center_of_mass
+    c1, c2 = problem.require_fingers()
     feats = (c1.features(), c2.features())
-    kind = f"{feats[0][0]}-{feats[1][0]}"
+    kind = StanceKind.of(*feats)
     cols = []
     for P, c in ((P1, c1), (P2, c2)):
         if c.is_vertex:
@@ -83,7 +105,7 @@ def grasp_status(scene) -> GraspStatus:
     lam = solve_multipliers(cols, UP_WRENCH)
     if lam is None:
         residual = None
-        if kind == "edge-edge":
+        if kind == StanceKind.EDGE_EDGE:
             n1, n2 = P1.inward_normal(c1.edge), P2.inward_normal(c2.edge)
             dn = cross(n1, n2)
             if dn != 0:
@@ -101,49 +123,22 @@ def grasp_status(scene) -> GraspStatus:
             residual = _vertex_residual(cols)
             if residual is not None:
                 why += f" (balancing the forces alone leaves a net moment {_t(residual[2])})"
-        return GraspStatus(False, False, "not-equilibrium", kind, feats, None, residual, None,
+        return GraspStatus(False, False, Stability.NOT_EQUILIBRIUM, kind, feats, None, residual, None,
                            f"not an equilibrium: {why}")
     lam = tuple(lam)
     lemma = None
-    if kind == "edge-edge":
+    if kind == StanceKind.EDGE_EDGE:
         n1, n2 = P1.inward_normal(c1.edge), P2.inward_normal(c2.edge)
-        if cross(n1, n2) == 0:
-            stab, why = "degenerate", "both fingers on horizontal edges: the part can slide at constant height"
-        elif lam[0] == 0 or lam[1] == 0:
-            stab, why = "unstable", "one finger carries the whole load on a horizontal edge (a saddle)"
-        else:
+        parallel = cross(n1, n2) == 0
+        if not parallel and lam[0] != 0 and lam[1] != 0:
             lemma = lemma_II2_value(P1.point(c1.edge, c1.u), n1, P2.point(c2.edge, c2.u), n2, lam[0], lam[1], b)
-            stab = classify_lemma_value(lemma)
-            why = {"basket": "Lemma II.2 value is negative: a strict local minimum of the potential",
-                   "unstable": "Lemma II.2 value is positive: the part can roll off (a local maximum)",
-                   "degenerate": "Lemma II.2 value is zero: second-order degenerate"}[stab]
+        stab, why = edge_stability(parallel, lam, lemma)
     else:
         concave = all(P.turn(c.edge) < 0 for P, c in ((P1, c1), (P2, c2)) if c.is_vertex)
-        cone = corner_cone_position(lam, cols)
-        if not concave:
-            stab, why = "unstable", "a point finger at a convex vertex does not hold a local minimum"
-        elif cone == "strict":
-            stab, why = "basket", "strictly inside the force cone of a concave vertex: a strict minimum"
-        elif cone == "both":
-            stab, why = "basket", "both fingers in concave corners with balancing forces"
-        else:
-            stab, why = "degenerate", "on the boundary of the vertex force cone (a zero multiplier)"
-    return GraspStatus(True, stab == "basket", stab, kind, feats, lam, None, lemma,
-                       ("a basket grasp: " if stab == "basket" else "an equilibrium but not a basket: ") + why)
-
-
-def corner_cone_position(lam, cols) -> str:
-    """Where gravity's reaction sits in the force cone of contacts in concave corners.
-
-    ``"strict"``: every multiplier positive on independent wrenches (a strict
-    minimum); ``"both"``: two corner contacts with at least three positive
-    multipliers; ``"boundary"``: a zero multiplier (degenerate).
-    """
-    if all(x > 0 for x in lam) and (len(cols) != 3 or _det3(*cols) != 0):
-        return "strict"
-    if len(lam) == 4 and sum(1 for x in lam if x > 0) >= 3:
-        return "both"
-    return "boundary"
+        stab, why = corner_stability(lam, cols, convex_point=not concave)
+    return GraspStatus(True, stab is Stability.BASKET, stab, kind, feats, lam, None, lemma,
+                       ("a basket grasp: " if stab is Stability.BASKET else "an equilibrium but not a basket: ")
+                       + REASONS[why])
 
 
 def _vertex_residual(cols):

@@ -25,21 +25,18 @@ direction along which the unloaded finger separates.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
-from typing import Any, List, Optional, Sequence, Tuple
 
 from ..geometry.polygon import Polygon
+from ..geometry.problem import Problem
 from ..geometry.vector import Vec, cross, norm2, sub
-from ..modes import in_mode
+from ..mechanics.kinds import StanceKind
+from ..mechanics.stability import Stability, classify_lemma_value, corner_stability, lemma_II2_value
+from ..mechanics.wrench import E_UP, UP_WRENCH, det3, contact_wrench, solve_multipliers
 from ..numbers import Rational
 from .prefilter import pair_filter
-from .stability import classify_lemma_value, lemma_II2_value
-from .wrench import _det3, contact_wrench, solve_multipliers
-from .. import disc
-
-E_UP = (Rational(0), Rational(1))
-UP_WRENCH = (Rational(0), Rational(1), Rational(0))
 
 
 @dataclass(frozen=True)
@@ -48,13 +45,13 @@ class StancePiece:
 
     Attributes
     ----------
-    kind : str
+    kind : StanceKind
         ``edge-edge``, ``vertex-edge``, ``edge-vertex``, ``vertex-vertex`` or ``degenerate``.
     features : tuple
         ``(("edge", j) | ("vertex", i), ...)`` for finger 1 and finger 2.
     start, end : tuple
         Exact endpoints ``((edge1, u1), (edge2, u2))``; equal for a point piece.
-    stability : str
+    stability : Stability
         ``basket``, ``unstable`` or ``degenerate``.
     multipliers : tuple
         Contact multipliers on the non-unit inward normals at ``start`` (vertex
@@ -63,18 +60,17 @@ class StancePiece:
         For degenerate 2-D sets, the polygon ``[(u1, u2), ...]`` (rectangle coordinates).
     """
 
-    kind: str
+    kind: StanceKind
     features: Tuple[Tuple[str, int], Tuple[str, int]]
     start: Tuple[Tuple[int, Any], Tuple[int, Any]]
     end: Tuple[Tuple[int, Any], Tuple[int, Any]]
-    stability: str
+    stability: Stability
     multipliers: Tuple[Any, ...] = ()
     region: Tuple[Tuple[Any, Any], ...] = ()
     end_multipliers: Tuple[Any, ...] = ()
 
     def mirrored(self) -> "StancePiece":
-        kinds = {"vertex-edge": "edge-vertex", "edge-vertex": "vertex-edge"}
-        return StancePiece(kinds.get(self.kind, self.kind), (self.features[1], self.features[0]),
+        return StancePiece(self.kind.mirrored(), (self.features[1], self.features[0]),
                            (self.start[1], self.start[0]), (self.end[1], self.end[0]), self.stability,
                            _swap_multipliers(self), tuple((b, a) for a, b in self.region),
                            _swap_multipliers(self, end=True))
@@ -90,14 +86,30 @@ def _swap_multipliers(p: StancePiece, end: bool = False) -> Tuple[Any, ...]:
 
 @dataclass
 class Layout:
-    """The layout of a part at its pose: all equilibrium pieces (both finger orders)."""
+    """The layout of a part at its pose: all equilibrium pieces (both finger orders).
+
+    Attributes
+    ----------
+    polygon, polygon2 : Polygon
+        Finger 1's boundary, and finger 2's when it differs (then the pieces are not
+        symmetric under swapping the fingers and both orders are listed as computed).
+    center_of_mass : vector
+    pieces : list of StancePiece
+    mode : str
+        The number field the layout was computed in.
+    filter : dict
+        How its predicates were decided (:meth:`~exactgrasp.numbers.stats.FilterStats.as_dict`).
+    reduction : object or None
+        How the problem was made from the user's fingers (set by the front door).
+    """
 
     polygon: Polygon
     center_of_mass: Vec
     pieces: List[StancePiece] = field(default_factory=list)
-    #: Finger 2's polygon when it differs (disc fingers of unequal radii; then the pieces
-    #: are not symmetric under swapping the fingers and both orders are listed as computed).
     polygon2: Optional[Polygon] = None
+    mode: str = "exact"
+    filter: Dict[str, int] = field(default_factory=dict)
+    reduction: Any = None
 
     @property
     def polygons(self) -> Tuple[Polygon, Polygon]:
@@ -165,11 +177,11 @@ def _edge_edge(P: Polygon, b: Vec, j: int, k: int, P2: Optional[Polygon] = None)
     feats = (("edge", j), ("edge", k))
 
     def piece(a, c, stab):
-        return StancePiece("edge-edge", feats, ((j, a[0]), (k, a[1])), ((j, c[0]), (k, c[1])), stab, lam,
+        return StancePiece(StanceKind.EDGE_EDGE, feats, ((j, a[0]), (k, a[1])), ((j, c[0]), (k, c[1])), stab, lam,
                            end_multipliers=lam)
 
     if lam1 == 0 or lam2 == 0:
-        return [piece(ends[0], ends[1], "unstable")]
+        return [piece(ends[0], ends[1], Stability.UNSTABLE)]
 
     def L(uv):
         c1, c2 = P.point(j, uv[0]), P2.point(k, uv[1])
@@ -184,7 +196,7 @@ def _edge_edge(P: Polygon, b: Vec, j: int, k: int, P2: Optional[Polygon] = None)
     out = []
     if l0 != 0:
         out.append(piece(ends[0], mid, classify_lemma_value(l0)))
-    out.append(piece(mid, mid, "degenerate"))
+    out.append(piece(mid, mid, Stability.DEGENERATE))
     if l1 != 0:
         out.append(piece(mid, ends[1], classify_lemma_value(l1)))
     return out
@@ -256,9 +268,9 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int, P2: Optional[Polygon] = Non
     # affine in u: their values at u = 0 and 1 give them everywhere, exactly.
     rhs = UP_WRENCH
     c0, c1 = col_k(Rational(0)), col_k(Rational(1))
-    ends = [(_det3(cols_v[0], cols_v[1], c), _det3(rhs, cols_v[1], c), _det3(cols_v[0], rhs, c))
+    ends = [(det3(cols_v[0], cols_v[1], c), det3(rhs, cols_v[1], c), det3(cols_v[0], rhs, c))
             for c in (c0, c1)]
-    n3 = _det3(cols_v[0], cols_v[1], rhs)
+    n3 = det3(cols_v[0], cols_v[1], rhs)
     affine = [(ends[0][i], ends[1][i] - ends[0][i]) for i in range(3)] + [(n3, n3 - n3)]
 
     def feasible(u):
@@ -299,14 +311,16 @@ def _vertex_edge(P: Polygon, b: Vec, v: int, k: int, P2: Optional[Polygon] = Non
         a, la = run[0]
         c, lc = run[-1]
         if concave:
+            # A run of a concave corner is a basket iff somewhere in it the multipliers lie
+            # strictly inside the cone (the corner classifier's strict minimum).
             interior_positive = any(all(x > 0 for x in lam) for _, lam in run)
-            stab = "basket" if interior_positive else "degenerate"
+            stab = Stability.BASKET if interior_positive else Stability.DEGENERATE
         else:
             # A convex vertex holds no minimum; if it carries no load at all the stance is the
             # other finger's alone (a neutral, degenerate case), not a vertex stance.
             unloaded = any(lam[0] == 0 and lam[1] == 0 for _, lam in run)
-            stab = "degenerate" if unloaded else "unstable"
-        pieces.append(StancePiece("vertex-edge", (("vertex", v % P.n), ("edge", k % P2.n)),
+            stab = Stability.DEGENERATE if unloaded else Stability.UNSTABLE
+        pieces.append(StancePiece(StanceKind.VERTEX_EDGE, (("vertex", v % P.n), ("edge", k % P2.n)),
                                   ((v % P.n, Rational(0)), (k % P2.n, a)),
                                   ((v % P.n, Rational(0)), (k % P2.n, c)), stab, tuple(la),
                                   end_multipliers=tuple(lc)))
@@ -333,10 +347,9 @@ def _vertex_vertex(P: Polygon, b: Vec, v1: int, v2: int, P2: Optional[Polygon] =
     if lam is None:
         return None
     both_concave = P.turn(v1) < 0 and P2.turn(v2) < 0
-    support = sum(1 for x in lam if x > 0)
-    stab = "basket" if both_concave and support >= 3 else ("unstable" if not both_concave else "degenerate")
+    stab, _ = corner_stability(lam, cols, convex_point=not both_concave)
     pos = ((v1, Rational(0)), (v2, Rational(0)))
-    return StancePiece("vertex-vertex", (("vertex", v1), ("vertex", v2)), pos, pos, stab, tuple(lam),
+    return StancePiece(StanceKind.VERTEX_VERTEX, (("vertex", v1), ("vertex", v2)), pos, pos, stab, tuple(lam),
                        end_multipliers=tuple(lam))
 
 
@@ -398,19 +411,19 @@ def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int, P2: Optional[Polygon] =
         if len(region) >= 1:
             lo = min(region)
             hi = max(region)
-            pieces.append(StancePiece("degenerate", (("edge", j), ("edge", k)), ((j, lo[0]), (k, lo[1])),
-                                      ((j, hi[0]), (k, hi[1])), "degenerate", region=tuple(region)))
+            pieces.append(StancePiece(StanceKind.DEGENERATE, (("edge", j), ("edge", k)), ((j, lo[0]), (k, lo[1])),
+                                      ((j, hi[0]), (k, hi[1])), Stability.DEGENERATE, region=tuple(region)))
     return pieces
 
 
-@in_mode()
-def layout(scene, prune: bool = True) -> Layout:
+def layout(problem: Problem, prune: bool = True) -> Layout:
     """All two-finger equilibrium stances of the part at its pose, classified.
 
     Parameters
     ----------
-    scene : Scene
-        The part (fingers are not needed; see :func:`exactgrasp.grasp` for them).
+    problem : Problem
+        The point-finger problem (fingers are not needed); the public entry point
+        :func:`exactgrasp.layout` builds it from a scene.
     prune : bool
         Skip the pairs that a certified double-precision test proves cannot
         balance gravity (:mod:`exactgrasp.statics.prefilter`); the result is
@@ -419,8 +432,8 @@ def layout(scene, prune: bool = True) -> Layout:
     Returns
     -------
     Layout
-        Pieces for both finger orders (the layout of ``U`` is symmetric under
-        swapping ``s1, s2``).
+        Pieces for both finger orders (with one polygon the layout of ``U`` is symmetric
+        under swapping ``s1, s2``).
 
     Notes
     -----
@@ -430,73 +443,71 @@ def layout(scene, prune: bool = True) -> Layout:
     Examples
     --------
     >>> from exactgrasp import load_scene
+    >>> from exactgrasp.geometry.problem import Problem
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]})
-    >>> L = layout(s)
-    >>> [(p.features, p.stability) for p in L.pieces if p.stability == "basket"]
+    >>> L = layout(Problem.of_points(s))
+    >>> [(p.features, str(p.stability)) for p in L.pieces if p.stability == "basket"]
     [((('edge', 0), ('edge', 1)), 'basket'), ((('edge', 1), ('edge', 0)), 'basket')]
     """
-    if disc.has_discs(scene):  # disc fingers: point fingers on B + D_r (exactgrasp/disc.py)
-        return disc.with_discs(layout, scene)
-    P, P2 = scene.polygons
-    b = scene.center_of_mass
-    if P2 is not P:
-        return _layout_two(P, P2, b)
-    n = P.n
-    out = Layout(P, b)
-    # Certified pruning (statics/prefilter.py): only pairs the doubles cannot rule out
-    # reach the exact tests; the result is the same, in the same order.
-    filt = pair_filter(P, b) if prune else None
+    P, P2 = problem.polygons
+    b = problem.center_of_mass
+    # Certified pruning (statics/prefilter.py, built for one polygon): only pairs the doubles
+    # cannot rule out reach the exact tests; the result is the same, in the same order.
+    filt = pair_filter(P, b) if prune and P2 is P else None
     if filt is not None and not filt.valid:
         filt = None
-    for j in range(n):
-        for k in _candidates(filt.edge_edge[j] | filt.horizontal[j] if filt is not None else None, j, n):
-            if j != k and (filt is None or filt.edge_edge[j, k]):
-                for pc in _edge_edge(P, b, j, k):
-                    out.pieces.append(pc)
-                    out.pieces.append(pc.mirrored())
-            if filt is None or (filt.horizontal[j] and filt.horizontal[k]):
-                for pc in _horizontal_pair(P, b, j, k):
-                    out.pieces.append(pc)
-                    if j != k:
-                        out.pieces.append(pc.mirrored())
-    columns = _VertexColumns(P, b)
-    for v in range(n):
-        for k in _candidates(filt.vertex_edge(v) if filt is not None else None, 0, n):
-            for pc in _vertex_edge(P, b, v, k, columns=columns):
-                out.pieces.append(pc)
-                out.pieces.append(pc.mirrored())
-        for v2 in _candidates(filt.vertex_vertex(v) if filt is not None else None, v + 1, n):
-            pc = _vertex_vertex(P, b, v, v2, columns=columns)
-            if pc is not None:
-                out.pieces.append(pc)
-                out.pieces.append(pc.mirrored())
+    out = Layout(P, b, polygon2=None if P2 is P else P2)
+    out.pieces.extend(_enumerate(P, P2, b, filt))
     return out
 
 
-def _layout_two(P1: Polygon, P2: Polygon, b: Vec) -> Layout:
-    """The layout when finger 1 touches ``P1`` and finger 2 ``P2`` (disc fingers of unequal radii).
+def _enumerate(P: Polygon, P2: Polygon, b: Vec, filt) -> List[StancePiece]:
+    """The one enumeration of contact space's feature pairs: finger 1 on ``P``, finger 2 on ``P2``.
 
-    Contact space is ``dP1 x dP2``: no finger-swap symmetry and no shared points, so every
-    ordered pair of features is tested (edge-vertex pieces are the vertex-edge pieces of the
-    swapped polygons, mirrored).  The prefilter is built for one polygon and is not used:
-    pruning never changes the result, only the time.
+    With one polygon (``P2 is P``) contact space is symmetric under swapping the fingers:
+    each unordered pair is solved once and its mirror image appended next to it, and the
+    optional pruner ``filt`` skips the pairs it certifies empty.  With two polygons every
+    ordered pair is solved (edge-vertex pieces are the vertex-edge pieces of the swapped
+    polygons, mirrored).
     """
-    out = Layout(P1, b, polygon2=P2)
-    for j in range(P1.n):
-        for k in range(P2.n):
-            out.pieces.extend(_edge_edge(P1, b, j, k, P2))
-            out.pieces.extend(_horizontal_pair(P1, b, j, k, P2))
-    for v in range(P1.n):
-        for k in range(P2.n):
-            out.pieces.extend(_vertex_edge(P1, b, v, k, P2))
-    for v in range(P2.n):
-        for j in range(P1.n):
-            out.pieces.extend(pc.mirrored() for pc in _vertex_edge(P2, b, v, j, P1))
-    for v1 in range(P1.n):
-        for v2 in range(P2.n):
-            pc = _vertex_vertex(P1, b, v1, v2, P2)
-            if pc is not None:
-                out.pieces.append(pc)
+    shared = P2 is P
+    n, n2 = P.n, P2.n
+    out: List[StancePiece] = []
+
+    def add(pc: StancePiece, mirror: bool) -> None:
+        out.append(pc)
+        if mirror:
+            out.append(pc.mirrored())
+
+    for j in range(n):
+        ks = _candidates(filt.edge_edge[j] | filt.horizontal[j] if filt is not None else None, j, n) if shared \
+            else range(n2)
+        for k in ks:
+            if not (shared and j == k) and (filt is None or filt.edge_edge[j, k]):
+                for pc in _edge_edge(P, b, j, k, P2):
+                    add(pc, shared)
+            if filt is None or (filt.horizontal[j] and filt.horizontal[k]):
+                for pc in _horizontal_pair(P, b, j, k, P2):
+                    add(pc, shared and j != k)
+    columns = _VertexColumns(P, b)
+    for v in range(n):
+        for k in (_candidates(filt.vertex_edge(v) if filt is not None else None, 0, n) if shared else range(n2)):
+            for pc in _vertex_edge(P, b, v, k, P2, columns=columns):
+                add(pc, shared)
+        if shared:
+            for v2 in _candidates(filt.vertex_vertex(v) if filt is not None else None, v + 1, n):
+                pc = _vertex_vertex(P, b, v, v2, columns=columns)
+                if pc is not None:
+                    add(pc, True)
+    if not shared:
+        for v in range(n2):
+            for j in range(n):
+                out.extend(pc.mirrored() for pc in _vertex_edge(P2, b, v, j, P))
+        for v1 in range(n):
+            for v2 in range(n2):
+                pc = _vertex_vertex(P, b, v1, v2, P2)
+                if pc is not None:
+                    out.append(pc)
     return out
 
 

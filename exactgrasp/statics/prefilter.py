@@ -45,6 +45,8 @@ from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ..numbers.kernel import exact_value
+
 _U = 2.0 ** -53
 _TINY = 2.0 ** -1000     # absorbs underflow of the error terms (a bound that large never certifies)
 _INFLATE = 1.0 + 2.0 ** -40  # rounding of the error bounds' own arithmetic
@@ -344,7 +346,5 @@ def pair_filter(polygon, com=None) -> PairFilter:
     >>> bool(f.edge_pair[0, 1]), bool(f.edge_pair[1, 2])   # bottom + right side; right side + top
     (True, False)
     """
-    from ..modes import exact_value
-
     c = None if com is None else (exact_value(com[0]), exact_value(com[1]))
     return PairFilter([(exact_value(x), exact_value(y)) for x, y in polygon.vertices], c)

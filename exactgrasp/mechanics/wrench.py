@@ -17,8 +17,13 @@ from itertools import combinations
 from typing import Any, List, Optional, Sequence, Tuple
 
 from ..geometry.vector import Vec, cross, sub
+from ..numbers import Rational
 
 Wrench = Tuple[Any, Any, Any]
+
+#: The upward direction (gravity is -y) and the wrench a unit weight's support must supply.
+E_UP = (Rational(0), Rational(1))
+UP_WRENCH = (Rational(0), Rational(1), Rational(0))
 
 
 def contact_wrench(point: Vec, normal: Vec, com: Vec) -> Wrench:
@@ -32,8 +37,14 @@ def contact_wrench(point: Vec, normal: Vec, com: Vec) -> Wrench:
     return (normal[0], normal[1], cross(sub(point, com), normal))
 
 
-def _det3(a: Wrench, b: Wrench, c: Wrench) -> Any:
-    """``det [a b c]`` of three column wrenches."""
+def det3(a: Wrench, b: Wrench, c: Wrench) -> Any:
+    """``det [a b c]`` of three column wrenches.
+
+    Examples
+    --------
+    >>> det3((1, 0, 0), (0, 1, 0), (0, 0, 1))
+    1
+    """
     return (a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
             + c[0] * (a[1] * b[2] - a[2] * b[1]))
 

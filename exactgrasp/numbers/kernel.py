@@ -1,4 +1,4 @@
-"""Uniform exact operations over the three number types the engine meets.
+"""The one sign and root oracle of the engine, over every number type it meets.
 
 Contact-space computations produce rationals (``gmpy2.mpq``), quadratic
 irrationals (:class:`~exactgrasp.numbers.Quadratic`, e.g. a finger reaching a
@@ -9,8 +9,11 @@ ever rounding: same-field quadratics are compared in their field, anything
 else through the filtered comparisons of :class:`Algebraic`.
 
 On the fast path the same functions receive :class:`~exactgrasp.numbers.ball.Ball`
-numbers (interval enclosures) and decide by their filtered predicates; the
-engine code above this module never asks which field it runs in.
+numbers (interval enclosures) and decide by their filtered predicates; what an
+irrational construction returns (an exact number or a ball) is the choice of the
+active number field (:mod:`exactgrasp.numbers.field`).  The engine code above this
+module never asks which field it runs in.  :class:`OrderKey` is the one key that
+orders engine numbers exactly (sorts, heaps, minima).
 """
 from __future__ import annotations
 
@@ -18,12 +21,13 @@ from typing import Any, List, Sequence, Tuple
 
 import gmpy2
 
-from ..numbers import Algebraic, Quadratic, Rational
-from ..numbers import real_roots as _exact_real_roots
-from ..numbers import ball as _ball
-from ..numbers.ball import (Ball, ball_quadratic_roots, ball_ratfun, ball_real_roots, ball_sqrt,
-                            rational_quadratic_roots)
-from .upoly import pderiv, peval, trim
+from .algebraic import Algebraic
+from .ball import Ball, ball_quadratic_roots, ball_ratfun, ball_real_roots, ball_sqrt
+from .exactops import poly_at_exact, quadratic_roots_exact, ratfun_at_exact
+from .field import current
+from .quadratic import Quadratic
+from .rational import Rational
+from .upoly import pderiv, trim
 
 
 _MPQ = type(Rational(0))
@@ -91,22 +95,14 @@ def poly_at(p: Sequence, x: Any) -> Any:
     """Value of a rational polynomial at ``x`` (rational, Quadratic, Algebraic or Ball)."""
     if type(x) is Ball:
         return ball_ratfun(list(p) or [0], [1], x)
-    if isinstance(x, Algebraic):
-        if x.is_rational:
-            return peval(p, x.as_rational())
-        return x.apply_rational_function(list(p) or [0], [1])
-    return peval(p, x)
+    return poly_at_exact(p, x)
 
 
 def ratfun_at(num: Sequence, den: Sequence, x: Any) -> Any:
     """``num(x) / den(x)`` exactly (a Ball ``x``: an enclosure with an exact recipe)."""
     if type(x) is Ball:
         return ball_ratfun(list(num) or [0], list(den), x)
-    if isinstance(x, Algebraic):
-        if x.is_rational:
-            return peval(num, x.as_rational()) / peval(den, x.as_rational())
-        return x.apply_rational_function(list(num) or [0], list(den))
-    return peval(num, x) / peval(den, x)
+    return ratfun_at_exact(num, den, x)
 
 
 def poly_sign_at(p: Sequence, x: Any) -> int:
@@ -168,9 +164,11 @@ def vanishing_order(p: Sequence, x: Any) -> Tuple[int, int]:
 
 
 def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
-    """Real roots of a rational polynomial of degree <= 2 with multiplicities, ascending.
+    """Real roots of a polynomial of degree <= 2 with multiplicities, ascending.
 
-    Roots are rationals or :class:`Quadratic` numbers of one field.
+    Rational coefficients with an irrational pair of roots: what the active field
+    constructs (two :class:`Quadratic` numbers of one field, or two balls); ball
+    coefficients: filtered predicates on the discriminant.
 
     Examples
     --------
@@ -186,57 +184,82 @@ def quadratic_roots(p: Sequence) -> List[Tuple[Any, int]]:
         return []
     if any(type(c) is Ball for c in q):
         return ball_quadratic_roots(q)
-    if len(q) == 2:
-        return [(Rational(-q[0]) / q[1], 1)]
-    c, b, a = (Rational(v) for v in q)
-    disc = b * b - 4 * a * c
-    if disc < 0:
-        return []
-    if disc == 0:
-        return [(-b / (2 * a), 1 + 1)]
-    if _ball.FIELD_MODE != "exact" and not _is_square(disc):
-        # Fast path: an irrational pair of roots becomes two balls (rational roots stay exact).
-        return rational_quadratic_roots(c, b, a, disc)
-    r1 = Quadratic(-b / (2 * a), -1 / (2 * a), disc)
-    r2 = Quadratic(-b / (2 * a), 1 / (2 * a), disc)
-    if r1.is_rational:
-        r1, r2 = Rational(r1.a), Rational(r2.a)
-    # r1 = m - k sqrt(disc), r2 = m + k sqrt(disc) with k = 1/(2a): ordered by the sign of a.
-    lo, hi = (r1, r2) if a > 0 else (r2, r1)
-    return [(lo, 1), (hi, 1)]
-
+    if len(q) == 3:
+        c, b, a = (Rational(v) for v in q)
+        disc = b * b - 4 * a * c
+        if disc > 0 and not _is_square(disc):
+            return current().irrational_quadratic_roots(c, b, a, disc)
+    return quadratic_roots_exact(q)
 
 
 def real_roots(p: Sequence) -> List[Any]:
-    """Distinct real roots, ascending, of a polynomial over the current field.
+    """Distinct real roots, ascending, of a polynomial over the active field.
 
-    Rational coefficients: exact :class:`Algebraic` roots.  Ball coefficients:
-    certified enclosures (:func:`~exactgrasp.numbers.ball.ball_real_roots`).
+    Rational coefficients: what the active field constructs (exact :class:`Algebraic`
+    roots, or certified balls).  Ball coefficients: certified enclosures
+    (:func:`~exactgrasp.numbers.ball.ball_real_roots`).
     """
-    if any(type(c) is Ball for c in p) or _ball.FIELD_MODE != "exact":
+    if any(type(c) is Ball for c in p):
         return ball_real_roots([c if type(c) is Ball else Ball.lazy(Rational(c)) for c in p])
-    return _exact_real_roots(p)
+    return current().rational_real_roots(p)
 
 
 def sqrt(q: Any, exact_type: Any = Quadratic) -> Any:
     """``sqrt(q)`` of a non-negative rational (``exact_type.sqrt``: Quadratic or Algebraic) or Ball."""
     if type(q) is Ball:
         return ball_sqrt(q)
-    if _ball.FIELD_MODE != "exact" and not _is_square(q):
-        return ball_sqrt(Rational(q))
+    if not _is_square(q):
+        return current().irrational_sqrt(q, exact_type)
     return exact_type.sqrt(q)
 
 
 def times_sqrt(a: Any, d: Any) -> Any:
     """``a * sqrt(d)`` for rationals ``a``, ``d >= 0`` (a Quadratic) or balls."""
-    if type(a) is Ball or type(d) is Ball or (_ball.FIELD_MODE != "exact" and not _is_square(d)):
+    if type(a) is Ball or type(d) is Ball:
         return a * ball_sqrt(d)
+    if not _is_square(d):
+        return current().irrational_times_sqrt(a, d)
     return Quadratic(0, a, d)
+
+
+class OrderKey:
+    """Sort and heap key ordering engine numbers exactly along ``direction`` (+1 or -1).
+
+    Only ``<`` is defined (by :func:`compare`): exact ties are neither smaller nor larger,
+    so sorting is stable on them and a heap pops tied keys in its own order.
+
+    Examples
+    --------
+    >>> sorted([Quadratic.sqrt(2), Rational(1), Rational(3, 2)], key=OrderKey)
+    [mpq(1,1), Quadratic('0', '1', 2), mpq(3,2)]
+    >>> [str(x) for x in sorted([Rational(1), Rational(2)], key=lambda v: OrderKey(v, -1))]
+    ['2', '1']
+    """
+
+    __slots__ = ("v", "d")
+
+    def __init__(self, v: Any, direction: int = 1) -> None:
+        self.v = v
+        self.d = direction
+
+    def __lt__(self, other: "OrderKey") -> bool:
+        return compare(self.v, other.v) * self.d < 0
 
 
 def _is_square(q: Any) -> bool:
     q = Rational(q)
     return q >= 0 and gmpy2.is_square(q.numerator) and gmpy2.is_square(q.denominator)
+
+
+def exact_value(x: Any) -> Any:
+    """The exact value of an engine number (a ball's shadow, or ``x`` itself).
+
+    Examples
+    --------
+    >>> exact_value(Ball.lazy(Rational(1, 3)) * 3), exact_value(Rational(2))
+    (mpq(1,1), mpq(2,1))
+    """
+    return x.exact() if type(x) is Ball else x
 
 
 def is_exact_zero(x: Any) -> bool:

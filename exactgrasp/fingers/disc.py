@@ -8,7 +8,7 @@ point fingers at the disc centres (paper section III, "Extension to disc
 fingers").  ``C`` is bounded by the edges of ``B`` moved out by ``r`` and by
 circular arcs of radius ``r`` at the convex vertices.
 
-:func:`reduce_disc_scene` builds a **rational** polygon ``P`` with
+:func:`reduce` builds a **rational** polygon ``P`` with
 
     B + D_(r - delta)  ⊂  P  ⊂  B + D_(r + delta),      delta = tolerance / 2,
 
@@ -58,7 +58,7 @@ is a point finger against ``C_i = B + D_(r_i)``.  Each ``C_i`` with ``r_i > 0`` 
 approximated and certified as above (with its own ``tau_i``, ``delta_i``, ``epsilon_i``,
 ``eta_i``; the centre-form contacts of finger ``i`` alone fix lines of ``P_i``), ``P_i = B``
 exactly when ``r_i = 0``, and the engine runs on contact space ``dP_1 x dP_2`` (the reduced
-scene's :attr:`~exactgrasp.scene.Scene.polygons`).  With equal radii ``P_2 is P_1`` and
+problem's :attr:`~exactgrasp.geometry.problem.Problem.polygons`).  With equal radii ``P_2 is P_1`` and
 nothing changes.
 
 The *stability* of the grasp itself is decided exactly on ``B`` (no
@@ -75,29 +75,22 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import gmpy2
 
-from .errors import ExactGraspError, InvalidSceneError
-from .geometry.polygon import Polygon, segments_intersect
-from .geometry.vector import Vec, cross, dot, norm2, sub
-from .numbers import Algebraic, Rational, rational_to_text
-from .scene import Contact, Scene
+from ..errors import DiscCertificateError, InternalError, InvalidSceneError
+from ..geometry.polygon import Polygon, point_segment_distance2, segment_distance2
+from ..geometry.problem import Problem
+from ..geometry.problem import Contact
+from ..geometry.vector import Vec, cross, dot, norm2, rot90, sub
+from ..mechanics.stability import Stability, Why, corner_stability, edge_stability, lemma_II2_value
+from ..mechanics.wrench import UP_WRENCH, contact_wrench, solve_multipliers
+from ..mechanics.kinds import StanceKind
+from ..numbers import Algebraic, Rational, rational_to_text
+from ..statics.grasp import GraspStatus, grasp_status
 
-__all__ = ["DiscReduction", "DiscReducedScene", "reduce_disc_scene", "has_discs", "disc_grasp_status",
-           "default_tolerance", "exact_disc_center", "with_discs", "status_applies", "chain_cover",
-           "verify_chain_cover", "DiscCertificateError"]
+__all__ = ["DiscFinger", "DiscReduction", "DiscReport", "reduce", "has_discs", "disc_grasp_status",
+           "default_tolerance", "exact_disc_center", "chain_cover", "verify_chain_cover",
+           "lower_bound_problem", "first_order_error", "DiscCertificateError"]
 
 DEFAULT_RELATIVE_TOLERANCE = Rational(1, 100)
-
-
-class DiscCertificateError(ExactGraspError, AssertionError):
-    """An exact check behind the disc sandwich (``proofs/disc_bound.md``, Lemma 1) failed.
-
-    The construction of :func:`reduce_disc_scene` is designed so that these checks hold; a
-    failure is an internal error, never a property of the input, so the class is also an
-    :class:`AssertionError` (as the construction's other invariant checks).  The attributes
-    name what failed: ``check`` (``"reach"``, ``"chain"``, ``"tag"``, ``"containment"``) and
-    the offending data (triangle index, feature, vertex, squared distances, or the residual
-    of the chain identity as ``(start, end, multiplicity)`` segments).
-    """
 
 
 def default_tolerance(r: Rational) -> Rational:
@@ -106,74 +99,42 @@ def default_tolerance(r: Rational) -> Rational:
 
 
 def has_discs(scene) -> bool:
-    """Whether the scene has disc fingers (``r > 0``) not yet reduced to point fingers."""
-    r = getattr(scene, "finger_radius", (0, 0))
-    return getattr(scene, "disc", None) is None and (_ex(r[0]) != 0 or _ex(r[1]) != 0)
-
-
-def _ex(x):
-    return x.exact() if hasattr(x, "exact") else x
+    """Whether the scene has a disc finger (``r > 0``)."""
+    r1, r2 = scene.finger_radius
+    return r1 != 0 or r2 != 0
 
 
 def _exv(v):
-    return (Rational(_ex(v[0])), Rational(_ex(v[1])))
+    return (Rational(v[0]), Rational(v[1]))
 
 
 @dataclass(frozen=True)
-class DiscReduction:
-    """How a disc-finger scene was turned into a point-finger scene (attached to results as ``.disc``).
+class DiscFinger:
+    """One finger's c-obstacle: the certified polygon standing for ``B + D_r``.
 
     Attributes
     ----------
-    source : Scene
-        The disc scene (part ``B``, contacts on ``B``, radius).
     radius, tolerance : Rational
-        ``r`` and the user tolerance ``tau``.
-    delta : Rational
-        Certified sandwich half-width: ``B + D_(r-delta) ⊂ P ⊂ B + D_(r+delta)`` (``tau / 2``).
-    epsilon : Rational
-        Certified bound on ``|x_i - w_i|`` (rational centres used vs exact centres), ``tau / 4``.
-    eta : Rational
-        ``delta + epsilon``: the free space of ``(P, x)`` lies between the exact ones with radii
-        ``r + eta`` and ``r - eta``.
+        ``r`` and the tolerance ``tau`` (0 and 0 for a point finger).
+    delta, epsilon, eta : Rational
+        Certified sandwich half-width ``B + D_(r-delta) ⊂ P ⊂ B + D_(r+delta)`` (``tau / 2``),
+        bound on ``|x - w|`` between the rational centre used and the exact one (``tau / 4``),
+        and ``delta + epsilon``.
     polygon : Polygon
-        ``P``.
+        ``P`` (the part ``B`` itself for ``r = 0``).
     features : tuple
-        Per edge of ``P``: ``("offset", j)`` (edge ``j`` of ``B`` moved out) or ``("arc", v)``.
-    centers : tuple
-        The rational disc centres ``x_1, x_2`` used (on ``P``'s boundary).
-    exact_centers : tuple of bool
-        Whether ``x_i`` is the exact disc centre (centre-form contacts, rational normals).
+        Per edge of ``P``: ``("offset", j)`` (edge ``j`` of ``B`` moved out) or ``("arc", v)``
+        (``("edge", j)`` for ``B`` itself).
     arc_segments : dict
         Convex vertex -> number ``k`` of segments of its polygonal arc.
     chain_cover : tuple
-        The verified certificate of ``P ⊂ B + D_(r+delta)``: ``(triangle, tag)`` pairs,
-        ``tag`` ``("edge", j)`` or ``("vertex", v)`` of ``B`` (:func:`chain_cover`).
-    radii, tolerances, deltas, epsilons, etas : tuple of Rational
-        Per finger ``(finger 1, finger 2)``.  With unequal radii each finger has its own
-        c-obstacle ``P_i`` (``proofs/disc_bound.md``, Lemma 2 per finger); a finger of
-        radius 0 touches ``B`` itself (tolerance, delta, epsilon and eta 0).
-    polygons : tuple of Polygon
-        ``(P1, P2)``; ``P2 is P1`` when the radii are equal, ``P_i is`` ``B`` when ``r_i = 0``.
-    features_by_finger, arc_segments_by_finger, chain_covers : tuple
-        ``features``, ``arc_segments`` and ``chain_cover`` of each ``P_i`` (empty cover for ``B``).
-
-    The scalar fields ``radius``, ``tolerance``, ``polygon``, ``features``, ``arc_segments``
-    and ``chain_cover`` describe finger 1's ``P1`` (both fingers' when the radii are equal);
-    ``delta``, ``epsilon`` and ``eta`` are the larger of the two fingers' values, so a bound
-    stated with them holds for both.
-
-    Examples
-    --------
-    >>> from exactgrasp import load_scene
-    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
-    ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": ["0", "1/2"]})
-    >>> info = reduce_disc_scene(s).disc
-    >>> info.radii, info.etas, info.polygons[0].vertices == s.polygon.vertices, info.polygons[1].n > 4
-    ((mpq(0,1), mpq(1,2)), (mpq(0,1), mpq(3,800)), True, True)
+        The verified certificate of ``P ⊂ B + D_(r+delta)`` (:func:`chain_cover`; empty for ``B``).
+    center : vector
+        The rational disc centre used (on ``P``'s boundary).
+    exact_center : bool
+        Whether ``center`` is the exact disc centre.
     """
 
-    source: Any
     radius: Rational
     tolerance: Rational
     delta: Rational
@@ -181,26 +142,156 @@ class DiscReduction:
     eta: Rational
     polygon: Polygon
     features: Tuple[Tuple[str, int], ...]
-    centers: Tuple[Vec, Vec]
-    exact_centers: Tuple[bool, bool]
-    arc_segments: Dict[int, int] = field(default_factory=dict)
-    chain_cover: Tuple[Tuple[Tuple[Vec, Vec, Vec], Tuple[str, int]], ...] = ()
-    exact_status: Any = None
-    approx_status: Any = None
-    radii: Tuple[Rational, Rational] = ()
-    tolerances: Tuple[Rational, Rational] = ()
-    deltas: Tuple[Rational, Rational] = ()
-    epsilons: Tuple[Rational, Rational] = ()
-    etas: Tuple[Rational, Rational] = ()
-    polygons: Tuple[Polygon, Polygon] = ()
-    features_by_finger: Tuple[Tuple[Tuple[str, int], ...], ...] = ()
-    arc_segments_by_finger: Tuple[Dict[int, int], Dict[int, int]] = ()
-    chain_covers: Tuple[Any, Any] = ()
+    arc_segments: Dict[int, int]
+    chain_cover: Tuple[Any, ...]
+    center: Vec
+    exact_center: bool
+
+
+@dataclass(frozen=True)
+class DiscReduction:
+    """How a disc-finger scene was turned into a point-finger problem.
+
+    Attributes
+    ----------
+    source : Scene
+        The disc scene (part ``B``, contacts on ``B``, radii).
+    fingers : (DiscFinger, DiscFinger)
+        Each finger's c-obstacle (finger 2's ``polygon is`` finger 1's when the radii are equal).
+    exact_status : GraspStatus
+        The grasp status decided exactly on ``B`` (Lemma II.2 with the radius terms).
+    approx_status : GraspStatus
+        The grasp status of the point-finger problem on the polygons.
+
+    The scalar views ``radius``, ``tolerance``, ``polygon``, ``features``, ``arc_segments`` and
+    ``chain_cover`` describe finger 1's ``P1`` (both fingers' when the radii are equal);
+    ``delta``, ``epsilon`` and ``eta`` are the larger of the two fingers' values, so a bound
+    stated with them holds for both; ``radii``, ``etas``, ``polygons``... list both fingers.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
+    ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": ["0", "1/2"]})
+    >>> info = reduce(s).reduction
+    >>> info.radii, info.etas, info.polygons[0].vertices == s.polygon.vertices, info.polygons[1].n > 4
+    ((mpq(0,1), mpq(1,2)), (mpq(0,1), mpq(3,800)), True, True)
+    """
+
+    source: Any
+    fingers: Tuple[DiscFinger, DiscFinger]
+    exact_status: Any
+    approx_status: Any
+
+    # -- per-finger views ------------------------------------------------------------
+    @property
+    def radii(self) -> Tuple[Rational, Rational]:
+        return tuple(f.radius for f in self.fingers)
+
+    @property
+    def tolerances(self) -> Tuple[Rational, Rational]:
+        return tuple(f.tolerance for f in self.fingers)
+
+    @property
+    def deltas(self) -> Tuple[Rational, Rational]:
+        return tuple(f.delta for f in self.fingers)
+
+    @property
+    def epsilons(self) -> Tuple[Rational, Rational]:
+        return tuple(f.epsilon for f in self.fingers)
+
+    @property
+    def etas(self) -> Tuple[Rational, Rational]:
+        return tuple(f.eta for f in self.fingers)
+
+    @property
+    def polygons(self) -> Tuple[Polygon, Polygon]:
+        return tuple(f.polygon for f in self.fingers)
+
+    @property
+    def features_by_finger(self):
+        return tuple(f.features for f in self.fingers)
+
+    @property
+    def arc_segments_by_finger(self):
+        return tuple(f.arc_segments for f in self.fingers)
+
+    @property
+    def chain_covers(self):
+        return tuple(f.chain_cover for f in self.fingers)
+
+    @property
+    def centers(self) -> Tuple[Vec, Vec]:
+        return tuple(f.center for f in self.fingers)
+
+    @property
+    def exact_centers(self) -> Tuple[bool, bool]:
+        return tuple(f.exact_center for f in self.fingers)
+
+    # -- scalar views (finger 1, or the larger bound) ---------------------------------
+    @property
+    def radius(self) -> Rational:
+        return self.fingers[0].radius
+
+    @property
+    def tolerance(self) -> Rational:
+        return self.fingers[0].tolerance
+
+    @property
+    def delta(self) -> Rational:
+        return max(self.deltas)
+
+    @property
+    def epsilon(self) -> Rational:
+        return max(self.epsilons)
+
+    @property
+    def eta(self) -> Rational:
+        return max(self.etas)
+
+    @property
+    def polygon(self) -> Polygon:
+        return self.fingers[0].polygon
+
+    @property
+    def features(self):
+        return self.fingers[0].features
+
+    @property
+    def arc_segments(self):
+        return self.fingers[0].arc_segments
+
+    @property
+    def chain_cover(self):
+        return self.fingers[0].chain_cover
 
     @property
     def equal_radii(self) -> bool:
         """Whether both fingers share one c-obstacle (``P2 is P1``)."""
-        return not self.radii or self.radii[0] == self.radii[1]
+        return self.radii[0] == self.radii[1]
+
+    def report(self, result, depth_of) -> "DiscReport":
+        """What ``result`` (computed on this reduction's problem) says about the reduction.
+
+        Depth results get the point-finger depth at the same contacts (a rigorous lower
+        bound, computed by ``depth_of`` on :func:`lower_bound_problem`) and the first-order
+        error term; drop-off results the first-order error of ``sigma1``.
+        """
+        from ..basket.depth import DepthResult
+        from ..basket.dropoff import DropOffResult
+
+        if isinstance(result, DepthResult):
+            lower, error = None, None
+            if result.basket:
+                plain = lower_bound_problem(self)
+                if plain is not None:
+                    lb = depth_of(plain)
+                    lower = lb.depth if lb.basket and lb.depth is not None else Rational(0)
+                error = first_order_error(result.limiting, self)
+            return DiscReport(self, lower_bound=lower, depth_error=error)
+        if isinstance(result, DropOffResult):
+            return DiscReport(self, sigma1_error=sigma1_error(self))
+        return DiscReport(self)
 
     def summary(self) -> Dict[str, Any]:
         """JSON-ready description (exact rationals as text, plus decimals).
@@ -258,17 +349,29 @@ class DiscReduction:
 
 
 @dataclass(frozen=True)
-class DiscReducedScene(Scene):
-    """The point-finger scene ``(P, x)`` standing for a disc scene; ``disc`` says how."""
+class DiscReport:
+    """What a result says about its disc reduction (the ``reduction`` of a result).
 
-    disc: Any = None
+    Attributes
+    ----------
+    info : DiscReduction
+    lower_bound : exact number or None
+        Depth results: the point-finger depth at the same contacts, a rigorous lower bound of
+        the exact disc depth (``proofs/disc_bound.md``, Lemma 3); ``None`` where that lemma
+        does not apply (a disc wedged in a corner) and for other results.
+    depth_error : float or None
+        Depth results: ``Lambda * eta``, the first-order error term (:func:`first_order_error`).
+    sigma1_error : float or None
+        Drop-off results: the first-order error of ``sigma1`` (``2 eta``, or ``eta_1 + eta_2``).
+    """
+
+    info: DiscReduction
+    lower_bound: Any = None
+    depth_error: Optional[float] = None
+    sigma1_error: Optional[float] = None
 
 
 # ----------------------------------------------------------------------------- exact helpers
-def _rot90(a: Vec) -> Vec:
-    return (-a[1], a[0])
-
-
 def _outward(P: Polygon, j: int) -> Vec:
     V = P.edge_vector(j)
     return (V[1], -V[0])
@@ -292,26 +395,6 @@ def _sqrt_approx(q: Rational, abs_err: Rational) -> Rational:
         D *= 2
     D *= 2
     return Rational(gmpy2.isqrt(gmpy2.mpz(gmpy2.floor(Rational(q) * D * D))), D)
-
-
-def _pt_seg_d2(p: Vec, a: Vec, b: Vec) -> Rational:
-    v = sub(b, a)
-    w = sub(p, a)
-    vv = norm2(v)
-    if vv == 0:
-        return norm2(w)
-    u = dot(w, v) / vv
-    if u <= 0:
-        return norm2(w)
-    if u >= 1:
-        return norm2(sub(p, b))
-    return cross(v, w) ** 2 / vv
-
-
-def _seg_seg_d2(a: Vec, b: Vec, c: Vec, d: Vec) -> Rational:
-    if segments_intersect(a, b, c, d):
-        return Rational(0)
-    return min(_pt_seg_d2(a, c, d), _pt_seg_d2(b, c, d), _pt_seg_d2(c, a, b), _pt_seg_d2(d, a, b))
 
 
 def _meet(l1, l2) -> Vec:
@@ -338,52 +421,52 @@ def _pythagorean(beta: float, den: int) -> Vec:
 def exact_disc_center(scene, i: int):
     """Finger ``i``'s exact disc centre: ``("rational", c)`` or ``("offset", p, o, r)`` with
     ``w = p + r o / |o|`` (``o`` the rational outward normal)."""
-    cen = getattr(scene, "finger_centers", None)
+    cen = scene.finger_centers
     if cen is not None and cen[i] is not None:
         return ("rational", _exv(cen[i]))
     c = scene.fingers[i]
     P = scene.polygon
     p = _exv(scene.finger_points[i])
     o = _exv(_outward(P, c.edge))
-    return ("offset", p, o, Rational(_ex(scene.finger_radius[i])))
+    return ("offset", p, o, Rational(scene.finger_radius[i]))
 
 
 # ----------------------------------------------------------------------------- reduction
-def reduce_disc_scene(scene, tolerance=None):
-    """The point-finger scene ``(P, x)`` of a disc scene; any other scene unchanged.
+def reduce(scene, tolerance=None) -> Problem:
+    """The point-finger problem ``(P1, P2, x)`` of a disc scene.
 
     Parameters
     ----------
     scene : Scene
+        With at least one disc finger (``finger_radius`` > 0).
     tolerance : rational, optional
         ``tau``; default the scene's ``disc_tolerance`` or ``r_i / 100`` per finger.  It must lie
         in ``(0, r_i)`` for every finger with ``r_i > 0``.
 
     Returns
     -------
-    Scene
-        A :class:`DiscReducedScene` (``.disc`` a :class:`DiscReduction`) for a disc scene.
+    Problem
+        Point fingers at the rational disc centres on the certified polygons; ``grasp`` is the
+        status decided exactly on the part (:func:`disc_grasp_status`), ``reduction`` the
+        :class:`DiscReduction`.
 
     Examples
     --------
     >>> from exactgrasp import load_scene
     >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
     ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2"})
-    >>> red = reduce_disc_scene(s)
-    >>> red.finger_points[0], red.disc.eta
+    >>> red = reduce(s)
+    >>> red.finger_points[0], red.reduction.eta
     ((mpq(1,1), mpq(-1,2)), mpq(3,800))
     """
-    if not has_discs(scene):
-        return scene
-    mode = getattr(scene, "number_mode", "exact")
-    radii = tuple(Rational(_ex(x)) for x in scene.finger_radius)
-    tau_in = tolerance if tolerance is not None else getattr(scene, "disc_tolerance", None)
+    radii = tuple(Rational(x) for x in scene.finger_radius)
+    tau_in = tolerance if tolerance is not None else scene.disc_tolerance
     taus = []
     for i, r in enumerate(radii):
         if r == 0:
             taus.append(Rational(0))  # a point finger: its c-obstacle is B itself, exactly
             continue
-        tau = default_tolerance(r) if tau_in is None else Rational(_ex(tau_in))
+        tau = default_tolerance(r) if tau_in is None else Rational(tau_in)
         if not 0 < tau < r:
             raise InvalidSceneError(f"disc tolerance must lie in (0, r) = (0, {rational_to_text(r)}) for finger "
                                     f"{i + 1}, got {rational_to_text(tau)}", field="disc_tolerance",
@@ -394,7 +477,7 @@ def reduce_disc_scene(scene, tolerance=None):
     fingers = scene.require_fingers()
     kinds = [exact_disc_center(scene, i) for i in range(2)]
     # One expansion per distinct radius: equal radii share one P (built with both fingers'
-    # centres, exactly as before), unequal ones get their own, each from its finger alone.
+    # centres), unequal ones get their own, each from its finger alone.
     shared = radii[0] == radii[1]
     expansions = []
     for i in range(2):
@@ -413,7 +496,7 @@ def reduce_disc_scene(scene, tolerance=None):
         r, P = radii[i], polys[i]
         if r == 0:
             x = _exv(scene.finger_points[i])
-            contacts.append(Contact(fingers[i].edge, Rational(_ex(fingers[i].u))))
+            contacts.append(Contact(fingers[i].edge, Rational(fingers[i].u)))
             centers.append(x)
             exact.append(True)
             continue
@@ -425,12 +508,12 @@ def reduce_disc_scene(scene, tolerance=None):
         else:
             _, p, o, _r = kind
             line = lines[fingers[i].edge % B.n]
-            s = (line[1] - dot(o, p)) / norm2(o)
-            x = (p[0] + s * o[0], p[1] + s * o[1])
+            s_ = (line[1] - dot(o, p)) / norm2(o)
+            x = (p[0] + s_ * o[0], p[1] + s_ * o[1])
             # |x - w| = |s |o| - r| <= eps, checked exactly.
-            if not (s >= 0 and (r - eps) ** 2 <= s * s * norm2(o) <= (r + eps) ** 2):
-                raise AssertionError("disc centre rounding not certified")
-            exact.append(s * s * norm2(o) == r * r)
+            if not (s_ >= 0 and (r - eps) ** 2 <= s_ * s_ * norm2(o) <= (r + eps) ** 2):
+                raise InternalError("disc centre rounding not certified", finger=i + 1)
+            exact.append(s_ * s_ * norm2(o) == r * r)
         hits = P.locate_on_boundary(x)
         if not hits:
             raise InvalidSceneError(
@@ -443,40 +526,29 @@ def reduce_disc_scene(scene, tolerance=None):
     if centers[0] == centers[1]:
         raise InvalidSceneError("both discs have the same centre", field="fingers[1]")
     P1, P2 = polys
-    second = None if P2 is P1 else P2
-    deltas = tuple(t / 2 for t in taus)
-    epsilons = tuple(t / 4 for t in taus)
-    etas = tuple(d + e for d, e in zip(deltas, epsilons))
     if shared:
+        P2 = P1
         note = (f"disc fingers r = {rational_to_text(radii[0])} reduced to point fingers on "
-                f"a {P1.n}-gon within eta = {rational_to_text(etas[0])}")
+                f"a {P1.n}-gon within eta = {rational_to_text(taus[0] * 3 / 4)}")
     else:
         note = (f"disc fingers r1 = {rational_to_text(radii[0])}, r2 = {rational_to_text(radii[1])} reduced to "
                 f"point fingers on a {P1.n}-gon (finger 1) and a {P2.n}-gon (finger 2) within eta = "
-                f"{rational_to_text(etas[0])}, {rational_to_text(etas[1])}")
-    plain = Scene(P1, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)),
-                  tuple(scene.notes) + (note,), scene.name, polygon2=second)
-    empty = ((), (), {}, ())
-    ex = [e if e is not None else (B, None) + empty for e in expansions]
-    feats = tuple(tuple(("edge", j) for j in range(B.n)) if e is None else e[2] for e in expansions)
-    info = DiscReduction(scene, radii[0], taus[0], max(deltas), max(epsilons), max(etas), P1, feats[0],
-                         tuple(centers), tuple(exact), ex[0][4], ex[0][5],
-                         radii=radii, tolerances=tuple(taus), deltas=deltas, epsilons=epsilons, etas=etas,
-                         polygons=polys, features_by_finger=feats,
-                         arc_segments_by_finger=(ex[0][4], ex[1][4]), chain_covers=(ex[0][5], ex[1][5]))
-    from .statics.grasp import grasp_status
-
-    exact_status = disc_grasp_status(scene)
-    approx_status = grasp_status(plain)
-    object.__setattr__(info, "exact_status", exact_status)
-    object.__setattr__(info, "approx_status", approx_status)
-    red = DiscReducedScene(P1, b, tuple(contacts), tuple(centers), (Rational(0), Rational(0)), plain.notes,
-                           scene.name, polygon2=second, disc=info)
-    if mode != "exact":
-        from .modes import scene_in_mode
-
-        red = scene_in_mode(red, mode)
-    return red
+                f"{rational_to_text(taus[0] * 3 / 4)}, {rational_to_text(taus[1] * 3 / 4)}")
+    per_finger = []
+    for i in range(2):
+        e = expansions[i]
+        tau = taus[i]
+        if e is None:
+            feats, arcs, cover = tuple(("edge", j) for j in range(B.n)), {}, ()
+        else:
+            feats, arcs, cover = e[2], e[4], e[5]
+        per_finger.append(DiscFinger(radii[i], tau, tau / 2, tau / 4, tau / 2 + tau / 4, polys[i] if not (shared and i)
+                                     else P1, feats, arcs, cover, tuple(centers[i]), exact[i]))
+    notes = tuple(scene.notes) + (note,)
+    plain = Problem((P1, P2), b, tuple(contacts), tuple(centers), scene.name, notes)
+    info = DiscReduction(scene, tuple(per_finger), _exact_status(scene), grasp_status(plain))
+    return Problem((P1, P2), b, tuple(contacts), tuple(centers), scene.name, notes,
+                   grasp=disc_grasp_status(info), reduction=info)
 
 
 def _expand(B: Polygon, fingers, kinds, owners, r: Rational, tau: Rational):
@@ -540,7 +612,7 @@ def _expand(B: Polygon, fingers, kinds, owners, r: Rational, tau: Rational):
     verts = [_meet(cycle[k - 1][0], cycle[k][0]) for k in range(M)]
     for k in range(M):
         e = sub(verts[(k + 1) % M], verts[k])
-        if dot(e, _rot90(cycle[k][0][0])) <= 0:
+        if dot(e, rot90(cycle[k][0][0])) <= 0:
             f = cycle[k][1]
             raise InvalidSceneError(
                 f"the part expanded by the finger radius is not a simple local offset: the boundary piece "
@@ -567,7 +639,7 @@ def _concave_feet(B: Polygon, v: int, c: Vec, r: Rational) -> bool:
     """Whether the disc centre ``c`` sits in the concave corner at ``v`` touching both edges."""
     if B.turn(v) >= 0:
         return False
-    return all(_pt_seg_d2(c, *B.edge(j)) == r * r for j in (v - 1, v))
+    return all(point_segment_distance2(c, *B.edge(j)) == r * r for j in (v - 1, v))
 
 
 def _arc_directions(a: Vec, c: Vec, fixed: List[Vec], phi: float) -> List[Vec]:
@@ -610,13 +682,13 @@ def _certify(B: Polygon, P: Polygon, verts, cycle, r: Rational, delta: Rational)
         kind, idx = cycle[k][1]
         a, c = verts[k], verts[(k + 1) % M]
         for y in (a, c):
-            d2 = _pt_seg_d2(y, *B.edge(idx)) if kind == "offset" else norm2(sub(y, B.vertex(idx)))
+            d2 = point_segment_distance2(y, *B.edge(idx)) if kind == "offset" else norm2(sub(y, B.vertex(idx)))
             if d2 > hi2:
                 raise DiscCertificateError(
                     f"disc offset: a vertex of P is farther than r + delta from {kind} {idx}", check="reach",
                     feature=(kind, idx), vertex=y, distance2=d2, bound2=hi2)
         for j in range(B.n):
-            if _seg_seg_d2(a, c, *B.edge(j)) < lo2:
+            if segment_distance2(a, c, *B.edge(j)) < lo2:
                 raise InvalidSceneError(
                     f"the part expanded by the finger radius is not a simple local offset: the piece from "
                     f"{kind} {idx} comes closer than r to edge {j} (a notch or gap narrower than 2 r); not "
@@ -689,7 +761,7 @@ def _tag_d2(B: Polygon, tag, y: Vec) -> Rational:
     """Squared distance from ``y`` to the tagged feature (edge segment or vertex) of ``B``."""
     kind, idx = tag
     if kind == "edge":
-        return _pt_seg_d2(y, *B.edge(idx))
+        return point_segment_distance2(y, *B.edge(idx))
     if kind == "vertex":
         return norm2(sub(y, B.vertex(idx)))
     raise DiscCertificateError(f"chain cover: unknown tag {kind!r}", check="tag", tag=tag)
@@ -777,7 +849,7 @@ def verify_chain_cover(B: Polygon, P: Polygon, cover, reach: Rational) -> None:
     >>> from exactgrasp import load_scene
     >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
     ...                 "fingers": [["1", "0"], ["3", "0"]], "finger_radius": "1/2"})
-    >>> info = reduce_disc_scene(s).disc
+    >>> info = reduce(s).reduction
     >>> B = s.polygon
     >>> verify_chain_cover(B, info.polygon, info.chain_cover, info.radius + info.delta)
     >>> try:  # without one triangle, the boundaries no longer add up
@@ -810,59 +882,35 @@ def verify_chain_cover(B: Polygon, P: Polygon, cover, reach: Rational) -> None:
             f"{float(b[1]):.6g}))", check="chain", residual=tuple(residual))
 
 
-def status_applies(scene) -> bool:
-    """Whether :func:`exactgrasp.grasp_status` must answer with :func:`disc_grasp_status`."""
-    return has_discs(scene) or getattr(scene, "disc", None) is not None
-
-
-def with_discs(fn, scene, *args, **kw):
-    """Run the engine entry point ``fn`` on the reduced scene; the result gets ``.disc``.
-
-    ``depth`` results also get ``.disc_lower_bound``: the point-finger depth at the same
-    contacts, a rigorous lower bound of the exact disc depth (``proofs/disc_bound.md``,
-    Lemma 3), or ``None`` where that lemma does not apply (a disc wedged in a corner).
-    """
-    red = reduce_disc_scene(scene)
-    res = fn(red, *args, **kw)
-    object.__setattr__(res, "disc", red.disc)
-    if fn.__name__ == "depth" and getattr(res, "basket", False):
-        object.__setattr__(res, "disc_lower_bound", _point_lower_bound(fn, red.disc.source, *args, **kw))
-        object.__setattr__(res, "disc_error_estimate", _first_order(res, red.disc))
-    return res
-
-
-def _point_lower_bound(fn, src, *args, **kw):
+def lower_bound_problem(info: DiscReduction) -> Optional[Problem]:
+    """The plain point-finger problem on ``B`` at the disc contacts, whose depth bounds the exact
+    disc depth from below (``proofs/disc_bound.md``, Lemma 3), or ``None`` where that lemma does
+    not apply (a disc wedged in a concave corner)."""
+    src = info.source
     B = Polygon(tuple(_exv(v) for v in src.polygon.vertices), src.polygon.notes)
     cs = src.require_fingers()
     for i, c in enumerate(cs):
-        r = Rational(_ex(src.finger_radius[i]))
+        r = Rational(src.finger_radius[i])
         if r > 0 and c.is_vertex and _concave_feet(B, c.edge, exact_disc_center(src, i)[1], r):
             return None
     pts = tuple(_exv(p) for p in src.finger_points)
-    point = Scene(B, _exv(src.center_of_mass), tuple(Contact(c.edge, Rational(_ex(c.u))) for c in cs), pts)
-    kw = dict(kw)
-    mode = getattr(src, "number_mode", "exact")
-    if mode != "exact":
-        kw.setdefault("mode", mode)
-    r = fn(point, *args, **kw)
-    if not r.basket or r.depth is None:
-        return Rational(0)
-    return r.depth
+    return Problem((B, B), _exv(src.center_of_mass), tuple(Contact(c.edge, Rational(c.u)) for c in cs), pts)
 
 
-def _first_order(res, info):
+def first_order_error(limiting, info: DiscReduction) -> Optional[float]:
     """``Lambda * eta`` (float): the first-order error term of proofs/disc_bound.md, Theorem 5.
 
-    With unequal radii each contact's unit multiplier is weighted by its own finger's
-    ``eta_i`` (and a single-finger exit of finger ``i`` by ``eta_i``).
+    ``limiting`` are the depth result's limiting candidates.  With unequal radii each contact's
+    unit multiplier is weighted by its own finger's ``eta_i`` (and a single-finger exit of
+    finger ``i`` by ``eta_i``).
     """
-    if not res.limiting:
+    if not limiting:
         return None
-    etas = [float(e) for e in (info.etas or (info.eta, info.eta))]
-    polys = info.polygons or (info.polygon, info.polygon)
+    etas = [float(e) for e in info.etas]
+    polys = info.polygons
     worst = 0.0
-    for c in res.limiting:
-        if c.source.startswith("contour"):
+    for c in limiting:
+        if c.source.is_contour:
             st = c.stance
             mult = list(st.multipliers)
             tot = weighted = 0.0
@@ -879,45 +927,55 @@ def _first_order(res, info):
             # Equal radii: Lambda * eta, computed as before (the same float).
             worst = max(worst, tot * float(info.eta) if info.equal_radii else weighted)
         else:
-            worst = max(worst, float(info.eta) if info.equal_radii else etas[int(c.source[-1]) - 1])
+            worst = max(worst, float(info.eta) if info.equal_radii else etas[c.source.finger - 1])
     return worst
 
 
+def sigma1_error(info: DiscReduction) -> float:
+    """First-order error of ``sigma1``: each finger's obstacle piece moves by <= delta_i and its
+    centre by <= epsilon_i."""
+    return 2 * float(info.eta) if info.equal_radii else float(info.etas[0]) + float(info.etas[1])
+
+
 # ----------------------------------------------------------------------------- exact stability
-def disc_grasp_status(scene):
-    """Equilibrium and stability of disc-finger contacts, decided exactly on the part ``B``.
+def disc_grasp_status(info: DiscReduction):
+    """The grasp status of a disc reduction: decided exactly on the part ``B``, reconciled with the
+    approximation -- if the exact test says basket but the approximation at this tolerance does
+    not hold the grasp, the approximation's status is returned with an explanation."""
+    ex, ap = info.exact_status, info.approx_status
+    if ex.basket and not ap.basket:
+        return GraspStatus(False, False, ap.stability, ex.kind, ex.features, ex.multipliers, None,
+                           ex.lemma_value,
+                           f"{ex.reason}; but the polygonal approximation at tolerance "
+                           f"{rational_to_text(info.tolerance)} does not hold it ({ap.reason}): "
+                           "decrease disc_tolerance")
+    return ex
 
-    A reduced scene (``.disc`` set) gets the status of its source, reconciled with the
-    approximation: if the exact test says basket but the approximation at this tolerance
-    does not hold the grasp, the approximation's status is returned with an explanation.
-    """
-    from .statics.grasp import GraspStatus
 
-    info = getattr(scene, "disc", None)
-    if info is not None:
-        ex, ap = info.exact_status, info.approx_status
-        if ex.basket and not ap.basket:
-            return GraspStatus(False, False, ap.stability, ex.kind, ex.features, ex.multipliers, None,
-                               ex.lemma_value,
-                               f"{ex.reason}; but the polygonal approximation at tolerance "
-                               f"{rational_to_text(info.tolerance)} does not hold it ({ap.reason}): "
-                               "decrease disc_tolerance")
-        return ex
-    return _exact_status(scene)
+#: How the disc-finger status words each rule of the classifier.
+REASONS = {
+    Why.PARALLEL: "parallel contact normals: the part can slide at constant height",
+    Why.ONE_LOADED: "one finger carries the whole load (a saddle)",
+    Why.LEMMA_NEGATIVE: "Lemma II.2 with the disc radius terms is negative: a strict local minimum",
+    Why.LEMMA_POSITIVE: "Lemma II.2 with the disc radius terms is positive: a local maximum",
+    Why.LEMMA_ZERO: "Lemma II.2 with the disc radius terms is zero: second-order degenerate",
+    Why.CONVEX_VERTEX: "a point finger (radius 0) at a convex vertex does not hold a local minimum",
+    Why.CURVED_VS_CORNER: ("a disc at a convex vertex against a corner-wedged disc: not decided by this "
+                           "version, reported as not a basket"),
+    Why.CONE_STRICT: "a disc wedged in a concave corner, forces strictly inside its cone: a strict minimum",
+    Why.CONE_BOTH: "both discs wedged in concave corners with balancing forces",
+    Why.CONE_BOUNDARY: "on the boundary of a corner's force cone (a zero multiplier)",
+}
 
 
 def _exact_status(scene):
-    from .statics.grasp import GraspStatus, corner_cone_position
-    from .statics.layout import UP_WRENCH
-    from .statics.stability import classify_lemma_value
-    from .statics.wrench import contact_wrench, solve_multipliers
-
+    """Equilibrium and stability of the disc-finger contacts, decided exactly on the part ``B``."""
     B = Polygon(tuple(_exv(v) for v in scene.polygon.vertices), scene.polygon.notes)
     b = _exv(scene.center_of_mass)
-    radii = tuple(Rational(_ex(x)) for x in scene.finger_radius)
+    radii = tuple(Rational(x) for x in scene.finger_radius)
     cs = scene.require_fingers()
     feats = (cs[0].features(), cs[1].features())
-    kind = f"{feats[0][0]}-{feats[1][0]}"
+    kind = StanceKind.of(*feats)
     # Per finger: a list of (point on B, inward normal, type) force directions.
     dirs = []
     point_at_convex = False
@@ -930,7 +988,7 @@ def _exact_status(scene):
             dirs.append([(B.vertex(v), B.inward_normal(j), "corner") for j in (v - 1, v)])
             point_at_convex = point_at_convex or B.turn(v) > 0
         elif not c.is_vertex:
-            dirs.append([(B.point(c.edge, Rational(_ex(c.u))), B.inward_normal(c.edge), "edge")])
+            dirs.append([(B.point(c.edge, Rational(c.u)), B.inward_normal(c.edge), "edge")])
         elif _concave_feet(B, c.edge, k[1], r):
             v = c.edge
             fe = []
@@ -946,55 +1004,37 @@ def _exact_status(scene):
     cols = [contact_wrench(p, nrm, b) for d in dirs for p, nrm, _ in d]
     lam = solve_multipliers(cols, UP_WRENCH)
     if lam is None:
-        return GraspStatus(False, False, "not-equilibrium", kind, feats, None, None, None,
+        return GraspStatus(False, False, Stability.NOT_EQUILIBRIUM, kind, feats, None, None, None,
                            "not an equilibrium: no compressive disc-contact forces along the contact normals "
                            "balance gravity")
     lam = tuple(lam)
     lemma = None
     if len(cols) == 2:
         (p1, n1, t1), (p2, n2, t2) = dirs[0][0], dirs[1][0]
-        if cross(n1, n2) == 0:
-            stab, why = "degenerate", "parallel contact normals: the part can slide at constant height"
-        elif lam[0] == 0 or lam[1] == 0:
-            stab, why = "unstable", "one finger carries the whole load (a saddle)"
-        else:
+        parallel = cross(n1, n2) == 0
+        if not parallel and lam[0] != 0 and lam[1] != 0:
             lemma = disc_lemma_value(p1, n1, t1, p2, n2, t2, lam[0], lam[1], b, radii)
-            stab = classify_lemma_value(lemma)
-            why = {"basket": "Lemma II.2 with the disc radius terms is negative: a strict local minimum",
-                   "unstable": "Lemma II.2 with the disc radius terms is positive: a local maximum"
-                               + (" (a disc at a convex vertex: the paper's footnote, typically not a minimum)"
-                                  if "arc" in (t1, t2) else ""),
-                   "degenerate": "Lemma II.2 with the disc radius terms is zero: second-order degenerate"}[stab]
+        stab, why_code = edge_stability(parallel, lam, lemma)
+        why = REASONS[why_code]
+        if why_code is Why.LEMMA_POSITIVE and "arc" in (t1, t2):
+            why += " (a disc at a convex vertex: the paper's footnote, typically not a minimum)"
     else:
-        cone = corner_cone_position(lam, cols)
         single = [d[0][2] for d in dirs if len(d) == 1]
-        if point_at_convex:
-            stab, why = "unstable", "a point finger (radius 0) at a convex vertex does not hold a local minimum"
-        elif "arc" in single:
-            stab, why = "unstable", ("a disc at a convex vertex against a corner-wedged disc: not decided by this "
-                                     "version, reported as not a basket")
-        elif cone == "strict":
-            stab, why = "basket", "a disc wedged in a concave corner, forces strictly inside its cone: a strict minimum"
-        elif cone == "both":
-            stab, why = "basket", "both discs wedged in concave corners with balancing forces"
-        else:
-            stab, why = "degenerate", "on the boundary of a corner's force cone (a zero multiplier)"
-    return GraspStatus(True, stab == "basket", stab, kind, feats, lam, None, lemma,
-                       ("a basket grasp: " if stab == "basket" else "an equilibrium but not a basket: ") + why)
+        stab, why_code = corner_stability(lam, cols, convex_point=point_at_convex, curved_vs_corner="arc" in single)
+        why = REASONS[why_code]
+    return GraspStatus(True, stab is Stability.BASKET, stab, kind, feats, lam, None, lemma,
+                       ("a basket grasp: " if stab is Stability.BASKET else "an equilibrium but not a basket: ") + why)
 
 
 def disc_lemma_value(c1, n1, t1, c2, n2, t2, lam1, lam2, com, r):
-    """Lemma II.2 for disc fingers of radius ``r``, exactly (negative: local minimum).
+    """Lemma II.2 for disc fingers, exactly: :func:`~exactgrasp.mechanics.stability.lemma_II2_value`
+    with each contact's radius term (negative: local minimum).
 
-    ``r`` is one radius or a pair ``(r1, r2)`` (finger ``i``'s terms use its own ``r_i``;
-    the terms are per contact, so unequal radii simply enter separately).
-
-    ``c_i`` the contact points on ``B``, ``n_i`` inward normals (non-unit for edges, unit for
-    arcs), ``lam_i`` their multipliers, ``t_i`` ``"edge"`` or ``"arc"``.  With unit normals
-    ``n^_i``, ``lam^_i = lam_i |n_i|`` and ``rho_i`` the signed distance of ``c_i`` from the
-    normals' intersection: an edge contributes ``-lam^_i (rho_i + r)`` (the paper's term), a
-    disc at a convex vertex ``+lam^_i rho_i (rho_i + r) / r`` (the c-obstacle is an arc of
-    radius ``r`` there; ``proofs/proof_disc_vertex.py``); plus ``y_cm``.
+    ``r`` is one radius or a pair ``(r1, r2)``; ``c_i`` the contact points on ``B``, ``n_i`` inward
+    normals (non-unit for edges, unit for arcs), ``lam_i`` their multipliers, ``t_i`` ``"edge"``
+    or ``"arc"``.  An edge contributes ``-lam^_i (rho_i + r)`` (the paper's term), a disc at a
+    convex vertex ``+lam^_i rho_i (rho_i + r) / r`` (the c-obstacle is an arc of radius ``r``
+    there, the classifier's curvature term; ``proofs/proof_disc_vertex.py``).
 
     Examples
     --------
@@ -1003,20 +1043,18 @@ def disc_lemma_value(c1, n1, t1, c2, n2, t2, lam1, lam2, com, r):
     ...                  Q(1, 2), Q(1, 2), (Q(1), Q(-5)), Q(0))
     mpq(-8,1)
     """
-    dn = cross(n1, n2)
-    d = sub(c2, c1)
-    rho1 = cross(d, n2) / dn  # p = c_i + rho~_i n_i (non-unit)
-    rho2 = -cross(n1, d) / dn
-    y_cm = com[1] - (c1[1] + rho1 * n1[1])
-    total: Any = y_cm
     rs = tuple(r) if isinstance(r, (tuple, list)) else (r, r)
-    for lam, rho, nn, t, r in ((lam1, rho1, n1, t1, rs[0]), (lam2, rho2, n2, t2, rs[1])):
+    terms, curved = [], []
+    for lam, nn, t, ri in ((lam1, n1, t1, rs[0]), (lam2, n2, t2, rs[1])):
+        if t == "arc":  # |n| = 1: lam^ = lam
+            terms.append(lam * ri)
+            curved.append(ri)
+            continue
+        curved.append(None)
+        if ri == 0:
+            terms.append(0)
+            continue
         N = norm2(nn)
-        lr = lam * rho * N  # lam^ rho^
-        if t == "arc":  # |n| = 1
-            total = total + lam * rho * (rho + r) / r
-        else:
-            root = _sqrt_exact(N)
-            lam_hat = lam * root if root is not None else lam * Algebraic.sqrt(N)
-            total = total - lr - lam_hat * r if r != 0 else total - lr
-    return total
+        root = _sqrt_exact(N)
+        terms.append((lam * root if root is not None else lam * Algebraic.sqrt(N)) * ri)
+    return lemma_II2_value(c1, n1, c2, n2, lam1, lam2, com, radius_terms=tuple(terms), curved=tuple(curved))

@@ -1,0 +1,171 @@
+"""The public engine entry points: the front door of the pipeline.
+
+Each function takes a :class:`~exactgrasp.scene.Scene` (or an already reduced
+:class:`~exactgrasp.geometry.problem.Problem`) and a number-field ``mode``, and
+
+1. reduces the scene's fingers, once, to a point-finger problem
+   (:func:`exactgrasp.fingers.reduce`: the only place that knows finger shapes);
+2. runs the engine on it with the mode's number field active
+   (:mod:`exactgrasp.numbers.field`; a value in a context variable, so calls in two
+   threads with two modes do not interact);
+3. returns the engine's result with its declared ``mode``, ``filter`` (how the
+   predicates were decided) and ``reduction`` (what the front door did) filled in; in
+   ``auto`` mode the headline numbers are converted to their exact values.
+
+The keyword ``mode`` is ``"exact"`` (default), ``"auto"`` or ``"float"``; see
+:mod:`exactgrasp.numbers.field`.  In ``float`` mode an undecidable sign raises
+:class:`~exactgrasp.errors.UncertainPredicateError`.
+
+Examples
+--------
+>>> from exactgrasp import load_scene
+>>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+...                 "fingers": [["1/2", "-1/2"], ["7/2", "-1/2"]]})
+>>> r = depth(s, mode="auto")
+>>> r.mode, r.depth == depth(s).depth, r.filter["uncertain"]
+('auto', True, 0)
+"""
+from __future__ import annotations
+
+from typing import Any, Dict, Tuple
+
+from . import fingers
+from .basket import depth as _depth
+from .basket import dropoff as _dropoff
+from .numbers.ball import Ball
+from .numbers.field import field_for, using
+from .numbers.kernel import to_algebraic
+from .statics import grasp as _grasp
+from .statics import layout as _layout
+
+__all__ = ["grasp_status", "layout", "depth", "drop_off", "problem_of"]
+
+
+def problem_of(scene):
+    """The point-finger problem of a scene (reduced once per scene; see :func:`exactgrasp.fingers.reduce`).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["4", "0"], ["0", "3"]]})
+    >>> problem_of(s).polygons[0] is s.polygon
+    True
+    """
+    return fingers.reduce(scene)
+
+
+def _run(fn, scene, mode: str, *args) -> Tuple[Any, Any, Any]:
+    """``fn(problem, *args)`` in a fresh field of ``mode``: ``(result, problem, field)``."""
+    field = field_for(mode)
+    problem = fingers.reduce(scene)
+    with using(field):
+        res = fn(problem, *args)
+    return res, problem, field
+
+
+def _exact_headline(res, mode: str, names: Tuple[str, ...], algebraic: Tuple[str, ...] = ()) -> None:
+    """In auto mode, replace the named ball-valued attributes by their exact values."""
+    if mode != "auto":
+        return
+    for name in names:
+        v = getattr(res, name)
+        if isinstance(v, Ball):
+            v = v.exact()
+            setattr(res, name, to_algebraic(v) if name in algebraic else v)
+
+
+def _stamp(res, mode: str, field) -> Dict[str, int]:
+    stats = field.stats.as_dict()
+    res.mode = mode
+    res.filter = stats
+    return stats
+
+
+def grasp_status(scene, *, mode: str = "exact"):
+    """Classify the scene's two finger contacts (paper Definition 2, Lemma II.2).
+
+    Disc fingers are decided exactly on the part (:mod:`exactgrasp.fingers.disc`); point
+    fingers by :func:`exactgrasp.statics.grasp.grasp_status`.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> g = grasp_status(s)
+    >>> g.equilibrium, g.basket, str(g.kind)
+    (True, True, 'edge-edge')
+    """
+    import dataclasses
+
+    res, _, field = _run(_grasp.grasp_status, scene, mode)
+    lemma = res.lemma_value
+    if mode == "auto" and isinstance(lemma, Ball):
+        lemma = lemma.exact()
+    # The status may be a reduction's shared record: the call's own numbers go on a copy.
+    return dataclasses.replace(res, lemma_value=lemma, mode=mode, filter=field.stats.as_dict())
+
+
+def layout(scene, prune: bool = True, *, mode: str = "exact"):
+    """All two-finger equilibrium stances of the part at its pose, classified (paper section II).
+
+    See :func:`exactgrasp.statics.layout.layout`; ``prune`` toggles the certified pair filter
+    (the result is the same either way).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> L = layout(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}), mode="float")
+    >>> L.mode, L.filter["uncertain"], len(L.by_stability("basket"))
+    ('float', 0, 2)
+    """
+    res, problem, field = _run(_layout.layout, scene, mode, prune)
+    _stamp(res, mode, field)
+    res.reduction = fingers.report_for(problem, res, None)
+    return res
+
+
+def depth(scene, *, mode: str = "exact"):
+    """The depth of the basket grasp formed by the scene's fingers (paper section III, Theorem 1).
+
+    The escape search of :mod:`exactgrasp.basket.depth`: Theorem 1's first puncture, extended
+    along the sigma0-contour to where the part leaves the two-finger stratum.  Disc fingers
+    also report (in ``reduction``) the point-finger depth at the same contacts, a rigorous
+    lower bound (``proofs/disc_bound.md``, Lemma 3), and the first-order error term.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> r = depth(s)
+    >>> r.basket, r.depth.to_decimal(10)
+    (True, '0.4142135624')
+    """
+    res, problem, field = _run(_depth.depth, scene, mode)
+    _exact_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound"),
+                    ("depth", "first_puncture", "sigma0", "depth_upper_bound"))
+    _stamp(res, mode, field)
+    res.reduction = fingers.report_for(problem, res, lambda plain: depth(plain, mode=mode))
+    return res
+
+
+def drop_off(scene, *, mode: str = "exact"):
+    """The drop-off opening ``sigma1`` and the safety margin ``sigma1 - sigma0`` (paper section V).
+
+    The water filling of :mod:`exactgrasp.basket.dropoff`.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> r = drop_off(s)
+    >>> r.sigma1.to_decimal(8), str(r.saddles[0].kind)
+    ('2.8284271', 'edge-edge')
+    """
+    res, problem, field = _run(_dropoff.drop_off, scene, mode)
+    _exact_headline(res, mode, ("sigma0", "sigma1", "margin"), ("sigma0", "sigma1", "margin"))
+    _stamp(res, mode, field)
+    res.reduction = fingers.report_for(problem, res, None)
+    return res

@@ -1,0 +1,200 @@
+"""Independent checker of depth certificates (``exactgrasp-certificate/1`` and ``/2``).
+
+:func:`verify` re-checks, with exact arithmetic only, every claim of a
+certificate written by :func:`exactgrasp.io.certificate.depth_certificate`.
+It deliberately does *not* import the engine that produced the certificate
+(``exactgrasp.contact``, ``exactgrasp.basket``, ``exactgrasp.statics``): it
+uses the scene loader, the geometry helpers and the exact number kernel, and
+re-derives everything else from the paper's definitions (sections II, III
+and V of ``Geometric Characterization of Two-Finger Basket Grasps of 2-D
+Objects: Contact Space Formulation``).
+
+Conventions (body frame = world frame at the grasp pose, gravity ``-y``):
+
+* a contact ``(edge, u)`` is ``p = P[edge] + u (P[edge+1] - P[edge])``;
+  ``u == 0`` (or ``u == 1``) is a vertex contact;
+* ``P`` is the polygon of the contact's finger: format ``/1`` has one polygon
+  (``scene.vertices``) for both; format ``/2`` (disc fingers of unequal radii)
+  has ``P1 = scene.vertices`` for finger 1 and ``P2 = scene.finger2_vertices``
+  for finger 2, and every finger-2 contact, finger-2 single-finger stance,
+  trace rectangle ``k`` and second saddle feature is read on ``P2``;
+* the rotation ``(c, s)`` is ``R = [[c, -s], [s, c]]``; the part at a stance
+  has the body point ``q`` at ``R q + d`` in the world, so the up direction
+  in the body frame is ``g = R^T e = (s, c)``;
+* inward normals are ``n_j = rot90(P[j+1] - P[j])`` (not unit);
+* a two-finger stance's multipliers are the coefficients of the contact
+  wrenches ``(n, (p - b) x n)``: one column per edge contact, two per vertex
+  contact (previous edge's normal, then next edge's), finger 1 first.
+
+Claims checked (in this order; the report's ``failure`` is the first that
+does not hold):
+
+``scene``
+    It loads (:func:`exactgrasp.scene.load_scene`), has two fingers, and is
+    in normal form (validation kept the vertex list, so edge indices mean
+    what they say).  Format ``/2``: ``P1`` and ``P2`` each load as a simple
+    polygon of exact rationals in normal form, the centre of mass lies in
+    ``P1``'s convex hull, both fingers are ``{"edge", "u"}`` contacts on their
+    own polygon (edge in range, rational ``0 <= u <= 1``) at distinct points,
+    and the polygons differ (one polygon is format ``/1``).
+``sigma0_squared``, ``h0``
+    ``|x1 - x2|^2`` of the fingers and the centre-of-mass height.
+numbers
+    Every exact number parses; a ``root(...)`` interval isolates exactly one
+    root of its squarefree polynomial (:meth:`Algebraic.from_text`).
+two-finger stances
+    ``0 <= u <= 1``; features agree with ``u``; ``c^2 + s^2 == 1``;
+    ``R (p1 - p2) == x1 - x2``; ``height == x1_y + (R (b - p1))_y``; ``t`` and
+    ``chart`` (when given) reproduce the rotation
+    (``R = rot(chart * 90 deg) rot(2 atan t)``); the multipliers solve force
+    (``sum lam_i n_i == g``) and moment (``sum lam_i (p_i - b) x n_i == 0``)
+    balance exactly.  Multipliers ``>= 0`` make a compressive equilibrium;
+    the engine also records stationary points of the height that no
+    compressive forces hold (a negative multiplier, or no multipliers at a
+    vertex kink: then it is checked that no non-negative multipliers exist);
+    ``feasible``, when given, must agree.
+single-finger stances
+    The rotation turns the stated up direction (the edge's inward normal, or
+    ``+-(b - V)`` inside the vertex's normal cone) to ``+y``; the centre of
+    mass is straight above or below the contact; ``height == x_y + (R (b -
+    p))_y``; the stance is a saddle (an edge with the centre of mass off the
+    contact's level, a concave vertex with the centre of mass above or a
+    convex one with it below); the other finger is not strictly inside the
+    rotated part (format ``/2``: the other finger's own polygon).
+``order``
+    Lists every stance exactly once, tied heights exactly equal inside a
+    group, groups strictly increasing.
+``first_puncture``
+    The exits of the basket (``exit_of == "basket"``) lie above it and are not
+    baskets; ``first_puncture == min(height - h0)`` over them.
+``path``, ``limiting``, ``depth``
+    The path is an escape route: it starts with an exit of the basket; every
+    basket on it (a compressive minimum) is entered over the compressive
+    maximum just before it, which is higher, and is not the route's end; a
+    single-finger exit on it lies above the basket it leaves; it ends where
+    the part escapes (a single-finger exit, a stance no compressive forces
+    hold, or a neutral barrier); ``limiting[0]``
+    is on it and is its highest stance; the limiting stances tie;
+    ``depth == height(limiting) - h0``; ``first_puncture <= depth <=`` every
+    single-finger exit of the basket (those let the part fall).
+``drop_off``
+    ``sigma1_squared == |p1 - p2|^2`` for every saddle; ``sigma1 >= sigma0``;
+    ``margin == sqrt(sigma1^2) - sqrt(sigma0^2)``; each saddle is a
+    frictionless antipodal equilibrium that squeezes the part (the fingers
+    open and the part slips between them): ``p2 - p1`` lies in the cone of
+    the inward normals at ``p1`` and ``p1 - p2`` in the cone at ``p2``; for an
+    ``edge-edge`` (parallel edges) saddle the chord is perpendicular to both
+    edges and points inward from both.
+
+Not checkable from the certificate (listed in ``VerifyReport.unchecked``):
+that the contour barriers are the *first* equilibria met along the contour,
+that no other single-finger saddle was swept, that consecutive stances of the
+path are joined by the contour, that no other route escapes lower, the
+stances' roles (``min``/``max``), and that the drop-off saddle is the lowest
+one reachable by water filling.
+
+Examples
+--------
+>>> from exactgrasp.verify import verify
+>>> verify({"format": "exactgrasp-certificate/1", "basket": False, "reason": "no",
+...         "scene": {"vertices": [["0", "0"], ["1", "0"], ["0", "1"]]}}).ok
+False
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+from ..errors import InvalidCertificateError
+from ..geometry.vector import norm2, sub
+from ._base import (FORMAT, FORMAT2, FORMATS, UNCHECKABLE, Base, VerifyReport, _ClaimFailed, _get, _malformed,
+                    _text, cone_feasible)
+from .dropoff import DropOffClaims
+from .route import RouteClaims
+from .scene import SceneClaims
+from .stances import StanceClaims
+from .trace import TraceClaims
+
+__all__ = ["verify", "VerifyReport", "FORMAT", "FORMAT2", "FORMATS", "UNCHECKABLE", "Checker"]
+
+#: The name the checker's tests know for the exact cone-feasibility test.
+_cone_feasible = cone_feasible
+
+
+class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims, Base):
+    """Every claim family of a certificate, run in order by :meth:`run`."""
+
+    def run(self) -> None:
+        fmt = self.cert.get("format")
+        if fmt not in FORMATS:
+            raise _malformed(f"unknown certificate format {fmt!r} (expected {FORMAT!r} or {FORMAT2!r})", "format")
+        self.scene()
+        basket = _get(self.cert, "basket", bool, "")
+        if not basket:
+            _get(self.cert, "reason", str, "")
+            return
+        self.sigma0_sq = self.num(_get(self.cert, "sigma0_squared", str, ""), "sigma0_squared")
+        x1, x2 = self.x
+        s0 = norm2(sub(x1, x2))
+        self.claim("sigma0_squared == |x1 - x2|^2", self.sigma0_sq == s0,
+                   f"stated {_text(self.sigma0_sq)}, computed {_text(s0)}")
+        self.h0 = self.num(_get(self.cert, "h0", str, ""), "h0")
+        self.claim("h0 is the centre-of-mass height", self.h0 == self.b[1],
+                   f"stated {_text(self.h0)}, centre of mass y = {_text(self.b[1])}")
+        self.stances()
+        self.order()
+        self.depth()
+        self.trace()
+        self.drop_off()
+
+    # -- the traced contour ------------------------------------------------------------
+
+def verify(cert: Mapping) -> VerifyReport:
+    """Check every claim of a depth certificate exactly.
+
+    Parameters
+    ----------
+    cert : mapping
+        A parsed ``exactgrasp-certificate/1`` (one polygon) or ``/2`` (a polygon
+        per finger, see :mod:`exactgrasp.io.certificate`) document.
+
+    Returns
+    -------
+    VerifyReport
+        ``ok`` with the list of claims checked, or the first failing claim.
+
+    Raises
+    ------
+    InvalidCertificateError
+        When the certificate is malformed (not an object, unknown format,
+        missing keys, wrong types, unknown kinds); ``field`` names the entry.
+
+    Examples
+    --------
+    A format-/2 scene: finger 1 on edge 0 of the outer square, finger 2 on
+    edge 2 of the inner one (each finger's own polygon).
+
+    >>> cert = {"format": "exactgrasp-certificate/2", "basket": False, "reason": "no",
+    ...         "scene": {"vertices": [["0", "0"], ["4", "0"], ["4", "4"], ["0", "4"]],
+    ...                   "finger2_vertices": [["1", "1"], ["3", "1"], ["3", "3"], ["1", "3"]],
+    ...                   "fingers": [{"edge": 0, "u": "1/4"}, {"edge": 2, "u": "1/2"}]}}
+    >>> verify(cert).ok
+    True
+    >>> del cert["scene"]["finger2_vertices"]
+    >>> verify(cert).failure.startswith("scene: states finger 2's polygon")
+    True
+    """
+    if not isinstance(cert, Mapping):
+        raise InvalidCertificateError("a certificate must be a JSON object", field="")
+    ch = Checker(cert)
+    try:
+        ch.run()
+    except _ClaimFailed as exc:
+        return VerifyReport(False, ch.checked, str(exc))
+    if cert.get("basket") is False:
+        unchecked = ["the fingers do not form a basket grasp (a negative claim; the certificate "
+                     "carries no evidence for it)"]
+    else:
+        unchecked = list(UNCHECKABLE)
+        if cert.get("drop_off") is None:
+            unchecked = [u for u in unchecked if "drop-off" not in u]
+    return VerifyReport(True, ch.checked, None, unchecked)

@@ -1,0 +1,79 @@
+"""The front door (exactgrasp.api): one reduction per scene, the field as a value, results that travel."""
+from __future__ import annotations
+
+import pathlib
+import pickle
+import threading
+
+import pytest
+
+import exactgrasp
+from exactgrasp import depth, drop_off, grasp_status, layout, load_scene, problem_of
+from exactgrasp.testing import assert_agree
+
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+
+
+@pytest.fixture(scope="module")
+def hexagon():
+    return load_scene(EXAMPLES / "hexagon.json")
+
+
+@pytest.fixture(scope="module")
+def disc():
+    return load_scene(EXAMPLES / "disc-notched-block.json")
+
+
+@pytest.mark.parametrize("mode", ["exact", "auto", "float"])
+@pytest.mark.parametrize("name", ["hexagon", "disc"])
+def test_results_pickle_and_round_trip(name, mode, request):
+    scene = request.getfixturevalue(name)
+    for fn in (grasp_status, layout, depth, drop_off):
+        res = fn(scene, mode=mode)
+        back = pickle.loads(pickle.dumps(res))
+        assert type(back) is type(res) and back.mode == mode and back.filter == res.filter
+        if fn is not layout and fn is not grasp_status:
+            # Exact and auto numbers come back equal; float enclosures still enclose the exact value.
+            assert_agree(fn(scene), back)
+        if fn is layout:
+            assert [(p.kind, p.features, p.stability) for p in back.pieces] == \
+                   [(p.kind, p.features, p.stability) for p in res.pieces]
+
+
+def test_a_scene_is_reduced_once(disc):
+    p = problem_of(disc)
+    assert problem_of(disc) is p and exactgrasp.fingers.reduce(p) is p
+    assert depth(disc).reduction.info is p.reduction is drop_off(disc).reduction.info
+
+
+def test_two_threads_in_two_modes_match_their_solo_runs(hexagon):
+    """The number field is a value per context: an exact and a float call running at the same
+    time give exactly what each gives alone, and count their own predicates."""
+    solo = {m: (depth(hexagon, mode=m), drop_off(hexagon, mode=m)) for m in ("exact", "float", "auto")}
+    out = {}
+    barrier = threading.Barrier(3)
+
+    def run(mode):
+        barrier.wait()
+        for _ in range(3):
+            out[mode] = (depth(hexagon, mode=mode), drop_off(hexagon, mode=mode))
+
+    threads = [threading.Thread(target=run, args=(m,)) for m in solo]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for m, (d, o) in solo.items():
+        d2, o2 = out[m]
+        assert d2.mode == m and o2.mode == m
+        assert d2.filter == d.filter and o2.filter == o.filter
+        assert_agree(solo["exact"][0], d2)
+        assert_agree(solo["exact"][1], o2)
+    assert solo["exact"][0].filter["certified"] == 0 < solo["float"][0].filter["certified"]
+
+
+def test_engine_functions_take_problems(hexagon):
+    from exactgrasp.basket.depth import depth as engine_depth
+
+    r = engine_depth(problem_of(hexagon))
+    assert r.depth == depth(hexagon).depth and r.mode == "exact" and r.reduction is None
