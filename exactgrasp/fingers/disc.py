@@ -370,6 +370,31 @@ class DiscReport:
     depth_error: Optional[float] = None
     sigma1_error: Optional[float] = None
 
+    #: The key of this report's block in JSON output.
+    json_key = "disc"
+
+    def to_json(self, num) -> Dict[str, Any]:
+        """The ``disc`` block of a JSON report; ``num`` writes an exact number in the report's convention."""
+        info = self.info
+        out = info.summary()
+        if info.equal_radii:
+            out["note"] = ("contacts, edges and vertices in this report refer to the expanded polygon P (B + D_r "
+                           "approximated); part_features maps them to the part's features")
+            out["part_features"] = [[k, int(i)] for k, i in info.features]
+        else:
+            out["note"] = ("finger i's contacts, edges and vertices in this report refer to its own polygon P_i "
+                           "(B + D_(r_i) approximated, B itself for r_i = 0); part_features[i] maps them to the "
+                           "part's features")
+            out["part_features"] = [[[k, int(i)] for k, i in f] for f in info.features_by_finger]
+        if self.lower_bound is not None:
+            out["depth_lower_bound"] = num(self.lower_bound)
+            out["depth_lower_bound_note"] = "point-finger depth at the same contacts (rigorous lower bound)"
+        if self.depth_error is not None:
+            out["depth_first_order_error"] = self.depth_error
+        if self.sigma1_error is not None:
+            out["sigma1_first_order_error"] = self.sigma1_error
+        return out
+
 
 # ----------------------------------------------------------------------------- exact helpers
 def _outward(P: Polygon, j: int) -> Vec:

@@ -83,14 +83,14 @@ def scene_summary(scene) -> Dict[str, Any]:
     r1, r2 = scene.finger_radius
     if r1 != 0 or r2 != 0:
         from ..api import problem_of
-        from ..fingers.disc import DiscReport
+        from ..fingers import report_for
 
         red = problem_of(scene)
         out["finger_radius"] = num(r1) if r1 == r2 else [num(r1), num(r2)]
         out["disc_centers"] = [[num(v) for v in p] for p in red.finger_points]
         out["sigma0"] = num(Algebraic.sqrt(red.sigma0_squared))
         out["sigma0_squared"] = num(red.sigma0_squared)
-        out.update(disc_json(DiscReport(red.reduction)))
+        out.update(reduction_json(report_for(red, None, None)))
         out["notes"].append("disc fingers: sigma0 is the distance of the disc centres used (within eta of exact)")
     return out
 
@@ -121,7 +121,7 @@ def layout_json(L, grasp=None) -> Dict[str, Any]:
     out: Dict[str, Any] = {"stances": stances, "counts": _counts(L)}
     if grasp is not None:
         out["grasp"] = grasp
-    out.update(disc_json(L.reduction))
+    out.update(reduction_json(L.reduction))
     return out
 
 
@@ -172,37 +172,20 @@ def _deg_cs(c, s) -> float:
     return math.degrees(math.atan2(float(s), float(c)))
 
 
-def disc_json(report) -> Dict[str, Any]:
-    """How disc fingers were handled (a result's ``reduction``, :mod:`exactgrasp.fingers.disc`), or ``{}``.
+def reduction_json(report) -> Dict[str, Any]:
+    """How the front door reduced the fingers (a result's ``reduction``), or ``{}`` for point fingers.
 
-    ``report`` is a :class:`~exactgrasp.fingers.disc.DiscReport` or ``None`` (point fingers).
+    Each finger shape's report writes its own block (``report.json_key``: ``"disc"`` for
+    :mod:`exactgrasp.fingers.disc`) with this module's number convention.
     """
     if report is None:
         return {}
-    info = report.info
-    out = info.summary()
-    if info.equal_radii:
-        out["note"] = ("contacts, edges and vertices in this report refer to the expanded polygon P (B + D_r "
-                       "approximated); part_features maps them to the part's features")
-        out["part_features"] = [[k, int(i)] for k, i in info.features]
-    else:
-        out["note"] = ("finger i's contacts, edges and vertices in this report refer to its own polygon P_i "
-                       "(B + D_(r_i) approximated, B itself for r_i = 0); part_features[i] maps them to the "
-                       "part's features")
-        out["part_features"] = [[[k, int(i)] for k, i in f] for f in info.features_by_finger]
-    if report.lower_bound is not None:
-        out["depth_lower_bound"] = num(report.lower_bound)
-        out["depth_lower_bound_note"] = "point-finger depth at the same contacts (rigorous lower bound)"
-    if report.depth_error is not None:
-        out["depth_first_order_error"] = report.depth_error
-    if report.sigma1_error is not None:
-        out["sigma1_first_order_error"] = report.sigma1_error
-    return {"disc": out}
+    return {report.json_key: report.to_json(num)}
 
 
 def depth_json(res) -> Dict[str, Any]:
     if not res.basket:
-        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res.reduction))
+        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **reduction_json(res.reduction))
     tracer = res.tracer
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0), "h0": num(res.h0)}
     out["depth"] = num(res.depth) if res.depth is not None else None
@@ -231,14 +214,14 @@ def depth_json(res) -> Dict[str, Any]:
                      "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}
     out["grasp"] = grasp_json(res.grasp)
     out["notes"] = list(res.notes)
-    out.update(disc_json(res.reduction))
+    out.update(reduction_json(res.reduction))
     return out
 
 
 def dropoff_json(res) -> Dict[str, Any]:
     """Drop-off result in the tool-wide number convention."""
     if not res.basket:
-        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **disc_json(res.reduction))
+        return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **reduction_json(res.reduction))
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0),
                            "sigma1": num(res.sigma1) if res.sigma1 is not None else None,
                            "margin": num(res.margin) if res.margin is not None else None,
@@ -259,7 +242,7 @@ def dropoff_json(res) -> Dict[str, Any]:
         out["pose"] = {"rotation": {"cos": num(c), "sin": num(s), "degrees": _deg_cs(c, s)},
                        "note": "part orientation relative to the grasp pose when it slips between the fingers, "
                                "which keep their line and are sigma1 apart"}
-    out.update(disc_json(res.reduction))
+    out.update(reduction_json(res.reduction))
     return out
 
 
