@@ -1,0 +1,40 @@
+"""``exactgrasp check``: validate a scene and summarise it."""
+from __future__ import annotations
+
+from ._common import print_json, reduction_human
+
+NAME = "check"
+HELP = "validate a scene file and summarise it"
+
+
+def add_arguments(c) -> None:
+    c.add_argument("scene")
+    c.add_argument("--json", action="store_true", help="machine-readable output")
+
+
+def cmd_check(args) -> int:
+    from ..io.report import scene_summary
+    from ..scene import load_scene
+
+    scene = load_scene(args.scene)
+    out = scene_summary(scene)
+    if args.json:
+        print_json(out)
+        return 0
+    print(f"scene: {args.scene}")
+    print(f"  vertices: {out['vertices']} ({out['orientation']}, {'convex' if out['convex'] else 'non-convex'})")
+    print(f"  area: {out['area']['exact']}   centroid: ({out['centroid'][0]['exact']}, {out['centroid'][1]['exact']})")
+    print(f"  centre of mass: ({out['center_of_mass'][0]['exact']}, {out['center_of_mass'][1]['exact']})")
+    print(f"  perimeter: {out['perimeter']}")
+    for i, f in enumerate(out.get("fingers", [])):
+        where = f"vertex {f['vertex']}" if "vertex" in f else f"edge {f['edge']}"
+        print(f"  finger {i + 1}: {where}, u = {f['u']['exact']}, s = {f['s']}")
+    if "sigma0" in out:
+        print(f"  sigma0 = sqrt({out['sigma0_squared']['exact']}) = {out['sigma0']['decimal']}")
+    reduction_human(out)
+    for note in out["notes"]:
+        print(f"  note: {note}")
+    return 0
+
+
+run = cmd_check

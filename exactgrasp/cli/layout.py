@@ -1,0 +1,45 @@
+"""``exactgrasp layout``: every two-finger equilibrium stance at the scene's pose."""
+from __future__ import annotations
+
+from ._common import add_mode_options, mode_fields, print_json, where
+
+NAME = "layout"
+HELP = "every two-finger equilibrium stance at the scene's pose"
+
+
+def add_arguments(c) -> None:
+    c.add_argument("scene")
+    c.add_argument("--json", action="store_true")
+    add_mode_options(c)
+
+
+def cmd_layout(args) -> int:
+    from ..api import grasp_status, layout, problem_of
+    from ..io.report import grasp_json, layout_json
+    from ..scene import load_scene
+
+    scene = problem_of(load_scene(args.scene))
+    L = layout(scene, mode=args.mode)
+    g = None
+    if scene.fingers is not None:
+        g = grasp_json(grasp_status(scene, mode=args.mode))
+        g["pieces"] = L.pieces_holding(*scene.fingers)
+    out = layout_json(L, g)
+    mode_fields(out, args, L)
+    if args.json:
+        print_json(out)
+        return 0
+    print(f"layout of {args.scene}: {len(L.pieces)} stance pieces "
+          + ", ".join(f"{v} {k}" for k, v in sorted(out["counts"].items())))
+    for p in out["stances"]:
+        a, b = p["from"], p["to"]
+        feats = " / ".join(f"{k} {i}" for k, i in p["features"])
+        span = f"{where(a['finger1'])} .. {where(b['finger1'])}  x  {where(a['finger2'])} .. {where(b['finger2'])}"
+        print(f"  {p['kind']:<14} {feats:<22} {p['stability']:<10} {span}")
+    if g is not None:
+        held = f" (stance piece {', '.join(map(str, g['pieces']))})" if g["pieces"] else ""
+        print(f"grasp: {g['reason']}{held}")
+    return 0
+
+
+run = cmd_layout
