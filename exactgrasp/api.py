@@ -32,6 +32,7 @@ from typing import Any, Dict, Tuple
 from . import fingers
 from .basket import depth as _depth
 from .basket import dropoff as _dropoff
+from .basket import proved as _proved
 from .numbers.ball import Ball
 from .numbers.field import field_for, using
 from .numbers.kernel import to_algebraic
@@ -125,13 +126,21 @@ def layout(scene, prune: bool = True, *, mode: str = "exact"):
     return res
 
 
-def depth(scene, *, mode: str = "exact"):
-    """The depth of the basket grasp formed by the scene's fingers (paper section III, Theorem 1).
+def depth(scene, *, mode: str = "exact", fast: bool = False,
+          budget_seconds: float = _proved.DEFAULT_BUDGET_SECONDS, max_boxes: int = _proved.DEFAULT_MAX_BOXES):
+    """The depth of the basket grasp formed by the scene's fingers, proved (paper section III, extended).
 
-    The escape search of :mod:`exactgrasp.basket.depth`: Theorem 1's first puncture, extended
-    along the sigma0-contour to where the part leaves the two-finger stratum.  Disc fingers
-    also report (in ``reduction``) the point-finger depth at the same contacts, a rigorous
-    lower bound (``proofs/disc_bound.md``, Lemma 3), and the first-order error term.
+    ``depth`` is the true escape height above the grasp (the least rise of the centre of mass
+    along any collision-free path that frees the part), exact, with a two-sided certificate
+    (:mod:`exactgrasp.basket.proved`); ``first_puncture`` is Theorem 1's value and
+    ``fast_depth`` the contour search's (:mod:`exactgrasp.basket.depth`), both kept beside it.
+    When a budget stops the proof, ``depth`` is ``None`` and ``escape`` holds the certified
+    bracket; a caged part has ``caged = True``.  ``fast=True`` skips the proof: ``depth`` is
+    then the contour search's value, a lower bound unless its ``escape_certified`` is true.
+
+    Disc fingers also report (in ``reduction``) the point-finger depth at the same contacts, a
+    rigorous lower bound (``proofs/disc_bound.md``, Lemma 3), and the first-order error term;
+    the proof is of the certified polygonal problem.
 
     Examples
     --------
@@ -139,14 +148,17 @@ def depth(scene, *, mode: str = "exact"):
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
     >>> r = depth(s)
-    >>> r.basket, r.depth.to_decimal(10)
-    (True, '0.4142135624')
+    >>> r.basket, r.depth.to_decimal(10), r.escape.certified
+    (True, '0.4142135624', True)
     """
     res, problem, field = _run(_depth.depth, scene, mode)
-    _exact_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound"),
-                    ("depth", "first_puncture", "sigma0", "depth_upper_bound"))
+    if not fast:
+        with using(field):
+            _proved.attach(problem, res, budget_seconds, max_boxes)
+    _exact_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth"),
+                    ("depth", "first_puncture", "sigma0", "depth_upper_bound", "fast_depth"))
     _stamp(res, mode, field)
-    res.reduction = fingers.report_for(problem, res, lambda plain: depth(plain, mode=mode))
+    res.reduction = fingers.report_for(problem, res, lambda plain: depth(plain, mode=mode, fast=True))
     return res
 
 

@@ -9,6 +9,9 @@ junk), so shrinking stays fast and failures are readable:
 * :func:`symmetric_polygons` -- mirror-symmetric parts (exact ties);
 * :func:`polygons_with_horizontal_edges` -- trapezoids and cups with horizontal edges;
 * :func:`polygons_with_collinear_vertices` -- extra vertices on edges (merged by validation);
+* :func:`cup_polygons`, :func:`l_brackets`, :func:`hooks`, :func:`notched_polygons` -- the
+  non-convex parts that catch a falling part again (cavities, overhangs, notches), in any
+  rational orientation (:func:`rotated`);
 * :func:`scenes` -- a polygon plus (optionally) a shifted centre of mass;
 * :func:`basket_scenes` -- scenes whose fingers form a basket grasp drawn from
   the exact layout.
@@ -150,10 +153,115 @@ def polygons_with_collinear_vertices(draw, polygons=None):
     return verts
 
 
+def _rotation(draw):
+    """A rational rotation ``(c, s)``: a quarter turn times a Pythagorean one (or the identity)."""
+    q = draw(st.integers(0, 3))
+    cq, sq = ((1, 0), (0, 1), (-1, 0), (0, -1))[q]
+    if draw(st.booleans()):
+        a, b, c = draw(st.sampled_from(_TRIPLES))
+        ca, sa = Rational(a, c), Rational(b, c)
+        if draw(st.booleans()):
+            sa = -sa
+    else:
+        ca, sa = Rational(1), Rational(0)
+    return (cq * ca - sq * sa, sq * ca + cq * sa)
+
+
+def rotated(vertices, rot, shift=(0, 0)):
+    """The vertices turned by the rational rotation ``rot = (c, s)`` and shifted (exact)."""
+    c, s = rot
+    return [(c * x - s * y + shift[0], s * x + c * y + shift[1]) for x, y in vertices]
+
+
+@st.composite
+def oriented(draw, shape):
+    """``shape`` (a strategy of vertex lists) in a random rational orientation and position."""
+    verts = draw(shape)
+    shift = (Rational(draw(st.integers(-3, 3))), Rational(draw(st.integers(-3, 3))))
+    return rotated(verts, _rotation(draw), shift)
+
+
+@st.composite
+def _cup(draw):
+    # A U (open at the top) of outer width w, height h, wall t, floor f; its inverse is drawn by
+    # orientation (upside down is a quarter turn twice).
+    w = Rational(draw(st.integers(4, 12)))
+    h = Rational(draw(st.integers(2, 10)))
+    t = Rational(draw(st.integers(1, 3)), draw(st.sampled_from([1, 2])))
+    f = Rational(draw(st.integers(1, 3)), draw(st.sampled_from([1, 2])))
+    if 2 * t >= w or f >= h:
+        t, f = w / 4, h / 4
+    return [(Rational(0), Rational(0)), (w, Rational(0)), (w, h), (w - t, h), (w - t, f), (t, f), (t, h),
+            (Rational(0), h)]
+
+
+def cup_polygons():
+    """Cups and upturned cups (U shapes: a cavity between two walls) in any rational orientation."""
+    return oriented(_cup())
+
+
+@st.composite
+def _l_bracket(draw):
+    a = Rational(draw(st.integers(3, 12)))
+    b = Rational(draw(st.integers(3, 12)))
+    t = Rational(draw(st.integers(1, 2)))
+    u = Rational(draw(st.integers(1, 2)))
+    return [(Rational(0), Rational(0)), (a, Rational(0)), (a, u), (t, u), (t, b), (Rational(0), b)]
+
+
+def l_brackets():
+    """L-shaped brackets (two arms meeting in a concave corner) in any rational orientation."""
+    return oriented(_l_bracket())
+
+
+@st.composite
+def _hook(draw):
+    # A J: a stem, a foot and an upturned tip (a notch that holds a finger from below).
+    w = Rational(draw(st.integers(4, 10)))
+    h = Rational(draw(st.integers(4, 12)))
+    t = Rational(draw(st.integers(1, 2)))
+    g = Rational(draw(st.integers(1, 3)))  # the tip's height
+    if g + t >= h or 2 * t >= w:
+        g, t = h / 4, Rational(1)
+    return [(Rational(0), Rational(0)), (w, Rational(0)), (w, g + t), (w - t, g + t), (w - t, t),
+            (t, t), (t, h), (Rational(0), h)]
+
+
+def hooks():
+    """Hooks (J shapes) in any rational orientation."""
+    return oriented(_hook())
+
+
+@st.composite
+def _notched(draw):
+    # A convex polygon with a notch cut into one edge: rectangular or V-shaped.
+    w = Rational(draw(st.integers(6, 12)))
+    h = Rational(draw(st.integers(3, 10)))
+    a = Rational(draw(st.integers(1, int(w) - 3)))
+    nw = Rational(draw(st.integers(1, 2)))
+    d = Rational(draw(st.integers(1, max(1, int(h) - 2))))
+    if draw(st.booleans()):
+        notch = [(a, h), (a, h - d), (a + nw, h - d), (a + nw, h)]
+    else:
+        notch = [(a, h), (a + nw / 2, h - d), (a + nw, h)]
+    top = [p for p in reversed(notch)]
+    return [(Rational(0), Rational(0)), (w, Rational(0)), (w, h)] + top + [(Rational(0), h)]
+
+
+def notched_polygons():
+    """Rectangles with a rectangular or V notch in one side, in any rational orientation."""
+    return oriented(_notched())
+
+
+def catching_polygons():
+    """The non-convex families that can catch a part again: cups, L-brackets, hooks, notched parts."""
+    return st.one_of(cup_polygons(), l_brackets(), hooks(), notched_polygons())
+
+
 def any_polygons():
     """Any of the polygon families above (small and huge coordinates)."""
     return st.one_of(convex_polygons(), convex_polygons(big=True), star_polygons(), symmetric_polygons(),
-                     polygons_with_horizontal_edges(), polygons_with_collinear_vertices())
+                     polygons_with_horizontal_edges(), polygons_with_collinear_vertices(), catching_polygons())
 
 
 @st.composite
@@ -281,7 +389,7 @@ def assert_agree(exact_result: Any, other_result: Any, rel_tol: float = 1e-9) ->
         return
     assert e.basket == o.basket, f"basket: {e.basket} vs {o.basket}"
     if isinstance(e, DepthResult):
-        for name in ("depth", "first_puncture", "h0", "sigma0"):
+        for name in ("depth", "fast_depth", "first_puncture", "h0", "sigma0"):
             _num_agree(getattr(e, name), getattr(o, name), rel_tol, name)
         le = [(c.source, getattr(c.stance, "kind", None), getattr(c.stance, "features", None)) for c in e.limiting]
         lo = [(c.source, getattr(c.stance, "kind", None), getattr(c.stance, "features", None)) for c in o.limiting]

@@ -49,6 +49,41 @@ def check_depth(data, cells):
             "high": b["depth_high"], "limiting": r.limiting[0].source if r.limiting else None, "notes": r.notes}
 
 
+def check_escape(data, cells, budget):
+    """The proved escape against the brute force: a certified depth must lie in its bracket, and
+    an uncertified bracket must overlap it; the fast search's value is recorded beside it."""
+    from exactgrasp import problem_of
+    from exactgrasp.basket.proved import prove_escape
+
+    s = load_scene(data)
+    fast = depth(s)
+    if not fast.basket:
+        return None
+    t = time.time()
+    r = prove_escape(problem_of(s), hint=fast.depth + fast.h0 if fast.depth is not None else None,
+                     budget_seconds=budget)
+    proved_s = time.time() - t
+    b = bf.brute_force_depth(data["vertices"], [float(c) for c in s.center_of_mass], data["fingers"], cells=cells)
+    lo, hi = b["depth_low"], b["depth_high"]
+    rec = {"fast": float(fast.depth) if fast.depth is not None else None, "low": lo, "high": hi,
+           "caged_bf": b["caged"], "certified": r.certified, "caged": r.caged, "boxes": r.boxes,
+           "proved_seconds": round(proved_s, 3), "budget": r.budget, "notes": r.notes}
+    U0 = float(s.center_of_mass[1])
+    if r.certified and r.caged:
+        rec["ok"] = bool(b["caged"]) or hi == float("inf")
+    elif r.certified:
+        d = float(r.depth)
+        rec["depth"] = d
+        rec["ok"] = lo - 1e-9 <= d <= hi + 1e-9
+    else:
+        blo = float(r.lower) - U0 if r.lower is not None else 0.0
+        bhi = float(r.upper) - U0 if r.upper is not None else float("inf")
+        rec["bracket"] = [blo, bhi]
+        rec["ok"] = blo <= hi + 1e-9 and bhi >= lo - 1e-9
+    rec["fast_in_bracket"] = rec["fast"] is not None and lo - 1e-9 <= rec["fast"] <= hi + 1e-9
+    return rec
+
+
 def check_depth_disc(data, cells, radius):
     from fractions import Fraction
 
@@ -94,7 +129,9 @@ def check_drop_off(data, cells, margin):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("what", choices=("depth", "drop-off", "depth-disc"))
+    ap.add_argument("what", choices=("depth", "drop-off", "depth-disc", "escape"))
+    ap.add_argument("--budget", type=float, default=30.0, help="escape: the proof's time budget per scene")
+    ap.add_argument("--families", choices=("all", "catching", "convex-star"), default="convex-star")
     ap.add_argument("--examples", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--cells", type=int, default=70)
@@ -103,7 +140,10 @@ def main(argv=None):
     args = ap.parse_args(argv)
     records = []
 
-    parts = st.one_of(star_polygons(), convex_polygons())
+    from exactgrasp.testing import catching_polygons
+
+    parts = {"convex-star": st.one_of(star_polygons(), convex_polygons()), "catching": catching_polygons(),
+             "all": st.one_of(star_polygons(), convex_polygons(), catching_polygons())}[args.families]
     if args.what == "depth-disc":
         radii = st.sampled_from(["1/10", "1/4", "1/2"]).flatmap(lambda r: st.sampled_from([r, [r, "0"]]))
         cases = st.tuples(basket_scenes(parts, kinds=("edge-edge",)), radii)
@@ -119,6 +159,8 @@ def main(argv=None):
         try:
             if args.what == "depth":
                 rec = check_depth(data, args.cells)
+            elif args.what == "escape":
+                rec = check_escape(data, args.cells, args.budget)
             elif args.what == "depth-disc":
                 rec = check_depth_disc(data, args.cells, radius)
             else:

@@ -28,13 +28,22 @@ def disc():
 @pytest.mark.parametrize("name", ["hexagon", "disc"])
 def test_results_pickle_and_round_trip(name, mode, request):
     scene = request.getfixturevalue(name)
-    for fn in (grasp_status, layout, depth, drop_off):
+    # The hexagon's depth with its proof (an EscapeProof with its box tree travels too); the disc
+    # scene's contour search alone (its proof takes seconds).
+    proved = name == "hexagon"
+
+    def depth_(s, **kw):
+        return depth(s, fast=not proved, **kw)
+
+    for fn in (grasp_status, layout, depth_, drop_off):
         res = fn(scene, mode=mode)
         back = pickle.loads(pickle.dumps(res))
         assert type(back) is type(res) and back.mode == mode and back.filter == res.filter
         if fn is not layout and fn is not grasp_status:
             # Exact and auto numbers come back equal; float enclosures still enclose the exact value.
             assert_agree(fn(scene), back)
+        if fn is depth_ and proved:
+            assert back.escape.certified and back.escape.tree.size() == res.escape.tree.size()
         if fn is layout:
             assert [(p.kind, p.features, p.stability) for p in back.pieces] == \
                    [(p.kind, p.features, p.stability) for p in res.pieces]
@@ -43,20 +52,20 @@ def test_results_pickle_and_round_trip(name, mode, request):
 def test_a_scene_is_reduced_once(disc):
     p = problem_of(disc)
     assert problem_of(disc) is p and exactgrasp.fingers.reduce(p) is p
-    assert depth(disc).reduction.info is p.reduction is drop_off(disc).reduction.info
+    assert depth(disc, fast=True).reduction.info is p.reduction is drop_off(disc).reduction.info
 
 
 def test_two_threads_in_two_modes_match_their_solo_runs(hexagon):
     """The number field is a value per context: an exact and a float call running at the same
     time give exactly what each gives alone, and count their own predicates."""
-    solo = {m: (depth(hexagon, mode=m), drop_off(hexagon, mode=m)) for m in ("exact", "float", "auto")}
+    solo = {m: (depth(hexagon, mode=m, fast=True), drop_off(hexagon, mode=m)) for m in ("exact", "float", "auto")}
     out = {}
     barrier = threading.Barrier(3)
 
     def run(mode):
         barrier.wait()
         for _ in range(3):
-            out[mode] = (depth(hexagon, mode=mode), drop_off(hexagon, mode=mode))
+            out[mode] = (depth(hexagon, mode=mode, fast=True), drop_off(hexagon, mode=mode))
 
     threads = [threading.Thread(target=run, args=(m,)) for m in solo]
     for t in threads:
@@ -76,4 +85,4 @@ def test_engine_functions_take_problems(hexagon):
     from exactgrasp.basket.depth import depth as engine_depth
 
     r = engine_depth(problem_of(hexagon))
-    assert r.depth == depth(hexagon).depth and r.mode == "exact" and r.reduction is None
+    assert r.depth == depth(hexagon, fast=True).depth and r.mode == "exact" and r.reduction is None

@@ -13,13 +13,20 @@ import json
 
 import pytest
 
-from exactgrasp import InvalidCertificateError, depth, load_scene
+from exactgrasp import InvalidCertificateError, load_scene
+from exactgrasp import depth as _depth
 from exactgrasp import drop_off
 from exactgrasp.fingers.disc import reduce as reduce_disc_scene
 from exactgrasp.io.certificate import depth_certificate
 from exactgrasp.numbers import Algebraic, Rational, parse_rational, rational_to_text
 from exactgrasp.verify import FORMAT, FORMAT2, verify
 from test_verify import _certificate, _fails, _stance, verify_without_engine  # the same helpers
+
+
+def depth(scene, **kw):
+    """The contour search alone: this module tests it (the proof: tests/test_proved.py)."""
+    return _depth(scene, fast=True, **kw)
+
 
 DIAMOND = [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]
 NOTCHED = {"vertices": [["5/13", "12/13"], ["29/13", "2/13"], ["24/13", "-10/13"], ["72/13", "-30/13"],
@@ -221,8 +228,8 @@ def test_malformed_two_polygon_scenes_raise(certs):
         verify(c)
     assert info.value.field == "scene.fingers[1]"
     c = copy.deepcopy(certs["diamond-1/4-1/8"])
-    c["format"] = "exactgrasp-certificate/3"
-    with pytest.raises(InvalidCertificateError, match="exactgrasp-certificate/2"):
+    c["format"] = "exactgrasp-certificate/3"  # a /2 body under the /3 name lacks /3's keys
+    with pytest.raises(InvalidCertificateError, match="fast_depth"):
         verify(c)
 
 

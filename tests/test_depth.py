@@ -3,10 +3,17 @@ from __future__ import annotations
 
 from hypothesis import HealthCheck, example, given, settings, strategies as st
 
-from exactgrasp import depth, load_scene
+from exactgrasp import load_scene
+from exactgrasp import depth as _depth
 from exactgrasp.numbers.kernel import compare, to_algebraic
 from exactgrasp.numbers import Rational as Q
 from exactgrasp.testing import basket_scenes
+
+
+def depth(scene, **kw):
+    """The contour search alone: this module tests it (the proof: tests/test_proved.py)."""
+    return _depth(scene, fast=True, **kw)
+
 
 DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "fingers": [["1", "-1"], ["3", "-1"]]}
 

@@ -2,7 +2,8 @@
 
 The brute force voxelises (x, y, theta), thresholds the potential and follows connected
 components to the box boundary (escape); its ``[depth_low, depth_high]`` is a rigorous
-resolution bracket.  The exact depth must lie in it.  The scenes (tests/data/depth_scenes.json)
+resolution bracket.  The proved depth must lie in it, and so must the contour search's
+(``fast_depth``) wherever it is the escape height.  The scenes (tests/data/depth_scenes.json)
 cover convex and non-convex parts, a shifted centre of mass with an edge and a concave
 vertex, a cup, and every kind of limiting stance.
 """
@@ -20,10 +21,14 @@ bf = pytest.importorskip("bruteforce")
 with open(os.path.join(os.path.dirname(__file__), "data", "depth_scenes.json"), encoding="utf-8") as fh:
     SCENES = json.load(fh)
 
-AGREE = [k for k in SCENES if k not in ("star-single-vertex", "hanging-cup")]
+#: Scenes where the part is caught again past the contour search's exit: its fast depth is a
+#: lower bound there, the proved depth is the escape height.
+CAUGHT_AGAIN = ("star-single-vertex", "hanging-cup")
+AGREE = [k for k in SCENES if k not in CAUGHT_AGAIN]
 
 
 def _limiting_kind(r):
+    """The kind of the contour search's limiting stance (what ``fast_depth`` is the height of)."""
     c = r.limiting[0]
     return c.stance.kind if c.source.startswith("contour") else "single-" + c.stance.kind
 
@@ -38,16 +43,20 @@ def _compare(name, cells):
     return r, b
 
 
-@pytest.mark.parametrize("name", AGREE)
-def test_exact_depth_inside_brute_force_bracket_coarse(name):
+@pytest.mark.parametrize("name", list(SCENES))
+def test_proved_depth_inside_brute_force_bracket_coarse(name):
     r, b = _compare(name, 40)
+    assert r.escape.certified and r.depth is not None
     assert b["depth_low"] <= float(r.depth) <= b["depth_high"], (name, float(r.depth), b)
-    assert _limiting_kind(r) == SCENES[name]["limiting_kind"]
+    # The proof's own bracket holds the value too (relative to the grasp).
+    assert r.escape.lower - r.h0 < float(r.depth) <= r.escape.upper - r.h0
+    if name in AGREE:
+        assert r.depth == r.fast_depth and _limiting_kind(r) == SCENES[name]["limiting_kind"]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", AGREE)
-def test_exact_depth_inside_brute_force_bracket_fine(name):
+@pytest.mark.parametrize("name", list(SCENES))
+def test_proved_depth_inside_brute_force_bracket_fine(name):
     r, b = _compare(name, 100)
     assert b["depth_low"] <= float(r.depth) <= b["depth_high"], (name, float(r.depth), b)
 
@@ -57,16 +66,10 @@ def test_limiting_kinds_are_all_covered():
     assert {"edge-edge", "vertex-edge", "edge-vertex", "single-edge", "single-vertex"} <= kinds
 
 
-def test_caged_pinch_is_a_conservative_lower_bound():
-    r, b = _compare("star-single-vertex", 40)
-    assert _limiting_kind(r) == "single-vertex"
-    assert float(r.depth) <= b["depth_high"]
-
-
-def test_hanging_inside_a_cup_is_a_lower_bound():
-    """A documented limitation (exactgrasp/basket/depth.py): the single-finger stratum is not
-    followed, so a part that can hang on one finger inside its cavity gets a depth below the
-    true escape height -- never above it."""
-    r, b = _compare("hanging-cup", 40)
-    assert float(r.depth) <= b["depth_high"]
-    assert float(r.depth) < b["depth_low"]  # the known gap; if this fails the limitation is lifted
+@pytest.mark.parametrize("name", CAUGHT_AGAIN)
+def test_caught_again_fast_depth_is_a_lower_bound_and_the_proof_lifts_it(name):
+    """Past the contour search's exit the part hangs on one finger (inside the cup's cavity, in
+    the star's pinch) and is caught again: ``fast_depth`` stays below the true escape height,
+    the proved depth is inside the brute force's bracket."""
+    r, b = _compare(name, 40)
+    assert float(r.fast_depth) < b["depth_low"] <= float(r.depth) <= b["depth_high"]

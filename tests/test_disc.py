@@ -13,10 +13,17 @@ import time
 
 import pytest
 
-from exactgrasp import InvalidSceneError, depth, drop_off, grasp_status, layout, load_scene
+from exactgrasp import InvalidSceneError, drop_off, grasp_status, layout, load_scene
+from exactgrasp import depth as _depth
 from exactgrasp.fingers.disc import reduce as reduce_disc_scene
 from exactgrasp.testing import disc_centers_float
 from exactgrasp.numbers import Rational as Q
+
+
+def depth(scene, **kw):
+    """The contour search alone: this module tests it (the proof: tests/test_proved.py)."""
+    return _depth(scene, fast=True, **kw)
+
 
 bf = pytest.importorskip("bruteforce")
 

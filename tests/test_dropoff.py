@@ -156,7 +156,7 @@ def test_a_saddle_met_only_after_a_merge_counts_at_the_merge_level(monkeypatch):
     from exactgrasp.io.certificate import depth_certificate
     from exactgrasp.numbers import rational_to_text
 
-    cert = depth_certificate(s, depth(s), r)["drop_off"]
+    cert = depth_certificate(s, depth(s, fast=True), r)["drop_off"]
     assert cert["sigma1_squared"] == rational_to_text(sd.reached_at)
     assert cert["saddles"][0]["sigma_squared"] == rational_to_text(s.sigma0_squared)
 

@@ -8,12 +8,19 @@ import pytest
 from hypothesis import example, given, strategies as st
 
 import exactgrasp.basket.escape as esc
-from exactgrasp import depth, load_scene
+from exactgrasp import load_scene
+from exactgrasp import depth as _depth
 from exactgrasp.basket.escape import certify_exit, ray_leaves, slides_off
 from exactgrasp.geometry.polygon import Polygon, point_in_polygon
 from exactgrasp.io.report import depth_json
 from exactgrasp.numbers import Rational as Q
 from exactgrasp.testing import convex_polygons, star_polygons
+
+
+def depth(scene, **kw):
+    """The contour search alone: this module tests it (the proof: tests/test_proved.py)."""
+    return _depth(scene, fast=True, **kw)
+
 
 SQUARE = Polygon.from_vertices([(0, 0), (2, 0), (2, 2), (0, 2)])
 U_SHAPE = Polygon.from_vertices([(0, 0), (6, 0), (6, 4), (4, 4), (4, 1), (2, 1), (2, 4), (0, 4)])
@@ -80,7 +87,9 @@ def test_diamond_escape_is_certified_and_reported():
     r = depth(s)
     assert r.escape_certified is True and r.depth_upper_bound == r.depth
     j = depth_json(r)
-    assert j["escape"]["certified"] is True and j["escape"]["depth_upper_bound"] == j["depth"]
+    # With fast=True no proof runs: the contour search's own verdict is in "fast".
+    assert j["escape"] is None and j["fast"]["depth"] == j["depth"]
+    assert j["fast"]["escape_certified"] is True and j["fast"]["depth_upper_bound"] == j["depth"]
     ra = depth(s, mode="auto")
     assert ra.escape_certified is True and ra.depth_upper_bound == r.depth
 

@@ -17,11 +17,18 @@ from pathlib import Path
 import pytest
 from hypothesis import example, given, note
 
-from exactgrasp import depth, drop_off, grasp_status, layout, load_scene
+from exactgrasp import drop_off, grasp_status, layout, load_scene
+from exactgrasp import depth as _depth
 from exactgrasp.errors import UncertainPredicateError
 from exactgrasp.modes import InvalidModeError
 from exactgrasp.testing import (assert_agree, basket_scenes, polygons_with_horizontal_edges, scene_json,
                                 scenes, symmetric_polygons)
+
+
+def depth(scene, **kw):
+    """The contour search alone: this module tests it (the proof: tests/test_proved.py)."""
+    return _depth(scene, fast=True, **kw)
+
 
 DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
            "fingers": [["1/2", "-1/2"], ["7/2", "-1/2"]]}

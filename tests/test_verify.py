@@ -11,11 +11,18 @@ from pathlib import Path
 
 import pytest
 
-from exactgrasp import InvalidCertificateError, depth, load_scene
+from exactgrasp import InvalidCertificateError, load_scene
+from exactgrasp import depth as _depth
 from exactgrasp import drop_off
 from exactgrasp.io.certificate import depth_certificate
 from exactgrasp.numbers import Algebraic
 from exactgrasp.verify import VerifyReport, verify
+
+
+def depth(scene, **kw):
+    """The contour search alone: this module tests it (the proof: tests/test_proved.py)."""
+    return _depth(scene, fast=True, **kw)
+
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.json"))

@@ -133,6 +133,15 @@ class DepthResult:
     depth_upper_bound : exact number or None
         Height above ``h0`` of the lowest route that ends in a certified escape (an upper
         bound of the escape height; equal to ``depth`` when ``escape_certified``).
+    fast_depth : exact number or None
+        The escape level of the contour search above (a lower bound of the true depth when its
+        escape is not certified; what ``depth`` is with ``fast=True``).
+    escape : EscapeProof or None
+        The proved escape (:mod:`exactgrasp.basket.proved`): the true depth exactly with a
+        two-sided certificate, or the certified bracket when a budget stopped it; ``None``
+        for the fast search alone.
+    caged : bool
+        No collision-free path frees the part (proved by ``escape``).
     mode, filter : str, dict
         The number field and how its predicates were decided.
     reduction : object or None
@@ -158,6 +167,9 @@ class DepthResult:
     explored: List[Segment] = field(default_factory=list)
     notes: List[str] = field(default_factory=list)
     tracer: Any = None
+    fast_depth: Any = None
+    escape: Any = None
+    caged: bool = False
     mode: str = "exact"
     filter: Dict[str, int] = field(default_factory=dict)
     reduction: Any = None
@@ -526,4 +538,5 @@ def depth(problem: Problem) -> DepthResult:
     search.first_puncture()
     search.run()
     search.finish()
+    res.fast_depth = res.depth
     return res

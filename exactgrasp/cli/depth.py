@@ -15,6 +15,14 @@ def add_arguments(c) -> None:
     c.add_argument("--json", action="store_true")
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
+    c.add_argument("--fast", action="store_true",
+                   help="skip the proof of the escape: report the contour search's depth (Theorem 1 extended), "
+                        "a lower bound unless its escape is certified")
+    c.add_argument("--proof-seconds", type=float, default=None, metavar="S",
+                   help="time the proof of the escape may take before the certified bracket is reported "
+                        "(default %(default)s: the library's)")
+    c.add_argument("--max-boxes", type=int, default=None, metavar="N",
+                   help="subdivision size at which the proof stops and reports the certified bracket")
     add_mode_options(c)
 
 
@@ -26,7 +34,12 @@ def cmd_depth(args) -> int:
     scene = problem_of(load_scene(args.scene))
     if args.certificate and args.mode == "float":
         raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
-    res = depth(scene, mode=args.mode)
+    kw = {}
+    if args.proof_seconds is not None:
+        kw["budget_seconds"] = args.proof_seconds
+    if args.max_boxes is not None:
+        kw["max_boxes"] = args.max_boxes
+    res = depth(scene, mode=args.mode, fast=args.fast, **kw)
     out = depth_json(res)
     dres = None
     if args.drop_off:
@@ -54,27 +67,41 @@ def cmd_depth(args) -> int:
         return 0
     print(f"basket grasp of {args.scene}")
     print(f"  sigma0 = {out['sigma0']['decimal'][:20]}   h0 = {out['h0']['exact']}")
-    if out["depth"] is None:
-        print("  depth: not determined (the sigma0-contour closes without a barrier and no free "
-              "single-finger saddle lies above the grasp); see the notes")
-    else:
+    esc = out.get("escape")
+    fast = out["fast"]
+    if out.get("caged"):
+        print("  caged: no collision-free motion frees the part (proved); depth is infinite")
+    elif out["depth"] is not None:
         print(f"  depth = {out['depth']['decimal']}")
         print(f"        = {out['depth']['exact']}")
-    print("  candidates (relative height, kind, features):")
+        if esc is not None:
+            crit = esc["critical"][0] if esc["critical"] else None
+            what = f" at a {crit['kind']} critical point" if crit else ""
+            print(f"  proved{what}: no escape below {esc['lower']['decimal'][:14]}, an escape route within "
+                  f"{esc['upper']['decimal'][:14]}, and it is the only candidate between "
+                  f"({esc['candidates']} candidates, {esc['boxes']} boxes, {esc['seconds']} s)")
+        elif fast["escape_certified"] is True:
+            print("  (fast) escape certified: past the limiting exit the part slides off both fingers level and falls")
+        elif fast["escape_certified"] is False:
+            ub = fast.get("depth_upper_bound")
+            print("  (fast) escape not certified: the depth is a lower bound"
+                  + (f" (a certified escape route lies {ub['decimal'][:14]} above the grasp)" if ub else ""))
+    elif esc is not None:
+        lo = esc["lower"]["decimal"][:14] if esc["lower"] else "0"
+        hi = esc["upper"]["decimal"][:14] if esc["upper"] else "unbounded"
+        print(f"  depth not proved ({esc['budget'] or 'see the notes'}): certified bracket {lo} < depth <= {hi}")
+    else:
+        print("  depth: not determined (the sigma0-contour closes without a barrier and no free "
+              "single-finger saddle lies above the grasp); see the notes")
+    if esc is not None and fast["depth"] is not None and fast["depth"] != out["depth"]:
+        print(f"  contour search (fast) = {fast['depth']['decimal'][:20]}: the part is caught again past it")
+    if out.get("first_puncture") is not None and out["first_puncture"] != out["depth"]:
+        print(f"  first puncture (Theorem 1, the paper's value) = {out['first_puncture']['decimal']}")
+    print("  contour-search candidates (relative height, kind, features):")
     for c in sorted(out["stances"], key=lambda c: c["relative_height"]["float"]):
         feats = " / ".join(f"{k} {i}" for k, i in c["features"])
-        mark = "  <- limiting" if c["relative_height"] == out["depth"] else ""
+        mark = "  <- limiting" if c["relative_height"] == fast["depth"] else ""
         print(f"    {c['relative_height']['decimal'][:14]:>14}  {c['kind']:<22} {feats}{mark}")
-    esc = out.get("escape") or {}
-    if out["depth"] is not None and esc.get("certified") is True:
-        print("  escape certified: past the limiting exit the part slides off both fingers level and falls")
-    elif out["depth"] is not None and esc.get("certified") is False:
-        ub = esc.get("depth_upper_bound")
-        print("  escape not certified: the depth is a lower bound"
-              + (f" (a certified escape route lies {ub['decimal'][:14]} above the grasp)" if ub else ""))
-    if out.get("first_puncture") is not None and out["first_puncture"] != out["depth"]:
-        print(f"  first puncture (Theorem 1) = {out['first_puncture']['decimal']}: it opens into another "
-              "basket, so the part has not escaped there")
     for note in out["notes"]:
         print(f"  note: {note}")
     reduction_human(out)

@@ -141,6 +141,15 @@ def _saddle_entry(sd, n1: int, n2: int) -> Dict[str, Any]:
     return d
 
 
+def _critical_entry(c, n1: int, n2: int) -> Dict[str, Any]:
+    """A critical point of the height (:class:`~exactgrasp.basket.critical.Critical`)."""
+    d: Dict[str, Any] = {"kind": str(c.kind), "height": exact_text(c.height),
+                         "rotation": [exact_text(c.rotation[0]), exact_text(c.rotation[1])]}
+    for i, (contact, n) in enumerate(zip(c.contacts, (n1, n2)), start=1):
+        d[f"finger{i}"] = _contact(contact[0], contact[1], n) if contact is not None else None
+    return d
+
+
 def problem_mapping(problem) -> Dict[str, Any]:
     """A point-finger problem in the public scene format (exact strings): finger 1's polygon as
     ``vertices``, the contacts as ``{"edge", "u"}`` on their own polygons.
@@ -210,7 +219,9 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     P1, P2 = problem.polygons
     n, n2 = P1.n, P2.n
     mapping = problem_mapping(problem)
-    if P2 is P1 or P2.vertices == P1.vertices:
+    proved = getattr(res, "escape", None) is not None
+    one = P2 is P1 or P2.vertices == P1.vertices
+    if one:
         # One polygon: format /1, byte for byte what it was before there were two.
         cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": mapping}
     else:
@@ -220,6 +231,8 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
             if key == "vertices":
                 two["finger2_vertices"] = [[rational_to_text(x), rational_to_text(y)] for x, y in P2.vertices]
         cert = {"format": "exactgrasp-certificate/2", "scene": two}
+    if proved:
+        cert["format"] = "exactgrasp-certificate/3"
     if not res.basket:
         from .report import grasp_json
 
@@ -287,7 +300,13 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
             ids.append((sid, c.height))
     cert["stances"] = stances
     cert["first_puncture"] = exact_text(res.first_puncture) if res.first_puncture is not None else None
-    cert["depth"] = exact_text(res.depth) if res.depth is not None else None
+    if proved:
+        cert["fast_depth"] = exact_text(res.fast_depth) if res.fast_depth is not None else None
+        cert["depth"] = exact_text(res.depth) if res.depth is not None else None
+        cert["caged"] = bool(res.caged)
+        cert["critical"] = [_critical_entry(c, n, n2) for c in (res.escape.critical if res.depth is not None else [])]
+    else:
+        cert["depth"] = exact_text(res.fast_depth) if res.fast_depth is not None else None
     cert["limiting"] = [by_obj[id(c.stance)] for c in res.limiting]
     cert["path"] = path
     order: List[Any] = []
@@ -298,6 +317,11 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
             order.append(([sid], h))
     cert["order"] = [group for group, _ in order]
     cert["trace"] = [_trace_entry(tr, n, n2, by_obj) for tr in res.traces]
+    if proved:
+        esc = res.escape
+        # Nothing proved (the budget ran out before even a lower bound): no escape entry.
+        cert["escape"] = (escape_certificate_block(problem, esc)
+                          if esc.certified or esc.caged or esc.lower is not None else None)
     if dropoff is not None and dropoff.basket and dropoff.sigma1 is not None:
         cert["drop_off"] = {
             "sigma1_squared": rational_to_text(dropoff.saddles[0].reached_at
@@ -309,3 +333,91 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
             c, s_ = dropoff.pose["rotation"]
             cert["drop_off"]["rotation"] = [exact_text(c), exact_text(s_)]
     return cert
+
+
+def escape_certificate_block(problem, proof) -> Dict[str, Any]:
+    """The ``escape`` entry of a format-/3 certificate (:mod:`exactgrasp.verify.escape`).
+
+    The k-d tree is written in preorder as 2-bit codes (``0`` leaf, ``1``/``2``/``3``: halve
+    ``cx``/``cy``/``t``), pruned to the subtrees that hold a box the proof uses -- the lower
+    bound's region, the leaves touching it, the upper bound's chain -- so that everything else
+    is one leaf each; ``region`` is a bit mask over the written leaves, ``chain`` their
+    ordinals.
+    """
+    import base64
+
+    import numpy as np
+
+    from ..basket.boxes import ROOTS, child_keys
+    from ..numbers import rational_to_text
+
+    tree = proof.tree
+    region = set(int(i) for i in proof.region)
+    kept = set(region)
+    if region:
+        u, v = tree.edges()
+        on = np.zeros(tree.n, dtype=bool)
+        on[list(region)] = True
+        kept |= set(np.concatenate([v[on[u]], u[on[v]]]).tolist())
+    kept |= set(int(i) for i in proof.chain)
+    keep_keys = {tree.key(i) for i in kept}
+    # Every ancestor of a kept leaf stays split.
+    ancestors = set()
+    parents = {}
+    for key, dim in tree.splits.items():
+        for ck in child_keys(key, dim):
+            parents[ck] = key
+    for key in keep_keys:
+        p = parents.get(key)
+        while p is not None and p not in ancestors:
+            ancestors.add(p)
+            p = parents.get(p)
+    codes: List[int] = []
+    ordinal: Dict[Any, int] = {}
+    mask: List[int] = []
+    stack = [ROOTS[1], ROOTS[0]]
+    while stack:
+        key = stack.pop()
+        if key in ancestors:
+            dim = tree.splits[key]
+            codes.append(dim + 1)
+            lo, hi = child_keys(key, dim)
+            stack.append(hi)
+            stack.append(lo)
+            continue
+        codes.append(0)
+        ordinal[key] = len(mask)
+        idx = tree.index.get(key)
+        mask.append(1 if idx is not None and idx in region else 0)
+
+    def pack(values: List[int], width: int) -> str:
+        bits = 0
+        for x in values:
+            bits = (bits << width) | x
+        total = width * len(values)
+        nbytes = (total + 7) // 8
+        bits <<= 8 * nbytes - total
+        return base64.b64encode(bits.to_bytes(nbytes, "big")).decode("ascii")
+
+    d = tree.domain
+    out: Dict[str, Any] = {
+        "method": "boxes/1",
+        "domain": {"x0": rational_to_text(d.x0), "y0": rational_to_text(d.y0), "size": rational_to_text(d.size)},
+        "nodes": len(codes),
+        "tree": pack(codes, 2),
+        "region": pack(mask, 1),
+        "caged": bool(proof.caged),
+        "lower": rational_to_text(proof.lower) if not proof.caged else None,
+    }
+    if not proof.caged and not proof.certified:
+        # A budget stopped the proof: the lower bound (if any) is the claim, no upper one.
+        out["upper"] = None
+    elif not proof.caged:
+        lift = proof.lift
+        out["upper"] = rational_to_text(proof.upper)
+        out["lift"] = {"dc": [rational_to_text(lift.dc[0]), rational_to_text(lift.dc[1])],
+                       "dt": rational_to_text(lift.dt), "length": rational_to_text(lift.length)}
+        out["chain"] = [ordinal[tree.key(int(i))] for i in proof.chain]
+    else:
+        out["upper"] = None
+    return out

@@ -206,15 +206,54 @@ def depth_json(res) -> Dict[str, Any]:
     out["first_puncture"] = num(res.first_puncture) if res.first_puncture is not None else None
     out["path"] = [stance_json(tracer, st) if hasattr(st, "point") else single_json(st, True, res.h0)
                    for st in res.path]
-    # Whether the part provably slides off level and falls past the limiting exit
-    # (exactgrasp/basket/escape.py): true -- depth is the escape height; false -- a lower
-    # bound, with the lowest certified route as an upper bound when one was found; null --
-    # not checked (a single-finger exit, float mode).
-    out["escape"] = {"certified": res.escape_certified,
-                     "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}
+    # The contour search's own answer (exactgrasp/basket/depth.py): escape_certified true --
+    # the part provably slides off level past the limiting exit; false -- its depth is a
+    # lower bound of that exit, with the lowest certified route as an upper bound when one
+    # was found; null -- not checked (a single-finger exit, float mode).
+    out["fast"] = {"depth": num(res.fast_depth) if res.fast_depth is not None else None,
+                   "escape_certified": res.escape_certified,
+                   "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}
+    out["caged"] = res.caged
+    out["escape"] = escape_json(res.escape, res.h0, (tracer.P, tracer.P2))
     out["grasp"] = grasp_json(res.grasp)
     out["notes"] = list(res.notes)
     out.update(reduction_json(res.reduction))
+    return out
+
+
+def escape_json(proof, h0, polygons) -> Any:
+    """The proved escape (:class:`~exactgrasp.basket.proved.EscapeProof`), heights relative to the grasp.
+
+    ``null`` when no proof was run (``fast``).  ``lower``/``upper`` are the certified bracket
+    ``lower < depth <= upper`` (rationals; ``upper`` null when no escape route was certified);
+    ``critical`` the critical point(s) at the proved depth.
+    """
+    if proof is None:
+        return None
+
+    def rel(x):
+        return num(x - h0) if x is not None else None
+
+    return {"certified": proof.certified, "caged": proof.caged,
+            "depth": num(proof.depth) if proof.depth is not None else None,
+            "lower": rel(proof.lower), "upper": rel(proof.upper),
+            "critical": [critical_json(c, h0, polygons) for c in proof.critical],
+            "candidates": proof.candidates, "boxes": proof.boxes, "seconds": round(proof.seconds, 3),
+            "budget": proof.budget, "notes": list(proof.notes)}
+
+
+def critical_json(c, h0, polygons) -> Dict[str, Any]:
+    """A critical point of the height (:class:`~exactgrasp.basket.critical.Critical`)."""
+    co, si = c.rotation
+    out: Dict[str, Any] = {"kind": str(c.kind), "relative_height": num(to_algebraic(c.height) - h0),
+                           "rotation": {"cos": num(co), "sin": num(si), "degrees": _deg_cs(co, si)}}
+    for i, (feat, contact) in enumerate(zip(c.features, c.contacts), start=1):
+        if contact is None:
+            out[f"finger{i}"] = None
+            continue
+        d = contact_json(polygons[i - 1], *contact)
+        d["feature"] = [feat[0], int(feat[1])]
+        out[f"finger{i}"] = d
     return out
 
 

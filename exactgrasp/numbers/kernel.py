@@ -251,6 +251,26 @@ def _is_square(q: Any) -> bool:
     return q >= 0 and gmpy2.is_square(q.numerator) and gmpy2.is_square(q.denominator)
 
 
+def bounds(x: Any, bits: int = 60) -> Tuple[Any, Any]:
+    """Rational ``lo <= x <= hi`` for any engine number (a ball's certified enclosure).
+
+    Examples
+    --------
+    >>> lo, hi = bounds(Quadratic.sqrt(2)); lo < hi and lo * lo < 2 < hi * hi
+    True
+    >>> bounds(Rational(1, 3))
+    (mpq(1,3), mpq(1,3))
+    """
+    if is_rat(x):
+        q = Rational(x)
+        return q, q
+    if type(x) is Ball:
+        if x.has_exact:
+            return bounds(x.exact(), bits)
+        return x.bounds()
+    return x.enclosure(bits)
+
+
 def exact_value(x: Any) -> Any:
     """The exact value of an engine number (a ball's shadow, or ``x`` itself).
 

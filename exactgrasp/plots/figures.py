@@ -233,7 +233,8 @@ def plot_depth(scene, path: str, result=None) -> str:
     scene = problem_of(scene)
     dsc = scene.reduction
     plt = _plt()
-    res = result if result is not None else compute_depth(scene)
+    # The figure draws the contour search (the paper's Figure 8): its own value is fast_depth.
+    res = result if result is not None else compute_depth(scene, fast=True)
     if not res.basket:
         raise NotAGraspError(f"no depth plot: {res.reason}")
     tracer = res.tracer
@@ -283,7 +284,8 @@ def plot_depth(scene, path: str, result=None) -> str:
             what = f"single-finger {st.kind} stance (finger {st.finger + 1})"
         _draw_part(axp, scene.polygon, scene.center_of_mass, (), color="#bbbbbb", alpha=0.15)
         more = f" (+{ties} tied)" if ties and i == len(lim) - 1 else ""
-        axp.set_title(f"limiting: {what}{more}\ndepth = {float(res.depth):.6g}", fontsize=10)
+        proved = f", proved depth = {float(res.depth):.6g}" if res.escape is not None and res.depth is not None else ""
+        axp.set_title(f"limiting: {what}{more}\ncontour search: {float(res.fast_depth):.6g}{proved}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

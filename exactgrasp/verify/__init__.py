@@ -106,27 +106,29 @@ from typing import Mapping
 
 from ..errors import InvalidCertificateError
 from ..geometry.vector import norm2, sub
-from ._base import (FORMAT, FORMAT2, FORMATS, UNCHECKABLE, Base, VerifyReport, _ClaimFailed, _get, _malformed,
-                    _text, cone_feasible)
+from ._base import (FORMAT, FORMAT2, FORMAT3, FORMATS, UNCHECKABLE, Base, VerifyReport, _ClaimFailed, _get,
+                    _malformed, _text, cone_feasible)
 from .dropoff import DropOffClaims
+from .escape import EscapeClaims, ProvedDepthClaims
 from .route import RouteClaims
 from .scene import SceneClaims
 from .stances import StanceClaims
 from .trace import TraceClaims
 
-__all__ = ["verify", "VerifyReport", "FORMAT", "FORMAT2", "FORMATS", "UNCHECKABLE", "Checker"]
+__all__ = ["verify", "VerifyReport", "FORMAT", "FORMAT2", "FORMAT3", "FORMATS", "UNCHECKABLE", "Checker"]
 
 #: The name the checker's tests know for the exact cone-feasibility test.
 _cone_feasible = cone_feasible
 
 
-class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims, Base):
+class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims, EscapeClaims, ProvedDepthClaims,
+              Base):
     """Every claim family of a certificate, run in order by :meth:`run`."""
 
     def run(self) -> None:
         fmt = self.cert.get("format")
         if fmt not in FORMATS:
-            raise _malformed(f"unknown certificate format {fmt!r} (expected {FORMAT!r} or {FORMAT2!r})", "format")
+            raise _malformed(f"unknown certificate format {fmt!r} (expected one of {', '.join(FORMATS)})", "format")
         self.scene()
         basket = _get(self.cert, "basket", bool, "")
         if not basket:
@@ -145,6 +147,9 @@ class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims
         self.depth()
         self.trace()
         self.drop_off()
+        if fmt == FORMAT3:
+            self.escape()
+            self.proved_depth()
 
     # -- the traced contour ------------------------------------------------------------
 
@@ -189,7 +194,8 @@ def verify(cert: Mapping) -> VerifyReport:
     try:
         ch.run()
     except _ClaimFailed as exc:
-        return VerifyReport(False, ch.checked, str(exc))
+        return VerifyReport(False, ch.checked, str(exc), verdict="rejected")
+    verdict = "verified"
     if cert.get("basket") is False:
         unchecked = ["the fingers do not form a basket grasp (a negative claim; the certificate "
                      "carries no evidence for it)"]
@@ -197,4 +203,21 @@ def verify(cert: Mapping) -> VerifyReport:
         unchecked = list(UNCHECKABLE)
         if cert.get("drop_off") is None:
             unchecked = [u for u in unchecked if "drop-off" not in u]
-    return VerifyReport(True, ch.checked, None, unchecked)
+        if cert.get("format") != FORMAT3:
+            # The depth of formats /1 and /2 is the contour search's: a lower bound of the escape
+            # height unless the part really falls past the limiting exit, which they cannot show.
+            verdict = "partial"
+            unchecked.insert(0, "that 'depth' is the part's escape height (formats /1 and /2 state the contour "
+                                "search's value; format /3 proves the escape)")
+        elif cert.get("depth") is None and cert.get("caged") is not True:
+            verdict = "partial"
+            lower = ch.escape_bracket[0]
+            unchecked.insert(0, "the part's escape height: the proof stopped at its budget; "
+                             + (f"only the lower bound {_text(lower)} of the escape level is certified"
+                                if lower is not None else "no bound on it is certified"))
+        elif cert.get("depth") is not None and ch.depth_unique is not True:
+            verdict = "partial"
+            unchecked.insert(0, "that the proved bracket holds no other critical value than the depth (the "
+                                "bounds are verified; the checker's own enumeration of critical values "
+                                "did not run)")
+    return VerifyReport(True, ch.checked, None, unchecked, verdict)

@@ -17,7 +17,10 @@ from ..numbers import Algebraic, rational_to_text
 FORMAT = "exactgrasp-certificate/1"
 #: Each finger on its own polygon (disc fingers of unequal radii): ``scene.finger2_vertices``.
 FORMAT2 = "exactgrasp-certificate/2"
-FORMATS = (FORMAT, FORMAT2)
+#: The proved escape (``escape``: a box proof of both bounds, ``depth`` the true escape
+#: height, ``fast_depth`` the contour search's); one polygon or two (``finger2_vertices``).
+FORMAT3 = "exactgrasp-certificate/3"
+FORMATS = (FORMAT, FORMAT2, FORMAT3)
 #: Keys of a format-/2 scene: the reduced point-finger problem has no radius to state.
 SCENE2_KEYS = ("vertices", "finger2_vertices", "center_of_mass", "fingers", "name", "description")
 TWO_FINGER_KINDS = ("edge-edge", "vertex-edge", "edge-vertex", "vertex-vertex", "degenerate")
@@ -59,9 +62,12 @@ class VerifyReport:
     checked: List[str] = field(default_factory=list)
     failure: Optional[str] = None
     unchecked: List[str] = field(default_factory=list)
+    #: ``"verified"`` (every claim the headline needs holds), ``"partial"`` (the claims checked
+    #: hold, but the headline rests on one listed in ``unchecked``) or ``"rejected"``.
+    verdict: str = "verified"
 
     def to_json(self) -> Dict[str, Any]:
-        return {"ok": self.ok, "failure": self.failure, "checked": list(self.checked),
+        return {"ok": self.ok, "verdict": self.verdict, "failure": self.failure, "checked": list(self.checked),
                 "unchecked": list(self.unchecked)}
 
 
@@ -111,6 +117,12 @@ class Base:
         if not holds:
             raise _ClaimFailed(f"{name}: {why}" if why else name)
         self.checked.append(name)
+
+    def claim_quiet(self, name: str, holds: bool, why: str = "") -> None:
+        """A claim checked many times over (one per box): a failure names it, success is
+        recorded once by the summary claim that follows."""
+        if not holds:
+            raise _ClaimFailed(f"{name}: {why}" if why else name)
 
     def num(self, value: Any, where: str):
         """An exact number (text); rationals come back as ``mpq``."""

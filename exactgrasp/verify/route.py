@@ -5,7 +5,7 @@ from typing import List, Sequence
 
 from ..numbers.kernel import OrderKey
 
-from ._base import (_get, _malformed, _text)
+from ._base import (FORMAT3, _get, _malformed, _text)
 
 
 class RouteClaims:
@@ -56,11 +56,14 @@ class RouteClaims:
         limiting = self.ids("limiting")
         self.known("path", path)
         self.known("limiting", limiting)
-        depth_t = self.cert.get("depth", "missing")
+        # Format /3 states the proved depth as 'depth' (the escape claims) and the contour
+        # search's value, which these claims are about, as 'fast_depth'.
+        key = "fast_depth" if self.cert.get("format") == FORMAT3 else "depth"
+        depth_t = self.cert.get(key, "missing")
         fp_t = self.cert.get("first_puncture", "missing")
         if depth_t == "missing" or fp_t == "missing":
-            raise _malformed("missing key 'depth' or 'first_puncture'", "")
-        depth = None if depth_t is None else self.num(depth_t, "depth")
+            raise _malformed(f"missing key {key!r} or 'first_puncture'", "")
+        depth = None if depth_t is None else self.num(depth_t, key)
         fp = None if fp_t is None else self.num(fp_t, "first_puncture")
         H = {sid: d["height"] for sid, d in self.by_id.items()}
         basket_exits = [sid for sid, d in self.by_id.items() if d["exit_of"] == "basket"]

@@ -15,7 +15,7 @@ from ..errors import InvalidNumberError, InvalidSceneError
 from ..geometry.polygon import Polygon
 from ..numbers import Algebraic, parse_rational
 
-from ._base import FORMAT, FORMAT2, SCENE2_KEYS, _ClaimFailed, _get, _malformed, _text
+from ._base import FORMAT, FORMAT2, FORMAT3, SCENE2_KEYS, _ClaimFailed, _get, _malformed, _text
 
 #: Keys of a format-/1 scene.
 SCENE_KEYS = ("vertices", "center_of_mass", "fingers", "name", "description")
@@ -24,7 +24,18 @@ SCENE_KEYS = ("vertices", "center_of_mass", "fingers", "name", "description")
 class SceneClaims:
     def scene(self) -> None:
         m = _get(self.cert, "scene", dict, "")
-        two = self.cert.get("format") == FORMAT2
+        fmt = self.cert.get("format")
+        if fmt == FORMAT3:
+            # Format /3 carries either scene form: finger 2's polygon when it has its own.
+            two = "finger2_vertices" in m
+            if two:
+                self.claim("scene: finger 2's polygon stated ('finger2_vertices')", True)
+        else:
+            two = fmt == FORMAT2
+            self._scene_format(m, two)
+        self._scene_body(m, two)
+
+    def _scene_format(self, m, two) -> None:
         if two:
             # Stated as a claim, not a malformed document: without P2 nothing of finger 2 can be read.
             self.claim("scene: states finger 2's polygon ('finger2_vertices', format /2)",
@@ -35,6 +46,8 @@ class SceneClaims:
                        "finger2_vertices" not in m,
                        f"'finger2_vertices' given but the format is {FORMAT!r}; a certificate with a polygon "
                        f"per finger is {FORMAT2!r}")
+
+    def _scene_body(self, m, two) -> None:
         allowed = SCENE2_KEYS if two else SCENE_KEYS
         for key in m:
             if key not in allowed:

@@ -1,0 +1,579 @@
+"""Certified subdivision of the part's configuration space into boxes proved free, proved blocked, or mixed.
+
+A configuration of the part is ``(c, theta)``: ``c`` the world position of the centre of
+mass, ``theta`` the rotation relative to the grasp pose, so a body point ``p`` is at
+``R(theta) (p - b) + c`` and the height is ``U = c_y``, a coordinate.  The rotation is
+parametrised without trigonometry by two charts of the half-angle tangent,
+``theta = 2 atan t`` (chart 0) and ``theta = pi + 2 atan t`` (chart 1), ``t`` in ``[-1, 1]``;
+they glue exactly (chart 0 at ``t = 1`` is chart 1 at ``t = -1`` and chart 1 at ``t = 1`` is
+chart 0 at ``t = -1``), so the angular direction is periodic.  A box is
+``[cx] x [cy] x [t]`` in one chart, a cell of a *k-d tree* over a square domain ``D`` of
+``c``-positions that holds every configuration where the part can touch a finger: each split
+halves one coordinate (the one that decides most), so a box hugging a contact surface can be
+thin across it and long along it.  Every box coordinate is a dyadic rational with few bits,
+exactly representable as a double.
+
+The predicates (``proofs/box_filter.md``).  Finger ``i``'s body-frame position is
+``p_i = b + R(theta)^T (x_i - c)``; for edge ``j`` of its polygon (start ``a_j``, edge vector
+``e_j``, inward normal ``n_j = rot90(e_j)``) the *normal* and *tangential* coordinates
+``g = n_j . (p_i - a_j)``, ``s = e_j . (p_i - a_j)`` vary over the box, around their values at
+the box centre ``(c_m, theta_m)``, by at most
+
+    r = |w_x| h_x + |w_y| h_y + dtheta |n_j| L,    w = R(theta_m) n_j   (resp. e_j)
+
+(``h`` the box's half sizes, ``dtheta = 2 h_t >= |theta - theta_m|``, ``L = |x_i - c_m| +
+|h|`` bounding ``|x_i - c|``; ``c`` enters linearly, the rotation by a Lipschitz bound).  The
+finger *misses* edge ``j`` over the box when ``|g| > r`` or ``s`` stays off ``[0, |e_j|^2]``.
+Hence
+
+* **free**: for both fingers every edge is missed and the centre's position ``m`` is outside
+  ``P_i`` (the image of the box is connected and never crosses the boundary);
+* **blocked**: for some finger every edge is missed and ``m`` is inside ``P_i``;
+* **mixed**: neither was proved.
+
+The classification is a certified double-precision filter: every test keeps a margin of
+``2^-40 M`` times the edge's length (``M`` the largest coordinate magnitude), far above the
+rounding error of the few operations involved; what it cannot decide is *mixed*, never a
+guess.  The certificate checker (:mod:`exactgrasp.verify.escape`) re-decides every box it
+relies on in exact rational arithmetic.
+
+Escape: a box is an *upper target* when, proved free, every configuration in it has each
+polygon ``P_i`` wholly below its finger or wholly beside it (a vertical descent from there never
+meets a finger, and ends with the part wholly below both fingers); it is a *lower target* when
+it touches the boundary of ``D`` or may contain a configuration with the part wholly below
+both fingers.
+
+Storage is in numpy arrays (keys, classes, heights, targets, the coordinate to split next) and
+an undirected edge list of *adjacent* leaves (closed boxes sharing a point, across the chart
+seam too), so that the searches of :mod:`exactgrasp.basket.proved` run as sparse-graph
+traversals.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from ..geometry.polygon import Polygon
+from ..geometry.problem import Problem
+from ..numbers import Rational
+
+__all__ = ["BoxTree", "FREE", "BLOCKED", "MIXED", "Domain", "sqrt_upper", "rotation_of", "X", "Y", "T",
+           "MAX_LEVEL"]
+
+FREE, BLOCKED, MIXED = 1, 2, 0
+#: The coordinates a split can halve.
+X, Y, T = 0, 1, 2
+
+#: Relative margin of every float test (times the problem's coordinate scale ``M``).
+MARGIN = 2.0 ** -40
+#: No coordinate is halved more often than this (cells of ``size / 2^MAX_LEVEL``).
+MAX_LEVEL = 40
+
+
+def _dyadic_up(q: Rational) -> Rational:
+    """The smallest power of two ``>= q`` (``q > 0``)."""
+    p = Rational(1)
+    while p < q:
+        p *= 2
+    while p / 2 >= q:
+        p /= 2
+    return p
+
+
+def _dyadic_floor(q: Rational, unit: Rational) -> Rational:
+    """``q`` rounded down to a multiple of ``unit``."""
+    return Rational(math.floor(q / unit)) * unit
+
+
+def sqrt_upper(q: Rational) -> Rational:
+    """A rational upper bound of ``sqrt(q)``, within about 2^-40 relative (``q >= 0``).
+
+    Examples
+    --------
+    >>> r = sqrt_upper(Rational(2)); r * r >= 2 and r < Rational(1415, 1000)
+    True
+    """
+    q = Rational(q)
+    if q == 0:
+        return Rational(0)
+    num, den = int(q.numerator), int(q.denominator)
+    k = max(0, 40 - (num * den).bit_length() // 2)
+    r = math.isqrt((num * den) << (2 * k))
+    return Rational(r + 1, den << k)
+
+
+@dataclass(frozen=True)
+class Domain:
+    """The square ``[x0, x0 + size] x [y0, y0 + size]`` of centre-of-mass positions (dyadic rationals).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, problem_of
+    >>> d = Domain.of(problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                                       "fingers": [["1", "-1"], ["3", "-1"]]})))
+    >>> d.size, d.x0 <= -2 and d.x0 + d.size >= 6
+    (mpq(8,1), True)
+    """
+
+    x0: Rational
+    y0: Rational
+    size: Rational
+
+    @staticmethod
+    def of(problem: Problem) -> "Domain":
+        """The smallest dyadic square holding every centre position at which the part can touch a finger.
+
+        ``R`` bounds the distance from the centre of mass to every vertex of both polygons; a
+        configuration whose centre is more than ``R`` from both fingers in ``x`` or in ``y``
+        touches neither, and outside the square (the fingers' bounding box grown by
+        ``17 R / 16``) the part is wholly beside, above or below both fingers.
+        """
+        b = problem.center_of_mass
+        R2 = max(((v[0] - b[0]) ** 2 + (v[1] - b[1]) ** 2) for P in problem.polygons for v in P.vertices)
+        R = sqrt_upper(Rational(R2)) * Rational(17, 16)
+        xs = [x[0] for x in problem.finger_points]
+        ys = [x[1] for x in problem.finger_points]
+        lo_x, hi_x = min(xs) - R, max(xs) + R
+        lo_y, hi_y = min(ys) - R, max(ys) + R
+        size = _dyadic_up(max(hi_x - lo_x, hi_y - lo_y))
+        while True:
+            unit = size / (1 << 16)
+            x0 = _dyadic_floor((lo_x + hi_x) / 2 - size / 2, unit)
+            y0 = _dyadic_floor((lo_y + hi_y) / 2 - size / 2, unit)
+            if x0 <= lo_x and y0 <= lo_y and x0 + size >= hi_x and y0 + size >= hi_y:
+                return Domain(x0, y0, size)
+            size *= 2
+
+
+def rotation_of(chart: int, t) -> Tuple:
+    """``(cos theta, sin theta)`` of chart ``chart`` at half-angle tangent ``t`` (exact for rational ``t``).
+
+    Examples
+    --------
+    >>> rotation_of(0, Rational(1, 2)), rotation_of(1, Rational(0))
+    ((mpq(3,5), mpq(4,5)), (mpq(-1,1), mpq(0,1)))
+    """
+    m = 1 + t * t
+    c, s = (1 - t * t) / m, (2 * t) / m
+    return (c, s) if chart == 0 else (-c, -s)
+
+
+#: A box key: ``(Lx, I, Ly, J, Lt, K)``.
+Key = Tuple[int, int, int, int, int, int]
+
+
+def child_keys(key: Key, dim: int) -> Tuple[Key, Key]:
+    """The two halves of a box split along ``dim`` (lower half first)."""
+    Lx, I, Ly, J, Lt, K = key
+    if dim == X:
+        return (Lx + 1, 2 * I, Ly, J, Lt, K), (Lx + 1, 2 * I + 1, Ly, J, Lt, K)
+    if dim == Y:
+        return (Lx, I, Ly + 1, 2 * J, Lt, K), (Lx, I, Ly + 1, 2 * J + 1, Lt, K)
+    return (Lx, I, Ly, J, Lt + 1, 2 * K), (Lx, I, Ly, J, Lt + 1, 2 * K + 1)
+
+
+#: The two root boxes: chart 0 and chart 1, each the whole domain times ``t`` in ``[-1, 1]``.
+ROOTS: Tuple[Key, Key] = ((0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 1))
+
+_FIELDS = ("Lx", "Ly", "Lt", "I", "J", "K", "cls", "cylo", "cyhi", "lower_target", "upper_target", "alive",
+           "hint", "thint", "born")
+
+
+class BoxTree:
+    """The adaptive k-d subdivision (see the module docstring) of one problem's configuration space.
+
+    A box is a key ``(Lx, I, Ly, J, Lt, K)``: ``cx`` cell ``I`` of ``2^Lx``, ``cy`` cell ``J`` of
+    ``2^Ly``, angular cell ``K`` of ``2^(Lt+1)`` over both charts (chart ``K >> Lt``).  Leaves
+    have integer ids into the arrays of ``_FIELDS``; ``hint`` is the coordinate whose halving
+    helps the classification most, ``thint`` the one for the target tests.  ``edges`` lists
+    adjacent pairs (stale pairs of split boxes are dropped by :meth:`edges`).
+    """
+
+    def __init__(self, problem: Problem, domain: Optional[Domain] = None) -> None:
+        self.problem = problem
+        self.domain = domain or Domain.of(problem)
+        self.polygons = problem.polygons
+        self.b = problem.center_of_mass
+        self.x = problem.finger_points
+        d = self.domain
+        coords = [abs(float(v)) for P in self.polygons for p in P.vertices for v in p]
+        coords += [abs(float(d.x0)), abs(float(d.y0)), abs(float(d.x0 + d.size)), abs(float(d.y0 + d.size))]
+        coords += [abs(float(v)) for x in self.x for v in x]
+        self.M = max(coords + [1.0])
+        self.err = MARGIN * self.M
+        self._poly_arrays = [_arrays(P) for P in self.polygons]
+        self._verts = [np.array([[float(v[0] - self.b[0]), float(v[1] - self.b[1])] for v in P.vertices])
+                       for P in self.polygons]
+        self._vlen = [np.hypot(V[:, 0], V[:, 1]) for V in self._verts]
+        self.n = 0
+        cap = 1024
+        for name in _FIELDS:
+            setattr(self, name, np.zeros(cap, dtype=_dtype(name)))
+        self.index: Dict[Key, int] = {}
+        #: Internal nodes: key -> the coordinate it was split along.
+        self.splits: Dict[Key, int] = {}
+        self._eu: List[np.ndarray] = []
+        self._ev: List[np.ndarray] = []
+        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+        self._tracked: Dict[Tuple, Tuple[int, List[int]]] = {}
+        ids = self._add(np.array(ROOTS, dtype=np.int64))
+        self._add_edges(np.array([ids[0]]), np.array([ids[1]]))
+
+    # -- storage -----------------------------------------------------------------------------
+    def _grow(self, need: int) -> None:
+        cap = len(self.Lx)
+        if need <= cap:
+            return
+        new = max(need, 2 * cap)
+        for name in _FIELDS:
+            a = getattr(self, name)
+            b = np.zeros(new, dtype=a.dtype)
+            b[:cap] = a
+            setattr(self, name, b)
+
+    def _add(self, keys: np.ndarray) -> np.ndarray:
+        m = len(keys)
+        self._grow(self.n + m)
+        ids = np.arange(self.n, self.n + m)
+        for col, name in enumerate(("Lx", "I", "Ly", "J", "Lt", "K")):
+            getattr(self, name)[ids] = keys[:, col]
+        # In chunks: the classification holds (boxes x edges) arrays.
+        step = max(256, (1 << 18) // max(1, max(P.n for P in self.polygons)))
+        for s0 in range(0, m, step):
+            k = keys[s0:s0 + step]
+            sl = ids[s0:s0 + step]
+            cls, lt, ut, lo, hi, hint, thint = self._classify(k[:, 0], k[:, 1], k[:, 2], k[:, 3], k[:, 4], k[:, 5])
+            self.cls[sl], self.lower_target[sl], self.upper_target[sl] = cls, lt, ut
+            self.cylo[sl], self.cyhi[sl] = lo, hi
+            self.hint[sl], self.thint[sl] = hint, thint
+        self.alive[ids] = True
+        for idx, key in zip(ids.tolist(), map(tuple, keys.tolist())):
+            self.index[key] = idx
+        self.n += m
+        return ids
+
+    def _add_edges(self, u: np.ndarray, v: np.ndarray) -> None:
+        if len(u):
+            self._eu.append(u.astype(np.int64))
+            self._ev.append(v.astype(np.int64))
+            self._edges = None
+
+    def edges(self) -> Tuple[np.ndarray, np.ndarray]:
+        """The live adjacent pairs ``(u, v)`` (each once)."""
+        if self._edges is None or len(self._eu) > 1:
+            u = np.concatenate(self._eu) if self._eu else np.zeros(0, dtype=np.int64)
+            v = np.concatenate(self._ev) if self._ev else np.zeros(0, dtype=np.int64)
+            live = self.alive[u] & self.alive[v]
+            u, v = u[live], v[live]
+            self._eu, self._ev = [u], [v]
+            self._edges = (u, v)
+        return self._edges
+
+    def key(self, idx: int) -> Key:
+        return (int(self.Lx[idx]), int(self.I[idx]), int(self.Ly[idx]), int(self.J[idx]), int(self.Lt[idx]),
+                int(self.K[idx]))
+
+    def size(self) -> int:
+        return len(self.index)
+
+    def leaves(self) -> np.ndarray:
+        return np.flatnonzero(self.alive[:self.n])
+
+    def levels(self, ids) -> np.ndarray:
+        """The finest of the three levels of each box (for resolution limits)."""
+        return np.maximum(np.maximum(self.Lx[ids], self.Ly[ids]), self.Lt[ids])
+
+    def can_split(self, idx: int, dim: int) -> bool:
+        return int((self.Lx, self.Ly, self.Lt)[dim][idx]) < MAX_LEVEL
+
+    def exhausted(self, idx: int) -> bool:
+        """Whether the box is at the resolution limit along every coordinate."""
+        return not any(self.can_split(idx, d) for d in (X, Y, T))
+
+    # -- geometry of a key ------------------------------------------------------------------
+    def bounds(self, key: Key) -> Tuple:
+        """Exact ``(cx_lo, cx_hi, cy_lo, cy_hi, chart, t_lo, t_hi)`` of a box."""
+        Lx, i, Ly, j, Lt, K = key
+        d = self.domain
+        hx = d.size / (1 << Lx)
+        hy = d.size / (1 << Ly)
+        chart = K >> Lt
+        kk = K - (chart << Lt)
+        ht = Rational(2, 1 << Lt)
+        return (d.x0 + i * hx, d.x0 + (i + 1) * hx, d.y0 + j * hy, d.y0 + (j + 1) * hy, chart,
+                -1 + kk * ht, -1 + (kk + 1) * ht)
+
+    def centres(self, ids) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Float ``(cx, cy, theta)`` of the boxes' centres (for ordering searches only)."""
+        d = self.domain
+        hx = float(d.size) / np.exp2(self.Lx[ids])
+        hy = float(d.size) / np.exp2(self.Ly[ids])
+        cx = float(d.x0) + (self.I[ids] + 0.5) * hx
+        cy = float(d.y0) + (self.J[ids] + 0.5) * hy
+        chart = self.K[ids] >> self.Lt[ids]
+        tm = -1.0 + (self.K[ids] - (chart << self.Lt[ids]) + 0.5) * 2.0 / np.exp2(self.Lt[ids])
+        return cx, cy, 2 * np.arctan(tm) + np.pi * chart
+
+    def _classify(self, Lx, I, Ly, J, Lt, K):
+        n = len(Lx)
+        d = self.domain
+        size = float(d.size)
+        wx = size / np.exp2(Lx)
+        wy = size / np.exp2(Ly)
+        cylo = float(d.y0) + J * wy
+        cyhi = cylo + wy
+        cx = float(d.x0) + (I + 0.5) * wx
+        cy = cylo + 0.5 * wy
+        ax, ay = wx / 2, wy / 2
+        chart = K >> Lt
+        kk = K - (chart << Lt)
+        wt = 2.0 / np.exp2(Lt)
+        tm = -1.0 + (kk + 0.5) * wt
+        dth = wt  # |theta - theta_m| <= 2 |t - t_m| <= 2 (wt / 2)
+        m = 1 + tm * tm
+        sgn = np.where(chart == 0, 1.0, -1.0)
+        co, si = sgn * (1 - tm * tm) / m, sgn * 2 * tm / m
+        err = self.err
+        hd = np.hypot(ax, ay)
+        free = np.ones(n, dtype=bool)
+        blocked = np.zeros(n, dtype=bool)
+        # Per box, how much each coordinate's half-width contributes to the undecided edges.
+        contrib = np.zeros((n, 3))
+        bx, by = float(self.b[0]), float(self.b[1])
+        for f in (0, 1):
+            xf = self.x[f]
+            vx, vy = float(xf[0]) - cx, float(xf[1]) - cy
+            lever = np.hypot(vx, vy) + hd
+            # m = b + R^T v
+            px = bx + co * vx + si * vy
+            py = by - si * vx + co * vy
+            A, E, E2, Nlen = self._poly_arrays[f]
+            # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.
+            dx = px[:, None] - A[None, :, 0]
+            dy = py[:, None] - A[None, :, 1]
+            ex, ey = E[None, :, 0], E[None, :, 1]
+            nx, ny = -ey, ex
+            G = nx * dx + ny * dy
+            S = ex * dx + ey * dy
+            wnx = co[:, None] * nx - si[:, None] * ny
+            wny = si[:, None] * nx + co[:, None] * ny
+            wex = co[:, None] * ex - si[:, None] * ey
+            wey = si[:, None] * ex + co[:, None] * ey
+            rot = dth[:, None] * Nlen[None, :] * lever[:, None]
+            rg = np.abs(wnx) * ax[:, None] + np.abs(wny) * ay[:, None] + rot
+            rs = np.abs(wex) * ax[:, None] + np.abs(wey) * ay[:, None] + rot
+            tol = err * (Nlen[None, :] + 1.0)
+            meets = (np.abs(G) <= rg + tol) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
+            missed = ~meets.any(axis=1)
+            inside = _inside(px, py, A, E)
+            free &= missed & ~inside
+            blocked |= missed & inside
+            # Which half-width to halve: the largest share of r over the undecided edges.
+            wsum = np.where(meets, 1.0, 0.0)
+            contrib[:, 0] += (wsum * np.abs(wnx)).sum(axis=1) * ax
+            contrib[:, 1] += (wsum * np.abs(wny)).sum(axis=1) * ay
+            contrib[:, 2] += (wsum * rot).sum(axis=1)
+        cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
+        hint = np.argmax(contrib, axis=1).astype(np.int8)
+        lower = np.ones(n, dtype=bool)
+        upper = free.copy()
+        tcontrib = np.zeros((n, 3))
+        touches = (I == 0) | (J == 0) | (I == np.exp2(Lx) - 1) | (J == np.exp2(Ly) - 1)
+        for f in (0, 1):
+            V = self._verts[f]
+            rot = dth[:, None] * self._vlen[f][None, :]
+            # World vertex positions at the centre: c + R_m (v - b).
+            vx_ = cx[:, None] + co[:, None] * V[None, :, 0] - si[:, None] * V[None, :, 1]
+            vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
+            ylo = vy_ - ay[:, None] - rot
+            yhi = vy_ + ay[:, None] + rot
+            xlo = vx_ - ax[:, None] - rot
+            xhi = vx_ + ax[:, None] + rot
+            xf, yf = float(self.x[f][0]), float(self.x[f][1])
+            lower &= ylo.max(axis=1) < yf + err
+            below = yhi.max(axis=1) < yf - err
+            beside = (xhi.max(axis=1) < xf - err) | (xlo.min(axis=1) > xf + err)
+            upper &= below | beside
+            tcontrib[:, 0] += ax
+            tcontrib[:, 1] += ay
+            tcontrib[:, 2] += rot.max(axis=1)
+        lower |= touches
+        thint = np.argmax(tcontrib, axis=1).astype(np.int8)
+        return cls, lower, upper, cylo, cyhi, hint, thint
+
+    # -- refinement --------------------------------------------------------------------------
+    def split(self, ids: Sequence[int], dims: Optional[Sequence[int]] = None) -> np.ndarray:
+        """Replace the leaves ``ids`` by their two halves along ``dims`` (default: each box's
+        ``hint``); one batch.  Returns the children's ids (two per split box, in order).
+
+        The two halves are adjacent; a half is adjacent to a neighbour of its parent exactly
+        when their closed boxes share a point, and to a half of a split neighbour likewise
+        (decided on the integer keys, vectorised).  A box at the resolution limit along the
+        chosen coordinate is halved along the next coordinate that is not, or left alone.
+        """
+        ids = np.asarray(list(ids), dtype=np.int64)
+        if dims is None:
+            dims = self.hint[ids] if len(ids) else np.zeros(0, dtype=np.int8)
+        dims = np.asarray(dims, dtype=np.int64)
+        pick: Dict[int, int] = {}
+        for i, dm in zip(ids.tolist(), dims.tolist()):
+            if not self.alive[i] or i in pick:
+                continue
+            for k in range(3):
+                d = (dm + k) % 3
+                if self.can_split(i, d):
+                    pick[i] = d
+                    break
+        if not pick:
+            return np.zeros(0, dtype=np.int64)
+        ids = np.fromiter(pick.keys(), dtype=np.int64, count=len(pick))
+        dims = np.fromiter(pick.values(), dtype=np.int64, count=len(pick))
+        u, v = self.edges()
+        parents = np.zeros(self.n, dtype=bool)
+        parents[ids] = True
+        keys = np.stack([self.Lx[ids], self.I[ids], self.Ly[ids], self.J[ids], self.Lt[ids], self.K[ids]], axis=1)
+        kids = np.repeat(keys, 2, axis=0)
+        half = np.tile(np.array([0, 1], dtype=np.int64), len(ids))
+        dd = np.repeat(dims, 2)
+        for dim, (lcol, icol) in enumerate(((0, 1), (2, 3), (4, 5))):
+            sel = dd == dim
+            kids[sel, lcol] += 1
+            kids[sel, icol] = kids[sel, icol] * 2 + half[sel]
+        for key, dim in zip(map(tuple, keys.tolist()), dims.tolist()):
+            self.splits[key] = dim
+            del self.index[key]
+        self.alive[ids] = False
+        child = self._add(kids)
+        self.born[child] = dd
+        base = np.full(self.n, -1, dtype=np.int64)
+        base[ids] = child[::2]
+        self._add_edges(child[::2], child[1::2])
+        mask = parents[u] | parents[v]
+        pu, pv = u[mask], v[mask]
+        swap = ~parents[pu]
+        x = np.where(swap, pv, pu)
+        y = np.where(swap, pu, pv)
+        both = parents[y]
+        xa, ya = x[~both], y[~both]
+        cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
+        cv = np.repeat(ya, 2)
+        ok = self._touch(cu, cv)
+        self._add_edges(cu[ok], cv[ok])
+        xb, yb = x[both], y[both]
+        if len(xb):
+            cu = np.repeat(base[xb], 4) + np.tile(np.array([0, 0, 1, 1]), len(xb))
+            cv = np.repeat(base[yb], 4) + np.tile(np.array([0, 1, 0, 1]), len(xb))
+            ok = self._touch(cu, cv)
+            self._add_edges(cu[ok], cv[ok])
+        self._edges = None
+        return child
+
+    def _touch(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether the closed boxes ``a[k]`` and ``b[k]`` share a point (vectorised; periodic angle)."""
+        ok = np.ones(len(a), dtype=bool)
+        for Lv, Iv in ((self.Lx, self.I), (self.Ly, self.J)):
+            La, Lb = Lv[a], Lv[b]
+            Lc = np.maximum(La, Lb)
+            sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+            ok &= np.maximum(Iv[a] * sa, Iv[b] * sb) <= np.minimum((Iv[a] + 1) * sa, (Iv[b] + 1) * sb)
+        La, Lb = self.Lt[a], self.Lt[b]
+        Lc = np.maximum(La, Lb)
+        sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+        period = np.left_shift(1, Lc + 1)
+        a0, a1 = self.K[a] * sa, (self.K[a] + 1) * sa
+        b0, b1 = self.K[b] * sb, (self.K[b] + 1) * sb
+        ang = np.zeros(len(a), dtype=bool)
+        for shift in (0, 1, -1):
+            ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
+        return ok & ang
+
+    def uniform(self, rounds: int) -> None:
+        """Halve every leaf along each coordinate ``rounds`` times (``8^rounds`` boxes per chart)."""
+        for _ in range(rounds):
+            for dim in (X, Y, T):
+                leaves = self.leaves()
+                self.split(leaves, np.full(len(leaves), dim))
+
+    def leaves_containing(self, cx: Rational, cy: Rational, chart: int, t: Rational) -> List[int]:
+        """The leaves whose closed box contains the configuration (several on shared faces).
+
+        Remembered: a point asked for again is answered from the leaves found last time,
+        updated only where they were split since.
+        """
+        point = (cx, cy, chart, t)
+        known = self._tracked.get(point)
+        if known is not None and known[0] == self.n:
+            return list(known[1])
+        if known is not None:
+            out: List[int] = []
+            stack = [self.key(i) for i in known[1]]
+            seen = set()
+            while stack:
+                key = stack.pop()
+                if key in seen:
+                    continue
+                seen.add(key)
+                if key in self.index:
+                    out.append(self.index[key])
+                elif key in self.splits:
+                    for ck in child_keys(key, self.splits[key]):
+                        if _holds(self.bounds(ck), point):
+                            stack.append(ck)
+            self._tracked[point] = (self.n, out)
+            return list(out)
+        out = self._descend(point)
+        self._tracked[point] = (self.n, out)
+        return list(out)
+
+    def _descend(self, point) -> List[int]:
+        cx, cy, chart, t = point
+        out = []
+        stack = [ROOTS[chart]]
+        while stack:
+            key = stack.pop()
+            b = self.bounds(key)
+            if not (b[0] <= cx <= b[1] and b[2] <= cy <= b[3] and b[4] == chart and b[5] <= t <= b[6]):
+                continue
+            if key in self.index:
+                out.append(self.index[key])
+            elif key in self.splits:
+                stack.extend(child_keys(key, self.splits[key]))
+        return out
+
+
+def _holds(b, point) -> bool:
+    cx, cy, chart, t = point
+    return b[0] <= cx <= b[1] and b[2] <= cy <= b[3] and b[4] == chart and b[5] <= t <= b[6]
+
+
+def _dtype(name: str):
+    if name in ("cls", "hint", "thint", "born"):
+        return np.int8
+    if name in ("cylo", "cyhi"):
+        return np.float64
+    if name in ("lower_target", "upper_target", "alive"):
+        return bool
+    return np.int64
+
+
+def _arrays(P: Polygon):
+    V = np.array([[float(x), float(y)] for x, y in P.vertices])
+    E = np.roll(V, -1, axis=0) - V
+    E2 = (E * E).sum(axis=1)
+    return V, E, E2, np.sqrt(E2)
+
+
+def _inside(px: np.ndarray, py: np.ndarray, A: np.ndarray, E: np.ndarray) -> np.ndarray:
+    """Whether points are inside a polygon (crossing parity; wrong only within rounding of the
+    boundary, where the edge tests already fail)."""
+    ay = A[None, :, 1]
+    by = ay + E[None, :, 1]
+    straddle = (ay > py[:, None]) != (by > py[:, None])
+    ey = E[None, :, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xint = A[None, :, 0] + (py[:, None] - ay) * (E[None, :, 0] / np.where(ey == 0, 1.0, ey))
+    cross = straddle & (px[:, None] < xint)
+    return (cross.sum(axis=1) % 2) == 1

@@ -1,0 +1,976 @@
+"""The proved escape: the true depth of a basket grasp, exact, with a two-sided certificate.
+
+Definitions (``proofs/escape_critical_values.md``).  The fingers are fixed points ``x1, x2``;
+``F`` is the set of configurations of the part with no finger in the interior of its polygon
+``P_i``; ``U`` is the height of the centre of mass; ``E`` is the set of configurations with
+each ``P_i`` wholly below its finger.  The *depth* is
+
+    inf over paths in F from the grasp q0 to E of (max U along the path) - U(q0),
+
+``None`` with ``caged = True`` when no path reaches ``E`` at all.  The escape level
+``c* = U(q0) + depth`` is a critical value of ``U`` on ``F``'s strata
+(:mod:`exactgrasp.basket.critical` lists a finite superset of them exactly).
+
+Method.  A box subdivision of configuration space (:mod:`exactgrasp.basket.boxes`) gives two
+certified bounds at rational levels ``lo < hi``:
+
+* **lower**: the boxes not proved blocked whose lowest point is at most ``lo``, grown from the
+  boxes holding ``q0`` through boxes sharing a point, reach neither ``E`` nor the edge of the
+  domain: every path from ``q0`` that stays at or below ``lo`` stays in them, so ``c* > lo``;
+* **upper**: an exact free segment lifts the part off both fingers from ``q0`` into a box proved
+  free, and a chain of proved-free boxes, each at most ``hi`` high and each sharing a point with
+  the next, reaches a box from which a vertical descent is free and ends in ``E``: ``c* <= hi``.
+
+The levels are chosen between consecutive candidates and the subdivision is refined only
+along the paths that defeat a bound.  When ``(lo, hi]`` holds exactly one candidate value,
+that value is ``c*``, exactly.  When a budget (seconds, boxes) stops the search first, the
+result is the certified bracket with ``certified = False`` and the budget named.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import breadth_first_order, dijkstra
+
+from ..geometry.problem import Problem
+from ..geometry.vector import Vec, cross, sub
+from ..numbers import Rational
+from ..errors import UncertainPredicateError
+from ..numbers.ball import Ball
+from ..numbers.field import ExactField, using
+from ..numbers.kernel import bounds, compare, to_algebraic
+from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, T, X, Y, BoxTree
+from .critical import Critical, critical_values, distinct_heights
+
+__all__ = ["EscapeProof", "prove_escape", "Lift", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
+
+#: Defaults that finish typical parts (see benchmarks/README.md).
+DEFAULT_BUDGET_SECONDS = 30.0
+DEFAULT_MAX_BOXES = 400_000
+#: Coarse-to-fine rounds on the way out before the lower flood is checked again.
+TUBE_ROUNDS = 24
+LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
+#: Extra halvings of the unresolved halves in one coarse-to-fine round.
+DEEP = int(__import__("os").environ.get("EG_DEEP", "1"))
+
+
+@dataclass(frozen=True)
+class Lift:
+    """The exact free motion off the fingers: ``(c, t) = (b + tau dc, tau dt)`` in chart 0, ``0 <= tau <= length``.
+
+    A straight segment in the coordinates ``(c, t)`` (centre of mass, half-angle tangent): a
+    translation when ``dt = 0``, else a translation combined with a rotation.  Each finger's
+    body position ``b + R(t)^T (x_i - c)`` is then a rational curve of ``tau``; it leaves its
+    polygon's boundary at ``tau = 0`` and meets no edge for ``0 < tau <= length``
+    (:func:`lift_is_free`, exact).  The height ``U = c_y`` is linear along it.
+    """
+
+    dc: Vec
+    dt: Rational
+    length: Rational
+
+    def end(self, b: Vec) -> Tuple[Rational, Rational, Rational]:
+        """``(cx, cy, t)`` at the end of the lift."""
+        return (b[0] + self.length * self.dc[0], b[1] + self.length * self.dc[1], self.length * self.dt)
+
+    def top(self, U0: Any) -> Any:
+        """The highest centre-of-mass height along the lift."""
+        return U0 + self.length * max(self.dc[1], 0)
+
+
+@dataclass
+class EscapeProof:
+    """Outcome of :func:`prove_escape` (levels are absolute heights; depth is relative to ``U0``).
+
+    Attributes
+    ----------
+    certified : bool
+        ``depth`` is proved exactly (the bracket holds one candidate), or caging is proved.
+    caged : bool
+        No collision-free path frees the part (proved).
+    depth : exact number or None
+        ``c* - U0`` when certified and not caged.
+    lower, upper : Rational or None
+        The certified bracket of the escape level: ``lower < c* <= upper`` (``upper`` is
+        ``None`` when no upper bound was found).
+    critical : list of Critical
+        The candidate(s) at ``c*`` (several exactly tied critical points share it).
+    candidates : int
+        How many distinct candidate values above ``U0`` exist.
+    boxes, seconds : int, float
+        Leaves of the final subdivision and time spent.
+    budget : str or None
+        ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search.
+    """
+
+    certified: bool
+    caged: bool = False
+    depth: Any = None
+    lower: Any = None
+    upper: Any = None
+    critical: List[Critical] = field(default_factory=list)
+    candidates: int = 0
+    boxes: int = 0
+    seconds: float = 0.0
+    budget: Optional[str] = None
+    U0: Any = None
+    lift: Optional[Lift] = None
+    tree: Any = field(default=None, repr=False)
+    region: List[int] = field(default_factory=list, repr=False)
+    chain: List[int] = field(default_factory=list, repr=False)
+    notes: List[str] = field(default_factory=list)
+
+    def __repr__(self) -> str:
+        if self.caged:
+            return f"EscapeProof(caged, boxes={self.boxes})"
+        what = f"depth={float(self.depth):.6g}" if self.depth is not None else \
+            f"bracket=({_f(self.lower)}, {_f(self.upper)}]"
+        return f"EscapeProof(certified={self.certified}, {what}, boxes={self.boxes}, seconds={self.seconds:.2f})"
+
+
+def _f(x) -> str:
+    return "None" if x is None else f"{float(x):.6g}"
+
+
+# ----------------------------------------------------------------------------------- the lift
+def _constraint_rows(problem: Problem) -> List[List[Tuple[Rational, Rational, Rational]]]:
+    """Per finger, the alternatives of gradient rows that must be cleared to leave its polygon.
+
+    A contact with inward normal ``n`` at the finger ``x_i`` gives the free-side constraint
+    ``h = -(p_i - a) . n >= 0`` with gradient ``(n_x, n_y, 2 cross(x_i - b, n))`` in the
+    coordinates ``(c_x, c_y, t)`` at the grasp.  An edge contact: one row; a concave vertex:
+    both rows (the interior is a union there); a convex vertex: either row alone.
+    """
+    b = problem.center_of_mass
+    out = []
+    for i in (0, 1):
+        P = problem.polygons[i]
+        c = problem.contacts[i]
+        v = sub(problem.finger_points[i], b)
+
+        def row(n):
+            return (n[0], n[1], 2 * cross(v, n))
+
+        if not c.is_vertex:
+            out.append([[row(P.inward_normal(c.edge))]])
+        elif P.turn(c.edge) < 0:
+            out.append([[row(P.inward_normal(c.edge - 1)), row(P.inward_normal(c.edge))]])
+        else:
+            out.append([[row(P.inward_normal(c.edge - 1))], [row(P.inward_normal(c.edge))]])
+    return out
+
+
+def _solve3(rows, rhs):
+    """Cramer's rule for a 3x3 system (``None`` if singular)."""
+    (a, b, c), (d, e, f), (g, h, i) = rows
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    if det == 0:
+        return None
+    r0, r1, r2 = rhs
+    x = (r0 * (e * i - f * h) - b * (r1 * i - f * r2) + c * (r1 * h - e * r2)) / det
+    y = (a * (r1 * i - f * r2) - r0 * (d * i - f * g) + c * (d * r2 - r1 * g)) / det
+    z = (a * (e * r2 - r1 * h) - b * (d * r2 - r1 * g) + r0 * (d * h - e * g)) / det
+    return (x, y, z)
+
+
+def _directions(rows: List[Tuple[Rational, Rational, Rational]]) -> List[Tuple[Rational, Rational, Rational]]:
+    """Directions ``x`` with ``row . x > 0`` for every row (candidates, checked by the caller)."""
+    out = []
+    n = len(rows)
+    if n == 3:
+        x = _solve3(rows, (1, 1, 1))
+        if x is not None:
+            out.append(x)
+    elif n == 2:
+        # The least-norm solution of row_k . x = 1: x = G^T (G G^T)^{-1} (1, 1).
+        g11 = sum(p * q for p, q in zip(rows[0], rows[0]))
+        g12 = sum(p * q for p, q in zip(rows[0], rows[1]))
+        g22 = sum(p * q for p, q in zip(rows[1], rows[1]))
+        det = g11 * g22 - g12 * g12
+        if det != 0:
+            y1, y2 = (g22 - g12) / det, (g11 - g12) / det
+            out.append(tuple(y1 * p + y2 * q for p, q in zip(rows[0], rows[1])))
+        out.append(tuple(p + q for p, q in zip(rows[0], rows[1])))
+    elif n == 4:
+        for drop in range(4):
+            sub3 = [r for k, r in enumerate(rows) if k != drop]
+            x = _solve3(sub3, (1, 1, 1))
+            if x is not None:
+                out.append(x)
+    else:
+        out.append(rows[0])
+    # Translations first where they work (their check is linear and cheapest).
+    return [(x[0], x[1], Rational(0)) for x in out] + out + [(r[0], r[1], Rational(0)) for r in rows]
+
+
+def _curve_coeffs(problem: Problem, i: int, dc: Vec, dt: Rational):
+    """``m(tau) (p_i(tau) - b)`` as two cubic coefficient lists, ``m = 1 + (tau dt)^2``."""
+    b = problem.center_of_mass
+    v = sub(problem.finger_points[i], b)
+    # (1 - t^2) (v - tau dc) + 2 t J (v - tau dc) with t = tau dt and J (x, y) = (y, -x).
+    wx = [v[0], -dc[0]]
+    wy = [v[1], -dc[1]]
+    one_m_t2 = [Rational(1), Rational(0), -dt * dt]
+    two_t = [Rational(0), 2 * dt]
+
+    def mul(p, q):
+        out = [Rational(0)] * (len(p) + len(q) - 1)
+        for a_, x in enumerate(p):
+            for c_, y in enumerate(q):
+                out[a_ + c_] += x * y
+        return out
+
+    def add(p, q):
+        n = max(len(p), len(q))
+        return [(p[k] if k < len(p) else 0) + (q[k] if k < len(q) else 0) for k in range(n)]
+
+    X = add(mul(one_m_t2, wx), mul(two_t, wy))
+    Y = add(mul(one_m_t2, wy), [-c for c in mul(two_t, wx)])
+    return X, Y, [Rational(1), Rational(0), dt * dt]
+
+
+def lift_crossings(problem: Problem, lift_dc: Vec, lift_dt: Rational, upto: Rational) -> Optional[Rational]:
+    """The first ``tau`` in ``(0, upto]`` at which a finger's lift curve meets an edge of its polygon
+    away from ``tau = 0`` (a rational lower bound of it), or ``None`` when the curve meets none."""
+    from ..numbers.kernel import real_roots
+
+    first = None
+    for i in (0, 1):
+        P = problem.polygons[i]
+        b = problem.center_of_mass
+        X, Y, m = _curve_coeffs(problem, i, lift_dc, lift_dt)
+        for j in range(P.n):
+            a, e_end = P.edge(j)
+            e = sub(e_end, a)
+            ab = sub(a, b)
+            # cross(m (p - b) - m (a - b), e) = 0: a cubic in tau.
+            poly = [(X[k] if k < len(X) else 0) * e[1] - (Y[k] if k < len(Y) else 0) * e[0]
+                    - (m[k] if k < len(m) else 0) * (ab[0] * e[1] - ab[1] * e[0]) for k in range(4)]
+            while poly and poly[-1] == 0:
+                poly.pop()
+            if not poly:
+                # The curve runs along the edge's line: it touches the edge; treat as a meeting at once.
+                return Rational(0)
+            for r in real_roots(poly):
+                if compare(r, 0) <= 0 or compare(r, upto) > 0:
+                    continue
+                # On the segment?  u = dot(p - a, e)/|e|^2 in [0, 1], exactly at the root.
+                lo = bounds(r, 60)[0]
+                if first is None or compare(r, first) < 0:
+                    pos = _point_param(X, Y, m, ab, e, r)
+                    if compare(pos, 0) >= 0 and compare(pos, 1) <= 0:
+                        first = lo if lo > 0 else bounds(r, 200)[0]
+    return first
+
+
+def _point_param(X, Y, m, ab, e, r):
+    from ..numbers.kernel import ratfun_at
+
+    den = [c * (e[0] * e[0] + e[1] * e[1]) for c in m]
+    num = [(X[k] if k < len(X) else 0) * e[0] + (Y[k] if k < len(Y) else 0) * e[1]
+           - (m[k] if k < len(m) else 0) * (ab[0] * e[0] + ab[1] * e[1]) for k in range(4)]
+    while num and num[-1] == 0:
+        num.pop()
+    return ratfun_at(num or [0], den, r)
+
+
+def choose_lift(problem: Problem, rise: Any = None) -> Optional[Lift]:
+    """An exact free lift off both fingers from the grasp (a translation if one works), or ``None``.
+
+    ``rise`` caps the height gained along it.  The direction clears every contact constraint to
+    first order (``proofs/escape_critical_values.md``); the length is then halved until the exact
+    curve check :func:`lift_crossings` finds no edge met.
+    """
+    alts = _constraint_rows(problem)
+    candidates = []
+    for rows0 in alts[0]:
+        for rows1 in alts[1]:
+            rows = rows0 + rows1
+            for x in _directions(rows):
+                if all(sum(p * q for p, q in zip(r, x)) > 0 for r in rows):
+                    candidates.append(x)
+    scale = max(abs(v) for P in problem.polygons for p in P.vertices for v in p) + 1
+    for x in candidates:
+        dc, dt = (x[0], x[1]), x[2]
+        norm = max(abs(dc[0]), abs(dc[1]), abs(dt) * scale, Rational(1, 10 ** 9))
+        dc, dt = (dc[0] / norm, dc[1] / norm), dt / norm
+        length = scale / 16
+        if dt != 0:
+            length = min(length, Rational(1, 4) / abs(dt))  # stay well inside chart 0
+        if rise is not None and dc[1] > 0:
+            length = min(length, rise / dc[1])
+        for _ in range(60):
+            hit = lift_crossings(problem, dc, dt, length)
+            if hit is None:
+                return Lift(dc, dt, length)
+            length = min(length / 2, hit / 2) if hit > 0 else length / 2
+    return None
+
+
+# ------------------------------------------------------------------------------ the floods
+def _level_between(a: Any, b: Any, frac: float) -> Rational:
+    """A dyadic rational strictly between exact numbers ``a < b``, about ``frac`` of the way from ``a``.
+
+    ``b`` may be ``None`` (no candidate above: ``a + 1``).  Dyadic levels with few bits compare
+    exactly with the boxes' dyadic heights in double precision (the searches use that); the
+    comparisons with ``a`` and ``b`` are exact.
+    """
+    if b is None:
+        return Rational(math.floor(float(a)) + 1)
+    fa, fb = float(a), float(b)
+    target = fa + frac * (fb - fa)
+    for k in range(max(0, -int(math.floor(math.log2(max(fb - fa, 1e-300)))) + 4), 400):
+        m = Rational(math.floor(target * 2 ** k), 2 ** k)
+        if compare(m, a) > 0 and compare(m, b) < 0:
+            return m
+        if k > 50:
+            fa, fb = float(bounds(a, k + 8)[1]), float(bounds(b, k + 8)[0])
+            target = fa + frac * (fb - fa)
+    raise ArithmeticError("candidates too close to separate")
+
+
+class _Search:
+    def __init__(self, problem: Problem, deadline: float, max_boxes: int) -> None:
+        self.problem = problem
+        self.tree = BoxTree(problem)
+        self.deadline = deadline
+        self.max_boxes = max_boxes
+        self.b = problem.center_of_mass
+        self.U0 = self.b[1]
+        self.budget: Optional[str] = None
+        self._starts: Optional[Tuple[int, List[int]]] = None
+        self._tube: Optional[Tuple[Rational, np.ndarray]] = None
+        b = self.b
+        self.reach = max(math.hypot(float(v[0] - b[0]), float(v[1] - b[1])) for P in problem.polygons
+                         for v in P.vertices)
+
+    def over_budget(self) -> bool:
+        if time.monotonic() > self.deadline:
+            self.budget = "budget_seconds"
+        elif self.tree.size() > self.max_boxes:
+            self.budget = "max_boxes"
+        return self.budget is not None
+
+    def uniform(self, level: int) -> None:
+        self.tree.uniform(level)
+
+    def _start_set(self) -> set:
+        return set(self.starts())
+
+    def starts(self) -> List[int]:
+        if self._starts is None or self._starts[0] != self.tree.n:
+            self._starts = (self.tree.n, self.tree.leaves_containing(self.b[0], self.b[1], 0, Rational(0)))
+        return self._starts[1]
+
+    def _search(self, eligible: np.ndarray, sources: Sequence[int], targets: Optional[np.ndarray]):
+        """Breadth-first search over adjacent eligible boxes from ``sources`` (a virtual source).
+
+        Returns ``(path, reached)``: a shortest path to the nearest target (``None`` if none is
+        reached, or ``targets`` is ``None``) and the mask of reached boxes.
+        """
+        t = self.tree
+        n = t.n
+        u, v = t.edges()
+        keep = eligible[u] & eligible[v]
+        src = [i for i in sources if eligible[i]]
+        uu = np.concatenate([u[keep], v[keep], np.full(len(src), n)])
+        vv = np.concatenate([v[keep], u[keep], np.asarray(src, dtype=np.int64)])
+        G = csr_matrix((np.ones(len(uu), dtype=np.int8), (uu, vv)), shape=(n + 1, n + 1))
+        order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
+        reached = np.zeros(n + 1, dtype=bool)
+        reached[order] = True
+        reached = reached[:n]
+        if targets is None:
+            return None, reached
+        hits = order[1:][targets[order[1:]]]
+        if len(hits) == 0:
+            return None, reached
+        path = [int(hits[0])]
+        while pred[path[-1]] != n:
+            path.append(int(pred[path[-1]]))
+        return path[::-1], reached
+
+    def _lower_eligible(self, level: Rational) -> np.ndarray:
+        t = self.tree
+        return t.alive[:t.n] & (t.cls[:t.n] != BLOCKED) & (t.cylo[:t.n] <= float(level))
+
+    def lower_path(self, level: Rational) -> Optional[List[int]]:
+        """A path of not-blocked boxes with lowest point ``<= level`` from the grasp to a lower target."""
+        t = self.tree
+        path, _ = self._search(self._lower_eligible(level), self.starts(), t.lower_target[:t.n])
+        return path
+
+    def seal(self, level: Rational, gap: float = math.inf, rounds: int = 32, paths: int = 4,
+             max_new: Optional[int] = None) -> Optional[bool]:
+        """Refine until the lower flood at ``level`` is sealed (``True``), a leak through
+        resolved boxes shows the level is above the escape (``False``), or ``rounds`` rounds
+        or the budget ran out (``None``).
+
+        A round finds up to ``paths`` leaks, each avoiding the unresolved boxes of the ones
+        before it (a leak that needs none of them refined is genuine: the flood really
+        escapes), and splits their unresolved boxes -- and the unresolved halves once more --
+        in one batch.
+        """
+        t = self.tree
+        n_start = t.n
+        for _ in range(rounds):
+            if self.over_budget() or (max_new is not None and t.n - n_start >= max_new):
+                return None
+            eligible = self._lower_eligible(level)
+            todo: List[int] = []
+            for rep in range(paths):
+                path, _ = self._search(eligible, self.starts(), t.lower_target[:t.n])
+                if path is None:
+                    break
+                bad = self.unresolved(path, level, leak=True)
+                if not bad:
+                    if todo:
+                        break
+                    return False
+                todo += bad
+                eligible[bad] = False
+            if not todo:
+                return True
+            before = t.n
+            self.refine_path(todo, level, tube=False, leak=True, gap=gap)
+            kids = np.arange(before, t.n, dtype=np.int64)
+            kids = kids[t.alive[kids]]
+            if DEEP and len(kids):
+                self.refine_path(kids.tolist(), level, tube=False, leak=True, gap=gap)
+        return None
+
+    def region(self, level: Rational) -> List[int]:
+        """The boxes the lower flood reaches at ``level`` (the closed set of the lower bound)."""
+        _, reached = self._search(self._lower_eligible(level), self.starts(), None)
+        return np.flatnonzero(reached).tolist()
+
+    def near_boxes(self, goals: Sequence[Tuple[float, float, float]]) -> np.ndarray:
+        """The leaves holding each goal pose ``(cx, cy, theta)`` and their neighbours."""
+        t = self.tree
+        ids: List[int] = []
+        for cx, cy, th in goals:
+            th = (th + math.pi) % (2 * math.pi) - math.pi
+            chart = 0 if -math.pi / 2 <= th <= math.pi / 2 else 1
+            if chart == 1:
+                th = th - math.pi if th > 0 else th + math.pi
+            tt = Rational(round(math.tan(th / 2) * (1 << 40)), 1 << 40)
+            tt = min(max(tt, Rational(-1)), Rational(1))
+            ids += t.leaves_containing(Rational(round(cx * (1 << 40)), 1 << 40), Rational(round(cy * (1 << 40)), 1 << 40),
+                                       chart, tt)
+        if not ids:
+            return np.zeros(0, dtype=np.int64)
+        mark = np.zeros(t.n, dtype=bool)
+        mark[ids] = True
+        u, v = t.edges()
+        mark[np.concatenate([v[mark[u]], u[mark[v]]])] = True
+        return np.flatnonzero(mark & t.alive[:t.n])
+
+    def tube_path(self, start: int, level: Rational, within: float,
+                  via: Optional[np.ndarray] = None) -> Optional[List[int]]:
+        """The cheapest way from ``start`` to a target at ``level``, refined coarse to fine.
+
+        Ways run through not-blocked boxes reaching below ``within`` (off the level set ``U =
+        level``, where boxes straddle the level at every size).  Entering a resolved box (free,
+        wholly below ``level``, not an unproved target) costs ``1 / (n + 1)``; an unresolved
+        one its height in units of the resolution the level needs, so a way through a few huge
+        mixed boxes is not cheap.  After a round has split the unresolved boxes of a way, the
+        next way is first sought in the *tube* (the old way's boxes and children and one ring of
+        neighbours): the way narrows level by level like a coarse-to-fine planner, and only
+        when the tube holds none is the whole subdivision searched again.
+        """
+        t = self.tree
+        n = t.n
+        lv = float(level)
+        eligible = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.cylo[:n] <= within)
+        if not eligible[start]:
+            return None
+        good = (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
+        unit = max((lv - within) / 2, 1e-300)
+        cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, (t.cyhi[:n] - t.cylo[:n]) / unit))
+        # Only an upper target ends a chain (a box touching the domain's top, say, is a lower
+        # target no refinement makes escapable); they lie wherever the part is far below.
+        targets = t.upper_target[:n] & eligible
+        u, v = t.edges()
+        masks = []
+        if self._tube is not None and self._tube[0] == level:
+            tube = np.zeros(n, dtype=bool)
+            ids = self._tube[1]
+            tube[ids[ids < n]] = True
+            tube &= t.alive[:n]
+            tube[np.concatenate([v[tube[u]], u[tube[v]]])] = True
+            tube[start] = True
+            masks.append(eligible & tube)
+        masks.append(eligible)
+        for mask in masks:
+            keep = mask[u] & mask[v]
+            uu = np.concatenate([u[keep], v[keep]])
+            vv = np.concatenate([v[keep], u[keep]])
+            G = csr_matrix((cost[vv], (uu, vv)), shape=(n, n))
+            dist, pred = dijkstra(G, directed=True, indices=start, return_predecessors=True)
+            if via is not None and len(via):
+                # Through a box near the critical point the escape crosses: start -> w -> target.
+                tg = np.flatnonzero(targets & mask)
+                if len(tg) == 0:
+                    continue
+                back, bpred, _ = dijkstra(G.T.tocsr(), directed=True, indices=tg, min_only=True,
+                                          return_predecessors=True)
+                w = via[(via < n)]
+                w = w[mask[w] & np.isfinite(dist[w]) & np.isfinite(back[w])]
+                if len(w) == 0:
+                    continue
+                mid = int(w[np.argmin(dist[w] + back[w])])
+                head = [mid]
+                while head[-1] != start:
+                    head.append(int(pred[head[-1]]))
+                tail = []
+                x = mid
+                while bpred[x] >= 0:
+                    x = int(bpred[x])
+                    tail.append(x)
+                return head[::-1] + tail
+            cand = np.flatnonzero(targets & mask & np.isfinite(dist))
+            if len(cand):
+                end = int(cand[np.argmin(dist[cand])])
+                path = [end]
+                while path[-1] != start:
+                    path.append(int(pred[path[-1]]))
+                return path[::-1]
+        return None
+
+    def resolved(self, path: Sequence[int], level: Rational) -> bool:
+        """Whether every box of ``path`` is free and wholly below ``level`` and it ends in an upper target."""
+        t = self.tree
+        ids = np.asarray(path, dtype=np.int64)
+        lv = float(level)
+        return bool(np.all(t.alive[ids] & (t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
+                    and t.upper_target[ids[-1]])
+
+    def refine_tube(self, path: Sequence[int], level: Rational) -> int:
+        """Split the unresolved boxes of ``path`` (see :meth:`refine_path`) and remember the tube."""
+        t = self.tree
+        before = t.n
+        count = self.refine_path(path, level, tube=False)
+        # Halving one coordinate rarely resolves a box: halve the unresolved halves again (a
+        # few times) in the same round, so a round does the work of several.
+        start = before
+        for _ in range(DEEP):
+            kids = np.arange(start, t.n, dtype=np.int64)
+            start = t.n
+            if len(kids) == 0:
+                break
+            self.refine_path(kids[t.alive[kids]].tolist(), level, tube=False)
+        kids = np.arange(before, t.n, dtype=np.int64)
+        kids = kids[t.alive[kids]]
+        alive_path = np.asarray([i for i in path if t.alive[i]], dtype=np.int64)
+        self._tube = (level, np.concatenate([alive_path, kids]))
+        return count
+
+    def _distance(self, ids: np.ndarray, goal: Tuple[float, float, float]) -> np.ndarray:
+        """A configuration-space distance from the boxes' centres to ``goal = (cx, cy, theta)``:
+        ``|dcx| + |dcy| + R |dtheta|`` (``R`` the part's reach), for ordering only."""
+        cx, cy, th = self.tree.centres(ids)
+        dth = np.abs((th - goal[2] + np.pi) % (2 * np.pi) - np.pi)
+        return np.abs(cx - goal[0]) + np.abs(cy - goal[1]) + self.reach * dth
+
+    def frontier(self, start: int, level: Rational, within: float, finest: float,
+                 goal: Optional[Tuple[float, float, float]] = None) -> List[int]:
+        """The boxes that keep the free region at ``level`` from growing: what the upper chain needs.
+
+        The *free region* is the set of boxes reached from ``start`` through free boxes wholly
+        below ``level``.  Its frontier is the boxes touching it that are not free-and-below yet
+        could be (not blocked, reaching below ``within``) and are taller than ``finest`` --
+        mixed boxes, free boxes reaching above ``level``, targets not proved escapable.
+        Splitting the frontier grows the free region like a wavefront until it holds an upper
+        target.  Boxes on the obstacles' surface stay mixed at every size; ``finest`` (a
+        fraction of ``level`` minus the candidate, the thinnest the free channel at the neck
+        can be) stops their refinement where it can no longer widen the region.
+        """
+        t = self.tree
+        n = t.n
+        lv = float(level)
+        good = t.alive[:n] & (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
+        if not good[start]:
+            return []
+        _, reached = self._search(good, [start], None)
+        u, v = t.edges()
+        near = np.concatenate([v[reached[u]], u[reached[v]]])
+        near = np.unique(near)
+        near = near[~reached[near]]
+        grow = (t.cls[near] != BLOCKED) & (t.cylo[near] <= within) & (t.cyhi[near] - t.cylo[near] > finest)
+        stuck = good[near] & t.lower_target[near] & ~t.upper_target[near]
+        pick = near[(grow & ~good[near]) | (stuck & (t.cyhi[near] - t.cylo[near] > finest))]
+        # A reached box that is itself a target not proved escapable needs refining too.
+        inner = np.flatnonzero(reached & t.lower_target[:n] & ~t.upper_target[:n])
+        inner = inner[(t.cyhi[inner] - t.cylo[inner]) > finest]
+        pick = np.unique(np.concatenate([pick, inner])).astype(np.int64)
+        if len(pick) > 64:
+            # Best first: toward the critical point the escape passes (until the region is near
+            # it), then downhill.  Only the order of the work depends on this, not the proof.
+            if goal is not None:
+                r_ids = np.flatnonzero(reached)
+                if self._distance(r_ids, goal).min() > 16 * finest:
+                    key = self._distance(pick, goal)
+                else:
+                    key = t.cylo[pick]
+            else:
+                key = t.cylo[pick]
+            pick = pick[np.argsort(key, kind="stable")[:max(64, len(pick) // 8)]]
+        return pick.tolist()
+
+    def lift_box(self, lift: Lift, level: Rational) -> Optional[int]:
+        """The free box at the end of the lift (refined until free), or ``None``."""
+        t = self.tree
+        q1 = lift.end(self.b)
+        for _ in range(MAX_LEVEL):
+            ids = t.leaves_containing(q1[0], q1[1], 0, q1[2])
+            good = [i for i in ids if t.cls[i] == FREE and t.cyhi[i] <= float(level)]
+            if good:
+                return good[0]
+            splittable = [i for i in ids if not t.exhausted(i)]
+            if not splittable:
+                return None
+            t.split(splittable)
+        return None
+
+    def upper_chain(self, start: int, level: Rational) -> Optional[List[int]]:
+        """Free boxes at most ``level`` high, sharing points, from ``start`` to an upper target."""
+        t = self.tree
+        eligible = t.alive[:t.n] & (t.cls[:t.n] == FREE) & (t.cyhi[:t.n] <= float(level))
+        path, _ = self._search(eligible, [start], t.upper_target[:t.n])
+        return path
+
+    def refine_path(self, path: Sequence[int], level: Rational, tube: bool = True, leak: bool = False,
+                    gap: float = math.inf) -> int:
+        """Split the boxes of a path that keep a bound from closing; returns how many were split.
+
+        Mixed boxes, free boxes reaching above ``level`` and lower targets that are not proved
+        escapable are split (a box of the grasp itself only while it is coarse: it always
+        holds obstacle points).  ``0`` means the path is made of free boxes below the level
+        (or boxes at the resolution limit).
+        """
+        t = self.tree
+        lv = float(level)
+        needs = self._needs(level, leak)
+        todo = set(self.unresolved(path, level, leak))
+        straddle = {i for i in todo if t.cyhi[i] > lv} if leak else set()
+        if todo and tube:
+            # The tube around the path: a leak through one box is usually a leak through its
+            # neighbours too; splitting them in the same round saves rounds.
+            u, v = t.edges()
+            on = np.zeros(t.n, dtype=bool)
+            on[list(todo)] = True
+            near = np.concatenate([v[on[u]], u[on[v]]])
+            near = near[(t.cls[near] == MIXED) & (t.cylo[near] <= lv)]
+            if leak and straddle:
+                near = near[t.cyhi[near] > lv]
+            todo |= {int(i) for i in np.unique(near) if needs(int(i))}
+        ids = sorted(todo)
+        t.split(ids, [self._dim(i, lv, gap) for i in ids])
+        return len(todo)
+
+    def _needs(self, level: Rational, leak: bool = True):
+        """The test "box ``i`` keeps a bound at ``level`` from closing and can be split".
+
+        For a leak (a lower bound) a lower target that is not proved escapable is split too
+        (a coarse box may only seem to hold an escaped pose); for a chain it is not: a chain
+        passes through free boxes whatever they hold and ends in an upper target.
+        """
+        t = self.tree
+        starts = set(self.starts())
+        lv = float(level)
+        # A box holding the grasp always holds obstacle points (the fingers touch the part): it
+        # is refined only while it is large against the rise being tested -- in every
+        # coordinate (a box thin in height but long in angle reaches across the obstacles).
+        start_cap = 4 * (lv - float(self.U0))
+
+        def needs(i: int) -> bool:
+            if not t.alive[i] or t.exhausted(i) or (i in starts and self.extent(i) <= start_cap):
+                return False
+            return bool(t.cls[i] == MIXED or (t.cls[i] == FREE and t.cyhi[i] > lv) or
+                        (leak and t.lower_target[i] and not t.upper_target[i]))
+
+        return needs
+
+    def unresolved(self, path: Sequence[int], level: Rational, leak: bool = False) -> List[int]:
+        """The boxes of ``path`` to split for a bound at ``level`` (see :meth:`refine_path`).
+
+        For a leak below the level (``leak``) only the boxes straddling the level, while there
+        are any: a leak crosses the level at a neck, and their upper halves can rise above it
+        and wall the flood in; boxes wholly below it matter only where a mixed box bridges a
+        thin obstacle between two free regions.
+        """
+        t = self.tree
+        needs = self._needs(level, leak)
+        todo = [i for i in dict.fromkeys(path) if needs(i)]
+        if leak and LEAK_MODE == "straddle":
+            lv = float(level)
+            straddle = [i for i in todo if t.cyhi[i] > lv]
+            todo = straddle or todo
+        elif leak and LEAK_MODE == "mix":
+            # Straddlers, and the largest boxes wholly below the level as many again.
+            lv = float(level)
+            straddle = [i for i in todo if t.cyhi[i] > lv]
+            below = sorted((i for i in todo if t.cyhi[i] <= lv), key=lambda i: -self.extent(i))
+            todo = straddle + below[:max(1, len(straddle))]
+        return todo
+
+    def extent(self, i: int) -> float:
+        """The box's largest side, the angular one as the distance the part's reach sweeps."""
+        t = self.tree
+        size = float(t.domain.size)
+        return max(size / 2.0 ** t.Lx[i], size / 2.0 ** t.Ly[i], self.reach * 4.0 / 2.0 ** t.Lt[i])
+
+    def _largest(self, i: int) -> int:
+        t = self.tree
+        size = float(t.domain.size)
+        sides = (size / 2.0 ** t.Lx[i], size / 2.0 ** t.Ly[i], self.reach * 4.0 / 2.0 ** t.Lt[i])
+        return int(np.argmax(sides))
+
+    def _dim(self, i: int, lv: float, gap: float = math.inf) -> int:
+        """The coordinate to halve in box ``i`` for a bound at level ``lv``.
+
+        ``gap`` is how far above ``lv`` the next critical value lies: a box reaching more than
+        half of it above the level can carry a leak over a neck there, so it is halved in height
+        first (its upper half is then a wall, or nearer to one).
+        """
+        t = self.tree
+        if i in self._start_set():
+            return self._largest(i)
+        if t.cls[i] == FREE:
+            # Free: too tall for the level, or a target not proved escapable.
+            return Y if t.cyhi[i] > lv else int(t.thint[i])
+        if t.cyhi[i] > lv and (t.cylo[i] + t.cyhi[i]) / 2 > lv:
+            return Y  # the upper half lies wholly above the level: a wall at once
+        if t.cyhi[i] - lv > gap / 2 and t.born[i] != Y:
+            return Y  # tall against the neck: alternate with the classification's coordinate
+        return int(t.hint[i])
+
+
+def _configuration(problem: Problem, crit: Optional[Critical]) -> Optional[Tuple[float, float, float]]:
+    """``(cx, cy, theta)`` (floats, for ordering the search) of a critical point's pose."""
+    if crit is None:
+        return None
+    c, s_ = float(crit.rotation[0]), float(crit.rotation[1])
+    i = 0 if crit.contacts[0] is not None else 1
+    e, u = crit.contacts[i]
+    p = problem.polygons[i].point(e, u)
+    b = problem.center_of_mass
+    rx, ry = float(p[0] - b[0]), float(p[1] - b[1])
+    x = problem.finger_points[i]
+    return (float(x[0]) - (c * rx - s_ * ry), float(x[1]) - (s_ * rx + c * ry), math.atan2(s_, c))
+
+
+def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
+                 max_boxes: int = DEFAULT_MAX_BOXES) -> EscapeProof:
+    """Bracket the escape level of ``problem``'s basket grasp and, when possible, prove it exactly.
+
+    Parameters
+    ----------
+    problem : Problem
+        A point-finger problem whose fingers form a basket grasp.
+    hint : exact number, optional
+        A likely escape level (the fast contour search's), where the search starts.
+    budget_seconds, max_boxes : float, int
+        Stop and report the certified bracket when either is exhausted.
+
+    Returns
+    -------
+    EscapeProof
+
+    Notes
+    -----
+    The method and the proofs of its two bounds are in this module's docstring and in
+    ``proofs/escape_critical_values.md`` / ``proofs/box_filter.md``.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, problem_of
+    >>> p = problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                             "fingers": [["1", "-1"], ["3", "-1"]]}))
+    >>> r = prove_escape(p)
+    >>> r.certified, r.depth.to_decimal(10)
+    (True, '0.4142135624')
+    """
+    t0 = time.monotonic()
+    s = _Search(problem, t0 + budget_seconds, max_boxes)
+    U0 = s.U0
+    crits = critical_values(problem)
+    heights = [h for h in distinct_heights(crits) if compare(h, U0) > 0]
+    res = EscapeProof(False, U0=U0, candidates=len(heights), tree=s.tree)
+    # The lift for an upper bound at level hi may rise half-way to it: the longer it is, the
+    # farther from the contacts it ends and the coarser the free boxes the chain starts in.
+    lifts: Dict[Any, Optional[Lift]] = {}
+
+    def lift_for(hi: Rational) -> Optional[Lift]:
+        if hi not in lifts:
+            lifts[hi] = choose_lift(problem, (hi - U0) / 2)
+        return lifts[hi]
+
+    if heights and lift_for(_level_between(U0, heights[0], 15 / 16)) is None:
+        res.notes.append("no exact lift off both fingers was found (a degenerate grasp): no upper bound")
+    s.uniform(3)
+    # The search starts at the hinted candidate (or the lowest) and moves by one candidate when
+    # the bounds show the escape level lies beyond the current bracket.  Only the final bracket
+    # is a claim: it is proved whatever route the search took.
+    k = 0
+    if hint is not None:
+        below = [i for i, h in enumerate(heights) if compare(h, hint) <= 0]
+        k = below[-1] if below else 0
+    proved_below: Dict[int, bool] = {}  # lower bound proved at the level just below heights[k]
+    quotas: Dict[int, int] = {}  # new boxes each side may add per attempt at heights[k]
+    top = s.tree.domain.y0 + 2 * s.tree.domain.size
+    while not s.over_budget():
+        if k >= len(heights):
+            # Above every candidate: the only possibility left is a cage (no escape at any level).
+            sealed = s.seal(top)
+            if sealed is True:
+                res.certified = res.caged = True
+                res.lower = top
+                break
+            if sealed is False:
+                res.notes.append("the escape level is above every candidate value: the enumeration of "
+                                 "critical points cannot be complete (reported as not certified)")
+                break
+            continue
+        # The lower level just above the candidate below (the neck at heights[k] then has the
+        # most room), the upper one just below the candidate above (likewise).
+        lo = _level_between(heights[k - 1] if k > 0 else U0, heights[k], 1 / 16)
+        hi = _level_between(heights[k], heights[k + 1] if k + 1 < len(heights) else None, 15 / 16)
+        if not proved_below.get(k):
+            sealed = s.seal(lo, float(heights[k]) - float(lo))
+            if sealed is None:
+                continue
+            if sealed is False:
+                # The leak is made of free boxes below lo: the escape level is lower.
+                if k == 0:
+                    res.notes.append("a free path below the lowest candidate: the enumeration of "
+                                     "critical points cannot be complete (reported as not certified)")
+                    break
+                k -= 1
+                continue
+            proved_below[k] = True
+            res.lower = lo
+        lift = lift_for(hi)
+        start = s.lift_box(lift, hi) if lift is not None and compare(lift.top(U0), hi) <= 0 else None
+        chain = None
+        if start is not None:
+            # Coarse-to-fine rounds on the way out through the critical point(s) at heights[k]:
+            # a way with no unresolved box is itself an upper chain.
+            within = (float(heights[k]) + float(hi)) / 2
+            goals = [_configuration(problem, c) for c in crits if compare(c.height, heights[k]) == 0]
+            for _ in range(TUBE_ROUNDS):
+                if s.over_budget():
+                    break
+                way = s.tube_path(start, hi, within, s.near_boxes(goals))
+                if way is None:
+                    break
+                if s.resolved(way, hi):
+                    chain = way
+                    break
+                if s.refine_tube(way, hi) == 0:
+                    break
+            if chain is None:
+                chain = s.upper_chain(start, hi)
+        if chain is not None:
+            if s.lower_path(res.lower) is not None:
+                # Refining for the chain re-opened the lower flood (a child box classified less
+                # tightly than its parent): prove the lower bound again on this subdivision.
+                proved_below[k] = False
+                continue
+            res.certified = True
+            res.upper = hi
+            res.chain = chain
+            res.lift = lift
+            res.critical = [c for c in crits if compare(c.height, heights[k]) == 0]
+            res.depth = to_algebraic(heights[k]) - U0
+            break
+        if s.over_budget():
+            break
+        # No upper chain yet: either the escape level is above this candidate (then the lower
+        # flood is sealed at hi too) or the subdivision is too coarse along the way out.
+        # The two sides of "is the escape at heights[k]?" get equal shares of new boxes, the
+        # share doubling each time neither side settles it.
+        # "Above this candidate" is proved at the level just above it, the next candidate's own
+        # lower level: there the neck at heights[k + 1] is widest (just below it, it is a hair).
+        up = _level_between(heights[k], heights[k + 1] if k + 1 < len(heights) else None, 1 / 16)
+        sealed = s.seal(up, float(heights[k + 1]) - float(up) if k + 1 < len(heights) else math.inf, rounds=4)
+        if sealed is True:
+            proved_below[k + 1] = True
+            res.lower = up
+            k += 1
+            continue
+        if sealed is False:
+            if lift is None:
+                res.notes.append("the grasp cannot be lifted off by a translation: no upper bound")
+                break
+            if s.lift_box(lift, hi) is None:
+                res.notes.append("no free box at the end of the lift within the resolution limit")
+                break
+            # The lift box exists and a free path leaves below hi, yet they are not joined: the
+            # boxes around the lift end are refined one more level.
+            q1 = lift.end(s.b)
+            near = set()
+            u, v = s.tree.edges()
+            for i in s.tree.leaves_containing(q1[0], q1[1], 0, q1[2]):
+                near |= set(v[u == i].tolist()) | set(u[v == i].tolist())
+            if len(s.tree.split([i for i in near if s.tree.cls[i] != BLOCKED and not s.tree.exhausted(i)])) == 0:
+                res.notes.append("the lift does not join the free boxes within the resolution limit")
+                break
+    if res.lower is not None:
+        res.region = s.region(res.lower)
+    res.boxes = s.tree.size()
+    res.seconds = time.monotonic() - t0
+    res.budget = s.budget
+    if not res.certified and res.upper is None and res.budget is None and not res.notes:
+        res.notes.append("stopped without an upper bound")
+    return res
+
+
+def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
+           max_boxes: int = DEFAULT_MAX_BOXES) -> None:
+    """Prove the escape of a fast :func:`~exactgrasp.basket.depth.depth` result and make it the depth.
+
+    ``res.depth`` becomes the proved depth (``None`` when a budget stopped the proof, with the
+    certified bracket in ``res.escape``; ``None`` and ``res.caged`` for a cage); the contour
+    search's value stays in ``res.fast_depth``.
+    """
+    if not res.basket:
+        return
+    hint = res.fast_depth + res.h0 if res.fast_depth is not None else None
+    if isinstance(hint, Ball):
+        # A ball-valued hint only chooses where the search starts: its upper end keeps the
+        # contour search's own candidate at or below it (a midpoint may fall under it).
+        hint = hint.bounds()[1]
+    # A proof is exact whatever the caller's field: the critical values are decided in exact
+    # arithmetic (the box classification has its own float filter with exact fallback), so a
+    # float-mode call never declines here and every mode proves the same value.
+    with using(ExactField()):
+        proof = prove_escape(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes)
+    # The contour search's notes speak of its own value (fast_depth), not of the proved one.
+    res.notes = [f"contour search (fast_depth): {n}" for n in res.notes]
+    res.escape = proof
+    res.caged = proof.caged
+    res.depth = proof.depth if proof.certified and not proof.caged else None
+    if proof.caged:
+        res.notes.append("the part is caged: no collision-free path frees it (proved)")
+    elif not proof.certified:
+        what = {"budget_seconds": "the time budget", "max_boxes": "the box budget"}.get(proof.budget, "the search")
+        res.notes.append(f"{what} stopped the proof of the escape: the depth is reported as the certified "
+                         "bracket (escape.lower, escape.upper]")
+    elif res.fast_depth is not None and _differs(res.depth, res.fast_depth):
+        res.notes.append("the contour search's escape (fast_depth) is not the part's: the part is caught "
+                         "again past it; depth is the proved escape height")
+
+
+def _differs(proved: Any, fast: Any) -> bool:
+    """Whether the proved depth provably differs from the contour search's (a float-mode ball
+    that encloses it does not)."""
+    try:
+        return compare(proved, fast) != 0
+    except UncertainPredicateError:
+        return False

@@ -1,0 +1,178 @@
+"""The proved escape (exactgrasp.basket.proved) and its format /3 certificate.
+
+The proof brackets the escape level by boxes (``proofs/escape_critical_values.md`` section 5)
+and names the one critical value inside the bracket.  These tests pin exact answers, check
+that the answer moves with the part exactly as geometry says it must (translation, mirror,
+scale), that a stopped proof reports a bound and never a value, and that a third party's
+checker (exactgrasp.verify, which never imports the search) rejects every tampering of the
+box evidence.
+"""
+from __future__ import annotations
+
+import base64
+import copy
+import json
+import os
+from fractions import Fraction
+
+import pytest
+
+from exactgrasp import depth, load_scene
+from exactgrasp.api import problem_of
+from exactgrasp.io.certificate import depth_certificate
+from exactgrasp.numbers.kernel import compare
+from exactgrasp.verify import verify
+
+EX = os.path.join(os.path.dirname(__file__), "..", "examples")
+
+
+def _scene(name):
+    with open(os.path.join(EX, name + ".json"), encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def _transform(d, f):
+    """The scene with every point (vertices, fingers, centre of mass) mapped by ``f``."""
+    d = copy.deepcopy(d)
+    pts = lambda ps: [[str(c) for c in f(Fraction(p[0]), Fraction(p[1]))] for p in ps]  # noqa: E731
+    d["vertices"] = pts(d["vertices"])
+    d["fingers"] = pts(d["fingers"])
+    if "center_of_mass" in d:
+        d["center_of_mass"] = pts([d["center_of_mass"]])[0]
+    return d
+
+
+@pytest.fixture(scope="module")
+def diamond():
+    s = problem_of(load_scene(_scene("diamond")))
+    r = depth(s)
+    return s, r, json.loads(json.dumps(depth_certificate(s, r)))
+
+
+def test_diamond_depth_is_sqrt2_minus_1_exactly(diamond):
+    _, r, _ = diamond
+    assert r.escape.certified and not r.caged
+    # sqrt(2) - 1 is the positive root of d^2 + 2d - 1; the proved value is that root.
+    assert r.depth.to_decimal(30) == "0.414213562373095048801688724210"
+    assert compare(r.depth * r.depth + 2 * r.depth, 1) == 0
+    assert r.escape.lower < r.depth + r.h0 <= r.escape.upper
+    assert compare(r.fast_depth, r.depth) == 0
+
+
+@pytest.mark.parametrize("name", ["diamond", "hexagon"])
+def test_proved_depth_moves_with_the_part(name):
+    d = _scene(name)
+    base = depth(load_scene(d))
+    assert base.escape.certified
+    moved = depth(load_scene(_transform(d, lambda x, y: (x + Fraction(7, 3), y - Fraction(5, 2)))))
+    assert compare(moved.depth, base.depth) == 0
+    scaled = depth(load_scene(_transform(d, lambda x, y: (3 * x, 3 * y))))
+    assert compare(scaled.depth, 3 * base.depth) == 0
+    # A mirror image (x -> -x) reverses the orientation; the loader puts it back counter-clockwise.
+    mirrored = depth(load_scene(_transform(d, lambda x, y: (-x, y))))
+    assert compare(mirrored.depth, base.depth) == 0
+
+
+def test_fast_depth_never_exceeds_the_proved_depth():
+    for name in ("cup", "notched-block", "hexagon"):
+        r = depth(load_scene(_scene(name)))
+        assert r.escape.certified
+        assert compare(r.fast_depth, r.depth) <= 0
+
+
+def test_a_stopped_proof_reports_a_bound_not_a_value():
+    s = problem_of(load_scene(_scene("hexagon")))
+    r = depth(s, budget_seconds=0.0)
+    assert r.depth is None and not r.escape.certified and r.escape.budget == "budget_seconds"
+    assert any("stopped the proof" in n for n in r.notes)
+    rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
+    assert rep.ok and rep.verdict == "partial"
+    assert "budget" in rep.unchecked[0]
+
+
+def test_the_certificate_verifies(diamond):
+    _, _, c = diamond
+    rep = verify(c)
+    assert rep.ok and rep.verdict in ("verified", "partial"), rep.failure
+
+
+def _rejected(c):
+    """The checker refuses the certificate: a failed claim or a malformed-certificate error."""
+    from exactgrasp.errors import InvalidCertificateError
+
+    try:
+        rep = verify(c)
+    except InvalidCertificateError:
+        return True
+    return not rep.ok
+
+
+def _bits(text):
+    raw = base64.b64decode(text)
+    return [(byte >> (7 - k)) & 1 for byte in raw for k in range(8)]
+
+
+def _pack(bits):
+    out = bytearray()
+    for i in range(0, len(bits), 8):
+        chunk = bits[i:i + 8] + [0] * (8 - len(bits[i:i + 8]))
+        out.append(sum(b << (7 - k) for k, b in enumerate(chunk)))
+    return base64.b64encode(bytes(out)).decode("ascii")
+
+
+def test_tampered_boxes_are_rejected(diamond):
+    _, r, c = diamond
+    esc = c["escape"]
+    # The domain moved: every box is somewhere else, the classifications no longer hold.
+    t = copy.deepcopy(c)
+    t["escape"]["domain"]["x0"] = str(Fraction(esc["domain"]["x0"]) + Fraction(1, 8))
+    assert _rejected(t)
+    # A box taken out of the sealed region leaves the region open to it.
+    region = _bits(esc["region"])
+    ones = [i for i, b in enumerate(region) if b][:12]
+    assert ones
+    for i in ones:
+        t = copy.deepcopy(c)
+        bits = list(region)
+        bits[i] = 0
+        t["escape"]["region"] = _pack(bits)
+        assert _rejected(t), f"region leaf {i} removed and still accepted"
+    # Levels restated to a stronger claim than the boxes prove.
+    level = r.depth + r.h0
+    t = copy.deepcopy(c)
+    t["escape"]["lower"] = esc["upper"]
+    assert _rejected(t)
+    t = copy.deepcopy(c)
+    t["escape"]["upper"] = esc["lower"]
+    assert _rejected(t)
+    t = copy.deepcopy(c)
+    t["depth"] = str(Fraction(esc["lower"]) - Fraction(r.h0) + Fraction(1, 1000))
+    assert Fraction(t["depth"]) + Fraction(r.h0) < float(level)
+    assert _rejected(t)
+
+
+def test_a_broken_chain_is_rejected(diamond):
+    _, _, c = diamond
+    chain = c["escape"]["chain"]
+    assert len(chain) >= 3
+    t = copy.deepcopy(c)
+    t["escape"]["chain"] = [chain[0], chain[-1]]  # the first and last leaves do not touch
+    t2 = copy.deepcopy(c)
+    t2["escape"]["chain"] = []
+    t3 = copy.deepcopy(c)
+    t3["escape"]["lift"]["length"] = "1/1024"  # the lift ends inside the fingers' reach
+    t4 = copy.deepcopy(c)
+    t4["escape"]["chain"] = chain + [10 ** 6]  # no such leaf
+    for k, x in enumerate((t, t2, t3, t4)):
+        assert _rejected(x), k
+
+
+def test_a_corrupted_tree_is_never_accepted_silently(diamond):
+    _, _, c = diamond
+    raw = bytearray(base64.b64decode(c["escape"]["tree"]))
+    for k in range(0, min(len(raw), 24), 3):
+        t = copy.deepcopy(c)
+        bad = bytearray(raw)
+        bad[k] ^= 0xFF
+        t["escape"]["tree"] = base64.b64encode(bytes(bad)).decode("ascii")
+        assert _rejected(t), f"tree byte {k} flipped and still accepted"
