@@ -46,6 +46,10 @@ __all__ = [
     "DegenerateContourError",
     "DiscCertificateError",
     "InternalError",
+    "InvalidPartFileError",
+    "InvalidCatalogError",
+    "MissingExtraError",
+    "BudgetExceededError",
 ]
 
 
@@ -216,3 +220,61 @@ class DiscCertificateError(EngineError, AssertionError):
 
 class InternalError(EngineError):
     """An invariant of the engine did not hold (a bug): reported, never passed off as bad input."""
+
+
+class InvalidPartFileError(InvalidSceneError):
+    """A part file (WKT, GeoJSON, DXF, SVG, a sidecar) cannot be read as one simple polygon.
+
+    Attributes
+    ----------
+    path : str
+        The file (``"-"`` for standard input, ``"<array>"`` and the like for Python objects).
+    format : str
+        The format it was read as (``"wkt"``, ``"geojson"``, ``"dxf"``, ``"svg"``, ...).
+
+    Examples
+    --------
+    >>> err = InvalidPartFileError("part.dxf: no closed polyline", path="part.dxf", format="dxf")
+    >>> isinstance(err, ValueError), err.exit_status, err.format
+    (True, 2, 'dxf')
+    """
+
+
+class InvalidCatalogError(ExactGraspError, ValueError):
+    """A batch catalog (JSONL, folder, glob) or a batch option is not valid (``.path`` names it)."""
+
+
+class MissingExtraError(ExactGraspError, ImportError):
+    """An optional dependency is not installed.
+
+    Attributes
+    ----------
+    extra : str
+        The optional extra that brings it (``pip install "exactgrasp[EXTRA]"``).
+    module : str
+        The module that could not be imported.
+
+    Examples
+    --------
+    >>> err = MissingExtraError("reading DXF needs ezdxf", extra="formats", module="ezdxf")
+    >>> isinstance(err, ImportError), err.exit_status, err.extra
+    (True, 2, 'formats')
+    """
+
+
+class BudgetExceededError(EngineLimitError, TimeoutError):
+    """A per-part budget ran out (``limit`` says which: ``"budget_seconds"``; ``seconds`` its value).
+
+    Raised inside a batch worker by the wall-clock watchdog of :mod:`exactgrasp.io.batch`
+    (asynchronously, so it may be created without arguments).
+
+    Examples
+    --------
+    >>> err = BudgetExceededError(seconds=2)
+    >>> isinstance(err, TimeoutError), err.limit, err.exit_status
+    (True, 'budget_seconds', 4)
+    """
+
+    def __init__(self, message: str = "the per-part time budget ran out", **data: Any) -> None:
+        data.setdefault("limit", "budget_seconds")
+        super().__init__(message, **data)

@@ -126,7 +126,8 @@ def _number(value: Any, where: str) -> Rational:
     if isinstance(value, bool) or value is None or isinstance(value, (list, dict)):
         raise InvalidSceneError(f"expected a number, got {json.dumps(value)}", field=where, value=value)
     if isinstance(value, float):
-        raise InvalidSceneError("binary floats are not exact; pass the number as a string or JSON text",
+        raise InvalidSceneError("binary floats are not exact; pass the number as a string or JSON text "
+                                "(exactgrasp.read_scene converts floats by a stated rounding policy)",
                                 field=where, value=value)
     try:
         return parse_rational(str(value) if isinstance(value, _JsonNumber) else value)
@@ -135,10 +136,18 @@ def _number(value: Any, where: str) -> Rational:
 
 
 def _point(value: Any, where: str) -> Vec:
+    value = _listed(value)
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise InvalidSceneError(f"expected a point [x, y], got {json.dumps(value, default=str)}",
                                 field=where, value=value)
     return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
+
+
+def _listed(value: Any) -> Any:
+    """A numpy array (anything with ``tolist``, not text) as nested lists; other values unchanged."""
+    if not isinstance(value, (list, tuple, str, bytes, Mapping)) and callable(getattr(value, "tolist", None)):
+        return value.tolist()
+    return value
 
 
 def _check_keys(mapping: Mapping, allowed: Sequence[str], where: str) -> None:
@@ -255,7 +264,10 @@ def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
     ----------
     source : path, str or mapping
         A path to a ``.json`` file, a JSON document (a string starting with
-        ``{``), or an already parsed mapping in the same format.
+        ``{``), or an already parsed mapping in the same format; from Python
+        ``vertices`` (and points) may be numpy arrays, and a closed ring (last vertex
+        equal to the first, as shapely's ``coords``) has its closing vertex dropped.
+        Other formats (WKT, GeoJSON, DXF, SVG, float arrays): :func:`exactgrasp.read_scene`.
 
     Returns
     -------
@@ -281,12 +293,17 @@ def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
     _check_keys(data, TOP_LEVEL_KEYS, "")
     if "vertices" not in data:
         raise InvalidSceneError("missing required key 'vertices'", field="vertices")
-    raw_vertices = data["vertices"]
+    raw_vertices = _listed(data["vertices"])
     if not isinstance(raw_vertices, (list, tuple)):
         raise InvalidSceneError("expected a list of [x, y] points", field="vertices")
     pts = [_point(v, f"vertices[{i}]") for i, v in enumerate(raw_vertices)]
+    closing = []
+    if len(pts) > 3 and pts[-1] == pts[0]:
+        # A closed ring (shapely's coords, GeoJSON, WKT) repeats its first vertex at the end.
+        pts.pop()
+        closing.append("closing vertex equal to the first dropped")
     polygon = Polygon.from_vertices(pts)
-    notes: List[str] = list(polygon.notes)
+    notes: List[str] = closing + list(polygon.notes)
     n_in = len(pts)
     index_map = [(pts[i], pts[(i + 1) % n_in]) for i in range(n_in)]
 

@@ -68,3 +68,58 @@ def dropoff_human(out: Dict[str, Any]) -> None:
     for sd in out["saddles"]:
         feats = " / ".join(f"{k} {i}" for k, i in sd["features"])
         print(f"  saddle: {sd['kind']} ({feats}) at {where(sd['finger1'])}, {where(sd['finger2'])}")
+
+
+def add_scene_argument(c) -> None:
+    """The ``scene`` argument: a scene JSON or a part file (:mod:`exactgrasp.io.formats`), and its options."""
+    c.add_argument("scene", help="scene JSON, or a part file (.wkt .geojson .dxf .svg); '-' reads standard input")
+    g = c.add_argument_group("part files (exactgrasp.io.formats)")
+    add_part_options(g)
+    g.add_argument("--sidecar", metavar="FILE", help="fingers / centre of mass / radius from this JSON "
+                                                     "(default: PART.json beside PART.dxf when it exists)")
+    g.add_argument("--finger", action="append", metavar="X,Y", help="a finger contact point (give it twice)")
+    g.add_argument("--center-of-mass", metavar="X,Y", help="the centre of mass (default: the area centroid)")
+    g.add_argument("--finger-radius", metavar="R[,R2]", help="disc finger radius (or one per finger)")
+
+
+def add_part_options(g) -> None:
+    from ..io.formats import FORMATS
+
+    g.add_argument("--format", choices=FORMATS, help="the part file's format (default: from the extension or content)")
+    g.add_argument("--round", type=int, metavar="DIGITS",
+                   help="round binary floats (DXF, SVG) to DIGITS decimal places (default: their shortest repr)")
+    g.add_argument("--flatten", metavar="TOL",
+                   help="replace arcs and curves by chords within TOL (exact points on the curve); default: refuse them")
+
+
+def _pair_option(text: str, what: str):
+    from ..errors import InvalidSceneError
+
+    parts = [p.strip() for p in str(text).split(",")]
+    if len(parts) != 2 or not all(parts):
+        raise InvalidSceneError(f"--{what} takes X,Y (two numbers separated by a comma), got {text!r}", field=what)
+    return parts
+
+
+def load_input(args):
+    """The scene of ``args.scene``: a scene JSON as ``load_scene`` reads it, any other input through the readers."""
+    from ..scene import load_scene
+
+    fingers = getattr(args, "finger", None)
+    com = getattr(args, "center_of_mass", None)
+    radius = getattr(args, "finger_radius", None)
+    options = (getattr(args, "format", None), getattr(args, "round", None), getattr(args, "flatten", None),
+               getattr(args, "sidecar", None), fingers, com, radius)
+    if str(args.scene).lower().endswith(".json") and all(o is None for o in options):
+        return load_scene(args.scene)
+    from ..errors import InvalidSceneError
+    from ..io.formats import read_scene
+
+    if fingers is not None and len(fingers) != 2:
+        raise InvalidSceneError(f"--finger must be given twice (finger 1, finger 2), got {len(fingers)}",
+                                field="fingers")
+    if radius is not None and "," in radius:
+        radius = _pair_option(radius, "finger-radius")
+    return read_scene(args.scene, format=args.format, floats=args.round, flatten=args.flatten, sidecar=args.sidecar,
+                      fingers=[_pair_option(f, "finger") for f in fingers] if fingers else None,
+                      center_of_mass=_pair_option(com, "center-of-mass") if com else None, finger_radius=radius)

@@ -1,22 +1,21 @@
 """``exactgrasp check``: validate a scene and summarise it."""
 from __future__ import annotations
 
-from ._common import print_json, reduction_human
+from ._common import add_scene_argument, load_input, print_json, reduction_human
 
 NAME = "check"
 HELP = "validate a scene file and summarise it"
 
 
 def add_arguments(c) -> None:
-    c.add_argument("scene")
+    add_scene_argument(c)
     c.add_argument("--json", action="store_true", help="machine-readable output")
 
 
 def cmd_check(args) -> int:
     from ..io.report import scene_summary
-    from ..scene import load_scene
 
-    scene = load_scene(args.scene)
+    scene = load_input(args)
     out = scene_summary(scene)
     if args.json:
         print_json(out)

@@ -4,14 +4,15 @@ from __future__ import annotations
 import json
 
 from ..errors import ExactGraspError
-from ._common import add_mode_options, dropoff_human, mode_fields, print_json, reduction_human
+from ._common import (add_mode_options, add_scene_argument, dropoff_human, load_input, mode_fields, print_json,
+                      reduction_human)
 
 NAME = "depth"
 HELP = "exact depth of the basket grasp formed by the scene's fingers"
 
 
 def add_arguments(c) -> None:
-    c.add_argument("scene")
+    add_scene_argument(c)
     c.add_argument("--json", action="store_true")
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
@@ -21,9 +22,8 @@ def add_arguments(c) -> None:
 def cmd_depth(args) -> int:
     from ..api import depth, problem_of
     from ..io.report import depth_json
-    from ..scene import load_scene
 
-    scene = problem_of(load_scene(args.scene))
+    scene = problem_of(load_input(args))
     if args.certificate and args.mode == "float":
         raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
     res = depth(scene, mode=args.mode)

@@ -1,14 +1,15 @@
 """``exactgrasp drop-off``: the critical finger opening and the safety margin."""
 from __future__ import annotations
 
-from ._common import add_mode_options, dropoff_human, mode_fields, print_json, reduction_human
+from ._common import (add_mode_options, add_scene_argument, dropoff_human, load_input, mode_fields, print_json,
+                      reduction_human)
 
 NAME = "drop-off"
 HELP = "critical finger opening sigma1 and safety margin sigma1 - sigma0"
 
 
 def add_arguments(c) -> None:
-    c.add_argument("scene")
+    add_scene_argument(c)
     c.add_argument("--json", action="store_true")
     add_mode_options(c)
 
@@ -16,9 +17,8 @@ def add_arguments(c) -> None:
 def cmd_drop_off(args) -> int:
     from ..api import drop_off, problem_of
     from ..io.report import dropoff_json
-    from ..scene import load_scene
 
-    scene = problem_of(load_scene(args.scene))
+    scene = problem_of(load_input(args))
     res = drop_off(scene, mode=args.mode)
     out = dropoff_json(res)
     mode_fields(out, args, res)

@@ -1,6 +1,8 @@
 """``exactgrasp plot``: figures like the paper's."""
 from __future__ import annotations
 
+from ._common import add_scene_argument, load_input
+
 
 
 NAME = "plot"
@@ -9,15 +11,14 @@ HELP = "draw contact space and the part like the paper's figures"
 
 def add_arguments(c) -> None:
     c.add_argument("what", choices=["layout", "depth", "drop-off"])
-    c.add_argument("scene")
+    add_scene_argument(c)
     c.add_argument("-o", "--output", required=True, metavar="FILE.png")
 
 
 def cmd_plot(args) -> int:
     from ..plots import plot_depth, plot_drop_off, plot_layout
-    from ..scene import load_scene
 
-    scene = load_scene(args.scene)
+    scene = load_input(args)
     fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off}[args.what]
     path = fn(scene, args.output)
     print(f"wrote {path}")
