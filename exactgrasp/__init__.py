@@ -39,6 +39,9 @@ _LAZY = {
     "Problem": ("geometry.problem", "Problem"),
     "problem_of": ("api", "problem_of"),
     "verify": ("verify", "verify"),
+    "batch": ("io.batch", "batch"),
+    "read_scene": ("io.formats", "read_scene"),
+    "read_part": ("io.formats", "read_part"),
 }
 
 
@@ -81,4 +84,7 @@ __all__ = [
     "Problem",
     "problem_of",
     "verify",
+    "batch",
+    "read_scene",
+    "read_part",
 ]
