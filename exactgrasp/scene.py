@@ -347,7 +347,7 @@ def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
     finger_points = None
     centers = None
     if data.get("fingers") is not None:
-        raw = data["fingers"]
+        raw = _listed(data["fingers"])
         if not isinstance(raw, (list, tuple)) or len(raw) != 2:
             raise InvalidSceneError("expected exactly two fingers", field="fingers")
         c1, p1, k1 = _contact(polygon, raw[0], "fingers[0]", index_map, radius[0])

@@ -168,20 +168,19 @@ def arc_points(p0: Vec, p1: Vec, bulge: Rational, tol: Rational) -> List[Vec]:
     n = 2 if abs(b) >= 1 else 1    # a chord must span a minor arc
     while n <= MAX_CHORDS:
         ws: List[Rational] = [Rational(0)]
-        den = 16 * n
-        ok = True
+        den = 16 * n * max(1, math.ceil(1 / abs(float(b))))
         for i in range(1, n):
             w = Fraction(math.tan(quarter * i / n)).limit_denominator(den)
             w = Rational(w.numerator, w.denominator)
             if not (abs(ws[-1]) < abs(w) < abs(b)) or (w > 0) != (b > 0):
-                ok = False
+                # Short parameters did not come out strictly monotone: equal steps in w always do.
+                ws = [b * Rational(j, n) for j in range(n)]
                 break
             ws.append(w)
-        if ok:
-            ws.append(b)
-            pts = [p0] + [(c[0] + q[0], c[1] + q[1]) for q in (_rotate(w, v0) for w in ws[1:-1])] + [p1]
-            if all(_sagitta_ok(r2, pts[i], pts[i + 1], tol) for i in range(len(pts) - 1)):
-                return pts[1:-1]
+        ws.append(b)
+        pts = [p0] + [(c[0] + q[0], c[1] + q[1]) for q in (_rotate(w, v0) for w in ws[1:-1])] + [p1]
+        if all(_sagitta_ok(r2, pts[i], pts[i + 1], tol) for i in range(len(pts) - 1)):
+            return pts[1:-1]
         n *= 2
     raise InvalidPartFileError(f"flattening this arc within {rational_to_text(tol)} needs more than {MAX_CHORDS} "
                                "chords: use a larger --flatten tolerance", field="flatten", path="", format="")
