@@ -112,10 +112,12 @@ def op_layout(problem, job: Job, task) -> Dict[str, Any]:
     if problem.fingers is not None:
         g = grasp_json(_call(grasp_status, problem, job))
         g["pieces"] = L.pieces_holding(*problem.fingers)
-    full = layout_json(L, g)
     if job.detail == "full":
-        return _filter(full, L, job)
-    out: Dict[str, Any] = {"pieces": len(L.pieces), "counts": full["counts"]}
+        return _filter(layout_json(L, g), L, job)
+    counts: Dict[str, int] = {}
+    for p in L.pieces:  # the counts of layout_json, without writing every stance
+        counts[str(p.stability)] = counts.get(str(p.stability), 0) + 1
+    out: Dict[str, Any] = {"pieces": len(L.pieces), "counts": dict(sorted(counts.items()))}
     if g is not None:
         out["grasp"] = _pick(g, "equilibrium", "basket", "kind", "reason", "pieces")
     return _filter(out, L, job)
@@ -126,14 +128,24 @@ def op_depth(problem, job: Job, task) -> Dict[str, Any]:
     from ..report import depth_json
 
     res = _call(depth, problem, job)
-    full = depth_json(res)
-    if job.detail == "full" or not full["basket"]:
-        return _filter(full if job.detail == "full" else _pick(full, "basket", "reason"), res, job)
-    out = _pick(full, "basket", "sigma0", "h0", "depth", "first_puncture")
-    out["limiting"] = _stance(full.get("limiting"))
-    out["escape"] = full.get("escape")
-    out["notes"] = full.get("notes", [])
-    out.update({k: v for k, v in full.items() if k == "disc"})
+    if job.detail == "full":
+        return _filter(depth_json(res), res, job)
+    if not res.basket:
+        return _filter({"basket": False, "reason": res.reason}, res, job)
+    # The headline entries of depth_json, built without writing the contour (twice the cost
+    # of the computation on small parts).
+    from ..report import _candidate_json, num, reduction_json
+
+    out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0), "h0": num(res.h0),
+                           "depth": num(res.depth) if res.depth is not None else None,
+                           "first_puncture": num(res.first_puncture) if res.first_puncture is not None else None}
+    out["limiting"] = _stance(_candidate_json(res.tracer, res.limiting[0], res.h0)) if res.limiting else None
+    if len(res.limiting) > 1:
+        out["ties"] = len(res.limiting)
+    out["escape"] = {"certified": res.escape_certified,
+                     "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}
+    out["notes"] = list(res.notes)
+    out.update(reduction_json(res.reduction))
     return _filter(out, res, job)
 
 
