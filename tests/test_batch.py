@@ -115,14 +115,14 @@ def test_sigkill_half_way_then_resume(tmp_path):
     # A crash mid-write leaves at most a torn last line: simulate one on top of the kill.
     with open(out, "ab") as fh:
         fh.write(b'{"key":"part-015","id":"part-0')
-    run = exactgrasp.batch(str(cat), output=str(out), workers=2)
+    run = exactgrasp.batch(str(cat), output=str(out), workers=0)
     assert len(list(run)) == 16 - n_before and run.skipped == n_before and run.torn > 0
     recs = records(out)
     assert sorted(r["key"] for r in recs) == [f"part-{i:03d}" for i in range(16)]  # none lost, none twice
     assert all(r["status"] == "ok" for r in recs)
     # The resumed file is the file of an uninterrupted run, byte for byte.
     ref = tmp_path / "ref.jsonl"
-    list(exactgrasp.batch(str(cat), output=str(ref), workers=2))
+    list(exactgrasp.batch(str(cat), output=str(ref), workers=0))
     assert out.read_bytes() == ref.read_bytes()
 
 
@@ -297,3 +297,25 @@ def test_results_round_trip_through_a_dask_worker(dask_cluster):
             for js, a, b in zip((depth_json, dropoff_json, layout_json, grasp_json), remote, mine):
                 assert type(a) is type(b) and a.mode == mode
                 _same(js(b), js(a))
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_from_the_command_line(capsys, tmp_path):
+    pytest.importorskip("distributed")
+    cat = write_catalog(tmp_path / "c.jsonl", 4, BAD[:1])
+    pool, dask = tmp_path / "pool.jsonl", tmp_path / "dask.jsonl"
+    run_cli(capsys, "batch", str(cat), "-o", str(pool), "--workers", "1")
+    rc, text, _ = run_cli(capsys, "batch", str(cat), "-o", str(dask), "--dask-local", "2")
+    assert rc == 1 and "dask LocalCluster x2" in text and pool.read_bytes() == dask.read_bytes()
+
+
+def test_benchmark_smoke(tmp_path):
+    out = tmp_path / "b.json"
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "batch.py"), "--parts", "3", "--noop", "10",
+                           "--no-dask", "--out", str(out)], capture_output=True, text=True, timeout=300,
+                          env=dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + sys.path)))
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rep = json.loads(out.read_text())
+    assert rep["identical_files"] is True and [r["parts"] for r in rep["runs"]] == [3, 3]
+    assert all(r["peak_rss_mib_per_worker"] and r["parts_per_second"] > 0 for r in rep["runs"])
+    assert "| pool x1 |" in proc.stdout

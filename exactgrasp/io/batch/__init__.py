@@ -121,6 +121,7 @@ def _pool_results(tasks: Iterator[Task], job: Job, workers: int, memory_limit: O
     retry: Deque[Task] = collections.deque()
     inflight: Dict[Any, Tuple[Task, int]] = {}
     exhausted = False
+    finished = False
     try:
         while True:
             if retry:
@@ -137,6 +138,7 @@ def _pool_results(tasks: Iterator[Task], job: Job, workers: int, memory_limit: O
                     inflight[pool.submit(run_task, t, job)] = (t, 1)
             if not inflight:
                 if exhausted and not retry:
+                    finished = True
                     return
                 continue
             done, _ = wait(list(inflight), return_when=FIRST_COMPLETED)
@@ -163,7 +165,8 @@ def _pool_results(tasks: Iterator[Task], job: Job, workers: int, memory_limit: O
                     else:
                         retry.append(t)
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        # Interrupted (Ctrl-C, the consumer stopped): do not wait for running parts.
+        pool.shutdown(wait=finished, cancel_futures=True)
 
 
 def _dask_results(tasks: Iterator[Task], job: Job, scheduler: Optional[str], dask_local: Optional[int],
@@ -206,8 +209,7 @@ def _dask_results(tasks: Iterator[Task], job: Job, scheduler: Optional[str], das
             t = owner.pop(fut.key)
             try:
                 line, meta = fut.result()
-                who = next(iter(client.who_has([fut]).get(fut.key, ())), "dask")
-                yield _result(t, line, meta, str(who))
+                yield _result(t, line, meta, str(meta.get("worker", "dask")))
             except Exception as exc:  # noqa: BLE001 - KilledWorker and the like
                 yield _result(t, _dead_line(t, job, f"{type(exc).__name__}: {exc}".splitlines()[0])
                               if type(exc).__name__ == "KilledWorker" else error_line(t, job, error_json(exc)),
@@ -350,9 +352,8 @@ def _results_file(path: str):
 def _progress(total: int, enabled: bool):
     if not enabled or total == 0:
         return None
-    from ..formats._extras import require
+    import tqdm
 
-    tqdm = require("tqdm", "progress", "the progress bar")
     return tqdm.tqdm(total=total, unit="part", file=sys.stderr, dynamic_ncols=True, smoothing=0.1,
                      desc="certifying")
 

@@ -44,11 +44,11 @@ import glob as _glob
 import json
 import os
 import sys
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any, Dict, Iterable, List, Optional, Tuple
 
 from ...errors import InvalidCatalogError, InvalidPartFileError
-from ..formats import CATALOG_KEYS, EXTENSIONS, SCENE_KEYS, read_sidecar, sidecar_path
+from ..formats import CATALOG_KEYS, EXTENSIONS, read_sidecar, sidecar_path
 
 __all__ = ["Task", "read_catalog", "catalog_of_objects", "JSONL_EXTENSIONS"]
 
@@ -79,7 +79,6 @@ class Task:
     content: Optional[bytes] = None
     openings: Tuple[Any, ...] = ()
     error: Optional[Dict[str, Any]] = None
-    has_text: bool = False
 
     def loaded(self) -> "Task":
         """The task with its part file's bytes (an unreadable file becomes the task's error)."""

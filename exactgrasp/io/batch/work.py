@@ -46,8 +46,7 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
-from ...errors import (BudgetExceededError, EngineLimitError, ExactGraspError, InvalidCatalogError,
-                       UncertainPredicateError)
+from ...errors import BudgetExceededError, EngineLimitError, ExactGraspError, InvalidCatalogError
 
 __all__ = ["Job", "Budget", "OPS", "register_op", "run_task", "error_json", "error_line", "LINE_FORMAT"]
 
@@ -480,4 +479,9 @@ def run_task(task, job: Job) -> Tuple[str, Dict[str, Any]]:
         line = _dumps({k: rec[k] for k in order if k in rec})
     meta = {"seconds": time.perf_counter() - t0, "pid": os.getpid(),
             "maxrss_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}
+    if "distributed" in sys.modules:  # on a Dask worker: which one (the pool reports the pid)
+        try:
+            meta["worker"] = sys.modules["distributed"].get_worker().address
+        except (ValueError, AttributeError):
+            pass
     return line, meta
