@@ -169,11 +169,14 @@ def test_folder_of_dxf_files_with_sidecars(capsys, tmp_path):
         doc.saveas(folder / f"{name}.dxf")
     (folder / "a.json").write_text(json.dumps({"fingers": [["1", "-1"], ["3", "-1"]]}))
     (folder / "c.json").write_text(json.dumps(DIAMOND))
+    (folder / "d.json").write_text(json.dumps(dict(DIAMOND, poses=[{"name": "x"}, {"name": "y",
+                                                                              "rotation": {"degrees": 180}}])))
     (folder / "notes.txt").write_text("not a part")
     out = tmp_path / "out.jsonl"
     rc, _, _ = run_cli(capsys, "batch", str(folder), "-o", str(out), "--workers", "0", "--ops", "depth")
     recs = {r["key"]: r for r in records(out)}
-    assert sorted(recs) == ["a.dxf", "c.json", "sub/b.dxf"] and rc == 1  # sub/b has no fingers
+    assert sorted(recs) == ["a.dxf", "c.json", "d.json@x", "d.json@y", "sub/b.dxf"] and rc == 1  # sub/b: no fingers
+    assert recs["d.json@y"]["rotation"] == {"cos": "-1", "sin": "0"} and recs["d.json@y"]["status"] == "ok"
     assert recs["a.dxf"]["results"]["depth"]["depth"]["exact"] == DIAMOND_DEPTH
     assert recs["a.dxf"]["input"]["format"] == "dxf" and recs["a.dxf"]["input"]["floats"] == "shortest-repr"
     assert recs["c.json"]["input"]["floats"].startswith("none")

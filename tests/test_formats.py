@@ -346,6 +346,15 @@ def test_missing_extra_is_one_line_naming_it(capsys, tmp_path, monkeypatch):
     assert rc == 2 and 'pip install "exactgrasp[formats]"' in err and err.count("\n") == 1
 
 
+def test_geojson_in_a_json_file(capsys, tmp_path):
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps({"type": "Polygon", "coordinates": [[[0, 0], [2, -2], [4, 0], [2, 2], [0, 0]]]}))
+    rc, out, _ = run(capsys, "depth", str(path), "--json", "--finger", "1,-1", "--finger", "3,-1")
+    assert rc == 0 and json.loads(out)["depth"]["exact"] == DIAMOND_DEPTH
+    rc, out, _ = run(capsys, "check", str(path), "--json")
+    assert rc == 0 and json.loads(out)["vertices"] == 4
+
+
 def test_unknown_content_and_missing_file(capsys, tmp_path):
     rc, _, err = run(capsys, "check", str(tmp_path / "nope.dxf"))
     assert rc == 2 and "no such file" in err

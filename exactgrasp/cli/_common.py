@@ -82,10 +82,12 @@ def add_scene_argument(c) -> None:
     g.add_argument("--finger-radius", metavar="R[,R2]", help="disc finger radius (or one per finger)")
 
 
-def add_part_options(g) -> None:
+def add_part_options(g, with_format: bool = True) -> None:
     from ..io.formats import FORMATS
 
-    g.add_argument("--format", choices=FORMATS, help="the part file's format (default: from the extension or content)")
+    if with_format:
+        g.add_argument("--format", choices=FORMATS,
+                       help="the part file's format (default: from the extension or content)")
     g.add_argument("--round", type=int, metavar="DIGITS",
                    help="round binary floats (DXF, SVG) to DIGITS decimal places (default: their shortest repr)")
     g.add_argument("--flatten", metavar="TOL",
@@ -101,6 +103,18 @@ def _pair_option(text: str, what: str):
     return parts
 
 
+def _scene_json(path: str) -> bool:
+    """Whether a ``.json`` file is a scene (not GeoJSON): its first bytes tell."""
+    from ..io.formats import detect_format
+
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+    except OSError:
+        return True  # load_scene says what is wrong with the path
+    return detect_format(path, head) == "json"
+
+
 def load_input(args):
     """The scene of ``args.scene``: a scene JSON as ``load_scene`` reads it, any other input through the readers."""
     from ..scene import load_scene
@@ -110,10 +124,11 @@ def load_input(args):
     radius = getattr(args, "finger_radius", None)
     options = (getattr(args, "format", None), getattr(args, "round", None), getattr(args, "flatten", None),
                getattr(args, "sidecar", None), fingers, com, radius)
-    if str(args.scene).lower().endswith(".json") and all(o is None for o in options):
+    from ..io.formats import read_scene
+
+    if str(args.scene).lower().endswith(".json") and all(o is None for o in options) and _scene_json(args.scene):
         return load_scene(args.scene)
     from ..errors import InvalidSceneError
-    from ..io.formats import read_scene
 
     if fingers is not None and len(fingers) != 2:
         raise InvalidSceneError(f"--finger must be given twice (finger 1, finger 2), got {len(fingers)}",

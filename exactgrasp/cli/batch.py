@@ -36,17 +36,12 @@ def add_arguments(c) -> None:
     bar.add_argument("--progress", dest="progress", action="store_true", default=None,
                      help="show the progress bar (default: when stderr is a terminal)")
     bar.add_argument("--no-progress", dest="progress", action="store_false")
-    add_part_options(c)
+    add_part_options(c, with_format=False)
 
 
 def cmd_batch(args) -> int:
     from ..io.batch import batch
 
-    if getattr(args, "format", None):
-        from ..errors import InvalidCatalogError
-
-        raise InvalidCatalogError("--format does not apply to a catalog: part files are recognised by extension",
-                                  path="format")
     progress = sys.stderr.isatty() if args.progress is None else args.progress
     run = batch(args.catalog, [o.strip() for o in args.ops.split(",") if o.strip()], output=args.output,
                 mode=args.mode, workers=args.workers, scheduler=args.scheduler, dask_local=args.dask_local,

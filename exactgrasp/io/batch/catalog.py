@@ -135,10 +135,32 @@ def _expand(base: Task, catalog: Dict[str, Any], counter: List[int]) -> List[Tas
     return out
 
 
+def _scene_with_catalog_keys(path: str) -> Optional[Dict[str, Any]]:
+    """A ``.json`` scene file that holds catalog keys (poses, openings, id), parsed; else None."""
+    if not path.lower().endswith(".json"):
+        return None
+    try:
+        with open(path, "rb") as fh:
+            data = _json_loads(fh.read().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None  # the worker reports what is wrong with the file
+    if isinstance(data, dict) and "vertices" in data and any(k in data for k in CATALOG_KEYS):
+        return data
+    return None
+
+
 def _file_task(path: str, part_id: str, counter: List[int], extra: Optional[Dict[str, Any]] = None) -> List[Task]:
     base = Task(key=part_id, part_id=part_id, source=path, index=0, path=path)
     catalog: Dict[str, Any] = {}
     mapping: Dict[str, Any] = {}
+    scene = _scene_with_catalog_keys(path)
+    if scene is not None:
+        # A scene file with its own poses / openings: read here, so each pose is a task.
+        scene.pop("id", None)
+        catalog = {k: scene.pop(k) for k in CATALOG_KEYS if k in scene}
+        scene.update({k: v for k, v in (extra or {}).items() if k not in CATALOG_KEYS})
+        catalog.update({k: v for k, v in (extra or {}).items() if k in CATALOG_KEYS})
+        return _expand(replace(base, path=None, mapping=scene), catalog, counter)
     try:
         side = sidecar_path(path)
         if side is not None:
