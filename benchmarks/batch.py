@@ -131,9 +131,17 @@ def main(argv=None) -> int:
     p.add_argument("--noop", type=int, default=2000)
     p.add_argument("--no-dask", action="store_true")
     p.add_argument("--out", default=str(HERE / "batch-results.json"))
+    p.add_argument("--keep", action="store_true", help="keep the catalog and the results files (printed)")
     args = p.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="exactgrasp-batch-bench-") as d:
+        if args.keep:
+            d = tempfile.mkdtemp(prefix="exactgrasp-batch-bench-")
+            print(f"files in {d}")
+        return _bench(args, Path(d))
+
+
+def _bench(args, tmp: Path) -> int:
     ops = tuple(args.ops.split(","))
-    tmp = Path(tempfile.mkdtemp(prefix="exactgrasp-batch-bench-"))
     t = time.perf_counter()
     sizes = make_catalog(tmp / "catalog.jsonl", args.parts, args.min_edges, args.max_edges)
     report_sizes = {str(k): v for k, v in sorted(sizes.items())}

@@ -322,3 +322,22 @@ def test_benchmark_smoke(tmp_path):
     assert rep["identical_files"] is True and [r["parts"] for r in rep["runs"]] == [3, 3]
     assert all(r["peak_rss_mib_per_worker"] and r["parts_per_second"] > 0 for r in rep["runs"])
     assert "| pool x1 |" in proc.stdout
+
+
+def test_a_budget_hit_during_the_first_imports_leaves_the_worker_sound():
+    # In a fresh process the engine's modules (numpy, flint...) are imported by the first part:
+    # a watchdog firing inside an import would leave numpy half-initialised and every later
+    # part of the worker failing ("cannot load module more than once per process").
+    code = ("import json, sys, exactgrasp\n"
+            "sys.path.insert(0, 'tests')\n"
+            "import test_batch as tb\n"
+            "heavy = tb.part(1, 64, with_id=False)\n"
+            "hits = [list(exactgrasp.batch([heavy], ops=('layout', 'drop-off'), workers=0, budget=b))[0].status\n"
+            "        for b in (0.02, 0.05, 0.1)]\n"
+            "again = list(exactgrasp.batch([tb.DIAMOND], ops=('layout', 'depth', 'drop-off'), workers=0))[0]\n"
+            "print(json.dumps([hits, again.status, again.record['results']['depth']['depth']['exact']]))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=str(ROOT),
+                          env=dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + sys.path)))
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    hits, again, depth = json.loads(proc.stdout)
+    assert hits == ["budget"] * 3 and again == "ok" and depth == DIAMOND_DEPTH

@@ -289,7 +289,7 @@ class BatchRun:
             for t in self.tasks:
                 rec = done.get(t.key)
                 if rec is not None and rec.get("mode") == self.job.mode and rec.get("ops") == list(self.job.ops) \
-                        and not (self.retry_failed and rec.get("status") != "ok"):
+                        and rec.get("detail") == self.job.detail and not (self.retry_failed and rec.get("status") != "ok"):
                     self.skipped += 1
                     continue
                 todo_list.append(t)

@@ -4,8 +4,8 @@
   ``write`` on an ``O_APPEND`` descriptor, then ``fsync``: a crash or ``SIGKILL`` loses at most
   the line being written, never one already written.
 * **Resume.**  Opening the file reads the complete lines (their ``key``); a torn last line
-  (no newline, or not JSON) is cut off.  A key whose line was computed with other operations
-  or another mode is run again; with ``retry_failed`` so are ``error`` and ``budget`` lines.
+  (no newline, or not JSON) is cut off.  A key whose line was computed with other operations,
+  another mode or another detail is run again; with ``retry_failed`` so are ``error`` and ``budget`` lines.
 * **Lock.**  The file is locked (``flock``) while a batch writes it: a second batch on the same
   file is refused instead of interleaving.
 * **Canonical order.**  When a batch finishes, the file is rewritten (to a temporary file,

@@ -316,7 +316,7 @@ def error_json(exc: BaseException) -> Dict[str, Any]:
 
 def _head(task, job: Job) -> Dict[str, Any]:
     return {"key": task.key, "id": task.part_id, "pose": task.pose_label, "format": LINE_FORMAT,
-            "mode": job.mode, "ops": list(job.ops)}
+            "mode": job.mode, "ops": list(job.ops), "detail": job.detail}
 
 
 def _dumps(record: Dict[str, Any]) -> str:
@@ -362,10 +362,18 @@ class _Watchdog:
 
     def _fire(self) -> None:
         with self._lock:
-            if self._armed:
-                ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self._tid),
-                                                           ctypes.py_object(BudgetExceededError))
-                self.fired = True
+            if not self._armed:
+                return
+            if _importing(sys._current_frames().get(self._tid)):
+                # An exception inside an import would leave a half-initialised module in
+                # sys.modules for every later part of this worker: wait for the import to end.
+                self._timer = threading.Timer(0.005, self._fire)
+                self._timer.daemon = True
+                self._timer.start()
+                return
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self._tid),
+                                                       ctypes.py_object(BudgetExceededError))
+            self.fired = True
 
     def __enter__(self):
         if self.seconds is not None:
@@ -379,10 +387,26 @@ class _Watchdog:
         if self._timer is not None:
             with self._lock:
                 self._armed = False
-            self._timer.cancel()
+                self._timer.cancel()
             if self.fired:  # a raised-but-not-yet-delivered exception must not escape later
                 ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self._tid), None)
         return False
+
+
+def _importing(frame) -> bool:
+    """Whether a thread whose innermost frame is ``frame`` is running an import."""
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _warm() -> None:
+    """Import what the operations import lazily before a watchdog can fire during it."""
+    import exactgrasp.api  # noqa: F401
+    from .. import report  # noqa: F401
+    from ..formats import _exact, text  # noqa: F401
 
 
 def _budget_hit(exc: BaseException) -> bool:
@@ -442,6 +466,8 @@ def run_task(task, job: Job) -> Tuple[str, Dict[str, Any]]:
     if task.error is not None:
         line = error_line(task, job, task.error)
     else:
+        if job.budget.seconds is not None:
+            _warm()
         _clear_caches()
         dog = _Watchdog(job.budget.seconds)
         try:
@@ -474,7 +500,7 @@ def run_task(task, job: Job) -> Tuple[str, Dict[str, Any]]:
                 rec.pop("results")
         if status != "ok":
             rec.setdefault("source", task.source)
-        order = ["key", "id", "pose", "format", "mode", "ops", "status", "source", "input", "rotation", "part",
+        order = ["key", "id", "pose", "format", "mode", "ops", "detail", "status", "source", "input", "rotation", "part",
                  "results", "budget", "error"]
         line = _dumps({k: rec[k] for k in order if k in rec})
     meta = {"seconds": time.perf_counter() - t0, "pid": os.getpid(),
