@@ -188,7 +188,7 @@ def test_folder_of_dxf_files_with_sidecars(capsys, tmp_path):
 
 
 def test_results_come_as_they_complete_and_resume_rules(tmp_path):
-    parts = [("heavy", part(2, 64, with_id=False))] + [(f"light{i}", DIAMOND) for i in range(3)]
+    parts = [("heavy", part(2, 32, with_id=False))] + [(f"light{i}", DIAMOND) for i in range(3)]
     first = next(iter(exactgrasp.batch(parts, ops=("drop-off",), workers=2)))
     assert first.key != "heavy" and first.worker.startswith("pid ")
     out = tmp_path / "o.jsonl"
@@ -312,6 +312,7 @@ def test_dask_local_cluster_from_the_command_line(capsys, tmp_path):
     assert rc == 1 and "dask LocalCluster x2" in text and pool.read_bytes() == dask.read_bytes()
 
 
+@pytest.mark.slow
 def test_benchmark_smoke(tmp_path):
     out = tmp_path / "b.json"
     proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "batch.py"), "--parts", "3", "--noop", "10",

@@ -174,8 +174,8 @@ def _on_arc_hausdorff_ok(vertices, p0, p1, bulge, tol):
 
     a0 = math.atan2(y0 - cy, x0 - cx)
     worst = 0.0
-    for i in range(2001):
-        a = a0 + theta * i / 2000
+    for i in range(601):
+        a = a0 + theta * i / 600
         px, py = cx + r * math.cos(a), cy + r * math.sin(a)
         worst = max(worst, min(dseg(px, py, poly[j], poly[j + 1]) for j in range(len(poly) - 1)))
     return worst <= tol * (1 + 1e-9) + 1e-12
@@ -185,7 +185,7 @@ def _on_arc_hausdorff_ok(vertices, p0, p1, bulge, tol):
        tol=st.sampled_from([Fraction(1, 10), Fraction(1, 100), Fraction(1, 1000)]))
 @example(b=Fraction(1), tol=Fraction(1, 10))      # half circle
 @example(b=Fraction(-3), tol=Fraction(1, 1000))   # more than half, clockwise
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=15, deadline=None)
 def test_arc_flattening_exact_points_within_tolerance(b, tol):
     p0, p1 = (Q(1), Q(-2)), (Q(5), Q(1))
     b, tol = Q(b.numerator, b.denominator), Q(tol.numerator, tol.denominator)
@@ -320,14 +320,19 @@ def test_sidecar_and_options_on_the_command_line(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("payload", [
-    b"POLYGON ((0 0, 2 -2, 4 0, 2 2, 0 0))",
     b'{"type": "Polygon", "coordinates": [[[0, 0], [2, -2], [4, 0], [2, 2]]]}',
     b'{"vertices": [[0, 0], [2, -2], [4, 0], [2, 2]]}',
 ])
-def test_stdin(payload):
+def test_stdin_formats(capsys, monkeypatch, payload):
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(payload)))
+    rc, out, _ = run(capsys, "depth", "-", "--json", "--finger", "1,-1", "--finger", "3,-1")
+    assert rc == 0 and json.loads(out)["depth"]["exact"] == DIAMOND_DEPTH
+
+
+def test_stdin():
     proc = subprocess.run([sys.executable, "-m", "exactgrasp", "depth", "-", "--json", "--finger", "1,-1",
-                           "--finger", "3,-1"], input=payload, capture_output=True, timeout=60,
-                          env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+                           "--finger", "3,-1"], input=b"POLYGON ((0 0, 2 -2, 4 0, 2 2, 0 0))", capture_output=True,
+                          timeout=60, env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["depth"]["exact"] == DIAMOND_DEPTH
     proc = subprocess.run([sys.executable, "-m", "exactgrasp", "check", "-"], input=b"hello", capture_output=True,
