@@ -79,7 +79,7 @@ def dispatch_overhead(n: int, dask: bool) -> dict:
 
         t = time.perf_counter()
         cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                           dashboard_address=None, silence_logs=logging.ERROR)
+                                           dashboard_address=None, silence_logs=logging.CRITICAL)
         client = distributed.Client(cluster)
         out["dask_cluster_start_seconds"] = time.perf_counter() - t
         try:

@@ -184,7 +184,10 @@ def _dask_results(tasks: Iterator[Task], job: Job, scheduler: Optional[str], das
         import logging
 
         cluster = distributed.LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True,
-                                           host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+                                           host="127.0.0.1", dashboard_address=None,
+                                           # Its own close races (worker heartbeats to a closed
+                                           # scheduler) are no news; task failures are lines.
+                                           silence_logs=logging.CRITICAL)
         client = distributed.Client(cluster)
     try:
         slots = max(1, sum(client.nthreads().values()))

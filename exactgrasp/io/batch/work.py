@@ -103,6 +103,7 @@ def _stance(c: Optional[Dict[str, Any]]) -> Optional[Dict[str, Any]]:
 
 
 def op_layout(problem, job: Job, task) -> Dict[str, Any]:
+    """Every equilibrium stance at the pose (paper section II): stance counts, and the grasp's status."""
     from ...api import grasp_status, layout
     from ..report import grasp_json, layout_json
 
@@ -123,6 +124,7 @@ def op_layout(problem, job: Job, task) -> Dict[str, Any]:
 
 
 def op_depth(problem, job: Job, task) -> Dict[str, Any]:
+    """The depth of the basket grasp (paper section III, Theorem 1, and the escape search)."""
     from ...api import depth
     from ..report import depth_json
 
@@ -172,6 +174,7 @@ def _openings(res, openings) -> List[Dict[str, Any]]:
 
 
 def op_drop_off(problem, job: Job, task) -> Dict[str, Any]:
+    """The drop-off opening sigma1 and margin (paper section V), and the task's openings held or not."""
     from ...api import drop_off
     from ..report import dropoff_json
 
@@ -197,7 +200,18 @@ OPS: Dict[str, Callable[..., Dict[str, Any]]] = {"layout": op_layout, "depth": o
 
 
 def register_op(name: str, fn: Callable[..., Dict[str, Any]]) -> None:
-    """Add an operation (e.g. grasp selection) under ``name``; ``fn(problem, job, task) -> dict``."""
+    """Add an operation (e.g. grasp selection) under ``name``; ``fn(problem, job, task) -> dict``.
+
+    Pool and Dask workers import the function by its module, so register it at import time of
+    a module the workers import too.
+
+    Examples
+    --------
+    >>> register_op("vertices", lambda problem, job, task: {"n": problem.polygons[0].n})
+    >>> sorted(OPS)
+    ['depth', 'drop-off', 'layout', 'vertices']
+    >>> del OPS["vertices"]
+    """
     OPS[name] = fn
 
 
@@ -301,7 +315,14 @@ def _posed(mapping: Dict[str, Any], pose: Dict[str, Any]):
 
 # --------------------------------------------------------------------------- the line
 def error_json(exc: BaseException) -> Dict[str, Any]:
-    """An exception as the ``error`` entry of a line: type, exit status, one-line message, field."""
+    """An exception as the ``error`` entry of a line: type, exit status, one-line message, field.
+
+    Examples
+    --------
+    >>> from exactgrasp.errors import InvalidSceneError
+    >>> error_json(InvalidSceneError("expected a point", field="fingers[0]"))
+    {'type': 'InvalidSceneError', 'exit_status': 2, 'message': 'fingers[0]: expected a point', 'field': 'fingers[0]'}
+    """
     status = getattr(exc, "exit_status", 4)
     msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
     out: Dict[str, Any] = {"type": type(exc).__name__, "exit_status": status if isinstance(status, int) else 4,
