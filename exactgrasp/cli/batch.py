@@ -30,6 +30,8 @@ def add_arguments(c) -> None:
     c.add_argument("--detail", choices=["summary", "full"], default="summary",
                    help="headline numbers per operation (default) or the full single-part JSON reports")
     c.add_argument("--retry-failed", action="store_true", help="on resume, run error and budget lines again")
+    c.add_argument("--fast", action="store_true", help="depth by the contour search only (milliseconds; a lower "
+                   "bound unless its escape is certified), no escape proof")
     c.add_argument("--stats", action="store_true", help="add the interval filters' counts to each result")
     c.add_argument("--timings", metavar="FILE", help="write seconds, worker and peak memory per part (JSONL)")
     bar = c.add_mutually_exclusive_group()
@@ -46,7 +48,7 @@ def cmd_batch(args) -> int:
     run = batch(args.catalog, [o.strip() for o in args.ops.split(",") if o.strip()], output=args.output,
                 mode=args.mode, workers=args.workers, scheduler=args.scheduler, dask_local=args.dask_local,
                 budget=args.budget, detail=args.detail, floats=args.round, flatten=args.flatten, stats=args.stats,
-                retry_failed=args.retry_failed, progress=progress,
+                retry_failed=args.retry_failed, progress=progress, fast=args.fast,
                 memory_limit=int(args.memory_limit * (1 << 30)) if args.memory_limit else None)
     timings = open(args.timings, "a", encoding="utf-8") if args.timings else None
     try:

@@ -366,7 +366,7 @@ def batch(catalog: Union[str, os.PathLike, Iterable[Any]], ops: Sequence[str] = 
           scheduler: Optional[str] = None, dask_local: Optional[int] = None, budget: Optional[float] = None,
           detail: str = "summary", floats: Optional[int] = None, flatten: Any = None, stats: bool = False,
           retry_failed: bool = False, memory_limit: Optional[int] = None, progress: bool = False,
-          window: Optional[int] = None) -> BatchRun:
+          window: Optional[int] = None, fast: bool = False) -> BatchRun:
     """Certify a catalog of parts; iterate the returned :class:`BatchRun` for results as they complete.
 
     Parameters
@@ -391,6 +391,9 @@ def batch(catalog: Union[str, os.PathLike, Iterable[Any]], ops: Sequence[str] = 
         Reading options of :func:`exactgrasp.io.formats.read_part` (``--round``, ``--flatten``).
     stats : bool
         Add each operation's filter counts.
+    fast : bool
+        ``depth`` by the contour search only (no escape proof; its value a lower bound unless
+        the line's ``escape.fast_escape_certified`` is true).
     retry_failed : bool
         On resume, run ``error`` and ``budget`` lines again.
     memory_limit : int, optional
@@ -437,7 +440,7 @@ def batch(catalog: Union[str, os.PathLike, Iterable[Any]], ops: Sequence[str] = 
     else:
         tasks = catalog_of_objects(catalog)
     job = Job(ops=ops, mode=mode, round_digits=floats, flatten=None if flatten is None else str(flatten),
-              budget=Budget(seconds=budget), detail=detail, stats=stats)
+              budget=Budget(seconds=budget), detail=detail, stats=stats, fast=fast)
     return BatchRun(tasks, job, output=None if output is None else os.fspath(output), workers=workers,
                     scheduler=scheduler, dask_local=dask_local, memory_limit=memory_limit, retry_failed=retry_failed,
                     progress=progress, window=window)

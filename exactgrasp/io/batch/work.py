@@ -74,6 +74,7 @@ class Job:
     budget: Budget = Budget()
     detail: str = "summary"
     stats: bool = False
+    fast: bool = False
 
 
 # --------------------------------------------------------------------------- operations
@@ -124,27 +125,48 @@ def op_layout(problem, job: Job, task) -> Dict[str, Any]:
 
 
 def op_depth(problem, job: Job, task) -> Dict[str, Any]:
-    """The depth of the basket grasp (paper section III, Theorem 1, and the escape search)."""
+    """The depth of the basket grasp: the proved escape height (``proofs/escape_critical_values.md``),
+    with Theorem 1's first puncture and the contour search's value beside it; ``job.fast``: the
+    contour search only (paper section III and the escape search: a lower bound unless certified)."""
     from ...api import depth
     from ..report import depth_json
 
-    res = _call(depth, problem, job)
+    kwargs: Dict[str, Any] = {"mode": job.mode, "fast": job.fast}
+    if not job.fast and job.budget.seconds is not None:
+        # The proof stops by itself a little before the part's wall-clock budget, so a part
+        # whose proof is long reports its certified bracket instead of a budget line.
+        kwargs["budget_seconds"] = 0.8 * job.budget.seconds
+    kwargs.update(dict(job.budget.engine))
+    res = depth(problem, **kwargs)
     if job.detail == "full":
-        return _filter(depth_json(res), res, job)
+        out = depth_json(res)
+        if out.get("escape"):
+            out["escape"].pop("seconds", None)  # a line holds no time (same bytes on every backend)
+        return _filter(out, res, job)
     if not res.basket:
         return _filter({"basket": False, "reason": res.reason}, res, job)
     # The headline entries of depth_json, built without writing the contour (twice the cost
     # of the computation on small parts).
     from ..report import _candidate_json, num, reduction_json
 
+    def opt(x):
+        return num(x) if x is not None else None
+
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0), "h0": num(res.h0),
-                           "depth": num(res.depth) if res.depth is not None else None,
-                           "first_puncture": num(res.first_puncture) if res.first_puncture is not None else None}
+                           "depth": opt(res.depth), "fast_depth": opt(res.fast_depth),
+                           "first_puncture": opt(res.first_puncture), "caged": res.caged}
     out["limiting"] = _stance(_candidate_json(res.tracer, res.limiting[0], res.h0)) if res.limiting else None
     if len(res.limiting) > 1:
         out["ties"] = len(res.limiting)
-    out["escape"] = {"certified": res.escape_certified,
-                     "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}
+    proof = res.escape
+    if proof is None:
+        out["escape"] = {"proved": False, "fast_escape_certified": res.escape_certified,
+                         "fast_depth_upper_bound": opt(res.depth_upper_bound)}
+    else:
+        def rel(x):
+            return num(x - res.h0) if x is not None else None
+        out["escape"] = {"proved": bool(proof.certified), "caged": proof.caged, "lower": rel(proof.lower),
+                         "upper": rel(proof.upper), "boxes": proof.boxes, "budget": proof.budget}
     out["notes"] = list(res.notes)
     out.update(reduction_json(res.reduction))
     return _filter(out, res, job)
