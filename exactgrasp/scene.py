@@ -13,6 +13,7 @@ from __future__ import annotations
 import difflib
 import json
 import os
+import re
 from dataclasses import dataclass
 from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -21,17 +22,14 @@ from .geometry.polygon import Polygon, point_segment_distance2
 from .geometry.problem import Contact
 from .geometry.vector import Vec, dot, norm2, sub
 from .numbers import Rational, parse_rational, rational_to_text
+from .numbers.reader import JsonNumber, read_json
 
 TOP_LEVEL_KEYS = ("vertices", "center_of_mass", "fingers", "finger_radius", "disc_tolerance", "name",
                   "description")
 
 
-class _JsonNumber(str):
-    """The decimal text of a JSON number, kept so it can be read exactly."""
-
-
-def _reject_constant(name: str):
-    raise InvalidSceneError(f"{name} is not a finite number", field="", constant=name)
+#: The decimal text of a JSON number, kept so it can be read exactly (the shared reader's type).
+_JsonNumber = JsonNumber
 
 
 @dataclass(frozen=True)
@@ -124,7 +122,7 @@ class Scene:
 
 def _number(value: Any, where: str) -> Rational:
     if isinstance(value, bool) or value is None or isinstance(value, (list, dict)):
-        raise InvalidSceneError(f"expected a number, got {json.dumps(value)}", field=where, value=value)
+        raise InvalidSceneError(f"expected a number, got {_brief(value)}", field=where, value=value)
     if isinstance(value, float):
         raise InvalidSceneError("binary floats are not exact; pass the number as a string or JSON text",
                                 field=where, value=value)
@@ -134,9 +132,21 @@ def _number(value: Any, where: str) -> Rational:
         raise InvalidSceneError(f"not a number: {exc}", field=where, value=value) from None
 
 
+_INDEX = re.compile(r"-?[0-9]+")
+
+
+def _brief(value: Any, width: int = 60) -> str:
+    """A value as JSON for an error message, cut to one short line."""
+    try:
+        text = json.dumps(value, default=str)
+    except (TypeError, ValueError, RecursionError):
+        text = type(value).__name__
+    return text if len(text) <= width else text[: width - 25] + f"... ({len(text)} characters)"
+
+
 def _point(value: Any, where: str) -> Vec:
     if not isinstance(value, (list, tuple)) or len(value) != 2:
-        raise InvalidSceneError(f"expected a point [x, y], got {json.dumps(value, default=str)}",
+        raise InvalidSceneError(f"expected a point [x, y], got {_brief(value)}",
                                 field=where, value=value)
     return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
 
@@ -144,11 +154,13 @@ def _point(value: Any, where: str) -> Vec:
 def _check_keys(mapping: Mapping, allowed: Sequence[str], where: str) -> None:
     for key in mapping:
         if key not in allowed:
-            close = difflib.get_close_matches(str(key), allowed, n=1)
+            key = str(key)
+            shown = key if len(key) <= 60 else key[:40] + f"...({len(key)} characters)"
+            close = difflib.get_close_matches(key, allowed, n=1) if len(key) <= 60 else []
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            path = f"{where}.{key}" if where else str(key)
-            raise InvalidSceneError(f"unknown key {key!r}{hint}; allowed: {', '.join(allowed)}",
-                                    field=path, key=key)
+            path = f"{where}.{shown}" if where else shown
+            raise InvalidSceneError(f"unknown key {shown!r}{hint}; allowed: {', '.join(allowed)}",
+                                    field=path, key=shown)
 
 
 def _contact(polygon: Polygon, value: Any, where: str, index_map,
@@ -168,13 +180,12 @@ def _contact(polygon: Polygon, value: Any, where: str, index_map,
                                         field=f"{where}.{key}")
         edge = value["edge"]
         if isinstance(edge, _JsonNumber):
-            try:
-                edge = int(str(edge))
-            except ValueError:
-                raise InvalidSceneError(f"edge index must be an integer, got {edge}",
-                                        field=f"{where}.edge") from None
+            if not _INDEX.fullmatch(edge):
+                raise InvalidSceneError(f"edge index must be an integer, got {_brief(edge)}",
+                                        field=f"{where}.edge")
+            edge = int(parse_rational(str(edge)))
         if isinstance(edge, bool) or not isinstance(edge, int):
-            raise InvalidSceneError(f"edge index must be an integer, got {json.dumps(edge, default=str)}",
+            raise InvalidSceneError(f"edge index must be an integer, got {_brief(edge)}",
                                     field=f"{where}.edge")
         n_in = len(index_map)
         if not 0 <= edge < n_in:
@@ -345,9 +356,26 @@ def load_scene(source: Union[str, os.PathLike, Mapping]) -> Scene:
         finger_points = (p1, p2)
         if radius[0] > 0 or radius[1] > 0:
             _check_discs(polygon, fingers, finger_points, centers, radius)
-    if "name" in data:
-        name = str(data["name"])
+    name = _text_field(data, "name")
+    _text_field(data, "description")
     return Scene(polygon, com, fingers, finger_points, radius, tuple(notes), name, centers, tolerance)
+
+
+def _text_field(data: Mapping, key: str) -> str:
+    """An optional free-text entry: a string (or absent / null), nothing else."""
+    value = data.get(key)
+    if value is None:
+        return ""
+    if not isinstance(value, str) or isinstance(value, JsonNumber):
+        raise InvalidSceneError(f"{key!r} must be a string, got {_json_type(value)}", field=key)
+    return value
+
+
+def _json_type(value: Any) -> str:
+    if isinstance(value, JsonNumber):
+        return "a number"
+    return {dict: "an object", list: "a list", bool: "a boolean", str: "a string"}.get(
+        type(value), type(value).__name__)
 
 
 def _check_discs(polygon: Polygon, fingers, points, centers, radius: Tuple[Rational, Rational]) -> None:
@@ -387,28 +415,9 @@ def _check_discs(polygon: Polygon, fingers, points, centers, radius: Tuple[Ratio
 def _read(source: Union[str, os.PathLike, Mapping]) -> Any:
     if isinstance(source, Mapping):
         return _normalise(source)
-    text: str
-    if isinstance(source, str) and source.lstrip().startswith("{"):
-        text = source
-        origin = "<string>"
-    else:
-        path = os.fspath(source)
-        if not os.path.exists(path):
-            raise InvalidSceneError(f"no such file: {path}", field="", path=path)
-        if os.path.isdir(path):
-            raise InvalidSceneError(f"{path} is a directory, not a scene file", field="", path=path)
-        try:
-            with open(path, encoding="utf-8") as fh:
-                text = fh.read()
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InvalidSceneError(f"cannot read {path}: {exc}", field="", path=path) from None
-        origin = path
-    try:
-        return json.loads(text, parse_float=_JsonNumber, parse_int=_JsonNumber,
-                          parse_constant=_reject_constant)
-    except json.JSONDecodeError as exc:
-        raise InvalidSceneError(f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
-                                field="", path=origin, line=exc.lineno, column=exc.colno) from None
+    # The one hardened reader (size, nesting, encoding, repeated keys, NaN, digit limits:
+    # exactgrasp.numbers.limits); numbers stay decimal text until _number reads them exactly.
+    return read_json(source, error=InvalidSceneError, numbers="text", what="scene")
 
 
 def _normalise(value: Any) -> Any:

@@ -36,6 +36,7 @@ from ..errors import UncertainPredicateError
 from ..geometry.polygon import Polygon, point_in_polygon
 from ..geometry.vector import Vec, cross, sub
 from ..numbers.ball import Ball
+from ..numbers.doubles import scale_exponent, scaled
 from ..numbers.field import current, using
 
 __all__ = ["ray_leaves", "slides_off", "certify_exit"]
@@ -55,30 +56,55 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
 
     A double-precision filter with a generous error bound (CGAL-style static filter): an
     edge whose two ends are certainly strictly on one side of the line can hold no event.
-    Everything it cannot decide goes to the exact loop.
+    Everything it cannot decide goes to the exact loop.  The side of a vertex is the sign
+    of ``d x (V - f)``, unchanged when the positions and ``d`` are scaled by powers of two:
+    both are scaled exactly into ``[-1, 1]`` first (``Polygon.vertices_scaled``), so parts
+    of any size are filtered without overflow, and when an input has no finite enclosure
+    every edge goes to the exact loop.
     """
-    V = P.vertices_float
-    fx, fy, dx, dy = (float(v) for v in (f[0], f[1], d[0], d[1]))
-    rad = max(_radius(v) for v in (f[0], f[1], d[0], d[1]))
+    everything = list(range(P.n))
+    ends_f = [_ends(v) for v in f]
+    ends_d = [_ends(v) for v in d]
+    if any(e is None for e in ends_f + ends_d):
+        return everything
+    k, V = P.vertices_scaled
+    kf = scale_exponent(c for e in ends_f for c in e)
+    if kf > k:  # a finger beyond the part's extent: the part's doubles shrink instead
+        V = V * 2.0 ** (k - kf)
+        k = kf
+    m = scale_exponent(c for e in ends_d for c in e)
+    (fx, fy), rf = _mid_rad(ends_f, k)
+    (dx, dy), rd = _mid_rad(ends_d, m)
+    rad = max(rf, rd)
     rx, ry = V[:, 0] - fx, V[:, 1] - fy
     side = dx * ry - dy * rx
     # |error| <= (input perturbation rad in d) |r| + |d| (rad in f, rounding of V) + rounding:
     # bounded for any |d|, with a wide margin over the few ulps of double rounding.
     reach = np.abs(V[:, 0]) + np.abs(V[:, 1]) + abs(fx) + abs(fy) + rad
     norm_d = abs(dx) + abs(dy) + rad
-    bound = norm_d * reach * 2.0 ** -40 + 4 * rad * reach * (1 + norm_d)
+    bound = norm_d * reach * 2.0 ** -40 + 4 * rad * reach * (1 + norm_d) + 2.0 ** -900
     sgn = np.where(side > bound, 1, np.where(side < -bound, -1, 0))
     nxt = np.roll(sgn, -1)
     keep = ~((sgn == nxt) & (sgn != 0))
     return [int(j) for j in np.flatnonzero(keep)]
 
 
-def _radius(x: Any) -> float:
-    # Absolute half-width bound of the double float(x): the ball's width plus a double's rounding.
+def _ends(x: Any):
+    """Exact rational ends ``(lo, hi)`` of a number's enclosure, ``None`` when it has none."""
     if type(x) is Ball:
-        lo, hi = x.bounds()
-        return float(hi - lo) + 2.0 ** -50 * abs(float(x))
-    return 2.0 ** -50 * abs(float(x))
+        b = x.finite_bounds()
+        return b
+    return (x, x)
+
+
+def _mid_rad(ends, k: int):
+    """Doubles of the midpoints scaled by ``2**-k`` and a bound on their distance to every
+    point of the (scaled) enclosures: the half-width plus the rounding of the midpoints."""
+    mids = [(lo + hi) / 2 for lo, hi in ends]
+    half = max((hi - lo) / 2 for lo, hi in ends)
+    vals = scaled(mids, k)
+    rad = scaled([half], k)[0] + 2.0 ** -50 * max(abs(v) for v in vals)
+    return vals, rad
 
 
 def _ends_ahead(a: Vec, b: Vec, f: Vec, d: Vec) -> list:

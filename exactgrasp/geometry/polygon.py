@@ -13,6 +13,7 @@ from typing import Any, List, Optional, Sequence, Tuple
 
 from ..errors import InvalidSceneError
 from ..numbers import Rational
+from ..numbers.doubles import scale_exponent, scaled, to_double
 from .vector import Vec, cross, dot, norm2, rot90, sub
 
 
@@ -114,11 +115,16 @@ def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
 
     A float prefilter with a generous relative margin, so it can only report
     too many pairs, never too few; each candidate is then decided exactly.
+    The coordinates are first scaled exactly by a power of two into ``[-1, 1]``
+    (:mod:`exactgrasp.numbers.doubles`): boxes overlap or not regardless of the
+    scale, no double overflows (``1e400`` coordinates), and the margin stays far
+    above the rounding of every coordinate, subnormal ones included.
     """
     import numpy as np
 
     n = len(vertices)
-    xy = np.array([[float(x), float(y)] for x, y in vertices])
+    k = scale_exponent(c for p in vertices for c in p)
+    xy = np.array(scaled([c for p in vertices for c in p], k), dtype=float).reshape(n, 2)
     nxt = np.roll(xy, -1, axis=0)
     lo = np.minimum(xy, nxt)
     hi = np.maximum(xy, nxt)
@@ -246,10 +252,35 @@ class Polygon:
 
     @cached_property
     def vertices_float(self):
-        """The vertices as an ``(n, 2)`` array of doubles (for filters that bound their own error)."""
+        """The vertices as an ``(n, 2)`` array of doubles (for filters that bound their own error).
+
+        Nearest doubles, ``+-inf`` beyond the range of doubles; filters that must work at any
+        scale use :attr:`vertices_scaled` instead.
+        """
         import numpy as np
 
-        return np.array([(float(x), float(y)) for x, y in self.vertices], dtype=float)
+        return np.array([(to_double(x), to_double(y)) for x, y in self.vertices], dtype=float)
+
+    @cached_property
+    def vertices_scaled(self):
+        """``(k, V)``: the vertices times ``2**-k`` as an ``(n, 2)`` array of doubles in ``[-1, 1]``.
+
+        The scaling is exact (a power of two, :func:`exactgrasp.numbers.doubles.scale_exponent`),
+        so a filter evaluating scale-invariant signs on ``V`` works for parts of any size.
+
+        Examples
+        --------
+        >>> from exactgrasp.numbers import Rational
+        >>> P = Polygon.from_vertices([(0, 0), (Rational(10) ** 400, 0), (0, 1)])
+        >>> k, V = P.vertices_scaled
+        >>> k, float(V[1, 0]) <= 1.0
+        (1329, True)
+        """
+        import numpy as np
+
+        k = scale_exponent(c for p in self.vertices for c in p)
+        V = np.array(scaled([c for p in self.vertices for c in p], k), dtype=float).reshape(self.n, 2)
+        return k, V
 
     def edge_vector(self, j: int) -> Vec:
         """``P[j+1] - P[j]`` (not unit)."""

@@ -7,30 +7,51 @@ number (integer coefficients low to high degree, rational isolating interval).
 """
 from __future__ import annotations
 
+import math
 from typing import Any, Dict, List
 
 from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
 from ..numbers import Algebraic, Quadratic, number_to_json
+from ..numbers.doubles import double_above, double_below, to_double
 
 
 def num(x: Any) -> Dict[str, Any]:
     """A number in the tool-wide convention.
 
     A ball from ``auto`` mode is written by its exact value; a ``float``-mode
-    ball has ``"exact": null`` and its certified enclosure ``"interval"``.
+    ball has ``"exact": null`` and its certified enclosure ``"interval"``: the
+    ball's exact rational ends rounded *outward* to doubles (the lower end down,
+    the upper end up, :func:`~exactgrasp.numbers.doubles.double_below` /
+    :func:`~exactgrasp.numbers.doubles.double_above`), so the written interval
+    contains the exact value; an end beyond the range of doubles is ``null``
+    (unbounded on that side), as is ``"float"`` there.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> from exactgrasp.numbers.ball import Ball
+    >>> out = num(Ball.float(Rational(1, 10)))
+    >>> lo, hi = out["interval"]
+    >>> Rational(lo) <= Rational(1, 10) <= Rational(hi), out["exact"]
+    (True, None)
     """
     from ..numbers.ball import Ball
 
     if isinstance(x, Ball):
         if not x.has_exact:
             lo, hi = x.bounds()
-            return {"exact": None, "decimal": x.to_decimal(16), "float": float(x),
-                    "interval": [float(lo), float(hi)]}
+            return {"exact": None, "decimal": x.to_decimal(16), "float": _finite(to_double((lo + hi) / 2)),
+                    "interval": [_finite(double_below(lo)), _finite(double_above(hi))]}
         x = x.exact()
     if isinstance(x, Quadratic) and not x.is_rational:
         x = x.to_algebraic()
     return number_to_json(x)
+
+
+def _finite(f: float):
+    """A double for JSON, which has no infinities: ``None`` beyond the range of doubles."""
+    return f if math.isfinite(f) else None
 
 
 def features_json(feats) -> List[List[Any]]:
@@ -167,8 +188,6 @@ def _deg(pt) -> float:
 
 
 def _deg_cs(c, s) -> float:
-    import math
-
     return math.degrees(math.atan2(float(s), float(c)))
 
 

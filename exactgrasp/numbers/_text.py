@@ -25,8 +25,11 @@ from __future__ import annotations
 import math
 import re
 
+import gmpy2
+
+from exactgrasp.numbers import limits
 from exactgrasp.numbers.errors import InvalidNumberError
-from exactgrasp.numbers.rational import Rational, parse_rational, rational_to_text
+from exactgrasp.numbers.rational import Rational, _short, parse_rational, rational_to_text
 
 __all__ = ["format_root", "parse_root", "looks_like_root", "simplest_between"]
 
@@ -55,7 +58,8 @@ def format_root(coeffs, lo, hi) -> str:
     >>> format_root((1, 0, -3), Rational(-2), Rational(-1))
     'root([1, 0, -3], [-2, -1])'
     """
-    body = ", ".join(str(int(c)) for c in coeffs)
+    # GMP prints integers of any length (Python's int -> str stops at 4,300 digits).
+    body = ", ".join(str(gmpy2.mpz(c)) for c in coeffs)
     return f"root([{body}], [{rational_to_text(lo)}, {rational_to_text(hi)}])"
 
 
@@ -66,7 +70,9 @@ def parse_root(text: str):
     ------
     InvalidNumberError
         If the syntax is wrong, a coefficient is not an integer, an end is
-        not a rational or ``lo > hi``; ``.text`` holds the text.
+        not a rational or ``lo > hi``; ``.text`` holds the text.  Also beyond the
+        limits of :mod:`exactgrasp.numbers.limits` (degree, coefficient bits,
+        degree x bits), checked before any root is isolated (``.limit`` names it).
 
     Examples
     --------
@@ -76,31 +82,36 @@ def parse_root(text: str):
     match = _ROOT.fullmatch(text.strip())
     if not match:
         raise InvalidNumberError(
-            f"{text!r} is not of the form 'root([c0, c1, ..., cn], [lo, hi])'",
-            text=text,
+            f"{_short(text)} is not of the form 'root([c0, c1, ..., cn], [lo, hi])'",
+            text=text[:200],
         )
+    items = match.group("coeffs").split(",")
+    # The degree is refused before a single coefficient is converted.
+    limits.check_root(len(items) - 1, 0, text)
     coeffs = []
-    for item in match.group("coeffs").split(","):
+    for item in items:
         item = item.strip()
         if not _INTEGER.fullmatch(item):
             raise InvalidNumberError(
-                f"in {text!r}: the coefficient {item!r} is not an integer",
-                text=text,
+                f"in {_short(text)}: the coefficient {_short(item, 30)} is not an integer",
+                text=text[:200],
             )
-        coeffs.append(int(item))
+        limits.check_digits(item.lstrip("+-"), f"in {_short(text)}: a coefficient", text)
+        coeffs.append(int(gmpy2.mpz(item)))
+    limits.check_root(len(coeffs) - 1, max(abs(c).bit_length() for c in coeffs), text)
     ends = [item.strip() for item in match.group("interval").split(",")]
     if len(ends) != 2:
         raise InvalidNumberError(
-            f"in {text!r}: the interval must have exactly two ends [lo, hi]",
-            text=text,
+            f"in {_short(text)}: the interval must have exactly two ends [lo, hi]",
+            text=text[:200],
         )
     try:
         lo, hi = (parse_rational(end) for end in ends)
     except InvalidNumberError as err:
-        raise InvalidNumberError(f"in {text!r}: {err.message}", text=text) from None
+        raise InvalidNumberError(f"in {_short(text)}: {err.message}", text=text[:200]) from None
     if lo > hi:
         raise InvalidNumberError(
-            f"in {text!r}: the interval is empty (lo > hi)", text=text
+            f"in {_short(text)}: the interval is empty (lo > hi)", text=text[:200]
         )
     return coeffs, lo, hi
 

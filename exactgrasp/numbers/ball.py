@@ -42,6 +42,7 @@ True
 """
 from __future__ import annotations
 
+import math
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import gmpy2
@@ -310,8 +311,44 @@ class Ball:
         return float(self.v.mid())
 
     def bounds(self) -> Tuple[Any, Any]:
-        """Exact rational lower and upper ends of the enclosure."""
-        return arb_bounds(self.v)
+        """Exact rational lower and upper ends of the enclosure.
+
+        A ball can lose its finite enclosure (a division by a ball that contains zero
+        although the exact divisor is not zero, at extreme scales); then the ends come
+        from the exact shadow, and a float-mode ball raises.
+
+        Raises
+        ------
+        UncertainPredicateError
+            For a float-mode ball without a finite enclosure.
+        """
+        b = self.finite_bounds()
+        if b is None:
+            raise UncertainPredicateError("no finite enclosure: this number was computed in float mode",
+                                          value=str(self.v))
+        return b
+
+    def finite_bounds(self) -> Optional[Tuple[Any, Any]]:
+        """:meth:`bounds`, or ``None`` (never an exception) when there are no finite ends.
+
+        Examples
+        --------
+        >>> from exactgrasp.numbers import Rational
+        >>> lo, hi = Ball.lazy(Rational(1, 3)).finite_bounds()
+        >>> lo < Rational(1, 3) < hi
+        True
+        >>> y = Ball.float(Rational(1, 3))
+        >>> (1 / (y - y)).finite_bounds() is None
+        True
+        """
+        if self.v.is_finite():
+            return arb_bounds(self.v)
+        if not self.has_exact:
+            return None
+        x = self.exact()
+        if type(x) is _MPQ or type(x) is int:
+            return _mpq(x), _mpq(x)
+        return x.enclosure(53)
 
     def to_decimal(self, digits: int = 15) -> str:
         return self.v.mid().str(min(digits, 16), radius=False)
@@ -697,8 +734,9 @@ def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
     av = _arbs(cs)
     lead = av[-1]
     reals = None
-    if lead > 0 or lead < 0:
-        z = np.roots([float(a.mid()) for a in reversed(av)])
+    mids = _scaled_mids(av) if (lead > 0 or lead < 0) else None
+    if mids is not None:
+        z = np.roots(mids[::-1])
         if len(z) == n and np.all(np.isfinite(z)):
             centres = [complex(w.real, 0.0) if abs(w.imag) <= 1e-7 * (1 + abs(w)) else complex(w)
                        for w in z]
@@ -719,6 +757,26 @@ def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
             b.root = (list(cs), lo, hi)
         out.append(b)
     return out
+
+
+def _scaled_mids(av: List[arb]) -> Optional[List[float]]:
+    """The coefficients' midpoints as doubles, all divided by one power of two so that the
+    largest is about 1: the roots do not change, and no double overflows or underflows at
+    any scale of the input (a part 1e150 across has quartic coefficients near 1e600).
+    ``None`` when a midpoint is not finite."""
+    parts = []
+    for a in av:
+        m = a.mid()
+        if not m.is_finite():
+            return None
+        if m.is_zero():
+            parts.append((0, 0))
+            continue
+        man, exp = m.man_exp()
+        parts.append((int(man), int(exp)))
+    top = max((e + abs(m).bit_length() for m, e in parts if m), default=0)
+    # A 53-bit mantissa converts exactly; ldexp rounds only what underflows (far below 1).
+    return [math.ldexp(float(m), e - top) if m else 0.0 for m, e in parts]
 
 
 def _real_discs(centres: List[complex], radii: List[float]):

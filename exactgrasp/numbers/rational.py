@@ -23,6 +23,7 @@ from fractions import Fraction
 
 import gmpy2
 
+from exactgrasp.numbers import limits
 from exactgrasp.numbers.errors import InvalidNumberError, InvalidNumberTypeError
 
 __all__ = [
@@ -42,8 +43,9 @@ _MPZ_TYPE = type(gmpy2.mpz(1))
 
 # Decimal exponents beyond this would make the exact value astronomically
 # long (10**100000 already has 100001 digits); refusing them keeps a hostile
-# input such as "1e999999999" from exhausting memory.
-MAX_EXPONENT = 100_000
+# input such as "1e999999999" from exhausting memory.  The limits of the input
+# live in :mod:`exactgrasp.numbers.limits` (this name is kept for old imports).
+MAX_EXPONENT = limits.MAX_EXPONENT
 
 _INTEGER_OR_FRACTION = re.compile(r"([+-]?)([0-9]+)(?:/([0-9]+))?")
 _DECIMAL = re.compile(
@@ -52,8 +54,22 @@ _DECIMAL = re.compile(
 _NOT_FINITE = re.compile(r"[+-]?(nan|inf|infinity|snan)", re.IGNORECASE)
 
 
+def _short(text: str, width: int = 60) -> str:
+    """``repr`` of a text, abbreviated in the middle: an error message stays one readable line."""
+    if len(text) <= width:
+        return repr(text)
+    return repr(text[: width // 2]) + f"...({len(text)} characters)..." + repr(text[-10:])
+
+
 def _reject(message: str, text: str) -> InvalidNumberError:
-    return InvalidNumberError(f"{text!r} is not an exact number: {message}", text=text)
+    return InvalidNumberError(f"{_short(text)} is not an exact number: {message}", text=text[:200])
+
+
+def _integer(digits: str, what: str, raw: str):
+    # GMP parses (and later prints) integers of any length: Python's int() refuses
+    # more than 4,300 digits, so it is never used on text here.
+    limits.check_digits(digits, f"{_short(raw)}: {what}", raw)
+    return gmpy2.mpz(digits)
 
 
 def _parse_text(raw: str):
@@ -65,27 +81,36 @@ def _parse_text(raw: str):
     match = _INTEGER_OR_FRACTION.fullmatch(text)
     if match:
         sign, num, den = match.groups()
-        if den is not None and int(den) == 0:
+        p = _integer(num, "the numerator" if den is not None else "the integer", raw)
+        q = _integer(den, "the denominator", raw) if den is not None else gmpy2.mpz(1)
+        if q == 0:
             raise _reject("the denominator is zero", raw)
-        value = gmpy2.mpq(int(num), int(den) if den is not None else 1)
+        value = gmpy2.mpq(p, q)
         return -value if sign == "-" else value
     match = _DECIMAL.fullmatch(text)
     if match and (match.group(2) or match.group(3)):
         sign, whole, frac, exp = match.groups()
         frac = frac or ""
-        exponent = int(exp) if exp is not None else 0
-        if abs(exponent) > MAX_EXPONENT:
+        bound = limits.MAX_EXPONENT
+        exponent = 0
+        if exp is not None:
+            magnitude = exp.lstrip("+-").lstrip("0") or "0"
+            if len(magnitude) > len(str(bound)):
+                raise _reject(f"the exponent is out of the supported range [-{bound}, {bound}] "
+                              "(exactgrasp.numbers.limits.MAX_EXPONENT)", raw)
+            exponent = -int(magnitude) if exp.startswith("-") else int(magnitude)
+        if abs(exponent) > bound:
             raise _reject(
                 f"the exponent {exponent} is out of the supported range "
-                f"[-{MAX_EXPONENT}, {MAX_EXPONENT}]",
+                f"[-{bound}, {bound}] (exactgrasp.numbers.limits.MAX_EXPONENT)",
                 raw,
             )
-        mantissa = int((whole or "0") + frac)
+        mantissa = _integer((whole or "0") + frac, "the decimal mantissa", raw)
         exponent -= len(frac)
         if exponent >= 0:
-            value = gmpy2.mpq(mantissa * 10**exponent)
+            value = gmpy2.mpq(mantissa * gmpy2.mpz(10) ** exponent)
         else:
-            value = gmpy2.mpq(mantissa, 10**-exponent)
+            value = gmpy2.mpq(mantissa, gmpy2.mpz(10) ** -exponent)
         return -value if sign == "-" else value
     if "/" in text:
         raise _reject(
@@ -220,10 +245,8 @@ def rational_to_text(q) -> str:
     >>> rational_to_text(Rational(-6, 4)), rational_to_text(Rational(5))
     ('-3/2', '5')
     """
-    q = parse_rational(q)
-    if q.denominator == 1:
-        return str(int(q.numerator))
-    return f"{int(q.numerator)}/{int(q.denominator)}"
+    # gmpy2 writes "p/q" (or "p") itself, with GMP: no 4,300-digit limit of int -> str.
+    return str(parse_rational(q))
 
 
 def _check_digits(digits) -> int:

@@ -45,6 +45,7 @@ from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ..numbers.doubles import scale_exponent, scaled
 from ..numbers.kernel import exact_value
 
 _U = 2.0 ** -53
@@ -62,9 +63,10 @@ class _Tracked:
         self.v, self.e = v, e
 
     @staticmethod
-    def of(values: Sequence[Any]) -> "_Tracked":
-        # float() of a rational is within one unit in the last place (truncating or nearest).
-        v = np.array([float(x) for x in values], dtype=float)
+    def of(values: Sequence[float]) -> "_Tracked":
+        # The doubles of (scaled) rationals: each within one unit in the last place of the
+        # exact value (truncating or nearest), or within _TINY when it underflowed.
+        v = np.array(values, dtype=float)
         return _Tracked(v, 2 * _U * np.abs(v) + _TINY)
 
     def __getitem__(self, idx) -> "_Tracked":
@@ -174,8 +176,15 @@ class PairFilter:
     """
 
     def __init__(self, vertices: Sequence[Tuple[Any, Any]], com: Optional[Tuple[Any, Any]] = None) -> None:
-        X = np.array([[float(x), float(y)] for x, y in vertices], dtype=float)
-        n = len(X)
+        # Every test below is the sign of a polynomial that is homogeneous in the coordinates
+        # (vertices and centre of mass together), so an exact power-of-two scaling into [-1, 1]
+        # changes no sign; after it no double overflows and what underflows is within _TINY.
+        coords = [c for p in vertices for c in p] + (list(com) if com is not None else [])
+        k = scale_exponent(coords)
+        flat = scaled(coords, k)
+        n = len(vertices)
+        X = np.array(flat[: 2 * n], dtype=float).reshape(n, 2) if n else np.zeros((0, 2))
+        self._scaled = (X, tuple(flat[2 * n:]) if com is not None else None)
         self.n = n
         self.valid = bool(np.all(np.isfinite(X))) and n >= 3
         if not self.valid:
@@ -207,13 +216,14 @@ class PairFilter:
         self.edge_edge = self.edge_pair
         self.vertex_edge_moment = self.vertex_vertex_moment = None
         if com is not None:
-            self._moment_tests(vertices, com)
+            self._moment_tests()
 
-    def _moment_tests(self, vertices, com) -> None:
+    def _moment_tests(self) -> None:
         """The moment part for all pairs (see the module docstring); fills the ``*_moment`` masks."""
         n = self.n
-        xs = _Tracked.of([x for x, _ in vertices])
-        ys = _Tracked.of([y for _, y in vertices])
+        X, com = self._scaled
+        xs = _Tracked.of(X[:, 0])
+        ys = _Tracked.of(X[:, 1])
         bx, by = _Tracked.of([com[0]] * n), _Tracked.of([com[1]] * n)
         nxt = np.roll(np.arange(n), -1)
         prv = np.roll(np.arange(n), 1)
