@@ -171,10 +171,26 @@ class NotAGraspError(ExactGraspError, ValueError):
 
 class InvalidCertificateError(ExactGraspError, ValueError):
     """A certificate is malformed (``.field`` names the entry); a well-formed certificate
-    whose claims do not hold is a verdict of :func:`exactgrasp.verify.verify`, not this error."""
+    whose claims do not hold is a verdict of :func:`exactgrasp.verify.verify`, not this error.
+
+    ``str()`` starts with the field, as for :class:`InvalidSceneError` (unless the message
+    already does).
+
+    Examples
+    --------
+    >>> str(InvalidCertificateError("duplicate key 'h0'", field="h0"))
+    "h0: duplicate key 'h0'"
+    >>> str(InvalidCertificateError("scene.fingers: expected two", field="scene.fingers"))
+    'scene.fingers: expected two'
+    """
 
     def __init__(self, message: str, field: str = "", **data: Any) -> None:
         super().__init__(message, field=field, **data)
+
+    def __str__(self) -> str:
+        if self.field and not self.message.startswith(f"{self.field}:"):
+            return f"{self.field}: {self.message}"
+        return self.message
 
 
 class UncertainPredicateError(ExactGraspError, ArithmeticError):

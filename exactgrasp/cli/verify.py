@@ -1,8 +1,6 @@
 """``exactgrasp verify``: re-check a certificate exactly, without the engine."""
 from __future__ import annotations
 
-import json
-
 from ._common import print_json
 
 NAME = "verify"
@@ -16,16 +14,12 @@ def add_arguments(c) -> None:
 
 def cmd_verify(args) -> int:
     from ..errors import InvalidCertificateError
+    from ..numbers.reader import read_json
     from ..verify import verify
 
-    try:
-        with open(args.certificate, encoding="utf-8") as fh:
-            cert = json.load(fh)
-    except FileNotFoundError:
-        raise InvalidCertificateError(f"no such file: {args.certificate}", field="") from None
-    except json.JSONDecodeError as exc:
-        raise InvalidCertificateError(f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
-                                      field="") from None
+    # A certificate is untrusted input: the shared hardened reader (exactgrasp.numbers.limits)
+    # with json's own number types (integers of any length through GMP).
+    cert = read_json(args.certificate, error=InvalidCertificateError, numbers="python", what="certificate")
     rep = verify(cert)
     if args.json:
         print_json(rep.to_json())

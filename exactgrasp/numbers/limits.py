@@ -17,6 +17,9 @@ limit                     value               what it bounds
                                               denominator, a decimal mantissa, a ``root``
                                               coefficient, a JSON integer
 ``MAX_EXPONENT``          100,000             ``|e|`` of a decimal exponent (``1e-3``)
+``MAX_INDEX_DIGITS``      1,000               digits of a JSON integer read as a Python ``int``
+                                              (indices and counts in a certificate; exact
+                                              numbers there are strings)
 ``MAX_ROOT_DEGREE``       64                  degree of a ``root([c0, ..., cn], ...)`` polynomial
 ``MAX_ROOT_BITS``         65,536              bits of one ``root`` coefficient (about 19,700
                                               decimal digits)
@@ -54,6 +57,7 @@ __all__ = [
     "MAX_NESTING",
     "MAX_DIGITS",
     "MAX_EXPONENT",
+    "MAX_INDEX_DIGITS",
     "MAX_ROOT_DEGREE",
     "MAX_ROOT_BITS",
     "MAX_ROOT_SIZE",
@@ -71,6 +75,8 @@ MAX_NESTING = 64
 MAX_DIGITS = 100_000
 #: Largest ``|exponent|`` of a decimal in scientific notation (``10**100000`` has 100,001 digits).
 MAX_EXPONENT = 100_000
+#: Digits of a JSON integer read as a Python ``int`` (a certificate's indices and counts).
+MAX_INDEX_DIGITS = 1_000
 #: Degree of the polynomial of one ``root(...)`` number.
 MAX_ROOT_DEGREE = 64
 #: Bits of one coefficient of a ``root(...)`` polynomial.

@@ -11,8 +11,10 @@ refuses, with one line naming the field:
 * a key repeated in one object (JSON leaves the meaning open; last-wins would hide an
   edit);
 * the bare constants ``NaN``, ``Infinity``, ``-Infinity`` (not JSON, and not finite);
-* a JSON number with more than ``MAX_DIGITS`` digits;
-* more than ``MAX_ROOT_NUMBERS`` strings of the ``root(...)`` form.
+* a JSON number with more than ``MAX_DIGITS`` digits (``MAX_INDEX_DIGITS`` for an integer
+  read as a Python ``int``);
+* more than ``MAX_ROOT_NUMBERS`` strings of the ``root(...)`` form, or one beyond the
+  degree and coefficient limits (``MAX_ROOT_DEGREE``, ``MAX_ROOT_BITS``, ``MAX_ROOT_SIZE``).
 
 JSON numbers are never read through a binary float or Python's ``int()`` of text (which
 refuses more than 4,300 digits): with ``numbers="text"`` each number token is kept as a
@@ -41,9 +43,10 @@ import os
 import re
 from typing import Any, Dict, List, Tuple, Type, Union
 
-import gmpy2
 
 from exactgrasp.numbers import limits
+from exactgrasp.numbers._text import looks_like_root, parse_root
+from exactgrasp.numbers.errors import InvalidNumberError
 
 __all__ = ["read_json", "JsonNumber", "path_of"]
 
@@ -177,28 +180,39 @@ def _number_token(numbers: str):
         return JsonNumber, JsonNumber
 
     def as_int(tok: str):
-        # GMP reads any length; the digit limit is checked afterwards, with the field.
-        return _BigInt(tok) if len(tok) > 4000 else int(tok)
+        # Long tokens are refused afterwards, with their field (int() of text stops at 4,300 digits).
+        return _LongInt(tok) if len(tok) > limits.MAX_INDEX_DIGITS else int(tok)
 
     def as_float(tok: str):
-        return _BigFloat(tok) if len(tok) > 4000 else float(tok)
+        return _LongFloat(tok) if len(tok) > limits.MAX_INDEX_DIGITS else float(tok)
 
     return as_int, as_float
 
 
-class _BigInt(str):
-    """A long integer token, converted (or refused) with its field after parsing."""
+class _LongInt(str):
+    """An integer token too long for a Python ``int``, refused with its field after parsing."""
 
 
-class _BigFloat(str):
-    """A long non-integer number token, converted (or refused) with its field after parsing."""
+class _LongFloat(str):
+    """A non-integer number token beyond the digit limit, refused with its field after parsing."""
 
 
 def _digits_of(tok: str) -> int:
     return sum(ch.isdigit() for ch in tok)
 
 
-def _check_tree(value: Any, error, numbers: str) -> Any:
+def _check_root_limits(text: str, error, path) -> None:
+    """A ``root(...)`` string beyond the degree or coefficient limits, refused with its field
+    before any reader tries to isolate its roots (its syntax and meaning are the reader's)."""
+    try:
+        parse_root(text)
+    except InvalidNumberError as exc:
+        limit = getattr(exc, "limit", None)
+        if limit is not None:
+            raise error(exc.message, field=path_of(path), limit=limit) from None
+
+
+def _check_tree(value: Any, error, numbers: str, check_roots: bool) -> Any:
     """Report constants, repeated keys and over-long numbers with their field; convert tokens."""
     # Iterative walk (depth is bounded by the scan, but a loop needs no recursion at all).
     root = [value]
@@ -210,17 +224,22 @@ def _check_tree(value: Any, error, numbers: str) -> Any:
             raise error(f"{v.name} is not a finite number (JSON has no NaN or Infinity)",
                         field=path_of(path), constant=v.name)
         if isinstance(v, str):
-            if isinstance(v, (JsonNumber, _BigInt, _BigFloat)):
+            if type(v) is _LongInt:
+                raise error(f"a JSON integer with {len(v.lstrip('-'))} digits, more than the limit of "
+                            f"{limits.MAX_INDEX_DIGITS} for an index or count "
+                            "(exactgrasp.numbers.limits.MAX_INDEX_DIGITS)", field=path_of(path),
+                            limit="max_index_digits", digits=len(v.lstrip("-")))
+            if isinstance(v, (JsonNumber, _LongFloat)):
                 mantissa = v.split("e")[0].split("E")[0]
                 n = _digits_of(mantissa)
                 if n > limits.MAX_DIGITS:
                     raise error(f"a JSON number with {n} digits, more than the limit of {limits.MAX_DIGITS} "
                                 "(exactgrasp.numbers.limits.MAX_DIGITS)", field=path_of(path),
                                 limit="max_digits", digits=n)
-                if type(v) is _BigInt:
-                    parent[key] = int(gmpy2.mpz(v))
-                elif type(v) is _BigFloat:
+                if type(v) is _LongFloat:
                     parent[key] = float(v)
+            elif check_roots and looks_like_root(v):
+                _check_root_limits(v, error, path)
             continue
         if isinstance(v, dict):
             if isinstance(v, _Object):
@@ -236,7 +255,7 @@ def _check_tree(value: Any, error, numbers: str) -> Any:
 
 
 def read_json(source: Union[str, bytes, os.PathLike], *, error: Type[Exception], numbers: str = "text",
-              what: str = "scene") -> Any:
+              what: str = "scene", check_roots: bool = True) -> Any:
     """Parse an untrusted JSON document within the limits of :mod:`exactgrasp.numbers.limits`.
 
     Parameters
@@ -252,6 +271,9 @@ def read_json(source: Union[str, bytes, os.PathLike], *, error: Type[Exception],
         ``"python"``: integers are ``int``, other numbers ``float``.
     what : str
         The kind of document, for messages (``"scene"``, ``"certificate"``).
+    check_roots : bool
+        Refuse ``root(...)`` strings beyond the degree and coefficient limits
+        (:func:`~exactgrasp.numbers.limits.check_root`) here, with their field.
 
     Returns
     -------
@@ -286,4 +308,4 @@ def read_json(source: Union[str, bytes, os.PathLike], *, error: Type[Exception],
     except RecursionError:  # pragma: no cover - the scan bounds the depth far below the parser's limit
         raise error(f"JSON nesting too deep (exactgrasp.numbers.limits.MAX_NESTING = {limits.MAX_NESTING})",
                     field="", limit="max_nesting", path=origin) from None
-    return _check_tree(value, error, numbers)
+    return _check_tree(value, error, numbers, check_roots)
