@@ -46,6 +46,7 @@ __all__ = [
     "DegenerateContourError",
     "DiscCertificateError",
     "InternalError",
+    "BudgetInterrupt",
 ]
 
 
@@ -232,3 +233,33 @@ class DiscCertificateError(EngineError, AssertionError):
 
 class InternalError(EngineError):
     """An invariant of the engine did not hold (a bug): reported, never passed off as bad input."""
+
+
+class BudgetInterrupt(BaseException):
+    """A run-time budget of the command line ran out (raised from its timer, at any point).
+
+    Like ``KeyboardInterrupt`` it derives from ``BaseException`` only, so no ``except
+    Exception`` in the engine can swallow it; the command line reports it as the
+    :class:`EngineLimitError` of :meth:`as_error` (exit status 4).
+
+    Attributes
+    ----------
+    message : str
+    limit : str
+        ``"budget_seconds"`` or ``"max_memory"``.
+
+    Examples
+    --------
+    >>> e = BudgetInterrupt("time budget of 5 s used up", limit="budget_seconds").as_error()
+    >>> type(e).__name__, e.limit, e.exit_status
+    ('EngineLimitError', 'budget_seconds', 4)
+    """
+
+    def __init__(self, message: str, limit: str, **data: Any) -> None:
+        super().__init__(message)
+        self.message = message
+        self.limit = limit
+        self.data = dict(data, limit=limit)
+
+    def as_error(self) -> EngineLimitError:
+        return EngineLimitError(self.message, **self.data)

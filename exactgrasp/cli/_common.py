@@ -9,6 +9,14 @@ def print_json(obj: Any) -> None:
     print(json.dumps(obj, indent=2))
 
 
+def short(text: str, width: int) -> str:
+    """A decimal cut to about ``width`` characters, keeping its exponent (``1.23e-2201``)."""
+    if len(text) <= width:
+        return text
+    mant, sep, exp = text.partition("e")
+    return mant[: max(3, width - len(sep + exp))] + sep + exp
+
+
 def dec(x: Dict[str, Any]) -> str:
     return x["decimal"] if isinstance(x, dict) else str(x)
 
@@ -42,7 +50,7 @@ def add_mode_options(c) -> None:
 def reduction_human(out: Dict[str, Any]) -> None:
     d = out.get("disc")
     if d:
-        lb = f"; depth >= {d['depth_lower_bound']['decimal'][:14]} (point fingers)" if "depth_lower_bound" in d else ""
+        lb = f"; depth >= {short(d['depth_lower_bound']['decimal'], 14)} (point fingers)" if "depth_lower_bound" in d else ""
         if isinstance(d["radius"], list):  # unequal radii: one polygon per finger
             (r1, r2), (n1, n2), (e1, e2) = d["radius"], d["polygon_vertices"], d["etas"]
             print(f"  disc fingers r1 = {r1}, r2 = {r2}: point fingers on a {n1}-gon and a {n2}-gon approximating "

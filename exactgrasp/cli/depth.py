@@ -2,9 +2,10 @@
 from __future__ import annotations
 
 import json
+from decimal import Decimal, InvalidOperation
 
 from ..errors import ExactGraspError
-from ._common import add_mode_options, dropoff_human, mode_fields, print_json, reduction_human
+from ._common import add_mode_options, dropoff_human, mode_fields, print_json, reduction_human, short
 
 NAME = "depth"
 HELP = "exact depth of the basket grasp formed by the scene's fingers"
@@ -53,7 +54,7 @@ def cmd_depth(args) -> int:
         print(f"not a basket grasp: {out['reason']}")
         return 0
     print(f"basket grasp of {args.scene}")
-    print(f"  sigma0 = {out['sigma0']['decimal'][:20]}   h0 = {out['h0']['exact']}")
+    print(f"  sigma0 = {short(out['sigma0']['decimal'], 20)}   h0 = {out['h0']['exact']}")
     if out["depth"] is None:
         print("  depth: not determined (the sigma0-contour closes without a barrier and no free "
               "single-finger saddle lies above the grasp); see the notes")
@@ -61,17 +62,18 @@ def cmd_depth(args) -> int:
         print(f"  depth = {out['depth']['decimal']}")
         print(f"        = {out['depth']['exact']}")
     print("  candidates (relative height, kind, features):")
-    for c in sorted(out["stances"], key=lambda c: c["relative_height"]["float"]):
+    # Sorted by the decimal, which keeps its exponent where doubles under- or overflow.
+    for c in sorted(out["stances"], key=lambda c: _decimal_key(c["relative_height"]["decimal"])):
         feats = " / ".join(f"{k} {i}" for k, i in c["features"])
         mark = "  <- limiting" if c["relative_height"] == out["depth"] else ""
-        print(f"    {c['relative_height']['decimal'][:14]:>14}  {c['kind']:<22} {feats}{mark}")
+        print(f"    {short(c['relative_height']['decimal'], 14):>14}  {c['kind']:<22} {feats}{mark}")
     esc = out.get("escape") or {}
     if out["depth"] is not None and esc.get("certified") is True:
         print("  escape certified: past the limiting exit the part slides off both fingers level and falls")
     elif out["depth"] is not None and esc.get("certified") is False:
         ub = esc.get("depth_upper_bound")
         print("  escape not certified: the depth is a lower bound"
-              + (f" (a certified escape route lies {ub['decimal'][:14]} above the grasp)" if ub else ""))
+              + (f" (a certified escape route lies {short(ub['decimal'], 14)} above the grasp)" if ub else ""))
     if out.get("first_puncture") is not None and out["first_puncture"] != out["depth"]:
         print(f"  first puncture (Theorem 1) = {out['first_puncture']['decimal']}: it opens into another "
               "basket, so the part has not escaped there")
@@ -81,6 +83,13 @@ def cmd_depth(args) -> int:
     if args.drop_off:
         dropoff_human(out["drop_off"])
     return 0
+
+
+def _decimal_key(text: str) -> Decimal:
+    try:
+        return Decimal(text)
+    except InvalidOperation:  # a display value without digits: listed first
+        return Decimal("-Infinity")
 
 
 run = cmd_depth
