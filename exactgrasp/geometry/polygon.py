@@ -13,6 +13,7 @@ from typing import Any, List, Optional, Sequence, Tuple
 
 from ..errors import InvalidSceneError
 from ..numbers import Rational
+from ..numbers.rational import exact_sum
 from ..numbers.doubles import scale_exponent, scaled, to_double
 from .vector import Vec, cross, dot, norm2, rot90, sub
 
@@ -107,7 +108,7 @@ def signed_area2(vertices: Sequence[Vec]) -> Rational:
     mpq(1,1)
     """
     n = len(vertices)
-    return sum((cross(vertices[i], vertices[(i + 1) % n]) for i in range(n)), Rational(0))
+    return exact_sum(cross(vertices[i], vertices[(i + 1) % n]) for i in range(n))
 
 
 def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
@@ -311,15 +312,14 @@ class Polygon:
     @cached_property
     def centroid(self) -> Vec:
         """Exact area centroid."""
-        cx = Rational(0)
-        cy = Rational(0)
+        xs, ys = [], []
         for i in range(self.n):
             (x0, y0), (x1, y1) = self.edge(i)
             w = x0 * y1 - x1 * y0
-            cx += (x0 + x1) * w
-            cy += (y0 + y1) * w
+            xs.append((x0 + x1) * w)
+            ys.append((y0 + y1) * w)
         a6 = 6 * self.area
-        return (cx / a6, cy / a6)
+        return (exact_sum(xs) / a6, exact_sum(ys) / a6)
 
     def point(self, j: int, u) -> Vec:
         """The boundary point at affine parameter ``u`` of edge ``j``."""
