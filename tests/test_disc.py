@@ -243,7 +243,7 @@ def test_bundled_disc_example_cli(capsys):
 
 
 # ----------------------------------------------------------------------------- the chain cover (P ⊂ B + D_(r+delta))
-from hypothesis import HealthCheck, assume, given, settings  # noqa: E402
+from hypothesis import HealthCheck, assume, example, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 from exactgrasp.fingers.disc import DiscCertificateError, chain_cover, verify_chain_cover  # noqa: E402
@@ -424,12 +424,24 @@ def test_u_slot_between_the_two_radii(r, ok):
             reduce_disc_scene(s)
 
 
+#: Issue #20: a nearly straight concave vertex (sin of its turn -0.0021) next to the longest
+#: edge; rounding the two offset lines by up to eps/2 each slid their meeting point 0.1 along
+#: them, out of reach of one edge, and the reduction failed its own reach check.
+ISSUE_20_PART = [(Q(-80, 41), Q(-18, 41)), (Q(-48, 25), Q(-14, 25)), (Q(12, 5), Q(-9, 5)),
+                 (Q(120, 41), Q(-27, 41)), (Q(168, 29), Q(160, 29)), (Q(40, 29), Q(42, 29))]
+_SAMPLES = st.lists(st.tuples(st.integers(0, 10 ** 6), st.integers(1, 8), st.integers(1, 8)),
+                    min_size=20, max_size=20)
+
+
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(st.one_of(star_polygons(), convex_polygons()), st.sampled_from(["1/8", "1/3", "3/4"]),
-       st.sampled_from(["1/10", "1/100"]), st.data())
-def test_chain_cover_property(vertices, r, rel_tol, data):
+       st.sampled_from(["1/10", "1/100"]), _SAMPLES)
+@example(ISSUE_20_PART, "1/8", "1/10", [(k, 1 + k % 8, 8 - k % 8) for k in range(20)])
+def test_chain_cover_property(vertices, r, rel_tol, samples):
     """Random (often non-convex) parts: whenever the reduction succeeds its cover verifies, and
-    exact sample points of P lie within r + delta of the part."""
+    exact sample points of P lie within r + delta of the part.  A refusal is allowed only as
+    unsupported input (InvalidSceneError: an offset that is not simple); a failed self-check
+    (DiscCertificateError) fails the test."""
     B = Polygon.from_vertices(vertices)
     j = max(range(B.n), key=B.edge_length2)  # fingers on the longest edge, a quarter in from each end
     pts = [[str(B.point(j, Q(u, 4))[0]), str(B.point(j, Q(u, 4))[1])] for u in (1, 3)]
@@ -442,14 +454,27 @@ def test_chain_cover_property(vertices, r, rel_tol, data):
     reach = info.radius + info.delta
     verify_chain_cover(s.polygon, info.polygon, info.chain_cover, reach)
     P = info.polygon
-    for _ in range(20):
-        k = data.draw(st.integers(0, P.n - 1))
-        f = [Q(data.draw(st.integers(1, 8)), 9) for _ in range(2)]
+    for k, f0, f1 in samples:
+        f = [Q(f0, 9), Q(f1, 9)]
         a, b, c = info.chain_cover[k % len(info.chain_cover)][0]
         y = (a[0] + f[0] * (b[0] - a[0]) + f[1] * (c[0] - a[0]) / 2,
              a[1] + f[0] * (b[1] - a[1]) + f[1] * (c[1] - a[1]) / 2)
         if P.contains(y, strict=False):
             assert _dist2_to_part(s.polygon, y) <= reach ** 2
+
+
+def test_issue_20_part_reduces():
+    """The part of issue #20 (fingers on its longest edge, r = 1/8, tolerance 1/80): the
+    reduction succeeds, certified, and every command answers (it used to exit with the
+    reduction's failed reach check)."""
+    B = Polygon.from_vertices(ISSUE_20_PART)
+    j = max(range(B.n), key=B.edge_length2)
+    pts = [[str(c) for c in B.point(j, Q(u, 4))] for u in (1, 3)]
+    s = load_scene({"vertices": [[str(x), str(y)] for x, y in B.vertices], "fingers": pts,
+                    "finger_radius": "1/8", "disc_tolerance": "1/80"})
+    info = reduce_disc_scene(s).reduction
+    verify_chain_cover(s.polygon, info.polygon, info.chain_cover, info.radius + info.delta)
+    assert grasp_status(s).basket is False  # an answer (not an equilibrium), not an error
 
 
 # ----------------------------------------------------------------------------- unequal radii (one c-obstacle per finger)

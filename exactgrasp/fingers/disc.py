@@ -75,7 +75,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import gmpy2
 
-from ..errors import DiscCertificateError, InternalError, InvalidSceneError
+from ..errors import DiscCertificateError, EngineLimitError, InternalError, InvalidSceneError
 from ..geometry.polygon import Polygon, point_segment_distance2, segment_distance2
 from ..geometry.problem import Problem
 from ..geometry.problem import Contact
@@ -84,6 +84,7 @@ from ..mechanics.stability import Stability, Why, corner_stability, edge_stabili
 from ..mechanics.wrench import UP_WRENCH, contact_wrench, solve_multipliers
 from ..mechanics.kinds import StanceKind
 from ..numbers import Algebraic, Rational, rational_to_text
+from ..numbers.doubles import scale_exponent, scaled, to_double
 from ..statics.grasp import GraspStatus, grasp_status
 
 __all__ = ["DiscFinger", "DiscReduction", "DiscReport", "reduce", "has_discs", "disc_grasp_status",
@@ -91,6 +92,12 @@ __all__ = ["DiscFinger", "DiscReduction", "DiscReport", "reduce", "has_discs", "
            "lower_bound_problem", "first_order_error", "DiscCertificateError"]
 
 DEFAULT_RELATIVE_TOLERANCE = Rational(1, 100)
+
+#: Most vertices of a certified polygon ``P`` for ``B + D_r``: the arcs need about
+#: ``2 pi / sqrt(3 tau / r)`` vertices per turn (about 4,000 at ``tau = 1e-6 r``), so a
+#: tolerance far below that is refused (:class:`~exactgrasp.errors.EngineLimitError`,
+#: ``limit="disc_polygon_vertices"``) instead of building a polygon no computation could use.
+MAX_POLYGON_VERTICES = 50_000
 
 
 def default_tolerance(r: Rational) -> Rational:
@@ -422,6 +429,37 @@ def _sqrt_approx(q: Rational, abs_err: Rational) -> Rational:
     return Rational(gmpy2.isqrt(gmpy2.mpz(gmpy2.floor(Rational(q) * D * D))), D)
 
 
+def _sqrt_lower(q: Rational) -> Rational:
+    """A rational in ``[sqrt(q) / 2, sqrt(q)]`` for ``q > 0``, at any scale of ``q``."""
+    q = Rational(q)
+    # 4^k q >= 4, so isqrt(4^k q) >= sqrt(4^k q) / 2 > 0.
+    bits = int(gmpy2.mpz(q.numerator).bit_length()) - int(gmpy2.mpz(q.denominator).bit_length())
+    k = max(0, (4 - bits) // 2 + 1)
+    D = gmpy2.mpz(1) << k
+    return Rational(gmpy2.isqrt(gmpy2.mpz(gmpy2.floor(q * D * D))), D)
+
+
+def _one_minus_cos_lower(a: Vec, b: Vec) -> Rational:
+    """A rational ``s`` with ``0 < s <= 1 - cos(angle(a, b))`` for non-parallel or opposite
+    vectors: ``sin^2 / 2`` (as ``1 - cos = sin^2 / (1 + cos)``), or ``1`` past a right angle."""
+    d = dot(a, b)
+    if d <= 0:
+        return Rational(1)
+    c = cross(a, b)
+    return Rational(c * c) / (2 * norm2(a) * norm2(b))
+
+
+def _angle(w: Vec) -> float:
+    """``atan2`` of an exact vector of any length (scaled exactly into doubles' range first)."""
+    y, x = scaled((w[1], w[0]), scale_exponent(w))
+    return math.atan2(y, x)
+
+
+def _span(a: Vec, c: Vec) -> float:
+    """The counter-clockwise angle from ``a`` to ``c`` in ``[0, 2 pi)`` (doubles; for step counts)."""
+    return (_angle(c) - _angle(a)) % (2 * math.pi)
+
+
 def _meet(l1, l2) -> Vec:
     (a1, b1), c1 = l1
     (a2, b2), c2 = l2
@@ -607,19 +645,23 @@ def _expand(B: Polygon, fingers, kinds, owners, r: Rational, tau: Rational):
                     vertex_dirs.setdefault(v % n, []).append(u)
             else:
                 fixed[ct.edge % n] = dot(_outward(B, ct.edge), c)
-    for j in range(n):
-        o = _outward(B, j)
-        if j in fixed:
-            lines[j] = (o, fixed[j])
-        else:
-            N = norm2(o)
-            # r |Q - |o|| / |o| <= eps/2  <=  |Q - |o|| <= eps |o| / (2 r); |o| >= a rational lower bound.
-            lo = _sqrt_approx(N, Rational(1, 10 ** 6)) - Rational(1, 10 ** 6)
-            Q = _sqrt_approx(N, eps * lo / (2 * r))
-            lines[j] = (o, dot(o, B.vertex(j)) + r * Q)
-    # Angular step of the arcs: (r + eps/2) sec(phi/2) <= r + delta, with a margin.
-    phi = 2 * math.acos(float((r + eps / 2) / (r + delta))) * 0.9
-    cycle: List[Tuple[Tuple[Vec, Rational], Tuple[str, int]]] = []
+    # Angular step of the arcs: (r + eps/2) sec(phi/2) <= r + delta, with a margin for the
+    # offset lines' rounding (below).  cos(phi/2) = 1 - x with x computed exactly, so phi
+    # does not collapse to 0 in doubles for tiny tolerances.
+    x = (delta - eps / 2) / (r + delta)
+    phi = 4 * math.asin(math.sqrt(to_double(x) / 2)) * 0.9
+    spans = [_span(_outward(B, v - 1), _outward(B, v)) for v in range(n) if B.turn(v) > 0]
+    expected = n + sum(math.ceil(sp / phi) for sp in spans)
+    if expected > MAX_POLYGON_VERTICES:
+        raise EngineLimitError(
+            f"disc_tolerance {rational_to_text(tau)} for finger_radius {rational_to_text(r)} needs a polygon of "
+            f"about {expected} vertices for B + D_r, beyond the limit of {MAX_POLYGON_VERTICES} "
+            "(exactgrasp.fingers.disc.MAX_POLYGON_VERTICES); use a larger disc_tolerance",
+            limit="disc_polygon_vertices", vertices=expected, tolerance=tau, radius=r)
+    # The boundary cycle of P: per convex vertex its arc's tangent lines (exact: rational unit
+    # directions, offset exactly r), per edge its offset line (rounded, filled in below).
+    cycle: List[Tuple[Any, Tuple[str, int]]] = []
+    normals: List[Vec] = []
     arc_k: Dict[int, int] = {}
     for v in range(n):
         if B.turn(v) > 0:
@@ -629,11 +671,36 @@ def _expand(B: Polygon, fingers, kinds, owners, r: Rational, tau: Rational):
             V = B.vertex(v)
             for u in dirs:
                 cycle.append(((u, dot(u, V) + r), ("arc", v)))
+                normals.append(u)
         elif v in vertex_dirs:
             raise InvalidSceneError(f"a disc centre at concave vertex {v} must touch both of its edges",
                                     field="fingers")
-        cycle.append((lines[v], ("offset", v)))
+        cycle.append((None, ("offset", v)))
+        normals.append(_outward(B, v))
+    # Offset line j at distance r + e_j from edge j, e_j the rounding of |o_j|.  Where two lines
+    # of the cycle meet at an angle alpha, their meeting point moves by about
+    # |e_A - e_B| / sin(alpha) along them: with |e| <= r s / 8 for s <= 1 - cos(alpha)
+    # (s = sin^2(alpha) / 2 exactly, or 1 past a right angle) it stays between the feet of the
+    # exact meeting point on both edges at a concave vertex (so each piece of P stays within
+    # r + delta of its own edge), and within r + delta of the vertex at an arc
+    # (proofs/disc_bound.md, "Rounding of the offset lines").  eps / 2 alone let the meeting
+    # point at a nearly straight concave vertex slide far along the two lines.
     M = len(cycle)
+    for k in range(M):
+        kind, j = cycle[k][1]
+        if kind != "offset":
+            continue
+        o = normals[k]
+        if j in fixed:
+            lines[j] = (o, fixed[j])
+        else:
+            N = norm2(o)
+            s_min = min(_one_minus_cos_lower(o, normals[k - 1]), _one_minus_cos_lower(o, normals[(k + 1) % M]))
+            e_max = min(eps / 2, r * s_min / 8)
+            # r |Q - |o|| / |o| <= e_max  <=  |Q - |o|| <= e_max lo / r with 0 < lo <= |o|.
+            Q = _sqrt_approx(N, e_max * _sqrt_lower(N) / r)
+            lines[j] = (o, dot(o, B.vertex(j)) + r * Q)
+        cycle[k] = (lines[j], cycle[k][1])
     verts = [_meet(cycle[k - 1][0], cycle[k][0]) for k in range(M)]
     for k in range(M):
         e = sub(verts[(k + 1) % M], verts[k])
@@ -669,7 +736,7 @@ def _concave_feet(B: Polygon, v: int, c: Vec, r: Rational) -> bool:
 
 def _arc_directions(a: Vec, c: Vec, fixed: List[Vec], phi: float) -> List[Vec]:
     """Rational unit tangent directions strictly between outward normals ``a`` and ``c`` (CCW)."""
-    ang = lambda w: math.atan2(float(w[1]), float(w[0]))  # noqa: E731
+    ang = _angle
     a0 = ang(a)
     span = (ang(c) - a0) % (2 * math.pi)
     marks = []
@@ -683,7 +750,8 @@ def _arc_directions(a: Vec, c: Vec, fixed: List[Vec], phi: float) -> List[Vec]:
     marks.sort(key=lambda m: m[0])
     stops = [(0.0, None)] + marks + [(span, None)]
     out: List[Vec] = []
-    den = 10 ** 6
+    # tan(beta / 2) to within 1 / den moves a direction by at most 2 / den: far below phi.
+    den = max(10 ** 6, math.ceil(1000 / phi))
     for (s0, u0), (s1, u1) in zip(stops, stops[1:]):
         m = max(1, math.ceil((s1 - s0) / phi))
         prev = u0 if u0 is not None else a
