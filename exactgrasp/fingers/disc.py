@@ -766,11 +766,43 @@ def _arc_directions(a: Vec, c: Vec, fixed: List[Vec], phi: float) -> List[Vec]:
     return out
 
 
+def _near_edges(verts, B: Polygon, dist: Rational) -> List[List[int]]:
+    """For each edge ``k`` of ``P`` (``verts[k] -> verts[k+1]``), the edges of ``B`` that may come
+    closer than ``dist`` to it; the others certainly do not.
+
+    A double filter over bounding boxes (every coordinate scaled exactly by one power of two
+    into ``[-1, 1]``): two segments are at least as far apart as their boxes' gap along either
+    axis, so a pair is dropped only when a box gap exceeds ``dist`` by a margin far above the
+    doubles' rounding.  Makes check (b) about ``O(M + n)`` exact distances instead of ``M n``.
+    """
+    import numpy as np
+
+    M, n = len(verts), B.n
+    pts = [c for p in verts for c in p] + [c for p in B.vertices for c in p]
+    k = scale_exponent(pts + [dist])
+    X = np.array(scaled(pts, k), dtype=float).reshape(M + n, 2)
+    d = scaled([dist], k)[0]
+    margin = 2.0 ** -30
+    Pa, Pb = X[:M], np.roll(X[:M], -1, axis=0)
+    Ba, Bb = X[M:], np.roll(X[M:], -1, axis=0)
+    plo, phi_ = np.minimum(Pa, Pb), np.maximum(Pa, Pb)
+    blo, bhi = np.minimum(Ba, Bb), np.maximum(Ba, Bb)
+    out: List[List[int]] = []
+    rows = max(1, (1 << 18) // max(n, 1))  # row blocks: memory O(2^18), not O(M n)
+    for s0 in range(0, M, rows):
+        lo_, hi_ = plo[s0:s0 + rows, None, :], phi_[s0:s0 + rows, None, :]
+        gap = np.maximum(blo[None, :, :] - hi_, lo_ - bhi[None, :, :]).max(axis=2)
+        keep = ~(gap > d + margin)
+        out.extend([int(j) for j in np.flatnonzero(row)] for row in keep)
+    return out
+
+
 def _certify(B: Polygon, P: Polygon, verts, cycle, r: Rational, delta: Rational) -> None:
     """Exact checks (a)-(c) behind ``B + D_(r-delta) ⊂ P`` (proofs/disc_bound.md, Lemma 1)."""
     hi2 = (r + delta) ** 2
     lo2 = (r - delta) ** 2
     M = len(verts)
+    near = _near_edges(verts, B, r - delta)
     for k in range(M):
         kind, idx = cycle[k][1]
         a, c = verts[k], verts[(k + 1) % M]
@@ -780,7 +812,7 @@ def _certify(B: Polygon, P: Polygon, verts, cycle, r: Rational, delta: Rational)
                 raise DiscCertificateError(
                     f"disc offset: a vertex of P is farther than r + delta from {kind} {idx}", check="reach",
                     feature=(kind, idx), vertex=y, distance2=d2, bound2=hi2)
-        for j in range(B.n):
+        for j in near[k]:
             if segment_distance2(a, c, *B.edge(j)) < lo2:
                 raise InvalidSceneError(
                     f"the part expanded by the finger radius is not a simple local offset: the piece from "
