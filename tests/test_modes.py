@@ -15,7 +15,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import example, given, note
+from hypothesis import example, given, note, settings
+from hypothesis import strategies as st
 
 from exactgrasp import depth, drop_off, grasp_status, layout, load_scene
 from exactgrasp.errors import UncertainPredicateError
@@ -198,3 +199,50 @@ def test_exactify_refuses_float_results():
     r = drop_off(load_scene(EXAMPLES / "hexagon.json"), mode="float")
     with pytest.raises(UncertainPredicateError):
         exactify(r)
+
+
+# ----------------------------------------------------------------------------- every scale
+#: Issue #20: a rhombus 2 wide and 2e-10 high (also 2e-20, 2e-30) made auto mode fail
+#: ("man_exp requires an exact, finite value": a ball lost its finite enclosure) where exact
+#: mode answers.
+def _rhombus(h: str):
+    from exactgrasp.numbers import parse_rational, rational_to_text
+
+    half = rational_to_text(-parse_rational(h) / 2)
+    return {"vertices": [["-1", "0"], ["0", f"-{h}"], ["1", "0"], ["0", h]],
+            "fingers": [["-1/2", half], ["1/2", half]]}
+
+
+def _scaled(data, k: int):
+    """The scene scaled exactly by 10**k (a similarity: every answer scales by 10**k)."""
+    from exactgrasp.numbers import Rational
+
+    f = Rational(10) ** k
+    return load_scene(data).transformed(lambda p: (p[0] * f, p[1] * f))
+
+
+@settings(max_examples=max(10, settings.default.max_examples // 2))
+@given(basket_scenes(), st.integers(-40, 40))
+@example(_rhombus("1e-10"), 0)
+@example(_rhombus("1e-20"), 0)
+@example(_rhombus("1e-30"), 0)
+@example(DIAMOND, -40)
+@example(DIAMOND, 40)
+def test_auto_equals_exact_at_every_scale(data, k):
+    """Parts scaled exactly by 10**k, k in -40..40: auto mode answers wherever exact mode does,
+    with the same exact numbers, and the exact answers scale by 10**k (an independent check:
+    the unscaled scene's depth, sigma1 and margin times the factor)."""
+    from exactgrasp.numbers import Rational
+
+    note(f"{scene_json(data)}\nscaled by 10**{k}")
+    s = _scaled(data, k)
+    f = Rational(10) ** k
+    base = load_scene(data)
+    for fn in (grasp_status, depth, drop_off):
+        exact = fn(s)
+        assert_agree(exact, fn(s, mode="auto"))
+        if fn is depth and exact.basket and exact.depth is not None:
+            assert exact.depth == depth(base).depth * f
+        if fn is drop_off and exact.basket and exact.sigma1 is not None:
+            plain = drop_off(base)
+            assert exact.sigma1 == plain.sigma1 * f and exact.margin == plain.margin * f
