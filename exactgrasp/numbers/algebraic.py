@@ -591,6 +591,17 @@ class Algebraic:
             return int(math.floor(self._q))
         lo = int(math.floor(self._wlo))
         hi = int(math.floor(self._whi))
+        # An irrational number is never an integer: tightening its enclosure below the
+        # distance to the nearest integer settles the floor (a few refinement steps), where
+        # bisection over [lo, hi] would take log2(hi - lo) exact comparisons -- thousands for
+        # the reciprocals of tiny numbers met when writing them (1e-2200).
+        bits = max(abs(lo).bit_length(), abs(hi).bit_length()) + 64
+        for _ in range(4):
+            if lo == hi:
+                return lo
+            wlo, whi = self.enclosure(bits)
+            lo, hi = int(math.floor(wlo)), int(math.floor(whi))
+            bits *= 2
         # Largest integer below x, by exact bisection on [lo, hi].
         while lo < hi:
             mid = (lo + hi + 1) // 2

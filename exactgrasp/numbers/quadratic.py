@@ -66,25 +66,24 @@ def _squarefree_int(n: int) -> tuple:
     compared through :class:`~exactgrasp.numbers.Algebraic`.
     """
     square, free = 1, 1
-    m = n
+    m = gmpy2.mpz(n)
     for prime in _SMALL_PRIMES:
         if prime * prime > m:
             break
         if m % prime:
             continue
-        exp = 0
-        while m % prime == 0:
-            m //= prime
-            exp += 1
+        # All factors at once (GMP): a radicand of a part scaled by 1e-2200 holds 2**7000.
+        m, exp = gmpy2.remove(m, prime)
+        exp = int(exp)
         square *= prime ** (exp // 2)
         if exp % 2:
             free *= prime
     if m > 1:
-        root, exact = gmpy2.iroot(gmpy2.mpz(m), 2)
+        root, exact = gmpy2.iroot(m, 2)
         if exact:
             square *= int(root)
         else:
-            free *= m
+            free *= int(m)
     return square, free
 
 
