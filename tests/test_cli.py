@@ -122,3 +122,94 @@ def test_vectors_command(capsys, tmp_path):
     assert rc == 0 and "wrote" in out
     index = json.loads((tmp_path / "v" / "index.json").read_text())
     assert index["vectors"] and all(v["verified"] for v in index["vectors"])
+
+
+# ----------------------------------------------------------------------------- errors, budgets
+def test_bare_command_prints_help_on_stderr_exit_2(capsys):
+    rc, out, err = run(capsys)
+    assert rc == 2 and out == "" and "usage: exactgrasp" in err and "depth" in err
+
+
+@pytest.mark.parametrize("command", ["check", "layout", "depth", "drop-off"])
+def test_errors_under_json_are_one_json_object_on_stdout(capsys, tmp_path, command):
+    p = tmp_path / "bad.json"
+    p.write_text('{"vertices": [[0, 0], [1, 0], [0, NaN]]}')
+    rc, out, err = run(capsys, command, str(p), "--json")
+    assert rc == 2 and err == "" and out.count("\n") == 1
+    e = json.loads(out)["error"]
+    assert e == {"type": "InvalidSceneError", "field": "vertices[2][1]", "exit_status": 2,
+                 "message": "NaN is not a finite number (JSON has no NaN or Infinity)"}
+
+
+def test_verify_error_under_json(capsys, tmp_path):
+    p = tmp_path / "c.json"
+    p.write_bytes(b'{"format": "exactgrasp-certificate/1", "basket": true, "basket": false}')
+    rc, out, err = run(capsys, "verify", str(p), "--json")
+    e = json.loads(out)["error"]
+    assert rc == 2 and err == "" and e["field"] == "basket" and "duplicate key" in e["message"]
+
+
+def test_time_budget_is_exit_4_one_line(capsys):
+    rc, out, err = run(capsys, "depth", os.path.join(EX, "hexagon.json"), "--budget-seconds", "0.01")
+    assert rc == 4 and out == "" and err.count("\n") == 1
+    assert "time budget of 0.01 s used up (--budget-seconds)" in err
+    rc, out, _ = run(capsys, "drop-off", os.path.join(EX, "hexagon.json"), "--budget-seconds", "0.01", "--json")
+    e = json.loads(out)["error"]
+    assert rc == 4 and e["type"] == "EngineLimitError" and e["limit"] == "budget_seconds" and e["exit_status"] == 4
+
+
+def test_memory_budget_is_exit_4_and_restored_afterwards(capsys):
+    import resource
+
+    before = resource.getrlimit(resource.RLIMIT_AS)
+    rc, out, _ = run(capsys, "depth", os.path.join(EX, "hexagon.json"), "--max-memory", "1", "--json")
+    e = json.loads(out)["error"]
+    assert rc == 4 and e["limit"] == "max_memory" and "memory budget of 1 MiB exceeded" in e["message"]
+    assert resource.getrlimit(resource.RLIMIT_AS) == before
+    # No budget left running: the next command runs to its end.
+    assert run(capsys, "depth", os.path.join(EX, "hexagon.json"), "--budget-seconds", "0", "--max-memory", "0")[0] == 0
+
+
+def test_every_command_takes_the_budgets():
+    from exactgrasp.cli import build_parser
+
+    p = build_parser()
+    for argv in (["check", "s"], ["layout", "s"], ["depth", "s"], ["drop-off", "s"], ["verify", "c"],
+                 ["vectors", "d"], ["plot", "depth", "s", "-o", "f.png"]):
+        args = p.parse_args(argv + ["--budget-seconds", "5", "--max-memory", "100"])
+        assert args.budget_seconds == 5 and args.max_memory == 100
+
+
+def test_internal_failure_is_exit_4_one_line(capsys, monkeypatch):
+    from exactgrasp.cli import check
+
+    def boom(args):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(check, "run", boom)
+    from exactgrasp.cli import main as cli_main
+
+    rc = cli_main(["check", os.path.join(EX, "cup.json")])
+    out, err = capsys.readouterr()
+    assert rc == 4 and err == "exactgrasp: internal error: ZeroDivisionError: a bug\n"
+    rc = cli_main(["check", os.path.join(EX, "cup.json"), "--json"])
+    out, err = capsys.readouterr()
+    assert rc == 4 and json.loads(out)["error"]["type"] == "InternalError" and err == ""
+
+
+@pytest.mark.parametrize("k", [-2200, 400])
+def test_extreme_scales_answer(capsys, tmp_path, k):
+    """1e-2200 (outputs of thousands of digits) and 1e400 (beyond doubles): exact answers."""
+    from exactgrasp import load_scene
+    from exactgrasp.numbers import Rational
+
+    f = Rational(10) ** k
+    s = load_scene(os.path.join(EX, "hexagon.json")).transformed(lambda p: (p[0] * f, p[1] * f))
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(s.to_mapping()))
+    for command in ("check", "depth"):
+        rc, out, err = run(capsys, command, str(p), "--json")
+        assert rc == 0 and err == "", err
+    d = json.loads(out)
+    assert d["depth"]["decimal"].startswith("2.0264458773255496431398370207") and d["depth"]["decimal"].endswith(
+        f"e{k - 1:+d}")
