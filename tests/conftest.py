@@ -1,8 +1,11 @@
 """Shared test configuration: hypothesis profiles.
 
 Profiles: ``dev`` (default, 50 examples), ``ci`` (derandomized, no example
-database, bounded so CI stays fast; chosen automatically when ``CI`` is set)
-and ``nightly`` (thousands of examples).  Select with
+database, bounded so CI stays fast; chosen automatically when ``CI`` is set),
+``ci-random`` (a few *fresh* random examples per property, no database: CI runs the
+property tests once more with it and a printed seed, ``.ci/run``, so a failure the
+README's own command can draw is not hidden by ``ci``'s fixed examples) and
+``nightly`` (thousands of examples).  Select with
 ``HYPOTHESIS_PROFILE=nightly python -m pytest``.
 """
 from __future__ import annotations
@@ -14,6 +17,23 @@ from hypothesis import HealthCheck, settings
 settings.register_profile("dev", max_examples=50, deadline=None)
 settings.register_profile("ci", max_examples=40, deadline=None, derandomize=True, database=None,
                           print_blob=True, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("ci-random", max_examples=6, deadline=None, derandomize=False, database=None,
+                          print_blob=True, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("nightly", max_examples=5000, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "dev"))
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under ``ci-random`` every property runs at most that profile's few examples, also those
+    that state their own ``max_examples`` (which would otherwise win over the profile): the
+    pass is about *fresh* examples for every property, quickly, not about many."""
+    if settings.default.max_examples != settings.get_profile("ci-random").max_examples or \
+            os.environ.get("HYPOTHESIS_PROFILE") != "ci-random":
+        return
+    cap = settings.default.max_examples
+    for item in items:
+        fn = getattr(item, "obj", None)
+        own = getattr(fn, "_hypothesis_internal_use_settings", None)  # hypothesis reads it at run time
+        if own is not None and own.max_examples > cap:
+            fn._hypothesis_internal_use_settings = settings(own, max_examples=cap)

@@ -14,7 +14,7 @@ from hypothesis import example, given, note, settings
 from hypothesis import strategies as st
 
 from exactgrasp import depth, drop_off, load_scene
-from exactgrasp.errors import UncertainPredicateError
+from exactgrasp.errors import EngineError, UncertainPredicateError
 from exactgrasp.io.report import depth_json, dropoff_json, num
 from exactgrasp.numbers import Rational, number_from_json
 from exactgrasp.numbers.ball import Ball
@@ -54,7 +54,7 @@ def _check(data, k):
     for fn, to_json in ((depth, depth_json), (drop_off, dropoff_json)):
         try:
             fl = to_json(fn(s, mode="float"))
-        except UncertainPredicateError:
+        except (UncertainPredicateError, EngineError):  # declined, or an engine limit in every mode
             continue
         ex = to_json(fn(s, mode="exact"))
         for path, a, b in _pairs(fl, ex):

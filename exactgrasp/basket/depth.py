@@ -46,6 +46,7 @@ from ..contact.contour import ContourPoint, ContourStance, ContourTracer, Segmen
 from ..errors import NotAGraspError
 from ..geometry.problem import Problem
 from ..numbers import Algebraic, Rational
+from ..numbers.doubles import to_double
 from ..numbers.kernel import OrderKey, compare, quadratic_roots, sqrt, to_algebraic
 from ..numbers.upoly import pscale, psub
 from ..statics.grasp import GraspStatus, grasp_status
@@ -467,7 +468,7 @@ class _EscapeSearch:
                              "slide off level and fall free: it may be caught again (hanging on one finger, or "
                              "landing on the other), so the depth is a lower bound"
                              + ("" if res.depth_upper_bound is None else
-                                f"; a certified escape route exists {float(res.depth_upper_bound):.6g} above the grasp"))
+                                f"; a certified escape route exists {to_double(res.depth_upper_bound):.6g} above the grasp"))
         if res.first_puncture_stance is not None and escape_level is res.first_puncture_stance.height:
             res.depth = res.first_puncture  # the same stance: the same number, no comparison needed
         elif compare(res.depth, res.first_puncture) != 0:

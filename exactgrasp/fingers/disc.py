@@ -1003,8 +1003,8 @@ def verify_chain_cover(B: Polygon, P: Polygon, cover, reach: Rational) -> None:
         a, b, m = residual[0]
         raise DiscCertificateError(
             f"chain cover: the triangles' boundaries do not add up to dP - dB ({len(residual)} pieces left, "
-            f"e.g. multiplicity {m} on ({float(a[0]):.6g}, {float(a[1]):.6g})-({float(b[0]):.6g}, "
-            f"{float(b[1]):.6g}))", check="chain", residual=tuple(residual))
+            f"e.g. multiplicity {m} on ({to_double(a[0]):.6g}, {to_double(a[1]):.6g})-({to_double(b[0]):.6g}, "
+            f"{to_double(b[1]):.6g}))", check="chain", residual=tuple(residual))
 
 
 def lower_bound_problem(info: DiscReduction) -> Optional[Problem]:

@@ -73,7 +73,7 @@ def to_double(x) -> float:
     """
     try:
         return float(x)
-    except OverflowError:
+    except OverflowError:  # exact numbers beyond the doubles (gmpy2, Algebraic and Quadratic raise)
         return _INF if x > 0 else -_INF
 
 
