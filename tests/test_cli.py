@@ -213,3 +213,17 @@ def test_extreme_scales_answer(capsys, tmp_path, k):
     d = json.loads(out)
     assert d["depth"]["decimal"].startswith("2.0264458773255496431398370207") and d["depth"]["decimal"].endswith(
         f"e{k - 1:+d}")
+
+
+def test_a_failed_self_check_is_an_internal_error_not_bad_input(capsys, monkeypatch):
+    """A disc certificate check that fails is a bug of the engine: exit 4, said so."""
+    from exactgrasp.errors import DiscCertificateError
+    from exactgrasp.fingers import disc
+
+    def failing(*args, **kwargs):
+        raise DiscCertificateError("disc offset: a vertex of P is farther than r + delta from offset 3",
+                                   check="reach")
+
+    monkeypatch.setattr(disc, "_certify", failing)
+    rc, out, err = run(capsys, "depth", os.path.join(EX, "disc-notched-block.json"))
+    assert rc == 4 and out == "" and err.startswith("exactgrasp: internal error: disc offset") and err.count("\n") == 1

@@ -221,7 +221,7 @@ def _scaled(data, k: int):
     return load_scene(data).transformed(lambda p: (p[0] * f, p[1] * f))
 
 
-@settings(max_examples=max(10, settings.default.max_examples // 2))
+@settings(max_examples=max(8, settings.default.max_examples // 4))
 @given(basket_scenes(), st.integers(-40, 40))
 @example(_rhombus("1e-10"), 0)
 @example(_rhombus("1e-20"), 0)

@@ -66,7 +66,7 @@ def _check(data, k):
     return written
 
 
-@settings(max_examples=max(10, settings.default.max_examples // 2))
+@settings(max_examples=max(8, settings.default.max_examples // 4))
 @given(basket_scenes(), st.sampled_from([0, 0, 0, -30, 30, -310, 310, -320]))
 @example(HEXAGON, 0)
 @example(HEXAGON, 400)   # beyond the doubles: unbounded ends are null

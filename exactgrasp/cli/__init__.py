@@ -20,7 +20,8 @@ import sys
 from typing import List, Optional
 
 from .. import __version__
-from ..errors import BudgetInterrupt, EngineLimitError, ExactGraspError, UncertainPredicateError
+from ..errors import (BudgetInterrupt, DiscCertificateError, EngineLimitError, ExactGraspError, InternalError,
+                      UncertainPredicateError)
 from ._budget import add_budget_options, budgets
 
 __all__ = ["main", "build_parser", "COMMANDS"]
@@ -102,6 +103,9 @@ def _report(args, exc: BaseException) -> int:
     status = 4 if internal else exc.exit_status
     if internal:
         line = f"exactgrasp: internal error: {type(exc).__name__}: {_one_line(exc)}"
+    elif isinstance(exc, (InternalError, DiscCertificateError)):
+        # A failed invariant or self-check of the engine: a bug, said so (exit 4 like any engine failure).
+        line = f"exactgrasp: internal error: {_one_line(exc)}"
     else:
         line = f"exactgrasp: error: {_one_line(exc)}"
     if getattr(args, "json", False):
