@@ -227,3 +227,17 @@ def test_a_failed_self_check_is_an_internal_error_not_bad_input(capsys, monkeypa
     monkeypatch.setattr(disc, "_certify", failing)
     rc, out, err = run(capsys, "depth", os.path.join(EX, "disc-notched-block.json"))
     assert rc == 4 and out == "" and err.startswith("exactgrasp: internal error: disc offset") and err.count("\n") == 1
+
+
+def test_plots_of_parts_beyond_the_doubles(capsys, tmp_path):
+    pytest.importorskip("matplotlib")
+    from exactgrasp import load_scene
+    from exactgrasp.numbers import Rational
+
+    f = Rational(10) ** 400
+    s = load_scene(os.path.join(EX, "hexagon.json")).transformed(lambda p: (p[0] * f, p[1] * f))
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(s.to_mapping()))
+    rc, out, err = run(capsys, "plot", "depth", str(p), "-o", str(tmp_path / "d.png"))
+    assert rc == 0 and err == "" and "drawn scaled by 2**-1332" in out
+    assert (tmp_path / "d.png").stat().st_size > 10000

@@ -1,10 +1,12 @@
 """``exactgrasp plot``: figures like the paper's."""
 from __future__ import annotations
 
-
-
 NAME = "plot"
 HELP = "draw contact space and the part like the paper's figures"
+
+#: Figures are drawn in doubles: a part whose coordinates lie beyond 2**+-PLOT_EXPONENT is
+#: drawn scaled exactly by a power of two (a similarity: the same picture, other axis units).
+PLOT_EXPONENT = 300
 
 
 def add_arguments(c) -> None:
@@ -18,10 +20,42 @@ def cmd_plot(args) -> int:
     from ..scene import load_scene
 
     scene = load_scene(args.scene)
+    scene, k = _drawable(scene)
     fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off}[args.what]
     path = fn(scene, args.output)
     print(f"wrote {path}")
+    if k:
+        print(f"note: the part is drawn scaled by 2**{-k} (its coordinates are beyond what doubles can draw)")
     return 0
+
+
+def _drawable(scene):
+    """``(scene, k)``: the scene scaled exactly by ``2**-k`` into the range of doubles (``k = 0``:
+    unchanged).  Radii and the disc tolerance scale with it; edge parameters do not change."""
+    from ..numbers import Rational, parse_rational, rational_to_text
+    from ..numbers.doubles import scale_exponent
+    from ..scene import load_scene
+
+    k = scale_exponent(c for p in scene.polygon.vertices for c in p)
+    if -PLOT_EXPONENT <= k <= PLOT_EXPONENT:
+        return scene, 0
+    f = Rational(1, 1 << k) if k > 0 else Rational(1 << -k)
+
+    def sc(text):
+        return rational_to_text(parse_rational(text) * f)
+
+    m = scene.to_mapping()
+    m["vertices"] = [[sc(x), sc(y)] for x, y in m["vertices"]]
+    m["center_of_mass"] = [sc(v) for v in m["center_of_mass"]]
+    for fin in m.get("fingers", []):
+        if "center" in fin:
+            fin["center"] = [sc(v) for v in fin["center"]]
+    if "finger_radius" in m:
+        r = m["finger_radius"]
+        m["finger_radius"] = [sc(v) for v in r] if isinstance(r, list) else sc(r)
+    if "disc_tolerance" in m:
+        m["disc_tolerance"] = sc(m["disc_tolerance"])
+    return load_scene(m), k
 
 
 run = cmd_plot
