@@ -13,6 +13,7 @@ The default run is short.  A long run by hand::
 from __future__ import annotations
 
 import contextlib
+import copy
 import io
 import json
 import os
@@ -134,7 +135,8 @@ def _mutate(doc, data, rounds):
             continue
         parent, key = _get(doc, path[:-1]), path[-1]
         if op == "replace":
-            parent[key] = data.draw(_VALUES, label="value")
+            # A copy: the sampled containers are shared, and later edits must not change them.
+            parent[key] = copy.deepcopy(data.draw(_VALUES, label="value"))
         elif op == "delete":
             del parent[key]
         elif op == "rename" and isinstance(parent, dict):
