@@ -241,3 +241,10 @@ def test_plots_of_parts_beyond_the_doubles(capsys, tmp_path):
     rc, out, err = run(capsys, "plot", "depth", str(p), "-o", str(tmp_path / "d.png"))
     assert rc == 0 and err == "" and "drawn scaled by 2**-1332" in out
     assert (tmp_path / "d.png").stat().st_size > 10000
+
+
+@pytest.mark.parametrize("argv", [["check"], ["frob"], ["depth", "s.json", "--budget-seconds", "-1"],
+                                  ["layout", "s.json", "--mode", "fast"], ["check", "s.json", "--max-memory", "x"]])
+def test_bad_options_are_one_line_exit_2(capsys, argv):
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2 and out == "" and err.count("\n") == 1 and "error:" in err and "--help" in err

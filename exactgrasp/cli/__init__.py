@@ -30,8 +30,15 @@ __all__ = ["main", "build_parser", "COMMANDS"]
 COMMANDS = ["check", "layout", "depth", "drop_off", "verify", "vectors", "plot"]
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with the tool's one-line errors (usage stays in ``--help``); exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="exactgrasp", description=(
+    p = _Parser(prog="exactgrasp", description=(
         "Exact certification of two-finger basket grasps of polygons: layout of equilibrium "
         "stances, basket depth and drop-off, computed in contact space."), epilog=(
         "exit status: 0 answer, 1 certificate rejected (verify), 2 bad input, 3 float mode declined, "
@@ -54,7 +61,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     ``{"error": {"type", "field", "message", "exit_status", ...}}`` on stdout.
     """
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version (0) or a bad option (2, one line): a status, in-process too
+        return exc.code if isinstance(exc.code, int) else 2
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return 2

@@ -36,12 +36,25 @@ TICK = 0.05
 _MIB = 1024 * 1024
 
 
+def _nonnegative(text: str) -> float:
+    import argparse
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (value >= 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a number >= 0 (0: no limit), got {text!r}")
+    return value
+
+
 def add_budget_options(c) -> None:
     """The two budget options, for every command's parser."""
-    c.add_argument("--budget-seconds", type=float, default=DEFAULT_SECONDS, metavar="S",
+    c.add_argument("--budget-seconds", type=_nonnegative, default=DEFAULT_SECONDS, metavar="S",
                    help=f"stop with exit status 4 after S seconds of wall-clock time (default "
                         f"{DEFAULT_SECONDS:g}; 0: no limit)")
-    c.add_argument("--max-memory", type=float, default=DEFAULT_MEMORY_MB, metavar="MB",
+    c.add_argument("--max-memory", type=_nonnegative, default=DEFAULT_MEMORY_MB, metavar="MB",
                    help=f"stop with exit status 4 when the process holds more than MB MiB of memory "
                         f"(default {DEFAULT_MEMORY_MB}; 0: no limit)")
 
@@ -94,7 +107,7 @@ def budgets(seconds: Optional[float], memory_mb: Optional[float]) -> Iterator[No
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0, 0)
-        signal.signal(signal.SIGALRM, old_handler)
+        signal.signal(signal.SIGALRM, old_handler if old_handler is not None else signal.SIG_DFL)
         _restore_address_space(old_rlimit)
 
 
