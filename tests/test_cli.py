@@ -215,7 +215,7 @@ def test_extreme_scales_answer(capsys, tmp_path, k):
         f"e{k - 1:+d}")
 
 
-def test_a_failed_self_check_is_an_internal_error_not_bad_input(capsys, monkeypatch):
+def test_a_failed_self_check_is_an_internal_error_not_bad_input(capsys, monkeypatch, tmp_path):
     """A disc certificate check that fails is a bug of the engine: exit 4, said so."""
     from exactgrasp.errors import DiscCertificateError
     from exactgrasp.fingers import disc
@@ -225,7 +225,11 @@ def test_a_failed_self_check_is_an_internal_error_not_bad_input(capsys, monkeypa
                                    check="reach")
 
     monkeypatch.setattr(disc, "_certify", failing)
-    rc, out, err = run(capsys, "depth", os.path.join(EX, "disc-notched-block.json"))
+    scene = json.loads(open(os.path.join(EX, "disc-notched-block.json")).read())
+    scene["disc_tolerance"] = "1/499"  # a scene no earlier test reduced (reductions are cached per scene)
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(scene))
+    rc, out, err = run(capsys, "depth", str(p))
     assert rc == 4 and out == "" and err.startswith("exactgrasp: internal error: disc offset") and err.count("\n") == 1
 
 
