@@ -183,6 +183,9 @@ def _contact(polygon: Polygon, value: Any, where: str, index_map,
             if not _INDEX.fullmatch(edge):
                 raise InvalidSceneError(f"edge index must be an integer, got {_brief(edge)}",
                                         field=f"{where}.edge")
+            if len(edge.lstrip("-")) > 18:  # no polygon has that many edges (and no long int is printed)
+                raise InvalidSceneError(f"edge index {_brief(str(edge))} out of range 0..{len(index_map) - 1}",
+                                        field=f"{where}.edge")
             edge = int(parse_rational(str(edge)))
         if isinstance(edge, bool) or not isinstance(edge, int):
             raise InvalidSceneError(f"edge index must be an integer, got {_brief(edge)}",

@@ -164,3 +164,8 @@ def test_tiny_disc_tolerance_is_an_engine_limit_not_a_crash():
     with pytest.raises(EngineLimitError) as ei:
         problem_of(s)
     assert ei.value.limit == "disc_polygon_vertices" and ei.value.exit_status == 4
+
+
+def test_a_long_edge_index_is_out_of_range_not_a_crash():
+    text = '{"vertices": %s, "fingers": [{"edge": %s, "u": "1/2"}, [0, 1]]}' % (json.dumps(TRI), "7" * 5000)
+    refused(text, field="fingers[0].edge", match="out of range 0..2")
