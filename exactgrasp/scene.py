@@ -192,7 +192,7 @@ def _contact(polygon: Polygon, value: Any, where: str, index_map,
                                     field=f"{where}.edge")
         n_in = len(index_map)
         if not 0 <= edge < n_in:
-            raise InvalidSceneError(f"edge index {edge} out of range 0..{n_in - 1}", field=f"{where}.edge")
+            raise InvalidSceneError(f"edge index {_brief(edge)} out of range 0..{n_in - 1}", field=f"{where}.edge")
         u = _number(value["u"], f"{where}.u")
         if not 0 <= u <= 1:
             raise InvalidSceneError(f"u must lie in [0, 1], got {rational_to_text(u)}", field=f"{where}.u")
