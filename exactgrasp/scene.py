@@ -137,6 +137,8 @@ _INDEX = re.compile(r"-?[0-9]+")
 
 def _brief(value: Any, width: int = 60) -> str:
     """A value as JSON for an error message, cut to one short line."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        return f"an integer of {value.bit_length()} bits"
     try:
         text = json.dumps(value, default=str)
     except (TypeError, ValueError, RecursionError):
