@@ -50,6 +50,7 @@ __all__ = [
     "InvalidCatalogError",
     "MissingExtraError",
     "BudgetExceededError",
+    "BudgetInterrupt",
 ]
 
 
@@ -175,10 +176,26 @@ class NotAGraspError(ExactGraspError, ValueError):
 
 class InvalidCertificateError(ExactGraspError, ValueError):
     """A certificate is malformed (``.field`` names the entry); a well-formed certificate
-    whose claims do not hold is a verdict of :func:`exactgrasp.verify.verify`, not this error."""
+    whose claims do not hold is a verdict of :func:`exactgrasp.verify.verify`, not this error.
+
+    ``str()`` starts with the field, as for :class:`InvalidSceneError` (unless the message
+    already does).
+
+    Examples
+    --------
+    >>> str(InvalidCertificateError("duplicate key 'h0'", field="h0"))
+    "h0: duplicate key 'h0'"
+    >>> str(InvalidCertificateError("scene.fingers: expected two", field="scene.fingers"))
+    'scene.fingers: expected two'
+    """
 
     def __init__(self, message: str, field: str = "", **data: Any) -> None:
         super().__init__(message, field=field, **data)
+
+    def __str__(self) -> str:
+        if self.field and not self.message.startswith(f"{self.field}:"):
+            return f"{self.field}: {self.message}"
+        return self.message
 
 
 class UncertainPredicateError(ExactGraspError, ArithmeticError):
@@ -278,3 +295,31 @@ class BudgetExceededError(EngineLimitError, TimeoutError):
     def __init__(self, message: str = "the per-part time budget ran out", **data: Any) -> None:
         data.setdefault("limit", "budget_seconds")
         super().__init__(message, **data)
+class BudgetInterrupt(BaseException):
+    """A run-time budget of the command line ran out (raised from its timer, at any point).
+
+    Like ``KeyboardInterrupt`` it derives from ``BaseException`` only, so no ``except
+    Exception`` in the engine can swallow it; the command line reports it as the
+    :class:`EngineLimitError` of :meth:`as_error` (exit status 4).
+
+    Attributes
+    ----------
+    message : str
+    limit : str
+        ``"budget_seconds"`` or ``"max_memory"``.
+
+    Examples
+    --------
+    >>> e = BudgetInterrupt("time budget of 5 s used up", limit="budget_seconds").as_error()
+    >>> type(e).__name__, e.limit, e.exit_status
+    ('EngineLimitError', 'budget_seconds', 4)
+    """
+
+    def __init__(self, message: str, limit: str, **data: Any) -> None:
+        super().__init__(message)
+        self.message = message
+        self.limit = limit
+        self.data = dict(data, limit=limit)
+
+    def as_error(self) -> EngineLimitError:
+        return EngineLimitError(self.message, **self.data)

@@ -2,10 +2,11 @@
 from __future__ import annotations
 
 import json
+from decimal import Decimal, InvalidOperation
 
 from ..errors import ExactGraspError
 from ._common import (add_mode_options, add_scene_argument, dropoff_human, load_input, mode_fields, print_json,
-                      reduction_human)
+                      reduction_human, short)
 
 NAME = "depth"
 HELP = "exact depth of the basket grasp formed by the scene's fingers"
@@ -37,6 +38,12 @@ def cmd_depth(args) -> int:
     kw = {}
     if args.proof_seconds is not None:
         kw["budget_seconds"] = args.proof_seconds
+    elif getattr(args, "budget_seconds", None):
+        # Under a shorter command budget the proof stops first and reports its certified
+        # bracket, rather than the whole command failing at the budget.
+        from ..basket.proved import DEFAULT_BUDGET_SECONDS
+
+        kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
     if args.max_boxes is not None:
         kw["max_boxes"] = args.max_boxes
     res = depth(scene, mode=args.mode, fast=args.fast, **kw)
@@ -66,7 +73,7 @@ def cmd_depth(args) -> int:
         print(f"not a basket grasp: {out['reason']}")
         return 0
     print(f"basket grasp of {args.scene}")
-    print(f"  sigma0 = {out['sigma0']['decimal'][:20]}   h0 = {out['h0']['exact']}")
+    print(f"  sigma0 = {short(out['sigma0']['decimal'], 20)}   h0 = {out['h0']['exact']}")
     esc = out.get("escape")
     fast = out["fast"]
     if out.get("caged"):
@@ -77,37 +84,45 @@ def cmd_depth(args) -> int:
         if esc is not None:
             crit = esc["critical"][0] if esc["critical"] else None
             what = f" at a {crit['kind']} critical point" if crit else ""
-            print(f"  proved{what}: no escape below {esc['lower']['decimal'][:14]}, an escape route within "
-                  f"{esc['upper']['decimal'][:14]}, and it is the only candidate between "
+            print(f"  proved{what}: no escape below {short(esc['lower']['decimal'], 14)}, an escape route within "
+                  f"{short(esc['upper']['decimal'], 14)}, and it is the only candidate between "
                   f"({esc['candidates']} candidates, {esc['boxes']} boxes, {esc['seconds']} s)")
         elif fast["escape_certified"] is True:
             print("  (fast) escape certified: past the limiting exit the part slides off both fingers level and falls")
         elif fast["escape_certified"] is False:
             ub = fast.get("depth_upper_bound")
             print("  (fast) escape not certified: the depth is a lower bound"
-                  + (f" (a certified escape route lies {ub['decimal'][:14]} above the grasp)" if ub else ""))
+                  + (f" (a certified escape route lies {short(ub['decimal'], 14)} above the grasp)" if ub else ""))
     elif esc is not None:
-        lo = esc["lower"]["decimal"][:14] if esc["lower"] else "0"
-        hi = esc["upper"]["decimal"][:14] if esc["upper"] else "unbounded"
+        lo = short(esc["lower"]["decimal"], 14) if esc["lower"] else "0"
+        hi = short(esc["upper"]["decimal"], 14) if esc["upper"] else "unbounded"
         print(f"  depth not proved ({esc['budget'] or 'see the notes'}): certified bracket {lo} < depth <= {hi}")
     else:
         print("  depth: not determined (the sigma0-contour closes without a barrier and no free "
               "single-finger saddle lies above the grasp); see the notes")
     if esc is not None and fast["depth"] is not None and fast["depth"] != out["depth"]:
-        print(f"  contour search (fast) = {fast['depth']['decimal'][:20]}: the part is caught again past it")
+        print(f"  contour search (fast) = {short(fast['depth']['decimal'], 20)}: the part is caught again past it")
     if out.get("first_puncture") is not None and out["first_puncture"] != out["depth"]:
         print(f"  first puncture (Theorem 1, the paper's value) = {out['first_puncture']['decimal']}")
     print("  contour-search candidates (relative height, kind, features):")
-    for c in sorted(out["stances"], key=lambda c: c["relative_height"]["float"]):
+    # Sorted by the decimal, which keeps its exponent where doubles under- or overflow.
+    for c in sorted(out["stances"], key=lambda c: _decimal_key(c["relative_height"]["decimal"])):
         feats = " / ".join(f"{k} {i}" for k, i in c["features"])
         mark = "  <- limiting" if c["relative_height"] == fast["depth"] else ""
-        print(f"    {c['relative_height']['decimal'][:14]:>14}  {c['kind']:<22} {feats}{mark}")
+        print(f"    {short(c['relative_height']['decimal'], 14):>14}  {c['kind']:<22} {feats}{mark}")
     for note in out["notes"]:
         print(f"  note: {note}")
     reduction_human(out)
     if args.drop_off:
         dropoff_human(out["drop_off"])
     return 0
+
+
+def _decimal_key(text: str) -> Decimal:
+    try:
+        return Decimal(text)
+    except InvalidOperation:  # a display value without digits: listed first
+        return Decimal("-Infinity")
 
 
 run = cmd_depth
