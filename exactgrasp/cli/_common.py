@@ -1,12 +1,15 @@
 """What the commands share: JSON printing, the mode options, the human summaries."""
 from __future__ import annotations
 
-import json
+import sys
 from typing import Any, Dict
 
 
-def print_json(obj: Any) -> None:
-    print(json.dumps(obj, indent=2))
+def print_json(obj: Any, encoder=None) -> None:
+    """``print(json.dumps(obj, indent=2))``, written in chunks (streamed arrays item by item)."""
+    from ..io.jsonout import write_json
+
+    write_json(obj, sys.stdout, encoder)
 
 
 def dec(x: Dict[str, Any]) -> str:

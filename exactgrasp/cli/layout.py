@@ -15,6 +15,7 @@ def add_arguments(c) -> None:
 
 def cmd_layout(args) -> int:
     from ..api import grasp_status, layout, problem_of
+    from ..io.jsonout import Encoder
     from ..io.report import grasp_json, layout_json
     from ..scene import load_scene
 
@@ -24,11 +25,14 @@ def cmd_layout(args) -> int:
     if scene.fingers is not None:
         g = grasp_json(grasp_status(scene, mode=args.mode))
         g["pieces"] = L.pieces_holding(*scene.fingers)
-    out = layout_json(L, g)
-    mode_fields(out, args, L)
     if args.json:
-        print_json(out)
+        enc = Encoder()
+        out = layout_json(L, g, enc)  # the stances are made while they are written
+        mode_fields(out, args, L)
+        print_json(out, enc)
         return 0
+    out = layout_json(L, g, lazy=True)
+    mode_fields(out, args, L)
     print(f"layout of {args.scene}: {len(L.pieces)} stance pieces "
           + ", ".join(f"{v} {k}" for k, v in sorted(out["counts"].items())))
     for p in out["stances"]:

@@ -7,11 +7,17 @@ number (integer coefficients low to high degree, rational isolating interval).
 """
 from __future__ import annotations
 
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Optional
 
 from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
-from ..numbers import Algebraic, Quadratic, number_to_json
+from ..numbers import Algebraic, Quadratic, Rational, number_to_json, rational_to_text, to_decimal
+from ..numbers._json import JSON_DIGITS
+from json.encoder import encode_basestring_ascii as _enc_str
+
+from .jsonout import Encoder, RawJSON, Streamed
+
+_MPQ = type(Rational(0))
 
 
 def num(x: Any) -> Dict[str, Any]:
@@ -107,17 +113,142 @@ def grasp_json(g) -> Dict[str, Any]:
     return out
 
 
-def layout_json(L, grasp=None) -> Dict[str, Any]:
-    P = L.polygons
-    stances = []
-    for p in L.pieces:
-        d = {"kind": p.kind, "features": features_json(p.features),
-             "from": _pair(P, p.start), "to": _pair(P, p.end), "stability": p.stability}
+class _Memo:
+    """The JSON of repeated rationals and contacts, built once and marked frozen in an encoder.
+
+    A layout writes the same numbers many times (a vertex contact in every stance that uses
+    that vertex, a piece's multipliers again in its mirror image); each distinct value is
+    converted once and its text encoded once per nesting level (:mod:`exactgrasp.io.jsonout`).
+    Irrational values are converted every time (they are rare in layouts).
+    """
+
+    def __init__(self, encoder: Encoder) -> None:
+        self.enc = encoder
+        self.nums: Dict[Any, Dict[str, Any]] = {}
+        self.contacts: Dict[Any, Dict[str, Any]] = {}
+        self.texts: Dict[Any, str] = {}
+
+    def num(self, x: Any) -> Dict[str, Any]:
+        if type(x) is not _MPQ:
+            return num(x)
+        d = self.nums.get(x)
+        if d is None:
+            if len(self.nums) >= self.enc.limit:
+                self.nums.clear()
+            d = self.nums[x] = self.enc.frozen(num(x))
+        return d
+
+    def contact(self, polygon, edge: int, u: Any) -> Dict[str, Any]:
+        if type(u) is not _MPQ:
+            return contact_json(polygon, edge, u)
+        key = (id(polygon), edge, u)
+        d = self.contacts.get(key)
+        if d is None:
+            if len(self.contacts) >= self.enc.limit:
+                self.contacts.clear()
+            d = self.contacts[key] = self.enc.frozen(contact_json(polygon, edge, u))
+        return d
+
+    def num_text(self, x: Any, level: int) -> str:
+        """The text of ``num(x)`` at nesting ``level`` (a rational's is formatted directly, once)."""
+        if type(x) is not _MPQ:
+            return self.enc.text(num(x), level)
+        key = (x, level)
+        t = self.texts.get(key)
+        if t is None:
+            if len(self.texts) >= self.enc.limit:
+                self.texts.clear()
+            t = self.texts[key] = _rational_text(x, self.enc._ind(level + 1), self.enc._ind(level))
+        return t
+
+    def stance_text(self, p, P, level: int):
+        """A layout stance as JSON text at nesting ``level`` (what ``_stance_json`` encodes to).
+
+        The stance's own structure is formatted here; its contacts and numbers come from
+        the memo's encoded text.
+        """
+        if p.region or not _rational_piece(p):
+            return _stance_json(p, P, self)
+        enc = self.enc
+        i1, i2, i3 = (enc._ind(level + k) for k in (1, 2, 3))
+        (k1, x1), (k2, x2) = p.features
+        feats = (f'[{i2}[{i3}{_enc_str(k1)},{i3}{int(x1)}{i2}],{i2}[{i3}{_enc_str(k2)},{i3}{int(x2)}{i2}]{i1}]')
+        pairs = []
+        for (e1, u1), (e2, u2) in (p.start, p.end):
+            c1 = enc.text(self.contact(P[0], e1, u1), level + 2)
+            c2 = enc.text(self.contact(P[1], e2, u2), level + 2)
+            pairs.append(f'{{{i2}"finger1": {c1},{i2}"finger2": {c2}{i1}}}')
+        text = (f'{{{i1}"kind": {_enc_str(p.kind)},{i1}"features": {feats},{i1}"from": {pairs[0]},'
+                f'{i1}"to": {pairs[1]},{i1}"stability": {_enc_str(p.stability)}')
+        if p.multipliers:
+            nums = ("," + i2).join([self.num_text(x, level + 2) for x in p.multipliers])
+            text += f',{i1}"multipliers": [{i2}{nums}{i1}]'
+        return RawJSON(text + enc._ind(level) + "}", level)
+
+
+def _rational_text(q, ind: str, ind_close: str) -> str:
+    """``num(q)`` of a rational as JSON text (``ind``: the indentation of its keys)."""
+    try:
+        f = float.__repr__(float(q))
+    except OverflowError:
+        f = "null"
+    exact = rational_to_text(q)
+    return f'{{{ind}"exact": "{exact}",{ind}"decimal": "{to_decimal(q, JSON_DIGITS)}",{ind}"float": {f}{ind_close}}}'
+
+
+def _rational_piece(p) -> bool:
+    return all(type(u) is _MPQ for _, u in p.start + p.end) and all(type(x) is _MPQ for x in p.multipliers)
+
+
+def _stance_json(p, P, memo: Optional[_Memo]) -> Dict[str, Any]:
+    if memo is None:
+        d = {"kind": p.kind, "features": features_json(p.features), "from": _pair(P, p.start),
+             "to": _pair(P, p.end), "stability": p.stability}
         if p.multipliers:
             d["multipliers"] = [num(x) for x in p.multipliers]
-        if p.region:
-            d["region_u"] = [[num(a), num(b)] for a, b in p.region]
-        stances.append(d)
+    else:
+        d = {"kind": p.kind, "features": features_json(p.features),
+             "from": {"finger1": memo.contact(P[0], *p.start[0]), "finger2": memo.contact(P[1], *p.start[1])},
+             "to": {"finger1": memo.contact(P[0], *p.end[0]), "finger2": memo.contact(P[1], *p.end[1])},
+             "stability": p.stability}
+        if p.multipliers:
+            d["multipliers"] = [memo.num(x) for x in p.multipliers]
+    if p.region:
+        n = num if memo is None else memo.num
+        d["region_u"] = [[n(a), n(b)] for a, b in p.region]
+    return d
+
+
+def layout_json(L, grasp=None, encoder: Optional[Encoder] = None, lazy: bool = False) -> Dict[str, Any]:
+    """The layout report.
+
+    With an ``encoder`` (:class:`~exactgrasp.io.jsonout.Encoder`) the stances are a
+    :class:`~exactgrasp.io.jsonout.Streamed` array of their JSON text, made one at a time
+    while :func:`~exactgrasp.io.jsonout.write_json` writes them with that encoder (a large
+    layout's report is never held whole, and repeated numbers and contacts are converted
+    once); the text written is that of the plain report.  ``lazy=True`` (no encoder) makes
+    the stances a streamed array of dicts.
+
+    Examples
+    --------
+    >>> import json
+    >>> from exactgrasp import layout, load_scene
+    >>> from exactgrasp.io.jsonout import Encoder, dumps
+    >>> L = layout(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}))
+    >>> enc = Encoder()
+    >>> dumps(layout_json(L, encoder=enc), enc) == json.dumps(layout_json(L), indent=2)
+    True
+    """
+    P = L.polygons
+    pieces = L.pieces
+    if encoder is not None:
+        memo = _Memo(encoder)
+        # The report's stances sit at nesting level 2 ({"stances": [...]}).
+        stances: Any = Streamed(len(pieces), lambda: (memo.stance_text(p, P, 2) for p in pieces))
+    elif lazy:
+        stances = Streamed(len(pieces), lambda: (_stance_json(p, P, None) for p in pieces))
+    else:
+        stances = [_stance_json(p, P, None) for p in pieces]
     out: Dict[str, Any] = {"stances": stances, "counts": _counts(L)}
     if grasp is not None:
         out["grasp"] = grasp
@@ -126,6 +257,9 @@ def layout_json(L, grasp=None) -> Dict[str, Any]:
 
 
 def _counts(L) -> Dict[str, int]:
+    counts = getattr(L, "counts", None)
+    if counts is not None:
+        return counts()
     c: Dict[str, int] = {}
     for p in L.pieces:
         c[p.stability] = c.get(p.stability, 0) + 1
