@@ -109,3 +109,27 @@ def test_single_finger_exits_are_not_certified():
 
     s = load_scene(os.path.join(HERE, "..", "examples", "diamond.json"))
     assert certify_exit(depth(s).tracer, _Single()) is None
+
+
+def test_small_edge_filter_is_the_numpy_filter():
+    # The Python-float filter for small polygons makes the same double decisions as numpy's.
+    import random
+
+    from exactgrasp.basket import escape
+    from exactgrasp.geometry.polygon import Polygon
+    from exactgrasp.numbers import Rational as Q
+    from exactgrasp.numbers.ball import ball_sqrt
+
+    rnd = random.Random(11)
+    P = Polygon.from_vertices([(Q(x), Q(y)) for x, y in [(0, 0), (5, -1), (7, 2), (4, 6), (1, 4), (-2, 3)]])
+    for _ in range(200):
+        f = (Q(rnd.randrange(-40, 40), 7), Q(rnd.randrange(-40, 40), 7))
+        d = (Q(rnd.randrange(-9, 10), 3), Q(rnd.randrange(-9, 10), 5))
+        if rnd.random() < 0.3:  # a ball-valued direction (its width enters the error bound)
+            d = (ball_sqrt(Q(2)) * d[0], d[1])
+        small = escape._edges_near_line(P, f, d)
+        saved, escape._SMALL = escape._SMALL, 0
+        try:
+            assert escape._edges_near_line(P, f, d) == small
+        finally:
+            escape._SMALL = saved

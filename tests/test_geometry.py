@@ -83,3 +83,22 @@ def test_point_in_polygon_filter_matches_the_exact_loop(vertices, x, y, k, d, st
         assert fast == point_in_polygon(P.vertices, p, strict=strict)
     finally:
         poly._rational_bounds = saved
+
+
+def test_small_candidate_pairs_are_the_numpy_pairs():
+    import random
+
+    from exactgrasp.geometry import polygon as G
+    from exactgrasp.numbers import Rational
+
+    rnd = random.Random(5)
+    for _ in range(200):
+        n = rnd.randrange(3, 60)
+        pts = [(Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9)), Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9)))
+               for _ in range(n)]
+        small = G._candidate_pairs_small(pts)
+        saved, G._SMALL = G._SMALL, 0
+        try:
+            assert G._candidate_pairs(pts) == small
+        finally:
+            G._SMALL = saved

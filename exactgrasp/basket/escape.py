@@ -30,7 +30,6 @@ from __future__ import annotations
 
 from typing import Any, Optional, Sequence, Tuple
 
-import numpy as np
 
 from ..errors import UncertainPredicateError
 from ..geometry.polygon import Polygon, point_in_polygon
@@ -57,9 +56,13 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
     edge whose two ends are certainly strictly on one side of the line can hold no event.
     Everything it cannot decide goes to the exact loop.
     """
-    V = P.vertices_float
     fx, fy, dx, dy = (float(v) for v in (f[0], f[1], d[0], d[1]))
     rad = max(_radius(v) for v in (f[0], f[1], d[0], d[1]))
+    if P.n <= _SMALL:
+        return _edges_near_line_small(P, fx, fy, dx, dy, rad)
+    import numpy as np
+
+    V = P.vertices_float
     rx, ry = V[:, 0] - fx, V[:, 1] - fy
     side = dx * ry - dy * rx
     # |error| <= (input perturbation rad in d) |r| + |d| (rad in f, rounding of V) + rounding:
@@ -71,6 +74,23 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
     nxt = np.roll(sgn, -1)
     keep = ~((sgn == nxt) & (sgn != 0))
     return [int(j) for j in np.flatnonzero(keep)]
+
+
+#: Up to this many vertices the filter runs on Python floats (no numpy import, same doubles).
+_SMALL = 48
+
+
+def _edges_near_line_small(P: Polygon, fx: float, fy: float, dx: float, dy: float, rad: float):
+    """:func:`_edges_near_line` on Python floats: the same double operations in the same order."""
+    norm_d = abs(dx) + abs(dy) + rad
+    sgn = []
+    for vx, vy in P.vertices_xy:
+        side = dx * (vy - fy) - dy * (vx - fx)
+        reach = abs(vx) + abs(vy) + abs(fx) + abs(fy) + rad
+        bound = norm_d * reach * 2.0 ** -40 + 4 * rad * reach * (1 + norm_d)
+        sgn.append(1 if side > bound else (-1 if side < -bound else 0))
+    n = len(sgn)
+    return [j for j in range(n) if not (sgn[j] == sgn[(j + 1) % n] and sgn[j] != 0)]
 
 
 def _radius(x: Any) -> float:

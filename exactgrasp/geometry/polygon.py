@@ -115,9 +115,11 @@ def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
     A float prefilter with a generous relative margin, so it can only report
     too many pairs, never too few; each candidate is then decided exactly.
     """
+    n = len(vertices)
+    if n <= _SMALL:
+        return _candidate_pairs_small(vertices)
     import numpy as np
 
-    n = len(vertices)
     xy = np.array([[float(x), float(y)] for x, y in vertices])
     nxt = np.roll(xy, -1, axis=0)
     lo = np.minimum(xy, nxt)
@@ -137,6 +139,33 @@ def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
                 if b - a not in (1, n - 1):
                     pairs.append((a, b))
         active.append(int(j))
+    return sorted(pairs)
+
+
+#: Up to this many vertices the float prefilters run on Python floats (no numpy import).
+_SMALL = 64
+
+
+def _candidate_pairs_small(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
+    """:func:`_candidate_pairs` on Python floats: the same doubles, the same sweep, the same pairs."""
+    n = len(vertices)
+    xy = [(float(x), float(y)) for x, y in vertices]
+    margin = 1e-9 * (1.0 + max(max(abs(x), abs(y)) for x, y in xy))
+    lo, hi = [], []
+    for j in range(n):
+        (x0, y0), (x1, y1) = xy[j], xy[(j + 1) % n]
+        lo.append((min(x0, x1) - margin, min(y0, y1) - margin))
+        hi.append((max(x0, x1) + margin, max(y0, y1) + margin))
+    pairs: List[Tuple[int, int]] = []
+    active: List[int] = []
+    for j in sorted(range(n), key=lambda i: lo[i][0]):  # stable, as numpy's argsort(kind="stable")
+        active = [k for k in active if hi[k][0] >= lo[j][0]]
+        for k in active:
+            if lo[k][1] <= hi[j][1] and lo[j][1] <= hi[k][1]:
+                a, b = (j, k) if j < k else (k, j)
+                if b - a not in (1, n - 1):
+                    pairs.append((a, b))
+        active.append(j)
     return sorted(pairs)
 
 
@@ -243,6 +272,11 @@ class Polygon:
     @cached_property
     def _inward_normals(self) -> Tuple[Vec, ...]:
         return tuple(rot90(e) for e in self._edge_vectors)
+
+    @cached_property
+    def vertices_xy(self) -> Tuple[Tuple[float, float], ...]:
+        """The vertices as pairs of doubles (the entries of :attr:`vertices_float`)."""
+        return tuple((float(x), float(y)) for x, y in self.vertices)
 
     @cached_property
     def vertices_float(self):

@@ -19,6 +19,7 @@ from __future__ import annotations
 import gmpy2
 from flint import (  # noqa: F401  (re-exports)
     acb,
+    acb_poly,
     arb,
     arb_poly,
     ctx,
@@ -32,6 +33,7 @@ from flint import (  # noqa: F401  (re-exports)
 
 __all__ = [
     "acb",
+    "acb_poly",
     "arb",
     "arb_poly",
     "ctx",
@@ -47,6 +49,7 @@ __all__ = [
     "exact_arb_to_mpq",
     "arb_bounds",
     "arb_from_interval",
+    "approximate_roots",
 ]
 
 _mpq = gmpy2.mpq
@@ -169,3 +172,51 @@ def arb_from_interval(lo, hi) -> arb:
     if lo == hi:
         return arb(to_fmpq(lo))
     return arb(to_fmpq(lo)).union(arb(to_fmpq(hi)))
+
+
+def approximate_roots(coeffs, maxprec: int = 512):
+    """Approximations (complex doubles) of all complex roots of a polynomial with double
+    coefficients (lowest degree first, leading coefficient non-zero), or ``None``.
+
+    Arb's root finder on the midpoint polynomial (``acb_poly.roots``, working precision
+    raised up to ``maxprec`` bits) isolates the roots; each midpoint is then polished by
+    Newton steps in complex doubles (kept only while they reduce ``|p|``).  ``None`` when
+    the finder does not converge (a multiple root, or roots too close).  These are
+    approximations only: a caller certifies them itself.
+
+    Examples
+    --------
+    >>> sorted(round(z.real, 12) for z in approximate_roots([-2.0, 0.0, 1.0]))
+    [-1.414213562373, 1.414213562373]
+    >>> approximate_roots([1.0, -2.0, 1.0]) is None    # a double root
+    True
+    """
+    try:
+        roots = acb_poly([acb(c) for c in coeffs]).roots(maxprec=maxprec)
+    except ValueError:
+        return None
+    cs = [complex(c) for c in coeffs]
+    dcs = [k * cs[k] for k in range(1, len(cs))]
+    out = []
+    for r in roots:
+        z = complex(float(r.real.mid()), float(r.imag.mid()))
+        pz = _horner_c(cs, z)
+        for _ in range(3):
+            d = _horner_c(dcs, z)
+            if d == 0 or pz == 0:
+                break
+            w = z - pz / d
+            pw = _horner_c(cs, w)
+            if not abs(pw) < abs(pz):
+                break
+            z, pz = w, pw
+        out.append(z)
+    return out
+
+
+def _horner_c(cs, z: complex) -> complex:
+    acc = 0j
+    for c in reversed(cs):
+        acc = acc * z + c
+    return acc
+

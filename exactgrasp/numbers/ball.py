@@ -42,12 +42,13 @@ True
 """
 from __future__ import annotations
 
+import math
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import gmpy2
 
 from ..errors import IncompatibleFieldsError, UncertainPredicateError
-from ._flint import acb, arb, arb_bounds, arb_from_interval, fmpq, workprec
+from ._flint import acb, approximate_roots, arb, arb_bounds, arb_from_interval, fmpq, workprec
 from .context import active, active_stats
 from .exactops import quadratic_roots_exact, ratfun_at_exact
 
@@ -668,7 +669,8 @@ def _exact_of(c: Any) -> Any:
 def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
     """Certified real roots (ascending) of a polynomial with ball coefficients.
 
-    Each approximate root ``z_i`` (numpy) gets the Weierstrass inclusion disc
+    Each approximate root ``z_i`` (Arb's root finder on the midpoint polynomial,
+    :func:`~exactgrasp.numbers._flint.approximate_roots`) gets the Weierstrass inclusion disc
     of radius ``n |p(z_i) / (a_n prod_{j != i} (z_i - z_j))|``, evaluated in
     complex ball arithmetic over the whole coefficient box; if the discs are
     pairwise disjoint each holds exactly one root of every polynomial in the
@@ -684,8 +686,6 @@ def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
     >>> [round(float(r), 12) for r in ball_real_roots([Ball.float(Rational(-2)), 0, 1])]
     [-1.414213562373, 1.414213562373]
     """
-    import numpy as np
-
     cs = list(coeffs)
     while cs and type(cs[-1]) is not Ball and cs[-1] == 0:
         cs.pop()
@@ -698,8 +698,9 @@ def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
     lead = av[-1]
     reals = None
     if lead > 0 or lead < 0:
-        z = np.roots([float(a.mid()) for a in reversed(av)])
-        if len(z) == n and np.all(np.isfinite(z)):
+        mids = [float(a.mid()) for a in av]
+        z = approximate_roots(mids) if all(math.isfinite(m) for m in mids) else None
+        if z is not None and len(z) == n and all(math.isfinite(w.real) and math.isfinite(w.imag) for w in z):
             centres = [complex(w.real, 0.0) if abs(w.imag) <= 1e-7 * (1 + abs(w)) else complex(w)
                        for w in z]
             radii = _inclusion_radii(av, centres, n)

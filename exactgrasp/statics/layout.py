@@ -27,8 +27,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
-import numpy as np
-
 from ..geometry.polygon import Polygon
 from ..geometry.problem import Problem
 from ..geometry.vector import Vec, cross, norm2, sub
@@ -36,7 +34,6 @@ from ..mechanics.kinds import StanceKind
 from ..mechanics.stability import Stability, classify_lemma_value, corner_stability, lemma_II2_value
 from ..mechanics.wrench import E_UP, UP_WRENCH, det3, contact_wrench, solve_multipliers
 from ..numbers import Rational
-from .prefilter import pair_filter
 
 
 @dataclass(frozen=True)
@@ -453,7 +450,11 @@ def layout(problem: Problem, prune: bool = True) -> Layout:
     b = problem.center_of_mass
     # Certified pruning (statics/prefilter.py, built for one polygon): only pairs the doubles
     # cannot rule out reach the exact tests; the result is the same, in the same order.
-    filt = pair_filter(P, b) if prune and P2 is P else None
+    filt = None
+    if prune and P2 is P:
+        from .prefilter import pair_filter  # numpy: imported when a layout is made
+
+        filt = pair_filter(P, b)
     if filt is not None and not filt.valid:
         filt = None
     out = Layout(P, b, polygon2=None if P2 is P else P2)
@@ -514,4 +515,6 @@ def _enumerate(P: Polygon, P2: Polygon, b: Vec, filt) -> List[StancePiece]:
 def _candidates(mask, start: int, n: int):
     if mask is None:
         return range(start, n)
+    import numpy as np
+
     return [int(k) for k in np.flatnonzero(mask[start:]) + start]
