@@ -22,11 +22,14 @@ __version__ = "0.1.0"
 
 from .errors import (EngineError, EngineLimitError, ExactGraspError, InvalidCertificateError, InvalidNumberError,
                      InvalidSceneError, NotAGraspError, UncertainPredicateError)
-from .scene import Contact, Scene, load_scene
 
-# The engine is imported on first use (PEP 562), so that ``exactgrasp.verify``
-# can check certificates without loading the tracing and search modules.
+# Everything else is imported on first use (PEP 562): ``exactgrasp.verify`` checks
+# certificates without loading the tracing and search modules, and the command line
+# starts without the number kernel (gmpy2, python-flint) until a command needs it.
 _LAZY = {
+    "Contact": ("scene", "Contact"),
+    "Scene": ("scene", "Scene"),
+    "load_scene": ("scene", "load_scene"),
     "GraspStatus": ("statics.grasp", "GraspStatus"),
     "grasp_status": ("api", "grasp_status"),
     "Layout": ("statics.layout", "Layout"),
