@@ -17,3 +17,25 @@ settings.register_profile("ci", max_examples=40, deadline=None, derandomize=True
 settings.register_profile("nightly", max_examples=5000, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "dev"))
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture
+def bench_scene():
+    """``bench_scene("star-128")`` (or ``"star-128.json"``): the seeded benchmark scene, as a mapping."""
+    import sys
+    from pathlib import Path
+
+    here = str(Path(__file__).resolve().parent.parent / "benchmarks")
+
+    def make(name: str):
+        if here not in sys.path:
+            sys.path.insert(0, here)
+        import scenes
+
+        family, n = name.removesuffix(".json").rsplit("-", 1)
+        return scenes.scene_input(scenes.make_scene(family, int(n), 0))
+
+    return make

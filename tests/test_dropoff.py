@@ -193,3 +193,27 @@ def test_same_facing_parallel_edges_of_two_polygons_are_no_drop_off():
     r = drop_off(load_scene(scene))
     assert r.basket and r.saddles[0].kind == "vertex-vertex"
     assert 7.7 < float(r.sigma1) < 7.72
+
+
+@pytest.mark.parametrize("name", ["star-128", "convex-generic-128"])
+def test_screens_change_nothing(name, bench_scene, monkeypatch):
+    # The certified double-precision screens (saddle candidates, line patterns) only skip
+    # work: the saddles, the flood's events and the result are those of the exact tests.
+    import exactgrasp.basket.dropoff as D
+    import exactgrasp.basket.sigma_space as S
+    from exactgrasp.api import problem_of
+
+    s = load_scene(bench_scene(name))
+    p = problem_of(s)
+
+    def key(r):
+        return (r.events, r.sigma1, [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in r.saddles])
+
+    screened_saddles = D._saddles(p.polygons[0], p.sigma0_squared)
+    screened = key(drop_off(s, mode="auto"))
+    monkeypatch.setattr(D, "_SCREEN_PAIRS", 10**12)
+    monkeypatch.setattr(S, "_VECTOR_LINES", 10**12)
+    exact_saddles = D._saddles(p.polygons[0], p.sigma0_squared)
+    assert [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in screened_saddles] == \
+        [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in exact_saddles]
+    assert key(drop_off(s, mode="auto")) == screened

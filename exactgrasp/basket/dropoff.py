@@ -56,11 +56,12 @@ from ..geometry.problem import Problem
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..mechanics.kinds import StanceKind
 from ..numbers import Algebraic, Rational
-from ..numbers.ball import Ball, count_fallback, enclosures_meet
-from ..numbers.kernel import OrderKey, compare, equal, quadratic_roots, sign, sqrt
+from ..numbers.kernel import compare, equal, sign, sqrt
 from ..statics.grasp import GraspStatus, grasp_status
+from .sigma_space import _PATTERNS, ContactSpaceSigma
 
 PieceId = Tuple[int, int, int]  # (j, k, index of the piece in rectangle (j, k))
+_MPQ = type(Rational(0))
 
 
 @dataclass
@@ -137,124 +138,6 @@ class _UF:
             self.parent[ra] = rb
 
 
-class ContactSpaceSigma:
-    """sigma^2 on the bounding lines of contact space, and the pieces of each rectangle."""
-
-    def __init__(self, polygon: Polygon, sigma0_sq: Rational, polygon2: Optional[Polygon] = None) -> None:
-        self.P = polygon
-        self.P2 = polygon if polygon2 is None else polygon2  # finger 2's boundary (index k)
-        self.s0 = sigma0_sq
-        self._pieces: Dict[Tuple[int, int], List[Tuple[Any, Any]]] = {}
-        self._lines: Dict[Tuple[str, int, int], Tuple[List[Rational], List[Tuple[Any, Any, bool, bool]]]] = {}
-
-    # sides of rectangle (j, k): 0 bottom H(j,k) u1=s; 1 right V(j+1,k) u2=s;
-    # 2 top H(j,k+1) u1=1-s; 3 left V(j,k) u2=1-s.
-    def side_poly(self, j: int, k: int, side: int) -> Tuple[List[Rational], bool]:
-        """``sigma^2`` on a side as a quadratic in the side's own ``u``, and whether ``s = 1 - u``."""
-        P, P2 = self.P, self.P2
-        if side in (0, 2):
-            v = k if side == 0 else k + 1
-            A = sub(P.vertex(j), P2.vertex(v))
-            B = P.edge_vector(j)
-        else:
-            v = j + 1 if side == 1 else j
-            A = sub(P.vertex(v), P2.vertex(k))
-            B = (-P2.edge_vector(k)[0], -P2.edge_vector(k)[1])
-        return [norm2(A), 2 * dot(A, B), norm2(B)], side in (2, 3)
-
-    def side(self, j: int, k: int, side: int) -> Tuple[List[Rational], bool, List[Tuple[Any, Any, bool, bool]]]:
-        """``(poly, reversed, high intervals)`` of a side, cached per bounding line.
-
-        A bounding line is a side of two rectangles and is met again by the flood's merges;
-        its quadratic's roots (irrational in general) are isolated once.
-        """
-        if side in (0, 2):
-            key = ("H", j % self.P.n, (k if side == 0 else k + 1) % self.P2.n)
-        else:
-            key = ("V", (j + 1 if side == 1 else j) % self.P.n, k % self.P2.n)
-        got = self._lines.get(key)
-        if got is None:
-            poly, _ = self.side_poly(j, k, side)
-            got = self._lines[key] = (poly, self.high_intervals(poly))
-        return got[0], side in (2, 3), got[1]
-
-    def high_intervals(self, poly: List[Rational]) -> List[Tuple[Any, Any, bool, bool]]:
-        """Sub-intervals of ``[0, 1]`` where ``poly(u) >= sigma0^2``, with flags "ends at a crossing"."""
-        f = [poly[0] - self.s0, poly[1], poly[2]]
-        roots = [r for r, _ in quadratic_roots(f)]
-        if len(roots) < 2:
-            # f >= 0 everywhere (a tangency counts as high).
-            return [(Rational(0), Rational(1), False, False)]
-        r1, r2 = roots
-        out = []
-        if compare(r1, 0) > 0:
-            out.append((Rational(0), r1 if compare(r1, 1) < 0 else Rational(1), False, compare(r1, 1) < 0))
-        elif compare(r1, 0) == 0:
-            out.append((Rational(0), Rational(0), True, True))
-        if compare(r2, 1) < 0:
-            out.append((r2 if compare(r2, 0) > 0 else Rational(0), Rational(1), compare(r2, 0) > 0, False))
-        elif compare(r2, 1) == 0:
-            out.append((Rational(1), Rational(1), True, True))
-        return out
-
-    def pieces(self, j: int, k: int) -> List[Tuple[Any, Any]]:
-        """Pieces of rectangle ``(j, k)``'s boundary loop (loop coordinate in ``[0, 4)``).
-
-        A piece ``(a, b)`` runs counter-clockwise from ``a`` to ``b``; ``(0, 4)`` is the whole loop.
-        """
-        key = (j, k)
-        got = self._pieces.get(key)
-        if got is not None:
-            return got
-        arcs: List[List[Any]] = []
-        for side in range(4):
-            poly, rev, ivs = self.side(j, k, side)
-            loc = []
-            for a, b, _, _ in ivs:
-                if rev:
-                    a, b = 1 - b, 1 - a
-                loc.append([side + a, side + b])
-            loc.sort(key=lambda ab: OrderKey(ab[0]))
-            for ab in loc:
-                if arcs and equal(arcs[-1][1], ab[0]):
-                    arcs[-1][1] = ab[1]
-                else:
-                    arcs.append(ab)
-        if not arcs:
-            self._pieces[key] = []
-            return []
-        if len(arcs) == 1 and equal(arcs[0][0], 0) and equal(arcs[0][1], 4):
-            res = [(Rational(0), Rational(4))]
-        else:
-            if len(arcs) > 1 and equal(arcs[0][0], 0) and equal(arcs[-1][1], 4):
-                first = arcs.pop(0)
-                arcs[-1][1] = first[1] + 4
-            res = [(a, b) for a, b in arcs]
-        self._pieces[key] = res
-        return res
-
-    def piece_at(self, j: int, k: int, pos: Any, at_end: bool = False) -> Optional[int]:
-        """Index of the piece of rectangle ``(j, k)`` containing loop coordinate ``pos``.
-
-        ``at_end=True`` states that ``pos`` is a point of the sigma0-contour, so one of
-        the pieces' ends (they are all the boundary points at sigma0): on balls that
-        equality cannot be decided by intervals, and the unique end whose enclosure
-        meets ``pos`` is that end, certified by the construction.
-        """
-        pieces = self.pieces(j, k)
-        if at_end and isinstance(pos, Ball):
-            hits = {i for i, ends in enumerate(pieces) for e in ends for p in (pos, pos + 4)
-                    if enclosures_meet(e, p)}
-            if len(hits) == 1:
-                count_fallback("structure")
-                return hits.pop()
-        for i, (a, b) in enumerate(pieces):
-            for p in (pos, pos + 4):
-                if compare(a, p) <= 0 and compare(p, b) <= 0:
-                    return i
-        return None
-
-
 class _Flood:
     """The merges of water filling, generated per rectangle on demand (cached).
 
@@ -267,52 +150,90 @@ class _Flood:
         self.P, self.cs, self.s0, self.n = P, cs, s0, P.n
         self.P2, self.n2 = cs.P2, cs.P2.n  # finger 2's boundary: index k runs mod n2
         self._own: Dict[Tuple[int, int], List[Tuple[Any, PieceId, PieceId]]] = {}
+        # own(j, k)'s merges grouped by the piece they touch, in own(j, k)'s order.
+        self._touching: Dict[Tuple[int, int], Dict[PieceId, List[Tuple[Any, PieceId]]]] = {}
+        P2 = cs.P2
+        self._V1, self._V2 = P.vertices, P2.vertices
+        self._E1 = [P.edge_vector(j) for j in range(P.n)]
+        self._E2 = self._E1 if P2 is P else [P2.edge_vector(k) for k in range(P2.n)]
+        self._L1 = [P.edge_length2(j) for j in range(P.n)]
+        self._L2 = self._L1 if P2 is P else [P2.edge_length2(k) for k in range(P2.n)]
 
     def own(self, j: int, k: int) -> List[Tuple[Any, PieceId, PieceId]]:
         """Merges across rectangle ``(j, k)``'s bottom and left sides and its corner ``(0, 0)``."""
-        n, n2, cs, P = self.n, self.n2, self.cs, self.P
+        n, n2, cs = self.n, self.n2, self.cs
         j, k = j % n, k % n2
         got = self._own.get((j, k))
         if got is not None:
             return got
         out: List[Tuple[Any, PieceId, PieceId]] = []
-        if cs.pieces(j, k):
-            for side, other in ((0, (j, k - 1, 2)), (3, (j - 1, k, 1))):
-                poly, rev, ivs = cs.side(j, k, side)
-                for a, b, ca, cb in ivs:
-                    mid = (a + b) / 2
-                    here = cs.piece_at(j, k, _loop_coord(side, mid))
-                    oj, ok_, oside = other
-                    there = cs.piece_at(oj % n, ok_ % n2, _loop_coord(oside, mid))
+        t, pats = cs.rect(j, k)
+        if t.arcs:
+            s0 = self.s0
+            jm, km = (j - 1) % n, (k - 1) % n2
+            below, left = cs.rect(j, km)[0], cs.rect(jm, k)[0]
+            # The bottom side is H(j, k) (finger 2 at vertex k), the left side V(j, k) (finger
+            # 1 at vertex j): sigma^2 = c0 + c1 u + c2 u^2 with c0 the corner's sigma^2 and
+            # A = P1[j] - P2[k]; the bottom runs along e1_j, the left along -e2_k.
+            (px, py), (qx, qy) = self._V1[j], self._V2[k]
+            ax, ay = px - qx, py - qy
+            corner = ax * ax + ay * ay
+            for side, other, oj, ok_, oside in ((0, below, j, km, 2), (3, left, jm, k, 1)):
+                ivs = _PATTERNS[pats[side]]
+                if not ivs:
+                    continue
+                # The side is the other rectangle's opposite side: one line, the same intervals.
+                for idx, (_, _, ca, cb) in enumerate(ivs):
+                    here = t.where.get((side, idx))
+                    there = other.where.get((oside, idx))
                     if here is None or there is None:
                         continue
-                    val = self.s0 if (ca or cb) else _min_on(poly, a, b)
-                    out.append((val, (j, k, here), (oj % n, ok_ % n2, there)))
-            corner = norm2(sub(P.vertex(j), self.P2.vertex(k)))
+                    if ca or cb:
+                        val = s0
+                    else:  # no crossing: the interval is the whole side, valued at its minimum
+                        if side == 0:
+                            (bx, by), c2 = self._E1[j], self._L1[j]
+                        else:
+                            (bx, by), c2 = self._E2[k], self._L2[k]
+                            bx, by = -bx, -by
+                        val = _min01(corner, 2 * (ax * bx + ay * by), c2)
+                    out.append((val, (j, k, here), (oj, ok_, there)))
             # j == k is both fingers at one vertex only when they share the polygon.
-            if (j != k or self.P2 is not P) and corner >= self.s0:
-                around = [(j, k, 0), (j - 1, k, 1), (j - 1, k - 1, 2), (j, k - 1, 3)]
+            if (j != k or self.P2 is not self.P) and corner >= s0:
                 ids = []
-                for rj, rk, pos in around:
-                    pi = cs.piece_at(rj % n, rk % n2, Rational(pos))
+                for rj, rk, r, pos in ((j, k, t, 0), (jm, k, left, 1), (jm, km, None, 2), (j, km, below, 3)):
+                    pi = (r if r is not None else cs.rect(rj, rk)[0]).corner.get(pos)
                     if pi is not None:
-                        ids.append((rj % n, rk % n2, pi))
+                        ids.append((rj, rk, pi))
                 for a_, b_ in zip(ids, ids[1:]):
                     out.append((corner, a_, b_))
         self._own[(j, k)] = out
+        touching: Dict[PieceId, List[Tuple[Any, PieceId]]] = {}
+        for val, a, b in out:
+            touching.setdefault(a, []).append((val, b))
+            if b != a:
+                touching.setdefault(b, []).append((val, a))
+        self._touching[(j, k)] = touching
         return out
 
-    def merges_of(self, pid: PieceId):
-        """``(value, other piece)`` for every merge touching piece ``pid``."""
+    def merges_of(self, pid: PieceId) -> List[Tuple[Any, PieceId]]:
+        """``(value, other piece)`` for every merge touching piece ``pid``.
+
+        Rectangle by rectangle, each in its own merges' order: own sides 0 and 3 and corner
+        (0, 0); sides 1 and 2 and the other corners belong to the neighbours' bookkeeping.
+        """
         j, k, _ = pid
-        # Own sides 0 and 3 and corner (0, 0); sides 1 and 2 and the other corners
-        # belong to the neighbours' bookkeeping.
-        for rj, rk in ((j, k), (j + 1, k), (j, k + 1), (j + 1, k + 1)):
-            for val, a, b in self.own(rj, rk):
-                if a == pid:
-                    yield val, b
-                elif b == pid:
-                    yield val, a
+        n, n2 = self.n, self.n2
+        out: List[Tuple[Any, PieceId]] = []
+        for rj, rk in ((j, k), ((j + 1) % n, k), (j, (k + 1) % n2), ((j + 1) % n, (k + 1) % n2)):
+            touching = self._touching.get((rj, rk))
+            if touching is None:
+                self.own(rj, rk)
+                touching = self._touching[(rj, rk)]
+            got = touching.get(pid)
+            if got:
+                out.extend(got)
+        return out
 
 
 def _loop_coord(side: int, u: Any) -> Any:
@@ -332,110 +253,119 @@ def _rect_coord(P: Polygon, j: int, k: int, u1: Any, u2: Any) -> Any:
     raise ValueError("not on the rectangle boundary")
 
 
-class _Event:
-    """A heap entry of the flood: value, then kind and insertion order on exact ties.
-
-    One exact comparison per heap step (a tuple key would compare the values twice,
-    ``==`` then ``<``).
-    """
-
-    __slots__ = ("v", "kind", "tick", "payload")
-
-    def __init__(self, v, kind: int, tick: int, payload) -> None:
-        self.v, self.kind, self.tick, self.payload = v, kind, tick, payload
-
-    def __lt__(self, other: "_Event") -> bool:
-        c = compare(self.v, other.v)
-        if c:
-            return c < 0
-        return (self.kind, self.tick) < (other.kind, other.tick)
+#: Above this many vertex pairs the saddle candidates are screened in doubles first.
+_SCREEN_PAIRS = 4096
 
 
 def _saddles(P: Polygon, s0: Rational, P2: Optional[Polygon] = None) -> List[Saddle]:
-    """Every saddle of sigma with ``sigma^2 >= s0``; finger 1 on ``P``, finger 2 on ``P2`` (default ``P``)."""
+    """Every saddle of sigma with ``sigma^2 >= s0``; finger 1 on ``P``, finger 2 on ``P2`` (default ``P``).
+
+    On large parts the pairs a certified double-precision screen rules out are skipped and
+    the pairs it proves to be saddles are not tested again (:mod:`exactgrasp.basket.saddle_filter`):
+    the saddles, their exact values and their order are those of testing every pair.
+    """
     P1 = P
     P2 = P if P2 is None else P2
     same = P2 is P1
     n1, n2 = P1.n, P2.n
+    scr = None
+    if n1 * n2 > _SCREEN_PAIRS:
+        from .dropoff_filter import screen
+
+        scr = screen(P1, P2, s0)
     out: List[Saddle] = []
     # Vertex-edge and edge-vertex foot saddles: the vertex finger on Pv, the edge finger on Pe.
     for v_finger, Pv, Pe in ((0, P1, P2), (1, P2, P1)):
         if same and v_finger == 1:
             break  # one polygon: each foot saddle was recorded in both finger orders below
         nv, ne = Pv.n, Pe.n
-        for v in range(nv):
+        for v, k, certain in _pairs(nv, ne, None if scr is None else scr.foot[v_finger]):
+            if same and (k == v or (k + 1) % ne == v):
+                continue
             V = Pv.vertex(v)
+            Pk, Vk = Pe.vertex(k), Pe.edge_vector(k)
+            u = dot(sub(V, Pk), Vk) / norm2(Vk)
+            if not certain and not 0 < u < 1:
+                continue
+            r = sub(V, Pe.point(k, u))
             a, bdir = Pv.edge_vector(v), Pv.edge_vector(v - 1)
             bdir = (-bdir[0], -bdir[1])
-            for k in range(ne):
-                if same and (k == v or (k + 1) % ne == v):
-                    continue
-                Pk, Vk = Pe.vertex(k), Pe.edge_vector(k)
-                u = dot(sub(V, Pk), Vk) / norm2(Vk)
-                if not 0 < u < 1:
-                    continue
-                r = sub(V, Pe.point(k, u))
-                # A saddle of sigma (both moves off a convex vertex shorten the chord) that is also
-                # a frictionless squeezing equilibrium: the vertex lies on the inner side of edge k.
-                if Pv.turn(v) > 0 and dot(r, a) < 0 and dot(r, bdir) < 0 and dot(r, Pe.inward_normal(k)) > 0:
-                    s2 = norm2(r)
-                    if s2 >= s0:
-                        if v_finger == 0:
-                            out.append(Saddle(StanceKind.VERTEX_EDGE, (("vertex", v), ("edge", k)), s2,
-                                              ((v, Rational(0)), (k, u)),
-                                              [(v, k, _loop_coord(3, u)), (v - 1, k, _loop_coord(1, u))]))
-                        if v_finger == 1 or same:
-                            out.append(Saddle(StanceKind.EDGE_VERTEX, (("edge", k), ("vertex", v)), s2,
-                                              ((k, u), (v, Rational(0))),
-                                              [(k, v, _loop_coord(0, u)), (k, v - 1, _loop_coord(2, u))]))
-    # Corner saddles.
-    for v1 in range(n1):
-        for v2 in range(n2):
-            if same and v1 == v2:
+            # A saddle of sigma (both moves off a convex vertex shorten the chord) that is also
+            # a frictionless squeezing equilibrium: the vertex lies on the inner side of edge k.
+            if not certain and not (Pv.turn(v) > 0 and dot(r, a) < 0 and dot(r, bdir) < 0
+                                    and dot(r, Pe.inward_normal(k)) > 0):
                 continue
-            r = sub(P1.vertex(v1), P2.vertex(v2))
             s2 = norm2(r)
+            if not certain and s2 < s0:
+                continue
+            if v_finger == 0:
+                out.append(Saddle(StanceKind.VERTEX_EDGE, (("vertex", v), ("edge", k)), s2,
+                                  ((v, Rational(0)), (k, u)),
+                                  [(v, k, _loop_coord(3, u)), (v - 1, k, _loop_coord(1, u))]))
+            if v_finger == 1 or same:
+                out.append(Saddle(StanceKind.EDGE_VERTEX, (("edge", k), ("vertex", v)), s2,
+                                  ((k, u), (v, Rational(0))),
+                                  [(k, v, _loop_coord(0, u)), (k, v - 1, _loop_coord(2, u))]))
+    # Corner saddles.
+    for v1, v2, certain in _pairs(n1, n2, None if scr is None else scr.corner):
+        if same and v1 == v2:
+            continue
+        r = sub(P1.vertex(v1), P2.vertex(v2))
+        s2 = norm2(r)
+        if not certain:
             if s2 < s0:
                 continue
             s1a = sign(dot(r, P1.edge_vector(v1)))
             s1b = sign(-dot(r, P1.edge_vector(v1 - 1)))
             s2a = sign(-dot(r, P2.edge_vector(v2)))
             s2b = sign(dot(r, P2.edge_vector(v2 - 1)))
-            if s1a != 0 and s1a == s1b == -s2a == -s2b and _squeezes(P1, v1, v2, P2):
-                out.append(Saddle(StanceKind.VERTEX_VERTEX, (("vertex", v1), ("vertex", v2)), s2,
-                                  ((v1, Rational(0)), (v2, Rational(0))),
-                                  [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
-                                   (v1, v2 - 1, Rational(3))]))
+            if not (s1a != 0 and s1a == s1b == -s2a == -s2b and _squeezes(P1, v1, v2, P2)):
+                continue
+        out.append(Saddle(StanceKind.VERTEX_VERTEX, (("vertex", v1), ("vertex", v2)), s2,
+                          ((v1, Rational(0)), (v2, Rational(0))),
+                          [(v1, v2, Rational(0)), (v1 - 1, v2, Rational(1)), (v1 - 1, v2 - 1, Rational(2)),
+                           (v1, v2 - 1, Rational(3))]))
     # Parallel-edge antipodal segments.
-    for j in range(n1):
-        Vj = P1.edge_vector(j)
-        for k in range(n2):
-            if same and j == k:
-                continue
-            Vk = P2.edge_vector(k)
-            if cross(Vj, Vk) != 0:
-                continue
-            # Antipodal squeeze: each edge lies on the inner side of the other, so the inward
-            # normals are opposite.  Parallel edges facing the same way (a rim's underside and
-            # a cavity's ceiling) make sigma critical too, but hold no frictionless squeeze and
-            # are no passage saddle.
-            if (dot(P1.inward_normal(j), sub(P2.vertex(k), P1.vertex(j))) <= 0
-                    or dot(P2.inward_normal(k), sub(P1.vertex(j), P2.vertex(k))) <= 0):
-                continue
-            seg = _valley(P1, j, k, P2)
-            if seg is None:
-                continue
-            e0, e1 = seg
-            if not (_beyond_descends(P1, j, k, e0, P2) and _beyond_descends(P1, j, k, e1, P2)):
-                continue
-            s2 = cross(Vj, sub(P2.vertex(k), P1.vertex(j))) ** 2 / norm2(Vj)
-            if s2 < s0:
-                continue
-            sd = Saddle(StanceKind.EDGE_EDGE, (("edge", j), ("edge", k)), s2, ((j, e0[0]), (k, e0[1])),
-                        [(j, k, _rect_coord(P1, j, k, *e0)), (j, k, _rect_coord(P1, j, k, *e1))],
-                        segment=(e0, e1))
-            out.append(sd)
+    for j, k, _ in _pairs(n1, n2, None if scr is None else (scr.parallel, None)):
+        if same and j == k:
+            continue
+        Vj, Vk = P1.edge_vector(j), P2.edge_vector(k)
+        if cross(Vj, Vk) != 0:
+            continue
+        # Antipodal squeeze: each edge lies on the inner side of the other, so the inward
+        # normals are opposite.  Parallel edges facing the same way (a rim's underside and
+        # a cavity's ceiling) make sigma critical too, but hold no frictionless squeeze and
+        # are no passage saddle.
+        if (dot(P1.inward_normal(j), sub(P2.vertex(k), P1.vertex(j))) <= 0
+                or dot(P2.inward_normal(k), sub(P1.vertex(j), P2.vertex(k))) <= 0):
+            continue
+        seg = _valley(P1, j, k, P2)
+        if seg is None:
+            continue
+        e0, e1 = seg
+        if not (_beyond_descends(P1, j, k, e0, P2) and _beyond_descends(P1, j, k, e1, P2)):
+            continue
+        s2 = cross(Vj, sub(P2.vertex(k), P1.vertex(j))) ** 2 / norm2(Vj)
+        if s2 < s0:
+            continue
+        sd = Saddle(StanceKind.EDGE_EDGE, (("edge", j), ("edge", k)), s2, ((j, e0[0]), (k, e0[1])),
+                    [(j, k, _rect_coord(P1, j, k, *e0)), (j, k, _rect_coord(P1, j, k, *e1))],
+                    segment=(e0, e1))
+        out.append(sd)
     return out
+
+
+def _pairs(n1: int, n2: int, verdict):
+    """``(i, k, certain)`` in row-major order: every pair, or the screen's open ones (``certain``:
+    the screen proved the pair a saddle)."""
+    if verdict is None:
+        return ((i, k, False) for i in range(n1) for k in range(n2))
+    import numpy as np
+
+    open_, sure = verdict
+    rows, cols = np.nonzero(open_)
+    flags = sure[rows, cols] if sure is not None else np.zeros(len(rows), dtype=bool)
+    return zip(rows.tolist(), cols.tolist(), flags.tolist())
 
 
 def _in_inward_cone(P: Polygon, v: int, d: Vec) -> bool:
@@ -527,41 +457,57 @@ def drop_off(problem: Problem) -> DropOffResult:
         res.notes.append("the basket's contour has no rising side: no region to flood")
         return res
     n, n2 = P.n, P2.n
-    by_piece: Dict[PieceId, List[Saddle]] = {}
     all_saddles = _saddles(P, s0) if P2 is P else _saddles(P, s0, P2)
+    # A saddle lies on up to four pieces (loop positions in the rectangles around it).  They
+    # are resolved only for the rectangles the flood reaches: most saddles of a large part
+    # are never reached, and locating a position among a rectangle's pieces builds them.
+    by_rect: Dict[Tuple[int, int], List[Tuple[Saddle, Any]]] = {}
     for sd in all_saddles:
-        ids = []
         for rj, rk, pos in sd.pieces:
-            pi = cs.piece_at(rj % n, rk % n2, pos)
-            if pi is not None:
-                ids.append((rj % n, rk % n2, pi))
-        sd.pieces = ids
-        for pid in ids:
-            by_piece.setdefault(pid, []).append(sd)
+            by_rect.setdefault((rj % n, rk % n2), []).append((sd, pos))
+    by_piece: Dict[PieceId, List[Saddle]] = {}
+    resolved = set()
+
+    def saddles_on(pid: PieceId) -> List[Saddle]:
+        # In the order of all_saddles, a saddle once per position on the piece (as a table
+        # built over every saddle would list them).
+        rect = pid[:2]
+        if rect not in resolved:
+            resolved.add(rect)
+            for sd, pos in by_rect.get(rect, ()):
+                pi = cs.piece_at(rect[0], rect[1], pos)
+                if pi is not None:
+                    by_piece.setdefault(rect + (pi,), []).append(sd)
+        return by_piece.get(pid, ())
+
     flood = _Flood(P, cs, s0)
     # Water filling as a lazy minimax search (Prim's order): only the rectangles the
     # flooded region reaches before sigma1 are ever examined.  The region at level c
     # is the basket's class under all merges <= c, exactly as in a sweep over every
     # event; a saddle counts only if its piece is in the region at its own level.
-    heap: List[_Event] = []
+    # Heap entries (value, kind, tick, payload): every value is a rational sigma^2 (a merge's
+    # minimum of a rational quadratic, a corner's squared distance, a saddle's), so the tuple
+    # order is the exact order -- value, then kind, then insertion order on exact ties.
+    heap: List[Tuple[Any, int, int, Any]] = []
     tick = count()
     region = set()
     level = s0
+    push = heapq.heappush
 
     def absorb(pid: PieceId, lvl: Any) -> None:
         region.add(pid)
         for val, other in flood.merges_of(pid):
             if other not in region:
-                heapq.heappush(heap, _Event(val, 0, next(tick), other))
-        for sd in by_piece.get(pid, ()):
+                push(heap, (_rational(val), 0, next(tick), other))
+        for sd in saddles_on(pid):
             if compare(sd.sigma2, lvl) >= 0:
-                heapq.heappush(heap, _Event(sd.sigma2, 1, next(tick), sd))
+                push(heap, (_rational(sd.sigma2), 1, next(tick), sd))
             else:
                 # Below the water already: the region meets this saddle only now, when it
                 # merges with the saddle's component, so the part passes at this level.
                 # Ranked after the saddles met at their own value (those are the drop-off
                 # proper when both happen at one level).
-                heapq.heappush(heap, _Event(lvl, 2, next(tick), sd))
+                push(heap, (_rational(lvl), 2, next(tick), sd))
 
     for sd_pid in seeds:
         if sd_pid not in region:
@@ -570,13 +516,11 @@ def drop_off(problem: Problem) -> DropOffResult:
     top = None
     events = 0
     while heap:
-        ev = heapq.heappop(heap)
-        kind, payload = ev.kind, ev.payload
+        val, kind, _, payload = heapq.heappop(heap)
         events += 1
-        val = ev.v
-        if top is not None and compare(val, top) > 0:
+        if top is not None and val > top:
             break
-        if compare(val, level) > 0:
+        if val > level:
             level = val
         if kind == 0:
             if payload not in region:
@@ -595,6 +539,13 @@ def drop_off(problem: Problem) -> DropOffResult:
         res.notes.append("no saddle of sigma is reachable from the basket: the flooded region "
                          "ends at local maxima of sigma (the fingers can open without dropping the part)")
         return res
+    for sd in found:  # the saddle's pieces, as ids
+        ids = []
+        for rj, rk, pos in sd.pieces:
+            pi = cs.piece_at(rj % n, rk % n2, pos)
+            if pi is not None:
+                ids.append((rj % n, rk % n2, pi))
+        sd.pieces = ids
     res.saddles = found
     res.sigma1 = sqrt(top, Algebraic) if found[0].reached_at is not None else found[0].sigma
     if found[0].reached_at is not None:
@@ -603,6 +554,26 @@ def drop_off(problem: Problem) -> DropOffResult:
     res.margin = res.sigma1 - res.sigma0
     res.pose = _pose(P, problem, found[0], P2)
     return res
+
+
+def _rational(v: Any) -> Any:
+    """A flood value as a ``Rational`` (they are all rational; anything else is a bug)."""
+    if type(v) is _MPQ:
+        return v
+    return Rational(v)
+
+
+def _min01(c0: Rational, c1: Rational, c2: Rational) -> Rational:
+    """``min`` over ``[0, 1]`` of ``c0 + c1 u + c2 u^2`` (``c2 > 0``), exactly: :func:`_min_on` on
+    ``[0, 1]`` (at the vertex ``u = -c1 / 2 c2`` the value is ``c0 - c1^2 / 4 c2``)."""
+    m = c0 + c1 + c2
+    if c0 < m:
+        m = c0
+    if 0 < -c1 < 2 * c2:
+        v = c0 - c1 * c1 / (4 * c2)
+        if v < m:
+            m = v
+    return m
 
 
 def _min_on(poly: List[Rational], a: Any, b: Any) -> Rational:
