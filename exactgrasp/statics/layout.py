@@ -34,51 +34,7 @@ from ..mechanics.kinds import StanceKind
 from ..mechanics.stability import Stability, classify_lemma_value, corner_stability, lemma_II2_value
 from ..mechanics.wrench import E_UP, UP_WRENCH, det3, contact_wrench, solve_multipliers
 from ..numbers import Rational
-
-
-@dataclass(frozen=True)
-class StancePiece:
-    """One connected piece of equilibrium stances in contact space.
-
-    Attributes
-    ----------
-    kind : StanceKind
-        ``edge-edge``, ``vertex-edge``, ``edge-vertex``, ``vertex-vertex`` or ``degenerate``.
-    features : tuple
-        ``(("edge", j) | ("vertex", i), ...)`` for finger 1 and finger 2.
-    start, end : tuple
-        Exact endpoints ``((edge1, u1), (edge2, u2))``; equal for a point piece.
-    stability : Stability
-        ``basket``, ``unstable`` or ``degenerate``.
-    multipliers : tuple
-        Contact multipliers on the non-unit inward normals at ``start`` (vertex
-        contacts contribute two, one per adjacent normal).
-    region : tuple
-        For degenerate 2-D sets, the polygon ``[(u1, u2), ...]`` (rectangle coordinates).
-    """
-
-    kind: StanceKind
-    features: Tuple[Tuple[str, int], Tuple[str, int]]
-    start: Tuple[Tuple[int, Any], Tuple[int, Any]]
-    end: Tuple[Tuple[int, Any], Tuple[int, Any]]
-    stability: Stability
-    multipliers: Tuple[Any, ...] = ()
-    region: Tuple[Tuple[Any, Any], ...] = ()
-    end_multipliers: Tuple[Any, ...] = ()
-
-    def mirrored(self) -> "StancePiece":
-        return StancePiece(self.kind.mirrored(), (self.features[1], self.features[0]),
-                           (self.start[1], self.start[0]), (self.end[1], self.end[0]), self.stability,
-                           _swap_multipliers(self), tuple((b, a) for a, b in self.region),
-                           _swap_multipliers(self, end=True))
-
-
-def _swap_multipliers(p: StancePiece, end: bool = False) -> Tuple[Any, ...]:
-    lam = p.end_multipliers if end else p.multipliers
-    if not lam:
-        return lam
-    n1 = 2 if p.features[0][0] == "vertex" else 1
-    return tuple(lam[n1:]) + tuple(lam[:n1])
+from .pieces import PieceTable, StancePiece  # noqa: F401  (StancePiece: re-exported)
 
 
 @dataclass
@@ -91,7 +47,8 @@ class Layout:
         Finger 1's boundary, and finger 2's when it differs (then the pieces are not
         symmetric under swapping the fingers and both orders are listed as computed).
     center_of_mass : vector
-    pieces : list of StancePiece
+    pieces : PieceTable
+        A sequence of :class:`StancePiece`, stored compactly (:mod:`exactgrasp.statics.pieces`).
     mode : str
         The number field the layout was computed in.
     filter : dict
@@ -102,7 +59,7 @@ class Layout:
 
     polygon: Polygon
     center_of_mass: Vec
-    pieces: List[StancePiece] = field(default_factory=list)
+    pieces: PieceTable = field(default_factory=PieceTable)
     polygon2: Optional[Polygon] = None
     mode: str = "exact"
     filter: Dict[str, int] = field(default_factory=dict)
@@ -114,13 +71,29 @@ class Layout:
         return (self.polygon, self.polygon if self.polygon2 is None else self.polygon2)
 
     def by_stability(self, stability: str) -> List[StancePiece]:
-        return [p for p in self.pieces if p.stability == stability]
+        pieces = self.pieces
+        if isinstance(pieces, PieceTable):
+            return [pieces[i] for i in pieces.indices_with(stability=stability)]
+        return [p for p in pieces if p.stability == stability]
+
+    def counts(self) -> Dict[str, int]:
+        """``{stability: number of pieces}`` (in order of first appearance)."""
+        if isinstance(self.pieces, PieceTable):
+            return self.pieces.stability_counts()
+        out: Dict[str, int] = {}
+        for p in self.pieces:
+            out[p.stability] = out.get(p.stability, 0) + 1
+        return out
 
     def pieces_holding(self, c1, c2) -> List[int]:
         """Indices of the pieces that contain the contact pair ``(c1, c2)`` (``Contact`` objects)."""
         feats = (c1.features(), c2.features())
         out = []
-        for i, p in enumerate(self.pieces):
+        pieces = self.pieces
+        candidates = (pieces.indices_with(features=feats) if isinstance(pieces, PieceTable)
+                      else range(len(pieces)))
+        for i in candidates:
+            p = pieces[i]
             if p.features != feats:
                 continue
             q = (c1.u, c2.u)
@@ -413,6 +386,10 @@ def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int, P2: Optional[Polygon] =
     return pieces
 
 
+#: Parts with more vertices than this are pruned by the certified filter.
+_PRUNE_FROM = 16
+
+
 def layout(problem: Problem, prune: bool = True) -> Layout:
     """All two-finger equilibrium stances of the part at its pose, classified.
 
@@ -423,8 +400,9 @@ def layout(problem: Problem, prune: bool = True) -> Layout:
         :func:`exactgrasp.layout` builds it from a scene.
     prune : bool
         Skip the pairs that a certified double-precision test proves cannot
-        balance gravity (:mod:`exactgrasp.statics.prefilter`); the result is
-        identical either way, ``False`` only for testing that.
+        balance gravity (:mod:`exactgrasp.statics.prefilter`; parts of more than
+        ``_PRUNE_FROM`` vertices); the result is identical either way, ``False``
+        only for testing that.
 
     Returns
     -------
@@ -451,18 +429,19 @@ def layout(problem: Problem, prune: bool = True) -> Layout:
     # Certified pruning (statics/prefilter.py, built for one polygon): only pairs the doubles
     # cannot rule out reach the exact tests; the result is the same, in the same order.
     filt = None
-    if prune and P2 is P:
-        from .prefilter import pair_filter  # numpy: imported when a layout is made
+    # A part of a few vertices has few pairs: testing them all is cheaper than importing numpy.
+    if prune and P2 is P and P.n > _PRUNE_FROM:
+        from .prefilter import pair_filter
 
         filt = pair_filter(P, b)
     if filt is not None and not filt.valid:
         filt = None
     out = Layout(P, b, polygon2=None if P2 is P else P2)
-    out.pieces.extend(_enumerate(P, P2, b, filt))
+    _enumerate(P, P2, b, filt, out.pieces)
     return out
 
 
-def _enumerate(P: Polygon, P2: Polygon, b: Vec, filt) -> List[StancePiece]:
+def _enumerate(P: Polygon, P2: Polygon, b: Vec, filt, out: Optional[PieceTable] = None) -> PieceTable:
     """The one enumeration of contact space's feature pairs: finger 1 on ``P``, finger 2 on ``P2``.
 
     With one polygon (``P2 is P``) contact space is symmetric under swapping the fingers:
@@ -473,7 +452,8 @@ def _enumerate(P: Polygon, P2: Polygon, b: Vec, filt) -> List[StancePiece]:
     """
     shared = P2 is P
     n, n2 = P.n, P2.n
-    out: List[StancePiece] = []
+    if out is None:
+        out = PieceTable()
 
     def add(pc: StancePiece, mirror: bool) -> None:
         out.append(pc)
