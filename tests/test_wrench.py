@@ -52,3 +52,23 @@ def test_three_column_cramer_agrees_with_the_subset_search(cols, target):
     lam = wrench.solve_multipliers(cols, target)
     if wrench.det3(*cols) != 0:
         assert lam == _cramer_off(cols, target)
+
+
+def test_interval_filter_agrees_with_the_exact_solution():
+    # certainly_infeasible is True only where solve_multipliers finds no non-negative solution.
+    import random
+
+    from exactgrasp.mechanics.wrench import certainly_infeasible, solve_multipliers
+    from exactgrasp.numbers import Rational as R
+    from exactgrasp.numbers.ball import Ball, ball_sqrt
+
+    rnd = random.Random(3)
+    decided = 0
+    for _ in range(400):
+        cols = [tuple(R(rnd.randrange(-5, 6), rnd.randrange(1, 4)) for _ in range(3)) for _ in range(3)]
+        s = ball_sqrt(R(rnd.randrange(1, 50), rnd.randrange(1, 9))) / 7
+        target = (s, Ball.lazy(R(rnd.randrange(-3, 4), 2)), 0 * s)
+        if certainly_infeasible(cols, target):
+            decided += 1
+            assert solve_multipliers(cols, target) is None
+    assert decided > 50

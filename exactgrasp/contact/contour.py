@@ -30,7 +30,7 @@ from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
 from ..numbers.ball import Ball, no_root_between, the_one_meeting
-from ..mechanics.wrench import contact_wrench, solve_multipliers
+from ..mechanics.wrench import certainly_infeasible, contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
 from ..mechanics.kinds import Role, StanceKind
 from ..numbers.kernel import (OrderKey, compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign,
@@ -336,7 +336,11 @@ class ContourTracer:
             else:
                 cols.append(contact_wrench(P.point(e, u), P.inward_normal(e), self.b))
         zero = 0 * pt.c
-        return solve_multipliers(cols, (pt.s, pt.c, zero))
+        target = (pt.s, pt.c, zero)
+        # Most vertex crossings cannot balance gravity; on balls the enclosures usually show it.
+        if type(pt.c) is Ball and certainly_infeasible(cols, target):
+            return None
+        return solve_multipliers(cols, target)
 
     def features_of(self, pt: ContourPoint) -> Tuple[Tuple[str, int], Tuple[str, int]]:
         out = []

@@ -135,6 +135,41 @@ def solve_multipliers(cols: Sequence[Wrench], target: Wrench) -> Optional[List[A
     return best
 
 
+def certainly_infeasible(cols: Sequence[Wrench], target: Wrench) -> bool:
+    """Whether interval enclosures prove that three wrench columns have no non-negative solution.
+
+    A filter in front of :func:`solve_multipliers` for ball-valued (``auto`` / ``float``
+    mode) systems: Cramer's determinant and numerators are evaluated on the entries' arb
+    enclosures; ``True`` only when the determinant has a certain sign and some numerator
+    the certain opposite sign -- exactly the case where :func:`solve_multipliers` returns
+    ``None`` by its Cramer branch.  ``False`` means "not decided here".
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational as Q
+    >>> from exactgrasp.numbers.ball import Ball
+    >>> up = (Q(0), Ball.lazy(Q(1)), Q(0))
+    >>> certainly_infeasible([(Q(1), Q(0), Q(0)), (Q(0), Q(1), Q(0)), (Q(0), Q(0), Q(1))], up)
+    False
+    >>> certainly_infeasible([(Q(-1), Q(0), Q(0)), (Q(0), Q(-1), Q(0)), (Q(0), Q(0), Q(1))], up)
+    True
+    """
+    if len(cols) != 3:
+        return False
+    from ..numbers.ball import certain_sign, enclosure
+
+    a, b, c = ([enclosure(x) for x in col] for col in cols)
+    t = [enclosure(x) for x in target]
+    cof = (_cross3(b, c), _cross3(c, a), _cross3(a, b))
+    sd = certain_sign(_dot3(a, cof[0]))
+    if sd is None:
+        return False
+    for k in cof:
+        if certain_sign(_dot3(t, k)) == -sd:
+            return True
+    return False
+
+
 def net_wrench(cols: Sequence[Wrench], multipliers: Sequence[Any], target: Wrench) -> Wrench:
     """``sum lambda_i cols[i] - target``: zero exactly at an equilibrium."""
     return tuple(sum((l * c[r] for l, c in zip(multipliers, cols)), 0 * target[r]) - target[r]

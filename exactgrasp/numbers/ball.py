@@ -52,7 +52,8 @@ from ._flint import acb, approximate_roots, arb, arb_bounds, arb_from_interval, 
 from .context import active, active_stats
 from .exactops import quadratic_roots_exact, ratfun_at_exact
 
-__all__ = ["Ball", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots",
+__all__ = ["Ball", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
+           "certain_sign", "poly_sign_filter",
            "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun", "enclosures_meet",
            "the_one_meeting"]
 
@@ -83,19 +84,24 @@ def _shadows_algebraic() -> bool:
 
 
 _ARB_CACHE: Dict[Any, arb] = {}
+_SMALL_INTS = {i: arb(i) for i in range(-4, 5)}
 
 
 def _arb_of(x: Any) -> arb:
     """Enclosure of an exact constant (int, mpq, Quadratic, Algebraic) at 53 bits."""
-    if type(x) is int:
-        return arb(x)
-    if type(x) is _MPQ:
+    t = type(x)
+    if t is _MPQ:
         a = _ARB_CACHE.get(x)
         if a is None:
-            a = arb(fmpq(int(x.numerator), int(x.denominator)))
+            # The exact numerator divided by the denominator: the same ball as arb(fmpq(x)),
+            # without fmpq's gcd (an mpq is already in lowest terms).
+            a = arb(int(x.numerator)) / int(x.denominator)
             if len(_ARB_CACHE) < 4096:
                 _ARB_CACHE[x] = a
         return a
+    if t is int:
+        a = _SMALL_INTS.get(x)
+        return a if a is not None else arb(x)
     if hasattr(x, "to_arb"):
         return x.to_arb(53)
     lo, hi = x.enclosure(53)
@@ -208,6 +214,14 @@ class Ball:
     def _cmp(self, other: Any) -> int:
         if other is self:
             return 0
+        # Disjoint enclosures decide at once (no difference ball is built).
+        ov = other.v if type(other) is Ball else _arb_of(other)
+        if self.v < ov:
+            active_stats().certified += 1
+            return -1
+        if self.v > ov:
+            active_stats().certified += 1
+            return 1
         d = self - other
         v = d.v
         if (v > 0 or v < 0 or v.is_zero()) or d.has_exact:
@@ -487,6 +501,43 @@ def _lift(x: Any, like: Sequence[Any]) -> Any:
     if all(b.has_exact for b in like if type(b) is Ball):
         return Ball.lazy(x)
     return Ball.float(x)
+
+
+def enclosure(x: Any) -> arb:
+    """The 53-bit arb enclosure of an engine number (a ball's own, or of an exact value).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> enclosure(Rational(1, 3)).contains(arb(1) / 3), enclosure(Ball.lazy(Rational(2))) > 1
+    (True, True)
+    """
+    return x.v if type(x) is Ball else _arb_of(x)
+
+
+def certain_sign(v: arb) -> Optional[int]:
+    """The sign of every number in the ball ``v`` when the ball decides it (counted as
+    certified in the active statistics), else ``None``."""
+    if v > 0:
+        active_stats().certified += 1
+        return 1
+    if v < 0:
+        active_stats().certified += 1
+        return -1
+    return None
+
+
+def poly_sign_filter(coeffs: Sequence[Any], x: "Ball") -> Optional[int]:
+    """The sign of the polynomial at the ball ``x`` by interval Horner evaluation, when the
+    enclosure decides it (no ball or recipe is built); ``None`` otherwise."""
+    acc = None
+    xv = x.v
+    for c in reversed(coeffs):
+        cv = c.v if type(c) is Ball else _arb_of(c)
+        acc = cv if acc is None else acc * xv + cv
+    if acc is None:
+        return None
+    return certain_sign(acc)
 
 
 def enclosures_meet(x: Any, y: Any) -> bool:

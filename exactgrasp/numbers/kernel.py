@@ -22,7 +22,7 @@ from typing import Any, List, Sequence, Tuple
 import gmpy2
 
 from .algebraic import Algebraic
-from .ball import Ball, ball_quadratic_roots, ball_ratfun, ball_real_roots, ball_sqrt
+from .ball import Ball, ball_quadratic_roots, ball_ratfun, ball_real_roots, ball_sqrt, poly_sign_filter
 from .exactops import poly_at_exact, quadratic_roots_exact, ratfun_at_exact
 from .field import current
 from .quadratic import Quadratic
@@ -106,8 +106,15 @@ def ratfun_at(num: Sequence, den: Sequence, x: Any) -> Any:
 
 
 def poly_sign_at(p: Sequence, x: Any) -> int:
-    if type(x) is Ball and x.root is not None and _same_poly(p, x.root[0]):
-        return 0  # a polynomial at its own isolated root
+    if type(x) is Ball:
+        if x.root is not None and _same_poly(p, x.root[0]):
+            return 0  # a polynomial at its own isolated root
+        q = trim(p)
+        if not q:
+            return 0
+        s = poly_sign_filter(q, x)  # the enclosure decides most signs: no recipe built
+        if s is not None:
+            return s
     return sign(poly_at(p, x)) if trim(p) else 0
 
 
