@@ -91,3 +91,21 @@ def test_contact_json(u):
     else:
         assert c["edge"] == 2 and ("vertex" in c) == (u == 0) and c["u"] == num(u)
         assert c["s"] == arclength_decimal(P, 2, u, 20)
+
+
+def test_fast_decimal_is_to_decimal():
+    import random
+
+    import gmpy2
+
+    from exactgrasp.io.report import _decimal
+    from exactgrasp.numbers import to_decimal
+
+    rnd = random.Random(4)
+    qs = [gmpy2.mpq(rnd.randrange(-10 ** rnd.randrange(1, 80), 10 ** rnd.randrange(1, 80)),
+                    rnd.randrange(1, 10 ** rnd.randrange(1, 80))) for _ in range(3000)]
+    qs += [gmpy2.mpq(1, 2), gmpy2.mpq(5, 10 ** 40), gmpy2.mpq(10 ** 40, 3), gmpy2.mpq(10 ** 30 - 1),
+           gmpy2.mpq(10 ** 31 - 5, 10), gmpy2.mpq(-1, 8), gmpy2.mpq(0), gmpy2.mpq(10 ** 100, 7)]
+    for q in qs:
+        assert _decimal(q, 30) == to_decimal(q, 30)
+        assert str(q) == __import__("exactgrasp.numbers", fromlist=["rational_to_text"]).rational_to_text(q)

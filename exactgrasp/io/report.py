@@ -11,7 +11,10 @@ from typing import Any, Dict, List, Optional
 
 from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
-from ..numbers import Algebraic, Quadratic, Rational, number_to_json, rational_to_text, to_decimal
+import gmpy2
+
+from ..numbers import Algebraic, Quadratic, Rational, number_to_json
+from ..numbers.rational import format_decimal
 from ..numbers._json import JSON_DIGITS
 from json.encoder import encode_basestring_ascii as _enc_str
 
@@ -127,6 +130,8 @@ class _Memo:
         self.nums: Dict[Any, Dict[str, Any]] = {}
         self.contacts: Dict[Any, Dict[str, Any]] = {}
         self.texts: Dict[Any, str] = {}
+        self.ref_texts: Dict[Any, str] = {}
+        self.ref_contacts: Dict[Any, str] = {}
 
     def num(self, x: Any) -> Dict[str, Any]:
         if type(x) is not _MPQ:
@@ -161,6 +166,49 @@ class _Memo:
             t = self.texts[key] = _rational_text(x, self.enc._ind(level + 1), self.enc._ind(level))
         return t
 
+    def ref_num_text(self, table, ref: int, level: int) -> str:
+        """:meth:`num_text` of a piece table's number reference (converted once per reference)."""
+        key = (ref, level)
+        t = self.ref_texts.get(key)
+        if t is None:
+            if len(self.ref_texts) >= self.enc.limit:
+                self.ref_texts.clear()
+            t = self.ref_texts[key] = self.num_text(table.number(ref), level)
+        return t
+
+    def ref_contact_text(self, table, finger: int, polygon, edge: int, ref: int, level: int) -> str:
+        key = (finger, edge, ref, level)
+        t = self.ref_contacts.get(key)
+        if t is None:
+            if len(self.ref_contacts) >= self.enc.limit:
+                self.ref_contacts.clear()
+            t = self.ref_contacts[key] = self.enc.text(contact_json(polygon, edge, table.number(ref)), level)
+        return t
+
+    def encoded_text(self, table, item, P, level: int):
+        """The JSON text of one item of :meth:`PieceTable.encoded` (numbers by reference)."""
+        if not isinstance(item, tuple):
+            return self.stance_text(item, P, level)
+        kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
+        enc = self.enc
+        i0, i1, i2, i3 = (enc._ind(level + k) for k in (0, 1, 2, 3))
+        feats = (f'[{i2}[{i3}{_enc_str(k1)},{i3}{x1}{i2}],{i2}[{i3}{_enc_str(k2)},{i3}{x2}{i2}]{i1}]')
+        c = self.ref_contact_text
+        fr = (f'{{{i2}"finger1": {c(table, 0, P[0], x1, s1, level + 2)},'
+              f'{i2}"finger2": {c(table, 1, P[1], x2, s2, level + 2)}{i1}}}')
+        if e1 == s1 and e2 == s2:
+            to = fr  # a point piece: the same contacts
+        else:
+            to = (f'{{{i2}"finger1": {c(table, 0, P[0], x1, e1, level + 2)},'
+                  f'{i2}"finger2": {c(table, 1, P[1], x2, e2, level + 2)}{i1}}}')
+        if mult:
+            nums = ("," + i2).join([self.ref_num_text(table, r, level + 2) for r in mult])
+            return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
+                           f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)},'
+                           f'{i1}"multipliers": [{i2}{nums}{i1}]{i0}}}', level)
+        return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
+                       f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)}{i0}}}', level)
+
     def stance_text(self, p, P, level: int):
         """A layout stance as JSON text at nesting ``level`` (what ``_stance_json`` encodes to).
 
@@ -192,8 +240,48 @@ def _rational_text(q, ind: str, ind_close: str) -> str:
         f = float.__repr__(float(q))
     except OverflowError:
         f = "null"
-    exact = rational_to_text(q)
-    return f'{{{ind}"exact": "{exact}",{ind}"decimal": "{to_decimal(q, JSON_DIGITS)}",{ind}"float": {f}{ind_close}}}'
+    # gmpy2 writes an mpq as "p/q" ("p" for an integer): rational_to_text's form.
+    return f'{{{ind}"exact": "{q}",{ind}"decimal": "{_decimal(q, JSON_DIGITS)}",{ind}"float": {f}{ind_close}}}'
+
+
+_P10 = [gmpy2.mpz(10) ** i for i in range(64)]
+
+
+def _pow10(e: int):
+    return _P10[e] if e < len(_P10) else gmpy2.mpz(10) ** e
+
+
+def _decimal(q, digits: int) -> str:
+    """``to_decimal(q, digits)`` for a rational, in gmpy2 integers (the same rounding, half to even)."""
+    num, den = q.numerator, q.denominator
+    if not num:
+        return "0"
+    sign = -1 if num < 0 else 1
+    a = -num if num < 0 else num
+    # e = floor(log10(a / den)), from the digit counts, corrected by exact comparisons.
+    e = gmpy2.num_digits(a, 10) - gmpy2.num_digits(den, 10)
+
+    def at_least(e: int) -> bool:  # a / den >= 10^e
+        return a >= den * _pow10(e) if e >= 0 else a * _pow10(-e) >= den
+
+    while at_least(e + 1):
+        e += 1
+    while not at_least(e):
+        e -= 1
+    shift = digits - 1 - e
+    if shift >= 0:
+        d = den
+        n, r = gmpy2.f_divmod(a * _pow10(shift), d)
+    else:
+        d = den * _pow10(-shift)
+        n, r = gmpy2.f_divmod(a, d)
+    t = 2 * r
+    if t > d or (t == d and n % 2 == 1):
+        n += 1
+    if n == _pow10(digits):
+        n //= 10
+        e += 1
+    return format_decimal(sign, str(n), e)
 
 
 def _rational_piece(p) -> bool:
@@ -244,7 +332,11 @@ def layout_json(L, grasp=None, encoder: Optional[Encoder] = None, lazy: bool = F
     if encoder is not None:
         memo = _Memo(encoder)
         # The report's stances sit at nesting level 2 ({"stances": [...]}).
-        stances: Any = Streamed(len(pieces), lambda: (memo.stance_text(p, P, 2) for p in pieces))
+        if hasattr(pieces, "encoded"):  # a compact PieceTable: numbers converted once per reference
+            stances: Any = Streamed(len(pieces), lambda: (memo.encoded_text(pieces, it, P, 2)
+                                                          for it in pieces.encoded()))
+        else:
+            stances = Streamed(len(pieces), lambda: (memo.stance_text(p, P, 2) for p in pieces))
     elif lazy:
         stances = Streamed(len(pieces), lambda: (_stance_json(p, P, None) for p in pieces))
     else:

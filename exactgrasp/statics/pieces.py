@@ -126,10 +126,10 @@ class PieceTable(Sequence):
         if got is not None and got[0] is x:
             return got[1]
         if type(x) is _MPQ:
-            if x == 0:
-                r = 0
-            elif x == 1:
-                r = 1
+            if not x:
+                return 0
+            if x == 1:
+                return 1
             else:
                 self._pool += gmpy2.to_binary(x)
                 self._pool_at.append(len(self._pool))
@@ -154,10 +154,12 @@ class PieceTable(Sequence):
     def append(self, p: StancePiece) -> None:
         """Add a piece (encoded now; the object is not kept unless the encoding does not fit it)."""
         (k1, x1), (k2, x2) = p.features
-        fits = (p.kind in _KIND_CODE and p.stability in _STAB_CODE and k1 in _FEATURE_CODE and k2 in _FEATURE_CODE
-                and p.start[0][0] == x1 and p.end[0][0] == x1 and p.start[1][0] == x2 and p.end[1][0] == x2
-                and len(p.multipliers) < _OBJECT and len(p.end_multipliers) < _OBJECT)
-        self._at.append(len(self._refs))
+        start, end, mult, emult = p.start, p.end, p.multipliers, p.end_multipliers
+        fits = (start[0][0] == x1 and end[0][0] == x1 and start[1][0] == x2 and end[1][0] == x2
+                and k1 in _FEATURE_CODE and k2 in _FEATURE_CODE and p.kind in _KIND_CODE
+                and p.stability in _STAB_CODE and len(mult) < _OBJECT and len(emult) < _OBJECT)
+        refs = self._refs
+        self._at.append(len(refs))
         if not fits:
             self._kind.append(0)
             self._stab.append(0)
@@ -168,7 +170,7 @@ class PieceTable(Sequence):
             self._nem.append(0)
             self._nreg.append(0)
             self._objects.append(p)
-            self._refs.append(-len(self._objects))
+            refs.append(-len(self._objects))
             return
         self._kind.append(_KIND_CODE[p.kind])
         self._stab.append(_STAB_CODE[p.stability])
@@ -176,24 +178,18 @@ class PieceTable(Sequence):
         self._f1.append(x1)
         self._f2.append(x2)
         ref = self._ref
-        refs = self._refs
-        refs.append(ref(p.start[0][1]))
-        refs.append(ref(p.start[1][1]))
-        if p.end is p.start:
-            refs.append(refs[-2])
-            refs.append(refs[-2])
+        r0, r1 = ref(start[0][1]), ref(start[1][1])
+        if end is start:
+            refs.extend((r0, r1, r0, r1))
         else:
-            refs.append(ref(p.end[0][1]))
-            refs.append(ref(p.end[1][1]))
-        self._nm.append(len(p.multipliers))
-        for x in p.multipliers:
-            refs.append(ref(x))
-        if p.end_multipliers is p.multipliers or _equal_rationals(p.end_multipliers, p.multipliers):
+            refs.extend((r0, r1, ref(end[0][1]), ref(end[1][1])))
+        self._nm.append(len(mult))
+        refs.extend([ref(x) for x in mult])
+        if emult is mult or _equal_rationals(emult, mult):
             self._nem.append(_SAME)
         else:
-            self._nem.append(len(p.end_multipliers))
-            for x in p.end_multipliers:
-                refs.append(ref(x))
+            self._nem.append(len(emult))
+            refs.extend([ref(x) for x in emult])
         self._nreg.append(len(p.region))
         for a, b in p.region:
             refs.append(ref(a))
@@ -235,6 +231,30 @@ class PieceTable(Sequence):
         nreg = self._nreg[i]
         region = tuple((num(refs[pos + 2 * m]), num(refs[pos + 2 * m + 1])) for m in range(nreg))
         return StancePiece(_KINDS[self._kind[i]], features, start, end, _STABS[self._stab[i]], mult, region, emult)
+
+    def number(self, ref: int) -> Any:
+        """The number stored under reference ``ref`` (see :meth:`encoded`)."""
+        return self._num(ref)
+
+    def encoded(self) -> Iterator[Any]:
+        """The pieces in order without rebuilding them, for writers that convert numbers once.
+
+        Each item is either a :class:`StancePiece` (a piece kept as an object, or one with a
+        region) or a tuple ``(kind, stability, features, (s1, s2, e1, e2), multipliers)``
+        whose numbers are *references*: equal references are equal numbers, and
+        :meth:`number` gives the value (references 0 and 1 are the rationals 0 and 1).
+        """
+        refs = self._refs
+        for i in range(len(self)):
+            nm = self._nm[i]
+            if nm == _OBJECT or self._nreg[i]:
+                yield self._piece(i)
+                continue
+            at = self._at[i]
+            feat = self._feat[i]
+            yield (_KINDS[self._kind[i]], _STABS[self._stab[i]],
+                   ((_FEATURE[feat & 1], self._f1[i]), (_FEATURE[feat >> 1], self._f2[i])),
+                   tuple(refs[at:at + 4]), tuple(refs[at + 4:at + 4 + nm]))
 
     def __getitem__(self, i):
         if isinstance(i, slice):
