@@ -81,6 +81,7 @@ from exactgrasp import drop_off  # noqa: E402
 from exactgrasp.io.certificate import depth_certificate  # noqa: E402
 
 import scenes as scene_gen  # noqa: E402
+import userfacing  # noqa: E402
 
 def _source_digest() -> str:
     """sha256 over the exactgrasp sources as imported (no git needed to tell versions apart)."""
@@ -861,6 +862,16 @@ def markdown(report: Dict[str, Any]) -> str:
         lines.append("|---|---|---|")
         for t in tg:
             lines.append(f"| {t['target']} | {t['status']} | {t['detail']} |")
+    ut = report.get("user_targets")
+    if ut:
+        lines.append("")
+        lines.append(f"User-facing targets (issue 19), all from this run (`{report['meta']['command']}`, "
+                     f"{report['meta']['date']}); \"previous\" is the issue's figure for main before this work:")
+        lines.append("")
+        lines.append("| target | previous | this run | status |")
+        lines.append("|---|---|---|---|")
+        for t in ut:
+            lines.append(f"| {t['target']} | {t['previous']} | {t['now']} | {t['status']} |")
     prof = report.get("profile")
     if prof:
         lines.append("")
@@ -940,6 +951,12 @@ def parse_args(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
     ap.add_argument("--dump-scenes", type=Path, default=None, metavar="DIR",
                     help="write the generated scenes as scene JSON files (e.g. benchmarks/cache, "
                          "gitignored) for the CLI: exactgrasp depth DIR/star-512.json")
+    ap.add_argument("--cli-sizes", type=int, nargs="*", default=None, metavar="N",
+                    help="sizes at which the command line is timed against the API (default 128 512; "
+                         "--smoke: the smoke size; none: skip)")
+    ap.add_argument("--cli-repeat", type=int, default=1, help="command-line runs per cell (best taken); default 1")
+    ap.add_argument("--no-startup", action="store_true", help="skip the start-up and first-call measurements")
+    ap.add_argument("--startup-repeat", type=int, default=5, help="runs per start-up figure (best taken); default 5")
     ap.add_argument("--quiet", action="store_true")
     ap.add_argument("--memory-child", nargs=4, metavar=("FAMILY", "N", "SEED", "KIND"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -979,9 +996,9 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
                 (args.dump_scenes / f"{m['name']}.json").write_text(
                     json.dumps(scene_gen.scene_input(m), indent=1) + "\n")
     warm_up(log)
-    examples = [] if args.no_examples else list(scene_gen.example_scenes())
+    examples = [] if args.no_examples else list(scene_gen.example_scenes()) + [scene_gen.crown_scene()]
     if args.smoke:
-        examples = [e for e in examples if e["name"] == "diamond"]
+        examples = [e for e in examples if e["name"] in ("diamond", "crown")]
     chosen = [w for w in WORKLOADS if w in args.workloads]
     want_brute = BRUTE in args.workloads
     cells: List[Cell] = []
@@ -1041,6 +1058,8 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
     if memory_note:
         report["memory_note"] = memory_note
     report["targets"] = targets(cells, growth, report.get("memory"), memory_note)
+    report["user"] = measure_user(args, cells, scenes, log)
+    report["user_targets"] = user_targets(report["user"], cells, growth, report.get("memory"), memory_note)
     if args.profile:
         spec = _profile_spec(args.profile, cells, modes)
         if spec:
@@ -1068,6 +1087,148 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
     print(md)
     log(f"suite took {fmt_time(report['meta']['suite_seconds'])}; JSON written to {args.out}")
     return report
+
+
+def measure_user(args, cells: Sequence[Cell], scenes: Dict[str, Dict[int, Dict]], log) -> Dict[str, Any]:
+    """Issue 19's user-facing measurements (:mod:`userfacing`): start-up, CLI vs API, the Crown."""
+    out: Dict[str, Any] = {}
+    if not args.no_startup:
+        exs = []
+        for name in (("diamond",) if args.smoke else ("cup", "diamond")):
+            path = scene_gen.EXAMPLES_DIR / f"{name}.json"
+            if path.exists():
+                exs.append({"name": name, "path": str(path), "n": exactgrasp.load_scene(str(path)).polygon.n})
+        out["startup"] = userfacing.measure_startup(exs, 1 if args.smoke else args.startup_repeat, log)
+    crown = scene_gen.crown_scene()
+    out["crown"] = userfacing.measure_crown(scene_gen.scene_input(crown), 3 if args.smoke else 20)
+    out["crown"]["repeat"] = 3 if args.smoke else 20
+    out["crown"]["scene"] = scene_gen.scene_input(crown)
+    log(f"  crown: depth auto best {fmt_time(out['crown']['modes']['auto'].get('best'))}")
+    if args.cli_sizes is None:
+        cli_sizes = [min(scenes[next(iter(scenes))])] if args.smoke and scenes else [128, 512]
+    else:
+        cli_sizes = args.cli_sizes
+    if cli_sizes:
+        workloads = [w for w in ("layout", "depth", "drop-off") if w in args.workloads]
+        fams = scenes
+        if args.smoke:  # one family and one command: the smoke run only shows the machinery works
+            fams = {f: scenes[f] for f in list(scenes)[:1]}
+            workloads = workloads[1:2] or workloads
+        out["cli"] = userfacing.measure_cli(cells, fams, cli_sizes, workloads, args.cli_repeat, log,
+                                            scene_gen.scene_input)
+        out["cli_sizes"] = cli_sizes
+    return out
+
+
+#: The figures of issue 19 (main before this work), shown beside this run's.
+PREVIOUS = {
+    "cli": "128 edges: CLI layout 166 s vs API 1.1 s (150x), 99 % in contact_json's arclengths; 512 edges: "
+           "CLI layout did not finish in 300 s (API 23 s), CLI depth 41.7 s vs API 16.9 s",
+    "import": "about 0.6 s (gmpy2, flint, algebraic)",
+    "process": "0.8-1.6 s per command on small examples (depth itself 10-30 ms)",
+    "first": "first call 0.30-0.47 s vs best of 5 in-process 20-29 ms (about 10-20x)",
+    "crown": "9.4 ms in-process (best of 20), first call in a process 84 ms",
+    "depth128": "11-13 ms on star parts, 35-75 ms on convex ones",
+    "dropoff": "15-24 s at 512 edges, growing as n^2.1",
+    "memory": "4.4 GiB for the 2048-edge star layout",
+    "verify": "2.7-6.9 s on certificates whose depth took 1.3-1.9 s",
+}
+
+
+def user_targets(user: Dict[str, Any], cells: Sequence[Cell], growth: Sequence[Dict[str, Any]],
+                 memory: Optional[Dict[str, Any]], memory_note: str) -> List[Dict[str, str]]:
+    """Issue 19's targets: ``{target, previous, now, status}`` rows, all from this run."""
+    out: List[Dict[str, str]] = []
+    idx = {(c.workload, c.mode, c.family, c.n): c for c in cells}
+    fams = _families_in(cells)
+
+    def add(target, prev, now, status):
+        out.append({"target": target, "previous": prev, "now": now, "status": status})
+
+    def verdict(vals):
+        if not vals:
+            return "not measured"
+        met = sum(1 for v in vals if v)
+        return "met" if met == len(vals) else "not met" if met == 0 else f"met on {met} of {len(vals)}"
+
+    for n in user.get("cli_sizes", []):
+        rows = [r for r in user.get("cli", []) if r["n"] == n]
+        ok = [r for r in rows if r["status"] == "ok"]
+        now = "; ".join(f"{r['workload']} {r['family']} {fmt_time(r['cli_seconds'])} vs {fmt_time(r['api_seconds'])} "
+                        f"({r['ratio']:.2f}x)" for r in ok)
+        now += "".join(f"; {r['workload']} {r['family']}: {r['status']} ({r.get('reason', '')})"
+                       for r in rows if r["status"] != "ok")
+        add(f"CLI within 1.5x of the API at {n} edges (auto mode, --json to /dev/null, whole process)",
+            PREVIOUS["cli"], now or "not measured", verdict([r["ratio"] <= 1.5 for r in ok]))
+    st = user.get("startup")
+    if st:
+        t = st["import_cli_seconds"]
+        add("python -X importtime -c 'import exactgrasp.cli' <= 0.15 s", PREVIOUS["import"],
+            f"{fmt_time(t)} (best of {st['repeat']}, byte-compiled)", "met" if t <= 0.15 else "not met")
+        procs = st["depth_process"]
+        add("exactgrasp depth on a bundled 8-vertex example <= 0.35 s, whole process", PREVIOUS["process"],
+            "; ".join(f"{k} ({v['n']} vertices) {fmt_time(v['seconds'])}" for k, v in procs.items())
+            + f" (python -m exactgrasp, best of {st['repeat']})",
+            verdict([v["seconds"] <= 0.35 for v in procs.values()]))
+        fc = st["first_call"]
+        add("first depth call in a process <= 2x a warm call", PREVIOUS["first"],
+            "; ".join(f"{k}: {fmt_time(v['first'])} vs {fmt_time(v['warm_best'])} ({v['ratio']:.2f}x)"
+                      for k, v in fc.items()), verdict([v["ratio"] <= 2 for v in fc.values()]))
+    cr = user.get("crown")
+    if cr:
+        a = cr["modes"].get("auto", {})
+        lab = cr["lab_code"]
+        best = a.get("best")
+        now = (f"auto {fmt_time(best)} best of {cr.get('repeat', 20)} (exact {fmt_time(cr['modes'].get('exact', {}).get('best'))}, "
+               f"float {fmt_time(cr['modes'].get('float', {}).get('best'))}); first call in a process "
+               f"{fmt_time(cr['first_call']['first'])}; {cr['speedup_vs_lab_res20']:,.0f}x the lab code's res-20 "
+               f"wall time" if best else "not measured")
+        add(f"the Crown ({cr['n']} vertices) <= 4 ms in-process, auto (>= 4000x the lab code at res 20)",
+            f"{PREVIOUS['crown']}; lab code (external reference, {lab['how']}): {lab['res_20_seconds']} s at "
+            f"res 20, {lab['res_100_seconds']} s at res 100", now,
+            "met" if best is not None and best <= 0.004 else "not met")
+    vals, parts = [], []
+    for f in fams:
+        c = idx.get(("depth", "auto", f, 128))
+        if c is not None and c.status == "ok":
+            vals.append(c.median <= 0.020)
+            parts.append(f"{f} {fmt_time(c.median)}")
+    add("depth, auto mode, every 128-edge family <= 20 ms", PREVIOUS["depth128"], "; ".join(parts) or "not measured",
+        verdict(vals))
+    vals, parts = [], []
+    for f in fams:
+        c = idx.get(("drop-off", "auto", f, 512))
+        if c is not None and c.status == "ok":
+            vals.append(c.median <= 5.0)
+            parts.append(f"{f} {fmt_time(c.median)}")
+    add("drop-off <= 5 s at 512 edges (auto mode)", PREVIOUS["dropoff"], "; ".join(parts) or "not measured",
+        verdict(vals))
+    gs = [g for g in growth if g["workload"] == "drop-off" and g["mode"] == "auto" and g["exponent"] is not None]
+    if gs:
+        ref = [reference_exponent(g["sizes"], lambda n: n * n * math.log(n)) for g in gs]
+        add("drop-off growth exponent (the paper's bound is O(n^2 log n))", PREVIOUS["dropoff"],
+            "; ".join(f"{g['family']}: n^{g['exponent']:.2f} over n={g['sizes'][0]}..{g['sizes'][-1]} "
+                      f"(last two sizes n^{g['exponent_last_two']:.2f}; n^2 log n fits as n^{r:.2f})"
+                      for g, r in zip(gs, ref)), "reported")
+    per = (memory or {}).get("families") or {}
+    star = per.get("star")
+    mem_n = star.get("n", MEMORY_SIZE) if star else MEMORY_SIZE
+    name = f"peak memory of the {mem_n}-edge star layout <= 1 GiB" + (
+        "" if mem_n == MEMORY_SIZE else f" (target size {MEMORY_SIZE})")
+    if star is None:
+        add(name, PREVIOUS["memory"], memory_note or "star not in the memory families", "not measured")
+    else:
+        rs = star.get("rss", {})
+        if rs.get("vm_hwm_after_kib") is not None:
+            mib = rs["vm_hwm_after_kib"] / 1024
+            add(name, PREVIOUS["memory"], f"peak RSS {mib:.0f} MiB (+{(rs['vm_hwm_after_kib'] - rs['vm_hwm_before_kib']) / 1024:.0f} "
+                f"MiB for the layout, {rs['pieces']} pieces, {fmt_time(rs['seconds'])})",
+                "met" if mib <= 1024 else "not met")
+        else:
+            add(name, PREVIOUS["memory"], f"not measured: {rs.get('not_measured') or rs.get('error')}", "not measured")
+    add("verify no slower than the computation it checks", PREVIOUS["verify"],
+        "not measured by this suite (the certificate checker is being rewritten separately)", "not measured")
+    return out
 
 
 def warm_up(log) -> None:

@@ -380,6 +380,39 @@ def verified_scene(family: str, n: int, seed: int = 0) -> Dict:
     return m
 
 
+#: The Crown: a 7-vertex crown (three points, two notches) on a tapered base, held in a
+#: basket grasp by two point fingers on its slanted sides.  Issue 19 times the paper's lab
+#: code on a 7-vertex Crown; that scene is not in the repository, so this one stands in for
+#: it (same size and kind of part: its figures are an external reference, not a like-for-like
+#: comparison).
+CROWN_VERTICES: List[Point] = [(Fraction(-1, 2), Fraction(-2)), (Fraction(1, 2), Fraction(-2)), (Fraction(3), Fraction(4)),
+                               (Fraction(3, 2), Fraction(5, 2)), (Fraction(1, 4), Fraction(4)),
+                               (Fraction(-3, 2), Fraction(5, 2)), (Fraction(-3), Fraction(4))]
+
+
+def crown_scene() -> Dict:
+    """The Crown (:data:`CROWN_VERTICES`): area centroid as centre of mass, fingers on the two
+    slanted sides (finger 1 on edge 6, finger 2 on edge 1) at an interior point of the
+    edge-edge basket run (the one of its middle third with the shortest coordinates)."""
+    V = CROWN_VERTICES
+    n = len(V)
+    area2 = sum(_cross(V[i], V[(i + 1) % n]) for i in range(n))
+    cx = sum((V[i][0] + V[(i + 1) % n][0]) * _cross(V[i], V[(i + 1) % n]) for i in range(n)) / (3 * area2)
+    cy = sum((V[i][1] + V[(i + 1) % n][1]) * _cross(V[i], V[(i + 1) % n]) for i in range(n)) / (3 * area2)
+    com = (cx, cy)
+    baskets = [e for e in _edge_pair_equilibria(V, com, n - 1, 1) if e[4] < 0]
+    k = len(baskets)
+    middle = baskets[k // 3: max(k // 3 + 1, (2 * k) // 3)]
+    u1, u2, c1, c2, L = min(middle, key=lambda e: (_height(e[2]) + _height(e[3]), e[0]))
+    return {"name": "crown", "family": "example", "n": n,
+            "description": "the Crown: 7 vertices, three points and two notches on a tapered base, basket "
+                           "grasp on its slanted sides",
+            "vertices": [[_text(x), _text(y)] for x, y in V],
+            "center_of_mass": [_text(com[0]), _text(com[1])],
+            "fingers": [[_text(c1[0]), _text(c1[1])], [_text(c2[0]), _text(c2[1])]],
+            "lemma_value": _text(L)}
+
+
 def example_scenes(directory: Path = EXAMPLES_DIR) -> Iterator[Dict]:
     """The bundled examples that are basket grasps (family ``example``)."""
     import exactgrasp

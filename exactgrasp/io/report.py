@@ -395,7 +395,17 @@ def _deg(pt) -> float:
 def _deg_cs(c, s) -> float:
     import math
 
-    return math.degrees(math.atan2(float(s), float(c)))
+    # An auto-mode ball is written by its exact value (as num() does), so the angle is the
+    # exact mode's, not one read off the enclosure's midpoint.
+    return math.degrees(math.atan2(_display_float(s), _display_float(c)))
+
+
+def _display_float(x) -> float:
+    from ..numbers.ball import Ball
+
+    if isinstance(x, Ball) and x.has_exact:
+        x = x.exact()
+    return float(x)
 
 
 def reduction_json(report) -> Dict[str, Any]:
