@@ -998,7 +998,7 @@ def main(argv: Optional[Sequence[str]] = None) -> Dict[str, Any]:
     warm_up(log)
     examples = [] if args.no_examples else list(scene_gen.example_scenes()) + [scene_gen.crown_scene()]
     if args.smoke:
-        examples = [e for e in examples if e["name"] in ("diamond", "crown")]
+        examples = [e for e in examples if e["name"] == "diamond"]
     chosen = [w for w in WORKLOADS if w in args.workloads]
     want_brute = BRUTE in args.workloads
     cells: List[Cell] = []
@@ -1098,7 +1098,8 @@ def measure_user(args, cells: Sequence[Cell], scenes: Dict[str, Dict[int, Dict]]
             path = scene_gen.EXAMPLES_DIR / f"{name}.json"
             if path.exists():
                 exs.append({"name": name, "path": str(path), "n": exactgrasp.load_scene(str(path)).polygon.n})
-        out["startup"] = userfacing.measure_startup(exs, 1 if args.smoke else args.startup_repeat, log)
+        out["startup"] = userfacing.measure_startup(exs, 1 if args.smoke else args.startup_repeat, log,
+                                                    3 if args.smoke else 20)
     crown = scene_gen.crown_scene()
     out["crown"] = userfacing.measure_crown(scene_gen.scene_input(crown), 3 if args.smoke else 20)
     out["crown"]["repeat"] = 3 if args.smoke else 20

@@ -114,7 +114,8 @@ def first_and_warm(scene: Any, env: Dict[str, str], mode: str = "auto", reps: in
     return out
 
 
-def measure_startup(examples: Sequence[Dict[str, Any]], repeat: int, log: Callable[[str], None]) -> Dict[str, Any]:
+def measure_startup(examples: Sequence[Dict[str, Any]], repeat: int, log: Callable[[str], None],
+                    warm_reps: int = 20) -> Dict[str, Any]:
     """Import time, whole-process depth time per example and first-vs-warm call (see the module docstring)."""
     root = package_root()
     compile_package(root)
@@ -128,7 +129,7 @@ def measure_startup(examples: Sequence[Dict[str, Any]], repeat: int, log: Callab
         path = ex["path"]
         procs[ex["name"]] = {"n": ex["n"], "seconds": min(_wall([sys.executable, "-m", "exactgrasp", "depth", path],
                                                                   env) for _ in range(repeat))}
-        first[ex["name"]] = dict(first_and_warm(path, env), n=ex["n"])
+        first[ex["name"]] = dict(first_and_warm(path, env, reps=warm_reps), n=ex["n"])
         log(f"  start-up: exactgrasp depth {ex['name']} {procs[ex['name']]['seconds'] * 1e3:.0f} ms whole process; "
             f"first call {first[ex['name']]['first'] * 1e3:.1f} ms vs warm {first[ex['name']]['warm_best'] * 1e3:.1f} ms")
     out["depth_process"] = procs

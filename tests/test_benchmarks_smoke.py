@@ -83,6 +83,24 @@ def test_smoke_times_are_finite(smoke):
     assert report["profile"]["top_tottime"]
 
 
+def test_smoke_user_facing_targets(smoke):
+    """Issue 19's rows are formed in the smoke run too (start-up, CLI vs API, first call, the Crown)."""
+    stdout, report = smoke
+    user = report["user"]
+    assert 0 < user["startup"]["import_cli_seconds"] < 5
+    assert all(v["seconds"] > 0 for v in user["startup"]["depth_process"].values())
+    assert all(v["first"] > 0 and v["warm_best"] > 0 for v in user["startup"]["first_call"].values())
+    crown = user["crown"]
+    assert crown["n"] == 7 and crown["modes"]["auto"]["best"] > 0
+    assert crown["modes"]["auto"]["depth"] == pytest.approx(crown["modes"]["exact"]["depth"])
+    assert [r["status"] for r in user["cli"]] == ["ok"] and user["cli"][0]["ratio"] > 0
+    names = [t["target"] for t in report["user_targets"]]
+    for key in ("CLI within 1.5x", "importtime", "whole process", "first depth call", "the Crown",
+                "128-edge family", "drop-off <= 5 s", "peak memory", "verify"):
+        assert any(key in name for name in names), key
+    assert "| target | previous | this run | status |" in stdout
+
+
 def test_smoke_float_is_certain_on_generic_scenes(smoke):
     """The generic families exist so that float mode can be measured: it must give a result
     (not decline) there, and the auto/float and exact/float targets must be formed from them."""

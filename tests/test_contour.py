@@ -58,3 +58,30 @@ def test_cup_loop_closes():
 @example(DIAMOND)
 def test_whole_contour_loops_are_exact(data):
     _walk_loop(data, limit=4000)
+
+
+def test_rational_arc_builder_is_the_general_builder(monkeypatch):
+    # contact/arc.py expands the arc polynomials by hand for rational input; the general
+    # builder (list operations, any field) must give the same coefficients.
+    import random
+
+    from exactgrasp.contact import arc as A
+    from exactgrasp.numbers import Rational as R
+
+    rnd = random.Random(2)
+
+    def rq():
+        return R(rnd.randrange(-50, 50), rnd.randrange(1, 20))
+
+    for _ in range(400):
+        Pj, Vj, Pk, Vk, w, com = [(rq(), rq()) for _ in range(6)]
+        if rnd.random() < 0.2:
+            Vj = (R(0), rq())
+        if rnd.random() < 0.2:
+            w = (rq(), R(0))
+        chart, x1y = rnd.randrange(4), rq()
+        fast = A.arc_polynomials(Pj, Vj, Pk, Vk, w, com, x1y, chart, 1, 2)
+        monkeypatch.setattr(A, "_MPQ", object)  # no input is "rational": the general builder
+        slow = A.arc_polynomials(Pj, Vj, Pk, Vk, w, com, x1y, chart, 1, 2)
+        monkeypatch.undo()
+        assert fast == slow

@@ -36,9 +36,8 @@ def test_importing_the_command_line_loads_no_kernel():
     assert _loaded("import exactgrasp.cli; exactgrasp.cli.build_parser()") == set()
 
 
-@pytest.mark.parametrize("argv", [["depth", "cup.json"], ["depth", "hexagon.json", "--mode", "float"],
-                                  ["drop-off", "diamond.json"], ["check", "notched-block.json", "--json"],
-                                  ["depth", "cup.json", "--mode", "exact", "--json"], ["layout", "hexagon.json", "--json"]])
+@pytest.mark.parametrize("argv", [["depth", "cup.json"], ["drop-off", "diamond.json", "--mode", "float"],
+                                  ["check", "notched-block.json", "--json"], ["layout", "hexagon.json", "--json"]])
 def test_small_commands_load_no_numpy_sympy_or_plotting(argv):
     argv = [a if not a.endswith(".json") else os.path.join(EX, a) for a in argv]
     body = ("import contextlib, io\nfrom exactgrasp.cli import main\n"

@@ -163,18 +163,34 @@ class DepthResult:
     reduction: Any = None
 
 
-def swept(tracer: ContourTracer, segments: List[Segment], finger: int, edge: int, u: Any) -> bool:
-    """Whether finger ``finger`` visits contact ``(edge, u)`` along the given contour segments."""
+def swept(tracer: ContourTracer, segments: List[Segment], finger: int, edge: int, u: Any,
+          by_edge: Optional[Dict[int, List[Segment]]] = None) -> bool:
+    """Whether finger ``finger`` visits contact ``(edge, u)`` along the given contour segments.
+
+    ``by_edge``: the same segments grouped by finger ``finger``'s edge (:func:`segments_by_edge`),
+    so that only the segments on the contact's edge are examined.
+    """
     n = tracer.polygon_of(finger).n
     targets = [(edge % n, u)]
     if u == 0:
         targets.append(((edge - 1) % n, Rational(1)))
+    if by_edge is not None:
+        return any(_segment_visits(tracer, seg, finger, tu) for te, tu in targets for seg in by_edge.get(te, ()))
     for seg in segments:
         e = seg.j if finger == 0 else seg.k
         for te, tu in targets:
             if e % n == te and _segment_visits(tracer, seg, finger, tu):
                 return True
     return False
+
+
+def segments_by_edge(tracer: ContourTracer, segments: List[Segment], finger: int) -> Dict[int, List[Segment]]:
+    """The segments grouped by the edge finger ``finger`` is on (in their order)."""
+    n = tracer.polygon_of(finger).n
+    out: Dict[int, List[Segment]] = {}
+    for seg in segments:
+        out.setdefault((seg.j if finger == 0 else seg.k) % n, []).append(seg)
+    return out
 
 
 def _segment_visits(tracer: ContourTracer, seg: Segment, finger: int, u: Any) -> bool:
@@ -359,8 +375,9 @@ class _EscapeSearch:
                           passed_route))
         basin_h = self.h0 if depth_index == 0 else basin_pt.height
         closed = depth_index == 0 and any(t.closed for t in res.traces)
+        by_edge = {i: segments_by_edge(tracer, segs, i) for i in (0, 1)}
         for i, st in self.singles:
-            sw = closed or (self.at_start(i, st) if isolated else swept(tracer, segs, i, st.feature, st.u))
+            sw = closed or (self.at_start(i, st) if isolated else swept(tracer, segs, i, st.feature, st.u, by_edge[i]))
             if depth_index == 0:
                 res.single.append((st, sw))
             if sw and compare(st.height, basin_h) > 0 and st.free:

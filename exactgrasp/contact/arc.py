@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from typing import Any, Tuple
 
 from ..geometry.vector import Vec, cross, sub
+from ..numbers import Rational
 from ..numbers.upoly import Poly, padd, pderiv, pmul, pscale, psub, trim
 
 # The quarter-turn charts R0 = rot(q * 90 deg): cos and sin, exact integers.
@@ -143,6 +144,8 @@ def arc_polynomials(P_j: Vec, V_j: Vec, P_k: Vec, V_k: Vec, w: Vec, com: Vec, x1
     >>> a.D, a.N1, a.N2
     (mpq(1,1), [mpq(1,1), mpq(-2,1), mpq(-1,1)], [mpq(0,1), mpq(-2,1), mpq(2,1)])
     """
+    if all(type(x) is _MPQ for x in (*P_j, *V_j, *P_k, *V_k, *w, *com)):
+        return _rational_arc(P_j, V_j, P_k, V_k, w, com, x1_y, chart, j, k)
     wq = quarter_inverse_apply(chart, w)
     eq = quarter_inverse_apply(chart, (0 * w[0], 0 * w[0] + 1))
     rw = rotated_inverse_numerator(wq)
@@ -168,3 +171,49 @@ def arc_polynomials(P_j: Vec, V_j: Vec, P_k: Vec, V_k: Vec, w: Vec, com: Vec, x1
     L2 = psub(pscale(n_j[0], G[1]), pscale(n_j[1], G[0]))
     return ArcPolynomials(j, k, chart, D, Dn, trim(N1), trim(N2), trim(H), trim(Q),
                           trim(L1), trim(L2), (trim(G[0]), trim(G[1])), x1_y)
+
+
+_MPQ = type(Rational(0))
+
+
+def _rational_arc(P_j, V_j, P_k, V_k, w, com, x1_y, chart, j, k) -> ArcPolynomials:
+    """:func:`arc_polynomials` on rational input, with the products expanded by hand.
+
+    The same polynomials coefficient for coefficient (exact arithmetic does not depend on
+    the order of the operations; ``tests/test_contour.py`` compares the two builders): the
+    general builder's list operations cost more than the arithmetic on a contour walk.
+    """
+    a, b = quarter_inverse_apply(chart, w)
+    ex, ey = quarter_inverse_apply(chart, (0, 1))  # the body-frame up direction's chart image
+    dx, dy = P_j[0] - P_k[0], P_j[1] - P_k[1]
+    vjx, vjy = V_j
+    vkx, vky = V_k
+    # rhs = R(phi)^T (R0^T w) - delta m(t): coefficients of 1, t, t^2.
+    r0 = (a - dx, 2 * b, -a - dx)
+    r1 = (b - dy, -2 * a, -b - dy)
+    D = vkx * vjy - vky * vjx
+    N1 = [vkx * r1[i] - vky * r0[i] for i in range(3)]
+    N2 = [vjx * r1[i] - vjy * r0[i] for i in range(3)]
+    G0 = (ex, 2 * ey, -ex)
+    G1 = (ey, -2 * ex, -ey)
+    rx, ry = com[0] - P_j[0], com[1] - P_j[1]
+    gr = [rx * G0[i] + ry * G1[i] for i in range(3)]
+    gv = [vjx * G0[i] + vjy * G1[i] for i in range(3)]
+    # H = D (g . rel) m - (g . V_j) N1
+    dgm = [D * gr[0], D * gr[1], D * (gr[0] + gr[2]), D * gr[1], D * gr[2]]
+    H = [dgm[0] - gv[0] * N1[0],
+         dgm[1] - (gv[0] * N1[1] + gv[1] * N1[0]),
+         dgm[2] - (gv[0] * N1[2] + gv[1] * N1[1] + gv[2] * N1[0]),
+         dgm[3] - (gv[1] * N1[2] + gv[2] * N1[1]),
+         dgm[4] - gv[2] * N1[2]]
+    # Q = H' m - 4 t H, truncated to degree 4 (the t^5 terms cancel identically).
+    h1, h2, h3, h4 = H[1], 2 * H[2], 3 * H[3], 4 * H[4]
+    Q = [h1, h2 - 4 * H[0], h3 + h1 - 4 * H[1], h4 + h2 - 4 * H[2], h3 - 4 * H[3]]
+    njx, njy = -vjy, vjx
+    nkx, nky = -vky, vkx
+    Dn = njx * nky - njy * nkx
+    L1 = [nky * G0[i] - nkx * G1[i] for i in range(3)]
+    L2 = [njx * G1[i] - njy * G0[i] for i in range(3)]
+    return ArcPolynomials(j, k, chart, D, Dn, trim(N1), trim(N2), trim(H), trim(Q), trim(L1), trim(L2),
+                          (trim(list(G0)), trim(list(G1))), x1_y)
+
