@@ -222,12 +222,17 @@ class Ball:
         if self.v > ov:
             active_stats().certified += 1
             return 1
+        # A root against a rational: decided by exact signs of the root's polynomial at
+        # rational points (CGAL's algebraic kernel), no algebraic arithmetic needed -- far
+        # cheaper than replaying the root's exact construction (a tie of this kind is met at
+        # every grasp: the grasp's own parameter is a root of the contour quartic).
+        if self.root is not None and type(other) is not Ball and _rational_shadow(other) is not None:
+            count_fallback("root-vs-rational")
+            return _root_vs_rational(self.root, _rational_shadow(other))
         d = self - other
         v = d.v
         if (v > 0 or v < 0 or v.is_zero()) or d.has_exact:
             return d.sign()
-        # A root against a rational: decided by exact signs of the root's polynomial at
-        # rational points (CGAL's algebraic kernel), no algebraic arithmetic needed.
         if self.root is not None and _rational_shadow(other) is not None:
             count_fallback("root-vs-rational")
             return _root_vs_rational(self.root, _rational_shadow(other))
