@@ -217,3 +217,80 @@ def test_screens_change_nothing(name, bench_scene, monkeypatch):
     assert [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in screened_saddles] == \
         [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in exact_saddles]
     assert key(drop_off(s, mode="auto")) == screened
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(basket_scenes())
+@example({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "fingers": [["1", "-1"], ["3", "-1"]]})
+def test_sigma1_is_the_minimax_level_of_a_full_sweep(data):
+    # An independent formulation of the water filling: every merge of every rectangle --
+    # along the shared bounding-line intervals *and* around every high corner -- sorted by
+    # value (Kruskal); a piece joins the basket's class at the level where its component
+    # meets the seeds'; sigma1^2 is the least max(saddle's sigma^2, its piece's joining level).
+    import exactgrasp.basket.dropoff as D
+    from exactgrasp.api import problem_of
+    from exactgrasp.contact.contour import ContourTracer
+
+    s = load_scene(data)
+    r = drop_off(s)
+    if r.sigma1 is None:
+        return
+    p = problem_of(s)
+    P, s0 = p.polygons[0], p.sigma0_squared
+    cs = D.ContactSpaceSigma(P, s0)
+    n = P.n
+    merges = []
+    for j in range(n):
+        for k in range(n):
+            if not cs.count(j, k):
+                continue
+            for side, (oj, ok, oside) in ((0, (j, (k - 1) % n, 2)), (3, ((j - 1) % n, k, 1))):
+                poly, _ = cs.side_poly(j, k, side)
+                for idx, (a, b, ca, cb) in enumerate(cs.intervals(j, k, side)):
+                    here, there = cs.interval_piece(j, k, side, idx), cs.interval_piece(oj, ok, oside, idx)
+                    if here is not None and there is not None:
+                        val = s0 if (ca or cb) else D._min_on(poly, Q(a), Q(b))
+                        merges.append((val, (j, k, here), (oj, ok, there)))
+            corner = norm2(sub(P.vertex(j), P.vertex(k)))
+            if j != k and corner >= s0:
+                ids = [(rj % n, rk % n, cs.piece_at(rj % n, rk % n, Q(pos)))
+                       for rj, rk, pos in ((j, k, 0), (j - 1, k, 1), (j - 1, k - 1, 2), (j, k - 1, 3))]
+                ids = [i for i in ids if i[2] is not None]
+                merges += [(corner, a, b) for a, b in zip(ids, ids[1:])]
+    parent = {}
+
+    def find(x):
+        parent.setdefault(x, x)
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    tracer = ContourTracer(P, p.center_of_mass, *p.finger_points)
+    seeds = D._seed_pieces(P, cs, tracer, p)
+    joined = {}
+    root = find(seeds[0])
+    for sd in seeds[1:]:
+        parent[find(sd)] = root
+    members = {find(seeds[0]): set(seeds)}
+    for sd in seeds:
+        joined[sd] = s0
+    for val, a, b in sorted(merges, key=lambda m: m[0]):
+        ra, rb = find(a), find(b)
+        if ra == rb:
+            continue
+        seed_root = find(seeds[0])
+        ma, mb = members.pop(ra, {a}), members.pop(rb, {b})
+        if seed_root in (ra, rb):
+            for x in (mb if ra == seed_root else ma):
+                joined.setdefault(x, val)
+        parent[ra] = rb
+        members[rb] = ma | mb
+    best = None
+    for sd in D._saddles(P, s0):
+        levels = [joined[(rj % n, rk % n, pi)] for rj, rk, pos in sd.pieces
+                  for pi in [cs.piece_at(rj % n, rk % n, pos)] if pi is not None and (rj % n, rk % n, pi) in joined]
+        if levels:
+            v = max(sd.sigma2, min(levels))
+            best = v if best is None or v < best else best
+    assert best is not None and compare(r.sigma1 ** 2, best) == 0

@@ -15,8 +15,9 @@ Exact method (an exact version of Allen's contact-space search):
   ``c``-level chords bridge the parts above ``c``), and pieces are never
   connected inside the rectangle (a low arc ``sigma < sigma0`` separates
   them).  Hence the connectivity of ``W_c`` is that of a union-find over
-  pieces, merged along shared bounding-line intervals and rectangle corners
-  at the exact value ``min sigma^2`` over the shared set.
+  pieces, merged along shared bounding-line intervals at the exact value
+  ``min sigma^2`` over the shared set (the pieces meeting at a high rectangle corner
+  share the high intervals through it, so corners need no merge of their own).
 * Saddles of ``sigma`` (frictionless antipodal equilibrium grasps) are:
   vertex-edge points at the foot of the perpendicular where moving the
   vertex finger onto either adjacent edge decreases ``sigma`` (at most one per
@@ -142,8 +143,9 @@ class _Flood:
     """The merges of water filling, generated per rectangle on demand (cached).
 
     A merge joins two pieces along a shared bounding-line interval (at the
-    interval's minimum of ``sigma^2``, or ``sigma0^2`` where it ends at a crossing)
-    or around a rectangle corner (at the corner's ``sigma^2``).
+    interval's minimum of ``sigma^2``, or ``sigma0^2`` where it ends at a crossing).
+    Pieces meeting at a rectangle corner need no merge of their own: the sides at a high
+    corner carry high intervals through it, which merge the same pieces no later.
     """
 
     def __init__(self, P: Polygon, cs: ContactSpaceSigma, s0: Any) -> None:
@@ -190,23 +192,13 @@ class _Flood:
                         continue
                     if ca or cb:
                         val = s0
-                    else:  # no crossing: the interval is the whole side, valued at its minimum
-                        if side == 0:
-                            (bx, by), c2 = self._E1[j], self._L1[j]
-                        else:
-                            (bx, by), c2 = self._E2[k], self._L2[k]
-                            bx, by = -bx, -by
-                        val = _min01(corner, 2 * (ax * bx + ay * by), c2)
+                    else:  # no crossing: the whole side, valued at its minimum (when first pushed)
+                        val = _SideMin(corner, ax, ay, side == 0, j, k)
                     out.append((val, (j, k, here), (oj, ok_, there)))
-            # j == k is both fingers at one vertex only when they share the polygon.
-            if (j != k or self.P2 is not self.P) and corner >= s0:
-                ids = []
-                for rj, rk, r, pos in ((j, k, t, 0), (jm, k, left, 1), (jm, km, None, 2), (j, km, below, 3)):
-                    pi = (r if r is not None else cs.rect(rj, rk)[0]).corner.get(pos)
-                    if pi is not None:
-                        ids.append((rj, rk, pi))
-                for a_, b_ in zip(ids, ids[1:]):
-                    out.append((corner, a_, b_))
+            # No merge around the corner: when the corner is high (sigma^2 >= sigma0^2) each of
+            # the four sides at it has a high interval ending there, so the pieces that meet at
+            # the corner are already merged along those sides, at the sides' minima -- never
+            # above the corner's own value (a merge there would only add heap events).
         self._own[(j, k)] = out
         touching: Dict[PieceId, List[Tuple[Any, PieceId]]] = {}
         for val, a, b in out:
@@ -498,7 +490,7 @@ def drop_off(problem: Problem) -> DropOffResult:
         region.add(pid)
         for val, other in flood.merges_of(pid):
             if other not in region:
-                push(heap, (_rational(val), 0, next(tick), other))
+                push(heap, (val.value(flood) if type(val) is _SideMin else _rational(val), 0, next(tick), other))
         for sd in saddles_on(pid):
             if compare(sd.sigma2, lvl) >= 0:
                 push(heap, (_rational(sd.sigma2), 1, next(tick), sd))
@@ -561,6 +553,30 @@ def _rational(v: Any) -> Any:
     if type(v) is _MPQ:
         return v
     return Rational(v)
+
+
+class _SideMin:
+    """A merge's value -- the minimum of sigma^2 over a whole side -- computed when first needed.
+
+    Most merges found around an absorbed piece lead into the flooded region already and are
+    never pushed; their exact minimum is never needed.
+    """
+
+    __slots__ = ("v", "c0", "ax", "ay", "bottom", "j", "k")
+
+    def __init__(self, c0, ax, ay, bottom: bool, j: int, k: int) -> None:
+        self.v = None
+        self.c0, self.ax, self.ay, self.bottom, self.j, self.k = c0, ax, ay, bottom, j, k
+
+    def value(self, flood: "_Flood") -> Rational:
+        if self.v is None:
+            if self.bottom:  # H(j, k): along e1_j
+                (bx, by), c2 = flood._E1[self.j], flood._L1[self.j]
+            else:  # V(j, k): along -e2_k
+                (bx, by), c2 = flood._E2[self.k], flood._L2[self.k]
+                bx, by = -bx, -by
+            self.v = _min01(self.c0, 2 * (self.ax * bx + self.ay * by), c2)
+        return self.v
 
 
 def _min01(c0: Rational, c1: Rational, c2: Rational) -> Rational:

@@ -257,7 +257,17 @@ def _pattern_table() -> np.ndarray:
 def line_signs(cs, kind: str, i: int) -> np.ndarray:
     """Pattern ids of the lines ``H(i, v)`` for every vertex ``v`` of ``P2`` (``kind = "H"``) or
     ``V(i, k)`` for every edge ``k`` of ``P2`` (``"V"``); -1 where the doubles leave the
-    pattern undecided (the caller decides it exactly).  See the module docstring."""
+    pattern undecided (the caller decides it exactly).  See the module docstring.
+
+    Examples
+    --------
+    >>> from exactgrasp.basket.sigma_space import ContactSpaceSigma, _PATTERNS
+    >>> from exactgrasp.numbers import Rational
+    >>> sq = Polygon.from_vertices([(0, 0), (2, 0), (2, 2), (0, 2)])
+    >>> row = line_signs(ContactSpaceSigma(sq, Rational(1)), "H", 0)
+    >>> [_PATTERNS[p] for p in row][2]    # edge 0 against vertex 2: sigma^2 >= 1 all along
+    ((0, 1, False, False),)
+    """
     P, P2 = cs.P, cs.P2
     n2 = P2.n
     try:

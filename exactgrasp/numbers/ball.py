@@ -522,7 +522,13 @@ def enclosure(x: Any) -> arb:
 
 def certain_sign(v: arb) -> Optional[int]:
     """The sign of every number in the ball ``v`` when the ball decides it (counted as
-    certified in the active statistics), else ``None``."""
+    certified in the active statistics), else ``None``.
+
+    Examples
+    --------
+    >>> certain_sign(arb(1) / 3), certain_sign(arb(0, 1)) is None
+    (1, True)
+    """
     if v > 0:
         active_stats().certified += 1
         return 1
@@ -534,7 +540,15 @@ def certain_sign(v: arb) -> Optional[int]:
 
 def poly_sign_filter(coeffs: Sequence[Any], x: "Ball") -> Optional[int]:
     """The sign of the polynomial at the ball ``x`` by interval Horner evaluation, when the
-    enclosure decides it (no ball or recipe is built); ``None`` otherwise."""
+    enclosure decides it (no ball or recipe is built); ``None`` otherwise.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> r = ball_sqrt(Rational(2))
+    >>> poly_sign_filter([-1, 0, 1], r), poly_sign_filter([-2, 0, 1], r) is None   # x^2 - 1, x^2 - 2
+    (1, True)
+    """
     acc = None
     xv = x.v
     for c in reversed(coeffs):

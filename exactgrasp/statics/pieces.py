@@ -1,5 +1,7 @@
 """A layout's stance pieces stored compactly: a sequence of :class:`StancePiece` made on access.
 
+The pieces are those of paper section II (Lemmas II.1 and II.2; :mod:`exactgrasp.statics.layout`).
+
 A star-shaped part has of order ``n^2`` equilibrium pieces (3.6 million at 2048 edges); as
 Python objects -- a dataclass, nested tuples, an ``mpq`` per coordinate and multiplier --
 they take about 1.2 KiB each.  :class:`PieceTable` keeps per piece a few bytes of codes and
