@@ -37,3 +37,25 @@ def pytest_collection_modifyitems(config, items):
         own = getattr(fn, "_hypothesis_internal_use_settings", None)  # hypothesis reads it at run time
         if own is not None and own.max_examples > cap:
             fn._hypothesis_internal_use_settings = settings(own, max_examples=cap)
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture
+def bench_scene():
+    """``bench_scene("star-128")`` (or ``"star-128.json"``): the seeded benchmark scene, as a mapping."""
+    import sys
+    from pathlib import Path
+
+    here = str(Path(__file__).resolve().parent.parent / "benchmarks")
+
+    def make(name: str):
+        if here not in sys.path:
+            sys.path.insert(0, here)
+        import scenes
+
+        family, n = name.removesuffix(".json").rsplit("-", 1)
+        return scenes.scene_input(scenes.make_scene(family, int(n), 0))
+
+    return make

@@ -1,88 +1,111 @@
-"""JSON reports (exactgrasp/io/report.py): float-mode intervals enclose the exact values.
-
-A float-mode number is written ``{"exact": null, "interval": [lo, hi]}``; ``lo`` and ``hi``
-are the ball's exact rational ends rounded outward to doubles (``null`` beyond the range of
-doubles).  The property runs the same scene in float and in exact mode and checks, number by
-number, that every written interval contains the exact value (an independent check: the
-exact run's own number, read back from its JSON text).
-"""
+"""JSON reports: the streamed layout report is the plain report's text, written in O(output)."""
 from __future__ import annotations
 
-import math
+import io
+import json
+import os
+import sys
 
-from hypothesis import example, given, note, settings
-from hypothesis import strategies as st
+import pytest
+from hypothesis import given, settings, strategies as st
 
-from exactgrasp import depth, drop_off, load_scene
-from exactgrasp.errors import EngineError, UncertainPredicateError
-from exactgrasp.io.report import depth_json, dropoff_json, num
-from exactgrasp.numbers import Rational, number_from_json
-from exactgrasp.numbers.ball import Ball
-from exactgrasp.numbers.kernel import compare
-from exactgrasp.testing import basket_scenes, scene_json
+from exactgrasp import layout, load_scene
+from exactgrasp.api import grasp_status, problem_of
+from exactgrasp.cli import main
+from exactgrasp.io.jsonout import Encoder, Streamed, dumps, write_json
+from exactgrasp.io.report import contact_json, grasp_json, layout_json, num
+from exactgrasp.numbers import Quadratic, Rational
+from exactgrasp.testing import any_polygons, polygons_with_horizontal_edges, scenes
 
-HEXAGON = {"vertices": [["-4", "0"], ["-2", "-3"], ["3", "-3"], ["5", "-1"], ["4", "2"], ["-3", "3"]],
-           "fingers": [["-3487/1079", "-2487/2158"], ["3817/996", "-2159/996"]]}
-
-
-def _pairs(fl, ex, path=""):
-    """Yield (path, float-mode number, exact-mode number) for every number of the two reports."""
-    if isinstance(fl, dict) and "interval" in fl:
-        yield path, fl, ex
-        return
-    # The numbers sit in the same places (same combinatorics, tests/test_modes.py); notes and
-    # the escape certificate, which float mode leaves undecided, may differ and are skipped.
-    if isinstance(fl, dict) and isinstance(ex, dict):
-        for k in fl:
-            if k in ex:
-                yield from _pairs(fl[k], ex[k], f"{path}.{k}")
-    elif isinstance(fl, list) and isinstance(ex, list) and len(fl) == len(ex):
-        for i, (a, b) in enumerate(zip(fl, ex)):
-            yield from _pairs(a, b, f"{path}[{i}]")
+EX = os.path.join(os.path.dirname(__file__), "..", "examples")
+BENCH = os.path.join(os.path.dirname(__file__), "..", "benchmarks")
 
 
-def _contains(interval, value) -> bool:
-    lo, hi = interval
-    return ((lo is None or compare(Rational(lo), value) <= 0)
-            and (hi is None or compare(value, Rational(hi)) <= 0))
+def _streamed_text(L, grasp=None):
+    enc = Encoder()
+    out = layout_json(L, grasp, enc)
+    assert isinstance(out["stances"], Streamed)
+    return dumps(out, enc)
 
 
-def _check(data, k):
-    f = Rational(10) ** k
-    s = load_scene(data).transformed(lambda p: (p[0] * f, p[1] * f))
-    written = 0
-    for fn, to_json in ((depth, depth_json), (drop_off, dropoff_json)):
-        try:
-            fl = to_json(fn(s, mode="float"))
-        except (UncertainPredicateError, EngineError):  # declined, or an engine limit in every mode
-            continue
-        ex = to_json(fn(s, mode="exact"))
-        for path, a, b in _pairs(fl, ex):
-            value = number_from_json(b)
-            assert _contains(a["interval"], value), f"{path}: {a['interval']} misses {b['exact']}"
-            for end in a["interval"]:
-                assert end is None or math.isfinite(end)
-            written += 1
-    return written
+@pytest.mark.parametrize("name", ["cup", "diamond", "hexagon", "notched-block", "disc-notched-block",
+                                  "not-a-basket"])
+def test_streamed_layout_report_is_the_plain_report(name):
+    s = load_scene(os.path.join(EX, f"{name}.json"))
+    L = layout(s, mode="auto")
+    g = None
+    if s.fingers is not None:
+        p = problem_of(s)
+        g = grasp_json(grasp_status(p))
+        g["pieces"] = L.pieces_holding(*p.fingers)
+    assert _streamed_text(L, g) == json.dumps(layout_json(L, g), indent=2)
 
 
-@settings(max_examples=max(8, settings.default.max_examples // 4))
-@given(basket_scenes(), st.sampled_from([0, 0, 0, -30, 30, -310, 310, -320]))
-@example(HEXAGON, 0)
-@example(HEXAGON, 400)   # beyond the doubles: unbounded ends are null
-@example(HEXAGON, -330)  # subnormal doubles
-def test_float_intervals_contain_the_exact_values(data, k):
-    note(f"{scene_json(data)}\nscaled by 10**{k}")
-    _check(data, k)
+@settings(max_examples=25)
+@given(scenes(st.one_of(any_polygons(), polygons_with_horizontal_edges())))
+def test_streamed_layout_report_on_random_parts(data):
+    L = layout(load_scene(data))
+    assert _streamed_text(L) == json.dumps(layout_json(L), indent=2)
 
 
-def test_num_of_a_float_ball_rounds_outward_and_writes_null_beyond_doubles():
-    # A ball narrower than a double's spacing: rounding both ends to nearest gave one double,
-    # a point "interval" that cannot contain 1/3 (on random scenes 20 in 100 reports missed).
-    third = Ball.float(Rational(1, 3))
-    lo, hi = num(third)["interval"]
-    assert Rational(lo) < Rational(1, 3) < Rational(hi) and lo != hi
-    huge = num(Ball.float(Rational(10) ** 400))
-    assert huge["interval"][1] is None and huge["float"] is None and huge["interval"][0] is not None
-    tiny = num(Ball.float(Rational(1, 10 ** 400)))
-    assert tiny["interval"][0] <= 0 < tiny["interval"][1]
+def test_benchmark_star_layout_report():
+    sys.path.insert(0, BENCH)
+    try:
+        import scenes as bench_scenes
+    finally:
+        sys.path.remove(BENCH)
+    L = layout(load_scene(bench_scenes.scene_input(bench_scenes.verified_scene("star-generic", 32, 0))))
+    assert len(L.pieces) > 400
+    assert _streamed_text(L) == json.dumps(layout_json(L), indent=2)
+
+
+def test_lazy_report_iterates_the_same_stances():
+    L = layout(load_scene(os.path.join(EX, "hexagon.json")))
+    lazy = layout_json(L, lazy=True)
+    assert isinstance(lazy["stances"], Streamed)
+    assert list(lazy["stances"]) == layout_json(L)["stances"]
+
+
+def test_cli_layout_json_is_the_plain_report(capsys):
+    path = os.path.join(EX, "cup.json")
+    assert main(["layout", path, "--json", "--stats"]) == 0
+    out = capsys.readouterr().out
+    s = load_scene(path)
+    L = layout(s, mode="auto")
+    g = grasp_json(grasp_status(s, mode="auto"))
+    g["pieces"] = L.pieces_holding(*s.fingers)
+    ref = layout_json(L, g)
+    got = json.loads(out)
+    ref.update({k: got[k] for k in ("mode", "certain", "fell_back", "filter")})
+    assert out == json.dumps(ref, indent=2) + "\n"
+
+
+@pytest.mark.parametrize("u", [Rational(0), Rational(1), Rational(3, 7), Quadratic(Rational(1, 3), Rational(1, 5), 2)])
+def test_contact_json(u):
+    from exactgrasp.contact.space import arclength_decimal
+
+    P = load_scene(os.path.join(EX, "hexagon.json")).polygon
+    c = contact_json(P, 2, u)
+    if u == 1:
+        assert c["edge"] == 3 and c["vertex"] == 3 and c["u"] == num(Rational(0))
+    else:
+        assert c["edge"] == 2 and ("vertex" in c) == (u == 0) and c["u"] == num(u)
+        assert c["s"] == arclength_decimal(P, 2, u, 20)
+
+
+def test_fast_decimal_is_to_decimal():
+    import random
+
+    import gmpy2
+
+    from exactgrasp.io.report import _decimal
+    from exactgrasp.numbers import to_decimal
+
+    rnd = random.Random(4)
+    qs = [gmpy2.mpq(rnd.randrange(-10 ** rnd.randrange(1, 80), 10 ** rnd.randrange(1, 80)),
+                    rnd.randrange(1, 10 ** rnd.randrange(1, 80))) for _ in range(3000)]
+    qs += [gmpy2.mpq(1, 2), gmpy2.mpq(5, 10 ** 40), gmpy2.mpq(10 ** 40, 3), gmpy2.mpq(10 ** 30 - 1),
+           gmpy2.mpq(10 ** 31 - 5, 10), gmpy2.mpq(-1, 8), gmpy2.mpq(0), gmpy2.mpq(10 ** 100, 7)]
+    for q in qs:
+        assert _decimal(q, 30) == to_decimal(q, 30)
+        assert str(q) == __import__("exactgrasp.numbers", fromlist=["rational_to_text"]).rational_to_text(q)

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 from typing import Any, Optional, Sequence, Tuple
 
-import numpy as np
 
 from ..errors import UncertainPredicateError
 from ..geometry.polygon import Polygon, point_in_polygon
@@ -67,15 +66,21 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
     ends_d = [_ends(v) for v in d]
     if any(e is None for e in ends_f + ends_d):
         return everything
-    k, V = P.vertices_scaled
+    small = P.n <= _SMALL
+    k, V = P.vertices_scaled_xy if small else P.vertices_scaled
     kf = scale_exponent(c for e in ends_f for c in e)
     if kf > k:  # a finger beyond the part's extent: the part's doubles shrink instead
-        V = V * 2.0 ** (k - kf)
+        shrink = 2.0 ** (k - kf)
+        V = tuple((x * shrink, y * shrink) for x, y in V) if small else V * shrink
         k = kf
     m = scale_exponent(c for e in ends_d for c in e)
     (fx, fy), rf = _mid_rad(ends_f, k)
     (dx, dy), rd = _mid_rad(ends_d, m)
     rad = max(rf, rd)
+    if small:
+        return _edges_near_line_small(V, fx, fy, dx, dy, rad)
+    import numpy as np
+
     rx, ry = V[:, 0] - fx, V[:, 1] - fy
     side = dx * ry - dy * rx
     # |error| <= (input perturbation rad in d) |r| + |d| (rad in f, rounding of V) + rounding:
@@ -87,6 +92,24 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
     nxt = np.roll(sgn, -1)
     keep = ~((sgn == nxt) & (sgn != 0))
     return [int(j) for j in np.flatnonzero(keep)]
+
+
+#: Up to this many vertices the filter runs on Python floats (no numpy import, same doubles).
+_SMALL = 48
+
+
+def _edges_near_line_small(V, fx: float, fy: float, dx: float, dy: float, rad: float):
+    """:func:`_edges_near_line` on Python floats (scaled vertices ``V``): the same double
+    operations and the same bound as the array version."""
+    norm_d = abs(dx) + abs(dy) + rad
+    sgn = []
+    for vx, vy in V:
+        side = dx * (vy - fy) - dy * (vx - fx)
+        reach = abs(vx) + abs(vy) + abs(fx) + abs(fy) + rad
+        bound = norm_d * reach * 2.0 ** -40 + 4 * rad * reach * (1 + norm_d) + 2.0 ** -900
+        sgn.append(1 if side > bound else (-1 if side < -bound else 0))
+    n = len(sgn)
+    return [j for j in range(n) if not (sgn[j] == sgn[(j + 1) % n] and sgn[j] != 0)]
 
 
 def _ends(x: Any):

@@ -121,9 +121,11 @@ def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
     scale, no double overflows (``1e400`` coordinates), and the margin stays far
     above the rounding of every coordinate, subnormal ones included.
     """
+    n = len(vertices)
+    if n <= _SMALL:
+        return _candidate_pairs_small(vertices)
     import numpy as np
 
-    n = len(vertices)
     k = scale_exponent(c for p in vertices for c in p)
     xy = np.array(scaled([c for p in vertices for c in p], k), dtype=float).reshape(n, 2)
     nxt = np.roll(xy, -1, axis=0)
@@ -144,6 +146,36 @@ def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
                 if b - a not in (1, n - 1):
                     pairs.append((a, b))
         active.append(int(j))
+    return sorted(pairs)
+
+
+#: Up to this many vertices the float prefilters run on Python floats (no numpy import).
+_SMALL = 64
+
+
+def _candidate_pairs_small(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
+    """:func:`_candidate_pairs` on Python floats: the same doubles, the same sweep, the same pairs."""
+    n = len(vertices)
+    # Scaled exactly by a power of two, as the array version: no overflow at any scale.
+    k = scale_exponent(c for p in vertices for c in p)
+    flat = scaled([c for p in vertices for c in p], k)
+    xy = list(zip(flat[0::2], flat[1::2]))
+    margin = 1e-9 * (1.0 + max(max(abs(x), abs(y)) for x, y in xy))
+    lo, hi = [], []
+    for j in range(n):
+        (x0, y0), (x1, y1) = xy[j], xy[(j + 1) % n]
+        lo.append((min(x0, x1) - margin, min(y0, y1) - margin))
+        hi.append((max(x0, x1) + margin, max(y0, y1) + margin))
+    pairs: List[Tuple[int, int]] = []
+    active: List[int] = []
+    for j in sorted(range(n), key=lambda i: lo[i][0]):  # stable, as numpy's argsort(kind="stable")
+        active = [k for k in active if hi[k][0] >= lo[j][0]]
+        for k in active:
+            if lo[k][1] <= hi[j][1] and lo[j][1] <= hi[k][1]:
+                a, b = (j, k) if j < k else (k, j)
+                if b - a not in (1, n - 1):
+                    pairs.append((a, b))
+        active.append(j)
     return sorted(pairs)
 
 
@@ -252,6 +284,11 @@ class Polygon:
         return tuple(rot90(e) for e in self._edge_vectors)
 
     @cached_property
+    def vertices_xy(self) -> Tuple[Tuple[float, float], ...]:
+        """The vertices as pairs of doubles (the entries of :attr:`vertices_float`)."""
+        return tuple((float(x), float(y)) for x, y in self.vertices)
+
+    @cached_property
     def vertices_float(self):
         """The vertices as an ``(n, 2)`` array of doubles (for filters that bound their own error).
 
@@ -261,6 +298,13 @@ class Polygon:
         import numpy as np
 
         return np.array([(to_double(x), to_double(y)) for x, y in self.vertices], dtype=float)
+
+    @cached_property
+    def vertices_scaled_xy(self):
+        """``(k, V)`` as :attr:`vertices_scaled`, ``V`` a tuple of pairs of Python floats (no numpy)."""
+        k = scale_exponent(c for p in self.vertices for c in p)
+        flat = scaled([c for p in self.vertices for c in p], k)
+        return k, tuple(zip(flat[0::2], flat[1::2]))
 
     @cached_property
     def vertices_scaled(self):

@@ -48,11 +48,12 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import gmpy2
 
 from ..errors import IncompatibleFieldsError, UncertainPredicateError
-from ._flint import acb, arb, arb_bounds, arb_from_interval, fmpq, workprec
+from ._flint import acb, approximate_roots, arb, arb_bounds, arb_from_interval, fmpq, workprec
 from .context import active, active_stats
 from .exactops import quadratic_roots_exact, ratfun_at_exact
 
-__all__ = ["Ball", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots",
+__all__ = ["Ball", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
+           "certain_sign", "poly_sign_filter",
            "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun", "enclosures_meet",
            "the_one_meeting"]
 
@@ -83,19 +84,24 @@ def _shadows_algebraic() -> bool:
 
 
 _ARB_CACHE: Dict[Any, arb] = {}
+_SMALL_INTS = {i: arb(i) for i in range(-4, 5)}
 
 
 def _arb_of(x: Any) -> arb:
     """Enclosure of an exact constant (int, mpq, Quadratic, Algebraic) at 53 bits."""
-    if type(x) is int:
-        return arb(x)
-    if type(x) is _MPQ:
+    t = type(x)
+    if t is _MPQ:
         a = _ARB_CACHE.get(x)
         if a is None:
-            a = arb(fmpq(int(x.numerator), int(x.denominator)))
+            # The exact numerator divided by the denominator: the same ball as arb(fmpq(x)),
+            # without fmpq's gcd (an mpq is already in lowest terms).
+            a = arb(int(x.numerator)) / int(x.denominator)
             if len(_ARB_CACHE) < 4096:
                 _ARB_CACHE[x] = a
         return a
+    if t is int:
+        a = _SMALL_INTS.get(x)
+        return a if a is not None else arb(x)
     if hasattr(x, "to_arb"):
         return x.to_arb(53)
     lo, hi = x.enclosure(53)
@@ -208,12 +214,25 @@ class Ball:
     def _cmp(self, other: Any) -> int:
         if other is self:
             return 0
+        # Disjoint enclosures decide at once (no difference ball is built).
+        ov = other.v if type(other) is Ball else _arb_of(other)
+        if self.v < ov:
+            active_stats().certified += 1
+            return -1
+        if self.v > ov:
+            active_stats().certified += 1
+            return 1
+        # A root against a rational: decided by exact signs of the root's polynomial at
+        # rational points (CGAL's algebraic kernel), no algebraic arithmetic needed -- far
+        # cheaper than replaying the root's exact construction (a tie of this kind is met at
+        # every grasp: the grasp's own parameter is a root of the contour quartic).
+        if self.root is not None and type(other) is not Ball and _rational_shadow(other) is not None:
+            count_fallback("root-vs-rational")
+            return _root_vs_rational(self.root, _rational_shadow(other))
         d = self - other
         v = d.v
         if (v > 0 or v < 0 or v.is_zero()) or d.has_exact:
             return d.sign()
-        # A root against a rational: decided by exact signs of the root's polynomial at
-        # rational points (CGAL's algebraic kernel), no algebraic arithmetic needed.
         if self.root is not None and _rational_shadow(other) is not None:
             count_fallback("root-vs-rational")
             return _root_vs_rational(self.root, _rational_shadow(other))
@@ -525,6 +544,57 @@ def _lift(x: Any, like: Sequence[Any]) -> Any:
     return Ball.float(x)
 
 
+def enclosure(x: Any) -> arb:
+    """The 53-bit arb enclosure of an engine number (a ball's own, or of an exact value).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> enclosure(Rational(1, 3)).contains(arb(1) / 3), enclosure(Ball.lazy(Rational(2))) > 1
+    (True, True)
+    """
+    return x.v if type(x) is Ball else _arb_of(x)
+
+
+def certain_sign(v: arb) -> Optional[int]:
+    """The sign of every number in the ball ``v`` when the ball decides it (counted as
+    certified in the active statistics), else ``None``.
+
+    Examples
+    --------
+    >>> certain_sign(arb(1) / 3), certain_sign(arb(0, 1)) is None
+    (1, True)
+    """
+    if v > 0:
+        active_stats().certified += 1
+        return 1
+    if v < 0:
+        active_stats().certified += 1
+        return -1
+    return None
+
+
+def poly_sign_filter(coeffs: Sequence[Any], x: "Ball") -> Optional[int]:
+    """The sign of the polynomial at the ball ``x`` by interval Horner evaluation, when the
+    enclosure decides it (no ball or recipe is built); ``None`` otherwise.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> r = ball_sqrt(Rational(2))
+    >>> poly_sign_filter([-1, 0, 1], r), poly_sign_filter([-2, 0, 1], r) is None   # x^2 - 1, x^2 - 2
+    (1, True)
+    """
+    acc = None
+    xv = x.v
+    for c in reversed(coeffs):
+        cv = c.v if type(c) is Ball else _arb_of(c)
+        acc = cv if acc is None else acc * xv + cv
+    if acc is None:
+        return None
+    return certain_sign(acc)
+
+
 def enclosures_meet(x: Any, y: Any) -> bool:
     """Whether the enclosures of two engine numbers (balls or exact) intersect."""
     vx = x.v if type(x) is Ball else _arb_of(x)
@@ -705,7 +775,8 @@ def _exact_of(c: Any) -> Any:
 def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
     """Certified real roots (ascending) of a polynomial with ball coefficients.
 
-    Each approximate root ``z_i`` (numpy) gets the Weierstrass inclusion disc
+    Each approximate root ``z_i`` (Arb's root finder on the midpoint polynomial,
+    :func:`~exactgrasp.numbers._flint.approximate_roots`) gets the Weierstrass inclusion disc
     of radius ``n |p(z_i) / (a_n prod_{j != i} (z_i - z_j))|``, evaluated in
     complex ball arithmetic over the whole coefficient box; if the discs are
     pairwise disjoint each holds exactly one root of every polynomial in the
@@ -721,8 +792,6 @@ def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
     >>> [round(float(r), 12) for r in ball_real_roots([Ball.float(Rational(-2)), 0, 1])]
     [-1.414213562373, 1.414213562373]
     """
-    import numpy as np
-
     cs = list(coeffs)
     while cs and type(cs[-1]) is not Ball and cs[-1] == 0:
         cs.pop()
@@ -736,8 +805,8 @@ def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:
     reals = None
     mids = _scaled_mids(av) if (lead > 0 or lead < 0) else None
     if mids is not None:
-        z = np.roots(mids[::-1])
-        if len(z) == n and np.all(np.isfinite(z)):
+        z = approximate_roots(mids)
+        if z is not None and len(z) == n and all(math.isfinite(w.real) and math.isfinite(w.imag) for w in z):
             centres = [complex(w.real, 0.0) if abs(w.imag) <= 1e-7 * (1 + abs(w)) else complex(w)
                        for w in z]
             radii = _inclusion_radii(av, centres, n)
