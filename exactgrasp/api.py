@@ -32,7 +32,7 @@ from typing import Any, Dict, Tuple
 from . import fingers
 from .basket import depth as _depth
 from .basket import dropoff as _dropoff
-from .basket import proved as _proved
+from .basket.proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES
 from .numbers.ball import Ball
 from .numbers.field import field_for, using
 from .numbers.kernel import to_algebraic
@@ -127,7 +127,7 @@ def layout(scene, prune: bool = True, *, mode: str = "exact"):
 
 
 def depth(scene, *, mode: str = "exact", fast: bool = False,
-          budget_seconds: float = _proved.DEFAULT_BUDGET_SECONDS, max_boxes: int = _proved.DEFAULT_MAX_BOXES):
+          budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_MAX_BOXES):
     """The depth of the basket grasp formed by the scene's fingers, proved (paper section III, extended).
 
     ``depth`` is the true escape height above the grasp (the least rise of the centre of mass
@@ -154,6 +154,8 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
     res, problem, field = _run(_depth.depth, scene, mode)
     if not fast:
         with using(field):
+            from .basket import proved as _proved  # numpy and scipy only when a proof runs
+
             _proved.attach(problem, res, budget_seconds, max_boxes)
     _exact_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth"),
                     ("depth", "first_puncture", "sigma0", "depth_upper_bound", "fast_depth"))

@@ -64,7 +64,16 @@ def records(path: Path):
     return [json.loads(line) for line in path.read_text().splitlines()]
 
 
+def fast_batch(*args, **kw):
+    kw.setdefault("fast", True)
+    return exactgrasp.batch(*args, **kw)
+
+
 def run_cli(capsys, *argv):
+    # The batch machinery is the point here: depth by the contour search (milliseconds); the
+    # proved depth in a batch has its own test below.
+    if argv and argv[0] == "batch" and "--fast" not in argv:
+        argv = argv + ("--fast",)
     rc = main(list(argv))
     out, err = capsys.readouterr()
     return rc, out, err
@@ -100,7 +109,7 @@ def test_sigkill_half_way_then_resume(tmp_path):
     out = tmp_path / "out.jsonl"
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + sys.path))
     proc = subprocess.Popen([sys.executable, "-m", "exactgrasp", "batch", str(cat), "-o", str(out), "--workers", "2",
-                             "--no-progress"], env=env, start_new_session=True,
+                             "--no-progress", "--fast"], env=env, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
@@ -115,26 +124,26 @@ def test_sigkill_half_way_then_resume(tmp_path):
     # A crash mid-write leaves at most a torn last line: simulate one on top of the kill.
     with open(out, "ab") as fh:
         fh.write(b'{"key":"part-015","id":"part-0')
-    run = exactgrasp.batch(str(cat), output=str(out), workers=0)
+    run = fast_batch(str(cat), output=str(out), workers=0)
     assert len(list(run)) == 16 - n_before and run.skipped == n_before and run.torn > 0
     recs = records(out)
     assert sorted(r["key"] for r in recs) == [f"part-{i:03d}" for i in range(16)]  # none lost, none twice
     assert all(r["status"] == "ok" for r in recs)
     # The resumed file is the file of an uninterrupted run, byte for byte.
     ref = tmp_path / "ref.jsonl"
-    list(exactgrasp.batch(str(cat), output=str(ref), workers=0))
+    list(fast_batch(str(cat), output=str(ref), workers=0))
     assert out.read_bytes() == ref.read_bytes()
 
 
 def test_budget_hits_are_recorded_and_the_worker_goes_on(tmp_path):
     parts = [("heavy", part(1, 64, with_id=False)), ("light", DIAMOND)]
     out = tmp_path / "out.jsonl"
-    results = {r.key: r for r in exactgrasp.batch(parts, ops=("drop-off",), output=str(out), workers=0, budget=0.1)}
+    results = {r.key: r for r in fast_batch(parts, ops=("drop-off",), output=str(out), workers=0, budget=0.1)}
     heavy = results["heavy"].record
     assert heavy["status"] == "budget" and heavy["budget"]["seconds"] == 0.1 and heavy["results"] == {}
     assert results["light"].status == "ok"  # the watchdog left nothing behind in this process
     # Resuming with --retry-failed and no budget finishes the part.
-    run = exactgrasp.batch(parts, ops=("drop-off",), output=str(out), workers=0, retry_failed=True)
+    run = fast_batch(parts, ops=("drop-off",), output=str(out), workers=0, retry_failed=True)
     assert [r.key for r in run] == ["heavy"] and records(out)[0]["status"] == "ok"
 
 
@@ -144,7 +153,7 @@ def test_poses_openings_and_bad_poses(tmp_path):
                     {"name": "t", "rotation": {"t": "1/8"}}, {"name": "pair", "rotation": {"pair": [3, 4]}},
                     {"name": "thirty", "rotation": {"degrees": 30}},
                     {"name": "not-unit", "rotation": {"cos": "1/2", "sin": "1/2"}}])
-    recs = {r.key: r.record for r in exactgrasp.batch([m], ops=("depth", "drop-off"), workers=0)}
+    recs = {r.key: r.record for r in fast_batch([m], ops=("depth", "drop-off"), workers=0)}
     assert recs["d@as-drawn"]["results"]["depth"]["depth"]["exact"] == DIAMOND_DEPTH
     held = recs["d@as-drawn"]["results"]["drop-off"]["openings"]
     assert [o["held"] for o in held] == [True, False]  # sigma1 = 2 sqrt 2 lies between 2 and 3
@@ -189,12 +198,12 @@ def test_folder_of_dxf_files_with_sidecars(capsys, tmp_path):
 
 def test_results_come_as_they_complete_and_resume_rules(tmp_path):
     parts = [("heavy", part(2, 32, with_id=False))] + [(f"light{i}", DIAMOND) for i in range(3)]
-    first = next(iter(exactgrasp.batch(parts, ops=("drop-off",), workers=2)))
+    first = next(iter(fast_batch(parts, ops=("drop-off",), workers=2)))
     assert first.key != "heavy" and first.worker.startswith("pid ")
     out = tmp_path / "o.jsonl"
-    list(exactgrasp.batch(parts[1:], ops=("depth",), output=str(out), workers=0))
+    list(fast_batch(parts[1:], ops=("depth",), output=str(out), workers=0))
     # Lines computed with other operations are run again (and replaced), the rest skipped.
-    run = exactgrasp.batch(parts[1:], ops=("depth",), output=str(out), workers=0, mode="exact")
+    run = fast_batch(parts[1:], ops=("depth",), output=str(out), workers=0, mode="exact")
     assert len(list(run)) == 3 and all(r["mode"] == "exact" for r in records(out)) and len(records(out)) == 3
 
 
@@ -206,7 +215,7 @@ def test_bad_catalogs_and_options_are_one_line(capsys, tmp_path):
     assert rc == 2 and "unknown operation(s) fly" in err
     with pytest.raises(InvalidCatalogError, match="locked"):
         with ResultsFile(str(tmp_path / "o.jsonl")):
-            list(exactgrasp.batch(str(cat), output=str(tmp_path / "o.jsonl"), workers=0))
+            list(fast_batch(str(cat), output=str(tmp_path / "o.jsonl"), workers=0))
 
 
 def _same(orig, back, where="") -> None:
@@ -223,6 +232,8 @@ def _same(orig, back, where="") -> None:
         for k in orig:
             if k == "degrees":
                 assert abs(orig[k] - back[k]) < 1e-9, where
+            elif k == "seconds":  # the proof's own run time (two computations, not one pickled)
+                continue
             elif k == "s" and isinstance(orig[k], str):  # arclength decimal of an enclosure
                 assert abs(float(orig[k]) - float(back[k])) <= 1e-12 * max(1.0, abs(float(orig[k]))), where
             else:
@@ -268,7 +279,8 @@ def _on_worker(scene_mapping, mode):
     import exactgrasp as eg
 
     s = eg.load_scene(scene_mapping)
-    return [eg.depth(s, mode=mode), eg.drop_off(s, mode=mode), eg.layout(s, mode=mode), eg.grasp_status(s, mode=mode)]
+    # The proof once (exact); auto and float carry the contour search (their own tests prove).
+    return [eg.depth(s, mode=mode, fast=mode != "exact"), eg.drop_off(s, mode=mode), eg.layout(s, mode=mode), eg.grasp_status(s, mode=mode)]
 
 
 def test_dask_output_file_equals_the_pool_file(dask_cluster, capsys, tmp_path):
@@ -342,3 +354,14 @@ def test_a_budget_hit_during_the_first_imports_leaves_the_worker_sound():
     assert proc.returncode == 0, proc.stderr[-2000:]
     hits, again, depth = json.loads(proc.stdout)
     assert hits == ["budget"] * 3 and again == "ok" and depth == DIAMOND_DEPTH
+
+
+def test_proved_depth_in_a_batch_line():
+    """Without ``fast`` a batch line carries the proved escape: the diamond's depth is sqrt(2) - 1
+    with its certified bracket (proofs/escape_critical_values.md)."""
+    (r,) = list(exactgrasp.batch([("diamond", DIAMOND)], ops=("depth",), workers=0))
+    d = r.record["results"]["depth"]
+    assert r.status == "ok" and d["escape"]["proved"] is True
+    assert d["depth"]["exact"] == "root([-1, 2, 1], [2/5, 3/7])"
+    lo, hi = (float(d["escape"][k]["float"]) for k in ("lower", "upper"))
+    assert lo < d["depth"]["float"] <= hi

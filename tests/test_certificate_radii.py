@@ -273,10 +273,14 @@ def test_cli_writes_and_verifies_an_unequal_radius_certificate(tmp_path, capsys)
     cert = tmp_path / "cert.json"
     assert main(["depth", str(scene), "--drop-off", "--certificate", str(cert)]) == 0
     data = json.loads(cert.read_text(encoding="utf-8"))
-    assert data["format"] == FORMAT2 and "drop_off" in data
+    # The proved escape of the two-polygon problem: format /3 with finger 2's polygon.
+    assert data["format"] == "exactgrasp-certificate/3" and "drop_off" in data
+    assert "finger2_vertices" in data["scene"] and data["escape"]["method"] == "boxes/1"
     capsys.readouterr()
-    assert main(["verify", str(cert)]) == 0
-    assert "certificate verified" in capsys.readouterr().out
+    # Partial (5): sigma1's water filling is not proved by the certificate; the depth is.
+    assert main(["verify", str(cert)]) == 5
+    out = capsys.readouterr().out
+    assert "certificate PARTIALLY verified" in out and "< depth <=" in out
     _stance(data, "contour-")["finger2"]["u"] = "1/3"
     cert.write_text(json.dumps(data), encoding="utf-8")
     assert main(["verify", str(cert)]) == 1

@@ -21,7 +21,9 @@ def run(capsys, *argv):
 
 @pytest.mark.parametrize("name", ["diamond", "hexagon", "notched-block", "cup"])
 def test_depth_json_on_examples(capsys, name):
-    rc, out, err = run(capsys, "depth", os.path.join(EX, f"{name}.json"), "--json", "--drop-off")
+    # The contour search (--fast) on three, the proof on the diamond (0.3 s): the JSON is the same shape.
+    fast = ("--fast",) if name != "diamond" else ()
+    rc, out, err = run(capsys, "depth", os.path.join(EX, f"{name}.json"), "--json", "--drop-off", *fast)
     assert rc == 0 and err == ""
     d = json.loads(out)
     assert d["basket"] is True
@@ -30,6 +32,10 @@ def test_depth_json_on_examples(capsys, name):
     assert len(d["depth"]["decimal"].replace("-", "").replace(".", "").lstrip("0")) >= 30
     assert d["limiting"]["kind"]
     assert d["drop_off"]["basket"] is True and d["drop_off"]["sigma1"] is not None
+    if fast:
+        assert d["escape"] is None and d["fast"]["depth"] == d["depth"]
+    else:
+        assert d["escape"]["certified"] is True and d["escape"]["lower"]["float"] < d["depth"]["float"]
 
 
 def test_depth_human_and_certificate(capsys, tmp_path):
@@ -37,7 +43,10 @@ def test_depth_human_and_certificate(capsys, tmp_path):
     rc, out, _ = run(capsys, "depth", os.path.join(EX, "diamond.json"), "--certificate", str(cert))
     assert rc == 0 and "depth = 0.41421356237309504880" in out
     c = json.loads(cert.read_text())
-    assert c["format"] == "exactgrasp-certificate/1" and c["depth"].startswith("root(")
+    assert c["format"] == "exactgrasp-certificate/3" and c["depth"].startswith("root(")
+    assert c["escape"]["method"] == "boxes/1" and c["fast_depth"] == c["depth"]
+    rc, out, _ = run(capsys, "depth", os.path.join(EX, "diamond.json"), "--fast", "--certificate", str(cert))
+    assert rc == 0 and json.loads(cert.read_text())["format"] == "exactgrasp-certificate/1"
 
 
 def test_not_a_basket_is_exit_0(capsys):
@@ -105,9 +114,10 @@ def test_version_and_help():
 
 def test_verify_accepts_and_rejects(capsys, tmp_path):
     cert = tmp_path / "c.json"
-    assert run(capsys, "depth", os.path.join(EX, "cup.json"), "--drop-off", "--certificate", str(cert))[0] == 0
+    assert run(capsys, "depth", os.path.join(EX, "cup.json"), "--certificate", str(cert))[0] == 0
     rc, out, _ = run(capsys, "verify", str(cert))
-    assert rc == 0 and "certificate verified" in out
+    # Verified (0) needs the checker's own enumeration of critical values; without it partial (5).
+    assert rc in (0, 5) and "certificate" in out and "proved:" in out and "< depth <=" in out
     c = json.loads(cert.read_text())
     c["depth"] = "1/3"
     cert.write_text(json.dumps(c))
@@ -117,8 +127,22 @@ def test_verify_accepts_and_rejects(capsys, tmp_path):
     assert rc == 2 and "no such file" in err
 
 
+def test_verify_partial_is_exit_5_and_says_what_is_not_proved(capsys, tmp_path):
+    """A contour-search certificate (format /1) and any drop-off claim are not proofs of the
+    escape height / of sigma1: exit 5 with what holds and what is not proved, never 0."""
+    cert = tmp_path / "c.json"
+    assert run(capsys, "depth", os.path.join(EX, "hexagon.json"), "--fast", "--drop-off",
+               "--certificate", str(cert))[0] == 0
+    rc, out, _ = run(capsys, "verify", str(cert))
+    assert rc == 5 and "PARTIALLY verified" in out and "not proved: that 'depth' is the part's escape height" in out
+    assert "not proved: the drop-off opening sigma1" in out
+    rc, out, _ = run(capsys, "verify", str(cert), "--json")
+    rep = json.loads(out)
+    assert rc == 5 and rep["verdict"] == "partial" and rep["ok"] is True
+
+
 def test_vectors_command(capsys, tmp_path):
-    rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"))
+    rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"), "--seeds", "2", "--no-examples")
     assert rc == 0 and "wrote" in out
     index = json.loads((tmp_path / "v" / "index.json").read_text())
     assert index["vectors"] and all(v["verified"] for v in index["vectors"])

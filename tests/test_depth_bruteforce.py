@@ -9,6 +9,7 @@ vertex, a cup, and every kind of limiting stance.
 """
 from __future__ import annotations
 
+import functools
 import json
 import os
 
@@ -23,8 +24,14 @@ with open(os.path.join(os.path.dirname(__file__), "data", "depth_scenes.json"), 
 
 #: Scenes where the part is caught again past the contour search's exit: its fast depth is a
 #: lower bound there, the proved depth is the escape height.
-CAUGHT_AGAIN = ("star-single-vertex", "hanging-cup")
-AGREE = [k for k in SCENES if k not in CAUGHT_AGAIN]
+CAUGHT_AGAIN = ("hanging-cup",)
+#: The brute force finds no escape at any height: the proof must say caged.
+CAGED = ("star-single-vertex",)
+AGREE = [k for k in SCENES if k not in CAUGHT_AGAIN + CAGED]
+#: Run by default (one of each kind: convex, non-convex, caught again, caged); the rest are slow.
+QUICK = ("diamond", "notched-block", "hanging-cup", "star-single-vertex")
+#: A proof is given a box budget, not a time budget: the same result on every machine.
+PROOF = {"budget_seconds": float("inf"), "max_boxes": 200_000}
 
 
 def _limiting_kind(r):
@@ -33,20 +40,29 @@ def _limiting_kind(r):
     return c.stance.kind if c.source.startswith("contour") else "single-" + c.stance.kind
 
 
+@functools.lru_cache(maxsize=None)
 def _compare(name, cells):
     entry = SCENES[name]
     s = load_scene(entry["scene"])
-    r = depth(s)
+    r = depth(s, **PROOF)
     assert r.basket
     b = bf.brute_force_depth(entry["scene"]["vertices"], [float(c) for c in s.center_of_mass],
                              entry["scene"]["fingers"], cells=cells)
     return r, b
 
 
-@pytest.mark.parametrize("name", list(SCENES))
+def _params(names):
+    return [n if n in QUICK else pytest.param(n, marks=pytest.mark.slow) for n in names]
+
+
+@pytest.mark.parametrize("name", _params(list(SCENES)))
 def test_proved_depth_inside_brute_force_bracket_coarse(name):
     r, b = _compare(name, 40)
-    assert r.escape.certified and r.depth is not None
+    assert r.escape.certified, (name, r.escape)
+    if name in CAGED:
+        assert r.caged and r.depth is None and b["caged"]
+        return
+    assert r.depth is not None and not r.caged
     assert b["depth_low"] <= float(r.depth) <= b["depth_high"], (name, float(r.depth), b)
     # The proof's own bracket holds the value too (relative to the grasp).
     assert r.escape.lower - r.h0 < float(r.depth) <= r.escape.upper - r.h0
@@ -55,7 +71,7 @@ def test_proved_depth_inside_brute_force_bracket_coarse(name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", list(SCENES))
+@pytest.mark.parametrize("name", [n for n in SCENES if n not in CAGED])
 def test_proved_depth_inside_brute_force_bracket_fine(name):
     r, b = _compare(name, 100)
     assert b["depth_low"] <= float(r.depth) <= b["depth_high"], (name, float(r.depth), b)
@@ -68,8 +84,8 @@ def test_limiting_kinds_are_all_covered():
 
 @pytest.mark.parametrize("name", CAUGHT_AGAIN)
 def test_caught_again_fast_depth_is_a_lower_bound_and_the_proof_lifts_it(name):
-    """Past the contour search's exit the part hangs on one finger (inside the cup's cavity, in
-    the star's pinch) and is caught again: ``fast_depth`` stays below the true escape height,
-    the proved depth is inside the brute force's bracket."""
+    """Past the contour search's exit the part hangs on one finger inside the cup's cavity and
+    is caught again: ``fast_depth`` stays below the true escape height, the proved depth is
+    inside the brute force's bracket."""
     r, b = _compare(name, 40)
     assert float(r.fast_depth) < b["depth_low"] <= float(r.depth) <= b["depth_high"]

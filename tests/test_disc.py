@@ -242,10 +242,10 @@ def test_bundled_disc_example_cli(capsys):
     from exactgrasp.cli import main
 
     path = os.path.join(os.path.dirname(__file__), "..", "examples", "disc-notched-block.json")
-    assert main(["depth", path, "--json"]) == 0
+    assert main(["depth", path, "--json", "--fast"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["basket"] and out["disc"]["radius"] == "1/5"
-    assert main(["depth", path]) == 0
+    assert main(["depth", path, "--fast"]) == 0
     assert "disc fingers r = 1/5" in capsys.readouterr().out
 
 

@@ -30,8 +30,8 @@ from exactgrasp.cli import main
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 SCENES = ["diamond", "hexagon", "cup", "notched-block", "disc-notched-block", "not-a-basket"]
-#: Exit statuses the README documents (1 only from verify).
-DOCUMENTED = {0, 1, 2, 3, 4}
+#: Exit statuses the README documents (1 and 5 only from verify).
+DOCUMENTED = {0, 1, 2, 3, 4, 5}
 BUDGET = ["--budget-seconds", "20", "--max-memory", "1500"]
 
 _N = int(os.environ.get("EXACTGRASP_FUZZ_EXAMPLES", "0")) or max(8, settings.default.max_examples // 4)
@@ -68,6 +68,9 @@ def run_cli(argv, data: bytes):
     assert rc in DOCUMENTED
     assert "Traceback" not in out and "Traceback" not in err
     assert not [w for w in caught if issubclass(w.category, RuntimeWarning)], [str(w.message) for w in caught]
+    if rc == 5:  # verify's "partial": every checked claim holds, some results are not proved
+        assert argv[0] == "verify" and err == ""
+        assert json.loads(out)["verdict"] == "partial" if "--json" in argv else "PARTIALLY verified" in out
     if rc == 1:
         assert argv[0] == "verify" and err == ""
         assert json.loads(out)["ok"] is False if "--json" in argv else "REJECTED" in out
@@ -183,7 +186,8 @@ _JSON = st.recursive(
     max_leaves=25)
 
 _COMMANDS = st.sampled_from([["check"], ["check", "--json"], ["layout"], ["layout", "--json", "--mode", "float"],
-                             ["depth"], ["depth", "--json", "--mode", "exact"], ["depth", "--mode", "float"],
+                             ["depth", "--fast"], ["depth", "--json", "--mode", "exact", "--fast"],
+                             ["depth", "--mode", "float", "--fast"], ["depth", "--proof-seconds", "0.5"],
                              ["drop-off", "--json"]])
 
 
@@ -207,8 +211,12 @@ def certificates(tmp_path_factory):
     out = {}
     for name in ("diamond", "hexagon", "notched-block"):
         path = d / f"{name}.cert.json"
+        # The diamond's proved escape (format /3, a small box tree); the contour search's (/1)
+        # for the others, whose box trees would make each mutated check take a second.
+        fast = ["--fast"] if name != "diamond" else []
         with contextlib.redirect_stdout(io.StringIO()):
-            assert main(["depth", str(EXAMPLES / f"{name}.json"), "--drop-off", "--certificate", str(path)]) == 0
+            assert main(["depth", str(EXAMPLES / f"{name}.json"), "--drop-off", "--certificate", str(path)]
+                        + fast) == 0
         out[name] = json.loads(path.read_text())
     return out
 
@@ -218,7 +226,7 @@ def certificates(tmp_path_factory):
 def test_mutated_certificates(certificates, name, rounds, as_json, data):
     doc = _mutate(certificates[name], data, rounds)
     rc, out, _ = run_cli(["verify", "--json"] if as_json else ["verify"], _damage(json.dumps(doc), data))
-    if rounds == 0 and rc == 0:
+    if rounds == 0 and rc in (0, 5):
         assert "verified" in out or '"ok": true' in out
 
 
@@ -233,5 +241,6 @@ def _report():
 
 def test_genuine_certificates_verify(certificates):
     for cert in certificates.values():
-        rc, _, _ = run_cli(["verify"], json.dumps(cert).encode())
-        assert rc == 0
+        rc, out, _ = run_cli(["verify"], json.dumps(cert).encode())
+        # Partial (5): each states sigma1, which the certificate does not prove.
+        assert rc == 5 and "PARTIALLY verified" in out

@@ -166,15 +166,15 @@ def _cli(*args):
 def test_cli_float_mode_reports_uncertain_not_a_guess(tmp_path):
     path = tmp_path / "diamond.json"
     path.write_text(json.dumps(DIAMOND))
-    r = _cli("depth", str(path), "--mode", "float", "--json")
+    r = _cli("depth", str(path), "--mode", "float", "--json", "--fast")
     assert r.returncode == 3, r.stderr
     out = json.loads(r.stdout)
     assert out["certain"] is False and out["mode"] == "float"
-    r = _cli("depth", str(path), "--mode", "auto", "--json", "--stats")
+    r = _cli("depth", str(path), "--mode", "auto", "--json", "--stats", "--fast")
     out = json.loads(r.stdout)
     assert r.returncode == 0 and out["mode"] == "auto" and out["fell_back"] is True
     assert out["filter"]["fallback"] > 0
-    exact = json.loads(_cli("depth", str(path), "--mode", "exact", "--json").stdout)
+    exact = json.loads(_cli("depth", str(path), "--mode", "exact", "--json", "--fast").stdout)
     assert exact["depth"] == out["depth"]  # bit for bit in the exact fields
 
 

@@ -504,7 +504,7 @@ def test_trace_past_a_barrier_is_rejected():
     with open(os.path.join(os.path.dirname(__file__), "data", "depth_scenes.json"), encoding="utf-8") as fh:
         scene = _json.load(fh)["star-edge-edge"]["scene"]
     s = load_scene(scene)
-    r = depth(s)
+    r = depth(s, fast=True)  # the contour's certificate (format /1) is the point here
     cert = _json.loads(_json.dumps(depth_certificate(s, r)))
     assert verify(cert).ok
     tr_i, tr = next((i, t) for i, t in enumerate(r.traces) if t.stop is not None and t.stop.kind == "edge-edge")

@@ -405,8 +405,8 @@ def critical_values(problem: Problem) -> List[Critical]:
     >>> p = problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                             "fingers": [["1", "-1"], ["3", "-1"]]}))
     >>> hs = distinct_heights(critical_values(p))
-    >>> [h.to_decimal(6) if hasattr(h, "to_decimal") else str(h) for h in hs][:3]
-    ['-1.41421', '-1.00000', '0']
+    >>> [h.to_decimal(6) if hasattr(h, "to_decimal") else str(h) for h in hs]
+    ['0.414214']
     """
     b = problem.center_of_mass
     x1, x2 = problem.finger_points

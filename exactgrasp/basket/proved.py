@@ -49,9 +49,7 @@ from .critical import Critical, critical_values, distinct_heights
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
-#: Defaults that finish typical parts (see benchmarks/README.md).
-DEFAULT_BUDGET_SECONDS = 30.0
-DEFAULT_MAX_BOXES = 400_000
+from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES  # noqa: E402  (re-exported)
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
@@ -765,6 +763,69 @@ def _configuration(problem: Problem, crit: Optional[Critical]) -> Optional[Tuple
     return (float(x[0]) - (c * rx - s_ * ry), float(x[1]) - (s_ * rx + c * ry), math.atan2(s_, c))
 
 
+#: The search runs on the problem as given when its size about the centre of mass is within
+#: ``2^+-NORMAL_RANGE`` and its offset from the origin at most ``2^NORMAL_RANGE`` sizes;
+#: otherwise on the exactly moved and scaled problem (:func:`_normalisation`).
+NORMAL_RANGE = 16
+
+
+def _normalisation(problem: Problem):
+    """``None`` or ``(T, k)``: run the search on ``(z - T) 2^-k`` (``T`` near the centre of mass)."""
+    from ..numbers.doubles import scale_exponent
+
+    b = problem.center_of_mass
+    pts = [v for P in problem.polygons for v in P.vertices] + list(problem.finger_points or ())
+    k_size = scale_exponent(c for p in pts for c in (p[0] - b[0], p[1] - b[1]))
+    k_off = scale_exponent(b)
+    if abs(k_size) <= NORMAL_RANGE and k_off - k_size <= NORMAL_RANGE:
+        return None
+    # T is the centre of mass rounded to a dyadic grid finer than the part (2^(k - 20)): the
+    # boxes mapped back then keep dyadic corners, which the checker's exact tests handle fast.
+    g = Rational(2) ** (k_size - 20)
+    T = tuple(Rational(math.floor(c / g)) * g for c in b)
+    return (T, k_size)
+
+
+def _moved(problem: Problem, T: Vec, k: int) -> Problem:
+    """The problem under ``z -> (z - T) 2^-k`` (a similarity: same vertices, contacts, topology)."""
+    from ..geometry.polygon import Polygon
+
+    f = Rational(2) ** k
+
+    def m(z):
+        return ((z[0] - T[0]) / f, (z[1] - T[1]) / f)
+
+    P1 = Polygon.from_vertices([m(v) for v in problem.polygons[0].vertices])
+    P2 = P1 if problem.shared else Polygon.from_vertices([m(v) for v in problem.polygons[1].vertices])
+    fingers = None if problem.finger_points is None else tuple(m(x) for x in problem.finger_points)
+    return Problem((P1, P2), m(problem.center_of_mass), problem.contacts, fingers, problem.name)
+
+
+def _moved_back(proof: "EscapeProof", T: Vec, k: int) -> "EscapeProof":
+    """:func:`_moved`'s proof in the original coordinates: heights ``h 2^k + T_y``, lengths times
+    ``2^k``; rotations, contacts, box keys and ids unchanged."""
+    import dataclasses
+
+    from .boxes import Domain
+
+    f = Rational(2) ** k
+
+    def h(x):
+        return None if x is None else x * f + T[1]
+
+    proof.depth = None if proof.depth is None else proof.depth * f
+    proof.lower, proof.upper, proof.U0 = h(proof.lower), h(proof.upper), h(proof.U0)
+    proof.critical = [dataclasses.replace(c, height=c.height * f + T[1]) for c in proof.critical]
+    if proof.lift is not None:
+        lf = proof.lift
+        proof.lift = Lift((lf.dc[0] * f, lf.dc[1] * f), lf.dt, lf.length)
+    if proof.tree is not None:
+        d = proof.tree.domain
+        proof.tree.domain = Domain(d.x0 * f + T[0], d.y0 * f + T[1], d.size * f)
+    proof.notes.append(f"proved on the part moved near the origin and scaled by 2^{-k} (exact)")
+    return proof
+
+
 def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
                  max_boxes: int = DEFAULT_MAX_BOXES) -> EscapeProof:
     """Bracket the escape level of ``problem``'s basket grasp and, when possible, prove it exactly.
@@ -797,6 +858,17 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
     (True, '0.4142135624')
     """
     t0 = time.monotonic()
+    moved = _normalisation(problem)
+    if moved is not None:
+        # Far from unit scale (or far from the origin) the box filter's doubles would lose the
+        # part: the proof runs on the similar problem (z - T) 2^-k, exact, and its results are
+        # mapped back exactly (a similarity maps boxes to boxes and levels to levels).
+        T, k = moved
+        f = Rational(2) ** k
+        hint_m = None if hint is None else (hint - T[1]) / f
+        inner = prove_escape(_moved(problem, T, k), hint=hint_m, budget_seconds=budget_seconds,
+                             max_boxes=max_boxes)
+        return _moved_back(inner, T, k)
     s = _Search(problem, t0 + budget_seconds, max_boxes)
     U0 = s.U0
     crits = critical_values(problem)
@@ -959,7 +1031,8 @@ def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS
     if proof.caged:
         res.notes.append("the part is caged: no collision-free path frees it (proved)")
     elif not proof.certified:
-        what = {"budget_seconds": "the time budget", "max_boxes": "the box budget"}.get(proof.budget, "the search")
+        what = {"budget_seconds": "the time budget", "max_boxes": "the box budget",
+                "scale": "the part's scale"}.get(proof.budget, "the search")
         res.notes.append(f"{what} stopped the proof of the escape: the depth is reported as the certified "
                          "bracket (escape.lower, escape.upper]")
     elif res.fast_depth is not None and _differs(res.depth, res.fast_depth):

@@ -93,9 +93,13 @@ def add_scene_argument(c) -> None:
     g.add_argument("--finger-radius", metavar="R[,R2]", help="disc finger radius (or one per finger)")
 
 
-def add_part_options(g, with_format: bool = True) -> None:
-    from ..io.formats import FORMATS
+#: The part formats of :data:`exactgrasp.io.formats.FORMATS` (a test keeps the two equal): the
+#: parser is built without importing the readers, which load the number kernel.
+PART_FORMATS = ("json", "geojson", "wkt", "dxf", "svg")
 
+
+def add_part_options(g, with_format: bool = True) -> None:
+    FORMATS = PART_FORMATS
     if with_format:
         g.add_argument("--format", choices=FORMATS,
                        help="the part file's format (default: from the extension or content)")

@@ -41,7 +41,7 @@ def cmd_depth(args) -> int:
     elif getattr(args, "budget_seconds", None):
         # Under a shorter command budget the proof stops first and reports its certified
         # bracket, rather than the whole command failing at the budget.
-        from ..basket.proved import DEFAULT_BUDGET_SECONDS
+        from ..basket.proof_budget import DEFAULT_BUDGET_SECONDS
 
         kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
     if args.max_boxes is not None:

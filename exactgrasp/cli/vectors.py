@@ -8,13 +8,16 @@ HELP = "write exact test vectors (scenes with layout, depth, drop-off)"
 
 
 def add_arguments(c) -> None:
-    c.add_argument("out_dir")
+    c.add_argument("out_dir", help="the folder to write (created if needed)")
+    c.add_argument("--seeds", type=int, default=20, metavar="N",
+                   help="generated scenes: hypothesis seeds 0..N-1 (default 20), beside the bundled examples")
+    c.add_argument("--no-examples", action="store_true", help="leave out the bundled examples")
 
 
 def cmd_vectors(args) -> int:
     from ..io.vectors import write_vectors
 
-    paths = write_vectors(args.out_dir)
+    paths = write_vectors(args.out_dir, seeds=range(max(0, args.seeds)), examples=not args.no_examples)
     print(f"wrote {len(paths)} files to {args.out_dir}")
     return 0
 

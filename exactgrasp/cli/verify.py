@@ -4,7 +4,7 @@ from __future__ import annotations
 from ._common import print_json
 
 NAME = "verify"
-HELP = "re-check a depth/drop-off certificate exactly (exit 1 if a claim fails)"
+HELP = "re-check a depth/drop-off certificate exactly (exit 0 verified, 5 partial, 1 rejected)"
 
 
 def add_arguments(c) -> None:
@@ -23,13 +23,17 @@ def cmd_verify(args) -> int:
     rep = verify(cert)
     if args.json:
         print_json(rep.to_json())
-    elif rep.ok:
-        print(f"certificate verified: {len(rep.checked)} claims hold exactly")
-        for claim in rep.unchecked:
-            print(f"  not checkable from the certificate alone: {claim}")
-    else:
+    elif not rep.ok:
         print(f"certificate REJECTED: {rep.failure}")
-    return 0 if rep.ok else 1
+    else:
+        head = "certificate verified" if rep.verdict == "verified" else "certificate PARTIALLY verified"
+        print(f"{head}: {len(rep.checked)} claims hold exactly")
+        for claim in rep.proved:
+            print(f"  proved: {claim}")
+        for claim in rep.unchecked:
+            print(f"  not proved: {claim}")
+    # 0 verified, 5 partial (what holds is listed, the rest is not proved), 1 rejected.
+    return 1 if not rep.ok else (0 if rep.verdict == "verified" else 5)
 
 
 run = cmd_verify

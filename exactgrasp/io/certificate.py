@@ -208,9 +208,16 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
 
     >>> u = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                 "fingers": [["1", "-1"], ["3", "-1"]], "finger_radius": ["1/4", "1/8"]})
-    >>> c = depth_certificate(u, depth(u))
+    >>> c = depth_certificate(u, depth(u, fast=True))
     >>> c["format"], len(c["scene"]["finger2_vertices"]) > 4
     ('exactgrasp-certificate/2', True)
+
+    With the proved escape (the default) the format is ``/3`` and the box evidence is in
+    ``escape``:
+
+    >>> c = depth_certificate(s, depth(s))
+    >>> c["format"], c["escape"]["method"], c["depth"] == c["fast_depth"]
+    ('exactgrasp-certificate/3', 'boxes/1', True)
     """
     from ..api import problem_of
     from ..numbers import rational_to_text

@@ -85,15 +85,20 @@ def vector(scene, name: str, source: str) -> Dict[str, Any]:
     problem = dataclasses.replace(problem_of(scene), reduction=None)
     status = grasp_status(problem)
     lay = layout(problem)
-    res = depth(problem)
+    # No time budget: a proof stops only at its box budget, so every machine writes the same
+    # vector (a bracket, not a value, if that budget is reached).
+    res = depth(problem, budget_seconds=float("inf"))
     dres = drop_off(problem)
+    report = depth_json(res)
+    if report.get("escape"):
+        report["escape"].pop("seconds", None)
     return {
         "format": FORMAT,
         "name": name,
         "source": source,
         "scene": problem_mapping(problem),
         "layout": layout_json(lay, grasp_json(status)),
-        "depth": depth_json(res),
+        "depth": report,
         "drop_off": dropoff_json(dres),
         "certificate": depth_certificate(problem, res, dres),
     }
@@ -115,6 +120,7 @@ def _summary(v: Dict[str, Any], fname: str) -> Dict[str, Any]:
         "sigma1_squared": (cert.get("drop_off") or {}).get("sigma1_squared"),
         "margin": (d.get("margin") or {}).get("exact") if d.get("basket") else None,
         "verified": report.ok,
+        "verdict": report.verdict,
         "verify_failure": report.failure,
     }
 
@@ -125,14 +131,14 @@ def _dump(path: Path, obj: Any) -> None:
         fh.write(text)
 
 
-def _sources(seeds: Iterable[int]) -> Iterable[Tuple[str, str, Any]]:
-    for path in _repo_examples():
+def _sources(seeds: Iterable[int], examples: bool = True) -> Iterable[Tuple[str, str, Any]]:
+    for path in (_repo_examples() if examples else ()):
         yield f"example-{path.stem}", f"examples/{path.name}", path
     for s in seeds:
         yield f"generated-{int(s):03d}", f"exactgrasp.testing.basket_scenes(), hypothesis seed {int(s)}", int(s)
 
 
-def write_vectors(out_dir, seeds: Iterable[int] = range(20)) -> List[str]:
+def write_vectors(out_dir, seeds: Iterable[int] = range(20), examples: bool = True) -> List[str]:
     """Write the exact test vectors into ``out_dir`` (created if needed).
 
     Parameters
@@ -141,6 +147,8 @@ def write_vectors(out_dir, seeds: Iterable[int] = range(20)) -> List[str]:
     seeds : iterable of int
         Hypothesis seeds of the generated basket scenes (one scene each;
         a scene equal to an earlier one is skipped).
+    examples : bool
+        Also the bundled examples (default).
 
     Returns
     -------
@@ -157,7 +165,7 @@ def write_vectors(out_dir, seeds: Iterable[int] = range(20)) -> List[str]:
     entries: List[Dict[str, Any]] = []
     skipped: List[Dict[str, Any]] = []
     seen = set()
-    for name, source, origin in _sources(seeds):
+    for name, source, origin in _sources(seeds, examples):
         if isinstance(origin, int):
             data = generated_scene(origin)
             if data is None:

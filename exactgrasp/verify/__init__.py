@@ -195,29 +195,49 @@ def verify(cert: Mapping) -> VerifyReport:
         ch.run()
     except _ClaimFailed as exc:
         return VerifyReport(False, ch.checked, str(exc), verdict="rejected")
-    verdict = "verified"
+    proved, unchecked = _what_is_proved(cert, ch)
+    # "verified" means the certificate proves every result it states; anything short of that
+    # is "partial" with what is and is not proved (issue 20: a certificate that overstates
+    # never verifies).
+    verdict = "verified" if not unchecked else "partial"
+    return VerifyReport(True, ch.checked, None, unchecked, verdict, proved)
+
+
+def _what_is_proved(cert: Mapping, ch: Checker):
+    """``(proved, unchecked)``: the results the checked claims prove, and those they do not."""
+    proved: list = []
     if cert.get("basket") is False:
-        unchecked = ["the fingers do not form a basket grasp (a negative claim; the certificate "
-                     "carries no evidence for it)"]
+        return proved, ["the fingers do not form a basket grasp (a negative claim; the certificate "
+                        "carries no evidence for it)"]
+    unchecked: list = []
+    if cert.get("format") != FORMAT3:
+        # The depth of formats /1 and /2 is the contour search's: the escape is not proved.
+        unchecked.append("that 'depth' is the part's escape height (formats /1 and /2 state the contour "
+                         "search's value; format /3 proves the escape)")
+        unchecked.extend(u for u in UNCHECKABLE if "drop-off" not in u)
+    elif cert.get("caged") is True:
+        proved.append("caged: no collision-free motion frees the part")
     else:
-        unchecked = list(UNCHECKABLE)
-        if cert.get("drop_off") is None:
-            unchecked = [u for u in unchecked if "drop-off" not in u]
-        if cert.get("format") != FORMAT3:
-            # The depth of formats /1 and /2 is the contour search's: a lower bound of the escape
-            # height unless the part really falls past the limiting exit, which they cannot show.
-            verdict = "partial"
-            unchecked.insert(0, "that 'depth' is the part's escape height (formats /1 and /2 state the contour "
-                                "search's value; format /3 proves the escape)")
-        elif cert.get("depth") is None and cert.get("caged") is not True:
-            verdict = "partial"
-            lower = ch.escape_bracket[0]
-            unchecked.insert(0, "the part's escape height: the proof stopped at its budget; "
-                             + (f"only the lower bound {_text(lower)} of the escape level is certified"
-                                if lower is not None else "no bound on it is certified"))
-        elif cert.get("depth") is not None and ch.depth_unique is not True:
-            verdict = "partial"
-            unchecked.insert(0, "that the proved bracket holds no other critical value than the depth (the "
-                                "bounds are verified; the checker's own enumeration of critical values "
-                                "did not run)")
-    return VerifyReport(True, ch.checked, None, unchecked, verdict)
+        lower, upper, _ = ch.escape_bracket
+        h0 = ch.h0
+        if cert.get("depth") is None:
+            if lower is not None:
+                proved.append(f"depth > {_text(lower - h0)}")
+            if upper is not None:
+                proved.append(f"depth <= {_text(upper - h0)}")
+            unchecked.append("the part's escape height: the proof stopped at its budget; "
+                             + (f"only the lower bound {_text(lower - h0)} is certified" if lower is not None
+                                else "no bound on it is certified"))
+        else:
+            proved.append(f"{_text(lower - h0)} < depth <= {_text(upper - h0)}")
+            if ch.depth_unique is True:
+                proved.append(f"depth = {cert['depth']} (the escape height: the only critical value of "
+                              "the height inside the proved bracket)")
+            else:
+                unchecked.append("that the proved bracket holds no other critical value than the depth (the "
+                                 "bounds are verified; the checker's own enumeration of critical values "
+                                 "did not confirm it)")
+    if cert.get("drop_off") is not None:
+        unchecked.append("the drop-off opening sigma1: the saddle is checked to be a squeezing equilibrium "
+                         "at that opening, but not that it is the lowest one reachable from the basket")
+    return proved, unchecked

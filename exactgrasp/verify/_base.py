@@ -65,10 +65,12 @@ class VerifyReport:
     #: ``"verified"`` (every claim the headline needs holds), ``"partial"`` (the claims checked
     #: hold, but the headline rests on one listed in ``unchecked``) or ``"rejected"``.
     verdict: str = "verified"
+    #: The results the checked claims prove, as statements ("depth = ...", "depth > ...").
+    proved: List[str] = field(default_factory=list)
 
     def to_json(self) -> Dict[str, Any]:
-        return {"ok": self.ok, "verdict": self.verdict, "failure": self.failure, "checked": list(self.checked),
-                "unchecked": list(self.unchecked)}
+        return {"ok": self.ok, "verdict": self.verdict, "failure": self.failure, "proved": list(self.proved),
+                "checked": list(self.checked), "unchecked": list(self.unchecked)}
 
 
 class _ClaimFailed(Exception):

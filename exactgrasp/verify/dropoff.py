@@ -66,12 +66,45 @@ class DropOffClaims:
                 self.claim(f"{where}: kind agrees with the features",
                            kind == f"{actual[0][0]}-{actual[1][0]}", f"kind {kind!r}")
                 n1, n2 = self.normals(e1, u1, 0), self.normals(e2, u2, 1)
+            if "segment" in sd:
+                self._segment(sd, where, kind, feats, s1 if "sigma_squared" not in sd else own)
             self.claim(f"{where}: frictionless antipodal equilibrium squeezing the part "
                        "(p2 - p1 in the normal cone at p1, p1 - p2 in the cone at p2)",
                        self.in_cone(sub(p2, p1), n1) and self.in_cone(chord, n2),
                        "the contact normals do not point along the chord towards the other finger")
+        if "rotation" in d:
+            self._pose(d, saddles[0], s1)
         expect = Algebraic.sqrt(s1) - Algebraic.sqrt(s0)
         self.claim("drop_off: margin == sqrt(sigma1^2) - sqrt(sigma0^2)", margin == expect,
                    f"stated {_text(margin)}, computed {_text(expect)}")
 
     # -- driver ---------------------------------------------------------------------
+
+    def _segment(self, sd, where: str, kind: str, feats, s2) -> None:
+        """A parallel-edge saddle's segment of antipodal grasps: both ends on the feature edges,
+        each a chord of squared length ``s2``."""
+        seg = _get(sd, "segment", list, where)
+        self.claim(f"{where}: a segment is stated only for an edge-edge saddle", kind == "edge-edge",
+                   f"'segment' given for a {kind} saddle")
+        if len(seg) != 2 or not all(isinstance(e, list) and len(e) == 2 for e in seg):
+            raise _malformed("'segment' must be two [u1, u2] pairs", f"{where}.segment")
+        (_, j), (_, k) = feats
+        for m, (a, b) in enumerate(seg):
+            u1, u2 = self.num(a, f"{where}.segment[{m}]"), self.num(b, f"{where}.segment[{m}]")
+            ok = 0 <= u1 <= 1 and 0 <= u2 <= 1
+            self.claim(f"{where}.segment[{m}]: parameters on the edges", ok, f"u = ({_text(u1)}, {_text(u2)})")
+            p1, p2 = self.point(j, u1, 0), self.point(k, u2, 1)
+            self.claim(f"{where}.segment[{m}]: an antipodal chord at the saddle's opening",
+                       norm2(sub(p1, p2)) == s2, f"|p1 - p2|^2 = {_text(norm2(sub(p1, p2)))} != {_text(s2)}")
+
+    def _pose(self, d, sd, s1) -> None:
+        """The part's rotation at the first saddle keeps the finger line: ``R (p1 - p2)`` points
+        along ``x1 - x2`` (fingers opened to sigma1 along their own line)."""
+        c, s = self.rotation(d, "drop_off")
+        e1, u1 = self.contact(_get(sd, "finger1", dict, "drop_off.saddles[0]"), "drop_off.saddles[0].finger1", 0)
+        e2, u2 = self.contact(_get(sd, "finger2", dict, "drop_off.saddles[0]"), "drop_off.saddles[0].finger2", 1)
+        q = sub(self.point(e1, u1, 0), self.point(e2, u2, 1))
+        rq = (c * q[0] - s * q[1], s * q[0] + c * q[1])
+        w = sub(*self.x)
+        self.claim("drop_off.rotation: the saddle's chord turned by it lies along x1 - x2, same sense",
+                   cross(rq, w) == 0 and dot(rq, w) > 0, "the rotated chord is not along the finger line")

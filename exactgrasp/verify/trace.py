@@ -33,6 +33,7 @@ class TraceClaims:
         if not isinstance(traces, list):
             raise _malformed("'trace' must be a list", "trace")
         x1, x2 = self.x
+        seen: set = set()
         for ti, tr in enumerate(traces):
             where = f"trace[{ti}]"
             segs = _get(tr, "segments", list, where)
@@ -44,9 +45,27 @@ class TraceClaims:
                 self.claim(f"{sw}: starts where the previous piece ended (the grasp for the first)",
                            a == prev, "the contour pieces do not connect")
                 self.rect(seg, sw, a, b)
-                if _get(seg, "kind", str, sw) == "arc":
+                kind = _get(seg, "kind", str, sw)
+                j, k = seg["rect"]
+                parallel = cross(self.Ps[0].edge_vector(j), self.Ps[1].edge_vector(k)) == 0
+                # An arc is the sigma0-ellipse of two non-parallel edges; parallel edges give a
+                # straight piece (paper section II).
+                self.claim(f"{sw}: kind {kind!r} fits its rectangle's edges",
+                           kind in ("arc", "line") and (kind == "line") == parallel,
+                           f"kind {kind!r} on {'parallel' if parallel else 'non-parallel'} edges")
+                if kind == "arc":
                     self.arc_interior(seg, sw, a, b)
                 prev = b
+            closed = _get(tr, "closed", bool, where)
+            grasp = (x1, x2, 1, 0)
+            self.claim(f"{where}: 'closed' says whether the contour returns to the grasp",
+                       closed == (bool(segs) and prev == grasp),
+                       f"'closed' is {closed} but the last piece {'ends' if prev == grasp else 'does not end'} "
+                       "at the grasp")
+            label = _get(tr, "direction", str, where)
+            self.claim(f"{where}: direction is '+' or '-', one trace each", label in ("+", "-") and
+                       label not in seen, f"direction {label!r} (seen {sorted(seen)})")
+            seen.add(label)
             exit_id = tr.get("exit")
             if exit_id is not None and segs:
                 info = self.by_id.get(exit_id)
