@@ -14,7 +14,8 @@ Workloads (each per mode in ``MODES``), on seeded convex and star-shaped scenes
 and on the bundled basket examples:
 
 ``layout``               ``exactgrasp.layout(scene)``
-``depth``                ``exactgrasp.depth(scene)``
+``depth``                ``exactgrasp.depth(scene, fast=True)`` (the contour search; the proved
+                         escape has its own benchmark, ``benchmarks/proved.py``)
 ``drop-off``             ``exactgrasp.basket.dropoff.drop_off(scene)``
 ``depth+drop-off+cert``  depth, drop-off and ``depth_certificate`` serialised with ``json.dumps``
                          (what ``exactgrasp depth --drop-off --certificate`` does)
@@ -121,6 +122,11 @@ def supports_mode(fn: Callable) -> bool:
     return "mode" in params or any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
 
 
+def depth_fast(scene, mode: str = "exact"):
+    """The contour search's depth (paper section III and the escape search), no proof."""
+    return exactgrasp.depth(scene, mode=mode, fast=True)
+
+
 def call_with_mode(fn: Callable, scene, mode: str):
     """``fn(scene, mode=mode)`` when supported; ``fn(scene)`` for ``exact`` otherwise."""
     if supports_mode(fn):
@@ -132,13 +138,13 @@ def call_with_mode(fn: Callable, scene, mode: str):
 
 
 def mode_support() -> Dict[str, bool]:
-    return {"layout": supports_mode(exactgrasp.layout), "depth": supports_mode(exactgrasp.depth),
+    return {"layout": supports_mode(exactgrasp.layout), "depth": supports_mode(depth_fast),
             "drop_off": supports_mode(drop_off)}
 
 
 def _api_fns(workload: str) -> List[Callable]:
-    return {"layout": [exactgrasp.layout], "depth": [exactgrasp.depth], "drop-off": [drop_off],
-            "depth+drop-off+cert": [exactgrasp.depth, drop_off]}[workload]
+    return {"layout": [exactgrasp.layout], "depth": [depth_fast], "drop-off": [drop_off],
+            "depth+drop-off+cert": [depth_fast, drop_off]}[workload]
 
 
 def check_mode(workload: str, mode: str) -> Optional[str]:
@@ -157,7 +163,7 @@ def run_layout(scene, mode: str):
 
 
 def run_depth(scene, mode: str):
-    return call_with_mode(exactgrasp.depth, scene, mode)
+    return call_with_mode(depth_fast, scene, mode)
 
 
 def run_dropoff(scene, mode: str):
@@ -165,7 +171,7 @@ def run_dropoff(scene, mode: str):
 
 
 def run_full(scene, mode: str):
-    d = call_with_mode(exactgrasp.depth, scene, mode)
+    d = call_with_mode(depth_fast, scene, mode)
     o = call_with_mode(drop_off, scene, mode)
     if mode == "float":
         # A certificate holds exact numbers; float mode has none to give.

@@ -92,12 +92,12 @@ from exactgrasp import depth, load_scene
 t1 = time.perf_counter()
 s = load_scene(json.loads(path) if path.startswith("{") else path)
 t2 = time.perf_counter()
-depth(s, mode=mode)
+depth(s, mode=mode, fast=True)
 t3 = time.perf_counter()
 warm = []
 for _ in range(reps):
     s = load_scene(json.loads(path) if path.startswith("{") else path)
-    a = time.perf_counter(); depth(s, mode=mode); warm.append(time.perf_counter() - a)
+    a = time.perf_counter(); depth(s, mode=mode, fast=True); warm.append(time.perf_counter() - a)
 warm.sort()
 print(json.dumps({"import": t1 - t0, "first_load_scene": t2 - t1, "first": t3 - t2,
                   "warm_best": warm[0], "warm_median": warm[len(warm) // 2]}))
@@ -127,7 +127,7 @@ def measure_startup(examples: Sequence[Dict[str, Any]], repeat: int, log: Callab
     procs, first = {}, {}
     for ex in examples:
         path = ex["path"]
-        procs[ex["name"]] = {"n": ex["n"], "seconds": min(_wall([sys.executable, "-m", "exactgrasp", "depth", path],
+        procs[ex["name"]] = {"n": ex["n"], "seconds": min(_wall([sys.executable, "-m", "exactgrasp", "depth", path, "--fast"],
                                                                   env) for _ in range(repeat))}
         first[ex["name"]] = dict(first_and_warm(path, env, reps=warm_reps), n=ex["n"])
         log(f"  start-up: exactgrasp depth {ex['name']} {procs[ex['name']]['seconds'] * 1e3:.0f} ms whole process; "
@@ -161,6 +161,8 @@ def measure_cli(cells, scenes: Dict[str, Dict[int, Dict]], sizes: Sequence[int],
                         rows.append(row)
                         continue
                     cmd = [sys.executable, "-m", "exactgrasp", _COMMANDS[w], str(path), "--json", "--mode", "auto"]
+                    if w == "depth":
+                        cmd.append("--fast")  # the API row is the contour search too
                     try:
                         t = min(_wall(cmd, env, timeout=max(120.0, 20 * api.median)) for _ in range(repeat))
                     except subprocess.TimeoutExpired:
@@ -190,7 +192,7 @@ def measure_crown(scene: Dict[str, Any], repeat: int = 20) -> Dict[str, Any]:
             s = exactgrasp.load_scene(scene)
             t0 = time.perf_counter()
             try:
-                r = exactgrasp.depth(s, mode=mode)
+                r = exactgrasp.depth(s, mode=mode, fast=True)
             except exactgrasp.errors.UncertainPredicateError as exc:
                 out["modes"][mode] = {"uncertain": str(exc)}
                 break

@@ -56,7 +56,7 @@ def check_escape(data, cells, budget):
     from exactgrasp.basket.proved import prove_escape
 
     s = load_scene(data)
-    fast = depth(s)
+    fast = depth(s, fast=True)
     if not fast.basket:
         return None
     t = time.time()

@@ -90,12 +90,20 @@ def budgets(seconds: Optional[float], memory_mb: Optional[float]) -> Iterator[No
     deadline = time.monotonic() + seconds if seconds is not None else None
 
     def check(signum, frame):
+        if _importing(frame):
+            # An exception inside an import leaves a half-initialised module (numpy, scipy)
+            # that breaks every later use in this process: the next tick decides instead.
+            return
         if deadline is not None and time.monotonic() >= deadline:
+            # Disarmed before raising: a second tick must not interrupt the unwinding (or
+            # outlive the handler and kill the process with the default SIGALRM action).
+            signal.setitimer(signal.ITIMER_REAL, 0, 0)
             raise BudgetInterrupt(f"time budget of {seconds:g} s used up (--budget-seconds)",
                                   limit="budget_seconds", seconds=seconds)
         if memory is not None:
             rss = resident_bytes()
             if rss > memory:
+                signal.setitimer(signal.ITIMER_REAL, 0, 0)
                 raise BudgetInterrupt(f"memory budget of {memory // _MIB} MiB exceeded ({rss // _MIB} MiB "
                                       "resident; --max-memory)", limit="max_memory", bytes=rss)
 
@@ -109,6 +117,15 @@ def budgets(seconds: Optional[float], memory_mb: Optional[float]) -> Iterator[No
         signal.setitimer(signal.ITIMER_REAL, 0, 0)
         signal.signal(signal.SIGALRM, old_handler if old_handler is not None else signal.SIG_DFL)
         _restore_address_space(old_rlimit)
+
+
+def _importing(frame) -> bool:
+    """Whether the interrupted code is inside an ``import`` (importlib's frames on the stack)."""
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
 
 
 def _cap_address_space(memory: Optional[int]):
