@@ -28,6 +28,11 @@ holds every leaf containing the grasp pose, none touches the domain's boundary o
 escaped pose, and every leaf touching it is in it, wholly above ``lower`` or blocked; the lift
 is free and ends in the chain's first leaf below ``upper``; the chain's leaves are free, below
 ``upper``, consecutive ones touch, and the last is an upper target.
+
+The headline ``depth`` (:class:`ProvedDepthClaims`) is then checked to be the *only* critical
+value of the height in ``(lower, upper]``, by the checker's own enumeration of the candidates
+(:mod:`exactgrasp.verify.critical`, written from ``proofs/escape_critical_values.md`` section 3
+and not from the engine's): only then is the verdict ``verified``.
 """
 from __future__ import annotations
 
@@ -42,6 +47,7 @@ from ..numbers.algebraic import real_roots
 from ..numbers.kernel import OrderKey, bounds as _num_bounds, compare
 
 from ._base import _get, _malformed, _text
+from .critical import LevelKind, critical_levels, distinct_levels
 
 #: Decoding limits (a certificate is untrusted input).
 MAX_NODES = 20_000_000
@@ -538,7 +544,22 @@ class ProvedDepthClaims:
         self.claim("the depth is stated with the critical point(s) at it", bool(crits), "'critical' is empty")
         for k, cr in enumerate(crits):
             self._critical_point(cr, f"critical[{k}]", level)
+        self._only_candidate(lower, upper, level)
         self.proved_value = level
+
+    def _only_candidate(self, lower, upper, level) -> None:
+        """The checker's own enumeration (:mod:`.critical`): the bracket holds one critical value.
+
+        ``proofs/escape_critical_values.md`` section 3, theorem: ``c*`` is a merge value, every merge
+        value is a candidate, and ``lower < c* <= upper``; so if the bracket holds exactly one distinct
+        candidate, it is ``c*``.
+        """
+        found = distinct_levels(critical_levels(self.Ps, self.b, self.x, lower, upper))
+        listed = "; ".join(lv.describe() for lv in found) or "none"
+        self.claim("the bracket (lower, upper] holds exactly one critical value and it is the depth's level",
+                   len(found) == 1 and compare(found[0].value, level) == 0,
+                   f"the checker's enumeration finds {len(found)} in ({_text(lower)}, {_text(upper)}]: {listed}")
+        self.depth_unique = True
 
     def _critical_point(self, cr, where: str, level) -> None:
         if not isinstance(cr, dict):
@@ -568,5 +589,4 @@ class ProvedDepthClaims:
 
 
 #: The strata of ``proofs/escape_critical_values.md`` section 3.
-CRITICAL_KINDS = ("contour-stationary", "contour-plateau", "two-contact-vertex", "single-finger-edge",
-                  "single-finger-vertex")
+CRITICAL_KINDS = tuple(kind.value for kind in LevelKind)
