@@ -28,9 +28,9 @@ def disc():
 @pytest.mark.parametrize("name", ["hexagon", "disc"])
 def test_results_pickle_and_round_trip(name, mode, request):
     scene = request.getfixturevalue(name)
-    # The hexagon's depth with its proof (an EscapeProof with its box tree travels too); the disc
-    # scene's contour search alone (its proof takes seconds).
-    proved = name == "hexagon"
+    # The hexagon's exact depth with its proof (an EscapeProof with its box tree travels too);
+    # the other cases the contour search alone (a proof takes seconds).
+    proved = name == "hexagon" and mode == "exact"
 
     def depth_(s, **kw):
         return depth(s, fast=not proved, **kw)

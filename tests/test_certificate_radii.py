@@ -271,16 +271,15 @@ def test_cli_writes_and_verifies_an_unequal_radius_certificate(tmp_path, capsys)
     scene = tmp_path / "scene.json"
     scene.write_text(json.dumps(UNEQUAL["diamond-1/4-1/8"]), encoding="utf-8")
     cert = tmp_path / "cert.json"
-    assert main(["depth", str(scene), "--drop-off", "--certificate", str(cert)]) == 0
+    # The contour search's certificate (format /2, finger 2's polygon beside finger 1's); the
+    # proved two-polygon certificate (/3) is checked in tests/test_proved.py.
+    assert main(["depth", str(scene), "--drop-off", "--certificate", str(cert), "--fast"]) == 0
     data = json.loads(cert.read_text(encoding="utf-8"))
-    # The proved escape of the two-polygon problem: format /3 with finger 2's polygon.
-    assert data["format"] == "exactgrasp-certificate/3" and "drop_off" in data
-    assert "finger2_vertices" in data["scene"] and data["escape"]["method"] == "boxes/1"
+    assert data["format"] == FORMAT2 and "drop_off" in data
     capsys.readouterr()
-    # Partial (5): sigma1's water filling is not proved by the certificate; the depth is.
+    # Partial (5): a contour-search depth and sigma1's water filling are not proofs.
     assert main(["verify", str(cert)]) == 5
-    out = capsys.readouterr().out
-    assert "certificate PARTIALLY verified" in out and "< depth <=" in out
+    assert "certificate PARTIALLY verified" in capsys.readouterr().out
     _stance(data, "contour-")["finger2"]["u"] = "1/3"
     cert.write_text(json.dumps(data), encoding="utf-8")
     assert main(["verify", str(cert)]) == 1

@@ -231,8 +231,9 @@ def test_extreme_scales_answer(capsys, tmp_path, k):
     s = load_scene(os.path.join(EX, "hexagon.json")).transformed(lambda p: (p[0] * f, p[1] * f))
     p = tmp_path / "s.json"
     p.write_text(json.dumps(s.to_mapping()))
-    for command in ("check", "depth"):
-        rc, out, err = run(capsys, command, str(p), "--json")
+    # The contour search (--fast): the proof's own scale invariance is tests/test_proved.py's.
+    for command in (["check"], ["depth", "--fast"]):
+        rc, out, err = run(capsys, *command[:1], str(p), "--json", *command[1:])
         assert rc == 0 and err == "", err
     d = json.loads(out)
     assert d["depth"]["decimal"].startswith("2.0264458773255496431398370207") and d["depth"]["decimal"].endswith(

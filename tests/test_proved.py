@@ -191,3 +191,17 @@ def test_the_proof_works_at_any_scale_and_offset(k):
     assert r.escape.certified and compare(r.depth, base.depth * f) == 0
     rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
     assert rep.ok, rep.failure
+
+
+def test_unequal_disc_fingers_give_a_verified_two_polygon_certificate():
+    """Disc fingers of radii 1/4 and 1/8: the proof runs on the certified polygonal problem
+    (one polygon per finger, reduced at the front door); its format-/3 certificate states finger
+    2's polygon and verifies."""
+    d = dict(_scene("diamond"), finger_radius=["1/4", "1/8"])
+    s = load_scene(d)
+    r = depth(s)
+    assert r.escape.certified and r.depth is not None
+    c = json.loads(json.dumps(depth_certificate(s, r)))
+    assert c["format"] == "exactgrasp-certificate/3" and "finger2_vertices" in c["scene"]
+    rep = verify(c)
+    assert rep.ok and rep.verdict == "verified", (rep.failure, rep.unchecked)

@@ -23,6 +23,7 @@ def written(tmp_path_factory):
     return out, write_vectors(out, seeds=SEEDS)
 
 
+@pytest.mark.slow  # every bundled example proved: about a minute
 def test_files_written(written):
     out, paths = written
     names = [os.path.basename(p) for p in paths]
@@ -35,6 +36,7 @@ def test_files_written(written):
     assert len(generated) >= 3
 
 
+@pytest.mark.slow  # every bundled example proved: about a minute
 def test_index_and_readme(written):
     out, paths = written
     index = json.loads((out / "index.json").read_text(encoding="utf-8"))
@@ -46,6 +48,7 @@ def test_index_and_readme(written):
     assert "Number convention" in readme and "exactgrasp-certificate/1" in readme
 
 
+@pytest.mark.slow  # every bundled example proved: about a minute
 def test_every_certificate_verifies(written):
     out, paths = written
     index = json.loads((out / "index.json").read_text(encoding="utf-8"))
@@ -66,6 +69,7 @@ def test_every_certificate_verifies(written):
             assert v["drop_off"]["margin"]["exact"] == cert["drop_off"]["margin"]
 
 
+@pytest.mark.slow  # every bundled example proved: about a minute
 def test_deterministic_across_processes(written, tmp_path):
     """A second run, in a fresh interpreter with another hash seed, writes the same bytes."""
     out, paths = written
@@ -80,12 +84,21 @@ def test_deterministic_across_processes(written, tmp_path):
         assert (other / name).read_bytes() == (out / name).read_bytes(), name
 
 
-def test_rerun_in_process_same_bytes(tmp_path):
+def test_rerun_in_process_same_bytes_and_verified(tmp_path):
+    """The quick run: one generated scene, written twice (same bytes), its proved certificate
+    verified and its report and certificate stating the same depth."""
     a = write_vectors(tmp_path / "a", seeds=range(1), examples=False)
     b = write_vectors(tmp_path / "b", seeds=range(1), examples=False)
     assert [os.path.basename(p) for p in a] == [os.path.basename(p) for p in b]
     for p, q in zip(a, b):
         assert Path(p).read_bytes() == Path(q).read_bytes()
+    index = json.loads((tmp_path / "a" / "index.json").read_text(encoding="utf-8"))
+    assert index["vectors"]
+    for entry in index["vectors"]:
+        v = json.loads((tmp_path / "a" / entry["file"]).read_text(encoding="utf-8"))
+        cert = v["certificate"]
+        assert verify(cert).ok and entry["verified"] is True
+        assert cert["format"] == "exactgrasp-certificate/3" and entry["depth"] == cert.get("depth")
 
 
 def test_generated_scene_is_deterministic():
