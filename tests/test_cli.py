@@ -173,11 +173,15 @@ def test_verify_error_under_json(capsys, tmp_path):
     assert rc == 2 and err == "" and e["field"] == "basket" and "duplicate key" in e["message"]
 
 
-def test_time_budget_is_exit_4_one_line(capsys):
+def test_time_budget_is_exit_4_one_line(capsys, tmp_path, bench_scene):
     rc, out, err = run(capsys, "depth", os.path.join(EX, "hexagon.json"), "--budget-seconds", "0.01")
     assert rc == 4 and out == "" and err.count("\n") == 1
     assert "time budget of 0.01 s used up (--budget-seconds)" in err
-    rc, out, _ = run(capsys, "drop-off", os.path.join(EX, "hexagon.json"), "--budget-seconds", "0.01", "--json")
+    # A part whose drop-off takes longer than the budget even after the imports (the timer never
+    # interrupts an import, cli/_budget.py).
+    big = tmp_path / "star-128.json"
+    big.write_text(json.dumps(bench_scene("star-128")))
+    rc, out, _ = run(capsys, "drop-off", str(big), "--budget-seconds", "0.01", "--json")
     e = json.loads(out)["error"]
     assert rc == 4 and e["type"] == "EngineLimitError" and e["limit"] == "budget_seconds" and e["exit_status"] == 4
 

@@ -189,6 +189,7 @@ def test_kinds_are_the_certificate_kinds():
 
 # -- agreement with the engine ------------------------------------------------------------------
 
+@pytest.mark.slow  # the engine's whole enumeration per problem: about 15 s each
 @settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(problems(), st.randoms(use_true_random=False))
 @example(RESTING_SQUARE, __import__("random").Random(0))

@@ -40,7 +40,7 @@ from scipy.sparse.csgraph import breadth_first_order, dijkstra
 from ..geometry.problem import Problem
 from ..geometry.vector import Vec, cross, sub
 from ..numbers import Rational
-from ..errors import UncertainPredicateError
+from ..errors import EngineLimitError, UncertainPredicateError
 from ..numbers.ball import Ball
 from ..numbers.field import ExactField, using
 from ..numbers.kernel import bounds, compare, to_algebraic
@@ -329,7 +329,10 @@ def _level_between(a: Any, b: Any, frac: float) -> Rational:
         if k > 50:
             fa, fb = float(bounds(a, k + 8)[1]), float(bounds(b, k + 8)[0])
             target = fa + frac * (fb - fa)
-    raise ArithmeticError("candidates too close to separate")
+    # Two distinct candidates closer than the doubles resolve: the search compares levels with
+    # box heights in double precision, so it declines rather than risk a rounded level.
+    raise EngineLimitError("two candidate heights of the escape are too close for the box search to "
+                           "separate (closer than double precision resolves)", limit="candidate_separation")
 
 
 class _Search:
@@ -1022,7 +1025,11 @@ def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS
     # arithmetic (the box classification has its own float filter with exact fallback), so a
     # float-mode call never declines here and every mode proves the same value.
     with using(ExactField()):
-        proof = prove_escape(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes)
+        try:
+            proof = prove_escape(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes)
+        except EngineLimitError as exc:
+            # A limit of the proof (not of the contour search): the result says so, unproved.
+            proof = EscapeProof(False, U0=problem.center_of_mass[1], budget=exc.limit, notes=[str(exc)])
     # The contour search's notes speak of its own value (fast_depth), not of the proved one.
     res.notes = [f"contour search (fast_depth): {n}" for n in res.notes]
     res.escape = proof

@@ -32,6 +32,8 @@ DEFAULT_SECONDS = 600.0
 DEFAULT_MEMORY_MB = 2048
 #: How often the timer checks the budgets, in seconds.
 TICK = 0.05
+#: After raising, the timer waits this long before raising again (see ``budgets``).
+RERAISE = 0.25
 
 _MIB = 1024 * 1024
 
@@ -89,21 +91,28 @@ def budgets(seconds: Optional[float], memory_mb: Optional[float]) -> Iterator[No
         return
     deadline = time.monotonic() + seconds if seconds is not None else None
 
+    raised = [None]
+
     def check(signum, frame):
         if _importing(frame):
             # An exception inside an import leaves a half-initialised module (numpy, scipy)
             # that breaks every later use in this process: the next tick decides instead.
             return
-        if deadline is not None and time.monotonic() >= deadline:
-            # Disarmed before raising: a second tick must not interrupt the unwinding (or
-            # outlive the handler and kill the process with the default SIGALRM action).
-            signal.setitimer(signal.ITIMER_REAL, 0, 0)
+        now = time.monotonic()
+        if raised[0] is not None and now - raised[0] < RERAISE:
+            # Unwinding from the interrupt just raised: a second one would cut the clean-up
+            # short (and leave the timer armed past its handler, killing the process).  An
+            # interrupt swallowed on the way (raised inside a gc callback, say) is raised again
+            # once RERAISE has passed.
+            return
+        if deadline is not None and now >= deadline:
+            raised[0] = now
             raise BudgetInterrupt(f"time budget of {seconds:g} s used up (--budget-seconds)",
                                   limit="budget_seconds", seconds=seconds)
         if memory is not None:
             rss = resident_bytes()
             if rss > memory:
-                signal.setitimer(signal.ITIMER_REAL, 0, 0)
+                raised[0] = now
                 raise BudgetInterrupt(f"memory budget of {memory // _MIB} MiB exceeded ({rss // _MIB} MiB "
                                       "resident; --max-memory)", limit="max_memory", bytes=rss)
 
