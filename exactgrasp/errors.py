@@ -46,6 +46,9 @@ __all__ = [
     "DegenerateContourError",
     "DiscCertificateError",
     "InternalError",
+    "InvalidOptionError",
+    "MalformedAnswerError",
+    "OracleDisagreementError",
 ]
 
 
@@ -216,3 +219,34 @@ class DiscCertificateError(EngineError, AssertionError):
 
 class InternalError(EngineError):
     """An invariant of the engine did not hold (a bug): reported, never passed off as bad input."""
+
+
+class InvalidOptionError(ExactGraspError, ValueError):
+    """A command-line or API option is not valid (``.field`` names it: ``"--suite"``, ``"--field"``...)."""
+
+    def __init__(self, message: str, field: str = "", **data: Any) -> None:
+        super().__init__(message, field=field, **data)
+
+
+class MalformedAnswerError(ExactGraspError, ValueError):
+    """Another implementation's answer is not in the conformance schema (``.field`` names the entry).
+
+    :mod:`exactgrasp.conform` reports it per scene (``malformed``); it never stops a run.
+    """
+
+    def __init__(self, message: str, field: str = "", **data: Any) -> None:
+        super().__init__(message, field=field, **data)
+
+
+class OracleDisagreementError(ExactGraspError, AssertionError):
+    """An answer checked by :class:`exactgrasp.conform.GraspOracle` disagrees with the exact one.
+
+    Attributes
+    ----------
+    scene : str
+        The scene's name or id.
+    outcomes : list
+        The failing comparisons (:class:`exactgrasp.conform.compare.Outcome`), one per quantity.
+    """
+
+    exit_status = 1
