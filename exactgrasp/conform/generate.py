@@ -43,7 +43,10 @@ def generate(name: str, workers: int = 2) -> Dict[str, Any]:
 
     cases = suite_definitions(name)
     with ProcessPoolExecutor(workers) as pool:
-        answers = list(pool.map(_solve, [c[3] for c in cases]))
+        answers = []
+        for c, a in zip(cases, pool.map(_solve, [c[3] for c in cases])):
+            print(f"  {name}/{c[0]}: {a.get('seconds', a.get('error'))} s", flush=True)
+            answers.append(a)
     version = SUITE_VERSIONS[name]
     doc = {"format": SUITE_FORMAT, "suite": name, "version": version, "id": f"{name}/{version}",
            "answers_format": ANSWERS_FORMAT, "generated_by": f"exactgrasp {__version__}",

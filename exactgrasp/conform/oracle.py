@@ -96,7 +96,9 @@ class GraspOracle:
             parts = []
             for o in bad:
                 diff = f" (by {o.difference:.3g})" if o.difference is not None else ""
-                parts.append(f"{o.quantity} {o.verdict}{diff}: exact {o.exact}, got {o.other}"
+                sides = ", ".join(x for x in (f"exact {o.exact}" if o.exact else "", f"got {o.other}" if o.other else "")
+                                  if x)
+                parts.append(f"{o.quantity} {o.verdict}{diff}" + (f": {sides}" if sides else "")
                              + (f" ({o.detail})" if o.detail and o.verdict != Verdict.OFF else ""))
             raise OracleDisagreementError(f"scene {name!r}: " + "; ".join(parts), scene=name, outcomes=bad)
         return out
