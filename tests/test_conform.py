@@ -10,11 +10,14 @@ from exactgrasp.conform.compare import Verdict, compare_answer
 from exactgrasp.conform.exact import exact_answers
 from exactgrasp.conform.generate import suite_path
 from exactgrasp.conform.schema import ClaimKind, parse_fields, read_answer
-from exactgrasp.conform.scenes import SUITE_VERSIONS, suite_definitions
+from exactgrasp import load_scene
+from exactgrasp.conform import scenes as _scenes
+from exactgrasp.conform.scenes import SUITE_VERSIONS
 from exactgrasp.errors import InvalidOptionError, MalformedAnswerError, OracleDisagreementError
 from exactgrasp.numbers import Rational
 
 TOL = Rational(1, 10**6)
+_FIXED = {"basic": _scenes.basic(), "degenerate": _scenes.degenerate(), "non-convex": _scenes.fixed_non_convex()}
 
 
 def _case(suite, cid):
@@ -127,9 +130,15 @@ def test_a_bracket_is_consistent_not_agree():
 def test_suite_files_match_their_definitions(name):
     doc = json.loads(suite_path(name).read_text(encoding="utf-8"))
     assert doc["id"] == f"{name}/{SUITE_VERSIONS[name]}"
-    defs = suite_definitions(name)
-    assert [(c["id"], c["family"], c["label"], c["scene"]) for c in doc["cases"]] == [tuple(d) for d in defs], \
+    # The fixed scenes must be the definitions' (the drawn ones are fixed by the file itself: a new
+    # hypothesis may draw others, which is a new version of the suite only when it is regenerated).
+    drawn = "drawn by exactgrasp.testing"
+    fixed = [tuple(d) for d in _FIXED[name]]
+    assert [(c["id"], c["family"], c["label"], c["scene"]) for c in doc["cases"] if drawn not in c["label"]] == fixed, \
         "the suite's scenes changed: regenerate it (python -m exactgrasp.conform.generate) and bump its version"
+    for c in doc["cases"]:
+        if drawn in c["label"]:
+            assert load_scene(c["scene"]).fingers is not None and c["exact"]["basket"]
     assert all("error" not in c["exact"] for c in doc["cases"]), "an engine error is cached in the suite"
     assert len({c["id"] for c in doc["cases"]}) == len(doc["cases"])
 

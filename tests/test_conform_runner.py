@@ -12,6 +12,7 @@ import pytest
 from exactgrasp.cli import main
 from exactgrasp.conform import load_suite, run_conformance
 from exactgrasp.conform.compare import Verdict
+from exactgrasp.conform.generate import suite_path
 
 HERE = Path(__file__).resolve().parent
 PY = shlex.quote(sys.executable)
@@ -77,18 +78,30 @@ def test_naive_float_planner_is_caught_on_the_degenerate_suite(tmp_path):
 
 
 def test_cli_exit_status_table_and_json(tmp_path, capsys):
-    args = ["conform", "--run", NAIVE, "--suite", "degenerate", "--jobs", "2", "--out", str(tmp_path)]
-    assert main(args) == 1
-    text = capsys.readouterr().out
-    assert "exactgrasp conformance degenerate/1" in text and "lemma-zero" in text and "wrong verdict" in text
+    args = ["conform", "--run", NAIVE, "--suite", "basic/1", "--jobs", "2", "--out", str(tmp_path)]
     assert main(args + ["--json"]) == 1
     doc = json.loads(capsys.readouterr().out)
-    assert doc["suite"] == "degenerate/1" and doc["disagreements"] >= 5
-    assert doc["by_family"]["tie"]["basket"]["wrong verdict"] >= 2
-    # an implementation that agrees exits 0
-    ok = _script(tmp_path, "says_no.py", "print('{\"basket\": false}')")
-    assert main(["conform", "--run", ok, "--suite", "degenerate", "--jobs", "2"] + ["--out", str(tmp_path / "o")]) == 1
-    capsys.readouterr()
+    assert doc["suite"] == "basic/1" and doc["disagreements"] >= 3
+    assert doc["by_family"]["example"]["basket"]["wrong verdict"] >= 2      # the concave-vertex baskets
+    assert doc["by_family"]["example"]["depth"]["skipped"] >= 4
+    assert (tmp_path / "cup.json").exists() and (tmp_path / "cup.result.json").exists()
+    # the table: one row per family and quantity, then the worst cases
+    from exactgrasp.conform.runner import format_table
+
+    rep = run_conformance(load_suite("basic"), NAIVE, jobs=2)
+    text = format_table(rep)
+    assert "exactgrasp conformance basic/1" in text and "worst cases" in text and "wrong verdict" in text
+    assert "disc-notched-block" in text and "crashed" in text    # it cannot read disc-finger scenes
+    # an implementation that agrees exits 0 (it echoes the cached verdict of the scene named by {id})
+    echo = _script(tmp_path, "echo.py", """
+import json, sys
+doc = json.load(open(sys.argv[2]))
+case = next(c for c in doc["cases"] if c["id"] == sys.argv[1])
+print(json.dumps({"basket": case["exact"]["basket"]}))
+""") + " {id} " + shlex.quote(str(suite_path("basic")))
+    assert main(["conform", "--run", echo, "--suite", "basic", "--jobs", "2", "--out", str(tmp_path / "o")]) == 0
+    assert "no disagreements" in capsys.readouterr().out
+    assert not (tmp_path / "o").exists()
 
 
 @pytest.mark.parametrize("opts", [["--suite", "nope"], ["--tolerance", "abc"], ["--tolerance", "-1"],

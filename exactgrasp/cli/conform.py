@@ -31,9 +31,7 @@ def add_arguments(c) -> None:
 
 
 def cmd_conform(args) -> int:
-    import tempfile
-
-    from ..conform.runner import format_table, run_conformance
+    from ..conform.runner import format_table, run_conformance, write_worst
     from ..conform.schema import parse_fields
     from ..conform.suites import load_suite, solve_missing
     from ..errors import InvalidOptionError
@@ -50,11 +48,9 @@ def cmd_conform(args) -> int:
         raise InvalidOptionError("--timeout must be > 0 and --jobs >= 1", field="--timeout")
     fields = parse_fields(args.field)
     suite = solve_missing(load_suite(args.suite, seed=args.seed), jobs=args.jobs, budget_seconds=args.exact_seconds)
-    out = args.out
-    if out is None:
-        out = tempfile.mkdtemp(prefix="exactgrasp-conform-worst-")
-    rep = run_conformance(suite, args.run, tolerance=tol, fields=fields, timeout=args.timeout, jobs=args.jobs,
-                          worst_dir=out, worst=args.worst)
+    rep = run_conformance(suite, args.run, tolerance=tol, fields=fields, timeout=args.timeout, jobs=args.jobs)
+    # the worst cases go to --out, or to a new temporary directory when something disagrees
+    write_worst(rep, args.out, args.worst)
     if args.json:
         print_json(rep.to_json(args.worst))
     else:

@@ -169,7 +169,8 @@ def compare_answer(exact: Dict[str, Any], answer: Answer, tolerance: Any) -> Lis
     ob = answer.get("basket")
     for name in QUANTITIES:
         got = answer.get(name)
-        if name == "depth" and got is None and answer.caged:
+        if name == "depth" and answer.caged:
+            # "caged": true is the claim, whatever else the output holds for the depth
             got = Claim(ClaimKind.INFINITE, text="caged: true")
         if name == "basket":
             if got is None:

@@ -27,7 +27,7 @@ from .compare import DISAGREEING, Outcome, Verdict, compare_answer, scene_outcom
 from .schema import QUANTITIES, read_answer
 from .suites import Case, Suite
 
-__all__ = ["RunResult", "CaseResult", "Report", "run_command", "run_conformance", "format_table"]
+__all__ = ["RunResult", "CaseResult", "Report", "run_command", "run_conformance", "format_table", "write_worst"]
 
 
 @dataclass
@@ -228,11 +228,16 @@ def run_conformance(suite: Suite, command: str, *, tolerance: Any = None, fields
             results = [_one(c, command, timeout, fields or {}, tol, work) for c in suite.cases]
     rep = Report(suite.id, command, str(tol), results, time.perf_counter() - t0)
     if worst_dir is not None:
-        _write_worst(rep, Path(worst_dir), worst)
+        write_worst(rep, worst_dir, worst)
     return rep
 
 
-def _write_worst(rep: Report, out: Path, k: int) -> None:
+def write_worst(rep: Report, out_dir: Any, k: int = 5) -> None:
+    """Write the ``k`` worst cases into ``out_dir`` (created only when something disagrees)."""
+    out = Path(tempfile.mkdtemp(prefix="exactgrasp-conform-worst-")) if out_dir is None and rep.worst(k) else out_dir
+    if out is None:
+        return
+    out = Path(out)
     cases = rep.worst(k)
     if not cases:
         return

@@ -133,14 +133,19 @@ def _drawn(strategy, seed: int) -> Dict[str, Any]:
     return found[0] if found else None
 
 
+def fixed_non_convex() -> List[Case]:
+    """The non-convex scenes that are not drawn (the bundled examples)."""
+    return [
+        ("cup", "cup", "a cup held by a finger in its inner corner and one on its wall", _example("cup")),
+        ("notched-block", "notch", "a notched block held at the notch's concave vertex", _example("notched-block")),
+    ]
+
+
 def non_convex() -> List[Case]:
     """Cups, L-brackets, hooks and notches (bundled examples and drawn from :mod:`exactgrasp.testing`)."""
     from .. import testing as T
 
-    out: List[Case] = [
-        ("cup", "cup", "a cup held by a finger in its inner corner and one on its wall", _example("cup")),
-        ("notched-block", "notch", "a notched block held at the notch's concave vertex", _example("notched-block")),
-    ]
+    out: List[Case] = fixed_non_convex()
     for fam, strat, label in (("cup", T.cup_polygons, "a cup (U) in a rational orientation"),
                               ("l-bracket", T.l_brackets, "an L-bracket (concave corner)"),
                               ("hook", T.hooks, "a hook (J): a notch holds a finger from below"),
