@@ -36,7 +36,17 @@ def _solve(args):
 
 
 def generate(name: str, workers: int = 2) -> Dict[str, Any]:
-    """Solve suite ``name`` and write its file; returns the document."""
+    """Solve suite ``name`` and write its file; returns the document.
+
+    Takes minutes (every escape is proved, up to :data:`GENERATION_BUDGET`); run by hand
+    after changing :mod:`exactgrasp.conform.scenes` (and bump the suite's version there).
+
+    Examples
+    --------
+    >>> suite_path("basic").name
+    'basic.json'
+    >>> generate("basic")   # doctest: +SKIP
+    """
     from .. import __version__
     from .exact import ANSWERS_FORMAT
     from .scenes import SUITE_VERSIONS, suite_definitions

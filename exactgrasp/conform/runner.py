@@ -129,6 +129,15 @@ def run_command(argv: List[str], timeout: float, out_path: Optional[str] = None)
     """Run ``argv`` in its own process group; kill the group at ``timeout`` seconds.
 
     The answer is the file ``out_path`` when given (missing: empty), else standard output.
+
+    Examples
+    --------
+    >>> import sys
+    >>> r = run_command([sys.executable, "-c", "print('{}')"], timeout=30)
+    >>> r.status, r.output.strip(), r.returncode
+    ('ok', '{}', 0)
+    >>> run_command([sys.executable, "-c", "import time; time.sleep(30)"], timeout=0.5).status
+    'timed out'
     """
     t0 = time.perf_counter()
     try:
@@ -210,10 +219,11 @@ def run_conformance(suite: Suite, command: str, *, tolerance: Any = None, fields
     --------
     >>> import sys
     >>> from exactgrasp.conform.suites import load_suite
-    >>> suite = load_suite("basic")
+    >>> import dataclasses
+    >>> suite = dataclasses.replace(load_suite("basic"), cases=load_suite("basic").cases[:2])
     >>> r = run_conformance(suite, f"{sys.executable} -c 'print(1/0)'", timeout=20)
-    >>> r.disagreements == len(suite.cases), str(r.results[0].outcomes[0].verdict)
-    (True, 'crashed')
+    >>> r.disagreements, str(r.results[0].outcomes[0].verdict)
+    (2, 'crashed')
     """
     from ..numbers import Rational
 
@@ -233,7 +243,23 @@ def run_conformance(suite: Suite, command: str, *, tolerance: Any = None, fields
 
 
 def write_worst(rep: Report, out_dir: Any, k: int = 5) -> None:
-    """Write the ``k`` worst cases into ``out_dir`` (created only when something disagrees)."""
+    """Write the ``k`` worst cases into ``out_dir`` (created only when something disagrees).
+
+    ``<id>.json`` is the scene (load it with :func:`exactgrasp.load_scene`, or run the other
+    command on it), ``<id>.result.json`` the run, the other side's output, the comparison and
+    the exact answers.  ``out_dir=None``: a new temporary directory, only when needed.
+
+    Examples
+    --------
+    >>> import dataclasses, os, sys, tempfile
+    >>> from exactgrasp.conform.suites import load_suite
+    >>> one = dataclasses.replace(load_suite("basic"), cases=load_suite("basic").cases[:1])
+    >>> rep = run_conformance(one, f"{sys.executable} -c 'print(1)'", timeout=20)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     write_worst(rep, d, 1)
+    ...     sorted(os.listdir(d))
+    ['diamond.json', 'diamond.result.json']
+    """
     out = Path(tempfile.mkdtemp(prefix="exactgrasp-conform-worst-")) if out_dir is None and rep.worst(k) else out_dir
     if out is None:
         return
@@ -257,21 +283,43 @@ _SHORT = {Verdict.AGREE: "agree", Verdict.CONSISTENT: "brkt", Verdict.OFF: "off"
 
 
 def format_table(rep: Report, worst: int = 5) -> str:
-    """The human report: one row per (family, quantity), then the worst cases."""
+    """The human report: one row per (family, quantity), then the worst cases.
+
+    Rows where nothing was compared (the quantity was only skipped or not defined) are folded
+    into one line.
+
+    Examples
+    --------
+    >>> import sys, dataclasses
+    >>> from exactgrasp.conform.suites import load_suite
+    >>> one = dataclasses.replace(load_suite("basic"), cases=load_suite("basic").cases[:1])
+    >>> rep = run_conformance(one, f"{sys.executable} -c 'print(1)'", timeout=20)
+    >>> print(format_table(rep).splitlines()[0].split(",")[0])
+    exactgrasp conformance basic/1: 1 scenes
+    """
     fams = rep.by_family()
     head = f"{'family':<18} {'quantity':<23}" + "".join(f"{_SHORT[v]:>6}" for v in _COLUMNS) + "  max |off|"
     lines = [f"exactgrasp conformance {rep.suite}: {len(rep.results)} scenes, command: {rep.command}",
              f"tolerance {rep.tolerance} (absolute below 1, relative above); {rep.seconds:.1f} s", "", head,
              "-" * len(head)]
+    quiet = {str(Verdict.SKIPPED), str(Verdict.NA)}
+    hidden: Dict[str, int] = {}
     for fam in sorted(fams):
         for q in QUANTITIES:
             c = fams[fam].get(q, {})
+            if set(c) <= quiet:
+                # nothing compared: folded into one line below the table
+                hidden[q] = hidden.get(q, 0) + c.get(str(Verdict.SKIPPED), 0)
+                continue
             md = c.get("max_difference")
             lines.append(f"{fam:<18} {q:<23}" + "".join(f"{c.get(str(v), 0) or '.':>6}" for v in _COLUMNS)
                          + (f"  {md:.3g}" if md is not None else ""))
     tot = rep.counts()
     lines.append("-" * len(head))
     lines.append(f"{'all':<18} {'':<23}" + "".join(f"{tot[str(v)] or '.':>6}" for v in _COLUMNS))
+    folded = [f"{q} ({n} skipped)" for q, n in hidden.items() if n]
+    if folded:
+        lines.append("rows left out (nothing compared, only skipped or n/a): " + ", ".join(folded))
     lines.append("columns: agree; brkt = consistent (bracket): inside the certified bracket where the exact "
                  "depth is only bracketed; off = a number outside the tolerance; wrong = wrong verdict; "
                  "crash / t/o (timed out) / bad (malformed output), per quantity of the scene; "

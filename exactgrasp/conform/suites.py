@@ -153,7 +153,17 @@ def _solve(args):
 
 
 def solve_missing(suite: Suite, *, jobs: int = 1, budget_seconds: Optional[float] = None) -> Suite:
-    """The suite with every case's exact answers filled in (computed in a process pool of ``jobs``)."""
+    """The suite with every case's exact answers filled in (computed in a process pool of ``jobs``).
+
+    Each missing record is :func:`exactgrasp.conform.exact.exact_answers` of the case (an
+    engine failure is recorded as ``{"error": ...}`` and reported per scene by the runner).
+
+    Examples
+    --------
+    >>> s = load_suite("basic")
+    >>> solve_missing(s) is s          # bundled suites carry their answers
+    True
+    """
     todo = [i for i, c in enumerate(suite.cases) if c.exact is None]
     if not todo:
         return suite
