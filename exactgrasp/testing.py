@@ -21,6 +21,20 @@ to the command line.  :func:`assert_agree` compares a fast-path (``auto`` /
 ``float``) result with the exact one; use it to property-test the fast path,
 or with exactgrasp as the oracle for another grasp planner.
 
+Testing another planner: draw scenes here and check its answers with the
+``grasp_oracle`` pytest fixture (:mod:`exactgrasp.conform.pytest_plugin`,
+installed with exactgrasp) or :class:`exactgrasp.conform.GraspOracle`.  The
+oracle only caches exact answers, so one fixture serves every example (hence
+the suppressed health check); each new scene's escape is proved, so keep the
+examples few or pass a proof budget::
+
+    @pytest.mark.grasp_oracle(budget_seconds=5)
+    @settings(max_examples=20, deadline=None,
+              suppress_health_check=[HealthCheck.function_scoped_fixture])
+    @given(scene=basket_scenes())
+    def test_my_planner(grasp_oracle, scene):
+        grasp_oracle.check(my_planner(scene), scene)   # {"basket", "depth", "sigma1", ...}
+
 Examples
 --------
 >>> from hypothesis import given, settings
