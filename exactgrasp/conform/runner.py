@@ -19,6 +19,7 @@ import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from enum import StrEnum
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional
 
@@ -27,14 +28,22 @@ from .compare import DISAGREEING, Outcome, Verdict, compare_answer, scene_outcom
 from .schema import QUANTITIES, read_answer
 from .suites import Case, Suite
 
-__all__ = ["RunResult", "CaseResult", "Report", "run_command", "run_conformance", "format_table", "write_worst"]
+__all__ = ["RunStatus", "RunResult", "CaseResult", "Report", "run_command", "run_conformance", "format_table", "write_worst"]
+
+
+class RunStatus(StrEnum):
+    """How one run of the other command ended."""
+
+    OK = "ok"
+    CRASHED = "crashed"          # could not start, or a non-zero exit status
+    TIMED_OUT = "timed out"      # killed (with its process group) at the timeout
 
 
 @dataclass
 class RunResult:
-    """One run of the other command: ``status`` ``ok``, ``crashed`` or ``timed out``."""
+    """One run of the other command: its :class:`RunStatus`, output, stderr, exit status and time."""
 
-    status: str
+    status: RunStatus
     output: str = ""
     stderr: str = ""
     returncode: Optional[int] = None
@@ -53,7 +62,7 @@ class CaseResult:
 
     def to_json(self) -> Dict[str, Any]:
         return {"id": self.case.id, "family": self.case.family, "label": self.case.label,
-                "run": {"status": self.run.status, "returncode": self.run.returncode,
+                "run": {"status": str(self.run.status), "returncode": self.run.returncode,
                         "seconds": round(self.run.seconds, 3), "stderr": self.run.stderr[-400:]},
                 "outcomes": [o.to_json() for o in self.outcomes]}
 
@@ -134,9 +143,9 @@ def run_command(argv: List[str], timeout: float, out_path: Optional[str] = None)
     --------
     >>> import sys
     >>> r = run_command([sys.executable, "-c", "print('{}')"], timeout=30)
-    >>> r.status, r.output.strip(), r.returncode
+    >>> str(r.status), r.output.strip(), r.returncode
     ('ok', '{}', 0)
-    >>> run_command([sys.executable, "-c", "import time; time.sleep(30)"], timeout=0.5).status
+    >>> str(run_command([sys.executable, "-c", "import time; time.sleep(30)"], timeout=0.5).status)
     'timed out'
     """
     t0 = time.perf_counter()
@@ -144,7 +153,7 @@ def run_command(argv: List[str], timeout: float, out_path: Optional[str] = None)
         p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
                              start_new_session=True, text=True, errors="replace")
     except OSError as exc:
-        return RunResult("crashed", stderr=f"could not start: {exc}", seconds=time.perf_counter() - t0)
+        return RunResult(RunStatus.CRASHED, stderr=f"could not start: {exc}", seconds=time.perf_counter() - t0)
     try:
         out, err = p.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -153,16 +162,16 @@ def run_command(argv: List[str], timeout: float, out_path: Optional[str] = None)
         except OSError:
             p.kill()
         out, err = p.communicate()
-        return RunResult("timed out", out or "", err or "", None, time.perf_counter() - t0)
+        return RunResult(RunStatus.TIMED_OUT, out or "", err or "", None, time.perf_counter() - t0)
     dt = time.perf_counter() - t0
     if p.returncode != 0:
-        return RunResult("crashed", out or "", err or "", p.returncode, dt)
+        return RunResult(RunStatus.CRASHED, out or "", err or "", p.returncode, dt)
     if out_path is not None:
         try:
             out = Path(out_path).read_text(encoding="utf-8", errors="replace")
         except OSError:
             out = ""
-    return RunResult("ok", out, err or "", 0, dt)
+    return RunResult(RunStatus.OK, out, err or "", 0, dt)
 
 
 def _one(case: Case, template: str, timeout: float, fields: Mapping[str, str], tolerance: Any,
@@ -175,9 +184,9 @@ def _one(case: Case, template: str, timeout: float, fields: Mapping[str, str], t
     uses_out = "{out}" in template
     run = run_command(_argv(template, str(scene_file), str(out_file), case.id), timeout,
                       str(out_file) if uses_out else None)
-    if run.status == "timed out":
+    if run.status == RunStatus.TIMED_OUT:
         return CaseResult(case, run, scene_outcomes(Verdict.TIMED_OUT, f"killed after {timeout} s"))
-    if run.status == "crashed":
+    if run.status == RunStatus.CRASHED:
         last = run.stderr.strip().splitlines()[-1:] or [""]
         return CaseResult(case, run, scene_outcomes(Verdict.CRASHED, f"exit {run.returncode}: {last[0][:200]}"))
     if case.exact is None or "error" in case.exact:
