@@ -74,6 +74,11 @@ def _bundled(name: str, version: Optional[str]) -> Suite:
 
 
 def _random(n: int, seed: int) -> Suite:
+    try:
+        import hypothesis  # noqa: F401 - the scenes are drawn by exactgrasp.testing's strategies
+    except ImportError:
+        raise InvalidOptionError("random-N suites are drawn with hypothesis: pip install hypothesis "
+                                 "(or exactgrasp[test])", field="--suite") from None
     from ..io.vectors import generated_scene
     from ..scene import load_scene
 
