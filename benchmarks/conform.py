@@ -87,6 +87,8 @@ def main(argv=None) -> int:
         "ratio_per_scene": {"median": statistics.median(ratio) if ratio else None},
         "compare_per_scene_seconds": t_compare, "python_start_and_import_seconds": round(t_start, 3),
         "exact_depth_status": statuses, "disagreements": rep.disagreements, "counts": rep.counts(),
+        # every disagreeing scene, with its scene, so a crash or a difference can be reproduced
+        "disagreeing": [dict(r.to_json(), scene=r.case.scene) for r in rep.results if r.disagrees],
     }
     Path(a.out).write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
     print(json.dumps(out, indent=1))
