@@ -51,6 +51,9 @@ __all__ = [
     "MissingExtraError",
     "BudgetExceededError",
     "BudgetInterrupt",
+    "InvalidOptionError",
+    "MalformedAnswerError",
+    "OracleDisagreementError",
 ]
 
 
@@ -323,3 +326,32 @@ class BudgetInterrupt(BaseException):
 
     def as_error(self) -> EngineLimitError:
         return EngineLimitError(self.message, **self.data)
+class InvalidOptionError(ExactGraspError, ValueError):
+    """A command-line or API option is not valid (``.field`` names it: ``"--suite"``, ``"--field"``...)."""
+
+    def __init__(self, message: str, field: str = "", **data: Any) -> None:
+        super().__init__(message, field=field, **data)
+
+
+class MalformedAnswerError(ExactGraspError, ValueError):
+    """Another implementation's answer is not in the conformance schema (``.field`` names the entry).
+
+    :mod:`exactgrasp.conform` reports it per scene (``malformed``); it never stops a run.
+    """
+
+    def __init__(self, message: str, field: str = "", **data: Any) -> None:
+        super().__init__(message, field=field, **data)
+
+
+class OracleDisagreementError(ExactGraspError, AssertionError):
+    """An answer checked by :class:`exactgrasp.conform.GraspOracle` disagrees with the exact one.
+
+    Attributes
+    ----------
+    scene : str
+        The scene's name or id.
+    outcomes : list
+        The failing comparisons (:class:`exactgrasp.conform.compare.Outcome`), one per quantity.
+    """
+
+    exit_status = 1

@@ -27,7 +27,7 @@ from ._budget import add_budget_options, budgets
 __all__ = ["main", "build_parser", "COMMANDS"]
 
 #: The command modules, in the order ``exactgrasp --help`` lists them.
-COMMANDS = ["check", "layout", "depth", "drop_off", "verify", "vectors", "plot", "batch"]
+COMMANDS = ["check", "layout", "depth", "drop_off", "verify", "vectors", "plot", "batch", "conform"]
 
 
 class _Parser(argparse.ArgumentParser):
