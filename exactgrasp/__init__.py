@@ -39,6 +39,13 @@ _LAZY = {
     "Problem": ("geometry.problem", "Problem"),
     "problem_of": ("api", "problem_of"),
     "verify": ("verify", "verify"),
+    "place": ("planning", "place"),
+    "select": ("planning", "select"),
+    "snap": ("planning", "snap"),
+    "PlaceResult": ("planning", "PlaceResult"),
+    "SelectResult": ("planning", "SelectResult"),
+    "SnapResult": ("planning", "SnapResult"),
+    "PlannedGrasp": ("planning", "PlannedGrasp"),
 }
 
 
@@ -81,4 +88,11 @@ __all__ = [
     "Problem",
     "problem_of",
     "verify",
+    "place",
+    "select",
+    "snap",
+    "PlaceResult",
+    "SelectResult",
+    "SnapResult",
+    "PlannedGrasp",
 ]

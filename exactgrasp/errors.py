@@ -46,6 +46,8 @@ __all__ = [
     "DegenerateContourError",
     "DiscCertificateError",
     "InternalError",
+    "PlanningError",
+    "SnapError",
 ]
 
 
@@ -216,3 +218,30 @@ class DiscCertificateError(EngineError, AssertionError):
 
 class InternalError(EngineError):
     """An invariant of the engine did not hold (a bug): reported, never passed off as bad input."""
+
+
+class PlanningError(ExactGraspError, ValueError):
+    """A planning request (:mod:`exactgrasp.planning`) that cannot be answered as asked.
+
+    Attributes
+    ----------
+    option : str
+        The option at fault (``"opening"``, ``"margin"``, ``"finger_radius"``, ...).
+    """
+
+    def __init__(self, message: str, option: str = "", **data: Any) -> None:
+        super().__init__(message, option=option, **data)
+
+
+class SnapError(InvalidSceneError):
+    """Fingers farther than the snap tolerance from every exact stance (or from the boundary).
+
+    Attributes
+    ----------
+    tolerance : Rational
+        The tolerance asked for.
+    distance : str
+        The decimal distance of the nearest candidate (the larger of the two finger moves).
+    nearest : dict or None
+        The nearest stance: its piece, features and exact contacts.
+    """

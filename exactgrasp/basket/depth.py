@@ -174,6 +174,20 @@ class DepthResult:
     filter: Dict[str, int] = field(default_factory=dict)
     reduction: Any = None
 
+    def __repr__(self) -> str:
+        # The full record (traces, tracer, proof tree) runs to tens of kilobytes: the headline only.
+        def d(x):
+            return "None" if x is None else x.to_decimal(6) if hasattr(x, "to_decimal") else str(x)
+
+        if not self.basket:
+            return f"DepthResult(basket=False, reason={self.reason!r})"
+        esc = self.escape
+        proof = "" if esc is None else (", caged" if self.caged else ", proved" if esc.certified else
+                                        f", bracket=({d(esc.lower - esc.U0) if esc.lower is not None else '?'}, "
+                                        f"{d(esc.upper - esc.U0) if esc.upper is not None else '?'}]")
+        return (f"DepthResult(depth={d(self.depth)}, fast_depth={d(self.fast_depth)}, sigma0={d(self.sigma0)}"
+                f"{proof}, mode={self.mode!r})")
+
 
 def swept(tracer: ContourTracer, segments: List[Segment], finger: int, edge: int, u: Any) -> bool:
     """Whether finger ``finger`` visits contact ``(edge, u)`` along the given contour segments."""

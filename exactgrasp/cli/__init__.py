@@ -22,7 +22,7 @@ from ..errors import ExactGraspError, UncertainPredicateError
 __all__ = ["main", "build_parser", "COMMANDS"]
 
 #: The command modules, in the order ``exactgrasp --help`` lists them.
-COMMANDS = ["check", "layout", "depth", "drop_off", "verify", "vectors", "plot"]
+COMMANDS = ["check", "layout", "depth", "drop_off", "place", "select", "verify", "vectors", "plot"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -17,6 +17,8 @@ def mode_fields(out: Dict[str, Any], args, *results) -> None:
     """Record the number mode (and with ``--stats`` the filter counts) in a JSON report."""
     out["mode"] = args.mode
     out["certain"] = True
+    if getattr(args, "snap_report", None):
+        out["snap"] = args.snap_report
     stats: Dict[str, int] = {}
     for r in results:
         for k, v in (getattr(r, "filter", None) or {}).items():
@@ -68,3 +70,28 @@ def dropoff_human(out: Dict[str, Any]) -> None:
     for sd in out["saddles"]:
         feats = " / ".join(f"{k} {i}" for k, i in sd["features"])
         print(f"  saddle: {sd['kind']} ({feats}) at {where(sd['finger1'])}, {where(sd['finger2'])}")
+
+
+def add_snap_option(c) -> None:
+    c.add_argument("--snap", metavar="TOL|boundary[:TOL]", default=None,
+                   help="move approximate fingers (within TOL of each) to the simplest exact basket stance of the "
+                        "layout, or with 'boundary' onto the boundary (default TOL 1e-6); the moves are reported")
+
+
+def load_scene_for(args):
+    """The command's scene; with ``--snap`` the fingers snapped first (:func:`exactgrasp.planning.snap`)."""
+    from ..scene import load_scene
+
+    if not getattr(args, "snap", None):
+        return load_scene(args.scene)
+    from ..io.planning import snap_json
+    from ..planning import snap
+
+    to, _, tol = args.snap.partition(":") if args.snap.startswith("boundary") else ("basket", "", args.snap)
+    r = snap(args.scene, tolerance=tol or "0.000001", to=to, mode=getattr(args, "mode", "auto"))
+    args.snap_report = snap_json(r)
+    if not getattr(args, "json", False):
+        for m in r.moves:
+            print(f"snap: finger {m.finger} moved to edge {m.contact[0]}, u = {m.contact[1]} "
+                  f"({m.point[0]}, {m.point[1]}) by {m.distance.to_decimal(6)}")
+    return r.scene

@@ -1,7 +1,7 @@
 """``exactgrasp check``: validate a scene and summarise it."""
 from __future__ import annotations
 
-from ._common import print_json, reduction_human
+from ._common import add_snap_option, load_scene_for, print_json, reduction_human
 
 NAME = "check"
 HELP = "validate a scene file and summarise it"
@@ -9,15 +9,16 @@ HELP = "validate a scene file and summarise it"
 
 def add_arguments(c) -> None:
     c.add_argument("scene")
+    add_snap_option(c)
     c.add_argument("--json", action="store_true", help="machine-readable output")
 
 
 def cmd_check(args) -> int:
     from ..io.report import scene_summary
-    from ..scene import load_scene
 
-    scene = load_scene(args.scene)
+    scene = load_scene_for(args)
     out = scene_summary(scene)
+    out.update({"snap": args.snap_report} if getattr(args, "snap_report", None) else {})
     if args.json:
         print_json(out)
         return 0

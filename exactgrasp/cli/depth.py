@@ -4,7 +4,8 @@ from __future__ import annotations
 import json
 
 from ..errors import ExactGraspError
-from ._common import add_mode_options, dropoff_human, mode_fields, print_json, reduction_human
+from ._common import (add_mode_options, add_snap_option, dropoff_human, load_scene_for, mode_fields, print_json,
+                      reduction_human)
 
 NAME = "depth"
 HELP = "exact depth of the basket grasp formed by the scene's fingers"
@@ -12,6 +13,7 @@ HELP = "exact depth of the basket grasp formed by the scene's fingers"
 
 def add_arguments(c) -> None:
     c.add_argument("scene")
+    add_snap_option(c)
     c.add_argument("--json", action="store_true")
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
@@ -29,9 +31,8 @@ def add_arguments(c) -> None:
 def cmd_depth(args) -> int:
     from ..api import depth, problem_of
     from ..io.report import depth_json
-    from ..scene import load_scene
 
-    scene = problem_of(load_scene(args.scene))
+    scene = problem_of(load_scene_for(args))
     if args.certificate and args.mode == "float":
         raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
     kw = {}

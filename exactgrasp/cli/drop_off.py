@@ -1,7 +1,8 @@
 """``exactgrasp drop-off``: the critical finger opening and the safety margin."""
 from __future__ import annotations
 
-from ._common import add_mode_options, dropoff_human, mode_fields, print_json, reduction_human
+from ._common import (add_mode_options, add_snap_option, dropoff_human, load_scene_for, mode_fields, print_json,
+                      reduction_human)
 
 NAME = "drop-off"
 HELP = "critical finger opening sigma1 and safety margin sigma1 - sigma0"
@@ -9,6 +10,7 @@ HELP = "critical finger opening sigma1 and safety margin sigma1 - sigma0"
 
 def add_arguments(c) -> None:
     c.add_argument("scene")
+    add_snap_option(c)
     c.add_argument("--json", action="store_true")
     add_mode_options(c)
 
@@ -16,9 +18,8 @@ def add_arguments(c) -> None:
 def cmd_drop_off(args) -> int:
     from ..api import drop_off, problem_of
     from ..io.report import dropoff_json
-    from ..scene import load_scene
 
-    scene = problem_of(load_scene(args.scene))
+    scene = problem_of(load_scene_for(args))
     res = drop_off(scene, mode=args.mode)
     out = dropoff_json(res)
     mode_fields(out, args, res)

@@ -1,7 +1,7 @@
 """``exactgrasp layout``: every two-finger equilibrium stance at the scene's pose."""
 from __future__ import annotations
 
-from ._common import add_mode_options, mode_fields, print_json, where
+from ._common import add_mode_options, add_snap_option, load_scene_for, mode_fields, print_json, where
 
 NAME = "layout"
 HELP = "every two-finger equilibrium stance at the scene's pose"
@@ -9,6 +9,7 @@ HELP = "every two-finger equilibrium stance at the scene's pose"
 
 def add_arguments(c) -> None:
     c.add_argument("scene")
+    add_snap_option(c)
     c.add_argument("--json", action="store_true")
     add_mode_options(c)
 
@@ -16,9 +17,8 @@ def add_arguments(c) -> None:
 def cmd_layout(args) -> int:
     from ..api import grasp_status, layout, problem_of
     from ..io.report import grasp_json, layout_json
-    from ..scene import load_scene
 
-    scene = problem_of(load_scene(args.scene))
+    scene = problem_of(load_scene_for(args))
     L = layout(scene, mode=args.mode)
     g = None
     if scene.fingers is not None:

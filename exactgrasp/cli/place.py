@@ -1,0 +1,73 @@
+"""``exactgrasp place``: every basket grasp of the part at one exact finger opening."""
+from __future__ import annotations
+
+from ._common import add_mode_options, mode_fields, print_json
+
+NAME = "place"
+HELP = "every basket grasp at finger distance exactly S (or the basket pieces with A <= sigma <= B)"
+
+
+def add_arguments(c) -> None:
+    c.add_argument("scene")
+    c.add_argument("--opening", required=True, metavar="S|A:B", help="the finger distance S, or a range A:B")
+    c.add_argument("--json", action="store_true")
+    c.add_argument("--fast", action="store_true", help="skip the proofs: report the fast lower bound of each depth")
+    c.add_argument("--proof-seconds", type=float, default=None, metavar="S", help="budget of each proof")
+    c.add_argument("--max-boxes", type=int, default=None, metavar="N", help="box budget of each proof")
+    add_mode_options(c)
+
+
+def fmt_grasp(g) -> str:
+    from ..planning._grasp import short
+
+    feats = " / ".join(f"{k} {i}" for k, i in g.features)
+    (e1, u1), (e2, u2) = g.contacts
+    if g.depth is not None:
+        d = f"depth {short(g.depth, 8)} (proved)"
+    elif g.depth_bracket is not None:
+        d = f"depth in ({short(g.depth_bracket[0], 8)}, {short(g.depth_bracket[1], 8)}] (proof budget)"
+    elif str(g.depth_status) == "caged":
+        d = "caged (proved)"
+    else:
+        d = f"depth >= {short(g.fast_depth, 8)} (fast lower bound)"
+    m = f"sigma1 {short(g.sigma1, 8)}, margin {short(g.margin, 8)}" if g.sigma1 is not None else "no drop-off"
+    rot = "" if g.rotation == 0 else f" [rotation t = {g.rotation}]"
+    return (f"piece {g.piece:<4} {feats:<20} e{e1}@{short(u1, 8)} e{e2}@{short(u2, 8)}  sigma {short(g.sigma, 8)}  "
+            f"{d}  (fast {short(g.fast_depth, 8)})  {m}{rot}")
+
+
+def cmd_place(args) -> int:
+    from ..io.planning import place_json
+    from ..planning import place
+    from ..planning._grasp import short
+
+    kw = {}
+    if args.proof_seconds is not None:
+        kw["budget_seconds"] = args.proof_seconds
+    if args.max_boxes is not None:
+        kw["max_boxes"] = args.max_boxes
+    r = place(args.scene, args.opening, mode=args.mode, prove=not args.fast, **kw)
+    out = place_json(r)
+    mode_fields(out, args)
+    if args.json:
+        print_json(out)
+        return 0
+    a, b = r.opening
+    if a == b:
+        print(f"place {args.scene} at opening {a}: {len(r.grasps)} basket grasps ({r.basket_pieces} basket pieces)")
+        for g in r.grasps:
+            print("  " + fmt_grasp(g))
+            for n in g.notes:
+                print(f"    note: {n}")
+    else:
+        print(f"place {args.scene} at openings [{a}, {b}]: {len(r.pieces)} basket piece parts")
+        for p in r.pieces:
+            feats = " / ".join(f"{k} {i}" for k, i in p.features)
+            print(f"  piece {p.piece:<4} {feats:<20} t {short(p.t_from, 8)} .. {short(p.t_to, 8)}  "
+                  f"sigma^2 {short(p.sigma2_from, 8)} .. {short(p.sigma2_to, 8)}")
+    for n in r.notes:
+        print(f"note: {n}")
+    return 0
+
+
+run = cmd_place

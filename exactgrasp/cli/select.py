@@ -1,0 +1,55 @@
+"""``exactgrasp select``: the deepest basket grasps subject to a drop-off margin."""
+from __future__ import annotations
+
+from ._common import add_mode_options, mode_fields, print_json
+
+NAME = "select"
+HELP = "the deepest basket grasps found (exact, certified) subject to sigma1 - sigma >= M"
+
+
+def add_arguments(c) -> None:
+    c.add_argument("scene")
+    c.add_argument("--opening", default=None, metavar="A:B", help="only stances with A <= sigma <= B")
+    c.add_argument("--margin", default=None, metavar="M", help="required drop-off margin sigma1 - sigma")
+    c.add_argument("--rotations", type=int, default=1, metavar="K",
+                   help="also try K exact rational rotations of the part (t = tan(theta/2) rational)")
+    c.add_argument("--top", type=int, default=5, metavar="N", help="how many grasps (distinct pieces) to certify")
+    c.add_argument("--samples", type=int, default=4, help="grid intervals on each refined piece")
+    c.add_argument("--tolerance", default="1/16", help="refinement spacing, a fraction of each piece")
+    c.add_argument("--workers", type=int, default=1, help="processes for the independent engine calls")
+    c.add_argument("--json", action="store_true")
+    c.add_argument("--fast", action="store_true", help="skip the proofs: report fast lower bounds")
+    c.add_argument("--proof-seconds", type=float, default=None, metavar="S", help="budget of each proof")
+    c.add_argument("--max-boxes", type=int, default=None, metavar="N", help="box budget of each proof")
+    add_mode_options(c)
+
+
+def cmd_select(args) -> int:
+    from ..io.planning import select_json
+    from ..planning import select
+    from .place import fmt_grasp
+
+    kw = {}
+    if args.proof_seconds is not None:
+        kw["budget_seconds"] = args.proof_seconds
+    if args.max_boxes is not None:
+        kw["max_boxes"] = args.max_boxes
+    r = select(args.scene, opening=args.opening, margin=args.margin, rotations=args.rotations, top=args.top,
+               samples=args.samples, tolerance=args.tolerance, mode=args.mode, prove=not args.fast,
+               workers=args.workers, **kw)
+    out = select_json(r)
+    mode_fields(out, args)
+    if args.json:
+        print_json(out)
+        return 0
+    print(f"select {args.scene}: {len(r.grasps)} grasps, {r.certified} with a proved depth "
+          f"({len(r.candidates)} candidates, {r.seconds:.1f} s)")
+    for i, g in enumerate(r.grasps, 1):
+        print(f"  {i}. " + fmt_grasp(g))
+    print(f"search: {r.search}")
+    for n in r.notes:
+        print(f"note: {n}")
+    return 0
+
+
+run = cmd_select

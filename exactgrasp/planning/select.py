@@ -1,0 +1,398 @@
+"""``select``: the deepest basket grasps subject to a drop-off margin, the search stated honestly.
+
+The basket set of the part at a pose is a finite union of segments in contact space (paper
+section II; :mod:`exactgrasp.planning._segments`).  Along each segment the depth (paper
+section III) is not known in closed form, so the search evaluates **candidates at exact
+rational points** of each piece and says how dense they are:
+
+1. *ends*: both ends of each piece (clipped to the opening range, whose irrational ends are
+   replaced by rationals within ``2**-48`` inside it), and its middle when neither end is a
+   strict basket;
+2. *a grid* on the ``refine_pieces`` pieces whose ends rank best: ``samples`` equal
+   intervals of the piece parameter;
+3. *breakpoints and refinement* on those pieces: where two neighbouring candidates are
+   limited by different exits (the limiting stance of Theorem 1 changes), and on both sides
+   of the piece's best candidate, the interval is bisected down to ``tolerance`` (a fraction
+   of the piece).
+
+Candidates are ranked by the contour search's depth (``fast=True``: milliseconds, a
+certified lower bound of the escape height, ``proofs/escape_critical_values.md``); the
+drop-off margin ``sigma1 - sigma`` (section V) is computed in ranking order until ``top``
+grasps on distinct pieces satisfy ``margin >= M``; those are then certified with the proof
+of the escape (:mod:`exactgrasp.basket.proved`).  Nothing here claims optimality: the best
+grasp is the best *candidate*, and between candidates spaced ``tolerance`` apart the depth
+is not bounded.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple
+
+from .. import api
+from ..basket import proved as _proved
+from ..errors import PlanningError
+from ..numbers import Rational, parse_rational
+from ..numbers.kernel import compare
+from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, short
+from ._segments import (Segment, _rat, basket_segments, rational_inside, rational_rotations, rotated_mapping,
+                        stance_problem)
+from .place import opening_pieces, parse_opening
+
+__all__ = ["select", "SelectResult", "Candidate"]
+
+#: Default per-grasp budget of the proof in ``select`` (seconds): a stopped proof reports its bracket.
+DEFAULT_PROOF_SECONDS = 5.0
+
+
+@dataclass
+class Candidate:
+    """One evaluated candidate of the search (exact rational stance, fast depth).
+
+    ``source`` is ``grid``, ``breakpoint`` or ``refine``; ``limiting`` names the exit that
+    limits the fast depth; ``margin`` is set when the drop-off was computed.
+    """
+
+    rotation: Any
+    piece: int
+    t: Any
+    sigma_squared: Any
+    fast_depth: Any
+    source: str
+    limiting: Tuple[Any, ...] = ()
+    basket: bool = True
+    margin: Any = None
+
+    def __repr__(self) -> str:
+        return (f"Candidate(piece {self.piece}, t={self.t}, sigma^2={short(self.sigma_squared)}, "
+                f"fast_depth={short(self.fast_depth)}, {self.source})")
+
+
+@dataclass
+class SelectResult:
+    """Result of :func:`select`.
+
+    Attributes
+    ----------
+    grasps : list of PlannedGrasp
+        The chosen grasps (at most ``top``, distinct pieces), certified, deepest first.
+    candidates : list of Candidate
+        Every candidate evaluated (for plots and audits).
+    pieces : int
+        Basket pieces searched (all rotations, one of each mirror pair).
+    rotations : list
+        The rational ``t = tan(theta/2)`` tried (``None``: half turn).
+    dropoffs : int
+        Drop-off computations made.
+    samples, refined : int
+        Grid intervals per refined piece, and how many pieces were refined.
+    tolerance : Rational
+        Spacing (in the piece parameter) down to which breakpoints and maxima were refined.
+    search : str
+        The honest statement of what was searched.
+    seconds : float
+    mode : str
+    """
+
+    grasps: List[PlannedGrasp] = field(default_factory=list)
+    candidates: List[Candidate] = field(default_factory=list)
+    pieces: int = 0
+    rotations: List[Any] = field(default_factory=list)
+    dropoffs: int = 0
+    tolerance: Any = None
+    samples: int = 0
+    refined: int = 0
+    margin: Any = None
+    opening: Optional[Tuple[Any, Any]] = None
+    search: str = ""
+    seconds: float = 0.0
+    mode: str = "auto"
+    notes: List[str] = field(default_factory=list)
+
+    @property
+    def certified(self) -> int:
+        """How many chosen grasps have a proved depth (or a proved cage)."""
+        return sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in self.grasps)
+
+    def __repr__(self) -> str:
+        best = f", best {self.grasps[0]!r}" if self.grasps else ""
+        return (f"SelectResult({len(self.grasps)} grasps, {len(self.candidates)} candidates on {self.pieces} "
+                f"pieces, {self.certified} certified{best})")
+
+
+def _key(r) -> Tuple[Any, ...]:
+    return tuple((str(c.source), getattr(c.stance, "features", None)) for c in (r.limiting or ()))
+
+
+def _fast(problem, seg: Segment, t, mode: str):
+    """One candidate: exact grasp status, and the contour search's depth when it is a basket."""
+    sp = stance_problem(problem, seg, t)
+    st = api.grasp_status(sp)
+    if not st.basket:
+        return False, None, ()
+    r = api.depth(sp, mode=mode, fast=True)
+    return True, r.depth, _key(r)
+
+
+def _certify(problem, seg: Segment, t, rotation, mode, prove, budget_seconds, max_boxes, mapping):
+    return evaluate(problem, seg, t, rotation=rotation, mode=mode, prove=prove, dropoff=True,
+                    budget_seconds=budget_seconds, max_boxes=max_boxes, scene_mapping=mapping)
+
+
+def _dropoff(problem, seg: Segment, t, mode):
+    return api.drop_off(stance_problem(problem, seg, t), mode=mode).margin
+
+
+class _Runner:
+    """Runs independent engine calls, in this process or in a pool of ``workers`` processes (results pickle)."""
+
+    def __init__(self, workers: int):
+        self.pool = None
+        if workers > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            self.pool = ProcessPoolExecutor(max_workers=workers)
+
+    def map(self, fn, calls):
+        if self.pool is None or len(calls) < 2:
+            return [fn(*c) for c in calls]
+        return list(self.pool.map(fn, *zip(*calls)))
+
+    def close(self):
+        if self.pool is not None:
+            self.pool.shutdown()
+
+
+class _Pose:
+    """One pose of the part: its problem, layout segments and the candidates evaluated on them."""
+
+    def __init__(self, rotation, scene, problem, mode):
+        self.rotation, self.scene, self.problem, self.mode = rotation, scene, problem, mode
+        L = api.layout(problem, mode=mode)
+        self.segs = basket_segments(L, problem.shared)
+        self.mapping = scene.to_mapping()
+        self.mapping.pop("fingers", None)
+        self.cands: Dict[int, List[Candidate]] = {}
+
+
+def _run_batch(runner: _Runner, batch, mode: str) -> None:
+    """Evaluate ``[(pose, seg, t, source), ...]`` and record the candidates."""
+    seen = set()
+    todo = []
+    for pose, seg, t, source in batch:
+        key = (id(pose), seg.index, t)
+        if key in seen or any(c.t == t for c in pose.cands.get(seg.index, [])):
+            continue
+        seen.add(key)
+        todo.append((pose, seg, t, source))
+    outs = runner.map(_fast, [(pose.problem, seg, t, mode) for pose, seg, t, _ in todo])
+    for (pose, seg, t, source), (basket, d, key) in zip(todo, outs):
+        pose.cands.setdefault(seg.index, []).append(
+            Candidate(pose.rotation, seg.index, t, seg.sigma2(t), d, source, key, basket))
+
+
+def _gt(a, b) -> bool:
+    if a is None:
+        return False
+    if b is None:
+        return True
+    return compare(a, b) > 0
+
+
+def _best(cs: List[Candidate]) -> Optional[Candidate]:
+    best = None
+    for c in cs:
+        if c.fast_depth is not None and (best is None or _gt(c.fast_depth, best.fast_depth)):
+            best = c
+    return best
+
+
+def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5, samples: int = 4,
+           tolerance=Rational(1, 16), refine_pieces: Optional[int] = None, mode: str = "auto", prove: bool = True,
+           budget_seconds: float = DEFAULT_PROOF_SECONDS, max_boxes: int = _proved.DEFAULT_MAX_BOXES,
+           workers: int = 1) -> SelectResult:
+    """The deepest basket grasps found, subject to ``sigma1 - sigma >= margin``, each certified exactly.
+
+    Parameters
+    ----------
+    scene : Scene, mapping or path
+        The part (its fingers are ignored); point fingers.
+    opening : "A:B", pair or None
+        Only stances with ``A <= sigma <= B``.
+    margin : number or None
+        Required drop-off margin ``sigma1 - sigma`` (paper section V); ``None``: no constraint.
+    rotations : int
+        ``K``: the part is also tried at ``K`` exact rational rotations about its centre of
+        mass, ``t = tan(theta/2)`` rational near ``theta = 2 pi i / K`` (``1``: the scene's pose).
+    top : int
+        How many grasps (on distinct pieces) to choose and certify.
+    samples : int
+        Grid intervals per piece.
+    tolerance : number
+        Spacing of the piece parameter down to which breakpoints and maxima are refined.
+    refine_pieces : int or None
+        How many of the best pieces get the grid and the refinement (default ``top``).
+    mode, prove, budget_seconds, max_boxes
+        As for :func:`exactgrasp.depth`; the proof budget is per chosen grasp.
+    workers : int
+        Processes for the independent engine calls (``1``: this process).
+
+    Returns
+    -------
+    SelectResult
+
+    Notes
+    -----
+    The search is the candidate search of the module docstring; ``SelectResult.search``
+    states it for each call.  Every reported grasp is a rational basket stance (grasp status
+    decided exactly, paper Lemma II.2) with an exact fast depth, drop-off and margin, and its
+    depth proved (or its certified bracket when the budget stops the proof).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]})
+    >>> r = select(s, top=1, prove=False)
+    >>> r.grasps[0].features, r.grasps[0].t
+    ((('edge', 0), ('edge', 1)), mpq(0,1))
+    """
+    t0 = time.perf_counter()
+    scene, problem = part_problem(scene)
+    tol = parse_rational(tolerance) if not isinstance(tolerance, type(Rational(0))) else tolerance
+    if not 0 < tol < 1:
+        raise PlanningError("tolerance: need 0 < tolerance < 1 (a fraction of each piece)", option="tolerance")
+    if top < 1 or samples < 1 or rotations < 1:
+        raise PlanningError("top, samples and rotations must be at least 1", option="top")
+    M = None if margin is None else (margin if isinstance(margin, type(Rational(0))) else parse_rational(margin))
+    A, B = parse_opening(opening) if opening is not None else (None, None)
+    res = SelectResult(tolerance=tol, margin=M, opening=None if A is None else (A, B), mode=mode, samples=samples)
+    ts = [Rational(0)] if rotations == 1 else rational_rotations(rotations)
+    res.rotations = ts
+    poses: List[_Pose] = []
+    from ..scene import load_scene
+
+    for rt in ts:
+        if rt == 0:
+            poses.append(_Pose(rt, scene, problem, mode))
+        else:
+            s2 = load_scene(rotated_mapping(scene, rt))
+            poses.append(_Pose(rt, s2, api.problem_of(s2), mode))
+    runner = _Runner(workers)
+    try:
+        _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode)
+        _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes)
+    finally:
+        runner.close()
+    res.seconds = time.perf_counter() - t0
+    return res
+
+
+def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) -> None:
+    import functools
+
+    # 1. each piece's ends
+    spans: List[Tuple[_Pose, Segment, Any, Any]] = []
+    for pose in poses:
+        if A is None:
+            spans += [(pose, seg, Rational(0), Rational(1)) for seg in pose.segs]
+        else:
+            by = {s.index: s for s in pose.segs}
+            for op in opening_pieces(pose.problem, pose.segs, A, B):
+                lo = rational_inside(op.t_from, op.t_from, op.t_to)
+                hi = rational_inside(op.t_to, op.t_from, op.t_to)
+                if lo <= hi:
+                    spans.append((pose, by[op.piece], lo, hi))
+    res.pieces = len({(id(p), s.index) for p, s, _, _ in spans})
+    first = []
+    for pose, seg, lo, hi in spans:
+        first += [(pose, seg, t, "end") for t in ([lo] if seg.is_point or lo == hi else [lo, hi])]
+    _run_batch(runner, first, mode)
+    # A piece whose ends are not strict baskets (a vertex contact, a zero multiplier) gets its middle.
+    _run_batch(runner, [(pose, seg, (lo + hi) / 2, "grid") for pose, seg, lo, hi in spans
+                        if lo != hi and _best(pose.cands.get(seg.index, [])) is None], mode)
+    # 2. a grid on the most promising pieces (ranked by their best first candidate)
+    ranked = []
+    for pose, seg, lo, hi in spans:
+        b = _best(pose.cands.get(seg.index, []))
+        if b is not None:
+            ranked.append((b, pose, seg, lo, hi))
+    ranked.sort(key=functools.cmp_to_key(lambda x, y: -compare(x[0].fast_depth, y[0].fast_depth)))
+    ngrid = top if refine_pieces is None else refine_pieces
+    res.refined = min(ngrid, len(ranked))
+    grid = []
+    for _, pose, seg, lo, hi in ranked[:ngrid]:
+        if not (seg.is_point or lo == hi):
+            grid += [(pose, seg, lo + (hi - lo) * Rational(i, samples), "grid") for i in range(1, samples)]
+    _run_batch(runner, grid, mode)
+    # 3. breakpoints of the limiting exit and the best candidate's neighbourhood, bisected to tol
+    active = [(pose, seg, tol * (hi - lo)) for _, pose, seg, lo, hi in ranked[:ngrid] if not (seg.is_point or lo == hi)]
+    while True:
+        batch = []
+        for pose, seg, step in active:
+            work = sorted(pose.cands[seg.index], key=lambda c: c.t)
+            for a, b in zip(work, work[1:]):
+                if a.limiting != b.limiting and b.t - a.t > step:
+                    batch.append((pose, seg, (a.t + b.t) / 2, "breakpoint"))
+            best = _best(work)
+            if best is None:
+                continue
+            i = work.index(best)
+            for j in (i - 1, i + 1):
+                if 0 <= j < len(work) and abs(work[j].t - best.t) > step:
+                    batch.append((pose, seg, (work[j].t + best.t) / 2, "refine"))
+        if not batch:
+            break
+        _run_batch(runner, batch, mode)
+
+
+def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) -> None:
+    import functools
+
+    for pose in poses:
+        for cs in pose.cands.values():
+            res.candidates.extend(cs)
+    # Ranked by the fast lower bound; the margin is computed in that order, a few at a time.
+    order = sorted([(c, pose) for pose in poses for cs in pose.cands.values() for c in cs if c.fast_depth is not None],
+                   key=functools.cmp_to_key(lambda x, y: -compare(x[0].fast_depth, y[0].fast_depth)))
+    chosen: List[Tuple[Candidate, _Pose, Segment]] = []
+    taken = set()
+    i = 0
+    while len(chosen) < top and i < len(order):
+        batch = []
+        picked = set()
+        while i < len(order) and len(batch) < max(1, top - len(chosen)):
+            c, pose = order[i]
+            i += 1
+            key = (id(pose), c.piece)
+            if key in taken or key in picked:
+                continue
+            picked.add(key)
+            batch.append((c, pose, next(s for s in pose.segs if s.index == c.piece)))
+        margins = runner.map(_dropoff, [(pose.problem, seg, c.t, mode) for c, pose, seg in batch])
+        res.dropoffs += len(batch)
+        for (c, pose, seg), m in zip(batch, margins):
+            c.margin = m
+            if len(chosen) >= top or (M is not None and (m is None or compare(m, M) < 0)):
+                continue
+            taken.add((id(pose), c.piece))
+            chosen.append((c, pose, seg))
+    gs = runner.map(_certify, [(pose.problem, seg, c.t, pose.rotation, mode, prove, budget_seconds, max_boxes,
+                                pose.mapping) for c, pose, seg in chosen])
+    for (c, _, _), g in zip(chosen, gs):
+        g.notes.append(f"candidate source: {c.source}")
+    from .place import _ordered
+
+    res.grasps = _ordered(gs)
+    nrot = len(res.rotations)
+    M_text = f" >= {M}" if M is not None else ""
+    res.search = (f"{len(res.candidates)} exact rational candidates on {res.pieces} basket pieces"
+                  f"{f' at {nrot} rational rotations' if nrot > 1 else ''}: each piece's two ends; on the "
+                  f"{res.refined} pieces best so far a grid of {res.samples} intervals, then breakpoints of the "
+                  f"limiting exit and the best candidate's neighbours bisected to {res.tolerance} of the piece; ranked "
+                  f"by the contour search's depth (a certified lower bound); {res.dropoffs} drop-offs for the margin"
+                  f"{M_text}; the chosen {len(res.grasps)} "
+                  f"{'proved' if prove else 'not proved (fast lower bounds)'}. Pieces whose ends rank "
+                  f"lower are not refined, and between candidates the depth is not bounded: the best grasp is the "
+                  f"best candidate, not a proved optimum")
+    if len(res.grasps) < top:
+        res.notes.append(f"only {len(res.grasps)} basket pieces have a candidate meeting the constraints")
