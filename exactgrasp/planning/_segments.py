@@ -153,23 +153,24 @@ def stance_problem(problem: Problem, seg: Segment, t: Any, name: str = "") -> Pr
 
 
 def rational_inside(x: Any, lo: Any, hi: Any, bits: int = 48) -> Any:
-    """A rational within ``2**-bits`` of ``x`` lying in ``[lo, hi]`` (``x`` itself when rational).
+    """A rational within ``2**-bits`` of ``x`` lying in ``[lo, hi]`` (``x`` itself when rational), or ``None``.
 
     Used to pick the rational stance next to an irrational one; the error is stated, the
-    choice is exact (a dyadic rational, compared exactly).
+    choice is exact (a dyadic rational, compared exactly).  ``None`` only when no rational
+    that close lies in ``[lo, hi]`` (``lo == hi == x`` irrational).
     """
+    import gmpy2
+
     x = _rat(x)
     if _is_rational(x):
         return x
-    a, b = x.enclosure(bits + 8)
-    scale = 1 << bits
-    import gmpy2
-
-    q = Rational(int(gmpy2.floor(a * scale)), scale)
-    for cand in (q, q + Rational(1, scale), Rational(int(gmpy2.ceil(b * scale)), scale)):
-        if lo <= cand <= hi and abs(cand - a) <= Rational(1, scale):
-            return cand
-    return min(max(q, lo), hi)
+    for k in range(bits, bits + 400, 16):
+        a, b = x.enclosure(k + 8)
+        scale = 1 << k
+        for cand in (Rational(int(gmpy2.floor(a * scale)), scale), Rational(int(gmpy2.ceil(b * scale)), scale)):
+            if lo <= cand <= hi and abs(cand - a) <= Rational(1, 1 << bits):
+                return cand
+    return None
 
 
 def substitution_check(problem: Problem, seg: Segment, t: Any) -> dict:

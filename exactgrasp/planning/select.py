@@ -253,8 +253,11 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     >>> from exactgrasp import load_scene
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]})
     >>> r = select(s, top=1, prove=False)
-    >>> r.grasps[0].features, r.grasps[0].t
-    ((('edge', 0), ('edge', 1)), mpq(0,1))
+    >>> g = r.grasps[0]
+    >>> g.features, g.t, g.points
+    ((('edge', 0), ('edge', 1)), mpq(7,16), ((mpq(21,32), mpq(-21,32)), (mpq(107,32), mpq(-21,32))))
+    >>> r
+    SelectResult(1 grasps, 14 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth>=0.757964, margin=0.140927))
     """
     t0 = time.perf_counter()
     scene, problem = part_problem(scene)
@@ -300,7 +303,7 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
             for op in opening_pieces(pose.problem, pose.segs, A, B):
                 lo = rational_inside(op.t_from, op.t_from, op.t_to)
                 hi = rational_inside(op.t_to, op.t_from, op.t_to)
-                if lo <= hi:
+                if lo is not None and hi is not None and lo <= hi:
                     spans.append((pose, by[op.piece], lo, hi))
     res.pieces = len({(id(p), s.index) for p, s, _, _ in spans})
     first = []

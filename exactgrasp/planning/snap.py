@@ -8,11 +8,12 @@ its exact binary value, a decimal its decimal value), and
   parameters affine in the piece parameter ``t``, :mod:`exactgrasp.planning._segments`) the
   stances whose two finger moves are both at most ``tolerance`` form an interval of ``t``
   (each move's square is a quadratic in ``t``, computed exactly); the snapped stance is the
-  **simplest rational** in the best such interval (smallest denominator of the moving
-  finger's edge parameter; the piece with the smallest least total move wins), so a stance
-  written with a few digits and perturbed by less than ``tolerance`` comes back exactly;
+  **simplest** stance in the best such interval (the piece with the smallest least total move
+  wins): the one at which one of its coordinates -- the piece parameter, an edge parameter,
+  a finger coordinate -- is the rational of smallest denominator in the interval, so a stance
+  with short coordinates perturbed by less than ``tolerance`` comes back exactly;
 * ``to="boundary"``: each finger alone to the simplest boundary point within ``tolerance``
-  on the nearest edge (no equilibrium asked).
+  on the nearest edge (no equilibrium asked), chosen the same way.
 
 Beyond ``tolerance`` it raises :class:`~exactgrasp.errors.SnapError` naming the nearest
 stance and its distance.
@@ -195,17 +196,26 @@ def _window(a: Any, d: Any, f: Any, tol2: Any) -> Optional[Tuple[Any, Any]]:
     return (max(lo, Rational(0)) if lo < 0 else lo, min(hi, Rational(1)) if hi > 1 else hi)
 
 
-def _simplest_t(seg_u: Tuple[Any, Any], lo: Any, hi: Any) -> Any:
-    """The ``t`` in ``[lo, hi]`` whose edge parameter ``u = u0 + t du`` is simplest (``lo``, ``hi`` exact)."""
-    u0, du = seg_u
+def _simplest_t(funcs: Sequence[Tuple[Any, Any]], lo: Any, hi: Any) -> Any:
+    """The ``t`` in ``[lo, hi]`` at which one of the affine ``f(t) = f0 + t f1`` is the simplest rational.
+
+    ``funcs`` are the stance's coordinates as functions of ``t`` (the piece parameter itself,
+    the edge parameters, the finger coordinates); the one whose simplest value in the window
+    has the smallest denominator decides (the first such on ties).
+    """
     tl = rational_inside(lo, lo, hi)
     th = rational_inside(hi, lo, hi)
-    if tl > th:
+    if tl is None or th is None or tl > th:
         return None
-    if du == 0:
-        return simplest_between(tl, th)
-    ua, ub = sorted((u0 + tl * du, u0 + th * du))
-    return (simplest_between(ua, ub) - u0) / du
+    best = None
+    for f0, f1 in funcs:
+        if f1 == 0:
+            continue
+        a, b = sorted((f0 + tl * f1, f0 + th * f1))
+        v = simplest_between(a, b)
+        if best is None or v.denominator < best[0]:
+            best = (v.denominator, (v - f0) / f1)
+    return None if best is None else best[1]
 
 
 def snap(scene, fingers: Optional[Sequence] = None, *, tolerance="1/1000000", to: str = "basket",
@@ -246,9 +256,12 @@ def snap(scene, fingers: Optional[Sequence] = None, *, tolerance="1/1000000", to
     Examples
     --------
     >>> part = {"vertices": [["-4", "0"], ["-2", "-3"], ["3", "-3"], ["5", "-1"], ["4", "2"], ["-3", "3"]]}
-    >>> r = snap(part, [(-3.2317, -1.1524), (3.8323, -2.1677)], tolerance="0.001")
+    >>> fingers = [(-3.231696014828545, -1.1524559777571826), (3.8323293172690764, -2.1676706827309236)]
+    >>> r = snap(part, fingers, tolerance="1e-9")     # floats from a CAD export
     >>> [m.point for m in r.moves]
     [(mpq(-3487,1079), mpq(-2487,2158)), (mpq(3817,996), mpq(-2159,996))]
+    >>> r
+    SnapResult(basket piece 2, moves 2.08e-17, 1.92e-16)
     """
     from ..scene import load_scene
 
@@ -303,8 +316,10 @@ def snap(scene, fingers: Optional[Sequence] = None, *, tolerance="1/1000000", to
     if simplest:
         (e1, a1), (e2, a2) = seg.piece.start
         (_, c1), (_, c2) = seg.piece.end
-        moving = (a1, c1 - a1) if c1 != a1 else (a2, c2 - a2)
-        ts = _simplest_t(moving, window[0], window[1])
+        funcs = [(Rational(0), Rational(1)), (a1, c1 - a1), (a2, c2 - a2)]
+        for A0, d0 in ((A1, d1), (A2, d2)):
+            funcs += [(A0[0], d0[0]), (A0[1], d0[1])]
+        ts = _simplest_t(funcs, window[0], window[1])
         if ts is not None:
             t = ts
     return _finish(part, raw, f, seg, t, tol, "basket", D)
@@ -356,7 +371,7 @@ def _snap_boundary(part, raw, f, tol, tol2) -> SnapResult:
                             nearest={"edge": e, "u": u})
         win = _window(a, d, q, tol2)
         if win is not None:
-            ts = _simplest_t((Rational(0), Rational(1)), win[0], win[1])
+            ts = _simplest_t([(Rational(0), Rational(1)), (a[0], d[0]), (a[1], d[1])], win[0], win[1])
             if ts is not None:
                 u = ts
         contacts.append(contact_of(P, e, u))

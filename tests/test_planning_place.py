@@ -1,0 +1,125 @@
+"""place: exact stances at one opening (checked by substitution), opening ranges, results."""
+from __future__ import annotations
+
+import pickle
+
+import pytest
+from hypothesis import example, given, settings, strategies as st
+
+from exactgrasp import api, load_scene, place
+from exactgrasp.errors import PlanningError
+from exactgrasp.numbers import Quadratic, Rational
+from exactgrasp.planning._segments import basket_segments
+from exactgrasp.planning.snap import simplest_between
+from exactgrasp.testing import scenes
+
+from _planning_checks import assert_exact_basket, opening_squared
+
+HEXAGON = "examples/hexagon.json"
+DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}
+CUP = "examples/cup.json"
+
+
+def _check_place(scene, S, r):
+    P, b = scene.polygon, scene.center_of_mass
+    for g in r.grasps:
+        assert_exact_basket(P, b, g)
+        s2 = opening_squared(g)
+        assert (s2.a == S * S and s2.b == 0) if isinstance(s2, Quadratic) else s2 == S * S
+        assert g.check["opening_exact"]
+
+
+def test_irrational_stance_in_a_quadratic_field():
+    s = load_scene(HEXAGON)
+    r = place(s, "7", prove=False, dropoff=False)
+    assert len(r.grasps) == 1
+    g = r.grasps[0]
+    assert isinstance(g.t, Quadratic) and not g.t.is_rational and not g.exact_rational
+    _check_place(s, Rational(7), r)
+    # the engine ran on a rational stance of the same piece within 2^-48
+    assert abs(g.evaluated_t - g.t) <= Rational(1, 2 ** 48)
+    assert g.depth_status == "lower-bound" and g.fast_depth > 0
+    assert any("irrational" in n for n in g.notes)
+
+
+def test_rational_stance_and_certified_numbers():
+    s = load_scene(DIAMOND)
+    r = place(s, "2")                 # proved depth, drop-off
+    g, = r.grasps
+    assert g.exact_rational and g.t == g.evaluated_t
+    assert g.depth_status == "proved"
+    assert g.depth == api.depth(load_scene(g.scene)).depth
+    assert g.margin == api.drop_off(load_scene(g.scene)).margin
+    _check_place(s, Rational(2), r)
+    assert pickle.loads(pickle.dumps(r)).grasps[0].points == g.points
+    assert len(repr(r)) < 200 and len(repr(g)) < 160
+
+
+def test_vertex_edge_pieces_of_a_cup():
+    s = load_scene(CUP)
+    r = place(s, "2", prove=False, dropoff=False)
+    assert r.grasps and all(g.features[0][0] == "vertex" for g in r.grasps)
+    _check_place(s, Rational(2), r)
+
+
+def test_no_stance_at_that_opening_is_an_answer():
+    r = place(load_scene(DIAMOND), "100", prove=False)
+    assert r.grasps == [] and "no basket stance" in r.notes[0]
+
+
+@pytest.mark.parametrize("bad", ["0", "-1", "3:1", "x"])
+def test_bad_opening(bad):
+    with pytest.raises(PlanningError) as e:
+        place(load_scene(DIAMOND), bad)
+    assert e.value.exit_status == 2
+
+
+def test_opening_range_pieces():
+    s = load_scene(HEXAGON)
+    A, B = Rational(3), Rational(8)
+    r = place(s, "3:8")
+    L = api.layout(s)
+    segs = {g.index: g for g in basket_segments(L)}
+    assert r.pieces
+    for p in r.pieces:
+        seg = segs[p.piece]
+        for t in (p.t_from, p.t_to):
+            assert A * A <= seg.sigma2(t) <= B * B
+        # outside the piece part, just beyond an end that is not 0 or 1, sigma is out of range
+        for t, d in ((p.t_from, -1), (p.t_to, 1)):
+            if t not in (0, 1):
+                lo, hi = t.enclosure(80) if isinstance(t, Quadratic) else (t, t)
+                q = (lo - Rational(1, 10 ** 6)) if d < 0 else (hi + Rational(1, 10 ** 6))
+                assert not (A * A <= seg.sigma2(q) <= B * B)
+
+
+@settings(max_examples=15, deadline=None)
+@given(scenes(), st.integers(1, 7))
+@example(DIAMOND, 3)
+def test_every_placed_grasp_is_an_exact_basket(data, k):
+    s = load_scene(data)
+    segs = basket_segments(api.layout(s))
+    if not segs:
+        return
+    lo, hi = segs[0].sigma_range()
+    if lo == hi:
+        return
+    # a rational opening inside the first piece's range
+    x = lo + (hi - lo) * Rational(k, 8)
+    S = simplest_between(*_sqrt_bracket(x))
+    r = place(s, S, prove=False, dropoff=False)
+    _check_place(s, S, r)
+    # every root of every basket piece that is a strict basket was returned
+    n = sum(1 for seg in segs for t in seg.roots(S * S) if 0 < t < 1)
+    assert len(r.grasps) <= n + 2 * len(segs)
+
+
+def _sqrt_bracket(x):
+    from exactgrasp.numbers.quadratic import sqrt_of_rational
+
+    r = sqrt_of_rational(x)
+    if isinstance(r, Quadratic) and not r.is_rational:
+        a, b = r.enclosure(30)
+        return a, b
+    r = r.a if isinstance(r, Quadratic) else r
+    return r, r
