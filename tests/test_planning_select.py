@@ -1,0 +1,122 @@
+"""select: chosen grasps are exact baskets with the engine's numbers; the margin constraint; rotations;
+a brute-force sweep over the basket pieces (slow)."""
+from __future__ import annotations
+
+import json
+import pickle
+
+import pytest
+from hypothesis import given, settings
+
+from exactgrasp import api, load_scene, select
+from exactgrasp.cli import main
+from exactgrasp.errors import PlanningError
+from exactgrasp.numbers import Rational
+from exactgrasp.numbers.kernel import compare
+from exactgrasp.planning._segments import basket_segments, stance_problem
+from exactgrasp.testing import convex_polygons, scenes
+
+from _planning_checks import assert_exact_basket
+
+DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]}
+HEXAGON = "examples/hexagon.json"
+
+
+def _check_grasps(r):
+    for g in r.grasps:
+        s = load_scene(g.scene)
+        assert api.grasp_status(s).basket
+        assert_exact_basket(s.polygon, s.center_of_mass, g)
+        assert g.exact_rational and s.finger_points == g.points
+        assert compare(g.fast_depth, api.depth(s, fast=True).depth) == 0
+        if g.margin is not None:
+            assert compare(g.margin, api.drop_off(s).margin) == 0
+    assert len({(g.rotation, g.piece) for g in r.grasps}) == len(r.grasps)
+
+
+def test_select_hexagon_with_a_margin():
+    r = select(load_scene(HEXAGON), top=2, margin="1/4", prove=False)
+    assert len(r.grasps) == 2
+    assert all(g.margin >= Rational(1, 4) for g in r.grasps)
+    _check_grasps(r)
+    # the ranking is by the fast lower bound, deepest first
+    assert compare(r.grasps[0].fast_depth, r.grasps[1].fast_depth) >= 0
+    # every candidate meeting the margin that beat the best was evaluated and rejected by it
+    for c in r.candidates:
+        if c.margin is not None and c.margin >= Rational(1, 4):
+            assert compare(c.fast_depth, r.grasps[0].fast_depth) <= 0
+    assert "not a proved optimum" in r.search and len(repr(r)) < 300
+    assert pickle.loads(pickle.dumps(r)).grasps[0].points == r.grasps[0].points
+
+
+def test_select_proves_the_chosen_depth():
+    r = select(DIAMOND, top=1, budget_seconds=60)
+    g, = r.grasps
+    assert g.depth_status == "proved" and r.certified == 1
+    assert g.depth == api.depth(load_scene(g.scene)).depth
+    assert compare(g.depth, g.fast_depth) >= 0        # the fast depth is a lower bound
+
+
+def test_select_opening_range():
+    r = select(load_scene(HEXAGON), opening="7:15/2", top=3, prove=False)
+    for c in r.candidates:
+        assert Rational(49) <= c.sigma_squared <= Rational(225, 4)
+    _check_grasps(r)
+
+
+def test_select_over_rational_rotations():
+    s = load_scene(DIAMOND)
+    r = select(s, rotations=4, top=2, prove=False)
+    assert r.rotations[0] == 0 and None in r.rotations       # identity and the half turn
+    _check_grasps(r)
+    for g in r.grasps:
+        rs = load_scene(g.scene)
+        assert rs.polygon.area == s.polygon.area and rs.center_of_mass == s.center_of_mass
+
+
+def test_bad_options():
+    with pytest.raises(PlanningError):
+        select(DIAMOND, top=0)
+    with pytest.raises(PlanningError):
+        select(DIAMOND, tolerance="2")
+
+
+def test_cli_select_and_place_json(capsys):
+    assert main(["select", HEXAGON, "--top", "1", "--fast", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["grasps"][0]["depth_status"] == "lower-bound" and out["candidates"] > 0
+    assert main(["place", HEXAGON, "--opening", "7", "--fast", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["grasps"][0]["check"]["opening_exact"] is True
+    assert main(["select", HEXAGON, "--margin", "x"]) == 2
+
+
+def _sweep(scene, k=32):
+    """Dense exact sampling of every basket piece at t = i/k: the best fast depth found."""
+    problem = api.problem_of(scene)
+    best = None
+    for seg in basket_segments(api.layout(problem), problem.shared):
+        for i in range(k + 1):
+            sp = stance_problem(problem, seg, Rational(i, k))
+            if not api.grasp_status(sp).basket:
+                continue
+            d = api.depth(sp, mode="auto", fast=True).depth
+            if d is not None and (best is None or compare(d, best) > 0):
+                best = d
+    return best
+
+
+@pytest.mark.slow
+@settings(max_examples=12, deadline=None)
+@given(scenes(convex_polygons(min_vertices=3, max_vertices=6)))
+def test_bruteforce_sweep_finds_nothing_much_deeper(data):
+    """The sweep's best over select's best (fast depths), all pieces refined: the gap is within the stated
+    tolerance in depth terms (measured: see the README's Planning section)."""
+    s = load_scene(data)
+    r = select(s, top=1, prove=False, refine_pieces=1000, tolerance=Rational(1, 32))
+    sweep = _sweep(s)
+    if sweep is None:
+        return
+    assert r.grasps
+    gap = float(sweep) - float(r.grasps[0].fast_depth)
+    assert gap <= 0.05 * float(sweep) + 1e-12, (gap, float(sweep))
