@@ -10,7 +10,7 @@ from hypothesis import given, settings
 
 from exactgrasp import api, load_scene, select
 from exactgrasp.cli import main
-from exactgrasp.errors import PlanningError
+from exactgrasp.errors import ExactGraspError, PlanningError
 from exactgrasp.numbers import Rational
 from exactgrasp.numbers.kernel import compare
 from exactgrasp.planning._segments import basket_segments, stance_problem
@@ -100,7 +100,10 @@ def _sweep(scene, k=32):
             sp = stance_problem(problem, seg, Rational(i, k))
             if not api.grasp_status(sp).basket:
                 continue
-            d = api.depth(sp, mode="auto", fast=True).depth
+            try:
+                d = api.depth(sp, mode="auto", fast=True).depth
+            except ExactGraspError:
+                continue
             if d is not None and (best is None or compare(d, best) > 0):
                 best = d
     return best

@@ -27,11 +27,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any, Dict, List, Optional, Tuple
 
 from .. import api
 from ..basket import proved as _proved
-from ..errors import PlanningError
+from ..errors import ExactGraspError, PlanningError
 from ..numbers import Rational, parse_rational
 from ..numbers.kernel import compare
 from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, short
@@ -39,17 +40,26 @@ from ._segments import (Segment, _rat, basket_segments, rational_inside, rationa
                         stance_problem)
 from .place import opening_pieces, parse_opening
 
-__all__ = ["select", "SelectResult", "Candidate"]
+__all__ = ["select", "SelectResult", "Candidate", "Source"]
 
 #: Default per-grasp budget of the proof in ``select`` (seconds): a stopped proof reports its bracket.
 DEFAULT_PROOF_SECONDS = 5.0
+
+
+class Source(StrEnum):
+    """Why a candidate was evaluated (the steps of the search in the module docstring)."""
+
+    END = "end"
+    GRID = "grid"
+    BREAKPOINT = "breakpoint"
+    REFINE = "refine"
 
 
 @dataclass
 class Candidate:
     """One evaluated candidate of the search (exact rational stance, fast depth).
 
-    ``source`` is ``grid``, ``breakpoint`` or ``refine``; ``limiting`` names the exit that
+    ``source`` is a :class:`Source`; ``limiting`` names the exit that
     limits the fast depth; ``margin`` is set when the drop-off was computed.
     """
 
@@ -58,7 +68,7 @@ class Candidate:
     t: Any
     sigma_squared: Any
     fast_depth: Any
-    source: str
+    source: Source
     limiting: Tuple[Any, ...] = ()
     basket: bool = True
     margin: Any = None
@@ -130,7 +140,12 @@ def _fast(problem, seg: Segment, t, mode: str):
     st = api.grasp_status(sp)
     if not st.basket:
         return False, None, ()
-    r = api.depth(sp, mode=mode, fast=True)
+    try:
+        r = api.depth(sp, mode=mode, fast=True)
+    except ExactGraspError as exc:
+        # A stance the contour search does not resolve (a branch point of the contour at the
+        # grasp, an undecided float sign): not a candidate, said so in its record.
+        return True, None, (("error", type(exc).__name__),)
     return True, r.depth, _key(r)
 
 
@@ -308,10 +323,10 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
     res.pieces = len({(id(p), s.index) for p, s, _, _ in spans})
     first = []
     for pose, seg, lo, hi in spans:
-        first += [(pose, seg, t, "end") for t in ([lo] if seg.is_point or lo == hi else [lo, hi])]
+        first += [(pose, seg, t, Source.END) for t in ([lo] if seg.is_point or lo == hi else [lo, hi])]
     _run_batch(runner, first, mode)
     # A piece whose ends are not strict baskets (a vertex contact, a zero multiplier) gets its middle.
-    _run_batch(runner, [(pose, seg, (lo + hi) / 2, "grid") for pose, seg, lo, hi in spans
+    _run_batch(runner, [(pose, seg, (lo + hi) / 2, Source.GRID) for pose, seg, lo, hi in spans
                         if lo != hi and _best(pose.cands.get(seg.index, [])) is None], mode)
     # 2. a grid on the most promising pieces (ranked by their best first candidate)
     ranked = []
@@ -325,7 +340,7 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
     grid = []
     for _, pose, seg, lo, hi in ranked[:ngrid]:
         if not (seg.is_point or lo == hi):
-            grid += [(pose, seg, lo + (hi - lo) * Rational(i, samples), "grid") for i in range(1, samples)]
+            grid += [(pose, seg, lo + (hi - lo) * Rational(i, samples), Source.GRID) for i in range(1, samples)]
     _run_batch(runner, grid, mode)
     # 3. breakpoints of the limiting exit and the best candidate's neighbourhood, bisected to tol
     active = [(pose, seg, tol * (hi - lo)) for _, pose, seg, lo, hi in ranked[:ngrid] if not (seg.is_point or lo == hi)]
@@ -335,14 +350,14 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
             work = sorted(pose.cands[seg.index], key=lambda c: c.t)
             for a, b in zip(work, work[1:]):
                 if a.limiting != b.limiting and b.t - a.t > step:
-                    batch.append((pose, seg, (a.t + b.t) / 2, "breakpoint"))
+                    batch.append((pose, seg, (a.t + b.t) / 2, Source.BREAKPOINT))
             best = _best(work)
             if best is None:
                 continue
             i = work.index(best)
             for j in (i - 1, i + 1):
                 if 0 <= j < len(work) and abs(work[j].t - best.t) > step:
-                    batch.append((pose, seg, (work[j].t + best.t) / 2, "refine"))
+                    batch.append((pose, seg, (work[j].t + best.t) / 2, Source.REFINE))
         if not batch:
             break
         _run_batch(runner, batch, mode)
