@@ -5,6 +5,7 @@ Usage::
 
     python benchmarks/planning.py bench [--sizes 8 32 128] [--families convex-generic star-generic]
                                         [--top 5] [--workers 1] [--out benchmarks/planning.json]
+    python benchmarks/planning.py sweep [--random 30] [--k 32] [--tol 32]
     python benchmarks/planning.py conjecture [--random 200] [--samples 8] [--out docs/planning-conjecture.json]
                                              [--figure docs/planning-conjecture.png]
 
@@ -12,6 +13,10 @@ Usage::
 (rounded to a rational: its stances are then quadratic), with proofs, and ``select --top N``
 (candidate search with fast depths, then proofs of the chosen); time (``perf_counter``, one
 call, on whatever load the machine has), candidates evaluated, proofs certified.
+
+``sweep``: ``select`` with every piece refined (tolerance ``1/tol``) against a dense exact
+sweep of every basket piece at ``t = i / k`` (fast depths both): how far the sweep's best is
+above select's.
 
 ``conjecture``: the paper (section VI) observes that depth seems to grow as the fingers open.
 On the bundled examples and ``--random`` random parts drawn with
@@ -151,9 +156,10 @@ def conjecture(args):
                "depth": "fast (contour search, a certified lower bound of the escape height)"}
     print(json.dumps(summary, indent=1))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps({"summary": summary, "pieces": pieces}, indent=1))
     if args.figure:
         _figure(pieces, summary, args.figure)
+    compact = [{k: v for k, v in p.items() if k in ("part", "piece", "kind", "up", "down")} for p in pieces]
+    Path(args.out).write_text(json.dumps({"summary": summary, "pieces": compact}, indent=0))
 
 
 def _figure(pieces, summary, path):
@@ -182,6 +188,46 @@ def _figure(pieces, summary, path):
     fig.savefig(path, dpi=110)
 
 
+def sweep(args):
+    """select (every piece refined) against a dense exact sweep of every basket piece (fast depths)."""
+    from hypothesis import given, settings, HealthCheck
+    from exactgrasp.testing import convex_polygons, scenes
+
+    drawn = []
+
+    @settings(max_examples=args.random, derandomize=True, database=None, deadline=None,
+              suppress_health_check=list(HealthCheck))
+    @given(scenes(convex_polygons(min_vertices=3, max_vertices=6)))
+    def collect(data):
+        drawn.append(data)
+
+    collect()
+    parts = [("example:" + p.stem, exactgrasp.load_scene(p)) for p in sorted((HERE.parent / "examples").glob("*.json"))]
+    parts = [(n, s) for n, s in parts if all(r == 0 for r in s.finger_radius)]
+    parts += [(f"random:{i}", exactgrasp.load_scene(d)) for i, d in enumerate(drawn)]
+    rows = []
+    for name, s in parts:
+        problem = api.problem_of(s)
+        best = None
+        for seg in basket_segments(api.layout(problem), problem.shared):
+            for d in (d for _, d in _piece_profile(problem, seg, args.k)):
+                if best is None or compare(d, best) > 0:
+                    best = d
+        if best is None:
+            continue
+        r = exactgrasp.select(s, top=1, prove=False, refine_pieces=10 ** 6, tolerance=Rational(1, args.tol))
+        got = r.grasps[0].fast_depth if r.grasps else None
+        gap = float(best) - (float(got) if got is not None else 0.0)
+        rows.append({"part": name, "sweep": float(best), "select": None if got is None else float(got),
+                     "gap": gap, "relative_gap": gap / float(best) if best else 0.0,
+                     "candidates": len(r.candidates), "sweep_samples_per_piece": args.k + 1})
+        print(json.dumps(rows[-1]), flush=True)
+    worse = [r for r in rows if r["gap"] > 0]
+    print(json.dumps({"parts": len(rows), "select_below_sweep": len(worse),
+                      "max_relative_gap": max((r["relative_gap"] for r in rows), default=0.0)}))
+    Path(args.out).write_text(json.dumps(rows, indent=1))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -199,8 +245,13 @@ def main(argv=None):
     c.add_argument("--samples", type=int, default=8)
     c.add_argument("--out", default=str(HERE.parent / "docs" / "planning-conjecture.json"))
     c.add_argument("--figure", default=str(HERE.parent / "docs" / "planning-conjecture.png"))
+    w = sub.add_parser("sweep")
+    w.add_argument("--random", type=int, default=30)
+    w.add_argument("--k", type=int, default=32)
+    w.add_argument("--tol", type=int, default=32)
+    w.add_argument("--out", default="/tmp/planning-sweep.json")
     args = p.parse_args(argv)
-    {"bench": bench, "conjecture": conjecture}[args.cmd](args)
+    {"bench": bench, "conjecture": conjecture, "sweep": sweep}[args.cmd](args)
 
 
 if __name__ == "__main__":
