@@ -123,3 +123,9 @@ def _sqrt_bracket(x):
         return a, b
     r = r.a if isinstance(r, Quadratic) else r
     return r, r
+
+
+def test_depth_result_repr_is_short():
+    s = load_scene(HEXAGON)
+    r = api.depth(s, fast=True)
+    assert len(repr(r)) < 200 and "depth=0.202645" in repr(r)
