@@ -140,13 +140,18 @@ def _read_raw(scene) -> Tuple[dict, Any]:
     if hasattr(scene, "to_mapping"):
         m = scene.to_mapping()
         return m, m.pop("fingers", None)
-    if isinstance(scene, (str, os.PathLike)) and not str(scene).lstrip().startswith("{"):
-        with open(scene, encoding="utf-8") as fh:
-            m = json.load(fh, parse_float=str)
-    elif isinstance(scene, str):
-        m = json.loads(scene, parse_float=str)
-    else:
-        m = dict(scene)
+    try:
+        if isinstance(scene, (str, os.PathLike)) and not str(scene).lstrip().startswith("{"):
+            with open(scene, encoding="utf-8") as fh:
+                m = json.load(fh, parse_float=str)
+        elif isinstance(scene, str):
+            m = json.loads(scene, parse_float=str)
+        else:
+            m = dict(scene)
+    except OSError as exc:
+        raise InvalidSceneError(f"cannot read the scene: {exc.strerror or exc}", field="") from None
+    except (ValueError, TypeError) as exc:
+        raise InvalidSceneError(f"not a JSON scene: {exc}", field="") from None
     if not isinstance(m, dict):
         raise InvalidSceneError("a scene is a JSON object", field="")
     return m, m.pop("fingers", None)
