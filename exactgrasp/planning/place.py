@@ -48,7 +48,15 @@ def parse_opening(value: Any) -> Tuple[Any, Any]:
 
 
 def between(a: Any, b: Any) -> Any:
-    """A rational strictly between exact numbers ``a < b`` (of any fields; exact comparisons)."""
+    """A rational strictly between exact numbers ``a < b`` (of any fields; exact comparisons).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Quadratic
+    >>> q = between(Quadratic.sqrt(2), Quadratic.sqrt(3))
+    >>> Quadratic.sqrt(2) < q < Quadratic.sqrt(3)
+    True
+    """
     a, b = _rat(a), _rat(b)
     if _is_rational(a) and _is_rational(b):
         return (a + b) / 2
