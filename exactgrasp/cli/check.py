@@ -1,7 +1,7 @@
 """``exactgrasp check``: validate a scene and summarise it."""
 from __future__ import annotations
 
-from ._common import add_scene_argument, load_input, print_json, reduction_human
+from ._common import add_scene_argument, add_snap_option, load_scene_for, print_json, reduction_human
 
 NAME = "check"
 HELP = "validate a scene file and summarise it"
@@ -9,14 +9,16 @@ HELP = "validate a scene file and summarise it"
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
+    add_snap_option(c)
     c.add_argument("--json", action="store_true", help="machine-readable output")
 
 
 def cmd_check(args) -> int:
     from ..io.report import scene_summary
 
-    scene = load_input(args)
+    scene = load_scene_for(args)
     out = scene_summary(scene)
+    out.update({"snap": args.snap_report} if getattr(args, "snap_report", None) else {})
     if args.json:
         print_json(out)
         return 0

@@ -5,8 +5,8 @@ import json
 from decimal import Decimal, InvalidOperation
 
 from ..errors import ExactGraspError
-from ._common import (add_mode_options, add_scene_argument, dropoff_human, load_input, mode_fields, print_json,
-                      reduction_human, short)
+from ._common import (add_mode_options, add_scene_argument, add_snap_option, dropoff_human, load_scene_for,
+                      mode_fields, print_json, reduction_human, short)
 
 NAME = "depth"
 HELP = "exact depth of the basket grasp formed by the scene's fingers"
@@ -14,6 +14,7 @@ HELP = "exact depth of the basket grasp formed by the scene's fingers"
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
+    add_snap_option(c)
     c.add_argument("--json", action="store_true")
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
@@ -32,7 +33,7 @@ def cmd_depth(args) -> int:
     from ..api import depth, problem_of
     from ..io.report import depth_json
 
-    scene = problem_of(load_input(args))
+    scene = problem_of(load_scene_for(args))
     if args.certificate and args.mode == "float":
         raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
     kw = {}

@@ -1,7 +1,8 @@
 """``exactgrasp layout``: every two-finger equilibrium stance at the scene's pose."""
 from __future__ import annotations
 
-from ._common import add_mode_options, add_scene_argument, load_input, mode_fields, print_json, where
+from ._common import (add_mode_options, add_scene_argument, add_snap_option, load_scene_for, mode_fields,
+                      print_json, where)
 
 NAME = "layout"
 HELP = "every two-finger equilibrium stance at the scene's pose"
@@ -9,6 +10,7 @@ HELP = "every two-finger equilibrium stance at the scene's pose"
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
+    add_snap_option(c)
     c.add_argument("--json", action="store_true")
     add_mode_options(c)
 
@@ -18,7 +20,7 @@ def cmd_layout(args) -> int:
     from ..io.jsonout import Encoder
     from ..io.report import grasp_json, layout_json
 
-    scene = problem_of(load_input(args))
+    scene = problem_of(load_scene_for(args))
     L = layout(scene, mode=args.mode)
     g = None
     if scene.fingers is not None:

@@ -13,7 +13,7 @@ PLOT_EXPONENT = 300
 
 
 def add_arguments(c) -> None:
-    c.add_argument("what", choices=["layout", "depth", "drop-off"])
+    c.add_argument("what", choices=["layout", "depth", "drop-off", "select"])
     add_scene_argument(c)
     c.add_argument("-o", "--output", required=True, metavar="FILE.png")
 
@@ -23,7 +23,9 @@ def cmd_plot(args) -> int:
 
     scene = load_input(args)
     scene, k = _drawable(scene)
-    fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off}[args.what]
+    from ..plots.planning import plot_select
+
+    fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off, "select": plot_select}[args.what]
     path = fn(scene, args.output)
     print(f"wrote {path}")
     if k:
