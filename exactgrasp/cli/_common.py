@@ -165,9 +165,14 @@ def add_snap_option(c) -> None:
 
 def load_scene_for(args):
     """The command's scene; with ``--snap`` the fingers snapped first (:func:`exactgrasp.planning.snap`)."""
-    scene = load_input(args)
     if not getattr(args, "snap", None):
-        return scene
+        return load_input(args)
+    # Snapping reads the fingers itself (they may lie off the boundary): a scene JSON goes to it
+    # as it is, a part file through the readers first.
+    plain = str(args.scene).lower().endswith(".json") and _scene_json(args.scene) and not any(
+        getattr(args, k, None) for k in ("format", "round", "flatten", "sidecar", "finger", "center_of_mass",
+                                         "finger_radius"))
+    scene = args.scene if plain else load_input(args)
     from ..io.planning import snap_json
     from ..planning import snap
 
