@@ -205,3 +205,21 @@ def test_unequal_disc_fingers_give_a_verified_two_polygon_certificate():
     assert c["format"] == "exactgrasp-certificate/3" and "finger2_vertices" in c["scene"]
     rep = verify(c)
     assert rep.ok and rep.verdict == "verified", (rep.failure, rep.unchecked)
+
+
+def test_a_plateau_of_both_fingers_on_one_edge_is_a_candidate(bench_scene):
+    """The seeded 8-edge star rests flat on its bottom edge at 0.077 above the grasp: a plateau
+    of both fingers on one edge, below the escape at 0.0877.  It must be a candidate (a flat
+    ridge can join two lower regions), so the proof's lower bound has to pass it; the checker's
+    own enumeration has it, and the certificate verifies."""
+    s = problem_of(load_scene(bench_scene("star-8")))
+    r = depth(s)
+    assert r.escape.certified and r.depth is not None
+    from exactgrasp.basket.critical import CriticalKind, critical_values
+
+    plateaus = [c for c in critical_values(s) if c.kind == CriticalKind.CONTOUR_PLATEAU
+                and c.features[0] == c.features[1]]
+    assert any(0 < float(c.height - r.h0) < float(r.depth) for c in plateaus)
+    assert r.escape.lower - r.h0 > max(float(c.height - r.h0) for c in plateaus if c.height - r.h0 < r.depth)
+    rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
+    assert rep.ok and rep.verdict == "verified", rep.failure

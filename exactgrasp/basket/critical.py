@@ -137,7 +137,10 @@ def _contour_stationary(problem: Problem, tracer: ContourTracer, x1_y: Any, s2: 
     for j in range(P1.n):
         for k in range(P2.n):
             if P2 is P1 and j == k:
-                continue  # both fingers on one edge: a linear contour (below), never an arc
+                # Both fingers on one edge: a linear contour at a fixed orientation, a plateau
+                # when that edge is level there (proofs/escape_critical_values.md section 3).
+                out.extend(_plateaus(problem, j, k, x1_y, s2, same_edge=True))
+                continue
             if not _sigma2_range_meets(P1, j, P2, k, s2):
                 continue
             if tracer.is_linear(j, k):
@@ -172,8 +175,13 @@ def _contour_stationary(problem: Problem, tracer: ContourTracer, x1_y: Any, s2: 
     return out
 
 
-def _plateaus(problem: Problem, j: int, k: int, x1_y: Any, s2: Any) -> List[Critical]:
-    """Parallel edges: the contour is a segment at a fixed orientation; critical only where level."""
+def _plateaus(problem: Problem, j: int, k: int, x1_y: Any, s2: Any, same_edge: bool = False) -> List[Critical]:
+    """Parallel edges: the contour is a segment at a fixed orientation; critical only where level.
+
+    A plateau of both fingers on one edge whose inward normal points down (the part hangs
+    below it) is skipped: the two forces would have to pull everywhere on it, so no
+    components merge there (section 2).
+    """
     P1, P2 = problem.polygons
     b = problem.center_of_mass
     x1, x2 = problem.finger_points
@@ -193,6 +201,8 @@ def _plateaus(problem: Problem, j: int, k: int, x1_y: Any, s2: Any) -> List[Crit
         c, s = rot
         if sign(s * Vj[0] + c * Vj[1]) != 0:
             continue  # the height changes along the segment: no critical point inside it
+        if same_edge and sign(c * Vj[0] - s * Vj[1]) < 0:
+            continue  # the inward normal rot90(V_j) against the body's up (s, c): hanging below
         # A point of the segment in the square: u2 at a corner-feasible value.
         u1, u2 = _point_on_segment(v, mu)
         out.append(Critical(CriticalKind.CONTOUR_PLATEAU, _height(x1_y, rot, b, P1.point(j, u1)),

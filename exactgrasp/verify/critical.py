@@ -732,8 +732,9 @@ def _parallel(pb: _Problem, j, k, a1, e1, a2, e2) -> None:
     segments ``u1 - kappa u2 = s`` at a fixed rotation on which ``U`` is linear; a candidate only
     where it is constant (a *plateau*).
 
-    A plateau is a non-isolated critical set: section 2 keeps it whatever its multipliers (a
-    plateau whose forces are nowhere compressive is a superset entry, not filtered).
+    A plateau is a non-isolated critical set: section 2 keeps it unless its forces are nowhere
+    compressive, which for parallel edges is decided by the normals alone (both pointing down:
+    one finger must pull everywhere on it).
     """
     kappa = dot(e2, e1) / norm2(e1)
     w0 = sub(a1, a2)
@@ -748,6 +749,13 @@ def _parallel(pb: _Problem, j, k, a1, e1, a2, e2) -> None:
         g = pb.up_of(w)
         if _sgn(g[0] * e1[0] + g[1] * e1[1]) != 0:
             continue  # (R e1)_y != 0: the height changes along the segment
+        # Both inward normals pointing down (the part hangs below both edges): the finger
+        # forces (multipliers lambda_i along n_i) must sum to the weight, up, so one of them
+        # pulls everywhere on the plateau -- nowhere compressive, and the sublevel sets flow
+        # off it into the free space: no merge (section 2).  Every other plateau is kept.
+        n1, n2 = (-e1[1], e1[0]), (-e2[1], e2[0])
+        if _sgn(n1[0] * g[0] + n1[1] * g[1]) < 0 and _sgn(n2[0] * g[0] + n2[1] * g[1]) < 0:
+            continue
         h = pb.x[0][1] - (g[0] * ab[0] + g[1] * ab[1])
         if pb.in_window(h):
             pb.add(h, LevelKind.CONTOUR_PLATEAU, ("edge", j), ("edge", k))
