@@ -12,10 +12,22 @@ HELP = "draw contact space and the part like the paper's figures"
 PLOT_EXPONENT = 300
 
 
+EXAMPLE = """examples:
+  exactgrasp plot layout examples/cup.json -o cup-layout.png
+  exactgrasp plot depth examples/cup.json -o cup-depth.png --proved
+  exactgrasp plot drop-off examples/hexagon.json -o hexagon-drop-off.png"""
+
+
 def add_arguments(c) -> None:
-    c.add_argument("what", choices=["layout", "depth", "drop-off"])
+    c.add_argument("what", choices=["layout", "depth", "drop-off"],
+                   help="layout: every equilibrium stance (Figs. 2, 3); depth: the sigma0-contour and the "
+                        "stances of Theorem 1 (Figs. 4-10); drop-off: the flooded region and the saddle (Figs. 11, 12)")
     add_scene_argument(c)
-    c.add_argument("-o", "--output", required=True, metavar="FILE.png")
+    c.add_argument("-o", "--output", required=True, metavar="FILE.png",
+                   help="the image to write (PNG; .svg and .pdf by their extension)")
+    c.add_argument("--proved", action="store_true",
+                   help="depth: also run the proof of the escape and mark its critical point and bracket "
+                        "(seconds per part; the contour picture itself needs only the fast search)")
 
 
 def cmd_plot(args) -> int:
@@ -24,8 +36,21 @@ def cmd_plot(args) -> int:
     scene = load_input(args)
     scene, k = _drawable(scene)
     fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off}[args.what]
-    path = fn(scene, args.output)
+    result = None
+    if args.what == "depth" and args.proved:
+        from ..api import depth
+
+        result = depth(scene)
+    path = fn(scene, args.output, result)
     print(f"wrote {path}")
+    if args.what != "layout" and scene.fingers is not None:
+        from ..api import grasp_status
+
+        g = grasp_status(scene)
+        if not g.basket:
+            print(f"note: not a basket grasp ({g.reason}): the figure shows the part, its fingers and the reason")
+    for note in scene.notes:
+        print(f"note: {note}")
     if k:
         print(f"note: the part is drawn scaled by 2**{-k} (its coordinates are beyond what doubles can draw)")
     return 0
