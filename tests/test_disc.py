@@ -688,9 +688,9 @@ def test_unequal_radii_layout_reports_and_plots(tmp_path):
     dj = depth_json(d)
     st = d.traces[0].stop
     # Each finger's arclength is measured on its own polygon.
-    want = arclength_decimal(red.polygons[1], st.point.f2[0], st.point.f2[1], 20)
-    assert dj["contour"][0]["stop"]["finger2"]["s"] == want
-    assert want != arclength_decimal(red.polygons[0], st.point.f2[0], st.point.f2[1], 20)
+    want = arclength_decimal(red.polygons[1], st.point.f2[0], st.point.f2[1], 30)
+    assert dj["contour"][0]["stop"]["finger2"]["s"]["decimal"] == want
+    assert want != arclength_decimal(red.polygons[0], st.point.f2[0], st.point.f2[1], 30)
     oj = dropoff_json(drop_off(s))
     assert oj["disc"]["sigma1_first_order_error"] == pytest.approx(float(sum(red.reduction.etas)))
     from exactgrasp.verify import verify

@@ -76,7 +76,8 @@ def test_cli_layout_json_is_the_plain_report(capsys):
     g["pieces"] = L.pieces_holding(*s.fingers)
     ref = layout_json(L, g)
     got = json.loads(out)
-    ref.update({k: got[k] for k in ("mode", "certain", "fell_back", "filter")})
+    ref.update({k: got[k] for k in ("mode", "certain", "fell_back", "filter", "notes")})
+    ref = {"format": got["format"], "version": got["version"], **ref}
     assert out == json.dumps(ref, indent=2) + "\n"
 
 
@@ -90,7 +91,8 @@ def test_contact_json(u):
         assert c["edge"] == 3 and c["vertex"] == 3 and c["u"] == num(Rational(0))
     else:
         assert c["edge"] == 2 and ("vertex" in c) == (u == 0) and c["u"] == num(u)
-        assert c["s"] == arclength_decimal(P, 2, u, 20)
+        assert c["s"]["decimal"] == arclength_decimal(P, 2, u, 30) and c["s"]["exact"] is None
+        assert c["s"]["float"] == float(c["s"]["decimal"]) and c["s"]["reason"]
 
 
 def test_fast_decimal_is_to_decimal():

@@ -27,7 +27,7 @@ from ._budget import add_budget_options, budgets
 __all__ = ["main", "build_parser", "COMMANDS"]
 
 #: The command modules, in the order ``exactgrasp --help`` lists them.
-COMMANDS = ["check", "layout", "depth", "drop_off", "verify", "vectors", "plot", "batch"]
+COMMANDS = ["check", "layout", "depth", "drop_off", "verify", "report", "vectors", "plot", "batch"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -41,13 +41,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="exactgrasp", description=(
         "Exact certification of two-finger basket grasps of polygons: layout of equilibrium "
         "stances, basket depth and drop-off, computed in contact space."), epilog=(
+        "example: exactgrasp depth examples/diamond.json   (exactgrasp COMMAND --help: each command's "
+        "options and examples)\n"
         "exit status: 0 answer, 1 certificate rejected (verify), 2 bad input, 3 float mode declined, "
-        "4 engine limit, budget or internal failure"))
+        "4 engine limit, budget or internal failure"), formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--version", action="version", version=f"exactgrasp {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         mod = importlib.import_module(f".{name}", __name__)
-        c = sub.add_parser(mod.NAME, help=mod.HELP)
+        # Every subcommand's help ends with examples (its module's EXAMPLE), kept as written.
+        c = sub.add_parser(mod.NAME, help=mod.HELP, description=mod.HELP[:1].upper() + mod.HELP[1:] + ".",
+                           epilog=getattr(mod, "EXAMPLE", None), formatter_class=argparse.RawDescriptionHelpFormatter)
         mod.add_arguments(c)
         add_budget_options(c)
         c.set_defaults(func=mod.run)
@@ -65,6 +69,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version (0) or a bad option (2, one line): a status, in-process too
         return exc.code if isinstance(exc.code, int) else 2
+    args.argv = list(argv) if argv is not None else sys.argv[1:]  # what made the output (the report page says)
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return 2
@@ -78,7 +83,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             from ._common import print_json
 
             if getattr(args, "json", False):
-                print_json(uncertain_report(args.mode, exc))
+                from ._common import with_header
+
+                print_json(with_header(uncertain_report(args.mode, exc)))
             else:
                 print(f"uncertain: the float path could not certify this result ({_one_line(exc)}); "
                       "rerun with --mode auto or --mode exact")
@@ -128,7 +135,9 @@ def _report(args, exc: BaseException) -> int:
         limit = getattr(exc, "limit", None)
         if isinstance(limit, str):
             err["limit"] = limit
-        print(json.dumps({"error": err}))
+        from ..io.jsonout import REPORT_FORMAT
+
+        print(json.dumps({"format": REPORT_FORMAT, "version": __version__, "error": err}))
     else:
         print(line, file=sys.stderr)
     return status

@@ -20,8 +20,50 @@ def short(text: str, width: int) -> str:
     return mant[: max(3, width - len(sep + exp))] + sep + exp
 
 
-def dec(x: Dict[str, Any]) -> str:
-    return x["decimal"] if isinstance(x, dict) else str(x)
+def dec(x: Any, why: str = "not determined") -> str:
+    """A number of a JSON report as text: its 30-digit decimal; ``—`` and the reason for null.
+
+    A float-mode enclosure (``"exact": null`` with an ``interval``) says so.
+
+    Examples
+    --------
+    >>> dec({"exact": "1/3", "decimal": "0.333333333333333333333333333333", "float": 0.3333333333333333})
+    '0.333333333333333333333333333333'
+    >>> dec(None, "not a basket grasp")
+    '— (not a basket grasp)'
+    """
+    if x is None:
+        return f"— ({why})"
+    if not isinstance(x, dict):
+        return str(x)
+    if x.get("exact") is None and "interval" in x:
+        lo, hi = x["interval"]
+        return f"{x['decimal']} (float mode: certified enclosure [{lo}, {hi}])"
+    return str(x["decimal"])
+
+
+def exact_line(x: Any) -> str:
+    """The exact text of a report number, or ``—`` with the reason it has none."""
+    if x is None:
+        return "— (not determined)"
+    if x.get("exact") is not None:
+        return str(x["exact"])
+    if "interval" in x:
+        return "— (float mode writes certified enclosures, not exact values: rerun with --mode auto)"
+    return f"— ({x.get('reason', 'not exact')})"
+
+
+def with_header(out: Dict[str, Any]) -> Dict[str, Any]:
+    """``out`` behind the keys every ``--json`` report starts with (``format``, ``version``)."""
+    from .. import __version__
+    from ..io.jsonout import REPORT_FORMAT
+
+    return {"format": REPORT_FORMAT, "version": __version__, **out}
+
+
+def print_notes(notes, indent: str = "  ") -> None:
+    for note in notes:
+        print(f"{indent}note: {note}")
 
 
 def mode_fields(out: Dict[str, Any], args, *results) -> None:
@@ -53,7 +95,7 @@ def add_mode_options(c) -> None:
 def reduction_human(out: Dict[str, Any]) -> None:
     d = out.get("disc")
     if d:
-        lb = f"; depth >= {short(d['depth_lower_bound']['decimal'], 14)} (point fingers)" if "depth_lower_bound" in d else ""
+        lb = f"; depth >= {dec(d['depth_lower_bound'])} (point fingers)" if "depth_lower_bound" in d else ""
         if isinstance(d["radius"], list):  # unequal radii: one polygon per finger
             (r1, r2), (n1, n2), (e1, e2) = d["radius"], d["polygon_vertices"], d["etas"]
             print(f"  disc fingers r1 = {r1}, r2 = {r2}: point fingers on a {n1}-gon and a {n2}-gon approximating "
@@ -72,13 +114,20 @@ def dropoff_human(out: Dict[str, Any]) -> None:
         print(f"not a basket grasp: {out['reason']}")
         return
     if out.get("sigma1") is None:
-        print(f"  drop-off: {'; '.join(out.get('notes', []))}")
+        why = "; ".join(out.get("notes", [])) or "no drop-off opening"
+        print(f"  drop-off opening sigma1 = {dec(None, why)}")
         return
-    print(f"  drop-off opening sigma1 = {out['sigma1']['decimal']}")
-    print(f"  safety margin sigma1 - sigma0 = {out['margin']['decimal']}")
+    print(f"  drop-off opening sigma1 = {dec(out['sigma1'])}")
+    print(f"  safety margin sigma1 - sigma0 = {dec(out['margin'])}")
     for sd in out["saddles"]:
         feats = " / ".join(f"{k} {i}" for k, i in sd["features"])
         print(f"  saddle: {sd['kind']} ({feats}) at {where(sd['finger1'])}, {where(sd['finger2'])}")
+
+
+def add_json_option(c) -> None:
+    c.add_argument("--json", action="store_true",
+                   help='machine-readable report on stdout ("format": "exactgrasp-report/1"; every number as '
+                        '{"exact", "decimal", "float"}); errors as {"error": {...}} with the same exit status')
 
 
 def add_scene_argument(c) -> None:

@@ -6,6 +6,9 @@ import sys
 
 NAME = "batch"
 HELP = "certify a catalog of parts (JSONL of scenes, folder or glob of scene / CAD files): one JSON line per part"
+EXAMPLE = """examples:
+  exactgrasp batch 'parts/*.dxf' -o results.jsonl --workers 2
+  exactgrasp batch catalog.jsonl -o results.jsonl --ops depth --fast --dask-local 2"""
 
 
 def add_arguments(c) -> None:
@@ -37,7 +40,7 @@ def add_arguments(c) -> None:
     bar = c.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None,
                      help="show the progress bar (default: when stderr is a terminal)")
-    bar.add_argument("--no-progress", dest="progress", action="store_false")
+    bar.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
     add_part_options(c, with_format=False)
 
 

@@ -5,16 +5,20 @@ import json
 from decimal import Decimal, InvalidOperation
 
 from ..errors import ExactGraspError
-from ._common import (add_mode_options, add_scene_argument, dropoff_human, load_input, mode_fields, print_json,
-                      reduction_human, short)
+from ._common import (add_json_option, add_mode_options, add_scene_argument, dec, dropoff_human, exact_line,
+                      load_input, mode_fields, print_json, print_notes, reduction_human, with_header)
 
 NAME = "depth"
 HELP = "exact depth of the basket grasp formed by the scene's fingers"
+EXAMPLE = """examples:
+  exactgrasp depth examples/diamond.json                 # the proved depth (seconds)
+  exactgrasp depth examples/cup.json --fast --json       # the contour search only (milliseconds)
+  exactgrasp depth examples/hexagon.json --drop-off --certificate hexagon.cert.json"""
 
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
-    c.add_argument("--json", action="store_true")
+    add_json_option(c)
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
     c.add_argument("--fast", action="store_true",
@@ -66,52 +70,58 @@ def cmd_depth(args) -> int:
 
         with open(args.certificate, "w", encoding="utf-8") as fh:
             json.dump(depth_certificate(scene, res, dres), fh, indent=2)
+    notes = list(scene.notes) + [n for n in out.get("notes", []) if n not in scene.notes]
+    if notes:
+        out["notes"] = notes
     if args.json:
-        print_json(out)
+        print_json(with_header(out))
         return 0
     if not out["basket"]:
         print(f"not a basket grasp: {out['reason']}")
+        print_notes(notes)
         return 0
     print(f"basket grasp of {args.scene}")
-    print(f"  sigma0 = {short(out['sigma0']['decimal'], 20)}   h0 = {out['h0']['exact']}")
+    print(f"  sigma0 = {dec(out['sigma0'])}   h0 = {exact_line(out['h0'])}")
     esc = out.get("escape")
     fast = out["fast"]
     if out.get("caged"):
         print("  caged: no collision-free motion frees the part (proved); depth is infinite")
     elif out["depth"] is not None:
-        print(f"  depth = {out['depth']['decimal']}")
-        print(f"        = {out['depth']['exact']}")
+        print(f"  depth = {dec(out['depth'])}")
+        print(f"        = {exact_line(out['depth'])}")
         if esc is not None:
             crit = esc["critical"][0] if esc["critical"] else None
             what = f" at a {crit['kind']} critical point" if crit else ""
-            print(f"  proved{what}: no escape below {short(esc['lower']['decimal'], 14)}, an escape route within "
-                  f"{short(esc['upper']['decimal'], 14)}, and it is the only candidate between "
+            print(f"  proved{what}: no escape below {dec(esc['lower'])}, an escape route within "
+                  f"{dec(esc['upper'], 'none certified')}, and it is the only candidate between "
                   f"({esc['candidates']} candidates, {esc['boxes']} boxes, {esc['seconds']} s)")
         elif fast["escape_certified"] is True:
             print("  (fast) escape certified: past the limiting exit the part slides off both fingers level and falls")
         elif fast["escape_certified"] is False:
             ub = fast.get("depth_upper_bound")
             print("  (fast) escape not certified: the depth is a lower bound"
-                  + (f" (a certified escape route lies {short(ub['decimal'], 14)} above the grasp)" if ub else ""))
+                  + (f" (a certified escape route lies {dec(ub)} above the grasp)" if ub else ""))
     elif esc is not None:
-        lo = short(esc["lower"]["decimal"], 14) if esc["lower"] else "0"
-        hi = short(esc["upper"]["decimal"], 14) if esc["upper"] else "unbounded"
-        print(f"  depth not proved ({esc['budget'] or 'see the notes'}): certified bracket {lo} < depth <= {hi}")
+        lo = dec(esc["lower"]) if esc["lower"] else "0"
+        hi = dec(esc["upper"]) if esc["upper"] else "unbounded"
+        print(f"  depth = {dec(None, 'not proved: ' + (esc['budget'] or 'see the notes') + ' budget reached')}; "
+              f"certified bracket {lo} < depth <= {hi}")
     else:
-        print("  depth: not determined (the sigma0-contour closes without a barrier and no free "
-              "single-finger saddle lies above the grasp); see the notes")
+        print("  depth = " + dec(None, "not determined: the sigma0-contour closes without a barrier and no free "
+                                       "single-finger saddle lies above the grasp; see the notes"))
     if esc is not None and fast["depth"] is not None and fast["depth"] != out["depth"]:
-        print(f"  contour search (fast) = {short(fast['depth']['decimal'], 20)}: the part is caught again past it")
+        print(f"  contour search (fast) = {dec(fast['depth'])}: the part is caught again past it")
     if out.get("first_puncture") is not None and out["first_puncture"] != out["depth"]:
-        print(f"  first puncture (Theorem 1, the paper's value) = {out['first_puncture']['decimal']}")
+        print(f"  first puncture (Theorem 1, the paper's value) = {dec(out['first_puncture'])}")
     print("  contour-search candidates (relative height, kind, features):")
     # Sorted by the decimal, which keeps its exponent where doubles under- or overflow.
-    for c in sorted(out["stances"], key=lambda c: _decimal_key(c["relative_height"]["decimal"])):
+    rows = sorted(out["stances"], key=lambda c: _decimal_key(c["relative_height"]["decimal"]))
+    width = max([len(dec(c["relative_height"])) for c in rows] + [1])
+    for c in rows:
         feats = " / ".join(f"{k} {i}" for k, i in c["features"])
         mark = "  <- limiting" if c["relative_height"] == fast["depth"] else ""
-        print(f"    {short(c['relative_height']['decimal'], 14):>14}  {c['kind']:<22} {feats}{mark}")
-    for note in out["notes"]:
-        print(f"  note: {note}")
+        print(f"    {dec(c['relative_height']):>{width}}  {c['kind']:<22} {feats}{mark}")
+    print_notes(notes)
     reduction_human(out)
     if args.drop_off:
         dropoff_human(out["drop_off"])

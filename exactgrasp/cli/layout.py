@@ -1,15 +1,19 @@
 """``exactgrasp layout``: every two-finger equilibrium stance at the scene's pose."""
 from __future__ import annotations
 
-from ._common import add_mode_options, add_scene_argument, load_input, mode_fields, print_json, where
+from ._common import (add_json_option, add_mode_options, add_scene_argument, load_input, mode_fields, print_json,
+                      print_notes, where, with_header)
 
 NAME = "layout"
 HELP = "every two-finger equilibrium stance at the scene's pose"
+EXAMPLE = """examples:
+  exactgrasp layout examples/diamond.json
+  exactgrasp layout examples/cup.json --json > cup-layout.json"""
 
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
-    c.add_argument("--json", action="store_true")
+    add_json_option(c)
     add_mode_options(c)
 
 
@@ -18,7 +22,8 @@ def cmd_layout(args) -> int:
     from ..io.jsonout import Encoder
     from ..io.report import grasp_json, layout_json
 
-    scene = problem_of(load_input(args))
+    loaded = load_input(args)
+    scene = problem_of(loaded)
     L = layout(scene, mode=args.mode)
     g = None
     if scene.fingers is not None:
@@ -28,7 +33,8 @@ def cmd_layout(args) -> int:
         enc = Encoder()
         out = layout_json(L, g, enc)  # the stances are made while they are written
         mode_fields(out, args, L)
-        print_json(out, enc)
+        out["notes"] = list(loaded.notes)
+        print_json(with_header(out), enc)
         return 0
     out = layout_json(L, g, lazy=True)
     mode_fields(out, args, L)
@@ -42,6 +48,7 @@ def cmd_layout(args) -> int:
     if g is not None:
         held = f" (stance piece {', '.join(map(str, g['pieces']))})" if g["pieces"] else ""
         print(f"grasp: {g['reason']}{held}")
+    print_notes(loaded.notes)
     return 0
 
 

@@ -1,15 +1,18 @@
 """``exactgrasp verify``: re-check a certificate exactly, without the engine."""
 from __future__ import annotations
 
-from ._common import print_json
+from ._common import add_json_option, print_json, with_header
 
 NAME = "verify"
 HELP = "re-check a depth/drop-off certificate exactly (exit 1 if a claim fails)"
+EXAMPLE = """examples:
+  exactgrasp depth examples/diamond.json --drop-off --certificate diamond.cert.json
+  exactgrasp verify diamond.cert.json"""
 
 
 def add_arguments(c) -> None:
-    c.add_argument("certificate")
-    c.add_argument("--json", action="store_true")
+    c.add_argument("certificate", help="a certificate written by 'exactgrasp depth --certificate FILE'")
+    add_json_option(c)
 
 
 def cmd_verify(args) -> int:
@@ -22,7 +25,7 @@ def cmd_verify(args) -> int:
     cert = read_json(args.certificate, error=InvalidCertificateError, numbers="python", what="certificate")
     rep = verify(cert)
     if args.json:
-        print_json(rep.to_json())
+        print_json(with_header(rep.to_json()))
     elif rep.ok:
         print(f"certificate verified: {len(rep.checked)} claims hold exactly")
         for claim in rep.unchecked:

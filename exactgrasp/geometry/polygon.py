@@ -258,7 +258,12 @@ class Polygon:
             raise InvalidSceneError("the polygon has zero area", field=field_name)
         if area2 < 0:
             pts.reverse()
-            notes.append("vertices were clockwise; reversed to counter-clockwise")
+            n = len(pts)
+            of = " (after the merges above)" if len(pts) < len(points) else ""
+            # Every index a result reports is of the reversed list: say how to read it back.
+            notes.append(f"vertices were clockwise; reversed to counter-clockwise: vertex i of the results is input "
+                         f"vertex {n - 1} - i{of}, edge j is input edge ({n - 2} - j) mod {n} run the other way "
+                         "(u read as 1 - u); contact-form fingers are read in the input's own numbering")
         return Polygon(tuple(pts), tuple(notes))
 
     # -- combinatorics -------------------------------------------------------------

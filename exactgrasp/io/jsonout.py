@@ -28,6 +28,10 @@ True
 """
 from __future__ import annotations
 
+#: The format of every ``--json`` report of the command line (certificates and test vectors
+#: have their own); defined here, beside the writer, so an error report needs no number code.
+REPORT_FORMAT = "exactgrasp-report/1"
+
 import json
 from json.encoder import encode_basestring_ascii as _enc_str
 from typing import Any, Callable, Dict, Iterator, List, Optional, TextIO, Tuple

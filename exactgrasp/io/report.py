@@ -4,6 +4,13 @@ Every number is ``{"exact": ..., "decimal": ..., "float": ...}``
 (:func:`exactgrasp.numbers.number_to_json`): ``exact`` is ``p/q`` for a
 rational and ``root([c0, ..., cn], [lo, hi])`` for an irrational algebraic
 number (integer coefficients low to high degree, rational isolating interval).
+``decimal`` has 30 significant digits.  A number that is not written exactly has
+``"exact": null`` and says why in ``"reason"``: an angle in degrees (transcendental;
+the rotation itself is exact as ``cos``, ``sin``), an arclength ``s`` or the perimeter
+(sums of square roots; a contact is exact as ``edge``, ``u``), a float-mode enclosure.
+
+Every command's report starts with :func:`report_header`: ``"format":
+"exactgrasp-report/1"`` and the tool's ``"version"``.
 """
 from __future__ import annotations
 
@@ -20,9 +27,43 @@ from ..numbers._json import JSON_DIGITS
 from ..numbers.doubles import double_above, double_below, to_double
 from json.encoder import encode_basestring_ascii as _enc_str
 
-from .jsonout import Encoder, RawJSON, Streamed
+from .jsonout import REPORT_FORMAT, Encoder, RawJSON, Streamed
 
 _MPQ = type(Rational(0))
+
+#: Why a sum of edge lengths has no exact text (the exact degree of such a sum is 2^edges).
+ARCLENGTH_REASON = "a sum of square roots (the contact is exact as edge and u)"
+ANGLE_REASON = "transcendental (the rotation is exact as cos and sin)"
+
+
+def report_header() -> Dict[str, Any]:
+    """The keys every ``--json`` report starts with: its format and the tool's version.
+
+    Examples
+    --------
+    >>> report_header()["format"]
+    'exactgrasp-report/1'
+    """
+    from .. import __version__
+
+    return {"format": REPORT_FORMAT, "version": __version__}
+
+
+def inexact(decimal: str, reason: str, value: Optional[float] = None) -> Dict[str, Any]:
+    """A number that has no exact text, in the convention: ``exact`` null, 30 digits, ``reason``.
+
+    Examples
+    --------
+    >>> inexact("12.0000000000000000000000000000", "a sum of square roots")["float"]
+    12.0
+    """
+    if value is None:
+        try:
+            value = float(decimal)
+        except (OverflowError, ValueError):
+            value = None
+    return {"exact": None, "decimal": decimal, "float": _finite(value) if value is not None else None,
+            "reason": reason}
 
 
 def num(x: Any) -> Dict[str, Any]:
@@ -72,7 +113,7 @@ def contact_json(polygon, edge: int, u: Any) -> Dict[str, Any]:
     e = edge % n
     if _is_one(u):
         e, u = (e + 1) % n, 0
-    out = {"edge": e, "u": num(u), "s": arclength_decimal(polygon, e, u, 20)}
+    out = {"edge": e, "u": num(u), "s": inexact(arclength_decimal(polygon, e, u, JSON_DIGITS), ARCLENGTH_REASON)}
     if _is_zero(u):
         out["vertex"] = e
     return out
@@ -102,7 +143,7 @@ def scene_summary(scene) -> Dict[str, Any]:
         "area": num(P.area),
         "centroid": [num(v) for v in P.centroid],
         "center_of_mass": [num(v) for v in scene.center_of_mass],
-        "perimeter": perimeter_decimal(P, 30),
+        "perimeter": inexact(perimeter_decimal(P, JSON_DIGITS), ARCLENGTH_REASON),
         "notes": list(scene.notes),
     }
     if scene.fingers is not None:
@@ -413,12 +454,41 @@ def _deg(pt) -> float:
     return _deg_cs(pt.c, pt.s)
 
 
-def _deg_cs(c, s) -> float:
-    import math
+def _deg_cs(c, s) -> Dict[str, Any]:
+    """The angle of the rotation ``(c, s)`` in degrees, 30 digits (``exact`` null: transcendental).
 
-    # An auto-mode ball is written by its exact value (as num() does), so the angle is the
-    # exact mode's, not one read off the enclosure's midpoint.
-    return math.degrees(math.atan2(_display_float(s), _display_float(c)))
+    An auto-mode ball is written by its exact value (as :func:`num` does), so the angle is the
+    exact mode's, not one read off the enclosure's midpoint; a float-mode ball's angle is its
+    midpoint's, with 16 digits.
+    """
+    import mpmath
+
+    from ..numbers.ball import Ball
+
+    def exact(x):
+        if isinstance(x, Ball):
+            return x.exact() if x.has_exact else None
+        return x
+
+    ce, se = exact(c), exact(s)
+    if ce is None or se is None:
+        deg = math.degrees(math.atan2(_display_float(s), _display_float(c)))
+        return inexact(repr(deg), ANGLE_REASON + "; float mode: from the enclosures' midpoints", deg)
+    with mpmath.workdps(JSON_DIGITS + 15):
+        cm = mpmath.mpf(_long_decimal(ce))
+        sm = mpmath.mpf(_long_decimal(se))
+        deg = mpmath.degrees(mpmath.atan2(sm, cm))
+        text = mpmath.nstr(deg, JSON_DIGITS, strip_zeros=False) if deg else "0"
+    return inexact(text, ANGLE_REASON, float(deg))
+
+
+def _long_decimal(x) -> str:
+    """``x`` with 45 significant digits (guard digits for a 30-digit angle)."""
+    if type(x) is _MPQ or isinstance(x, int):
+        return _decimal(Rational(x), JSON_DIGITS + 15)
+    if isinstance(x, Quadratic) and not x.is_rational:
+        x = x.to_algebraic()
+    return x.to_decimal(JSON_DIGITS + 15)
 
 
 def _display_float(x) -> float:

@@ -1,8 +1,9 @@
 """Exact test vectors for other implementations (``exactgrasp vectors OUT_DIR``).
 
 :func:`write_vectors` writes one JSON file per scene -- the bundled examples
-(``examples/*.json`` next to the package, when present) and basket scenes
-drawn from :func:`exactgrasp.testing.basket_scenes` with fixed seeds -- plus
+(``exactgrasp/examples/*.json``, shipped as package data) and basket scenes
+drawn from :func:`exactgrasp.testing.basket_scenes` with fixed seeds (these need hypothesis,
+the extra ``vectors``; without it the command says so in one line) -- plus
 ``index.json`` and a ``README.md`` that documents the format.  The output is
 deterministic: the same library and hypothesis versions write the same bytes.
 
@@ -34,12 +35,21 @@ NUMBER_CONVENTION = (
 )
 
 
-def _repo_examples() -> List[Path]:
-    root = Path(__file__).resolve().parent.parent.parent
-    ex = root / "examples"
-    if not ex.is_dir():
-        return []
-    return sorted(ex.glob("*.json"))
+def bundled_examples() -> List[Path]:
+    """The example scenes shipped with the package (``exactgrasp/examples/*.json``), sorted.
+
+    Examples
+    --------
+    >>> [p.name for p in bundled_examples()][:2]
+    ['cup.json', 'diamond.json']
+    """
+    from importlib.resources import files
+
+    ex = files("exactgrasp") / "examples"
+    return sorted(Path(str(p)) for p in ex.iterdir() if p.name.endswith(".json"))
+
+
+_repo_examples = bundled_examples
 
 
 def generated_scene(seed: int) -> Optional[Dict[str, Any]]:
@@ -49,9 +59,15 @@ def generated_scene(seed: int) -> Optional[Dict[str, Any]]:
     no example database and only the generate phase.  Returns ``None`` when
     no basket scene can be drawn.
     """
+    from .formats._extras import require
+
+    hyp = require("hypothesis", "vectors", "drawing the generated scenes of 'exactgrasp vectors' "
+                  "(or pass --seeds 0 for the bundled examples alone)")
     from hypothesis import HealthCheck, Phase, given, settings
     from hypothesis import seed as hseed
     from hypothesis.errors import Unsatisfiable
+
+    del hyp
 
     from ..testing import basket_scenes
 
@@ -151,6 +167,12 @@ def write_vectors(out_dir, seeds: Iterable[int] = range(20)) -> List[str]:
     from ..errors import ExactGraspError
     from ..scene import load_scene
 
+    seeds = list(seeds)
+    if seeds:  # before any file is written: a missing hypothesis is one line, not half a folder
+        from .formats._extras import require
+
+        require("hypothesis", "vectors", "drawing the generated scenes of 'exactgrasp vectors' "
+                "(or pass --seeds 0 for the bundled examples alone)")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written: List[str] = []
@@ -201,7 +223,8 @@ equilibria, basket depth, critical drop-off opening).
 
 ## Files
 
-* `example-<name>.json`: the scenes bundled in the repository's `examples/`.
+* `example-<name>.json`: the example scenes shipped with exactgrasp (`exactgrasp/examples/`,
+  the repository's `examples/`).
 * `generated-<seed>.json`: basket scenes drawn by the hypothesis strategy
   `exactgrasp.testing.basket_scenes()` with `@seed(<seed>)`,
   `derandomize=True`, no example database, generate phase only (the first

@@ -423,7 +423,7 @@ def theorem1_stances(res) -> List[Dict[str, Any]]:
     >>> r = depth(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                       "fingers": [["1", "-1"], ["3", "-1"]]}), fast=True)
     >>> [(t["name"], t["stance"] is not None) for t in theorem1_stances(r)]
-    [('h⁻', True), ('h⁺', True), ('h₁', False), ('h₂', False)]
+    [('h⁻', True), ('h⁺', True), ('h₁', True), ('h₂', True)]
     """
     from ..numbers.kernel import to_algebraic
 

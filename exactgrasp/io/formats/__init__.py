@@ -399,8 +399,8 @@ def scene_of(part: PartFile):
 
     Examples
     --------
-    >>> scene_of(parse_part(b"POLYGON ((0 0, 0 1, 1 0))", "wkt")).notes
-    ('vertices were clockwise; reversed to counter-clockwise',)
+    >>> [n.split(":")[0] for n in scene_of(parse_part(b"POLYGON ((0 0, 0 1, 1 0))", "wkt")).notes]
+    ['vertices were clockwise; reversed to counter-clockwise']
     """
     from ...scene import load_scene
 
