@@ -283,6 +283,7 @@ same versions of exactgrasp and hypothesis writes the same bytes.
 
 Example: `root([-2, 0, 1], [7/5, 10/7])` is the square root of 2.  Contact
 parameters, rotations `(cos, sin)` of the part relative to the grasp pose,
-multipliers and heights are exact; angles in `degrees` are floats for
-display only.
+multipliers and heights are exact; angles in `degrees` and arclengths `s`
+have `"exact": null` (an angle is transcendental, an arclength a sum of
+square roots) with a 30-digit `decimal` and a `reason`, for display only.
 """

@@ -319,7 +319,9 @@ def plot_layout(scene, path: str, layout=None) -> str:
             lab = None
         if dots[st]:
             xy = np.array(dots[st])
-            ax.scatter(xy[:, 0], xy[:, 1], s=14 if n <= 24 else 5, color=col, zorder=ZORDER[st] + 0.5, label=lab)
+            big = n > 24 and st != "basket"  # many point pieces: small and translucent under the baskets
+            ax.scatter(xy[:, 0], xy[:, 1], s=14 if n <= 24 else (3 if big else 6), color=col,
+                       alpha=0.5 if big else 1.0, linewidths=0, zorder=ZORDER[st] + 0.5, label=lab)
     named: Tuple[List[int], List[int]] = ([], [])
     if scene.fingers is not None:
         c1, c2 = scene.fingers
