@@ -230,8 +230,9 @@ def _draw_part(ax, polygon, com, fingers=(), rotation=(1.0, 0.0), d=(0.0, 0.0), 
         ax.plot(x, y, marker="^", color="#d95f02", ms=7 if small else 9, mec="black", zorder=8)
     ax.set_aspect("equal")
     ax.margins(0.12)
-    if small:
-        ax.tick_params(labelsize=6)
+    if small:  # a panel of the depth figure: the picture, not its coordinates
+        ax.set_xticks([])
+        ax.set_yticks([])
 
 
 def _outside_legend(ax, ncol: int = 3) -> None:
@@ -243,6 +244,8 @@ def _outside_legend(ax, ncol: int = 3) -> None:
 
 def _save(fig, plt, path: str) -> str:
     # The legends sit outside the axes: the tight bounding box keeps them (and the titles) whole.
+    # It is the figure's one layout pass (spacing is fixed where the axes are made; no
+    # tight_layout, which would lay out every text once more).
     fig.savefig(path, dpi=DPI, bbox_inches="tight", pad_inches=0.12)
     plt.close(fig)
     return path
@@ -280,7 +283,7 @@ def plot_layout(scene, path: str, layout=None) -> str:
     L = layout if layout is not None else compute_layout(scene)
     B, B2 = _boundaries(scene)
     n = B.P.n
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 6.2), gridspec_kw={"width_ratios": [1.25, 1]})
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 6.2), gridspec_kw={"width_ratios": [1.25, 1], "wspace": 0.42})
     S1, S2, sig = _sigma_field(B, B2=B2)
     _sigma_background(fig, ax, S1, S2, sig, levels=14)
     segs: Dict[str, List] = {"basket": [], "unstable": [], "degenerate": []}
@@ -348,7 +351,6 @@ def plot_layout(scene, path: str, layout=None) -> str:
         ax2.scatter(pts[:, 0], pts[:, 1], s=10 if n <= 24 else 3, color=COLORS["basket"], zorder=5)
     ax2.set_title("the part at its pose (gravity −y)", fontsize=10)
     _outside_legend(ax2, ncol=1)
-    fig.tight_layout()
     return _save(fig, plt, path)
 
 
@@ -535,7 +537,7 @@ def plot_depth(scene, path: str, result=None) -> str:
     shown = {id(e["stance"]) for e in entries if e["stance"] is not None}
     extra = [c for c in res.limiting if id(c.stance) not in shown][:1]
     fig = plt.figure(figsize=(17, 7.4))
-    gs = fig.add_gridspec(2, 4, width_ratios=[2.3, 1, 1, 1])
+    gs = fig.add_gridspec(2, 4, width_ratios=[2.3, 1, 1, 1], wspace=0.28, hspace=0.42, bottom=0.1)
     ax = fig.add_subplot(gs[:, 0])
     S1, S2, sig = _sigma_field(B, B2=B2)
     s0 = float(res.sigma0)
@@ -585,7 +587,6 @@ def plot_depth(scene, path: str, result=None) -> str:
              "single": not c.source.is_contour, "limiting": True, "relative_height": res.fast_depth}
         _stance_panel(fig.add_subplot(slot), scene, res, e, True)
     fig.text(0.5, 0.005, _depth_summary(res), ha="center", va="bottom", fontsize=9)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
     return _save(fig, plt, path)
 
 
@@ -593,7 +594,7 @@ def _not_a_basket(scene, path: str, reason: str, what: str) -> str:
     """The picture of fingers that do not form a basket: where they are, and why not."""
     plt = _plt()
     B, B2 = _boundaries(scene)
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5.8), gridspec_kw={"width_ratios": [1.2, 1]})
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5.8), gridspec_kw={"width_ratios": [1.2, 1], "wspace": 0.42})
     S1, S2, sig = _sigma_field(B, B2=B2)
     _sigma_background(fig, ax, S1, S2, sig)
     c1, c2 = scene.fingers
@@ -605,7 +606,6 @@ def _not_a_basket(scene, path: str, reason: str, what: str) -> str:
                named_vertices=[c1.edge, c2.edge], named_edges=[c1.edge, c2.edge])
     ax2.set_title("the part and its fingers", fontsize=10)
     fig.text(0.5, 0.01, f"not a basket grasp: {reason}", ha="center", fontsize=9, wrap=True)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
     return _save(fig, plt, path)
 
 
@@ -660,7 +660,7 @@ def plot_drop_off(scene, path: str, result=None) -> str:
     if not res.basket:
         return _not_a_basket(scene, path, res.reason, "drop-off")
     B, B2 = _boundaries(scene)
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 6.2), gridspec_kw={"width_ratios": [1.25, 1]})
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 6.2), gridspec_kw={"width_ratios": [1.25, 1], "wspace": 0.42})
     m = 260
     S1, S2, sig = _sigma_field(B, m, B2)
     s0 = float(res.sigma0)
@@ -723,5 +723,4 @@ def plot_drop_off(scene, path: str, result=None) -> str:
         _draw_part(ax2, scene.polygon, scene.center_of_mass, scene.finger_points, disc=scene.reduction,
                    labels=True)
         ax2.set_title("no drop-off opening: " + "; ".join(res.notes)[:90], fontsize=9)
-    fig.tight_layout()
     return _save(fig, plt, path)
