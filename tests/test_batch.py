@@ -221,10 +221,12 @@ def _same(orig, back, where="") -> None:
     if isinstance(orig, dict):
         assert sorted(orig) == sorted(back), where
         for k in orig:
-            if k == "degrees":
-                assert abs(orig[k] - back[k]) < 1e-9, where
-            elif k == "s" and isinstance(orig[k], str):  # arclength decimal of an enclosure
-                assert abs(float(orig[k]) - float(back[k])) <= 1e-12 * max(1.0, abs(float(orig[k]))), where
+            if k == "degrees":  # {"exact": null, "decimal", "float", "reason"}: display only
+                assert orig[k]["exact"] is None and back[k]["exact"] is None, where
+                assert abs(orig[k]["float"] - back[k]["float"]) < 1e-9, where
+            elif k == "s":  # arclength decimal (of an enclosure in float mode): exact null, display only
+                a, b = float(orig[k]["decimal"]), float(back[k]["decimal"])
+                assert orig[k]["exact"] is None and abs(a - b) <= 1e-12 * max(1.0, abs(a)), where
             else:
                 _same(orig[k], back[k], f"{where}.{k}")
     elif isinstance(orig, list):
