@@ -45,6 +45,13 @@ _LAZY = {
     "batch": ("io.batch", "batch"),
     "read_scene": ("io.formats", "read_scene"),
     "read_part": ("io.formats", "read_part"),
+    "place": ("planning", "place"),
+    "select": ("planning", "select"),
+    "snap": ("planning", "snap"),
+    "PlaceResult": ("planning", "PlaceResult"),
+    "SelectResult": ("planning", "SelectResult"),
+    "SnapResult": ("planning", "SnapResult"),
+    "PlannedGrasp": ("planning", "PlannedGrasp"),
 }
 
 
@@ -90,4 +97,11 @@ __all__ = [
     "batch",
     "read_scene",
     "read_part",
+    "place",
+    "select",
+    "snap",
+    "PlaceResult",
+    "SelectResult",
+    "SnapResult",
+    "PlannedGrasp",
 ]

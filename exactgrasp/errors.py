@@ -51,6 +51,11 @@ __all__ = [
     "MissingExtraError",
     "BudgetExceededError",
     "BudgetInterrupt",
+    "InvalidOptionError",
+    "MalformedAnswerError",
+    "OracleDisagreementError",
+    "PlanningError",
+    "SnapError",
 ]
 
 
@@ -323,3 +328,57 @@ class BudgetInterrupt(BaseException):
 
     def as_error(self) -> EngineLimitError:
         return EngineLimitError(self.message, **self.data)
+class InvalidOptionError(ExactGraspError, ValueError):
+    """A command-line or API option is not valid (``.field`` names it: ``"--suite"``, ``"--field"``...)."""
+
+    def __init__(self, message: str, field: str = "", **data: Any) -> None:
+        super().__init__(message, field=field, **data)
+
+
+class MalformedAnswerError(ExactGraspError, ValueError):
+    """Another implementation's answer is not in the conformance schema (``.field`` names the entry).
+
+    :mod:`exactgrasp.conform` reports it per scene (``malformed``); it never stops a run.
+    """
+
+    def __init__(self, message: str, field: str = "", **data: Any) -> None:
+        super().__init__(message, field=field, **data)
+
+
+class OracleDisagreementError(ExactGraspError, AssertionError):
+    """An answer checked by :class:`exactgrasp.conform.GraspOracle` disagrees with the exact one.
+
+    Attributes
+    ----------
+    scene : str
+        The scene's name or id.
+    outcomes : list
+        The failing comparisons (:class:`exactgrasp.conform.compare.Outcome`), one per quantity.
+    """
+
+    exit_status = 1
+class PlanningError(ExactGraspError, ValueError):
+    """A planning request (:mod:`exactgrasp.planning`) that cannot be answered as asked.
+
+    Attributes
+    ----------
+    option : str
+        The option at fault (``"opening"``, ``"margin"``, ``"finger_radius"``, ...).
+    """
+
+    def __init__(self, message: str, option: str = "", **data: Any) -> None:
+        super().__init__(message, option=option, **data)
+
+
+class SnapError(InvalidSceneError):
+    """Fingers farther than the snap tolerance from every exact stance (or from the boundary).
+
+    Attributes
+    ----------
+    tolerance : Rational
+        The tolerance asked for.
+    distance : str
+        The decimal distance of the nearest candidate (the larger of the two finger moves).
+    nearest : dict or None
+        The nearest stance: its piece, features and exact contacts.
+    """

@@ -271,12 +271,15 @@ def test_cli_writes_and_verifies_an_unequal_radius_certificate(tmp_path, capsys)
     scene = tmp_path / "scene.json"
     scene.write_text(json.dumps(UNEQUAL["diamond-1/4-1/8"]), encoding="utf-8")
     cert = tmp_path / "cert.json"
-    assert main(["depth", str(scene), "--drop-off", "--certificate", str(cert)]) == 0
+    # The contour search's certificate (format /2, finger 2's polygon beside finger 1's); the
+    # proved two-polygon certificate (/3) is checked in tests/test_proved.py.
+    assert main(["depth", str(scene), "--drop-off", "--certificate", str(cert), "--fast"]) == 0
     data = json.loads(cert.read_text(encoding="utf-8"))
     assert data["format"] == FORMAT2 and "drop_off" in data
     capsys.readouterr()
-    assert main(["verify", str(cert)]) == 0
-    assert "certificate verified" in capsys.readouterr().out
+    # Partial (5): a contour-search depth and sigma1's water filling are not proofs.
+    assert main(["verify", str(cert)]) == 5
+    assert "certificate PARTIALLY verified" in capsys.readouterr().out
     _stance(data, "contour-")["finger2"]["u"] = "1/3"
     cert.write_text(json.dumps(data), encoding="utf-8")
     assert main(["verify", str(cert)]) == 1

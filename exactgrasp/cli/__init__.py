@@ -27,7 +27,8 @@ from ._budget import add_budget_options, budgets
 __all__ = ["main", "build_parser", "COMMANDS"]
 
 #: The command modules, in the order ``exactgrasp --help`` lists them.
-COMMANDS = ["check", "layout", "depth", "drop_off", "verify", "report", "vectors", "plot", "batch"]
+COMMANDS = ["check", "layout", "depth", "drop_off", "place", "select", "verify", "report", "vectors", "plot",
+            "batch", "conform"]
 
 
 class _Parser(argparse.ArgumentParser):

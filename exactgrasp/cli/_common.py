@@ -70,6 +70,8 @@ def mode_fields(out: Dict[str, Any], args, *results) -> None:
     """Record the number mode (and with ``--stats`` the filter counts) in a JSON report."""
     out["mode"] = args.mode
     out["certain"] = True
+    if getattr(args, "snap_report", None):
+        out["snap"] = args.snap_report
     stats: Dict[str, int] = {}
     for r in results:
         for k, v in (getattr(r, "filter", None) or {}).items():
@@ -142,9 +144,13 @@ def add_scene_argument(c) -> None:
     g.add_argument("--finger-radius", metavar="R[,R2]", help="disc finger radius (or one per finger)")
 
 
-def add_part_options(g, with_format: bool = True) -> None:
-    from ..io.formats import FORMATS
+#: The part formats of :data:`exactgrasp.io.formats.FORMATS` (a test keeps the two equal): the
+#: parser is built without importing the readers, which load the number kernel.
+PART_FORMATS = ("json", "geojson", "wkt", "dxf", "svg")
 
+
+def add_part_options(g, with_format: bool = True) -> None:
+    FORMATS = PART_FORMATS
     if with_format:
         g.add_argument("--format", choices=FORMATS,
                        help="the part file's format (default: from the extension or content)")
@@ -198,3 +204,32 @@ def load_input(args):
     return read_scene(args.scene, format=args.format, floats=args.round, flatten=args.flatten, sidecar=args.sidecar,
                       fingers=[_pair_option(f, "finger") for f in fingers] if fingers else None,
                       center_of_mass=_pair_option(com, "center-of-mass") if com else None, finger_radius=radius)
+
+
+def add_snap_option(c) -> None:
+    c.add_argument("--snap", metavar="TOL|boundary[:TOL]", default=None,
+                   help="move approximate fingers (within TOL of each) to the simplest exact basket stance of the "
+                        "layout, or with 'boundary' onto the boundary (default TOL 1e-6); the moves are reported")
+
+
+def load_scene_for(args):
+    """The command's scene; with ``--snap`` the fingers snapped first (:func:`exactgrasp.planning.snap`)."""
+    if not getattr(args, "snap", None):
+        return load_input(args)
+    # Snapping reads the fingers itself (they may lie off the boundary): a scene JSON goes to it
+    # as it is, a part file through the readers first.
+    plain = str(args.scene).lower().endswith(".json") and _scene_json(args.scene) and not any(
+        getattr(args, k, None) for k in ("format", "round", "flatten", "sidecar", "finger", "center_of_mass",
+                                         "finger_radius"))
+    scene = args.scene if plain else load_input(args)
+    from ..io.planning import snap_json
+    from ..planning import snap
+
+    to, _, tol = args.snap.partition(":") if args.snap.startswith("boundary") else ("basket", "", args.snap)
+    r = snap(scene, tolerance=tol or "0.000001", to=to, mode=getattr(args, "mode", "auto"))
+    args.snap_report = snap_json(r)
+    if not getattr(args, "json", False):
+        for m in r.moves:
+            print(f"snap: finger {m.finger} moved to edge {m.contact[0]}, u = {m.contact[1]} "
+                  f"({m.point[0]}, {m.point[1]}) by {m.distance.to_decimal(6)}")
+    return r.scene

@@ -1,7 +1,8 @@
 """``exactgrasp check``: validate a scene and summarise it."""
 from __future__ import annotations
 
-from ._common import add_json_option, add_scene_argument, dec, load_input, print_json, reduction_human, with_header
+from ._common import (add_json_option, add_scene_argument, add_snap_option, dec, load_input, load_scene_for,
+                      print_json, reduction_human, with_header)
 
 NAME = "check"
 HELP = "validate a scene file and summarise it"
@@ -12,14 +13,16 @@ EXAMPLE = """examples:
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
+    add_snap_option(c)
     add_json_option(c)
 
 
 def cmd_check(args) -> int:
     from ..io.report import scene_summary
 
-    scene = load_input(args)
+    scene = load_scene_for(args)
     out = scene_summary(scene)
+    out.update({"snap": args.snap_report} if getattr(args, "snap_report", None) else {})
     if args.json:
         print_json(with_header(out))
         return 0

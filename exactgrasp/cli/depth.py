@@ -5,8 +5,9 @@ import json
 from decimal import Decimal, InvalidOperation
 
 from ..errors import ExactGraspError
-from ._common import (add_json_option, add_mode_options, add_scene_argument, dec, dropoff_human, exact_line,
-                      load_input, mode_fields, print_json, print_notes, reduction_human, with_header)
+from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, dec, dropoff_human,
+                      exact_line, load_input, load_scene_for, mode_fields, print_json, print_notes,
+                      reduction_human, with_header)
 
 NAME = "depth"
 HELP = "exact depth of the basket grasp formed by the scene's fingers"
@@ -18,6 +19,7 @@ EXAMPLE = """examples:
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
+    add_snap_option(c)
     add_json_option(c)
     c.add_argument("--certificate", metavar="FILE", help="write a checkable JSON certificate")
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
@@ -36,7 +38,7 @@ def cmd_depth(args) -> int:
     from ..api import depth, problem_of
     from ..io.report import depth_json
 
-    scene = problem_of(load_input(args))
+    scene = problem_of(load_scene_for(args))
     if args.certificate and args.mode == "float":
         raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
     kw = {}
@@ -45,7 +47,7 @@ def cmd_depth(args) -> int:
     elif getattr(args, "budget_seconds", None):
         # Under a shorter command budget the proof stops first and reports its certified
         # bracket, rather than the whole command failing at the budget.
-        from ..basket.proved import DEFAULT_BUDGET_SECONDS
+        from ..basket.proof_budget import DEFAULT_BUDGET_SECONDS
 
         kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
     if args.max_boxes is not None:

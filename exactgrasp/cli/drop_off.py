@@ -1,8 +1,9 @@
 """``exactgrasp drop-off``: the critical finger opening and the safety margin."""
 from __future__ import annotations
 
-from ._common import (add_json_option, add_mode_options, add_scene_argument, dec, dropoff_human, load_input,
-                      mode_fields, print_json, print_notes, reduction_human, with_header)
+from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, dec, dropoff_human,
+                      load_input, load_scene_for, mode_fields, print_json, print_notes, reduction_human,
+                      with_header)
 
 NAME = "drop-off"
 HELP = "critical finger opening sigma1 and safety margin sigma1 - sigma0"
@@ -13,6 +14,7 @@ EXAMPLE = """examples:
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
+    add_snap_option(c)
     add_json_option(c)
     add_mode_options(c)
 
@@ -22,7 +24,7 @@ def cmd_drop_off(args) -> int:
 
     from ..io.report import dropoff_json
 
-    scene = load_input(args)
+    scene = load_scene_for(args)
     res = drop_off(problem_of(scene), mode=args.mode)
     out = dropoff_json(res)
     mode_fields(out, args, res)

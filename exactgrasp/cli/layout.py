@@ -1,8 +1,8 @@
 """``exactgrasp layout``: every two-finger equilibrium stance at the scene's pose."""
 from __future__ import annotations
 
-from ._common import (add_json_option, add_mode_options, add_scene_argument, load_input, mode_fields, print_json,
-                      print_notes, where, with_header)
+from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, load_input,
+                      load_scene_for, mode_fields, print_json, print_notes, where, with_header)
 
 NAME = "layout"
 HELP = "every two-finger equilibrium stance at the scene's pose"
@@ -13,6 +13,7 @@ EXAMPLE = """examples:
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
+    add_snap_option(c)
     add_json_option(c)
     add_mode_options(c)
 
@@ -22,7 +23,7 @@ def cmd_layout(args) -> int:
     from ..io.jsonout import Encoder
     from ..io.report import grasp_json, layout_json
 
-    loaded = load_input(args)
+    loaded = load_scene_for(args)
     scene = problem_of(loaded)
     L = layout(scene, mode=args.mode)
     g = None

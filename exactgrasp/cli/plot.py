@@ -19,9 +19,10 @@ EXAMPLE = """examples:
 
 
 def add_arguments(c) -> None:
-    c.add_argument("what", choices=["layout", "depth", "drop-off"],
+    c.add_argument("what", choices=["layout", "depth", "drop-off", "select"],
                    help="layout: every equilibrium stance (Figs. 2, 3); depth: the sigma0-contour and the "
-                        "stances of Theorem 1 (Figs. 4-10); drop-off: the flooded region and the saddle (Figs. 11, 12)")
+                        "stances of Theorem 1 (Figs. 4-10); drop-off: the flooded region and the saddle (Figs. 11, 12); "
+                        "select: the grasp selection (exactgrasp select)")
     add_scene_argument(c)
     c.add_argument("-o", "--output", required=True, metavar="FILE.png",
                    help="the image to write (PNG; .svg and .pdf by their extension)")
@@ -33,15 +34,17 @@ def add_arguments(c) -> None:
 def cmd_plot(args) -> int:
     from ..plots import plot_depth, plot_drop_off, plot_layout
 
-    scene = load_input(args)
+    scene = load_scene_for(args)
     scene, k = _drawable(scene)
-    fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off}[args.what]
+    from ..plots.planning import plot_select
+
+    fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off, "select": plot_select}[args.what]
     result = None
     if args.what == "depth" and args.proved:
         from ..api import depth
 
         result = depth(scene)
-    path = fn(scene, args.output, result)
+    path = fn(scene, args.output) if args.what == "select" else fn(scene, args.output, result)
     print(f"wrote {path}")
     if args.what != "layout" and scene.fingers is not None:
         from ..api import grasp_status

@@ -9,19 +9,17 @@ EXAMPLE = """examples:
 
 
 def add_arguments(c) -> None:
-    c.add_argument("out_dir", help="the folder to write into (created if needed)")
+    c.add_argument("out_dir", help="the folder to write (created if needed)")
     c.add_argument("--seeds", type=int, default=20, metavar="N",
-                   help="how many generated basket scenes (hypothesis seeds 0..N-1; default %(default)s; "
-                        "they need hypothesis, the extra 'vectors')")
+                   help="generated scenes: hypothesis seeds 0..N-1 (default 20), beside the bundled examples")
+    c.add_argument("--no-examples", action="store_true", help="leave out the bundled examples")
 
 
 def cmd_vectors(args) -> int:
     from ..errors import InvalidSceneError
     from ..io.vectors import write_vectors
 
-    if args.seeds < 0:
-        raise InvalidSceneError(f"--seeds must be >= 0, got {args.seeds}", field="seeds")
-    paths = write_vectors(args.out_dir, seeds=range(args.seeds))
+    paths = write_vectors(args.out_dir, seeds=range(max(0, args.seeds)), examples=not args.no_examples)
     print(f"wrote {len(paths)} files to {args.out_dir}")
     return 0
 
