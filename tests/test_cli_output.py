@@ -51,8 +51,8 @@ def test_every_json_report_has_format_and_version(capsys, argv):
 def test_verify_json_has_format_and_version(capsys, tmp_path):
     cert = tmp_path / "c.json"
     assert run(capsys, "depth", DIAMOND, "--fast", "--certificate", str(cert))[0] == 0
-    rc, out, _ = run(capsys, "verify", str(cert), "--json")
-    assert rc == 0 and json.loads(out)["format"] == "exactgrasp-report/1"
+    rc, out, _ = run(capsys, "verify", str(cert), "--json")  # a --fast certificate verifies partially (5)
+    assert rc in (0, 5) and json.loads(out)["format"] == "exactgrasp-report/1"
 
 
 def _numbers(obj, path=""):

@@ -34,7 +34,7 @@ def add_arguments(c) -> None:
 def cmd_plot(args) -> int:
     from ..plots import plot_depth, plot_drop_off, plot_layout
 
-    scene = load_scene_for(args)
+    scene = load_input(args)
     scene, k = _drawable(scene)
     from ..plots.planning import plot_select
 
