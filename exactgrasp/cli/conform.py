@@ -3,6 +3,8 @@ from __future__ import annotations
 
 NAME = "conform"
 HELP = "check another grasp planner against exactgrasp's exact answers on a conformance suite"
+EXAMPLE = """examples:
+  exactgrasp conform --run "python my_planner.py" --suite basic"""
 
 
 def add_arguments(c) -> None:

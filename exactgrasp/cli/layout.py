@@ -1,17 +1,20 @@
 """``exactgrasp layout``: every two-finger equilibrium stance at the scene's pose."""
 from __future__ import annotations
 
-from ._common import (add_mode_options, add_scene_argument, add_snap_option, load_scene_for, mode_fields,
-                      print_json, where)
+from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, load_input,
+                      load_scene_for, mode_fields, print_json, print_notes, where, with_header)
 
 NAME = "layout"
 HELP = "every two-finger equilibrium stance at the scene's pose"
+EXAMPLE = """examples:
+  exactgrasp layout examples/diamond.json
+  exactgrasp layout examples/cup.json --json > cup-layout.json"""
 
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
     add_snap_option(c)
-    c.add_argument("--json", action="store_true")
+    add_json_option(c)
     add_mode_options(c)
 
 
@@ -20,7 +23,8 @@ def cmd_layout(args) -> int:
     from ..io.jsonout import Encoder
     from ..io.report import grasp_json, layout_json
 
-    scene = problem_of(load_scene_for(args))
+    loaded = load_scene_for(args)
+    scene = problem_of(loaded)
     L = layout(scene, mode=args.mode)
     g = None
     if scene.fingers is not None:
@@ -30,7 +34,8 @@ def cmd_layout(args) -> int:
         enc = Encoder()
         out = layout_json(L, g, enc)  # the stances are made while they are written
         mode_fields(out, args, L)
-        print_json(out, enc)
+        out["notes"] = list(loaded.notes)
+        print_json(with_header(out), enc)
         return 0
     out = layout_json(L, g, lazy=True)
     mode_fields(out, args, L)
@@ -44,6 +49,7 @@ def cmd_layout(args) -> int:
     if g is not None:
         held = f" (stance piece {', '.join(map(str, g['pieces']))})" if g["pieces"] else ""
         print(f"grasp: {g['reason']}{held}")
+    print_notes(loaded.notes)
     return 0
 
 

@@ -1,16 +1,19 @@
 """``exactgrasp place``: every basket grasp of the part at one exact finger opening."""
 from __future__ import annotations
 
-from ._common import add_mode_options, mode_fields, print_json
+from ._common import add_json_option, add_mode_options, mode_fields, print_json, with_header
 
 NAME = "place"
 HELP = "every basket grasp at finger distance exactly S (or the basket pieces with A <= sigma <= B)"
+EXAMPLE = """examples:
+  exactgrasp place examples/hexagon.json --opening 2 --fast
+  exactgrasp place examples/cup.json --opening 5:7 --json"""
 
 
 def add_arguments(c) -> None:
-    c.add_argument("scene")
+    c.add_argument("scene", help="scene JSON (with or without fingers)")
     c.add_argument("--opening", required=True, metavar="S|A:B", help="the finger distance S, or a range A:B")
-    c.add_argument("--json", action="store_true")
+    add_json_option(c)
     c.add_argument("--fast", action="store_true", help="skip the proofs: report the fast lower bound of each depth")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S", help="budget of each proof")
     c.add_argument("--max-boxes", type=int, default=None, metavar="N", help="box budget of each proof")
@@ -50,7 +53,7 @@ def cmd_place(args) -> int:
     out = place_json(r)
     mode_fields(out, args)
     if args.json:
-        print_json(out)
+        print_json(with_header(out))
         return 0
     a, b = r.opening
     if a == b:

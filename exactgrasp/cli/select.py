@@ -1,14 +1,17 @@
 """``exactgrasp select``: the deepest basket grasps subject to a drop-off margin."""
 from __future__ import annotations
 
-from ._common import add_mode_options, mode_fields, print_json
+from ._common import add_json_option, add_mode_options, mode_fields, print_json, with_header
 
 NAME = "select"
 HELP = "the deepest basket grasps found (exact, certified) subject to sigma1 - sigma >= M"
+EXAMPLE = """examples:
+  exactgrasp select examples/hexagon.json --top 3 --fast
+  exactgrasp select examples/cup.json --margin 1/2 --json"""
 
 
 def add_arguments(c) -> None:
-    c.add_argument("scene")
+    c.add_argument("scene", help="scene JSON (with or without fingers)")
     c.add_argument("--opening", default=None, metavar="A:B", help="only stances with A <= sigma <= B")
     c.add_argument("--margin", default=None, metavar="M", help="required drop-off margin sigma1 - sigma")
     c.add_argument("--rotations", type=int, default=1, metavar="K",
@@ -17,7 +20,7 @@ def add_arguments(c) -> None:
     c.add_argument("--samples", type=int, default=4, help="grid intervals on each refined piece")
     c.add_argument("--tolerance", default="1/16", help="refinement spacing, a fraction of each piece")
     c.add_argument("--workers", type=int, default=1, help="processes for the independent engine calls")
-    c.add_argument("--json", action="store_true")
+    add_json_option(c)
     c.add_argument("--fast", action="store_true", help="skip the proofs: report fast lower bounds")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S", help="budget of each proof")
     c.add_argument("--max-boxes", type=int, default=None, metavar="N", help="box budget of each proof")
@@ -40,7 +43,7 @@ def cmd_select(args) -> int:
     out = select_json(r)
     mode_fields(out, args)
     if args.json:
-        print_json(out)
+        print_json(with_header(out))
         return 0
     print(f"select {args.scene}: {len(r.grasps)} grasps, {r.certified} with a proved depth "
           f"({len(r.candidates)} candidates, {r.seconds:.1f} s)")

@@ -1,10 +1,11 @@
 """``exactgrasp vectors``: exact test vectors for other implementations."""
 from __future__ import annotations
 
-
-
 NAME = "vectors"
 HELP = "write exact test vectors (scenes with layout, depth, drop-off)"
+EXAMPLE = """examples:
+  exactgrasp vectors vectors/              # the bundled examples and 20 generated scenes (needs hypothesis)
+  exactgrasp vectors vectors/ --seeds 0    # the bundled examples alone"""
 
 
 def add_arguments(c) -> None:
@@ -15,6 +16,7 @@ def add_arguments(c) -> None:
 
 
 def cmd_vectors(args) -> int:
+    from ..errors import InvalidSceneError
     from ..io.vectors import write_vectors
 
     paths = write_vectors(args.out_dir, seeds=range(max(0, args.seeds)), examples=not args.no_examples)
