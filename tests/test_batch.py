@@ -197,7 +197,7 @@ def test_folder_of_dxf_files_with_sidecars(capsys, tmp_path):
 
 
 def test_results_come_as_they_complete_and_resume_rules(tmp_path):
-    parts = [("heavy", part(2, 32, with_id=False))] + [(f"light{i}", DIAMOND) for i in range(3)]
+    parts = [("heavy", part(2, 96, with_id=False))] + [(f"light{i}", DIAMOND) for i in range(3)]
     first = next(iter(fast_batch(parts, ops=("drop-off",), workers=2)))
     assert first.key != "heavy" and first.worker.startswith("pid ")
     out = tmp_path / "o.jsonl"
@@ -300,6 +300,7 @@ def test_dask_output_file_equals_the_pool_file(dask_cluster, capsys, tmp_path):
     assert len(records(pool)) == 18
 
 
+@pytest.mark.slow  # three modes through a Dask worker: the pool file test covers the Dask path quickly
 def test_results_round_trip_through_a_dask_worker(dask_cluster):
     distributed = pytest.importorskip("distributed")
     from exactgrasp.io.report import depth_json, dropoff_json, grasp_json, layout_json

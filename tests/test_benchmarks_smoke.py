@@ -17,6 +17,9 @@ from pathlib import Path
 
 import pytest
 
+#: The smoke run of the whole benchmark suite takes half a minute: run by hand (-m slow).
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "benchmarks"
 

@@ -670,6 +670,7 @@ def test_unequal_radii_stability_uses_each_radius():
         assert g.basket == (want < 0)
 
 
+@pytest.mark.slow  # every report and figure of a two-polygon scene: about 15 s
 def test_unequal_radii_layout_reports_and_plots(tmp_path):
     from exactgrasp.contact.space import arclength_decimal
     from exactgrasp.io.certificate import depth_certificate

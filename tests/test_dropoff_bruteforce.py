@@ -135,7 +135,7 @@ UNEQUAL = {
 # top hull edge (length 7.071 + r1 + r2 = 7.371 >= sigma0), which section V excludes (see
 # test_notched_block_rolls_over_the_fingers_at_sigma0_which_is_not_a_drop_off).
 UNEQUAL_CELLS = {"diamond-0-1/4": 20, "step-1/2-1/4": 20, "rectangle-1/5-1/10": 20, "cup-1/2-1/4": 24}
-UNEQUAL_CI = ("diamond-0-1/4", "rectangle-1/5-1/10", "step-1/2-1/4")
+UNEQUAL_CI = ("rectangle-1/5-1/10",)  # the others run with the slow ones (README test time)
 # Resolution of the carried search, in cells h = rho / cells (rho: largest distance from the centre
 # of mass to a vertex, the brute force's own scale): the voxel answer is not reliable within a few
 # cells of the critical opening (voxel-centre test, plus the carried-set slacks carry_ext = 1.5,

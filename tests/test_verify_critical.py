@@ -495,27 +495,27 @@ def _with(levels, kind, features=None):
     return [lv for lv in levels if lv.kind == kind and (features is None or lv.features == features)]
 
 
-def test_a_resting_square_has_its_plateaus_upright_and_hanging():
+def test_a_resting_square_has_its_plateaus_upright_not_hanging():
     """Both fingers on the bottom edge: upright the part slides at its own height (a plateau, b between
-    the fingers somewhere on it); upside down (the edge on top of the fingers) it slides too, with the
-    normals turned down (no compressive point: a non-isolated critical set, kept by section 2)."""
+    the fingers somewhere on it: kept); upside down (the edge on top of the fingers) the normals turn
+    down, the fingers would have to pull everywhere on it: nowhere compressive, dropped (section 2)."""
     levels = _levels(RESTING_SQUARE)
     plateaus = _with(levels, LevelKind.CONTOUR_PLATEAU, (("edge", 0), ("edge", 0)))
-    assert sorted(lv.value for lv in plateaus) == [Q(-1), Q(1)]
-    assert [_hanging_same_edge_plateau(RESTING_SQUARE, lv) for lv in sorted(plateaus, key=lambda lv: lv.value)] \
-        == [True, False]
+    assert sorted(lv.value for lv in plateaus) == [Q(1)]
+    assert [_hanging_same_edge_plateau(RESTING_SQUARE, lv) for lv in plateaus] == [False]
     # Single-finger stances: each edge's midpoint on a finger, the other finger at a corner (free).
     assert sorted((lv.features for lv in _with(levels, LevelKind.SINGLE_EDGE)), key=repr) == sorted(
         [(("edge", j), None) for j in range(4)] + [(None, ("edge", j)) for j in range(4)], key=repr)
     assert all(lv.value == 1 for lv in _with(levels, LevelKind.SINGLE_EDGE))
 
 
-def test_a_plateau_is_kept_whatever_its_forces():
+def test_an_upright_plateau_is_kept_even_where_it_does_not_balance():
     """A parallelogram leaning right on its bottom edge: the centre of mass's foot is beyond the edge's
-    end, so no point of the plateau balances (the part tips); still a non-isolated critical set, kept."""
+    end, so no point of the plateau balances (the part tips); upright, it is kept (a superset entry);
+    hanging below the edge it is dropped (nowhere compressive)."""
     p = _problem([(0, 0), (2, 0), (5, 3), (3, 3)], (Q(5, 2), Q(3, 2)), (Q(1, 2), 0), (Q(3, 2), 0))
     assert sorted(lv.value for lv in _with(_levels(p), LevelKind.CONTOUR_PLATEAU, (("edge", 0), ("edge", 0)))) \
-        == [Q(-3, 2), Q(3, 2)]
+        == [Q(3, 2)]
     import random
 
     _check_against_engine(p, random.Random(11))
@@ -639,11 +639,15 @@ def test_a_proved_depth_is_verified(diamond_certificate):
     assert not any("own enumeration" in u for u in rep.unchecked)
 
 
-def test_a_bracket_holding_two_candidates_is_rejected(diamond_certificate):
-    """A lower bound lowered below another candidate (still a valid box proof: the walls only need to be
-    above the level) leaves two candidates in the bracket: no unique value, rejected."""
-    c = json.loads(json.dumps(diamond_certificate))
-    c["escape"]["lower"] = "-3"
+def test_a_bracket_holding_two_candidates_is_rejected():
+    """An upper bound raised above the next candidate (still a valid box proof: the chain only needs
+    to stay below the level) leaves two candidates in the bracket: no unique value, rejected."""
+    s = problem_of(load_scene(os.path.join(EXAMPLES, "hexagon.json")))
+    c = _certificate(s)
+    level = Q(c["escape"]["upper"])
+    above = sorted(h for h in distinct_heights(critical_values(s)) if compare(h, level) > 0)
+    assert above
+    c["escape"]["upper"] = str(bounds(above[0], 30)[1] + Q(1, 1000))
     rep = verify(c)
     assert not rep.ok and rep.verdict == "rejected"
     assert rep.failure.startswith("the bracket (lower, upper] holds exactly one critical value")
