@@ -136,7 +136,7 @@ def test_sigkill_half_way_then_resume(tmp_path):
 
 
 def test_budget_hits_are_recorded_and_the_worker_goes_on(tmp_path):
-    parts = [("heavy", part(1, 64, with_id=False)), ("light", DIAMOND)]
+    parts = [("heavy", part(1, 256, with_id=False)), ("light", DIAMOND)]
     out = tmp_path / "out.jsonl"
     results = {r.key: r for r in fast_batch(parts, ops=("drop-off",), output=str(out), workers=0, budget=0.1)}
     heavy = results["heavy"].record
