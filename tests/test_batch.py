@@ -252,6 +252,7 @@ def _generic_scene():
     return part(2, 8, with_id=False)  # convex-generic: float mode is certain on it
 
 
+@pytest.mark.slow  # every result type in three modes through a process pool; test_api pickles them in-process
 def test_results_pickle_round_trip():
     from exactgrasp.io.report import depth_json, dropoff_json, grasp_json, layout_json
 

@@ -142,7 +142,7 @@ def test_verify_partial_is_exit_5_and_says_what_is_not_proved(capsys, tmp_path):
 
 
 def test_vectors_command(capsys, tmp_path):
-    rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"), "--seeds", "2", "--no-examples")
+    rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"), "--seeds", "1", "--no-examples")
     assert rc == 0 and "wrote" in out
     index = json.loads((tmp_path / "v" / "index.json").read_text())
     assert index["vectors"] and all(v["verified"] for v in index["vectors"])

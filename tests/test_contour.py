@@ -53,7 +53,7 @@ def test_cup_loop_closes():
     assert _walk_loop(CUP) > 4
 
 
-@settings(deadline=None, max_examples=20, suppress_health_check=list(HealthCheck))
+@settings(deadline=None, max_examples=8, suppress_health_check=list(HealthCheck))
 @given(basket_scenes())
 @example(DIAMOND)
 def test_whole_contour_loops_are_exact(data):

@@ -84,14 +84,10 @@ def test_deterministic_across_processes(written, tmp_path):
         assert (other / name).read_bytes() == (out / name).read_bytes(), name
 
 
-def test_rerun_in_process_same_bytes_and_verified(tmp_path):
-    """The quick run: one generated scene, written twice (same bytes), its proved certificate
-    verified and its report and certificate stating the same depth."""
+def test_one_generated_vector_is_verified(tmp_path):
+    """The quick run: one generated scene, its proved certificate verified and its report and
+    certificate stating the same depth (same bytes on a rerun: the slow tests)."""
     a = write_vectors(tmp_path / "a", seeds=range(1), examples=False)
-    b = write_vectors(tmp_path / "b", seeds=range(1), examples=False)
-    assert [os.path.basename(p) for p in a] == [os.path.basename(p) for p in b]
-    for p, q in zip(a, b):
-        assert Path(p).read_bytes() == Path(q).read_bytes()
     index = json.loads((tmp_path / "a" / "index.json").read_text(encoding="utf-8"))
     assert index["vectors"]
     for entry in index["vectors"]:
@@ -104,3 +100,12 @@ def test_rerun_in_process_same_bytes_and_verified(tmp_path):
 def test_generated_scene_is_deterministic():
     assert generated_scene(3) == generated_scene(3)
     assert generated_scene(3) != generated_scene(4)
+
+
+@pytest.mark.slow
+def test_rerun_in_process_same_bytes(tmp_path):
+    a = write_vectors(tmp_path / "a", seeds=range(1), examples=False)
+    b = write_vectors(tmp_path / "b", seeds=range(1), examples=False)
+    assert [os.path.basename(p) for p in a] == [os.path.basename(p) for p in b]
+    for p, q in zip(a, b):
+        assert Path(p).read_bytes() == Path(q).read_bytes()
