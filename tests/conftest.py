@@ -24,7 +24,30 @@ settings.register_profile("nightly", max_examples=5000, deadline=None,
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "dev"))
 
 
+#: Cases that keep the README's test command within its three minutes on 2 cores: each has a
+#: quicker sibling in the default run and runs with the long ones (``python -m pytest -m slow``).
+MOVED_TO_SLOW = {
+    "tests/test_dropoff.py::test_brute_force_cannot_pass_below_and_can_pass_above_sigma1[scene1]",
+    "tests/test_dropoff_bruteforce.py::test_swapping_the_radii_on_an_asymmetric_scene",
+    "tests/test_dropoff_bruteforce.py::test_brute_force_passes_blocks_each_finger_at_its_own_radius",
+    "tests/test_disc.py::test_continuity_as_the_radii_become_equal",
+    "tests/test_disc.py::test_unequal_radii_invariances",
+    "tests/test_bruteforce.py::test_dropoff_rectangle",
+    "tests/test_verify.py::test_example_certificates_verify[disc-notched-block]",
+    "tests/test_certificate_radii.py::test_two_polygon_check_runs_without_the_engine",
+}
+
+
+def _move_to_slow(items):
+    import pytest
+
+    for item in items:
+        if item.nodeid in MOVED_TO_SLOW:
+            item.add_marker(pytest.mark.slow)
+
+
 def pytest_collection_modifyitems(config, items):
+    _move_to_slow(items)
     """Under ``ci-random`` every property runs at most that profile's few examples, also those
     that state their own ``max_examples`` (which would otherwise win over the profile): the
     pass is about *fresh* examples for every property, quickly, not about many."""

@@ -70,9 +70,8 @@ def simplest_between(lo: Any, hi: Any) -> Any:
         return Rational(0)
     if hi < 0:
         return -simplest_between(-hi, -lo)
-    import gmpy2
-
-    fl = Rational(int(gmpy2.floor(lo)))
+    # The floor in integers: gmpy2.floor of a rational rounds through a 53-bit float.
+    fl = Rational(int(lo.numerator) // int(lo.denominator))
     if fl == lo:
         return lo
     if fl + 1 <= hi:
@@ -205,8 +204,9 @@ def _simplest_t(funcs: Sequence[Tuple[Any, Any]], lo: Any, hi: Any) -> Any:
     """The ``t`` in ``[lo, hi]`` at which one of the affine ``f(t) = f0 + t f1`` is the simplest rational.
 
     ``funcs`` are the stance's coordinates as functions of ``t`` (the piece parameter itself,
-    the edge parameters, the finger coordinates); the one whose simplest value in the window
-    has the smallest denominator decides (the first such on ties).
+    the edge parameters, the finger coordinates); each proposes the ``t`` of its simplest value
+    in the window, and the proposal at which all coordinates together have the shortest
+    denominators wins (the first such on ties).
     """
     tl = rational_inside(lo, lo, hi)
     th = rational_inside(hi, lo, hi)
@@ -218,8 +218,12 @@ def _simplest_t(funcs: Sequence[Tuple[Any, Any]], lo: Any, hi: Any) -> Any:
             continue
         a, b = sorted((f0 + tl * f1, f0 + th * f1))
         v = simplest_between(a, b)
-        if best is None or v.denominator < best[0]:
-            best = (v.denominator, (v - f0) / f1)
+        t = (v - f0) / f1
+        # The candidate whose whole stance is simplest: the total size of every coordinate's
+        # denominator there (one simple coordinate may leave the others long).
+        cost = sum(int(Rational(g0 + t * g1).denominator).bit_length() for g0, g1 in funcs)
+        if best is None or cost < best[0]:
+            best = (cost, t)
     return None if best is None else best[1]
 
 
