@@ -15,14 +15,16 @@ PLOT_EXPONENT = 300
 EXAMPLE = """examples:
   exactgrasp plot layout examples/cup.json -o cup-layout.png
   exactgrasp plot depth examples/cup.json -o cup-depth.png --proved
-  exactgrasp plot drop-off examples/hexagon.json -o hexagon-drop-off.png"""
+  exactgrasp plot drop-off examples/hexagon.json -o hexagon-drop-off.png
+  exactgrasp plot escape examples/cup.json -o cup-escape.png"""
 
 
 def add_arguments(c) -> None:
-    c.add_argument("what", choices=["layout", "depth", "drop-off", "select"],
+    c.add_argument("what", choices=["layout", "depth", "drop-off", "select", "escape"],
                    help="layout: every equilibrium stance (Figs. 2, 3); depth: the sigma0-contour and the "
                         "stances of Theorem 1 (Figs. 4-10); drop-off: the flooded region and the saddle (Figs. 11, 12); "
-                        "select: the grasp selection (exactgrasp select)")
+                        "select: the grasp selection (exactgrasp select); escape: the part along the certified escape "
+                        "path with the height on the way (runs the proof)")
     add_scene_argument(c)
     c.add_argument("-o", "--output", required=True, metavar="FILE.png",
                    help="the image to write (PNG; .svg and .pdf by their extension)")
@@ -36,11 +38,13 @@ def cmd_plot(args) -> int:
 
     scene = load_input(args)
     scene, k = _drawable(scene)
+    from ..plots.escape import plot_escape
     from ..plots.planning import plot_select
 
-    fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off, "select": plot_select}[args.what]
+    fn = {"layout": plot_layout, "depth": plot_depth, "drop-off": plot_drop_off, "select": plot_select,
+          "escape": plot_escape}[args.what]
     result = None
-    if args.what == "depth" and args.proved:
+    if args.what in ("depth", "escape") and (args.proved or args.what == "escape"):
         from ..api import depth
 
         result = depth(scene)
