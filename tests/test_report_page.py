@@ -138,3 +138,11 @@ def test_browser_probe_catches_a_broken_image_and_a_console_error(tmp_path):
     p, console = _chromium(browser, tmp_path, bad.as_uri(), "--dump-dom")
     assert "probe images 0/1 bad:broken" in p.stdout
     assert any("from the page" in ln for ln in console)
+
+
+def test_a_proved_report_draws_the_certified_escape(tmp_path):
+    # The diamond's proof takes a fraction of a second; with it the page carries the escape path.
+    out = tmp_path / "diamond.html"
+    assert main(["report", str(EX / "diamond.json"), "-o", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    assert text.count("<img ") == 4 and "The certified escape path" in text

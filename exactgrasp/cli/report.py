@@ -25,8 +25,12 @@ def add_arguments(c) -> None:
 
 
 def _figures(problem, L, D, F):
-    """The three figures as PNG bytes (the contour picture needs only the fast search's result)."""
-    from ..plots import plot_depth, plot_drop_off, plot_layout
+    """The figures as PNG bytes (the contour picture needs only the fast search's result; the
+    escape path is drawn when the depth carries a proof with a certified path)."""
+    from ..plots import plot_depth, plot_drop_off, plot_escape, plot_layout
+
+    esc = getattr(D, "escape", None) if D is not None else None
+    E = D if esc is not None and esc.certified and not esc.caged and esc.chain else None
 
     out = []
     for name, fn, res, caption in (
@@ -34,6 +38,9 @@ def _figures(problem, L, D, F):
                                        "and the part with its labelled features (paper Figs. 2, 3)."),
             ("depth", plot_depth, D, "The σ₀-contour from the basket, and the stances of Theorem 1 "
                                      "(paper Figs. 4-10)."),
+            ("escape", plot_escape, E, "The certified escape path: the part at poses along it (each "
+                                       "collision free: the lift's end and centres of the proved-free boxes), "
+                                       "the limiting critical pose, and the height on the way."),
             ("drop-off", plot_drop_off, F, "The flooded basin up to the drop-off saddle, and the part there "
                                            "(paper Figs. 11, 12).")):
         if res is None:
