@@ -727,3 +727,16 @@ def test_unequal_radii_property(vertices, radii, swap):
     assert (g.equilibrium, g.stability) == (h.equilibrium, h.stability)
     if g.basket:
         assert g.lemma_value == h.lemma_value
+
+
+def test_rational_square_root_bounds_hold_for_long_rationals():
+    # A floor through a double would lose the low digits: the bounds must hold exactly.
+    from exactgrasp.fingers.disc import _sqrt_approx, _sqrt_lower
+    from exactgrasp.numbers import Rational
+
+    for q in (Rational(10 ** 30 + 1, 3), Rational(2 ** 200 + 7, 2 ** 3), Rational(7, 10 ** 41)):
+        lo = _sqrt_lower(q)
+        assert 0 < lo * lo <= q <= 4 * lo * lo
+        err = Rational(1, 10 ** 6)
+        a = _sqrt_approx(q, err)
+        assert max(a - err, 0) ** 2 <= q <= (a + err) ** 2

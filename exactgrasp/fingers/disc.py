@@ -417,6 +417,12 @@ def _sqrt_exact(q: Rational) -> Optional[Rational]:
     return None
 
 
+def _floor(q: Rational):
+    """``floor(q)`` exactly (``gmpy2.floor`` of an ``mpq`` rounds through a double)."""
+    q = Rational(q)
+    return gmpy2.mpz(q.numerator) // gmpy2.mpz(q.denominator)
+
+
 def _sqrt_approx(q: Rational, abs_err: Rational) -> Rational:
     """A rational within ``abs_err`` of ``sqrt(q)`` (exact when ``q`` is a rational square)."""
     e = _sqrt_exact(q)
@@ -426,7 +432,7 @@ def _sqrt_approx(q: Rational, abs_err: Rational) -> Rational:
     while Rational(1, D) > abs_err:
         D *= 2
     D *= 2
-    return Rational(gmpy2.isqrt(gmpy2.mpz(gmpy2.floor(Rational(q) * D * D))), D)
+    return Rational(gmpy2.isqrt(_floor(Rational(q) * D * D)), D)
 
 
 def _sqrt_lower(q: Rational) -> Rational:
@@ -436,7 +442,7 @@ def _sqrt_lower(q: Rational) -> Rational:
     bits = int(gmpy2.mpz(q.numerator).bit_length()) - int(gmpy2.mpz(q.denominator).bit_length())
     k = max(0, (4 - bits) // 2 + 1)
     D = gmpy2.mpz(1) << k
-    return Rational(gmpy2.isqrt(gmpy2.mpz(gmpy2.floor(q * D * D))), D)
+    return Rational(gmpy2.isqrt(_floor(q * D * D)), D)
 
 
 def _one_minus_cos_lower(a: Vec, b: Vec) -> Rational:
