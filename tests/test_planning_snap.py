@@ -70,23 +70,108 @@ def test_boundary_snap_only_projects():
         snap(m, tolerance="1e-12", to="boundary")
 
 
-@pytest.mark.slow  # open (issue 16): on some random parts snap returns another stance within the tolerance
-@settings(max_examples=20, deadline=None)
-@given(basket_scenes(), st.integers(-3, 3), st.integers(-3, 3))
-def test_snap_returns_a_perturbed_basket_stance_exactly(data, i, j):
-    s = load_scene(data)
-    # The claim is for parts far larger than the tolerance: on a part 1e-10 across, a simpler
-    # stance within 2e-9 of the fingers is a different, equally valid answer.
+def _pieces_through(s):
+    """``(t0, coordinates)`` of every basket piece through the scene's stance: the piece parameter and
+    the stance's coordinates as affine functions ``(g0, g1)`` of ``t`` (read off the piece's ends)."""
     P = s.polygon
-    assume(min(abs(P.edge_vector(k)[0]) + abs(P.edge_vector(k)[1]) for k in range(P.n)) > Rational(1, 10 ** 6))
-    # Fingers on horizontal edges form a 2-D patch of stances (every nearby pair is one): there
-    # snap returns a stance within the tolerance, not necessarily the unperturbed one.
-    assume(not any(P.edge_vector(c.edge)[1] == 0 for c in s.fingers))
+    out = []
+    for p in api.layout(s).pieces:
+        if p.stability != "basket" or p.region or p.start == p.end:
+            continue
+        (e1, a1), (e2, a2) = p.start
+        (_, c1), (_, c2) = p.end
+        funcs = [(Rational(0), Rational(1)), (a1, c1 - a1), (a2, c2 - a2)]
+        for e, a, c in ((e1, a1, c1), (e2, a2, c2)):
+            A, C = P.point(e, a), P.point(e, c)
+            funcs += [(A[0], C[0] - A[0]), (A[1], C[1] - A[1])]
+        # t0 from the finger points (a contact u = 1 is the next edge's u = 0: the points are unique)
+        cand = [((s.finger_points[i][k] - g0) / g1) for i in (0, 1) for k, (g0, g1) in
+                enumerate(funcs[3 + 2 * i: 5 + 2 * i]) if g1 != 0]
+        if not cand:
+            continue
+        t0 = cand[0]
+        if 0 < t0 < 1 and all(g0 + t0 * g1 == s.finger_points[i][k] for i in (0, 1)
+                              for k, (g0, g1) in enumerate(funcs[3 + 2 * i: 5 + 2 * i])):
+            out.append((t0, funcs))
+    return out
+
+
+def _no_other_simple_stance(t0, funcs, half_width, q_max):
+    """No coordinate takes a rational of denominator ``<= q_max`` at another ``t`` within ``half_width``
+    of ``t0`` (brute force over the denominators, exact)."""
+    import math
+
+    for g0, g1 in funcs:
+        v, h = g0 + t0 * g1, abs(g1) * half_width
+        for q in range(1, q_max + 1):
+            for p in range(math.floor((v - h) * q), math.ceil((v + h) * q) + 1):
+                if v - h <= Rational(p, q) <= v + h and Rational(p, q) != v:
+                    return False
+    return True
+
+
+# Failing examples of an earlier snap, pinned: a window end rounded through a 53-bit float (no
+# simplest t, the nearest stance kept), and exact stances of tiny parts (huge denominators) moved
+# to a simpler neighbour.
+_SEED8 = {"vertices": [["0", "0"], ["180/29", "-189/29"], ["12", "-1"], ["228/29", "97/29"], ["102/29", "-23/29"],
+                       ["62/29", "19/29"], ["188/29", "139/29"], ["168/29", "160/29"]],
+          "fingers": [["461719/243890", "-9696099/4877800"], ["1218599/243890", "82377/24389"]]}
+_TINY3 = {"vertices": [["0", "0"], ["6171/10000000000", "383/1000000000"], ["0", "10001/10000000000"]],
+          "fingers": [["1244415006461/4220011280000000000", "231701967659/1266003384000000000"],
+                      ["0", "156823/480000000000"]]}
+_TINY9 = {"vertices": [["0", "0"], ["1/10000000000", "-1/1000000"], ["0", "10001/10000000000"]],
+          "fingers": [["149995001/24000000240000000000", "-149995001/2400000024000000"],
+                      ["51007250174993/960096004800000000000000", "-20001332116518331/320032001600000000000000"]]}
+_THIN = {"vertices": [["0", "-833/10000000000"], ["999999999999/10000000000", "-2183/400000000"],
+                      ["0", "82431/1250000000"]],
+         "center_of_mass": ["333333333333/10000000000", "15101/750000000"],
+         "fingers": [["233880780187747157985711760850122989147/7511090072305841065015753520000000000",
+                      "-19792342037828330319109194295213/11266635108458761597523630280000000000"],
+                     ["666666666665503590399527496409600473/159999999999761572615124800000000000",
+                      "30225457999953894204986121331757/479999999999284717845374400000000000"]]}
+
+
+@settings(deadline=None)
+@given(basket_scenes(), st.integers(-3, 3), st.integers(-3, 3))
+@example(_SEED8, 0, 1)
+@example(_SEED8, 3, -3)
+@example(_TINY3, 0, 0)
+@example(_TINY9, 0, 0)
+@example(_THIN, 0, 0)
+@example(_THIN, 2, 1)
+def test_snap_returns_a_perturbed_basket_stance_exactly(data, i, j):
+    _check_perturbed(data, i, j)
+
+
+@pytest.mark.slow
+@settings(max_examples=300, deadline=None)
+@given(basket_scenes(), st.integers(-3, 3), st.integers(-3, 3))
+def test_snap_returns_a_perturbed_basket_stance_exactly_many(data, i, j):
+    """The same promise on 300 fresh draws (the default run has the profile's few)."""
+    _check_perturbed(data, i, j)
+
+
+def _check_perturbed(data, i, j):
+    """The promise of :func:`snap`: the stance ``basket_scenes`` draws sits at ``t = k/8`` of its piece;
+    perturbed by at most ``sqrt(2) 1e-9`` with a tolerance of ``2e-9`` it comes back exactly whenever
+    no other stance within the tolerance has a coordinate as simple (checked here by brute force on
+    the piece's own parametrisation, not by snap's code); an exact stance comes back unperturbed."""
+    s = load_scene(data)
     m = dict(data)
     m["fingers"] = _perturbed(s.finger_points, (EPS * i / 3, EPS * j / 3))
-    # a tolerance a little above the perturbation; the stance's denominators are small
-    r = snap(m, tolerance="2e-9")
+    tol = Rational(2, 10 ** 9)
+    if (i, j) != (0, 0):
+        through = _pieces_through(s)
+        assume(through)
+        for t0, funcs in through:
+            # every t whose fingers are both within tol of the perturbed ones is this close to t0
+            d = [max(abs(funcs[3 + 2 * k][1]), abs(funcs[4 + 2 * k][1])) for k in (0, 1)]
+            assume(max(d) > 0)
+            q = int(Rational(t0).denominator)
+            assume(_no_other_simple_stance(t0, funcs, (tol + EPS * 2) / max(d), q))
+    r = snap(m, tolerance=tol)
     assert tuple(mv.point for mv in r.moves) == s.finger_points
+    assert all(mv.distance_squared <= tol * tol for mv in r.moves)
     assert api.grasp_status(r.scene).basket
 
 

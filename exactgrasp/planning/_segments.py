@@ -159,7 +159,7 @@ def rational_inside(x: Any, lo: Any, hi: Any, bits: int = 48) -> Any:
     choice is exact (a dyadic rational, compared exactly).  ``None`` only when no rational
     that close lies in ``[lo, hi]`` (``lo == hi == x`` irrational).
     """
-    import gmpy2
+    import math
 
     x = _rat(x)
     if _is_rational(x):
@@ -167,7 +167,9 @@ def rational_inside(x: Any, lo: Any, hi: Any, bits: int = 48) -> Any:
     for k in range(bits, bits + 400, 16):
         a, b = x.enclosure(k + 8)
         scale = 1 << k
-        for cand in (Rational(int(gmpy2.floor(a * scale)), scale), Rational(int(gmpy2.ceil(b * scale)), scale)):
+        # math.floor of an mpq is exact; gmpy2.floor/ceil round it through a 53-bit float (a
+        # candidate one unit past the window's end, and no rational found).
+        for cand in (Rational(math.floor(a * scale), scale), Rational(math.ceil(b * scale), scale)):
             if lo <= cand <= hi and abs(cand - a) <= Rational(1, 1 << bits):
                 return cand
     return None

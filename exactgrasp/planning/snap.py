@@ -7,11 +7,12 @@ its exact binary value, a decimal its decimal value), and
 * ``to="basket"``: along every basket piece of the layout (paper section II; both contact
   parameters affine in the piece parameter ``t``, :mod:`exactgrasp.planning._segments`) the
   stances whose two finger moves are both at most ``tolerance`` form an interval of ``t``
-  (each move's square is a quadratic in ``t``, computed exactly); the snapped stance is the
-  **simplest** stance in the best such interval (the piece with the smallest least total move
-  wins): the one at which one of its coordinates -- the piece parameter, an edge parameter,
-  a finger coordinate -- is the rational of smallest denominator in the interval, so a stance
-  with short coordinates perturbed by less than ``tolerance`` comes back exactly;
+  (each move's square is a quadratic in ``t``, computed exactly); the piece with the smallest
+  least total move wins, and on it the snapped stance is the **simplest** stance of that
+  interval, chosen jointly for both fingers (one ``t`` moves both): the stance at which one of
+  its coordinates -- the piece parameter, an edge parameter, a finger coordinate -- is the
+  rational of smallest denominator that any coordinate reaches in the interval.  Fingers
+  already exactly at a stance of the piece are kept as given.
 * ``to="boundary"``: each finger alone to the simplest boundary point within ``tolerance``
   on the nearest edge (no equilibrium asked), chosen the same way.
 
@@ -204,26 +205,29 @@ def _simplest_t(funcs: Sequence[Tuple[Any, Any]], lo: Any, hi: Any) -> Any:
     """The ``t`` in ``[lo, hi]`` at which one of the affine ``f(t) = f0 + t f1`` is the simplest rational.
 
     ``funcs`` are the stance's coordinates as functions of ``t`` (the piece parameter itself,
-    the edge parameters, the finger coordinates); each proposes the ``t`` of its simplest value
-    in the window, and the proposal at which all coordinates together have the shortest
-    denominators wins (the first such on ties).
+    the edge parameters, the finger coordinates).  Each proposes the ``t`` at which its value is
+    the simplest rational of its range over the window (:func:`simplest_between`); the choice
+    is joint: the proposal whose value has the smallest denominator wins -- the stance at which
+    *some* coordinate is the simplest number any coordinate reaches in the window -- then the
+    one whose coordinates together are shortest, then the first in ``funcs`` order.  (At any
+    ``t`` of the window a coordinate's denominator is at least its own simplest one, so no other
+    stance of the window has a simpler coordinate.)
     """
     tl = rational_inside(lo, lo, hi)
     th = rational_inside(hi, lo, hi)
     if tl is None or th is None or tl > th:
         return None
     best = None
-    for f0, f1 in funcs:
+    for k, (f0, f1) in enumerate(funcs):
         if f1 == 0:
             continue
         a, b = sorted((f0 + tl * f1, f0 + th * f1))
         v = simplest_between(a, b)
         t = (v - f0) / f1
-        # The candidate whose whole stance is simplest: the total size of every coordinate's
-        # denominator there (one simple coordinate may leave the others long).
-        cost = sum(int(Rational(g0 + t * g1).denominator).bit_length() for g0, g1 in funcs)
-        if best is None or cost < best[0]:
-            best = (cost, t)
+        total = sum(int(Rational(g0 + t * g1).denominator).bit_length() for g0, g1 in funcs)
+        key = (int(v.denominator), total, k)
+        if best is None or key < best[0]:
+            best = (key, t)
     return None if best is None else best[1]
 
 
@@ -261,6 +265,20 @@ def snap(scene, fingers: Optional[Sequence] = None, *, tolerance="1/1000000", to
     -----
     The basket pieces are the layout's (paper section II, Lemmas II.1 and II.2); the snapped
     stance's grasp status is re-decided exactly on the snapped scene.
+
+    What is promised: ``snap`` returns the simplest exact stance within ``tolerance`` of the
+    input (each finger moves at most ``tolerance``); "simplest" is one rule for both fingers
+    together (the stance at which some coordinate -- piece parameter ``t``, edge parameter
+    ``u``, finger ``x`` or ``y`` -- is the rational of smallest denominator in its window, then
+    the stance whose coordinates are shortest in total).  Hence a stance whose parameters are
+    the simplest rationals in a 1e-9 window is returned exactly: perturb a stance with a
+    coordinate of denominator ``q`` by less than ``tolerance``, and when no *other* stance
+    within ``tolerance`` has a coordinate of denominator ``<= q``, that stance comes back
+    (``tests/test_planning_snap.py`` checks this premise independently).  A stance none of whose
+    coordinates is simple (huge denominators from a tiny part) cannot be told from its
+    neighbours by its numbers: a simpler stance within ``tolerance`` is returned instead, an
+    equally exact basket within the stated move.  Fingers already exactly at a stance of the
+    piece are returned unchanged.
 
     Examples
     --------
@@ -322,7 +340,7 @@ def snap(scene, fingers: Optional[Sequence] = None, *, tolerance="1/1000000", to
                         nearest={"piece": seg.index, "features": seg.piece.features,
                                  "points": near_pts})
     t = t_near
-    if simplest:
+    if simplest and D != 0:
         (e1, a1), (e2, a2) = seg.piece.start
         (_, c1), (_, c2) = seg.piece.end
         funcs = [(Rational(0), Rational(1)), (a1, c1 - a1), (a2, c2 - a2)]
