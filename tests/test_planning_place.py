@@ -8,7 +8,8 @@ from hypothesis import example, given, settings, strategies as st
 
 from exactgrasp import api, load_scene, place
 from exactgrasp.errors import PlanningError
-from exactgrasp.numbers import Quadratic, Rational
+from exactgrasp.numbers.kernel import compare
+from exactgrasp.numbers import Quadratic, Rational, rational_to_text
 from exactgrasp.planning._segments import basket_segments
 from exactgrasp.planning.snap import simplest_between
 from exactgrasp.testing import scenes
@@ -38,8 +39,37 @@ def test_irrational_stance_in_a_quadratic_field():
     _check_place(s, Rational(7), r)
     # the engine ran on a rational stance of the same piece within 2^-48
     assert abs(g.evaluated_t - g.t) <= Rational(1, 2 ** 48)
-    assert g.depth_status == "lower-bound" and g.fast_depth > 0
+    assert g.depth_status in ("lower-bound", "bracket") and g.fast_depth > 0
     assert any("irrational" in n for n in g.notes)
+
+
+def test_an_irrational_stance_names_the_rational_stance_its_numbers_are_at():
+    """The depth of an irrational stance is that of a named rational stance, with the distance
+    (an upper bound, checked here exactly); the JSON says the same."""
+    from exactgrasp.io.planning import grasp_json
+
+    s = load_scene(HEXAGON)
+    g, = place(s, "7", prove=False).grasps
+    q = g.evaluated_points
+    assert all(isinstance(c, type(Rational(0))) for p in q for c in p)
+    ev = load_scene(g.scene)
+    assert ev.finger_points == q and compare(ev.sigma0_squared, g.evaluated_sigma ** 2) == 0
+    assert compare(api.depth(ev, fast=True).depth, g.fast_depth) == 0    # the numbers are q's
+    assert compare(api.drop_off(ev).margin, g.margin) == 0
+    d = g.evaluated_distance
+    assert 0 < d < Rational(1, 10 ** 12)
+    for p, pq in zip(g.points, q):
+        d2 = (p[0] - pq[0]) ** 2 + (p[1] - pq[1]) ** 2             # in Q(sqrt D), exact
+        assert compare(d2, d * d) <= 0 and d2 != 0
+    assert "rational stance" in repr(g) and len(repr(g)) < 200
+    j = grasp_json(g)
+    assert [[c["exact"] for c in p] for p in j["evaluated"]["points"]] == \
+        [[rational_to_text(c) for c in p] for p in q]
+    assert j["numbers_at"] == "evaluated" and float(j["evaluated"]["distance"]["float"]) > 0
+    assert any("not claimed for the exact stance" in n for n in g.notes)
+    # a rational stance is its own evaluated stance
+    r, = place(load_scene(DIAMOND), "2", prove=False).grasps
+    assert r.evaluated_distance == 0 and grasp_json(r)["numbers_at"] == "stance"
 
 
 def test_rational_stance_and_certified_numbers():

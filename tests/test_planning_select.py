@@ -84,7 +84,9 @@ def test_bad_options():
 def test_cli_select_and_place_json(capsys):
     assert main(["select", HEXAGON, "--top", "1", "--fast", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["grasps"][0]["depth_status"] == "lower-bound" and out["candidates"] > 0
+    g = out["grasps"][0]
+    assert g["depth_status"] in ("lower-bound", "bracket") and out["candidates"] > 0
+    assert "not proved" in g["proved_sides"] and g["depth"] is None
     assert main(["place", HEXAGON, "--opening", "7", "--fast", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["grasps"][0]["check"]["opening_exact"] is True
@@ -123,3 +125,29 @@ def test_bruteforce_sweep_finds_nothing_much_deeper(data):
     assert r.grasps
     gap = float(sweep) - float(r.grasps[0].fast_depth)
     assert gap <= 0.05 * float(sweep) + 1e-12, (gap, float(sweep))
+
+
+def test_proofs_share_one_budget_in_ranking_order():
+    """With no proof budget nothing is called proved: each chosen grasp keeps the contour search's
+    certified bounds; a small budget goes to the best-ranked grasp first."""
+    r = select(load_scene(HEXAGON), top=2, budget_seconds=0)
+    assert len(r.grasps) == 2 and r.certified == 0 and r.proof_seconds == 0
+    for g in r.grasps:
+        assert g.depth is None and g.depth_status in ("bracket", "lower-bound")
+        assert "not proved" in g.proved_sides and any("budget" in n for n in g.notes)
+        lo = g.depth_bracket[0] if g.depth_bracket else g.fast_depth
+        assert compare(lo, g.fast_depth) == 0
+    assert "0 of 2 proved" in r.search
+    r = select(load_scene(HEXAGON), top=2, budget_seconds=0.5)
+    started = [g for g in r.grasps if not any("spent on the grasps ranked above" in n for n in g.notes)]
+    assert started, "the best-ranked grasp's proof starts"
+    if r.certified == 0:
+        assert len(started) == 1
+
+
+def test_unproved_bounds_hold_the_proved_depth():
+    """The bounds a grasp keeps without a proof hold the depth the proof finds (an independent run)."""
+    g, = select(DIAMOND, top=1, budget_seconds=0).grasps
+    lo, hi = g.depth_bracket if g.depth_bracket else (g.fast_depth, None)
+    proved = api.depth(load_scene(g.scene), budget_seconds=60).depth
+    assert compare(lo, proved) <= 0 and (hi is None or compare(proved, hi) <= 0)

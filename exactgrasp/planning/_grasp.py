@@ -9,7 +9,7 @@ from .. import api
 from ..basket import proved as _proved
 from ..errors import PlanningError
 from ..numbers.kernel import compare, sqrt
-from ..numbers import Algebraic
+from ..numbers import Algebraic, Rational
 from ._segments import Segment, _is_rational, _rat, contact_of, stance_problem
 
 __all__ = ["PlannedGrasp", "DepthStatus", "evaluate", "part_problem", "short"]
@@ -30,11 +30,13 @@ class DepthStatus(StrEnum):
 
     #: ``depth`` is the proved escape height (:mod:`exactgrasp.basket.proved`).
     PROVED = "proved"
-    #: A budget stopped the proof: ``depth_bracket`` holds the certified bracket.
+    #: Not proved, but certified on both sides: ``depth_bracket`` (a proof stopped by its budget,
+    #: or the contour search's certified escape route above its lower bound).
     BRACKET = "bracket"
     #: The part is caged (proved): no escape.
     CAGED = "caged"
-    #: Not proved (ranking only): ``fast_depth`` is a certified lower bound.
+    #: Not proved: ``certified_depth`` (the fast depth, or a stopped proof's better lower end) is a
+    #: certified lower bound; no upper bound.
     LOWER_BOUND = "lower-bound"
     #: The contour search did not determine a value and no proof was run.
     UNKNOWN = "unknown"
@@ -65,17 +67,30 @@ class PlannedGrasp:
         The opening ``|p1 - p2|`` (``sigma_squared`` exact, ``sigma`` its square root).
     check : dict
         The exact substitution check (equilibrium, Lemma II.2 value or multipliers).
-    evaluated_t, evaluated_contacts, evaluated_sigma : exact
+    evaluated_t, evaluated_contacts, evaluated_points, evaluated_sigma : exact
         The rational stance on the same piece the engine's depth and drop-off ran on; equal
-        to ``t`` / ``contacts`` / ``sigma`` when those are rational (the engine takes rational
-        contacts), else the rational ``t`` within ``2**-48`` of ``t``.
+        to ``t`` / ``contacts`` / ``points`` / ``sigma`` when those are rational, else the
+        rational ``t`` within ``2**-48`` of ``t``.  **Every depth, bound, ``sigma1`` and margin
+        of the grasp is that of this rational stance**: the engine's problems take rational
+        fingers (its contour polynomials, critical values and proof boxes have rational
+        coefficients), and the depth is only piecewise continuous in the fingers (it jumps where
+        the limiting exit or the basin changes), so nearby rational values bracket nothing
+        about the irrational stance by themselves; the stance and the evaluated one are
+        reported side by side instead.
+    evaluated_distance : exact number
+        ``max_i |p_i - p'_i|`` between the exact stance and the evaluated one (``0`` when the
+        stance is rational; for a stance in ``Q(sqrt D)`` an exact upper bound of it, the root
+        of a rational within ``2**-80`` above its square).
     fast_depth : exact number or None
         The contour search's depth (:func:`exactgrasp.depth` with ``fast=True``): a certified
         *lower bound* of the escape height (``proofs/escape_critical_values.md``).
     depth : exact number or None
         The proved escape height when ``depth_status`` is ``proved``.
     depth_bracket : (lo, hi) or None
-        The certified bracket ``lo < depth <= hi`` when a budget stopped the proof.
+        Certified bounds ``lo <= depth <= hi`` (``hi`` ``None``: no upper bound): the proof's
+        bracket when a budget stopped it, the better of its lower end and the fast depth, and
+        the contour search's certified escape route as an upper end; without a proof, the
+        fast depth and that route.  ``proved_sides`` says which sides are certified.
     depth_status : DepthStatus
     sigma1, margin : exact numbers or None
         Drop-off opening and ``sigma1 - sigma`` (paper section V), when computed.
@@ -95,6 +110,8 @@ class PlannedGrasp:
     evaluated_t: Any = None
     evaluated_contacts: Any = None
     evaluated_sigma: Any = None
+    evaluated_points: Any = None
+    evaluated_distance: Any = None
     fast_depth: Any = None
     depth: Any = None
     depth_bracket: Optional[Tuple[Any, Any]] = None
@@ -110,6 +127,22 @@ class PlannedGrasp:
         return _is_rational(self.t)
 
     @property
+    def proved_sides(self) -> str:
+        """Which bounds of the depth are certified, in words (for reports)."""
+        if self.depth_status == DepthStatus.PROVED:
+            return "depth proved (both sides)"
+        if self.depth_status == DepthStatus.CAGED:
+            return "caged (proved)"
+        if self.depth_bracket is not None and self.depth_bracket[1] is not None:
+            if compare(self.depth_bracket[0], self.depth_bracket[1]) == 0:
+                return ("lower and upper bounds certified and equal (the contour search's value and its "
+                        "certified escape route), not proved by the escape proof")
+            return "lower and upper bounds certified, depth not proved"
+        if self.fast_depth is not None:
+            return "lower bound certified only (no upper bound), depth not proved"
+        return "no certified bound"
+
+    @property
     def certified_depth(self) -> Any:
         """The proved depth, else the bracket's lower end, else the fast lower bound (all lower bounds)."""
         if self.depth is not None:
@@ -118,17 +151,26 @@ class PlannedGrasp:
             return self.depth_bracket[0]
         return self.fast_depth
 
+    def _bracket_text(self) -> str:
+        if not self.depth_bracket:
+            return "depth=?"
+        lo, hi = self.depth_bracket
+        if hi is not None and compare(lo, hi) == 0:
+            return f"depth={short(lo)} (certified bounds meet)"
+        return f"depth in [{short(lo)}, {short(hi)}]"
+
     def __repr__(self) -> str:
         f = " / ".join(f"{k[0]}{i}" for k, i in self.features)
         d = {DepthStatus.PROVED: f"depth={short(self.depth)}",
-             DepthStatus.BRACKET: f"depth in ({short(self.depth_bracket[0])}, {short(self.depth_bracket[1])}]"
-             if self.depth_bracket else "depth=?",
+             DepthStatus.BRACKET: self._bracket_text(),
              DepthStatus.CAGED: "caged",
-             DepthStatus.LOWER_BOUND: f"depth>={short(self.fast_depth)}",
+             DepthStatus.LOWER_BOUND: f"depth>={short(self.certified_depth)}",
              DepthStatus.UNKNOWN: "depth=?"}[self.depth_status]
         m = f", margin={short(self.margin)}" if self.margin is not None else ""
         rot = "" if self.rotation == 0 else f", rotation t={self.rotation}"
-        return f"PlannedGrasp({f}, sigma={short(self.sigma)}, {d}{m}{rot})"
+        at = "" if self.exact_rational or self.evaluated_distance is None else \
+            f", numbers at a rational stance {short(self.evaluated_distance, 2)} away"
+        return f"PlannedGrasp({f}, sigma={short(self.sigma)}, {d}{m}{rot}{at})"
 
 
 def part_problem(scene):
@@ -154,11 +196,26 @@ def _scene_mapping(scene_mapping: Optional[dict], stance) -> Optional[dict]:
     return m
 
 
+def _fast_bounds(r) -> Tuple[Any, Any]:
+    """``(lower, upper)`` of a fast depth result: the contour search's value (a certified lower bound)
+    and, when it found a certified escape route, that route's height (an upper bound), else ``None``."""
+    upper = r.depth_upper_bound if getattr(r, "escape_certified", None) else None
+    return r.depth, upper
+
+
 def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "auto", prove: bool = False,
              dropoff: bool = True, budget_seconds: float = _proved.DEFAULT_BUDGET_SECONDS,
              max_boxes: int = _proved.DEFAULT_MAX_BOXES, eval_t: Any = None,
-             scene_mapping: Optional[dict] = None, check: Optional[dict] = None) -> PlannedGrasp:
-    """The grasp at ``t`` on ``seg`` with its certified numbers (the engine runs at ``eval_t``, rational)."""
+             scene_mapping: Optional[dict] = None, check: Optional[dict] = None,
+             known_fast: Optional[Tuple[Any, Any]] = None,
+             known_dropoff: Optional[Tuple[Any, Any]] = None) -> PlannedGrasp:
+    """The grasp at ``t`` on ``seg`` with its certified numbers (the engine runs at ``eval_t``, rational).
+
+    ``known_fast`` (``(lower, upper)`` of :func:`_fast_bounds`) and ``known_dropoff`` (``(sigma1,
+    margin)``) are results already computed at ``eval_t`` (select's candidates): not recomputed.
+    Without a proof, ``depth_status`` is ``bracket`` when the contour search also certified an
+    escape route (``depth_bracket = (lower, upper)``, both sides certified), else ``lower-bound``.
+    """
     from ._segments import substitution_check
 
     P1, P2 = problem.polygons
@@ -175,14 +232,21 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
     sp = stance_problem(problem, seg, eval_t)
     g.evaluated_t = _rat(eval_t)
     g.evaluated_contacts = tuple((c.edge, c.u) for c in sp.contacts)
+    g.evaluated_points = tuple(sp.finger_points)
     g.evaluated_sigma = sqrt(sp.sigma0_squared, Algebraic)
+    g.evaluated_distance = _evaluation_distance(pts, g.evaluated_points)
     g.scene = _scene_mapping(scene_mapping, sp)
     status = api.grasp_status(sp)
     if not status.basket:
         g.notes.append(f"the evaluated stance is not a basket: {status.reason}")
         return g
-    r = api.depth(sp, mode=mode, fast=not prove, budget_seconds=budget_seconds, max_boxes=max_boxes)
-    g.fast_depth = r.fast_depth if prove else r.depth
+    upper = None
+    if prove or known_fast is None:
+        r = api.depth(sp, mode=mode, fast=not prove, budget_seconds=budget_seconds, max_boxes=max_boxes)
+        g.fast_depth = r.fast_depth if prove else r.depth
+        upper = r.depth_upper_bound if r.escape_certified else None
+    else:
+        g.fast_depth, upper = known_fast
     if prove:
         esc = r.escape
         if r.caged:
@@ -197,16 +261,54 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
                 g.notes.append("the bracket's lower end is the fast depth (a certified lower bound above the "
                                "proof's own)")
                 lo = g.fast_depth
-            g.depth_bracket, g.depth_status = (lo, hi), DepthStatus.BRACKET
+            if upper is not None and (hi is None or compare(upper, hi) < 0):
+                g.notes.append("the bracket's upper end is the contour search's certified escape route")
+                hi = upper
+            g.depth_bracket, g.depth_status = (lo, hi), DepthStatus.BRACKET if hi is not None \
+                else DepthStatus.LOWER_BOUND
         else:
-            g.depth_status = DepthStatus.LOWER_BOUND if g.fast_depth is not None else DepthStatus.UNKNOWN
+            _unproved(g, upper)
         if esc is not None and not esc.certified and not r.caged:
-            g.notes.append(f"the proof stopped at its budget ({esc.budget}, {esc.boxes} boxes); fast_depth is a "
-                           "certified lower bound")
-    elif g.fast_depth is not None:
-        g.depth_status = DepthStatus.LOWER_BOUND
+            g.notes.append(f"the proof stopped at its budget ({esc.budget}, {esc.boxes} boxes); "
+                           f"{g.proved_sides}")
+    else:
+        _unproved(g, upper)
     if dropoff:
-        d = api.drop_off(sp, mode=mode)
-        g.sigma1 = d.sigma1
-        g.margin = d.margin
+        if known_dropoff is not None:
+            g.sigma1, g.margin = known_dropoff
+        else:
+            d = api.drop_off(sp, mode=mode)
+            g.sigma1 = d.sigma1
+            g.margin = d.margin
+    if not g.exact_rational:
+        g.notes.append(f"depth and drop-off are those of the rational stance evaluated_points (t = {g.evaluated_t} "
+                       f"on the same piece), each finger within {short(g.evaluated_distance, 3)} of the exact "
+                       "stance; the depth is not continuous in the fingers in general, so they are not "
+                       "claimed for the exact stance itself")
     return g
+
+
+def _unproved(g: PlannedGrasp, upper: Any) -> None:
+    if g.fast_depth is None:
+        g.depth_status = DepthStatus.UNKNOWN
+    elif upper is not None:
+        g.depth_bracket, g.depth_status = (g.fast_depth, upper), DepthStatus.BRACKET
+    else:
+        g.depth_status = DepthStatus.LOWER_BOUND
+
+
+def _evaluation_distance(points, evaluated) -> Any:
+    """The larger of the two finger moves from the exact stance to the evaluated one.
+
+    Exact when the move's square is rational; for a stance in ``Q(sqrt D)`` the square root of
+    a rational upper bound of the square (from an exact enclosure): never an under-statement.
+    """
+    from ..geometry.vector import norm2, sub
+
+    best = Rational(0)
+    for p, q in zip(points, evaluated):
+        d2 = _rat(norm2(sub(p, q)))
+        if not _is_rational(d2):
+            d2 = d2.enclosure(80)[1]
+        best = max(best, Rational(d2))
+    return Rational(0) if best == 0 else sqrt(best, Algebraic)

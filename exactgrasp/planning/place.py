@@ -200,9 +200,13 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     The stances are the roots of ``sigma(t)^2 = S^2`` on each basket piece (paper section II,
     Lemma II.1; :mod:`exactgrasp.planning._segments`), exact in ``Q(sqrt D)``; ``|p1 - p2|^2 =
     S^2`` and the equilibrium are checked by substitution.  The engine's depth and drop-off
-    take rational contacts: an irrational stance is evaluated at the rational stance within
-    ``2**-48`` of it on the same piece (``evaluated_t``; its own exact opening is
-    ``evaluated_sigma``), and the grasp says so in its notes.
+    take rational contacts: an irrational stance's numbers are those of the rational stance
+    within ``2**-48`` of it on the same piece, named in the grasp (``evaluated_points``,
+    ``evaluated_t``, its exact opening ``evaluated_sigma``) with the distance between the two
+    (``evaluated_distance``), and said in its notes and repr.  They are not claimed for the
+    irrational stance: the depth is only piecewise continuous in the fingers, so no bracket
+    follows from nearby rational stances without knowing that no exit changes in between
+    (see :class:`~exactgrasp.planning.PlannedGrasp`).
 
     Examples
     --------
@@ -210,7 +214,7 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]})
     >>> r = place(s, "2", prove=False)
     >>> r
-    PlaceResult(opening=2, 1 grasps, best PlannedGrasp(e0 / e1, sigma=2.00000, depth>=0.414214, margin=0.828427))
+    PlaceResult(opening=2, 1 grasps, best PlannedGrasp(e0 / e1, sigma=2.00000, depth=0.414214 (certified bounds meet), margin=0.828427))
     >>> g = r.grasps[0]
     >>> g.points, g.sigma_squared
     (((mpq(1,1), mpq(-1,1)), (mpq(3,1), mpq(-1,1))), mpq(4,1))
@@ -243,8 +247,7 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
             g = evaluate(problem, seg, t, mode=mode, prove=prove, dropoff=dropoff, budget_seconds=budget_seconds,
                          max_boxes=max_boxes, eval_t=eval_t, scene_mapping=mapping, check=chk)
             if not _is_rational(t):
-                g.notes.append(f"the stance is irrational (in Q(sqrt {t.d})); depth and drop-off are those of the "
-                               f"rational stance at t = {eval_t} on the same piece (|dt| <= 2^-48)")
+                g.notes.insert(0, f"the stance is irrational (in Q(sqrt {t.d}))")
             res.grasps.append(g)
     res.grasps = _ordered(res.grasps)
     if not res.grasps:

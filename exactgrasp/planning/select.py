@@ -19,7 +19,11 @@ Candidates are ranked by the contour search's depth (``fast=True``: milliseconds
 certified lower bound of the escape height, ``proofs/escape_critical_values.md``); the
 drop-off margin ``sigma1 - sigma`` (section V) is computed in ranking order until ``top``
 grasps on distinct pieces satisfy ``margin >= M``; those are then certified with the proof
-of the escape (:mod:`exactgrasp.basket.proved`).  Nothing here claims optimality: the best
+of the escape (:mod:`exactgrasp.basket.proved`) in ranking order, on one time budget for the
+call: a grasp whose proof does not finish keeps its certified bounds (the fast depth below,
+the contour search's certified escape route above when it has one) and says which side is
+proved.  The layout is computed once per pose and every engine number of a candidate (fast
+depth, drop-off) is computed once and reused for the chosen grasps.  Nothing here claims optimality: the best
 grasp is the best *candidate*, and between candidates spaced ``tolerance`` apart the depth
 is not bounded.
 """
@@ -35,14 +39,14 @@ from ..basket import proved as _proved
 from ..errors import ExactGraspError, PlanningError
 from ..numbers import Rational, parse_rational
 from ..numbers.kernel import compare
-from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, short
+from ._grasp import DepthStatus, PlannedGrasp, _fast_bounds, evaluate, part_problem, short
 from ._segments import (Segment, _rat, basket_segments, rational_inside, rational_rotations, rotated_mapping,
                         stance_problem)
 from .place import opening_pieces, parse_opening
 
 __all__ = ["select", "SelectResult", "Candidate", "Source"]
 
-#: Default per-grasp budget of the proof in ``select`` (seconds): a stopped proof reports its bracket.
+#: Default budget of the proofs of one ``select`` call (seconds, shared in ranking order).
 DEFAULT_PROOF_SECONDS = 5.0
 
 
@@ -72,6 +76,9 @@ class Candidate:
     limiting: Tuple[Any, ...] = ()
     basket: bool = True
     margin: Any = None
+    #: The contour search's certified escape route height (an upper bound of the depth), if any.
+    upper: Any = None
+    sigma1: Any = None
 
     def __repr__(self) -> str:
         return (f"Candidate(piece {self.piece}, t={self.t}, sigma^2={short(self.sigma_squared)}, "
@@ -100,6 +107,8 @@ class SelectResult:
         Spacing (in the piece parameter) down to which breakpoints and maxima were refined.
     search : str
         The honest statement of what was searched.
+    proof_seconds : float
+        The proofs' shared budget of the call (``0`` without proofs).
     seconds : float
     mode : str
     """
@@ -115,6 +124,7 @@ class SelectResult:
     margin: Any = None
     opening: Optional[Tuple[Any, Any]] = None
     search: str = ""
+    proof_seconds: float = 0.0
     seconds: float = 0.0
     mode: str = "auto"
     notes: List[str] = field(default_factory=list)
@@ -135,27 +145,24 @@ def _key(r) -> Tuple[Any, ...]:
 
 
 def _fast(problem, seg: Segment, t, mode: str):
-    """One candidate: exact grasp status, and the contour search's depth when it is a basket."""
+    """One candidate: exact grasp status, and the contour search's depth (and certified upper bound)."""
     sp = stance_problem(problem, seg, t)
     st = api.grasp_status(sp)
     if not st.basket:
-        return False, None, ()
+        return False, None, (), None
     try:
         r = api.depth(sp, mode=mode, fast=True)
     except ExactGraspError as exc:
         # A stance the contour search does not resolve (a branch point of the contour at the
         # grasp, an undecided float sign): not a candidate, said so in its record.
-        return True, None, (("error", type(exc).__name__),)
-    return True, r.depth, _key(r)
-
-
-def _certify(problem, seg: Segment, t, rotation, mode, prove, budget_seconds, max_boxes, mapping):
-    return evaluate(problem, seg, t, rotation=rotation, mode=mode, prove=prove, dropoff=True,
-                    budget_seconds=budget_seconds, max_boxes=max_boxes, scene_mapping=mapping)
+        return True, None, (("error", type(exc).__name__),), None
+    lower, upper = _fast_bounds(r)
+    return True, lower, _key(r), upper
 
 
 def _dropoff(problem, seg: Segment, t, mode):
-    return api.drop_off(stance_problem(problem, seg, t), mode=mode).margin
+    d = api.drop_off(stance_problem(problem, seg, t), mode=mode)
+    return d.sigma1, d.margin
 
 
 class _Runner:
@@ -201,9 +208,9 @@ def _run_batch(runner: _Runner, batch, mode: str) -> None:
         seen.add(key)
         todo.append((pose, seg, t, source))
     outs = runner.map(_fast, [(pose.problem, seg, t, mode) for pose, seg, t, _ in todo])
-    for (pose, seg, t, source), (basket, d, key) in zip(todo, outs):
+    for (pose, seg, t, source), (basket, d, key, upper) in zip(todo, outs):
         pose.cands.setdefault(seg.index, []).append(
-            Candidate(pose.rotation, seg.index, t, seg.sigma2(t), d, source, key, basket))
+            Candidate(pose.rotation, seg.index, t, seg.sigma2(t), d, source, key, basket, upper=upper))
 
 
 def _gt(a, b) -> bool:
@@ -247,8 +254,13 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
         Spacing of the piece parameter down to which breakpoints and maxima are refined.
     refine_pieces : int or None
         How many of the best pieces get the grid and the refinement (default ``top``).
-    mode, prove, budget_seconds, max_boxes
-        As for :func:`exactgrasp.depth`; the proof budget is per chosen grasp.
+    mode, prove, max_boxes
+        As for :func:`exactgrasp.depth` (``max_boxes`` per proof).
+    budget_seconds : float
+        The proofs' budget for the **whole call**, shared in ranking order: the best-ranked
+        grasp's proof may use all of it, the next what is left, and so on; a grasp whose proof
+        stops (or never starts) keeps its certified bounds (``depth_status`` ``bracket`` or
+        ``lower-bound``, ``PlannedGrasp.proved_sides``) and is never called proved.
     workers : int
         Processes for the independent engine calls (``1``: this process).
 
@@ -272,7 +284,7 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     >>> g.features, g.t, g.points
     ((('edge', 0), ('edge', 1)), mpq(7,16), ((mpq(21,32), mpq(-21,32)), (mpq(107,32), mpq(-21,32))))
     >>> r
-    SelectResult(1 grasps, 14 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth>=0.757964, margin=0.140927))
+    SelectResult(1 grasps, 14 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth=0.757964 (certified bounds meet), margin=0.140927))
     """
     t0 = time.perf_counter()
     scene, problem = part_problem(scene)
@@ -386,30 +398,44 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) 
                 continue
             picked.add(key)
             batch.append((c, pose, next(s for s in pose.segs if s.index == c.piece)))
-        margins = runner.map(_dropoff, [(pose.problem, seg, c.t, mode) for c, pose, seg in batch])
+        drops = runner.map(_dropoff, [(pose.problem, seg, c.t, mode) for c, pose, seg in batch])
         res.dropoffs += len(batch)
-        for (c, pose, seg), m in zip(batch, margins):
-            c.margin = m
+        for (c, pose, seg), (s1, m) in zip(batch, drops):
+            c.sigma1, c.margin = s1, m
             if len(chosen) >= top or (M is not None and (m is None or compare(m, M) < 0)):
                 continue
             taken.add((id(pose), c.piece))
             chosen.append((c, pose, seg))
-    gs = runner.map(_certify, [(pose.problem, seg, c.t, pose.rotation, mode, prove, budget_seconds, max_boxes,
-                                pose.mapping) for c, pose, seg in chosen])
-    for (c, _, _), g in zip(chosen, gs):
-        g.notes.append(f"candidate source: {c.source}")
+    # The proofs run in ranking order on one shared budget: each may use what the grasps ranked
+    # above it left; when it is spent the rest keep their certified bounds (no proof started).
+    deadline = time.monotonic() + budget_seconds
+    gs = []
+    for c, pose, seg in chosen:
+        left = deadline - time.monotonic()
+        run_proof = prove and left > 0
+        g = evaluate(pose.problem, seg, c.t, rotation=pose.rotation, mode=mode, prove=run_proof, dropoff=True,
+                     budget_seconds=max(left, 0.0), max_boxes=max_boxes, scene_mapping=pose.mapping,
+                     known_fast=(c.fast_depth, c.upper), known_dropoff=(c.sigma1, c.margin))
+        if prove and not run_proof:
+            g.notes.append(f"not proved: the proofs' budget ({budget_seconds:g} s for the call) was spent on the "
+                           f"grasps ranked above; {g.proved_sides}")
+        gs.append(g)
+    res.proof_seconds = budget_seconds if prove else 0.0
     from .place import _ordered
 
     res.grasps = _ordered(gs)
     nrot = len(res.rotations)
     M_text = f" >= {M}" if M is not None else ""
+    proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
+    proofs = (f"proved in ranking order on a shared {res.proof_seconds:g} s budget ({proved} of "
+              f"{len(res.grasps)} proved, the others reported by their certified bounds)") if prove \
+        else "not proved (certified bounds of the contour search)"
     res.search = (f"{len(res.candidates)} exact rational candidates on {res.pieces} basket pieces"
                   f"{f' at {nrot} rational rotations' if nrot > 1 else ''}: each piece's two ends; on the "
                   f"{res.refined} pieces best so far a grid of {res.samples} intervals, then breakpoints of the "
                   f"limiting exit and the best candidate's neighbours bisected to {res.tolerance} of the piece; ranked "
                   f"by the contour search's depth (a certified lower bound); {res.dropoffs} drop-offs for the margin"
-                  f"{M_text}; the chosen {len(res.grasps)} "
-                  f"{'proved' if prove else 'not proved (fast lower bounds)'}. Pieces whose ends rank "
+                  f"{M_text}; the chosen {len(res.grasps)} {proofs}. Pieces whose ends rank "
                   f"lower are not refined, and between candidates the depth is not bounded: the best grasp is the "
                   f"best candidate, not a proved optimum")
     if len(res.grasps) < top:
