@@ -22,7 +22,11 @@ def add_arguments(c) -> None:
     c.add_argument("--workers", type=int, default=1, help="processes for the independent engine calls")
     add_json_option(c)
     c.add_argument("--fast", action="store_true", help="skip the proofs: report fast lower bounds")
-    c.add_argument("--proof-seconds", type=float, default=None, metavar="S", help="budget of each proof")
+    c.add_argument("--proof-seconds", type=float, default=None, metavar="S",
+                   help="budget of all the proofs of the call, shared in ranking order (default: what the "
+                        "search leaves of --seconds)")
+    c.add_argument("--seconds", type=float, default=None, metavar="T",
+                   help="time box of the call: the proofs get what the search leaves of it (default 10)")
     c.add_argument("--max-boxes", type=int, default=None, metavar="N", help="box budget of each proof")
     add_mode_options(c)
 
@@ -37,6 +41,8 @@ def cmd_select(args) -> int:
         kw["budget_seconds"] = args.proof_seconds
     if args.max_boxes is not None:
         kw["max_boxes"] = args.max_boxes
+    if args.seconds is not None:
+        kw["seconds"] = args.seconds
     r = select(args.scene, opening=args.opening, margin=args.margin, rotations=args.rotations, top=args.top,
                samples=args.samples, tolerance=args.tolerance, mode=args.mode, prove=not args.fast,
                workers=args.workers, **kw)

@@ -11,9 +11,10 @@ rational points** of each piece and says how dense they are:
 2. *a grid* on the ``refine_pieces`` pieces whose ends rank best: ``samples`` equal
    intervals of the piece parameter;
 3. *breakpoints and refinement* on those pieces: where two neighbouring candidates are
-   limited by different exits (the limiting stance of Theorem 1 changes), and on both sides
-   of the piece's best candidate, the interval is bisected down to ``tolerance`` (a fraction
-   of the piece).
+   limited by different exits (the limiting stance of Theorem 1 changes) and one of them is
+   at least the ``refine_pieces``-th best piece value found so far, and on both sides of the
+   piece's best candidate, the interval is bisected down to ``tolerance`` (a fraction of the
+   piece).
 
 Candidates are ranked by the contour search's depth (``fast=True``: milliseconds, a
 certified lower bound of the escape height, ``proofs/escape_critical_values.md``); the
@@ -46,8 +47,8 @@ from .place import opening_pieces, parse_opening
 
 __all__ = ["select", "SelectResult", "Candidate", "Source"]
 
-#: Default budget of the proofs of one ``select`` call (seconds, shared in ranking order).
-DEFAULT_PROOF_SECONDS = 5.0
+#: Default time box of one ``select`` call (seconds): the proofs get what the search leaves of it.
+DEFAULT_SECONDS = 10.0
 
 
 class Source(StrEnum):
@@ -231,7 +232,8 @@ def _best(cs: List[Candidate]) -> Optional[Candidate]:
 
 def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5, samples: int = 4,
            tolerance=Rational(1, 16), refine_pieces: Optional[int] = None, mode: str = "auto", prove: bool = True,
-           budget_seconds: float = DEFAULT_PROOF_SECONDS, max_boxes: int = _proved.DEFAULT_MAX_BOXES,
+           budget_seconds: Optional[float] = None, seconds: float = DEFAULT_SECONDS,
+           max_boxes: int = _proved.DEFAULT_MAX_BOXES,
            workers: int = 1) -> SelectResult:
     """The deepest basket grasps found, subject to ``sigma1 - sigma >= margin``, each certified exactly.
 
@@ -256,11 +258,16 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
         How many of the best pieces get the grid and the refinement (default ``top``).
     mode, prove, max_boxes
         As for :func:`exactgrasp.depth` (``max_boxes`` per proof).
-    budget_seconds : float
+    budget_seconds : float or None
         The proofs' budget for the **whole call**, shared in ranking order: the best-ranked
         grasp's proof may use all of it, the next what is left, and so on; a grasp whose proof
         stops (or never starts) keeps its certified bounds (``depth_status`` ``bracket`` or
-        ``lower-bound``, ``PlannedGrasp.proved_sides``) and is never called proved.
+        ``lower-bound``, ``PlannedGrasp.proved_sides``) and is never called proved.  ``None``
+        (default): what the search left of ``seconds``.
+    seconds : float
+        Time box of the call when ``budget_seconds`` is ``None``: the proofs get
+        ``seconds`` minus the time the search and the drop-offs took (nothing when they took
+        it all; the search itself is not cut short).
     workers : int
         Processes for the independent engine calls (``1``: this process).
 
@@ -284,7 +291,7 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     >>> g.features, g.t, g.points
     ((('edge', 0), ('edge', 1)), mpq(7,16), ((mpq(21,32), mpq(-21,32)), (mpq(107,32), mpq(-21,32))))
     >>> r
-    SelectResult(1 grasps, 14 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth=0.757964 (certified bounds meet), margin=0.140927))
+    SelectResult(1 grasps, 9 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth=0.757964 (certified bounds meet), margin=0.140927))
     """
     t0 = time.perf_counter()
     scene, problem = part_problem(scene)
@@ -310,7 +317,7 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     runner = _Runner(workers)
     try:
         _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode)
-        _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes)
+        _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, (t0, seconds))
     finally:
         runner.close()
     res.seconds = time.perf_counter() - t0
@@ -358,10 +365,18 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
     active = [(pose, seg, tol * (hi - lo)) for _, pose, seg, lo, hi in ranked[:ngrid] if not (seg.is_point or lo == hi)]
     while True:
         batch = []
+        # A breakpoint interval is bisected while one of its ends could still enter the refined
+        # set: at least the ngrid-th best piece value so far.  (A pruning of the search, not a
+        # bound: the depth between candidates is not bounded either way.)
+        bests = sorted((b.fast_depth for b in (_best(pose.cands.get(seg.index, [])) for _, pose, seg, _, _ in ranked)
+                        if b is not None), key=functools.cmp_to_key(lambda x, y: -compare(x, y)))
+        floor = bests[min(ngrid, len(bests)) - 1] if bests else None
         for pose, seg, step in active:
             work = sorted(pose.cands[seg.index], key=lambda c: c.t)
             for a, b in zip(work, work[1:]):
-                if a.limiting != b.limiting and b.t - a.t > step:
+                if a.limiting != b.limiting and b.t - a.t > step and \
+                        (floor is None or any(c.fast_depth is not None and compare(c.fast_depth, floor) >= 0
+                                              for c in (a, b))):
                     batch.append((pose, seg, (a.t + b.t) / 2, Source.BREAKPOINT))
             best = _best(work)
             if best is None:
@@ -375,7 +390,7 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
         _run_batch(runner, batch, mode)
 
 
-def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) -> None:
+def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, box) -> None:
     import functools
 
     for pose in poses:
@@ -408,6 +423,11 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) 
             chosen.append((c, pose, seg))
     # The proofs run in ranking order on one shared budget: each may use what the grasps ranked
     # above it left; when it is spent the rest keep their certified bounds (no proof started).
+    if budget_seconds is None:
+        budget_seconds = max(0.0, box[0] + box[1] - time.perf_counter())
+        whose = f"what the search left of the call's {box[1]:g} s"
+    else:
+        whose = f"{budget_seconds:g} s for the call"
     deadline = time.monotonic() + budget_seconds
     gs = []
     for c, pose, seg in chosen:
@@ -417,8 +437,8 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) 
                      budget_seconds=max(left, 0.0), max_boxes=max_boxes, scene_mapping=pose.mapping,
                      known_fast=(c.fast_depth, c.upper), known_dropoff=(c.sigma1, c.margin))
         if prove and not run_proof:
-            g.notes.append(f"not proved: the proofs' budget ({budget_seconds:g} s for the call) was spent on the "
-                           f"grasps ranked above; {g.proved_sides}")
+            g.notes.append(f"not proved: the proofs' budget ({whose}: {budget_seconds:.3g} s) was spent "
+                           f"{'on the grasps ranked above' if gs else 'by the search'}; {g.proved_sides}")
         gs.append(g)
     res.proof_seconds = budget_seconds if prove else 0.0
     from .place import _ordered
@@ -427,13 +447,14 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) 
     nrot = len(res.rotations)
     M_text = f" >= {M}" if M is not None else ""
     proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
-    proofs = (f"proved in ranking order on a shared {res.proof_seconds:g} s budget ({proved} of "
+    proofs = (f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget ({proved} of "
               f"{len(res.grasps)} proved, the others reported by their certified bounds)") if prove \
         else "not proved (certified bounds of the contour search)"
     res.search = (f"{len(res.candidates)} exact rational candidates on {res.pieces} basket pieces"
                   f"{f' at {nrot} rational rotations' if nrot > 1 else ''}: each piece's two ends; on the "
                   f"{res.refined} pieces best so far a grid of {res.samples} intervals, then breakpoints of the "
-                  f"limiting exit and the best candidate's neighbours bisected to {res.tolerance} of the piece; ranked "
+                  f"limiting exit (next to a value that could enter the refined set) and the best candidate's "
+                  f"neighbours bisected to {res.tolerance} of the piece; ranked "
                   f"by the contour search's depth (a certified lower bound); {res.dropoffs} drop-offs for the margin"
                   f"{M_text}; the chosen {len(res.grasps)} {proofs}. Pieces whose ends rank "
                   f"lower are not refined, and between candidates the depth is not bounded: the best grasp is the "
