@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -72,10 +73,11 @@ def bench(args):
             if n > args.select_max:
                 continue
             t = time.perf_counter()
-            r = exactgrasp.select(s, top=args.top, workers=args.workers, budget_seconds=args.proof_seconds,
-                                  prove=not args.fast)
+            kw = {} if args.select_proof_seconds is None else {"budget_seconds": args.select_proof_seconds}
+            r = exactgrasp.select(s, top=args.top, workers=args.workers, prove=not args.fast, **kw)
             dt = time.perf_counter() - t
             row = {"family": fam, "n": n, "op": f"select --top {args.top}", "seconds": round(dt, 2),
+                   "load1": round(os.getloadavg()[0], 2), "proof_budget_seconds": round(r.proof_seconds, 2),
                    "candidates": len(r.candidates), "pieces": r.pieces, "dropoffs": r.dropoffs,
                    "certified": r.certified, "chosen": len(r.grasps),
                    "statuses": [str(g.depth_status) for g in r.grasps]}
@@ -237,6 +239,8 @@ def main(argv=None):
     b.add_argument("--top", type=int, default=5)
     b.add_argument("--workers", type=int, default=1)
     b.add_argument("--proof-seconds", type=float, default=5.0)
+    b.add_argument("--select-proof-seconds", type=float, default=None,
+                   help="select's shared proof budget (default: what the search leaves of its 10 s)")
     b.add_argument("--select-max", type=int, default=128, help="largest n for select")
     b.add_argument("--fast", action="store_true", help="select without proofs")
     b.add_argument("--out", default=str(HERE / "planning.json"))

@@ -27,14 +27,18 @@ def fmt_grasp(g) -> str:
     (e1, u1), (e2, u2) = g.contacts
     if g.depth is not None:
         d = f"depth {short(g.depth, 8)} (proved)"
-    elif g.depth_bracket is not None:
-        d = f"depth in ({short(g.depth_bracket[0], 8)}, {short(g.depth_bracket[1], 8)}] (proof budget)"
     elif str(g.depth_status) == "caged":
         d = "caged (proved)"
+    elif str(g.depth_status) == "bracket":
+        d = f"depth in [{short(g.depth_bracket[0], 8)}, {short(g.depth_bracket[1], 8)}] (certified bounds, not proved)"
+    elif g.certified_depth is not None:
+        d = f"depth >= {short(g.certified_depth, 8)} (certified lower bound only)"
     else:
-        d = f"depth >= {short(g.fast_depth, 8)} (fast lower bound)"
+        d = "depth not determined"
     m = f"sigma1 {short(g.sigma1, 8)}, margin {short(g.margin, 8)}" if g.sigma1 is not None else "no drop-off"
     rot = "" if g.rotation == 0 else f" [rotation t = {g.rotation}]"
+    if not g.exact_rational and g.evaluated_distance is not None:
+        rot += f" [numbers at the rational stance {short(g.evaluated_distance, 2)} away]"
     return (f"piece {g.piece:<4} {feats:<20} e{e1}@{short(u1, 8)} e{e2}@{short(u2, 8)}  sigma {short(g.sigma, 8)}  "
             f"{d}  (fast {short(g.fast_depth, 8)})  {m}{rot}")
 

@@ -259,8 +259,8 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     mode, prove, max_boxes
         As for :func:`exactgrasp.depth` (``max_boxes`` per proof).
     budget_seconds : float or None
-        The proofs' budget for the **whole call**, shared in ranking order: the best-ranked
-        grasp's proof may use all of it, the next what is left, and so on; a grasp whose proof
+        The proofs' budget for the **whole call**, shared in ranking order: each grasp's proof
+        may use half of what the grasps ranked above it left (the last one all of it); a grasp whose proof
         stops (or never starts) keeps its certified bounds (``depth_status`` ``bracket`` or
         ``lower-bound``, ``PlannedGrasp.proved_sides``) and is never called proved.  ``None``
         (default): what the search left of ``seconds``.
@@ -421,8 +421,9 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
                 continue
             taken.add((id(pose), c.piece))
             chosen.append((c, pose, seg))
-    # The proofs run in ranking order on one shared budget: each may use what the grasps ranked
-    # above it left; when it is spent the rest keep their certified bounds (no proof started).
+    # The proofs run in ranking order on one shared budget: each may use half of what the grasps
+    # ranked above it left (the last all of it); when it is spent the rest keep their certified
+    # bounds (no proof started).
     if budget_seconds is None:
         budget_seconds = max(0.0, box[0] + box[1] - time.perf_counter())
         whose = f"what the search left of the call's {box[1]:g} s"
@@ -430,11 +431,15 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
         whose = f"{budget_seconds:g} s for the call"
     deadline = time.monotonic() + budget_seconds
     gs = []
-    for c, pose, seg in chosen:
+    for i, (c, pose, seg) in enumerate(chosen):
         left = deadline - time.monotonic()
         run_proof = prove and left > 0
+        # At most half of what is left, the last grasp all of it: one hard proof (proofs of
+        # neighbouring grasps differ by tens of times) does not take the budget of every grasp
+        # ranked below it.
+        share = left if i == len(chosen) - 1 else left / 2
         g = evaluate(pose.problem, seg, c.t, rotation=pose.rotation, mode=mode, prove=run_proof, dropoff=True,
-                     budget_seconds=max(left, 0.0), max_boxes=max_boxes, scene_mapping=pose.mapping,
+                     budget_seconds=max(share, 0.0), max_boxes=max_boxes, scene_mapping=pose.mapping,
                      known_fast=(c.fast_depth, c.upper), known_dropoff=(c.sigma1, c.margin))
         if prove and not run_proof:
             g.notes.append(f"not proved: the proofs' budget ({whose}: {budget_seconds:.3g} s) was spent "
