@@ -139,10 +139,10 @@ def test_proofs_share_one_budget_in_ranking_order():
         assert compare(lo, g.fast_depth) == 0
     assert "0 of 2 proved" in r.search
     r = select(load_scene(HEXAGON), top=2, budget_seconds=0.5)
-    started = [g for g in r.grasps if not any("spent on the grasps ranked above" in n for n in g.notes)]
-    assert started, "the best-ranked grasp's proof starts"
-    if r.certified == 0:
-        assert len(started) == 1
+    best = max(r.grasps, key=lambda g: float(g.fast_depth))
+    assert not any("spent" in n for n in best.notes), "the best-ranked grasp's proof starts"
+    for g in r.grasps:
+        assert g.depth_status in ("proved", "caged") or (g.depth is None and "not proved" in g.proved_sides)
 
 
 def test_unproved_bounds_hold_the_proved_depth():

@@ -269,7 +269,8 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
         ``seconds`` minus the time the search and the drop-offs took (nothing when they took
         it all; the search itself is not cut short).
     workers : int
-        Processes for the independent engine calls (``1``: this process).
+        Processes for the independent engine calls of the search and the drop-offs (``1``: this
+        process); the proofs run one after another in this process (they share one budget).
 
     Returns
     -------
