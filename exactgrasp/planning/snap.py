@@ -344,7 +344,10 @@ def snap(scene, fingers: Optional[Sequence] = None, *, tolerance="1/1000000", to
         (e1, a1), (e2, a2) = seg.piece.start
         (_, c1), (_, c2) = seg.piece.end
         funcs = [(Rational(0), Rational(1)), (a1, c1 - a1), (a2, c2 - a2)]
-        for A0, d0 in ((A1, d1), (A2, d2)):
+        # The finger coordinates of *this* piece (the loop above left another piece's behind).
+        for e, a, c in ((e1, a1, c1), (e2, a2, c2)):
+            A0 = P.point(e, a)
+            d0 = sub(P.point(e, c), A0)
             funcs += [(A0[0], d0[0]), (A0[1], d0[1])]
         ts = _simplest_t(funcs, window[0], window[1])
         if ts is not None:
