@@ -11,15 +11,20 @@ rational points** of each piece and says how dense they are:
 2. *a grid* on the ``refine_pieces`` pieces whose ends rank best: ``samples`` equal
    intervals of the piece parameter;
 3. *breakpoints and refinement* on those pieces: where two neighbouring candidates are
-   limited by different exits (the limiting stance of Theorem 1 changes), and on both sides
-   of the piece's best candidate, the interval is bisected down to ``tolerance`` (a fraction
-   of the piece).
+   limited by different exits (the limiting stance of Theorem 1 changes) and one of them is
+   at least the ``refine_pieces``-th best piece value found so far, and on both sides of the
+   piece's best candidate, the interval is bisected down to ``tolerance`` (a fraction of the
+   piece).
 
 Candidates are ranked by the contour search's depth (``fast=True``: milliseconds, a
 certified lower bound of the escape height, ``proofs/escape_critical_values.md``); the
 drop-off margin ``sigma1 - sigma`` (section V) is computed in ranking order until ``top``
 grasps on distinct pieces satisfy ``margin >= M``; those are then certified with the proof
-of the escape (:mod:`exactgrasp.basket.proved`).  Nothing here claims optimality: the best
+of the escape (:mod:`exactgrasp.basket.proved`) in ranking order, on one time budget for the
+call: a grasp whose proof does not finish keeps its certified bounds (the fast depth below,
+the contour search's certified escape route above when it has one) and says which side is
+proved.  The layout is computed once per pose and every engine number of a candidate (fast
+depth, drop-off) is computed once and reused for the chosen grasps.  Nothing here claims optimality: the best
 grasp is the best *candidate*, and between candidates spaced ``tolerance`` apart the depth
 is not bounded.
 """
@@ -35,15 +40,15 @@ from ..basket import proved as _proved
 from ..errors import ExactGraspError, PlanningError
 from ..numbers import Rational, parse_rational
 from ..numbers.kernel import compare
-from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, short
+from ._grasp import DepthStatus, PlannedGrasp, _fast_bounds, evaluate, part_problem, short
 from ._segments import (Segment, _rat, basket_segments, rational_inside, rational_rotations, rotated_mapping,
                         stance_problem)
 from .place import opening_pieces, parse_opening
 
 __all__ = ["select", "SelectResult", "Candidate", "Source"]
 
-#: Default per-grasp budget of the proof in ``select`` (seconds): a stopped proof reports its bracket.
-DEFAULT_PROOF_SECONDS = 5.0
+#: Default time box of one ``select`` call (seconds): the proofs get what the search leaves of it.
+DEFAULT_SECONDS = 10.0
 
 
 class Source(StrEnum):
@@ -72,6 +77,9 @@ class Candidate:
     limiting: Tuple[Any, ...] = ()
     basket: bool = True
     margin: Any = None
+    #: The contour search's certified escape route height (an upper bound of the depth), if any.
+    upper: Any = None
+    sigma1: Any = None
 
     def __repr__(self) -> str:
         return (f"Candidate(piece {self.piece}, t={self.t}, sigma^2={short(self.sigma_squared)}, "
@@ -100,6 +108,8 @@ class SelectResult:
         Spacing (in the piece parameter) down to which breakpoints and maxima were refined.
     search : str
         The honest statement of what was searched.
+    proof_seconds : float
+        The proofs' shared budget of the call (``0`` without proofs).
     seconds : float
     mode : str
     """
@@ -115,6 +125,7 @@ class SelectResult:
     margin: Any = None
     opening: Optional[Tuple[Any, Any]] = None
     search: str = ""
+    proof_seconds: float = 0.0
     seconds: float = 0.0
     mode: str = "auto"
     notes: List[str] = field(default_factory=list)
@@ -135,27 +146,24 @@ def _key(r) -> Tuple[Any, ...]:
 
 
 def _fast(problem, seg: Segment, t, mode: str):
-    """One candidate: exact grasp status, and the contour search's depth when it is a basket."""
+    """One candidate: exact grasp status, and the contour search's depth (and certified upper bound)."""
     sp = stance_problem(problem, seg, t)
     st = api.grasp_status(sp)
     if not st.basket:
-        return False, None, ()
+        return False, None, (), None
     try:
         r = api.depth(sp, mode=mode, fast=True)
     except ExactGraspError as exc:
         # A stance the contour search does not resolve (a branch point of the contour at the
         # grasp, an undecided float sign): not a candidate, said so in its record.
-        return True, None, (("error", type(exc).__name__),)
-    return True, r.depth, _key(r)
-
-
-def _certify(problem, seg: Segment, t, rotation, mode, prove, budget_seconds, max_boxes, mapping):
-    return evaluate(problem, seg, t, rotation=rotation, mode=mode, prove=prove, dropoff=True,
-                    budget_seconds=budget_seconds, max_boxes=max_boxes, scene_mapping=mapping)
+        return True, None, (("error", type(exc).__name__),), None
+    lower, upper = _fast_bounds(r)
+    return True, lower, _key(r), upper
 
 
 def _dropoff(problem, seg: Segment, t, mode):
-    return api.drop_off(stance_problem(problem, seg, t), mode=mode).margin
+    d = api.drop_off(stance_problem(problem, seg, t), mode=mode)
+    return d.sigma1, d.margin
 
 
 class _Runner:
@@ -201,9 +209,9 @@ def _run_batch(runner: _Runner, batch, mode: str) -> None:
         seen.add(key)
         todo.append((pose, seg, t, source))
     outs = runner.map(_fast, [(pose.problem, seg, t, mode) for pose, seg, t, _ in todo])
-    for (pose, seg, t, source), (basket, d, key) in zip(todo, outs):
+    for (pose, seg, t, source), (basket, d, key, upper) in zip(todo, outs):
         pose.cands.setdefault(seg.index, []).append(
-            Candidate(pose.rotation, seg.index, t, seg.sigma2(t), d, source, key, basket))
+            Candidate(pose.rotation, seg.index, t, seg.sigma2(t), d, source, key, basket, upper=upper))
 
 
 def _gt(a, b) -> bool:
@@ -224,7 +232,8 @@ def _best(cs: List[Candidate]) -> Optional[Candidate]:
 
 def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5, samples: int = 4,
            tolerance=Rational(1, 16), refine_pieces: Optional[int] = None, mode: str = "auto", prove: bool = True,
-           budget_seconds: float = DEFAULT_PROOF_SECONDS, max_boxes: int = _proved.DEFAULT_MAX_BOXES,
+           budget_seconds: Optional[float] = None, seconds: float = DEFAULT_SECONDS,
+           max_boxes: int = _proved.DEFAULT_MAX_BOXES,
            workers: int = 1) -> SelectResult:
     """The deepest basket grasps found, subject to ``sigma1 - sigma >= margin``, each certified exactly.
 
@@ -247,10 +256,21 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
         Spacing of the piece parameter down to which breakpoints and maxima are refined.
     refine_pieces : int or None
         How many of the best pieces get the grid and the refinement (default ``top``).
-    mode, prove, budget_seconds, max_boxes
-        As for :func:`exactgrasp.depth`; the proof budget is per chosen grasp.
+    mode, prove, max_boxes
+        As for :func:`exactgrasp.depth` (``max_boxes`` per proof).
+    budget_seconds : float or None
+        The proofs' budget for the **whole call**, shared in ranking order: each grasp's proof
+        may use half of what the grasps ranked above it left (the last one all of it); a grasp whose proof
+        stops (or never starts) keeps its certified bounds (``depth_status`` ``bracket`` or
+        ``lower-bound``, ``PlannedGrasp.proved_sides``) and is never called proved.  ``None``
+        (default): what the search left of ``seconds``.
+    seconds : float
+        Time box of the call when ``budget_seconds`` is ``None``: the proofs get
+        ``seconds`` minus the time the search and the drop-offs took (nothing when they took
+        it all; the search itself is not cut short).
     workers : int
-        Processes for the independent engine calls (``1``: this process).
+        Processes for the independent engine calls of the search and the drop-offs (``1``: this
+        process); the proofs run one after another in this process (they share one budget).
 
     Returns
     -------
@@ -272,7 +292,7 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     >>> g.features, g.t, g.points
     ((('edge', 0), ('edge', 1)), mpq(7,16), ((mpq(21,32), mpq(-21,32)), (mpq(107,32), mpq(-21,32))))
     >>> r
-    SelectResult(1 grasps, 14 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth>=0.757964, margin=0.140927))
+    SelectResult(1 grasps, 9 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth=0.757964 (certified bounds meet), margin=0.140927))
     """
     t0 = time.perf_counter()
     scene, problem = part_problem(scene)
@@ -298,7 +318,7 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     runner = _Runner(workers)
     try:
         _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode)
-        _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes)
+        _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, (t0, seconds))
     finally:
         runner.close()
     res.seconds = time.perf_counter() - t0
@@ -346,10 +366,18 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
     active = [(pose, seg, tol * (hi - lo)) for _, pose, seg, lo, hi in ranked[:ngrid] if not (seg.is_point or lo == hi)]
     while True:
         batch = []
+        # A breakpoint interval is bisected while one of its ends could still enter the refined
+        # set: at least the ngrid-th best piece value so far.  (A pruning of the search, not a
+        # bound: the depth between candidates is not bounded either way.)
+        bests = sorted((b.fast_depth for b in (_best(pose.cands.get(seg.index, [])) for _, pose, seg, _, _ in ranked)
+                        if b is not None), key=functools.cmp_to_key(lambda x, y: -compare(x, y)))
+        floor = bests[min(ngrid, len(bests)) - 1] if bests else None
         for pose, seg, step in active:
             work = sorted(pose.cands[seg.index], key=lambda c: c.t)
             for a, b in zip(work, work[1:]):
-                if a.limiting != b.limiting and b.t - a.t > step:
+                if a.limiting != b.limiting and b.t - a.t > step and \
+                        (floor is None or any(c.fast_depth is not None and compare(c.fast_depth, floor) >= 0
+                                              for c in (a, b))):
                     batch.append((pose, seg, (a.t + b.t) / 2, Source.BREAKPOINT))
             best = _best(work)
             if best is None:
@@ -363,7 +391,7 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
         _run_batch(runner, batch, mode)
 
 
-def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) -> None:
+def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, box) -> None:
     import functools
 
     for pose in poses:
@@ -386,30 +414,55 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes) 
                 continue
             picked.add(key)
             batch.append((c, pose, next(s for s in pose.segs if s.index == c.piece)))
-        margins = runner.map(_dropoff, [(pose.problem, seg, c.t, mode) for c, pose, seg in batch])
+        drops = runner.map(_dropoff, [(pose.problem, seg, c.t, mode) for c, pose, seg in batch])
         res.dropoffs += len(batch)
-        for (c, pose, seg), m in zip(batch, margins):
-            c.margin = m
+        for (c, pose, seg), (s1, m) in zip(batch, drops):
+            c.sigma1, c.margin = s1, m
             if len(chosen) >= top or (M is not None and (m is None or compare(m, M) < 0)):
                 continue
             taken.add((id(pose), c.piece))
             chosen.append((c, pose, seg))
-    gs = runner.map(_certify, [(pose.problem, seg, c.t, pose.rotation, mode, prove, budget_seconds, max_boxes,
-                                pose.mapping) for c, pose, seg in chosen])
-    for (c, _, _), g in zip(chosen, gs):
-        g.notes.append(f"candidate source: {c.source}")
+    # The proofs run in ranking order on one shared budget: each may use half of what the grasps
+    # ranked above it left (the last all of it); when it is spent the rest keep their certified
+    # bounds (no proof started).
+    if budget_seconds is None:
+        budget_seconds = max(0.0, box[0] + box[1] - time.perf_counter())
+        whose = f"what the search left of the call's {box[1]:g} s"
+    else:
+        whose = f"{budget_seconds:g} s for the call"
+    deadline = time.monotonic() + budget_seconds
+    gs = []
+    for i, (c, pose, seg) in enumerate(chosen):
+        left = deadline - time.monotonic()
+        run_proof = prove and left > 0
+        # At most half of what is left, the last grasp all of it: one hard proof (proofs of
+        # neighbouring grasps differ by tens of times) does not take the budget of every grasp
+        # ranked below it.
+        share = left if i == len(chosen) - 1 else left / 2
+        g = evaluate(pose.problem, seg, c.t, rotation=pose.rotation, mode=mode, prove=run_proof, dropoff=True,
+                     budget_seconds=max(share, 0.0), max_boxes=max_boxes, scene_mapping=pose.mapping,
+                     known_fast=(c.fast_depth, c.upper), known_dropoff=(c.sigma1, c.margin))
+        if prove and not run_proof:
+            g.notes.append(f"not proved: the proofs' budget ({whose}: {budget_seconds:.3g} s) was spent "
+                           f"{'on the grasps ranked above' if gs else 'by the search'}; {g.proved_sides}")
+        gs.append(g)
+    res.proof_seconds = budget_seconds if prove else 0.0
     from .place import _ordered
 
     res.grasps = _ordered(gs)
     nrot = len(res.rotations)
     M_text = f" >= {M}" if M is not None else ""
+    proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
+    proofs = (f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget ({proved} of "
+              f"{len(res.grasps)} proved, the others reported by their certified bounds)") if prove \
+        else "not proved (certified bounds of the contour search)"
     res.search = (f"{len(res.candidates)} exact rational candidates on {res.pieces} basket pieces"
                   f"{f' at {nrot} rational rotations' if nrot > 1 else ''}: each piece's two ends; on the "
                   f"{res.refined} pieces best so far a grid of {res.samples} intervals, then breakpoints of the "
-                  f"limiting exit and the best candidate's neighbours bisected to {res.tolerance} of the piece; ranked "
+                  f"limiting exit (next to a value that could enter the refined set) and the best candidate's "
+                  f"neighbours bisected to {res.tolerance} of the piece; ranked "
                   f"by the contour search's depth (a certified lower bound); {res.dropoffs} drop-offs for the margin"
-                  f"{M_text}; the chosen {len(res.grasps)} "
-                  f"{'proved' if prove else 'not proved (fast lower bounds)'}. Pieces whose ends rank "
+                  f"{M_text}; the chosen {len(res.grasps)} {proofs}. Pieces whose ends rank "
                   f"lower are not refined, and between candidates the depth is not bounded: the best grasp is the "
                   f"best candidate, not a proved optimum")
     if len(res.grasps) < top:
