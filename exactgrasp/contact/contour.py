@@ -23,14 +23,19 @@ critical point of sigma lies exactly on the contour) the tracer raises
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+
+import gmpy2
 from typing import Any, Dict, List, Optional, Tuple
 
 from ..errors import DegenerateContourError
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
-from ..numbers.ball import Ball, no_root_between, the_one_meeting
-from ..mechanics.wrench import certainly_infeasible, contact_wrench, solve_multipliers
+from ..numbers._dball import dadd, dcmp, dmul, dq
+from ..numbers.ball import (Ball, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs,
+                            real_roots_between_doubles, the_one_meeting)
+from ..numbers.field import current
+from ..mechanics.wrench import certainly_infeasible, certainly_infeasible_doubles, contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
 from ..mechanics.kinds import Role, StanceKind
 from ..numbers.kernel import (OrderKey, compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign,
@@ -154,6 +159,7 @@ class ContourTracer:
         self._arcs: Dict[Tuple[int, int], ArcPolynomials] = {}
         self._linear: Dict[Tuple[int, int], bool] = {}
         self.max_segments = 8 * polygon.n * self.P2.n + 32
+        self._dcols: Dict[Tuple[int, int, str], Any] = {}  # double-ball wrench columns (filters)
 
     def polygon_of(self, finger: int) -> Polygon:
         """The boundary finger ``finger`` (0 or 1) touches."""
@@ -206,10 +212,13 @@ class ContourTracer:
         rel = sub(self.b, p1)
         return self.x1[1] + pt.s * rel[0] + pt.c * rel[1]
 
-    def point_on_arc(self, a: ArcPolynomials, t: Any) -> ContourPoint:
+    def point_on_arc(self, a: ArcPolynomials, t: Any, leaving=()) -> ContourPoint:
+        """The contour point at parameter ``t``; a finger in ``leaving`` (``(finger, value)``
+        pairs: it reaches ``u = value`` at ``t``) gets that exact value, not computed."""
         den = pscale(a.D, M_POLY)
-        u1 = ratfun_at(a.N1, den, t)
-        u2 = ratfun_at(a.N2, den, t)
+        known = dict(leaving)
+        u1 = Rational(known[0]) if 0 in known else ratfun_at(a.N1, den, t)
+        u2 = Rational(known[1]) if 1 in known else ratfun_at(a.N2, den, t)
         c, s = _rotation_from_t(a.chart, t) if not _is_alg(t) else (
             ratfun_at(_c_num(a.chart), M_POLY, t), ratfun_at(_s_num(a.chart), M_POLY, t))
         return ContourPoint((a.j, u1), (a.k, u2), c, s)
@@ -282,8 +291,13 @@ class ContourTracer:
         ``stationary`` the real roots of ``Q`` strictly between entry and exit.
         """
         a = self.arc(j, k)
+        fast = _double_exit(a, d, t_in, start) if t_in is not None and current().builds_balls else None
+        if fast is not None:
+            t_exit, leaving = fast
+            touches: List[Tuple[Any, int, int]] = []
+            return a, t_exit, leaving, touches, self._stationary_between(a, d, t_in, t_exit)
         exits: List[Tuple[Any, int, int]] = []
-        touches: List[Tuple[Any, int, int]] = []
+        touches = []
         for i in (0, 1):
             for val in (0, 1):
                 roots = quadratic_roots(a.exit_polynomial(i, val))
@@ -303,8 +317,16 @@ class ContourTracer:
         t_exit = first
         leaving = sorted({(i, val) for r, i, val in exits if equal(r, t_exit)})
         touches = [(r, i, val) for r, i, val in touches if compare(r, t_exit) * d < 0]
+        return a, t_exit, leaving, touches, self._stationary_between(a, d, t_in, t_exit)
+
+    def _stationary_between(self, a: ArcPolynomials, d: int, t_in: Any, t_exit: Any) -> List[Any]:
+        """The real roots of ``Q`` strictly between entry and exit, in the order of travel."""
         stationary = []
         lo, hi = (t_in, t_exit) if d > 0 else (t_exit, t_in)
+        if t_in is not None and current().builds_balls:
+            got = real_roots_between_doubles(a.Q, lo, hi)
+            if got is not None:
+                return got[::-1] if d < 0 else got
         # Most arcs have no stationary point: a certified interval evaluation of Q over the
         # arc says so without isolating Q's roots (t_in is None only at the contour's start).
         if trim(a.Q) and (t_in is None or not no_root_between(a.Q, lo, hi)):
@@ -313,7 +335,7 @@ class ContourTracer:
                     stationary.append(r)
             if d < 0:
                 stationary.reverse()
-        return a, t_exit, leaving, touches, stationary
+        return stationary
 
     def slope_after(self, a: ArcPolynomials, t: Any, d: int) -> int:
         """Sign of d(height)/d(travel) just after ``t`` moving in direction ``d``."""
@@ -326,6 +348,8 @@ class ContourTracer:
     # -- equilibrium at a point with a vertex contact --------------------------------
     def vertex_equilibrium(self, pt: ContourPoint) -> Optional[List[Any]]:
         """Feasible multipliers for the point's contacts (vertex cones), or ``None``."""
+        if type(pt.c) is Ball and self._doubles_infeasible(pt):
+            return None
         cols = []
         for P, (e, u) in ((self.P, pt.f1), (self.P2, pt.f2)):
             if u == 0 or u == 1:
@@ -341,6 +365,56 @@ class ContourTracer:
         if type(pt.c) is Ball and certainly_infeasible(cols, target):
             return None
         return solve_multipliers(cols, target)
+
+    def _doubles_infeasible(self, pt: ContourPoint) -> bool:
+        """:meth:`vertex_equilibrium`'s infeasibility filter in double balls (no ball is built).
+
+        A vertex contact's two columns and an edge contact's ``(n, A + u B)`` (``A, B`` the
+        exact moments of the edge's start and direction) are exact rationals up to ``u``; a
+        point with one vertex contact has three columns, where Cramer decides."""
+        cols = []
+        for f, (e, u) in enumerate((pt.f1, pt.f2)):
+            if u == 0 or u == 1:
+                got = self._dvertex_cols(f, e if u == 0 else e + 1)
+                if got is None:
+                    return False
+                cols.extend(got)
+            else:
+                ub = double_ball(u)
+                got = self._dedge_col(f, e)
+                if ub is None or got is None:
+                    return False
+                nx, ny, A, B = got
+                cols.append((nx, ny, dadd(A, dmul(ub, B))))
+        if len(cols) != 3:
+            return False
+        s, c = double_ball(pt.s), double_ball(pt.c)
+        if s is None or c is None:
+            return False
+        return certainly_infeasible_doubles(cols, (s, c, (0.0, 0.0)))
+
+    def _dvertex_cols(self, f: int, v: int):
+        key = (f, v % self.polygon_of(f).n, "v")
+        got = self._dcols.get(key, False)
+        if got is False:
+            P = self.polygon_of(f)
+            V = P.vertex(v)
+            got = []
+            for nrm in (P.inward_normal(v - 1), P.inward_normal(v)):
+                w = [dq(x) for x in contact_wrench(V, nrm, self.b)]
+                got = None if None in w or got is None else got + [tuple(w)]
+            self._dcols[key] = got
+        return got
+
+    def _dedge_col(self, f: int, e: int):
+        key = (f, e % self.polygon_of(f).n, "e")
+        got = self._dcols.get(key, False)
+        if got is False:
+            P = self.polygon_of(f)
+            nrm = P.inward_normal(e)
+            vals = [dq(nrm[0]), dq(nrm[1]), dq(cross(sub(P.vertex(e), self.b), nrm)), dq(cross(P.edge_vector(e), nrm))]
+            got = self._dcols[key] = None if None in vals else tuple(vals)
+        return got
 
     def features_of(self, pt: ContourPoint) -> Tuple[Tuple[str, int], Tuple[str, int]]:
         out = []
@@ -413,11 +487,7 @@ class ContourTracer:
                 if closing:
                     yield ("segment", Segment(j, k, "arc", d, p_prev, origin, a.chart, t_prev, t_stop))
                     return
-                exit_pt = self.point_on_arc(a, t_exit)
-                f = [exit_pt.f1, exit_pt.f2]
-                for i, val in leaving:
-                    f[i] = (f[i][0], Rational(val))
-                exit_pt = ContourPoint(f[0], f[1], exit_pt.c, exit_pt.s)
+                exit_pt = self.point_on_arc(a, t_exit, leaving)
                 yield ("segment", Segment(j, k, "arc", d, p_prev, exit_pt, a.chart, t_prev, t_exit))
                 prev_end_slope = self.slope_before(a, t_exit, d)
             if origin_interior is None and self._same_point(exit_pt, origin):
@@ -537,6 +607,86 @@ class ContourTracer:
         feats = self.features_of(pt)
         return ContourStance(self.kind_of(feats), feats, pt, self.height(pt), role, tuple(lam),
                              segment_index=idx, slopes=(slope_in, slope_out))
+
+
+def _double_exit(a: ArcPolynomials, d: int, t_in: Any, start: ContourPoint):
+    """The exit search of :meth:`ContourTracer.step_arc` in double balls, or ``None`` (undecided).
+
+    The four exit quadratics ``N_i - val D m`` have exact rational coefficients and (when they
+    matter here) irrational roots: their double balls
+    (:func:`~exactgrasp.numbers.ball.quadratic_root_dballs`) are compared with the entry's.  The
+    result is the general search's -- the same first exit, the same exact root as its ball's
+    shadow -- whenever every comparison is certified: the entry root (a root of its polynomial
+    by construction) is the only root whose ball meets the entry's, every other root is
+    certainly before or after the entry, and the first exit is certainly before every other
+    exit (so it is a single finger's, no corner, and no root is a double one: a touch).
+    Anything else -- a double or rational root, a degree drop, an overlap -- returns ``None``
+    and the exact-tie handling of the general search runs.  Only the first exit's ball is
+    built.
+    """
+    tb = double_ball(t_in)
+    if tb is None:
+        return None
+    D = a.D
+    best = None
+    others = []
+    for i, N in ((0, a.N1), (1, a.N2)):
+        if len(N) != 3:
+            return None
+        u_start = start.contact(i)[1]
+        for val in (0, 1):
+            c, b, q2 = (N[0] - D, N[1], N[2] - D) if val else (N[0], N[1], N[2])
+            if q2 == 0 or c == 0:
+                return None
+            disc = b * b - 4 * q2 * c
+            if disc < 0:
+                continue
+            if disc == 0 or _square(disc):
+                return None
+            rs = quadratic_root_dballs(c, b, q2, disc)
+            if rs is None or dcmp(rs[0], rs[1]) != -1:
+                return None
+            entry = None
+            if u_start == val:
+                meets = [x for x in (0, 1) if dcmp(rs[x], tb) is None]
+                if len(meets) != 1:
+                    return None
+                entry = meets[0]
+            for x in (0, 1):
+                if x == entry:
+                    continue
+                side = dcmp(rs[x], tb)
+                if side is None:
+                    return None
+                if side * d <= 0:
+                    continue
+                cand = (rs[x], x, (c, b, q2), i, val, rs)
+                if best is None:
+                    best = cand
+                    continue
+                order = dcmp(cand[0], best[0])
+                if order is None:
+                    return None
+                if order * d < 0:
+                    others.append(best)
+                    best = cand
+                else:
+                    others.append(cand)
+    if best is None:
+        return None
+    for o in others:  # the first exit lies certainly before every other one
+        order = dcmp(o[0], best[0])
+        if order is None or order * d <= 0:
+            return None
+    rb, x, cs, i, val, rs = best
+    wide = (rb[0], 2 * rb[1])
+    other = rs[1 - x]
+    iso = dcmp((other[0], 2 * other[1]), wide) is not None
+    return quadratic_root_ball(list(cs), x, rb, iso), [(i, val)]
+
+
+def _square(q: Any) -> bool:
+    return q >= 0 and gmpy2.is_square(q.numerator) and gmpy2.is_square(q.denominator)
 
 
 def _is_entry_root(r: Any, t_in: Any, roots) -> bool:

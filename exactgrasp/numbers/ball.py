@@ -48,11 +48,12 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import gmpy2
 
 from ..errors import IncompatibleFieldsError, UncertainPredicateError
+from ._dball import U2, TINY, dcmp, dpoly, dq, dquot, dsign
 from ._flint import acb, approximate_roots, arb, arb_bounds, arb_from_interval, fmpq, workprec
 from .context import active, active_stats
 from .exactops import quadratic_roots_exact, ratfun_at_exact
 
-__all__ = ["Ball", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
+__all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_ball", "real_roots_between_doubles", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
            "certain_sign", "poly_sign_filter",
            "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun", "enclosures_meet",
            "the_one_meeting"]
@@ -109,6 +110,56 @@ def _arb_of(x: Any) -> arb:
         arb(fmpq(int(hi.numerator), int(hi.denominator))))
 
 
+_NO_DBALL = (0.0, float("inf"))  # cached "this ball has no double ball"
+
+
+def _dball(x: Any):
+    """The double ball (:mod:`._dball`) of a ball or an exact rational, or ``None``."""
+    t = type(x)
+    if t is Ball:
+        got = x.d
+        if got is not None:
+            return got if got is not _NO_DBALL else None
+        v = x.v
+        if not v.is_finite():
+            x.d = _NO_DBALL
+            return None
+        m = float(v.mid())
+        # float() rounds the arb midpoint and radius to nearest: one ulp each, outward.
+        r = float(v.rad()) * (1.0 + U2) + abs(m) * U2 + TINY
+        if not r < 1e300 or not abs(m) < 1e300:
+            x.d = _NO_DBALL
+            return None
+        x.d = (m, r)
+        return x.d
+    if t is _MPQ or t is int:
+        return dq(x)
+    return None
+
+
+def double_ball(x: Any):
+    """The double ball ``(m, r)`` of a ball or an exact rational (``|x - m| <= r``), or ``None``
+    (another exact type, or outside the doubles' safe range): see :mod:`._dball`.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> m, r = double_ball(Ball.lazy(Rational(1, 3))); abs(m - 1 / 3) <= r < 1e-15
+    True
+    """
+    return _dball(x)
+
+
+def _dballs(cs: Sequence[Any]):
+    out = []
+    for c in cs:
+        b = _dball(c)
+        if b is None:
+            return None
+        out.append(b)
+    return out
+
+
 class Ball:
     """An arb enclosure plus (in ``auto`` mode) the recipe for its exact value.
 
@@ -123,13 +174,15 @@ class Ball:
     (mpq(4,9), True, True)
     """
 
-    __slots__ = ("v", "_x", "_op", "_args", "root")
+    __slots__ = ("v", "_x", "_op", "_args", "root", "d")
 
     def __init__(self, v: arb, x: Any = _NA, op: Any = None, args: Tuple = ()) -> None:
         self.v = v
         self._x = x
         self._op = op
         self._args = args
+        #: The double ball of the enclosure (:mod:`._dball`), once computed.
+        self.d = None
         #: For a simple root of a polynomial with rational (shadowed) coefficients:
         #: ``(coefficients, lo, hi)``, ``[lo, hi]`` holding exactly that root.
         self.root = None
@@ -214,7 +267,17 @@ class Ball:
     def _cmp(self, other: Any) -> int:
         if other is self:
             return 0
-        # Disjoint enclosures decide at once (no difference ball is built).
+        # Disjoint enclosures decide at once (no difference ball is built); against an exact
+        # rational, double balls first (making an arb of a fresh rational costs microseconds).
+        if type(other) is not Ball:
+            ob = _dball(other)
+            if ob is not None:
+                sb = _dball(self)
+                if sb is not None:
+                    c = dcmp(sb, ob)
+                    if c is not None:
+                        active_stats().certified += 1
+                        return c
         ov = other.v if type(other) is Ball else _arb_of(other)
         if self.v < ov:
             active_stats().certified += 1
@@ -585,6 +648,14 @@ def poly_sign_filter(coeffs: Sequence[Any], x: "Ball") -> Optional[int]:
     >>> poly_sign_filter([-1, 0, 1], r), poly_sign_filter([-2, 0, 1], r) is None   # x^2 - 1, x^2 - 2
     (1, True)
     """
+    xb = _dball(x)
+    if xb is not None and coeffs:
+        cs = _dballs(coeffs)
+        if cs is not None:
+            sgn = dsign(*dpoly(cs, xb[0], xb[1]))
+            if sgn is not None:
+                active_stats().certified += 1
+                return sgn
     acc = None
     xv = x.v
     for c in reversed(coeffs):
@@ -616,10 +687,41 @@ def no_root_between(coeffs: Sequence[Any], lo: Any, hi: Any) -> bool:
     >>> no_root_between([-2, 0, 1], Rational(0), Rational(1)), no_root_between([-2, 0, 1], Rational(1), Rational(2))
     (True, False)
     """
+    if _no_root_doubles(coeffs, lo, hi):
+        return True
     a = lo.v if type(lo) is Ball else _arb_of(lo)
     b = hi.v if type(hi) is Ball else _arb_of(hi)
     v = _horner(_arbs(coeffs), a.union(b))
     return bool(v > 0 or v < 0)
+
+
+def _no_root_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, pieces: int = 8) -> bool:
+    """:func:`no_root_between` in double balls: the hull of the ends' balls, then (the interval
+    evaluation overestimates on long intervals) the hull cut into ``pieces`` equal parts, each
+    evaluated on a ball holding it."""
+    cs = _dballs(coeffs)
+    a, b = _dball(lo), _dball(hi)
+    if cs is None or a is None or b is None or not coeffs:
+        return False
+    left = min(a[0] - a[1], b[0] - b[1])
+    right = max(a[0] + a[1], b[0] + b[1])
+    # left and right are within one rounding of the hull's ends: widen by that.
+    pad = 2 * max(abs(left), abs(right)) * U2 + TINY
+    left, right = left - pad, right + pad
+    m = 0.5 * (left + right)
+    r = (0.5 * (right - left) + abs(m) * U2 + TINY) * 1.0000001
+    if dsign(*dpoly(cs, m, r)) is not None:
+        return True
+    if not (r < 1e300):
+        return False
+    step = (right - left) / pieces
+    for i in range(pieces):
+        pm = left + (i + 0.5) * step
+        # Each part's ball covers its computed ends with a margin for their rounding.
+        pr = (0.5 * step + 4 * (abs(left) + abs(right)) * U2 + TINY) * 1.0000001
+        if dsign(*dpoly(cs, pm, pr)) is None:
+            return False
+    return True
 
 
 def the_one_meeting(candidates: Sequence[Any], x: Any) -> Optional[int]:
@@ -670,7 +772,16 @@ def ball_ratfun(num: Sequence[Any], den: Sequence[Any], x: Ball) -> Ball:
     >>> y.exact()
     mpq(10,3)
     """
-    v = _horner(_arbs(num), x.v) / _horner(_arbs(den), x.v)
+    v = None
+    xb = _dball(x)
+    if xb is not None:
+        ncs, dcs = _dballs(num), _dballs(den)
+        if ncs is not None and dcs is not None:
+            q = dquot(dpoly(ncs, xb[0], xb[1]), dpoly(dcs, xb[0], xb[1]))
+            if q is not None:
+                v = arb(q[0], q[1])
+    if v is None:
+        v = _horner(_arbs(num), x.v) / _horner(_arbs(den), x.v)
     items = list(num) + list(den) + [x]
     if not _keeps(items):
         return Ball(v)
@@ -745,6 +856,63 @@ def _quadratic_root_balls(cs: List[Any], av: arb, bv: arb, sq: arb, a_positive: 
     return [(out[0], 1), (out[1], 1)]
 
 
+def quadratic_root_dballs(c: Any, b: Any, a: Any, disc: Any):
+    """Double balls of the two roots of ``a x^2 + b x + c`` (exact rationals, ``disc = b^2 - 4ac > 0``
+    exact), lower root first, or ``None`` outside the doubles' safe range.
+
+    The root without cancellation is ``(-b - sign(b) sqrt(disc)) / 2a``, the other ``c / (a r)``
+    (Vieta): each a handful of correctly rounded operations on inputs within one ulp, so a
+    relative radius of ``2^-47`` bounds both (the first-order error is below ``16`` ulps).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> (m0, r0), (m1, r1) = quadratic_root_dballs(Rational(-2), Rational(0), Rational(1), Rational(8))
+    >>> abs(m1 - 2 ** 0.5) <= r1 and m0 < 0 < m1
+    True
+    """
+    fa, fb, fc, fd = dq(a), dq(b), dq(c), dq(disc)
+    if fa is None or fb is None or fc is None or fd is None or fa[0] == 0.0 or fc[0] == 0.0:
+        return None
+    am, bm, cm = fa[0], fb[0], fc[0]
+    sq = math.sqrt(fd[0])
+    r1 = (-bm - sq) / (2.0 * am) if bm >= 0.0 else (-bm + sq) / (2.0 * am)
+    if r1 == 0.0 or not math.isfinite(r1):
+        return None
+    r2 = cm / (am * r1)
+    if not math.isfinite(r2) or r2 == 0.0:
+        return None
+    e1, e2 = abs(r1) * _ROOT_REL + TINY, abs(r2) * _ROOT_REL + TINY
+    return ((r1, e1), (r2, e2)) if r1 < r2 else ((r2, e2), (r1, e1))
+
+
+_ROOT_REL = 2.0 ** -47
+
+
+def quadratic_root_ball(cs: List[Any], index: int, db: Tuple[float, float], isolated: bool) -> "Ball":
+    """Root ``index`` (0 lower, 1 upper) of the rational quadratic ``cs`` as a ball from its double
+    ball ``db``: the same recipe as :func:`rational_quadratic_roots` (``qroot`` on ``cs``, in a
+    field that keeps shadows), with isolating data ``[m - 2r, m + 2r]`` when ``isolated`` (the
+    caller has certified that the other root lies outside that interval).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> cs = [Rational(-2), Rational(0), Rational(1)]
+    >>> lo, hi = quadratic_root_dballs(*cs, Rational(8))
+    >>> x = quadratic_root_ball(cs, 1, hi, True)
+    >>> x.exact().to_text(), x > Rational(7, 5)
+    ('root([-2, 0, 1], [7/5, 10/7])', True)
+    """
+    m, r = db
+    b = Ball(arb(m, r), _NA, "qroot", (cs, index)) if _shadows_algebraic() else Ball(arb(m, r))
+    b.d = db
+    if isolated:
+        # 2r exceeds the rounding of m -+ 2r by far: the exact interval holds [m - r, m + r].
+        b.root = (cs, _mpq(m - 2 * r), _mpq(m + 2 * r))
+    return b
+
+
 def rational_quadratic_roots(c: Any, b: Any, a: Any, disc: Any) -> List[Tuple["Ball", int]]:
     """The two roots of ``a x^2 + b x + c`` (rational, ``disc = b^2 - 4ac > 0`` exact, not a square).
 
@@ -770,6 +938,115 @@ def _eval_qroot_exact(q):
 
 def _exact_of(c: Any) -> Any:
     return c.exact() if type(c) is Ball else c
+
+
+def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optional[List[Ball]]:
+    """The real roots strictly between ``lo < hi`` of a polynomial with exact rational
+    coefficients, ascending, isolated in double balls -- or ``None`` when that is not decided.
+
+    The hull of the ends' double balls is bisected: a part where the polynomial's enclosure
+    excludes zero holds no root; a part where the derivative's excludes zero is monotone, and
+    the certain signs at its two ends (exact doubles) say whether it holds one simple root.
+    A root so isolated must lie certainly above ``lo`` and below ``hi`` (or certainly outside,
+    then it is skipped).  Each root is a ball with the recipe of :func:`ball_real_roots`
+    (``root`` on the exact coefficients and its isolating interval, which holds exactly one
+    root of the exact polynomial), so its exact value is the same number.  Multiple roots,
+    roots at the ends and too many parts give ``None``: the caller isolates exactly.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> [round(float(r), 12) for r in real_roots_between_doubles([Rational(-2), 0, 1], Rational(0), Rational(3))]
+    [1.414213562373]
+    >>> real_roots_between_doubles([Rational(-2), 0, 1], Rational(2), Rational(3))
+    []
+    """
+    cs = [c for c in coeffs]
+    while cs and cs[-1] == 0:
+        cs.pop()
+    if len(cs) <= 1 or not all(type(c) is _MPQ or type(c) is int for c in cs):
+        return None
+    dc = _dballs(cs)
+    a, b = _dball(lo), _dball(hi)
+    if dc is None or a is None or b is None:
+        return None
+    dd = [(k * m, k * r + abs(k * m) * U2) for k, (m, r) in enumerate(dc)][1:]
+    left = min(a[0] - a[1], b[0] - b[1])
+    right = max(a[0] + a[1], b[0] + b[1])
+    pad = 2 * max(abs(left), abs(right)) * U2 + TINY
+    left, right = left - pad, right + pad
+    if not (math.isfinite(left) and math.isfinite(right)):
+        return None
+    found: List[Tuple[float, float]] = []
+    todo = [(left, right)]
+    budget = 64
+    while todo:
+        budget -= 1
+        if budget < 0:
+            return None
+        pl, pr = todo.pop()
+        m = 0.5 * (pl + pr)
+        r = (0.5 * (pr - pl) + 2 * max(abs(pl), abs(pr)) * U2 + TINY) * 1.0000001
+        if dsign(*dpoly(dc, m, r)) is not None:
+            continue
+        split = True
+        if dsign(*dpoly(dd, m, r)) is not None:
+            sl, sr = dsign(*dpoly(dc, pl, 0.0)), dsign(*dpoly(dc, pr, 0.0))
+            if sl is not None and sr is not None:
+                split = False
+                if sl != sr:
+                    found.append(_tighten(dc, pl, pr, sl))
+        if split:
+            if m <= pl or m >= pr:
+                return None
+            todo.append((m, pr))
+            todo.append((pl, m))  # popped first: the parts go in ascending order
+    out = []
+    keep = _shadows_algebraic()
+    for pl, pr in found:
+        rb = (0.5 * (pl + pr), (0.5 * (pr - pl) + 2 * max(abs(pl), abs(pr)) * U2 + TINY) * 1.0000001)
+        above, below = dcmp(rb, a), dcmp(rb, b)
+        if above is None or below is None:
+            return None
+        if above <= 0 or below >= 0:
+            continue  # certainly not strictly between the ends
+        ql, qr = _mpq(pl), _mpq(pr)
+        v = arb(rb[0], rb[1])
+        x = Ball(v, _NA, "root", (list(cs), ql, qr)) if keep else Ball(v)
+        x.root = (list(cs), ql, qr)
+        x.d = rb
+        out.append(x)
+    active_stats().certified += 1
+    return out
+
+
+def _tighten(dc, pl: float, pr: float, sl: int) -> Tuple[float, float]:
+    """A narrow part of the monotone ``[pl, pr]`` (sign ``sl`` at ``pl``, the opposite at ``pr``)
+    that still brackets the root: Newton's method on the midpoints proposes, certain signs at
+    the new ends decide (else ``[pl, pr]`` is kept)."""
+    cm = [m for m, _ in dc]
+    dm = [k * cm[k] for k in range(1, len(cm))]
+    x = 0.5 * (pl + pr)
+    for _ in range(8):
+        f = fp = 0.0
+        for c in reversed(cm):
+            f = f * x + c
+        for c in reversed(dm):
+            fp = fp * x + c
+        if fp == 0.0 or not math.isfinite(f / fp):
+            break
+        nx = x - f / fp
+        if not pl < nx < pr:
+            break
+        if nx == x:
+            break
+        x = nx
+    for rel in (2.0 ** -44, 2.0 ** -30):
+        h = abs(x) * rel + TINY
+        a, b = x - h, x + h
+        if pl < a < b < pr and dsign(*dpoly(dc, a, 0.0)) == sl and dsign(*dpoly(dc, b, 0.0)) == -sl:
+            return a, b
+    return pl, pr
 
 
 def ball_real_roots(coeffs: Sequence[Any]) -> List[Ball]:

@@ -68,6 +68,9 @@ class NumberField:
 
     name = "exact"
     keeps_algebraic_shadow = True
+    #: Whether irrational constructions are balls (the engine's filtered fast paths, which
+    #: build those balls directly from certified doubles, apply only then).
+    builds_balls = False
 
     def __init__(self) -> None:
         self.stats = FilterStats()
@@ -114,6 +117,7 @@ class LazyField(NumberField):
 
     name = "auto"
     keeps_algebraic_shadow = True
+    builds_balls = True
 
     def irrational_quadratic_roots(self, c, b, a, disc):
         return rational_quadratic_roots(c, b, a, disc)
