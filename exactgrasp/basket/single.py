@@ -63,15 +63,43 @@ class SingleStance:
     feature: int
     u: Rational
     height: Any
-    rotation: Tuple[Any, Any]
-    other_finger_body: Tuple[Any, Any]
     polygon: Polygon
     cm_above: bool
     _free: Optional[bool] = None
-    #: ``(edge, t)`` when the other finger lies on that edge's line by construction
-    #: (an edge stance with level fingers: the edge is horizontal there).
-    on_edge_line: Optional[Tuple[int, Any]] = None
     other_polygon: Optional[Polygon] = None
+    #: What the pose is computed from, on first use: ``(up_body, contact, x_i, x_o, level_edge)``
+    #: (``level_edge``: the edge whose line holds the other finger by construction, or None).
+    _pose_input: Any = None
+    _pose: Any = None
+
+    def _pose_values(self):
+        # Computed on demand: the search asks for the poses of the swept stances only, and
+        # a pose costs a square root and its products (balls with recipes on the fast path).
+        if self._pose is None:
+            up_body, contact, x_i, x_o, edge = self._pose_input
+            rot, p_o = _pose_check(self.polygon, up_body, contact, x_i, x_o)
+            line = None
+            if edge is not None:
+                Pj, Vj = self.polygon.vertex(edge), self.polygon.edge_vector(edge)
+                line = (edge, dot(sub(p_o, Pj), Vj) / norm2(Vj))
+            self._pose = (rot, p_o, line)
+        return self._pose
+
+    @property
+    def rotation(self) -> Tuple[Any, Any]:
+        """``(c, s)`` of the part's orientation at the stance."""
+        return self._pose_values()[0]
+
+    @property
+    def other_finger_body(self) -> Tuple[Any, Any]:
+        """The other finger in body coordinates at the stance's pose."""
+        return self._pose_values()[1]
+
+    @property
+    def on_edge_line(self) -> Optional[Tuple[int, Any]]:
+        """``(edge, t)`` when the other finger lies on that edge's line by construction (an
+        edge stance with level fingers: the edge is horizontal there), else ``None``."""
+        return self._pose_values()[2]
 
     @property
     def free(self) -> bool:
@@ -131,15 +159,12 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int,
         n = P.inward_normal(j)
         above = cross(Vj, rel)  # = n . (b - P_j); zero when the centre of mass is on the edge's line
         contact = P.point(j, u)
-        rot, p_o = _pose_check(P, n, contact, x_i, x_o)
         height = x_i[1] + times_sqrt(above / norm2(Vj), norm2(Vj))
-        line = None
-        if x_i[1] == x_o[1] and other is None:
-            # Level fingers: edge j is horizontal at this pose, so the other finger is on its line
-            # (a fact about P; the other finger's own polygon has no such edge by construction).
-            line = (j, dot(sub(p_o, Pj), Vj) / norm2(Vj))
-        out.append(SingleStance(finger, "edge", j, u, height, rot, p_o, P, above >= 0, on_edge_line=line,
-                                other_polygon=other))
+        # Level fingers: edge j is horizontal at this pose, so the other finger is on its line
+        # (a fact about P; the other finger's own polygon has no such edge by construction).
+        level = j if x_i[1] == x_o[1] and other is None else None
+        out.append(SingleStance(finger, "edge", j, u, height, P, above >= 0, other_polygon=other,
+                                _pose_input=(n, contact, x_i, x_o, level)))
     for v in range(P.n):
         V = P.vertex(v)
         r = sub(b, V)
@@ -153,9 +178,8 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int,
                 continue
             if concave != above:
                 continue  # a local maximum (convex, above) or minimum (concave, below)
-            rot, p_o = _pose_check(P, up, V, x_i, x_o)
             dist = sqrt(norm2(r))
             height = x_i[1] + (dist if above else -dist)
-            out.append(SingleStance(finger, "vertex", v, Rational(0), height, rot, p_o, P, above,
-                                    other_polygon=other))
+            out.append(SingleStance(finger, "vertex", v, Rational(0), height, P, above, other_polygon=other,
+                                    _pose_input=(up, V, x_i, x_o, None)))
     return out

@@ -966,7 +966,15 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
         cs.pop()
     if len(cs) <= 1 or not all(type(c) is _MPQ or type(c) is int for c in cs):
         return None
-    dc = _dballs(cs)
+    work = cs
+    for end in (lo, hi):
+        # An exact rational end that is a root (the walk starts at the grasp, a stationary
+        # point): divided out exactly, the other roots are isolated away from it.
+        if (type(end) is _MPQ or type(end) is int) and len(work) > 1 and _psign(work, end) == 0:
+            work = _deflate(work, _mpq(end))
+    if len(work) <= 1:
+        return [] if work and work[0] != 0 else None
+    dc = _dballs(work)
     a, b = _dball(lo), _dball(hi)
     if dc is None or a is None or b is None:
         return None
@@ -1018,6 +1026,14 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
         out.append(x)
     active_stats().certified += 1
     return out
+
+
+def _deflate(cs: List[Any], x: Any) -> List[Any]:
+    """``p(t) / (t - x)`` for a root ``x`` of ``p`` (synthetic division, exact)."""
+    out = [cs[-1]]
+    for c in reversed(cs[1:-1]):
+        out.append(c + x * out[-1])
+    return out[::-1]
 
 
 def _tighten(dc, pl: float, pr: float, sl: int) -> Tuple[float, float]:
