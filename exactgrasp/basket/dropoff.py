@@ -46,6 +46,7 @@ treated as regular points.
 """
 from __future__ import annotations
 
+import gc
 import heapq
 from dataclasses import dataclass, field
 from itertools import count
@@ -151,8 +152,7 @@ class _Flood:
     def __init__(self, P: Polygon, cs: ContactSpaceSigma, s0: Any) -> None:
         self.P, self.cs, self.s0, self.n = P, cs, s0, P.n
         self.P2, self.n2 = cs.P2, cs.P2.n  # finger 2's boundary: index k runs mod n2
-        self._own: Dict[Tuple[int, int], List[Tuple[Any, PieceId, PieceId]]] = {}
-        # own(j, k)'s merges grouped by the piece they touch, in own(j, k)'s order.
+        # own(j, k)'s merges grouped by the piece they touch, in their order.
         self._touching: Dict[Tuple[int, int], Dict[PieceId, List[Tuple[Any, PieceId]]]] = {}
         P2 = cs.P2
         self._V1, self._V2 = P.vertices, P2.vertices
@@ -161,52 +161,48 @@ class _Flood:
         self._L1 = [P.edge_length2(j) for j in range(P.n)]
         self._L2 = self._L1 if P2 is P else [P2.edge_length2(k) for k in range(P2.n)]
 
-    def own(self, j: int, k: int) -> List[Tuple[Any, PieceId, PieceId]]:
-        """Merges across rectangle ``(j, k)``'s bottom and left sides and its corner ``(0, 0)``."""
-        n, n2, cs = self.n, self.n2, self.cs
-        j, k = j % n, k % n2
-        got = self._own.get((j, k))
+    def own(self, j: int, k: int) -> Dict[PieceId, List[Tuple[Any, PieceId]]]:
+        """Merges across rectangle ``(j, k)``'s bottom and left sides, grouped by the piece they
+        touch: ``piece -> [(value, other piece), ...]`` in the order of the sides (bottom, then
+        left) and of their intervals.  ``(j, k)`` reduced modulo ``n, n2``."""
+        got = self._touching.get((j, k))
         if got is not None:
             return got
-        out: List[Tuple[Any, PieceId, PieceId]] = []
+        cs = self.cs
+        touching: Dict[PieceId, List[Tuple[Any, PieceId]]] = {}
         t, pats = cs.rect(j, k)
         if t.arcs:
             s0 = self.s0
-            jm, km = (j - 1) % n, (k - 1) % n2
-            below, left = cs.rect(j, km)[0], cs.rect(jm, k)[0]
-            # The bottom side is H(j, k) (finger 2 at vertex k), the left side V(j, k) (finger
-            # 1 at vertex j): sigma^2 = c0 + c1 u + c2 u^2 with c0 the corner's sigma^2 and
-            # A = P1[j] - P2[k]; the bottom runs along e1_j, the left along -e2_k.
-            (px, py), (qx, qy) = self._V1[j], self._V2[k]
-            ax, ay = px - qx, py - qy
-            corner = ax * ax + ay * ay
-            for side, other, oj, ok_, oside in ((0, below, j, km, 2), (3, left, jm, k, 1)):
-                ivs = _PATTERNS[pats[side]]
-                if not ivs:
+            n, n2 = self.n, self.n2
+            for side, oj, ok_ in ((0, j, (k - 1) % n2), (3, (j - 1) % n, k)):
+                if not _PATTERNS[pats[side]]:
                     continue
-                # The side is the other rectangle's opposite side: one line, the same intervals.
-                for idx, (_, _, ca, cb) in enumerate(ivs):
-                    here = t.where.get((side, idx))
-                    there = other.where.get((oside, idx))
-                    if here is None or there is None:
-                        continue
-                    if ca or cb:
-                        val = s0
-                    else:  # no crossing: the whole side, valued at its minimum (when first pushed)
-                        val = _SideMin(corner, ax, ay, side == 0, j, k)
-                    out.append((val, (j, k, here), (oj, ok_, there)))
+                # The side is the other rectangle's opposite side: one line, the same intervals;
+                # which pieces its intervals join is a function of the two templates alone.
+                other = cs.rect(oj, ok_)[0]
+                links = _links(t, other, side, pats[side])
+                for here, there, crossing in links:
+                    # At a crossing the merge is at sigma0; else the whole side is high, valued
+                    # at its minimum (computed when first pushed).
+                    val = s0 if crossing else _SideMin(j, k, side == 0)
+                    a, b = (j, k, here), (oj, ok_, there)
+                    got = touching.get(a)
+                    if got is None:
+                        touching[a] = [(val, b)]
+                    else:
+                        got.append((val, b))
+                    if b != a:
+                        got = touching.get(b)
+                        if got is None:
+                            touching[b] = [(val, a)]
+                        else:
+                            got.append((val, a))
             # No merge around the corner: when the corner is high (sigma^2 >= sigma0^2) each of
             # the four sides at it has a high interval ending there, so the pieces that meet at
             # the corner are already merged along those sides, at the sides' minima -- never
             # above the corner's own value (a merge there would only add heap events).
-        self._own[(j, k)] = out
-        touching: Dict[PieceId, List[Tuple[Any, PieceId]]] = {}
-        for val, a, b in out:
-            touching.setdefault(a, []).append((val, b))
-            if b != a:
-                touching.setdefault(b, []).append((val, a))
         self._touching[(j, k)] = touching
-        return out
+        return touching
 
     def merges_of(self, pid: PieceId) -> List[Tuple[Any, PieceId]]:
         """``(value, other piece)`` for every merge touching piece ``pid``.
@@ -216,16 +212,43 @@ class _Flood:
         """
         j, k, _ = pid
         n, n2 = self.n, self.n2
+        j1, k1 = (j + 1) % n, (k + 1) % n2
         out: List[Tuple[Any, PieceId]] = []
-        for rj, rk in ((j, k), ((j + 1) % n, k), (j, (k + 1) % n2), ((j + 1) % n, (k + 1) % n2)):
-            touching = self._touching.get((rj, rk))
+        tbl = self._touching
+        for rect in ((j, k), (j1, k), (j, k1), (j1, k1)):
+            touching = tbl.get(rect)
             if touching is None:
-                self.own(rj, rk)
-                touching = self._touching[(rj, rk)]
+                touching = self.own(*rect)
             got = touching.get(pid)
             if got:
                 out.extend(got)
         return out
+
+
+#: ``(id(template here), id(template there), side, pattern) -> ((here, there, crossing), ...)``.
+#: Templates are interned for the life of the process (:func:`sigma_space._template`), so their
+#: ids are stable keys.
+_LINKS: Dict[Tuple[int, int, int, int], Tuple[Tuple[int, int, bool], ...]] = {}
+
+
+def _links(t, other, side: int, pattern: int) -> Tuple[Tuple[int, int, bool], ...]:
+    """The pieces joined across side ``side`` of a rectangle with template ``t`` and the
+    neighbour (template ``other``) that shares it as its opposite side, whose line has
+    interval pattern ``pattern``: ``(piece here, piece there, the interval ends at a crossing)``
+    per high interval in the pattern's order."""
+    key = (id(t), id(other), side, pattern)
+    got = _LINKS.get(key)
+    if got is None:
+        oside = 2 if side == 0 else 1
+        out = []
+        for idx, (_, _, ca, cb) in enumerate(_PATTERNS[pattern]):
+            here = t.where.get((side, idx))
+            there = other.where.get((oside, idx))
+            if here is None or there is None:
+                continue
+            out.append((here, there, bool(ca or cb)))
+        got = _LINKS[key] = tuple(out)
+    return got
 
 
 def _loop_coord(side: int, u: Any) -> Any:
@@ -434,6 +457,21 @@ def drop_off(problem: Problem) -> DropOffResult:
     >>> r.sigma1.to_decimal(8), str(r.saddles[0].kind)
     ('2.8284271', 'edge-edge')
     """
+    # The flood allocates millions of small tuples that all stay alive until it ends (piece
+    # ids, merge lists, heap entries) and are freed by reference counting when it returns:
+    # the cyclic collector would only traverse them again and again (a third of the time at
+    # 256 edges).  It is paused for the call and restored after, whatever happens.
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        return _drop_off(problem)
+    finally:
+        if was:
+            gc.enable()
+
+
+def _drop_off(problem: Problem) -> DropOffResult:
+    """:func:`drop_off` with the cyclic collector paused."""
     status = grasp_status(problem)
     if not status.basket:
         return DropOffResult(False, status.reason, status)
@@ -559,23 +597,29 @@ class _SideMin:
     """A merge's value -- the minimum of sigma^2 over a whole side -- computed when first needed.
 
     Most merges found around an absorbed piece lead into the flooded region already and are
-    never pushed; their exact minimum is never needed.
+    never pushed; their exact minimum is never needed.  The side is the bottom ``H(j, k)``
+    (finger 2 at vertex ``k``, finger 1 along ``e1_j``) or the left ``V(j, k)`` (finger 1 at
+    vertex ``j``, finger 2 along ``-e2_k``): ``sigma^2 = c0 + c1 u + c2 u^2`` with ``c0`` the
+    corner's ``|A|^2``, ``A = P1[j] - P2[k]``.
     """
 
-    __slots__ = ("v", "c0", "ax", "ay", "bottom", "j", "k")
+    __slots__ = ("v", "j", "k", "bottom")
 
-    def __init__(self, c0, ax, ay, bottom: bool, j: int, k: int) -> None:
+    def __init__(self, j: int, k: int, bottom: bool) -> None:
         self.v = None
-        self.c0, self.ax, self.ay, self.bottom, self.j, self.k = c0, ax, ay, bottom, j, k
+        self.j, self.k, self.bottom = j, k, bottom
 
     def value(self, flood: "_Flood") -> Rational:
         if self.v is None:
+            j, k = self.j, self.k
+            (px, py), (qx, qy) = flood._V1[j], flood._V2[k]
+            ax, ay = px - qx, py - qy
             if self.bottom:  # H(j, k): along e1_j
-                (bx, by), c2 = flood._E1[self.j], flood._L1[self.j]
+                (bx, by), c2 = flood._E1[j], flood._L1[j]
             else:  # V(j, k): along -e2_k
-                (bx, by), c2 = flood._E2[self.k], flood._L2[self.k]
+                (bx, by), c2 = flood._E2[k], flood._L2[k]
                 bx, by = -bx, -by
-            self.v = _min01(self.c0, 2 * (self.ax * bx + self.ay * by), c2)
+            self.v = _min01(ax * ax + ay * ay, 2 * (ax * bx + ay * by), c2)
         return self.v
 
 

@@ -297,6 +297,63 @@ def line_signs(cs, kind: str, i: int) -> np.ndarray:
     return np.where(finite, _pattern_table()[idx], -1).astype(np.int32)
 
 
+def line_signs_rows(cs, kind: str, rows: range) -> np.ndarray:
+    """:func:`line_signs` for the rows ``i`` in ``rows`` at once: an array ``(len(rows), n2)``.
+
+    The same elementwise double operations on the same operands as row by row (the row's
+    scalars broadcast along the row), so the same verdicts; one numpy pass instead of one
+    per row.
+
+    Examples
+    --------
+    >>> from exactgrasp.basket.sigma_space import ContactSpaceSigma
+    >>> from exactgrasp.numbers import Rational
+    >>> sq = Polygon.from_vertices([(0, 0), (2, 0), (2, 2), (0, 2)])
+    >>> cs = ContactSpaceSigma(sq, Rational(1))
+    >>> bool((line_signs_rows(cs, "V", range(4))[2] == line_signs(cs, "V", 2)).all())
+    True
+    """
+    P, P2 = cs.P, cs.P2
+    n2 = P2.n
+    m = len(rows)
+    try:
+        X2, Y2, e2x, e2y, L2, _ = _cached_vectors(cs, P2)
+        X1, Y1, e1x, e1y, L1, _ = _cached_first(cs, P)
+        s0 = _Tracked.of([cs.s0])
+    except OverflowError:
+        return np.full((m, n2), -1, dtype=np.int32)
+    sel = np.arange(rows.start, rows.stop, rows.step)
+    px, py = _pick(X1, sel), _pick(Y1, sel)
+    X2, Y2 = _col(X2), _col(Y2)
+    if kind == "H":
+        bx, by, c2 = _pick(e1x, sel), _pick(e1y, sel), _pick(L1, sel)
+    else:
+        bx, by, c2 = -_col(e2x), -_col(e2y), _col(L2)
+    ax, ay = px - X2, py - Y2
+    c0 = ax * ax + ay * ay
+    c1 = (ax * bx + ay * by).scaled(2.0)
+    f0 = c0 - s0
+    disc = c1 * c1 - (c2 * f0).scaled(4.0)
+    fb = f0 + c1 + c2
+    d = np.where(disc.positive(), 1, np.where(disc.negative(), 0, 2)).astype(np.int32)
+    idx = (d * 256 + _sign_codes(f0).astype(np.int32) * 64 + _sign_codes(fb).astype(np.int32) * 16
+           + _sign_codes(-c1).astype(np.int32) * 4 + _sign_codes(c2.scaled(2.0) + c1).astype(np.int32))
+    finite = np.isfinite(disc.v) & np.isfinite(disc.e) & np.isfinite(fb.e) & np.isfinite(c1.e)
+    out = np.where(finite, _pattern_table()[idx], -1).astype(np.int32)
+    return np.broadcast_to(out, (m, n2))
+
+
+def _pick(t: _Tracked, sel: np.ndarray) -> _Tracked:
+    return _Tracked(t.v[sel, None], t.e[sel, None])
+
+
+def _cached_first(cs, P):
+    """Finger 1's polygon as tracked doubles (the same conversions as the row screens')."""
+    if getattr(cs, "_vectors1", None) is None:
+        cs._vectors1 = _cached_vectors(cs, P) if P is cs.P2 else _exact_vectors(P)
+    return cs._vectors1
+
+
 def _cached_vectors(cs, P):
     if cs._vectors is None:
         cs._vectors = _exact_vectors(P)

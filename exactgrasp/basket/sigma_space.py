@@ -213,6 +213,9 @@ def _template(patterns: Tuple[int, int, int, int]) -> Template:
     return got
 
 
+#: Lines per numpy pass of the row screens (:meth:`ContactSpaceSigma._row`).
+_ROW_BLOCK = 1 << 16
+
 #: Above this many bounding lines per family the patterns are computed a row at a time with
 #: numpy (certified doubles, exact where undecided); below, each line exactly.
 _VECTOR_LINES = 4096
@@ -303,10 +306,20 @@ class ContactSpaceSigma:
         return p
 
     def _row(self, kind: str, i: int):
-        """Pattern ids of the lines ``H(i, .)`` or ``V(i, .)`` (-1: not certified, decide exactly)."""
-        from .dropoff_filter import line_signs
+        """Pattern ids of the lines ``H(i, .)`` or ``V(i, .)`` (-1: not certified, decide exactly).
 
-        return line_signs(self, kind, i)
+        Computed a block of rows at a time (about ``_ROW_BLOCK`` lines: one numpy pass, the
+        memory of a few blocks); the flood reaches neighbouring rows together."""
+        from .dropoff_filter import line_signs_rows
+
+        n, n2 = self.P.n, self.P2.n
+        per = max(1, _ROW_BLOCK // max(n2, 1))
+        start = (i // per) * per
+        block = line_signs_rows(self, kind, range(start, min(n, start + per)))
+        for r in range(start, min(n, start + per)):
+            if (kind, r) not in self._rows:
+                self._rows[(kind, r)] = block[r - start].tolist()
+        return block[i - start]
 
     def side(self, j: int, k: int, side: int) -> Tuple[List[Rational], bool, List[Tuple[Any, Any, bool, bool]]]:
         """``(poly, reversed, high intervals)`` of a side, with numeric interval ends."""
