@@ -253,3 +253,68 @@ def test_auto_equals_exact_at_every_scale(data, k):
         if fn is drop_off and exact.basket and exact.sigma1 is not None:
             plain = drop_off(base)
             assert exact.sigma1 == plain.sigma1 * f and exact.margin == plain.margin * f
+
+
+# -- the contour walk, trace by trace ----------------------------------------------------
+def _text(x):
+    from exactgrasp.numbers.kernel import exact_value
+
+    if x is None:
+        return None
+    x = exact_value(x)
+    return x.to_text() if hasattr(x, "to_text") else str(x)
+
+
+def _walk_record(r):
+    """Everything the fast walk decided, as exact text: the rectangles crossed, every segment's
+    ends (parameters, contacts, orientation), the stances passed and stopped at, the exits."""
+    if not r.basket:
+        return ("no basket", r.reason)
+    traces = []
+    for tr in r.traces:
+        segs = [(s.j, s.k, s.kind, s.direction, _text(s.t_start), _text(s.t_end), _text(s.end.f1[1]),
+                 _text(s.end.f2[1]), _text(s.end.c), _text(s.end.s)) for s in tr.segments]
+        passed = [(str(st.kind), st.features, str(st.role), st.feasible, _text(st.height)) for st in tr.passed]
+        stop = None if tr.stop is None else (str(tr.stop.kind), tr.stop.features, _text(tr.stop.height))
+        traces.append((tr.label, tr.closed, segs, passed, stop))
+    explored = [(s.j, s.k, s.kind, s.direction, _text(s.t_end)) for s in r.explored]
+    return (_text(r.depth), _text(r.first_puncture), r.escape_certified, _text(r.depth_upper_bound), traces, explored,
+            [(str(c.source), _text(c.height)) for c in r.candidates], [(st.kind, st.feature, sw) for st, sw in r.single],
+            len(r.baskets), list(r.notes))
+
+
+def _same_walk(data):
+    note(scene_json(data))
+    s = load_scene(data)
+    try:
+        exact = depth(s)
+    except Exception as e:  # the same refusal in both modes (a degenerate contour)
+        with pytest.raises(type(e)):
+            depth(s, mode="auto")
+        return
+    auto = depth(s, mode="auto")
+    assert _walk_record(auto) == _walk_record(exact)
+    assert_agree(exact, auto)
+
+
+@settings(max_examples=max(6, settings.default.max_examples // 3))
+@given(basket_scenes())
+@example(DIAMOND)
+@example(CUP)
+@example(TILTED)
+def test_auto_walk_is_the_exact_walk(data):
+    """The auto walk's certified double filters (contact/contour.py) decide exactly as exact mode."""
+    _same_walk(data)
+
+
+_MANY = st.one_of(basket_scenes(), basket_scenes(polygons=symmetric_polygons()),
+                  basket_scenes(polygons=polygons_with_horizontal_edges()))
+
+
+@pytest.mark.slow
+@settings(max_examples=250, deadline=None)
+@given(_MANY)
+def test_auto_walk_is_the_exact_walk_many(data):
+    """The same on 250 random scenes (generic, symmetric, with horizontal edges); run by hand:
+    ``python -m pytest -m slow tests/test_modes.py -k walk_many -p no:randomly``."""
+    _same_walk(data)

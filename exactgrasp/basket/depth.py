@@ -41,12 +41,17 @@ from enum import StrEnum
 from itertools import count
 from typing import Any, Dict, Iterator, List, Optional, Tuple
 
+import gmpy2
+
 from ..contact.arc import M_POLY
 from ..contact.contour import ContourPoint, ContourStance, ContourTracer, Segment, Trace, _t_from_rotation
 from ..errors import NotAGraspError
 from ..geometry.problem import Problem
 from ..numbers import Algebraic, Rational
+from ..numbers._dball import dcmp
+from ..numbers.ball import double_ball, quadratic_root_dballs
 from ..numbers.doubles import to_double
+from ..numbers.field import current
 from ..numbers.kernel import OrderKey, compare, quadratic_roots, sqrt, to_algebraic
 from ..numbers.upoly import pscale, psub
 from ..statics.grasp import GraspStatus, grasp_status
@@ -230,12 +235,45 @@ def _segment_visits(tracer: ContourTracer, seg: Segment, finger: int, u: Any) ->
     a = tracer.arc(seg.j, seg.k)
     f = psub(a.N1 if finger == 0 else a.N2, pscale(u * a.D, M_POLY))
     lo, hi = (seg.t_start, seg.t_end) if seg.direction > 0 else (seg.t_end, seg.t_start)
+    got = _visits_doubles(f, lo, hi)
+    if got is not None:
+        return got
     for r, _ in quadratic_roots(f):
         if compare(r, lo) >= 0 and compare(r, hi) <= 0:
             return True
     return False
 
 
+
+def _visits_doubles(f, lo: Any, hi: Any) -> Optional[bool]:
+    """Whether the rational quadratic ``f`` has a root in ``[lo, hi]``, decided on double balls
+    (the roots' and the ends'), or ``None``: two irrational roots (a rational discriminant
+    that is not a square) each certainly inside or outside.  Anything else -- a rational or
+    double root, a degree below 2, ends without double balls -- is left to the exact test."""
+    if not current().builds_balls or len(f) != 3 or not all(type(c) is _MPQ for c in f):
+        return None
+    c, b, a = f
+    if a == 0 or c == 0:
+        return None
+    disc = b * b - 4 * a * c
+    if disc < 0:
+        return False
+    if disc == 0 or (gmpy2.is_square(disc.numerator) and gmpy2.is_square(disc.denominator)):
+        return None
+    rs = quadratic_root_dballs(c, b, a, disc)
+    dl, dh = double_ball(lo), double_ball(hi)
+    if rs is None or dl is None or dh is None:
+        return None
+    for rb in rs:
+        above, below = dcmp(rb, dl), dcmp(rb, dh)
+        if above is None or below is None:
+            return None
+        if above > 0 and below < 0:
+            return True
+    return False
+
+
+_MPQ = type(Rational(0))
 
 
 @dataclass

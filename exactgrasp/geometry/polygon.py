@@ -432,6 +432,10 @@ def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True,
     ray only at ``p``'s own line point outside the segment, i.e. not at all --
     instead of by a cross product that is exactly zero (undecidable on balls).
     """
+    if strict and type(p[0]).__name__ == "Ball":  # a ball exists: its module is loaded
+        got = _inside_doubles(vertices, p, on_line)
+        if got is not None:
+            return got
     n = len(vertices)
     inside = False
     px, py = p
@@ -457,6 +461,53 @@ def point_in_polygon(vertices: Sequence[Vec], p: Vec, strict: bool = True,
             # Edge straddles the horizontal line through p: does it cross to the right?
             if (c > 0) == (b[1] > a[1]):
                 inside = not inside
+    return inside
+
+
+def _inside_doubles(vertices, p, on_line) -> Optional[bool]:
+    """:func:`point_in_polygon` (strict) for a point with ball coordinates, decided on double
+    balls, or ``None``: every edge must be certainly above or below ``p``'s horizontal line, or
+    certainly straddle it with a certain side (a cross product of certain sign); an edge that
+    ``p`` may touch, or a vertex at ``p``'s height, leaves the exact test to decide."""
+    from ..numbers._dball import dcmp, dmul, dq, dsign, dsub
+    from ..numbers.ball import Ball, double_ball
+
+    px, py = p
+    if type(px) is not Ball or type(py) is not Ball:
+        return None
+    dx, dy = double_ball(px), double_ball(py)
+    if dx is None or dy is None:
+        return None
+    n = len(vertices)
+    skip = None if on_line is None else on_line[0] % n
+    if skip is not None and 0 <= on_line[1] <= 1:
+        return None  # on the boundary: the exact test says so
+    inside = False
+    prev = dq(vertices[0][1])
+    for i in range(n):
+        cur = dq(vertices[(i + 1) % n][1])
+        ya, yb = prev, cur
+        prev = cur
+        if ya is None or yb is None:
+            return None
+        if i == skip:
+            continue  # p lies on this edge's line outside the edge: it meets the ray nowhere
+        sa, sb = dcmp(ya, dy), dcmp(yb, dy)
+        if sa is None or sb is None:
+            return None
+        if sa == sb:
+            continue  # entirely above or below p's line: it can hold neither p nor a crossing
+        (ax, ay), (bx, by) = vertices[i], vertices[(i + 1) % n]
+        ex, ey = dq(bx - ax), dq(by - ay)
+        ax_, ay_ = dq(ax), ya
+        if ex is None or ey is None or ax_ is None:
+            return None
+        c = dsub(dmul(ex, dsub(dy, ay_)), dmul(ey, dsub(dx, ax_)))
+        sc = dsign(*c)
+        if sc is None:
+            return None
+        if (sc > 0) == (sb > 0):  # b above p (so a below): the edge runs upwards
+            inside = not inside
     return inside
 
 
