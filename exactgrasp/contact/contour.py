@@ -33,7 +33,7 @@ from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
 from ..numbers._dball import dadd, dcmp, dmul, dq
 from ..numbers.ball import (Ball, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs,
-                            real_roots_between_doubles, the_one_meeting)
+                            ratfun_ball_doubles, real_roots_between_doubles, the_one_meeting)
 from ..numbers.field import current
 from ..mechanics.wrench import certainly_infeasible, certainly_infeasible_doubles, contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
@@ -160,6 +160,7 @@ class ContourTracer:
         self._linear: Dict[Tuple[int, int], bool] = {}
         self.max_segments = 8 * polygon.n * self.P2.n + 32
         self._dcols: Dict[Tuple[int, int, str], Any] = {}  # double-ball wrench columns (filters)
+        self._dpoints: Dict[Tuple[int, int], Any] = {}  # double-ball arc coefficients (point_on_arc)
 
     def polygon_of(self, finger: int) -> Polygon:
         """The boundary finger ``finger`` (0 or 1) touches."""
@@ -215,12 +216,38 @@ class ContourTracer:
     def point_on_arc(self, a: ArcPolynomials, t: Any, leaving=()) -> ContourPoint:
         """The contour point at parameter ``t``; a finger in ``leaving`` (``(finger, value)``
         pairs: it reaches ``u = value`` at ``t``) gets that exact value, not computed."""
-        den = pscale(a.D, M_POLY)
         known = dict(leaving)
+        if type(t) is Ball:
+            got = self._point_doubles(a, t, known)
+            if got is not None:
+                return got
+        den = pscale(a.D, M_POLY)
         u1 = Rational(known[0]) if 0 in known else ratfun_at(a.N1, den, t)
         u2 = Rational(known[1]) if 1 in known else ratfun_at(a.N2, den, t)
         c, s = _rotation_from_t(a.chart, t) if not _is_alg(t) else (
             ratfun_at(_c_num(a.chart), M_POLY, t), ratfun_at(_s_num(a.chart), M_POLY, t))
+        return ContourPoint((a.j, u1), (a.k, u2), c, s)
+
+    def _point_doubles(self, a: ArcPolynomials, t: Ball, known) -> Optional[ContourPoint]:
+        """:meth:`point_on_arc` at a ball parameter from the arc's cached double-ball
+        coefficients: the same balls' recipes (``ratfun`` on the same exact lists), or
+        ``None`` when a denominator is not bounded away from zero on doubles."""
+        key = (a.j, a.k)
+        got = self._dpoints.get(key)
+        if got is None or got[0] is not a:
+            den = pscale(a.D, M_POLY)
+            lists = (a.N1, a.N2, den, _C_NUM[a.chart], _S_NUM[a.chart])
+            dl = [_dcoeffs(x) for x in lists]
+            got = self._dpoints[key] = (a, lists, dl)
+        _, (N1, N2, den, cn, sn), (dN1, dN2, dden, dcn, dsn) = got
+        if not (dN1 and dN2 and dden):  # no double balls, or an identically zero numerator
+            return None
+        u1 = Rational(known[0]) if 0 in known else ratfun_ball_doubles(N1, den, dN1, dden, t)
+        u2 = Rational(known[1]) if 1 in known else ratfun_ball_doubles(N2, den, dN2, dden, t)
+        c = ratfun_ball_doubles(cn, M_POLY, dcn, _D_M_POLY, t)
+        s = ratfun_ball_doubles(sn, M_POLY, dsn, _D_M_POLY, t)
+        if u1 is None or u2 is None or c is None or s is None:
+            return None
         return ContourPoint((a.j, u1), (a.k, u2), c, s)
 
     def _options(self, contact: Tuple[int, Any], finger: int) -> List[Tuple[int, Any]]:
@@ -710,6 +737,16 @@ def _is_alg(t: Any) -> bool:
     return type(t) is Ball or (isinstance(t, Algebraic) and not t.is_rational)
 
 
+def _dcoeffs(cs):
+    out = []
+    for c in cs:
+        b = dq(c)
+        if b is None:
+            return None
+        out.append(b)
+    return out
+
+
 def _c_num(chart: int):
     cq, sq = QUARTER[chart]
     return trim([cq, -2 * sq, -cq])  # cq (1 - t^2) - sq (2t)
@@ -718,3 +755,8 @@ def _c_num(chart: int):
 def _s_num(chart: int):
     cq, sq = QUARTER[chart]
     return trim([sq, 2 * cq, -sq])  # sq (1 - t^2) + cq (2t)
+
+
+_C_NUM = [_c_num(q) for q in range(4)]
+_S_NUM = [_s_num(q) for q in range(4)]
+_D_M_POLY = _dcoeffs(M_POLY)

@@ -53,7 +53,7 @@ from ._flint import acb, approximate_roots, arb, arb_bounds, arb_from_interval, 
 from .context import active, active_stats
 from .exactops import quadratic_roots_exact, ratfun_at_exact
 
-__all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_ball", "real_roots_between_doubles", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
+__all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_ball", "real_roots_between_doubles", "ratfun_ball_doubles", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
            "certain_sign", "poly_sign_filter",
            "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun", "enclosures_meet",
            "the_one_meeting"]
@@ -786,6 +786,23 @@ def ball_ratfun(num: Sequence[Any], den: Sequence[Any], x: Ball) -> Ball:
     if not _keeps(items):
         return Ball(v)
     return Ball(v, _NA, "ratfun", (list(num), list(den), x))
+
+
+def ratfun_ball_doubles(num: List[Any], den: List[Any], dnum, dden, x: "Ball") -> Optional["Ball"]:
+    """:func:`ball_ratfun` for exact rational coefficient lists whose double balls ``dnum``,
+    ``dden`` the caller keeps (the same ball kind and recipe), or ``None`` when the double
+    evaluation cannot bound the denominator away from zero (the caller takes
+    :func:`ball_ratfun`)."""
+    xb = _dball(x)
+    if xb is None:
+        return None
+    q = dquot(dpoly(dnum, xb[0], xb[1]), dpoly(dden, xb[0], xb[1]))
+    if q is None:
+        return None
+    v = arb(q[0], q[1])
+    b = Ball(v, _NA, "ratfun", (num, den, x)) if (x._x is not _NA or x._op is not None) else Ball(v)
+    b.d = q
+    return b
 
 
 def ball_sqrt(q: Any) -> Ball:
