@@ -626,14 +626,11 @@ class _SideMin:
 def _min01(c0: Rational, c1: Rational, c2: Rational) -> Rational:
     """``min`` over ``[0, 1]`` of ``c0 + c1 u + c2 u^2`` (``c2 > 0``), exactly: :func:`_min_on` on
     ``[0, 1]`` (at the vertex ``u = -c1 / 2 c2`` the value is ``c0 - c1^2 / 4 c2``)."""
-    m = c0 + c1 + c2
-    if c0 < m:
-        m = c0
     if 0 < -c1 < 2 * c2:
-        v = c0 - c1 * c1 / (4 * c2)
-        if v < m:
-            m = v
-    return m
+        # The vertex lies inside: a convex parabola's least value, below both ends' (c2 > 0).
+        return c0 - c1 * c1 / (4 * c2)
+    # Outside, the parabola is monotone on [0, 1]: the lower end; c0 + c1 + c2 < c0 iff c1 + c2 < 0.
+    return c0 + c1 + c2 if c1 + c2 < 0 else c0
 
 
 def _min_on(poly: List[Rational], a: Any, b: Any) -> Rational:
