@@ -482,33 +482,61 @@ def _inside_doubles(vertices, p, on_line) -> Optional[bool]:
     skip = None if on_line is None else on_line[0] % n
     if skip is not None and 0 <= on_line[1] <= 1:
         return None  # on the boundary: the exact test says so
+    data = _vertex_dballs(vertices, dq)
+    if data is None:
+        return None
+    ys, xs, es = data
     inside = False
-    prev = dq(vertices[0][1])
     for i in range(n):
-        cur = dq(vertices[(i + 1) % n][1])
-        ya, yb = prev, cur
-        prev = cur
-        if ya is None or yb is None:
-            return None
         if i == skip:
             continue  # p lies on this edge's line outside the edge: it meets the ray nowhere
+        ya, yb = ys[i], ys[(i + 1) % n]
         sa, sb = dcmp(ya, dy), dcmp(yb, dy)
         if sa is None or sb is None:
             return None
         if sa == sb:
             continue  # entirely above or below p's line: it can hold neither p nor a crossing
-        (ax, ay), (bx, by) = vertices[i], vertices[(i + 1) % n]
-        ex, ey = dq(bx - ax), dq(by - ay)
-        ax_, ay_ = dq(ax), ya
-        if ex is None or ey is None or ax_ is None:
-            return None
-        c = dsub(dmul(ex, dsub(dy, ay_)), dmul(ey, dsub(dx, ax_)))
+        ex, ey = es[i]
+        c = dsub(dmul(ex, dsub(dy, ya)), dmul(ey, dsub(dx, xs[i])))
         sc = dsign(*c)
         if sc is None:
             return None
         if (sc > 0) == (sb > 0):  # b above p (so a below): the edge runs upwards
             inside = not inside
     return inside
+
+
+#: ``id(vertices) -> (vertices, double balls)`` for the vertex tuples met last (the entry keeps
+#: the tuple alive, so its id is not reused while cached; tuples are immutable).
+_DVERTICES: dict = {}
+
+
+def _vertex_dballs(vertices, dq):
+    """The double balls of a vertex tuple's ys, xs and exact edge vectors (cached), or ``None``."""
+    got = _DVERTICES.get(id(vertices))
+    if got is not None and got[0] is vertices:
+        return got[1]
+    if type(vertices) is not tuple:
+        return _vertex_dballs_of(vertices, dq)
+    if len(_DVERTICES) >= 64:
+        _DVERTICES.clear()
+    data = _vertex_dballs_of(vertices, dq)
+    _DVERTICES[id(vertices)] = (vertices, data)
+    return data
+
+
+def _vertex_dballs_of(vertices, dq):
+    n = len(vertices)
+    ys, xs, es = [], [], []
+    for i in range(n):
+        (ax, ay), (bx, by) = vertices[i], vertices[(i + 1) % n]
+        y, x, ex, ey = dq(ay), dq(ax), dq(bx - ax), dq(by - ay)
+        if y is None or x is None or ex is None or ey is None:
+            return None
+        ys.append(y)
+        xs.append(x)
+        es.append((ex, ey))
+    return ys, xs, es
 
 
 def _rational_bounds(x: Any) -> Tuple[Any, Any]:
