@@ -106,3 +106,70 @@ def test_rational_quadratic_roots_match_the_lazy_ball_path(c, b, a):
     assert [x.exact() for x, _ in fast] == [x.exact() for x, _ in slow] == exact
     for (x, m), r in zip(fast, exact):
         assert m == 1 and x.bounds()[0] <= r <= x.bounds()[1]
+
+
+# -- double balls (numbers/_dball.py) and what the walk builds from them ------------------
+_SMALLQ = st.builds(lambda p, q: Rational(p, q), st.integers(-10 ** 12, 10 ** 12), st.integers(1, 10 ** 9))
+
+
+@given(st.lists(_SMALLQ, min_size=1, max_size=5), _SMALLQ, st.lists(_SMALLQ, min_size=1, max_size=3))
+@example([Rational(-2), Rational(0), Rational(1)], Rational(3, 2), [Rational(1)])
+def test_double_balls_enclose_the_exact_values(cs, x, den):
+    """dpoly / dquot / dcmp: the exact value lies in the ball; a decided sign is the exact sign."""
+    from exactgrasp.numbers._dball import dcmp, dpoly, dq, dquot, dsign
+    from exactgrasp.numbers.exactops import poly_at_exact
+
+    dc, dd, dx = [dq(c) for c in cs], [dq(c) for c in den], dq(x)
+    m, r = dpoly(dc, *dx)
+    exact = poly_at_exact(cs, x)
+    assert abs(Rational(m) - exact) <= Rational(r)
+    s = dsign(m, r)
+    assert s is None or s == (exact > 0) - (exact < 0)
+    q = dquot((m, r), dpoly(dd, *dx))
+    de = poly_at_exact(den, x)
+    if q is not None:
+        assert de != 0 and abs(Rational(q[0]) - exact / de) <= Rational(q[1])
+    c = dcmp(dx, dq(cs[0]))
+    assert c is None or c == (x > cs[0]) - (x < cs[0])
+
+
+@given(_SMALLQ, _SMALLQ, _SMALLQ)
+@example(Rational(-2), Rational(0), Rational(1))
+def test_quadratic_root_balls_from_doubles_are_the_exact_roots(c, b, a):
+    from exactgrasp.numbers.ball import quadratic_root_ball, quadratic_root_dballs
+    from exactgrasp.numbers.exactops import quadratic_roots_exact
+    from exactgrasp.numbers.field import LazyField
+
+    disc = b * b - 4 * a * c
+    if a == 0 or c == 0 or disc <= 0:
+        return
+    got = quadratic_root_dballs(c, b, a, disc)
+    if got is None:
+        return
+    exact = [r for r, _ in quadratic_roots_exact([c, b, a])]
+    for (m, r), e in zip(got, exact):
+        lo, hi = Rational(m) - Rational(r), Rational(m) + Rational(r)
+        assert lo <= e <= hi
+    with using(LazyField()):
+        x = quadratic_root_ball([c, b, a], 1, got[1], False)
+        assert x.exact() == exact[1]
+
+
+@given(st.lists(_SMALLQ, min_size=2, max_size=5), _SMALLQ, _SMALLQ)
+@example([Rational(-6), Rational(11), Rational(-6), Rational(1)], Rational(1), Rational(4))  # a root at an end
+def test_real_roots_between_doubles_are_the_exact_roots_strictly_inside(cs, lo, hi):
+    from exactgrasp.numbers.ball import real_roots_between_doubles
+    from exactgrasp.numbers.field import LazyField
+
+    if lo >= hi or cs[-1] == 0:
+        return
+    with using(LazyField()):
+        got = real_roots_between_doubles(cs, lo, hi)
+        if got is None:
+            return
+        exact = [r for r in real_roots(cs) if lo < r < hi]
+        assert len(got) == len(exact)
+        for g, e in zip(got, exact):
+            assert g.exact() == e
+            b0, b1 = g.bounds()
+            assert b0 <= e <= b1

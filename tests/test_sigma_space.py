@@ -135,3 +135,25 @@ def test_row_screen_gives_the_exact_patterns(name, bench_scene):
                 exact = S._pattern_id(cs.exact_line((kind, i, b)).ivs)
                 assert row[b] in (exact, -1)
             assert (row >= 0).mean() > 0.99  # the doubles decide nearly every line
+
+
+@pytest.mark.parametrize("family", ["convex", "star-generic"])
+def test_row_blocks_are_the_rows(family):
+    """The line-pattern screen a block of rows at a time gives each row's own verdicts."""
+    import sys
+    from pathlib import Path
+
+    import numpy as np
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    import scenes
+
+    from exactgrasp.basket.dropoff_filter import line_signs, line_signs_rows
+
+    s = load_scene(scenes.scene_input(scenes.make_scene(family, 96, 0)))
+    pr = problem_of(s)
+    cs = S.ContactSpaceSigma(pr.polygons[0], pr.sigma0_squared, pr.polygons[1])
+    for kind in ("H", "V"):
+        block = line_signs_rows(cs, kind, range(10, 40))
+        for i in range(10, 40):
+            assert np.array_equal(block[i - 10], line_signs(cs, kind, i))
