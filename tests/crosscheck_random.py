@@ -49,26 +49,53 @@ def check_depth(data, cells):
             "high": b["depth_high"], "limiting": r.limiting[0].source if r.limiting else None, "notes": r.notes}
 
 
-def check_escape(data, cells, budget):
+def check_escape(data, cells, budget, radius=None):
     """The proved escape against the brute force: a certified depth must lie in its bracket, and
-    an uncertified bracket must overlap it; the fast search's value is recorded beside it."""
+    an uncertified bracket must overlap it; the fast search's value is recorded beside it.
+
+    With disc fingers (``radius``) the proof is of the certified polygonal reduction
+    (:mod:`exactgrasp.fingers.disc`): the brute force blocks each disc at its radius and its
+    bracket is widened by ``3 (eta_1 + eta_2)``, the reduction's approximation bound."""
+    from fractions import Fraction
+
     from exactgrasp import problem_of
     from exactgrasp.basket.proved import prove_escape
+    from exactgrasp.errors import ExactGraspError
 
-    s = load_scene(data)
-    fast = depth(s, fast=True)
+    slack = 0.0
+    if radius is not None:
+        from exactgrasp.fingers.disc import reduce as reduce_disc_scene
+
+        data = dict(data, finger_radius=radius)
+        try:
+            s = load_scene(data)
+            fast = depth(s, fast=True)
+        except ExactGraspError:  # e.g. a disc that would overlap the part at this radius
+            return None
+        slack = 3 * float(sum(reduce_disc_scene(s).reduction.etas))
+    else:
+        s = load_scene(data)
+        fast = depth(s, fast=True)
     if not fast.basket:
         return None
+    problem = problem_of(s)
+    hint = fast.fast_depth + fast.h0 if fast.fast_depth is not None else None
     t = time.time()
-    r = prove_escape(problem_of(s), hint=fast.depth + fast.h0 if fast.depth is not None else None,
-                     budget_seconds=budget)
+    r = prove_escape(problem, hint=hint, budget_seconds=budget)
     proved_s = time.time() - t
-    b = bf.brute_force_depth(data["vertices"], [float(c) for c in s.center_of_mass], data["fingers"], cells=cells)
-    lo, hi = b["depth_low"], b["depth_high"]
+    if radius is None:
+        b = bf.brute_force_depth(data["vertices"], [float(c) for c in s.center_of_mass], data["fingers"],
+                                 cells=cells)
+    else:
+        rad = tuple(float(Fraction(x)) for x in radius) if isinstance(radius, list) else float(Fraction(radius))
+        b = bf.brute_force_depth(data["vertices"], [float(c) for c in s.center_of_mass], disc_centers_float(s),
+                                 radius=rad, cells=cells)
+    lo, hi = b["depth_low"] - slack, b["depth_high"] + slack
     rec = {"fast": float(fast.depth) if fast.depth is not None else None, "low": lo, "high": hi,
            "caged_bf": b["caged"], "certified": r.certified, "caged": r.caged, "boxes": r.boxes,
-           "proved_seconds": round(proved_s, 3), "budget": r.budget, "notes": r.notes}
-    U0 = float(s.center_of_mass[1])
+           "proved_seconds": round(proved_s, 3), "budget": r.budget, "notes": r.notes,
+           "radius": radius, "slack": slack}
+    U0 = float(problem.center_of_mass[1])
     if r.certified and r.caged:
         rec["ok"] = bool(b["caged"]) or hi == float("inf")
     elif r.certified:
@@ -131,6 +158,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("what", choices=("depth", "drop-off", "depth-disc", "escape"))
     ap.add_argument("--budget", type=float, default=30.0, help="escape: the proof's time budget per scene")
+    ap.add_argument("--fingers", choices=("point", "disc", "both"), default="point",
+                    help="escape: point fingers, disc fingers (edge-edge grasps, radius 1/10, 1/4 or 1/2), or "
+                         "each draw either")
     ap.add_argument("--families", choices=("all", "catching", "convex-star"), default="convex-star")
     ap.add_argument("--examples", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
@@ -144,7 +174,12 @@ def main(argv=None):
 
     parts = {"convex-star": st.one_of(star_polygons(), convex_polygons()), "catching": catching_polygons(),
              "all": st.one_of(star_polygons(), convex_polygons(), catching_polygons())}[args.families]
-    if args.what == "depth-disc":
+    if args.what == "escape" and args.fingers != "point":
+        radii = st.sampled_from(["1/10", "1/4", "1/2"]).flatmap(lambda r: st.sampled_from([r, [r, "0"]]))
+        if args.fingers == "both":
+            radii = st.one_of(st.none(), radii)
+        cases = st.tuples(basket_scenes(parts), radii)
+    elif args.what == "depth-disc":
         radii = st.sampled_from(["1/10", "1/4", "1/2"]).flatmap(lambda r: st.sampled_from([r, [r, "0"]]))
         cases = st.tuples(basket_scenes(parts, kinds=("edge-edge",)), radii)
     else:  # the point-finger draws do not depend on the disc option
@@ -160,7 +195,7 @@ def main(argv=None):
             if args.what == "depth":
                 rec = check_depth(data, args.cells)
             elif args.what == "escape":
-                rec = check_escape(data, args.cells, args.budget)
+                rec = check_escape(data, args.cells, args.budget, radius)
             elif args.what == "depth-disc":
                 rec = check_depth_disc(data, args.cells, radius)
             else:

@@ -55,6 +55,12 @@ TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
 #: Extra halvings of the unresolved halves in one coarse-to-fine round.
 DEEP = int(__import__("os").environ.get("EG_DEEP", "1"))
+SEAL_MODE = __import__("os").environ.get("EG_SEAL", "plain")
+POOL_BAR = float(__import__("os").environ.get("EG_BAR", "1"))
+POOL_CAP = int(__import__("os").environ.get("EG_CAP", "2"))
+TUBE_RING = __import__("os").environ.get("EG_RING", "1") == "1"
+TUBE_COST = __import__("os").environ.get("EG_COST", "extent")
+SEAL_PATHS = int(__import__("os").environ.get("EG_PATHS", "4"))
 
 
 @dataclass(frozen=True)
@@ -346,6 +352,7 @@ class _Search:
         self.budget: Optional[str] = None
         self._starts: Optional[Tuple[int, List[int]]] = None
         self._tube: Optional[Tuple[Rational, np.ndarray]] = None
+        self._adj: Optional[Tuple[int, np.ndarray, np.ndarray]] = None
         b = self.b
         self.reach = max(math.hypot(float(v[0] - b[0]), float(v[1] - b[1])) for P in problem.polygons
                          for v in P.vertices)
@@ -376,12 +383,8 @@ class _Search:
         """
         t = self.tree
         n = t.n
-        u, v = t.edges()
-        keep = eligible[u] & eligible[v]
-        src = [i for i in sources if eligible[i]]
-        uu = np.concatenate([u[keep], v[keep], np.full(len(src), n)])
-        vv = np.concatenate([v[keep], u[keep], np.asarray(src, dtype=np.int64)])
-        G = csr_matrix((np.ones(len(uu), dtype=np.int8), (uu, vv)), shape=(n + 1, n + 1))
+        src = np.unique(np.asarray([i for i in sources if eligible[i]], dtype=np.int64))
+        G = self._graph(eligible, extra=src)
         order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
         reached = np.zeros(n + 1, dtype=bool)
         reached[order] = True
@@ -396,6 +399,38 @@ class _Search:
             path.append(int(pred[path[-1]]))
         return path[::-1], reached
 
+    def _adjacency(self) -> Tuple[np.ndarray, np.ndarray]:
+        """Both directions of every adjacent pair, sorted by row then column (one per tree state)."""
+        t = self.tree
+        if self._adj is None or self._adj[0] != t.n:
+            u, v = t.edges()
+            rows = np.concatenate([u, v])
+            cols = np.concatenate([v, u])
+            order = np.lexsort((cols, rows))
+            self._adj = (t.n, rows[order], cols[order])
+        return self._adj[1], self._adj[2]
+
+    def _graph(self, mask: np.ndarray, weight: Optional[np.ndarray] = None,
+               extra: Optional[np.ndarray] = None) -> csr_matrix:
+        """The adjacency graph restricted to ``mask`` as a CSR matrix (built from the sorted pair
+        list without a sort); entering box ``j`` costs ``weight[j]`` (default 1).  ``extra``
+        (sorted ids) adds a virtual node ``n`` with arcs to them."""
+        n = self.tree.n
+        rows, cols = self._adjacency()
+        keep = mask[rows] & mask[cols]
+        r, c = rows[keep], cols[keep]
+        counts = np.bincount(r, minlength=n + 1 if extra is not None else n)
+        if extra is not None:
+            counts[n] += len(extra)
+            c = np.concatenate([c, extra])
+        indptr = np.zeros(len(counts) + 1, dtype=np.int64)
+        np.cumsum(counts, out=indptr[1:])
+        data = np.ones(len(c)) if weight is None else weight[c].astype(np.float64)
+        m = len(counts)
+        G = csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
+        G.has_sorted_indices = True
+        return G
+
     def _lower_eligible(self, level: Rational) -> np.ndarray:
         t = self.tree
         return t.alive[:t.n] & (t.cls[:t.n] != BLOCKED) & (t.cylo[:t.n] <= float(level))
@@ -406,7 +441,7 @@ class _Search:
         path, _ = self._search(self._lower_eligible(level), self.starts(), t.lower_target[:t.n])
         return path
 
-    def seal(self, level: Rational, gap: float = math.inf, rounds: int = 32, paths: int = 4,
+    def seal(self, level: Rational, gap: float = math.inf, rounds: int = 32, paths: int = SEAL_PATHS,
              max_new: Optional[int] = None) -> Optional[bool]:
         """Refine until the lower flood at ``level`` is sealed (``True``), a leak through
         resolved boxes shows the level is above the escape (``False``), or ``rounds`` rounds
@@ -424,8 +459,11 @@ class _Search:
                 return None
             eligible = self._lower_eligible(level)
             todo: List[int] = []
+            flood = None
             for rep in range(paths):
-                path, _ = self._search(eligible, self.starts(), t.lower_target[:t.n])
+                path, reached = self._search(eligible, self.starts(), t.lower_target[:t.n])
+                if flood is None:
+                    flood = reached
                 if path is None:
                     break
                 bad = self.unresolved(path, level, leak=True)
@@ -437,8 +475,22 @@ class _Search:
                 eligible[bad] = False
             if not todo:
                 return True
+            # The leaks found are a few of many: the flood reaches the escape through a band of
+            # unresolved boxes, and cutting one path opens its neighbour.  The coarsest
+            # unresolved boxes of the whole flood (as coarse as the leaks' own, or coarser) are
+            # halved in the same round, a wavefront of resolution over the flood's boundary.
+            pool = np.flatnonzero(flood & self._needs_mask(level, leak=True))
+            if SEAL_MODE == "pool" and len(pool) > len(todo):
+                ext = self._extents(pool)
+                bar = float(np.max(self._extents(np.asarray(todo, dtype=np.int64)))) * POOL_BAR
+                pool = pool[ext >= bar]
+                ext = ext[ext >= bar]
+                cap = max(POOL_CAP * len(todo), 64)
+                if len(pool) > cap:
+                    pool = pool[np.argsort(-ext, kind="stable")[:cap]]
+                todo = list(dict.fromkeys(todo + pool.tolist()))
             before = t.n
-            self.refine_path(todo, level, tube=False, leak=True, gap=gap)
+            self.refine_path(todo, level, tube=SEAL_MODE == "tube", leak=True, gap=gap)
             kids = np.arange(before, t.n, dtype=np.int64)
             kids = kids[t.alive[kids]]
             if DEEP and len(kids):
@@ -492,7 +544,14 @@ class _Search:
             return None
         good = (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
         unit = max((lv - within) / 2, 1e-300)
-        cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, (t.cyhi[:n] - t.cylo[:n]) / unit))
+        if TUBE_COST == "extent":
+            # An unresolved box costs its largest side (configuration-space metric) in units of
+            # the resolution the level needs: a way through a few huge mixed boxes, thin in
+            # height but long in angle or across, is not cheap either.
+            span = self._extents(np.arange(n))
+        else:
+            span = t.cyhi[:n] - t.cylo[:n]
+        cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, span / unit))
         # Only an upper target ends a chain (a box touching the domain's top, say, is a lower
         # target no refinement makes escapable); they lie wherever the part is far below.
         targets = t.upper_target[:n] & eligible
@@ -508,10 +567,7 @@ class _Search:
             masks.append(eligible & tube)
         masks.append(eligible)
         for mask in masks:
-            keep = mask[u] & mask[v]
-            uu = np.concatenate([u[keep], v[keep]])
-            vv = np.concatenate([v[keep], u[keep]])
-            G = csr_matrix((cost[vv], (uu, vv)), shape=(n, n))
+            G = self._graph(mask, weight=cost)
             dist, pred = dijkstra(G, directed=True, indices=start, return_predecessors=True)
             if via is not None and len(via):
                 # Through a box near the critical point the escape crosses: start -> w -> target.
@@ -555,7 +611,7 @@ class _Search:
         """Split the unresolved boxes of ``path`` (see :meth:`refine_path`) and remember the tube."""
         t = self.tree
         before = t.n
-        count = self.refine_path(path, level, tube=False)
+        count = self.refine_path(path, level, tube=TUBE_RING)
         # Halving one coordinate rarely resolves a box: halve the unresolved halves again (a
         # few times) in the same round, so a round does the work of several.
         start = before
@@ -687,7 +743,7 @@ class _Search:
         # A box holding the grasp always holds obstacle points (the fingers touch the part): it
         # is refined only while it is large against the rise being tested -- in every
         # coordinate (a box thin in height but long in angle reaches across the obstacles).
-        start_cap = 4 * (lv - float(self.U0))
+        start_cap = min(4 * (lv - float(self.U0)), self.reach / 32)
 
         def needs(i: int) -> bool:
             if not t.alive[i] or t.exhausted(i) or (i in starts and self.extent(i) <= start_cap):
@@ -696,6 +752,30 @@ class _Search:
                         (leak and t.lower_target[i] and not t.upper_target[i]))
 
         return needs
+
+    def _needs_mask(self, level: Rational, leak: bool = True) -> np.ndarray:
+        """:meth:`_needs` for every box at once (a mask over the tree's ids)."""
+        t = self.tree
+        n = t.n
+        lv = float(level)
+        lim = MAX_LEVEL
+        splittable = (t.Lx[:n] < lim) | (t.Ly[:n] < lim) | (t.Lt[:n] < lim)
+        want = (t.cls[:n] == MIXED) | ((t.cls[:n] == FREE) & (t.cyhi[:n] > lv))
+        if leak:
+            want |= t.lower_target[:n] & ~t.upper_target[:n]
+        mask = t.alive[:n] & splittable & want
+        starts = np.asarray(self.starts(), dtype=np.int64)
+        if len(starts):
+            start_cap = min(4 * (lv - float(self.U0)), self.reach / 32)
+            mask[starts[self._extents(starts) <= start_cap]] = False
+        return mask
+
+    def _extents(self, ids: np.ndarray) -> np.ndarray:
+        """:meth:`extent` of many boxes."""
+        t = self.tree
+        size = float(t.domain.size)
+        return np.maximum(np.maximum(size / np.exp2(t.Lx[ids]), size / np.exp2(t.Ly[ids])),
+                          self.reach * 4.0 / np.exp2(t.Lt[ids]))
 
     def unresolved(self, path: Sequence[int], level: Rational, leak: bool = False) -> List[int]:
         """The boxes of ``path`` to split for a bound at ``level`` (see :meth:`refine_path`).
@@ -732,6 +812,16 @@ class _Search:
         sides = (size / 2.0 ** t.Lx[i], size / 2.0 ** t.Ly[i], self.reach * 4.0 / 2.0 ** t.Lt[i])
         return int(np.argmax(sides))
 
+    def _across(self, i: int) -> int:
+        """The classification's coordinate for box ``i`` if it is not the height, else the longer
+        of the other two (in the configuration-space metric of :meth:`extent`)."""
+        t = self.tree
+        h = int(t.cls[i] == FREE and t.thint[i] or t.hint[i])
+        if h != Y:
+            return h
+        size = float(t.domain.size)
+        return X if size / 2.0 ** t.Lx[i] >= self.reach * 4.0 / 2.0 ** t.Lt[i] else T
+
     def _dim(self, i: int, lv: float, gap: float = math.inf) -> int:
         """The coordinate to halve in box ``i`` for a bound at level ``lv``.
 
@@ -741,6 +831,11 @@ class _Search:
         """
         t = self.tree
         if i in self._start_set():
+            return self._largest(i)
+        if t.cylo[i] >= lv:
+            # The box sits on the level (its bottom face is at it): a halving in height leaves
+            # a lower half that sits there still, so no coordinate is favoured -- the longest
+            # side (configuration-space metric) is halved, the box shrinking onto its bottom face.
             return self._largest(i)
         if t.cls[i] == FREE:
             # Free: too tall for the level, or a target not proved escapable.
