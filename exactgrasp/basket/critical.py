@@ -239,7 +239,10 @@ def _vertex_points(problem: Problem, x1_y: Any, s2: Any) -> List[Critical]:
                 Pk, Vk = Pe.vertex(k), Pe.edge_vector(k)
                 D = sub(V, Pk)
                 # |V - Pk - u Vk|^2 = s2, strictly inside the edge (its ends are vertex-vertex points).
-                for u, _ in quadratic_roots([dot(D, D) - s2, -2 * dot(D, Vk), dot(Vk, Vk)]):
+                coeffs = [dot(D, D) - s2, -2 * dot(D, Vk), dot(Vk, Vk)]
+                if not _may_cross(coeffs):
+                    continue
+                for u, _ in quadratic_roots(coeffs):
                     if compare(u, 0) <= 0 or compare(u, 1) >= 0:
                         continue
                     p = (Pk[0] + u * Vk[0], Pk[1] + u * Vk[1])
@@ -264,6 +267,26 @@ def _vertex_points(problem: Problem, x1_y: Any, s2: Any) -> List[Critical]:
             if _merges(problem, feats, cts, rot):
                 out.append(Critical(CriticalKind.TWO_CONTACT_VERTEX, _height(x1_y, rot, b, V1), feats, rot, cts))
     return out
+
+
+def _may_cross(coeffs) -> bool:
+    """Whether the convex quadratic ``f(u) = c0 + c1 u + c2 u^2`` (``c2 > 0``) can vanish in ``(0, 1)``.
+
+    Exact comparisons only: ``f`` has no root in ``(0, 1)`` when it is negative at both ends
+    (convex: then negative on the whole interval) or positive at both ends with its minimum,
+    if inside, positive too.  Most vertex--edge pairs are thus dismissed before the roots are
+    computed (an exact quadratic field each).
+    """
+    c0, c1, c2 = coeffs
+    f0 = sign(c0)
+    f1 = sign(c0 + c1 + c2)
+    if f0 < 0 and f1 < 0:
+        return False
+    if f0 > 0 and f1 > 0:
+        # The vertex u* = -c1 / (2 c2) and f(u*) = c0 - c1^2 / (4 c2).
+        inside = compare(-c1, 0) > 0 and compare(-c1, 2 * c2) < 0
+        return inside and sign(4 * c0 * c2 - c1 * c1) <= 0
+    return True
 
 
 def _merges(problem: Problem, feats, cts, rot) -> bool:

@@ -352,7 +352,6 @@ class _Search:
         self.budget: Optional[str] = None
         self._starts: Optional[Tuple[int, List[int]]] = None
         self._tube: Optional[Tuple[Rational, np.ndarray]] = None
-        self._adj: Optional[Tuple[int, np.ndarray, np.ndarray]] = None
         b = self.b
         self.reach = max(math.hypot(float(v[0] - b[0]), float(v[1] - b[1])) for P in problem.polygons
                          for v in P.vertices)
@@ -399,26 +398,21 @@ class _Search:
             path.append(int(pred[path[-1]]))
         return path[::-1], reached
 
-    def _adjacency(self) -> Tuple[np.ndarray, np.ndarray]:
-        """Both directions of every adjacent pair, sorted by row then column (one per tree state)."""
-        t = self.tree
-        if self._adj is None or self._adj[0] != t.n:
-            u, v = t.edges()
-            rows = np.concatenate([u, v])
-            cols = np.concatenate([v, u])
-            order = np.lexsort((cols, rows))
-            self._adj = (t.n, rows[order], cols[order])
-        return self._adj[1], self._adj[2]
-
     def _graph(self, mask: np.ndarray, weight: Optional[np.ndarray] = None,
                extra: Optional[np.ndarray] = None) -> csr_matrix:
-        """The adjacency graph restricted to ``mask`` as a CSR matrix (built from the sorted pair
-        list without a sort); entering box ``j`` costs ``weight[j]`` (default 1).  ``extra``
-        (sorted ids) adds a virtual node ``n`` with arcs to them."""
+        """The adjacency graph restricted to ``mask`` as a CSR matrix, entering box ``j`` costing
+        ``weight[j]`` (default 1); ``extra`` (ids) adds a virtual node ``n`` with arcs to them.
+
+        Built directly (rows grouped by one unstable sort, no duplicate summing, columns left
+        unsorted: the graph searches need neither) -- the searches run every round."""
         n = self.tree.n
-        rows, cols = self._adjacency()
-        keep = mask[rows] & mask[cols]
-        r, c = rows[keep], cols[keep]
+        u, v = self.tree.edges()
+        keep = mask[u] & mask[v]
+        uk, vk = u[keep], v[keep]
+        r = np.concatenate([uk, vk])
+        c = np.concatenate([vk, uk])
+        order = np.argsort(r)
+        r, c = r[order], c[order]
         counts = np.bincount(r, minlength=n + 1 if extra is not None else n)
         if extra is not None:
             counts[n] += len(extra)
@@ -427,9 +421,7 @@ class _Search:
         np.cumsum(counts, out=indptr[1:])
         data = np.ones(len(c)) if weight is None else weight[c].astype(np.float64)
         m = len(counts)
-        G = csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
-        G.has_sorted_indices = True
-        return G
+        return csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
 
     def _lower_eligible(self, level: Rational) -> np.ndarray:
         t = self.tree
