@@ -49,7 +49,7 @@ from ..numbers.kernel import (OrderKey, compare, poly_sign_at, quadratic_roots, 
                               vanishing_order)
 from ..numbers.upoly import pmul, pscale, trim
 
-__all__ = ["CriticalKind", "Critical", "critical_values", "distinct_heights"]
+__all__ = ["CriticalKind", "Critical", "critical_values", "distinct_heights", "merges"]
 
 
 class CriticalKind(StrEnum):
@@ -223,8 +223,9 @@ def _point_on_segment(v: Any, mu: Any) -> Tuple[Any, Any]:
     raise AssertionError("the segment misses the square")  # excluded by the corner test
 
 
-def _vertex_points(problem: Problem, x1_y: Any, s2: Any) -> List[Critical]:
-    """0-D strata on the sigma0-set: a finger at a vertex, the other on an edge or a vertex."""
+def _vertex_points(problem: Problem, x1_y: Any, s2: Any, screen: bool = True) -> List[Critical]:
+    """0-D strata on the sigma0-set: a finger at a vertex, the other on an edge or a vertex
+    (without ``screen``, also those whose lower link is connected: see :func:`merges`)."""
     P1, P2 = problem.polygons
     b = problem.center_of_mass
     x1, x2 = problem.finger_points
@@ -251,7 +252,7 @@ def _vertex_points(problem: Problem, x1_y: Any, s2: Any) -> List[Critical]:
                     else:
                         chord, p1, feats, cts = sub(p, V), p, (("edge", k), ("vertex", v)), ((k, u), (v, Rational(0)))
                     rot = _rotation_onto(chord, w, w2)
-                    if not _merges(problem, feats, cts, rot):
+                    if screen and not _merges(problem, feats, cts, rot):
                         continue
                     out.append(Critical(CriticalKind.TWO_CONTACT_VERTEX, _height(x1_y, rot, b, p1), feats, rot, cts))
     for v1 in range(P1.n):
@@ -264,7 +265,7 @@ def _vertex_points(problem: Problem, x1_y: Any, s2: Any) -> List[Critical]:
                 continue
             rot = _rotation_onto(sub(V1, V2), w, w2)
             feats, cts = (("vertex", v1), ("vertex", v2)), ((v1, Rational(0)), (v2, Rational(0)))
-            if _merges(problem, feats, cts, rot):
+            if not screen or _merges(problem, feats, cts, rot):
                 out.append(Critical(CriticalKind.TWO_CONTACT_VERTEX, _height(x1_y, rot, b, V1), feats, rot, cts))
     return out
 
@@ -413,13 +414,17 @@ def _single(problem: Problem) -> List[Critical]:
     return out
 
 
-def critical_values(problem: Problem) -> List[Critical]:
+def critical_values(problem: Problem, screen: bool = True) -> List[Critical]:
     """All candidate critical points of the height on the free space of ``problem``.
 
     Parameters
     ----------
     problem : Problem
         A point-finger problem with two fingers (``exactgrasp.problem_of(scene)``).
+    screen : bool
+        Drop the two-contact vertex points whose lower link is connected (they merge no
+        components; an exact Farkas test each).  ``False`` keeps them -- a larger superset,
+        for callers that apply :func:`merges` only to the few candidates they use.
 
     Returns
     -------
@@ -447,9 +452,29 @@ def critical_values(problem: Problem) -> List[Critical]:
     tracer = ContourTracer(P1, b, x1, x2, P2)
     s2 = problem.sigma0_squared
     out = _contour_stationary(problem, tracer, x1[1], s2)
-    out += _vertex_points(problem, x1[1], s2)
+    out += _vertex_points(problem, x1[1], s2, screen)
     out += _single(problem)
     return out
+
+
+def merges(problem: Problem, crit: Critical) -> bool:
+    """Whether a candidate can merge components of a sublevel set (``proofs/escape_critical_values.md``
+    section 2): :func:`critical_values`' screen, for one candidate.
+
+    Every kind but the two-contact vertex points is screened where it is found; a vertex point
+    merges only if its lower link can be disconnected (Farkas' lemma on the linearised cone).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, problem_of
+    >>> p = problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                             "fingers": [["1", "-1"], ["3", "-1"]]}))
+    >>> all(merges(p, c) for c in critical_values(p))
+    True
+    """
+    if crit.kind != CriticalKind.TWO_CONTACT_VERTEX:
+        return True
+    return _merges(problem, crit.features, crit.contacts, crit.rotation)
 
 
 def distinct_heights(crits: List[Critical]) -> List[Any]:

@@ -45,7 +45,7 @@ from ..numbers.ball import Ball
 from ..numbers.field import ExactField, using
 from ..numbers.kernel import bounds, compare, to_algebraic
 from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, T, X, Y, BoxTree
-from .critical import Critical, critical_values, distinct_heights
+from .critical import Critical, critical_values, distinct_heights, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
@@ -105,7 +105,8 @@ class EscapeProof:
     critical : list of Critical
         The candidate(s) at ``c*`` (several exactly tied critical points share it).
     candidates : int
-        How many distinct candidate values above ``U0`` exist.
+        How many distinct candidate values above ``U0`` were kept (a superset: only those the
+        search came near are screened by :func:`~exactgrasp.basket.critical.merges`).
     boxes, seconds : int, float
         Leaves of the final subdivision and time spent.
     budget : str or None
@@ -961,8 +962,13 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         return _moved_back(inner, T, k)
     s = _Search(problem, t0 + budget_seconds, max_boxes)
     U0 = s.U0
-    crits = critical_values(problem)
+    # The candidates unscreened (a superset, cheap); the exact merge test runs only on the few
+    # the search comes near (``screen_near``): a candidate that merges nothing is dropped
+    # before a level is set next to it.
+    crits = critical_values(problem, screen=False)
     heights = [h for h in distinct_heights(crits) if compare(h, U0) > 0]
+    members = [[c for c in crits if compare(c.height, h) == 0] for h in heights]
+    genuine: List[Optional[bool]] = [None] * len(heights)
     res = EscapeProof(False, U0=U0, candidates=len(heights), tree=s.tree)
     # The lift for an upper bound at level hi may rise half-way to it: the longer it is, the
     # farther from the contacts it ends and the coarser the free boxes the chain starts in.
@@ -986,7 +992,26 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
     proved_below: Dict[int, bool] = {}  # lower bound proved at the level just below heights[k]
     quotas: Dict[int, int] = {}  # new boxes each side may add per attempt at heights[k]
     top = s.tree.domain.y0 + 2 * s.tree.domain.size
+    def screen_near(k: int) -> int:
+        """Drop the candidates among ``heights[k - 1 .. k + 1]`` that merge nothing; the new ``k``."""
+        nonlocal proved_below, quotas
+        while True:
+            for i in range(max(0, k - 1), min(len(heights), k + 2)):
+                if genuine[i] is None:
+                    genuine[i] = any(merges(problem, c) for c in members[i])
+                if not genuine[i]:
+                    break
+            else:
+                return k
+            for lst in (heights, members, genuine):
+                lst.pop(i)
+            proved_below = {(j if j < i else j - 1): v for j, v in proved_below.items() if j != i}
+            quotas = {(j if j < i else j - 1): v for j, v in quotas.items() if j != i}
+            if k > i:
+                k -= 1
+
     while not s.over_budget():
+        k = screen_near(k)
         if k >= len(heights):
             # Above every candidate: the only possibility left is a cage (no escape at any level).
             sealed = s.seal(top)
@@ -1048,7 +1073,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
             res.upper = hi
             res.chain = chain
             res.lift = lift
-            res.critical = [c for c in crits if compare(c.height, heights[k]) == 0]
+            res.critical = [c for c in members[k] if merges(problem, c)]
             res.depth = to_algebraic(heights[k]) - U0
             break
         if s.over_budget():
@@ -1085,6 +1110,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                 break
     if res.lower is not None:
         res.region = s.region(res.lower)
+    res.candidates = len(heights)
     res.boxes = s.tree.size()
     res.seconds = time.monotonic() - t0
     res.budget = s.budget
