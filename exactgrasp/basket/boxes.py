@@ -414,23 +414,28 @@ class BoxTree:
         (decided on the integer keys, vectorised).  A box at the resolution limit along the
         chosen coordinate is halved along the next coordinate that is not, or left alone.
         """
-        ids = np.asarray(list(ids), dtype=np.int64)
+        ids = np.asarray(ids if isinstance(ids, np.ndarray) else list(ids), dtype=np.int64)
         if dims is None:
             dims = self.hint[ids] if len(ids) else np.zeros(0, dtype=np.int8)
         dims = np.asarray(dims, dtype=np.int64)
-        pick: Dict[int, int] = {}
-        for i, dm in zip(ids.tolist(), dims.tolist()):
-            if not self.alive[i] or i in pick:
-                continue
-            for k in range(3):
-                d = (dm + k) % 3
-                if self.can_split(i, d):
-                    pick[i] = d
-                    break
-        if not pick:
+        # The first occurrence of each live box, in order; the first coordinate from its
+        # requested one (cyclically) that is not at the resolution limit.
+        _, first = np.unique(ids, return_index=True)
+        first = np.sort(first)
+        ids, dims = ids[first], dims[first]
+        live = self.alive[ids]
+        ids, dims = ids[live], dims[live]
+        levels = np.stack([self.Lx[ids], self.Ly[ids], self.Lt[ids]], axis=1)
+        rows = np.arange(len(ids))
+        chosen = np.full(len(ids), -1, dtype=np.int64)
+        for k in range(3):
+            d = (dims + k) % 3
+            ok = (chosen < 0) & (levels[rows, d] < MAX_LEVEL)
+            chosen[ok] = d[ok]
+        keep = chosen >= 0
+        ids, dims = ids[keep], chosen[keep]
+        if len(ids) == 0:
             return np.zeros(0, dtype=np.int64)
-        ids = np.fromiter(pick.keys(), dtype=np.int64, count=len(pick))
-        dims = np.fromiter(pick.values(), dtype=np.int64, count=len(pick))
         u, v = self.edges()
         parents = np.zeros(self.n, dtype=bool)
         parents[ids] = True

@@ -367,9 +367,6 @@ class _Search:
     def uniform(self, level: int) -> None:
         self.tree.uniform(level)
 
-    def _start_set(self) -> set:
-        return set(self.starts())
-
     def starts(self) -> List[int]:
         if self._starts is None or self._starts[0] != self.tree.n:
             self._starts = (self.tree.n, self.tree.leaves_containing(self.b[0], self.b[1], 0, Rational(0)))
@@ -705,46 +702,23 @@ class _Search:
         """
         t = self.tree
         lv = float(level)
-        needs = self._needs(level, leak)
-        todo = set(self.unresolved(path, level, leak))
-        straddle = {i for i in todo if t.cyhi[i] > lv} if leak else set()
-        if todo and tube:
+        mask = self._needs_mask(level, leak)
+        todo = np.asarray(self.unresolved(path, level, leak, mask=mask), dtype=np.int64)
+        if len(todo) and tube:
             # The tube around the path: a leak through one box is usually a leak through its
             # neighbours too; splitting them in the same round saves rounds.
             u, v = t.edges()
             on = np.zeros(t.n, dtype=bool)
-            on[list(todo)] = True
+            on[todo] = True
             near = np.concatenate([v[on[u]], u[on[v]]])
             near = near[(t.cls[near] == MIXED) & (t.cylo[near] <= lv)]
-            if leak and straddle:
+            if leak and np.any(t.cyhi[todo] > lv):
                 near = near[t.cyhi[near] > lv]
-            todo |= {int(i) for i in np.unique(near) if needs(int(i))}
-        ids = sorted(todo)
-        t.split(ids, [self._dim(i, lv, gap) for i in ids])
-        return len(todo)
-
-    def _needs(self, level: Rational, leak: bool = True):
-        """The test "box ``i`` keeps a bound at ``level`` from closing and can be split".
-
-        For a leak (a lower bound) a lower target that is not proved escapable is split too
-        (a coarse box may only seem to hold an escaped pose); for a chain it is not: a chain
-        passes through free boxes whatever they hold and ends in an upper target.
-        """
-        t = self.tree
-        starts = set(self.starts())
-        lv = float(level)
-        # A box holding the grasp always holds obstacle points (the fingers touch the part): it
-        # is refined only while it is large against the rise being tested -- in every
-        # coordinate (a box thin in height but long in angle reaches across the obstacles).
-        start_cap = min(4 * (lv - float(self.U0)), self.reach / 32)
-
-        def needs(i: int) -> bool:
-            if not t.alive[i] or t.exhausted(i) or (i in starts and self.extent(i) <= start_cap):
-                return False
-            return bool(t.cls[i] == MIXED or (t.cls[i] == FREE and t.cyhi[i] > lv) or
-                        (leak and t.lower_target[i] and not t.upper_target[i]))
-
-        return needs
+            near = near[mask[near]]
+            todo = np.concatenate([todo, near])
+        ids = np.unique(todo)
+        t.split(ids, self._dims(ids, lv, gap))
+        return len(ids)
 
     def _needs_mask(self, level: Rational, leak: bool = True) -> np.ndarray:
         """:meth:`_needs` for every box at once (a mask over the tree's ids)."""
@@ -770,7 +744,8 @@ class _Search:
         return np.maximum(np.maximum(size / np.exp2(t.Lx[ids]), size / np.exp2(t.Ly[ids])),
                           self.reach * 4.0 / np.exp2(t.Lt[ids]))
 
-    def unresolved(self, path: Sequence[int], level: Rational, leak: bool = False) -> List[int]:
+    def unresolved(self, path: Sequence[int], level: Rational, leak: bool = False,
+                   mask: Optional[np.ndarray] = None) -> List[int]:
         """The boxes of ``path`` to split for a bound at ``level`` (see :meth:`refine_path`).
 
         For a leak below the level (``leak``) only the boxes straddling the level, while there
@@ -779,8 +754,9 @@ class _Search:
         thin obstacle between two free regions.
         """
         t = self.tree
-        needs = self._needs(level, leak)
-        todo = [i for i in dict.fromkeys(path) if needs(i)]
+        if mask is None:
+            mask = self._needs_mask(level, leak)
+        todo = [i for i in dict.fromkeys(path) if mask[i]]
         if leak and LEAK_MODE == "straddle":
             lv = float(level)
             straddle = [i for i in todo if t.cyhi[i] > lv]
@@ -799,45 +775,33 @@ class _Search:
         size = float(t.domain.size)
         return max(size / 2.0 ** t.Lx[i], size / 2.0 ** t.Ly[i], self.reach * 4.0 / 2.0 ** t.Lt[i])
 
-    def _largest(self, i: int) -> int:
-        t = self.tree
-        size = float(t.domain.size)
-        sides = (size / 2.0 ** t.Lx[i], size / 2.0 ** t.Ly[i], self.reach * 4.0 / 2.0 ** t.Lt[i])
-        return int(np.argmax(sides))
+    def _dims(self, ids: np.ndarray, lv: float, gap: float = math.inf) -> np.ndarray:
+        """The coordinate to halve in each box for a bound at level ``lv``.
 
-    def _across(self, i: int) -> int:
-        """The classification's coordinate for box ``i`` if it is not the height, else the longer
-        of the other two (in the configuration-space metric of :meth:`extent`)."""
-        t = self.tree
-        h = int(t.cls[i] == FREE and t.thint[i] or t.hint[i])
-        if h != Y:
-            return h
-        size = float(t.domain.size)
-        return X if size / 2.0 ** t.Lx[i] >= self.reach * 4.0 / 2.0 ** t.Lt[i] else T
-
-    def _dim(self, i: int, lv: float, gap: float = math.inf) -> int:
-        """The coordinate to halve in box ``i`` for a bound at level ``lv``.
-
-        ``gap`` is how far above ``lv`` the next critical value lies: a box reaching more than
-        half of it above the level can carry a leak over a neck there, so it is halved in height
-        first (its upper half is then a wall, or nearer to one).
+        A box of the grasp, or one sitting on the level (its bottom face at it, where a halving
+        in height leaves a lower half that sits there still), halves its longest side in the
+        configuration-space metric of :meth:`extent`.  A free box halves its height when it
+        reaches above the level, else the target tests' coordinate.  A box whose upper half
+        lies wholly above the level halves its height (that half is a wall at once); so does
+        one reaching more than ``gap / 2`` above it (``gap``: how far above ``lv`` the next
+        critical value lies; such a box can carry a leak over a neck there) unless its last
+        halving was in height already.  Otherwise the classification's coordinate.
         """
         t = self.tree
-        if i in self._start_set():
-            return self._largest(i)
-        if t.cylo[i] >= lv:
-            # The box sits on the level (its bottom face is at it): a halving in height leaves
-            # a lower half that sits there still, so no coordinate is favoured -- the longest
-            # side (configuration-space metric) is halved, the box shrinking onto its bottom face.
-            return self._largest(i)
-        if t.cls[i] == FREE:
-            # Free: too tall for the level, or a target not proved escapable.
-            return Y if t.cyhi[i] > lv else int(t.thint[i])
-        if t.cyhi[i] > lv and (t.cylo[i] + t.cyhi[i]) / 2 > lv:
-            return Y  # the upper half lies wholly above the level: a wall at once
-        if t.cyhi[i] - lv > gap / 2 and t.born[i] != Y:
-            return Y  # tall against the neck: alternate with the classification's coordinate
-        return int(t.hint[i])
+        ids = np.asarray(ids, dtype=np.int64)
+        size = float(t.domain.size)
+        sides = np.stack([size / np.exp2(t.Lx[ids]), size / np.exp2(t.Ly[ids]),
+                          self.reach * 4.0 / np.exp2(t.Lt[ids])], axis=1)
+        largest = np.argmax(sides, axis=1)
+        cls, lo, hi = t.cls[ids], t.cylo[ids], t.cyhi[ids]
+        out = t.hint[ids].astype(np.int64)
+        out = np.where((t.cyhi[ids] - lv > gap / 2) & (t.born[ids] != Y), Y, out)
+        out = np.where((hi > lv) & ((lo + hi) / 2 > lv), Y, out)
+        free = cls == FREE
+        out = np.where(free, np.where(hi > lv, Y, t.thint[ids].astype(np.int64)), out)
+        out = np.where(lo >= lv, largest, out)
+        starts = np.isin(ids, np.asarray(self.starts(), dtype=np.int64))
+        return np.where(starts, largest, out)
 
 
 def _configuration(problem: Problem, crit: Optional[Critical]) -> Optional[Tuple[float, float, float]]:
