@@ -80,9 +80,9 @@ def check_escape(data, cells, budget, radius=None):
         return None
     problem = problem_of(s)
     hint = fast.fast_depth + fast.h0 if fast.fast_depth is not None else None
-    t = time.time()
+    t, c = time.time(), time.process_time()
     r = prove_escape(problem, hint=hint, budget_seconds=budget)
-    proved_s = time.time() - t
+    proved_s, proved_cpu = time.time() - t, time.process_time() - c
     if radius is None:
         b = bf.brute_force_depth(data["vertices"], [float(c) for c in s.center_of_mass], data["fingers"],
                                  cells=cells)
@@ -93,7 +93,7 @@ def check_escape(data, cells, budget, radius=None):
     lo, hi = b["depth_low"] - slack, b["depth_high"] + slack
     rec = {"fast": float(fast.depth) if fast.depth is not None else None, "low": lo, "high": hi,
            "caged_bf": b["caged"], "certified": r.certified, "caged": r.caged, "boxes": r.boxes,
-           "proved_seconds": round(proved_s, 3), "budget": r.budget, "notes": r.notes,
+           "proved_seconds": round(proved_s, 3), "proved_cpu": round(proved_cpu, 3), "budget": r.budget, "notes": r.notes,
            "radius": radius, "slack": slack}
     U0 = float(problem.center_of_mass[1])
     if r.certified and r.caged:
