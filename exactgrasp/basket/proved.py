@@ -43,9 +43,9 @@ from ..numbers import Rational
 from ..errors import EngineLimitError, UncertainPredicateError
 from ..numbers.ball import Ball
 from ..numbers.field import ExactField, using
-from ..numbers.kernel import bounds, compare, to_algebraic
+from ..numbers.kernel import OrderKey, bounds, compare, to_algebraic
 from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, T, X, Y, BoxTree
-from .critical import Critical, critical_values, distinct_heights, merges
+from .critical import Critical, critical_values, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
@@ -930,8 +930,15 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
     # the search comes near (``screen_near``): a candidate that merges nothing is dropped
     # before a level is set next to it.
     crits = critical_values(problem, screen=False)
-    heights = [h for h in distinct_heights(crits) if compare(h, U0) > 0]
-    members = [[c for c in crits if compare(c.height, h) == 0] for h in heights]
+    heights, members = [], []
+    for c in sorted(crits, key=lambda c: OrderKey(c.height)):
+        if compare(c.height, U0) <= 0:
+            continue
+        if heights and compare(c.height, heights[-1]) == 0:
+            members[-1].append(c)
+        else:
+            heights.append(c.height)
+            members.append([c])
     genuine: List[Optional[bool]] = [None] * len(heights)
     res = EscapeProof(False, U0=U0, candidates=len(heights), tree=s.tree)
     # The lift for an upper bound at level hi may rise half-way to it: the longer it is, the
