@@ -29,6 +29,12 @@ from exactgrasp.verify import verify
 # boxes whose bottom face lies on the level (halved in height 40 times, 433 k boxes).
 L_CORNER = {"vertices": [["-3", "0"], ["-14", "0"], ["-14", "-2"], ["-4", "-2"], ["-4", "-3"], ["-3", "-3"]],
             "fingers": [["-4", "-2"], ["-3", "-23/8"]]}
+# A block with a square notch in its right side, one finger in the notch's upper inner corner:
+# caged (the brute force finds no escape).  The grasp's box, as wide as the notch's wall, once
+# let the lower flood step out of the notch, and the proof stopped with "a free path below the
+# lowest candidate".
+NOTCH_CAGE = {"vertices": [["-2", "3"], ["-2", "-5"], ["8", "-5"], ["8", "1"], ["7", "1"], ["7", "2"], ["8", "2"],
+                           ["8", "3"]], "fingers": [["7", "2"], ["-2", "47/16"]]}
 # A disc-finger (radius 1/2 on finger 1 only) quadrilateral: 95 unscreened candidates, 7 genuine.
 DISC_QUAD = {"vertices": [["-12", "-1"], ["-10", "-2"], ["-1", "-1"], ["11", "12"]],
              "center_of_mass": ["-27/8", "7/4"],
@@ -47,6 +53,11 @@ def test_a_finger_in_a_concave_corner_is_proved_exactly():
     assert r.escape.certified and not r.caged
     assert compare(r.depth, Rational(1, 8)) == 0
     assert r.escape.boxes < 60_000  # was 433 867 and stopped by the box budget
+
+
+def test_a_finger_in_a_notch_is_proved_caged():
+    r = depth(load_scene(NOTCH_CAGE))
+    assert r.escape.certified and r.caged and r.depth is None, (r.escape, r.notes)
 
 
 @pytest.mark.slow

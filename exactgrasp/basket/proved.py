@@ -449,6 +449,7 @@ class _Search:
                 return None
             eligible = self._lower_eligible(level)
             todo: List[int] = []
+            forced: List[int] = []
             flood = None
             for rep in range(paths):
                 path, reached = self._search(eligible, self.starts(), t.lower_target[:t.n])
@@ -457,6 +458,13 @@ class _Search:
                 if path is None:
                     break
                 bad = self.unresolved(path, level, leak=True)
+                if not bad:
+                    # A grasp box is not refined below its cap (it always holds obstacle points),
+                    # but one that is as wide as a wall of the part lets the flood step across
+                    # it: before the leak is called genuine its grasp boxes are halved on, down
+                    # to a thousandth of the cap.
+                    bad = self._coarse_starts(path, level)
+                    forced += bad
                 if not bad:
                     if todo:
                         break
@@ -480,6 +488,9 @@ class _Search:
                     pool = pool[np.argsort(-ext, kind="stable")[:cap]]
                 todo = list(dict.fromkeys(todo + pool.tolist()))
             before = t.n
+            if forced:
+                ids = np.unique(np.asarray(forced, dtype=np.int64))
+                t.split(ids, self._dims(ids, float(level), gap))
             self.refine_path(todo, level, tube=SEAL_MODE == "tube", leak=True, gap=gap)
             kids = np.arange(before, t.n, dtype=np.int64)
             kids = kids[t.alive[kids]]
@@ -736,6 +747,14 @@ class _Search:
             start_cap = min(4 * (lv - float(self.U0)), self.reach / 32)
             mask[starts[self._extents(starts) <= start_cap]] = False
         return mask
+
+    def _coarse_starts(self, path: Sequence[int], level: Rational) -> List[int]:
+        """The grasp boxes of ``path`` above a thousandth of their refinement cap (splittable)."""
+        t = self.tree
+        starts = set(self.starts())
+        floor = min(4 * (float(level) - float(self.U0)), self.reach / 32) / 1024
+        ids = [i for i in dict.fromkeys(path) if i in starts]
+        return [i for i in ids if not t.exhausted(i) and self._extents(np.asarray([i]))[0] > floor]
 
     def _extents(self, ids: np.ndarray) -> np.ndarray:
         """:meth:`extent` of many boxes."""
