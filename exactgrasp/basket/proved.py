@@ -55,12 +55,6 @@ TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
 #: Extra halvings of the unresolved halves in one coarse-to-fine round.
 DEEP = int(__import__("os").environ.get("EG_DEEP", "1"))
-SEAL_MODE = __import__("os").environ.get("EG_SEAL", "plain")
-POOL_BAR = float(__import__("os").environ.get("EG_BAR", "1"))
-POOL_CAP = int(__import__("os").environ.get("EG_CAP", "2"))
-TUBE_RING = __import__("os").environ.get("EG_RING", "1") == "1"
-TUBE_COST = __import__("os").environ.get("EG_COST", "extent")
-SEAL_PATHS = int(__import__("os").environ.get("EG_PATHS", "4"))
 
 
 @dataclass(frozen=True)
@@ -431,7 +425,7 @@ class _Search:
         path, _ = self._search(self._lower_eligible(level), self.starts(), t.lower_target[:t.n])
         return path
 
-    def seal(self, level: Rational, gap: float = math.inf, rounds: int = 32, paths: int = SEAL_PATHS,
+    def seal(self, level: Rational, gap: float = math.inf, rounds: int = 32, paths: int = 4,
              max_new: Optional[int] = None) -> Optional[bool]:
         """Refine until the lower flood at ``level`` is sealed (``True``), a leak through
         resolved boxes shows the level is above the escape (``False``), or ``rounds`` rounds
@@ -450,11 +444,8 @@ class _Search:
             eligible = self._lower_eligible(level)
             todo: List[int] = []
             forced: List[int] = []
-            flood = None
             for rep in range(paths):
-                path, reached = self._search(eligible, self.starts(), t.lower_target[:t.n])
-                if flood is None:
-                    flood = reached
+                path, _ = self._search(eligible, self.starts(), t.lower_target[:t.n])
                 if path is None:
                     break
                 bad = self.unresolved(path, level, leak=True)
@@ -473,25 +464,11 @@ class _Search:
                 eligible[bad] = False
             if not todo:
                 return True
-            # The leaks found are a few of many: the flood reaches the escape through a band of
-            # unresolved boxes, and cutting one path opens its neighbour.  The coarsest
-            # unresolved boxes of the whole flood (as coarse as the leaks' own, or coarser) are
-            # halved in the same round, a wavefront of resolution over the flood's boundary.
-            pool = np.flatnonzero(flood & self._needs_mask(level, leak=True))
-            if SEAL_MODE == "pool" and len(pool) > len(todo):
-                ext = self._extents(pool)
-                bar = float(np.max(self._extents(np.asarray(todo, dtype=np.int64)))) * POOL_BAR
-                pool = pool[ext >= bar]
-                ext = ext[ext >= bar]
-                cap = max(POOL_CAP * len(todo), 64)
-                if len(pool) > cap:
-                    pool = pool[np.argsort(-ext, kind="stable")[:cap]]
-                todo = list(dict.fromkeys(todo + pool.tolist()))
             before = t.n
             if forced:
                 ids = np.unique(np.asarray(forced, dtype=np.int64))
                 t.split(ids, self._dims(ids, float(level), gap))
-            self.refine_path(todo, level, tube=SEAL_MODE == "tube", leak=True, gap=gap)
+            self.refine_path(todo, level, tube=False, leak=True, gap=gap)
             kids = np.arange(before, t.n, dtype=np.int64)
             kids = kids[t.alive[kids]]
             if DEEP and len(kids):
@@ -545,14 +522,7 @@ class _Search:
             return None
         good = (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
         unit = max((lv - within) / 2, 1e-300)
-        if TUBE_COST == "extent":
-            # An unresolved box costs its largest side (configuration-space metric) in units of
-            # the resolution the level needs: a way through a few huge mixed boxes, thin in
-            # height but long in angle or across, is not cheap either.
-            span = self._extents(np.arange(n))
-        else:
-            span = t.cyhi[:n] - t.cylo[:n]
-        cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, span / unit))
+        cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, (t.cyhi[:n] - t.cylo[:n]) / unit))
         # Only an upper target ends a chain (a box touching the domain's top, say, is a lower
         # target no refinement makes escapable); they lie wherever the part is far below.
         targets = t.upper_target[:n] & eligible
@@ -612,7 +582,9 @@ class _Search:
         """Split the unresolved boxes of ``path`` (see :meth:`refine_path`) and remember the tube."""
         t = self.tree
         before = t.n
-        count = self.refine_path(path, level, tube=TUBE_RING)
+        # The ring of unresolved neighbours is split with the way: otherwise the next way runs
+        # through a parallel chain of equally coarse boxes beside it, round after round.
+        count = self.refine_path(path, level, tube=True)
         # Halving one coordinate rarely resolves a box: halve the unresolved halves again (a
         # few times) in the same round, so a round does the work of several.
         start = before
