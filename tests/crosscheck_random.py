@@ -201,7 +201,7 @@ def main(argv=None):
             else:
                 rec = check_drop_off(data, args.cells, args.margin)
         except Exception as e:  # the brute force may fail to start on a coarse grid
-            rec = {"ok": None, "error": repr(e)[:300]}
+            rec = {"ok": None, "error": repr(e)[:300], "radius": radius}
         if rec is None:
             return
         rec.update(scene=data, seconds=round(time.time() - t, 3))
