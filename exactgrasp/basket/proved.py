@@ -43,9 +43,9 @@ from ..numbers import Rational
 from ..errors import EngineLimitError, UncertainPredicateError
 from ..numbers.ball import Ball
 from ..numbers.field import ExactField, using
-from ..numbers.kernel import bounds, compare, to_algebraic
+from ..numbers.kernel import OrderKey, bounds, compare, to_algebraic
 from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, T, X, Y, BoxTree
-from .critical import Critical, critical_values, distinct_heights
+from .critical import Critical, critical_values, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
@@ -99,7 +99,8 @@ class EscapeProof:
     critical : list of Critical
         The candidate(s) at ``c*`` (several exactly tied critical points share it).
     candidates : int
-        How many distinct candidate values above ``U0`` exist.
+        How many distinct candidate values above ``U0`` were kept (a superset: only those the
+        search came near are screened by :func:`~exactgrasp.basket.critical.merges`).
     boxes, seconds : int, float
         Leaves of the final subdivision and time spent.
     budget : str or None
@@ -360,9 +361,6 @@ class _Search:
     def uniform(self, level: int) -> None:
         self.tree.uniform(level)
 
-    def _start_set(self) -> set:
-        return set(self.starts())
-
     def starts(self) -> List[int]:
         if self._starts is None or self._starts[0] != self.tree.n:
             self._starts = (self.tree.n, self.tree.leaves_containing(self.b[0], self.b[1], 0, Rational(0)))
@@ -376,12 +374,8 @@ class _Search:
         """
         t = self.tree
         n = t.n
-        u, v = t.edges()
-        keep = eligible[u] & eligible[v]
-        src = [i for i in sources if eligible[i]]
-        uu = np.concatenate([u[keep], v[keep], np.full(len(src), n)])
-        vv = np.concatenate([v[keep], u[keep], np.asarray(src, dtype=np.int64)])
-        G = csr_matrix((np.ones(len(uu), dtype=np.int8), (uu, vv)), shape=(n + 1, n + 1))
+        src = np.unique(np.asarray([i for i in sources if eligible[i]], dtype=np.int64))
+        G = self._graph(eligible, extra=src)
         order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
         reached = np.zeros(n + 1, dtype=bool)
         reached[order] = True
@@ -395,6 +389,31 @@ class _Search:
         while pred[path[-1]] != n:
             path.append(int(pred[path[-1]]))
         return path[::-1], reached
+
+    def _graph(self, mask: np.ndarray, weight: Optional[np.ndarray] = None,
+               extra: Optional[np.ndarray] = None) -> csr_matrix:
+        """The adjacency graph restricted to ``mask`` as a CSR matrix, entering box ``j`` costing
+        ``weight[j]`` (default 1); ``extra`` (ids) adds a virtual node ``n`` with arcs to them.
+
+        Built directly (rows grouped by one unstable sort, no duplicate summing, columns left
+        unsorted: the graph searches need neither) -- the searches run every round."""
+        n = self.tree.n
+        u, v = self.tree.edges()
+        keep = mask[u] & mask[v]
+        uk, vk = u[keep], v[keep]
+        r = np.concatenate([uk, vk])
+        c = np.concatenate([vk, uk])
+        order = np.argsort(r)
+        r, c = r[order], c[order]
+        counts = np.bincount(r, minlength=n + 1 if extra is not None else n)
+        if extra is not None:
+            counts[n] += len(extra)
+            c = np.concatenate([c, extra])
+        indptr = np.zeros(len(counts) + 1, dtype=np.int64)
+        np.cumsum(counts, out=indptr[1:])
+        data = np.ones(len(c)) if weight is None else weight[c].astype(np.float64)
+        m = len(counts)
+        return csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
 
     def _lower_eligible(self, level: Rational) -> np.ndarray:
         t = self.tree
@@ -424,11 +443,19 @@ class _Search:
                 return None
             eligible = self._lower_eligible(level)
             todo: List[int] = []
+            forced: List[int] = []
             for rep in range(paths):
                 path, _ = self._search(eligible, self.starts(), t.lower_target[:t.n])
                 if path is None:
                     break
                 bad = self.unresolved(path, level, leak=True)
+                if not bad:
+                    # A grasp box is not refined below its cap (it always holds obstacle points),
+                    # but one that is as wide as a wall of the part lets the flood step across
+                    # it: before the leak is called genuine its grasp boxes are halved on, down
+                    # to a thousandth of the cap.
+                    bad = self._coarse_starts(path, level)
+                    forced += bad
                 if not bad:
                     if todo:
                         break
@@ -438,6 +465,9 @@ class _Search:
             if not todo:
                 return True
             before = t.n
+            if forced:
+                ids = np.unique(np.asarray(forced, dtype=np.int64))
+                t.split(ids, self._dims(ids, float(level), gap))
             self.refine_path(todo, level, tube=False, leak=True, gap=gap)
             kids = np.arange(before, t.n, dtype=np.int64)
             kids = kids[t.alive[kids]]
@@ -508,10 +538,7 @@ class _Search:
             masks.append(eligible & tube)
         masks.append(eligible)
         for mask in masks:
-            keep = mask[u] & mask[v]
-            uu = np.concatenate([u[keep], v[keep]])
-            vv = np.concatenate([v[keep], u[keep]])
-            G = csr_matrix((cost[vv], (uu, vv)), shape=(n, n))
+            G = self._graph(mask, weight=cost)
             dist, pred = dijkstra(G, directed=True, indices=start, return_predecessors=True)
             if via is not None and len(via):
                 # Through a box near the critical point the escape crosses: start -> w -> target.
@@ -555,7 +582,9 @@ class _Search:
         """Split the unresolved boxes of ``path`` (see :meth:`refine_path`) and remember the tube."""
         t = self.tree
         before = t.n
-        count = self.refine_path(path, level, tube=False)
+        # The ring of unresolved neighbours is split with the way: otherwise the next way runs
+        # through a parallel chain of equally coarse boxes beside it, round after round.
+        count = self.refine_path(path, level, tube=True)
         # Halving one coordinate rarely resolves a box: halve the unresolved halves again (a
         # few times) in the same round, so a round does the work of several.
         start = before
@@ -656,48 +685,58 @@ class _Search:
         """
         t = self.tree
         lv = float(level)
-        needs = self._needs(level, leak)
-        todo = set(self.unresolved(path, level, leak))
-        straddle = {i for i in todo if t.cyhi[i] > lv} if leak else set()
-        if todo and tube:
+        mask = self._needs_mask(level, leak)
+        todo = np.asarray(self.unresolved(path, level, leak, mask=mask), dtype=np.int64)
+        if len(todo) and tube:
             # The tube around the path: a leak through one box is usually a leak through its
             # neighbours too; splitting them in the same round saves rounds.
             u, v = t.edges()
             on = np.zeros(t.n, dtype=bool)
-            on[list(todo)] = True
+            on[todo] = True
             near = np.concatenate([v[on[u]], u[on[v]]])
             near = near[(t.cls[near] == MIXED) & (t.cylo[near] <= lv)]
-            if leak and straddle:
+            if leak and np.any(t.cyhi[todo] > lv):
                 near = near[t.cyhi[near] > lv]
-            todo |= {int(i) for i in np.unique(near) if needs(int(i))}
-        ids = sorted(todo)
-        t.split(ids, [self._dim(i, lv, gap) for i in ids])
-        return len(todo)
+            near = near[mask[near]]
+            todo = np.concatenate([todo, near])
+        ids = np.unique(todo)
+        t.split(ids, self._dims(ids, lv, gap))
+        return len(ids)
 
-    def _needs(self, level: Rational, leak: bool = True):
-        """The test "box ``i`` keeps a bound at ``level`` from closing and can be split".
+    def _needs_mask(self, level: Rational, leak: bool = True) -> np.ndarray:
+        """:meth:`_needs` for every box at once (a mask over the tree's ids)."""
+        t = self.tree
+        n = t.n
+        lv = float(level)
+        lim = MAX_LEVEL
+        splittable = (t.Lx[:n] < lim) | (t.Ly[:n] < lim) | (t.Lt[:n] < lim)
+        want = (t.cls[:n] == MIXED) | ((t.cls[:n] == FREE) & (t.cyhi[:n] > lv))
+        if leak:
+            want |= t.lower_target[:n] & ~t.upper_target[:n]
+        mask = t.alive[:n] & splittable & want
+        starts = np.asarray(self.starts(), dtype=np.int64)
+        if len(starts):
+            start_cap = min(4 * (lv - float(self.U0)), self.reach / 32)
+            mask[starts[self._extents(starts) <= start_cap]] = False
+        return mask
 
-        For a leak (a lower bound) a lower target that is not proved escapable is split too
-        (a coarse box may only seem to hold an escaped pose); for a chain it is not: a chain
-        passes through free boxes whatever they hold and ends in an upper target.
-        """
+    def _coarse_starts(self, path: Sequence[int], level: Rational) -> List[int]:
+        """The grasp boxes of ``path`` above a thousandth of their refinement cap (splittable)."""
         t = self.tree
         starts = set(self.starts())
-        lv = float(level)
-        # A box holding the grasp always holds obstacle points (the fingers touch the part): it
-        # is refined only while it is large against the rise being tested -- in every
-        # coordinate (a box thin in height but long in angle reaches across the obstacles).
-        start_cap = 4 * (lv - float(self.U0))
+        floor = min(4 * (float(level) - float(self.U0)), self.reach / 32) / 1024
+        ids = [i for i in dict.fromkeys(path) if i in starts]
+        return [i for i in ids if not t.exhausted(i) and self._extents(np.asarray([i]))[0] > floor]
 
-        def needs(i: int) -> bool:
-            if not t.alive[i] or t.exhausted(i) or (i in starts and self.extent(i) <= start_cap):
-                return False
-            return bool(t.cls[i] == MIXED or (t.cls[i] == FREE and t.cyhi[i] > lv) or
-                        (leak and t.lower_target[i] and not t.upper_target[i]))
+    def _extents(self, ids: np.ndarray) -> np.ndarray:
+        """:meth:`extent` of many boxes."""
+        t = self.tree
+        size = float(t.domain.size)
+        return np.maximum(np.maximum(size / np.exp2(t.Lx[ids]), size / np.exp2(t.Ly[ids])),
+                          self.reach * 4.0 / np.exp2(t.Lt[ids]))
 
-        return needs
-
-    def unresolved(self, path: Sequence[int], level: Rational, leak: bool = False) -> List[int]:
+    def unresolved(self, path: Sequence[int], level: Rational, leak: bool = False,
+                   mask: Optional[np.ndarray] = None) -> List[int]:
         """The boxes of ``path`` to split for a bound at ``level`` (see :meth:`refine_path`).
 
         For a leak below the level (``leak``) only the boxes straddling the level, while there
@@ -706,8 +745,9 @@ class _Search:
         thin obstacle between two free regions.
         """
         t = self.tree
-        needs = self._needs(level, leak)
-        todo = [i for i in dict.fromkeys(path) if needs(i)]
+        if mask is None:
+            mask = self._needs_mask(level, leak)
+        todo = [i for i in dict.fromkeys(path) if mask[i]]
         if leak and LEAK_MODE == "straddle":
             lv = float(level)
             straddle = [i for i in todo if t.cyhi[i] > lv]
@@ -726,30 +766,33 @@ class _Search:
         size = float(t.domain.size)
         return max(size / 2.0 ** t.Lx[i], size / 2.0 ** t.Ly[i], self.reach * 4.0 / 2.0 ** t.Lt[i])
 
-    def _largest(self, i: int) -> int:
-        t = self.tree
-        size = float(t.domain.size)
-        sides = (size / 2.0 ** t.Lx[i], size / 2.0 ** t.Ly[i], self.reach * 4.0 / 2.0 ** t.Lt[i])
-        return int(np.argmax(sides))
+    def _dims(self, ids: np.ndarray, lv: float, gap: float = math.inf) -> np.ndarray:
+        """The coordinate to halve in each box for a bound at level ``lv``.
 
-    def _dim(self, i: int, lv: float, gap: float = math.inf) -> int:
-        """The coordinate to halve in box ``i`` for a bound at level ``lv``.
-
-        ``gap`` is how far above ``lv`` the next critical value lies: a box reaching more than
-        half of it above the level can carry a leak over a neck there, so it is halved in height
-        first (its upper half is then a wall, or nearer to one).
+        A box of the grasp, or one sitting on the level (its bottom face at it, where a halving
+        in height leaves a lower half that sits there still), halves its longest side in the
+        configuration-space metric of :meth:`extent`.  A free box halves its height when it
+        reaches above the level, else the target tests' coordinate.  A box whose upper half
+        lies wholly above the level halves its height (that half is a wall at once); so does
+        one reaching more than ``gap / 2`` above it (``gap``: how far above ``lv`` the next
+        critical value lies; such a box can carry a leak over a neck there) unless its last
+        halving was in height already.  Otherwise the classification's coordinate.
         """
         t = self.tree
-        if i in self._start_set():
-            return self._largest(i)
-        if t.cls[i] == FREE:
-            # Free: too tall for the level, or a target not proved escapable.
-            return Y if t.cyhi[i] > lv else int(t.thint[i])
-        if t.cyhi[i] > lv and (t.cylo[i] + t.cyhi[i]) / 2 > lv:
-            return Y  # the upper half lies wholly above the level: a wall at once
-        if t.cyhi[i] - lv > gap / 2 and t.born[i] != Y:
-            return Y  # tall against the neck: alternate with the classification's coordinate
-        return int(t.hint[i])
+        ids = np.asarray(ids, dtype=np.int64)
+        size = float(t.domain.size)
+        sides = np.stack([size / np.exp2(t.Lx[ids]), size / np.exp2(t.Ly[ids]),
+                          self.reach * 4.0 / np.exp2(t.Lt[ids])], axis=1)
+        largest = np.argmax(sides, axis=1)
+        cls, lo, hi = t.cls[ids], t.cylo[ids], t.cyhi[ids]
+        out = t.hint[ids].astype(np.int64)
+        out = np.where((t.cyhi[ids] - lv > gap / 2) & (t.born[ids] != Y), Y, out)
+        out = np.where((hi > lv) & ((lo + hi) / 2 > lv), Y, out)
+        free = cls == FREE
+        out = np.where(free, np.where(hi > lv, Y, t.thint[ids].astype(np.int64)), out)
+        out = np.where(lo >= lv, largest, out)
+        starts = np.isin(ids, np.asarray(self.starts(), dtype=np.int64))
+        return np.where(starts, largest, out)
 
 
 def _configuration(problem: Problem, crit: Optional[Critical]) -> Optional[Tuple[float, float, float]]:
@@ -874,8 +917,20 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         return _moved_back(inner, T, k)
     s = _Search(problem, t0 + budget_seconds, max_boxes)
     U0 = s.U0
-    crits = critical_values(problem)
-    heights = [h for h in distinct_heights(crits) if compare(h, U0) > 0]
+    # The candidates unscreened (a superset, cheap); the exact merge test runs only on the few
+    # the search comes near (``screen_near``): a candidate that merges nothing is dropped
+    # before a level is set next to it.
+    crits = critical_values(problem, screen=False)
+    heights, members = [], []
+    for c in sorted(crits, key=lambda c: OrderKey(c.height)):
+        if compare(c.height, U0) <= 0:
+            continue
+        if heights and compare(c.height, heights[-1]) == 0:
+            members[-1].append(c)
+        else:
+            heights.append(c.height)
+            members.append([c])
+    genuine: List[Optional[bool]] = [None] * len(heights)
     res = EscapeProof(False, U0=U0, candidates=len(heights), tree=s.tree)
     # The lift for an upper bound at level hi may rise half-way to it: the longer it is, the
     # farther from the contacts it ends and the coarser the free boxes the chain starts in.
@@ -899,7 +954,26 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
     proved_below: Dict[int, bool] = {}  # lower bound proved at the level just below heights[k]
     quotas: Dict[int, int] = {}  # new boxes each side may add per attempt at heights[k]
     top = s.tree.domain.y0 + 2 * s.tree.domain.size
+    def screen_near(k: int) -> int:
+        """Drop the candidates among ``heights[k - 1 .. k + 1]`` that merge nothing; the new ``k``."""
+        nonlocal proved_below, quotas
+        while True:
+            for i in range(max(0, k - 1), min(len(heights), k + 2)):
+                if genuine[i] is None:
+                    genuine[i] = any(merges(problem, c) for c in members[i])
+                if not genuine[i]:
+                    break
+            else:
+                return k
+            for lst in (heights, members, genuine):
+                lst.pop(i)
+            proved_below = {(j if j < i else j - 1): v for j, v in proved_below.items() if j != i}
+            quotas = {(j if j < i else j - 1): v for j, v in quotas.items() if j != i}
+            if k > i:
+                k -= 1
+
     while not s.over_budget():
+        k = screen_near(k)
         if k >= len(heights):
             # Above every candidate: the only possibility left is a cage (no escape at any level).
             sealed = s.seal(top)
@@ -961,7 +1035,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
             res.upper = hi
             res.chain = chain
             res.lift = lift
-            res.critical = [c for c in crits if compare(c.height, heights[k]) == 0]
+            res.critical = [c for c in members[k] if merges(problem, c)]
             res.depth = to_algebraic(heights[k]) - U0
             break
         if s.over_budget():
@@ -998,6 +1072,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                 break
     if res.lower is not None:
         res.region = s.region(res.lower)
+    res.candidates = len(heights)
     res.boxes = s.tree.size()
     res.seconds = time.monotonic() - t0
     res.budget = s.budget
