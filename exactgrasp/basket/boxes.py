@@ -577,3 +577,421 @@ def _inside(px: np.ndarray, py: np.ndarray, A: np.ndarray, E: np.ndarray) -> np.
         xint = A[None, :, 0] + (py[:, None] - ay) * (E[None, :, 0] / np.where(ey == 0, 1.0, ey))
     cross = straddle & (px[:, None] < xint)
     return (cross.sum(axis=1) % 2) == 1
+
+
+# ======================================================================================
+# The passage tree: boxes of (c, theta, lambda) for the drop-off opening.
+# ======================================================================================
+#: The coordinates a passage split can halve: centre x, centre y, angle, opening.
+PX, PY, PT, PL = 0, 1, 2, 3
+
+
+@dataclass(frozen=True)
+class PassageDomain:
+    """The passage box domain, in the *normalised frame* of a drop-off problem.
+
+    The normalised frame puts the fixed finger at the origin and the opening finger at
+    ``(lambda, 0)``, the finger line on ``y = 0`` and the basket side at ``y > 0`` (a
+    similarity of the plane: angles, hence rotations, unchanged).  Centre positions range over
+    ``[x0, x0 + size] x [-size/2, size/2]`` and openings over ``[1, 1 + width]`` (dyadic
+    rationals); outside the square no finger touches the part for any opening in range.
+
+    Examples
+    --------
+    >>> d = PassageDomain.of(Rational(3, 2), Rational(5))
+    >>> d.x0 <= -Rational(3, 2) and d.x0 + d.size >= 5 + Rational(3, 2), d.width
+    (True, mpq(4,1))
+    """
+
+    x0: Rational
+    size: Rational
+    width: Rational
+
+    @staticmethod
+    def of(reach: Rational, lam_top: Rational) -> "PassageDomain":
+        """The domain for a part of reach ``reach`` (about its centre of mass, normalised units)
+        and openings up to at least ``lam_top``."""
+        R = reach * Rational(17, 16)
+        width = _dyadic_up(max(lam_top - 1, Rational(1, 64)))
+        lo_x, hi_x = -R, 1 + width + R
+        size = _dyadic_up(max(hi_x - lo_x, 2 * R))
+        while True:
+            unit = size / (1 << 16)
+            x0 = _dyadic_floor((lo_x + hi_x) / 2 - size / 2, unit)
+            if x0 <= lo_x and x0 + size >= hi_x and size / 2 >= R:
+                return PassageDomain(x0, size, width)
+            size *= 2
+
+
+#: A passage key: ``(Lx, I, Ly, J, Lt, K, Ll, Q)``.
+PKey = Tuple[int, int, int, int, int, int, int, int]
+
+_PFIELDS = ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q", "cls", "lam_lo", "lam_hi", "lower_target",
+            "upper_target", "alive", "hint", "born", "upper_side", "boundary")
+
+
+def passage_child_keys(key: PKey, dim: int) -> Tuple[PKey, PKey]:
+    """The two halves of a passage box split along ``dim`` (lower half first)."""
+    k = list(key)
+    a, b = list(key), list(key)
+    a[2 * dim] += 1
+    b[2 * dim] += 1
+    a[2 * dim + 1] = 2 * k[2 * dim + 1]
+    b[2 * dim + 1] = 2 * k[2 * dim + 1] + 1
+    return tuple(a), tuple(b)
+
+
+#: The four root boxes: chart 0/1 times the two sides of the finger line (``y`` level 1).
+PASSAGE_ROOTS: Tuple[PKey, ...] = ((0, 0, 1, 0, 0, 0, 0, 0), (0, 0, 1, 1, 0, 0, 0, 0),
+                                   (0, 0, 1, 0, 0, 1, 0, 0), (0, 0, 1, 1, 0, 1, 0, 0))
+
+
+class PassageTree:
+    """The adaptive 4-D k-d subdivision of the drop-off's passage space (normalised frame).
+
+    A configuration is ``(c, theta, lambda)``: centre of mass ``c`` (normalised frame, see
+    :class:`PassageDomain`), rotation ``theta`` relative to the grasp (two charts of
+    ``t = tan(theta/2)`` as :class:`BoxTree`), opening ``lambda``.  Finger 1 (fixed, at the
+    origin) has body position ``b + R^T (0 - c)``, finger 2 ``b + R^T ((lambda, 0) - c)``: each
+    is the 3-D point-in-polygon predicate of :class:`BoxTree` with an interval finger offset
+    (finger 2's ``x`` offset ranges over ``lambda - c_x``, half-width ``h_lambda + h_x``).
+    ``polygons[i]`` is the polygon finger ``i`` must stay out of; ``b`` the centre of mass.
+
+    * ``cls``: free / blocked / mixed as :class:`BoxTree` (``proofs/box_filter.md``);
+    * ``upper_target``: every pose in the box has every vertex of both polygons strictly below
+      the finger line (the part has passed);
+    * ``lower_target``: the box may hold such a pose, or it lies below the line and touches the
+      domain's side (beyond which the far side is reachable freely);
+    * ``upper_side``: the box lies on the basket side ``y >= 0`` (``y = 0`` is a grid plane);
+    * ``boundary``: the box touches the domain's side (``x`` or ``y`` extreme).
+
+    Adjacency (``edges``) is "the closed boxes share a point", except across ``y = 0``: boxes on
+    opposite sides are adjacent only when their shared face holds a point with ``0 < x <
+    lambda`` (the gap; the centre of mass crosses the finger line only there).
+
+    Examples
+    --------
+    >>> from exactgrasp.geometry.polygon import Polygon
+    >>> P = Polygon.from_vertices([(-1, 1), (1, 1), (1, 3), (-1, 3)])
+    >>> tr = PassageTree((P, P), (Rational(0), Rational(2)), PassageDomain.of(Rational(2), Rational(3)))
+    >>> tr.size(), sorted(set(tr.cls[:tr.n].tolist())) == [0]
+    (4, True)
+    """
+
+    def __init__(self, polygons, b, domain: PassageDomain) -> None:
+        self.polygons = polygons
+        self.b = b
+        self.domain = domain
+        d = domain
+        coords = [abs(float(v)) for P in polygons for p in P.vertices for v in p]
+        coords += [abs(float(d.x0)), abs(float(d.x0 + d.size)), float(d.size), float(1 + d.width)]
+        self.M = max(coords + [1.0])
+        self.err = MARGIN * self.M
+        self._poly_arrays = [_arrays(P) for P in polygons]
+        self._verts = [np.array([[float(v[0] - b[0]), float(v[1] - b[1])] for v in P.vertices]) for P in polygons]
+        self._vlen = [np.hypot(V[:, 0], V[:, 1]) for V in self._verts]
+        #: Per polygon, a float upper bound of the largest distance of a vertex from ``b``.
+        self._reach = [float(L.max()) * (1 + 2.0 ** -40) for L in self._vlen]
+        self.n = 0
+        for name in _PFIELDS:
+            setattr(self, name, np.zeros(1024, dtype=_pdtype(name)))
+        self.index: Dict[PKey, int] = {}
+        self.splits: Dict[PKey, int] = {}
+        self._eu: List[np.ndarray] = []
+        self._ev: List[np.ndarray] = []
+        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+        ids = self._add(np.array(PASSAGE_ROOTS, dtype=np.int64))
+        a = np.array([0, 0, 0, 1, 1, 2], dtype=np.int64)
+        c = np.array([1, 2, 3, 2, 3, 3], dtype=np.int64)
+        ok = self._touch(ids[a], ids[c])
+        self._add_edges(ids[a][ok], ids[c][ok])
+
+    # -- storage ---------------------------------------------------------------------------
+    def _grow(self, need: int) -> None:
+        cap = len(self.Lx)
+        if need <= cap:
+            return
+        new = max(need, 2 * cap)
+        for name in _PFIELDS:
+            a = getattr(self, name)
+            b = np.zeros(new, dtype=a.dtype)
+            b[:cap] = a
+            setattr(self, name, b)
+
+    def _add(self, keys: np.ndarray) -> np.ndarray:
+        m = len(keys)
+        self._grow(self.n + m)
+        ids = np.arange(self.n, self.n + m)
+        for col, name in enumerate(("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q")):
+            getattr(self, name)[ids] = keys[:, col]
+        step = max(256, (1 << 18) // max(1, max(P.n for P in self.polygons)))
+        for s0 in range(0, m, step):
+            sl = ids[s0:s0 + step]
+            out = self._classify(sl)
+            (self.cls[sl], self.lower_target[sl], self.upper_target[sl], self.lam_lo[sl], self.lam_hi[sl],
+             self.hint[sl], self.upper_side[sl], self.boundary[sl]) = out
+        self.alive[ids] = True
+        for idx, key in zip(ids.tolist(), map(tuple, keys.tolist())):
+            self.index[key] = idx
+        self.n += m
+        return ids
+
+    def _add_edges(self, u: np.ndarray, v: np.ndarray) -> None:
+        if len(u):
+            self._eu.append(np.asarray(u, dtype=np.int64))
+            self._ev.append(np.asarray(v, dtype=np.int64))
+            self._edges = None
+
+    def edges(self) -> Tuple[np.ndarray, np.ndarray]:
+        """The live adjacent pairs ``(u, v)`` (each once; the gap rule applied)."""
+        if self._edges is None or len(self._eu) > 1:
+            u = np.concatenate(self._eu) if self._eu else np.zeros(0, dtype=np.int64)
+            v = np.concatenate(self._ev) if self._ev else np.zeros(0, dtype=np.int64)
+            live = self.alive[u] & self.alive[v]
+            u, v = u[live], v[live]
+            self._eu, self._ev = [u], [v]
+            self._edges = (u, v)
+        return self._edges
+
+    def key(self, idx: int) -> PKey:
+        return tuple(int(getattr(self, f)[idx]) for f in ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q"))
+
+    def size(self) -> int:
+        return len(self.index)
+
+    def leaves(self) -> np.ndarray:
+        return np.flatnonzero(self.alive[:self.n])
+
+    def can_split(self, idx: int, dim: int) -> bool:
+        return int((self.Lx, self.Ly, self.Lt, self.Ll)[dim][idx]) < MAX_LEVEL
+
+    def exhausted(self, idx: int) -> bool:
+        return not any(self.can_split(idx, d) for d in (PX, PY, PT, PL))
+
+    def bounds(self, key: PKey) -> Tuple:
+        """Exact ``(x_lo, x_hi, y_lo, y_hi, chart, t_lo, t_hi, lam_lo, lam_hi)`` of a box."""
+        Lx, i, Ly, j, Lt, K, Ll, q = key
+        d = self.domain
+        hx, hy, hl = d.size / (1 << Lx), d.size / (1 << Ly), d.width / (1 << Ll)
+        chart = K >> Lt
+        kk = K - (chart << Lt)
+        ht = Rational(2, 1 << Lt)
+        y0 = -d.size / 2
+        return (d.x0 + i * hx, d.x0 + (i + 1) * hx, y0 + j * hy, y0 + (j + 1) * hy, chart,
+                -1 + kk * ht, -1 + (kk + 1) * ht, 1 + q * hl, 1 + (q + 1) * hl)
+
+    def float_bounds(self, ids) -> Tuple[np.ndarray, ...]:
+        """Float ``(x_lo, x_hi, lam_lo, lam_hi)`` (exact: dyadic with few bits)."""
+        d = self.domain
+        wx = float(d.size) / np.exp2(self.Lx[ids])
+        xlo = float(d.x0) + self.I[ids] * wx
+        wl = float(d.width) / np.exp2(self.Ll[ids])
+        llo = 1.0 + self.Q[ids] * wl
+        return xlo, xlo + wx, llo, llo + wl
+
+    def _classify(self, ids):
+        Lx, I, Ly, J, Lt, K, Ll, Q = (getattr(self, f)[ids] for f in ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q"))
+        n = len(ids)
+        d = self.domain
+        size = float(d.size)
+        wx, wy, wl = size / np.exp2(Lx), size / np.exp2(Ly), float(d.width) / np.exp2(Ll)
+        xlo = float(d.x0) + I * wx
+        ylo = -size / 2 + J * wy
+        llo = 1.0 + Q * wl
+        cx, cy, lm = xlo + wx / 2, ylo + wy / 2, llo + wl / 2
+        ax, ay, al = wx / 2, wy / 2, wl / 2
+        chart = K >> Lt
+        kk = K - (chart << Lt)
+        wt = 2.0 / np.exp2(Lt)
+        tm = -1.0 + (kk + 0.5) * wt
+        dth = wt
+        m = 1 + tm * tm
+        sgn = np.where(chart == 0, 1.0, -1.0)
+        co, si = sgn * (1 - tm * tm) / m, sgn * 2 * tm / m
+        err = self.err
+        free = np.ones(n, dtype=bool)
+        blocked = np.zeros(n, dtype=bool)
+        contrib = np.zeros((n, 4))
+        bx, by = float(self.b[0]), float(self.b[1])
+        for f in (0, 1):
+            # The finger's offset from the centre: (0 - c) or (lambda - c_x, -c_y).
+            vx = (lm if f else 0.0) - cx
+            vy = -cy
+            hxf = ax + (al if f else 0.0)
+            hd = np.hypot(hxf, ay)
+            lever = np.hypot(vx, vy) + hd
+            px = bx + co * vx + si * vy
+            py = by - si * vx + co * vy
+            A, E, E2, Nlen = self._poly_arrays[f]
+            dx = px[:, None] - A[None, :, 0]
+            dy = py[:, None] - A[None, :, 1]
+            ex, ey = E[None, :, 0], E[None, :, 1]
+            nx, ny = -ey, ex
+            G = nx * dx + ny * dy
+            S = ex * dx + ey * dy
+            wnx = co[:, None] * nx - si[:, None] * ny
+            wny = si[:, None] * nx + co[:, None] * ny
+            wex = co[:, None] * ex - si[:, None] * ey
+            wey = si[:, None] * ex + co[:, None] * ey
+            rot = dth[:, None] * Nlen[None, :] * lever[:, None]
+            rg = np.abs(wnx) * hxf[:, None] + np.abs(wny) * ay[:, None] + rot
+            rs = np.abs(wex) * hxf[:, None] + np.abs(wey) * ay[:, None] + rot
+            tol = err * (Nlen[None, :] + 1.0)
+            meets = (np.abs(G) <= rg + tol) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
+            # A finger farther from the centre than the polygon's reach misses it altogether
+            # (|p - b| = |v| >= |v_m| - hd).
+            far = np.hypot(vx, vy) - hd > self._reach[f] + err * 4
+            meets &= ~far[:, None]
+            missed = ~meets.any(axis=1)
+            inside = _inside(px, py, A, E) & ~far
+            free &= missed & ~inside
+            blocked |= missed & inside
+            wsum = np.where(meets, 1.0, 0.0)
+            contrib[:, 0] += (wsum * np.abs(wnx)).sum(axis=1) * ax
+            contrib[:, 1] += (wsum * np.abs(wny)).sum(axis=1) * ay
+            contrib[:, 2] += (wsum * rot).sum(axis=1)
+            if f:
+                contrib[:, 3] += (wsum * np.abs(wnx)).sum(axis=1) * al
+        cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
+        hint = np.argmax(contrib, axis=1).astype(np.int8)
+        # Passed: every vertex of both polygons strictly below the line y = 0.
+        all_below = np.ones(n, dtype=bool)
+        may_be_below = np.ones(n, dtype=bool)
+        for f in (0, 1):
+            V = self._verts[f]
+            rot = dth[:, None] * self._vlen[f][None, :]
+            vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
+            all_below &= ((vy_ + ay[:, None] + rot).max(axis=1) < -err) | (cy + ay + self._reach[f] < -err)
+            may_be_below &= ((vy_ - ay[:, None] - rot).max(axis=1) < err) & (cy - ay - self._reach[f] < err)
+        upper_side = J >= np.left_shift(1, Ly - 1)
+        boundary = (I == 0) | (J == 0) | (I == np.left_shift(1, Lx) - 1) | (J == np.left_shift(1, Ly) - 1)
+        lower = may_be_below | (boundary & ~upper_side)
+        return cls, lower, all_below & free, llo, llo + wl, hint, upper_side, boundary
+
+    # -- refinement --------------------------------------------------------------------------
+    def split(self, ids: Sequence[int], dims: Optional[Sequence[int]] = None) -> np.ndarray:
+        """Replace the leaves ``ids`` by their halves along ``dims`` (default: the hint); as
+        :meth:`BoxTree.split`, adjacency decided on the integer keys plus the gap rule."""
+        ids = np.asarray(list(ids), dtype=np.int64)
+        if dims is None:
+            dims = self.hint[ids] if len(ids) else np.zeros(0, dtype=np.int8)
+        pick: Dict[int, int] = {}
+        for i, dm in zip(ids.tolist(), np.asarray(dims, dtype=np.int64).tolist()):
+            if not self.alive[i] or i in pick:
+                continue
+            for k in range(4):
+                dd = (dm + k) % 4
+                if self.can_split(i, dd):
+                    pick[i] = dd
+                    break
+        if not pick:
+            return np.zeros(0, dtype=np.int64)
+        ids = np.fromiter(pick.keys(), dtype=np.int64, count=len(pick))
+        dims = np.fromiter(pick.values(), dtype=np.int64, count=len(pick))
+        u, v = self.edges()
+        parents = np.zeros(self.n, dtype=bool)
+        parents[ids] = True
+        cols = ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q")
+        keys = np.stack([getattr(self, c)[ids] for c in cols], axis=1)
+        kids = np.repeat(keys, 2, axis=0)
+        half = np.tile(np.array([0, 1], dtype=np.int64), len(ids))
+        dd = np.repeat(dims, 2)
+        for dim in range(4):
+            sel = dd == dim
+            kids[sel, 2 * dim] += 1
+            kids[sel, 2 * dim + 1] = kids[sel, 2 * dim + 1] * 2 + half[sel]
+        for key, dim in zip(map(tuple, keys.tolist()), dims.tolist()):
+            self.splits[key] = dim
+            del self.index[key]
+        self.alive[ids] = False
+        child = self._add(kids)
+        self.born[child] = dd
+        base = np.full(self.n, -1, dtype=np.int64)
+        base[ids] = child[::2]
+        self._add_edges(child[::2], child[1::2])
+        mask = parents[u] | parents[v]
+        pu, pv = u[mask], v[mask]
+        swap = ~parents[pu]
+        x = np.where(swap, pv, pu)
+        y = np.where(swap, pu, pv)
+        both = parents[y]
+        xa, ya = x[~both], y[~both]
+        cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
+        cv = np.repeat(ya, 2)
+        ok = self._touch(cu, cv)
+        self._add_edges(cu[ok], cv[ok])
+        xb, yb = x[both], y[both]
+        if len(xb):
+            cu = np.repeat(base[xb], 4) + np.tile(np.array([0, 0, 1, 1]), len(xb))
+            cv = np.repeat(base[yb], 4) + np.tile(np.array([0, 1, 0, 1]), len(xb))
+            ok = self._touch(cu, cv)
+            self._add_edges(cu[ok], cv[ok])
+        self._edges = None
+        return child
+
+    def _touch(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether boxes ``a[k]``, ``b[k]`` are adjacent: the closed boxes share a point and, on
+        opposite sides of ``y = 0``, the shared face has a point with ``0 < x < lambda``."""
+        a = np.asarray(a, dtype=np.int64)
+        b = np.asarray(b, dtype=np.int64)
+        ok = np.ones(len(a), dtype=bool)
+        for Lv, Iv in ((self.Lx, self.I), (self.Ly, self.J), (self.Ll, self.Q)):
+            La, Lb = Lv[a], Lv[b]
+            Lc = np.maximum(La, Lb)
+            sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+            ok &= np.maximum(Iv[a] * sa, Iv[b] * sb) <= np.minimum((Iv[a] + 1) * sa, (Iv[b] + 1) * sb)
+        La, Lb = self.Lt[a], self.Lt[b]
+        Lc = np.maximum(La, Lb)
+        sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+        period = np.left_shift(1, Lc + 1)
+        a0, a1 = self.K[a] * sa, (self.K[a] + 1) * sa
+        b0, b1 = self.K[b] * sb, (self.K[b] + 1) * sb
+        ang = np.zeros(len(a), dtype=bool)
+        for shift in (0, 1, -1):
+            ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
+        ok &= ang
+        cross_line = self.upper_side[a] != self.upper_side[b]
+        if cross_line.any():
+            # Dyadic bounds with few bits: exact in double precision.
+            xa0, xa1, la0, la1 = self.float_bounds(a)
+            xb0, xb1, lb0, lb1 = self.float_bounds(b)
+            A0, A1 = np.maximum(xa0, xb0), np.minimum(xa1, xb1)
+            L1 = np.minimum(la1, lb1)
+            ok &= ~cross_line | ((A1 > 0) & (A0 < L1))
+        return ok
+
+    def uniform(self, rounds: int, dims: Sequence[int] = (PX, PY, PT, PL)) -> None:
+        """Halve every leaf along each of ``dims``, ``rounds`` times."""
+        for _ in range(rounds):
+            for dim in dims:
+                leaves = self.leaves()
+                self.split(leaves, np.full(len(leaves), dim))
+
+    def leaves_containing(self, x: Rational, y: Rational, chart: int, t: Rational, lam: Rational) -> List[int]:
+        """The leaves whose closed box contains the configuration."""
+        out = []
+        stack = [k for k in PASSAGE_ROOTS if (k[5] >> k[4]) == chart]
+        while stack:
+            key = stack.pop()
+            bb = self.bounds(key)
+            if not (bb[0] <= x <= bb[1] and bb[2] <= y <= bb[3] and bb[4] == chart and bb[5] <= t <= bb[6]
+                    and bb[7] <= lam <= bb[8]):
+                continue
+            if key in self.index:
+                out.append(self.index[key])
+            elif key in self.splits:
+                stack.extend(passage_child_keys(key, self.splits[key]))
+        return out
+
+
+def _pdtype(name: str):
+    if name in ("cls", "hint", "born"):
+        return np.int8
+    if name in ("lam_lo", "lam_hi"):
+        return np.float64
+    if name in ("lower_target", "upper_target", "alive", "upper_side", "boundary"):
+        return bool
+    return np.int64
+
+
+__all__ += ["PassageTree", "PassageDomain", "PX", "PY", "PT", "PL", "passage_child_keys", "PASSAGE_ROOTS"]
