@@ -164,22 +164,36 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
     return res
 
 
-def drop_off(scene, *, mode: str = "exact"):
-    """The drop-off opening ``sigma1`` and the safety margin ``sigma1 - sigma0`` (paper section V).
+def drop_off(scene, *, mode: str = "exact", fast: bool = False,
+             budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_MAX_BOXES):
+    """The drop-off opening ``sigma1`` and the safety margin ``sigma1 - sigma0`` (paper section V, extended).
 
-    The water filling of :mod:`exactgrasp.basket.dropoff`.
+    ``sigma1`` is the least finger opening at which the part passes between the fingers (fingers
+    on their line, gravity ignored, the centre of mass crossing the finger line only between
+    them), exact, with a two-sided proof (:mod:`exactgrasp.basket.proved_dropoff`,
+    ``proofs/passage.md``); ``paper_sigma1`` is the paper's water filling
+    (:mod:`exactgrasp.basket.dropoff`), always kept beside it.  When a budget stops the proof,
+    ``sigma1`` and ``margin`` are ``None`` and ``passage`` holds the certified bracket (as the
+    depth's convention).  ``fast=True`` skips the proof: ``sigma1`` is then the water filling's.
 
     Examples
     --------
     >>> from exactgrasp import load_scene
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
-    >>> r = drop_off(s)
-    >>> r.sigma1.to_decimal(8), str(r.saddles[0].kind)
-    ('2.8284271', 'edge-edge')
+    >>> r = drop_off(s, fast=True)
+    >>> r.sigma1.to_decimal(8), str(r.saddles[0].kind), r.passage is None
+    ('2.8284271', 'edge-edge', True)
     """
     res, problem, field = _run(_dropoff.drop_off, scene, mode)
-    _exact_headline(res, mode, ("sigma0", "sigma1", "margin"), ("sigma0", "sigma1", "margin"))
+    res.paper_sigma1 = res.sigma1
+    if not fast:
+        with using(field):
+            from .basket import proved_dropoff as _proved_dropoff  # numpy and scipy only when a proof runs
+
+            _proved_dropoff.attach(problem, res, budget_seconds, max_boxes)
+    _exact_headline(res, mode, ("sigma0", "sigma1", "margin", "paper_sigma1"),
+                    ("sigma0", "sigma1", "margin", "paper_sigma1"))
     _stamp(res, mode, field)
     res.reduction = fingers.report_for(problem, res, None)
     return res

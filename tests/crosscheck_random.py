@@ -111,7 +111,7 @@ def check_depth_disc(data, cells, radius):
 
 def check_drop_off(data, cells, margin):
     s = load_scene(data)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     if not r.basket or r.sigma1 is None:
         return None
     s0, s1 = float(r.sigma0), float(r.sigma1)

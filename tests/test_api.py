@@ -52,20 +52,20 @@ def test_results_pickle_and_round_trip(name, mode, request):
 def test_a_scene_is_reduced_once(disc):
     p = problem_of(disc)
     assert problem_of(disc) is p and exactgrasp.fingers.reduce(p) is p
-    assert depth(disc, fast=True).reduction.info is p.reduction is drop_off(disc).reduction.info
+    assert depth(disc, fast=True).reduction.info is p.reduction is drop_off(disc, fast=True).reduction.info
 
 
 def test_two_threads_in_two_modes_match_their_solo_runs(hexagon):
     """The number field is a value per context: an exact and a float call running at the same
     time give exactly what each gives alone, and count their own predicates."""
-    solo = {m: (depth(hexagon, mode=m, fast=True), drop_off(hexagon, mode=m)) for m in ("exact", "float", "auto")}
+    solo = {m: (depth(hexagon, mode=m, fast=True), drop_off(hexagon, mode=m, fast=True)) for m in ("exact", "float", "auto")}
     out = {}
     barrier = threading.Barrier(3)
 
     def run(mode):
         barrier.wait()
         for _ in range(3):
-            out[mode] = (depth(hexagon, mode=mode, fast=True), drop_off(hexagon, mode=mode))
+            out[mode] = (depth(hexagon, mode=mode, fast=True), drop_off(hexagon, mode=mode, fast=True))
 
     threads = [threading.Thread(target=run, args=(m,)) for m in solo]
     for t in threads:

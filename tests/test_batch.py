@@ -283,7 +283,7 @@ def _on_worker(scene_mapping, mode):
 
     s = eg.load_scene(scene_mapping)
     # The proof once (exact); auto and float carry the contour search (their own tests prove).
-    return [eg.depth(s, mode=mode, fast=mode != "exact"), eg.drop_off(s, mode=mode), eg.layout(s, mode=mode), eg.grasp_status(s, mode=mode)]
+    return [eg.depth(s, mode=mode, fast=mode != "exact"), eg.drop_off(s, mode=mode, fast=True), eg.layout(s, mode=mode), eg.grasp_status(s, mode=mode)]
 
 
 def test_dask_output_file_equals_the_pool_file(dask_cluster, capsys, tmp_path):

@@ -252,7 +252,7 @@ ONE_POLYGON = {
 def test_one_polygon_certificates_unchanged(name):
     data, digest = ONE_POLYGON[name]
     s = load_scene(data)
-    cert = depth_certificate(s, depth(s), drop_off(s))
+    cert = depth_certificate(s, depth(s), drop_off(s, fast=True))
     assert cert["format"] == FORMAT and "finger2_vertices" not in cert["scene"]
     text = json.dumps(cert, indent=2)
     assert hashlib.sha256(text.encode()).hexdigest() == digest

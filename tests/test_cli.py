@@ -22,7 +22,8 @@ def run(capsys, *argv):
 @pytest.mark.parametrize("name", ["diamond", "hexagon", "notched-block", "cup"])
 def test_depth_json_on_examples(capsys, name):
     # The contour search (--fast) on three, the proof on the diamond (0.3 s): the JSON is the same shape.
-    fast = ("--fast",) if name != "diamond" else ()
+    # The drop-off proof (seconds) is capped: its answer is the proved value or a certified bracket.
+    fast = ("--fast",) if name != "diamond" else ("--proof-seconds", "5")
     rc, out, err = run(capsys, "depth", os.path.join(EX, f"{name}.json"), "--json", "--drop-off", *fast)
     assert rc == 0 and err == ""
     d = json.loads(out)
@@ -31,8 +32,10 @@ def test_depth_json_on_examples(capsys, name):
         assert key in d["depth"] and key in d["sigma0"]
     assert len(d["depth"]["decimal"].replace("-", "").replace(".", "").lstrip("0")) >= 30
     assert d["limiting"]["kind"]
-    assert d["drop_off"]["basket"] is True and d["drop_off"]["sigma1"] is not None
-    if fast:
+    dd = d["drop_off"]
+    assert dd["basket"] is True and dd["paper_sigma1"] is not None
+    assert dd["sigma1"] is not None or (dd["passage"]["budget"] and dd["passage"]["lower"] is not None)
+    if fast[0] == "--fast":
         assert d["escape"] is None and d["fast"]["depth"] == d["depth"]
     else:
         assert d["escape"]["certified"] is True and d["escape"]["lower"]["float"] < d["depth"]["float"]

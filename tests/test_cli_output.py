@@ -36,7 +36,7 @@ def _significant(text: str) -> int:
 
 
 @pytest.mark.parametrize("argv", [["check", DIAMOND], ["layout", DIAMOND], ["depth", DIAMOND, "--fast"],
-                                  ["drop-off", DIAMOND], ["depth", NOT_A_BASKET, "--fast"],
+                                  ["drop-off", DIAMOND, "--fast"], ["depth", NOT_A_BASKET, "--fast"],
                                   ["check", "/no/such/file.json"]])
 def test_every_json_report_has_format_and_version(capsys, argv):
     from exactgrasp import __version__
@@ -89,7 +89,7 @@ def test_every_number_is_in_the_convention_angles_and_arclengths_too(capsys):
 
 def test_one_digit_count_in_text(capsys):
     _, depth_text, _ = run(capsys, "depth", DIAMOND, "--fast")
-    _, drop_text, _ = run(capsys, "drop-off", DIAMOND)
+    _, drop_text, _ = run(capsys, "drop-off", DIAMOND, "--fast")
     s_depth = re.search(r"sigma0 = (\S+)", depth_text).group(1)
     s_drop = re.search(r"sigma0 = (\S+)", drop_text).group(1)
     assert s_depth == s_drop and _significant(s_depth) == 30
@@ -116,7 +116,7 @@ CLOCKWISE = {"vertices": [["2", "2"], ["4", "0"], ["2", "-2"], ["0", "0"], ["1",
 def test_clockwise_note_on_every_command(capsys, tmp_path, command):
     p = tmp_path / "cw.json"
     p.write_text(json.dumps(CLOCKWISE))
-    extra = ["--fast"] if command == "depth" else []
+    extra = ["--fast"] if command in ("depth", "drop-off") else []
     rc, out, _ = run(capsys, command, str(p), *extra)
     assert rc == 0 and "note: vertices were clockwise" in out, out
     rc, out, _ = run(capsys, command, str(p), *extra, "--json")

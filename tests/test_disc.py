@@ -139,7 +139,7 @@ def test_disc_at_convex_vertex_is_not_a_minimum():
     assert "convex vertex" in g.reason
     red = reduce_disc_scene(s)
     assert red.reduction.approx_status.basket  # the flat tangent edge alone would say basket
-    assert not depth(s).basket and not drop_off(s).basket
+    assert not depth(s).basket and not drop_off(s, fast=True).basket
     b = bf.brute_force_depth(DIAMOND, [20 / 7, 0.0], centers_float(s), radius=0.5, cells=20)
     assert b["local_min_status"] == "not_min"
 
@@ -147,7 +147,7 @@ def test_disc_at_convex_vertex_is_not_a_minimum():
 # ----------------------------------------------------------------------------- r -> 0
 def test_converges_to_point_fingers_as_radius_shrinks():
     point = load_scene({"vertices": DIAMOND, "fingers": [["1", "-1"], ["3", "-1"]]})
-    d0, s0 = float(depth(point).depth), float(drop_off(point).sigma1)
+    d0, s0 = float(depth(point).depth), float(drop_off(point, fast=True).sigma1)
     errs = []
     radii = ("1/8", "1/32", "1/128")
     for r in radii:
@@ -155,7 +155,7 @@ def test_converges_to_point_fingers_as_radius_shrinks():
         d = depth(s)
         assert d.basket and float(d.reduction.lower_bound) == pytest.approx(d0)
         assert float(d.depth) >= d0 - 1e-12  # Lemma 3: never below the point-finger depth
-        errs.append((abs(float(d.depth) - d0), abs(float(drop_off(s).sigma1) - s0)))
+        errs.append((abs(float(d.depth) - d0), abs(float(drop_off(s, fast=True).sigma1) - s0)))
     # Linear in r: the depth grows by ~0.2929 r (1 - 1/sqrt 2 within the error terms), and
     # sigma1 by 2 r (the parallel sides' width plus two radii).
     for (e_d, e_s), r in zip(errs, radii):
@@ -206,7 +206,7 @@ def test_translation_invariance_is_exact():
     s = load_scene(SCENES["notched-block"])
     t = s.transformed(lambda p: (p[0] + Q(7, 3), p[1] - Q(5, 2)))
     assert depth(t).depth == depth(s).depth
-    assert drop_off(t).sigma1 == drop_off(s).sigma1
+    assert drop_off(t, fast=True).sigma1 == drop_off(s, fast=True).sigma1
 
 
 def test_finger_relabelling():
@@ -214,7 +214,7 @@ def test_finger_relabelling():
     m["fingers"] = list(reversed(m["fingers"]))
     a, b = load_scene(SCENES["hexagon"]), load_scene(m)
     assert depth(a).depth == depth(b).depth
-    assert drop_off(a).sigma1 == drop_off(b).sigma1
+    assert drop_off(a, fast=True).sigma1 == drop_off(b, fast=True).sigma1
 
 
 def test_mirror_invariance_within_the_error_terms():
@@ -222,7 +222,7 @@ def test_mirror_invariance_within_the_error_terms():
     m = s.transformed(lambda p: (-p[0], p[1]))
     a, b = depth(s), depth(m)
     assert abs(float(a.depth) - float(b.depth)) <= a.reduction.depth_error + b.reduction.depth_error
-    assert abs(float(drop_off(s).sigma1) - float(drop_off(m).sigma1)) <= 4 * float(a.reduction.info.eta)
+    assert abs(float(drop_off(s, fast=True).sigma1) - float(drop_off(m, fast=True).sigma1)) <= 4 * float(a.reduction.info.eta)
 
 
 # ----------------------------------------------------------------------------- layout, reports, CLI
@@ -235,7 +235,7 @@ def test_layout_and_reports_carry_the_disc_block():
     assert "disc" in layout_json(L)
     dj = depth_json(depth(s))
     assert dj["disc"]["eta"] == "3/1600" and "depth_lower_bound" in dj["disc"]
-    assert "sigma1_first_order_error" in dropoff_json(drop_off(s))["disc"]
+    assert "sigma1_first_order_error" in dropoff_json(drop_off(s, fast=True))["disc"]
 
 
 def test_bundled_disc_example_cli(capsys):
@@ -538,7 +538,7 @@ def test_pair_of_equal_radii_is_the_scalar_radius():
         da, db = depth(a), depth(b)
         assert (da.depth, da.first_puncture, da.reduction.lower_bound, da.reduction.depth_error) == \
                (db.depth, db.first_puncture, db.reduction.lower_bound, db.reduction.depth_error)
-        oa, ob = drop_off(a), drop_off(b)
+        oa, ob = drop_off(a, fast=True), drop_off(b, fast=True)
         assert (oa.sigma1, oa.margin) == (ob.sigma1, ob.margin)
 
 
@@ -562,7 +562,7 @@ def test_two_polygon_path_on_a_copy_reproduces_the_one_polygon_path(data):
     a, b = depth(s), depth(c)
     assert a.depth == b.depth and a.first_puncture == b.first_puncture
     assert [x.source for x in a.limiting] == [x.source for x in b.limiting]
-    assert drop_off(s).sigma1 == drop_off(c).sigma1
+    assert drop_off(s, fast=True).sigma1 == drop_off(c, fast=True).sigma1
     La, Lb = layout(s), layout(c)
     assert _same_pieces(La) == _same_pieces(Lb)
     # Vertex pieces: on a copy the two fingers may also meet at one point (the diagonal of a
@@ -576,11 +576,11 @@ def test_continuity_as_the_radii_become_equal():
     """[r, r + s] -> [r, r]: depth and sigma1 converge, linearly in s."""
     for base, r in ((DIAMOND_SCENE, Q(1, 4)), (HEXAGON, Q(1, 5))):
         s0 = load_scene(dict(base, finger_radius=str(r)))
-        d0, o0 = depth(s0), drop_off(s0)
+        d0, o0 = depth(s0), drop_off(s0, fast=True)
         gaps = []
         for sd in (Q(1, 16), Q(1, 64), Q(1, 256)):
             s = load_scene(dict(base, finger_radius=[str(r), str(r + sd)]))
-            d, o = depth(s), drop_off(s)
+            d, o = depth(s), drop_off(s, fast=True)
             assert d.basket and o.basket
             dd = abs(float(d.depth) - float(d0.depth))
             # The opening grows by the extra radius (the fingers' centres slip past parallel sides).
@@ -594,10 +594,10 @@ def test_point_finger_next_to_a_shrinking_disc_converges_to_point_fingers():
     """[0, r] -> point fingers as r -> 0, linearly; never below the point-finger depth (Lemma 3)."""
     for base in (DIAMOND_SCENE, HEXAGON):
         pt = load_scene(base)
-        dp, op = depth(pt), drop_off(pt)
+        dp, op = depth(pt), drop_off(pt, fast=True)
         for r in (Q(1, 8), Q(1, 32), Q(1, 128)):
             s = load_scene(dict(base, finger_radius=["0", str(r)]))
-            d, o = depth(s), drop_off(s)
+            d, o = depth(s), drop_off(s, fast=True)
             assert d.reduction.lower_bound == dp.depth and float(d.depth) >= float(dp.depth) - 1e-12
             assert float(d.depth) - float(dp.depth) <= float(r) / 4
             assert abs(float(o.sigma1) - float(op.sigma1) - float(r)) <= 2 * float(d.reduction.info.eta)
@@ -636,16 +636,16 @@ def test_brute_force_blocks_each_finger_at_its_own_radius():
 
 def test_unequal_radii_invariances():
     s = load_scene(UNEQUAL["hexagon-1/5-1/10"])
-    d, o = depth(s), drop_off(s)
+    d, o = depth(s), drop_off(s, fast=True)
     # The interval path (balls, exact fallback) carries finger 2's polygon too.
-    assert depth(s, mode="auto").depth == d.depth and drop_off(s, mode="auto").sigma1 == o.sigma1
+    assert depth(s, mode="auto").depth == d.depth and drop_off(s, mode="auto", fast=True).sigma1 == o.sigma1
     t = s.transformed(lambda p: (p[0] + Q(7, 3), p[1] - Q(5, 2)))
-    assert depth(t).depth == d.depth and drop_off(t).sigma1 == o.sigma1
+    assert depth(t).depth == d.depth and drop_off(t, fast=True).sigma1 == o.sigma1
     # Relabelling the fingers swaps their radii: the same problem, the same exact numbers.
     m = dict(UNEQUAL["hexagon-1/5-1/10"])
     m["fingers"], m["finger_radius"] = list(reversed(m["fingers"])), list(reversed(m["finger_radius"]))
     r = load_scene(m)
-    assert depth(r).depth == d.depth and drop_off(r).sigma1 == o.sigma1
+    assert depth(r).depth == d.depth and drop_off(r, fast=True).sigma1 == o.sigma1
     # Swapping the radii alone is another problem.
     other = load_scene(dict(UNEQUAL["hexagon-1/5-1/10"], finger_radius=["1/10", "1/5"]))
     assert depth(other).depth != d.depth
@@ -653,7 +653,7 @@ def test_unequal_radii_invariances():
     dm = depth(mir)
     assert mir.finger_radius == s.finger_radius
     assert abs(float(dm.depth) - float(d.depth)) <= dm.reduction.depth_error + d.reduction.depth_error
-    assert abs(float(drop_off(mir).sigma1) - float(o.sigma1)) <= 2 * float(sum(d.reduction.info.etas))
+    assert abs(float(drop_off(mir, fast=True).sigma1) - float(o.sigma1)) <= 2 * float(sum(d.reduction.info.etas))
 
 
 def test_unequal_radii_stability_uses_each_radius():
@@ -692,7 +692,7 @@ def test_unequal_radii_layout_reports_and_plots(tmp_path):
     want = arclength_decimal(red.polygons[1], st.point.f2[0], st.point.f2[1], 30)
     assert dj["contour"][0]["stop"]["finger2"]["s"]["decimal"] == want
     assert want != arclength_decimal(red.polygons[0], st.point.f2[0], st.point.f2[1], 30)
-    oj = dropoff_json(drop_off(s))
+    oj = dropoff_json(drop_off(s, fast=True))
     assert oj["disc"]["sigma1_first_order_error"] == pytest.approx(float(sum(red.reduction.etas)))
     from exactgrasp.verify import verify
 

@@ -28,7 +28,7 @@ def min_width2(P):
 
 
 def test_diamond_drops_at_its_width():
-    r = drop_off(load_scene(DIAMOND))
+    r = drop_off(load_scene(DIAMOND), fast=True)
     assert r.basket and r.saddles[0].sigma2 == 8
     assert compare(r.margin, to_algebraic(r.sigma1) - 2) == 0
     assert {sd.kind for sd in r.saddles} == {"edge-edge"}  # parallel sides: ties reported
@@ -44,7 +44,7 @@ slow = settings(deadline=None, max_examples=25, suppress_health_check=list(Healt
 def test_convex_parts_drop_at_their_minimum_width(data):
     s = load_scene(data)
     w2 = min_width2(s.polygon)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     assert r.basket
     if s.sigma0_squared < w2:
         assert r.sigma1 is not None and r.saddles[0].sigma2 == w2
@@ -58,21 +58,21 @@ def _t(data, fn):
 @given(basket_scenes(), st.integers(-4, 4), st.integers(-4, 4))
 @example(DIAMOND, 1, -3)
 def test_sigma1_invariances(data, dx, dy):
-    a = drop_off(load_scene(data))
+    a = drop_off(load_scene(data), fast=True)
     if a.sigma1 is None:
         return
     for fn in (lambda p: (p[0] + dx, p[1] + dy), lambda p: (-p[0], p[1])):
-        b = drop_off(_t(data, fn))
+        b = drop_off(_t(data, fn), fast=True)
         assert b.sigma1 is not None and b.saddles[0].sigma2 == a.saddles[0].sigma2
-    swapped = drop_off(load_scene(dict(data, fingers=list(reversed(data["fingers"])))))
+    swapped = drop_off(load_scene(dict(data, fingers=list(reversed(data["fingers"])))), fast=True)
     assert swapped.saddles[0].sigma2 == a.saddles[0].sigma2
     k = Q(3, 2)
-    scaled = drop_off(_t(data, lambda p: (k * p[0], k * p[1])))
+    scaled = drop_off(_t(data, lambda p: (k * p[0], k * p[1])), fast=True)
     assert scaled.saddles[0].sigma2 == k * k * a.saddles[0].sigma2
 
 
 def test_not_a_basket_has_no_drop_off():
-    r = drop_off(load_scene(os.path.join(EXAMPLES, "not-a-basket.json")))
+    r = drop_off(load_scene(os.path.join(EXAMPLES, "not-a-basket.json")), fast=True)
     assert not r.basket and "equilibrium" in r.reason
 
 
@@ -107,7 +107,7 @@ def test_brute_force_cannot_pass_below_and_can_pass_above_sigma1(scene):
                     best = (d2, pts)
         scene = dict(scene, fingers=[[T(c) for c in p] for p in best[1]])
     s = load_scene(scene)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     assert s.sigma0_squared < min_width2(s.polygon)
     s1 = float(r.sigma1)
     com = [float(c) for c in s.center_of_mass]
@@ -127,7 +127,7 @@ def test_a_saddle_met_only_after_a_merge_counts_at_the_merge_level(monkeypatch):
     from pathlib import Path
 
     s = load_scene(Path(__file__).resolve().parent.parent / "examples" / "hexagon.json")
-    real = drop_off(s)
+    real = drop_off(s, fast=True)
     orig = D._saddles
     skip = set()
 
@@ -143,10 +143,10 @@ def test_a_saddle_met_only_after_a_merge_counts_at_the_merge_level(monkeypatch):
         return out
 
     monkeypatch.setattr(D, "_saddles", planted)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     assert r.sigma1 == r.sigma0 and all(sd.reached_at is None for sd in r.saddles)
     skip.update(sd.pieces[0] for sd in r.saddles)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     sd = r.saddles[0]
     assert sd.sigma2 == s.sigma0_squared and sd.reached_at is not None
     assert s.sigma0_squared < sd.reached_at <= real.sigma1 ** 2   # met above its own value
@@ -190,7 +190,7 @@ def test_same_facing_parallel_edges_of_two_polygons_are_no_drop_off():
     scene = {"vertices": [["-8", "0"], ["-2", "0"], ["-2", "6"], ["2", "6"], ["2", "0"], ["8", "0"], ["8", "9"],
                           ["-8", "9"]],
              "fingers": [{"center": ["-1", "5"]}, ["2", "9/2"]], "finger_radius": ["1", "0"]}
-    r = drop_off(load_scene(scene))
+    r = drop_off(load_scene(scene), fast=True)
     assert r.basket and r.saddles[0].kind == "vertex-vertex"
     assert 7.7 < float(r.sigma1) < 7.72
 
@@ -210,13 +210,13 @@ def test_screens_change_nothing(name, bench_scene, monkeypatch):
         return (r.events, r.sigma1, [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in r.saddles])
 
     screened_saddles = D._saddles(p.polygons[0], p.sigma0_squared)
-    screened = key(drop_off(s, mode="auto"))
+    screened = key(drop_off(s, mode="auto", fast=True))
     monkeypatch.setattr(D, "_SCREEN_PAIRS", 10**12)
     monkeypatch.setattr(S, "_VECTOR_LINES", 10**12)
     exact_saddles = D._saddles(p.polygons[0], p.sigma0_squared)
     assert [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in screened_saddles] == \
         [(sd.kind, sd.features, sd.sigma2, sd.contacts, sd.pieces) for sd in exact_saddles]
-    assert key(drop_off(s, mode="auto")) == screened
+    assert key(drop_off(s, mode="auto", fast=True)) == screened
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -232,7 +232,7 @@ def test_sigma1_is_the_minimax_level_of_a_full_sweep(data):
     from exactgrasp.contact.contour import ContourTracer
 
     s = load_scene(data)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     if r.sigma1 is None:
         return
     p = problem_of(s)

@@ -48,7 +48,7 @@ CASES = {"diamond": DIAMOND, "rectangle": RECTANGLE, **{k: v for k, v in SCENES.
 
 def _engine(scene):
     s = load_scene(scene)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     assert r.basket and r.sigma1 is not None
     return float(r.sigma0), float(r.sigma1), [float(c) for c in s.center_of_mass]
 
@@ -59,7 +59,7 @@ def _passes(scene, sigma, cells, com):
 
 
 def test_scene_file_has_the_non_convex_cases():
-    kinds = {k: drop_off(load_scene(v)) for k, v in SCENES.items()}
+    kinds = {k: drop_off(load_scene(v), fast=True) for k, v in SCENES.items()}
     assert set(kinds) == {"deep-cup", "step-block"}
     for r in kinds.values():
         # both grasps use a concave vertex of the part (edge + concave vertex baskets)
@@ -97,7 +97,7 @@ def test_notched_block_rolls_over_the_fingers_at_sigma0_which_is_not_a_drop_off(
     scene = load_scene(os.path.join(EXAMPLES, "notched-block.json"))
     with open(os.path.join(EXAMPLES, "notched-block.json")) as fh:
         data = json.load(fh)
-    r = drop_off(scene)
+    r = drop_off(scene, fast=True)
     assert r.saddles[0].kind == "vertex-vertex" and r.sigma1 > r.sigma0
     com = [float(c) for c in scene.center_of_mass]
     assert bf.brute_force_passes(data["vertices"], data["fingers"], 1.02 * float(r.sigma0), cells=24,
@@ -151,7 +151,7 @@ def _centres(s):
 def _disc_case(data, cells):
     """Engine sigma0, sigma1, the tolerance and the brute-force arguments of a disc scene."""
     s = load_scene(data)
-    r = drop_off(s)
+    r = drop_off(s, fast=True)
     assert r.basket and r.sigma1 is not None, r.reason
     com = [float(c) for c in s.center_of_mass]
     rho = max(math.hypot(float(v[0]) - com[0], float(v[1]) - com[1]) for v in s.polygon.vertices)

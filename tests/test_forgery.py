@@ -33,8 +33,8 @@ def genuine():
     s = problem_of(load_scene(_load("diamond")))
     r = depth(s)
     proved = json.loads(json.dumps(depth_certificate(s, r)))
-    with_dropoff = json.loads(json.dumps(depth_certificate(s, r, drop_off(s))))
-    fast = json.loads(json.dumps(depth_certificate(s, depth(s, fast=True), drop_off(s))))
+    with_dropoff = json.loads(json.dumps(depth_certificate(s, r, drop_off(s, fast=True))))
+    fast = json.loads(json.dumps(depth_certificate(s, depth(s, fast=True), drop_off(s, fast=True))))
     return proved, with_dropoff, fast
 
 

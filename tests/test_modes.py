@@ -126,7 +126,7 @@ def test_auto_headline_numbers_are_exact_values():
     s = load_scene(DIAMOND)
     e, a = depth(s), depth(s, mode="auto")
     assert type(a.depth) is type(e.depth) and a.depth == e.depth
-    d_e, d_a = drop_off(s), drop_off(s, mode="auto")
+    d_e, d_a = drop_off(s, fast=True), drop_off(s, mode="auto", fast=True)
     assert d_a.sigma1 == d_e.sigma1 and d_a.margin == d_e.margin
 
 
@@ -195,15 +195,15 @@ def test_auto_certificates_equal_exact_ones(name):
     from exactgrasp.modes import exactify
 
     s = load_scene(EXAMPLES / f"{name}.json")
-    exact = depth_certificate(s, depth(s), drop_off(s))
-    auto = depth_certificate(s, exactify(depth(s, mode="auto")), exactify(drop_off(s, mode="auto")))
+    exact = depth_certificate(s, depth(s), drop_off(s, fast=True))
+    auto = depth_certificate(s, exactify(depth(s, mode="auto")), exactify(drop_off(s, mode="auto", fast=True)))
     assert json.dumps(auto, sort_keys=True) == json.dumps(exact, sort_keys=True)
 
 
 def test_exactify_refuses_float_results():
     from exactgrasp.modes import exactify
 
-    r = drop_off(load_scene(EXAMPLES / "hexagon.json"), mode="float")
+    r = drop_off(load_scene(EXAMPLES / "hexagon.json"), mode="float", fast=True)
     with pytest.raises(UncertainPredicateError):
         exactify(r)
 
@@ -251,5 +251,5 @@ def test_auto_equals_exact_at_every_scale(data, k):
         if fn is depth and exact.basket and exact.depth is not None:
             assert exact.depth == depth(base).depth * f
         if fn is drop_off and exact.basket and exact.sigma1 is not None:
-            plain = drop_off(base)
+            plain = drop_off(base, fast=True)
             assert exact.sigma1 == plain.sigma1 * f and exact.margin == plain.margin * f

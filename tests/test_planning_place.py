@@ -49,7 +49,7 @@ def test_rational_stance_and_certified_numbers():
     assert g.exact_rational and g.t == g.evaluated_t
     assert g.depth_status == "proved"
     assert g.depth == api.depth(load_scene(g.scene)).depth
-    assert g.margin == api.drop_off(load_scene(g.scene)).margin
+    assert g.margin == api.drop_off(load_scene(g.scene), fast=True).margin
     _check_place(s, Rational(2), r)
     assert pickle.loads(pickle.dumps(r)).grasps[0].points == g.points
     assert len(repr(r)) < 200 and len(repr(g)) < 160

@@ -30,7 +30,7 @@ def _check_grasps(r):
         assert g.exact_rational and s.finger_points == g.points
         assert compare(g.fast_depth, api.depth(s, fast=True).depth) == 0
         if g.margin is not None:
-            assert compare(g.margin, api.drop_off(s).margin) == 0
+            assert compare(g.margin, api.drop_off(s, fast=True).margin) == 0
     assert len({(g.rotation, g.piece) for g in r.grasps}) == len(r.grasps)
 
 

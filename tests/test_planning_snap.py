@@ -102,7 +102,7 @@ def test_cli_snap_on_depth_check_layout_drop_off(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["basket"] and out["snap"]["target"] == "basket"
     assert [mv["contact"]["u"]["exact"] for mv in out["snap"]["moves"]] == ["829/2158", "829/1992"]
-    for cmd in (["check"], ["layout"], ["drop-off"]):
+    for cmd in (["check"], ["layout"], ["drop-off", "--fast"]):
         assert main(cmd + [str(f), "--snap", "1e-9", "--json"]) == 0
         assert "snap" in json.loads(capsys.readouterr().out)
     assert main(["check", str(f), "--snap", "boundary:1e-9"]) == 0

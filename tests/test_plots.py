@@ -52,13 +52,13 @@ def _not_blank(img) -> None:
 @pytest.fixture(scope="module")
 def small():
     s = problem_of(load_scene(EX / "cup.json"))
-    return s, layout(s), depth(s, fast=True), drop_off(s)
+    return s, layout(s), depth(s, fast=True), drop_off(s, fast=True)
 
 
 @pytest.fixture(scope="module")
 def large():
     s = problem_of(_bench_scene("convex", 128))
-    return s, layout(s), depth(s, fast=True), drop_off(s)
+    return s, layout(s), depth(s, fast=True), drop_off(s, fast=True)
 
 
 def _render_all(case, tmp_path):

@@ -93,7 +93,7 @@ def test_page_of_the_proved_escape_names_bracket_and_critical_point():
     import html
 
     s = load_scene(EX / "diamond.json")
-    text = html.unescape(report_page(s, depth(s), drop_off(s)))
+    text = html.unescape(report_page(s, depth(s), drop_off(s, fast=True)))
     assert "certified bracket (lower, upper]" in text and "critical point" in text
     assert "boxes of the subdivision" in text and "proved depth" in text
     assert "0.414213562373095048801688724210" in text

@@ -33,7 +33,7 @@ GENERATED_SEEDS = [12, 13, 14, 15, 17, 19, 20, 21, 22, 24, 25, 26]
 
 def _certificate(scene):
     # Through JSON, as a third party would read it.
-    return json.loads(json.dumps(depth_certificate(scene, depth(scene), drop_off(scene))))
+    return json.loads(json.dumps(depth_certificate(scene, depth(scene), drop_off(scene, fast=True))))
 
 
 @pytest.fixture(scope="module")

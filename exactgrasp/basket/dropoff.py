@@ -101,6 +101,12 @@ class DropOffResult:
     pose : dict
         The part's orientation ``(c, s)`` relative to the grasp pose at the
         first saddle, with the finger line kept (fingers at ``sigma1``).
+    paper_sigma1 : Algebraic or None
+        The water filling's value (paper section V), always kept; ``sigma1`` is the proved
+        opening when :func:`exactgrasp.drop_off` ran the proof (``passage``).
+    passage : PassageProof or None
+        The proved drop-off opening (:mod:`exactgrasp.basket.proved_dropoff`); ``None`` with
+        ``fast=True``.
     """
 
     basket: bool
@@ -118,6 +124,8 @@ class DropOffResult:
     polygon2: Optional[Polygon] = None
     mode: str = "exact"
     filter: Dict[str, int] = field(default_factory=dict)
+    paper_sigma1: Any = None
+    passage: Any = None
     reduction: Any = None
 
 

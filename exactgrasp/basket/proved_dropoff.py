@@ -409,7 +409,7 @@ class _Search:
             t.split(splittable, [PL if t.lam_hi[i] > float(level) else int(t.hint[i]) for i in splittable])
         return None
 
-    def chain(self, start: int, level: Rational, within: float) -> Optional[List[int]]:
+    def chain(self, start: int, level: Rational, within: float, rounds: int = CHAIN_ROUNDS) -> Optional[List[int]]:
         """Coarse-to-fine: the cheapest way from ``start`` to a Passed leaf through not-blocked
         leaves reaching below ``within``; split its unresolved leaves; until a way is resolved
         (every leaf free with ``lambda_hi <= level``) or nothing more can be split.
@@ -421,7 +421,7 @@ class _Search:
         t = self.tree
         lv = float(level)
         tube_ids: Optional[np.ndarray] = None
-        for _ in range(CHAIN_ROUNDS):
+        for _ in range(rounds):
             if self.over_budget():
                 return None
             n = t.n
@@ -482,7 +482,8 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     problem : Problem
         A point-finger problem whose fingers form a basket grasp (one polygon per finger).
     hint : exact number, optional
-        A likely drop-off opening (the paper's water filling), where the search starts.
+        A likely drop-off opening (the paper's water filling); accepted, not used yet (the
+        search starts at the grasp opening and moves up one candidate at a time).
     budget_seconds, max_boxes : float, int
         Stop and report the certified bracket when either is exhausted.
 
@@ -550,14 +551,14 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             q1 = (c1[0], c1[1], 0, e[2], Rational(1))
         else:
             res.notes.append("the lift crosses the finger line: no upper bound from it")
+    # The search starts at the grasp opening: the proved opening is often below the water
+    # filling's (the part need not stay carried on the fingers), and a level is settled by one
+    # failed chain and one sealed flood.  ``hint`` is accepted for the API and not used yet.
     k = 0
-    if hint is not None:
-        h = to_algebraic(hint)
-        h2 = h * h / s0
-        below = [i for i, m in enumerate(mus) if compare(m, h2) <= 0]
-        k = below[-1] if below else 0
+    res.lam_lower = Rational(1)  # sigma1 >= sigma0 by definition (a closed bound)
     proved_below: Dict[int, Rational] = {}
     tried: Dict[int, int] = {}
+    leaked: Dict[int, bool] = {}
     while not s.over_budget():
         if k >= len(mus):
             res.notes.append("the drop-off opening is above every candidate value below the box domain's "
@@ -579,11 +580,27 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             proved_below[k] = lo
             if res.lam_lower is None or lo > res.lam_lower:
                 res.lam_lower = lo
+        # First "is sigma1 above this candidate?" (the flood sealed just above it: usually quick
+        # where the part is held), then "is it this candidate?" (a chain below the next one).
+        # Both sides get equal, growing shares of rounds while neither settles it.
+        up = level_between(mus[k], mu_next, 1 / 16)
+        tried[k] = tried.get(k, 0) + 1
+        if leaked.get(k) is None:
+            sealed = s.seal(up, rounds=24 * tried[k])
+            if sealed is True:
+                proved_below[k + 1] = up
+                res.lam_lower = up
+                k += 1
+                continue
+            if sealed is False:
+                leaked[k] = True  # a leak through resolved leaves: the chain is worth all the effort
+        if s.over_budget():
+            break
         chain = None
         start = s.lift_box(q1, hi) if q1 is not None else None
         if start is not None:
             within = (math.sqrt(float(mus[k])) + float(hi)) / 2
-            chain = s.chain(start, hi, within)
+            chain = s.chain(start, hi, within, rounds=(40 if leaked.get(k) else 12) * tried[k])
         if chain is not None:
             if k > 0 and s.flood(proved_below[k])[0] is not None:
                 del proved_below[k]  # refining reopened the flood: prove the lower bound again
@@ -597,18 +614,6 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             res.critical = [c for c in cands if compare(c.mu, mus[k]) == 0]
             res.sigma1 = sqrt_exact(to_algebraic(mus[k]) * s0)
             break
-        if s.over_budget():
-            break
-        # No chain at hi yet: either sigma1 is above this candidate (the flood seals just
-        # above it) or the subdivision is too coarse on the way out.
-        up = level_between(mus[k], mu_next, 1 / 16)
-        tried[k] = tried.get(k, 0) + 1
-        sealed = s.seal(up, rounds=8 * tried[k])
-        if sealed is True:
-            proved_below[k + 1] = up
-            res.lam_lower = up
-            k += 1
-            continue
         if start is None and q1 is not None:
             res.notes.append("no free box at the end of the lift within the resolution limit")
             break
@@ -625,3 +630,50 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     if not res.certified and res.budget is None and not res.notes:
         res.notes.append("stopped without an upper bound")
     return res
+
+
+def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
+           max_boxes: int = DEFAULT_MAX_BOXES) -> None:
+    """Prove the drop-off opening of a water-filling result and make it the headline ``sigma1``.
+
+    ``res.paper_sigma1`` keeps the water filling's value; ``res.passage`` is the proof;
+    ``res.sigma1`` (and ``res.margin``) become the proved values, ``None`` when a budget stopped
+    the proof (the certified bracket is then in ``res.passage``), as the depth's convention.
+    """
+    from ..numbers.ball import Ball
+    from ..numbers.field import ExactField, using
+
+    if not res.basket:
+        return
+    hint = res.paper_sigma1
+    if isinstance(hint, Ball):
+        hint = hint.bounds()[1]
+    with using(ExactField()):
+        try:
+            proof = prove_drop_off(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes)
+        except EngineLimitError as exc:
+            proof = PassageProof(False, sigma0=sqrt(problem.sigma0_squared, Algebraic), budget=exc.limit,
+                                 notes=[str(exc)])
+    res.notes = [f"water filling (paper_sigma1): {n}" for n in res.notes]
+    res.passage = proof
+    if proof.certified:
+        res.sigma1 = proof.sigma1
+        res.margin = proof.sigma1 - to_algebraic(res.sigma0) if res.sigma0 is not None else None
+        if res.paper_sigma1 is not None and _differs(proof.sigma1, res.paper_sigma1):
+            res.notes.append("the water filling's opening (paper_sigma1) is not the part's: sigma1 is the proved "
+                             "least opening at which the part passes between the fingers")
+    else:
+        res.sigma1 = None
+        res.margin = None
+        what = {"budget_seconds": "the time budget", "max_boxes": "the box budget"}.get(proof.budget, "the search")
+        res.notes.append(f"{what} stopped the proof of the drop-off opening: sigma1 is reported as the certified "
+                         "bracket (passage.lower, passage.upper]")
+
+
+def _differs(a: Any, b: Any) -> bool:
+    from ..errors import UncertainPredicateError
+
+    try:
+        return compare(a, b) != 0
+    except UncertainPredicateError:
+        return False

@@ -115,12 +115,25 @@ def dropoff_human(out: Dict[str, Any]) -> None:
     if not out["basket"]:
         print(f"not a basket grasp: {out['reason']}")
         return
+    pas = out.get("passage")
     if out.get("sigma1") is None:
-        why = "; ".join(out.get("notes", [])) or "no drop-off opening"
-        print(f"  drop-off opening sigma1 = {dec(None, why)}")
+        if pas is not None:
+            up = dec(pas["upper"]) if pas.get("upper") is not None else "none proved"
+            print(f"  drop-off opening sigma1 = not proved ({pas.get('budget') or 'see the notes'}): "
+                  f"certified bracket ({dec(pas['lower'])}, {up}]")
+        else:
+            why = "; ".join(out.get("notes", [])) or "no drop-off opening"
+            print(f"  drop-off opening sigma1 = {dec(None, why)}")
+    else:
+        print(f"  drop-off opening sigma1 = {dec(out['sigma1'])}" + (" (proved)" if pas is not None else
+                                                                      " (water filling)"))
+        print(f"  safety margin sigma1 - sigma0 = {dec(out['margin'])}")
+    if pas is not None:
+        print(f"  passage proof: certified {pas['certified']}, {pas['boxes']} boxes, {pas['seconds']} s")
+        if out.get("paper_sigma1") is not None:
+            print(f"  water filling (paper section V) = {dec(out['paper_sigma1'])}")
+    if out.get("sigma1") is None and pas is None:
         return
-    print(f"  drop-off opening sigma1 = {dec(out['sigma1'])}")
-    print(f"  safety margin sigma1 - sigma0 = {dec(out['margin'])}")
     for sd in out["saddles"]:
         feats = " / ".join(f"{k} {i}" for k, i in sd["features"])
         print(f"  saddle: {sd['kind']} ({feats}) at {where(sd['finger1'])}, {where(sd['finger2'])}")

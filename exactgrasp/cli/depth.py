@@ -59,7 +59,7 @@ def cmd_depth(args) -> int:
         from ..api import drop_off
         from ..io.report import dropoff_json
 
-        dres = drop_off(scene, mode=args.mode)
+        dres = drop_off(scene, mode=args.mode, fast=args.fast, **kw)
         out["drop_off"] = dropoff_json(dres)
     mode_fields(out, args, res, dres)
     if args.certificate:

@@ -9,13 +9,21 @@ NAME = "drop-off"
 HELP = "critical finger opening sigma1 and safety margin sigma1 - sigma0"
 EXAMPLE = """examples:
   exactgrasp drop-off examples/hexagon.json
-  exactgrasp drop-off examples/cup.json --json --stats"""
+  exactgrasp drop-off examples/cup.json --json --stats
+  exactgrasp drop-off examples/cup.json --fast          # the paper's water filling only (milliseconds)"""
 
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
     add_snap_option(c)
     add_json_option(c)
+    c.add_argument("--fast", action="store_true",
+                   help="skip the proof of the drop-off opening: report the paper's water filling (section V)")
+    c.add_argument("--proof-seconds", type=float, default=None, metavar="S",
+                   help="time the proof of the opening may take before the certified bracket is reported "
+                        "(default: the library's)")
+    c.add_argument("--max-boxes", type=int, default=None, metavar="N",
+                   help="subdivision size at which the proof stops and reports the certified bracket")
     add_mode_options(c)
 
 
@@ -25,7 +33,17 @@ def cmd_drop_off(args) -> int:
     from ..io.report import dropoff_json
 
     scene = load_scene_for(args)
-    res = drop_off(problem_of(scene), mode=args.mode)
+    kw = {}
+    if args.proof_seconds is not None:
+        kw["budget_seconds"] = args.proof_seconds
+    elif getattr(args, "budget_seconds", None):
+        # Under a shorter command budget the proof stops first and reports its certified bracket.
+        from ..basket.proof_budget import DEFAULT_BUDGET_SECONDS
+
+        kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
+    if args.max_boxes is not None:
+        kw["max_boxes"] = args.max_boxes
+    res = drop_off(problem_of(scene), mode=args.mode, fast=args.fast, **kw)
     out = dropoff_json(res)
     mode_fields(out, args, res)
     notes = list(scene.notes) + [n for n in out.get("notes", []) if n not in scene.notes]

@@ -54,7 +54,7 @@ def cmd_report(args) -> int:
     if scene.fingers is not None:
         D = depth(problem, mode=args.mode, fast=args.fast)
         if D.basket:
-            F = drop_off(problem, mode=args.mode)
+            F = drop_off(problem, mode=args.mode, fast=args.fast)
     L = layout(problem, mode=args.mode) if args.figures else None
     figs = _figures(problem, L, D, F) if args.figures else []
     command = "exactgrasp " + " ".join(shlex.quote(a) for a in (getattr(args, "argv", None) or sys.argv[1:]))

@@ -140,7 +140,8 @@ def exact_answers(scene, *, budget_seconds: Optional[float] = None, max_boxes: O
             if compare(to_algebraic(c.height) - to_algebraic(res.h0), fpa) == 0:
                 th1.append(_stance_kind(c))
     out["limiting_kind_theorem1"] = sorted(set(th1)) or None
-    dres = api.drop_off(problem, mode="auto")
+    # Conformance is to the paper's section V value (the water filling).
+    dres = api.drop_off(problem, mode="auto", fast=True)
     out["sigma1"] = _num(dres.sigma1)
     out["margin"] = _num(dres.margin)
     out["seconds"] = round(time.perf_counter() - t0, 3)

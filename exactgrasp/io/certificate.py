@@ -329,12 +329,17 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
         # Nothing proved (the budget ran out before even a lower bound): no escape entry.
         cert["escape"] = (escape_certificate_block(problem, esc)
                           if esc.certified or esc.caged or esc.lower is not None else None)
-    if dropoff is not None and dropoff.basket and dropoff.sigma1 is not None:
+    # The drop_off block certifies the water filling (paper section V: paper_sigma1); the proved
+    # opening's passage proof is not in the certificate yet (README, drop-off limits).
+    paper = getattr(dropoff, "paper_sigma1", None) if dropoff is not None else None
+    if paper is None and dropoff is not None and getattr(dropoff, "passage", None) is None:
+        paper = dropoff.sigma1
+    if dropoff is not None and dropoff.basket and paper is not None and dropoff.saddles:
         cert["drop_off"] = {
             "sigma1_squared": rational_to_text(dropoff.saddles[0].reached_at
                                                if dropoff.saddles[0].reached_at is not None
                                                else dropoff.saddles[0].sigma2),
-            "margin": exact_text(dropoff.margin),
+            "margin": exact_text(to_algebraic(paper) - to_algebraic(dropoff.sigma0)),
             "saddles": [_saddle_entry(sd, n, n2) for sd in dropoff.saddles]}
         if dropoff.pose is not None:
             c, s_ = dropoff.pose["rotation"]

@@ -588,9 +588,12 @@ def dropoff_json(res) -> Dict[str, Any]:
     """Drop-off result in the tool-wide number convention."""
     if not res.basket:
         return dict({"basket": False, "reason": res.reason, "grasp": grasp_json(res.grasp)}, **reduction_json(res.reduction))
+    paper = getattr(res, "paper_sigma1", None)
     out: Dict[str, Any] = {"basket": True, "sigma0": num(res.sigma0),
                            "sigma1": num(res.sigma1) if res.sigma1 is not None else None,
                            "margin": num(res.margin) if res.margin is not None else None,
+                           "paper_sigma1": num(paper) if paper is not None else None,
+                           "passage": passage_json(getattr(res, "passage", None)),
                            "notes": list(res.notes)}
     sads = []
     for sd in res.saddles:
@@ -610,6 +613,29 @@ def dropoff_json(res) -> Dict[str, Any]:
                                "which keep their line and are sigma1 apart"}
     out.update(reduction_json(res.reduction))
     return out
+
+
+def passage_json(proof) -> Any:
+    """The proved drop-off opening (:class:`~exactgrasp.basket.proved_dropoff.PassageProof`).
+
+    ``null`` when no proof was run (``fast``).  ``lower``/``upper`` are the certified bracket
+    ``lower < sigma1 <= upper`` of the opening (``lower`` equal to ``sigma0`` is the closed bound
+    ``sigma1 >= sigma0``; ``upper`` null when no passage was certified); ``critical`` the
+    candidate(s) at the proved opening.
+    """
+    if proof is None:
+        return None
+    return {"certified": proof.certified,
+            "sigma1": num(proof.sigma1) if proof.sigma1 is not None else None,
+            "lower": num(proof.lower) if proof.lower is not None else None,
+            "upper": num(proof.upper) if proof.upper is not None else None,
+            "lower_over_sigma0": num(proof.lam_lower) if proof.lam_lower is not None else None,
+            "upper_over_sigma0": num(proof.lam_upper) if proof.lam_upper is not None else None,
+            "critical": [{"kind": str(c.kind), "sigma_over_sigma0_squared": num(c.mu),
+                          "features": [list(f) if f is not None else None for f in c.features]}
+                         for c in proof.critical],
+            "candidates": proof.candidates, "boxes": proof.boxes, "seconds": round(proof.seconds, 3),
+            "budget": proof.budget, "notes": list(proof.notes)}
 
 
 def _candidate_json(tracer, c, h0) -> Dict[str, Any]:

@@ -104,7 +104,8 @@ def vector(scene, name: str, source: str) -> Dict[str, Any]:
     # No time budget: a proof stops only at its box budget, so every machine writes the same
     # vector (a bracket, not a value, if that budget is reached).
     res = depth(problem, budget_seconds=float("inf"))
-    dres = drop_off(problem)
+    # The vectors hold the paper's section V value (the water filling), as written before the proof.
+    dres = drop_off(problem, fast=True)
     report = depth_json(res)
     if report.get("escape"):
         report["escape"].pop("seconds", None)

@@ -206,7 +206,8 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
     elif g.fast_depth is not None:
         g.depth_status = DepthStatus.LOWER_BOUND
     if dropoff:
-        d = api.drop_off(sp, mode=mode)
+        # The water filling ranks stances (milliseconds); the proved opening is drop_off's default.
+        d = api.drop_off(sp, mode=mode, fast=True)
         g.sigma1 = d.sigma1
         g.margin = d.margin
     return g

@@ -155,7 +155,7 @@ def _certify(problem, seg: Segment, t, rotation, mode, prove, budget_seconds, ma
 
 
 def _dropoff(problem, seg: Segment, t, mode):
-    return api.drop_off(stance_problem(problem, seg, t), mode=mode).margin
+    return api.drop_off(stance_problem(problem, seg, t), mode=mode, fast=True).margin
 
 
 class _Runner:

@@ -656,9 +656,11 @@ def plot_drop_off(scene, path: str, result=None) -> str:
 
     scene = problem_of(scene)
     plt = _plt()
-    res = result if result is not None else drop_off(scene)
+    # The picture is of contact space: the water filling (the proved opening is not drawn here).
+    res = result if result is not None else drop_off(scene, fast=True)
     if not res.basket:
         return _not_a_basket(scene, path, res.reason, "drop-off")
+    _paper_s1 = res.paper_sigma1 if res.paper_sigma1 is not None else res.sigma1
     B, B2 = _boundaries(scene)
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 6.2), gridspec_kw={"width_ratios": [1.25, 1], "wspace": 0.42})
     m = 260
@@ -668,8 +670,8 @@ def plot_drop_off(scene, path: str, result=None) -> str:
     c1, c2 = scene.fingers
     g = (B.s(c1.edge, c1.u), B2.s(c2.edge, c2.u))
     named: Tuple[List[int], List[int]] = ([c1.edge], [c2.edge])
-    if res.sigma1 is not None:
-        s1 = float(res.sigma1)
+    if _paper_s1 is not None:
+        s1 = float(_paper_s1)
         band = (sig >= s0) & (sig <= s1)
         try:
             lab = _torus_components(band)
@@ -708,8 +710,8 @@ def plot_drop_off(scene, path: str, result=None) -> str:
         x1, x2 = scene.finger_points
         w = np.array([float(x1[0]) - float(x2[0]), float(x1[1]) - float(x2[1])])
         mid = np.array([(float(x1[0]) + float(x2[0])) / 2, (float(x1[1]) + float(x2[1])) / 2])
-        f1 = mid + w / 2 * float(res.sigma1) / s0
-        f2 = mid - w / 2 * float(res.sigma1) / s0
+        f1 = mid + w / 2 * float(_paper_s1) / s0
+        f2 = mid - w / 2 * float(_paper_s1) / s0
         p1 = res.pose["points_body"][0]
         p1 = np.array([float(p1[0]), float(p1[1])])
         d = f1 - np.array([c * p1[0] - s * p1[1], s * p1[0] + c * p1[1]])
@@ -717,7 +719,7 @@ def plot_drop_off(scene, path: str, result=None) -> str:
         _draw_part(ax2, scene.polygon, scene.center_of_mass, (f1, f2), rotation=(c, s), d=d,
                    disc=scene.reduction, labels=True, named_vertices=named[0] + named[1],
                    named_edges=named[0] + named[1])
-        ax2.set_title(f"drop-off pose: σ₁ = {_fmt(res.sigma1)}, margin σ₁ − σ₀ = {_fmt(res.margin, 4)}",
+        ax2.set_title(f"drop-off pose (water filling): σ₁ = {_fmt(_paper_s1)}, margin σ₁ − σ₀ = {_fmt(_paper_s1 - res.sigma0, 4)}",
                       fontsize=10)
     else:
         _draw_part(ax2, scene.polygon, scene.center_of_mass, scene.finger_points, disc=scene.reduction,

@@ -30,7 +30,7 @@ def _margins_along(result, pieces, limit: int = 48) -> Dict[Any, List[Any]]:
                         key=lambda c: c.t):
             if n >= limit:
                 break
-            m = c.margin if c.margin is not None else api.drop_off(stance_problem(problem, seg, c.t), mode="auto").margin
+            m = c.margin if c.margin is not None else api.drop_off(stance_problem(problem, seg, c.t), mode="auto", fast=True).margin
             n += 1
             if m is not None:
                 out.setdefault((rot, piece), []).append((float(c.t), float(m)))

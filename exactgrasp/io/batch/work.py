@@ -200,7 +200,9 @@ def op_drop_off(problem, job: Job, task) -> Dict[str, Any]:
     from ...api import drop_off
     from ..report import dropoff_json
 
-    res = _call(drop_off, problem, job)
+    # Batch lines hold the water filling (paper section V, milliseconds); the proved opening
+    # (drop_off's default, seconds per part) is not run in batch yet.
+    res = _call(functools.partial(drop_off, fast=True), problem, job)
     full = dropoff_json(res)
     if job.detail == "full":
         out = full
