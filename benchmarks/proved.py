@@ -8,6 +8,13 @@ stopped, the ratio proof / contour search, the boxes, and the verification time 
 certificate (``exactgrasp.verify``, which never imports the search) -- with a progress bar.
 
     python benchmarks/proved.py --sizes 8 16 32 --budget 60 --out benchmarks/proved.json
+
+``--drop-off`` measures the proved drop-off opening instead (``exactgrasp.drop_off(scene)``,
+``basket/proved_dropoff.py``) beside the paper's water filling (``drop_off(scene, fast=True)``):
+outcome, seconds, boxes, and how the proved opening compares with the water filling's
+(direction and relative difference).  Its certificate is not written yet (no size column).
+
+    python benchmarks/proved.py --drop-off --sizes 8 32 --budget 60 --out benchmarks/proved-dropoff.json
 """
 from __future__ import annotations
 
@@ -62,12 +69,68 @@ def measure(name, data, budget):
             "verdict": rep.verdict if rep.ok else "rejected"}
 
 
+def measure_drop_off(name, data, budget):
+    s = exactgrasp.problem_of(exactgrasp.load_scene(data))
+    t0 = time.process_time()
+    fast = exactgrasp.drop_off(s, fast=True)
+    t1 = time.process_time()
+    if not fast.basket:
+        return {"name": name, "n": s.polygon.n, "basket": False}
+    w0 = time.monotonic()
+    r = exactgrasp.drop_off(s, budget_seconds=budget)
+    t2 = time.process_time()
+    p = r.passage
+    paper = float(r.paper_sigma1) if r.paper_sigma1 is not None else None
+    proved = float(r.sigma1) if r.sigma1 is not None else None
+    if proved is not None and paper is not None:
+        from exactgrasp.numbers.kernel import compare
+
+        c = compare(r.sigma1, r.paper_sigma1)
+        direction = {0: "equal", -1: "below", 1: "above"}[c]
+    else:
+        direction = None
+    return {"name": name, "n": s.polygon.n, "basket": True,
+            "outcome": "certified" if p.certified else f"stopped ({p.budget or 'search'})",
+            "sigma0": float(r.sigma0), "paper_sigma1": paper, "sigma1": proved,
+            "lower": float(p.lower) if p.lower is not None else None,
+            "upper": float(p.upper) if p.upper is not None else None,
+            "direction": direction,
+            "relative_difference": (proved - paper) / paper if proved is not None and paper else None,
+            "fast_cpu": t1 - t0, "proof_cpu": t2 - t1, "proof_wall": time.monotonic() - w0,
+            "boxes": p.boxes, "kind": [str(c.kind) for c in p.critical][:1]}
+
+
+def main_drop_off(args):
+    from tqdm import tqdm
+
+    rows = [measure_drop_off(name, data, args.budget)
+            for name, data in tqdm(list(_cases(args.sizes)), desc="proved drop-off", unit="part")]
+    print("| part | n | outcome | sigma0 | water filling | proved sigma1 | bracket | vs water filling | "
+          "fast CPU s | proof CPU s | boxes |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        if not r["basket"]:
+            print(f"| {r['name']} | {r['n']} | not a basket | | | | | | | | |")
+            continue
+        f = (lambda x: "—" if x is None else f"{x:.6g}")  # noqa: E731
+        br = f"({f(r['lower'])}, {f(r['upper'])}]"
+        vs = "—" if r["direction"] is None else (
+            r["direction"] + ("" if r["direction"] == "equal" else f" {100 * r['relative_difference']:+.1f}%"))
+        print(f"| {r['name']} | {r['n']} | {r['outcome']} | {f(r['sigma0'])} | {f(r['paper_sigma1'])} | "
+              f"{f(r['sigma1'])} | {br} | {vs} | {r['fast_cpu']:.3f} | {r['proof_cpu']:.2f} | {r['boxes']} |")
+    if args.out:
+        Path(args.out).write_text(json.dumps(rows, indent=1) + "\n")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="*", default=[8, 16, 32])
     ap.add_argument("--budget", type=float, default=60.0, help="the proof's wall-clock budget per part")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--drop-off", action="store_true", help="measure the proved drop-off opening instead")
     args = ap.parse_args(argv)
+    if args.drop_off:
+        return main_drop_off(args)
     from tqdm import tqdm
 
     cases = list(_cases(args.sizes))

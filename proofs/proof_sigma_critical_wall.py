@@ -85,3 +85,11 @@ def against_engine(trials: int = 20, seed: int = 7) -> int:
 if __name__ == "__main__":
     print("claims 1-2 (symbolic):", symbolic())
     print("claim 3 (engine values among the symbolic stationary values):", against_engine(), "pairs")
+
+
+def test_wall_edge_edge_quartic_symbolic():
+    assert symbolic()
+
+
+def test_wall_edge_edge_values_match_the_engine():
+    assert against_engine(trials=12) >= 8

@@ -35,7 +35,10 @@ def test_results_pickle_and_round_trip(name, mode, request):
     def depth_(s, **kw):
         return depth(s, fast=not proved, **kw)
 
-    for fn in (grasp_status, layout, depth_, drop_off):
+    def drop_off_(s, **kw):  # the water filling: the proved opening's pickling is in test_proved_dropoff
+        return drop_off(s, fast=True, **kw)
+
+    for fn in (grasp_status, layout, depth_, drop_off_):
         res = fn(scene, mode=mode)
         back = pickle.loads(pickle.dumps(res))
         assert type(back) is type(res) and back.mode == mode and back.filter == res.filter

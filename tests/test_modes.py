@@ -41,7 +41,12 @@ TILTED = {"vertices": [["-24/13", "-10/13"], ["48/25", "14/25"], ["70/37", "24/3
           "fingers": [["70/37", "24/37"], ["235584305257027217631/139185723418859088400",
                                            "66006564090968461247/69592861709429544200"]]}
 
-ENGINE = (grasp_status, depth, drop_off)
+def drop_off_fast(s, **kw):
+    """The water filling (the proved opening takes seconds; its exactness does not depend on the mode)."""
+    return drop_off(s, fast=True, **kw)
+
+
+ENGINE = (grasp_status, depth, drop_off_fast)
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
@@ -245,11 +250,11 @@ def test_auto_equals_exact_at_every_scale(data, k):
     s = _scaled(data, k)
     f = Rational(10) ** k
     base = load_scene(data)
-    for fn in (grasp_status, depth, drop_off):
+    for fn in (grasp_status, depth, drop_off_fast):
         exact = fn(s)
         assert_agree(exact, fn(s, mode="auto"))
         if fn is depth and exact.basket and exact.depth is not None:
             assert exact.depth == depth(base).depth * f
-        if fn is drop_off and exact.basket and exact.sigma1 is not None:
+        if fn is drop_off_fast and exact.basket and exact.sigma1 is not None:
             plain = drop_off(base, fast=True)
             assert exact.sigma1 == plain.sigma1 * f and exact.margin == plain.margin * f

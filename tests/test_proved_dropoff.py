@@ -183,3 +183,51 @@ def test_non_convex_scenes_against_the_brute_force(name):
                                              mode="global")
     else:
         assert s1 == pytest.approx(s0)
+
+
+def _in_box(bb, p):
+    x, y, chart, t, lam = p
+    return bb[0] <= x <= bb[1] and bb[2] <= y <= bb[3] and bb[4] == chart and bb[5] <= t <= bb[6] and bb[7] <= lam <= bb[8]
+
+
+def test_the_upper_chain_checked_exactly_at_its_corners(hexagon_result):
+    """An exact re-check of the chain's claims at every corner and centre of every leaf (rational
+    poses, exact rotations): no finger in the interior of its polygon, consecutive leaves share a
+    point (across the finger line only inside the gap), the lift ends in the first leaf at the
+    grasp opening, and the last leaf's poses are all beyond the finger line."""
+    from itertools import product
+
+    from exactgrasp.basket.boxes import rotation_of
+    from exactgrasp.geometry.polygon import point_in_polygon
+
+    r = hexagon_result.passage
+    t = r.tree
+    assert t is not None
+    Qa, Qb = t.polygons
+    b = t.b
+    boxes = [t.bounds(t.key(i)) for i in r.chain]
+    e = r.lift.end(problem_of(load_scene(HEXAGON)).center_of_mass)
+    c1 = r.frame.point((e[0], e[1]))
+    assert _in_box(boxes[0], (c1[0], c1[1], 0, e[2], Rational(1)))
+    lam_hi = r.lam_upper
+    for bb in boxes:
+        assert bb[8] <= lam_hi
+        for x, y, tt, lam in product((bb[0], bb[1], (bb[0] + bb[1]) / 2), (bb[2], bb[3]), (bb[5], bb[6]),
+                                     (bb[7], bb[8])):
+            co, si = rotation_of(bb[4], tt)
+            for Q, fx in ((Qa, Rational(0)), (Qb, lam)):
+                vx, vy = fx - x, -y
+                p = (b[0] + co * vx + si * vy, b[1] - si * vx + co * vy)
+                assert not point_in_polygon(Q.vertices, p, strict=True)
+    for A, B in zip(boxes, boxes[1:]):
+        lo = [max(A[k], B[k]) for k in (0, 2, 7)]
+        hi = [min(A[k + 1], B[k + 1]) for k in (0, 2, 7)]
+        assert all(a <= h for a, h in zip(lo, hi))
+        if (A[2] >= 0) != (B[2] >= 0):  # across the finger line: through the gap
+            assert hi[0] > 0 and lo[0] < hi[2]
+    last = boxes[-1]
+    for x, y, tt in product((last[0], last[1]), (last[2], last[3]), (last[5], last[6])):
+        co, si = rotation_of(last[4], tt)
+        for Q in (Qa, Qb):
+            for v in Q.vertices:
+                assert y + si * (v[0] - b[0]) + co * (v[1] - b[1]) < 0

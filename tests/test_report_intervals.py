@@ -52,7 +52,8 @@ def _check(data, k):
     s = load_scene(data).transformed(lambda p: (p[0] * f, p[1] * f))
     written = 0
     fast_depth = lambda s, mode: depth(s, mode=mode, fast=True)  # noqa: E731  (the contour search: milliseconds)
-    for fn, to_json in ((fast_depth, depth_json), (drop_off, dropoff_json)):
+    fast_drop = lambda s, mode: drop_off(s, mode=mode, fast=True)  # noqa: E731  (the water filling)
+    for fn, to_json in ((fast_depth, depth_json), (fast_drop, dropoff_json)):
         try:
             fl = to_json(fn(s, mode="float"))
         except (UncertainPredicateError, EngineError):  # declined, or an engine limit in every mode

@@ -204,7 +204,9 @@ def level_between(mu_a: Any, mu_b: Any, frac: float) -> Rational:
     """A dyadic ``lam`` with ``mu_a < lam^2 < mu_b``, about ``frac`` of the way (in ``lam``)."""
     fa, fb = math.sqrt(float(mu_a)), math.sqrt(float(mu_b))
     target = fa + frac * (fb - fa)
-    for k in range(max(0, -int(math.floor(math.log2(max(fb - fa, 1e-300)))) + 4), 60):
+    # At most 48 bits after the point: the level is then exact in double precision, where the
+    # searches compare it with the boxes' dyadic bounds (at most 40 halvings of a dyadic width).
+    for k in range(max(0, -int(math.floor(math.log2(max(fb - fa, 1e-300)))) + 4), 49):
         m = Rational(math.floor(target * 2 ** k), 2 ** k)
         if compare(m * m, mu_a) > 0 and compare(m * m, mu_b) < 0:
             return m
