@@ -185,12 +185,13 @@ def test_cli_float_mode_reports_uncertain_not_a_guess(tmp_path):
 
 def test_cli_float_mode_certain_result():
     path = EXAMPLES / "hexagon.json"  # sigma1 = 28/13 sqrt(13): irrational, so a float enclosure
-    r = _cli("drop-off", str(path), "--mode", "float", "--json", "--stats")
+    # The water filling (--fast): the proved opening is exact in every mode, as the proved depth.
+    r = _cli("drop-off", str(path), "--mode", "float", "--json", "--stats", "--fast")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert out["certain"] is True and out["sigma1"]["exact"] is None
     lo, hi = out["sigma1"]["interval"]
-    exact = json.loads(_cli("drop-off", str(path), "--mode", "exact", "--json").stdout)
+    exact = json.loads(_cli("drop-off", str(path), "--mode", "exact", "--json", "--fast").stdout)
     assert lo <= exact["sigma1"]["float"] <= hi
 
 

@@ -36,7 +36,7 @@ def test_importing_the_command_line_loads_no_kernel():
     assert _loaded("import exactgrasp.cli; exactgrasp.cli.build_parser()") == set()
 
 
-@pytest.mark.parametrize("argv", [["depth", "cup.json", "--fast"], ["drop-off", "diamond.json", "--mode", "float"],
+@pytest.mark.parametrize("argv", [["depth", "cup.json", "--fast"], ["drop-off", "diamond.json", "--mode", "float", "--fast"],
                                   ["check", "notched-block.json", "--json"], ["layout", "hexagon.json", "--json"]])
 def test_small_commands_load_no_numpy_sympy_or_plotting(argv):
     argv = [a if not a.endswith(".json") else os.path.join(EX, a) for a in argv]

@@ -500,12 +500,17 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
 
     Examples
     --------
+    The bundled hexagon's convex hull is narrower (about 5.80) than its grasp opening (about
+    7.14): it passes without any opening, ``sigma1 = sigma0`` exactly (the water filling, the
+    part carried on the fingers, says 7.77).
+
     >>> from exactgrasp import load_scene, problem_of
-    >>> p = problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
-    ...                             "fingers": [["1", "-1"], ["3", "-1"]]}))
-    >>> r = prove_drop_off(p)
-    >>> r.certified, r.sigma1.to_decimal(10)
-    (True, '2.828427125')
+    >>> p = problem_of(load_scene({"vertices": [["-4", "0"], ["-2", "-3"], ["3", "-3"], ["5", "-1"], ["4", "2"],
+    ...                                         ["-3", "3"]],
+    ...                            "fingers": [["-3487/1079", "-2487/2158"], ["3817/996", "-2159/996"]]}))
+    >>> r = prove_drop_off(p, budget_seconds=300)
+    >>> r.certified, r.sigma1 == r.sigma0, r.lam_lower
+    (True, True, mpq(1,1))
     """
     t0 = time.monotonic()
     s0 = problem.sigma0_squared
