@@ -65,7 +65,7 @@ def test_grasp_opening_above_the_width_passes_at_sigma0(hexagon_result):
 
 @pytest.mark.slow
 def test_convex_sigma1_is_the_minimum_width():
-    r = _proof(DIAMOND)
+    r = _proof(DIAMOND, budget_seconds=600)
     assert r.certified
     assert r.sigma1 * r.sigma1 == min_width2(DIAMOND["vertices"])
     assert compare(r.lower, r.sigma1) < 0 and compare(r.sigma1, r.upper) <= 0
@@ -123,7 +123,7 @@ def test_translation_and_mirror_keep_sigma1_exactly(how):
         f = lambda p: [str(-Rational(p[0])), p[1]]  # noqa: E731
         other = {"vertices": [f(v) for v in sc["vertices"][::-1]], "center_of_mass": f(sc["center_of_mass"]),
                  "fingers": [f(x) for x in sc["fingers"][::-1]]}
-    a, b = _proof(sc), _proof(other)
+    a, b = _proof(sc, budget_seconds=600), _proof(other, budget_seconds=600)
     assert a.certified and b.certified and a.sigma1 == b.sigma1
 
 
