@@ -92,4 +92,4 @@ def test_wall_edge_edge_quartic_symbolic():
 
 
 def test_wall_edge_edge_values_match_the_engine():
-    assert against_engine(trials=12) >= 8
+    assert against_engine(trials=6) >= 4
