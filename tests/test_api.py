@@ -35,7 +35,10 @@ def test_results_pickle_and_round_trip(name, mode, request):
     def depth_(s, **kw):
         return depth(s, fast=not proved, **kw)
 
-    for fn in (grasp_status, layout, depth_, drop_off):
+    def drop_off_(s, **kw):  # the water filling: the proved opening's pickling is in test_proved_dropoff
+        return drop_off(s, fast=True, **kw)
+
+    for fn in (grasp_status, layout, depth_, drop_off_):
         res = fn(scene, mode=mode)
         back = pickle.loads(pickle.dumps(res))
         assert type(back) is type(res) and back.mode == mode and back.filter == res.filter
@@ -52,20 +55,20 @@ def test_results_pickle_and_round_trip(name, mode, request):
 def test_a_scene_is_reduced_once(disc):
     p = problem_of(disc)
     assert problem_of(disc) is p and exactgrasp.fingers.reduce(p) is p
-    assert depth(disc, fast=True).reduction.info is p.reduction is drop_off(disc).reduction.info
+    assert depth(disc, fast=True).reduction.info is p.reduction is drop_off(disc, fast=True).reduction.info
 
 
 def test_two_threads_in_two_modes_match_their_solo_runs(hexagon):
     """The number field is a value per context: an exact and a float call running at the same
     time give exactly what each gives alone, and count their own predicates."""
-    solo = {m: (depth(hexagon, mode=m, fast=True), drop_off(hexagon, mode=m)) for m in ("exact", "float", "auto")}
+    solo = {m: (depth(hexagon, mode=m, fast=True), drop_off(hexagon, mode=m, fast=True)) for m in ("exact", "float", "auto")}
     out = {}
     barrier = threading.Barrier(3)
 
     def run(mode):
         barrier.wait()
         for _ in range(3):
-            out[mode] = (depth(hexagon, mode=mode, fast=True), drop_off(hexagon, mode=mode))
+            out[mode] = (depth(hexagon, mode=mode, fast=True), drop_off(hexagon, mode=mode, fast=True))
 
     threads = [threading.Thread(target=run, args=(m,)) for m in solo]
     for t in threads:

@@ -41,7 +41,12 @@ TILTED = {"vertices": [["-24/13", "-10/13"], ["48/25", "14/25"], ["70/37", "24/3
           "fingers": [["70/37", "24/37"], ["235584305257027217631/139185723418859088400",
                                            "66006564090968461247/69592861709429544200"]]}
 
-ENGINE = (grasp_status, depth, drop_off)
+def drop_off_fast(s, **kw):
+    """The water filling (the proved opening takes seconds; its exactness does not depend on the mode)."""
+    return drop_off(s, fast=True, **kw)
+
+
+ENGINE = (grasp_status, depth, drop_off_fast)
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
@@ -126,7 +131,7 @@ def test_auto_headline_numbers_are_exact_values():
     s = load_scene(DIAMOND)
     e, a = depth(s), depth(s, mode="auto")
     assert type(a.depth) is type(e.depth) and a.depth == e.depth
-    d_e, d_a = drop_off(s), drop_off(s, mode="auto")
+    d_e, d_a = drop_off(s, fast=True), drop_off(s, mode="auto", fast=True)
     assert d_a.sigma1 == d_e.sigma1 and d_a.margin == d_e.margin
 
 
@@ -180,12 +185,13 @@ def test_cli_float_mode_reports_uncertain_not_a_guess(tmp_path):
 
 def test_cli_float_mode_certain_result():
     path = EXAMPLES / "hexagon.json"  # sigma1 = 28/13 sqrt(13): irrational, so a float enclosure
-    r = _cli("drop-off", str(path), "--mode", "float", "--json", "--stats")
+    # The water filling (--fast): the proved opening is exact in every mode, as the proved depth.
+    r = _cli("drop-off", str(path), "--mode", "float", "--json", "--stats", "--fast")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert out["certain"] is True and out["sigma1"]["exact"] is None
     lo, hi = out["sigma1"]["interval"]
-    exact = json.loads(_cli("drop-off", str(path), "--mode", "exact", "--json").stdout)
+    exact = json.loads(_cli("drop-off", str(path), "--mode", "exact", "--json", "--fast").stdout)
     assert lo <= exact["sigma1"]["float"] <= hi
 
 
@@ -195,15 +201,15 @@ def test_auto_certificates_equal_exact_ones(name):
     from exactgrasp.modes import exactify
 
     s = load_scene(EXAMPLES / f"{name}.json")
-    exact = depth_certificate(s, depth(s), drop_off(s))
-    auto = depth_certificate(s, exactify(depth(s, mode="auto")), exactify(drop_off(s, mode="auto")))
+    exact = depth_certificate(s, depth(s), drop_off(s, fast=True))
+    auto = depth_certificate(s, exactify(depth(s, mode="auto")), exactify(drop_off(s, mode="auto", fast=True)))
     assert json.dumps(auto, sort_keys=True) == json.dumps(exact, sort_keys=True)
 
 
 def test_exactify_refuses_float_results():
     from exactgrasp.modes import exactify
 
-    r = drop_off(load_scene(EXAMPLES / "hexagon.json"), mode="float")
+    r = drop_off(load_scene(EXAMPLES / "hexagon.json"), mode="float", fast=True)
     with pytest.raises(UncertainPredicateError):
         exactify(r)
 
@@ -245,13 +251,13 @@ def test_auto_equals_exact_at_every_scale(data, k):
     s = _scaled(data, k)
     f = Rational(10) ** k
     base = load_scene(data)
-    for fn in (grasp_status, depth, drop_off):
+    for fn in (grasp_status, depth, drop_off_fast):
         exact = fn(s)
         assert_agree(exact, fn(s, mode="auto"))
         if fn is depth and exact.basket and exact.depth is not None:
             assert exact.depth == depth(base).depth * f
-        if fn is drop_off and exact.basket and exact.sigma1 is not None:
-            plain = drop_off(base)
+        if fn is drop_off_fast and exact.basket and exact.sigma1 is not None:
+            plain = drop_off(base, fast=True)
             assert exact.sigma1 == plain.sigma1 * f and exact.margin == plain.margin * f
 
 

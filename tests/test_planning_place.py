@@ -55,7 +55,7 @@ def test_an_irrational_stance_names_the_rational_stance_its_numbers_are_at():
     ev = load_scene(g.scene)
     assert ev.finger_points == q and compare(ev.sigma0_squared, g.evaluated_sigma ** 2) == 0
     assert compare(api.depth(ev, fast=True).depth, g.fast_depth) == 0    # the numbers are q's
-    assert compare(api.drop_off(ev).margin, g.margin) == 0
+    assert compare(api.drop_off(ev, fast=True).margin, g.margin) == 0
     d = g.evaluated_distance
     assert 0 < d < Rational(1, 10 ** 12)
     for p, pq in zip(g.points, q):
@@ -79,7 +79,7 @@ def test_rational_stance_and_certified_numbers():
     assert g.exact_rational and g.t == g.evaluated_t
     assert g.depth_status == "proved"
     assert g.depth == api.depth(load_scene(g.scene)).depth
-    assert g.margin == api.drop_off(load_scene(g.scene)).margin
+    assert g.margin == api.drop_off(load_scene(g.scene), fast=True).margin
     _check_place(s, Rational(2), r)
     assert pickle.loads(pickle.dumps(r)).grasps[0].points == g.points
     assert len(repr(r)) < 200 and len(repr(g)) < 160

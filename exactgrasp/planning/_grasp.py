@@ -277,7 +277,8 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
         if known_dropoff is not None:
             g.sigma1, g.margin = known_dropoff
         else:
-            d = api.drop_off(sp, mode=mode)
+            # The water filling ranks stances (milliseconds); the proved opening is drop_off's default.
+            d = api.drop_off(sp, mode=mode, fast=True)
             g.sigma1 = d.sigma1
             g.margin = d.margin
     if not g.exact_rational:

@@ -162,7 +162,7 @@ def _fast(problem, seg: Segment, t, mode: str):
 
 
 def _dropoff(problem, seg: Segment, t, mode):
-    d = api.drop_off(stance_problem(problem, seg, t), mode=mode)
+    d = api.drop_off(stance_problem(problem, seg, t), mode=mode, fast=True)
     return d.sigma1, d.margin
 
 
