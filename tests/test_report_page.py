@@ -140,9 +140,18 @@ def test_browser_probe_catches_a_broken_image_and_a_console_error(tmp_path):
     assert any("from the page" in ln for ln in console)
 
 
-def test_a_proved_report_draws_the_certified_escape(tmp_path):
-    # The diamond's proof takes a fraction of a second; with it the page carries the escape path.
-    out = tmp_path / "diamond.html"
-    assert main(["report", str(EX / "diamond.json"), "-o", str(out)]) == 0
-    text = out.read_text(encoding="utf-8")
-    assert text.count("<img ") == 4 and "The certified escape path" in text
+def test_a_proved_report_draws_the_certified_escape():
+    # The page's figures with a proved depth (the diamond's proof takes a fraction of a second):
+    # the certified escape path is among them; with the contour search only it is not.
+    from exactgrasp import depth, load_scene
+    from exactgrasp.api import problem_of
+    from exactgrasp.cli.report import _figures
+    from exactgrasp.io.page import report_page
+
+    s = load_scene(EX / "diamond.json")
+    p = problem_of(s)
+    figs = _figures(p, None, depth(p), None)
+    assert [name for name, _, _ in figs] == ["depth", "escape"]
+    assert [name for name, _, _ in _figures(p, None, depth(p, fast=True), None)] == ["depth"]
+    text = report_page(s, depth(p), None, figs, command="exactgrasp report diamond.json")
+    assert text.count("<img ") == 2 and "The certified escape path" in text

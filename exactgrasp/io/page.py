@@ -178,7 +178,7 @@ def report_page(scene, depth_result=None, dropoff_result=None, figures: Sequence
     >>> from exactgrasp import depth, drop_off, load_scene
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
-    >>> page = report_page(s, depth(s, fast=True), drop_off(s), command="exactgrasp report d.json")
+    >>> page = report_page(s, depth(s, fast=True), drop_off(s, fast=True), command="exactgrasp report d.json")
     >>> "basket grasp" in page and "0.414213562373095048801688724210" in page and "http" not in page
     True
     """

@@ -238,6 +238,8 @@ def _what_is_proved(cert: Mapping, ch: Checker):
                                  "bounds are verified; the checker's own enumeration of critical values "
                                  "did not confirm it)")
     if cert.get("drop_off") is not None:
-        unchecked.append("the drop-off opening sigma1: the saddle is checked to be a squeezing equilibrium "
-                         "at that opening, but not that it is the lowest one reachable from the basket")
+        unchecked.append("the drop-off block is the paper's water filling (paper_sigma1): its saddle is checked "
+                         "to be a squeezing equilibrium at that opening, but not that it is the lowest one "
+                         "reachable from the basket; the proved passage opening (drop-off's sigma1) is not "
+                         "in the certificate")
     return proved, unchecked
