@@ -138,7 +138,7 @@ def test_verify_partial_is_exit_5_and_says_what_is_not_proved(capsys, tmp_path):
                "--certificate", str(cert))[0] == 0
     rc, out, _ = run(capsys, "verify", str(cert))
     assert rc == 5 and "PARTIALLY verified" in out and "not proved: that 'depth' is the part's escape height" in out
-    assert "not proved: the drop-off opening sigma1" in out
+    assert "not proved: the drop-off block is the paper's water filling" in out
     rc, out, _ = run(capsys, "verify", str(cert), "--json")
     rep = json.loads(out)
     assert rc == 5 and rep["verdict"] == "partial" and rep["ok"] is True
