@@ -23,7 +23,7 @@ def run(capsys, *argv):
 def test_depth_json_on_examples(capsys, name):
     # The contour search (--fast) on three, the proof on the diamond (0.3 s): the JSON is the same shape.
     # The drop-off proof (seconds) is capped: its answer is the proved value or a certified bracket.
-    fast = ("--fast",) if name != "diamond" else ("--proof-seconds", "5")
+    fast = ("--fast",) if name != "diamond" else ("--proof-seconds", "2")
     rc, out, err = run(capsys, "depth", os.path.join(EX, f"{name}.json"), "--json", "--drop-off", *fast)
     assert rc == 0 and err == ""
     d = json.loads(out)
@@ -145,10 +145,18 @@ def test_verify_partial_is_exit_5_and_says_what_is_not_proved(capsys, tmp_path):
 
 
 def test_vectors_command(capsys, tmp_path):
+    # The quick run of the vectors (tests/test_vectors.py has the slow ones): one generated
+    # scene, its proved certificate verified again here and stating the index's depth.
+    from exactgrasp.verify import verify
+
     rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"), "--seeds", "1", "--no-examples")
     assert rc == 0 and "wrote" in out
     index = json.loads((tmp_path / "v" / "index.json").read_text())
     assert index["vectors"] and all(v["verified"] for v in index["vectors"])
+    for entry in index["vectors"]:
+        cert = json.loads((tmp_path / "v" / entry["file"]).read_text(encoding="utf-8"))["certificate"]
+        assert verify(cert).ok
+        assert cert["format"] == "exactgrasp-certificate/3" and entry["depth"] == cert.get("depth")
 
 
 # ----------------------------------------------------------------------------- errors, budgets

@@ -113,9 +113,11 @@ def test_cli_bad_options_exit_2(opts, capsys):
 
 
 def test_exactgrasp_as_the_other_implementation_agrees(capsys):
-    # The quick cases of basic/1 (the full run over every suite is the slow test below).
+    # The quick cases of basic/1 with the contour search and the water filling (--fast: the
+    # drop-off proof of the diamond alone takes 20 s); the full run over every suite, both
+    # proofs included, is the slow test below.
     suite = _sub("basic", {"diamond", "not-a-basket"})
-    cmd = f"{PY} -m exactgrasp depth --json --drop-off {{scene}}"
+    cmd = f"{PY} -m exactgrasp depth --json --drop-off --fast {{scene}}"
     rep = run_conformance(suite, cmd, fields={"basket": "basket", "depth": "depth|escape",
                                               "depth_theorem1": "first_puncture", "sigma1": "drop_off.sigma1",
                                               "margin": "drop_off.margin", "caged": "caged",

@@ -84,8 +84,9 @@ def test_deterministic_across_processes(written, tmp_path):
         assert (other / name).read_bytes() == (out / name).read_bytes(), name
 
 
+@pytest.mark.slow
 def test_one_generated_vector_is_verified(tmp_path):
-    """The quick run: one generated scene, its proved certificate verified and its report and
+    """One generated scene (the CLI's test in tests/test_cli.py is the quick run of the same), its proved certificate verified and its report and
     certificate stating the same depth (same bytes on a rerun: the slow tests)."""
     a = write_vectors(tmp_path / "a", seeds=range(1), examples=False)
     index = json.loads((tmp_path / "a" / "index.json").read_text(encoding="utf-8"))
