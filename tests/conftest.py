@@ -35,6 +35,8 @@ MOVED_TO_SLOW = {
     "tests/test_bruteforce.py::test_dropoff_rectangle",
     "tests/test_verify.py::test_example_certificates_verify[disc-notched-block]",
     "tests/test_certificate_radii.py::test_two_polygon_check_runs_without_the_engine",
+    "tests/test_certificate_radii.py::test_unequal_radius_certificate_verifies[diamond-1/4-1/8]",
+    "tests/test_certificate_radii.py::test_one_polygon_certificates_unchanged[diamond-disc-1/4]",
 }
 
 
