@@ -108,3 +108,13 @@ def test_plot_escape_cli(tmp_path, capsys):
     assert main(["plot", "escape", str(scene), "-o", str(out)]) == 0
     assert out.stat().st_size > 10_000
     assert "wrote" in capsys.readouterr().out
+
+
+def test_an_unproved_bracket_is_drawn_without_a_path(tmp_path):
+    # A box budget too small for the cup: the figure shows the grasp and says what is proved.
+    s = load_scene(EX / "cup.json")
+    r = depth(s, max_boxes=3000)
+    assert not r.escape.certified and r.escape.lower is not None
+    assert escape_poses(r, problem_of(s).center_of_mass) == []
+    out = plot_escape(s, str(tmp_path / "b.png"), r)
+    assert _pixels(_image(out), "#1a9850") > 40
