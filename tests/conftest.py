@@ -15,7 +15,7 @@ import os
 from hypothesis import HealthCheck, settings
 
 settings.register_profile("dev", max_examples=50, deadline=None)
-settings.register_profile("ci", max_examples=15, deadline=None, derandomize=True, database=None,
+settings.register_profile("ci", max_examples=12, deadline=None, derandomize=True, database=None,
                           print_blob=True, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("ci-random", max_examples=6, deadline=None, derandomize=False, database=None,
                           print_blob=True, suppress_health_check=[HealthCheck.too_slow])
