@@ -283,6 +283,12 @@ def line_signs(cs, kind: str, i: int) -> np.ndarray:
             c2 = _cached_length2(cs, P2)
     except OverflowError:
         return np.full(n2, -1, dtype=np.int32)
+    return _line_patterns(px, py, X2, Y2, bx, by, c2, s0)
+
+
+def _line_patterns(px, py, X2, Y2, bx, by, c2, s0) -> np.ndarray:
+    """Pattern ids of the quadratics ``|p + h b - X2|^2 - s0`` in ``h`` over ``[0, 1]`` (tracked
+    doubles, elementwise with broadcasting); -1 where the doubles leave a sign undecided."""
     ax, ay = px - X2, py - Y2
     c0 = ax * ax + ay * ay
     c1 = (ax * bx + ay * by).scaled(2.0)
@@ -329,17 +335,7 @@ def line_signs_rows(cs, kind: str, rows: range) -> np.ndarray:
         bx, by, c2 = _pick(e1x, sel), _pick(e1y, sel), _pick(L1, sel)
     else:
         bx, by, c2 = -_col(e2x), -_col(e2y), _col(L2)
-    ax, ay = px - X2, py - Y2
-    c0 = ax * ax + ay * ay
-    c1 = (ax * bx + ay * by).scaled(2.0)
-    f0 = c0 - s0
-    disc = c1 * c1 - (c2 * f0).scaled(4.0)
-    fb = f0 + c1 + c2
-    d = np.where(disc.positive(), 1, np.where(disc.negative(), 0, 2)).astype(np.int32)
-    idx = (d * 256 + _sign_codes(f0).astype(np.int32) * 64 + _sign_codes(fb).astype(np.int32) * 16
-           + _sign_codes(-c1).astype(np.int32) * 4 + _sign_codes(c2.scaled(2.0) + c1).astype(np.int32))
-    finite = np.isfinite(disc.v) & np.isfinite(disc.e) & np.isfinite(fb.e) & np.isfinite(c1.e)
-    out = np.where(finite, _pattern_table()[idx], -1).astype(np.int32)
+    out = _line_patterns(px, py, X2, Y2, bx, by, c2, s0)
     return np.broadcast_to(out, (m, n2))
 
 
