@@ -182,6 +182,52 @@ _FIELDS = ("Lx", "Ly", "Lt", "I", "J", "K", "cls", "cylo", "cyhi", "lower_target
            "hint", "thint", "born")
 
 
+def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndarray:
+    """Split the leaves ``ids`` of ``tree`` (a :class:`BoxTree` or :class:`PassageTree`) along
+    ``dims``; ``keys`` holds their integer keys as (level, index) column pairs, one per
+    coordinate.  Returns the children (two per box, in order), linked to each other and to the
+    parents' neighbours they touch (``tree._touch``, which holds each tree's own adjacency rule).
+    """
+    u, v = tree.edges()
+    parents = np.zeros(tree.n, dtype=bool)
+    parents[ids] = True
+    kids = np.repeat(keys, 2, axis=0)
+    half = np.tile(np.array([0, 1], dtype=np.int64), len(ids))
+    dd = np.repeat(dims, 2)
+    for dim in range(keys.shape[1] // 2):
+        sel = dd == dim
+        kids[sel, 2 * dim] += 1
+        kids[sel, 2 * dim + 1] = kids[sel, 2 * dim + 1] * 2 + half[sel]
+    for key, dim in zip(map(tuple, keys.tolist()), dims.tolist()):
+        tree.splits[key] = dim
+        del tree.index[key]
+    tree.alive[ids] = False
+    child = tree._add(kids)
+    tree.born[child] = dd
+    base = np.full(tree.n, -1, dtype=np.int64)
+    base[ids] = child[::2]
+    tree._add_edges(child[::2], child[1::2])
+    mask = parents[u] | parents[v]
+    pu, pv = u[mask], v[mask]
+    swap = ~parents[pu]
+    x = np.where(swap, pv, pu)
+    y = np.where(swap, pu, pv)
+    both = parents[y]
+    xa, ya = x[~both], y[~both]
+    cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
+    cv = np.repeat(ya, 2)
+    ok = tree._touch(cu, cv)
+    tree._add_edges(cu[ok], cv[ok])
+    xb, yb = x[both], y[both]
+    if len(xb):
+        cu = np.repeat(base[xb], 4) + np.tile(np.array([0, 0, 1, 1]), len(xb))
+        cv = np.repeat(base[yb], 4) + np.tile(np.array([0, 1, 0, 1]), len(xb))
+        ok = tree._touch(cu, cv)
+        tree._add_edges(cu[ok], cv[ok])
+    tree._edges = None
+    return child
+
+
 class BoxTree:
     """The adaptive k-d subdivision (see the module docstring) of one problem's configuration space.
 
@@ -436,45 +482,8 @@ class BoxTree:
         ids, dims = ids[keep], chosen[keep]
         if len(ids) == 0:
             return np.zeros(0, dtype=np.int64)
-        u, v = self.edges()
-        parents = np.zeros(self.n, dtype=bool)
-        parents[ids] = True
         keys = np.stack([self.Lx[ids], self.I[ids], self.Ly[ids], self.J[ids], self.Lt[ids], self.K[ids]], axis=1)
-        kids = np.repeat(keys, 2, axis=0)
-        half = np.tile(np.array([0, 1], dtype=np.int64), len(ids))
-        dd = np.repeat(dims, 2)
-        for dim, (lcol, icol) in enumerate(((0, 1), (2, 3), (4, 5))):
-            sel = dd == dim
-            kids[sel, lcol] += 1
-            kids[sel, icol] = kids[sel, icol] * 2 + half[sel]
-        for key, dim in zip(map(tuple, keys.tolist()), dims.tolist()):
-            self.splits[key] = dim
-            del self.index[key]
-        self.alive[ids] = False
-        child = self._add(kids)
-        self.born[child] = dd
-        base = np.full(self.n, -1, dtype=np.int64)
-        base[ids] = child[::2]
-        self._add_edges(child[::2], child[1::2])
-        mask = parents[u] | parents[v]
-        pu, pv = u[mask], v[mask]
-        swap = ~parents[pu]
-        x = np.where(swap, pv, pu)
-        y = np.where(swap, pu, pv)
-        both = parents[y]
-        xa, ya = x[~both], y[~both]
-        cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
-        cv = np.repeat(ya, 2)
-        ok = self._touch(cu, cv)
-        self._add_edges(cu[ok], cv[ok])
-        xb, yb = x[both], y[both]
-        if len(xb):
-            cu = np.repeat(base[xb], 4) + np.tile(np.array([0, 0, 1, 1]), len(xb))
-            cv = np.repeat(base[yb], 4) + np.tile(np.array([0, 1, 0, 1]), len(xb))
-            ok = self._touch(cu, cv)
-            self._add_edges(cu[ok], cv[ok])
-        self._edges = None
-        return child
+        return _halve(self, ids, dims, keys)
 
     def _touch(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Whether the closed boxes ``a[k]`` and ``b[k]`` share a point (vectorised; periodic angle)."""
@@ -893,46 +902,9 @@ class PassageTree:
             return np.zeros(0, dtype=np.int64)
         ids = np.fromiter(pick.keys(), dtype=np.int64, count=len(pick))
         dims = np.fromiter(pick.values(), dtype=np.int64, count=len(pick))
-        u, v = self.edges()
-        parents = np.zeros(self.n, dtype=bool)
-        parents[ids] = True
         cols = ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q")
         keys = np.stack([getattr(self, c)[ids] for c in cols], axis=1)
-        kids = np.repeat(keys, 2, axis=0)
-        half = np.tile(np.array([0, 1], dtype=np.int64), len(ids))
-        dd = np.repeat(dims, 2)
-        for dim in range(4):
-            sel = dd == dim
-            kids[sel, 2 * dim] += 1
-            kids[sel, 2 * dim + 1] = kids[sel, 2 * dim + 1] * 2 + half[sel]
-        for key, dim in zip(map(tuple, keys.tolist()), dims.tolist()):
-            self.splits[key] = dim
-            del self.index[key]
-        self.alive[ids] = False
-        child = self._add(kids)
-        self.born[child] = dd
-        base = np.full(self.n, -1, dtype=np.int64)
-        base[ids] = child[::2]
-        self._add_edges(child[::2], child[1::2])
-        mask = parents[u] | parents[v]
-        pu, pv = u[mask], v[mask]
-        swap = ~parents[pu]
-        x = np.where(swap, pv, pu)
-        y = np.where(swap, pu, pv)
-        both = parents[y]
-        xa, ya = x[~both], y[~both]
-        cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
-        cv = np.repeat(ya, 2)
-        ok = self._touch(cu, cv)
-        self._add_edges(cu[ok], cv[ok])
-        xb, yb = x[both], y[both]
-        if len(xb):
-            cu = np.repeat(base[xb], 4) + np.tile(np.array([0, 0, 1, 1]), len(xb))
-            cv = np.repeat(base[yb], 4) + np.tile(np.array([0, 1, 0, 1]), len(xb))
-            ok = self._touch(cu, cv)
-            self._add_edges(cu[ok], cv[ok])
-        self._edges = None
-        return child
+        return _halve(self, ids, dims, keys)
 
     def _touch(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Whether boxes ``a[k]``, ``b[k]`` are adjacent: the closed boxes share a point and, on
