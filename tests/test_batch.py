@@ -197,7 +197,8 @@ def test_folder_of_dxf_files_with_sidecars(capsys, tmp_path):
 
 
 def test_results_come_as_they_complete_and_resume_rules(tmp_path):
-    parts = [("heavy", part(2, 96, with_id=False))] + [(f"light{i}", DIAMOND) for i in range(3)]
+    # Heavy enough that its drop-off outlasts a worker's start-up and three diamonds on the other.
+    parts = [("heavy", part(2, 256, with_id=False))] + [(f"light{i}", DIAMOND) for i in range(3)]
     first = next(iter(fast_batch(parts, ops=("drop-off",), workers=2)))
     assert first.key != "heavy" and first.worker.startswith("pid ")
     out = tmp_path / "o.jsonl"
