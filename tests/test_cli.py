@@ -149,7 +149,8 @@ def test_vectors_command(capsys, tmp_path):
     # scene, its proved certificate verified again here and stating the index's depth.
     from exactgrasp.verify import verify
 
-    rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"), "--seeds", "1", "--no-examples")
+    # Seed 1: a part whose escape proof takes a fraction of a second (seed 0's takes ~10 s).
+    rc, out, _ = run(capsys, "vectors", str(tmp_path / "v"), "--seeds", "1:2", "--no-examples")
     assert rc == 0 and "wrote" in out
     index = json.loads((tmp_path / "v" / "index.json").read_text())
     assert index["vectors"] and all(v["verified"] for v in index["vectors"])
@@ -157,6 +158,13 @@ def test_vectors_command(capsys, tmp_path):
         cert = json.loads((tmp_path / "v" / entry["file"]).read_text(encoding="utf-8"))["certificate"]
         assert verify(cert).ok
         assert cert["format"] == "exactgrasp-certificate/3" and entry["depth"] == cert.get("depth")
+    assert [v["name"] for v in index["vectors"]] == ["generated-001"]
+
+
+@pytest.mark.parametrize("bad", ["x", "3:1", "-1:2", "1:2:3"])
+def test_vectors_seed_range_is_checked(capsys, tmp_path, bad):
+    rc, out, err = run(capsys, "vectors", str(tmp_path / "v"), "--seeds", bad)
+    assert rc == 2 and out == "" and "--seeds" in err and not (tmp_path / "v").exists()
 
 
 # ----------------------------------------------------------------------------- errors, budgets

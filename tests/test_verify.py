@@ -543,3 +543,80 @@ def test_certificate_of_a_saddle_met_after_a_merge_states_both_values(example_ce
     bad = copy.deepcopy(cert)
     bad["drop_off"]["saddles"][0]["sigma_squared"] = "1/7"
     _fails(bad, "sigma_squared == |p1 - p2|^2")
+
+
+# ----------------------------------------------------------------------------- traced arcs
+def _trace_checker(cert):
+    from exactgrasp.verify import Checker
+
+    ch = Checker(cert)
+    ch.scene()
+    return ch
+
+
+def test_an_arc_run_over_its_barrier_is_caught():
+    # The cup's "+" arc (rectangle [1, 4], chart 0) leaves its rectangle at t ~ -0.18; its ellipse
+    # goes on to a compressive maximum of the height at t ~ -0.305.  Run the arc on to t = -1/3
+    # and the checker must find that maximum inside it; to t = -1/4 it is still clean.
+    from exactgrasp.api import problem_of
+    from exactgrasp.numbers import Rational
+    from exactgrasp.verify._base import _ClaimFailed
+    from exactgrasp.verify.trace import _rat_at
+
+    s = problem_of(load_scene(str(ROOT / "examples" / "cup.json")))
+    cert = json.loads(json.dumps(depth_certificate(s, _depth(s, fast=True))))
+    ch = _trace_checker(cert)
+    seg = next(sg for tr in cert["trace"] for sg in tr["segments"] if tr["direction"] == "+" and sg["kind"] == "arc")
+    assert seg["rect"] == [1, 4] and seg["chart"] == 0
+    C, S, m = [1, 0, -1], [0, 2, 0], [1, 0, 1]
+
+    def end(t):
+        return (None, None, _rat_at(C, m, t), _rat_at(S, m, t))
+
+    ch.arc_interior(seg, "genuine", end(Rational(0)), end(Algebraic.from_text(seg["t"][1])))
+    with pytest.raises(_ClaimFailed, match="strict minimum"):
+        ch.arc_interior(dict(seg, t=["0", "-1/3"]), "forged", end(Rational(0)), end(Rational(-1, 3)))
+    ch.arc_interior(dict(seg, t=["0", "-1/4"]), "short", end(Rational(0)), end(Rational(-1, 4)))
+
+
+@pytest.mark.parametrize("name", ["cup", "notched-block"])
+def test_the_arc_height_slope_is_the_symbolic_one(name):
+    # verify.trace's height slope along an arc, Q / (det m^3), against the height built
+    # symbolically (sympy) from the rotation, the contact equations and the centre of mass.
+    import sympy as sp
+
+    from exactgrasp.api import problem_of
+    from exactgrasp.geometry.vector import cross, sub
+    from exactgrasp.verify.trace import arc_height_slope
+
+    s = problem_of(load_scene(str(ROOT / "examples" / f"{name}.json")))
+    P1, P2 = s.polygons
+    x, b = s.finger_points, s.center_of_mass
+    t = sp.Symbol("t")
+    R = lambda v: sp.Rational(int(v.numerator), int(v.denominator))  # noqa: E731
+    checked = 0
+    for j in range(P1.n):
+        for k in range(P2.n):
+            if cross(P1.edge_vector(j), P2.edge_vector(k)) == 0:
+                continue
+            q = (j + 2 * k) % 4
+            cq, sq = ((1, 0), (0, 1), (-1, 0), (0, -1))[q]
+            cph, sph = (1 - t ** 2) / (1 + t ** 2), 2 * t / (1 + t ** 2)
+            c, sn = cq * cph - sq * sph, sq * cph + cq * sph
+            Pj, Vj, Pk, Vk = P1.vertex(j), P1.edge_vector(j), P2.vertex(k), P2.edge_vector(k)
+            w = sub(*x)
+            # R^T (x1 - x2) = p1 - p2 with p1 = Pj + u1 Vj, p2 = Pk + u2 Vk: solve for u1.
+            # u1 Vj - u2 Vk = rhs, by Cramer's rule.
+            rhs = sp.Matrix([c * R(w[0]) + sn * R(w[1]) - R(Pj[0] - Pk[0]), -sn * R(w[0]) + c * R(w[1]) - R(Pj[1] - Pk[1])])
+            M = sp.Matrix([[R(Vj[0]), -R(Vk[0])], [R(Vj[1]), -R(Vk[1])]])
+            u1 = (rhs[0] * M[1, 1] - rhs[1] * M[0, 1]) / M.det()
+            p1 = (R(Pj[0]) + u1 * R(Vj[0]), R(Pj[1]) + u1 * R(Vj[1]))
+            # The centre of mass's height above finger 1 (world frame): the second row of R (b - p1).
+            h = sn * (R(b[0]) - p1[0]) + c * (R(b[1]) - p1[1])
+            C, S, m, Q, det = arc_height_slope(P1, P2, b, x, j, k, q)
+            as_poly = lambda cs: sum(R(v) * t ** i for i, v in enumerate(cs))  # noqa: E731
+            num, den = sp.fraction(sp.cancel(sp.together(sp.diff(h, t) * R(det) * (1 + t ** 2) ** 3)))
+            assert sp.Poly(num, t) == sp.Poly(as_poly(Q), t) * sp.Poly(den, t), (j, k)
+            assert sp.cancel(as_poly(C) / as_poly(m) - c) == 0 and sp.cancel(as_poly(S) / as_poly(m) - sn) == 0
+            checked += 1
+    assert checked >= 4

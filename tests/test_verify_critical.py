@@ -23,6 +23,7 @@ can differ; the agreement test accepts exactly those, checked independently
 from __future__ import annotations
 
 import json
+import itertools
 import math
 import os
 import time
@@ -170,6 +171,10 @@ SYMMETRIC = _problem(HEXAGON, (2, 1), (1, Q(-1, 2)), (3, Q(-1, 2)))        # mir
 L_CORNER = _problem(L_BRACKET, (1, Q(1, 2)), (2, 1), (Q(3, 2), 0))          # horizontal edge, centre above its end
 # A convex tip with the other finger on its edge: two pieces of the free cone meet in a sliver.
 SLIVER = _problem([(0, -4), (1, 0), (0, 0)], (Q(1, 3), Q(-4, 3)), (0, -4), (Q(1, 8), Q(-7, 2)))
+# A hook on a vertical finger line: at (vertex 2, edge 4) the vertex's two half-planes meet below the
+# level in a wedge about 6e-4 rad wide, thinner than the sampling grid (found by a dev-profile run).
+HOOK_SLIVER = _problem([(0, 0), (0, 6), (-2, 6), (-2, 5), (-1, 5), (-1, 1), (-4, 1), (-4, 0)],
+                       (Q(-6, 5), Q(5, 2)), (-1, Q(3, 2)), (-1, 6))
 # Rectangles whose two-edge rectangles meet the rare path u2 = -F/E undefined (E(u1) = 0).
 FALLBACKS = [
     _problem(SQUARE, (Q(3, 2), 1), (1, 2), (2, Q(3, 2))),
@@ -390,7 +395,78 @@ def _halflink_components(p: Problem, q1, f1, q2, f2, eps=1e-6, resolutions=(120,
         comps = _sampled_components(p, q1, f1, q2, f2, n_alpha, 2 * n_alpha, eps)
         if comps <= 1:
             return comps
-    return comps
+    # A sliver thinner than the finest grid (pieces that meet along a wedge of angular width
+    # below pi / 1440) looks like a gap: the first-order model decides it by linear programs.
+    linear = _linear_components(p, q1, f1, q2, f2)
+    return comps if linear is None else min(comps, linear)
+
+
+def _linear_components(p: Problem, q1, f1, q2, f2, margin=1e-9):
+    """Components of the first-order lower halflink, derived in the world frame (not the module's
+    wrench cones): each finger's feature gives half-planes for its body-frame velocity
+    ``dr = J (dc, dtheta)``; a convex vertex is the union of its two edges' outsides.  Pieces are
+    joined when a linear program finds a direction strictly inside both and strictly lower by more
+    than ``margin``; ``None`` when some decision is within the margin (the model does not decide)."""
+    from scipy.optimize import linprog
+
+    V1, V2, b, (x1, x2) = _floats(p)
+    d = np.array(x1) - np.array(x2)
+    w = np.array(q1) - np.array(q2)
+    th0 = math.atan2(d[1], d[0]) - math.atan2(w[1], w[0])
+    c0, s0 = math.cos(th0), math.sin(th0)
+    RT = np.array([[c0, s0], [-s0, c0]])
+    dRT = np.array([[-s0, c0], [-c0, -s0]])
+    cz = np.array(x1) - RT.T @ (np.array(q1) - np.array(b))
+
+    def rows(Vs, x, f):
+        """Per convex piece, the rows ``a`` with ``a . delta <= 0`` meaning "outside that edge"."""
+        J = np.column_stack([-RT[:, 0], -RT[:, 1], dRT @ (np.array(x) - cz)])
+        nV = len(Vs)
+
+        def inward(k):
+            a, c = np.array(Vs[k % nV]), np.array(Vs[(k + 1) % nV])
+            e = c - a
+            return np.array([-e[1], e[0]]) / np.linalg.norm(e)
+
+        if f[0] == "edge":
+            return [[inward(f[1]) @ J]]
+        m = f[1]
+        v = np.array(Vs[m])
+        ep, en = v - np.array(Vs[(m - 1) % nV]), np.array(Vs[(m + 1) % nV]) - v
+        r1, r2 = inward(m - 1) @ J, inward(m) @ J
+        return [[r1], [r2]] if ep[0] * en[1] - ep[1] * en[0] > 0 else [[r1, r2]]
+
+    def lowest(A):
+        """max of -dcy over the piece's directions with a slack ``s``: A delta + s <= 0, s <= -dcy."""
+        A = np.array(A)
+        # Variables (dcx, dcy, dtheta, s): maximise s.
+        Aub = np.hstack([A, np.ones((len(A), 1))])
+        Aub = np.vstack([Aub, [0, 1, 0, 1]])
+        r = linprog([0, 0, 0, -1], A_ub=Aub, b_ub=np.zeros(len(Aub)), bounds=[(-1, 1)] * 3 + [(None, 1)])
+        return -r.fun if r.status == 0 else None
+
+    pieces = [a + c for a, c in itertools.product(rows(V1, x1, f1), rows(V2, x2, f2))]
+    live = []
+    for A in pieces:
+        v = lowest(A)
+        if v is None or abs(v) <= margin:
+            return None
+        if v > 0:
+            live.append(A)
+    parent = list(range(len(live)))
+
+    def find(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for i, j in itertools.combinations(range(len(live)), 2):
+        v = lowest(live[i] + live[j])
+        if v is None or abs(v) <= margin:
+            return None
+        if v > 0:
+            parent[find(i)] = find(j)
+    return len({find(i) for i in range(len(live))})
 
 
 def _sampled_components(p: Problem, q1, f1, q2, f2, n_alpha, n_beta, eps) -> int:
@@ -478,6 +554,7 @@ def _check_vertex_points_by_sampling(p: Problem, count_kept: bool = False):
 @given(problems(st.one_of(any_polygons(), catching_polygons())))
 @example(CORNERS_SQUARE)
 @example(SLIVER)
+@example(HOOK_SLIVER)
 def test_vertex_points_with_a_disconnected_lower_halflink_are_listed(p):
     _check_vertex_points_by_sampling(p)
 

@@ -4,9 +4,10 @@ from __future__ import annotations
 from typing import Any, Mapping
 
 from ..geometry.vector import cross, sub
-from ..numbers import Algebraic, parse_rational
+from ..numbers import Algebraic, Rational
 
 from ._base import (_QUARTER, _get, _malformed, on_edge)
+from .escape import _padd, _pmul, _trim
 
 
 class TraceClaims:
@@ -87,52 +88,72 @@ class TraceClaims:
                    f"finger 1 on edge {j}{self.on_whose(0)}: {on[0]}, finger 2 on edge {k}{self.on_whose(1)}: {on[1]}")
 
     def arc_interior(self, seg: Mapping, where: str, a, b) -> None:
-        import sympy as sp
-
         j, k = _get(seg, "rect", list, where)
         q = _get(seg, "chart", int, where)
         t0, t1 = (self.num(v, f"{where}.t") for v in _get(seg, "t", list, where))
         P1, P2 = self.Ps
-        Pj, Vj, Pk, Vk = P1.vertex(j), P1.edge_vector(j), P2.vertex(k), P2.edge_vector(k)
-        t = sp.Symbol("t")
-        R = lambda v: sp.Rational(int(v.numerator), int(v.denominator))  # noqa: E731
-        cq, sq = _QUARTER[q % 4]
-        cphi, sphi = (1 - t ** 2) / (1 + t ** 2), 2 * t / (1 + t ** 2)
-        c, s = cq * cphi - sq * sphi, sq * cphi + cq * sphi
+        C, S, m, Q, det = arc_height_slope(P1, P2, self.b, self.x, j, k, q)
         for tv, (_, _, cc, ss) in ((t0, a), (t1, b)):
-            cnum, snum, mden = [cq, -2 * sq, -cq], [sq, 2 * cq, -sq], [1, 0, 1]
-            val = (_rat_at(cnum, mden, tv), _rat_at(snum, mden, tv))
+            val = (_rat_at(C, m, tv), _rat_at(S, m, tv))
             self.claim(f"{where}: the chart parameter t reproduces the rotation at the arc's ends",
                        val[0] == cc and val[1] == ss, "it does not")
-        w = sub(*self.x)
-        rx = c * R(w[0]) + s * R(w[1]) - R(Pj[0] - Pk[0])
-        ry = -s * R(w[0]) + c * R(w[1]) - R(Pj[1] - Pk[1])
-        det = R(Vk[0] * Vj[1] - Vk[1] * Vj[0])
-        u1 = (rx * (-R(Vk[1])) - ry * (-R(Vk[0]))) / det
-        p1 = (R(Pj[0]) + u1 * R(Vj[0]), R(Pj[1]) + u1 * R(Vj[1]))
-        h = s * (R(self.b[0]) - p1[0]) + c * (R(self.b[1]) - p1[1])
-        num, den = sp.fraction(sp.together(sp.diff(h, t)))
-        num = sp.Poly(sp.expand(num), t)
-        coeffs = [int(x) if x.is_Integer else parse_rational(str(x)) for x in reversed(num.all_coeffs())]
+        self.claim(f"{where}: the height is not constant along the arc", bool(Q),
+                   "it is: every interior point is an equilibrium, none a strict minimum")
         lo, hi = (t0, t1) if t0 <= t1 else (t1, t0)
         from ..numbers import real_roots_in
 
         nj, nk = P1.inward_normal(j), P2.inward_normal(k)
         dn = cross(nj, nk)
-        for r in real_roots_in(coeffs, lo, hi, closed=False):
+        dQ = _deriv(Q)
+        for r in real_roots_in(Q, lo, hi, closed=False):
             # Multipliers on the normals balancing the body-frame up direction (s, c) at r.
-            sv = sp.together(s)
-            cv = sp.together(c)
-            g = [_ratfun_at(sv, t, r), _ratfun_at(cv, t, r)]
+            g = [_rat_at(S, m, r), _rat_at(C, m, r)]
             lam1 = (g[0] * nk[1] - g[1] * nk[0]) / dn
             lam2 = (nj[0] * g[1] - nj[1] * g[0]) / dn
             if lam1 < 0 or lam2 < 0:
                 continue
-            dd = sp.Poly(sp.expand(sp.diff(num.as_expr(), t) * den), t)
-            curv = _poly_at(dd, r)
+            # At a root of Q, h'' = Q'(r) / (det m^3) and m > 0: its sign is that of Q'(r) det.
+            curv = _rat_at(dQ, [Rational(1)], r) * det
             self.claim(f"{where}: every compressive equilibrium strictly inside the arc is a strict "
                        "minimum of the height (the exit is the first barrier)", curv > 0,
                        f"an equilibrium that is not a minimum lies at t ~ {float(r):.6g}")
+
+
+def arc_height_slope(P1, P2, b, x, j: int, k: int, q: int):
+    """The height of the centre of mass along the sigma0-arc of rectangle ``(j, k)`` in chart ``q``.
+
+    Returns ``(C, S, m, Q, det)``, exact rational polynomials in the chart parameter ``t``
+    (coefficients low to high): the rotation is ``cos = C / m``, ``sin = S / m`` with
+    ``m = 1 + t^2`` (the half-angle parametrization turned by the quarter turn ``q``), and the
+    height's slope is ``dh/dt = Q / (det m^3)``, ``det = V_k x V_j`` the edges' cross product
+    (non-zero on an arc).  Finger 1's contact on edge ``j`` is ``u1 = U / (m det)`` from
+    ``R^T (x1 - x2) = p1 - p2``; the height is ``h = N / (det m^2)`` and
+    ``Q = N' m - 2 N m'``.  ``tests/test_verify.py`` checks this against a symbolic derivation.
+    """
+    cq, sq = _QUARTER[q % 4]
+    C = [Rational(cq), Rational(-2 * sq), Rational(-cq)]
+    S = [Rational(sq), Rational(2 * cq), Rational(-sq)]
+    m = [Rational(1), Rational(0), Rational(1)]
+    Pj, Vj, Pk, Vk = P1.vertex(j), P1.edge_vector(j), P2.vertex(k), P2.edge_vector(k)
+    w = sub(*x)
+    dP = (Pj[0] - Pk[0], Pj[1] - Pk[1])
+    RX = _padd(_padd(_scale(C, w[0]), _scale(S, w[1])), _scale(m, -dP[0]))
+    RY = _padd(_padd(_scale(S, -w[0]), _scale(C, w[1])), _scale(m, -dP[1]))
+    det = Vk[0] * Vj[1] - Vk[1] * Vj[0]
+    U = _padd(_scale(RX, -Vk[1]), _scale(RY, Vk[0]))
+    A = _padd(_scale(m, (b[0] - Pj[0]) * det), _scale(U, -Vj[0]))
+    B = _padd(_scale(m, (b[1] - Pj[1]) * det), _scale(U, -Vj[1]))
+    N = _padd(_pmul(S, A), _pmul(C, B))
+    Q = _trim(_padd(_pmul(_deriv(N), m), _scale(_pmul(N, _deriv(m)), -2)))
+    return C, S, m, Q, det
+
+
+def _scale(p, c):
+    return [c * x for x in p]
+
+
+def _deriv(p):
+    return [i * p[i] for i in range(1, len(p))]
 
 
 def _rat_at(num, den, x):
@@ -142,22 +163,3 @@ def _rat_at(num, den, x):
     v = x.as_rational() if isinstance(x, Algebraic) else x
     ev = lambda cs: sum(cf * v ** i for i, cf in enumerate(cs))  # noqa: E731
     return ev(num) / ev(den)
-
-
-def _poly_at(poly, r):
-    coeffs = [parse_rational(str(c)) for c in reversed(poly.all_coeffs())]
-    if isinstance(r, Algebraic) and not r.is_rational:
-        return r.apply_rational_function(coeffs, [1])
-    v = r.as_rational() if isinstance(r, Algebraic) else r
-    acc = 0
-    for cf in reversed(coeffs):
-        acc = acc * v + cf
-    return acc
-
-
-def _ratfun_at(expr, t, r):
-    import sympy as sp
-
-    num, den = sp.fraction(expr)
-    return _poly_at(sp.Poly(sp.expand(num), t), r) / _poly_at(sp.Poly(sp.expand(den), t), r)
-
