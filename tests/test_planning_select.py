@@ -151,3 +151,13 @@ def test_unproved_bounds_hold_the_proved_depth():
     lo, hi = g.depth_bracket if g.depth_bracket else (g.fast_depth, None)
     proved = api.depth(load_scene(g.scene), budget_seconds=60).depth
     assert compare(lo, proved) <= 0 and (hi is None or compare(proved, hi) <= 0)
+
+
+def test_proofs_run_side_by_side_on_a_pool():
+    """With workers the chosen grasps are proved in parallel, each to the same depth as a proof
+    run alone; the search statement says how the budget was shared."""
+    r = select(DIAMOND, top=2, rotations=2, budget_seconds=120, workers=2)
+    assert len(r.grasps) == 2 and "side by side on 2 processes" in r.search
+    for g in r.grasps:
+        assert g.depth_status == "proved"
+        assert compare(g.depth, api.depth(load_scene(g.scene), budget_seconds=120).depth) == 0

@@ -19,7 +19,8 @@ def add_arguments(c) -> None:
     c.add_argument("--top", type=int, default=5, metavar="N", help="how many grasps (distinct pieces) to certify")
     c.add_argument("--samples", type=int, default=4, help="grid intervals on each refined piece")
     c.add_argument("--tolerance", default="1/16", help="refinement spacing, a fraction of each piece")
-    c.add_argument("--workers", type=int, default=1, help="processes for the independent engine calls")
+    c.add_argument("--workers", type=int, default=1,
+                   help="processes for the independent engine calls (search, drop-offs, and the proofs side by side)")
     add_json_option(c)
     c.add_argument("--fast", action="store_true", help="skip the proofs: report fast lower bounds")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S",

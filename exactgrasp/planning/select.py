@@ -171,6 +171,7 @@ class _Runner:
 
     def __init__(self, workers: int):
         self.pool = None
+        self.workers = max(1, workers)
         if workers > 1:
             from concurrent.futures import ProcessPoolExecutor
 
@@ -269,8 +270,9 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
         ``seconds`` minus the time the search and the drop-offs took (nothing when they took
         it all; the search itself is not cut short).
     workers : int
-        Processes for the independent engine calls of the search and the drop-offs (``1``: this
-        process); the proofs run one after another in this process (they share one budget).
+        Processes for the independent engine calls of the search, the drop-offs and the proofs
+        (``1``: this process, the proofs one after another in ranking order; more: the proofs
+        run side by side, ``ceil(top / workers)`` waves sharing the budget equally).
 
     Returns
     -------
@@ -432,6 +434,18 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
         whose = f"{budget_seconds:g} s for the call"
     deadline = time.monotonic() + budget_seconds
     gs = []
+    if prove and runner.pool is not None and len(chosen) > 1 and budget_seconds > 0:
+        # With a pool the proofs run side by side: ``ceil(N / workers)`` waves share the budget
+        # equally (a proof stops at its share, so the last wave ends by the deadline).
+        waves = -(-len(chosen) // runner.workers)
+        share = budget_seconds / waves
+        futures = [runner.pool.submit(evaluate, pose.problem, seg, c.t, rotation=pose.rotation, mode=mode, prove=True,
+                                      dropoff=True, budget_seconds=share, max_boxes=max_boxes,
+                                      scene_mapping=pose.mapping, known_fast=(c.fast_depth, c.upper),
+                                      known_dropoff=(c.sigma1, c.margin))
+                   for c, pose, seg in chosen]
+        gs = [f.result() for f in futures]
+        chosen = []
     for i, (c, pose, seg) in enumerate(chosen):
         left = deadline - time.monotonic()
         run_proof = prove and left > 0
@@ -453,9 +467,11 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     nrot = len(res.rotations)
     M_text = f" >= {M}" if M is not None else ""
     proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
-    proofs = (f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget ({proved} of "
-              f"{len(res.grasps)} proved, the others reported by their certified bounds)") if prove \
-        else "not proved (certified bounds of the contour search)"
+    how = (f"proved side by side on {runner.workers} processes, {res.proof_seconds:.3g} s shared equally"
+           if prove and runner.pool is not None and len(res.grasps) > 1 else
+           f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget")
+    proofs = (f"{how} ({proved} of {len(res.grasps)} proved, the others reported by their certified "
+              "bounds)") if prove else "not proved (certified bounds of the contour search)"
     res.search = (f"{len(res.candidates)} exact rational candidates on {res.pieces} basket pieces"
                   f"{f' at {nrot} rational rotations' if nrot > 1 else ''}: each piece's two ends; on the "
                   f"{res.refined} pieces best so far a grid of {res.samples} intervals, then breakpoints of the "
