@@ -620,3 +620,18 @@ def test_the_arc_height_slope_is_the_symbolic_one(name):
             assert sp.cancel(as_poly(C) / as_poly(m) - c) == 0 and sp.cancel(as_poly(S) / as_poly(m) - sn) == 0
             checked += 1
     assert checked >= 4
+
+
+def test_the_tree_index_finds_exactly_the_touching_leaves():
+    # verify.escape.Index.touching (an integer-interval descent) against the pairwise rule touch()
+    # on every leaf of a real proof's tree: the sealed-region claim rests on it.
+    from exactgrasp.verify.escape import Index, decode_tree, touch
+
+    s = load_scene(str(ROOT / "examples" / "notched-block.json"))
+    cert = json.loads(json.dumps(depth_certificate(s, _depth(s))))
+    esc = cert["escape"]
+    leaves, splits = decode_tree(esc["tree"], esc["nodes"], "escape.tree")
+    index = Index(leaves, splits)
+    assert len(leaves) > 200
+    for key in leaves[:: max(1, len(leaves) // 120)]:
+        assert sorted(index.touching(key)) == [i for i, other in enumerate(leaves) if touch(other, key)]

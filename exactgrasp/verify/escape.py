@@ -195,9 +195,14 @@ class Boxes:
         vx, vy = self.x[f][0] - cx, self.x[f][1] - cy
         lever = sqrt_up(vx * vx + vy * vy) + sqrt_up(ax * ax + ay * ay)
         px, py = b[0] + co * vx + si * vy, b[1] - si * vx + co * vy
+        # Each component of a rotated normal is at most its length (co^2 + si^2 = 1 exactly), so
+        # rg <= nlen * reach: an edge the box is far from is passed with one product.
+        reach = ax + ay + dth * lever
         for a, e, n, e2, nlen in self.edges[f]:
             dx, dy = px - a[0], py - a[1]
             g = n[0] * dx + n[1] * dy
+            if abs(g) > nlen * reach:
+                continue
             s = e[0] * dx + e[1] * dy
             rot = dth * nlen * lever
             rg = abs(co * n[0] - si * n[1]) * ax + abs(si * n[0] + co * n[1]) * ay + rot
@@ -272,16 +277,47 @@ class Index:
         self.ordinal = {k: i for i, k in enumerate(leaves)}
 
     def touching(self, key: Key) -> List[int]:
+        """The leaves whose closed boxes share a point with ``key``'s (the rule of :func:`touch`).
+
+        The descent keeps each node's box as integer intervals in units of ``2^-MAX_LEVEL`` of
+        the domain (the angle over both charts, period ``2^(MAX_LEVEL+1)``), halved as it goes
+        down: the same test as :func:`touch`, without rebuilding the scales at every node."""
+        M = MAX_LEVEL
+        Lx, I, Ly, J, Lt, K = key
+        qx = (I << (M - Lx), (I + 1) << (M - Lx))
+        qy = (J << (M - Ly), (J + 1) << (M - Ly))
+        period = 2 << M
+        qt0, qt1 = K << (M - Lt), (K + 1) << (M - Lt)
+        # The query's angle interval and its images one period up and down.
+        a0, b0, a1, b1, a2, b2 = qt0, qt1, qt0 + period, qt1 + period, qt0 - period, qt1 - period
+        full = 1 << M
         out = []
-        stack = list(ROOTS)
+        stack = [(ROOTS[0], 0, full, 0, full, 0, full), (ROOTS[1], 0, full, 0, full, full, 2 * full)]
+        ordinal, splits = self.ordinal, self.splits
         while stack:
-            node = stack.pop()
-            if not touch(node, key):
+            node, x0, x1, y0, y1, t0, t1 = stack.pop()
+            if x0 > qx[1] or qx[0] > x1 or y0 > qy[1] or qy[0] > y1:
                 continue
-            if node in self.ordinal:
-                out.append(self.ordinal[node])
+            if (t0 > b0 or a0 > t1) and (t0 > b1 or a1 > t1) and (t0 > b2 or a2 > t1):
+                continue
+            o = ordinal.get(node)
+            if o is not None:
+                out.append(o)
+                continue
+            dim = splits[node]
+            lo, hi = children(node, dim)
+            if dim == 0:
+                xm = (x0 + x1) >> 1
+                stack.append((hi, xm, x1, y0, y1, t0, t1))
+                stack.append((lo, x0, xm, y0, y1, t0, t1))
+            elif dim == 1:
+                ym = (y0 + y1) >> 1
+                stack.append((hi, x0, x1, ym, y1, t0, t1))
+                stack.append((lo, x0, x1, y0, ym, t0, t1))
             else:
-                stack.extend(children(node, self.splits[node]))
+                tm = (t0 + t1) >> 1
+                stack.append((hi, x0, x1, y0, y1, tm, t1))
+                stack.append((lo, x0, x1, y0, y1, t0, tm))
         return out
 
     def containing(self, boxes: Boxes, cx, cy, chart: int, t) -> List[int]:
@@ -408,9 +444,10 @@ class EscapeClaims:
                              "some pose in it may have the part wholly below both fingers")
         self.claim("escape.region: no leaf touches the domain's boundary or can hold an escaped pose", True)
         walls = 0
+        sealed = set()  # walls already re-decided: a wall leaf touches several region leaves
         for i in reg:
             for j in index.touching(leaves[i]):
-                if region[j]:
+                if region[j] or j in sealed:
                     continue
                 key = leaves[j]
                 x0, x1, y0, y1, _, _, _ = boxes.box(key)
@@ -421,6 +458,7 @@ class EscapeClaims:
                                  + ("" if caged else " or wholly above the level"),
                                  boxes.blocked(key),
                                  "it is in neither and not in the region: the region is not sealed")
+                sealed.add(j)
         self.claim(f"escape.lower: {what} (the region is sealed; {walls} blocked walls re-decided exactly)", True)
 
     # -- the upper bound -------------------------------------------------------------------
