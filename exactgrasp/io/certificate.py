@@ -329,21 +329,8 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
         # Nothing proved (the budget ran out before even a lower bound): no escape entry.
         cert["escape"] = (escape_certificate_block(problem, esc)
                           if esc.certified or esc.caged or esc.lower is not None else None)
-    # The drop_off block certifies the water filling (paper section V: paper_sigma1); the proved
-    # opening's passage proof is not in the certificate yet (README, drop-off limits).
-    paper = getattr(dropoff, "paper_sigma1", None) if dropoff is not None else None
-    if paper is None and dropoff is not None and getattr(dropoff, "passage", None) is None:
-        paper = dropoff.sigma1
-    if dropoff is not None and dropoff.basket and paper is not None and dropoff.saddles:
-        cert["drop_off"] = {
-            "sigma1_squared": rational_to_text(dropoff.saddles[0].reached_at
-                                               if dropoff.saddles[0].reached_at is not None
-                                               else dropoff.saddles[0].sigma2),
-            "margin": exact_text(to_algebraic(paper) - to_algebraic(dropoff.sigma0)),
-            "saddles": [_saddle_entry(sd, n, n2) for sd in dropoff.saddles]}
-        if dropoff.pose is not None:
-            c, s_ = dropoff.pose["rotation"]
-            cert["drop_off"]["rotation"] = [exact_text(c), exact_text(s_)]
+    if dropoff is not None:
+        _dropoff_entries(cert, problem, dropoff)
     return cert
 
 
@@ -433,3 +420,190 @@ def escape_certificate_block(problem, proof) -> Dict[str, Any]:
     else:
         out["upper"] = None
     return out
+
+
+def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
+    """The ``passage`` entry: the box proof of the drop-off opening (:mod:`exactgrasp.verify.passage`).
+
+    ``proof`` is a :class:`~exactgrasp.basket.proved_dropoff.PassageProof` that still holds its
+    box tree.  The 4-D k-d tree (``proofs/passage.md`` section 2) is written in preorder over the
+    four root boxes as 3-bit codes (``0`` a leaf, ``1``/``2``/``3``/``4``: halve ``x``/``y``/``t``/
+    ``lambda``, lower half first), pruned to the subtrees that hold a leaf the proof uses: the
+    lower bound's region at ``lam_lower``, every leaf adjacent to it and, when the region
+    reaches the domain's side on the basket side, every basket-side leaf on that side; the
+    upper bound's chain.  ``region`` is a bit mask over the written leaves, ``null`` when
+    ``lam_lower`` is 1 (the lower bound ``sigma1 >= sigma0`` is the definition, no evidence).
+    ``None`` when the proof holds nothing to check (no frame, or no tree).
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, problem_of
+    >>> from exactgrasp.basket.proved_dropoff import prove_drop_off
+    >>> p = problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                             "fingers": [["1", "-1"], ["3", "-1"]]}))
+    >>> b = passage_certificate_block(p, prove_drop_off(p, max_boxes=3000))
+    >>> b["method"], b["frame"]["fixed"], b["certified"], b["lam_lower"]
+    ('passage-boxes/1', 0, False, '1')
+    """
+    import numpy as np
+
+    from ..basket.boxes import PASSAGE_ROOTS, passage_child_keys
+    from ..numbers import rational_to_text
+
+    tree = proof.tree
+    fr = proof.frame
+    if tree is None or fr is None or proof.lam_lower is None:
+        return None
+    with_region = proof.lam_lower != 1
+    region = set(int(i) for i in proof.region) if with_region else set()
+    kept = set(region)
+    if region:
+        u, v = tree.edges()
+        on = np.zeros(tree.n, dtype=bool)
+        on[list(region)] = True
+        kept |= set(np.concatenate([v[on[u]], u[on[v]]]).tolist())
+        n = tree.n
+        side = tree.alive[:n] & tree.boundary[:n] & tree.upper_side[:n]
+        if side[list(region)].any():
+            # The region reaches the outer region: the checker re-decides every leaf beside it.
+            kept |= set(np.flatnonzero(side).tolist())
+    kept |= set(int(i) for i in proof.chain)
+    parents = {}
+    for key, dim in tree.splits.items():
+        for ck in passage_child_keys(key, dim):
+            parents[ck] = key
+    ancestors = set()
+    for key in (tree.key(i) for i in kept):
+        p = parents.get(key)
+        while p is not None and p not in ancestors:
+            ancestors.add(p)
+            p = parents.get(p)
+    codes: List[int] = []
+    ordinal: Dict[Any, int] = {}
+    mask: List[int] = []
+    stack = list(PASSAGE_ROOTS[::-1])
+    while stack:
+        key = stack.pop()
+        if key in ancestors:
+            dim = tree.splits[key]
+            codes.append(dim + 1)
+            lo, hi = passage_child_keys(key, dim)
+            stack.append(hi)
+            stack.append(lo)
+            continue
+        codes.append(0)
+        ordinal[key] = len(mask)
+        idx = tree.index.get(key)
+        mask.append(1 if idx is not None and idx in region else 0)
+    d = tree.domain
+    q = rational_to_text
+    out: Dict[str, Any] = {
+        "method": "passage-boxes/1",
+        "frame": {"origin": [q(fr.origin[0]), q(fr.origin[1])], "d": [q(fr.d[0]), q(fr.d[1])],
+                  "fixed": int(fr.fixed)},
+        "domain": {"x0": q(d.x0), "size": q(d.size), "width": q(d.width)},
+        "nodes": len(codes),
+        "tree": _pack(codes, 3),
+        "region": _pack(mask, 1) if with_region else None,
+        "lam_lower": q(proof.lam_lower),
+        "certified": bool(proof.certified),
+        "budget": proof.budget,
+    }
+    if proof.certified:
+        lift = proof.lift
+        out["lam_upper"] = q(proof.lam_upper)
+        out["lift"] = {"dc": [q(lift.dc[0]), q(lift.dc[1])], "dt": q(lift.dt), "length": q(lift.length)}
+        out["chain"] = [ordinal[tree.key(int(i))] for i in proof.chain]
+        out["mu"] = exact_text(proof.mu)
+        out["sigma1"] = exact_text(proof.sigma1)
+        out["critical"] = [{"kind": str(c.kind), "features": [list(f) if f is not None else None for f in c.features]}
+                           for c in proof.critical]
+    else:
+        # A budget stopped the proof: the lower bound is the claim, no upper one.
+        out["lam_upper"] = None
+    return out
+
+
+def _pack(values: List[int], width: int) -> str:
+    """``values`` as ``width``-bit codes, most significant first, zero-padded to whole bytes, base64."""
+    import base64
+
+    bits = 0
+    for x in values:
+        bits = (bits << width) | x
+    total = width * len(values)
+    nbytes = (total + 7) // 8
+    bits <<= 8 * nbytes - total
+    return base64.b64encode(bits.to_bytes(nbytes, "big")).decode("ascii")
+
+
+def dropoff_certificate(scene, dres) -> Dict[str, Any]:
+    """The certificate of a drop-off result alone (``exactgrasp drop-off --certificate``).
+
+    The format and the entries are those of :func:`depth_certificate` (``scene``, ``basket``,
+    ``sigma0_squared``, ``h0``; the proved opening's ``passage``, or the water filling's
+    ``drop_off`` when no proof ran) without the depth's entries (``stances``, ``depth``,
+    ``trace``, ``escape``...): :func:`exactgrasp.verify.verify` checks the claims present.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, drop_off
+    >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                 "fingers": [["1", "-1"], ["3", "-1"]]})
+    >>> c = dropoff_certificate(s, drop_off(s, fast=True))
+    >>> c["format"], c["drop_off"]["sigma1_squared"], "depth" in c
+    ('exactgrasp-certificate/3', '8', False)
+    """
+    from ..api import problem_of
+    from ..numbers import rational_to_text
+
+    problem = problem_of(scene)
+    P1, P2 = problem.polygons
+    mapping = problem_mapping(problem)
+    if not (P2 is P1 or P2.vertices == P1.vertices):
+        two = {}
+        for key, value in mapping.items():
+            two[key] = value
+            if key == "vertices":
+                two["finger2_vertices"] = [[rational_to_text(x), rational_to_text(y)] for x, y in P2.vertices]
+        mapping = two
+    cert: Dict[str, Any] = {"format": "exactgrasp-certificate/3", "scene": mapping}
+    if not dres.basket:
+        from .report import grasp_json
+
+        cert["basket"] = False
+        cert["reason"] = dres.reason
+        cert["grasp"] = grasp_json(dres.grasp)
+        return cert
+    cert["basket"] = True
+    cert["sigma0_squared"] = rational_to_text(problem.sigma0_squared)
+    cert["h0"] = rational_to_text(problem.center_of_mass[1])
+    _dropoff_entries(cert, problem, dres)
+    return cert
+
+
+def _dropoff_entries(cert: Dict[str, Any], problem, dropoff) -> None:
+    """``passage`` (the proved opening) or ``drop_off`` (the water filling, when no proof ran)."""
+    from ..numbers import rational_to_text
+
+    P1, P2 = problem.polygons
+    n, n2 = P1.n, P2.n
+    proof = getattr(dropoff, "passage", None)
+    if proof is not None:
+        # The proved opening supersedes the water filling: the certificate states sigma1 (or its
+        # proved bracket) with the box evidence; paper_sigma1 is in the report, not claimed here.
+        cert["passage"] = passage_certificate_block(problem, proof)
+        return
+    paper = getattr(dropoff, "paper_sigma1", None)
+    if paper is None:
+        paper = dropoff.sigma1
+    if dropoff.basket and paper is not None and dropoff.saddles:
+        cert["drop_off"] = {
+            "sigma1_squared": rational_to_text(dropoff.saddles[0].reached_at
+                                               if dropoff.saddles[0].reached_at is not None
+                                               else dropoff.saddles[0].sigma2),
+            "margin": exact_text(to_algebraic(paper) - to_algebraic(dropoff.sigma0)),
+            "saddles": [_saddle_entry(sd, n, n2) for sd in dropoff.saddles]}
+        if dropoff.pose is not None:
+            c, s_ = dropoff.pose["rotation"]
+            cert["drop_off"]["rotation"] = [exact_text(c), exact_text(s_)]

@@ -110,6 +110,7 @@ from ._base import (FORMAT, FORMAT2, FORMAT3, FORMATS, UNCHECKABLE, Base, Verify
                     _malformed, _text, cone_feasible)
 from .dropoff import DropOffClaims
 from .escape import EscapeClaims, ProvedDepthClaims
+from .passage import PassageClaims
 from .route import RouteClaims
 from .scene import SceneClaims
 from .stances import StanceClaims
@@ -117,13 +118,20 @@ from .trace import TraceClaims
 
 __all__ = ["verify", "VerifyReport", "FORMAT", "FORMAT2", "FORMAT3", "FORMATS", "UNCHECKABLE", "Checker"]
 
+#: The depth's entries: a drop-off certificate (format /3 without ``depth``) has none of them.
+DEPTH_KEYS = ("stances", "first_puncture", "path", "limiting", "order", "trace", "escape", "fast_depth", "caged",
+              "critical")
+
 #: The name the checker's tests know for the exact cone-feasibility test.
 _cone_feasible = cone_feasible
 
 
 class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims, EscapeClaims, ProvedDepthClaims,
-              Base):
+              PassageClaims, Base):
     """Every claim family of a certificate, run in order by :meth:`run`."""
+
+    #: Whether the certificate states the depth (a drop-off certificate does not).
+    depth_claims = True
 
     def run(self) -> None:
         fmt = self.cert.get("format")
@@ -142,14 +150,23 @@ class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims
         self.h0 = self.num(_get(self.cert, "h0", str, ""), "h0")
         self.claim("h0 is the centre-of-mass height", self.h0 == self.b[1],
                    f"stated {_text(self.h0)}, centre of mass y = {_text(self.b[1])}")
-        self.stances()
-        self.order()
-        self.depth()
-        self.trace()
+        if fmt == FORMAT3 and "depth" not in self.cert and ("passage" in self.cert or "drop_off" in self.cert):
+            # A drop-off certificate (``exactgrasp drop-off --certificate``): no depth claims.
+            for key in DEPTH_KEYS:
+                if key in self.cert:
+                    raise _malformed(f"{key!r} without 'depth' (a drop-off certificate states no depth claims)",
+                                     key)
+            self.depth_claims = False
+        else:
+            self.stances()
+            self.order()
+            self.depth()
+            self.trace()
         self.drop_off()
-        if fmt == FORMAT3:
+        if fmt == FORMAT3 and self.depth_claims:
             self.escape()
             self.proved_depth()
+        self.passage()
 
     # -- the traced contour ------------------------------------------------------------
 
@@ -210,7 +227,9 @@ def _what_is_proved(cert: Mapping, ch: Checker):
         return proved, ["the fingers do not form a basket grasp (a negative claim; the certificate "
                         "carries no evidence for it)"]
     unchecked: list = []
-    if cert.get("format") != FORMAT3:
+    if not ch.depth_claims:
+        pass  # a drop-off certificate: it states no depth
+    elif cert.get("format") != FORMAT3:
         # The depth of formats /1 and /2 is the contour search's: the escape is not proved.
         unchecked.append("that 'depth' is the part's escape height (formats /1 and /2 state the contour "
                          "search's value; format /3 proves the escape)")
@@ -241,5 +260,35 @@ def _what_is_proved(cert: Mapping, ch: Checker):
         unchecked.append("the drop-off block is the paper's water filling (paper_sigma1): its saddle is checked "
                          "to be a squeezing equilibrium at that opening, but not that it is the lowest one "
                          "reachable from the basket; the proved passage opening (drop-off's sigma1) is not "
-                         "in the certificate")
+                         "in this certificate (it is written when the proof runs: drop-off without --fast)")
+    pr = ch.passage_result
+    if pr is not None:
+        _passage_statements(cert, ch, pr, proved, unchecked)
     return proved, unchecked
+
+
+def _passage_statements(cert: Mapping, ch: Checker, pr, proved: list, unchecked: list) -> None:
+    """What the checked passage claims prove about the drop-off opening ``sigma1``."""
+    from ..numbers import Algebraic
+
+    if pr.get("empty"):
+        unchecked.append("the drop-off opening: the passage entry is null (the proof found no basket side: "
+                         "a vertical finger line through the centre of mass), nothing about sigma1 is proved")
+        return
+    sigma0 = Algebraic.sqrt(ch.sigma0_sq)
+    lo, hi = pr["lam_lower"], pr["lam_upper"]
+
+    def times(lam) -> str:
+        return f"{_text(lam)} sigma0 (= {(sigma0 * lam).to_decimal(12)})"
+
+    low = "sigma1 >= sigma0" if pr["closed"] else f"sigma1 > {times(lo)}"
+    if pr["unique"]:
+        proved.append(f"{low}, sigma1 <= {times(hi)} (the passage boxes: no passage below, a passage at the "
+                      "upper opening)")
+        proved.append(f"sigma1 = {cert['passage']['sigma1']} (the drop-off opening: (sigma1/sigma0)^2 = "
+                      f"{cert['passage']['mu']} is the only candidate opening inside the proved bracket)")
+        return
+    proved.append(low + ("" if hi is None else f", sigma1 <= {times(hi)}"))
+    why = {"budget_seconds": "the time budget", "max_boxes": "the box budget"}.get(pr.get("budget"), "the search")
+    unchecked.append(f"the drop-off opening's exact value: {why} stopped the proof, only the bracket above is "
+                     "certified")

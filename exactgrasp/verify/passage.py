@@ -1,0 +1,696 @@
+"""Passage claims: the box proof of the drop-off opening ``sigma1``, re-checked exactly.
+
+The ``passage`` entry of a certificate (:func:`exactgrasp.io.certificate.passage_certificate_block`)
+states a bracket ``lam_lower < sigma1 / sigma0 <= lam_upper`` of the drop-off opening and the
+evidence for both sides, in the *normalised frame* of ``proofs/passage.md`` section 1 (fixed
+finger at the origin, the other at ``(lambda, 0)``, basket side ``y > 0``):
+
+``frame``
+    ``{"origin", "d", "fixed"}``: the similarity ``z -> M (z - origin)``, ``M = [[dx, dy], [-dy,
+    dx]] / |d|^2``; re-derived here from the scene's fingers and centre of mass and compared.
+``domain``
+    ``{"x0", "size", "width"}``: centre positions ``[x0, x0 + size] x [-size/2, size/2]``,
+    openings ``lambda`` in ``[1, 1 + width]``.
+``tree``, ``nodes``
+    The 4-D k-d tree, 3-bit codes in preorder (``0`` a leaf, ``1``..``4`` halve ``x``, ``y``,
+    ``t``, ``lambda``, lower half first) over the four root boxes (chart 0 below and above the
+    finger line, then chart 1 likewise), base64 of the bits, most significant first.
+``region``
+    A bit mask over the leaves in preorder: the lower bound's region at ``lam_lower`` (``null``
+    when ``lam_lower`` is 1: ``sigma1 >= sigma0`` holds by definition).
+``lift``, ``chain``, ``lam_upper``
+    The upper bound: an exact free motion off both fingers at ``lambda = 1`` (original frame,
+    as the escape's) and a chain of leaves (ordinals) ending where the part has passed.
+``mu``, ``sigma1``, ``critical``
+    The claimed ``(sigma1 / sigma0)^2``, ``sigma1`` and the candidate stance(s) at it.
+
+Every box the proof relies on is re-decided here in exact rational arithmetic, with this
+module's own predicates written from ``proofs/passage.md`` sections 2--4 (square roots only as
+rational bounds on the sound side): the region holds the leaves containing ``(q0, 1)``; none of
+its leaves can hold a Passed pose, and none below the line touches the domain's side; every leaf
+adjacent to it (across ``y = 0`` only through the gap ``0 < x < lambda``) is in it, blocked, or
+starts above ``lam_lower`` -- and, when the region reaches the domain's side above the line (the
+outer region), so is every leaf there.  The lift is free (the roots of one cubic per edge, as
+the escape's) and keeps to one side of the finger line; the chain's leaves are free with
+``lambda_hi <= lam_upper``, consecutive ones adjacent by the same rule, the first holds the
+lift's end at ``lambda = 1`` and the last is Passed.  Then the checker's own enumeration of the
+candidate openings (:mod:`.passage_values`) must find the claimed ``mu`` the only one in the
+bracket.  Nothing here imports the engine (``exactgrasp.basket``).
+"""
+from __future__ import annotations
+
+import base64
+import binascii
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+from ..geometry.polygon import point_in_polygon
+from ..numbers import Rational
+from ..numbers.algebraic import real_roots
+from ..numbers.kernel import OrderKey, compare
+
+from ._base import _get, _malformed, _text
+from .escape import _between, _lift_polys, _padd, _trim, sqrt_up
+from .passage_values import PASSAGE_KINDS, passage_values
+
+#: Decoding limits (a certificate is untrusted input).
+MAX_NODES = 20_000_000
+MAX_LEVEL = 64
+MAX_CHAIN = 1_000_000
+MAX_CRITICAL = 10_000
+
+_MPQ = type(Rational(0))
+
+PKey = Tuple[int, int, int, int, int, int, int, int]
+#: Chart 0 below / above the finger line, chart 1 below / above (``y`` halved once).
+ROOTS: Tuple[PKey, ...] = ((0, 0, 1, 0, 0, 0, 0, 0), (0, 0, 1, 1, 0, 0, 0, 0),
+                           (0, 0, 1, 0, 0, 1, 0, 0), (0, 0, 1, 1, 0, 1, 0, 0))
+
+
+def children(key: PKey, dim: int) -> Tuple[PKey, PKey]:
+    """The two halves of a box split along ``dim`` (0 ``x``, 1 ``y``, 2 ``t``, 3 ``lambda``)."""
+    a, b = list(key), list(key)
+    a[2 * dim] += 1
+    b[2 * dim] += 1
+    a[2 * dim + 1] = 2 * key[2 * dim + 1]
+    b[2 * dim + 1] = 2 * key[2 * dim + 1] + 1
+    return tuple(a), tuple(b)
+
+
+def decode_tree(data: str, nodes: int, where: str):
+    """``(leaves, splits)``: the leaf keys in preorder and ``{key: dim}`` of the split nodes."""
+    if not isinstance(nodes, int) or isinstance(nodes, bool) or not 0 < nodes <= MAX_NODES:
+        raise _malformed(f"'nodes' must be an integer in 1..{MAX_NODES}", where)
+    try:
+        raw = base64.b64decode(data, validate=True)
+    except (binascii.Error, ValueError):
+        raise _malformed("'tree' is not valid base64", where) from None
+    if len(raw) != (3 * nodes + 7) // 8:
+        raise _malformed(f"'tree' holds {len(raw)} bytes, {nodes} nodes need {(3 * nodes + 7) // 8}", where)
+    bits = int.from_bytes(raw, "big")
+    total = 8 * len(raw)
+    pos = 0
+    leaves: List[PKey] = []
+    splits: Dict[PKey, int] = {}
+    stack: List[PKey] = list(ROOTS[::-1])
+    while stack:
+        key = stack.pop()
+        if pos >= nodes:
+            raise _malformed("'tree' ends before every node is decoded", where)
+        code = (bits >> (total - 3 * pos - 3)) & 7
+        pos += 1
+        if code == 0:
+            leaves.append(key)
+            continue
+        if code > 4:
+            raise _malformed(f"'tree' holds code {code} (0 a leaf, 1..4 a split)", where)
+        dim = code - 1
+        if key[2 * dim] >= MAX_LEVEL:
+            raise _malformed(f"'tree' splits a coordinate more than {MAX_LEVEL} times", where)
+        splits[key] = dim
+        lo, hi = children(key, dim)
+        stack.append(hi)
+        stack.append(lo)
+    if pos != nodes:
+        raise _malformed(f"'tree' states {nodes} nodes but its codes describe {pos}", where)
+    if total > 3 * nodes and bits & ((1 << (total - 3 * nodes)) - 1):
+        raise _malformed("'tree' has non-zero padding bits", where)
+    return leaves, splits
+
+
+def decode_mask(data: str, count: int, where: str) -> List[bool]:
+    try:
+        raw = base64.b64decode(data, validate=True)
+    except (binascii.Error, ValueError):
+        raise _malformed("not valid base64", where) from None
+    if len(raw) != (count + 7) // 8:
+        raise _malformed(f"holds {len(raw)} bytes, {count} leaves need {(count + 7) // 8}", where)
+    bits = int.from_bytes(raw, "big")
+    total = 8 * len(raw)
+    if total > count and bits & ((1 << (total - count)) - 1):
+        raise _malformed("non-zero padding bits", where)
+    return [bool((bits >> (total - 1 - i)) & 1) for i in range(count)]
+
+
+def upper_side(key: PKey) -> bool:
+    """The box lies in ``y >= 0`` (``y = 0`` is the middle grid plane: ``J >= 2^(Ly - 1)``)."""
+    return key[3] >= 1 << (key[2] - 1)
+
+
+def _overlap(la: int, ia: int, lb: int, ib: int) -> Optional[Tuple[int, int, int]]:
+    """The common closed interval of two dyadic cells, as ``(lo, hi, level)`` in units of
+    ``2^-level`` of the root, or ``None`` when they are disjoint."""
+    lc = max(la, lb)
+    sa, sb = 1 << (lc - la), 1 << (lc - lb)
+    lo, hi = max(ia * sa, ib * sb), min((ia + 1) * sa, (ib + 1) * sb)
+    return (lo, hi, lc) if lo <= hi else None
+
+
+class PassageBoxes:
+    """Exact box geometry and predicates in the normalised frame (``proofs/passage.md`` section 2)."""
+
+    def __init__(self, polys, b, domain) -> None:
+        #: ``polys[0]``: the fixed finger's polygon (finger at the origin), ``polys[1]`` the other's.
+        self.polys = polys
+        self.b = b
+        self.x0, self.size, self.width = domain
+        self.edges = []
+        for P in polys:
+            rows = []
+            n = len(P)
+            for j in range(n):
+                a, c = P[j], P[(j + 1) % n]
+                e = (c[0] - a[0], c[1] - a[1])
+                e2 = e[0] * e[0] + e[1] * e[1]
+                rows.append((a, e, (-e[1], e[0]), e2, sqrt_up(e2)))
+            self.edges.append(rows)
+        self.verts = [[(v[0] - b[0], v[1] - b[1], sqrt_up((v[0] - b[0]) ** 2 + (v[1] - b[1]) ** 2)) for v in P]
+                      for P in polys]
+        #: Per polygon, a rational upper bound of its reach ``max |v - b|``.
+        self.reach = [max(r for _, _, r in V) for V in self.verts]
+
+    def box(self, key: PKey) -> Tuple:
+        """``(x_lo, x_hi, y_lo, y_hi, chart, t_lo, t_hi, lam_lo, lam_hi)``, exact."""
+        Lx, i, Ly, j, Lt, K, Ll, q = key
+        hx, hy, hl = self.size / (1 << Lx), self.size / (1 << Ly), self.width / (1 << Ll)
+        chart = K >> Lt
+        kk = K - (chart << Lt)
+        ht = Rational(2, 1 << Lt)
+        y0 = -self.size / 2
+        return (self.x0 + i * hx, self.x0 + (i + 1) * hx, y0 + j * hy, y0 + (j + 1) * hy, chart,
+                -1 + kk * ht, -1 + (kk + 1) * ht, 1 + q * hl, 1 + (q + 1) * hl)
+
+    def contains(self, key: PKey, x, y, chart: int, t, lam) -> bool:
+        b = self.box(key)
+        return (b[4] == chart and b[0] <= x <= b[1] and b[2] <= y <= b[3] and b[5] <= t <= b[6]
+                and b[7] <= lam <= b[8])
+
+    def touches_side(self, key: PKey) -> bool:
+        """The box touches the domain's side (an extreme ``x`` or ``y`` cell)."""
+        Lx, i, Ly, j = key[:4]
+        return i == 0 or j == 0 or i == (1 << Lx) - 1 or j == (1 << Ly) - 1
+
+    def _centre(self, key: PKey):
+        x0, x1, y0, y1, chart, t0, t1, l0, l1 = self.box(key)
+        tm = (t0 + t1) / 2
+        m = 1 + tm * tm
+        co, si = (1 - tm * tm) / m, 2 * tm / m
+        if chart == 1:
+            co, si = -co, -si
+        # |theta - theta_m| <= 2 |t - t_m| <= t1 - t0 (theta = 2 atan t has slope at most 2).
+        return ((x0 + x1) / 2, (y0 + y1) / 2, (l0 + l1) / 2, (x1 - x0) / 2, (y1 - y0) / 2, (l1 - l0) / 2,
+                co, si, t1 - t0)
+
+    def _finger(self, f: int, c) -> Tuple[bool, bool]:
+        """``(missed, inside)`` for finger ``f`` (0 the fixed one, 1 the opening one): its image of
+        the box crosses no edge of its polygon / its position at the box centre is inside."""
+        cx, cy, lm, ax, ay, al, co, si, dth = c
+        b = self.b
+        # The finger's offset from the centre of mass: (0 - c) or (lambda - c_x, -c_y).
+        vx = (lm if f else 0) - cx
+        vy = -cy
+        hx = ax + (al if f else 0)
+        v2 = vx * vx + vy * vy
+        hd = sqrt_up(hx * hx + ay * ay)
+        # |p - b| = |offset| >= |v_m| - |h| > reach: the finger misses the polygon in the box.
+        far = self.reach[f] + hd
+        if v2 > far * far:
+            return True, False
+        lever = sqrt_up(v2) + hd
+        px, py = b[0] + co * vx + si * vy, b[1] - si * vx + co * vy
+        for a, e, n, e2, nlen in self.edges[f]:
+            dx, dy = px - a[0], py - a[1]
+            g = n[0] * dx + n[1] * dy
+            rot = dth * nlen * lever
+            rg = abs(co * n[0] - si * n[1]) * hx + abs(si * n[0] + co * n[1]) * ay + rot
+            if abs(g) > rg:
+                continue
+            s = e[0] * dx + e[1] * dy
+            rs = abs(co * e[0] - si * e[1]) * hx + abs(si * e[0] + co * e[1]) * ay + rot
+            if s + rs < 0 or s - rs > e2:
+                continue
+            return False, False
+        return True, point_in_polygon(self.polys[f], (px, py), strict=True)
+
+    def free(self, key: PKey) -> bool:
+        """No pose of the closed box has a finger in the interior of its polygon."""
+        c = self._centre(key)
+        for f in (0, 1):
+            missed, inside = self._finger(f, c)
+            if not missed or inside:
+                return False
+        return True
+
+    def blocked(self, key: PKey) -> bool:
+        """Every pose of the closed box has a finger in the interior of its polygon."""
+        c = self._centre(key)
+        for f in (0, 1):
+            missed, inside = self._finger(f, c)
+            if missed and inside:
+                return True
+        return False
+
+    def _heights(self, key: PKey, f: int):
+        """Per vertex of polygon ``f``: a lower and an upper bound of its height over the box."""
+        cx, cy, lm, ax, ay, al, co, si, dth = self._centre(key)
+        for vx, vy, vlen in self.verts[f]:
+            wy = cy + si * vx + co * vy
+            r = dth * vlen
+            yield wy - ay - r, wy + ay + r
+
+    def cannot_hold_passed(self, key: PKey) -> bool:
+        """Some vertex is at ``y >= 0`` in every pose of the box (so none is Passed)."""
+        _, y0, _, _, _, _, _, _, _ = self.box(key)
+        for f in (0, 1):
+            if y0 - self.reach[f] >= 0:
+                return True
+            if any(lo >= 0 for lo, _ in self._heights(key, f)):
+                return True
+        return False
+
+    def passed(self, key: PKey) -> bool:
+        """Free, and every vertex of both polygons strictly below the line in every pose."""
+        if not self.free(key):
+            return False
+        _, _, _, y1, _, _, _, _, _ = self.box(key)
+        for f in (0, 1):
+            if y1 + self.reach[f] < 0:
+                continue
+            if not all(hi < 0 for _, hi in self._heights(key, f)):
+                return False
+        return True
+
+    def adjacent(self, a: PKey, b: PKey) -> bool:
+        """The closed boxes share a point (the angle periodic over both charts) and, on opposite
+        sides of ``y = 0``, their shared face holds a point with ``0 < x < lambda`` (the gap)."""
+        ox = _overlap(a[0], a[1], b[0], b[1])
+        if ox is None or _overlap(a[2], a[3], b[2], b[3]) is None:
+            return False
+        ol = _overlap(a[6], a[7], b[6], b[7])
+        if ol is None:
+            return False
+        la, lb = a[4], b[4]
+        lc = max(la, lb)
+        sa, sb = 1 << (lc - la), 1 << (lc - lb)
+        period = 1 << (lc + 1)
+        a0, a1 = a[5] * sa, (a[5] + 1) * sa
+        b0, b1 = b[5] * sb, (b[5] + 1) * sb
+        if not any(max(a0, b0 + s * period) <= min(a1, b1 + s * period) for s in (0, 1, -1)):
+            return False
+        if upper_side(a) == upper_side(b):
+            return True
+        # The common x-interval [A0, A1] and the common lambda-interval's top L1, exact.
+        A0 = self.x0 + self.size * Rational(ox[0], 1 << ox[2])
+        A1 = self.x0 + self.size * Rational(ox[1], 1 << ox[2])
+        L1 = 1 + self.width * Rational(ol[1], 1 << ol[2])
+        return A1 > 0 and A0 < L1
+
+
+def _cell_overlap_possible(node: PKey, key: PKey) -> bool:
+    """Whether the closed boxes of a tree node and a leaf share a point (the gap rule ignored:
+    a pruning test for the descent, the leaves themselves are tested with ``adjacent``)."""
+    if _overlap(node[0], node[1], key[0], key[1]) is None or _overlap(node[2], node[3], key[2], key[3]) is None:
+        return False
+    if _overlap(node[6], node[7], key[6], key[7]) is None:
+        return False
+    la, lb = node[4], key[4]
+    lc = max(la, lb)
+    sa, sb = 1 << (lc - la), 1 << (lc - lb)
+    period = 1 << (lc + 1)
+    a0, a1 = node[5] * sa, (node[5] + 1) * sa
+    b0, b1 = key[5] * sb, (key[5] + 1) * sb
+    return any(max(a0, b0 + s * period) <= min(a1, b1 + s * period) for s in (0, 1, -1))
+
+
+class PassageIndex:
+    """The decoded tree, queried for the leaves adjacent to a leaf or holding a configuration."""
+
+    def __init__(self, leaves: Sequence[PKey], splits) -> None:
+        self.splits = splits
+        self.ordinal = {k: i for i, k in enumerate(leaves)}
+
+    def adjacent(self, boxes: PassageBoxes, key: PKey) -> List[int]:
+        out = []
+        stack = list(ROOTS)
+        while stack:
+            node = stack.pop()
+            if not _cell_overlap_possible(node, key):
+                continue
+            if node in self.ordinal:
+                if node != key and boxes.adjacent(node, key):
+                    out.append(self.ordinal[node])
+            else:
+                stack.extend(children(node, self.splits[node]))
+        return out
+
+    def containing(self, boxes: PassageBoxes, x, y, chart: int, t, lam) -> List[int]:
+        out = []
+        stack = [r for r in ROOTS if (r[5] >> r[4]) == chart]
+        while stack:
+            node = stack.pop()
+            if not boxes.contains(node, x, y, chart, t, lam):
+                continue
+            if node in self.ordinal:
+                out.append(self.ordinal[node])
+            else:
+                stack.extend(children(node, self.splits[node]))
+        return out
+
+
+def expected_frame(x1, x2, b):
+    """``(origin, d, fixed)`` of ``proofs/passage.md`` section 1, or ``None`` (a vertical finger
+    line through the centre of mass: no basket side)."""
+    d = (x2[0] - x1[0], x2[1] - x1[1])
+    if d[0] > 0:
+        return x1, d, 0
+    if d[0] < 0:
+        return x2, (-d[0], -d[1]), 1
+    y = d[0] * (b[1] - x1[1]) - d[1] * (b[0] - x1[0])  # |d|^2 times b's y in the frame of x1
+    if y > 0:
+        return x1, d, 0
+    if y < 0:
+        return x2, (-d[0], -d[1]), 1
+    return None
+
+
+def _map(origin, d, z):
+    n = d[0] * d[0] + d[1] * d[1]
+    x, y = z[0] - origin[0], z[1] - origin[1]
+    return ((d[0] * x + d[1] * y) / n, (-d[1] * x + d[0] * y) / n)
+
+
+def _in_hull(points, p) -> bool:
+    """Whether ``p`` lies in the closed convex hull of ``points`` (exact, monotone chain)."""
+    pts = sorted(set(points))
+    if len(pts) < 3:
+        return p in pts
+
+    def cr(o, a, c):
+        return (a[0] - o[0]) * (c[1] - o[1]) - (a[1] - o[1]) * (c[0] - o[0])
+
+    lower: List[Any] = []
+    for q in pts:
+        while len(lower) >= 2 and cr(lower[-2], lower[-1], q) <= 0:
+            lower.pop()
+        lower.append(q)
+    upper: List[Any] = []
+    for q in reversed(pts):
+        while len(upper) >= 2 and cr(upper[-2], upper[-1], q) <= 0:
+            upper.pop()
+        upper.append(q)
+    hull = lower[:-1] + upper[:-1]
+    return all(cr(hull[i], hull[(i + 1) % len(hull)], p) >= 0 for i in range(len(hull)))
+
+
+class PassageClaims:
+    """The ``passage`` family; see the module docstring.  Sets ``passage_result``."""
+
+    #: ``None`` (no passage entry), else a dict: ``lam_lower``, ``lam_upper`` (or ``None``),
+    #: ``closed`` (the lower bound is ``sigma1 >= sigma0``), ``mu``/``sigma1`` (claimed, or
+    #: ``None``), ``unique`` (the checker's enumeration confirmed the claimed value).
+    passage_result = None
+
+    def passage(self) -> None:
+        if "passage" not in self.cert:
+            return
+        psg = self.cert["passage"]
+        if psg is None:
+            # The proof ran and holds nothing (no basket side): no claim about the opening.
+            self.passage_result = {"empty": True}
+            return
+        where = "passage"
+        if not isinstance(psg, dict):
+            raise _malformed("'passage' must be an object or null", where)
+        method = _get(psg, "method", str, where)
+        if method != "passage-boxes/1":
+            raise _malformed(f"unknown method {method!r} (expected 'passage-boxes/1')", f"{where}.method")
+        polys, b = self._passage_frame(psg, where)
+        dom = _get(psg, "domain", dict, where)
+        x0, size, width = (self._prat(_get(dom, k, str, f"{where}.domain"), f"{where}.domain.{k}")
+                           for k in ("x0", "size", "width"))
+        lam_lower = self._prat(_get(psg, "lam_lower", str, where), f"{where}.lam_lower")
+        certified = _get(psg, "certified", bool, where)
+        upper_t = psg.get("lam_upper", "missing")
+        if upper_t == "missing":
+            raise _malformed("missing key 'lam_upper'", where)
+        lam_upper = None if upper_t is None else self._prat(upper_t, f"{where}.lam_upper")
+        self.claim("passage.domain: positive size and width, the gap's line inside it",
+                   size > 0 and width > 0 and x0 < 0 and x0 + size > 1 + width,
+                   f"x0 {_text(x0)}, size {_text(size)}, width {_text(width)}")
+        self.claim("passage: 1 <= lam_lower <= 1 + width", 1 <= lam_lower <= 1 + width,
+                   f"lam_lower = {_text(lam_lower)}")
+        if lam_upper is not None:
+            self.claim("passage: lam_lower < lam_upper <= 1 + width", lam_lower < lam_upper <= 1 + width,
+                       f"({_text(lam_lower)}, {_text(lam_upper)}]")
+        self.claim("passage: certified only with an upper bound", not certified or lam_upper is not None,
+                   "'certified' is true but 'lam_upper' is null")
+        leaves, splits = decode_tree(_get(psg, "tree", str, where), _get(psg, "nodes", int, where), f"{where}.tree")
+        self.claim(f"passage: the box tree decodes exactly ({len(leaves)} leaves)", True)
+        boxes = PassageBoxes(polys, b, (x0, size, width))
+        index = PassageIndex(leaves, splits)
+        closed = lam_lower == 1
+        region_t = psg.get("region", "missing")
+        if region_t == "missing":
+            raise _malformed("missing key 'region'", where)
+        if closed:
+            self.claim("passage.region: null at lam_lower = 1 (sigma1 >= sigma0 by definition)", region_t is None,
+                       "a region is stated for the closed bound")
+        else:
+            if not isinstance(region_t, str):
+                raise _malformed("'region' must be a base64 string when lam_lower > 1", f"{where}.region")
+            region = decode_mask(region_t, len(leaves), f"{where}.region")
+            self._passage_lower(boxes, index, leaves, region, lam_lower, b)
+        res = {"lam_lower": lam_lower, "lam_upper": lam_upper, "closed": closed, "mu": None, "sigma1": None,
+               "unique": False, "certified": certified, "budget": psg.get("budget")}
+        self.passage_result = res
+        if lam_upper is None:
+            for key in ("mu", "sigma1"):
+                self.claim(f"passage: no {key} without an upper bound", psg.get(key) is None,
+                           f"'{key}' is stated but 'lam_upper' is null")
+            return
+        self._passage_upper(boxes, index, leaves, psg, lam_upper, b, where)
+        if not certified:
+            return
+        self._passage_headline(psg, res, where)
+
+    # -- parsing -----------------------------------------------------------------------
+    def _prat(self, text, where):
+        v = self.num(text, where)
+        if not isinstance(v, _MPQ):
+            raise _malformed("must be rational", where)
+        return v
+
+    def _passage_frame(self, psg, where):
+        """Check the stated frame against the scene; the polygons and ``b`` in the frame."""
+        fr = _get(psg, "frame", dict, where)
+        w = f"{where}.frame"
+        org = _get(fr, "origin", list, w)
+        dd = _get(fr, "d", list, w)
+        if len(org) != 2 or len(dd) != 2:
+            raise _malformed("'origin' and 'd' must be [x, y]", w)
+        origin = (self._prat(org[0], f"{w}.origin[0]"), self._prat(org[1], f"{w}.origin[1]"))
+        d = (self._prat(dd[0], f"{w}.d[0]"), self._prat(dd[1], f"{w}.d[1]"))
+        fixed = _get(fr, "fixed", int, w)
+        x1, x2 = self.x
+        exp = expected_frame(x1, x2, self.b)
+        self.claim("passage.frame: the finger line has a basket side", exp is not None,
+                   "a vertical finger line through the centre of mass")
+        self.claim("passage.frame: the fixed finger at the origin, the other at (1, 0), basket side up",
+                   (origin, d, fixed) == exp,
+                   f"stated origin {[_text(v) for v in origin]}, d {[_text(v) for v in d]}, fixed {fixed}; "
+                   f"the scene gives origin {[_text(v) for v in exp[0]]}, d {[_text(v) for v in exp[1]]}, "
+                   f"fixed {exp[2]}")
+        self._pframe = (origin, d)
+        Pa, Pb = (self.Ps[0], self.Ps[1]) if fixed == 0 else (self.Ps[1], self.Ps[0])
+        polys = [[_map(origin, d, v) for v in P.vertices] for P in (Pa, Pb)]
+        b = _map(origin, d, self.b)
+        self.claim("passage: the centre of mass lies in the convex hull of the part (no basket-side pose is "
+                   "Passed)", _in_hull(list(self.Ps[0].vertices), self.b), "it does not")
+        self.claim("passage: the grasp pose is off the wall (the centre of mass is not on the finger line "
+                   "outside the gap)", b[1] != 0 or 0 < b[0] < 1, f"it is at {[_text(v) for v in b]}")
+        return polys, b
+
+    # -- the lower bound ---------------------------------------------------------------
+    def _passage_lower(self, boxes: PassageBoxes, index: PassageIndex, leaves, region, lam_lower, b) -> None:
+        reg = [i for i, r in enumerate(region) if r]
+        self.claim(f"passage.region: not empty ({len(reg)} leaves)", bool(reg), "the region is empty")
+        start = index.containing(boxes, b[0], b[1], 0, Rational(0), Rational(1))
+        missing = [i for i in start if not region[i]]
+        self.claim("passage.region: holds every leaf containing the grasp pose at lambda = 1", bool(start) and
+                   not missing, f"leaf {missing[0] if missing else '(none)'} holds it but is not in the region")
+        outer = False
+        for i in reg:
+            key = leaves[i]
+            up = upper_side(key)
+            side = boxes.touches_side(key)
+            self.claim_quiet(f"passage.region: leaf {i} cannot hold a Passed pose", boxes.cannot_hold_passed(key),
+                             "some pose in it may have every vertex beyond the finger line")
+            self.claim_quiet(f"passage.region: leaf {i} below the line does not touch the domain's side",
+                             up or not side, "it does: the part could pass outside the domain there")
+            outer = outer or (up and side)
+        self.claim("passage.region: no leaf can hold a Passed pose, none below the line touches the domain's side",
+                   True)
+        walls = 0
+        seen = set()
+        todo = []
+        for i in reg:
+            todo += [(j, i) for j in index.adjacent(boxes, leaves[i])]
+        if outer:
+            # The region reaches the outer region (the basket side outside the domain): every
+            # leaf on the domain's side above the line touches it too.
+            todo += [(j, None) for j, key in enumerate(leaves) if upper_side(key) and boxes.touches_side(key)]
+        for j, i in todo:
+            if region[j] or j in seen:
+                continue
+            seen.add(j)
+            key = leaves[j]
+            if boxes.box(key)[7] > lam_lower:
+                continue
+            walls += 1
+            what = f"leaf {i}" if i is not None else "the outer region"
+            self.claim_quiet(f"passage.region: leaf {j} adjacent to {what} is blocked or starts above lam_lower",
+                             boxes.blocked(key), "it is neither and not in the region: the region is not sealed")
+        self.claim(f"passage.lower: no passage at any opening up to {_text(lam_lower)} sigma0 (the region is "
+                   f"sealed; {walls} blocked walls re-decided exactly"
+                   + ("; the outer region's side included)" if outer else ")"), True)
+
+    # -- the upper bound ---------------------------------------------------------------
+    def _passage_upper(self, boxes: PassageBoxes, index: PassageIndex, leaves, psg, lam_upper, b, where) -> None:
+        chain = _get(psg, "chain", list, where)
+        if not chain or len(chain) > MAX_CHAIN or not all(isinstance(c, int) and not isinstance(c, bool)
+                                                          and 0 <= c < len(leaves) for c in chain):
+            raise _malformed(f"'chain' must be a non-empty list of leaf ordinals 0..{len(leaves) - 1}",
+                             f"{where}.chain")
+        lift = _get(psg, "lift", dict, where)
+        dc_raw = _get(lift, "dc", list, f"{where}.lift")
+        if len(dc_raw) != 2:
+            raise _malformed("'dc' must be [x, y]", f"{where}.lift.dc")
+        dc = (self._prat(dc_raw[0], f"{where}.lift.dc[0]"), self._prat(dc_raw[1], f"{where}.lift.dc[1]"))
+        dt = self._prat(_get(lift, "dt", str, f"{where}.lift"), f"{where}.lift.dt")
+        length = self._prat(_get(lift, "length", str, f"{where}.lift"), f"{where}.lift.length")
+        self.claim("passage.lift: positive length inside chart 0", length > 0 and abs(length * dt) <= 1,
+                   f"length {_text(length)}, |length dt| = {_text(abs(length * dt))}")
+        self._passage_lift_free(dc, dt, length)
+        origin, d = self._pframe
+        end_w = (self.b[0] + length * dc[0], self.b[1] + length * dc[1])
+        end = _map(origin, d, end_w)
+        # The frame's y is linear along the lift: same strict sign at both ends, or a start in the
+        # open gap, and the lift never meets the wall.
+        self.claim("passage.lift: keeps to one side of the finger line (never on the wall)",
+                   (b[1] > 0 and end[1] > 0) or (b[1] < 0 and end[1] < 0) or (b[1] == 0 and 0 < b[0] < 1
+                                                                              and end[1] != 0),
+                   f"the centre of mass goes from y = {_text(b[1])} to y = {_text(end[1])}")
+        self.claim("passage.chain: its first leaf holds the end of the lift at lambda = 1",
+                   boxes.contains(leaves[chain[0]], end[0], end[1], 0, length * dt, Rational(1)),
+                   f"leaf {chain[0]} does not")
+        prev = None
+        for i in chain:
+            key = leaves[i]
+            bx = boxes.box(key)
+            self.claim_quiet(f"passage.chain: leaf {i} has lambda <= lam_upper", bx[8] <= lam_upper,
+                             f"it reaches {_text(bx[8])} > {_text(lam_upper)}")
+            self.claim_quiet(f"passage.chain: leaf {i} is free", boxes.free(key),
+                             "a finger may be inside its polygon somewhere in it")
+            if prev is not None:
+                self.claim_quiet(f"passage.chain: leaves {prev} and {i} are adjacent",
+                                 prev != i and boxes.adjacent(leaves[prev], key),
+                                 "they share no point (or, across the finger line, none in the gap): "
+                                 "the chain has a gap")
+            prev = i
+        self.claim_quiet(f"passage.chain: its last leaf {prev} is Passed", boxes.passed(leaves[prev]),
+                         "not every pose in it has every vertex beyond the finger line")
+        self.claim(f"passage.upper: a passage at opening {_text(lam_upper)} sigma0 (lift + {len(chain)} free "
+                   "leaves to a Passed one)", True)
+
+    def _passage_lift_free(self, dc, dt, length) -> None:
+        """Each finger (at its grasp position: lambda = 1) leaves its contact and never enters its
+        polygon for ``0 < tau <= length`` (the roots of one cubic per edge, then one exact test
+        per piece between them)."""
+        curves, m = _lift_polys(self.b, self.x, dc, dt)
+        roots = []
+        for f, (X, Y) in enumerate(curves):
+            P = self.Ps[f]
+            for j in range(P.n):
+                a, c = P.vertex(j), P.vertex(j + 1)
+                n = (-(c[1] - a[1]), c[0] - a[0])
+                ba = (self.b[0] - a[0], self.b[1] - a[1])
+                poly = _trim(_padd(_padd([n[0] * q for q in X], [n[1] * q for q in Y]),
+                                   [(n[0] * ba[0] + n[1] * ba[1]) * q for q in m]))
+                if not poly:
+                    continue
+                roots += [r.as_rational() if r.is_rational else r for r in real_roots(poly)
+                          if compare(r, 0) > 0 and compare(r, length) <= 0]
+        ordered: List[Any] = []
+        for r in sorted(roots, key=OrderKey):
+            if not ordered or compare(r, ordered[-1]) != 0:
+                ordered.append(r)
+        cuts = [Rational(0)] + ordered
+        samples = []
+        for k in range(len(cuts)):
+            lo_v = cuts[k]
+            hi_v = cuts[k + 1] if k + 1 < len(cuts) else length
+            if compare(lo_v, hi_v) < 0:
+                samples.append(_between(lo_v, hi_v))
+        samples.append(length)
+        for tau in samples:
+            t = tau * dt
+            mm = 1 + t * t
+            co, si = (1 - t * t) / mm, 2 * t / mm
+            c = (self.b[0] + tau * dc[0], self.b[1] + tau * dc[1])
+            for f in (0, 1):
+                vx, vy = self.x[f][0] - c[0], self.x[f][1] - c[1]
+                p = (self.b[0] + co * vx + si * vy, self.b[1] - si * vx + co * vy)
+                self.claim_quiet(f"passage.lift: finger {f + 1} is outside its polygon at tau = {_text(tau)}",
+                                 not point_in_polygon(self.Ps[f].vertices, p, strict=True), "it is inside the part")
+        self.claim(f"passage.lift: free at the grasp opening (both fingers checked on {len(samples)} pieces "
+                   f"between {len(ordered)} edge crossings, exactly)", True)
+
+    # -- the exact value ---------------------------------------------------------------
+    def _passage_headline(self, psg, res, where) -> None:
+        lam_lower, lam_upper, closed = res["lam_lower"], res["lam_upper"], res["closed"]
+        mu = self.num(_get(psg, "mu", str, where), f"{where}.mu")
+        sigma1 = self.num(_get(psg, "sigma1", str, where), f"{where}.sigma1")
+        s0 = self.sigma0_sq
+        lo2, hi2 = lam_lower * lam_lower, lam_upper * lam_upper
+        inside = (compare(mu, lo2) >= 0 if closed else compare(mu, lo2) > 0) and compare(mu, hi2) <= 0
+        self.claim("passage: mu = (sigma1/sigma0)^2 lies in the proved bracket", inside,
+                   f"mu = {_text(mu)} outside {'[' if closed else '('}{_text(lo2)}, {_text(hi2)}]")
+        self.claim("passage: sigma1 > 0 and sigma1^2 = mu sigma0^2",
+                   compare(sigma1, 0) > 0 and compare(sigma1 * sigma1, mu * s0) == 0,
+                   f"sigma1 = {_text(sigma1)}, mu sigma0^2 = {_text(mu * s0)}")
+        crits = _get(psg, "critical", list, where)
+        if len(crits) > MAX_CRITICAL:
+            raise _malformed(f"more than {MAX_CRITICAL} critical stances", f"{where}.critical")
+        stated = []
+        for k, cr in enumerate(crits):
+            w = f"{where}.critical[{k}]"
+            if not isinstance(cr, dict):
+                raise _malformed("a critical stance must be an object", w)
+            kind = _get(cr, "kind", str, w)
+            if kind not in PASSAGE_KINDS:
+                raise _malformed(f"unknown kind {kind!r} (expected one of {', '.join(PASSAGE_KINDS)})", w)
+            feats = _get(cr, "features", list, w)
+            if len(feats) != 2 or not all(f is None or (isinstance(f, list) and len(f) == 2 and f[0] in
+                                                        ("edge", "vertex") and isinstance(f[1], int)
+                                                        and not isinstance(f[1], bool)) for f in feats):
+                raise _malformed("'features' must be two ['edge'|'vertex', index] or null", w)
+            stated.append((kind, tuple(tuple(f) if f is not None else None for f in feats)))
+        self.claim("passage: the opening is stated with its critical stance(s) (none for sigma1 = sigma0)",
+                   bool(stated) == (compare(mu, 1) != 0), "'critical' is empty" if not stated else
+                   "stances are stated for sigma1 = sigma0")
+        # The checker's own enumeration (proofs/escape_critical_values.md section 4): the
+        # bracket holds exactly one candidate value, the claimed one.
+        found = passage_values(self.Ps, self.b, s0, lo2, hi2, closed)
+        values: List[Any] = []
+        for v in sorted((c.mu for c in found), key=OrderKey):
+            if not values or compare(v, values[-1]) != 0:
+                values.append(v)
+        listed = "; ".join(c.describe() for c in found[:12]) or "none"
+        self.claim("passage: the bracket holds exactly one candidate opening and it is the claimed one",
+                   len(values) == 1 and compare(values[0], mu) == 0,
+                   f"the checker's enumeration finds {len(values)} value(s) in "
+                   f"{'[' if closed else '('}{_text(lo2)}, {_text(hi2)}]: {listed}")
+        for kind, feats in stated:
+            ok = any(c.kind == kind and c.features == feats and compare(c.mu, mu) == 0 for c in found)
+            self.claim(f"passage: the critical stance {kind} {list(feats)} is a candidate at mu", ok,
+                       "the checker's enumeration has no such candidate at that value")
+        res["mu"], res["sigma1"], res["unique"] = mu, sigma1, True
