@@ -10,13 +10,17 @@ HELP = "critical finger opening sigma1 and safety margin sigma1 - sigma0"
 EXAMPLE = """examples:
   exactgrasp drop-off examples/hexagon.json
   exactgrasp drop-off examples/cup.json --json --stats
-  exactgrasp drop-off examples/cup.json --fast          # the paper's water filling only (milliseconds)"""
+  exactgrasp drop-off examples/cup.json --fast          # the paper's water filling only (milliseconds)
+  exactgrasp drop-off examples/hexagon.json --certificate hexagon.dropoff.cert.json   # then: exactgrasp verify"""
 
 
 def add_arguments(c) -> None:
     add_scene_argument(c)
     add_snap_option(c)
     add_json_option(c)
+    c.add_argument("--certificate", metavar="FILE",
+                   help="write a checkable JSON certificate of the opening (the passage proof's boxes; with --fast "
+                        "the water filling's saddle): 'exactgrasp verify FILE' re-checks it")
     c.add_argument("--fast", action="store_true",
                    help="skip the proof of the drop-off opening: report the paper's water filling (section V)")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S",
@@ -43,7 +47,23 @@ def cmd_drop_off(args) -> int:
         kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
     if args.max_boxes is not None:
         kw["max_boxes"] = args.max_boxes
+    if args.certificate and args.mode == "float":
+        from ..errors import ExactGraspError
+
+        raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
     res = drop_off(problem_of(scene), mode=args.mode, fast=args.fast, **kw)
+    if args.certificate:
+        import json
+
+        from ..io.certificate import dropoff_certificate
+
+        cres = res
+        if args.mode == "auto":  # the certificate holds exact numbers: the balls' shadows
+            from ..modes import exactify
+
+            cres = exactify(res)
+        with open(args.certificate, "w", encoding="utf-8") as fh:
+            json.dump(dropoff_certificate(scene, cres), fh, indent=2)
     out = dropoff_json(res)
     mode_fields(out, args, res)
     notes = list(scene.notes) + [n for n in out.get("notes", []) if n not in scene.notes]

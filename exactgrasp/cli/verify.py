@@ -7,11 +7,14 @@ NAME = "verify"
 HELP = "re-check a depth/drop-off certificate exactly (exit 0 verified, 5 partial, 1 rejected)"
 EXAMPLE = """examples:
   exactgrasp depth examples/diamond.json --drop-off --certificate diamond.cert.json
-  exactgrasp verify diamond.cert.json"""
+  exactgrasp verify diamond.cert.json
+  exactgrasp drop-off examples/hexagon.json --certificate hexagon.dropoff.cert.json
+  exactgrasp verify hexagon.dropoff.cert.json --json"""
 
 
 def add_arguments(c) -> None:
-    c.add_argument("certificate", help="a certificate written by 'exactgrasp depth --certificate FILE'")
+    c.add_argument("certificate", help="a certificate written by 'exactgrasp depth --certificate FILE' or "
+                                       "'exactgrasp drop-off --certificate FILE'")
     add_json_option(c)
 
 

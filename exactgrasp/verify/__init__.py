@@ -217,7 +217,19 @@ def verify(cert: Mapping) -> VerifyReport:
     # is "partial" with what is and is not proved (issue 20: a certificate that overstates
     # never verifies).
     verdict = "verified" if not unchecked else "partial"
-    return VerifyReport(True, ch.checked, None, unchecked, verdict, proved)
+    return VerifyReport(True, ch.checked, None, unchecked, verdict, proved, _passage_json(cert, ch.passage_result))
+
+
+def _passage_json(cert: Mapping, pr):
+    if pr is None or pr.get("empty"):
+        return None
+    from ..numbers import rational_to_text
+
+    return {"sigma1": cert["passage"]["sigma1"] if pr["unique"] else None,
+            "mu": cert["passage"]["mu"] if pr["unique"] else None,
+            "lower_over_sigma0": rational_to_text(pr["lam_lower"]), "lower_closed": pr["closed"],
+            "upper_over_sigma0": rational_to_text(pr["lam_upper"]) if pr["lam_upper"] is not None else None,
+            "exact": bool(pr["unique"])}
 
 
 def _what_is_proved(cert: Mapping, ch: Checker):
@@ -281,14 +293,15 @@ def _passage_statements(cert: Mapping, ch: Checker, pr, proved: list, unchecked:
     def times(lam) -> str:
         return f"{_text(lam)} sigma0 (= {(sigma0 * lam).to_decimal(12)})"
 
-    low = "sigma1 >= sigma0" if pr["closed"] else f"sigma1 > {times(lo)}"
+    low = ("sigma1 >= sigma0 (by definition)" if pr["closed"] else
+           f"sigma1 > {times(lo)} (the passage boxes seal the grasp's region up to that opening)")
+    up = f"sigma1 <= {times(hi)} (an exact passage: the lift and a chain of free boxes)" if hi is not None else None
     if pr["unique"]:
-        proved.append(f"{low}, sigma1 <= {times(hi)} (the passage boxes: no passage below, a passage at the "
-                      "upper opening)")
+        proved.append(f"{low} and {up}")
         proved.append(f"sigma1 = {cert['passage']['sigma1']} (the drop-off opening: (sigma1/sigma0)^2 = "
                       f"{cert['passage']['mu']} is the only candidate opening inside the proved bracket)")
         return
-    proved.append(low + ("" if hi is None else f", sigma1 <= {times(hi)}"))
+    proved.append(low + ("" if up is None else f" and {up}"))
     why = {"budget_seconds": "the time budget", "max_boxes": "the box budget"}.get(pr.get("budget"), "the search")
     unchecked.append(f"the drop-off opening's exact value: {why} stopped the proof, only the bracket above is "
                      "certified")

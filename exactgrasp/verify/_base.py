@@ -67,10 +67,16 @@ class VerifyReport:
     verdict: str = "verified"
     #: The results the checked claims prove, as statements ("depth = ...", "depth > ...").
     proved: List[str] = field(default_factory=list)
+    #: The proved drop-off opening, when the certificate has a ``passage`` entry that checks:
+    #: ``sigma1`` (exact text, or ``None`` for a bracket), ``lower_over_sigma0`` /
+    #: ``upper_over_sigma0`` (the proved bracket of ``sigma1 / sigma0``), ``lower_closed``
+    #: (``sigma1 >= sigma0`` by definition, not a box proof), ``exact`` (the checker's own
+    #: enumeration confirmed ``sigma1`` the only candidate in the bracket).
+    passage: Optional[Dict[str, Any]] = None
 
     def to_json(self) -> Dict[str, Any]:
         return {"ok": self.ok, "verdict": self.verdict, "failure": self.failure, "proved": list(self.proved),
-                "checked": list(self.checked), "unchecked": list(self.unchecked)}
+                "checked": list(self.checked), "unchecked": list(self.unchecked), "passage": self.passage}
 
 
 class _ClaimFailed(Exception):

@@ -305,49 +305,142 @@ class PassageBoxes:
         return A1 > 0 and A0 < L1
 
 
-def _cell_overlap_possible(node: PKey, key: PKey) -> bool:
-    """Whether the closed boxes of a tree node and a leaf share a point (the gap rule ignored:
-    a pruning test for the descent, the leaves themselves are tested with ``adjacent``)."""
-    if _overlap(node[0], node[1], key[0], key[1]) is None or _overlap(node[2], node[3], key[2], key[3]) is None:
-        return False
-    if _overlap(node[6], node[7], key[6], key[7]) is None:
-        return False
-    la, lb = node[4], key[4]
-    lc = max(la, lb)
-    sa, sb = 1 << (lc - la), 1 << (lc - lb)
-    period = 1 << (lc + 1)
-    a0, a1 = node[5] * sa, (node[5] + 1) * sa
-    b0, b1 = key[5] * sb, (key[5] + 1) * sb
-    return any(max(a0, b0 + s * period) <= min(a1, b1 + s * period) for s in (0, 1, -1))
-
-
 class PassageIndex:
-    """The decoded tree, queried for the leaves adjacent to a leaf or holding a configuration."""
+    """The decoded tree, queried for the leaves adjacent to a leaf or holding a configuration.
 
-    def __init__(self, leaves: Sequence[PKey], splits) -> None:
+    Adjacency queries descend the tree with every node's box as integer intervals on the finest
+    grid of the leaves (per coordinate ``2^-M`` of the root, ``M`` the deepest level), so that
+    the pruning test is a few integer comparisons; the gap rule across ``y = 0`` is decided on
+    the exact rational bounds.
+    """
+
+    def __init__(self, leaves: Sequence[PKey], splits, boxes: "PassageBoxes") -> None:
         self.splits = splits
+        self.leaves = leaves
+        self.boxes = boxes
         self.ordinal = {k: i for i, k in enumerate(leaves)}
+        self.M = [max(k[2 * d] for k in leaves) for d in range(4)]
 
-    def adjacent(self, boxes: PassageBoxes, key: PKey) -> List[int]:
+    def _ints(self, key: PKey) -> Tuple[int, ...]:
         out = []
-        stack = list(ROOTS)
+        for d in range(4):
+            s = 1 << (self.M[d] - key[2 * d])
+            out += [key[2 * d + 1] * s, (key[2 * d + 1] + 1) * s]
+        return tuple(out)
+
+    def adjacent(self, key: PKey) -> List[int]:
+        """Ordinals of the leaves adjacent to leaf ``key`` (:meth:`PassageBoxes.adjacent`'s rule)."""
+        q = self._ints(key)
+        period = 1 << (self.M[2] + 1)
+        up = upper_side(key)
+        out = []
+        stack = [(r, self._ints(r)) for r in ROOTS]
         while stack:
-            node = stack.pop()
-            if not _cell_overlap_possible(node, key):
+            node, c = stack.pop()
+            if c[0] > q[1] or q[0] > c[1] or c[2] > q[3] or q[2] > c[3] or c[6] > q[7] or q[6] > c[7]:
                 continue
-            if node in self.ordinal:
-                if node != key and boxes.adjacent(node, key):
-                    out.append(self.ordinal[node])
-            else:
-                stack.extend(children(node, self.splits[node]))
+            if not (max(c[4], q[4]) <= min(c[5], q[5]) or max(c[4], q[4] + period) <= min(c[5], q[5] + period)
+                    or max(c[4], q[4] - period) <= min(c[5], q[5] - period)):
+                continue
+            i = self.ordinal.get(node)
+            if i is not None:
+                if node != key and (upper_side(node) == up or self._gap(c, q)):
+                    out.append(i)
+                continue
+            dim = self.splits[node]
+            lo_k, hi_k = children(node, dim)
+            m = (c[2 * dim] + c[2 * dim + 1]) // 2
+            lo_c, hi_c = list(c), list(c)
+            lo_c[2 * dim + 1] = m
+            hi_c[2 * dim] = m
+            stack.append((lo_k, tuple(lo_c)))
+            stack.append((hi_k, tuple(hi_c)))
         return out
 
-    def containing(self, boxes: PassageBoxes, x, y, chart: int, t, lam) -> List[int]:
+    def adjacent_pairs(self, marked_leaves: Sequence[int]) -> List[Tuple[int, int]]:
+        """Every adjacent pair ``(i, j)`` of leaves (ordinals) with exactly one of ``i``, ``j`` in
+        ``marked_leaves`` (and possibly some with both): one simultaneous descent of the tree
+        against itself, pruned to the subtrees holding a marked leaf and skipping pairs of
+        subtrees that hold only marked leaves (every query shares its ancestors' work)."""
+        parent: Dict[PKey, PKey] = {}
+        for key, dim in self.splits.items():
+            for ch in children(key, dim):
+                parent[ch] = key
+        marked = set()
+        for i in marked_leaves:
+            k = self.leaves[i]
+            while k is not None and k not in marked:
+                marked.add(k)
+                k = parent.get(k)
+        # Subtrees wholly of marked leaves: a pair of them holds no pair the caller needs.
+        full = set(self.leaves[i] for i in marked_leaves)
+        for key in sorted(self.splits, key=lambda k: -(k[0] + k[2] + k[4] + k[6])):
+            lo, hi = children(key, self.splits[key])
+            if lo in full and hi in full:
+                full.add(key)
+        period = 1 << (self.M[2] + 1)
+        ordinal = self.ordinal
+        splits = self.splits
+        out: List[Tuple[int, int]] = []
+        roots = [(r, self._ints(r)) for r in ROOTS]
+        stack = [(roots[a], roots[b]) for a in range(4) for b in range(a, 4)]
+
+        def halves(node, c):
+            dim = splits[node]
+            lo_k, hi_k = children(node, dim)
+            m = (c[2 * dim] + c[2 * dim + 1]) // 2
+            lo_c, hi_c = list(c), list(c)
+            lo_c[2 * dim + 1] = m
+            hi_c[2 * dim] = m
+            return (lo_k, tuple(lo_c)), (hi_k, tuple(hi_c))
+
+        while stack:
+            A, B = stack.pop()
+            ka, ca = A
+            kb, cb = B
+            if (ka not in marked and kb not in marked) or (ka in full and kb in full):
+                continue
+            if ka == kb:
+                if ka in ordinal:
+                    continue
+                lo, hi = halves(ka, ca)
+                stack += [(lo, lo), (lo, hi), (hi, hi)]
+                continue
+            if ca[0] > cb[1] or cb[0] > ca[1] or ca[2] > cb[3] or cb[2] > ca[3] or ca[6] > cb[7] or cb[6] > ca[7]:
+                continue
+            if not (max(ca[4], cb[4]) <= min(ca[5], cb[5]) or max(ca[4], cb[4] + period) <= min(ca[5], cb[5] + period)
+                    or max(ca[4], cb[4] - period) <= min(ca[5], cb[5] - period)):
+                continue
+            ia, ib = ordinal.get(ka), ordinal.get(kb)
+            if ia is not None and ib is not None:
+                if upper_side(ka) == upper_side(kb) or self._gap(ca, cb):
+                    out.append((ia, ib))
+                continue
+            if ia is None and (ib is not None or ka[0] + ka[2] + ka[4] + ka[6] <= kb[0] + kb[2] + kb[4] + kb[6]):
+                lo, hi = halves(ka, ca)
+                stack += [(lo, B), (hi, B)]
+            else:
+                lo, hi = halves(kb, cb)
+                stack += [(A, lo), (A, hi)]
+        return out
+
+    def _gap(self, c, q) -> bool:
+        """The shared face of two closed boxes on opposite sides of ``y = 0`` holds a point with
+        ``0 < x < lambda``: with ``[A0, A1]`` the common ``x``-interval and ``L1`` the common
+        ``lambda``-interval's top, ``A1 > 0`` and ``A0 < L1`` (exact)."""
+        bx = self.boxes
+        ux, ul = Rational(1, 1 << self.M[0]), Rational(1, 1 << self.M[3])
+        A0 = bx.x0 + bx.size * max(c[0], q[0]) * ux
+        A1 = bx.x0 + bx.size * min(c[1], q[1]) * ux
+        L1 = 1 + bx.width * min(c[7], q[7]) * ul
+        return A1 > 0 and A0 < L1
+
+    def containing(self, x, y, chart: int, t, lam) -> List[int]:
         out = []
         stack = [r for r in ROOTS if (r[5] >> r[4]) == chart]
         while stack:
             node = stack.pop()
-            if not boxes.contains(node, x, y, chart, t, lam):
+            if not self.boxes.contains(node, x, y, chart, t, lam):
                 continue
             if node in self.ordinal:
                 out.append(self.ordinal[node])
@@ -446,7 +539,7 @@ class PassageClaims:
         leaves, splits = decode_tree(_get(psg, "tree", str, where), _get(psg, "nodes", int, where), f"{where}.tree")
         self.claim(f"passage: the box tree decodes exactly ({len(leaves)} leaves)", True)
         boxes = PassageBoxes(polys, b, (x0, size, width))
-        index = PassageIndex(leaves, splits)
+        index = PassageIndex(leaves, splits, boxes)
         closed = lam_lower == 1
         region_t = psg.get("region", "missing")
         if region_t == "missing":
@@ -513,7 +606,7 @@ class PassageClaims:
     def _passage_lower(self, boxes: PassageBoxes, index: PassageIndex, leaves, region, lam_lower, b) -> None:
         reg = [i for i, r in enumerate(region) if r]
         self.claim(f"passage.region: not empty ({len(reg)} leaves)", bool(reg), "the region is empty")
-        start = index.containing(boxes, b[0], b[1], 0, Rational(0), Rational(1))
+        start = index.containing(b[0], b[1], 0, Rational(0), Rational(1))
         missing = [i for i in start if not region[i]]
         self.claim("passage.region: holds every leaf containing the grasp pose at lambda = 1", bool(start) and
                    not missing, f"leaf {missing[0] if missing else '(none)'} holds it but is not in the region")
@@ -532,8 +625,11 @@ class PassageClaims:
         walls = 0
         seen = set()
         todo = []
-        for i in reg:
-            todo += [(j, i) for j in index.adjacent(boxes, leaves[i])]
+        for i, j in index.adjacent_pairs(reg):
+            if region[i] and not region[j]:
+                todo.append((j, i))
+            elif region[j] and not region[i]:
+                todo.append((i, j))
         if outer:
             # The region reaches the outer region (the basket side outside the domain): every
             # leaf on the domain's side above the line touches it too.

@@ -10,12 +10,15 @@ engine's enumeration (``exactgrasp.basket.sigma_critical``) -- and with its own 
 * **class 2, both fingers in contact, centre of mass off the wall** (``saddle``): the critical
   points of ``|p1 - p2|`` on contact space -- vertex-vertex pairs (0-D strata), a vertex and the
   foot of its perpendicular inside an edge (1-D, a minimum along the stratum), and the segment
-  of common perpendiculars of two parallel edges (non-isolated: always kept).  An isolated
+  of common perpendiculars of two parallel edges that face each other (non-isolated: kept;
+  parallel edges facing the same way have one convex normal part whose lower half is not
+  empty along the segment, and the segment's ends are vertex strata, listed with them).  An isolated
   point is kept when its lower normal halflink is disconnected, decided by Farkas' lemma on
   the parts of the normal cone (section 2): with the forces in the body frame a part's lower
   half is empty exactly when its normals hold a frictionless *squeeze* (``p2 - p1`` in the cone
   of finger 1's normals, ``p1 - p2`` in finger 2's), and two parts meet unless their normals
-  together hold one; a zero multiplier (the chord along a normal of a vertex) is kept;
+  together hold one; a zero multiplier (the chord pointing along an inward normal of a vertex,
+  on the boundary of its cone) is kept;
 * **class 3, the centre of mass on a ray of the wall** (``wall-edge-edge``, ``wall-vertex``):
   both body points on one ray from ``b``; the stationary values of the distance between the
   two crossings over the ray's direction, from the generic quotient rule ``F' = 0`` of
@@ -31,7 +34,7 @@ Classes 3 and 4 are kept without a normal-cone filter (a superset).  Every decis
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import combinations
+from itertools import combinations, product
 from typing import Any, List, Optional, Sequence, Tuple
 
 from ..geometry.polygon import point_in_polygon
@@ -75,24 +78,23 @@ class _Window:
         return (c >= 0 if self.closed else c > 0) and compare(v, self.hi) <= 0
 
 
-def _in_cone(d, normals: Sequence) -> bool:
-    """Whether ``d != 0`` is a non-negative combination of ``normals`` (one or two, 2-D)."""
-    if len(normals) == 1:
-        n = normals[0]
-        return cross(n, d) == 0 and dot(n, d) > 0
-    for k in range(1, len(normals) + 1):
-        for sub_ in combinations(normals, k):
-            if k == 1:
-                if cross(sub_[0], d) == 0 and dot(sub_[0], d) > 0:
-                    return True
-                continue
-            a, c = sub_
-            det = cross(a, c)
-            if det == 0:
-                continue
-            if cross(d, c) / det >= 0 and cross(a, d) / det >= 0:
-                return True
-    return False
+def _cone3(d, normals: Sequence, vertex: bool) -> int:
+    """Whether ``d != 0`` is a non-negative combination of a contact's ``normals``: ``1`` yes,
+    ``-1`` no, ``0`` only with a zero multiplier on a vertex's normal (``d`` along one of them,
+    on the boundary of the vertex's cone: the linear cones do not decide there).  At an edge
+    contact ``d`` along the normal is the critical point's own condition, not a boundary case."""
+    gens = list(dict.fromkeys(normals))
+    if not vertex:
+        n = gens[0]
+        return 1 if cross(n, d) == 0 and dot(n, d) > 0 else -1
+    for n in gens:
+        if cross(n, d) == 0 and dot(n, d) > 0:
+            return 0
+    for a, c in combinations(gens, 2):
+        det = cross(a, c)
+        if det != 0 and cross(d, c) / det > 0 and cross(a, d) / det > 0:
+            return 1
+    return -1
 
 
 def _parts(P, feature) -> Tuple[List[List[Any]], bool]:
@@ -112,38 +114,45 @@ def _parts(P, feature) -> Tuple[List[List[Any]], bool]:
 
 def _merges(P1, f1, P2, f2, p1, p2) -> bool:
     """Whether the lower normal halflink at a two-contact critical point of the opening can be
-    disconnected (or the point is degenerate): ``proofs/escape_critical_values.md`` section 2."""
+    disconnected: ``proofs/escape_critical_values.md`` section 2, Farkas' lemma on the parts of
+    the normal cone.  A decision resting on a zero multiplier is tried both ways (kept if either
+    way disconnects it): the degenerate cases are kept."""
     d1, d2 = sub(p2, p1), sub(p1, p2)
     parts1, deg1 = _parts(P1, f1)
     parts2, deg2 = _parts(P2, f2)
     if deg1 or deg2:
         return True
-    for (P, f, d) in ((P1, f1, d1), (P2, f2, d2)):
-        if f[0] == "vertex":
-            i = f[1]
-            if cross(P.inward_normal(i - 1), d) == 0 or cross(P.inward_normal(i), d) == 0:
-                return True  # the chord along a normal: a zero multiplier, kept
+    v1, v2 = f1[0] == "vertex", f2[0] == "vertex"
+
+    def balance(n1, n2) -> int:
+        # A squeeze: p2 - p1 in the cone of finger 1's normals and p1 - p2 in finger 2's.
+        a, c = _cone3(d1, n1, v1), _cone3(d2, n2, v2)
+        return -1 if -1 in (a, c) else (1 if a == c == 1 else 0)
+
     parts = [(a, c) for a in parts1 for c in parts2]
+    own = [balance(*p) for p in parts]
+    pairs = {(a, c): balance(parts[a][0] + parts[c][0], parts[a][1] + parts[c][1])
+             for a, c in combinations(range(len(parts)), 2)}
+    open_ = [("p", k) for k, v in enumerate(own) if v == 0] + [("q", k) for k, v in pairs.items() if v == 0]
+    for choice in product((1, -1), repeat=len(open_)):
+        pick = dict(zip(open_, choice))
+        alive = [k for k, v in enumerate(own) if (pick[("p", k)] if v == 0 else v) == -1]
+        if len(alive) < 2:
+            continue
+        root = {k: k for k in alive}
 
-    def squeeze(n1, n2) -> bool:
-        return _in_cone(d1, n1) and _in_cone(d2, n2)
+        def find(a):
+            while root[a] != a:
+                a = root[a]
+            return a
 
-    alive = [p for p in parts if not squeeze(*p)]
-    if len(alive) < 2:
-        return False
-    root = list(range(len(alive)))
-
-    def find(a):
-        while root[a] != a:
-            root[a] = root[root[a]]
-            a = root[a]
-        return a
-
-    for a, c in combinations(range(len(alive)), 2):
-        (a1, a2), (c1, c2) = alive[a], alive[c]
-        if not squeeze(a1 + c1, a2 + c2):
-            root[find(a)] = find(c)
-    return len({find(a) for a in range(len(alive))}) >= 2
+        for a, c in combinations(alive, 2):
+            v = pairs[(a, c)]
+            if (pick[("q", (a, c))] if v == 0 else v) == -1:
+                root[find(a)] = find(c)
+        if len({find(a) for a in alive}) >= 2:
+            return True
+    return False
 
 
 def _class2(P1, P2, s0, win: _Window, out: List[PassageValue]) -> None:
@@ -192,6 +201,10 @@ def _class2(P1, P2, s0, win: _Window, out: List[PassageValue]) -> None:
                 continue
             h = cross(ej, sub(ak, aj))
             if h == 0:
+                continue
+            if dot(P1.inward_normal(j), sub(ak, aj)) <= 0 or dot(P2.inward_normal(k), sub(aj, ak)) <= 0:
+                # Not facing: along the segment's interior the normal cone is one convex part whose
+                # lower half is not empty (connected); its ends are vertex strata, listed above.
                 continue
             # Projections on ej's direction overlap (closed intervals).
             pa = sorted([Rational(0), norm2(ej)])
