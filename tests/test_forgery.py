@@ -4,7 +4,10 @@ Each forgery starts from a genuine certificate and changes what it claims or wha
 ``verify`` must reject it, refuse it as malformed, or at most call it *partial* -- never
 "verified".  The genuine format-/3 certificate without a drop-off claim is verified: the box
 evidence proves the bracket and the checker's own enumeration (verify/critical.py) shows the
-depth is the only critical value inside it.
+depth is the only critical value inside it.  So is the hexagon's certificate of the proved depth
+*and* the proved drop-off opening (``passage``: its box evidence and the checker's own
+enumeration of candidate openings, verify/passage_values.py); tests/test_verify_passage.py
+holds the passage's own forgery corpus.
 """
 from __future__ import annotations
 
@@ -18,6 +21,7 @@ from exactgrasp import depth, drop_off, load_scene
 from exactgrasp.api import problem_of
 from exactgrasp.errors import InvalidCertificateError
 from exactgrasp.io.certificate import depth_certificate
+from exactgrasp.numbers import Rational
 from exactgrasp.verify import verify
 
 EX = os.path.join(os.path.dirname(__file__), "..", "examples")
@@ -35,7 +39,9 @@ def genuine():
     proved = json.loads(json.dumps(depth_certificate(s, r)))
     with_dropoff = json.loads(json.dumps(depth_certificate(s, r, drop_off(s, fast=True))))
     fast = json.loads(json.dumps(depth_certificate(s, depth(s, fast=True), drop_off(s, fast=True))))
-    return proved, with_dropoff, fast
+    h = problem_of(load_scene(_load("hexagon")))
+    with_passage = json.loads(json.dumps(depth_certificate(h, depth(h), drop_off(h))))
+    return proved, with_dropoff, fast, with_passage
 
 
 def _verdict(c):
@@ -47,10 +53,12 @@ def _verdict(c):
 
 
 def test_genuine_verdicts(genuine):
-    proved, with_dropoff, fast = genuine
+    proved, with_dropoff, fast, with_passage = genuine
     assert _verdict(proved) == "verified"
     assert _verdict(with_dropoff) == "partial"  # sigma1's water filling is not proved
     assert _verdict(fast) == "partial"  # the contour search's depth is not the escape proved
+    assert "drop_off" not in with_passage and with_passage["passage"]["certified"]
+    assert _verdict(with_passage) == "verified"  # the depth and sigma1, both proved
 
 
 def _forgeries(c):
@@ -87,15 +95,30 @@ def _forgeries(c):
     if c.get("drop_off"):
         f("sigma1 restated", lambda d: d["drop_off"].__setitem__("sigma1_squared", "16"))
         f("drop-off rotation changed", lambda d: d["drop_off"].__setitem__("rotation", ["1", "0"]))
+    if c.get("passage"):
+        psg = c["passage"]
+        f("passage sigma1 restated", lambda d: d["passage"].__setitem__("sigma1", "7"))
+        f("passage mu restated", lambda d: d["passage"].__setitem__("mu", "2"))
+        f("passage upper lowered to the lower", lambda d: d["passage"].__setitem__("lam_upper", psg["lam_lower"]))
+        f("passage chain cut", lambda d: d["passage"].__setitem__("chain", psg["chain"][:1]))
+        f("passage frame flipped", lambda d: d["passage"]["frame"].__setitem__("fixed", 1 - psg["frame"]["fixed"]))
+        f("passage lift reversed", lambda d: d["passage"]["lift"].__setitem__(
+            "dc", [str(-Rational(x)) for x in psg["lift"]["dc"]]))
+        f("passage critical stance invented", lambda d: d["passage"].__setitem__(
+            "critical", [{"kind": "saddle", "features": [["vertex", 0], ["edge", 3]]}]))
+        f("passage region invented", lambda d: d["passage"].__setitem__("region", "AA=="))
     f("huge polynomial", lambda d: d.__setitem__("depth", "root([" + ", ".join(["1"] * 2000) + "], [0, 1])"))
     return out
 
 
-@pytest.mark.parametrize("which", [0, 1, 2])
+@pytest.mark.parametrize("which", [0, 1, 2, 3])
 def test_no_forgery_is_verified(genuine, which):
     base = genuine[which]
-    verdicts = {name: _verdict(forged) for name, forged in _forgeries(base)}
+    # The depth+passage certificate: its depth claims are those of [0]; its own are the passage's
+    # (each forgery of the depth would re-check the passage's boxes first).
+    verdicts = {name: _verdict(forged) for name, forged in _forgeries(base)
+                if which != 3 or name.startswith("passage") or name == "a vertex moved"}
     assert not [n for n, v in verdicts.items() if v == "verified"], verdicts
-    if which == 0:
+    if which in (0, 3):
         # Against a certificate that is itself verified, every forgery is caught outright.
         assert not [n for n, v in verdicts.items() if v not in ("rejected", "malformed")], verdicts

@@ -163,10 +163,12 @@ class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims
             self.depth()
             self.trace()
         self.drop_off()
+        # The passage before the escape: both are box proofs, and the drop-off's is usually the
+        # smaller certificate (a closed lower bound needs no region).
+        self.passage()
         if fmt == FORMAT3 and self.depth_claims:
             self.escape()
             self.proved_depth()
-        self.passage()
 
     # -- the traced contour ------------------------------------------------------------
 

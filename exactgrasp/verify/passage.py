@@ -547,21 +547,24 @@ class PassageClaims:
         if closed:
             self.claim("passage.region: null at lam_lower = 1 (sigma1 >= sigma0 by definition)", region_t is None,
                        "a region is stated for the closed bound")
+            region = None
         else:
             if not isinstance(region_t, str):
                 raise _malformed("'region' must be a base64 string when lam_lower > 1", f"{where}.region")
             region = decode_mask(region_t, len(leaves), f"{where}.region")
-            self._passage_lower(boxes, index, leaves, region, lam_lower, b)
         res = {"lam_lower": lam_lower, "lam_upper": lam_upper, "closed": closed, "mu": None, "sigma1": None,
                "unique": False, "certified": certified, "budget": psg.get("budget")}
-        self.passage_result = res
         if lam_upper is None:
             for key in ("mu", "sigma1"):
                 self.claim(f"passage: no {key} without an upper bound", psg.get(key) is None,
                            f"'{key}' is stated but 'lam_upper' is null")
-            return
-        self._passage_upper(boxes, index, leaves, psg, lam_upper, b, where)
-        if not certified:
+        else:
+            # The upper bound first: a few boxes, where most forgeries are caught at once.
+            self._passage_upper(boxes, index, leaves, psg, lam_upper, b, where)
+        if region is not None:
+            self._passage_lower(boxes, index, leaves, region, lam_lower, b)
+        self.passage_result = res
+        if lam_upper is None or not certified:
             return
         self._passage_headline(psg, res, where)
 
