@@ -354,7 +354,7 @@ def passage_values(Ps, b, s0, lo, hi, closed: bool) -> List[PassageValue]:
 
     >>> from exactgrasp.geometry.polygon import Polygon
     >>> P = Polygon.from_vertices([(0, 0), (2, -2), (4, 0), (2, 2)])
-    >>> vals = passage_values((P, P), (Rational(2), Rational(0)), Rational(4), Rational(1), Rational(3, 2), False)
+    >>> vals = passage_values((P, P), (Rational(2), Rational(0)), Rational(4), Rational(1), Rational(3), False)
     >>> sorted({str(v.mu) for v in vals}), sorted({v.kind for v in vals})
     (['2'], ['saddle'])
     """
