@@ -1,4 +1,4 @@
-"""Independent checker of depth certificates (``exactgrasp-certificate/1`` and ``/2``).
+"""Independent checker of depth and drop-off certificates (``exactgrasp-certificate/1``, ``/2``, ``/3``).
 
 :func:`verify` re-checks, with exact arithmetic only, every claim of a
 certificate written by :func:`exactgrasp.io.certificate.depth_certificate`.
@@ -85,6 +85,16 @@ single-finger stances
     the inward normals at ``p1`` and ``p1 - p2`` in the cone at ``p2``; for an
     ``edge-edge`` (parallel edges) saddle the chord is perpendicular to both
     edges and points inward from both.
+
+``passage`` (format ``/3``, :mod:`.passage`)
+    The box proof of the drop-off opening: the normalised frame re-derived from the fingers,
+    the 4-D box tree, the region of the lower bound, the lift and chain of the upper bound,
+    every box re-decided exactly; then the checker's own enumeration of the candidate openings
+    (:mod:`.passage_values`) must find the claimed ``mu = (sigma1/sigma0)^2`` the only one in the
+    bracket.  ``VerifyReport.passage`` holds the proved bracket and value.  A *drop-off
+    certificate* (``exactgrasp drop-off --certificate``) is format ``/3`` without the depth's
+    entries (``stances``, ``depth``, ``trace``, ``escape``...): only the scene, ``sigma0_squared``,
+    ``h0`` and ``passage`` (or the water filling's ``drop_off``) are checked.
 
 Not checkable from the certificate (listed in ``VerifyReport.unchecked``):
 that the contour barriers are the *first* equilibria met along the contour,

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 from itertools import combinations, product
 from typing import Any, List, Optional, Sequence, Tuple
 
-from ..geometry.polygon import point_in_polygon
+from ..geometry.polygon import point_in_polygon, segment_distance2
 from ..geometry.vector import cross, dot, norm2, sub
 from ..numbers import Rational
 from ..numbers.algebraic import real_roots
@@ -365,7 +365,16 @@ def passage_values(Ps, b, s0, lo, hi, closed: bool) -> List[PassageValue]:
         out.append(PassageValue(Rational(1), "grasp-opening", (None, None)))
     _class2(P1, P2, s0, win, out)
     for j in range(P1.n):
+        a1, c1 = P1.vertex(j), P1.vertex(j + 1)
         for k in range(P2.n):
+            a2, c2 = P2.vertex(k), P2.vertex(k + 1)
+            # The crossings are points of the two closed edges: their squared distance lies between
+            # the edges' distance and their farthest end points' (rational bounds, only to skip).
+            far = max(norm2(sub(p, q)) for p in (a1, c1) for q in (a2, c2)) / s0
+            if compare(far, lo) < 0 or (not closed and compare(far, lo) == 0):
+                continue
+            if compare(segment_distance2(a1, c1, a2, c2) / s0, hi) > 0:
+                continue
             _wall_edges(b, P1, j, P2, k, s0, win, out)
     for v in range(P1.n):
         _wall_vertex(b, P1, v, P2, 0, s0, win, out)
