@@ -324,3 +324,17 @@ def test_genuine_convex_basket_is_verified_at_its_minimum_width():
     assert rep.verdict == "verified", rep.failure
     verdicts = {name: _verdict(forged) for name, forged in _forgeries(c, _leaf_facts(c))}
     assert not [n for n, v in verdicts.items() if v not in ("rejected", "malformed")], verdicts
+
+
+@pytest.mark.slow
+def test_swapped_fingers_put_the_second_finger_at_the_origin():
+    """Fingers listed right to left: the frame fixes finger 2 (``fixed`` 1); the checker
+    re-derives that and the certificate verifies."""
+    d = {k: v for k, v in _example("hexagon").items() if k in ("vertices", "fingers")}
+    d["fingers"] = d["fingers"][::-1]
+    c, _ = _cert(d)
+    assert c["passage"]["frame"]["fixed"] == 1
+    assert verify(c).verdict == "verified"
+    forged = copy.deepcopy(c)
+    forged["passage"]["frame"]["fixed"] = 0
+    assert _verdict(forged) == "rejected"
