@@ -131,6 +131,34 @@ def _leaf_facts(c):
     return leaves, region, boxes
 
 
+def _code_positions(psg):
+    """Preorder position of every split node's code (the tree decoded as the checker does)."""
+    from exactgrasp.verify.passage import ROOTS, children
+
+    raw = base64.b64decode(psg["tree"])
+    bits, total = int.from_bytes(raw, "big"), 8 * len(raw)
+    pos, k, out = {}, 0, {}
+    stack = list(ROOTS[::-1])
+    while stack:
+        key = stack.pop()
+        code = (bits >> (total - 3 * k - 3)) & 7
+        if code:
+            out[key] = k
+            lo, hi = children(key, code - 1)
+            stack += [hi, lo]
+        k += 1
+    return out
+
+
+def _is_ancestor(node, leaf) -> bool:
+    """Whether the box ``node`` contains the box ``leaf`` (same chart, dyadic cells)."""
+    for d in range(4):
+        ln, lf = node[2 * d], leaf[2 * d]
+        if ln > lf or (leaf[2 * d + 1] >> (lf - ln)) != node[2 * d + 1]:
+            return False
+    return True
+
+
 def _set_mask_bit(data, count, i, value):
     raw = bytearray(base64.b64decode(data))
     byte, bit = divmod(i, 8)
@@ -157,8 +185,16 @@ def _forgeries(c, facts):
         raw[bit // 8] ^= 0x80 >> (bit % 8)
         p["tree"] = base64.b64encode(bytes(raw)).decode("ascii")
 
-    nbits = 3 * psg["nodes"]
-    for bit in (0, 1, 2, nbits // 3, nbits // 2, nbits - 1):
+    # Flips of the codes the claims rest on: a root's split, and the split just above the chain's
+    # last (Passed) leaf and above its first one (each moves that box).  A flip elsewhere may leave
+    # another valid proof (a wholly blocked subtree split along another coordinate): the checker
+    # decides the boxes it reads, so such a flip is not a forgery of a claim.
+    pos = _code_positions(psg)
+    targets = [0, 1, 2, psg["nodes"] * 3 - 1]
+    for leaf in (leaves[psg["chain"][-1]], leaves[psg["chain"][0]]):
+        parent = max((k for k in pos if _is_ancestor(k, leaf)), key=lambda k: sum(k[0::2]))
+        targets += [3 * pos[parent] + b for b in range(3)]
+    for bit in targets:
         f(f"tree bit {bit} flipped", lambda p, bit=bit: flip(p, bit))
     f("tree truncated", lambda p: p.__setitem__("tree", p["tree"][: len(p["tree"]) // 2]))
     f("tree garbage base64", lambda p: p.__setitem__("tree", "!!not base64!!"))
