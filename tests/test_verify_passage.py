@@ -137,7 +137,7 @@ def _code_positions(psg):
 
     raw = base64.b64decode(psg["tree"])
     bits, total = int.from_bytes(raw, "big"), 8 * len(raw)
-    pos, k, out = {}, 0, {}
+    k, out = 0, {}
     stack = list(ROOTS[::-1])
     while stack:
         key = stack.pop()

@@ -140,19 +140,19 @@ def _merges(P1, f1, P2, f2, p1, p2) -> bool:
         if len(alive) < 2:
             continue
         root = {k: k for k in alive}
-
-        def find(a):
-            while root[a] != a:
-                a = root[a]
-            return a
-
         for a, c in combinations(alive, 2):
             v = pairs[(a, c)]
             if (pick[("q", (a, c))] if v == 0 else v) == -1:
-                root[find(a)] = find(c)
-        if len({find(a) for a in alive}) >= 2:
+                root[_find(root, a)] = _find(root, c)
+        if len({_find(root, a) for a in alive}) >= 2:
             return True
     return False
+
+
+def _find(root, a):
+    while root[a] != a:
+        a = root[a]
+    return a
 
 
 def _class2(P1, P2, s0, win: _Window, out: List[PassageValue]) -> None:
