@@ -213,8 +213,8 @@ def certificates(tmp_path_factory):
         path = d / f"{name}.cert.json"
         # The diamond's proved escape (format /3, a small box tree); the contour search's (/1)
         # for the others, whose box trees would make each mutated check take a second.
-        # The drop-off block certifies the water filling: the passage proof is capped (its
-        # answer is not in the certificate).
+        # The diamond's drop-off proof is capped at 2 s: its passage entry is a bracket (a
+        # lower bound's region), which the mutations then damage.
         fast = ["--fast"] if name != "diamond" else ["--proof-seconds", "2"]
         with contextlib.redirect_stdout(io.StringIO()):
             assert main(["depth", str(EXAMPLES / f"{name}.json"), "--drop-off", "--certificate", str(path)]

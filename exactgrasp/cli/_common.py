@@ -125,9 +125,8 @@ def dropoff_human(out: Dict[str, Any]) -> None:
             why = "; ".join(out.get("notes", [])) or "no drop-off opening"
             print(f"  drop-off opening sigma1 = {dec(None, why)}")
     else:
-        # The passage proof has no certificate yet: say so where the value is read.
         print(f"  drop-off opening sigma1 = {dec(out['sigma1'])}" + (
-            " (proved by the passage search; verify cannot re-check it yet)" if pas is not None
+            " (proved by the passage search; --certificate writes its evidence for verify)" if pas is not None
             else " (water filling)"))
         print(f"  safety margin sigma1 - sigma0 = {dec(out['margin'])}")
     if pas is not None:
