@@ -272,7 +272,8 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     workers : int
         Processes for the independent engine calls of the search, the drop-offs and the proofs
         (``1``: this process, the proofs one after another in ranking order; more: the proofs
-        run side by side, ``ceil(top / workers)`` waves sharing the budget equally).
+        run side by side, each at most ``budget x workers / top`` seconds and none past the
+        call's deadline).
 
     Returns
     -------
@@ -393,6 +394,16 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
         _run_batch(runner, batch, mode)
 
 
+def _prove_by(wall_deadline: float, share: float, problem, seg, t, **kw):
+    """One chosen grasp proved in a pool process: at most ``share`` seconds, and never past the
+    call's deadline (``time.time()``, shared by the processes)."""
+    budget = max(0.0, min(share, wall_deadline - time.time()))
+    g = evaluate(problem, seg, t, prove=budget > 0, dropoff=True, budget_seconds=budget, **kw)
+    if budget <= 0:
+        g.notes.append(f"not proved: the proofs' budget was spent on the grasps ranked above; {g.proved_sides}")
+    return g
+
+
 def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, box) -> None:
     import functools
 
@@ -435,14 +446,15 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     deadline = time.monotonic() + budget_seconds
     gs = []
     if prove and runner.pool is not None and len(chosen) > 1 and budget_seconds > 0:
-        # With a pool the proofs run side by side: ``ceil(N / workers)`` waves share the budget
-        # equally (a proof stops at its share, so the last wave ends by the deadline).
-        waves = -(-len(chosen) // runner.workers)
-        share = budget_seconds / waves
-        futures = [runner.pool.submit(evaluate, pose.problem, seg, c.t, rotation=pose.rotation, mode=mode, prove=True,
-                                      dropoff=True, budget_seconds=share, max_boxes=max_boxes,
-                                      scene_mapping=pose.mapping, known_fast=(c.fast_depth, c.upper),
-                                      known_dropoff=(c.sigma1, c.margin))
+        # With a pool the proofs run side by side, each with an equal share of the processes'
+        # time (budget x workers / N), cut to what is left before the call's deadline when it
+        # starts: no proof runs past the deadline, and a proof that ends early leaves its
+        # process to the next one sooner.
+        share = budget_seconds * runner.workers / len(chosen)
+        wall_deadline = time.time() + budget_seconds
+        futures = [runner.pool.submit(_prove_by, wall_deadline, share, pose.problem, seg, c.t, rotation=pose.rotation,
+                                      mode=mode, max_boxes=max_boxes, scene_mapping=pose.mapping,
+                                      known_fast=(c.fast_depth, c.upper), known_dropoff=(c.sigma1, c.margin))
                    for c, pose, seg in chosen]
         gs = [f.result() for f in futures]
         chosen = []
@@ -467,7 +479,8 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     nrot = len(res.rotations)
     M_text = f" >= {M}" if M is not None else ""
     proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
-    how = (f"proved side by side on {runner.workers} processes, {res.proof_seconds:.3g} s shared equally"
+    how = (f"proved side by side on {runner.workers} processes, each at most an equal share of "
+           f"{res.proof_seconds:.3g} s x {runner.workers}, none past the deadline"
            if prove and runner.pool is not None and len(res.grasps) > 1 else
            f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget")
     proofs = (f"{how} ({proved} of {len(res.grasps)} proved, the others reported by their certified "
