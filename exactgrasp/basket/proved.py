@@ -47,9 +47,13 @@ from ..numbers.kernel import OrderKey, bounds, compare, to_algebraic
 from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, T, X, Y, BoxTree
 from .critical import Critical, critical_values, merges
 
-__all__ = ["EscapeProof", "prove_escape", "Lift", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
+__all__ = ["EscapeProof", "prove_escape", "Lift", "clusters", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
 from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES  # noqa: E402  (re-exported)
+#: Candidate values closer than this fraction of the domain's size form one cluster (the
+#: finest boxes are ``2^-MAX_LEVEL`` of it and the float filter's margin about ``2^-40`` of the
+#: coordinates: no bound can be set between two such values).
+TIE = 2.0 ** -32
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
@@ -872,6 +876,42 @@ def _moved_back(proof: "EscapeProof", T: Vec, k: int) -> "EscapeProof":
     return proof
 
 
+def clusters(crits: Sequence[Critical], U0: Any, tie: float) -> Tuple[List[Any], List[Any], List[List[Critical]]]:
+    """The candidates above ``U0`` in increasing order, grouped: ``(lows, highs, members)``.
+
+    A group holds equal values and values less than ``tie`` above the group's highest so far
+    (a bound between two of them would need boxes below the float filter's margin, e.g. the
+    nearly equal escapes over adjacent vertices of a disc finger's polygonal reduction).
+    :func:`prove_escape` sets its levels between groups, so neither bound waits on a neck it
+    cannot resolve, and certifies a group only when one value in it is genuine
+    (``proofs/escape_critical_values.md`` §5: the bracket then holds one candidate).  Which
+    values are grouped only steers the search; the claim rests on the exact comparisons.
+
+    Examples
+    --------
+    >>> from exactgrasp.basket.critical import CriticalKind
+    >>> def c(h):
+    ...     return Critical(CriticalKind.SINGLE_EDGE, Rational(h), (None, None), (1, 0), (None, None))
+    >>> lows, highs, groups = clusters([c(3), c(1), c(Rational(1) + Rational(1, 10**15)), c(1), c(0)], 0, 1e-9)
+    >>> [float(x) for x in lows], [len(g) for g in groups]
+    ([1.0, 3.0], [3, 1])
+    """
+    lows: List[Any] = []
+    highs: List[Any] = []
+    members: List[List[Critical]] = []
+    for c in sorted(crits, key=lambda c: OrderKey(c.height)):
+        if compare(c.height, U0) <= 0:
+            continue
+        if lows and (compare(c.height, highs[-1]) == 0 or float(c.height) - float(highs[-1]) < tie):
+            members[-1].append(c)
+            highs[-1] = c.height
+        else:
+            lows.append(c.height)
+            highs.append(c.height)
+            members.append([c])
+    return lows, highs, members
+
+
 def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
                  max_boxes: int = DEFAULT_MAX_BOXES) -> EscapeProof:
     """Bracket the escape level of ``problem``'s basket grasp and, when possible, prove it exactly.
@@ -921,15 +961,8 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
     # the search comes near (``screen_near``): a candidate that merges nothing is dropped
     # before a level is set next to it.
     crits = critical_values(problem, screen=False)
-    heights, members = [], []
-    for c in sorted(crits, key=lambda c: OrderKey(c.height)):
-        if compare(c.height, U0) <= 0:
-            continue
-        if heights and compare(c.height, heights[-1]) == 0:
-            members[-1].append(c)
-        else:
-            heights.append(c.height)
-            members.append([c])
+    # Candidates closer than the subdivision separates form one cluster (:func:`clusters`).
+    heights, tops, members = clusters(crits, U0, float(s.tree.domain.size) * TIE)
     genuine: List[Optional[bool]] = [None] * len(heights)
     res = EscapeProof(False, U0=U0, candidates=len(heights), tree=s.tree)
     # The lift for an upper bound at level hi may rise half-way to it: the longer it is, the
@@ -965,7 +998,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                     break
             else:
                 return k
-            for lst in (heights, members, genuine):
+            for lst in (heights, tops, members, genuine):
                 lst.pop(i)
             proved_below = {(j if j < i else j - 1): v for j, v in proved_below.items() if j != i}
             quotas = {(j if j < i else j - 1): v for j, v in quotas.items() if j != i}
@@ -988,8 +1021,8 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
             continue
         # The lower level just above the candidate below (the neck at heights[k] then has the
         # most room), the upper one just below the candidate above (likewise).
-        lo = _level_between(heights[k - 1] if k > 0 else U0, heights[k], 1 / 16)
-        hi = _level_between(heights[k], heights[k + 1] if k + 1 < len(heights) else None, 15 / 16)
+        lo = _level_between(tops[k - 1] if k > 0 else U0, heights[k], 1 / 16)
+        hi = _level_between(tops[k], heights[k + 1] if k + 1 < len(heights) else None, 15 / 16)
         if not proved_below.get(k):
             sealed = s.seal(lo, float(heights[k]) - float(lo))
             if sealed is None:
@@ -1010,8 +1043,8 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         if start is not None:
             # Coarse-to-fine rounds on the way out through the critical point(s) at heights[k]:
             # a way with no unresolved box is itself an upper chain.
-            within = (float(heights[k]) + float(hi)) / 2
-            goals = [_configuration(problem, c) for c in crits if compare(c.height, heights[k]) == 0]
+            within = (float(tops[k]) + float(hi)) / 2
+            goals = [_configuration(problem, c) for c in members[k]]
             for _ in range(TUBE_ROUNDS):
                 if s.over_budget():
                     break
@@ -1031,12 +1064,24 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                 # tightly than its parent): prove the lower bound again on this subdivision.
                 proved_below[k] = False
                 continue
-            res.certified = True
             res.upper = hi
             res.chain = chain
             res.lift = lift
-            res.critical = [c for c in members[k] if merges(problem, c)]
-            res.depth = to_algebraic(heights[k]) - U0
+            crit_k = [c for c in members[k] if merges(problem, c)]
+            values: List[Any] = []
+            for c in sorted(crit_k, key=lambda c: OrderKey(c.height)):
+                if not values or compare(c.height, values[-1]) != 0:
+                    values.append(c.height)
+            if len(values) == 1:
+                res.certified = True
+                res.critical = crit_k
+                res.depth = to_algebraic(values[0]) - U0
+            else:
+                spread = float(values[-1]) - float(values[0])
+                res.notes.append(
+                    f"the certified bracket holds {len(values)} candidate values within {spread:.3g} of each other "
+                    f"(from {float(values[0] - U0):.15g} to {float(values[-1] - U0):.15g} above the grasp), closer "
+                    "than the box subdivision separates: the depth is one of them (not certified)")
             break
         if s.over_budget():
             break
@@ -1046,7 +1091,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         # share doubling each time neither side settles it.
         # "Above this candidate" is proved at the level just above it, the next candidate's own
         # lower level: there the neck at heights[k + 1] is widest (just below it, it is a hair).
-        up = _level_between(heights[k], heights[k + 1] if k + 1 < len(heights) else None, 1 / 16)
+        up = _level_between(tops[k], heights[k + 1] if k + 1 < len(heights) else None, 1 / 16)
         sealed = s.seal(up, float(heights[k + 1]) - float(up) if k + 1 < len(heights) else math.inf, rounds=4)
         if sealed is True:
             proved_below[k + 1] = True
