@@ -54,6 +54,9 @@ from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES  # noqa: E40
 #: finest boxes are ``2^-MAX_LEVEL`` of it and the float filter's margin about ``2^-40`` of the
 #: coordinates: no bound can be set between two such values).
 TIE = 2.0 ** -32
+#: Leaks taken from one search of the lower flood (its nearest way out and the search tree's
+#: branches to the next nearest ones): the boxes all of them need refined are split in one round.
+BRANCHES = 16
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
@@ -386,13 +389,34 @@ class _Search:
         reached = reached[:n]
         if targets is None:
             return None, reached
+        ways = self._ways(order, pred, n, targets, 1)
+        return (ways[0] if ways else None), reached
+
+    @staticmethod
+    def _ways(order: np.ndarray, pred: np.ndarray, n: int, targets: np.ndarray, branches: int) -> List[List[int]]:
+        """From a breadth-first search out of the virtual source ``n``: the shortest way to the
+        nearest target, then up to ``branches - 1`` branches of the search tree to the next
+        nearest targets, each from where it leaves the ways before it (``[]`` if none is reached)."""
         hits = order[1:][targets[order[1:]]]
         if len(hits) == 0:
-            return None, reached
+            return []
         path = [int(hits[0])]
         while pred[path[-1]] != n:
             path.append(int(pred[path[-1]]))
-        return path[::-1], reached
+        out = [path[::-1]]
+        seen = set(path)
+        for h in hits[1:]:
+            if len(out) >= branches:
+                break
+            h = int(h)
+            if h in seen:
+                continue
+            seg = [h]
+            while pred[seg[-1]] != n and int(pred[seg[-1]]) not in seen:
+                seg.append(int(pred[seg[-1]]))
+            seen.update(seg)
+            out.append(seg[::-1])
+        return out
 
     def _graph(self, mask: np.ndarray, weight: Optional[np.ndarray] = None,
                extra: Optional[np.ndarray] = None) -> csr_matrix:
@@ -437,22 +461,37 @@ class _Search:
 
         A round finds up to ``paths`` leaks, each avoiding the unresolved boxes of the ones
         before it (a leak that needs none of them refined is genuine: the flood really
-        escapes), and splits their unresolved boxes -- and the unresolved halves once more --
-        in one batch.
+        escapes), each with up to ``2^round - 1`` (at most ``BRANCHES - 1``) more ways out of the
+        same search, and splits their unresolved boxes -- and the unresolved halves once more --
+        in one batch.  Only which boxes are split depends on this; ``True`` means that no way
+        out was found at all.
         """
         t = self.tree
         n_start = t.n
-        for _ in range(rounds):
+        for round_ in range(rounds):
             if self.over_budget() or (max_new is not None and t.n - n_start >= max_new):
                 return None
+            # The branches grow with the rounds: an easy seal closes in a few rounds of single
+            # leaks, a long one (a large region, thin walls) gets many leaks per search.
+            branches = min(BRANCHES, 1 << round_)
             eligible = self._lower_eligible(level)
             todo: List[int] = []
             forced: List[int] = []
+            # One graph per round: the boxes a leak needs refined are cut out of it for the next
+            # search by sending the arcs into them to the (visited) virtual source instead.
+            n = t.n
+            src = np.unique(np.asarray([i for i in self.starts() if eligible[i]], dtype=np.int64))
+            G = self._graph(eligible, extra=src)
+            cut = np.zeros(n + 1, dtype=bool)
+            targets = t.lower_target[:n]
+            needs = self._needs_mask(level, True)
             for rep in range(paths):
-                path, _ = self._search(eligible, self.starts(), t.lower_target[:t.n])
-                if path is None:
+                order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
+                ways = self._ways(order, pred, n, targets, branches)
+                if not ways:
                     break
-                bad = self.unresolved(path, level, leak=True)
+                path = ways[0]
+                bad = self.unresolved(path, level, leak=True, mask=needs)
                 if not bad:
                     # A grasp box is not refined below its cap (it always holds obstacle points),
                     # but one that is as wide as a wall of the part lets the flood step across
@@ -464,8 +503,11 @@ class _Search:
                     if todo:
                         break
                     return False
+                for seg in ways[1:]:
+                    bad += self.unresolved(seg, level, leak=True, mask=needs)
                 todo += bad
-                eligible[bad] = False
+                cut[bad] = True
+                G.indices[cut[G.indices]] = n
             if not todo:
                 return True
             before = t.n
