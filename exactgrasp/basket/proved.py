@@ -57,6 +57,8 @@ TIE = 2.0 ** -32
 #: Leaks taken from one search of the lower flood (its nearest way out and the search tree's
 #: branches to the next nearest ones): the boxes all of them need refined are split in one round.
 BRANCHES = 16
+#: ... from this many boxes of the subdivision on (below it more leaks per round only add boxes).
+BRANCH_FROM = 50_000
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
@@ -471,9 +473,10 @@ class _Search:
         for round_ in range(rounds):
             if self.over_budget() or (max_new is not None and t.n - n_start >= max_new):
                 return None
-            # The branches grow with the rounds: an easy seal closes in a few rounds of single
-            # leaks, a long one (a large region, thin walls) gets many leaks per search.
-            branches = min(BRANCHES, 1 << round_)
+            # The branches grow with the rounds, on a large subdivision only: there a round's
+            # graph costs more than its searches, and a long seal (a large region, thin walls)
+            # gets many leaks per search; a small one closes in a few rounds of single leaks.
+            branches = min(BRANCHES, 1 << round_) if t.n >= BRANCH_FROM else 1
             eligible = self._lower_eligible(level)
             todo: List[int] = []
             forced: List[int] = []
