@@ -961,6 +961,26 @@ class PassageTree:
         return out
 
 
+    def leaves_on_column(self, x: Rational, y_lo: Rational, y_hi: Rational, chart: int, t: Rational,
+                         lam: Rational) -> List[int]:
+        """The leaves whose closed box meets the segment ``{(x, y, chart, t, lam) : y_lo <= y <= y_hi}``
+        (a vertical motion of the part at a fixed rotation and opening), top first."""
+        out = []
+        stack = [k for k in PASSAGE_ROOTS if (k[5] >> k[4]) == chart]
+        while stack:
+            key = stack.pop()
+            bb = self.bounds(key)
+            if not (bb[0] <= x <= bb[1] and bb[2] <= y_hi and y_lo <= bb[3] and bb[4] == chart and
+                    bb[5] <= t <= bb[6] and bb[7] <= lam <= bb[8]):
+                continue
+            if key in self.index:
+                out.append((bb[3], self.index[key]))
+            elif key in self.splits:
+                stack.extend(passage_child_keys(key, self.splits[key]))
+        out.sort(key=lambda z: -z[0])
+        return [i for _, i in out]
+
+
 def _pdtype(name: str):
     if name in ("cls", "hint", "born"):
         return np.int8

@@ -48,10 +48,10 @@ from ..geometry.problem import Problem
 from ..geometry.vector import Vec
 from ..numbers import Algebraic, Rational
 from ..numbers.kernel import bounds, compare, sqrt, to_algebraic
-from .boxes import BLOCKED, FREE, MIXED, PL, PassageDomain, PassageTree, sqrt_upper
+from .boxes import BLOCKED, FREE, MAX_LEVEL, MIXED, PL, PassageDomain, PassageTree, sqrt_upper
 from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES
 from .proved import Lift, choose_lift
-from .sigma_critical import PassageCritical, distinct_values, passage_candidates
+from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
 
 __all__ = ["PassageProof", "prove_drop_off", "Frame", "frame_of", "sqrt_exact"]
 
@@ -182,6 +182,8 @@ class PassageProof:
     region: List[int] = field(default_factory=list, repr=False)
     chain: List[int] = field(default_factory=list, repr=False)
     notes: List[str] = field(default_factory=list)
+    hint_index: Optional[int] = None
+    steps: List[Tuple[str, int, bool]] = field(default_factory=list, repr=False)
 
     def __repr__(self) -> str:
         what = f"sigma1={float(self.sigma1):.6g}" if self.sigma1 is not None else \
@@ -212,6 +214,80 @@ def level_between(mu_a: Any, mu_b: Any, frac: float) -> Rational:
             return m
     raise EngineLimitError("two candidate openings of the drop-off are too close for the box search to "
                            "separate (closer than double precision resolves)", limit="candidate_separation")
+
+
+def _hint_index(mus: Sequence[Any], hint: Any, s0: Any) -> Optional[int]:
+    """The candidate at (or just below) the hinted opening ``hint`` (an opening, not a ratio).
+
+    Only chooses where the search starts (a wrong hint costs time, never correctness), so a
+    float comparison with a small tolerance is enough."""
+    if hint is None:
+        return None
+    try:
+        h = float(hint) ** 2 / float(s0)
+    except (TypeError, ValueError, OverflowError, ZeroDivisionError):
+        return None
+    if not math.isfinite(h):
+        return None
+    best = 0
+    for i, m in enumerate(mus):
+        if float(m) <= h * (1 + 1e-9):
+            best = i
+    return best
+
+
+def _waypoints(problem: Problem, fr: Frame, cands: Sequence[PassageCritical], mu: Any, hi: Rational) -> List[Tuple]:
+    """Poses (normalised frame, with an opening) at the saddles of value ``mu``, the part centred
+    in the gap at an opening between ``sqrt(mu)`` and ``hi``: where a chain below ``hi`` must
+    squeeze through.
+
+    Guidance only (floats, converted to rationals): the chain through them is proved like any
+    other, and a wrong waypoint costs time, never correctness."""
+    P1, P2 = problem.polygons
+    b = fr.point(problem.center_of_mass)
+    bx, by = float(b[0]), float(b[1])
+    lam_s = math.sqrt(float(mu))
+    lam_w = lam_s + 0.45 * (float(hi) - lam_s)
+    out = []
+    for c in cands:
+        if c.kind is not PassageKind.SADDLE or c.contacts is None or compare(c.mu, mu) != 0:
+            continue
+        (e1, u1), (e2, u2) = c.contacts
+        pts = [fr.point(P1.point(e1, u1)), fr.point(P2.point(e2, u2))]
+        A, B = (pts[0], pts[1]) if fr.fixed == 0 else (pts[1], pts[0])
+        orders = [(A, B)] + ([(B, A)] if P1 is P2 else [])
+        for A, B in orders:
+            ax, ay, bx_, by_ = float(A[0]), float(A[1]), float(B[0]), float(B[1])
+            th = -math.atan2(by_ - ay, bx_ - ax)
+            co, si = math.cos(th), math.sin(th)
+            # z = c + R (p - b): finger a (the origin) on A, then centred in the gap.
+            cx = co * (bx - ax) - si * (by - ay) + (lam_w - lam_s) / 2
+            cy = si * (bx - ax) + co * (by - ay)
+            if abs(th) <= math.pi / 2:
+                chart, tt = 0, math.tan(th / 2)
+            else:
+                chart, tt = 1, math.tan((th - math.copysign(math.pi, th)) / 2)
+            if abs(tt) > 1:
+                continue
+            out.append((abs(th), (Rational(cx), Rational(cy), chart, Rational(tt), Rational(lam_w))))
+    out.sort(key=lambda z: z[0])
+    return [q for _, q in out]
+
+
+def _chain_holds(tree: PassageTree, found: Tuple[int, List[int]], level: Rational) -> bool:
+    """Whether a chain found earlier still stands on the current tree: every leaf alive, proved
+    free with ``lambda_hi <= level``, consecutive leaves adjacent, the last one Passed."""
+    start, ch = found
+    ids = np.asarray([start] + list(ch), dtype=np.int64)
+    if not tree.alive[ids].all():
+        return False
+    if not ((tree.cls[ids] == FREE) & (tree.lam_hi[ids] <= float(level))).all():
+        return False
+    if not tree.upper_target[ids[-1]]:
+        return False
+    a, b = ids[:-1], ids[1:]
+    same = a == b
+    return bool((same | tree._touch(a, b)).all())
 
 
 class _Search:
@@ -333,8 +409,50 @@ class _Search:
 
     reach = 1.0
     deep = 2
+    chain_deep = 2
     tube = True
     seal_tube = False
+
+    def _needs_v(self, ids: np.ndarray, level: float, leak: bool) -> np.ndarray:
+        """:meth:`_needs` for an array of leaves (the same rule, vectorised)."""
+        t = self.tree
+        ids = np.asarray(ids, dtype=np.int64)
+        ok = t.alive[ids] & ~((t.Lx[ids] >= MAX_LEVEL) & (t.Ly[ids] >= MAX_LEVEL) & (t.Lt[ids] >= MAX_LEVEL) &
+                              (t.Ll[ids] >= MAX_LEVEL))
+        st = np.isin(ids, np.asarray(list(self._start_set()), dtype=np.int64))
+        if st.any():
+            ok &= ~(st & (self._extents_of(ids) <= 4 * (level - 1.0)))
+        cls = t.cls[ids]
+        straddles = (t.lam_lo[ids] < level) & (level < t.lam_hi[ids])
+        want = (cls == MIXED) | ((cls == FREE) & straddles)
+        if leak:
+            genuine = t.upper_target[ids] | ((cls == FREE) & t.boundary[ids] & ~t.upper_side[ids])
+            want |= t.lower_target[ids] & ~genuine
+        return ok & want
+
+    def _extents_of(self, ids: np.ndarray) -> np.ndarray:
+        t = self.tree
+        d = t.domain
+        return np.maximum.reduce([float(d.size) / np.exp2(t.Lx[ids]), float(d.size) / np.exp2(t.Ly[ids]),
+                                  self.reach * 4.0 / np.exp2(t.Lt[ids]), float(d.width) / np.exp2(t.Ll[ids])])
+
+    def _dim_v(self, ids: np.ndarray, level: float) -> np.ndarray:
+        """:meth:`_dim` for an array of leaves (the same rule, vectorised)."""
+        t = self.tree
+        d = t.domain
+        ids = np.asarray(ids, dtype=np.int64)
+        lo, hi, cls = t.lam_lo[ids], t.lam_hi[ids], t.cls[ids]
+        sides = np.stack([float(d.size) / np.exp2(t.Lx[ids]), float(d.size) / np.exp2(t.Ly[ids]),
+                          self.reach * 4.0 / np.exp2(t.Lt[ids]), float(d.width) / np.exp2(t.Ll[ids])], axis=1)
+        sides[lo >= level, PL] = 0.0
+        big = np.argmax(sides, axis=1)
+        h = t.hint[ids].astype(np.int64)
+        out = np.where((h == PL) & (lo >= level), big, h)
+        out = np.where(cls == FREE, np.where(sides[:, 1] >= sides[:, 2], 1, 2), out)
+        st = np.isin(ids, np.asarray(list(self._start_set()), dtype=np.int64))
+        out = np.where(st, big, out)
+        lam_first = (lo < level) & (level < hi) & ((cls == FREE) | ((lo + hi) / 2 >= level))
+        return np.where(lam_first, PL, out)
 
     def refine(self, ids: Sequence[int], level: float, deep: int = 1, tube: bool = False, leak: bool = True) -> int:
         """Split the leaves ``ids`` (and, with ``tube``, their unresolved neighbours), then the
@@ -348,17 +466,19 @@ class _Search:
             on = np.zeros(t.n, dtype=bool)
             on[ids] = True
             near = np.unique(np.concatenate([v[on[u]], u[on[v]]]))
-            near = near[(t.cls[near] == MIXED) & (t.lam_lo[near] <= level)]
-            ids += [int(i) for i in near if not on[i] and self._needs(int(i), level, leak)]
+            near = near[(t.cls[near] == MIXED) & (t.lam_lo[near] <= level) & ~on[near]]
+            near = near[self._needs_v(near, level, leak)]
+            ids += near.tolist()
         before = t.n
-        t.split(ids, [self._dim(i, level) for i in ids])
+        arr = np.asarray(ids, dtype=np.int64)
+        t.split(arr, self._dim_v(arr, level))
         for _ in range(deep):
             kids = np.arange(before, t.n, dtype=np.int64)
             before = t.n
-            kids = [int(i) for i in kids if t.alive[i] and self._needs(int(i), level, leak)]
-            if not kids:
+            kids = kids[self._needs_v(kids, level, leak)]
+            if not len(kids):
                 break
-            t.split(kids, [self._dim(i, level) for i in kids])
+            t.split(kids, self._dim_v(kids, level))
         return len(ids)
 
     def seal(self, level: Rational, rounds: int = 200, paths: int = 16) -> Optional[bool]:
@@ -398,6 +518,37 @@ class _Search:
         return None
 
     # -- the upper chain ---------------------------------------------------------------------
+    def column(self, q: Tuple, depth: Rational, level: Rational, rounds: int = 60) -> Optional[List[int]]:
+        """A chain straight down from the configuration ``q`` (a vertical motion of the part at
+        a fixed rotation and opening, ``depth`` long): the leaves meeting that segment, split
+        until every one is proved free with ``lambda_hi <= level`` and the lowest is Passed.
+
+        ``None`` when a leaf on the way is blocked, cannot be split further, or the rounds or
+        the budget ran out.  The leaves meet the segment one after the other, so consecutive
+        ones share a point of it (the caller checks adjacency, the gap rule included).
+        """
+        t = self.tree
+        lv = float(level)
+        x, y, chart, tt, lam = q
+        y_lo = y - depth
+        for _ in range(rounds):
+            if self.over_budget():
+                return None
+            ids = np.asarray(t.leaves_on_column(x, y_lo, y, chart, tt, lam), dtype=np.int64)
+            if not len(ids) or (t.cls[ids] == BLOCKED).any():
+                return None
+            good = (t.cls[ids] == FREE) & (t.lam_hi[ids] <= lv)
+            todo = ids[~good]
+            if good.all():
+                if t.upper_target[ids[-1]]:
+                    return ids.tolist()
+                todo = ids[-1:]
+            todo = todo[[not t.exhausted(int(i)) for i in todo]]
+            if not len(todo):
+                return None
+            t.split(todo, self._dim_v(todo, lv))
+        return None
+
     def lift_box(self, q1: Tuple, level: Rational) -> Optional[int]:
         t = self.tree
         for _ in range(4 * 40):
@@ -411,7 +562,8 @@ class _Search:
             t.split(splittable, [PL if t.lam_hi[i] > float(level) else int(t.hint[i]) for i in splittable])
         return None
 
-    def chain(self, start: int, level: Rational, within: float, rounds: int = CHAIN_ROUNDS) -> Optional[List[int]]:
+    def chain(self, start: int, level: Rational, within: float, rounds: int = CHAIN_ROUNDS,
+              goal: Optional[Tuple] = None) -> Optional[List[int]]:
         """Coarse-to-fine: the cheapest way from ``start`` to a Passed leaf through not-blocked
         leaves reaching below ``within``; split its unresolved leaves; until a way is resolved
         (every leaf free with ``lambda_hi <= level``) or nothing more can be split.
@@ -419,6 +571,9 @@ class _Search:
         After a round the next way is first sought in the *tube* (the old way's leaves, their
         children and one ring of neighbours), and only when the tube holds none in the whole
         subdivision: the way narrows level by level like a coarse-to-fine planner.
+
+        With ``goal`` (a configuration), the way ends in a leaf holding it instead of a Passed
+        leaf (one leg of a chain through a waypoint).
         """
         t = self.tree
         lv = float(level)
@@ -451,7 +606,12 @@ class _Search:
                 vv = np.concatenate([v[keep], u[keep]])
                 G = csr_matrix((cost[vv], (uu, vv)), shape=(n, n))
                 dist, pred = dijkstra(G, directed=True, indices=start, return_predecessors=True)
-                cand = np.flatnonzero(t.upper_target[:n] & mask & np.isfinite(dist))
+                if goal is None:
+                    target = t.upper_target[:n]
+                else:
+                    target = np.zeros(n, dtype=bool)
+                    target[t.leaves_containing(*goal)] = True
+                cand = np.flatnonzero(target & mask & np.isfinite(dist))
                 if len(cand):
                     end = int(cand[np.argmin(dist[cand])])
                     path = [end]
@@ -467,7 +627,7 @@ class _Search:
                     return path
                 return None
             before = t.n
-            if self.refine(bad, lv, deep=self.deep, tube=self.tube, leak=False) == 0:
+            if self.refine(bad, lv, deep=self.chain_deep, tube=self.tube, leak=False) == 0:
                 return None
             kids = np.arange(before, t.n, dtype=np.int64)
             tube_ids = np.concatenate([np.asarray([i for i in path if t.alive[i]], dtype=np.int64),
@@ -558,74 +718,145 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             q1 = (c1[0], c1[1], 0, e[2], Rational(1))
         else:
             res.notes.append("the lift crosses the finger line: no upper bound from it")
-    # The search starts at the grasp opening: the proved opening is often below the water
-    # filling's (the part need not stay carried on the fingers), and a level is settled by one
-    # failed chain and one sealed flood.  ``hint`` is accepted for the API and not used yet.
-    k = 0
-    res.lam_lower = Rational(1)  # sigma1 >= sigma0 by definition (a closed bound)
-    proved_below: Dict[int, Rational] = {}
-    tried: Dict[int, int] = {}
+    # Which candidate is it?  Gap ``i`` is the open interval between candidates ``i`` and
+    # ``i + 1`` (the last one reaches the box domain's top opening).  A sealed flood at a level
+    # in gap ``i`` proves that the answer is above candidate ``i`` by itself, whatever lies
+    # below; a chain at a level in gap ``i`` proves it is at most candidate ``i``.  So the
+    # answer is pinned by ONE seal in the gap below it and ONE chain in the gap above it
+    # (section 5 of proofs/passage.md): the search tries the candidate at (or just below) the
+    # hint first -- the water filling, exact for convex parts -- and otherwise bisects over the
+    # candidate list, each step settled by whichever of the two tests succeeds first.  Seals sit
+    # low in their gap and chains high (the most room for either).
+    K = len(mus) - 1
+    uppers = [mus[i + 1] if i < K else top_mu for i in range(K + 1)]
+    seal_at = [level_between(mus[i], uppers[i], 1 / 16) for i in range(K + 1)]
+    chain_at = [level_between(mus[i], uppers[i], 15 / 16) for i in range(K + 1)]
+    within = [(math.sqrt(float(mus[i])) + float(chain_at[i])) / 2 for i in range(K + 1)]
+    lo_idx = 0          # proved: the answer is candidate lo_idx or above (lambda >= 1: closed)
+    hi_idx: Optional[int] = None  # proved: the answer is at most candidate hi_idx
+    found: Optional[Tuple[int, List[int]]] = None  # (lift leaf, chain) at chain_at[hi_idx]
     leaked: Dict[int, bool] = {}
+    chain_dead = q1 is None
+    guess = _hint_index(mus, hint, s0)
+    res.hint_index = guess
+    stage_hint = guess is not None
+    hint_rounds = 0
+    tries: Dict[Tuple[str, int], int] = {}
+
+    def build_chain(i: int, start: int, rounds: int) -> Optional[List[int]]:
+        """A chain at ``chain_at[i]`` from the lift's leaf ``start``: through a saddle's pose of
+        candidate ``i`` when there is one, else (or when that fails) by the plain search."""
+        if i > 0:
+            # Through the saddle's pose: the narrow part of the way is resolved by a leg that
+            # ends in one known place and a straight slide down from there (at the saddle's
+            # rotation the part's extent along the finger line is the saddle's opening, below
+            # this one), instead of a search for the squeeze.
+            for w in _waypoints(problem, fr, cands, mus[i], chain_at[i])[:2]:
+                leg = s.chain(start, chain_at[i], within[i], rounds=rounds, goal=w)
+                if leg is None:
+                    continue
+                rest = s.column(w, w[1] + tree.domain.size / 2 - tree.domain.size / 1024, chain_at[i])
+                if rest is None:
+                    rest = s.chain(leg[-1], chain_at[i], within[i], rounds=rounds)
+                if rest is not None and t_alive(leg):
+                    ch = leg + [j for j in rest if j != leg[-1]]
+                    if _chain_holds(tree, (start, ch), chain_at[i]):
+                        return ch
+        return s.chain(start, chain_at[i], within[i], rounds=rounds)
+
+    def try_chain(i: int) -> bool:
+        nonlocal found, hi_idx, chain_dead
+        start = s.lift_box(q1, chain_at[i])
+        if start is None:
+            res.notes.append("no free box at the end of the lift within the resolution limit")
+            chain_dead = True
+            return False
+        a = tries[("chain", i)] = tries.get(("chain", i), 0) + 1
+        ch = build_chain(i, start, (40 if leaked.get(i) else 12) * a)
+        res.steps.append(("chain", i, ch is not None))
+        if ch is None:
+            return False
+        found = (start, ch)
+        hi_idx = i
+        return True
+
+    def t_alive(ids: List[int]) -> bool:
+        return bool(tree.alive[np.asarray(ids, dtype=np.int64)].all())
+
+    def try_seal(i: int) -> bool:
+        nonlocal lo_idx
+        a = tries[("seal", i)] = tries.get(("seal", i), 0) + 1
+        r = s.seal(seal_at[i], rounds=(48 if stage_hint else 24) * a)
+        res.steps.append(("seal", i, r is True))
+        if r is True:
+            lo_idx = i + 1
+            return True
+        if r is False:
+            leaked[i] = True  # a leak through resolved leaves: the answer is very likely lower
+        return False
+
     while not s.over_budget():
-        if k >= len(mus):
+        if hi_idx is not None and lo_idx >= hi_idx:
+            break
+        if lo_idx > K:
             res.notes.append("the drop-off opening is above every candidate value below the box domain's "
                              "top opening: not certified")
             break
-        mu_next = mus[k + 1] if k + 1 < len(mus) else top_mu
-        lo = level_between(mus[k - 1], mus[k], 1 / 16) if k > 0 else Rational(1)
-        hi = level_between(mus[k], mu_next, 15 / 16)
-        if k == 0:
-            proved_below[0] = Rational(1)  # lambda >= 1 by definition (a closed bound)
-            res.lam_lower = Rational(1)
-        if k not in proved_below:
-            sealed = s.seal(lo)
-            if sealed is None:
-                continue
-            if sealed is False:
-                k -= 1
-                continue
-            proved_below[k] = lo
-            if res.lam_lower is None or lo > res.lam_lower:
-                res.lam_lower = lo
-        # First "is sigma1 above this candidate?" (the flood sealed just above it: usually quick
-        # where the part is held), then "is it this candidate?" (a chain below the next one).
-        # Both sides get equal, growing shares of rounds while neither settles it.
-        up = level_between(mus[k], mu_next, 1 / 16)
-        tried[k] = tried.get(k, 0) + 1
-        if leaked.get(k) is None:
-            sealed = s.seal(up, rounds=24 * tried[k])
-            if sealed is True:
-                proved_below[k + 1] = up
-                res.lam_lower = up
-                k += 1
-                continue
-            if sealed is False:
-                leaked[k] = True  # a leak through resolved leaves: the chain is worth all the effort
+        top = K if hi_idx is None else hi_idx
+        if stage_hint:
+            # The hinted candidate: a chain in the gap above it, a seal in the gap below it.
+            c = min(max(guess, lo_idx), top)
+            d = c - 1
+        else:
+            # Bisection: one gap in the middle, settled by its chain or by its seal.
+            c = d = (lo_idx + top) // 2
+        # The chain first: above the answer it usually succeeds quickly, while a seal above the
+        # answer never can and costs its whole share of rounds.
+        moved = False
+        if not chain_dead and (hi_idx is None or hi_idx > c):
+            moved = try_chain(c)
+        seal_wanted = d >= lo_idx and not (leaked.get(d) and not chain_dead)
+        if not moved and seal_wanted:
+            moved = try_seal(d)
+            if stage_hint and not moved and hi_idx is not None:
+                stage_hint = False  # proved at most the hint, not above the candidate below it: bisect
+        if stage_hint:
+            hint_rounds += 1
+            if hint_rounds >= 3:
+                stage_hint = False
+        if not moved and chain_dead and not seal_wanted:
+            break  # nothing left to try: no upper bound, and the seal leaks
+    # Refining for one bound can split the leaves the other relies on: re-establish both on the
+    # final tree (each is a graph search; it refines again only if a leaf changed class).
+    for _ in range(8):
         if s.over_budget():
             break
-        chain = None
-        start = s.lift_box(q1, hi) if q1 is not None else None
-        if start is not None:
-            within = (math.sqrt(float(mus[k])) + float(hi)) / 2
-            chain = s.chain(start, hi, within, rounds=(40 if leaked.get(k) else 12) * tried[k])
-        if chain is not None:
-            if k > 0 and s.flood(proved_below[k])[0] is not None:
-                del proved_below[k]  # refining reopened the flood: prove the lower bound again
-                continue
+        stable = True
+        if lo_idx > 0 and s.flood(seal_at[lo_idx - 1])[0] is not None:
+            stable = False
+            s.seal(seal_at[lo_idx - 1], rounds=200)
+        if found is not None and not _chain_holds(tree, found, chain_at[hi_idx]):
+            stable = False
+            start = s.lift_box(q1, chain_at[hi_idx])
+            ch = build_chain(hi_idx, start, 200) if start is not None else None
+            found = None if ch is None else (start, ch)
+            if found is None:
+                hi_idx = None
+        if stable:
+            break
+    if lo_idx > 0 and s.flood(seal_at[lo_idx - 1])[0] is not None:
+        lo_idx = 0  # the seal could not be re-proved on the final tree: only lambda >= 1 stands
+    res.lam_lower = seal_at[lo_idx - 1] if lo_idx > 0 else Rational(1)
+    if found is not None and hi_idx is not None and _chain_holds(tree, found, chain_at[hi_idx]):
+        start, ch = found
+        res.lam_upper = chain_at[hi_idx]
+        res.chain = [start] + [i for i in ch if i != start] if ch[0] != start else ch
+        res.lift = lift
+        if lo_idx >= hi_idx:
             res.certified = True
-            res.lam_upper = hi
-            res.lam_lower = proved_below[k]
-            res.chain = [start] + [i for i in chain if i != start] if chain[0] != start else chain
-            res.lift = lift
-            res.mu = mus[k]
-            res.critical = [c for c in cands if compare(c.mu, mus[k]) == 0]
-            res.sigma1 = sqrt_exact(to_algebraic(mus[k]) * s0)
-            break
-        if start is None and q1 is not None:
-            res.notes.append("no free box at the end of the lift within the resolution limit")
-            break
-        if q1 is None:
-            break
+            res.mu = mus[hi_idx]
+            res.critical = [c for c in cands if compare(c.mu, mus[hi_idx]) == 0]
+            res.sigma1 = sqrt_exact(to_algebraic(mus[hi_idx]) * s0)
     if res.lam_lower is not None:
         _, reached, _ = s.flood(res.lam_lower)
         res.region = np.flatnonzero(reached).tolist()

@@ -26,7 +26,7 @@ numbers of degree at most 4 for the edge--edge class 3), only those with ``mu > 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any, List, Optional, Tuple
 
@@ -66,6 +66,9 @@ class PassageCritical:
     kind: PassageKind
     mu: Any
     features: Tuple[Optional[Tuple[str, int]], Optional[Tuple[str, int]]]
+    #: For a saddle, the two contacts ``((edge, u) of finger 1, (edge, u) of finger 2)`` (the
+    #: parallel case: one pair of the segment); used only to guide the search to the pose.
+    contacts: Any = field(default=None, compare=False, repr=False)
 
 
 def _lin_sign_at(c0: Any, c1: Any, m: Any) -> int:
@@ -229,7 +232,7 @@ def passage_candidates(problem: Problem, classes: Tuple[int, ...] = (2, 3, 4)) -
         for sd in sds:
             mu = sd.sigma2 / s0
             if mu > 1:
-                out.append(PassageCritical(PassageKind.SADDLE, mu, sd.features))
+                out.append(PassageCritical(PassageKind.SADDLE, mu, sd.features, sd.contacts))
     if 3 in classes:
         for j in range(P1.n):
             for k in range(P2.n):
