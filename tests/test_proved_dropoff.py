@@ -61,14 +61,43 @@ def test_grasp_opening_above_the_width_passes_at_sigma0(hexagon_result):
     assert r.certified and r.lam_lower == 1 and r.lam_upper > 1
     assert r.sigma1 * r.sigma1 == p.sigma0_squared
     assert r.chain and r.lift is not None
+    # The guess was the minimum width (below sigma0: candidate 0), settled by one chain.
+    assert r.hint_index == 0 and r.steps[-1] == ("chain", 0, True)
+    assert all(kind == "chain" for kind, _, _ in r.steps)
 
 
-@pytest.mark.slow
-def test_convex_sigma1_is_the_minimum_width():
+def test_convex_sigma1_is_the_minimum_width_in_two_tests():
+    # The guess for a convex part is its minimum width (computed by the engine); the proof is
+    # one chain in the gap above it and one seal in the gap below, checked here against the
+    # width computed independently from the vertices.
     r = _proof(DIAMOND, budget_seconds=600)
     assert r.certified
     assert r.sigma1 * r.sigma1 == min_width2(DIAMOND["vertices"])
     assert compare(r.lower, r.sigma1) < 0 and compare(r.sigma1, r.upper) <= 0
+    assert r.hint_index == 1 and r.steps == [("chain", 1, True), ("seal", 0, True)]
+
+
+def test_a_wrong_hint_is_corrected_by_bisection():
+    # The hexagon's water filling (7.77, candidate 1) is not its drop-off opening (sigma0 =
+    # 7.14, candidate 0): started at the hint, the chain above candidate 1 holds, the seal
+    # below it cannot, and the bisection's chain above candidate 0 settles it.
+    p = problem_of(load_scene(HEXAGON))
+    hint = drop_off(load_scene(HEXAGON), fast=True).paper_sigma1
+    with using(ExactField()):
+        r = prove_drop_off(p, hint=hint, budget_seconds=600, guess="hint")
+    assert r.hint_index == 1
+    assert r.steps[0] == ("chain", 1, True) and r.steps[-1] == ("chain", 0, True)
+    assert ("seal", 0, True) not in r.steps
+    assert r.certified and r.lam_lower == 1 and r.sigma1 * r.sigma1 == p.sigma0_squared
+
+
+@pytest.mark.slow
+def test_bisection_from_the_start():
+    p = problem_of(load_scene(HEXAGON))
+    with using(ExactField()):
+        b = prove_drop_off(p, budget_seconds=600, guess="none")
+    assert b.hint_index is None and b.steps[0] == ("chain", 1, True) and b.steps[-1] == ("chain", 0, True)
+    assert b.certified and b.sigma1 * b.sigma1 == p.sigma0_squared
 
 
 def test_the_api_headline_and_the_paper_value_side_by_side(hexagon_result):

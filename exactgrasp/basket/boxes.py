@@ -711,8 +711,12 @@ class PassageTree:
             setattr(self, name, np.zeros(1024, dtype=_pdtype(name)))
         self.index: Dict[PKey, int] = {}
         self.splits: Dict[PKey, int] = {}
-        self._eu: List[np.ndarray] = []
-        self._ev: List[np.ndarray] = []
+        # The edge list: one growing buffer (no concatenation per split), compacted in place
+        # of a fresh buffer when edges() drops the pairs with a dead end (arrays handed out
+        # earlier stay valid).
+        self._EU = np.zeros(4096, dtype=np.int64)
+        self._EV = np.zeros(4096, dtype=np.int64)
+        self._ne = 0
         self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
         ids = self._add(np.array(PASSAGE_ROOTS, dtype=np.int64))
         a = np.array([0, 0, 0, 1, 1, 2], dtype=np.int64)
@@ -751,20 +755,33 @@ class PassageTree:
         return ids
 
     def _add_edges(self, u: np.ndarray, v: np.ndarray) -> None:
-        if len(u):
-            self._eu.append(np.asarray(u, dtype=np.int64))
-            self._ev.append(np.asarray(v, dtype=np.int64))
+        m = len(u)
+        if m:
+            need = self._ne + m
+            if need > len(self._EU):
+                cap = max(need, 2 * len(self._EU))
+                for name in ("_EU", "_EV"):
+                    b = np.zeros(cap, dtype=np.int64)
+                    b[:self._ne] = getattr(self, name)[:self._ne]
+                    setattr(self, name, b)
+            self._EU[self._ne:need] = u
+            self._EV[self._ne:need] = v
+            self._ne = need
             self._edges = None
 
     def edges(self) -> Tuple[np.ndarray, np.ndarray]:
         """The live adjacent pairs ``(u, v)`` (each once; the gap rule applied)."""
-        if self._edges is None or len(self._eu) > 1:
-            u = np.concatenate(self._eu) if self._eu else np.zeros(0, dtype=np.int64)
-            v = np.concatenate(self._ev) if self._ev else np.zeros(0, dtype=np.int64)
+        if self._edges is None:
+            u, v = self._EU[:self._ne], self._EV[:self._ne]
             live = self.alive[u] & self.alive[v]
-            u, v = u[live], v[live]
-            self._eu, self._ev = [u], [v]
-            self._edges = (u, v)
+            if not live.all():
+                k = int(np.count_nonzero(live))
+                EU = np.zeros(max(4096, 2 * k), dtype=np.int64)
+                EV = np.zeros(max(4096, 2 * k), dtype=np.int64)
+                EU[:k] = u[live]
+                EV[:k] = v[live]
+                self._EU, self._EV, self._ne = EU, EV, k
+            self._edges = (self._EU[:self._ne], self._EV[:self._ne])
         return self._edges
 
     def key(self, idx: int) -> PKey:

@@ -30,6 +30,14 @@ openings ``lo < hi``:
 
 When ``(lo, hi]`` holds exactly one candidate, ``sigma1`` is that candidate, exactly; when a
 budget stops the search first, the certified bracket is reported with ``certified = False``.
+
+Search (``proofs/passage.md`` section 7; it decides which tests run, not what they prove).  A
+seal at a level in the gap below a candidate and a chain at a level in the gap above it settle
+``sigma1`` in two tests, whatever lies below or above.  The first candidate tried is the
+part's minimum width for a convex part, else the one at the hint (the water filling); when
+that is not the answer, the candidate list is bisected, each step settled by a chain or a seal
+in the middle gap.  A chain above a saddle candidate is sought through the saddle's pose: a
+leg from the lift to that pose, then the part slid straight down through the gap.
 """
 from __future__ import annotations
 
@@ -42,8 +50,8 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
-from ..errors import EngineLimitError
-from ..geometry.polygon import Polygon
+from ..errors import EngineLimitError, InvalidOptionError
+from ..geometry.polygon import Polygon, point_in_polygon
 from ..geometry.problem import Problem
 from ..geometry.vector import Vec
 from ..numbers import Algebraic, Rational
@@ -216,6 +224,23 @@ def level_between(mu_a: Any, mu_b: Any, frac: float) -> Rational:
                            "separate (closer than double precision resolves)", limit="candidate_separation")
 
 
+def _width_index(mus: Sequence[Any], P: Polygon, s0: Any) -> int:
+    """The candidate at (or just below) a convex polygon's squared minimum width over ``s0``
+    (0 when the width is at most the grasp opening)."""
+    V = P.vertices
+    w2 = None
+    for i in range(P.n):
+        a, e = V[i], P.edge_vector(i)
+        far = max(((v[0] - a[0]) * e[1] - (v[1] - a[1]) * e[0]) ** 2 for v in V) / (e[0] ** 2 + e[1] ** 2)
+        w2 = far if w2 is None or far < w2 else w2
+    mu = w2 / s0
+    best = 0
+    for i, m in enumerate(mus):
+        if compare(m, mu) <= 0:
+            best = i
+    return best
+
+
 def _hint_index(mus: Sequence[Any], hint: Any, s0: Any) -> Optional[int]:
     """The candidate at (or just below) the hinted opening ``hint`` (an opening, not a ratio).
 
@@ -269,9 +294,25 @@ def _waypoints(problem: Problem, fr: Frame, cands: Sequence[PassageCritical], mu
                 chart, tt = 1, math.tan((th - math.copysign(math.pi, th)) / 2)
             if abs(tt) > 1:
                 continue
+            # Both fingers outside their polygons there (a saddle inside a concavity, where
+            # centring pushes the part onto a finger, is no way through).
+            inside = False
+            for Q, fx in ((P1 if fr.fixed == 0 else P2, 0.0), (P2 if fr.fixed == 0 else P1, lam_w)):
+                vx, vy = fx - cx, -cy
+                z = fr_inv(fr, (bx + co * vx + si * vy, by - si * vx + co * vy))
+                inside |= point_in_polygon(Q.vertices, (Rational(z[0]), Rational(z[1])), strict=True)
+            if inside:
+                continue
             out.append((abs(th), (Rational(cx), Rational(cy), chart, Rational(tt), Rational(lam_w))))
     out.sort(key=lambda z: z[0])
     return [q for _, q in out]
+
+
+def fr_inv(fr: Frame, z: Tuple[float, float]) -> Tuple[float, float]:
+    """The inverse of ``fr.point`` in floats (guidance only)."""
+    dx, dy = float(fr.d[0]), float(fr.d[1])
+    x, y = z
+    return (float(fr.origin[0]) + dx * x - dy * y, float(fr.origin[1]) + dy * x + dx * y)
 
 
 def _chain_holds(tree: PassageTree, found: Tuple[int, List[int]], level: Rational) -> bool:
@@ -636,7 +677,7 @@ class _Search:
 
 
 def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-                   max_boxes: int = DEFAULT_MAX_BOXES) -> PassageProof:
+                   max_boxes: int = DEFAULT_MAX_BOXES, guess: str = "auto") -> PassageProof:
     """Bracket the drop-off opening of ``problem``'s basket grasp and, when possible, prove it exactly.
 
     Parameters
@@ -644,10 +685,15 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     problem : Problem
         A point-finger problem whose fingers form a basket grasp (one polygon per finger).
     hint : exact number, optional
-        A likely drop-off opening (the paper's water filling); accepted, not used yet (the
-        search starts at the grasp opening and moves up one candidate at a time).
+        A likely drop-off opening (the paper's water filling): the candidate at or just below
+        it is tried first when the part is not convex (for a convex part the candidate at
+        ``max(sigma0, minimum width)`` is).  It only orders the tests; a wrong hint costs time.
     budget_seconds, max_boxes : float, int
         Stop and report the certified bracket when either is exhausted.
+    guess : {"auto", "hint", "none"}
+        Where the search starts: ``"auto"`` (the minimum width for a convex part, else
+        ``hint``), ``"hint"`` (always ``hint``), ``"none"`` (bisect the candidate list from the
+        start).  The evidence and the answer do not depend on it.
 
     Returns
     -------
@@ -737,9 +783,16 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     found: Optional[Tuple[int, List[int]]] = None  # (lift leaf, chain) at chain_at[hi_idx]
     leaked: Dict[int, bool] = {}
     chain_dead = q1 is None
-    guess = _hint_index(mus, hint, s0)
-    res.hint_index = guess
-    stage_hint = guess is not None
+    # Where to look first.  A convex part passes at max(sigma0, its minimum width)
+    # (proofs/passage.md section 1): that candidate is the guess, and its seal gets a larger
+    # first share of rounds.  Otherwise the hint (the water filling).  Either only orders the
+    # tests: the answer is whatever the seal and the chain prove.
+    if guess not in ("auto", "hint", "none"):
+        raise InvalidOptionError(f"guess must be 'auto', 'hint' or 'none', not {guess!r}", field="guess")
+    trusted = guess == "auto" and P1 is P2 and P1.is_convex
+    first = None if guess == "none" else _width_index(mus, P1, s0) if trusted else _hint_index(mus, hint, s0)
+    res.hint_index = first
+    stage_hint = first is not None
     hint_rounds = 0
     tries: Dict[Tuple[str, int], int] = {}
 
@@ -786,7 +839,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     def try_seal(i: int) -> bool:
         nonlocal lo_idx
         a = tries[("seal", i)] = tries.get(("seal", i), 0) + 1
-        r = s.seal(seal_at[i], rounds=(48 if stage_hint else 24) * a)
+        r = s.seal(seal_at[i], rounds=(48 if stage_hint and trusted else 24) * a)
         res.steps.append(("seal", i, r is True))
         if r is True:
             lo_idx = i + 1
@@ -805,7 +858,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         top = K if hi_idx is None else hi_idx
         if stage_hint:
             # The hinted candidate: a chain in the gap above it, a seal in the gap below it.
-            c = min(max(guess, lo_idx), top)
+            c = min(max(first, lo_idx), top)
             d = c - 1
         else:
             # Bisection: one gap in the middle, settled by its chain or by its seal.
@@ -852,7 +905,12 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         res.lam_upper = chain_at[hi_idx]
         res.chain = [start] + [i for i in ch if i != start] if ch[0] != start else ch
         res.lift = lift
-        if lo_idx >= hi_idx:
+        if lo_idx > hi_idx:
+            # Both bounds proved with no candidate between them: the candidate list would be
+            # incomplete.  Never a guess: report the bracket and say so.
+            res.notes.append("internal inconsistency: a sealed flood above a proved chain (no candidate between); "
+                             "not certified")
+        elif lo_idx == hi_idx:
             res.certified = True
             res.mu = mus[hi_idx]
             res.critical = [c for c in cands if compare(c.mu, mus[hi_idx]) == 0]
