@@ -224,13 +224,14 @@ def level_between(mu_a: Any, mu_b: Any, frac: float) -> Rational:
                            "separate (closer than double precision resolves)", limit="candidate_separation")
 
 
-def _width_index(mus: Sequence[Any], P: Polygon, s0: Any) -> int:
-    """The candidate at (or just below) a convex polygon's squared minimum width over ``s0``
-    (0 when the width is at most the grasp opening)."""
-    V = P.vertices
+def _width_index(mus: Sequence[Any], V: Sequence[Vec], s0: Any) -> int:
+    """The candidate at (or just below) the squared minimum width of the convex polygon ``V``
+    over ``s0`` (0 when the width is at most the grasp opening)."""
     w2 = None
-    for i in range(P.n):
-        a, e = V[i], P.edge_vector(i)
+    n = len(V)
+    for i in range(n):
+        a = V[i]
+        e = (V[(i + 1) % n][0] - a[0], V[(i + 1) % n][1] - a[1])
         far = max(((v[0] - a[0]) * e[1] - (v[1] - a[1]) * e[0]) ** 2 for v in V) / (e[0] ** 2 + e[1] ** 2)
         w2 = far if w2 is None or far < w2 else w2
     mu = w2 / s0
@@ -590,6 +591,31 @@ class _Search:
             t.split(todo, self._dim_v(todo, lv))
         return None
 
+    def resolved_chain(self, q1: Tuple, level: Rational) -> Optional[Tuple[int, List[int]]]:
+        """A chain through leaves already proved free with ``lambda_hi <= level`` (no splitting:
+        one graph search), from a leaf holding the lift's end to a Passed leaf, or ``None``."""
+        t = self.tree
+        n = t.n
+        lv = float(level)
+        good = t.alive[:n] & (t.cls[:n] == FREE) & (t.lam_hi[:n] <= lv)
+        starts = [i for i in t.leaves_containing(*q1) if good[i]]
+        if not starts:
+            return None
+        u, v = t.edges()
+        keep = good[u] & good[v]
+        uu = np.concatenate([u[keep], v[keep]])
+        vv = np.concatenate([v[keep], u[keep]])
+        G = csr_matrix((np.ones(len(uu)), (uu, vv)), shape=(n, n))
+        dist, pred = dijkstra(G, directed=True, indices=starts[0], return_predecessors=True, unweighted=True)
+        cand = np.flatnonzero(t.upper_target[:n] & good & np.isfinite(dist))
+        if not len(cand):
+            return None
+        end = int(cand[np.argmin(dist[cand])])
+        path = [end]
+        while path[-1] != starts[0]:
+            path.append(int(pred[path[-1]]))
+        return starts[0], path[::-1]
+
     def lift_box(self, q1: Tuple, level: Rational) -> Optional[int]:
         t = self.tree
         for _ in range(4 * 40):
@@ -790,7 +816,12 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     if guess not in ("auto", "hint", "none"):
         raise InvalidOptionError(f"guess must be 'auto', 'hint' or 'none', not {guess!r}", field="guess")
     trusted = guess == "auto" and P1 is P2 and P1.is_convex
-    first = None if guess == "none" else _width_index(mus, P1, s0) if trusted else _hint_index(mus, hint, s0)
+    if guess == "none":
+        first = None
+    elif trusted:
+        first = _width_index(mus, P1.vertices, s0)
+    else:
+        first = _hint_index(mus, hint, s0)
     res.hint_index = first
     stage_hint = first is not None
     hint_rounds = 0
@@ -897,6 +928,10 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
                 hi_idx = None
         if stable:
             break
+    if found is not None and hi_idx is not None and not _chain_holds(tree, found, chain_at[hi_idx]):
+        # Out of budget with the chain's leaves split since: the same way through their
+        # children, found by one graph search over resolved leaves.
+        found = s.resolved_chain(q1, chain_at[hi_idx])
     if lo_idx > 0 and s.flood(seal_at[lo_idx - 1])[0] is not None:
         lo_idx = 0  # the seal could not be re-proved on the final tree: only lambda >= 1 stands
     res.lam_lower = seal_at[lo_idx - 1] if lo_idx > 0 else Rational(1)
