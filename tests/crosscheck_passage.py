@@ -1,0 +1,145 @@
+"""Random cross-check of the PROVED drop-off opening (not a pytest module).
+
+Draws random basket scenes (:mod:`exactgrasp.testing`: convex, star-shaped and the catching
+families -- cups, L-brackets, hooks, notched parts), proves the drop-off opening
+(``exactgrasp.drop_off(scene, budget_seconds=...)``, ``basket/proved_dropoff.py``) and checks it
+independently:
+
+* convex parts: ``sigma1^2 = max(sigma0^2, w^2)`` exactly, ``w`` the minimum width computed here
+  from the vertices (an uncertified bracket must contain that value);
+* other parts: the voxel passage search of ``tests/bruteforce.py`` (``mode="global"``): the part
+  must pass at ``(1 + m) sigma1`` and, when the centre of mass is interior to the part (where the
+  two formalisations agree, ``proofs/passage.md`` section 1) and ``(1 - m) sigma1 > sigma0``, must
+  not pass at ``(1 - m) sigma1``.  An uncertified bracket ``(lower, upper]`` is checked the same
+  way at its ends.
+
+One JSON line per scene to ``--out``; the summary (certified / bracket only / outside) to stdout::
+
+    python tests/crosscheck_passage.py --examples 40 --seed 3 --budget 30 --out /tmp/passage.jsonl
+    python tests/crosscheck_passage.py --examples 30 --seed 3 --budget 900 --max-boxes 60000 --out /tmp/p.jsonl
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import bruteforce as bf  # noqa: E402
+from hypothesis import HealthCheck, given, seed, settings, strategies as st  # noqa: E402
+
+from exactgrasp import drop_off, load_scene, problem_of  # noqa: E402
+from exactgrasp.geometry.polygon import point_in_polygon  # noqa: E402
+from exactgrasp.geometry.vector import cross, norm2, sub  # noqa: E402
+from exactgrasp.numbers import Rational  # noqa: E402
+from exactgrasp.numbers.kernel import compare  # noqa: E402
+from exactgrasp.testing import basket_scenes, catching_polygons, convex_polygons, star_polygons  # noqa: E402
+
+
+def _convex(V) -> bool:
+    n = len(V)
+    signs = {(cross(sub(V[(i + 1) % n], V[i]), sub(V[(i + 2) % n], V[(i + 1) % n])) > 0) for i in range(n)}
+    return len(signs) == 1
+
+
+def _min_width2(V):
+    best = None
+    for i in range(len(V)):
+        a, e = V[i], sub(V[(i + 1) % len(V)], V[i])
+        w2 = max(cross(e, sub(v, a)) ** 2 for v in V) / norm2(e)
+        best = w2 if best is None or w2 < best else best
+    return best
+
+
+def check(data, budget, cells, margin, max_boxes=None):
+    s = load_scene(data)
+    p = problem_of(s)
+    t0 = time.monotonic()
+    r = drop_off(s, budget_seconds=budget) if max_boxes is None else drop_off(s, budget_seconds=budget, max_boxes=max_boxes)
+    sec = time.monotonic() - t0
+    if not r.basket or r.passage is None or r.passage.sigma0 is None:
+        return None
+    pr = r.passage
+    V = list(s.polygon.vertices)
+    rec = {"certified": pr.certified, "n": len(V), "seconds": round(sec, 2), "boxes": pr.boxes,
+           "sigma0": float(pr.sigma0), "sigma1": None if pr.sigma1 is None else float(pr.sigma1),
+           "lower": None if pr.lower is None else float(pr.lower),
+           "upper": None if pr.upper is None else float(pr.upper), "budget": pr.budget}
+    if _convex(V):
+        rec["family"] = "convex"
+        w2 = _min_width2(V)
+        truth2 = max(w2, p.sigma0_squared)
+        rec["truth"] = float(truth2) ** 0.5
+        if pr.certified:
+            rec["ok"] = compare(pr.sigma1 * pr.sigma1, truth2) == 0
+        else:
+            lo_ok = pr.lower is None or compare(pr.lower * pr.lower, truth2) < 0 or compare(pr.lower, pr.sigma0) == 0
+            hi_ok = pr.upper is None or compare(pr.upper * pr.upper, truth2) >= 0
+            rec["ok"] = lo_ok and hi_ok
+        return rec
+    rec["family"] = "non-convex"
+    com = [float(c) for c in s.center_of_mass]
+    interior = point_in_polygon(s.polygon.vertices, s.center_of_mass, strict=True)
+    rec["com_interior"] = bool(interior)
+    s0 = float(pr.sigma0)
+    hi = float(pr.sigma1) if pr.certified else (None if pr.upper is None else float(pr.upper))
+    lo = float(pr.sigma1) if pr.certified else float(pr.sigma0 if pr.lower is None else pr.lower)
+    ok = True
+    if hi is not None:
+        rec["passes_above"] = bf.brute_force_passes(data["vertices"], data["fingers"], (1 + margin) * hi,
+                                                    cells=cells, com=com, mode="global")
+        ok &= bool(rec["passes_above"])
+    if interior and (1 - margin) * lo > s0 * (1 + 1e-9):
+        rec["passes_below"] = bf.brute_force_passes(data["vertices"], data["fingers"], (1 - margin) * lo,
+                                                    cells=cells, com=com, mode="global")
+        ok &= not rec["passes_below"]
+    rec["ok"] = ok
+    return rec
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--examples", type=int, default=40)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--budget", type=float, default=30.0)
+    ap.add_argument("--max-boxes", type=int, default=None,
+                    help="a box budget (load-independent, unlike --budget; use a large --budget with it)")
+    ap.add_argument("--cells", type=int, default=24)
+    ap.add_argument("--margin", type=float, default=0.1)
+    ap.add_argument("--families", choices=("all", "convex", "star", "catching"), default="all")
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    parts = {"convex": convex_polygons(), "star": star_polygons(), "catching": catching_polygons(),
+             "all": st.one_of(convex_polygons(), star_polygons(), catching_polygons())}[args.families]
+    records = []
+
+    @seed(args.seed)
+    @settings(max_examples=args.examples, deadline=None, suppress_health_check=list(HealthCheck), database=None)
+    @given(basket_scenes(parts))
+    def run(data):
+        try:
+            rec = check(data, args.budget, args.cells, args.margin, args.max_boxes)
+        except Exception as e:  # the brute force may fail to start on a coarse grid
+            rec = {"ok": None, "error": repr(e)[:300]}
+        if rec is None:
+            return
+        rec["scene"] = data
+        records.append(rec)
+        with open(args.out, "a") as fh:
+            fh.write(json.dumps(rec, default=str) + "\n")
+
+    run()
+    comp = [r for r in records if r.get("ok") is not None]
+    cert = sum(1 for r in comp if r["certified"])
+    bad = [r for r in comp if not r["ok"]]
+    print(f"passage: {len(records)} scenes, {cert} certified, {len(comp) - cert} bracket only, "
+          f"{len(bad)} outside (convex: exact width; others: brute force), "
+          f"{len(records) - len(comp)} errors; details in {args.out}")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
