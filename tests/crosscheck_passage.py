@@ -88,13 +88,21 @@ def check(data, budget, cells, margin, max_boxes=None):
     hi = float(pr.sigma1) if pr.certified else (None if pr.upper is None else float(pr.upper))
     lo = float(pr.sigma1) if pr.certified else float(pr.sigma0 if pr.lower is None else pr.lower)
     ok = True
+
+    def passes(sigma):
+        d = bf.brute_force_passes(data["vertices"], data["fingers"], sigma, cells=cells, com=com, mode="global",
+                                  details=True)
+        if not d.get("start_components"):
+            # The voxel search found no start region (e.g. a finger at a vertex on a coarse
+            # grid): it answers False for every opening, which is no evidence either way.
+            raise RuntimeError("the brute force found no start region")
+        return bool(d["passes"])
+
     if hi is not None:
-        rec["passes_above"] = bf.brute_force_passes(data["vertices"], data["fingers"], (1 + margin) * hi,
-                                                    cells=cells, com=com, mode="global")
-        ok &= bool(rec["passes_above"])
+        rec["passes_above"] = passes((1 + margin) * hi)
+        ok &= rec["passes_above"]
     if interior and (1 - margin) * lo > s0 * (1 + 1e-9):
-        rec["passes_below"] = bf.brute_force_passes(data["vertices"], data["fingers"], (1 - margin) * lo,
-                                                    cells=cells, com=com, mode="global")
+        rec["passes_below"] = passes((1 - margin) * lo)
         ok &= not rec["passes_below"]
     rec["ok"] = ok
     return rec
@@ -123,7 +131,7 @@ def main(argv=None):
         try:
             rec = check(data, args.budget, args.cells, args.margin, args.max_boxes)
         except Exception as e:  # the brute force may fail to start on a coarse grid
-            rec = {"ok": None, "error": repr(e)[:300]}
+            rec = {"ok": None, "error": repr(e)[:300], "certified": None}
         if rec is None:
             return
         rec["scene"] = data
