@@ -887,6 +887,11 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
                              "top opening: not certified")
             break
         top = K if hi_idx is None else hi_idx
+        # A seal that leaked through resolved leaves in gap i: the answer is very likely at
+        # most candidate i (a way through free leaves exists there), so look there first.
+        leaks = [i for i, v in leaked.items() if v and i >= lo_idx]
+        if leaks:
+            top = min(top, min(leaks))
         if stage_hint:
             # The hinted candidate: a chain in the gap above it, a seal in the gap below it.
             c = min(max(first, lo_idx), top)
@@ -902,8 +907,8 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         seal_wanted = d >= lo_idx and not (leaked.get(d) and not chain_dead)
         if not moved and seal_wanted:
             moved = try_seal(d)
-            if stage_hint and not moved and hi_idx is not None:
-                stage_hint = False  # proved at most the hint, not above the candidate below it: bisect
+            if stage_hint and not moved and (hi_idx is not None or leaked.get(d)):
+                stage_hint = False  # at most the hint (or a leak below it), not above the one below: bisect
         if stage_hint:
             hint_rounds += 1
             if hint_rounds >= 3:
