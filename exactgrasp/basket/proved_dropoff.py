@@ -31,7 +31,7 @@ openings ``lo < hi``:
 When ``(lo, hi]`` holds exactly one candidate, ``sigma1`` is that candidate, exactly; when a
 budget stops the search first, the certified bracket is reported with ``certified = False``.
 
-Search (``proofs/passage.md`` section 7; it decides which tests run, not what they prove).  A
+Search (``proofs/passage.md`` section 8; it decides which tests run, not what they prove).  A
 seal at a level in the gap below a candidate and a chain at a level in the gap above it settle
 ``sigma1`` in two tests, whatever lies below or above.  The first candidate tried is the
 part's minimum width for a convex part, else the one at the hint (the water filling); when
