@@ -279,7 +279,7 @@ def _waypoints(problem: Problem, fr: Frame, cands: Sequence[PassageCritical], mu
         if c.kind is not PassageKind.SADDLE or c.contacts is None or compare(c.mu, mu) != 0:
             continue
         (e1, u1), (e2, u2) = c.contacts
-        pts = [fr.point(P1.point(e1, u1)), fr.point(P2.point(e2, u2))]
+        pts = [_float_point(fr, P1, e1, u1), _float_point(fr, P2, e2, u2)]
         A, B = (pts[0], pts[1]) if fr.fixed == 0 else (pts[1], pts[0])
         orders = [(A, B)] + ([(B, A)] if P1 is P2 else [])
         for A, B in orders:
@@ -300,7 +300,7 @@ def _waypoints(problem: Problem, fr: Frame, cands: Sequence[PassageCritical], mu
             inside = False
             for Q, fx in ((P1 if fr.fixed == 0 else P2, 0.0), (P2 if fr.fixed == 0 else P1, lam_w)):
                 vx, vy = fx - cx, -cy
-                z = fr_inv(fr, (bx + co * vx + si * vy, by - si * vx + co * vy))
+                z = _unframe(fr, (bx + co * vx + si * vy, by - si * vx + co * vy))
                 inside |= point_in_polygon(Q.vertices, (Rational(z[0]), Rational(z[1])), strict=True)
             if inside:
                 continue
@@ -309,7 +309,18 @@ def _waypoints(problem: Problem, fr: Frame, cands: Sequence[PassageCritical], mu
     return [q for _, q in out]
 
 
-def fr_inv(fr: Frame, z: Tuple[float, float]) -> Tuple[float, float]:
+def _float_point(fr: Frame, P: Polygon, e: int, u: Any) -> Tuple[float, float]:
+    """The boundary point at parameter ``u`` of edge ``e``, in the normalised frame, in floats."""
+    a, v = P.vertex(e), P.edge_vector(e)
+    x, y = float(a[0]) + float(u) * float(v[0]), float(a[1]) + float(u) * float(v[1])
+    o, d = fr.origin, fr.d
+    dx, dy = float(d[0]), float(d[1])
+    n = dx * dx + dy * dy
+    x, y = x - float(o[0]), y - float(o[1])
+    return ((dx * x + dy * y) / n, (-dy * x + dx * y) / n)
+
+
+def _unframe(fr: Frame, z: Tuple[float, float]) -> Tuple[float, float]:
     """The inverse of ``fr.point`` in floats (guidance only)."""
     dx, dy = float(fr.d[0]), float(fr.d[1])
     x, y = z
