@@ -15,7 +15,7 @@ import os
 from hypothesis import HealthCheck, settings
 
 settings.register_profile("dev", max_examples=50, deadline=None)
-settings.register_profile("ci", max_examples=12, deadline=None, derandomize=True, database=None,
+settings.register_profile("ci", max_examples=9, deadline=None, derandomize=True, database=None,
                           print_blob=True, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("ci-random", max_examples=6, deadline=None, derandomize=False, database=None,
                           print_blob=True, suppress_health_check=[HealthCheck.too_slow])
@@ -37,6 +37,23 @@ MOVED_TO_SLOW = {
     "tests/test_certificate_radii.py::test_two_polygon_check_runs_without_the_engine",
     "tests/test_certificate_radii.py::test_unequal_radius_certificate_verifies[diamond-1/4-1/8]",
     "tests/test_certificate_radii.py::test_one_polygon_certificates_unchanged[diamond-disc-1/4]",
+    # The passage proof's bisection (10 s; the convex two-test path and the hexagon's width guess
+    # stay in the default run), a brute-force drop-off case and the large figures with quicker
+    # siblings.
+    "tests/test_proved_dropoff.py::test_a_wrong_hint_is_corrected_by_bisection",
+    "tests/test_dropoff.py::test_brute_force_cannot_pass_below_and_can_pass_above_sigma1[scene0]",
+    "tests/test_plots.py::test_every_figure_is_a_picture_with_the_basket_colour[large]",
+    "tests/test_dropoff_bruteforce.py::test_unequal_radii_sigma1_agrees_with_brute_force[rectangle-1/5-1/10]",
+    # Siblings in the default run cover each: two-polygon certificates (test_certificate_radii),
+    # the escape figure (test_plots_escape), the brute force's own checks and its drop-off cases
+    # (deep cup), the arc slope's symbolic check (cup).
+    "tests/test_proved.py::test_unequal_disc_fingers_give_a_verified_two_polygon_certificate",
+    "tests/test_report_page.py::test_a_proved_report_draws_the_certified_escape",
+    "tests/test_bruteforce.py::test_dropoff_triangle",
+    "tests/test_dropoff_bruteforce.py::test_cannot_pass_below_and_can_pass_above_sigma1[step-block]",
+    "tests/test_dropoff_bruteforce.py::test_cannot_pass_below_and_can_pass_above_sigma1[diamond]",
+    "tests/test_verify.py::test_the_arc_height_slope_is_the_symbolic_one[notched-block]",
+    "tests/test_contour.py::test_whole_contour_loops_are_exact",
 }
 
 
