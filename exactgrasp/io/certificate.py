@@ -343,68 +343,21 @@ def escape_certificate_block(problem, proof) -> Dict[str, Any]:
     is one leaf each; ``region`` is a bit mask over the written leaves, ``chain`` their
     ordinals.
     """
-    import base64
-
-    import numpy as np
-
     from ..basket.boxes import ROOTS, child_keys
     from ..numbers import rational_to_text
 
     tree = proof.tree
     region = set(int(i) for i in proof.region)
-    kept = set(region)
-    if region:
-        u, v = tree.edges()
-        on = np.zeros(tree.n, dtype=bool)
-        on[list(region)] = True
-        kept |= set(np.concatenate([v[on[u]], u[on[v]]]).tolist())
-    kept |= set(int(i) for i in proof.chain)
-    keep_keys = {tree.key(i) for i in kept}
-    # Every ancestor of a kept leaf stays split.
-    ancestors = set()
-    parents = {}
-    for key, dim in tree.splits.items():
-        for ck in child_keys(key, dim):
-            parents[ck] = key
-    for key in keep_keys:
-        p = parents.get(key)
-        while p is not None and p not in ancestors:
-            ancestors.add(p)
-            p = parents.get(p)
-    codes: List[int] = []
-    ordinal: Dict[Any, int] = {}
-    mask: List[int] = []
-    stack = [ROOTS[1], ROOTS[0]]
-    while stack:
-        key = stack.pop()
-        if key in ancestors:
-            dim = tree.splits[key]
-            codes.append(dim + 1)
-            lo, hi = child_keys(key, dim)
-            stack.append(hi)
-            stack.append(lo)
-            continue
-        codes.append(0)
-        ordinal[key] = len(mask)
-        idx = tree.index.get(key)
-        mask.append(1 if idx is not None and idx in region else 0)
-
-    def pack(values: List[int], width: int) -> str:
-        bits = 0
-        for x in values:
-            bits = (bits << width) | x
-        total = width * len(values)
-        nbytes = (total + 7) // 8
-        bits <<= 8 * nbytes - total
-        return base64.b64encode(bits.to_bytes(nbytes, "big")).decode("ascii")
+    kept = region | _neighbours(tree, region) | set(int(i) for i in proof.chain)
+    codes, ordinal, mask = _pruned_preorder(tree, [ROOTS[0], ROOTS[1]], child_keys, kept, region)
 
     d = tree.domain
     out: Dict[str, Any] = {
         "method": "boxes/1",
         "domain": {"x0": rational_to_text(d.x0), "y0": rational_to_text(d.y0), "size": rational_to_text(d.size)},
         "nodes": len(codes),
-        "tree": pack(codes, 2),
-        "region": pack(mask, 1),
+        "tree": _pack(codes, 2),
+        "region": _pack(mask, 1),
         "caged": bool(proof.caged),
         "lower": rational_to_text(proof.lower) if not proof.caged else None,
     }
@@ -456,45 +409,15 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
         return None
     with_region = proof.lam_lower != 1
     region = set(int(i) for i in proof.region) if with_region else set()
-    kept = set(region)
+    kept = region | _neighbours(tree, region)
     if region:
-        u, v = tree.edges()
-        on = np.zeros(tree.n, dtype=bool)
-        on[list(region)] = True
-        kept |= set(np.concatenate([v[on[u]], u[on[v]]]).tolist())
         n = tree.n
         side = tree.alive[:n] & tree.boundary[:n] & tree.upper_side[:n]
         if side[list(region)].any():
             # The region reaches the outer region: the checker re-decides every leaf beside it.
             kept |= set(np.flatnonzero(side).tolist())
     kept |= set(int(i) for i in proof.chain)
-    parents = {}
-    for key, dim in tree.splits.items():
-        for ck in passage_child_keys(key, dim):
-            parents[ck] = key
-    ancestors = set()
-    for key in (tree.key(i) for i in kept):
-        p = parents.get(key)
-        while p is not None and p not in ancestors:
-            ancestors.add(p)
-            p = parents.get(p)
-    codes: List[int] = []
-    ordinal: Dict[Any, int] = {}
-    mask: List[int] = []
-    stack = list(PASSAGE_ROOTS[::-1])
-    while stack:
-        key = stack.pop()
-        if key in ancestors:
-            dim = tree.splits[key]
-            codes.append(dim + 1)
-            lo, hi = passage_child_keys(key, dim)
-            stack.append(hi)
-            stack.append(lo)
-            continue
-        codes.append(0)
-        ordinal[key] = len(mask)
-        idx = tree.index.get(key)
-        mask.append(1 if idx is not None and idx in region else 0)
+    codes, ordinal, mask = _pruned_preorder(tree, list(PASSAGE_ROOTS), passage_child_keys, kept, region)
     d = tree.domain
     q = rational_to_text
     out: Dict[str, Any] = {
@@ -522,6 +445,53 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
         # A budget stopped the proof: the lower bound is the claim, no upper one.
         out["lam_upper"] = None
     return out
+
+
+def _neighbours(tree, region: set) -> set:
+    """The leaves adjacent to the region's (by the tree's own adjacency), the checker's walls."""
+    import numpy as np
+
+    if not region:
+        return set()
+    u, v = tree.edges()
+    on = np.zeros(tree.n, dtype=bool)
+    on[list(region)] = True
+    return set(np.concatenate([v[on[u]], u[on[v]]]).tolist())
+
+
+def _pruned_preorder(tree, roots, child_keys, kept: set, region: set):
+    """``(codes, ordinal, mask)``: the box tree in preorder over ``roots``, pruned so that only the
+    ancestors of the ``kept`` leaves stay split (everything else is written as one leaf);
+    ``codes`` are ``0`` for a leaf and ``dim + 1`` for a split, ``ordinal`` maps a written
+    leaf's key to its position among the leaves and ``mask`` marks the region's leaves."""
+    parents = {}
+    for key, dim in tree.splits.items():
+        for ck in child_keys(key, dim):
+            parents[ck] = key
+    ancestors = set()
+    for key in (tree.key(i) for i in kept):
+        p = parents.get(key)
+        while p is not None and p not in ancestors:
+            ancestors.add(p)
+            p = parents.get(p)
+    codes: List[int] = []
+    ordinal: Dict[Any, int] = {}
+    mask: List[int] = []
+    stack = list(roots[::-1])
+    while stack:
+        key = stack.pop()
+        if key in ancestors:
+            dim = tree.splits[key]
+            codes.append(dim + 1)
+            lo, hi = child_keys(key, dim)
+            stack.append(hi)
+            stack.append(lo)
+            continue
+        codes.append(0)
+        ordinal[key] = len(mask)
+        idx = tree.index.get(key)
+        mask.append(1 if idx is not None and idx in region else 0)
+    return codes, ordinal, mask
 
 
 def _pack(values: List[int], width: int) -> str:

@@ -49,7 +49,7 @@ from ..numbers.algebraic import real_roots
 from ..numbers.kernel import OrderKey, compare
 
 from ._base import _get, _malformed, _text
-from .escape import _between, _lift_polys, _padd, _trim, sqrt_up
+from .escape import _between, _lift_polys, _padd, _trim, decode_mask, sqrt_up
 from .passage_values import PASSAGE_KINDS, passage_values
 
 #: Decoding limits (a certificate is untrusted input).
@@ -115,20 +115,6 @@ def decode_tree(data: str, nodes: int, where: str):
     if total > 3 * nodes and bits & ((1 << (total - 3 * nodes)) - 1):
         raise _malformed("'tree' has non-zero padding bits", where)
     return leaves, splits
-
-
-def decode_mask(data: str, count: int, where: str) -> List[bool]:
-    try:
-        raw = base64.b64decode(data, validate=True)
-    except (binascii.Error, ValueError):
-        raise _malformed("not valid base64", where) from None
-    if len(raw) != (count + 7) // 8:
-        raise _malformed(f"holds {len(raw)} bytes, {count} leaves need {(count + 7) // 8}", where)
-    bits = int.from_bytes(raw, "big")
-    total = 8 * len(raw)
-    if total > count and bits & ((1 << (total - count)) - 1):
-        raise _malformed("non-zero padding bits", where)
-    return [bool((bits >> (total - 1 - i)) & 1) for i in range(count)]
 
 
 def upper_side(key: PKey) -> bool:
