@@ -506,8 +506,10 @@ class EscapeClaims:
         self.claim(f"escape.upper: an escape route at or below {_text(upper)} (lift + {len(chain)} free leaves, "
                    "then straight down)", True)
 
-    def _lift_free(self, dc, dt, length) -> None:
-        """Each finger leaves its contact and never enters its polygon for ``0 < tau <= length``."""
+    def _lift_free(self, dc, dt, length, name: str = "escape.lift", at: str = "") -> None:
+        """Each finger leaves its contact and never enters its polygon for ``0 < tau <= length``
+        (the roots of one cubic per edge, then one exact test per piece between them); ``name``
+        and ``at`` word the claims (the passage's lift is checked here too)."""
         curves, m = _lift_polys(self.b, self.x, dc, dt)
         roots = []
         for f, (X, Y) in enumerate(curves):
@@ -543,10 +545,10 @@ class EscapeClaims:
             for f in (0, 1):
                 vx, vy = self.x[f][0] - c[0], self.x[f][1] - c[1]
                 p = (self.b[0] + co * vx + si * vy, self.b[1] - si * vx + co * vy)
-                self.claim_quiet(f"escape.lift: finger {f + 1} is outside its polygon at tau = {_text(tau)}",
+                self.claim_quiet(f"{name}: finger {f + 1} is outside its polygon at tau = {_text(tau)}",
                                  not point_in_polygon(self.Ps[f].vertices, p, strict=True),
                                  "it is inside the part")
-        self.claim(f"escape.lift: free (both fingers checked on {len(samples)} pieces between "
+        self.claim(f"{name}: free {at}(both fingers checked on {len(samples)} pieces between "
                    f"{len(ordered)} edge crossings, exactly)", True)
 
 

@@ -45,11 +45,10 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from ..geometry.polygon import point_in_polygon
 from ..numbers import Rational
-from ..numbers.algebraic import real_roots
 from ..numbers.kernel import OrderKey, compare
 
 from ._base import _get, _malformed, _text
-from .escape import _between, _lift_polys, _padd, _trim, decode_mask, sqrt_up
+from .escape import decode_mask, sqrt_up
 from .passage_values import PASSAGE_KINDS, passage_values
 
 #: Decoding limits (a certificate is untrusted input).
@@ -654,7 +653,8 @@ class PassageClaims:
         length = self._prat(_get(lift, "length", str, f"{where}.lift"), f"{where}.lift.length")
         self.claim("passage.lift: positive length inside chart 0", length > 0 and abs(length * dt) <= 1,
                    f"length {_text(length)}, |length dt| = {_text(abs(length * dt))}")
-        self._passage_lift_free(dc, dt, length)
+        # The lift is at the grasp opening, in the scene's frame: the escape's exact test.
+        self._lift_free(dc, dt, length, name="passage.lift", at="at the grasp opening ")
         origin, d = self._pframe
         end_w = (self.b[0] + length * dc[0], self.b[1] + length * dc[1])
         end = _map(origin, d, end_w)
@@ -685,49 +685,6 @@ class PassageClaims:
                          "not every pose in it has every vertex beyond the finger line")
         self.claim(f"passage.upper: a passage at opening {_text(lam_upper)} sigma0 (lift + {len(chain)} free "
                    "leaves to a Passed one)", True)
-
-    def _passage_lift_free(self, dc, dt, length) -> None:
-        """Each finger (at its grasp position: lambda = 1) leaves its contact and never enters its
-        polygon for ``0 < tau <= length`` (the roots of one cubic per edge, then one exact test
-        per piece between them)."""
-        curves, m = _lift_polys(self.b, self.x, dc, dt)
-        roots = []
-        for f, (X, Y) in enumerate(curves):
-            P = self.Ps[f]
-            for j in range(P.n):
-                a, c = P.vertex(j), P.vertex(j + 1)
-                n = (-(c[1] - a[1]), c[0] - a[0])
-                ba = (self.b[0] - a[0], self.b[1] - a[1])
-                poly = _trim(_padd(_padd([n[0] * q for q in X], [n[1] * q for q in Y]),
-                                   [(n[0] * ba[0] + n[1] * ba[1]) * q for q in m]))
-                if not poly:
-                    continue
-                roots += [r.as_rational() if r.is_rational else r for r in real_roots(poly)
-                          if compare(r, 0) > 0 and compare(r, length) <= 0]
-        ordered: List[Any] = []
-        for r in sorted(roots, key=OrderKey):
-            if not ordered or compare(r, ordered[-1]) != 0:
-                ordered.append(r)
-        cuts = [Rational(0)] + ordered
-        samples = []
-        for k in range(len(cuts)):
-            lo_v = cuts[k]
-            hi_v = cuts[k + 1] if k + 1 < len(cuts) else length
-            if compare(lo_v, hi_v) < 0:
-                samples.append(_between(lo_v, hi_v))
-        samples.append(length)
-        for tau in samples:
-            t = tau * dt
-            mm = 1 + t * t
-            co, si = (1 - t * t) / mm, 2 * t / mm
-            c = (self.b[0] + tau * dc[0], self.b[1] + tau * dc[1])
-            for f in (0, 1):
-                vx, vy = self.x[f][0] - c[0], self.x[f][1] - c[1]
-                p = (self.b[0] + co * vx + si * vy, self.b[1] - si * vx + co * vy)
-                self.claim_quiet(f"passage.lift: finger {f + 1} is outside its polygon at tau = {_text(tau)}",
-                                 not point_in_polygon(self.Ps[f].vertices, p, strict=True), "it is inside the part")
-        self.claim(f"passage.lift: free at the grasp opening (both fingers checked on {len(samples)} pieces "
-                   f"between {len(ordered)} edge crossings, exactly)", True)
 
     # -- the exact value ---------------------------------------------------------------
     def _passage_headline(self, psg, res, where) -> None:
