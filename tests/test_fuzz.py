@@ -242,7 +242,10 @@ def _report():
 
 
 def test_genuine_certificates_verify(certificates):
-    for cert in certificates.values():
+    for name, cert in certificates.items():
         rc, out, _ = run_cli(["verify"], json.dumps(cert).encode())
-        # Partial (5): each states sigma1, which the certificate does not prove.
-        assert rc == 5 and "PARTIALLY verified" in out
+        # Partial (5) where a claim is not proved: the contour search's depth (hexagon, notched
+        # block), or the diamond's drop-off when its 2 s proof stopped at a bracket; verified (0)
+        # when the diamond's proof finished in time (it does on a quiet machine).
+        whole = name == "diamond" and (cert.get("passage") or {}).get("certified") is True
+        assert (rc, "PARTIALLY verified" in out) == ((0, False) if whole else (5, True)), (name, rc, out[-300:])
