@@ -260,3 +260,19 @@ def test_the_upper_chain_checked_exactly_at_its_corners(hexagon_result):
         for Q in (Qa, Qb):
             for v in Q.vertices:
                 assert y + si * (v[0] - b[0]) + co * (v[1] - b[1]) < 0
+
+
+def test_no_candidate_above_sigma0_is_settled_by_a_chain():
+    # A square (minimum width 2 sqrt 2) held in a V by fingers 3 apart: no candidate opening lies
+    # above sigma0, so sigma0 is the only value sigma1 can take, proved by an upper chain alone --
+    # the convex identity sigma1 = max(sigma0, width) = 3; the certificate verifies.
+    from exactgrasp.io.certificate import dropoff_certificate
+    from exactgrasp.numbers.kernel import compare
+    from exactgrasp.verify import verify
+
+    s = load_scene({"vertices": [["-2", "0"], ["0", "-2"], ["2", "0"], ["0", "2"]],
+                    "fingers": [["-3/2", "-1/2"], ["3/2", "-1/2"]]})
+    d = drop_off(s)
+    assert d.passage.certified and compare(d.sigma1, Rational(3)) == 0
+    rep = verify(json.loads(json.dumps(dropoff_certificate(s, d))))
+    assert rep.verdict == "verified", (rep.failure, rep.unchecked)

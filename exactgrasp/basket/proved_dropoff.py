@@ -779,10 +779,8 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     lam_top = min(2 * reach + 2, Rational(math.floor(math.sqrt(float(mus[-1])) * 1.25 * 64) + 9, 64)) if mus else 2 * reach + 2
     tree = PassageTree((Qa, Qb), b, PassageDomain.of(reach, lam_top))
     res.tree = tree
-    if not mus:
-        res.notes.append("no candidate opening above sigma0: the enumeration is empty")
-        res.seconds = time.monotonic() - t0
-        return res
+    # With no candidate above sigma0 the least opening, sigma0 itself, is the only value sigma1
+    # can take (proofs/passage.md section 5): an upper chain alone settles it.
     top_mu = (1 + tree.domain.width) ** 2
     # The grasp opening itself (lambda = 1) is the least value the opening can take: the part
     # may pass without any opening (sigma1 = sigma0), proved by an upper chain alone.
