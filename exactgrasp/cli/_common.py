@@ -140,6 +140,25 @@ def dropoff_human(out: Dict[str, Any]) -> None:
         print(f"  saddle: {sd['kind']} ({feats}) at {where(sd['finger1'])}, {where(sd['finger2'])}")
 
 
+def proof_options(args, follow_command_budget: bool = True) -> Dict[str, Any]:
+    """The proof budget keywords from ``--proof-seconds`` and ``--max-boxes``.
+
+    With ``follow_command_budget`` and no ``--proof-seconds``, a ``--budget-seconds`` shorter
+    than the proof's default caps the proof at 0.6 of it: the proof then stops first and reports
+    its certified bracket, rather than the whole command failing at the budget.
+    """
+    kw: Dict[str, Any] = {}
+    if args.proof_seconds is not None:
+        kw["budget_seconds"] = args.proof_seconds
+    elif follow_command_budget and getattr(args, "budget_seconds", None):
+        from ..basket.proof_budget import DEFAULT_BUDGET_SECONDS
+
+        kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
+    if args.max_boxes is not None:
+        kw["max_boxes"] = args.max_boxes
+    return kw
+
+
 def add_json_option(c) -> None:
     c.add_argument("--json", action="store_true",
                    help='machine-readable report on stdout ("format": "exactgrasp-report/1"; every number as '

@@ -6,7 +6,7 @@ from decimal import Decimal, InvalidOperation
 
 from ..errors import ExactGraspError
 from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, dec, dropoff_human,
-                      exact_line, load_input, load_scene_for, mode_fields, print_json, print_notes,
+                      exact_line, load_input, load_scene_for, mode_fields, print_json, print_notes, proof_options,
                       reduction_human, with_header)
 
 NAME = "depth"
@@ -41,17 +41,7 @@ def cmd_depth(args) -> int:
     scene = problem_of(load_scene_for(args))
     if args.certificate and args.mode == "float":
         raise ExactGraspError("a certificate holds exact numbers: use --mode auto or --mode exact with --certificate")
-    kw = {}
-    if args.proof_seconds is not None:
-        kw["budget_seconds"] = args.proof_seconds
-    elif getattr(args, "budget_seconds", None):
-        # Under a shorter command budget the proof stops first and reports its certified
-        # bracket, rather than the whole command failing at the budget.
-        from ..basket.proof_budget import DEFAULT_BUDGET_SECONDS
-
-        kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
-    if args.max_boxes is not None:
-        kw["max_boxes"] = args.max_boxes
+    kw = proof_options(args)
     res = depth(scene, mode=args.mode, fast=args.fast, **kw)
     out = depth_json(res)
     dres = None

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, dec, dropoff_human,
-                      load_input, load_scene_for, mode_fields, print_json, print_notes, reduction_human,
+                      load_input, load_scene_for, mode_fields, print_json, print_notes, proof_options, reduction_human,
                       with_header)
 
 NAME = "drop-off"
@@ -37,16 +37,7 @@ def cmd_drop_off(args) -> int:
     from ..io.report import dropoff_json
 
     scene = load_scene_for(args)
-    kw = {}
-    if args.proof_seconds is not None:
-        kw["budget_seconds"] = args.proof_seconds
-    elif getattr(args, "budget_seconds", None):
-        # Under a shorter command budget the proof stops first and reports its certified bracket.
-        from ..basket.proof_budget import DEFAULT_BUDGET_SECONDS
-
-        kw["budget_seconds"] = min(DEFAULT_BUDGET_SECONDS, 0.6 * args.budget_seconds)
-    if args.max_boxes is not None:
-        kw["max_boxes"] = args.max_boxes
+    kw = proof_options(args)
     if args.certificate and args.mode == "float":
         from ..errors import ExactGraspError
 

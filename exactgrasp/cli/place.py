@@ -1,7 +1,7 @@
 """``exactgrasp place``: every basket grasp of the part at one exact finger opening."""
 from __future__ import annotations
 
-from ._common import add_json_option, add_mode_options, mode_fields, print_json, with_header
+from ._common import add_json_option, add_mode_options, mode_fields, print_json, proof_options, with_header
 
 NAME = "place"
 HELP = "every basket grasp at finger distance exactly S (or the basket pieces with A <= sigma <= B)"
@@ -48,11 +48,7 @@ def cmd_place(args) -> int:
     from ..planning import place
     from ..planning._grasp import short
 
-    kw = {}
-    if args.proof_seconds is not None:
-        kw["budget_seconds"] = args.proof_seconds
-    if args.max_boxes is not None:
-        kw["max_boxes"] = args.max_boxes
+    kw = proof_options(args, follow_command_budget=False)
     r = place(args.scene, args.opening, mode=args.mode, prove=not args.fast, **kw)
     out = place_json(r)
     mode_fields(out, args)

@@ -1,7 +1,7 @@
 """``exactgrasp select``: the deepest basket grasps subject to a drop-off margin."""
 from __future__ import annotations
 
-from ._common import add_json_option, add_mode_options, mode_fields, print_json, with_header
+from ._common import add_json_option, add_mode_options, mode_fields, print_json, proof_options, with_header
 
 NAME = "select"
 HELP = "the deepest basket grasps found (exact, certified) subject to sigma1 - sigma >= M"
@@ -37,11 +37,7 @@ def cmd_select(args) -> int:
     from ..planning import select
     from .place import fmt_grasp
 
-    kw = {}
-    if args.proof_seconds is not None:
-        kw["budget_seconds"] = args.proof_seconds
-    if args.max_boxes is not None:
-        kw["max_boxes"] = args.max_boxes
+    kw = proof_options(args, follow_command_budget=False)
     if args.seconds is not None:
         kw["seconds"] = args.seconds
     r = select(args.scene, opening=args.opening, margin=args.margin, rotations=args.rotations, top=args.top,
