@@ -220,36 +220,17 @@ def depth_certificate(scene, res, dropoff=None) -> Dict[str, Any]:
     ('exactgrasp-certificate/3', 'boxes/1', True)
     """
     from ..api import problem_of
-    from ..numbers import rational_to_text
 
     problem = problem_of(scene)  # disc fingers: the certificate is of the point-finger problem on P
     P1, P2 = problem.polygons
     n, n2 = P1.n, P2.n
-    mapping = problem_mapping(problem)
     proved = getattr(res, "escape", None) is not None
     one = P2 is P1 or P2.vertices == P1.vertices
-    if one:
-        # One polygon: format /1, byte for byte what it was before there were two.
-        cert: Dict[str, Any] = {"format": "exactgrasp-certificate/1", "scene": mapping}
-    else:
-        two = {}
-        for key, value in mapping.items():
-            two[key] = value
-            if key == "vertices":
-                two["finger2_vertices"] = [[rational_to_text(x), rational_to_text(y)] for x, y in P2.vertices]
-        cert = {"format": "exactgrasp-certificate/2", "scene": two}
-    if proved:
-        cert["format"] = "exactgrasp-certificate/3"
+    # One polygon: format /1, byte for byte what it was before there were two.
+    fmt = "exactgrasp-certificate/3" if proved else "exactgrasp-certificate/1" if one else "exactgrasp-certificate/2"
+    cert = _certificate_head(problem, fmt, res, res.h0)
     if not res.basket:
-        from .report import grasp_json
-
-        cert["basket"] = False
-        cert["reason"] = res.reason
-        cert["grasp"] = grasp_json(res.grasp)
         return cert
-    cert["basket"] = True
-    cert["sigma0_squared"] = rational_to_text(problem.sigma0_squared)
-    cert["h0"] = rational_to_text(res.h0)
     stances: List[Dict[str, Any]] = []
     ids = []
     by_obj = {}
@@ -525,9 +506,19 @@ def dropoff_certificate(scene, dres) -> Dict[str, Any]:
     ('exactgrasp-certificate/3', '8', False)
     """
     from ..api import problem_of
-    from ..numbers import rational_to_text
 
     problem = problem_of(scene)
+    cert = _certificate_head(problem, "exactgrasp-certificate/3", dres, problem.center_of_mass[1])
+    if dres.basket:
+        _dropoff_entries(cert, problem, dres)
+    return cert
+
+
+def _certificate_head(problem, fmt: str, res, h0) -> Dict[str, Any]:
+    """A certificate's format, scene (finger 2's polygon after P1's vertices when it has its
+    own) and basket entries: ``sigma0_squared`` and ``h0``, or why the fingers hold no basket."""
+    from ..numbers import rational_to_text
+
     P1, P2 = problem.polygons
     mapping = problem_mapping(problem)
     if not (P2 is P1 or P2.vertices == P1.vertices):
@@ -537,18 +528,17 @@ def dropoff_certificate(scene, dres) -> Dict[str, Any]:
             if key == "vertices":
                 two["finger2_vertices"] = [[rational_to_text(x), rational_to_text(y)] for x, y in P2.vertices]
         mapping = two
-    cert: Dict[str, Any] = {"format": "exactgrasp-certificate/3", "scene": mapping}
-    if not dres.basket:
+    cert: Dict[str, Any] = {"format": fmt, "scene": mapping}
+    if not res.basket:
         from .report import grasp_json
 
         cert["basket"] = False
-        cert["reason"] = dres.reason
-        cert["grasp"] = grasp_json(dres.grasp)
+        cert["reason"] = res.reason
+        cert["grasp"] = grasp_json(res.grasp)
         return cert
     cert["basket"] = True
     cert["sigma0_squared"] = rational_to_text(problem.sigma0_squared)
-    cert["h0"] = rational_to_text(problem.center_of_mass[1])
-    _dropoff_entries(cert, problem, dres)
+    cert["h0"] = rational_to_text(h0)
     return cert
 
 
