@@ -82,39 +82,52 @@ def children(key: Key, dim: int) -> Tuple[Key, Key]:
 
 def decode_tree(data: str, nodes: int, where: str):
     """``(leaves, structure)``: the leaf keys in preorder and ``{key: dim}`` of the split nodes."""
+    return decode_split_codes(data, nodes, where, 2, 3, ROOTS, children)
+
+
+def decode_split_codes(data: str, nodes: int, where: str, width: int, dims: int, roots, halves):
+    """A k-d tree from ``width``-bit codes in preorder over ``roots`` (``0`` a leaf, ``d + 1``
+    halves coordinate ``d < dims``, lower half first; ``halves(key, d)`` gives the children),
+    base64 of the bits, most significant first: ``(leaves, {key: dim})``.  Keys hold
+    ``(level, index)`` per coordinate; every count, code, level and padding bit is checked (a
+    certificate is untrusted input)."""
     if not isinstance(nodes, int) or isinstance(nodes, bool) or not 0 < nodes <= MAX_NODES:
         raise _malformed(f"'nodes' must be an integer in 1..{MAX_NODES}", where)
     try:
         raw = base64.b64decode(data, validate=True)
     except (binascii.Error, ValueError):
         raise _malformed("'tree' is not valid base64", where) from None
-    if len(raw) != (2 * nodes + 7) // 8:
-        raise _malformed(f"'tree' holds {len(raw)} bytes, {nodes} nodes need {(2 * nodes + 7) // 8}", where)
+    need = (width * nodes + 7) // 8
+    if len(raw) != need:
+        raise _malformed(f"'tree' holds {len(raw)} bytes, {nodes} nodes need {need}", where)
     bits = int.from_bytes(raw, "big")
     total = 8 * len(raw)
+    mask = (1 << width) - 1
     pos = 0
-    leaves: List[Key] = []
-    splits: Dict[Key, int] = {}
-    stack: List[Key] = [ROOTS[1], ROOTS[0]]
+    leaves: List[Any] = []
+    splits: Dict[Any, int] = {}
+    stack: List[Any] = list(roots[::-1])
     while stack:
         key = stack.pop()
         if pos >= nodes:
             raise _malformed("'tree' ends before every node is decoded", where)
-        code = (bits >> (total - 2 * pos - 2)) & 3
+        code = (bits >> (total - width * pos - width)) & mask
         pos += 1
         if code == 0:
             leaves.append(key)
             continue
+        if code > dims:
+            raise _malformed(f"'tree' holds code {code} (0 a leaf, 1..{dims} a split)", where)
         dim = code - 1
-        if (key[0], key[2], key[4])[dim] >= MAX_LEVEL:
+        if key[2 * dim] >= MAX_LEVEL:
             raise _malformed(f"'tree' splits a coordinate more than {MAX_LEVEL} times", where)
         splits[key] = dim
-        lo, hi = children(key, dim)
+        lo, hi = halves(key, dim)
         stack.append(hi)
         stack.append(lo)
     if pos != nodes:
         raise _malformed(f"'tree' states {nodes} nodes but its codes describe {pos}", where)
-    if total > 2 * nodes and bits & ((1 << (total - 2 * nodes)) - 1):
+    if total > width * nodes and bits & ((1 << (total - width * nodes)) - 1):
         raise _malformed("'tree' has non-zero padding bits", where)
     return leaves, splits
 

@@ -39,8 +39,6 @@ bracket.  Nothing here imports the engine (``exactgrasp.basket``).
 """
 from __future__ import annotations
 
-import base64
-import binascii
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from ..geometry.polygon import point_in_polygon
@@ -48,12 +46,10 @@ from ..numbers import Rational
 from ..numbers.kernel import OrderKey, compare
 
 from ._base import _get, _malformed, _text
-from .escape import decode_mask, sqrt_up
+from .escape import decode_mask, decode_split_codes, sqrt_up
 from .passage_values import PASSAGE_KINDS, passage_values
 
-#: Decoding limits (a certificate is untrusted input).
-MAX_NODES = 20_000_000
-MAX_LEVEL = 64
+#: Decoding limits (a certificate is untrusted input; the tree's are the escape's).
 MAX_CHAIN = 1_000_000
 MAX_CRITICAL = 10_000
 
@@ -77,43 +73,7 @@ def children(key: PKey, dim: int) -> Tuple[PKey, PKey]:
 
 def decode_tree(data: str, nodes: int, where: str):
     """``(leaves, splits)``: the leaf keys in preorder and ``{key: dim}`` of the split nodes."""
-    if not isinstance(nodes, int) or isinstance(nodes, bool) or not 0 < nodes <= MAX_NODES:
-        raise _malformed(f"'nodes' must be an integer in 1..{MAX_NODES}", where)
-    try:
-        raw = base64.b64decode(data, validate=True)
-    except (binascii.Error, ValueError):
-        raise _malformed("'tree' is not valid base64", where) from None
-    if len(raw) != (3 * nodes + 7) // 8:
-        raise _malformed(f"'tree' holds {len(raw)} bytes, {nodes} nodes need {(3 * nodes + 7) // 8}", where)
-    bits = int.from_bytes(raw, "big")
-    total = 8 * len(raw)
-    pos = 0
-    leaves: List[PKey] = []
-    splits: Dict[PKey, int] = {}
-    stack: List[PKey] = list(ROOTS[::-1])
-    while stack:
-        key = stack.pop()
-        if pos >= nodes:
-            raise _malformed("'tree' ends before every node is decoded", where)
-        code = (bits >> (total - 3 * pos - 3)) & 7
-        pos += 1
-        if code == 0:
-            leaves.append(key)
-            continue
-        if code > 4:
-            raise _malformed(f"'tree' holds code {code} (0 a leaf, 1..4 a split)", where)
-        dim = code - 1
-        if key[2 * dim] >= MAX_LEVEL:
-            raise _malformed(f"'tree' splits a coordinate more than {MAX_LEVEL} times", where)
-        splits[key] = dim
-        lo, hi = children(key, dim)
-        stack.append(hi)
-        stack.append(lo)
-    if pos != nodes:
-        raise _malformed(f"'tree' states {nodes} nodes but its codes describe {pos}", where)
-    if total > 3 * nodes and bits & ((1 << (total - 3 * nodes)) - 1):
-        raise _malformed("'tree' has non-zero padding bits", where)
-    return leaves, splits
+    return decode_split_codes(data, nodes, where, 3, 4, ROOTS, children)
 
 
 def upper_side(key: PKey) -> bool:
