@@ -36,7 +36,8 @@ from exactgrasp.geometry.polygon import point_in_polygon  # noqa: E402
 from exactgrasp.geometry.vector import cross, norm2, sub  # noqa: E402
 from exactgrasp.numbers import Rational  # noqa: E402
 from exactgrasp.numbers.kernel import compare  # noqa: E402
-from exactgrasp.testing import basket_scenes, catching_polygons, convex_polygons, star_polygons  # noqa: E402
+from exactgrasp.testing import (basket_scenes, catching_polygons, convex_polygons, disc_centers_float,  # noqa: E402
+                                star_polygons)
 
 
 def _convex(V) -> bool:
@@ -54,8 +55,33 @@ def _min_width2(V):
     return best
 
 
-def check(data, budget, cells, margin, max_boxes=None):
-    s = load_scene(data)
+def check(data, budget, cells, margin, max_boxes=None, radius=None):
+    """One scene; ``radius`` (one radius or a pair, as strings) makes the fingers discs.
+
+    Disc fingers: the proof is of the certified polygonal reduction
+    (:mod:`exactgrasp.fingers.disc`), sigma being the distance between the disc centres.  A
+    convex part then passes at ``w + r1 + r2`` (the gap between the discs against the part's
+    minimum width); the reduction moves that by at most ``2 (eta_1 + eta_2)``, the tolerance of
+    the convex check.  The brute force blocks each disc at its own radius around its centre.
+    """
+    slack = 0.0
+    rad = None
+    if radius is not None:
+        from fractions import Fraction
+
+        from exactgrasp.errors import ExactGraspError
+        from exactgrasp.fingers.disc import reduce as reduce_disc_scene
+
+        data = dict(data, finger_radius=radius)
+        try:
+            s = load_scene(data)
+            slack = 2 * float(sum(reduce_disc_scene(s).reduction.etas))
+        except ExactGraspError:  # e.g. a disc that would overlap the part at this radius
+            return None
+        rr = [float(Fraction(x)) for x in (radius if isinstance(radius, list) else [radius, radius])]
+        rad = (rr[0], rr[1])
+    else:
+        s = load_scene(data)
     p = problem_of(s)
     t0 = time.monotonic()
     r = drop_off(s, budget_seconds=budget) if max_boxes is None else drop_off(s, budget_seconds=budget, max_boxes=max_boxes)
@@ -67,7 +93,21 @@ def check(data, budget, cells, margin, max_boxes=None):
     rec = {"certified": pr.certified, "n": len(V), "seconds": round(sec, 2), "boxes": pr.boxes,
            "sigma0": float(pr.sigma0), "sigma1": None if pr.sigma1 is None else float(pr.sigma1),
            "lower": None if pr.lower is None else float(pr.lower),
-           "upper": None if pr.upper is None else float(pr.upper), "budget": pr.budget}
+           "upper": None if pr.upper is None else float(pr.upper), "budget": pr.budget,
+           "radius": radius, "slack": slack}
+    if _convex(V) and rad is not None:
+        rec["family"] = "convex"
+        w = float(_min_width2(V)) ** 0.5 + rad[0] + rad[1]
+        truth = max(w, float(pr.sigma0))
+        rec["truth"] = truth
+        tol = slack + 1e-9 * max(1.0, truth)
+        if pr.certified:
+            rec["ok"] = abs(float(pr.sigma1) - truth) <= tol
+        else:
+            lo_ok = pr.lower is None or float(pr.lower) <= truth + tol
+            hi_ok = pr.upper is None or float(pr.upper) >= truth - tol
+            rec["ok"] = lo_ok and hi_ok
+        return rec
     if _convex(V):
         rec["family"] = "convex"
         w2 = _min_width2(V)
@@ -89,9 +129,11 @@ def check(data, budget, cells, margin, max_boxes=None):
     lo = float(pr.sigma1) if pr.certified else float(pr.sigma0 if pr.lower is None else pr.lower)
     ok = True
 
+    centres = data["fingers"] if rad is None else disc_centers_float(s)
+
     def passes(sigma):
-        d = bf.brute_force_passes(data["vertices"], data["fingers"], sigma, cells=cells, com=com, mode="global",
-                                  details=True)
+        d = bf.brute_force_passes(data["vertices"], centres, sigma, cells=cells, com=com, mode="global",
+                                  details=True, radius=0.0 if rad is None else rad)
         if not d.get("start_components"):
             # The voxel search found no start region (e.g. a finger at a vertex on a coarse
             # grid): it answers False for every opening, which is no evidence either way.
@@ -118,20 +160,31 @@ def main(argv=None):
     ap.add_argument("--cells", type=int, default=24)
     ap.add_argument("--margin", type=float, default=0.1)
     ap.add_argument("--families", choices=("all", "convex", "star", "catching"), default="all")
+    ap.add_argument("--fingers", choices=("point", "disc", "both"), default="point",
+                    help="disc: radius 1/10, 1/4 or 1/2, equal or [r, 0]; both: point or disc")
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
     parts = {"convex": convex_polygons(), "star": star_polygons(), "catching": catching_polygons(),
              "all": st.one_of(convex_polygons(), star_polygons(), catching_polygons())}[args.families]
     records = []
 
+    if args.fingers == "point":
+        cases = st.tuples(basket_scenes(parts), st.just(None))
+    else:
+        radii = st.sampled_from(["1/10", "1/4", "1/2"]).flatmap(lambda r: st.sampled_from([r, [r, "0"]]))
+        if args.fingers == "both":
+            radii = st.one_of(st.none(), radii)
+        cases = st.tuples(basket_scenes(parts), radii)
+
     @seed(args.seed)
     @settings(max_examples=args.examples, deadline=None, suppress_health_check=list(HealthCheck), database=None)
-    @given(basket_scenes(parts))
-    def run(data):
+    @given(cases)
+    def run(case):
+        data, radius = case
         try:
-            rec = check(data, args.budget, args.cells, args.margin, args.max_boxes)
+            rec = check(data, args.budget, args.cells, args.margin, args.max_boxes, radius)
         except Exception as e:  # the brute force may fail to start on a coarse grid
-            rec = {"ok": None, "error": repr(e)[:300], "certified": None}
+            rec = {"ok": None, "error": repr(e)[:300], "certified": None, "radius": radius}
         if rec is None:
             return
         rec["scene"] = data
