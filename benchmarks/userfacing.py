@@ -5,8 +5,8 @@ Every measurement runs the exactgrasp sources that :mod:`run` imported (children
 
 * :func:`measure_startup` -- ``python -X importtime -c "import exactgrasp.cli"`` (the
   cumulative import time of ``exactgrasp.cli``), the wall time of a whole
-  ``python -m exactgrasp depth EXAMPLE`` process, and in a fresh process the first
-  ``exactgrasp.depth`` call against the best warm call.  The package is byte-compiled first
+  ``python -m exactgrasp depth EXAMPLE`` process, and, in as many fresh processes, the best
+  first ``exactgrasp.depth`` call against the best warm call.  The package is byte-compiled first
   (as ``pip install`` does), so the children do not compile sources (an environment with
   ``PYTHONDONTWRITEBYTECODE`` would otherwise recompile every module in every process).
 * :func:`measure_cli` -- ``python -m exactgrasp layout|depth|drop-off SCENE --json`` (output
@@ -104,12 +104,25 @@ print(json.dumps({"import": t1 - t0, "first_load_scene": t2 - t1, "first": t3 - 
 """
 
 
-def first_and_warm(scene: Any, env: Dict[str, str], mode: str = "auto", reps: int = 20) -> Dict[str, float]:
-    """In a fresh process: the first ``depth`` call and the best and median of ``reps`` warm calls."""
+def first_and_warm(scene: Any, env: Dict[str, str], mode: str = "auto", reps: int = 20,
+                   processes: int = 1) -> Dict[str, float]:
+    """In ``processes`` fresh processes: the first ``depth`` call and the best and median of ``reps``
+    warm calls.
+
+    A first call happens once per process, so one process gives one sample of it, and a single
+    preemption on a shared machine triples it; the best first call over the processes is set
+    against the best warm call over the same processes (each figure the best of its own samples,
+    as the whole-process wall time is).
+    """
     arg = scene if isinstance(scene, str) else json.dumps(scene)
-    proc = subprocess.run([sys.executable, "-c", _FIRST_CALL, arg, mode, str(reps)], env=env,
-                          capture_output=True, text=True, check=True)
-    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    runs = []
+    for _ in range(max(1, processes)):
+        proc = subprocess.run([sys.executable, "-c", _FIRST_CALL, arg, mode, str(reps)], env=env,
+                              capture_output=True, text=True, check=True)
+        runs.append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    out = min(runs, key=lambda r: r["first"])
+    out = dict(out, warm_best=min(r["warm_best"] for r in runs), processes=len(runs),
+               first_all=[r["first"] for r in runs])
     out["ratio"] = out["first"] / out["warm_best"]
     return out
 
@@ -129,7 +142,7 @@ def measure_startup(examples: Sequence[Dict[str, Any]], repeat: int, log: Callab
         path = ex["path"]
         procs[ex["name"]] = {"n": ex["n"], "seconds": min(_wall([sys.executable, "-m", "exactgrasp", "depth", path, "--fast"],
                                                                   env) for _ in range(repeat))}
-        first[ex["name"]] = dict(first_and_warm(path, env, reps=warm_reps), n=ex["n"])
+        first[ex["name"]] = dict(first_and_warm(path, env, reps=warm_reps, processes=repeat), n=ex["n"])
         log(f"  start-up: exactgrasp depth {ex['name']} {procs[ex['name']]['seconds'] * 1e3:.0f} ms whole process; "
             f"first call {first[ex['name']]['first'] * 1e3:.1f} ms vs warm {first[ex['name']]['warm_best'] * 1e3:.1f} ms")
     out["depth_process"] = procs
@@ -161,8 +174,10 @@ def measure_cli(cells, scenes: Dict[str, Dict[int, Dict]], sizes: Sequence[int],
                         rows.append(row)
                         continue
                     cmd = [sys.executable, "-m", "exactgrasp", _COMMANDS[w], str(path), "--json", "--mode", "auto"]
-                    if w == "depth":
-                        cmd.append("--fast")  # the API row is the contour search too
+                    if w in ("depth", "drop-off"):
+                        # The API rows are the contour search and the water filling: without
+                        # --fast the command would run the proofs (their own benchmarks).
+                        cmd.append("--fast")
                     try:
                         t = min(_wall(cmd, env, timeout=max(120.0, 20 * api.median)) for _ in range(repeat))
                     except subprocess.TimeoutExpired:

@@ -85,7 +85,10 @@ def test_point_in_polygon_filter_matches_the_exact_loop(vertices, x, y, k, d, st
         poly._rational_bounds = saved
 
 
-def test_small_candidate_pairs_are_the_numpy_pairs():
+def test_candidate_pairs_hold_every_overlapping_pair_and_no_far_one():
+    # Independent of the sweep: every non-adjacent pair of edges whose exact bounding boxes
+    # meet must be a candidate (the prefilter may only over-report), and no candidate's boxes
+    # are apart by more than the prefilter's margin (so it is not "report everything").
     import random
 
     from exactgrasp.geometry import polygon as G
@@ -93,12 +96,24 @@ def test_small_candidate_pairs_are_the_numpy_pairs():
 
     rnd = random.Random(5)
     for _ in range(200):
-        n = rnd.randrange(3, 60)
-        pts = [(Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9)), Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9)))
-               for _ in range(n)]
-        small = G._candidate_pairs_small(pts)
-        saved, G._SMALL = G._SMALL, 0
-        try:
-            assert G._candidate_pairs(pts) == small
-        finally:
-            G._SMALL = saved
+        n = rnd.randrange(3, 160)
+        scale = Rational(10) ** rnd.choice([-300, -3, 0, 3, 300])
+        pts = [(scale * Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9)),
+                scale * Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9))) for _ in range(n)]
+        boxes = []
+        for j in range(n):
+            (x0, y0), (x1, y1) = pts[j], pts[(j + 1) % n]
+            boxes.append((min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)))
+        span = max(max(abs(x), abs(y)) for x, y in pts)
+        got = set(G._candidate_pairs(pts))
+        for a in range(n):
+            for b in range(a + 2, n):
+                if (a, b) == (0, n - 1):
+                    continue
+                A, B = boxes[a], boxes[b]
+                gap = max(A[0] - B[1], B[0] - A[1], A[2] - B[3], B[2] - A[3])
+                if gap <= 0:
+                    assert (a, b) in got, (n, a, b)
+                elif gap > span * Rational(1, 10 ** 6):
+                    assert (a, b) not in got, (n, a, b)
+        assert all(b - a not in (1, n - 1) for a, b in got)

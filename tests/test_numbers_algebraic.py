@@ -389,6 +389,60 @@ def test_text_round_trip(coeffs, index):
     assert number_from_json(number_to_json(x)) == x
 
 
+@settings(max_examples=25, deadline=None)
+@given(root_and_sympy(), root_and_sympy(), st.fractions(min_value=-3, max_value=3, max_denominator=5))
+@example((SQRT2, sympy.sqrt(2)), (Algebraic.from_rational(3), sympy.Integer(3)), Fraction(0))
+@example((-SQRT2, -sympy.sqrt(2)), (SQRT2, sympy.sqrt(2)), Fraction(0))
+@example((SQRT2, sympy.sqrt(2)), (SQRT2, sympy.sqrt(2)), Fraction(1, 16))
+def test_simplest_between_from_enclosures_is_the_descent_on_numbers(p, q, shift):
+    # The canonical text's interval ends come from enclosures (algebraic._simplest_between); the
+    # reference is the Stern-Brocot descent on the numbers themselves (_text.simplest_between,
+    # algebraic arithmetic), checked against sympy for the order.
+    from exactgrasp.numbers.algebraic import _simplest_between, _value
+    from exactgrasp.numbers._text import simplest_between
+
+    a, b = p[0], q[0] + Rational(shift.numerator, shift.denominator)
+    assume(a != b)
+    if a > b:
+        a, b = b, a
+    a, b = _value(a), _value(b)
+    r = _simplest_between(a, b)
+    assert r == simplest_between(a, b)
+    assert a < r < b
+    assert _simplest_between(a, None) == simplest_between(a, None) > a
+    assert _simplest_between(-b, -a) == -r
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.integers(-9, 9), min_size=3, max_size=5).filter(lambda c: c[-1] != 0),
+       st.lists(st.integers(-9, 9), min_size=3, max_size=5).filter(lambda c: c[-1] != 0),
+       st.lists(st.tuples(st.integers(0, 12), st.integers(0, 12)), min_size=4, max_size=12))
+@example([-8, 0, 1], [-10, 0, 1], [(1, 1), (2, 0), (0, 3), (4, 4)])  # sqrt 8 < 3 < sqrt 10
+def test_simplest_in_wide_enclosures_is_undecided_or_right(f, g, widths):
+    # The descent on enclosures either answers exactly or asks for tighter ones: each of its
+    # decisions (a floor, a comparison with an integer, a Moebius map) must hold for every
+    # point of the enclosures, however wide they still are.
+    from exactgrasp.numbers.algebraic import _simplest_in
+    from exactgrasp.numbers._text import simplest_between
+
+    roots = [r for c in (f, g) for r in real_roots(c) if not r.is_rational]
+    assume(len(roots) >= 2)
+
+    def widened(x, k):  # an enclosure of x, 2^-k wider on one side than a tight one
+        lo, hi = x.enclosure(200)
+        return lo - Rational(1, 2 ** k[0]) * (k[0] < 12), hi + Rational(1, 2 ** k[1]) * (k[1] < 12)
+
+    for a in roots:
+        for b in roots:
+            if not a < b:
+                continue
+            want = simplest_between(a, b)
+            for i, k in enumerate(widths):
+                got = _simplest_in(widened(a, k), widened(b, widths[-1 - i]))
+                assert got is None or got == want, (a, b, k)
+            assert _simplest_in(a.enclosure(200), b.enclosure(200)) == want
+
+
 def test_text_form():
     assert SQRT2.to_text() == "root([-2, 0, 1], [7/5, 10/7])"
     assert Algebraic.from_text("root([-2, 0, 1], [7/5, 3/2])") == SQRT2

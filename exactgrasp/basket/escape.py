@@ -94,8 +94,10 @@ def _edges_near_line(P: Polygon, f: Vec, d: Vec):
     return [int(j) for j in np.flatnonzero(keep)]
 
 
-#: Up to this many vertices the filter runs on Python floats (no numpy import, same doubles).
-_SMALL = 48
+#: Up to this many vertices the filter runs on Python floats (no numpy import, same doubles):
+#: a depth walk asks it a few times, so at 128-4096 edges the 0.1 s numpy import of a
+#: command-line process would cost more than the array version saves.
+_SMALL = 4096
 
 
 def _edges_near_line_small(V, fx: float, fy: float, dx: float, dy: float, rad: float):

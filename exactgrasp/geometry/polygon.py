@@ -120,43 +120,12 @@ def _candidate_pairs(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
     (:mod:`exactgrasp.numbers.doubles`): boxes overlap or not regardless of the
     scale, no double overflows (``1e400`` coordinates), and the margin stays far
     above the rounding of every coordinate, subnormal ones included.
+
+    Python floats, not numpy: the sweep is a Python loop either way, and on Python
+    floats it is 1-4x faster at 128-2048 edges than on numpy scalars, without the
+    0.1 s numpy import in a command-line process (issue 19, start-up).
     """
     n = len(vertices)
-    if n <= _SMALL:
-        return _candidate_pairs_small(vertices)
-    import numpy as np
-
-    k = scale_exponent(c for p in vertices for c in p)
-    xy = np.array(scaled([c for p in vertices for c in p], k), dtype=float).reshape(n, 2)
-    nxt = np.roll(xy, -1, axis=0)
-    lo = np.minimum(xy, nxt)
-    hi = np.maximum(xy, nxt)
-    margin = 1e-9 * (1.0 + np.abs(xy).max())
-    lo -= margin
-    hi += margin
-    pairs: List[Tuple[int, int]] = []
-    order = np.argsort(lo[:, 0], kind="stable")
-    # Sweep over x: only edges whose x-ranges overlap are compared.
-    active: List[int] = []
-    for j in order:
-        active = [k for k in active if hi[k, 0] >= lo[j, 0]]
-        for k in active:
-            if lo[k, 1] <= hi[j, 1] and lo[j, 1] <= hi[k, 1]:
-                a, b = (int(j), int(k)) if j < k else (int(k), int(j))
-                if b - a not in (1, n - 1):
-                    pairs.append((a, b))
-        active.append(int(j))
-    return sorted(pairs)
-
-
-#: Up to this many vertices the float prefilters run on Python floats (no numpy import).
-_SMALL = 64
-
-
-def _candidate_pairs_small(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
-    """:func:`_candidate_pairs` on Python floats: the same doubles, the same sweep, the same pairs."""
-    n = len(vertices)
-    # Scaled exactly by a power of two, as the array version: no overflow at any scale.
     k = scale_exponent(c for p in vertices for c in p)
     flat = scaled([c for p in vertices for c in p], k)
     xy = list(zip(flat[0::2], flat[1::2]))
@@ -168,7 +137,8 @@ def _candidate_pairs_small(vertices: Sequence[Vec]) -> List[Tuple[int, int]]:
         hi.append((max(x0, x1) + margin, max(y0, y1) + margin))
     pairs: List[Tuple[int, int]] = []
     active: List[int] = []
-    for j in sorted(range(n), key=lambda i: lo[i][0]):  # stable, as numpy's argsort(kind="stable")
+    # Sweep over x: only edges whose x-ranges overlap are compared.
+    for j in sorted(range(n), key=lambda i: lo[i][0]):
         active = [k for k in active if hi[k][0] >= lo[j][0]]
         for k in active:
             if lo[k][1] <= hi[j][1] and lo[j][1] <= hi[k][1]:

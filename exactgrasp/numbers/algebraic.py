@@ -1121,6 +1121,97 @@ def _canonical_text(x: Algebraic) -> str:
     right = x + _SIXTEENTH
     if index + 1 < len(conjugates) and conjugates[index + 1] < right:
         right = conjugates[index + 1]
-    lo = simplest_between(_value(left), x)
-    hi = simplest_between(x, _value(right))
+    lo = _simplest_between(_value(left), x)
+    hi = _simplest_between(x, _value(right))
     return format_root(x.poly, lo, hi)
+
+
+def _enclosure(v, bits: int) -> tuple:
+    return (v, v) if isinstance(v, _MPQ) else v.enclosure(bits)
+
+
+def _simplest_between(a, b):
+    """:func:`simplest_between` of two exact numbers ``a < b`` (rationals or :class:`Algebraic`;
+    ``b`` may be ``None`` for plus infinity), the same rational, from rational enclosures instead of algebraic arithmetic.
+
+    The Stern-Brocot descent needs only floors, comparisons with integers and the maps
+    ``t -> 1/(t - k)``; each is decided on enclosures (a Moebius map sends an interval to an
+    interval exactly), and a step the enclosures cannot decide restarts the descent with
+    enclosures twice as tight.  An irrational number lies strictly inside its enclosure, so
+    every decision taken is the exact one: the same answer, without building an algebraic
+    number (a resultant) per step.
+    """
+    bits = 64
+    while True:
+        out = _simplest_in(_enclosure(a, bits), None if b is None else _enclosure(b, bits))
+        if out is not None:
+            return out
+        bits *= 2
+
+
+def _cmp_q(q, enc):
+    """The sign of ``q - v`` for ``v`` in ``enc`` (exact when ``enc`` is a point, else an
+    irrational strictly inside it), or ``None`` when ``enc`` does not decide it."""
+    lo, hi = enc
+    if lo == hi:
+        return (q > lo) - (q < lo)
+    if q <= lo:
+        return -1
+    if q >= hi:
+        return 1
+    return None
+
+
+def _floor_of(enc):
+    lo, hi = enc
+    k = math.floor(lo)
+    if lo == hi or k == math.ceil(hi) - 1:  # no integer strictly inside: floor decided
+        return k
+    return None
+
+
+def _simplest_in(ea, eb):
+    """:func:`simplest_between`'s descent on the enclosures ``ea`` of ``a`` and ``eb`` of ``b``
+    (``None``: plus infinity); ``None`` when the enclosures are too wide."""
+    sign = 1
+    c = -1 if eb is None else _cmp_q(0, eb)  # the sign of 0 - b
+    if c is None:
+        return None
+    if c >= 0:  # b <= 0
+        ea, eb, sign = (-eb[1], -eb[0]), (-ea[1], -ea[0]), -1
+    else:
+        c = _cmp_q(0, ea)
+        if c is None:
+            return None
+        if c > 0:  # a < 0 < b
+            return _mpq(0)
+    parts = []
+    while True:
+        whole = _floor_of(ea)
+        if whole is None:
+            return None
+        candidate = whole + 1
+        if eb is None:
+            below = True
+        else:
+            c = _cmp_q(candidate, eb)
+            if c is None:
+                return None
+            below = c < 0
+        if below:
+            value = _mpq(candidate)
+            break
+        parts.append(whole)
+        if ea[0] == ea[1] == whole:  # a is that integer
+            lo = eb[0] - whole
+            if lo <= 0:
+                return None
+            ea, eb = (1 / (eb[1] - whole), 1 / lo), None
+        else:
+            blo, alo = eb[0] - whole, ea[0] - whole
+            if blo <= 0 or alo <= 0:
+                return None
+            ea, eb = (1 / (eb[1] - whole), 1 / blo), (1 / (ea[1] - whole), 1 / alo)
+    for whole in reversed(parts):
+        value = whole + 1 / value
+    return sign * _mpq(value)
