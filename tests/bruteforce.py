@@ -1290,7 +1290,7 @@ def _carried_allowed(grid, Vc, mid, u, ranges, sigma0, ext, tol, pen, plus, chun
 
 def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
                        n_theta=None, details=False, max_word=4, mode="global", carry_ext=1.5,
-                       carry_tol=2.0, carry_pen=0.75):
+                       carry_tol=2.0, carry_pen=0.75, rule="word"):
     """Drop-off test (paper section V, no gravity): can the part pass BETWEEN the two
     fingers once they are opened symmetrically to distance ``sigma``?
 
@@ -1401,6 +1401,14 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     treats the covered/not-covered boundary at a resolution of about one cell.  (5) Reduced
     words longer than ``max_word`` letters are not explored.
 
+    rule="com-gap" replaces the reference point and the word by the definition of issue 14
+    (exactgrasp's ``proofs/passage.md`` section 1): the reference point is the centre of mass
+    ``com`` (interior to the part or not), it may cross the finger line only through the open
+    bar S (never through R1 or R2), any number of times, and the part passes iff it reaches a
+    configuration entirely in H-.  The search is then over (side, component) states joined by
+    S crossings only.  Where the centre of mass is interior and int B meets H+ in one piece,
+    both rules agree up to the cancelling R crossings the word rule allows.
+
     ``details="debug"`` returns the internal arrays (for diagnosis).
 
     Returns a bool, or (with details=True) a dict with passes, sigma0, the opening slices,
@@ -1450,7 +1458,12 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     t_classify = time.perf_counter() - t0
 
     # reference point and its side / position along l for every (y, theta, x)
-    bstar, clear = _deep_point(V, nrm, mid)
+    if rule not in ("word", "com-gap"):
+        raise ValueError("rule must be 'word' or 'com-gap'")
+    if rule == "com-gap":
+        bstar, clear = np.array(c, dtype=float), float("nan")
+    else:
+        bstar, clear = _deep_point(V, nrm, mid)
     bb = bstar - c
     cth, sth = np.cos(grid.thetas), np.sin(grid.thetas)
     rbx = cth * bb[0] - sth * bb[1]
@@ -1539,6 +1552,36 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
     for iy, k, ix, _ in seeds:
         if plus[iy, k, ix] and labp[k_start, iy, k, ix] > 0:
             start.add(int(labp[k_start, iy, k, ix]))
+    if rule == "com-gap":
+        # States (side, component); only S crossings join them; any end component passes.
+        start_m = {int(labm[k_start, iy, k, ix]) for iy, k, ix, _ in seeds
+                   if not plus[iy, k, ix] and labm[k_start, iy, k, ix] > 0}
+        seen = {("+", c_) for c_ in start} | {("-", c_) for c_ in start_m}
+        frontier = list(seen)
+        passes = bool(start_m & end_comps)
+        while frontier and not passes:
+            nxt = []
+            for sd_, comp in frontier:
+                for other, le in (adj_p if sd_ == "+" else adj_m).get(comp, ()):
+                    st = ("-" if sd_ == "+" else "+", other)
+                    if le == 0 and st not in seen:
+                        seen.add(st)
+                        nxt.append(st)
+                        passes |= st[0] == "-" and other in end_comps
+            frontier = nxt
+        start |= start_m
+        t_search = time.perf_counter() - t0
+        if details == "debug":
+            return dict(passes=passes, grid=grid, sigmas=sigmas, free=free, plus=plus, labp=labp,
+                        labm=labm, start=start, seen=seen, ENDQ=ENDQ, c=c, bstar=bstar)
+        if not details:
+            return passes
+        return {"passes": passes, "sigma0": sigma0, "sigmas": sigmas.tolist(), "rule": rule,
+                "reached_end_words": None, "b_star": bstar.tolist(), "b_star_clearance": clear, "h": h,
+                "n_theta": grid.n_full, "grid_shape": (ns,) + grid.shape,
+                "start_components": len(start),
+                "times": {"classify": t_classify, "search": t_search,
+                          "total": time.perf_counter() - t_start}}
     seen = set()
     frontier = [("+", s, ()) for s in start]
     seen.update(frontier)

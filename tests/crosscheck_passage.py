@@ -7,20 +7,24 @@ independently:
 
 * convex parts: ``sigma1^2 = max(sigma0^2, w^2)`` exactly, ``w`` the minimum width computed here
   from the vertices (an uncertified bracket must contain that value);
-* other parts: the voxel passage search of ``tests/bruteforce.py`` (``mode="global"``): the part
-  must pass at ``(1 + m) sigma1`` and, when the centre of mass is interior to the part (where the
-  two formalisations agree, ``proofs/passage.md`` section 1) and ``(1 - m) sigma1 > sigma0``, must
-  not pass at ``(1 - m) sigma1``.  An uncertified bracket ``(lower, upper]`` is checked the same
-  way at its ends.
+* other parts: the voxel passage search of ``tests/bruteforce.py`` (``mode="global"``,
+  ``rule="com-gap"``: the definition the engine proves, the centre of mass crossing the finger
+  line only between the fingers): the part must pass at ``(1 + m) sigma1`` and, when
+  ``(1 - m) sigma1 > sigma0``, must not pass at ``(1 - m) sigma1``.  An uncertified bracket
+  ``(lower, upper]`` is checked the same way at its ends.  A voxel search that does not pass
+  even at ``sigma0 + 2 diam`` has a start region its resolution cannot leave: that record is
+  "no evidence", not a disagreement (``compare_brute_force``).
 
 One JSON line per scene to ``--out``; the summary (certified / bracket only / outside) to stdout::
 
     python tests/crosscheck_passage.py --examples 40 --seed 3 --budget 30 --out /tmp/passage.jsonl
     python tests/crosscheck_passage.py --examples 30 --seed 3 --budget 900 --max-boxes 60000 --out /tmp/p.jsonl
+    python tests/crosscheck_passage.py --recheck /tmp/p.jsonl --out /tmp/p-recheck.jsonl   # brute force only
 """
 from __future__ import annotations
 
 import argparse
+from fractions import Fraction
 import json
 import os
 import sys
@@ -121,33 +125,86 @@ def check(data, budget, cells, margin, max_boxes=None, radius=None):
             rec["ok"] = lo_ok and hi_ok
         return rec
     rec["family"] = "non-convex"
-    com = [float(c) for c in s.center_of_mass]
-    interior = point_in_polygon(s.polygon.vertices, s.center_of_mass, strict=True)
-    rec["com_interior"] = bool(interior)
-    s0 = float(pr.sigma0)
-    hi = float(pr.sigma1) if pr.certified else (None if pr.upper is None else float(pr.upper))
-    lo = float(pr.sigma1) if pr.certified else float(pr.sigma0 if pr.lower is None else pr.lower)
-    ok = True
+    rec["com_interior"] = bool(point_in_polygon(s.polygon.vertices, s.center_of_mass, strict=True))
+    compare_brute_force(rec, data, s, cells, margin, rad)
+    return rec
 
+
+def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
+    """The voxel passage search against a non-convex record (sets ``passes_above`` /
+    ``passes_below`` and ``ok``).
+
+    ``rule="com-gap"`` is the definition the engine proves (the centre of mass crosses the finger
+    line only between the fingers, any number of times; ``proofs/passage.md`` section 1), so both
+    sides are checked whatever the centre of mass: the part must pass at ``(1 + m)`` times the
+    proved value (or the bracket's upper end) and must not at ``(1 - m)`` times it (or the
+    bracket's lower end).  ``rule="word"`` is the older interior-point formalisation, which
+    agrees only for an interior centre of mass: there only the second check is made.
+
+    A voxel search whose start region does not connect to anything at its resolution (a grasp
+    that holds the part with only first-order freedom, e.g. a finger in a reflex corner squeezed
+    against the opposite edge) answers "does not pass" at every opening; when it does not pass
+    even at ``sigma0 + 2 diam`` (where every part passes) its "no" is no evidence, and the record
+    says so (``ok`` = None) instead of counting a disagreement.
+    """
+    com = [float(c) for c in s.center_of_mass]
+    s0 = float(rec["sigma0"])
+    certified = rec["certified"]
+    hi = rec["sigma1"] if certified else rec["upper"]
+    lo = rec["sigma1"] if certified else (rec["lower"] if rec["lower"] is not None else s0)
     centres = data["fingers"] if rad is None else disc_centers_float(s)
+    rec["rule"] = rule
 
     def passes(sigma):
         d = bf.brute_force_passes(data["vertices"], centres, sigma, cells=cells, com=com, mode="global",
-                                  details=True, radius=0.0 if rad is None else rad)
+                                  details=True, radius=0.0 if rad is None else rad, rule=rule)
         if not d.get("start_components"):
             # The voxel search found no start region (e.g. a finger at a vertex on a coarse
             # grid): it answers False for every opening, which is no evidence either way.
             raise RuntimeError("the brute force found no start region")
         return bool(d["passes"])
 
+    ok = True
     if hi is not None:
         rec["passes_above"] = passes((1 + margin) * hi)
+        if not rec["passes_above"]:
+            V = [[float(Fraction(x)) for x in v] for v in data["vertices"]]
+            diam = max(((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2) ** 0.5 for p in V for q in V)
+            if not passes(s0 + 2 * diam):
+                rec["ok"] = None
+                rec["error"] = "the brute force's start region is isolated at this resolution (no passage at sigma0 + 2 diam)"
+                return
         ok &= rec["passes_above"]
-    if interior and (1 - margin) * lo > s0 * (1 + 1e-9):
+    if (rule == "com-gap" or rec["com_interior"]) and (1 - margin) * lo > s0 * (1 + 1e-9):
         rec["passes_below"] = passes((1 - margin) * lo)
         ok &= not rec["passes_below"]
     rec["ok"] = ok
-    return rec
+
+
+def recheck(path, cells, margin, out):
+    """Re-run the brute-force side on the non-convex records of an earlier run (the proofs are
+    not repeated: each record holds its scene and the proved values)."""
+    n = 0
+    for line in open(path):
+        rec = json.loads(line)
+        if rec.get("family") != "non-convex":
+            continue
+        data, radius = rec["scene"], rec.get("radius")
+        rad = None
+        if radius is not None:
+            data = dict(data, finger_radius=radius)
+            rr = [float(Fraction(x)) for x in (radius if isinstance(radius, list) else [radius, radius])]
+            rad = (rr[0], rr[1])
+        for k in ("ok", "error", "passes_above", "passes_below"):
+            rec.pop(k, None)
+        try:
+            compare_brute_force(rec, data, load_scene(data), cells, margin, rad)
+        except Exception as e:  # the brute force may fail to start on a coarse grid
+            rec.update(ok=None, error=repr(e)[:300])
+        with open(out, "a") as fh:
+            fh.write(json.dumps(rec, default=str) + "\n")
+        n += 1
+    return n
 
 
 def main(argv=None):
@@ -162,8 +219,17 @@ def main(argv=None):
     ap.add_argument("--families", choices=("all", "convex", "star", "catching"), default="all")
     ap.add_argument("--fingers", choices=("point", "disc", "both"), default="point",
                     help="disc: radius 1/10, 1/4 or 1/2, equal or [r, 0]; both: point or disc")
+    ap.add_argument("--recheck", metavar="JSONL", default=None,
+                    help="re-run only the brute force (rule com-gap) on the non-convex records of an earlier --out")
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
+    if args.recheck:
+        n = recheck(args.recheck, args.cells, args.margin, args.out)
+        recs = [json.loads(x) for x in open(args.out)][-n:] if n else []
+        bad = [r for r in recs if r.get("ok") is False]
+        print(f"recheck: {n} non-convex records, {sum(1 for r in recs if r.get('ok'))} agree, {len(bad)} outside, "
+              f"{sum(1 for r in recs if r.get('ok') is None)} no evidence; details in {args.out}")
+        return 1 if bad else 0
     parts = {"convex": convex_polygons(), "star": star_polygons(), "catching": catching_polygons(),
              "all": st.one_of(convex_polygons(), star_polygons(), catching_polygons())}[args.families]
     records = []

@@ -307,6 +307,27 @@ def test_dropoff_rectangle():
     assert bf.brute_force_passes(V, F, 1.25, cells=24, mode="covered")
 
 
+def test_dropoff_com_gap_rule():
+    # The definition the engine proves (proofs/passage.md section 1): the centre of mass crosses
+    # the finger line only between the fingers.  On a convex part it agrees with the word rule
+    # (passes iff the opening exceeds the width); on the deep cup, whose centre of mass is in
+    # its cavity, the centre of mass crosses the gap while the fingers stay inside the cavity,
+    # so the part passes without an opening, where no interior point can.
+    V = [(-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0)]
+    F = [(-0.4, 0.0), (0.4, 0.0)]
+    assert not bf.brute_force_passes(V, F, 0.8, cells=16, rule="com-gap")
+    assert not bf.brute_force_passes(V, F, 0.9, cells=16, rule="com-gap")
+    assert bf.brute_force_passes(V, F, 1.25, cells=16, rule="com-gap")
+    cup = [(-8, 0), (-2, 0), (-2, 6), (2, 6), (2, 0), (8, 0), (8, 9), (-8, 9)]
+    fingers = [(-2, 6), (2, 4.5)]
+    s0 = float(np.hypot(4, 1.5))
+    com = bf.area_centroid(np.array(cup, float))
+    assert bf.brute_force_passes(cup, fingers, 1.1 * s0, cells=16, com=com, rule="com-gap")
+    assert not bf.brute_force_passes(cup, fingers, 1.1 * s0, cells=16, com=com, rule="word")
+    with pytest.raises(ValueError):
+        bf.brute_force_passes(V, F, 1.0, cells=8, rule="gap")
+
+
 def test_dropoff_triangle():
     # equilateral triangle (side 2) on a vertex, fingers on the lower edges, sigma0 = 1.2;
     # min width = altitude = sqrt3 = 1.732
