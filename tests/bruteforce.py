@@ -1288,6 +1288,30 @@ def _carried_allowed(grid, Vc, mid, u, ranges, sigma0, ext, tol, pen, plus, chun
     return out
 
 
+def _word_search(start, adj_p, adj_m, end_comps, max_word):
+    """The reduced-word search of ``brute_force_passes`` (rule "word"): states (side, component,
+    reduced word); returns (passes, seen states, the words reaching an end component)."""
+    seen = set()
+    frontier = [("+", s, ()) for s in start]
+    seen.update(frontier)
+    reached_end_words = set()
+    while frontier:
+        nxt = []
+        for sd_, comp, word in frontier:
+            for other, le in (adj_p if sd_ == "+" else adj_m).get(comp, ()):
+                w2 = word[:-1] if word and word[-1] == le else word + (le,)
+                if len(w2) > max_word:
+                    continue
+                st = ("-" if sd_ == "+" else "+", other, w2)
+                if st not in seen:
+                    seen.add(st)
+                    nxt.append(st)
+                    if sd_ == "+" and other in end_comps:
+                        reached_end_words.add(w2)
+        frontier = nxt
+    return (0,) in reached_end_words, seen, reached_end_words
+
+
 def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
                        n_theta=None, details=False, max_word=4, mode="global", carry_ext=1.5,
                        carry_tol=2.0, carry_pen=0.75, rule="word"):
@@ -1570,55 +1594,18 @@ def brute_force_passes(vertices, fingers, sigma, cells=24, com=None, radius=0.0,
                         passes |= st[0] == "-" and other in end_comps
             frontier = nxt
         start |= start_m
-        t_search = time.perf_counter() - t0
-        if details == "debug":
-            return dict(passes=passes, grid=grid, sigmas=sigmas, free=free, plus=plus, labp=labp,
-                        labm=labm, start=start, seen=seen, ENDQ=ENDQ, c=c, bstar=bstar)
-        if not details:
-            return passes
-        return {"passes": passes, "sigma0": sigma0, "sigmas": sigmas.tolist(), "rule": rule,
-                "reached_end_words": None, "b_star": bstar.tolist(), "b_star_clearance": clear, "h": h,
-                "n_theta": grid.n_full, "grid_shape": (ns,) + grid.shape,
-                "start_components": len(start),
-                "times": {"classify": t_classify, "search": t_search,
-                          "total": time.perf_counter() - t_start}}
-    seen = set()
-    frontier = [("+", s, ()) for s in start]
-    seen.update(frontier)
-    reached_end_words = set()
-    while frontier:
-        nxt = []
-        for sd_, comp, word in frontier:
-            if sd_ == "+":
-                for lm, le in adj_p.get(comp, ()):
-                    w2 = word[:-1] if word and word[-1] == le else word + (le,)
-                    if len(w2) > max_word:
-                        continue
-                    st = ("-", lm, w2)
-                    if st not in seen:
-                        seen.add(st)
-                        nxt.append(st)
-                        if lm in end_comps:
-                            reached_end_words.add(w2)
-            else:
-                for lp, le in adj_m.get(comp, ()):
-                    w2 = word[:-1] if word and word[-1] == le else word + (le,)
-                    if len(w2) > max_word:
-                        continue
-                    st = ("+", lp, w2)
-                    if st not in seen:
-                        seen.add(st)
-                        nxt.append(st)
-        frontier = nxt
-    passes = (0,) in reached_end_words
+        reached_end_words = None
+    else:
+        passes, seen, reached_end_words = _word_search(start, adj_p, adj_m, end_comps, max_word)
     t_search = time.perf_counter() - t0
     if details == "debug":
         return dict(passes=passes, grid=grid, sigmas=sigmas, free=free, plus=plus, labp=labp,
                     labm=labm, start=start, seen=seen, ENDQ=ENDQ, c=c, bstar=bstar)
     if not details:
         return passes
-    return {"passes": passes, "sigma0": sigma0, "sigmas": sigmas.tolist(),
-            "reached_end_words": sorted("".join(names[x] for x in w) for w in reached_end_words),
+    return {"passes": passes, "sigma0": sigma0, "sigmas": sigmas.tolist(), "rule": rule,
+            "reached_end_words": None if reached_end_words is None
+            else sorted("".join(names[x] for x in w) for w in reached_end_words),
             "b_star": bstar.tolist(), "b_star_clearance": clear, "h": h,
             "n_theta": grid.n_full, "grid_shape": (ns,) + grid.shape,
             "start_components": len(start),
