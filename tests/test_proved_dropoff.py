@@ -26,6 +26,12 @@ with open(os.path.join(HERE, "data", "dropoff_scenes.json")) as fh:
     SCENES = {k: {kk: vv for kk, vv in v.items() if kk != "description"} for k, v in json.load(fh).items()}
 
 DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "fingers": [["1", "-1"], ["3", "-1"]]}
+# A notched block whose centre of mass lies close above the finger line: the first exact lift off
+# both fingers would carry it across the line off the gap (sigma1 = 5; the brute force passes at
+# 5.5, not at 4.5).
+LIFT_NEAR_LINE = {"vertices": [["-2", "-2"], ["-2", "9"], ["-7", "9"], ["-7", "4"], ["-5", "3"], ["-7", "2"],
+                               ["-7", "-2"]],
+                  "fingers": [["-2", "6037/1272"], ["-16673/3180", "19853/6360"]]}
 with open(os.path.join(HERE, "..", "exactgrasp", "examples", "hexagon.json")) as fh:
     HEXAGON = {k: v for k, v in json.load(fh).items() if k in ("vertices", "fingers")}
 
@@ -189,29 +195,35 @@ def test_sqrt_exact_of_an_algebraic_number():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(SCENES))
+@pytest.mark.parametrize("name", sorted(SCENES) + ["lift-near-line"])
 def test_non_convex_scenes_against_the_brute_force(name):
-    """Against the independent voxel search (mode="global": an interior reference point, word "S").
-
-    The formalisations agree when the centre of mass is interior to the part (step-block); the
-    deep cup's centre of mass is in its cavity, where the centre-of-mass rule lets the part pass
-    at sigma0 (proofs/passage.md section 1): there the proved value is only checked to be at most
-    the brute force's passage opening.
+    """Against the independent voxel search with the definition's rule (``rule="com-gap"``: the
+    centre of mass crosses the finger line only between the fingers, proofs/passage.md section 1),
+    so both sides are checked whatever the centre of mass: the part passes at 1.1 sigma1 and, when
+    0.9 sigma1 is an opening, not at 0.9 sigma1.  The deep cup's centre of mass is in its cavity
+    (it passes at sigma0), the step block's is interior, lift-near-line's is close above the line.
     """
     bf = pytest.importorskip("bruteforce")
-    sc = SCENES[name]
+    sc = LIFT_NEAR_LINE if name == "lift-near-line" else SCENES[name]
     r = _proof(sc, budget_seconds=120)
     assert r.certified
     s1 = float(r.sigma1)
     s0 = float(r.sigma0)
     com = [float(Rational(c)) for c in load_scene(sc).center_of_mass]
-    if name == "step-block":
-        assert bf.brute_force_passes(sc["vertices"], sc["fingers"], 1.1 * s1, cells=24, com=com, mode="global")
-        if 0.9 * s1 > s0:
-            assert not bf.brute_force_passes(sc["vertices"], sc["fingers"], 0.9 * s1, cells=24, com=com,
-                                             mode="global")
-    else:
+    assert bf.brute_force_passes(sc["vertices"], sc["fingers"], 1.1 * s1, cells=24, com=com, rule="com-gap")
+    if 0.9 * s1 > s0:
+        assert not bf.brute_force_passes(sc["vertices"], sc["fingers"], 0.9 * s1, cells=24, com=com,
+                                         rule="com-gap")
+    if name == "deep-cup":
         assert s1 == pytest.approx(s0)
+
+
+def test_a_lift_towards_the_finger_line_is_kept_off_it():
+    # The centre of mass starts just above the finger line and the first exact lift would take it
+    # across off the gap (the wall): the proof keeps the lift's first part, so the upper bound
+    # has a start (it had none: "the lift crosses the finger line").
+    r = _proof(LIFT_NEAR_LINE, budget_seconds=60, max_boxes=3000)
+    assert not any("crosses the finger line" in n for n in r.notes), r.notes
 
 
 def _in_box(bb, p):

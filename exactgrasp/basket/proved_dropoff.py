@@ -795,6 +795,14 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     else:
         e = lift.end(problem.center_of_mass)
         c1 = fr.point((e[0], e[1]))
+        if b[1] != 0 and (c1[1] == 0 or (c1[1] > 0) != (b[1] > 0)):
+            # The centre of mass may not cross the finger line off the gap (the wall): keep
+            # the part of the lift before it reaches the line (the frame is affine, so the
+            # centre's height over the line is linear along the lift; any initial part of a
+            # free lift is free).
+            lift = Lift(lift.dc, lift.dt, lift.length * b[1] / (b[1] - c1[1]) / 2)
+            e = lift.end(problem.center_of_mass)
+            c1 = fr.point((e[0], e[1]))
         if (c1[1] > 0 and b[1] > 0) or (c1[1] < 0 and b[1] < 0) or (b[1] == 0 and 0 < b[0] < 1 and c1[1] != 0):
             q1 = (c1[0], c1[1], 0, e[2], Rational(1))
         else:
