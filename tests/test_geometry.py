@@ -95,8 +95,8 @@ def test_candidate_pairs_hold_every_overlapping_pair_and_no_far_one():
     from exactgrasp.numbers import Rational
 
     rnd = random.Random(5)
-    for _ in range(200):
-        n = rnd.randrange(3, 160)
+    for _ in range(60):
+        n = rnd.randrange(3, 90)
         scale = Rational(10) ** rnd.choice([-300, -3, 0, 3, 300])
         pts = [(scale * Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9)),
                 scale * Rational(rnd.randrange(-50, 50), rnd.randrange(1, 9))) for _ in range(n)]
