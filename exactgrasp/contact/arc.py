@@ -181,7 +181,11 @@ def _rational_arc(P_j, V_j, P_k, V_k, w, com, x1_y, chart, j, k) -> ArcPolynomia
 
     The same polynomials coefficient for coefficient (exact arithmetic does not depend on
     the order of the operations; ``tests/test_contour.py`` compares the two builders): the
-    general builder's list operations cost more than the arithmetic on a contour walk.
+    general builder's list operations cost more than the arithmetic on a contour walk.  The
+    chart's up direction ``(ex, ey)`` is a unit axis vector, so ``g`` and the rows of
+    ``L_i`` are selections and negations of coordinates (``g . x = (x . e, 2 x x e, -x . e)``
+    up to the chart's signs), ``Dn = -D`` and ``L2 = -(g . V_j)``: eight rational products
+    remain (the height's), besides the contour's own fourteen.
     """
     a, b = quarter_inverse_apply(chart, w)
     ex, ey = quarter_inverse_apply(chart, (0, 1))  # the body-frame up direction's chart image
@@ -189,31 +193,42 @@ def _rational_arc(P_j, V_j, P_k, V_k, w, com, x1_y, chart, j, k) -> ArcPolynomia
     vjx, vjy = V_j
     vkx, vky = V_k
     # rhs = R(phi)^T (R0^T w) - delta m(t): coefficients of 1, t, t^2.
-    r0 = (a - dx, 2 * b, -a - dx)
-    r1 = (b - dy, -2 * a, -b - dy)
+    r00, r01, r02 = a - dx, 2 * b, -a - dx
+    r10, r11, r12 = b - dy, -2 * a, -b - dy
     D = vkx * vjy - vky * vjx
-    N1 = [vkx * r1[i] - vky * r0[i] for i in range(3)]
-    N2 = [vjx * r1[i] - vjy * r0[i] for i in range(3)]
-    G0 = (ex, 2 * ey, -ex)
-    G1 = (ey, -2 * ex, -ey)
-    rx, ry = com[0] - P_j[0], com[1] - P_j[1]
-    gr = [rx * G0[i] + ry * G1[i] for i in range(3)]
-    gv = [vjx * G0[i] + vjy * G1[i] for i in range(3)]
-    # H = D (g . rel) m - (g . V_j) N1
-    dgm = [D * gr[0], D * gr[1], D * (gr[0] + gr[2]), D * gr[1], D * gr[2]]
-    H = [dgm[0] - gv[0] * N1[0],
-         dgm[1] - (gv[0] * N1[1] + gv[1] * N1[0]),
-         dgm[2] - (gv[0] * N1[2] + gv[1] * N1[1] + gv[2] * N1[0]),
-         dgm[3] - (gv[1] * N1[2] + gv[2] * N1[1]),
-         dgm[4] - gv[2] * N1[2]]
+    N1 = _trimmed([vkx * r10 - vky * r00, vkx * r11 - vky * r01, vkx * r12 - vky * r02])
+    N2 = _trimmed([vjx * r10 - vjy * r00, vjx * r11 - vjy * r01, vjx * r12 - vjy * r02])
+    # g . x = (x0 ex + x1 ey) (1 - t^2) + 2 (x0 ey - x1 ex) t, for x = com - P_j, V_j, V_k.
+    g, hh = _along(com[0] - P_j[0], com[1] - P_j[1], ex, ey)
+    p, ss = _along(vjx, vjy, ex, ey)
+    lk, mk = _along(vkx, vky, ex, ey)
+    n0, n1, n2 = (N1 + [0, 0, 0])[:3]
+    # H = D (g . rel) m - (g . V_j) N1, with (g . rel) m = (g, 2hh, 0, 2hh, -g) (g - g = 0).
+    A, B = D * g, D * hh
+    P0, P1, P2 = p * n0, p * n1, p * n2
+    S0, S1, S2 = ss * n0, ss * n1, ss * n2
+    H0 = A - P0
+    H1 = 2 * B - (P1 + 2 * S0)
+    H2 = -(P2 + 2 * S1 - P0)
+    H3 = 2 * B - (2 * S2 - P1)
+    H4 = -A + P2
     # Q = H' m - 4 t H, truncated to degree 4 (the t^5 terms cancel identically).
-    h1, h2, h3, h4 = H[1], 2 * H[2], 3 * H[3], 4 * H[4]
-    Q = [h1, h2 - 4 * H[0], h3 + h1 - 4 * H[1], h4 + h2 - 4 * H[2], h3 - 4 * H[3]]
-    njx, njy = -vjy, vjx
-    nkx, nky = -vky, vkx
-    Dn = njx * nky - njy * nkx
-    L1 = [nky * G0[i] - nkx * G1[i] for i in range(3)]
-    L2 = [njx * G1[i] - njy * G0[i] for i in range(3)]
-    return ArcPolynomials(j, k, chart, D, Dn, trim(N1), trim(N2), trim(H), trim(Q), trim(L1), trim(L2),
-                          (trim(list(G0)), trim(list(G1))), x1_y)
+    Q = _trimmed([H1, 2 * H2 - 4 * H0, 3 * H3 - 3 * H1, 4 * H4 - 2 * H2, -H3])
+    H = _trimmed([H0, H1, H2, H3, H4])
+    L1 = _trimmed([lk, 2 * mk, -lk])
+    L2 = _trimmed([-p, -2 * ss, p])
+    G = (_trimmed([ex, 2 * ey, -ex]), _trimmed([ey, -2 * ex, -ey]))
+    return ArcPolynomials(j, k, chart, D, -D, N1, N2, H, Q, L1, L2, G, x1_y)
 
+
+def _along(x, y, ex, ey):
+    """``(x ex + y ey, x ey - y ex)`` for a unit axis vector ``(ex, ey)`` (selection and negation)."""
+    if ex == 0:
+        return (y, x) if ey > 0 else (-y, -x)
+    return (x, -y) if ex > 0 else (-x, y)
+
+
+def _trimmed(q: list) -> list:
+    while q and q[-1] == 0:
+        q.pop()
+    return q

@@ -31,9 +31,10 @@ from ..errors import DegenerateContourError
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
-from ..numbers._dball import dadd, dcmp, dmul, dq
-from ..numbers.ball import (Ball, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs,
+from ..numbers._dball import dadd, dcmp, dmul, dpoly, dq
+from ..numbers.ball import (Ball, _dderiv, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs_of,
                             ratfun_ball_doubles, real_roots_between_doubles, the_one_meeting)
+from ..numbers.context import active_stats
 from ..numbers.field import current
 from ..mechanics.wrench import certainly_infeasible, certainly_infeasible_doubles, contact_wrench, solve_multipliers
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
@@ -41,6 +42,8 @@ from ..mechanics.kinds import Role, StanceKind
 from ..numbers.kernel import (OrderKey, compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign,
                               sign_beside, vanishing_order)
 from ..numbers.upoly import pmul, pscale, trim
+
+_MPQ = type(Rational(0))
 
 
 @dataclass(frozen=True)
@@ -160,7 +163,7 @@ class ContourTracer:
         self._linear: Dict[Tuple[int, int], bool] = {}
         self.max_segments = 8 * polygon.n * self.P2.n + 32
         self._dcols: Dict[Tuple[int, int, str], Any] = {}  # double-ball wrench columns (filters)
-        self._dpoints: Dict[Tuple[int, int], Any] = {}  # double-ball arc coefficients (point_on_arc)
+        self._drects: Dict[Tuple[int, int], _RectDoubles] = {}  # double balls of the arcs (filters)
 
     def polygon_of(self, finger: int) -> Polygon:
         """The boundary finger ``finger`` (0 or 1) touches."""
@@ -205,6 +208,13 @@ class ContourTracer:
             self._arcs[key] = a
         return a
 
+    def doubles(self, a: ArcPolynomials) -> "_RectDoubles":
+        """The double balls of arc ``a``'s polynomials, converted once per rectangle (filters)."""
+        got = self._drects.get((a.j, a.k))
+        if got is None or got.a is not a:
+            got = self._drects[(a.j, a.k)] = _RectDoubles(a)
+        return got
+
     # -- points ----------------------------------------------------------------------
     def height(self, pt: ContourPoint) -> Any:
         """Centre-of-mass height ``x1_y + (R (b - p1))_y`` at a contour point."""
@@ -232,14 +242,7 @@ class ContourTracer:
         """:meth:`point_on_arc` at a ball parameter from the arc's cached double-ball
         coefficients: the same balls' recipes (``ratfun`` on the same exact lists), or
         ``None`` when a denominator is not bounded away from zero on doubles."""
-        key = (a.j, a.k)
-        got = self._dpoints.get(key)
-        if got is None or got[0] is not a:
-            den = pscale(a.D, M_POLY)
-            lists = (a.N1, a.N2, den, _C_NUM[a.chart], _S_NUM[a.chart])
-            dl = [_dcoeffs(x) for x in lists]
-            got = self._dpoints[key] = (a, lists, dl)
-        _, (N1, N2, den, cn, sn), (dN1, dN2, dden, dcn, dsn) = got
+        (N1, N2, den, cn, sn), (dN1, dN2, dden, dcn, dsn) = self.doubles(a).points
         if not (dN1 and dN2 and dden):  # no double balls, or an identically zero numerator
             return None
         u1 = Rational(known[0]) if 0 in known else ratfun_ball_doubles(N1, den, dN1, dden, t)
@@ -254,9 +257,9 @@ class ContourTracer:
         """The rectangle coordinates a contact can take: a vertex is the end of two edges."""
         e, u = contact
         n = self.polygon_of(finger).n
-        if u == 0:
+        if _is_value(u, 0):
             return [(e % n, Rational(0)), ((e - 1) % n, Rational(1))]
-        if u == 1:
+        if _is_value(u, 1):
             return [((e + 1) % n, Rational(0)), (e % n, Rational(1))]
         return [(e % n, u)]
 
@@ -295,13 +298,17 @@ class ContourTracer:
             t = _t_from_rotation(a.chart, pt.c, pt.s)
             if ts is not None:
                 ts[a.chart] = t
-        sD = sign(a.D)
+        rd = self.doubles(a) if type(t) is Ball else None
+        sD = sign(a.D) if rd is None else rd.sD
         # A finger at u == 0 / 1 puts t on that bounding line: the exit polynomial vanishes there.
         for i, u in ((0, u1), (1, u2)):
-            if u == 0 and sign_beside(a.exit_polynomial(i, 0), t, d, vanishes=True) * sD <= 0:
-                return False
-            if u == 1 and sign_beside(a.exit_polynomial(i, 1), t, d, vanishes=True) * sD >= 0:
-                return False
+            for val in (0, 1):
+                if not _is_value(u, val):
+                    continue
+                s = None if rd is None else rd.leaving_sign(i, val, t)  # the first derivative's
+                side = s * d if s is not None else sign_beside(a.exit_polynomial(i, val), t, d, vanishes=True)
+                if (side * sD <= 0) if val == 0 else (side * sD >= 0):
+                    return False
         return t
 
     def _line_direction(self, j: int, k: int, d: int) -> Tuple[Any, Any]:
@@ -318,7 +325,8 @@ class ContourTracer:
         ``stationary`` the real roots of ``Q`` strictly between entry and exit.
         """
         a = self.arc(j, k)
-        fast = _double_exit(a, d, t_in, start) if t_in is not None and current().builds_balls else None
+        fast = _double_exit(self.doubles(a), d, t_in, start) if t_in is not None and current().builds_balls \
+            else None
         if fast is not None:
             t_exit, leaving = fast
             touches: List[Tuple[Any, int, int]] = []
@@ -351,7 +359,7 @@ class ContourTracer:
         stationary = []
         lo, hi = (t_in, t_exit) if d > 0 else (t_exit, t_in)
         if t_in is not None and current().builds_balls:
-            got = real_roots_between_doubles(a.Q, lo, hi)
+            got = real_roots_between_doubles(a.Q, lo, hi, self.doubles(a).dQ)
             if got is not None:
                 return got[::-1] if d < 0 else got
         # Most arcs have no stationary point: a certified interval evaluation of Q over the
@@ -366,10 +374,20 @@ class ContourTracer:
 
     def slope_after(self, a: ArcPolynomials, t: Any, d: int) -> int:
         """Sign of d(height)/d(travel) just after ``t`` moving in direction ``d``."""
+        if type(t) is Ball:
+            rd = self.doubles(a)
+            s = rd.q_sign(t)
+            if s is not None:  # Q(t) != 0: the height is monotone through t
+                return d * rd.sD * s
         return d * sign(a.D) * sign_beside(a.Q, t, d)
 
     def slope_before(self, a: ArcPolynomials, t: Any, d: int) -> int:
         """Sign of d(height)/d(travel) just before arriving at ``t`` in direction ``d``."""
+        if type(t) is Ball:
+            rd = self.doubles(a)
+            s = rd.q_sign(t)
+            if s is not None:
+                return d * rd.sD * s
         return d * sign(a.D) * sign_beside(a.Q, t, -d)
 
     # -- equilibrium at a point with a vertex contact --------------------------------
@@ -401,8 +419,9 @@ class ContourTracer:
         point with one vertex contact has three columns, where Cramer decides."""
         cols = []
         for f, (e, u) in enumerate((pt.f1, pt.f2)):
-            if u == 0 or u == 1:
-                got = self._dvertex_cols(f, e if u == 0 else e + 1)
+            at0 = _is_value(u, 0)
+            if at0 or _is_value(u, 1):
+                got = self._dvertex_cols(f, e if at0 else e + 1)
                 if got is None:
                     return False
                 cols.extend(got)
@@ -446,9 +465,9 @@ class ContourTracer:
     def features_of(self, pt: ContourPoint) -> Tuple[Tuple[str, int], Tuple[str, int]]:
         out = []
         for n, (e, u) in ((self.P.n, pt.f1), (self.P2.n, pt.f2)):
-            if u == 0:
+            if _is_value(u, 0):
                 out.append(("vertex", e % n))
-            elif u == 1:
+            elif _is_value(u, 1):
                 out.append(("vertex", (e + 1) % n))
             else:
                 out.append(("edge", e % n))
@@ -544,7 +563,7 @@ class ContourTracer:
     def _same_point(self, p: ContourPoint, q: ContourPoint) -> bool:
         def norm(c, n):
             e, u = c
-            if u == 1:
+            if _is_value(u, 1):
                 return ((e + 1) % n, 0)
             return (e % n, u)
 
@@ -636,69 +655,57 @@ class ContourTracer:
                              segment_index=idx, slopes=(slope_in, slope_out))
 
 
-def _double_exit(a: ArcPolynomials, d: int, t_in: Any, start: ContourPoint):
+def _double_exit(rd: "_RectDoubles", d: int, t_in: Any, start: ContourPoint):
     """The exit search of :meth:`ContourTracer.step_arc` in double balls, or ``None`` (undecided).
 
     The four exit quadratics ``N_i - val D m`` have exact rational coefficients and (when they
-    matter here) irrational roots: their double balls
-    (:func:`~exactgrasp.numbers.ball.quadratic_root_dballs`) are compared with the entry's.  The
-    result is the general search's -- the same first exit, the same exact root as its ball's
-    shadow -- whenever every comparison is certified: the entry root (a root of its polynomial
-    by construction) is the only root whose ball meets the entry's, every other root is
-    certainly before or after the entry, and the first exit is certainly before every other
-    exit (so it is a single finger's, no corner, and no root is a double one: a touch).
-    Anything else -- a double or rational root, a degree drop, an overlap -- returns ``None``
-    and the exact-tie handling of the general search runs.  Only the first exit's ball is
-    built.
+    matter here) irrational roots: their double balls (:meth:`_RectDoubles.exits`, computed once
+    per rectangle) are compared with the entry's.  The result is the general search's -- the
+    same first exit, the same exact root as its ball's shadow -- whenever every comparison is
+    certified: the entry root (a root of its polynomial by construction) is the only root whose
+    ball meets the entry's, every other root is certainly before or after the entry, and the
+    first exit is certainly before every other exit (so it is a single finger's, no corner, and
+    no root is a double one: a touch).  Anything else -- a double or rational root, a degree
+    drop, an overlap -- returns ``None`` and the exact-tie handling of the general search runs.
+    Only the first exit's ball is built.
     """
+    exits = rd.exits()
+    if exits is None:
+        return None
     tb = double_ball(t_in)
     if tb is None:
         return None
-    D = a.D
     best = None
     others = []
-    for i, N in ((0, a.N1), (1, a.N2)):
-        if len(N) != 3:
-            return None
-        u_start = start.contact(i)[1]
-        for val in (0, 1):
-            c, b, q2 = (N[0] - D, N[1], N[2] - D) if val else (N[0], N[1], N[2])
-            if q2 == 0 or c == 0:
+    for i, val, cs, rs in exits:
+        if rs is None:
+            continue  # no real root
+        entry = None
+        if _is_value(start.contact(i)[1], val):
+            meets = [x for x in (0, 1) if dcmp(rs[x], tb) is None]
+            if len(meets) != 1:
                 return None
-            disc = b * b - 4 * q2 * c
-            if disc < 0:
+            entry = meets[0]
+        for x in (0, 1):
+            if x == entry:
                 continue
-            if disc == 0 or _square(disc):
+            side = dcmp(rs[x], tb)
+            if side is None:
                 return None
-            rs = quadratic_root_dballs(c, b, q2, disc)
-            if rs is None or dcmp(rs[0], rs[1]) != -1:
+            if side * d <= 0:
+                continue
+            cand = (rs[x], x, cs, i, val, rs)
+            if best is None:
+                best = cand
+                continue
+            order = dcmp(cand[0], best[0])
+            if order is None:
                 return None
-            entry = None
-            if u_start == val:
-                meets = [x for x in (0, 1) if dcmp(rs[x], tb) is None]
-                if len(meets) != 1:
-                    return None
-                entry = meets[0]
-            for x in (0, 1):
-                if x == entry:
-                    continue
-                side = dcmp(rs[x], tb)
-                if side is None:
-                    return None
-                if side * d <= 0:
-                    continue
-                cand = (rs[x], x, (c, b, q2), i, val, rs)
-                if best is None:
-                    best = cand
-                    continue
-                order = dcmp(cand[0], best[0])
-                if order is None:
-                    return None
-                if order * d < 0:
-                    others.append(best)
-                    best = cand
-                else:
-                    others.append(cand)
+            if order * d < 0:
+                others.append(best)
+                best = cand
+            else:
+                others.append(cand)
     if best is None:
         return None
     for o in others:  # the first exit lies certainly before every other one
@@ -710,6 +717,142 @@ def _double_exit(a: ArcPolynomials, d: int, t_in: Any, start: ContourPoint):
     other = rs[1 - x]
     iso = dcmp((other[0], 2 * other[1]), wide) is not None
     return quadratic_root_ball(list(cs), x, rb, iso), [(i, val)]
+
+
+_D0 = (0.0, 0.0)
+_D1 = dq(1)
+_BIG = 2.0 ** 1000
+
+
+def _is_value(u: Any, v: int) -> bool:
+    """``u == v`` for ``v`` in (0, 1): a ball's own double ball first, as :meth:`Ball._cmp` decides
+    (without building the comparison's call chain: the walk asks this of every contact)."""
+    if type(u) is Ball:
+        db = u.d
+        if db is not None and dcmp(db, _D1 if v else _D0) is not None:
+            active_stats().certified += 1
+            return False
+    return u == v
+
+
+class _RectDoubles:
+    """The double balls (:mod:`exactgrasp.numbers._dball`) of one rectangle's exact arc
+    polynomials, each coefficient converted once for the walk's filters on that rectangle
+    (entry tests, exit search, slopes, stationary points, contour points).
+
+    They are the double balls the generic filters (:func:`~exactgrasp.numbers.ball.poly_sign_filter`,
+    :func:`~exactgrasp.numbers.ball.real_roots_between_doubles`,
+    :func:`~exactgrasp.numbers.ball.quadratic_root_dballs`) compute from the same exact
+    coefficients, so every predicate is decided the same way (and counted the same way); an
+    undecided one returns ``None`` and the caller takes the general code.  Only exact rational
+    arcs have the filters (``ok``).
+
+    ``quads[i][val]``: the exit quadratic ``N_i - val D m`` (finger ``i`` at ``u = val``) as exact
+    coefficients ``(c, b, q2)`` and their double balls, or ``quads[i] = None`` (``N_i`` of degree
+    below 2: the general code).  ``points``: :meth:`ContourTracer.point_on_arc`'s exact lists
+    and their double balls.
+    """
+
+    __slots__ = ("a", "ok", "sD", "Qt", "dQ", "quads", "points", "lead", "_exits")
+
+    def __init__(self, a: ArcPolynomials) -> None:
+        self.a = a
+        D = a.D
+        self.ok = type(D) is _MPQ and all(type(c) is _MPQ or type(c) is int for c in (*a.N1, *a.N2, *a.Q))
+        self.sD = ((D > 0) - (D < 0)) if self.ok else sign(D)
+        self.Qt = trim(a.Q)
+        dQ = _dcoeffs(self.Qt) if self.ok and len(self.Qt) > 1 else None
+        self.dQ = None if dQ is None else (dQ, _dderiv(dQ))
+        dN1, dN2, dD = (_dcoeffs(a.N1), _dcoeffs(a.N2), dq(D)) if self.ok else (None, None, None)
+        den = [D, 0, D]  # D m(t)
+        self.points = ((a.N1, a.N2, den, _C_NUM[a.chart], _S_NUM[a.chart]),
+                       (dN1, dN2, None if dD is None else [dD, _D0, dD], _D_C_NUM[a.chart], _D_S_NUM[a.chart]))
+        quads = []
+        for N, dN in ((a.N1, dN1), (a.N2, dN2)):
+            if not self.ok or len(N) != 3 or dN is None:
+                quads.append(None)
+                continue
+            c1, q21 = N[0] - D, N[2] - D
+            quads.append(((N[0], N[1], N[2], dN[0], dN[1], dN[2]), (c1, N[1], q21, dq(c1), dN[1], dq(q21))))
+        self.quads = quads
+        self.lead = None  # the last certified leaving_sign: (t, finger, value, sign)
+        self._exits = False
+
+    def leaving_sign(self, i: int, val: int, t: Ball) -> Optional[int]:
+        """The sign of the derivative of the exit quadratic ``N_i - val D m`` at the ball ``t``
+        (where the quadratic vanishes: finger ``i`` is at ``u = val``), or ``None``: as
+        :func:`~exactgrasp.numbers.kernel.poly_sign_at` on the exact derivative decides it."""
+        if t.root is not None:
+            return None
+        memo = self.lead
+        if memo is not None and memo[0] is t and memo[1] == i and memo[2] == val:
+            # The same test for the other direction (entries tries both): the same decision.
+            active_stats().certified += 1
+            return memo[3]
+        qs = self.quads[i]
+        if qs is None:
+            return None
+        c, b, q2, dc, db, dq2 = qs[val]
+        # dq(2 q2) is (2 m, 2 r): doubling commutes with the conversion's rounding.
+        if q2 == 0 or db is None or dq2 is None or not abs(2 * dq2[0]) <= _BIG:
+            return None
+        tb = double_ball(t)
+        if tb is None:
+            return None
+        m, r = dpoly([db, (2 * dq2[0], 2 * dq2[1])], tb[0], tb[1])
+        s = 1 if m > r else (-1 if m < -r else None)
+        if s is not None:
+            active_stats().certified += 1
+            self.lead = (t, i, val, s)
+        return s
+
+    def q_sign(self, t: Ball) -> Optional[int]:
+        """The sign of ``Q(t)`` for a ball ``t`` when its double ball decides it (as
+        :func:`~exactgrasp.numbers.kernel.poly_sign_at`), else ``None``."""
+        dQ = self.dQ
+        if dQ is None:
+            return None
+        root = t.root
+        if root is not None and len(root[0]) == len(self.Qt):
+            return None  # maybe Q at its own root: poly_sign_at's test
+        tb = double_ball(t)
+        if tb is None:
+            return None
+        m, r = dpoly(dQ[0], tb[0], tb[1])
+        s = 1 if m > r else (-1 if m < -r else None)
+        if s is not None:
+            active_stats().certified += 1
+        return s
+
+    def exits(self):
+        """``[(finger, value, (c, b, q2), root double balls or None), ...]`` for the four exit
+        quadratics (``None`` entry: no real root), or ``None`` when one has a degree below 2, a
+        zero constant term, a double or rational root, or roots without separated double balls
+        (the general search decides those exactly)."""
+        if self._exits is False:
+            self._exits = self._make_exits()
+        return self._exits
+
+    def _make_exits(self):
+        out = []
+        for i, qs in enumerate(self.quads):
+            if qs is None:
+                return None
+            for val in (0, 1):
+                c, b, q2, dc, db, dq2 = qs[val]
+                if q2 == 0 or c == 0:
+                    return None
+                disc = b * b - 4 * q2 * c
+                if disc < 0:
+                    out.append((i, val, None, None))
+                    continue
+                if disc == 0 or _square(disc):
+                    return None
+                rs = quadratic_root_dballs_of(dq2, db, dc, dq(disc))
+                if rs is None or dcmp(rs[0], rs[1]) != -1:
+                    return None
+                out.append((i, val, (c, b, q2), rs))
+        return out
 
 
 def _square(q: Any) -> bool:
@@ -759,4 +902,6 @@ def _s_num(chart: int):
 
 _C_NUM = [_c_num(q) for q in range(4)]
 _S_NUM = [_s_num(q) for q in range(4)]
+_D_C_NUM = [_dcoeffs(x) for x in _C_NUM]
+_D_S_NUM = [_dcoeffs(x) for x in _S_NUM]
 _D_M_POLY = _dcoeffs(M_POLY)

@@ -53,7 +53,7 @@ from ._flint import acb, approximate_roots, arb, arb_bounds, arb_from_interval, 
 from .context import active, active_stats
 from .exactops import quadratic_roots_exact, ratfun_at_exact
 
-__all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_ball", "real_roots_between_doubles", "ratfun_ball_doubles", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
+__all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_dballs_of", "quadratic_root_ball", "real_roots_between_doubles", "ratfun_ball_doubles", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
            "certain_sign", "poly_sign_filter",
            "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun", "enclosures_meet",
            "the_one_meeting"]
@@ -888,7 +888,23 @@ def quadratic_root_dballs(c: Any, b: Any, a: Any, disc: Any):
     >>> abs(m1 - 2 ** 0.5) <= r1 and m0 < 0 < m1
     True
     """
-    fa, fb, fc, fd = dq(a), dq(b), dq(c), dq(disc)
+    return quadratic_root_dballs_of(dq(a), dq(b), dq(c), dq(disc))
+
+
+def quadratic_root_dballs_of(fa, fb, fc, fd):
+    """:func:`quadratic_root_dballs` from the double balls ``dq(a), dq(b), dq(c), dq(disc)`` of
+    the exact coefficients and discriminant (``None`` entries: no double ball), which a caller
+    that converts them once passes in; only their midpoints enter (each is the exact value
+    within one ulp), so the result is the same.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> from exactgrasp.numbers._dball import dq
+    >>> quadratic_root_dballs_of(*(dq(Rational(x)) for x in (1, 0, -2, 8))) == \\
+    ...     quadratic_root_dballs(Rational(-2), Rational(0), Rational(1), Rational(8))
+    True
+    """
     if fa is None or fb is None or fc is None or fd is None or fa[0] == 0.0 or fc[0] == 0.0:
         return None
     am, bm, cm = fa[0], fb[0], fc[0]
@@ -957,7 +973,7 @@ def _exact_of(c: Any) -> Any:
     return c.exact() if type(c) is Ball else c
 
 
-def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optional[List[Ball]]:
+def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None) -> Optional[List[Ball]]:
     """The real roots strictly between ``lo < hi`` of a polynomial with exact rational
     coefficients, ascending, isolated in double balls -- or ``None`` when that is not decided.
 
@@ -969,6 +985,10 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
     (``root`` on the exact coefficients and its isolating interval, which holds exactly one
     root of the exact polynomial), so its exact value is the same number.  Multiple roots,
     roots at the ends and too many parts give ``None``: the caller isolates exactly.
+
+    ``dcs``: the double balls (:func:`~exactgrasp.numbers._dball.dq`) of the trimmed coefficients
+    and of the derivative's (``(k m, k r + |k m| 2^-52)``, as computed here), when the caller
+    keeps them; used only when no end is divided out.
 
     Examples
     --------
@@ -991,11 +1011,14 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
             work = _deflate(work, _mpq(end))
     if len(work) <= 1:
         return [] if work and work[0] != 0 else None
-    dc = _dballs(work)
+    if dcs is not None and work is cs:
+        dc, dd = dcs
+    else:
+        dc = _dballs(work)
+        dd = None if dc is None else _dderiv(dc)
     a, b = _dball(lo), _dball(hi)
     if dc is None or a is None or b is None:
         return None
-    dd = [(k * m, k * r + abs(k * m) * U2) for k, (m, r) in enumerate(dc)][1:]
     left = min(a[0] - a[1], b[0] - b[1])
     right = max(a[0] + a[1], b[0] + b[1])
     pad = 2 * max(abs(left), abs(right)) * U2 + TINY
@@ -1043,6 +1066,11 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
         out.append(x)
     active_stats().certified += 1
     return out
+
+
+def _dderiv(dc):
+    """Double balls of the derivative's coefficients from the polynomial's (``k m`` rounds once)."""
+    return [(k * m, k * r + abs(k * m) * U2) for k, (m, r) in enumerate(dc)][1:]
 
 
 def _deflate(cs: List[Any], x: Any) -> List[Any]:
