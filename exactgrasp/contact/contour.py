@@ -32,7 +32,7 @@ from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
 from ..numbers._dball import dadd, dcmp, dmul, dpoly, dq
-from ..numbers.ball import (Ball, _dderiv, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs_of,
+from ..numbers.ball import (Ball, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs_of,
                             ratfun_ball_doubles, real_roots_between_doubles, the_one_meeting)
 from ..numbers.context import active_stats
 from ..numbers.field import current
@@ -189,12 +189,15 @@ class ContourTracer:
         Pj, Vj = self.P.vertex(j), self.P.edge_vector(j)
         Pk, Vk = self.P2.vertex(k), self.P2.edge_vector(k)
         D = cross(Vk, Vj)
+        dx, dy = Pj[0] - Pk[0], Pj[1] - Pk[1]
+        lo, hi = (0, D) if D > 0 else (D, 0)
         for q in (0, 1, 3, 2):
             x = quarter_inverse_apply(q, self.w)
-            y = sub((-x[0], -x[1]), sub(Pj, Pk))
-            a = cross(y, (-Vk[0], -Vk[1])) / D
-            bb = cross(Vj, y) / D
-            if not (0 <= a <= 1 and 0 <= bb <= 1):
+            y0, y1 = -x[0] - dx, -x[1] - dy
+            # a = cross(y, -V_k) / D and b = cross(V_j, y) / D in [0, 1], compared without dividing.
+            aD = y1 * Vk[0] - y0 * Vk[1]
+            bD = Vj[0] * y1 - Vj[1] * y0
+            if not (lo <= aD <= hi and lo <= bD <= hi):
                 return q
         raise AssertionError("no usable chart")  # impossible: see docstring
 
@@ -758,11 +761,11 @@ class _RectDoubles:
     def __init__(self, a: ArcPolynomials) -> None:
         self.a = a
         D = a.D
-        self.ok = type(D) is _MPQ and all(type(c) is _MPQ or type(c) is int for c in (*a.N1, *a.N2, *a.Q))
+        self.ok = type(D) is _MPQ and _rational(a.N1) and _rational(a.N2) and _rational(a.Q)
         self.sD = ((D > 0) - (D < 0)) if self.ok else sign(D)
         self.Qt = trim(a.Q)
         dQ = _dcoeffs(self.Qt) if self.ok and len(self.Qt) > 1 else None
-        self.dQ = None if dQ is None else (dQ, _dderiv(dQ))
+        self.dQ = None if dQ is None else (dQ, None)  # the derivative's: when a root search needs them
         dN1, dN2, dD = (_dcoeffs(a.N1), _dcoeffs(a.N2), dq(D)) if self.ok else (None, None, None)
         den = [D, 0, D]  # D m(t)
         self.points = ((a.N1, a.N2, den, _C_NUM[a.chart], _S_NUM[a.chart]),
@@ -853,6 +856,14 @@ class _RectDoubles:
                     return None
                 out.append((i, val, (c, b, q2), rs))
         return out
+
+
+def _rational(cs) -> bool:
+    for c in cs:
+        t = type(c)
+        if t is not _MPQ and t is not int:
+            return False
+    return True
 
 
 def _square(q: Any) -> bool:

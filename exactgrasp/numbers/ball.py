@@ -987,8 +987,8 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None
     roots at the ends and too many parts give ``None``: the caller isolates exactly.
 
     ``dcs``: the double balls (:func:`~exactgrasp.numbers._dball.dq`) of the trimmed coefficients
-    and of the derivative's (``(k m, k r + |k m| 2^-52)``, as computed here), when the caller
-    keeps them; used only when no end is divided out.
+    and of the derivative's (``(k m, k r + |k m| 2^-52)``, as computed here, or ``None``: computed
+    when needed), when the caller keeps them; used only when no end is divided out.
 
     Examples
     --------
@@ -1014,8 +1014,7 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None
     if dcs is not None and work is cs:
         dc, dd = dcs
     else:
-        dc = _dballs(work)
-        dd = None if dc is None else _dderiv(dc)
+        dc, dd = _dballs(work), None
     a, b = _dball(lo), _dball(hi)
     if dc is None or a is None or b is None:
         return None
@@ -1038,6 +1037,8 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None
         if dsign(*dpoly(dc, m, r)) is not None:
             continue
         split = True
+        if dd is None:
+            dd = _dderiv(dc)  # only where the polynomial's own enclosure meets zero
         if dsign(*dpoly(dd, m, r)) is not None:
             sl, sr = dsign(*dpoly(dc, pl, 0.0)), dsign(*dpoly(dc, pr, 0.0))
             if sl is not None and sr is not None:
