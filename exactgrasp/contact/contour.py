@@ -31,7 +31,7 @@ from ..errors import DegenerateContourError
 from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
-from ..numbers._dball import dadd, dcmp, dmul, dpoly, dq
+from ..numbers._dball import INFLATE as _INFLATE, TINY as _TINY, U2 as _U2, dadd, dcmp, dmul, dpoly, dq, dquot
 from ..numbers.ball import (Ball, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs_of,
                             ratfun_ball_doubles, real_roots_between_doubles, the_one_meeting)
 from ..numbers.context import active_stats
@@ -131,7 +131,27 @@ def _rotation_from_t(chart: int, t: Any) -> Tuple[Any, Any]:
 
 def _t_from_rotation(chart: int, c: Any, s: Any) -> Any:
     cp, sp = quarter_inverse_apply(chart, (c, s))
-    return sp / (1 + cp)
+    t = sp / (1 + cp)
+    if type(t) is Ball and type(c) is Ball and type(s) is Ball and c.d is not None and s.d is not None:
+        # The parameter's double ball from the rotation's (every contour point on the fast path
+        # has them), rather than from the arb enclosure: the next rectangle's filters read it.
+        cd, sd = quarter_inverse_apply(chart, (c.d, s.d)) if chart == 0 else _quarter_dballs(chart, c.d, s.d)
+        td = dquot(sd, dadd(_D_ONE, cd))
+        if td is not None:
+            t.d = td
+    return t
+
+
+_D_ONE = (1.0, 0.0)
+
+
+def _quarter_dballs(q: int, x, y):
+    """:func:`~exactgrasp.contact.arc.quarter_inverse_apply` on double balls (negation is exact)."""
+    if q == 1:
+        return y, (-x[0], x[1])
+    if q == 2:
+        return (-x[0], x[1]), (-y[0], y[1])
+    return (-y[0], y[1]), x
 
 
 class ContourTracer:
@@ -305,8 +325,10 @@ class ContourTracer:
         sD = sign(a.D) if rd is None else rd.sD
         # A finger at u == 0 / 1 puts t on that bounding line: the exit polynomial vanishes there.
         for i, u in ((0, u1), (1, u2)):
+            if type(u) is Ball:
+                continue  # :meth:`_options` has decided it is neither 0 nor 1
             for val in (0, 1):
-                if not _is_value(u, val):
+                if not u == val:
                     continue
                 s = None if rd is None else rd.leaving_sign(i, val, t)  # the first derivative's
                 side = s * d if s is not None else sign_beside(a.exit_polynomial(i, val), t, d, vanishes=True)
@@ -449,10 +471,21 @@ class ContourTracer:
             P = self.polygon_of(f)
             V = P.vertex(v)
             got = []
-            for nrm in (P.inward_normal(v - 1), P.inward_normal(v)):
-                w = [dq(x) for x in contact_wrench(V, nrm, self.b)]
-                got = None if None in w or got is None else got + [tuple(w)]
+            for e in (v - 1, v):
+                nrm = P.inward_normal(e)
+                dn = self._dnormal(f, e, nrm)
+                w = dq(contact_wrench(V, nrm, self.b)[2])  # the moment; the force is the normal
+                got = None if dn is None or w is None or got is None else got + [(dn[0], dn[1], w)]
             self._dcols[key] = got
+        return got
+
+    def _dnormal(self, f: int, e: int, nrm):
+        """The double balls of edge ``e``'s inward normal (each normal serves two vertices and its edge)."""
+        key = (f, e % self.polygon_of(f).n, "n")
+        got = self._dcols.get(key, False)
+        if got is False:
+            x, y = dq(nrm[0]), dq(nrm[1])
+            got = self._dcols[key] = None if x is None or y is None else (x, y)
         return got
 
     def _dedge_col(self, f: int, e: int):
@@ -461,7 +494,9 @@ class ContourTracer:
         if got is False:
             P = self.polygon_of(f)
             nrm = P.inward_normal(e)
-            vals = [dq(nrm[0]), dq(nrm[1]), dq(cross(sub(P.vertex(e), self.b), nrm)), dq(cross(P.edge_vector(e), nrm))]
+            dn = self._dnormal(f, e, nrm)
+            vals = [None, None] if dn is None else list(dn)
+            vals += [dq(cross(sub(P.vertex(e), self.b), nrm)), dq(cross(P.edge_vector(e), nrm))]
             got = self._dcols[key] = None if None in vals else tuple(vals)
         return got
 
@@ -723,18 +758,21 @@ def _double_exit(rd: "_RectDoubles", d: int, t_in: Any, start: ContourPoint):
 
 
 _D0 = (0.0, 0.0)
-_D1 = dq(1)
 _BIG = 2.0 ** 1000
 
 
 def _is_value(u: Any, v: int) -> bool:
     """``u == v`` for ``v`` in (0, 1): a ball's own double ball first, as :meth:`Ball._cmp` decides
-    (without building the comparison's call chain: the walk asks this of every contact)."""
+    (``dcmp`` against ``dq(v)``, inlined: the walk asks this of every contact)."""
     if type(u) is Ball:
         db = u.d
-        if db is not None and dcmp(db, _D1 if v else _D0) is not None:
-            active_stats().certified += 1
-            return False
+        if db is not None:
+            m, r = db
+            dlt = m - v
+            e = ((r + (_U2 if v else 0.0)) + abs(dlt) * _U2) * _INFLATE + _TINY
+            if dlt > e or dlt < -e:
+                active_stats().certified += 1
+                return False
     return u == v
 
 
