@@ -85,3 +85,100 @@ def test_rational_arc_builder_is_the_general_builder(monkeypatch):
         slow = A.arc_polynomials(Pj, Vj, Pk, Vk, w, com, x1y, chart, 1, 2)
         monkeypatch.undo()
         assert fast == slow
+
+
+def _random_rational_arcs(seed: int, count: int):
+    import random
+
+    from exactgrasp.contact import arc as A
+    from exactgrasp.numbers import Rational as R
+
+    rnd = random.Random(seed)
+
+    def rq():
+        return R(rnd.randrange(-50, 50), rnd.randrange(1, 20))
+
+    out = []
+    while len(out) < count:
+        Pj, Vj, Pk, Vk, w, com = [(rq(), rq()) for _ in range(6)]
+        if rnd.random() < 0.2:
+            Vj = (R(0), rq())
+        if rnd.random() < 0.2:
+            w = (rq(), R(0))
+        if Vk[0] * Vj[1] - Vk[1] * Vj[0] == 0:
+            continue  # parallel edges: a line segment, no arc
+        out.append((A.arc_polynomials(Pj, Vj, Pk, Vk, w, com, rq(), rnd.randrange(4), 1, 2), rq, rnd))
+    return out
+
+
+def _exact_sign(cs, x):
+    from exactgrasp.numbers import Rational as R
+
+    acc = R(0)
+    for c in reversed(cs):
+        acc = acc * x + c
+    return (acc > 0) - (acc < 0)
+
+
+def test_rectangle_double_balls_decide_as_exact_arithmetic():
+    # contact/contour.py converts each rectangle's exact polynomials to double balls once
+    # (_RectDoubles) for the walk's filters.  Independent check by exact rational arithmetic: a
+    # sign they certify at a parameter is the exact sign there, and each exit root's double ball
+    # holds a sign change of the exact exit quadratic (so the exact root: a quadratic's two roots
+    # are in the two disjoint balls).
+    from exactgrasp.contact.contour import _RectDoubles
+    from exactgrasp.numbers import Rational as R
+    from exactgrasp.numbers.ball import Ball
+    from exactgrasp.numbers.field import LazyField, using
+
+    decided = {"q": 0, "lead": 0, "roots": 0}
+    with using(LazyField()):
+        for a, rq, rnd in _random_rational_arcs(3, 300):
+            rd = _RectDoubles(a)
+            assert rd.ok and rd.sD == (a.D > 0) - (a.D < 0)
+            for _ in range(3):
+                x = rq() / rnd.randrange(1, 7)
+                t = Ball.lazy(x)
+                s = rd.q_sign(t)
+                if s is not None:
+                    decided["q"] += 1
+                    assert s == _exact_sign(a.Q, x)
+                for i, N in ((0, a.N1), (1, a.N2)):
+                    for val in (0, 1):
+                        s = rd.leaving_sign(i, val, t)
+                        if s is None:
+                            continue
+                        decided["lead"] += 1
+                        q = [N[0] - val * a.D, N[1], N[2] - val * a.D]
+                        assert s == _exact_sign([q[1], 2 * q[2]], x)
+            exits = rd.exits()
+            if exits is None:
+                continue
+            for i, val, cs, rs in exits:
+                N = a.N1 if i == 0 else a.N2
+                c, b, q2 = N[0] - val * a.D, N[1], N[2] - val * a.D
+                if rs is None:
+                    assert b * b - 4 * q2 * c < 0
+                    continue
+                assert list(cs) == [c, b, q2]
+                for m, r in rs:
+                    lo, hi = R(m) - R(r), R(m) + R(r)
+                    assert _exact_sign(cs, lo) * _exact_sign(cs, hi) < 0
+                    decided["roots"] += 1
+    # The filters decide almost everything on these short rationals.
+    assert decided["q"] > 700 and decided["lead"] > 1500 and decided["roots"] > 300, decided
+
+
+def test_rectangle_double_balls_leave_rational_exits_to_the_exact_search():
+    # A perfect-square discriminant (rational roots: the contour through a rectangle corner) is
+    # the general search's, with its exact ties; the double-ball exits say so (None).
+    from exactgrasp.contact.arc import arc_polynomials
+    from exactgrasp.contact.contour import _RectDoubles, _square
+    from exactgrasp.numbers import Rational as R
+
+    # The unit square's bottom-left corner, fingers a unit apart.
+    a = arc_polynomials((R(0), R(0)), (R(1), R(0)), (R(0), R(1)), (R(0), R(-1)), (R(1), R(-1)),
+                        (R(1, 2), R(1, 2)), R(0))
+    discs = [N[1] ** 2 - 4 * (N[2] - v * a.D) * (N[0] - v * a.D) for N in (a.N1, a.N2) for v in (0, 1)]
+    assert any(d == 0 or (d > 0 and _square(d)) for d in discs)
+    assert _RectDoubles(a).exits() is None

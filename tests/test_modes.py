@@ -313,6 +313,26 @@ def test_auto_walk_is_the_exact_walk(data):
     _same_walk(data)
 
 
+@settings(max_examples=max(4, settings.default.max_examples // 5))
+@given(basket_scenes())
+@example(DIAMOND)
+@example(CUP)
+@example(TILTED)
+def test_auto_walk_pickles_as_the_exact_walk(data):
+    """A pickled auto result (its balls travel as their exact values, rebuilt from the walk's
+    recipes; the tracer with its per-rectangle double balls) is still the exact walk."""
+    import pickle
+
+    note(scene_json(data))
+    s = load_scene(data)
+    try:
+        exact = depth(s)
+    except Exception:
+        return  # the same refusal in both modes: test_auto_walk_is_the_exact_walk
+    back = pickle.loads(pickle.dumps(depth(s, mode="auto")))
+    assert back.mode == "auto" and _walk_record(back) == _walk_record(exact)
+
+
 _MANY = st.one_of(basket_scenes(), basket_scenes(polygons=symmetric_polygons()),
                   basket_scenes(polygons=polygons_with_horizontal_edges()))
 

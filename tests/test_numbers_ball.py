@@ -8,6 +8,7 @@ from exactgrasp.errors import UncertainPredicateError
 from exactgrasp.numbers import Algebraic, Rational, real_roots
 from exactgrasp.numbers.ball import (Ball, ball_quadratic_roots, ball_real_roots, filter_stats, no_root_between,
                                      rational_quadratic_roots)
+from exactgrasp.numbers._dball import dq
 from exactgrasp.numbers.field import FloatField, using
 
 small = st.fractions(min_value=-50, max_value=50, max_denominator=40).map(lambda f: Rational(f.numerator, f.denominator))
@@ -146,6 +147,9 @@ def test_quadratic_root_balls_from_doubles_are_the_exact_roots(c, b, a):
     got = quadratic_root_dballs(c, b, a, disc)
     if got is None:
         return
+    from exactgrasp.numbers.ball import quadratic_root_dballs_of
+
+    assert quadratic_root_dballs_of(dq(a), dq(b), dq(c), dq(disc)) == got  # the converted-once form
     exact = [r for r, _ in quadratic_roots_exact([c, b, a])]
     for (m, r), e in zip(got, exact):
         lo, hi = Rational(m) - Rational(r), Rational(m) + Rational(r)
@@ -173,3 +177,15 @@ def test_real_roots_between_doubles_are_the_exact_roots_strictly_inside(cs, lo, 
             assert g.exact() == e
             b0, b1 = g.bounds()
             assert b0 <= e <= b1
+        # The caller's cached double balls (contact/contour.py's per-rectangle ones) give the same
+        # roots, with or without the derivative's.
+        trimmed = list(cs)
+        while trimmed and trimmed[-1] == 0:
+            trimmed.pop()
+        dc = [dq(c) for c in trimmed]
+        if None not in dc:
+            from exactgrasp.numbers.ball import _dderiv
+
+            for dcs in ((dc, None), (dc, _dderiv(dc))):
+                again = real_roots_between_doubles(cs, lo, hi, dcs)
+                assert again is not None and [x.exact() for x in again] == exact
