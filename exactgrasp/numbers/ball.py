@@ -63,6 +63,11 @@ _MPQ = type(_mpq(0))
 _NA = object()  # "no exact value known yet"
 
 
+def _fq(x: float):
+    """The exact rational value of a finite double (``mpq(x)`` costs ten times as much)."""
+    return _mpq(*x.as_integer_ratio())
+
+
 def count_fallback(kind: str) -> None:
     """Count one predicate re-decided exactly, by filter ``kind``, in the active field's statistics."""
     active_stats().count_fallback(kind)
@@ -942,7 +947,7 @@ def quadratic_root_ball(cs: List[Any], index: int, db: Tuple[float, float], isol
     b.d = db
     if isolated:
         # 2r exceeds the rounding of m -+ 2r by far: the exact interval holds [m - r, m + r].
-        b.root = (cs, _mpq(m - 2 * r), _mpq(m + 2 * r))
+        b.root = (cs, _fq(m - 2 * r), _fq(m + 2 * r))
     return b
 
 
@@ -1059,7 +1064,7 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None
             return None
         if above <= 0 or below >= 0:
             continue  # certainly not strictly between the ends
-        ql, qr = _mpq(pl), _mpq(pr)
+        ql, qr = _fq(pl), _fq(pr)
         v = arb(rb[0], rb[1])
         x = Ball(v, _NA, "root", (list(cs), ql, qr)) if keep else Ball(v)
         x.root = (list(cs), ql, qr)
