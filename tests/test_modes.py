@@ -337,9 +337,23 @@ _MANY = st.one_of(basket_scenes(), basket_scenes(polygons=symmetric_polygons()),
                   basket_scenes(polygons=polygons_with_horizontal_edges()))
 
 
+# A limiting exit whose escape is not certified, with a certified route higher up: the note
+# quotes that route's height, in auto mode once from a wide ball's midpoint (0.113582, not 0.132907).
+UNCERTIFIED_LIMIT = {"center_of_mass": ["1/8", "7/9"], "fingers": [["283/384", "-101/128"], ["-1367/1920", "-553/640"]],
+                     "vertices": [["0", "-3"], ["1", "0"], ["2", "1"], ["0", "4"], ["-2", "1"], ["-1", "0"]]}
+
+
+def test_auto_walk_notes_quote_exact_heights():
+    s = load_scene(UNCERTIFIED_LIMIT)
+    auto, exact = depth(s, mode="auto"), depth(s)
+    assert _walk_record(auto) == _walk_record(exact)
+    assert any("0.132907 above the grasp" in n for n in auto.notes)
+
+
 @pytest.mark.slow
 @settings(max_examples=250, deadline=None)
 @given(_MANY)
+@example(UNCERTIFIED_LIMIT)
 def test_auto_walk_is_the_exact_walk_many(data):
     """The same on 250 random scenes (generic, symmetric, with horizontal edges); run by hand:
     ``python -m pytest -m slow tests/test_modes.py -k walk_many -p no:randomly``."""

@@ -49,7 +49,7 @@ from ..errors import NotAGraspError
 from ..geometry.problem import Problem
 from ..numbers import Algebraic, Rational
 from ..numbers._dball import dcmp
-from ..numbers.ball import double_ball, quadratic_root_dballs
+from ..numbers.ball import Ball, double_ball, quadratic_root_dballs
 from ..numbers.doubles import to_double
 from ..numbers.field import current
 from ..numbers.kernel import OrderKey, compare, quadratic_roots, sqrt, to_algebraic
@@ -549,12 +549,18 @@ class _EscapeSearch:
                              "slide off level and fall free: it may be caught again (hanging on one finger, or "
                              "landing on the other), so the depth is a lower bound"
                              + ("" if res.depth_upper_bound is None else
-                                f"; a certified escape route exists {to_double(res.depth_upper_bound):.6g} above the grasp"))
+                                f"; a certified escape route exists {to_double(_shown(res.depth_upper_bound)):.6g} above the grasp"))
         if res.first_puncture_stance is not None and escape_level is res.first_puncture_stance.height:
             res.depth = res.first_puncture  # the same stance: the same number, no comparison needed
         elif compare(res.depth, res.first_puncture) != 0:
             res.notes.append("the first puncture (Theorem 1) opens into another basket; the depth is the "
                              "height at which the part can escape from there")
+
+
+def _shown(x: Any) -> Any:
+    """What a note prints of a number: a ball's exact value when it has one (its enclosure can be
+    wide, and its midpoint then far from the number: the same note in both modes), else ``x``."""
+    return x.exact() if type(x) is Ball and x.has_exact else x
 
 
 def depth(problem: Problem) -> DepthResult:
