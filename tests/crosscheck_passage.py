@@ -7,20 +7,24 @@ independently:
 
 * convex parts: ``sigma1^2 = max(sigma0^2, w^2)`` exactly, ``w`` the minimum width computed here
   from the vertices (an uncertified bracket must contain that value);
-* other parts: the voxel passage search of ``tests/bruteforce.py`` (``mode="global"``): the part
-  must pass at ``(1 + m) sigma1`` and, when the centre of mass is interior to the part (where the
-  two formalisations agree, ``proofs/passage.md`` section 1) and ``(1 - m) sigma1 > sigma0``, must
-  not pass at ``(1 - m) sigma1``.  An uncertified bracket ``(lower, upper]`` is checked the same
-  way at its ends.
+* other parts: the voxel passage search of ``tests/bruteforce.py`` (``mode="global"``,
+  ``rule="com-gap"``: the definition the engine proves, the centre of mass crossing the finger
+  line only between the fingers): the part must pass at ``(1 + m) sigma1`` and, when
+  ``(1 - m) sigma1 > sigma0``, must not pass at ``(1 - m) sigma1``.  An uncertified bracket
+  ``(lower, upper]`` is checked the same way at its ends.  A voxel search that does not pass
+  even at ``sigma0 + 2 diam`` has a start region its resolution cannot leave: that record is
+  "no evidence", not a disagreement (``compare_brute_force``).
 
 One JSON line per scene to ``--out``; the summary (certified / bracket only / outside) to stdout::
 
     python tests/crosscheck_passage.py --examples 40 --seed 3 --budget 30 --out /tmp/passage.jsonl
     python tests/crosscheck_passage.py --examples 30 --seed 3 --budget 900 --max-boxes 60000 --out /tmp/p.jsonl
+    python tests/crosscheck_passage.py --recheck /tmp/p.jsonl --out /tmp/p-recheck.jsonl   # brute force only
 """
 from __future__ import annotations
 
 import argparse
+from fractions import Fraction
 import json
 import os
 import sys
@@ -36,7 +40,8 @@ from exactgrasp.geometry.polygon import point_in_polygon  # noqa: E402
 from exactgrasp.geometry.vector import cross, norm2, sub  # noqa: E402
 from exactgrasp.numbers import Rational  # noqa: E402
 from exactgrasp.numbers.kernel import compare  # noqa: E402
-from exactgrasp.testing import basket_scenes, catching_polygons, convex_polygons, star_polygons  # noqa: E402
+from exactgrasp.testing import (basket_scenes, catching_polygons, convex_polygons, disc_centers_float,  # noqa: E402
+                                star_polygons)
 
 
 def _convex(V) -> bool:
@@ -54,8 +59,33 @@ def _min_width2(V):
     return best
 
 
-def check(data, budget, cells, margin, max_boxes=None):
-    s = load_scene(data)
+def check(data, budget, cells, margin, max_boxes=None, radius=None):
+    """One scene; ``radius`` (one radius or a pair, as strings) makes the fingers discs.
+
+    Disc fingers: the proof is of the certified polygonal reduction
+    (:mod:`exactgrasp.fingers.disc`), sigma being the distance between the disc centres.  A
+    convex part then passes at ``w + r1 + r2`` (the gap between the discs against the part's
+    minimum width); the reduction moves that by at most ``2 (eta_1 + eta_2)``, the tolerance of
+    the convex check.  The brute force blocks each disc at its own radius around its centre.
+    """
+    slack = 0.0
+    rad = None
+    if radius is not None:
+        from fractions import Fraction
+
+        from exactgrasp.errors import ExactGraspError
+        from exactgrasp.fingers.disc import reduce as reduce_disc_scene
+
+        data = dict(data, finger_radius=radius)
+        try:
+            s = load_scene(data)
+            slack = 2 * float(sum(reduce_disc_scene(s).reduction.etas))
+        except ExactGraspError:  # e.g. a disc that would overlap the part at this radius
+            return None
+        rr = [float(Fraction(x)) for x in (radius if isinstance(radius, list) else [radius, radius])]
+        rad = (rr[0], rr[1])
+    else:
+        s = load_scene(data)
     p = problem_of(s)
     t0 = time.monotonic()
     r = drop_off(s, budget_seconds=budget) if max_boxes is None else drop_off(s, budget_seconds=budget, max_boxes=max_boxes)
@@ -67,7 +97,21 @@ def check(data, budget, cells, margin, max_boxes=None):
     rec = {"certified": pr.certified, "n": len(V), "seconds": round(sec, 2), "boxes": pr.boxes,
            "sigma0": float(pr.sigma0), "sigma1": None if pr.sigma1 is None else float(pr.sigma1),
            "lower": None if pr.lower is None else float(pr.lower),
-           "upper": None if pr.upper is None else float(pr.upper), "budget": pr.budget}
+           "upper": None if pr.upper is None else float(pr.upper), "budget": pr.budget,
+           "radius": radius, "slack": slack}
+    if _convex(V) and rad is not None:
+        rec["family"] = "convex"
+        w = float(_min_width2(V)) ** 0.5 + rad[0] + rad[1]
+        truth = max(w, float(pr.sigma0))
+        rec["truth"] = truth
+        tol = slack + 1e-9 * max(1.0, truth)
+        if pr.certified:
+            rec["ok"] = abs(float(pr.sigma1) - truth) <= tol
+        else:
+            lo_ok = pr.lower is None or float(pr.lower) <= truth + tol
+            hi_ok = pr.upper is None or float(pr.upper) >= truth - tol
+            rec["ok"] = lo_ok and hi_ok
+        return rec
     if _convex(V):
         rec["family"] = "convex"
         w2 = _min_width2(V)
@@ -81,31 +125,86 @@ def check(data, budget, cells, margin, max_boxes=None):
             rec["ok"] = lo_ok and hi_ok
         return rec
     rec["family"] = "non-convex"
+    rec["com_interior"] = bool(point_in_polygon(s.polygon.vertices, s.center_of_mass, strict=True))
+    compare_brute_force(rec, data, s, cells, margin, rad)
+    return rec
+
+
+def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
+    """The voxel passage search against a non-convex record (sets ``passes_above`` /
+    ``passes_below`` and ``ok``).
+
+    ``rule="com-gap"`` is the definition the engine proves (the centre of mass crosses the finger
+    line only between the fingers, any number of times; ``proofs/passage.md`` section 1), so both
+    sides are checked whatever the centre of mass: the part must pass at ``(1 + m)`` times the
+    proved value (or the bracket's upper end) and must not at ``(1 - m)`` times it (or the
+    bracket's lower end).  ``rule="word"`` is the older interior-point formalisation, which
+    agrees only for an interior centre of mass: there only the second check is made.
+
+    A voxel search whose start region does not connect to anything at its resolution (a grasp
+    that holds the part with only first-order freedom, e.g. a finger in a reflex corner squeezed
+    against the opposite edge) answers "does not pass" at every opening; when it does not pass
+    even at ``sigma0 + 2 diam`` (where every part passes) its "no" is no evidence, and the record
+    says so (``ok`` = None) instead of counting a disagreement.
+    """
     com = [float(c) for c in s.center_of_mass]
-    interior = point_in_polygon(s.polygon.vertices, s.center_of_mass, strict=True)
-    rec["com_interior"] = bool(interior)
-    s0 = float(pr.sigma0)
-    hi = float(pr.sigma1) if pr.certified else (None if pr.upper is None else float(pr.upper))
-    lo = float(pr.sigma1) if pr.certified else float(pr.sigma0 if pr.lower is None else pr.lower)
-    ok = True
+    s0 = float(rec["sigma0"])
+    certified = rec["certified"]
+    hi = rec["sigma1"] if certified else rec["upper"]
+    lo = rec["sigma1"] if certified else (rec["lower"] if rec["lower"] is not None else s0)
+    centres = data["fingers"] if rad is None else disc_centers_float(s)
+    rec["rule"] = rule
 
     def passes(sigma):
-        d = bf.brute_force_passes(data["vertices"], data["fingers"], sigma, cells=cells, com=com, mode="global",
-                                  details=True)
+        d = bf.brute_force_passes(data["vertices"], centres, sigma, cells=cells, com=com, mode="global",
+                                  details=True, radius=0.0 if rad is None else rad, rule=rule)
         if not d.get("start_components"):
             # The voxel search found no start region (e.g. a finger at a vertex on a coarse
             # grid): it answers False for every opening, which is no evidence either way.
             raise RuntimeError("the brute force found no start region")
         return bool(d["passes"])
 
+    ok = True
     if hi is not None:
         rec["passes_above"] = passes((1 + margin) * hi)
+        if not rec["passes_above"]:
+            V = [[float(Fraction(x)) for x in v] for v in data["vertices"]]
+            diam = max(((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2) ** 0.5 for p in V for q in V)
+            if not passes(s0 + 2 * diam):
+                rec["ok"] = None
+                rec["error"] = "the brute force's start region is isolated at this resolution (no passage at sigma0 + 2 diam)"
+                return
         ok &= rec["passes_above"]
-    if interior and (1 - margin) * lo > s0 * (1 + 1e-9):
+    if (rule == "com-gap" or rec["com_interior"]) and (1 - margin) * lo > s0 * (1 + 1e-9):
         rec["passes_below"] = passes((1 - margin) * lo)
         ok &= not rec["passes_below"]
     rec["ok"] = ok
-    return rec
+
+
+def recheck(path, cells, margin, out):
+    """Re-run the brute-force side on the non-convex records of an earlier run (the proofs are
+    not repeated: each record holds its scene and the proved values)."""
+    n = 0
+    for line in open(path):
+        rec = json.loads(line)
+        if rec.get("family") != "non-convex":
+            continue
+        data, radius = rec["scene"], rec.get("radius")
+        rad = None
+        if radius is not None:
+            data = dict(data, finger_radius=radius)
+            rr = [float(Fraction(x)) for x in (radius if isinstance(radius, list) else [radius, radius])]
+            rad = (rr[0], rr[1])
+        for k in ("ok", "error", "passes_above", "passes_below"):
+            rec.pop(k, None)
+        try:
+            compare_brute_force(rec, data, load_scene(data), cells, margin, rad)
+        except Exception as e:  # the brute force may fail to start on a coarse grid
+            rec.update(ok=None, error=repr(e)[:300])
+        with open(out, "a") as fh:
+            fh.write(json.dumps(rec, default=str) + "\n")
+        n += 1
+    return n
 
 
 def main(argv=None):
@@ -118,20 +217,40 @@ def main(argv=None):
     ap.add_argument("--cells", type=int, default=24)
     ap.add_argument("--margin", type=float, default=0.1)
     ap.add_argument("--families", choices=("all", "convex", "star", "catching"), default="all")
+    ap.add_argument("--fingers", choices=("point", "disc", "both"), default="point",
+                    help="disc: radius 1/10, 1/4 or 1/2, equal or [r, 0]; both: point or disc")
+    ap.add_argument("--recheck", metavar="JSONL", default=None,
+                    help="re-run only the brute force (rule com-gap) on the non-convex records of an earlier --out")
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
+    if args.recheck:
+        n = recheck(args.recheck, args.cells, args.margin, args.out)
+        recs = [json.loads(x) for x in open(args.out)][-n:] if n else []
+        bad = [r for r in recs if r.get("ok") is False]
+        print(f"recheck: {n} non-convex records, {sum(1 for r in recs if r.get('ok'))} agree, {len(bad)} outside, "
+              f"{sum(1 for r in recs if r.get('ok') is None)} no evidence; details in {args.out}")
+        return 1 if bad else 0
     parts = {"convex": convex_polygons(), "star": star_polygons(), "catching": catching_polygons(),
              "all": st.one_of(convex_polygons(), star_polygons(), catching_polygons())}[args.families]
     records = []
 
+    if args.fingers == "point":
+        cases = st.tuples(basket_scenes(parts), st.just(None))
+    else:
+        radii = st.sampled_from(["1/10", "1/4", "1/2"]).flatmap(lambda r: st.sampled_from([r, [r, "0"]]))
+        if args.fingers == "both":
+            radii = st.one_of(st.none(), radii)
+        cases = st.tuples(basket_scenes(parts), radii)
+
     @seed(args.seed)
     @settings(max_examples=args.examples, deadline=None, suppress_health_check=list(HealthCheck), database=None)
-    @given(basket_scenes(parts))
-    def run(data):
+    @given(cases)
+    def run(case):
+        data, radius = case
         try:
-            rec = check(data, args.budget, args.cells, args.margin, args.max_boxes)
+            rec = check(data, args.budget, args.cells, args.margin, args.max_boxes, radius)
         except Exception as e:  # the brute force may fail to start on a coarse grid
-            rec = {"ok": None, "error": repr(e)[:300], "certified": None}
+            rec = {"ok": None, "error": repr(e)[:300], "certified": None, "radius": radius}
         if rec is None:
             return
         rec["scene"] = data
