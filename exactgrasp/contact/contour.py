@@ -185,6 +185,13 @@ class ContourTracer:
         self._dcols: Dict[Tuple[int, int, str], Any] = {}  # double-ball wrench columns (filters)
         self._drects: Dict[Tuple[int, int], _RectDoubles] = {}  # double balls of the arcs (filters)
 
+    def __getstate__(self):
+        # The per-rectangle double balls are a filter cache, rebuilt on demand: results that
+        # carry the tracer (DepthResult.tracer) travel without them.
+        state = dict(self.__dict__)
+        state["_drects"] = {}
+        return state
+
     def polygon_of(self, finger: int) -> Polygon:
         """The boundary finger ``finger`` (0 or 1) touches."""
         return self.P if finger == 0 else self.P2
