@@ -22,6 +22,7 @@ critical point of sigma lies exactly on the contour) the tracer raises
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import gmpy2
@@ -391,7 +392,10 @@ class ContourTracer:
         stationary = []
         lo, hi = (t_in, t_exit) if d > 0 else (t_exit, t_in)
         if t_in is not None and current().builds_balls:
-            got = real_roots_between_doubles(a.Q, lo, hi, self.doubles(a).dQ)
+            rd = self.doubles(a)
+            if rd.no_root_on_hull(lo, hi):
+                return []
+            got = real_roots_between_doubles(a.Q, lo, hi, rd.dQ)
             if got is not None:
                 return got[::-1] if d < 0 else got
         # Most arcs have no stationary point: a certified interval evaluation of Q over the
@@ -871,6 +875,31 @@ class _RectDoubles:
         if s is not None:
             active_stats().certified += 1
         return s
+
+    def no_root_on_hull(self, lo: Any, hi: Any) -> bool:
+        """Whether ``Q``'s double-ball enclosure over the hull of two ball ends excludes zero:
+        the first step of :func:`~exactgrasp.numbers.ball.real_roots_between_doubles` (the same
+        hull, the same evaluation, counted the same way), which decides most arcs (no stationary
+        point) without its set-up; ``False`` when it does not decide or does not apply."""
+        dQ = self.dQ
+        if dQ is None or type(lo) is not Ball or type(hi) is not Ball:
+            return False
+        a, b = double_ball(lo), double_ball(hi)
+        if a is None or b is None:
+            return False
+        left = min(a[0] - a[1], b[0] - b[1])
+        right = max(a[0] + a[1], b[0] + b[1])
+        pad = 2 * max(abs(left), abs(right)) * _U2 + _TINY
+        left, right = left - pad, right + pad
+        if not (math.isfinite(left) and math.isfinite(right)):
+            return False
+        m = 0.5 * (left + right)
+        r = (0.5 * (right - left) + 2 * max(abs(left), abs(right)) * _U2 + _TINY) * 1.0000001
+        pm, pr = dpoly(dQ[0], m, r)
+        if pm > pr or pm < -pr:
+            active_stats().certified += 1
+            return True
+        return False
 
     def exits(self):
         """``[(finger, value, (c, b, q2), root double balls or None), ...]`` for the four exit
