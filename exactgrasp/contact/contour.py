@@ -278,8 +278,12 @@ class ContourTracer:
             return None
         u1 = Rational(known[0]) if 0 in known else ratfun_ball_doubles(N1, den, dN1, dden, t)
         u2 = Rational(known[1]) if 1 in known else ratfun_ball_doubles(N2, den, dN2, dden, t)
-        c = ratfun_ball_doubles(cn, M_POLY, dcn, _D_M_POLY, t)
-        s = ratfun_ball_doubles(sn, M_POLY, dsn, _D_M_POLY, t)
+        tb = double_ball(t)
+        if tb is None:
+            return None
+        mt = dpoly(_D_M_POLY, tb[0], tb[1])  # m(t), the denominator of both c and s
+        c = ratfun_ball_doubles(cn, M_POLY, dcn, _D_M_POLY, t, mt)
+        s = ratfun_ball_doubles(sn, M_POLY, dsn, _D_M_POLY, t, mt)
         if u1 is None or u2 is None or c is None or s is None:
             return None
         return ContourPoint((a.j, u1), (a.k, u2), c, s)

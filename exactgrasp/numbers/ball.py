@@ -793,15 +793,26 @@ def ball_ratfun(num: Sequence[Any], den: Sequence[Any], x: Ball) -> Ball:
     return Ball(v, _NA, "ratfun", (list(num), list(den), x))
 
 
-def ratfun_ball_doubles(num: List[Any], den: List[Any], dnum, dden, x: "Ball") -> Optional["Ball"]:
+def ratfun_ball_doubles(num: List[Any], den: List[Any], dnum, dden, x: "Ball", den_at=None) -> Optional["Ball"]:
     """:func:`ball_ratfun` for exact rational coefficient lists whose double balls ``dnum``,
     ``dden`` the caller keeps (the same ball kind and recipe), or ``None`` when the double
     evaluation cannot bound the denominator away from zero (the caller takes
-    :func:`ball_ratfun`)."""
+    :func:`ball_ratfun`).  ``den_at``: ``dpoly(dden, *double_ball(x))`` when the caller has it
+    (two rational functions with one denominator).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> from exactgrasp.numbers._dball import dpolys
+    >>> num, den = [Rational(1), 0, Rational(1)], [0, Rational(1)]          # (1 + x^2) / x
+    >>> y = ratfun_ball_doubles(num, den, dpolys(num), dpolys(den), Ball.lazy(Rational(1, 3)))
+    >>> y.exact(), abs(y.d[0] - 10 / 3) <= y.d[1]
+    (mpq(10,3), True)
+    """
     xb = _dball(x)
     if xb is None:
         return None
-    q = dquot(dpoly(dnum, xb[0], xb[1]), dpoly(dden, xb[0], xb[1]))
+    q = dquot(dpoly(dnum, xb[0], xb[1]), dpoly(dden, xb[0], xb[1]) if den_at is None else den_at)
     if q is None:
         return None
     v = arb(q[0], q[1])
