@@ -53,7 +53,7 @@ from ._flint import acb, approximate_roots, arb, arb_bounds, arb_from_interval, 
 from .context import active, active_stats
 from .exactops import quadratic_roots_exact, ratfun_at_exact
 
-__all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_ball", "real_roots_between_doubles", "ratfun_ball_doubles", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
+__all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_dballs_of", "quadratic_root_ball", "real_roots_between_doubles", "ratfun_ball_doubles", "count_fallback", "filter_stats", "no_root_between", "rational_quadratic_roots", "enclosure",
            "certain_sign", "poly_sign_filter",
            "ball_real_roots", "ball_quadratic_roots", "ball_sqrt", "ball_ratfun", "enclosures_meet",
            "the_one_meeting"]
@@ -61,6 +61,11 @@ __all__ = ["Ball", "double_ball", "quadratic_root_dballs", "quadratic_root_ball"
 _mpq = gmpy2.mpq
 _MPQ = type(_mpq(0))
 _NA = object()  # "no exact value known yet"
+
+
+def _fq(x: float):
+    """The exact rational value of a finite double (``mpq(x)`` costs ten times as much)."""
+    return _mpq(*x.as_integer_ratio())
 
 
 def count_fallback(kind: str) -> None:
@@ -788,15 +793,26 @@ def ball_ratfun(num: Sequence[Any], den: Sequence[Any], x: Ball) -> Ball:
     return Ball(v, _NA, "ratfun", (list(num), list(den), x))
 
 
-def ratfun_ball_doubles(num: List[Any], den: List[Any], dnum, dden, x: "Ball") -> Optional["Ball"]:
+def ratfun_ball_doubles(num: List[Any], den: List[Any], dnum, dden, x: "Ball", den_at=None) -> Optional["Ball"]:
     """:func:`ball_ratfun` for exact rational coefficient lists whose double balls ``dnum``,
     ``dden`` the caller keeps (the same ball kind and recipe), or ``None`` when the double
     evaluation cannot bound the denominator away from zero (the caller takes
-    :func:`ball_ratfun`)."""
+    :func:`ball_ratfun`).  ``den_at``: ``dpoly(dden, *double_ball(x))`` when the caller has it
+    (two rational functions with one denominator).
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> from exactgrasp.numbers._dball import dpolys
+    >>> num, den = [Rational(1), 0, Rational(1)], [0, Rational(1)]          # (1 + x^2) / x
+    >>> y = ratfun_ball_doubles(num, den, dpolys(num), dpolys(den), Ball.lazy(Rational(1, 3)))
+    >>> y.exact(), abs(y.d[0] - 10 / 3) <= y.d[1]
+    (mpq(10,3), True)
+    """
     xb = _dball(x)
     if xb is None:
         return None
-    q = dquot(dpoly(dnum, xb[0], xb[1]), dpoly(dden, xb[0], xb[1]))
+    q = dquot(dpoly(dnum, xb[0], xb[1]), dpoly(dden, xb[0], xb[1]) if den_at is None else den_at)
     if q is None:
         return None
     v = arb(q[0], q[1])
@@ -888,7 +904,23 @@ def quadratic_root_dballs(c: Any, b: Any, a: Any, disc: Any):
     >>> abs(m1 - 2 ** 0.5) <= r1 and m0 < 0 < m1
     True
     """
-    fa, fb, fc, fd = dq(a), dq(b), dq(c), dq(disc)
+    return quadratic_root_dballs_of(dq(a), dq(b), dq(c), dq(disc))
+
+
+def quadratic_root_dballs_of(fa, fb, fc, fd):
+    """:func:`quadratic_root_dballs` from the double balls ``dq(a), dq(b), dq(c), dq(disc)`` of
+    the exact coefficients and discriminant (``None`` entries: no double ball), which a caller
+    that converts them once passes in; only their midpoints enter (each is the exact value
+    within one ulp), so the result is the same.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> from exactgrasp.numbers._dball import dq
+    >>> quadratic_root_dballs_of(*(dq(Rational(x)) for x in (1, 0, -2, 8))) == \\
+    ...     quadratic_root_dballs(Rational(-2), Rational(0), Rational(1), Rational(8))
+    True
+    """
     if fa is None or fb is None or fc is None or fd is None or fa[0] == 0.0 or fc[0] == 0.0:
         return None
     am, bm, cm = fa[0], fb[0], fc[0]
@@ -926,7 +958,7 @@ def quadratic_root_ball(cs: List[Any], index: int, db: Tuple[float, float], isol
     b.d = db
     if isolated:
         # 2r exceeds the rounding of m -+ 2r by far: the exact interval holds [m - r, m + r].
-        b.root = (cs, _mpq(m - 2 * r), _mpq(m + 2 * r))
+        b.root = (cs, _fq(m - 2 * r), _fq(m + 2 * r))
     return b
 
 
@@ -957,7 +989,7 @@ def _exact_of(c: Any) -> Any:
     return c.exact() if type(c) is Ball else c
 
 
-def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optional[List[Ball]]:
+def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None) -> Optional[List[Ball]]:
     """The real roots strictly between ``lo < hi`` of a polynomial with exact rational
     coefficients, ascending, isolated in double balls -- or ``None`` when that is not decided.
 
@@ -969,6 +1001,10 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
     (``root`` on the exact coefficients and its isolating interval, which holds exactly one
     root of the exact polynomial), so its exact value is the same number.  Multiple roots,
     roots at the ends and too many parts give ``None``: the caller isolates exactly.
+
+    ``dcs``: the double balls (:func:`~exactgrasp.numbers._dball.dq`) of the trimmed coefficients
+    and of the derivative's (``(k m, k r + |k m| 2^-52)``, as computed here, or ``None``: computed
+    when needed), when the caller keeps them; used only when no end is divided out.
 
     Examples
     --------
@@ -991,11 +1027,13 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
             work = _deflate(work, _mpq(end))
     if len(work) <= 1:
         return [] if work and work[0] != 0 else None
-    dc = _dballs(work)
+    if dcs is not None and work is cs:
+        dc, dd = dcs
+    else:
+        dc, dd = _dballs(work), None
     a, b = _dball(lo), _dball(hi)
     if dc is None or a is None or b is None:
         return None
-    dd = [(k * m, k * r + abs(k * m) * U2) for k, (m, r) in enumerate(dc)][1:]
     left = min(a[0] - a[1], b[0] - b[1])
     right = max(a[0] + a[1], b[0] + b[1])
     pad = 2 * max(abs(left), abs(right)) * U2 + TINY
@@ -1015,6 +1053,8 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
         if dsign(*dpoly(dc, m, r)) is not None:
             continue
         split = True
+        if dd is None:
+            dd = _dderiv(dc)  # only where the polynomial's own enclosure meets zero
         if dsign(*dpoly(dd, m, r)) is not None:
             sl, sr = dsign(*dpoly(dc, pl, 0.0)), dsign(*dpoly(dc, pr, 0.0))
             if sl is not None and sr is not None:
@@ -1035,7 +1075,7 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
             return None
         if above <= 0 or below >= 0:
             continue  # certainly not strictly between the ends
-        ql, qr = _mpq(pl), _mpq(pr)
+        ql, qr = _fq(pl), _fq(pr)
         v = arb(rb[0], rb[1])
         x = Ball(v, _NA, "root", (list(cs), ql, qr)) if keep else Ball(v)
         x.root = (list(cs), ql, qr)
@@ -1043,6 +1083,11 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any) -> Optio
         out.append(x)
     active_stats().certified += 1
     return out
+
+
+def _dderiv(dc):
+    """Double balls of the derivative's coefficients from the polynomial's (``k m`` rounds once)."""
+    return [(k * m, k * r + abs(k * m) * U2) for k, (m, r) in enumerate(dc)][1:]
 
 
 def _deflate(cs: List[Any], x: Any) -> List[Any]:
