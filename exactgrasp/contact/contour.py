@@ -33,7 +33,7 @@ from ..geometry.polygon import Polygon
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
 from ..numbers._dball import INFLATE as _INFLATE, TINY as _TINY, U2 as _U2, dadd, dcmp, dmul, dpoly, dq, dquot
-from ..numbers.ball import (Ball, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs_of,
+from ..numbers.ball import (Ball, dball_hull, double_ball, no_root_between, quadratic_root_ball, quadratic_root_dballs_of,
                             ratfun_ball_doubles, real_roots_between_doubles, the_one_meeting)
 from ..numbers.context import active_stats
 from ..numbers.field import current
@@ -891,12 +891,10 @@ class _RectDoubles:
         a, b = double_ball(lo), double_ball(hi)
         if a is None or b is None:
             return False
-        left = min(a[0] - a[1], b[0] - b[1])
-        right = max(a[0] + a[1], b[0] + b[1])
-        pad = 2 * max(abs(left), abs(right)) * _U2 + _TINY
-        left, right = left - pad, right + pad
-        if not (math.isfinite(left) and math.isfinite(right)):
+        hull = dball_hull(a, b)
+        if hull is None:
             return False
+        left, right = hull
         m = 0.5 * (left + right)
         r = (0.5 * (right - left) + 2 * max(abs(left), abs(right)) * _U2 + _TINY) * 1.0000001
         pm, pr = dpoly(dQ[0], m, r)

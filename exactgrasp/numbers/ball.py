@@ -989,6 +989,18 @@ def _exact_of(c: Any) -> Any:
     return c.exact() if type(c) is Ball else c
 
 
+def dball_hull(a, b):
+    """The double interval holding both double balls ``a`` and ``b``, padded by the rounding of
+    its own ends (``(left, right)``), or ``None`` when it is not finite."""
+    left = min(a[0] - a[1], b[0] - b[1])
+    right = max(a[0] + a[1], b[0] + b[1])
+    pad = 2 * max(abs(left), abs(right)) * U2 + TINY
+    left, right = left - pad, right + pad
+    if not (math.isfinite(left) and math.isfinite(right)):
+        return None
+    return left, right
+
+
 def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None) -> Optional[List[Ball]]:
     """The real roots strictly between ``lo < hi`` of a polynomial with exact rational
     coefficients, ascending, isolated in double balls -- or ``None`` when that is not decided.
@@ -1034,12 +1046,10 @@ def real_roots_between_doubles(coeffs: Sequence[Any], lo: Any, hi: Any, dcs=None
     a, b = _dball(lo), _dball(hi)
     if dc is None or a is None or b is None:
         return None
-    left = min(a[0] - a[1], b[0] - b[1])
-    right = max(a[0] + a[1], b[0] + b[1])
-    pad = 2 * max(abs(left), abs(right)) * U2 + TINY
-    left, right = left - pad, right + pad
-    if not (math.isfinite(left) and math.isfinite(right)):
+    hull = dball_hull(a, b)
+    if hull is None:
         return None
+    left, right = hull
     found: List[Tuple[float, float]] = []
     todo = [(left, right)]
     budget = 64
