@@ -11,7 +11,8 @@ independently:
   ``rule="com-gap"``: the definition the engine proves, the centre of mass crossing the finger
   line only between the fingers): the part must pass at ``(1 + m) sigma1`` and, when
   ``(1 - m) sigma1 > sigma0``, must not pass at ``(1 - m) sigma1``.  An uncertified bracket
-  ``(lower, upper]`` is checked the same way at its ends.  A voxel search that does not pass
+  ``(lower, upper]`` is checked the same way at its ends.  A voxel answer against the proof
+  is asked again on grids 2x and 3x finer before it counts; a voxel search that does not pass
   even at ``sigma0 + 2 diam`` has a start region its resolution cannot leave: that record is
   "no evidence", not a disagreement (``compare_brute_force``).
 
@@ -141,6 +142,10 @@ def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
     bracket's lower end).  ``rule="word"`` is the older interior-point formalisation, which
     agrees only for an interior centre of mass: there only the second check is made.
 
+    An answer against the proof is asked again at ``2 cells`` and ``3 cells`` (``cells_used``):
+    a way out narrower than a cell, or a wall thinner than one, is what a coarse grid gets wrong
+    (an L-bracket of seed 31 passes at 1.1 sigma0 only from 64 cells on).
+
     A voxel search whose start region does not connect to anything at its resolution (a grasp
     that holds the part with only first-order freedom, e.g. a finger in a reflex corner squeezed
     against the opposite edge) answers "does not pass" at every opening; when it does not pass
@@ -155,8 +160,8 @@ def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
     centres = data["fingers"] if rad is None else disc_centers_float(s)
     rec["rule"] = rule
 
-    def passes(sigma):
-        d = bf.brute_force_passes(data["vertices"], centres, sigma, cells=cells, com=com, mode="global",
+    def passes(sigma, at=cells):
+        d = bf.brute_force_passes(data["vertices"], centres, sigma, cells=at, com=com, mode="global",
                                   details=True, radius=0.0 if rad is None else rad, rule=rule)
         if not d.get("start_components"):
             # The voxel search found no start region (e.g. a finger at a vertex on a coarse
@@ -164,9 +169,21 @@ def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
             raise RuntimeError("the brute force found no start region")
         return bool(d["passes"])
 
+    def settled(sigma, want):
+        # A voxel answer against the proof is re-asked on finer grids before it counts: a way
+        # out narrower than a cell is invisible to a coarse grid, and a wall thinner than a
+        # cell can be crossed on one.  The finest answer is the brute force's.
+        got = passes(sigma)
+        for finer in (2 * cells, 3 * cells):
+            if got == want:
+                break
+            got = passes(sigma, finer)
+            rec["cells_used"] = finer
+        return got
+
     ok = True
     if hi is not None:
-        rec["passes_above"] = passes((1 + margin) * hi)
+        rec["passes_above"] = settled((1 + margin) * hi, True)
         if not rec["passes_above"]:
             V = [[float(Fraction(x)) for x in v] for v in data["vertices"]]
             diam = max(((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2) ** 0.5 for p in V for q in V)
@@ -176,7 +193,7 @@ def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
                 return
         ok &= rec["passes_above"]
     if (rule == "com-gap" or rec["com_interior"]) and (1 - margin) * lo > s0 * (1 + 1e-9):
-        rec["passes_below"] = passes((1 - margin) * lo)
+        rec["passes_below"] = settled((1 - margin) * lo, False)
         ok &= not rec["passes_below"]
     rec["ok"] = ok
 
