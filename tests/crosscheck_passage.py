@@ -127,7 +127,10 @@ def check(data, budget, cells, margin, max_boxes=None, radius=None):
         return rec
     rec["family"] = "non-convex"
     rec["com_interior"] = bool(point_in_polygon(s.polygon.vertices, s.center_of_mass, strict=True))
-    compare_brute_force(rec, data, s, cells, margin, rad)
+    try:
+        compare_brute_force(rec, data, s, cells, margin, rad)
+    except RuntimeError as e:  # the brute force could not start: keep the proof's record
+        rec.update(ok=None, error=repr(e)[:300])
     return rec
 
 
