@@ -182,15 +182,159 @@ _FIELDS = ("Lx", "Ly", "Lt", "I", "J", "K", "cls", "cylo", "cyhi", "lower_target
            "hint", "thint", "born")
 
 
+def _ranges(starts: np.ndarray, lens: np.ndarray) -> np.ndarray:
+    """The positions ``starts[k] .. starts[k] + lens[k] - 1`` for every ``k``, concatenated."""
+    total = int(lens.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.int64)
+    offs = np.cumsum(lens) - lens
+    return np.repeat(starts - offs, lens) + np.arange(total, dtype=np.int64)
+
+
+class Adjacency:
+    """The undirected adjacency of a tree's leaves, one row of neighbour ids per node.
+
+    Rows live in one pooled array, each with spare room (half its live length again when it
+    is laid out), so adding arcs costs their number and a split touches only the rows of the
+    boxes involved -- never a scan of every edge.  An arc to a box split since is *stale*: it
+    stays in its row until the row is laid out again (then it is dropped) and every reader
+    filters it against ``alive``.  The searches' graphs are read off the rows in node order,
+    already grouped as compressed sparse rows (no sort).
+    """
+
+    def __init__(self, pool: int = 1 << 14) -> None:
+        self._min_pool = pool
+        self.start = np.zeros(1024, dtype=np.int64)
+        self.deg = np.zeros(1024, dtype=np.int64)
+        self.cap = np.zeros(1024, dtype=np.int64)
+        # int32 ids: the pool is the largest array of a long proof (2^31 leaves are far beyond
+        # any box budget).
+        self.pool = np.zeros(pool, dtype=np.int32)
+        self.end = 0
+        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+
+    def _nodes(self, n: int) -> None:
+        cap = len(self.start)
+        if n <= cap:
+            return
+        new = max(n, 2 * cap)
+        for name in ("start", "deg", "cap"):
+            b = np.zeros(new, dtype=np.int64)
+            b[:cap] = getattr(self, name)
+            setattr(self, name, b)
+
+    def _gather(self, rows: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """The live arcs of ``rows`` and their live lengths (stale arcs dropped), grouped by row."""
+        old = self.pool[_ranges(self.start[rows], self.deg[rows])]
+        owner = np.repeat(np.arange(len(rows), dtype=np.int64), self.deg[rows])
+        keep = alive[old]
+        return old[keep], np.bincount(owner[keep], minlength=len(rows)).astype(np.int64)
+
+    def _make_room(self, rows: np.ndarray, counts: np.ndarray, alive: np.ndarray) -> None:
+        """Room for ``counts[k]`` more arcs in each row ``rows[k]`` (distinct): the rows that lack
+        it are laid out again at the pool's end (stale arcs dropped, half again as much room),
+        or, when the pool is full, every live row is repacked into a fresh pool."""
+        over = self.deg[rows] + counts > self.cap[rows]
+        if not over.any():
+            return
+        r, extra = rows[over], counts[over]
+        old, deg = self._gather(r, alive)
+        cap = np.maximum(4, (3 * (deg + extra)) // 2 + 2)
+        need = int(cap.sum())
+        if self.end + need > len(self.pool):
+            self._repack(alive, rows, counts)
+            return
+        start = self.end + np.cumsum(cap) - cap
+        self.pool[_ranges(start, deg)] = old
+        self.start[r], self.cap[r], self.deg[r] = start, cap, deg
+        self.end += need
+
+    def _repack(self, alive: np.ndarray, rows: np.ndarray, counts: np.ndarray) -> None:
+        """A fresh pool holding the live rows (stale arcs dropped), each with room for a quarter
+        more and row ``rows[k]`` for ``counts[k]`` more besides."""
+        self._nodes(len(alive))
+        n = len(alive)
+        live = np.flatnonzero(alive & (self.cap[:n] > 0))
+        live = np.union1d(live, rows)
+        old, deg = self._gather(live, alive)
+        extra = np.zeros(n, dtype=np.int64)
+        extra[rows] = counts
+        want = deg + extra[live]
+        cap = want + np.maximum(2, want // 4)
+        total = int(cap.sum())
+        # Room to grow by half again before the next repack (amortised O(1) per arc).
+        pool = np.zeros(max(self._min_pool, (3 * total) // 2), dtype=np.int32)
+        start = np.cumsum(cap) - cap
+        pool[_ranges(start, deg)] = old
+        dead = np.flatnonzero(~alive & (self.cap[:n] > 0))
+        self.start[dead] = self.deg[dead] = self.cap[dead] = 0
+        self.start[live], self.cap[live], self.deg[live] = start, cap, deg
+        self.pool, self.end = pool, total
+
+    def add(self, u: np.ndarray, v: np.ndarray, alive: np.ndarray) -> None:
+        """Add the undirected edges ``u[k] -- v[k]`` (new ones; ``alive`` the leaves' mask)."""
+        if len(u) == 0:
+            return
+        src = np.concatenate([u, v]).astype(np.int64)
+        dst = np.concatenate([v, u]).astype(np.int64)
+        self._nodes(max(int(src.max()) + 1, len(alive)))
+        order = np.argsort(src, kind="stable")
+        src, dst = src[order], dst[order]
+        rows, first, counts = np.unique(src, return_index=True, return_counts=True)
+        self._make_room(rows, counts, alive)
+        rank = np.arange(len(src), dtype=np.int64) - np.repeat(first, counts)
+        self.pool[self.start[src] + self.deg[src] + rank] = dst
+        self.deg[rows] += counts
+        self._edges = None
+
+    def arcs(self, ids: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """``(src, dst)``: the arcs from the nodes ``ids`` to live nodes, grouped by ``ids``' order."""
+        ids = np.asarray(ids, dtype=np.int64)
+        self._nodes(len(alive))
+        deg = self.deg[ids]
+        dst = self.pool[_ranges(self.start[ids], deg)]
+        src = np.repeat(ids, deg)
+        keep = alive[dst]
+        return src[keep], dst[keep]
+
+    def neighbours(self, ids: np.ndarray, alive: np.ndarray) -> np.ndarray:
+        """The live neighbours of the nodes ``ids`` (with repeats)."""
+        return self.arcs(ids, alive)[1]
+
+    def csr(self, mask: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """``(indptr, indices)`` of the graph on the nodes of ``mask`` (``len(mask)`` rows)."""
+        m = len(mask)
+        ids = np.flatnonzero(mask)
+        src, dst = self.arcs(ids, alive)
+        keep = mask[dst]
+        src, dst = src[keep], dst[keep]
+        indptr = np.zeros(m + 1, dtype=np.int64)
+        np.cumsum(np.bincount(src, minlength=m), out=indptr[1:])
+        return indptr, dst
+
+    def edges(self, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """The live undirected edges ``(u, v)``, each once (``u < v``)."""
+        if self._edges is None:
+            self._nodes(len(alive))
+            src, dst = self.arcs(np.flatnonzero(alive & (self.cap[:len(alive)] > 0)), alive)
+            keep = src < dst
+            self._edges = (src[keep], dst[keep].astype(np.int64))
+        return self._edges
+
+
 def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndarray:
     """Split the leaves ``ids`` of ``tree`` (a :class:`BoxTree` or :class:`PassageTree`) along
     ``dims``; ``keys`` holds their integer keys as (level, index) column pairs, one per
     coordinate.  Returns the children (two per box, in order), linked to each other and to the
     parents' neighbours they touch (``tree._touch``, which holds each tree's own adjacency rule).
+
+    Only the parents' own rows of the adjacency are read: the cost is that of the boxes
+    involved, not of the whole subdivision.
     """
-    u, v = tree.edges()
     parents = np.zeros(tree.n, dtype=bool)
     parents[ids] = True
+    # Every edge at a parent: once from each parent end (an edge between two parents twice).
+    x, y = tree.adj.arcs(ids, tree.alive)
     kids = np.repeat(keys, 2, axis=0)
     half = np.tile(np.array([0, 1], dtype=np.int64), len(ids))
     dd = np.repeat(dims, 2)
@@ -206,25 +350,24 @@ def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndar
     tree.born[child] = dd
     base = np.full(tree.n, -1, dtype=np.int64)
     base[ids] = child[::2]
-    tree._add_edges(child[::2], child[1::2])
-    mask = parents[u] | parents[v]
-    pu, pv = u[mask], v[mask]
-    swap = ~parents[pu]
-    x = np.where(swap, pv, pu)
-    y = np.where(swap, pu, pv)
+    us, vs = [child[::2]], [child[1::2]]
     both = parents[y]
     xa, ya = x[~both], y[~both]
     cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
     cv = np.repeat(ya, 2)
     ok = tree._touch(cu, cv)
-    tree._add_edges(cu[ok], cv[ok])
+    us.append(cu[ok])
+    vs.append(cv[ok])
     xb, yb = x[both], y[both]
+    one = xb < yb
+    xb, yb = xb[one], yb[one]
     if len(xb):
         cu = np.repeat(base[xb], 4) + np.tile(np.array([0, 0, 1, 1]), len(xb))
         cv = np.repeat(base[yb], 4) + np.tile(np.array([0, 1, 0, 1]), len(xb))
         ok = tree._touch(cu, cv)
-        tree._add_edges(cu[ok], cv[ok])
-    tree._edges = None
+        us.append(cu[ok])
+        vs.append(cv[ok])
+    tree.adj.add(np.concatenate(us), np.concatenate(vs), tree.alive)
     return child
 
 
@@ -261,12 +404,11 @@ class BoxTree:
         self.index: Dict[Key, int] = {}
         #: Internal nodes: key -> the coordinate it was split along.
         self.splits: Dict[Key, int] = {}
-        self._eu: List[np.ndarray] = []
-        self._ev: List[np.ndarray] = []
-        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+        #: The leaves' adjacency (:class:`Adjacency`).
+        self.adj = Adjacency()
         self._tracked: Dict[Tuple, Tuple[int, List[int]]] = {}
         ids = self._add(np.array(ROOTS, dtype=np.int64))
-        self._add_edges(np.array([ids[0]]), np.array([ids[1]]))
+        self.adj.add(np.array([ids[0]]), np.array([ids[1]]), self.alive)
 
     # -- storage -----------------------------------------------------------------------------
     def _grow(self, need: int) -> None:
@@ -301,22 +443,18 @@ class BoxTree:
         self.n += m
         return ids
 
-    def _add_edges(self, u: np.ndarray, v: np.ndarray) -> None:
-        if len(u):
-            self._eu.append(u.astype(np.int64))
-            self._ev.append(v.astype(np.int64))
-            self._edges = None
-
     def edges(self) -> Tuple[np.ndarray, np.ndarray]:
         """The live adjacent pairs ``(u, v)`` (each once)."""
-        if self._edges is None or len(self._eu) > 1:
-            u = np.concatenate(self._eu) if self._eu else np.zeros(0, dtype=np.int64)
-            v = np.concatenate(self._ev) if self._ev else np.zeros(0, dtype=np.int64)
-            live = self.alive[u] & self.alive[v]
-            u, v = u[live], v[live]
-            self._eu, self._ev = [u], [v]
-            self._edges = (u, v)
-        return self._edges
+        return self.adj.edges(self.alive[:self.n])
+
+    def neighbours(self, ids) -> np.ndarray:
+        """The leaves adjacent to the leaves ``ids`` (with repeats; ``ids`` themselves may recur)."""
+        return self.adj.neighbours(np.asarray(ids, dtype=np.int64), self.alive[:self.n])
+
+    def graph(self, mask: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """``(indptr, indices)``: the adjacency restricted to the leaves of ``mask`` (over ids
+        ``0 .. len(mask) - 1``), as compressed sparse rows."""
+        return self.adj.csr(mask & self.alive[:len(mask)], self.alive[:len(mask)])
 
     def key(self, idx: int) -> Key:
         return (int(self.Lx[idx]), int(self.I[idx]), int(self.Ly[idx]), int(self.J[idx]), int(self.Lt[idx]),
@@ -711,18 +849,13 @@ class PassageTree:
             setattr(self, name, np.zeros(1024, dtype=_pdtype(name)))
         self.index: Dict[PKey, int] = {}
         self.splits: Dict[PKey, int] = {}
-        # The edge list: one growing buffer (no concatenation per split), compacted in place
-        # of a fresh buffer when edges() drops the pairs with a dead end (arrays handed out
-        # earlier stay valid).
-        self._EU = np.zeros(4096, dtype=np.int64)
-        self._EV = np.zeros(4096, dtype=np.int64)
-        self._ne = 0
-        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+        #: The leaves' adjacency (:class:`Adjacency`; the gap rule applied when arcs are added).
+        self.adj = Adjacency()
         ids = self._add(np.array(PASSAGE_ROOTS, dtype=np.int64))
         a = np.array([0, 0, 0, 1, 1, 2], dtype=np.int64)
         c = np.array([1, 2, 3, 2, 3, 3], dtype=np.int64)
         ok = self._touch(ids[a], ids[c])
-        self._add_edges(ids[a][ok], ids[c][ok])
+        self.adj.add(ids[a][ok], ids[c][ok], self.alive)
 
     # -- storage ---------------------------------------------------------------------------
     def _grow(self, need: int) -> None:
@@ -754,35 +887,12 @@ class PassageTree:
         self.n += m
         return ids
 
-    def _add_edges(self, u: np.ndarray, v: np.ndarray) -> None:
-        m = len(u)
-        if m:
-            need = self._ne + m
-            if need > len(self._EU):
-                cap = max(need, 2 * len(self._EU))
-                for name in ("_EU", "_EV"):
-                    b = np.zeros(cap, dtype=np.int64)
-                    b[:self._ne] = getattr(self, name)[:self._ne]
-                    setattr(self, name, b)
-            self._EU[self._ne:need] = u
-            self._EV[self._ne:need] = v
-            self._ne = need
-            self._edges = None
-
     def edges(self) -> Tuple[np.ndarray, np.ndarray]:
         """The live adjacent pairs ``(u, v)`` (each once; the gap rule applied)."""
-        if self._edges is None:
-            u, v = self._EU[:self._ne], self._EV[:self._ne]
-            live = self.alive[u] & self.alive[v]
-            if not live.all():
-                k = int(np.count_nonzero(live))
-                EU = np.zeros(max(4096, 2 * k), dtype=np.int64)
-                EV = np.zeros(max(4096, 2 * k), dtype=np.int64)
-                EU[:k] = u[live]
-                EV[:k] = v[live]
-                self._EU, self._EV, self._ne = EU, EV, k
-            self._edges = (self._EU[:self._ne], self._EV[:self._ne])
-        return self._edges
+        return self.adj.edges(self.alive[:self.n])
+
+    neighbours = BoxTree.neighbours
+    graph = BoxTree.graph
 
     def key(self, idx: int) -> PKey:
         return tuple(int(getattr(self, f)[idx]) for f in ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q"))

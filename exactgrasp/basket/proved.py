@@ -425,24 +425,15 @@ class _Search:
         """The adjacency graph restricted to ``mask`` as a CSR matrix, entering box ``j`` costing
         ``weight[j]`` (default 1); ``extra`` (ids) adds a virtual node ``n`` with arcs to them.
 
-        Built directly (rows grouped by one unstable sort, no duplicate summing, columns left
-        unsorted: the graph searches need neither) -- the searches run every round."""
+        Read off the tree's adjacency rows (already grouped by node: no sort, no duplicates;
+        columns unsorted, which the graph searches do not need) -- the searches run every round."""
         n = self.tree.n
-        u, v = self.tree.edges()
-        keep = mask[u] & mask[v]
-        uk, vk = u[keep], v[keep]
-        r = np.concatenate([uk, vk])
-        c = np.concatenate([vk, uk])
-        order = np.argsort(r)
-        r, c = r[order], c[order]
-        counts = np.bincount(r, minlength=n + 1 if extra is not None else n)
+        indptr, c = self.tree.graph(mask[:n])
         if extra is not None:
-            counts[n] += len(extra)
-            c = np.concatenate([c, extra])
-        indptr = np.zeros(len(counts) + 1, dtype=np.int64)
-        np.cumsum(counts, out=indptr[1:])
+            c = np.concatenate([c, np.asarray(extra, dtype=np.int64)])
+            indptr = np.append(indptr, len(c))
         data = np.ones(len(c)) if weight is None else weight[c].astype(np.float64)
-        m = len(counts)
+        m = len(indptr) - 1
         return csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
 
     def _lower_eligible(self, level: Rational) -> np.ndarray:
@@ -546,8 +537,7 @@ class _Search:
             return np.zeros(0, dtype=np.int64)
         mark = np.zeros(t.n, dtype=bool)
         mark[ids] = True
-        u, v = t.edges()
-        mark[np.concatenate([v[mark[u]], u[mark[v]]])] = True
+        mark[t.neighbours(np.flatnonzero(mark))] = True
         return np.flatnonzero(mark & t.alive[:t.n])
 
     def tube_path(self, start: int, level: Rational, within: float,
@@ -575,14 +565,13 @@ class _Search:
         # Only an upper target ends a chain (a box touching the domain's top, say, is a lower
         # target no refinement makes escapable); they lie wherever the part is far below.
         targets = t.upper_target[:n] & eligible
-        u, v = t.edges()
         masks = []
         if self._tube is not None and self._tube[0] == level:
             tube = np.zeros(n, dtype=bool)
             ids = self._tube[1]
             tube[ids[ids < n]] = True
             tube &= t.alive[:n]
-            tube[np.concatenate([v[tube[u]], u[tube[v]]])] = True
+            tube[t.neighbours(np.flatnonzero(tube))] = True
             tube[start] = True
             masks.append(eligible & tube)
         masks.append(eligible)
@@ -676,9 +665,7 @@ class _Search:
         if not good[start]:
             return []
         _, reached = self._search(good, [start], None)
-        u, v = t.edges()
-        near = np.concatenate([v[reached[u]], u[reached[v]]])
-        near = np.unique(near)
+        near = np.unique(t.neighbours(np.flatnonzero(reached)))
         near = near[~reached[near]]
         grow = (t.cls[near] != BLOCKED) & (t.cylo[near] <= within) & (t.cyhi[near] - t.cylo[near] > finest)
         stuck = good[near] & t.lower_target[near] & ~t.upper_target[near]
@@ -739,10 +726,7 @@ class _Search:
         if len(todo) and tube:
             # The tube around the path: a leak through one box is usually a leak through its
             # neighbours too; splitting them in the same round saves rounds.
-            u, v = t.edges()
-            on = np.zeros(t.n, dtype=bool)
-            on[todo] = True
-            near = np.concatenate([v[on[u]], u[on[v]]])
+            near = t.neighbours(np.unique(todo))
             near = near[(t.cls[near] == MIXED) & (t.cylo[near] <= lv)]
             if leak and np.any(t.cyhi[todo] > lv):
                 near = near[t.cyhi[near] > lv]
@@ -1153,10 +1137,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
             # The lift box exists and a free path leaves below hi, yet they are not joined: the
             # boxes around the lift end are refined one more level.
             q1 = lift.end(s.b)
-            near = set()
-            u, v = s.tree.edges()
-            for i in s.tree.leaves_containing(q1[0], q1[1], 0, q1[2]):
-                near |= set(v[u == i].tolist()) | set(u[v == i].tolist())
+            near = set(s.tree.neighbours(s.tree.leaves_containing(q1[0], q1[1], 0, q1[2])).tolist())
             if len(s.tree.split([i for i in near if s.tree.cls[i] != BLOCKED and not s.tree.exhausted(i)])) == 0:
                 res.notes.append("the lift does not join the free boxes within the resolution limit")
                 break
