@@ -47,6 +47,7 @@ from ..numbers import Rational
 from ..mechanics.wrench import contact_wrench, solve_multipliers
 from ..numbers.kernel import (OrderKey, compare, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign, sqrt,
                               vanishing_order)
+from ..numbers.ball import Ball, ball_ratfun
 from ..numbers.upoly import pmul, pscale, trim
 
 __all__ = ["CriticalKind", "Critical", "critical_values", "distinct_heights", "merges"]
@@ -158,6 +159,8 @@ def _contour_stationary(problem: Problem, tracer: ContourTracer, x1_y: Any, s2: 
                 roots = real_roots(Q)
             sDn = sign(a.Dn)
             for r in roots:
+                if _off_unit(a.N1, den_u, r) or _off_unit(a.N2, den_u, r):
+                    continue  # a contact parameter proved off its edge (enclosure): no exact value needed
                 u1 = ratfun_at(a.N1, den_u, r)
                 u2 = ratfun_at(a.N2, den_u, r)
                 if compare(u1, 0) < 0 or compare(u1, 1) > 0 or compare(u2, 0) < 0 or compare(u2, 1) > 0:
@@ -173,6 +176,14 @@ def _contour_stationary(problem: Problem, tracer: ContourTracer, x1_y: Any, s2: 
                 out.append(Critical(CriticalKind.CONTOUR_STATIONARY, h, (("edge", j), ("edge", k)), (pt.c, pt.s),
                                     ((j, u1), (k, u2))))
     return out
+
+
+def _off_unit(num, den, r) -> bool:
+    """Whether ``num(r) / den(r)`` is proved outside ``[0, 1]`` by an arb enclosure of ``r``
+    (``False`` when the enclosure does not decide it: the caller then decides exactly)."""
+    v = ball_ratfun(list(num) or [0], list(den), Ball.float(r)).v
+    # arb comparisons hold only when certain: an undecided (or unbounded) enclosure is False.
+    return bool(v < 0 or v > 1)
 
 
 def _plateaus(problem: Problem, j: int, k: int, x1_y: Any, s2: Any, same_edge: bool = False) -> List[Critical]:
