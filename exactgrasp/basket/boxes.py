@@ -202,7 +202,7 @@ class Adjacency:
     already grouped as compressed sparse rows (no sort).
     """
 
-    def __init__(self, pool: int = 1 << 14) -> None:
+    def __init__(self, pool: int = 1 << 18) -> None:
         self._min_pool = pool
         self.start = np.zeros(1024, dtype=np.int64)
         self.deg = np.zeros(1024, dtype=np.int64)
@@ -238,7 +238,11 @@ class Adjacency:
         if not over.any():
             return
         r, extra = rows[over], counts[over]
-        old, deg = self._gather(r, alive)
+        if self.deg[r].any():
+            old, deg = self._gather(r, alive)
+        else:
+            # New boxes only (the children of a split): nothing to carry over.
+            old, deg = np.zeros(0, dtype=np.int32), np.zeros(len(r), dtype=np.int64)
         cap = np.maximum(4, (3 * (deg + extra)) // 2 + 2)
         need = int(cap.sum())
         if self.end + need > len(self.pool):
@@ -254,16 +258,18 @@ class Adjacency:
         more and row ``rows[k]`` for ``counts[k]`` more besides."""
         self._nodes(len(alive))
         n = len(alive)
-        live = np.flatnonzero(alive & (self.cap[:n] > 0))
-        live = np.union1d(live, rows)
+        mark = alive & (self.cap[:n] > 0)
+        mark[rows] = True
+        live = np.flatnonzero(mark)
         old, deg = self._gather(live, alive)
         extra = np.zeros(n, dtype=np.int64)
         extra[rows] = counts
         want = deg + extra[live]
         cap = want + np.maximum(2, want // 4)
         total = int(cap.sum())
-        # Room to grow by half again before the next repack (amortised O(1) per arc).
-        pool = np.zeros(max(self._min_pool, (3 * total) // 2), dtype=np.int32)
+        # Room to grow by twice as much again, and the pool never shrinks by a repack: repacks
+        # stay rare (each costs the live arcs once), amortised O(1) per arc.
+        pool = np.zeros(max(self._min_pool, 3 * total, len(self.pool)), dtype=np.int32)
         start = np.cumsum(cap) - cap
         pool[_ranges(start, deg)] = old
         dead = np.flatnonzero(~alive & (self.cap[:n] > 0))
@@ -280,7 +286,9 @@ class Adjacency:
         self._nodes(max(int(src.max()) + 1, len(alive)))
         order = np.argsort(src, kind="stable")
         src, dst = src[order], dst[order]
-        rows, first, counts = np.unique(src, return_index=True, return_counts=True)
+        first = np.flatnonzero(np.concatenate([[True], src[1:] != src[:-1]]))
+        rows = src[first]
+        counts = np.diff(np.append(first, len(src)))
         self._make_room(rows, counts, alive)
         rank = np.arange(len(src), dtype=np.int64) - np.repeat(first, counts)
         self.pool[self.start[src] + self.deg[src] + rank] = dst
@@ -342,9 +350,11 @@ def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndar
         sel = dd == dim
         kids[sel, 2 * dim] += 1
         kids[sel, 2 * dim + 1] = kids[sel, 2 * dim + 1] * 2 + half[sel]
-    for key, dim in zip(map(tuple, keys.tolist()), dims.tolist()):
-        tree.splits[key] = dim
-        del tree.index[key]
+    split_keys = list(map(tuple, keys.tolist()))
+    tree.splits.update(zip(split_keys, dims.tolist()))
+    index = tree.index
+    for key in split_keys:
+        del index[key]
     tree.alive[ids] = False
     child = tree._add(kids)
     tree.born[child] = dd
@@ -438,8 +448,7 @@ class BoxTree:
             self.cylo[sl], self.cyhi[sl] = lo, hi
             self.hint[sl], self.thint[sl] = hint, thint
         self.alive[ids] = True
-        for idx, key in zip(ids.tolist(), map(tuple, keys.tolist())):
-            self.index[key] = idx
+        self.index.update(zip(map(tuple, keys.tolist()), ids.tolist()))
         self.n += m
         return ids
 
@@ -535,31 +544,35 @@ class BoxTree:
             px = bx + co * vx + si * vy
             py = by - si * vx + co * vy
             A, E, E2, Nlen = self._poly_arrays[f]
-            # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.
+            # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.  With
+            # n = rot90(e) = (-e_y, e_x): R_m n = (-(R_m e)_y, (R_m e)_x), so |w_x| = |w'_y| and
+            # |w_y| = |w'_x| (the same doubles: negation and commutation are exact).
             dx = px[:, None] - A[None, :, 0]
             dy = py[:, None] - A[None, :, 1]
             ex, ey = E[None, :, 0], E[None, :, 1]
-            nx, ny = -ey, ex
-            G = nx * dx + ny * dy
+            G = np.abs(-ey * dx + ex * dy)
             S = ex * dx + ey * dy
-            wnx = co[:, None] * nx - si[:, None] * ny
-            wny = si[:, None] * nx + co[:, None] * ny
-            wex = co[:, None] * ex - si[:, None] * ey
-            wey = si[:, None] * ex + co[:, None] * ey
+            aex = np.abs(co[:, None] * ex - si[:, None] * ey)
+            aey = np.abs(si[:, None] * ex + co[:, None] * ey)
             rot = dth[:, None] * Nlen[None, :] * lever[:, None]
-            rg = np.abs(wnx) * ax[:, None] + np.abs(wny) * ay[:, None] + rot
-            rs = np.abs(wex) * ax[:, None] + np.abs(wey) * ay[:, None] + rot
             tol = err * (Nlen[None, :] + 1.0)
-            meets = (np.abs(G) <= rg + tol) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
+            rg = aey * ax[:, None] + aex * ay[:, None] + rot
+            rg += tol
+            rs = aex * ax[:, None] + aey * ay[:, None] + rot
+            meets = (G <= rg) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
             missed = ~meets.any(axis=1)
-            inside = _inside(px, py, A, E)
+            # The crossing test only where it decides (every edge missed).
+            inside = np.zeros(n, dtype=bool)
+            sel = np.flatnonzero(missed)
+            if len(sel):
+                inside[sel] = _inside(px[sel], py[sel], A, E)
             free &= missed & ~inside
             blocked |= missed & inside
             # Which half-width to halve: the largest share of r over the undecided edges.
-            wsum = np.where(meets, 1.0, 0.0)
-            contrib[:, 0] += (wsum * np.abs(wnx)).sum(axis=1) * ax
-            contrib[:, 1] += (wsum * np.abs(wny)).sum(axis=1) * ay
-            contrib[:, 2] += (wsum * rot).sum(axis=1)
+            wsum = meets.astype(np.float64)
+            contrib[:, 0] += np.einsum("ij,ij->i", wsum, aey) * ax
+            contrib[:, 1] += np.einsum("ij,ij->i", wsum, aex) * ay
+            contrib[:, 2] += np.einsum("ij,ij->i", wsum, rot)
         cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
         hint = np.argmax(contrib, axis=1).astype(np.int8)
         lower = np.ones(n, dtype=bool)
@@ -570,20 +583,21 @@ class BoxTree:
             V = self._verts[f]
             rot = dth[:, None] * self._vlen[f][None, :]
             # World vertex positions at the centre: c + R_m (v - b).
-            vx_ = cx[:, None] + co[:, None] * V[None, :, 0] - si[:, None] * V[None, :, 1]
             vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
-            ylo = vy_ - ay[:, None] - rot
-            yhi = vy_ + ay[:, None] + rot
-            xlo = vx_ - ax[:, None] - rot
-            xhi = vx_ + ax[:, None] + rot
             xf, yf = float(self.x[f][0]), float(self.x[f][1])
-            lower &= ylo.max(axis=1) < yf + err
-            below = yhi.max(axis=1) < yf - err
-            beside = (xhi.max(axis=1) < xf - err) | (xlo.min(axis=1) > xf + err)
-            upper &= below | beside
+            lower &= (vy_ - ay[:, None] - rot).max(axis=1) < yf + err
+            # Only a free box can be an upper target: the x extents for those alone.
+            up = np.flatnonzero(upper)
+            if len(up):
+                r_, ax_ = rot[up], ax[up][:, None]
+                vx_ = cx[up][:, None] + co[up][:, None] * V[None, :, 0] - si[up][:, None] * V[None, :, 1]
+                below = (vy_[up] + ay[up][:, None] + r_).max(axis=1) < yf - err
+                beside = ((vx_ + ax_ + r_).max(axis=1) < xf - err) | ((vx_ - ax_ - r_).min(axis=1) > xf + err)
+                upper[up] = below | beside
             tcontrib[:, 0] += ax
             tcontrib[:, 1] += ay
-            tcontrib[:, 2] += rot.max(axis=1)
+            # max_v (dth |v - b|) = dth max_v |v - b| (rounding is monotone).
+            tcontrib[:, 2] += dth * self._vlen[f].max()
         lower |= touches
         thint = np.argmax(tcontrib, axis=1).astype(np.int8)
         return cls, lower, upper, cylo, cyhi, hint, thint
@@ -882,8 +896,7 @@ class PassageTree:
             (self.cls[sl], self.lower_target[sl], self.upper_target[sl], self.lam_lo[sl], self.lam_hi[sl],
              self.hint[sl], self.upper_side[sl], self.boundary[sl]) = out
         self.alive[ids] = True
-        for idx, key in zip(ids.tolist(), map(tuple, keys.tolist())):
-            self.index[key] = idx
+        self.index.update(zip(map(tuple, keys.tolist()), ids.tolist()))
         self.n += m
         return ids
 

@@ -583,7 +583,10 @@ class _Search:
                 tg = np.flatnonzero(targets & mask)
                 if len(tg) == 0:
                     continue
-                back, bpred, _ = dijkstra(G.T.tocsr(), directed=True, indices=tg, min_only=True,
+                # The reversed graph: the adjacency is symmetric, so row j of the transpose has
+                # row j's columns, each costing weight[j] (no transposition needed).
+                rev = csr_matrix((np.repeat(cost, np.diff(G.indptr)), G.indices, G.indptr), shape=G.shape)
+                back, bpred, _ = dijkstra(rev, directed=True, indices=tg, min_only=True,
                                           return_predecessors=True)
                 w = via[(via < n)]
                 w = w[mask[w] & np.isfinite(dist[w]) & np.isfinite(back[w])]
