@@ -1084,41 +1084,63 @@ class PassageTree:
                 leaves = self.leaves()
                 self.split(leaves, np.full(len(leaves), dim))
 
-    def leaves_containing(self, x: Rational, y: Rational, chart: int, t: Rational, lam: Rational) -> List[int]:
-        """The leaves whose closed box contains the configuration."""
+    def _normalised(self, x, chart: int, t, lam) -> Tuple:
+        """The point's coordinates in units of the root boxes (``x``, ``t`` and ``lambda`` in
+        ``[0, 1]`` over the domain): a box at level ``L`` with index ``i`` holds the coordinate
+        ``u`` exactly when ``i <= u 2^L <= i + 1`` (the exact bounds test, on integers)."""
+        d = self.domain
+        return ((Rational(x) - d.x0) / d.size, chart, (Rational(t) + 1) / 2, (Rational(lam) - 1) / d.width)
+
+    def _descend(self, X, chart: int, Tn, Lm, ylo, yhi) -> List[Tuple[int, int]]:
+        """``(J, id)`` of the leaves whose closed box holds the point ``(X, chart, Tn, Lm)``
+        (normalised) and meets the normalised heights ``[ylo, yhi]``."""
         out = []
         stack = [k for k in PASSAGE_ROOTS if (k[5] >> k[4]) == chart]
+        index, splits = self.index, self.splits
         while stack:
             key = stack.pop()
-            bb = self.bounds(key)
-            if not (bb[0] <= x <= bb[1] and bb[2] <= y <= bb[3] and bb[4] == chart and bb[5] <= t <= bb[6]
-                    and bb[7] <= lam <= bb[8]):
+            Lx, i, Ly, j, Lt, K, Ll, q = key
+            if (K >> Lt) != chart:
                 continue
-            if key in self.index:
-                out.append(self.index[key])
-            elif key in self.splits:
-                stack.extend(passage_child_keys(key, self.splits[key]))
+            kk = K - (chart << Lt)
+            u = X * (1 << Lx)
+            if u < i or u > i + 1:
+                continue
+            w = Tn * (1 << Lt)
+            if w < kk or w > kk + 1:
+                continue
+            w = Lm * (1 << Ll)
+            if w < q or w > q + 1:
+                continue
+            if yhi * (1 << Ly) < j or ylo * (1 << Ly) > j + 1:
+                continue
+            idx = index.get(key)
+            if idx is not None:
+                out.append((Ly, j, idx))
+            else:
+                dim = splits.get(key)
+                if dim is not None:
+                    stack.extend(passage_child_keys(key, dim))
         return out
 
+    def leaves_containing(self, x: Rational, y: Rational, chart: int, t: Rational, lam: Rational) -> List[int]:
+        """The leaves whose closed box contains the configuration."""
+        X, chart, Tn, Lm = self._normalised(x, chart, t, lam)
+        Y = (Rational(y) + self.domain.size / 2) / self.domain.size
+        return [i for _, _, i in self._descend(X, chart, Tn, Lm, Y, Y)]
 
     def leaves_on_column(self, x: Rational, y_lo: Rational, y_hi: Rational, chart: int, t: Rational,
                          lam: Rational) -> List[int]:
         """The leaves whose closed box meets the segment ``{(x, y, chart, t, lam) : y_lo <= y <= y_hi}``
         (a vertical motion of the part at a fixed rotation and opening), top first."""
-        out = []
-        stack = [k for k in PASSAGE_ROOTS if (k[5] >> k[4]) == chart]
-        while stack:
-            key = stack.pop()
-            bb = self.bounds(key)
-            if not (bb[0] <= x <= bb[1] and bb[2] <= y_hi and y_lo <= bb[3] and bb[4] == chart and
-                    bb[5] <= t <= bb[6] and bb[7] <= lam <= bb[8]):
-                continue
-            if key in self.index:
-                out.append((bb[3], self.index[key]))
-            elif key in self.splits:
-                stack.extend(passage_child_keys(key, self.splits[key]))
-        out.sort(key=lambda z: -z[0])
-        return [i for _, i in out]
+        X, chart, Tn, Lm = self._normalised(x, chart, t, lam)
+        d = self.domain
+        ylo = (Rational(y_lo) + d.size / 2) / d.size
+        yhi = (Rational(y_hi) + d.size / 2) / d.size
+        out = self._descend(X, chart, Tn, Lm, ylo, yhi)
+        # Top first: by the box's upper edge (j + 1) / 2^Ly, compared exactly.
+        out.sort(key=lambda z: -Rational(z[1] + 1, 1 << z[0]))
+        return [i for _, _, i in out]
 
 
 def _pdtype(name: str):

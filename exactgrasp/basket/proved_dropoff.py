@@ -367,21 +367,29 @@ class _Search:
     # -- the lower flood ---------------------------------------------------------------------
     def _graph(self, eligible: np.ndarray, outer: bool, sources: Sequence[int]):
         """Adjacency of the eligible leaves, plus node ``n`` (virtual source) and, when
-        ``outer``, node ``n + 1`` (the outer region on the basket side)."""
+        ``outer``, node ``n + 1`` (the outer region on the basket side).
+
+        Read off the tree's adjacency rows (grouped by leaf already); the arcs into the outer
+        node are slotted in at the end of their rows (no sort)."""
         t = self.tree
         n = t.n
-        u, v = t.edges()
-        keep = eligible[u] & eligible[v]
-        us, vs = [u[keep], v[keep]], [v[keep], u[keep]]
-        src = np.asarray([i for i in sources if eligible[i]], dtype=np.int64)
-        us.append(np.full(len(src), n))
-        vs.append(src)
-        if outer:
-            ob = np.flatnonzero(eligible & t.boundary[:n] & t.upper_side[:n])
-            us += [np.full(len(ob), n + 1), ob]
-            vs += [ob, np.full(len(ob), n + 1)]
-        uu, vv = np.concatenate(us), np.concatenate(vs)
-        return csr_matrix((np.ones(len(uu), dtype=np.int8), (uu, vv)), shape=(n + 2, n + 2))
+        indptr, cols = t.graph(eligible[:n])
+        src = np.unique(np.asarray([i for i in sources if eligible[i]], dtype=np.int64))
+        ob = np.flatnonzero(eligible & t.boundary[:n] & t.upper_side[:n]) if outer else np.zeros(0, dtype=np.int64)
+        deg = np.diff(indptr)
+        extra = np.zeros(n, dtype=np.int64)
+        extra[ob] = 1
+        counts = np.concatenate([deg + extra, [len(src), len(ob)]])
+        ptr = np.zeros(n + 3, dtype=np.int64)
+        np.cumsum(counts, out=ptr[1:])
+        out = np.empty(int(ptr[-1]), dtype=np.int32)
+        # An old entry moves by the number of outer arcs slotted into the rows before its own.
+        shift = np.cumsum(extra) - extra
+        out[np.arange(len(cols), dtype=np.int64) + np.repeat(shift, deg)] = cols
+        out[ptr[ob + 1] - 1] = n + 1
+        out[ptr[n]:ptr[n + 1]] = src
+        out[ptr[n + 1]:ptr[n + 2]] = ob
+        return csr_matrix((np.ones(len(out), dtype=np.int8), out, ptr.astype(np.int32)), shape=(n + 2, n + 2))
 
     def eligible_lower(self, level: Rational) -> np.ndarray:
         t = self.tree
@@ -515,10 +523,9 @@ class _Search:
         if not ids:
             return 0
         if tube:
-            u, v = t.edges()
             on = np.zeros(t.n, dtype=bool)
             on[ids] = True
-            near = np.unique(np.concatenate([v[on[u]], u[on[v]]]))
+            near = np.unique(t.neighbours(np.asarray(ids, dtype=np.int64)))
             near = near[(t.cls[near] == MIXED) & (t.lam_lo[near] <= level) & ~on[near]]
             near = near[self._needs_v(near, level, leak)]
             ids += near.tolist()
@@ -612,11 +619,8 @@ class _Search:
         starts = [i for i in t.leaves_containing(*q1) if good[i]]
         if not starts:
             return None
-        u, v = t.edges()
-        keep = good[u] & good[v]
-        uu = np.concatenate([u[keep], v[keep]])
-        vv = np.concatenate([v[keep], u[keep]])
-        G = csr_matrix((np.ones(len(uu)), (uu, vv)), shape=(n, n))
+        indptr, cols = t.graph(good)
+        G = csr_matrix((np.ones(len(cols)), cols, indptr), shape=(n, n))
         dist, pred = dijkstra(G, directed=True, indices=starts[0], return_predecessors=True, unweighted=True)
         cand = np.flatnonzero(t.upper_target[:n] & good & np.isfinite(dist))
         if not len(cand):
@@ -666,23 +670,20 @@ class _Search:
             good = (t.cls[:n] == FREE) & (t.lam_hi[:n] <= lv)
             unit = max((lv - within) / 2, 1e-300)
             cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, self._extents(n) / unit))
-            u, v = t.edges()
             masks = []
             if tube_ids is not None:
                 tube = np.zeros(n, dtype=bool)
                 tube[tube_ids[tube_ids < n]] = True
                 tube &= t.alive[:n]
                 for _ring in range(2):
-                    tube[np.concatenate([v[tube[u]], u[tube[v]]])] = True
+                    tube[t.neighbours(np.flatnonzero(tube))] = True
                 tube[start] = True
                 masks.append(el & tube)
             masks.append(el)
             path = None
             for mask in masks:
-                keep = mask[u] & mask[v]
-                uu = np.concatenate([u[keep], v[keep]])
-                vv = np.concatenate([v[keep], u[keep]])
-                G = csr_matrix((cost[vv], (uu, vv)), shape=(n, n))
+                indptr, cols = t.graph(mask)
+                G = csr_matrix((cost[cols], cols, indptr), shape=(n, n))
                 dist, pred = dijkstra(G, directed=True, indices=start, return_predecessors=True)
                 if goal is None:
                     target = t.upper_target[:n]
