@@ -15,6 +15,15 @@ outcome, seconds, boxes, and how the proved opening compares with the water fill
 (direction and relative difference).  Its certificate is not written yet (no size column).
 
     python benchmarks/proved.py --drop-off --sizes 8 32 --budget 60 --out benchmarks/proved-dropoff.json
+
+``--against ROOT`` compares two checkouts in one run: per part, alternately, a fresh process
+on ``ROOT``'s code (``PYTHONPATH=ROOT``, e.g. main) and one on this checkout's proves the depth
+and the drop-off opening (CPU of each proof after a warm-up call, boxes, exact values); this
+checkout's depth certificate is verified.  The same scenes (this checkout's generator and
+examples) on both sides; the exact values must agree wherever both certify.
+
+    python benchmarks/proved.py --against /work/main --families convex convex-generic star star-generic \
+        --sizes 8 32 128 --budget 30 --out benchmarks/proved-against.json
 """
 from __future__ import annotations
 
@@ -34,14 +43,88 @@ from exactgrasp.verify import verify  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _cases(sizes):
+def _cases(sizes, families=("convex", "star")):
     import scenes
 
     for p in sorted((ROOT / "examples").glob("*.json")):
         yield p.stem, json.loads(p.read_text())
-    for fam in ("convex", "star"):
-        for n in sizes:
+    for n in sizes:
+        for fam in families:
             yield f"{fam}-{n}", scenes.scene_input(scenes.make_scene(fam, n, 0))
+
+
+def _text(x):
+    if x is None:
+        return None
+    return x.to_text() if hasattr(x, "to_text") else str(x)
+
+
+def measure_both(data, budget, verify_certificate):
+    """One process's row of ``--against``: the proved depth and drop-off of one part (exact text)."""
+    import exactgrasp.basket.proved  # noqa: F401  (imports outside the timed calls)
+    import exactgrasp.basket.proved_dropoff  # noqa: F401
+    import scipy.sparse.csgraph  # noqa: F401
+
+    s = exactgrasp.problem_of(exactgrasp.load_scene(data))
+    out = {}
+    if not exactgrasp.depth(s, fast=True).basket:
+        return {"basket": False}
+    t0 = time.process_time()
+    r = exactgrasp.depth(s, budget_seconds=budget)
+    e = r.escape
+    out["depth"] = {"cpu": time.process_time() - t0, "certified": e.certified, "caged": e.caged, "boxes": e.boxes,
+                    "value": _text(r.depth), "lower": _text(e.lower), "upper": _text(e.upper), "budget": e.budget}
+    if verify_certificate:
+        rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
+        out["depth"]["verdict"] = rep.verdict if rep.ok else "rejected"
+    exactgrasp.drop_off(s, fast=True)
+    t0 = time.process_time()
+    r = exactgrasp.drop_off(s, budget_seconds=budget)
+    p = r.passage
+    out["sigma1"] = {"cpu": time.process_time() - t0, "certified": p.certified, "boxes": p.boxes,
+                     "value": _text(p.sigma1), "lower": _text(p.lower), "upper": _text(p.upper), "budget": p.budget}
+    return out
+
+
+def main_against(args):
+    import subprocess
+
+    rows = []
+    for name, data in _cases(args.sizes, args.families):
+        row = {"name": name}
+        for side, root in (("other", args.against), ("this", str(ROOT))):
+            env = dict(os.environ, PYTHONPATH=root)
+            cmd = [sys.executable, os.path.abspath(__file__), "--one", json.dumps(data), "--budget", str(args.budget)]
+            if side == "this":
+                cmd.append("--verify")
+            proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
+            lines = proc.stdout.strip().splitlines()
+            row[side] = json.loads(lines[-1]) if proc.returncode == 0 and lines else {"error": proc.stderr[-400:]}
+            row[side]["load"] = os.getloadavg()[0]
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    print("| part | proof | other: CPU s / boxes | this: CPU s / boxes | outcome |")
+    print("|---|---|---|---|---|")
+    for row in rows:
+        for what in ("depth", "sigma1"):
+            a, b = row["other"].get(what), row["this"].get(what)
+            if a is None or b is None:
+                print(f"| {row['name']} | {what} | {row['other'].get('error', 'not a basket')[:40]} | "
+                      f"{row['this'].get('error', 'not a basket')[:40]} | |")
+                continue
+            if a["certified"] and b["certified"]:
+                outcome = "same, certified" if a["value"] == b["value"] else "DIFFERENT"
+            elif b["certified"]:
+                outcome = "this certifies, other stopped"
+            elif a["certified"]:
+                outcome = "other certifies, this stopped"
+            else:
+                outcome = f"both stopped ({a['budget']} / {b['budget']})"
+            if what == "depth" and b.get("verdict"):
+                outcome += f"; certificate {b['verdict']}"
+            print(f"| {row['name']} | {what} | {a['cpu']:.2f} / {a['boxes']} | {b['cpu']:.2f} / {b['boxes']} | {outcome} |")
+    if args.out:
+        Path(args.out).write_text(json.dumps(rows, indent=1) + "\n")
 
 
 def measure(name, data, budget):
@@ -104,7 +187,7 @@ def main_drop_off(args):
     from tqdm import tqdm
 
     rows = [measure_drop_off(name, data, args.budget)
-            for name, data in tqdm(list(_cases(args.sizes)), desc="proved drop-off", unit="part")]
+            for name, data in tqdm(list(_cases(args.sizes, args.families)), desc="proved drop-off", unit="part")]
     print("| part | n | outcome | sigma0 | water filling | proved sigma1 | bracket | vs water filling | "
           "fast CPU s | proof CPU s | boxes |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -128,12 +211,22 @@ def main(argv=None):
     ap.add_argument("--budget", type=float, default=60.0, help="the proof's wall-clock budget per part")
     ap.add_argument("--out", default=None)
     ap.add_argument("--drop-off", action="store_true", help="measure the proved drop-off opening instead")
+    ap.add_argument("--families", nargs="*", default=["convex", "star"], help="scenes.py families")
+    ap.add_argument("--against", default=None, metavar="ROOT",
+                    help="compare with the checkout at ROOT (depth and drop-off, fresh processes, alternately)")
+    ap.add_argument("--one", default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--verify", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.one is not None:
+        print(json.dumps(measure_both(json.loads(args.one), args.budget, args.verify)))
+        return None
+    if args.against:
+        return main_against(args)
     if args.drop_off:
         return main_drop_off(args)
     from tqdm import tqdm
 
-    cases = list(_cases(args.sizes))
+    cases = list(_cases(args.sizes, args.families))
     rows = []
     for name, data in tqdm(cases, desc="proved escape", unit="part"):
         rows.append(measure(name, data, args.budget))

@@ -44,9 +44,10 @@ it touches the boundary of ``D`` or may contain a configuration with the part wh
 both fingers.
 
 Storage is in numpy arrays (keys, classes, heights, targets, the coordinate to split next) and
-an undirected edge list of *adjacent* leaves (closed boxes sharing a point, across the chart
-seam too), so that the searches of :mod:`exactgrasp.basket.proved` run as sparse-graph
-traversals.
+the *adjacency* of the leaves (closed boxes sharing a point, across the chart seam too), one
+row of neighbours per leaf (:class:`Adjacency`): a split reads and extends only the rows of
+the boxes involved, and the searches of :mod:`exactgrasp.basket.proved` read their sparse
+graphs off the rows.
 """
 from __future__ import annotations
 
@@ -60,7 +61,7 @@ from ..geometry.polygon import Polygon
 from ..geometry.problem import Problem
 from ..numbers import Rational
 
-__all__ = ["BoxTree", "FREE", "BLOCKED", "MIXED", "Domain", "sqrt_upper", "rotation_of", "X", "Y", "T",
+__all__ = ["Adjacency", "BoxTree", "FREE", "BLOCKED", "MIXED", "Domain", "sqrt_upper", "rotation_of", "X", "Y", "T",
            "MAX_LEVEL"]
 
 FREE, BLOCKED, MIXED = 1, 2, 0
@@ -199,7 +200,19 @@ class Adjacency:
     boxes involved -- never a scan of every edge.  An arc to a box split since is *stale*: it
     stays in its row until the row is laid out again (then it is dropped) and every reader
     filters it against ``alive``.  The searches' graphs are read off the rows in node order,
-    already grouped as compressed sparse rows (no sort).
+    already grouped as compressed sparse rows (no sort).  Storage only: which boxes are
+    adjacent is decided by the trees (``_touch``, ``proofs/box_filter.md``,
+    ``proofs/passage.md``).
+
+    Examples
+    --------
+    >>> alive = np.array([True, True, True, False])
+    >>> a = Adjacency()
+    >>> a.add(np.array([0, 0, 1]), np.array([1, 3, 2]), alive)
+    >>> sorted(a.neighbours(np.array([0, 1]), alive).tolist())   # the arc 0 - 3 is stale
+    [0, 1, 2]
+    >>> [e.tolist() for e in a.edges(alive)]
+    [[0, 1], [1, 2]]
     """
 
     def __init__(self, pool: int = 1 << 18) -> None:
@@ -387,8 +400,9 @@ class BoxTree:
     A box is a key ``(Lx, I, Ly, J, Lt, K)``: ``cx`` cell ``I`` of ``2^Lx``, ``cy`` cell ``J`` of
     ``2^Ly``, angular cell ``K`` of ``2^(Lt+1)`` over both charts (chart ``K >> Lt``).  Leaves
     have integer ids into the arrays of ``_FIELDS``; ``hint`` is the coordinate whose halving
-    helps the classification most, ``thint`` the one for the target tests.  ``edges`` lists
-    adjacent pairs (stale pairs of split boxes are dropped by :meth:`edges`).
+    helps the classification most, ``thint`` the one for the target tests.  ``adj`` holds the
+    leaves' adjacency (:meth:`edges` lists the adjacent pairs, :meth:`neighbours` and
+    :meth:`graph` read rows of it).
     """
 
     def __init__(self, problem: Problem, domain: Optional[Domain] = None) -> None:
