@@ -1081,14 +1081,14 @@ class PassageTree:
         for shift in (0, 1, -1):
             ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
         ok &= ang
-        cross_line = self.upper_side[a] != self.upper_side[b]
-        if cross_line.any():
+        cross = np.flatnonzero(ok & (self.upper_side[a] != self.upper_side[b]))
+        if len(cross):
             # Dyadic bounds with few bits: exact in double precision.
-            xa0, xa1, la0, la1 = self.float_bounds(a)
-            xb0, xb1, lb0, lb1 = self.float_bounds(b)
+            xa0, xa1, la0, la1 = self.float_bounds(a[cross])
+            xb0, xb1, lb0, lb1 = self.float_bounds(b[cross])
             A0, A1 = np.maximum(xa0, xb0), np.minimum(xa1, xb1)
             L1 = np.minimum(la1, lb1)
-            ok &= ~cross_line | ((A1 > 0) & (A0 < L1))
+            ok[cross] = (A1 > 0) & (A0 < L1)
         return ok
 
     def uniform(self, rounds: int, dims: Sequence[int] = (PX, PY, PT, PL)) -> None:
