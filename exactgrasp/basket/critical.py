@@ -181,7 +181,7 @@ def _contour_stationary(problem: Problem, tracer: ContourTracer, x1_y: Any, s2: 
 def _off_unit(num, den, r) -> bool:
     """Whether ``num(r) / den(r)`` is proved outside ``[0, 1]`` by an arb enclosure of ``r``
     (``False`` when the enclosure does not decide it: the caller then decides exactly)."""
-    v = ball_ratfun(list(num) or [0], list(den), Ball.float(r)).v
+    v = ball_ratfun(list(num) or [0], list(den), r if type(r) is Ball else Ball.float(r)).v
     # arb comparisons hold only when certain: an undecided (or unbounded) enclosure is False.
     return bool(v < 0 or v > 1)
 
