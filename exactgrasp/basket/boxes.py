@@ -44,9 +44,10 @@ it touches the boundary of ``D`` or may contain a configuration with the part wh
 both fingers.
 
 Storage is in numpy arrays (keys, classes, heights, targets, the coordinate to split next) and
-an undirected edge list of *adjacent* leaves (closed boxes sharing a point, across the chart
-seam too), so that the searches of :mod:`exactgrasp.basket.proved` run as sparse-graph
-traversals.
+the *adjacency* of the leaves (closed boxes sharing a point, across the chart seam too), one
+row of neighbours per leaf (:class:`Adjacency`): a split reads and extends only the rows of
+the boxes involved, and the searches of :mod:`exactgrasp.basket.proved` read their sparse
+graphs off the rows.
 """
 from __future__ import annotations
 
@@ -60,7 +61,7 @@ from ..geometry.polygon import Polygon
 from ..geometry.problem import Problem
 from ..numbers import Rational
 
-__all__ = ["BoxTree", "FREE", "BLOCKED", "MIXED", "Domain", "sqrt_upper", "rotation_of", "X", "Y", "T",
+__all__ = ["Adjacency", "BoxTree", "FREE", "BLOCKED", "MIXED", "Domain", "sqrt_upper", "rotation_of", "X", "Y", "T",
            "MAX_LEVEL"]
 
 FREE, BLOCKED, MIXED = 1, 2, 0
@@ -182,15 +183,179 @@ _FIELDS = ("Lx", "Ly", "Lt", "I", "J", "K", "cls", "cylo", "cyhi", "lower_target
            "hint", "thint", "born")
 
 
+def _ranges(starts: np.ndarray, lens: np.ndarray) -> np.ndarray:
+    """The positions ``starts[k] .. starts[k] + lens[k] - 1`` for every ``k``, concatenated."""
+    total = int(lens.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.int64)
+    offs = np.cumsum(lens) - lens
+    return np.repeat(starts - offs, lens) + np.arange(total, dtype=np.int64)
+
+
+class Adjacency:
+    """The undirected adjacency of a tree's leaves, one row of neighbour ids per node.
+
+    Rows live in one pooled array, each with spare room (half its live length again when it
+    is laid out), so adding arcs costs their number and a split touches only the rows of the
+    boxes involved -- never a scan of every edge.  An arc to a box split since is *stale*: it
+    stays in its row until the row is laid out again (then it is dropped) and every reader
+    filters it against ``alive``.  The searches' graphs are read off the rows in node order,
+    already grouped as compressed sparse rows (no sort).  Storage only: which boxes are
+    adjacent is decided by the trees (``_touch``, ``proofs/box_filter.md``,
+    ``proofs/passage.md``).
+
+    Examples
+    --------
+    >>> alive = np.array([True, True, True, False])
+    >>> a = Adjacency()
+    >>> a.add(np.array([0, 0, 1]), np.array([1, 3, 2]), alive)
+    >>> sorted(a.neighbours(np.array([0, 1]), alive).tolist())   # the arc 0 - 3 is stale
+    [0, 1, 2]
+    >>> [e.tolist() for e in a.edges(alive)]
+    [[0, 1], [1, 2]]
+    """
+
+    def __init__(self, pool: int = 1 << 18) -> None:
+        self._min_pool = pool
+        self.start = np.zeros(1024, dtype=np.int64)
+        self.deg = np.zeros(1024, dtype=np.int64)
+        self.cap = np.zeros(1024, dtype=np.int64)
+        # int32 ids: the pool is the largest array of a long proof (2^31 leaves are far beyond
+        # any box budget).
+        self.pool = np.zeros(pool, dtype=np.int32)
+        self.end = 0
+        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+
+    def _nodes(self, n: int) -> None:
+        cap = len(self.start)
+        if n <= cap:
+            return
+        new = max(n, 2 * cap)
+        for name in ("start", "deg", "cap"):
+            b = np.zeros(new, dtype=np.int64)
+            b[:cap] = getattr(self, name)
+            setattr(self, name, b)
+
+    def _gather(self, rows: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """The live arcs of ``rows`` and their live lengths (stale arcs dropped), grouped by row."""
+        old = self.pool[_ranges(self.start[rows], self.deg[rows])]
+        owner = np.repeat(np.arange(len(rows), dtype=np.int64), self.deg[rows])
+        keep = alive[old]
+        return old[keep], np.bincount(owner[keep], minlength=len(rows)).astype(np.int64)
+
+    def _make_room(self, rows: np.ndarray, counts: np.ndarray, alive: np.ndarray) -> None:
+        """Room for ``counts[k]`` more arcs in each row ``rows[k]`` (distinct): the rows that lack
+        it are laid out again at the pool's end (stale arcs dropped, half again as much room),
+        or, when the pool is full, every live row is repacked into a fresh pool."""
+        over = self.deg[rows] + counts > self.cap[rows]
+        if not over.any():
+            return
+        r, extra = rows[over], counts[over]
+        if self.deg[r].any():
+            old, deg = self._gather(r, alive)
+        else:
+            # New boxes only (the children of a split): nothing to carry over.
+            old, deg = np.zeros(0, dtype=np.int32), np.zeros(len(r), dtype=np.int64)
+        cap = np.maximum(4, (3 * (deg + extra)) // 2 + 2)
+        need = int(cap.sum())
+        if self.end + need > len(self.pool):
+            self._repack(alive, rows, counts)
+            return
+        start = self.end + np.cumsum(cap) - cap
+        self.pool[_ranges(start, deg)] = old
+        self.start[r], self.cap[r], self.deg[r] = start, cap, deg
+        self.end += need
+
+    def _repack(self, alive: np.ndarray, rows: np.ndarray, counts: np.ndarray) -> None:
+        """A fresh pool holding the live rows (stale arcs dropped), each with room for a quarter
+        more and row ``rows[k]`` for ``counts[k]`` more besides."""
+        self._nodes(len(alive))
+        n = len(alive)
+        mark = alive & (self.cap[:n] > 0)
+        mark[rows] = True
+        live = np.flatnonzero(mark)
+        old, deg = self._gather(live, alive)
+        extra = np.zeros(n, dtype=np.int64)
+        extra[rows] = counts
+        want = deg + extra[live]
+        cap = want + np.maximum(2, want // 4)
+        total = int(cap.sum())
+        # Room to grow by twice as much again, and the pool never shrinks by a repack: repacks
+        # stay rare (each costs the live arcs once), amortised O(1) per arc.
+        pool = np.zeros(max(self._min_pool, 3 * total, len(self.pool)), dtype=np.int32)
+        start = np.cumsum(cap) - cap
+        pool[_ranges(start, deg)] = old
+        dead = np.flatnonzero(~alive & (self.cap[:n] > 0))
+        self.start[dead] = self.deg[dead] = self.cap[dead] = 0
+        self.start[live], self.cap[live], self.deg[live] = start, cap, deg
+        self.pool, self.end = pool, total
+
+    def add(self, u: np.ndarray, v: np.ndarray, alive: np.ndarray) -> None:
+        """Add the undirected edges ``u[k] -- v[k]`` (new ones; ``alive`` the leaves' mask)."""
+        if len(u) == 0:
+            return
+        src = np.concatenate([u, v]).astype(np.int64)
+        dst = np.concatenate([v, u]).astype(np.int64)
+        self._nodes(max(int(src.max()) + 1, len(alive)))
+        order = np.argsort(src, kind="stable")
+        src, dst = src[order], dst[order]
+        first = np.flatnonzero(np.concatenate([[True], src[1:] != src[:-1]]))
+        rows = src[first]
+        counts = np.diff(np.append(first, len(src)))
+        self._make_room(rows, counts, alive)
+        rank = np.arange(len(src), dtype=np.int64) - np.repeat(first, counts)
+        self.pool[self.start[src] + self.deg[src] + rank] = dst
+        self.deg[rows] += counts
+        self._edges = None
+
+    def arcs(self, ids: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """``(src, dst)``: the arcs from the nodes ``ids`` to live nodes, grouped by ``ids``' order."""
+        ids = np.asarray(ids, dtype=np.int64)
+        self._nodes(len(alive))
+        deg = self.deg[ids]
+        dst = self.pool[_ranges(self.start[ids], deg)]
+        src = np.repeat(ids, deg)
+        keep = alive[dst]
+        return src[keep], dst[keep]
+
+    def neighbours(self, ids: np.ndarray, alive: np.ndarray) -> np.ndarray:
+        """The live neighbours of the nodes ``ids`` (with repeats)."""
+        return self.arcs(ids, alive)[1]
+
+    def csr(self, mask: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """``(indptr, indices)`` of the graph on the nodes of ``mask`` (``len(mask)`` rows)."""
+        m = len(mask)
+        ids = np.flatnonzero(mask)
+        src, dst = self.arcs(ids, alive)
+        keep = mask[dst]
+        src, dst = src[keep], dst[keep]
+        indptr = np.zeros(m + 1, dtype=np.int64)
+        np.cumsum(np.bincount(src, minlength=m), out=indptr[1:])
+        return indptr, dst
+
+    def edges(self, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """The live undirected edges ``(u, v)``, each once (``u < v``)."""
+        if self._edges is None:
+            self._nodes(len(alive))
+            src, dst = self.arcs(np.flatnonzero(alive & (self.cap[:len(alive)] > 0)), alive)
+            keep = src < dst
+            self._edges = (src[keep], dst[keep].astype(np.int64))
+        return self._edges
+
+
 def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndarray:
     """Split the leaves ``ids`` of ``tree`` (a :class:`BoxTree` or :class:`PassageTree`) along
     ``dims``; ``keys`` holds their integer keys as (level, index) column pairs, one per
     coordinate.  Returns the children (two per box, in order), linked to each other and to the
     parents' neighbours they touch (``tree._touch``, which holds each tree's own adjacency rule).
+
+    Only the parents' own rows of the adjacency are read: the cost is that of the boxes
+    involved, not of the whole subdivision.
     """
-    u, v = tree.edges()
     parents = np.zeros(tree.n, dtype=bool)
     parents[ids] = True
+    # Every edge at a parent: once from each parent end (an edge between two parents twice).
+    x, y = tree.adj.arcs(ids, tree.alive)
     kids = np.repeat(keys, 2, axis=0)
     half = np.tile(np.array([0, 1], dtype=np.int64), len(ids))
     dd = np.repeat(dims, 2)
@@ -198,33 +363,34 @@ def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndar
         sel = dd == dim
         kids[sel, 2 * dim] += 1
         kids[sel, 2 * dim + 1] = kids[sel, 2 * dim + 1] * 2 + half[sel]
-    for key, dim in zip(map(tuple, keys.tolist()), dims.tolist()):
-        tree.splits[key] = dim
-        del tree.index[key]
+    split_keys = list(map(tuple, keys.tolist()))
+    tree.splits.update(zip(split_keys, dims.tolist()))
+    index = tree.index
+    for key in split_keys:
+        del index[key]
     tree.alive[ids] = False
     child = tree._add(kids)
     tree.born[child] = dd
     base = np.full(tree.n, -1, dtype=np.int64)
     base[ids] = child[::2]
-    tree._add_edges(child[::2], child[1::2])
-    mask = parents[u] | parents[v]
-    pu, pv = u[mask], v[mask]
-    swap = ~parents[pu]
-    x = np.where(swap, pv, pu)
-    y = np.where(swap, pu, pv)
+    us, vs = [child[::2]], [child[1::2]]
     both = parents[y]
     xa, ya = x[~both], y[~both]
     cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
     cv = np.repeat(ya, 2)
     ok = tree._touch(cu, cv)
-    tree._add_edges(cu[ok], cv[ok])
+    us.append(cu[ok])
+    vs.append(cv[ok])
     xb, yb = x[both], y[both]
+    one = xb < yb
+    xb, yb = xb[one], yb[one]
     if len(xb):
         cu = np.repeat(base[xb], 4) + np.tile(np.array([0, 0, 1, 1]), len(xb))
         cv = np.repeat(base[yb], 4) + np.tile(np.array([0, 1, 0, 1]), len(xb))
         ok = tree._touch(cu, cv)
-        tree._add_edges(cu[ok], cv[ok])
-    tree._edges = None
+        us.append(cu[ok])
+        vs.append(cv[ok])
+    tree.adj.add(np.concatenate(us), np.concatenate(vs), tree.alive)
     return child
 
 
@@ -234,8 +400,9 @@ class BoxTree:
     A box is a key ``(Lx, I, Ly, J, Lt, K)``: ``cx`` cell ``I`` of ``2^Lx``, ``cy`` cell ``J`` of
     ``2^Ly``, angular cell ``K`` of ``2^(Lt+1)`` over both charts (chart ``K >> Lt``).  Leaves
     have integer ids into the arrays of ``_FIELDS``; ``hint`` is the coordinate whose halving
-    helps the classification most, ``thint`` the one for the target tests.  ``edges`` lists
-    adjacent pairs (stale pairs of split boxes are dropped by :meth:`edges`).
+    helps the classification most, ``thint`` the one for the target tests.  ``adj`` holds the
+    leaves' adjacency (:meth:`edges` lists the adjacent pairs, :meth:`neighbours` and
+    :meth:`graph` read rows of it).
     """
 
     def __init__(self, problem: Problem, domain: Optional[Domain] = None) -> None:
@@ -261,12 +428,11 @@ class BoxTree:
         self.index: Dict[Key, int] = {}
         #: Internal nodes: key -> the coordinate it was split along.
         self.splits: Dict[Key, int] = {}
-        self._eu: List[np.ndarray] = []
-        self._ev: List[np.ndarray] = []
-        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+        #: The leaves' adjacency (:class:`Adjacency`).
+        self.adj = Adjacency()
         self._tracked: Dict[Tuple, Tuple[int, List[int]]] = {}
         ids = self._add(np.array(ROOTS, dtype=np.int64))
-        self._add_edges(np.array([ids[0]]), np.array([ids[1]]))
+        self.adj.add(np.array([ids[0]]), np.array([ids[1]]), self.alive)
 
     # -- storage -----------------------------------------------------------------------------
     def _grow(self, need: int) -> None:
@@ -296,27 +462,22 @@ class BoxTree:
             self.cylo[sl], self.cyhi[sl] = lo, hi
             self.hint[sl], self.thint[sl] = hint, thint
         self.alive[ids] = True
-        for idx, key in zip(ids.tolist(), map(tuple, keys.tolist())):
-            self.index[key] = idx
+        self.index.update(zip(map(tuple, keys.tolist()), ids.tolist()))
         self.n += m
         return ids
 
-    def _add_edges(self, u: np.ndarray, v: np.ndarray) -> None:
-        if len(u):
-            self._eu.append(u.astype(np.int64))
-            self._ev.append(v.astype(np.int64))
-            self._edges = None
-
     def edges(self) -> Tuple[np.ndarray, np.ndarray]:
         """The live adjacent pairs ``(u, v)`` (each once)."""
-        if self._edges is None or len(self._eu) > 1:
-            u = np.concatenate(self._eu) if self._eu else np.zeros(0, dtype=np.int64)
-            v = np.concatenate(self._ev) if self._ev else np.zeros(0, dtype=np.int64)
-            live = self.alive[u] & self.alive[v]
-            u, v = u[live], v[live]
-            self._eu, self._ev = [u], [v]
-            self._edges = (u, v)
-        return self._edges
+        return self.adj.edges(self.alive[:self.n])
+
+    def neighbours(self, ids) -> np.ndarray:
+        """The leaves adjacent to the leaves ``ids`` (with repeats; ``ids`` themselves may recur)."""
+        return self.adj.neighbours(np.asarray(ids, dtype=np.int64), self.alive[:self.n])
+
+    def graph(self, mask: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """``(indptr, indices)``: the adjacency restricted to the leaves of ``mask`` (over ids
+        ``0 .. len(mask) - 1``), as compressed sparse rows."""
+        return self.adj.csr(mask & self.alive[:len(mask)], self.alive[:len(mask)])
 
     def key(self, idx: int) -> Key:
         return (int(self.Lx[idx]), int(self.I[idx]), int(self.Ly[idx]), int(self.J[idx]), int(self.Lt[idx]),
@@ -397,31 +558,35 @@ class BoxTree:
             px = bx + co * vx + si * vy
             py = by - si * vx + co * vy
             A, E, E2, Nlen = self._poly_arrays[f]
-            # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.
+            # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.  With
+            # n = rot90(e) = (-e_y, e_x): R_m n = (-(R_m e)_y, (R_m e)_x), so |w_x| = |w'_y| and
+            # |w_y| = |w'_x| (the same doubles: negation and commutation are exact).
             dx = px[:, None] - A[None, :, 0]
             dy = py[:, None] - A[None, :, 1]
             ex, ey = E[None, :, 0], E[None, :, 1]
-            nx, ny = -ey, ex
-            G = nx * dx + ny * dy
+            G = np.abs(-ey * dx + ex * dy)
             S = ex * dx + ey * dy
-            wnx = co[:, None] * nx - si[:, None] * ny
-            wny = si[:, None] * nx + co[:, None] * ny
-            wex = co[:, None] * ex - si[:, None] * ey
-            wey = si[:, None] * ex + co[:, None] * ey
+            aex = np.abs(co[:, None] * ex - si[:, None] * ey)
+            aey = np.abs(si[:, None] * ex + co[:, None] * ey)
             rot = dth[:, None] * Nlen[None, :] * lever[:, None]
-            rg = np.abs(wnx) * ax[:, None] + np.abs(wny) * ay[:, None] + rot
-            rs = np.abs(wex) * ax[:, None] + np.abs(wey) * ay[:, None] + rot
             tol = err * (Nlen[None, :] + 1.0)
-            meets = (np.abs(G) <= rg + tol) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
+            rg = aey * ax[:, None] + aex * ay[:, None] + rot
+            rg += tol
+            rs = aex * ax[:, None] + aey * ay[:, None] + rot
+            meets = (G <= rg) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
             missed = ~meets.any(axis=1)
-            inside = _inside(px, py, A, E)
+            # The crossing test only where it decides (every edge missed).
+            inside = np.zeros(n, dtype=bool)
+            sel = np.flatnonzero(missed)
+            if len(sel):
+                inside[sel] = _inside(px[sel], py[sel], A, E)
             free &= missed & ~inside
             blocked |= missed & inside
             # Which half-width to halve: the largest share of r over the undecided edges.
-            wsum = np.where(meets, 1.0, 0.0)
-            contrib[:, 0] += (wsum * np.abs(wnx)).sum(axis=1) * ax
-            contrib[:, 1] += (wsum * np.abs(wny)).sum(axis=1) * ay
-            contrib[:, 2] += (wsum * rot).sum(axis=1)
+            wsum = meets.astype(np.float64)
+            contrib[:, 0] += np.einsum("ij,ij->i", wsum, aey) * ax
+            contrib[:, 1] += np.einsum("ij,ij->i", wsum, aex) * ay
+            contrib[:, 2] += np.einsum("ij,ij->i", wsum, rot)
         cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
         hint = np.argmax(contrib, axis=1).astype(np.int8)
         lower = np.ones(n, dtype=bool)
@@ -432,20 +597,21 @@ class BoxTree:
             V = self._verts[f]
             rot = dth[:, None] * self._vlen[f][None, :]
             # World vertex positions at the centre: c + R_m (v - b).
-            vx_ = cx[:, None] + co[:, None] * V[None, :, 0] - si[:, None] * V[None, :, 1]
             vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
-            ylo = vy_ - ay[:, None] - rot
-            yhi = vy_ + ay[:, None] + rot
-            xlo = vx_ - ax[:, None] - rot
-            xhi = vx_ + ax[:, None] + rot
             xf, yf = float(self.x[f][0]), float(self.x[f][1])
-            lower &= ylo.max(axis=1) < yf + err
-            below = yhi.max(axis=1) < yf - err
-            beside = (xhi.max(axis=1) < xf - err) | (xlo.min(axis=1) > xf + err)
-            upper &= below | beside
+            lower &= (vy_ - ay[:, None] - rot).max(axis=1) < yf + err
+            # Only a free box can be an upper target: the x extents for those alone.
+            up = np.flatnonzero(upper)
+            if len(up):
+                r_, ax_ = rot[up], ax[up][:, None]
+                vx_ = cx[up][:, None] + co[up][:, None] * V[None, :, 0] - si[up][:, None] * V[None, :, 1]
+                below = (vy_[up] + ay[up][:, None] + r_).max(axis=1) < yf - err
+                beside = ((vx_ + ax_ + r_).max(axis=1) < xf - err) | ((vx_ - ax_ - r_).min(axis=1) > xf + err)
+                upper[up] = below | beside
             tcontrib[:, 0] += ax
             tcontrib[:, 1] += ay
-            tcontrib[:, 2] += rot.max(axis=1)
+            # max_v (dth |v - b|) = dth max_v |v - b| (rounding is monotone).
+            tcontrib[:, 2] += dth * self._vlen[f].max()
         lower |= touches
         thint = np.argmax(tcontrib, axis=1).astype(np.int8)
         return cls, lower, upper, cylo, cyhi, hint, thint
@@ -711,18 +877,13 @@ class PassageTree:
             setattr(self, name, np.zeros(1024, dtype=_pdtype(name)))
         self.index: Dict[PKey, int] = {}
         self.splits: Dict[PKey, int] = {}
-        # The edge list: one growing buffer (no concatenation per split), compacted in place
-        # of a fresh buffer when edges() drops the pairs with a dead end (arrays handed out
-        # earlier stay valid).
-        self._EU = np.zeros(4096, dtype=np.int64)
-        self._EV = np.zeros(4096, dtype=np.int64)
-        self._ne = 0
-        self._edges: Optional[Tuple[np.ndarray, np.ndarray]] = None
+        #: The leaves' adjacency (:class:`Adjacency`; the gap rule applied when arcs are added).
+        self.adj = Adjacency()
         ids = self._add(np.array(PASSAGE_ROOTS, dtype=np.int64))
         a = np.array([0, 0, 0, 1, 1, 2], dtype=np.int64)
         c = np.array([1, 2, 3, 2, 3, 3], dtype=np.int64)
         ok = self._touch(ids[a], ids[c])
-        self._add_edges(ids[a][ok], ids[c][ok])
+        self.adj.add(ids[a][ok], ids[c][ok], self.alive)
 
     # -- storage ---------------------------------------------------------------------------
     def _grow(self, need: int) -> None:
@@ -749,40 +910,16 @@ class PassageTree:
             (self.cls[sl], self.lower_target[sl], self.upper_target[sl], self.lam_lo[sl], self.lam_hi[sl],
              self.hint[sl], self.upper_side[sl], self.boundary[sl]) = out
         self.alive[ids] = True
-        for idx, key in zip(ids.tolist(), map(tuple, keys.tolist())):
-            self.index[key] = idx
+        self.index.update(zip(map(tuple, keys.tolist()), ids.tolist()))
         self.n += m
         return ids
 
-    def _add_edges(self, u: np.ndarray, v: np.ndarray) -> None:
-        m = len(u)
-        if m:
-            need = self._ne + m
-            if need > len(self._EU):
-                cap = max(need, 2 * len(self._EU))
-                for name in ("_EU", "_EV"):
-                    b = np.zeros(cap, dtype=np.int64)
-                    b[:self._ne] = getattr(self, name)[:self._ne]
-                    setattr(self, name, b)
-            self._EU[self._ne:need] = u
-            self._EV[self._ne:need] = v
-            self._ne = need
-            self._edges = None
-
     def edges(self) -> Tuple[np.ndarray, np.ndarray]:
         """The live adjacent pairs ``(u, v)`` (each once; the gap rule applied)."""
-        if self._edges is None:
-            u, v = self._EU[:self._ne], self._EV[:self._ne]
-            live = self.alive[u] & self.alive[v]
-            if not live.all():
-                k = int(np.count_nonzero(live))
-                EU = np.zeros(max(4096, 2 * k), dtype=np.int64)
-                EV = np.zeros(max(4096, 2 * k), dtype=np.int64)
-                EU[:k] = u[live]
-                EV[:k] = v[live]
-                self._EU, self._EV, self._ne = EU, EV, k
-            self._edges = (self._EU[:self._ne], self._EV[:self._ne])
-        return self._edges
+        return self.adj.edges(self.alive[:self.n])
+
+    neighbours = BoxTree.neighbours
+    graph = BoxTree.graph
 
     def key(self, idx: int) -> PKey:
         return tuple(int(getattr(self, f)[idx]) for f in ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q"))
@@ -944,14 +1081,14 @@ class PassageTree:
         for shift in (0, 1, -1):
             ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
         ok &= ang
-        cross_line = self.upper_side[a] != self.upper_side[b]
-        if cross_line.any():
+        cross = np.flatnonzero(ok & (self.upper_side[a] != self.upper_side[b]))
+        if len(cross):
             # Dyadic bounds with few bits: exact in double precision.
-            xa0, xa1, la0, la1 = self.float_bounds(a)
-            xb0, xb1, lb0, lb1 = self.float_bounds(b)
+            xa0, xa1, la0, la1 = self.float_bounds(a[cross])
+            xb0, xb1, lb0, lb1 = self.float_bounds(b[cross])
             A0, A1 = np.maximum(xa0, xb0), np.minimum(xa1, xb1)
             L1 = np.minimum(la1, lb1)
-            ok &= ~cross_line | ((A1 > 0) & (A0 < L1))
+            ok[cross] = (A1 > 0) & (A0 < L1)
         return ok
 
     def uniform(self, rounds: int, dims: Sequence[int] = (PX, PY, PT, PL)) -> None:
@@ -961,41 +1098,63 @@ class PassageTree:
                 leaves = self.leaves()
                 self.split(leaves, np.full(len(leaves), dim))
 
-    def leaves_containing(self, x: Rational, y: Rational, chart: int, t: Rational, lam: Rational) -> List[int]:
-        """The leaves whose closed box contains the configuration."""
+    def _normalised(self, x, chart: int, t, lam) -> Tuple:
+        """The point's coordinates in units of the root boxes (``x``, ``t`` and ``lambda`` in
+        ``[0, 1]`` over the domain): a box at level ``L`` with index ``i`` holds the coordinate
+        ``u`` exactly when ``i <= u 2^L <= i + 1`` (the exact bounds test, on integers)."""
+        d = self.domain
+        return ((Rational(x) - d.x0) / d.size, chart, (Rational(t) + 1) / 2, (Rational(lam) - 1) / d.width)
+
+    def _descend(self, X, chart: int, Tn, Lm, ylo, yhi) -> List[Tuple[int, int]]:
+        """``(J, id)`` of the leaves whose closed box holds the point ``(X, chart, Tn, Lm)``
+        (normalised) and meets the normalised heights ``[ylo, yhi]``."""
         out = []
         stack = [k for k in PASSAGE_ROOTS if (k[5] >> k[4]) == chart]
+        index, splits = self.index, self.splits
         while stack:
             key = stack.pop()
-            bb = self.bounds(key)
-            if not (bb[0] <= x <= bb[1] and bb[2] <= y <= bb[3] and bb[4] == chart and bb[5] <= t <= bb[6]
-                    and bb[7] <= lam <= bb[8]):
+            Lx, i, Ly, j, Lt, K, Ll, q = key
+            if (K >> Lt) != chart:
                 continue
-            if key in self.index:
-                out.append(self.index[key])
-            elif key in self.splits:
-                stack.extend(passage_child_keys(key, self.splits[key]))
+            kk = K - (chart << Lt)
+            u = X * (1 << Lx)
+            if u < i or u > i + 1:
+                continue
+            w = Tn * (1 << Lt)
+            if w < kk or w > kk + 1:
+                continue
+            w = Lm * (1 << Ll)
+            if w < q or w > q + 1:
+                continue
+            if yhi * (1 << Ly) < j or ylo * (1 << Ly) > j + 1:
+                continue
+            idx = index.get(key)
+            if idx is not None:
+                out.append((Ly, j, idx))
+            else:
+                dim = splits.get(key)
+                if dim is not None:
+                    stack.extend(passage_child_keys(key, dim))
         return out
 
+    def leaves_containing(self, x: Rational, y: Rational, chart: int, t: Rational, lam: Rational) -> List[int]:
+        """The leaves whose closed box contains the configuration."""
+        X, chart, Tn, Lm = self._normalised(x, chart, t, lam)
+        Y = (Rational(y) + self.domain.size / 2) / self.domain.size
+        return [i for _, _, i in self._descend(X, chart, Tn, Lm, Y, Y)]
 
     def leaves_on_column(self, x: Rational, y_lo: Rational, y_hi: Rational, chart: int, t: Rational,
                          lam: Rational) -> List[int]:
         """The leaves whose closed box meets the segment ``{(x, y, chart, t, lam) : y_lo <= y <= y_hi}``
         (a vertical motion of the part at a fixed rotation and opening), top first."""
-        out = []
-        stack = [k for k in PASSAGE_ROOTS if (k[5] >> k[4]) == chart]
-        while stack:
-            key = stack.pop()
-            bb = self.bounds(key)
-            if not (bb[0] <= x <= bb[1] and bb[2] <= y_hi and y_lo <= bb[3] and bb[4] == chart and
-                    bb[5] <= t <= bb[6] and bb[7] <= lam <= bb[8]):
-                continue
-            if key in self.index:
-                out.append((bb[3], self.index[key]))
-            elif key in self.splits:
-                stack.extend(passage_child_keys(key, self.splits[key]))
-        out.sort(key=lambda z: -z[0])
-        return [i for _, i in out]
+        X, chart, Tn, Lm = self._normalised(x, chart, t, lam)
+        d = self.domain
+        ylo = (Rational(y_lo) + d.size / 2) / d.size
+        yhi = (Rational(y_hi) + d.size / 2) / d.size
+        out = self._descend(X, chart, Tn, Lm, ylo, yhi)
+        # Top first: by the box's upper edge (j + 1) / 2^Ly, compared exactly.
+        out.sort(key=lambda z: -Rational(z[1] + 1, 1 << z[0]))
+        return [i for _, _, i in out]
 
 
 def _pdtype(name: str):
