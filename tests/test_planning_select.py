@@ -161,3 +161,43 @@ def test_proofs_run_side_by_side_on_a_pool():
     for g in r.grasps:
         assert g.depth_status == "proved"
         assert compare(g.depth, api.depth(load_scene(g.scene), budget_seconds=120).depth) == 0
+
+
+def test_side_by_side_shares_grow_as_the_queue_empties(monkeypatch):
+    """The pool scheduler: at most ``workers`` proofs in flight, started in ranking order, each
+    with an equal share of the processes' remaining time among the proofs not started yet (the
+    last one all of it), results in the calls' order."""
+    import threading
+    import time as _time
+    from concurrent.futures import ThreadPoolExecutor
+
+    import importlib
+
+    sel = importlib.import_module("exactgrasp.planning.select")
+
+    seen, lock, live = [], threading.Lock(), [0, 0]
+
+    def fake(deadline, share, problem, seg, t, **kw):
+        with lock:
+            live[0] += 1
+            live[1] = max(live[1], live[0])
+            seen.append((problem, share, deadline - _time.time()))
+        _time.sleep(0.05)
+        with lock:
+            live[0] -= 1
+        return problem
+
+    class Runner:
+        workers = 2
+        pool = ThreadPoolExecutor(max_workers=2)
+
+    monkeypatch.setattr(sel, "_prove_by", fake)
+    calls = [(k, None, None, {}) for k in range(5)]
+    out, shares = sel._prove_side_by_side(Runner, calls, range(5), _time.time() + 10)
+    assert out == [0, 1, 2, 3, 4] and live[1] == 2
+    assert [k for k, _, _ in seen[:2]] == [0, 1]  # ranking order
+    for k, share, left in seen:
+        assert abs(share - left * 2 / (5 - k)) < 0.05  # remaining x workers / (not started yet)
+    assert shares[4] >= seen[4][2]  # the last one may use everything that is left
+    again, _ = sel._prove_side_by_side(Runner, calls, [3], _time.time() + 1)
+    assert again[3] == 3 and again[0] is None

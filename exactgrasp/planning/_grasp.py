@@ -92,6 +92,8 @@ class PlannedGrasp:
         the contour search's certified escape route as an upper end; without a proof, the
         fast depth and that route.  ``proved_sides`` says which sides are certified.
     depth_status : DepthStatus
+    proof_budget : str or None
+        ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the escape proof.
     sigma1, margin : exact numbers or None
         Drop-off opening and ``sigma1 - sigma`` (paper section V), when computed.
     scene : dict or None
@@ -116,6 +118,7 @@ class PlannedGrasp:
     depth: Any = None
     depth_bracket: Optional[Tuple[Any, Any]] = None
     depth_status: DepthStatus = DepthStatus.UNKNOWN
+    proof_budget: Optional[str] = None
     sigma1: Any = None
     margin: Any = None
     scene: Optional[dict] = field(default=None, repr=False)
@@ -269,6 +272,7 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
         else:
             _unproved(g, upper)
         if esc is not None and not esc.certified and not r.caged:
+            g.proof_budget = esc.budget
             g.notes.append(f"the proof stopped at its budget ({esc.budget}, {esc.boxes} boxes); "
                            f"{g.proved_sides}")
     else:

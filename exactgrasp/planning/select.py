@@ -272,8 +272,9 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     workers : int
         Processes for the independent engine calls of the search, the drop-offs and the proofs
         (``1``: this process, the proofs one after another in ranking order; more: the proofs
-        run side by side, each at most ``budget x workers / top`` seconds and none past the
-        call's deadline).
+        run side by side, one per process in ranking order, each at most an equal share of the
+        processes' remaining time among the proofs not started yet when it starts, and none past
+        the call's deadline).
 
     Returns
     -------
@@ -404,6 +405,33 @@ def _prove_by(wall_deadline: float, share: float, problem, seg, t, **kw):
     return g
 
 
+def _prove_side_by_side(runner, calls, which, wall_deadline: float):
+    """Prove ``calls[k]`` for ``k`` in ``which`` on the runner's pool, at most one per process, in
+    that order; returns the grasps (indexed like ``calls``) and each one's time share.
+
+    Each proof, when it starts, may use an equal share of the processes' remaining time among the
+    proofs not started yet (itself included), and none runs past ``wall_deadline``: the time a
+    quick proof leaves goes to the proofs after it, and the last one started may use all that is
+    left.
+    """
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    queue = list(which)
+    running: Dict[Any, int] = {}
+    out: Dict[int, Any] = {}
+    shares: Dict[int, float] = {}
+    while queue or running:
+        while queue and len(running) < runner.workers:
+            k = queue.pop(0)
+            shares[k] = max(0.0, wall_deadline - time.time()) * runner.workers / (len(queue) + 1)
+            problem, seg, t, kw = calls[k]
+            running[runner.pool.submit(_prove_by, wall_deadline, shares[k], problem, seg, t, **kw)] = k
+        done, _ = wait(list(running), return_when=FIRST_COMPLETED)
+        for f in done:
+            out[running.pop(f)] = f.result()
+    return [out.get(k) for k in range(len(calls))], shares
+
+
 def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, box) -> None:
     import functools
 
@@ -446,17 +474,25 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     deadline = time.monotonic() + budget_seconds
     gs = []
     if prove and runner.pool is not None and len(chosen) > 1 and budget_seconds > 0:
-        # With a pool the proofs run side by side, each with an equal share of the processes'
-        # time (budget x workers / N), cut to what is left before the call's deadline when it
-        # starts: no proof runs past the deadline, and a proof that ends early leaves its
-        # process to the next one sooner.
-        share = budget_seconds * runner.workers / len(chosen)
         wall_deadline = time.time() + budget_seconds
-        futures = [runner.pool.submit(_prove_by, wall_deadline, share, pose.problem, seg, c.t, rotation=pose.rotation,
-                                      mode=mode, max_boxes=max_boxes, scene_mapping=pose.mapping,
-                                      known_fast=(c.fast_depth, c.upper), known_dropoff=(c.sigma1, c.margin))
-                   for c, pose, seg in chosen]
-        gs = [f.result() for f in futures]
+        calls = [(pose.problem, seg, c.t, dict(rotation=pose.rotation, mode=mode, max_boxes=max_boxes,
+                                                scene_mapping=pose.mapping, known_fast=(c.fast_depth, c.upper),
+                                                known_dropoff=(c.sigma1, c.margin)))
+                 for c, pose, seg in chosen]
+        gs, shares = _prove_side_by_side(runner, calls, range(len(calls)), wall_deadline)
+        # Time the quick proofs leave once all have ended goes to those the time budget stopped
+        # (a hard proof started first had the smallest share): each runs again, from the start,
+        # when its new share is well above the old one; it replaces the first result if it proves.
+        again = [k for k, g in enumerate(gs) if g.proof_budget == "budget_seconds"]
+        if again:
+            left = wall_deadline - time.time()
+            again = [k for k in again if left * min(runner.workers, len(again)) / len(again) > 1.25 * shares[k]]
+        if again:
+            second, _ = _prove_side_by_side(runner, calls, again, wall_deadline)
+            for k in again:
+                if second[k].depth_status in (DepthStatus.PROVED, DepthStatus.CAGED):
+                    second[k].notes.append("proved on a second run with the time the other proofs left")
+                    gs[k] = second[k]
         chosen = []
     for i, (c, pose, seg) in enumerate(chosen):
         left = deadline - time.monotonic()
@@ -479,8 +515,9 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     nrot = len(res.rotations)
     M_text = f" >= {M}" if M is not None else ""
     proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
-    how = (f"proved side by side on {runner.workers} processes, each at most an equal share of "
-           f"{res.proof_seconds:.3g} s x {runner.workers}, none past the deadline"
+    how = (f"proved side by side on {runner.workers} processes ({res.proof_seconds:.3g} s each), each "
+           "proof at most an equal share of the processes' remaining time among those not started yet, "
+           "none past the deadline"
            if prove and runner.pool is not None and len(res.grasps) > 1 else
            f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget")
     proofs = (f"{how} ({proved} of {len(res.grasps)} proved, the others reported by their certified "
