@@ -260,3 +260,23 @@ def solve_basic(cols, rows, target) -> Optional[List[Any]]:
     return [a[i][m] / a[i][i] for i in range(m)]
 
 
+#: The longest chain of leaves a certificate may state (it is untrusted input).
+MAX_CHAIN = 1_000_000
+
+
+def _chain_and_lift(sec: Mapping, n_leaves: int, where: str, number) -> tuple:
+    """The upper bound's ``chain`` (leaf ordinals ``0 .. n_leaves - 1``) and ``lift``
+    (``dc``, ``dt``, ``length``) of a certificate section, read strictly; ``number(text, where)``
+    reads one number (the caller says which kinds it accepts).  Returns ``(chain, dc, dt, length)``."""
+    chain = _get(sec, "chain", list, where)
+    if not chain or len(chain) > MAX_CHAIN or not all(isinstance(c, int) and not isinstance(c, bool)
+                                                      and 0 <= c < n_leaves for c in chain):
+        raise _malformed(f"'chain' must be a non-empty list of leaf ordinals 0..{n_leaves - 1}", f"{where}.chain")
+    lift = _get(sec, "lift", dict, where)
+    dc_raw = _get(lift, "dc", list, f"{where}.lift")
+    if len(dc_raw) != 2:
+        raise _malformed("'dc' must be [x, y]", f"{where}.lift.dc")
+    dc = (number(dc_raw[0], f"{where}.lift.dc[0]"), number(dc_raw[1], f"{where}.lift.dc[1]"))
+    dt = number(_get(lift, "dt", str, f"{where}.lift"), f"{where}.lift.dt")
+    length = number(_get(lift, "length", str, f"{where}.lift"), f"{where}.lift.length")
+    return chain, dc, dt, length

@@ -46,13 +46,12 @@ from ..numbers import Rational
 from ..numbers.algebraic import real_roots
 from ..numbers.kernel import OrderKey, bounds as _num_bounds, compare
 
-from ._base import _get, _malformed, _text
+from ._base import _chain_and_lift, _get, _malformed, _text
 from .critical import LevelKind, critical_levels, distinct_levels
 
 #: Decoding limits (a certificate is untrusted input).
 MAX_NODES = 20_000_000
 MAX_LEVEL = 64
-MAX_CHAIN = 1_000_000
 
 Key = Tuple[int, int, int, int, int, int]
 ROOTS: Tuple[Key, Key] = ((0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 1))
@@ -477,18 +476,7 @@ class EscapeClaims:
     # -- the upper bound -------------------------------------------------------------------
     def _upper(self, boxes: Boxes, index: Index, leaves, esc, upper) -> None:
         where = "escape"
-        chain = _get(esc, "chain", list, where)
-        if not chain or len(chain) > MAX_CHAIN or not all(isinstance(c, int) and not isinstance(c, bool)
-                                                          and 0 <= c < len(leaves) for c in chain):
-            raise _malformed(f"'chain' must be a non-empty list of leaf ordinals 0..{len(leaves) - 1}",
-                             f"{where}.chain")
-        lift = _get(esc, "lift", dict, where)
-        dc_raw = _get(lift, "dc", list, f"{where}.lift")
-        if len(dc_raw) != 2:
-            raise _malformed("'dc' must be [x, y]", f"{where}.lift.dc")
-        dc = (self.num(dc_raw[0], f"{where}.lift.dc[0]"), self.num(dc_raw[1], f"{where}.lift.dc[1]"))
-        dt = self.num(_get(lift, "dt", str, f"{where}.lift"), f"{where}.lift.dt")
-        length = self.num(_get(lift, "length", str, f"{where}.lift"), f"{where}.lift.length")
+        chain, dc, dt, length = _chain_and_lift(esc, len(leaves), where, self.num)
         for v, name in ((dc[0], "dc"), (dc[1], "dc"), (dt, "dt"), (length, "length")):
             if not isinstance(v, type(Rational(0))):
                 raise _malformed(f"'{name}' must be rational", f"{where}.lift.{name}")

@@ -45,12 +45,11 @@ from ..geometry.polygon import point_in_polygon
 from ..numbers import Rational
 from ..numbers.kernel import OrderKey, compare
 
-from ._base import _get, _malformed, _text
+from ._base import _chain_and_lift, _get, _malformed, _text
 from .escape import decode_mask, decode_split_codes, sqrt_up
 from .passage_values import PASSAGE_KINDS, passage_values
 
 #: Decoding limits (a certificate is untrusted input; the tree's are the escape's).
-MAX_CHAIN = 1_000_000
 MAX_CRITICAL = 10_000
 
 _MPQ = type(Rational(0))
@@ -599,18 +598,7 @@ class PassageClaims:
 
     # -- the upper bound ---------------------------------------------------------------
     def _passage_upper(self, boxes: PassageBoxes, index: PassageIndex, leaves, psg, lam_upper, b, where) -> None:
-        chain = _get(psg, "chain", list, where)
-        if not chain or len(chain) > MAX_CHAIN or not all(isinstance(c, int) and not isinstance(c, bool)
-                                                          and 0 <= c < len(leaves) for c in chain):
-            raise _malformed(f"'chain' must be a non-empty list of leaf ordinals 0..{len(leaves) - 1}",
-                             f"{where}.chain")
-        lift = _get(psg, "lift", dict, where)
-        dc_raw = _get(lift, "dc", list, f"{where}.lift")
-        if len(dc_raw) != 2:
-            raise _malformed("'dc' must be [x, y]", f"{where}.lift.dc")
-        dc = (self._prat(dc_raw[0], f"{where}.lift.dc[0]"), self._prat(dc_raw[1], f"{where}.lift.dc[1]"))
-        dt = self._prat(_get(lift, "dt", str, f"{where}.lift"), f"{where}.lift.dt")
-        length = self._prat(_get(lift, "length", str, f"{where}.lift"), f"{where}.lift.length")
+        chain, dc, dt, length = _chain_and_lift(psg, len(leaves), where, self._prat)
         self.claim("passage.lift: positive length inside chart 0", length > 0 and abs(length * dt) <= 1,
                    f"length {_text(length)}, |length dt| = {_text(abs(length * dt))}")
         # The lift is at the grasp opening, in the scene's frame: the escape's exact test.
