@@ -44,7 +44,7 @@ from ..errors import EngineLimitError, UncertainPredicateError
 from ..numbers.ball import Ball
 from ..numbers.field import ExactField, using
 from ..numbers.kernel import OrderKey, bounds, compare, to_algebraic
-from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, T, X, Y, BoxTree
+from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, Y, BoxTree
 from .critical import Critical, critical_values, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "clusters", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]

@@ -24,7 +24,6 @@ from __future__ import annotations
 from typing import Any, Dict, List, Optional, Tuple
 
 from ..geometry.polygon import Polygon
-from ..geometry.vector import dot, norm2, sub
 from ..numbers import Rational
 from ..numbers.ball import Ball, count_fallback, enclosures_meet
 from ..numbers.kernel import compare, quadratic_roots

@@ -1,7 +1,7 @@
 """``exactgrasp check``: validate a scene and summarise it."""
 from __future__ import annotations
 
-from ._common import (add_json_option, add_scene_argument, add_snap_option, dec, load_input, load_scene_for,
+from ._common import (add_json_option, add_scene_argument, add_snap_option, dec, load_scene_for,
                       print_json, reduction_human, with_header)
 
 NAME = "check"

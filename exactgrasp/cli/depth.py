@@ -6,7 +6,7 @@ from decimal import Decimal, InvalidOperation
 
 from ..errors import ExactGraspError
 from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, dec, dropoff_human,
-                      exact_line, load_input, load_scene_for, mode_fields, print_json, print_notes, proof_options,
+                      exact_line, load_scene_for, mode_fields, print_json, print_notes, proof_options,
                       reduction_human, with_header)
 
 NAME = "depth"

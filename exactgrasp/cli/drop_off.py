@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, dec, dropoff_human,
-                      load_input, load_scene_for, mode_fields, print_json, print_notes, proof_options, reduction_human,
+                      load_scene_for, mode_fields, print_json, print_notes, proof_options, reduction_human,
                       with_header)
 
 NAME = "drop-off"

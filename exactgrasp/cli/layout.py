@@ -1,8 +1,8 @@
 """``exactgrasp layout``: every two-finger equilibrium stance at the scene's pose."""
 from __future__ import annotations
 
-from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, load_input,
-                      load_scene_for, mode_fields, print_json, print_notes, where, with_header)
+from ._common import (add_json_option, add_mode_options, add_scene_argument, add_snap_option, load_scene_for,
+                      mode_fields, print_json, print_notes, where, with_header)
 
 NAME = "layout"
 HELP = "every two-finger equilibrium stance at the scene's pose"

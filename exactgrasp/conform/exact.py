@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, List, Optional
 
-from ..numbers import number_from_json, number_to_json
+from ..numbers import number_from_json
 
 __all__ = ["exact_answers", "exact_value", "ANSWERS_FORMAT"]
 

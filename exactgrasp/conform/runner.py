@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional
 
 from ..errors import InvalidOptionError, MalformedAnswerError
-from .compare import DISAGREEING, Outcome, Verdict, compare_answer, scene_outcomes
+from .compare import Outcome, Verdict, compare_answer, scene_outcomes
 from .schema import QUANTITIES, read_answer
 from .suites import Case, Suite
 

@@ -22,7 +22,6 @@ critical point of sigma lies exactly on the contour) the tracer raises
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import gmpy2

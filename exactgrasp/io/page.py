@@ -16,7 +16,7 @@ from __future__ import annotations
 import base64
 import html
 import json
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, List, Mapping, Optional, Sequence, Tuple
 
 from .. import __version__
 from .report import REPORT_FORMAT, depth_json, dropoff_json, scene_summary

@@ -54,7 +54,7 @@ from exactgrasp.numbers._poly import (
 from exactgrasp.numbers._resultant import rational_function_resultant, resultant_of
 from exactgrasp.numbers._rounding import decimal_from_enclosure, float_from_enclosure
 from exactgrasp.numbers.context import active_stats
-from exactgrasp.numbers._text import format_root, looks_like_root, parse_root, simplest_between
+from exactgrasp.numbers._text import format_root, looks_like_root, parse_root
 from exactgrasp.numbers.errors import (
     InvalidNumberError,
     InvalidNumberTypeError,

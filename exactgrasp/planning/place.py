@@ -11,7 +11,7 @@ by substitution (zero net wrench, Lemma II.2's sign or strictly positive corner 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, List, Optional, Tuple
+from typing import Any, List, Tuple
 
 from .. import api
 from ..basket import proved as _proved

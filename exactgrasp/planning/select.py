@@ -41,7 +41,7 @@ from ..errors import ExactGraspError, PlanningError
 from ..numbers import Rational, parse_rational
 from ..numbers.kernel import compare
 from ._grasp import DepthStatus, PlannedGrasp, _fast_bounds, evaluate, part_problem, short
-from ._segments import (Segment, _rat, basket_segments, rational_inside, rational_rotations, rotated_mapping,
+from ._segments import (Segment, basket_segments, rational_inside, rational_rotations, rotated_mapping,
                         stance_problem)
 from .place import opening_pieces, parse_opening
 

@@ -16,7 +16,7 @@ __all__ = ["plot_select"]
 def _margins_along(result, pieces, limit: int = 48) -> Dict[Any, List[Any]]:
     """``(rotation, piece) -> [(t, margin)]`` at the candidates of the given pieces (drop-off per candidate)."""
     from .. import api
-    from ..planning._segments import basket_segments, rotated_mapping, stance_problem
+    from ..planning._segments import basket_segments, stance_problem
     from ..planning._grasp import part_problem
     from ..scene import load_scene
 

@@ -39,7 +39,7 @@ from __future__ import annotations
 import base64
 import binascii
 import math
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Sequence, Tuple
 
 from ..geometry.polygon import point_in_polygon
 from ..numbers import Rational
