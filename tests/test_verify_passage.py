@@ -208,7 +208,9 @@ def _forgeries(c, facts):
     f("domain shrunk", lambda p: p["domain"].__setitem__("size", str(Rational(p["domain"]["size"]) / 2)))
     chain = psg["chain"]
     f("chain cut to its ends", lambda p: p.__setitem__("chain", [chain[0], chain[-1]]))
-    f("chain without its last leaf", lambda p: p.__setitem__("chain", chain[:-1]))
+    # A chain may run on through Passed leaves; cut before the first one it no longer reaches B.
+    first = next(i for i, k in enumerate(chain) if boxes.passed(leaves[k]))
+    f("chain cut before its first Passed leaf", lambda p: p.__setitem__("chain", chain[:first]))
     f("chain index out of range", lambda p: p.__setitem__("chain", chain[:-1] + [len(leaves)]))
     notfree = next(i for i, k in enumerate(leaves) if not boxes.free(k) and i not in chain)
     f("a chain leaf replaced by one not free", lambda p: p.__setitem__("chain", chain[:1] + [notfree] + chain[1:]))
