@@ -791,17 +791,6 @@ def test_a_forged_depth_is_rejected_on_the_examples_slow(name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["cup", "hexagon", "notched-block", "disc-notched-block"])
-def test_a_forged_depth_is_rejected_on_the_examples_slow(name):
-    scene = load_scene(os.path.join(EXAMPLES, f"{name}.json"))
-    forged = _forge_other_depth(_certificate(scene), scene)
-    assert forged is not None
-    rep = verify(forged)
-    assert not rep.ok and rep.failure.startswith("the bracket (lower, upper] holds exactly one critical value"), \
-        rep.failure
-
-
-@pytest.mark.slow
 @pytest.mark.parametrize("name", ["cup", "diamond", "hexagon", "notched-block", "disc-notched-block"])
 def test_the_examples_are_verified_slow(name):
     rep = verify(_certificate(load_scene(os.path.join(EXAMPLES, f"{name}.json"))))
