@@ -39,7 +39,6 @@ from hypothesis import HealthCheck, given, seed, settings, strategies as st  # n
 from exactgrasp import drop_off, load_scene, problem_of  # noqa: E402
 from exactgrasp.geometry.polygon import point_in_polygon  # noqa: E402
 from exactgrasp.geometry.vector import cross, norm2, sub  # noqa: E402
-from exactgrasp.numbers import Rational  # noqa: E402
 from exactgrasp.numbers.kernel import compare  # noqa: E402
 from exactgrasp.testing import (basket_scenes, catching_polygons, convex_polygons, disc_centers_float,  # noqa: E402
                                 star_polygons)
@@ -60,6 +59,12 @@ def _min_width2(V):
     return best
 
 
+def _radii(radius):
+    """``(r1, r2)`` as doubles of a scene's ``finger_radius`` (one radius or a pair, as strings)."""
+    rr = [float(Fraction(x)) for x in (radius if isinstance(radius, list) else [radius, radius])]
+    return rr[0], rr[1]
+
+
 def check(data, budget, cells, margin, max_boxes=None, radius=None):
     """One scene; ``radius`` (one radius or a pair, as strings) makes the fingers discs.
 
@@ -72,8 +77,6 @@ def check(data, budget, cells, margin, max_boxes=None, radius=None):
     slack = 0.0
     rad = None
     if radius is not None:
-        from fractions import Fraction
-
         from exactgrasp.errors import ExactGraspError
         from exactgrasp.fingers.disc import reduce as reduce_disc_scene
 
@@ -83,8 +86,7 @@ def check(data, budget, cells, margin, max_boxes=None, radius=None):
             slack = 2 * float(sum(reduce_disc_scene(s).reduction.etas))
         except ExactGraspError:  # e.g. a disc that would overlap the part at this radius
             return None
-        rr = [float(Fraction(x)) for x in (radius if isinstance(radius, list) else [radius, radius])]
-        rad = (rr[0], rr[1])
+        rad = _radii(radius)
     else:
         s = load_scene(data)
     p = problem_of(s)
@@ -213,8 +215,7 @@ def recheck(path, cells, margin, out):
         rad = None
         if radius is not None:
             data = dict(data, finger_radius=radius)
-            rr = [float(Fraction(x)) for x in (radius if isinstance(radius, list) else [radius, radius])]
-            rad = (rr[0], rr[1])
+            rad = _radii(radius)
         for k in ("ok", "error", "passes_above", "passes_below"):
             rec.pop(k, None)
         try:
