@@ -13,12 +13,12 @@ Three independent references:
 
 Hand-made degenerate cases are pinned with ``@example``.
 
-One known difference with the engine: it lists no plateau of both fingers on one edge; section 3
-keeps them ("same rule" as parallel edges).  A compressive one shares its value with an end of
-its compressive range: a single-finger-edge stance (the centre of mass straight above one finger)
-or a two-contact vertex point (a finger at the edge's end), so only the nowhere compressive ones
-can differ; the agreement test accepts exactly those, checked independently
-(:func:`_hanging_same_edge_plateau`), and flags any other.
+Both enumerations keep a plateau (both fingers on parallel edges, or on one edge) only where it is
+level, meets the open square of contact parameters (a plateau reduced to a corner is a
+vertex-vertex point, decided by that class) and is not hanging (both inward normals down).  The
+agreement test still accepts a checker-only same-edge plateau whose centre of mass never comes
+between the fingers (:func:`_hanging_same_edge_plateau`, checked independently) and flags any
+other difference.
 """
 from __future__ import annotations
 
@@ -309,6 +309,32 @@ def _two_edge_pairs(p: Problem):
     return [(j, k) for j in range(P1.n) for k in range(P2.n) if cross(P1.edge_vector(j), P2.edge_vector(k)) != 0]
 
 
+def _float_resolvable(p: Problem) -> bool:
+    """Whether the float references below can see the problem at all: the part's diameter at least
+    1e-3 of its coordinates (the tolerances are relative to those), and every edge and every
+    vertex-to-edge gap at least 1e-4 of the diameter (the halflink sampling sphere and the contour
+    sampling step are larger than a feature below that, which they then miss).  Slivers under it are
+    pinned by hand (``SLIVER``, ``HOOK_SLIVER``); random ones are not a float reference's business."""
+    from exactgrasp.geometry.polygon import point_segment_distance2
+
+    for P in {id(P): P for P in p.polygons}.values():
+        V = [tuple(map(float, v)) for v in P.vertices]
+        scale = 1 + max(abs(c) for v in V for c in v)
+        diam = max(math.dist(a, c) for a in V for c in V)
+        if diam < 1e-3 * scale:
+            return False
+        for i in range(P.n):
+            a, c = P.vertex(i), P.vertex(i + 1)
+            for m in range(P.n):
+                if m in (i, (i + 1) % P.n):
+                    continue
+                if float(point_segment_distance2(P.vertex(m), a, c)) < (1e-4 * diam) ** 2:
+                    return False
+            if math.dist(V[i], V[(i + 1) % P.n]) < 1e-4 * diam:
+                return False
+    return True
+
+
 def _check_two_edges_by_brute_force(p: Problem) -> int:
     levels = _levels(p)
     scale = 1 + max(abs(float(c)) for P in p.polygons for v in P.vertices for c in v)
@@ -350,6 +376,7 @@ def test_two_edge_stationary_points_match_a_brute_force(p):
 @settings(max_examples=400, deadline=None, suppress_health_check=list(HealthCheck))
 @given(problems(st.one_of(any_polygons(), catching_polygons())))
 def test_two_edge_stationary_points_match_a_brute_force_slow(p):
+    assume(_float_resolvable(p))
     _check_two_edges_by_brute_force(p)
 
 
@@ -563,6 +590,7 @@ def test_vertex_points_with_a_disconnected_lower_halflink_are_listed(p):
 @settings(max_examples=200, deadline=None, suppress_health_check=list(HealthCheck))
 @given(problems(st.one_of(any_polygons(), catching_polygons())))
 def test_vertex_points_with_a_disconnected_lower_halflink_are_listed_slow(p):
+    assume(_float_resolvable(p))
     _check_vertex_points_by_sampling(p)
 
 
@@ -849,4 +877,4 @@ def test_sideways_vertex_vertex_points_are_not_candidates():
         assert _halflink_components(VV_SIDEWAYS, q1, ("vertex", m1), q2, ("vertex", m2)) <= 1
     eng = [c for c in critical_values(VV_SIDEWAYS) if c.kind.value == "two-contact-vertex"
            and c.features in ((("vertex", 1), ("vertex", 3)), (("vertex", 3), ("vertex", 1)))]
-    assert len(eng) == 2   # the engine's superset (if this fails, the engine changed: drop this line)
+    assert not eng   # the engine decides the face balance the same way (mechanics.wrench.interior_of_cone)

@@ -44,7 +44,7 @@ from ..geometry.polygon import Polygon, point_in_polygon
 from ..geometry.problem import Problem
 from ..geometry.vector import Vec, cross, dot, norm2, sub
 from ..numbers import Rational
-from ..mechanics.wrench import contact_wrench, solve_multipliers
+from ..mechanics.wrench import contact_wrench, interior_of_cone, solve_multipliers
 from ..numbers.kernel import (OrderKey, compare, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign, sqrt,
                               vanishing_order)
 from ..numbers.ball import Ball, ball_ratfun
@@ -203,17 +203,19 @@ def _plateaus(problem: Problem, j: int, k: int, x1_y: Any, s2: Any, same_edge: b
     out: List[Critical] = []
     # chord = A + (u1 - mu u2) V_j; |chord|^2 = s2 is a quadratic in v = u1 - mu u2.
     for v, _ in quadratic_roots([dot(A, A) - s2, 2 * dot(A, Vj), dot(Vj, Vj)]):
-        # The segment {u1 - mu u2 = v} must meet the unit square: v between the corner values.
+        # The segment {u1 - mu u2 = v} must meet the open unit square: v strictly between the
+        # corner values.  A segment that only touches a corner is a single pose with both fingers
+        # at vertices -- a 0-D stratum, decided by the vertex-vertex class, not a plateau.
         corner_vs = [a - mu * c for a in (0, 1) for c in (0, 1)]
-        if compare(v, min(corner_vs)) < 0 or compare(v, max(corner_vs)) > 0:
+        if compare(v, min(corner_vs)) <= 0 or compare(v, max(corner_vs)) >= 0:
             continue
         chord = (A[0] + v * Vj[0], A[1] + v * Vj[1])
         rot = _rotation_onto(chord, w, norm2(w))
         c, s = rot
         if sign(s * Vj[0] + c * Vj[1]) != 0:
             continue  # the height changes along the segment: no critical point inside it
-        if same_edge and sign(c * Vj[0] - s * Vj[1]) < 0:
-            continue  # the inward normal rot90(V_j) against the body's up (s, c): hanging below
+        if sign(mu) > 0 and sign(c * Vj[0] - s * Vj[1]) < 0:
+            continue  # both inward normals (rot90 V_j, rot90 V_k, one direction) against the body's up (s, c): hanging below
         # A point of the segment in the square: u2 at a corner-feasible value.
         u1, u2 = _point_on_segment(v, mu)
         out.append(Critical(CriticalKind.CONTOUR_PLATEAU, _height(x1_y, rot, b, P1.point(j, u1)),
@@ -329,15 +331,17 @@ def _merges(problem: Problem, feats, cts, rot) -> bool:
         ca = contact_wrench(V, Pf.inward_normal(idx - 1), b)
         cc = contact_wrench(V, Pf.inward_normal(idx), b)
         choices.append([[ca, cc]] if Pf.turn(idx) < 0 else [[ca], [cc]])
-    if all(len(ch) == 1 for ch in choices):
-        return False  # an intersection of half-spaces: a convex cone, its lower part is connected
     cones = [a + c_ for a in choices[0] for c_ in choices[1]]
 
     def balanced(cols) -> Optional[bool]:
-        lam = solve_multipliers(cols, target)
-        if lam is None:
+        if solve_multipliers(cols, target) is None:
             return False
-        return None if any(x == 0 for x in lam) else True  # None: on a face, degenerate
+        return True if interior_of_cone(cols, target) else None  # None: on a face, degenerate
+
+    if len(cones) == 1:
+        # An intersection of half-spaces: a convex cone, its lower part is connected -- unless
+        # gravity is balanced on a face of it, where the second order decides: kept.
+        return balanced(cones[0]) is None
 
     parts = []
     for cols in cones:

@@ -57,6 +57,35 @@ def _dot3(a: Wrench, b: Wrench) -> Any:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
+def interior_of_cone(cols: Sequence[Wrench], t: Wrench) -> bool:
+    """Whether ``t``, known to lie in the closed cone of ``cols``, lies in its interior.
+
+    The cone must be full-dimensional (three independent columns); then ``t`` is on its boundary
+    iff it lies on a facet, a plane through two columns with every column on one side.  (A basic
+    solution of :func:`solve_multipliers` with a zero multiplier does not show a boundary point:
+    with four columns every basic solution has one.)  Used where a balance "on a face" is the
+    degenerate, second-order case of ``proofs/escape_critical_values.md`` section 2.
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational as Q
+    >>> e = [(Q(1), Q(0), Q(0)), (Q(0), Q(1), Q(0)), (Q(0), Q(0), Q(1))]
+    >>> interior_of_cone(e, (Q(1), Q(1), Q(1))), interior_of_cone(e, (Q(1), Q(1), Q(0)))
+    (True, False)
+    >>> interior_of_cone(e[:2], (Q(1), Q(1), Q(0)))   # not full-dimensional
+    False
+    """
+    if all(_dot3(a, _cross3(b, c)) == 0 for a, b, c in combinations(cols, 3)):
+        return False
+    for g, h in combinations(cols, 2):
+        m = _cross3(g, h)
+        if (m[0] == 0 and m[1] == 0 and m[2] == 0) or _dot3(m, t) != 0:
+            continue
+        if len({(x > 0) - (x < 0) for x in (_dot3(m, q) for q in cols)} - {0}) <= 1:
+            return False
+    return True
+
+
 def _solve_square(cols: Sequence[Wrench], rows: Sequence[int], rhs: Sequence[Any]) -> Optional[List[Any]]:
     """Solve the square system made of ``rows`` of the column wrenches (Gauss, exact)."""
     m = len(cols)
