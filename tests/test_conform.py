@@ -154,7 +154,7 @@ def test_cached_answers_are_recomputed_identically(suite, cid):
 
 
 def test_degenerate_suite_has_the_hard_cases():
-    s = load_suite("degenerate/1")
+    s = load_suite("degenerate/2")
     fams = {c.family for c in s.cases}
     assert {"tie", "not-a-basket", "horizontal", "vertex", "symmetric", "scale", "parallel"} <= fams
     st = {c.id: c.exact["stability"] for c in s.cases}

@@ -78,10 +78,10 @@ def test_naive_float_planner_is_caught_on_the_degenerate_suite(tmp_path):
 
 
 def test_cli_exit_status_table_and_json(tmp_path, capsys):
-    args = ["conform", "--run", NAIVE, "--suite", "basic/1", "--jobs", "2", "--out", str(tmp_path)]
+    args = ["conform", "--run", NAIVE, "--suite", "basic/2", "--jobs", "2", "--out", str(tmp_path)]
     assert main(args + ["--json"]) == 1
     doc = json.loads(capsys.readouterr().out)
-    assert doc["suite"] == "basic/1" and doc["disagreements"] >= 3
+    assert doc["suite"] == "basic/2" and doc["disagreements"] >= 3
     assert doc["by_family"]["example"]["basket"]["wrong verdict"] >= 2      # the concave-vertex baskets
     assert doc["by_family"]["example"]["depth"]["skipped"] >= 4
     assert (tmp_path / "cup.json").exists() and (tmp_path / "cup.result.json").exists()
@@ -90,7 +90,7 @@ def test_cli_exit_status_table_and_json(tmp_path, capsys):
 
     rep = run_conformance(load_suite("basic"), NAIVE, jobs=2)
     text = format_table(rep)
-    assert "exactgrasp conformance basic/1" in text and "worst cases" in text and "wrong verdict" in text
+    assert "exactgrasp conformance basic/2" in text and "worst cases" in text and "wrong verdict" in text
     assert "disc-notched-block" in text and "crashed" in text    # it cannot read disc-finger scenes
     # an implementation that agrees exits 0 (it echoes the cached verdict of the scene named by {id})
     echo = _script(tmp_path, "echo.py", """
@@ -113,7 +113,7 @@ def test_cli_bad_options_exit_2(opts, capsys):
 
 
 def test_exactgrasp_as_the_other_implementation_agrees(capsys):
-    # The quick cases of basic/1 with the contour search and the water filling (--fast: the
+    # The quick cases of basic/2 with the contour search and the water filling (--fast: the
     # drop-off proof of the diamond alone takes 20 s); the full run over every suite, both
     # proofs included, is the slow test below.
     suite = _sub("basic", {"diamond", "not-a-basket"})

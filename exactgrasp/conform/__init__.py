@@ -1,7 +1,7 @@
 """A reference oracle for other grasp planners: conformance suites, a runner and a pytest plugin.
 
-* :func:`load_suite` -- bundled, versioned suites (``basic/1``, ``degenerate/1``,
-  ``non-convex/1``) with cached exact answers, ``random-N`` or a directory of scenes;
+* :func:`load_suite` -- bundled, versioned suites (``basic/2``, ``degenerate/2``,
+  ``non-convex/2``) with cached exact answers, ``random-N`` or a directory of scenes;
 * :func:`run_conformance` -- run another implementation's command on every scene (per-run
   timeout, several at a time) and compare its answers (:mod:`exactgrasp.conform.schema`)
   with the exact ones (:mod:`exactgrasp.conform.compare`); ``exactgrasp conform`` on the
@@ -17,7 +17,7 @@ Examples
 >>> from exactgrasp.conform import load_suite
 >>> s = load_suite("basic")
 >>> s.id, [c.id for c in s.cases][:3]
-('basic/1', ['diamond', 'hexagon', 'cup'])
+('basic/2', ['diamond', 'hexagon', 'cup'])
 """
 from __future__ import annotations
 

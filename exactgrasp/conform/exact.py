@@ -89,7 +89,7 @@ def exact_answers(scene, *, budget_seconds: Optional[float] = None, max_boxes: O
     >>> a["basket"], a["depth"]["status"], a["depth"]["value"]["decimal"][:8]
     (True, 'proved', '0.414213')
     >>> a["sigma1"]["decimal"][:6], a["limiting_kind"]
-    ('2.8284', ['contour-plateau', 'single-finger-edge'])
+    ('2.8284', ['contour-plateau', 'single-finger-edge', 'two-contact-vertex'])
     """
     import time
 

@@ -6,7 +6,7 @@ Installed with exactgrasp; it provides
   ``grasp_oracle.check(your_answer, scene)`` (an ``AssertionError`` names every disagreeing
   quantity);
 * the marker ``@pytest.mark.grasp_oracle(tolerance=..., fields=..., require=..., suite=...)``:
-  configures the fixture, and with ``suite="degenerate"`` (or ``"basic/1"``, ``"random-20"``...)
+  configures the fixture, and with ``suite="degenerate"`` (or ``"basic/2"``, ``"random-20"``...)
   a test that takes the argument ``grasp_case`` runs once per scene of that suite
   (``grasp_case.scene`` is the public scene mapping, ``grasp_case.exact`` its exact answers).
 

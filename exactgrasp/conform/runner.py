@@ -304,7 +304,7 @@ def format_table(rep: Report, worst: int = 5) -> str:
     >>> one = dataclasses.replace(load_suite("basic"), cases=load_suite("basic").cases[:1])
     >>> rep = run_conformance(one, f"{sys.executable} -c 'print(1)'", timeout=20)
     >>> print(format_table(rep).splitlines()[0].split(",")[0])
-    exactgrasp conformance basic/1: 1 scenes
+    exactgrasp conformance basic/2: 1 scenes
     """
     fams = rep.by_family()
     head = f"{'family':<18} {'quantity':<23}" + "".join(f"{_SHORT[v]:>6}" for v in _COLUMNS) + "  max |off|"

@@ -17,8 +17,8 @@ __all__ = ["SUITE_VERSIONS", "suite_definitions"]
 Case = Tuple[str, str, str, Dict[str, Any]]
 
 #: Current version of each bundled suite: bump when a scene is added, removed or changed,
-#: or when an exact answer changes meaning (``ANSWERS_FORMAT``).
-SUITE_VERSIONS = {"basic": 1, "degenerate": 1, "non-convex": 1}
+#: or when an exact answer changes (a value, or its meaning: ``ANSWERS_FORMAT``).
+SUITE_VERSIONS = {"basic": 2, "degenerate": 2, "non-convex": 2}
 
 _DIAMOND = [(0, 0), (2, -2), (4, 0), (2, 2)]
 _KITE = [(0, 0), (2, -2), (4, 0), (2, 5)]

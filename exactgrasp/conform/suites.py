@@ -1,10 +1,10 @@
-"""Conformance suites: bundled and versioned (``basic/1``, ``degenerate/1``, ``non-convex/1``),
+"""Conformance suites: bundled and versioned (``basic/2``, ``degenerate/2``, ``non-convex/2``),
 generated (``random-N``) or a directory of scene files.
 
 A bundled suite is a file in ``exactgrasp/conform/suites/`` written by
 ``python -m exactgrasp.conform.generate``: every scene with its family, its label (what makes
 it hard) and its exact answers, so a run compares without re-proving anything.  A planner
-can cite ``"passes exactgrasp conformance degenerate/1"``: the version changes whenever a
+can cite ``"passes exactgrasp conformance degenerate/2"``: the version changes whenever a
 scene or the meaning of an answer changes.
 
 ``random-N`` draws ``N`` basket scenes from :func:`exactgrasp.testing.basket_scenes` (seeds
@@ -122,17 +122,17 @@ def _directory(path: Path) -> Suite:
 
 
 def load_suite(spec: str, *, seed: int = 0) -> Suite:
-    """The suite named by ``spec``: ``basic``, ``degenerate/1``, ``non-convex``, ``random-N`` or a directory.
+    """The suite named by ``spec``: ``basic``, ``degenerate/2``, ``non-convex``, ``random-N`` or a directory.
 
     Examples
     --------
     >>> s = load_suite("degenerate")
     >>> s.id, s.cases[0].id, s.cases[0].exact["stability"]
-    ('degenerate/1', 'lemma-zero', 'degenerate')
+    ('degenerate/2', 'lemma-zero', 'degenerate')
     >>> load_suite("basic/9")
     Traceback (most recent call last):
     ...
-    exactgrasp.errors.InvalidOptionError: suite basic/9 is not bundled with this exactgrasp (it has basic/1)
+    exactgrasp.errors.InvalidOptionError: suite basic/9 is not bundled with this exactgrasp (it has basic/2)
     """
     name, _, version = spec.partition("/")
     if name in bundled_suites():
