@@ -9,12 +9,16 @@ EXAMPLE = """examples:
   exactgrasp depth examples/diamond.json --drop-off --certificate diamond.cert.json
   exactgrasp verify diamond.cert.json
   exactgrasp drop-off examples/hexagon.json --certificate hexagon.dropoff.cert.json
-  exactgrasp verify hexagon.dropoff.cert.json --json"""
+  exactgrasp verify hexagon.dropoff.cert.json --json
+  exactgrasp verify diamond.cert.json --scene examples/diamond.json   # and it is about this scene"""
 
 
 def add_arguments(c) -> None:
     c.add_argument("certificate", help="a certificate written by 'exactgrasp depth --certificate FILE' or "
                                        "'exactgrasp drop-off --certificate FILE'")
+    c.add_argument("--scene", metavar="SCENE",
+                   help="also check that the certificate is about this scene (the same part, centre of mass and "
+                        "fingers after the front door's reduction): a certificate of another scene is rejected")
     add_json_option(c)
 
 
@@ -26,7 +30,13 @@ def cmd_verify(args) -> int:
     # A certificate is untrusted input: the shared hardened reader (exactgrasp.numbers.limits)
     # with json's own number types (integers of any length through GMP).
     cert = read_json(args.certificate, error=InvalidCertificateError, numbers="python", what="certificate")
-    rep = verify(cert)
+    problem = None
+    if args.scene is not None:
+        from ..api import problem_of
+        from ..scene import load_scene
+
+        problem = problem_of(load_scene(args.scene))
+    rep = verify(cert, problem)
     if args.json:
         print_json(with_header(rep.to_json()))
     elif not rep.ok:

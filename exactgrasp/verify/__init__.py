@@ -112,7 +112,7 @@ False
 """
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
 from ..errors import InvalidCertificateError
 from ..geometry.vector import norm2, sub
@@ -142,12 +142,16 @@ class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims
 
     #: Whether the certificate states the depth (a drop-off certificate does not).
     depth_claims = True
+    #: The problem the certificate must be about (:func:`verify`'s ``problem``), or ``None``.
+    expected = None
 
     def run(self) -> None:
         fmt = self.cert.get("format")
         if fmt not in FORMATS:
             raise _malformed(f"unknown certificate format {fmt!r} (expected one of {', '.join(FORMATS)})", "format")
         self.scene()
+        if self.expected is not None:
+            self.same_scene(self.expected)
         basket = _get(self.cert, "basket", bool, "")
         if not basket:
             _get(self.cert, "reason", str, "")
@@ -182,7 +186,7 @@ class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims
 
     # -- the traced contour ------------------------------------------------------------
 
-def verify(cert: Mapping) -> VerifyReport:
+def verify(cert: Mapping, problem: Any = None) -> VerifyReport:
     """Check every claim of a depth certificate exactly.
 
     Parameters
@@ -190,6 +194,13 @@ def verify(cert: Mapping) -> VerifyReport:
     cert : mapping
         A parsed ``exactgrasp-certificate/1`` (one polygon) or ``/2`` (a polygon
         per finger, see :mod:`exactgrasp.io.certificate`) document.
+    problem : optional
+        The point-finger problem the certificate must be about (anything with
+        ``polygons``, ``center_of_mass`` and ``finger_points``, e.g. what
+        :func:`exactgrasp.problem_of` makes of the user's scene).  Without it a
+        certificate proves its claims about *its own* scene, whatever part that is;
+        with it, a certificate of another part (or the same part with other fingers
+        or another centre of mass) is rejected before anything else is checked.
 
     Returns
     -------
@@ -213,6 +224,18 @@ def verify(cert: Mapping) -> VerifyReport:
     ...                   "fingers": [{"edge": 0, "u": "1/4"}, {"edge": 2, "u": "1/2"}]}}
     >>> verify(cert).ok
     True
+    >>> from types import SimpleNamespace
+    >>> from exactgrasp.geometry.polygon import Polygon
+    >>> outer = Polygon.from_vertices([(0, 0), (4, 0), (4, 4), (0, 4)])
+    >>> inner = Polygon.from_vertices([(1, 1), (3, 1), (3, 3), (1, 3)])
+    >>> mine = SimpleNamespace(polygons=(outer, inner), center_of_mass=outer.centroid,
+    ...                        finger_points=((1, 0), (2, 3)))
+    >>> verify(cert, mine).ok
+    True
+    >>> moved = SimpleNamespace(polygons=(outer, inner), center_of_mass=outer.centroid,
+    ...                         finger_points=((2, 0), (2, 3)))
+    >>> verify(cert, moved).failure
+    "scene: finger 1 is where the given problem puts it: the certificate's finger 1 is at (1, 0), the given problem's at (2, 0)"
     >>> del cert["scene"]["finger2_vertices"]
     >>> verify(cert).failure.startswith("scene: states finger 2's polygon")
     True
@@ -220,6 +243,7 @@ def verify(cert: Mapping) -> VerifyReport:
     if not isinstance(cert, Mapping):
         raise InvalidCertificateError("a certificate must be a JSON object", field="")
     ch = Checker(cert)
+    ch.expected = problem
     try:
         ch.run()
     except _ClaimFailed as exc:

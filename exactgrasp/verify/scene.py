@@ -9,7 +9,7 @@ a disc tolerance...) would change what the numbers mean and is refused.
 """
 from __future__ import annotations
 
-from typing import Any, List, Mapping
+from typing import Any, List, Mapping, Tuple
 
 from ..errors import InvalidNumberError, InvalidSceneError
 from ..geometry.polygon import Polygon
@@ -92,6 +92,25 @@ class SceneClaims:
         self.b = b
         self.x = (x[0], x[1])
 
+    def same_scene(self, problem: Any) -> None:
+        """The certificate's point-finger problem is ``problem``: the same polygon per finger (the
+        same vertex cycle, any starting vertex), the same centre of mass and the same finger points,
+        all compared exactly.  Disc fingers: ``problem`` is the user's scene reduced by the front door,
+        whose certified polygon is a deterministic function of the scene."""
+        polys = tuple(problem.polygons)
+        for i, (mine, theirs) in enumerate(zip(self.Ps, polys)):
+            whose = "the part" if self.Ps[0] is self.Ps[1] else f"finger {i + 1}'s polygon"
+            self.claim(f"scene: {whose} is the given problem's (the same vertex cycle)",
+                       _same_cycle(mine.vertices, tuple(theirs.vertices)),
+                       f"the certificate's has {mine.n} vertices starting at {_pt(mine.vertices[0])}, the given "
+                       f"problem's {len(theirs.vertices)} starting at {_pt(theirs.vertices[0])}")
+        b = tuple(problem.center_of_mass)
+        self.claim("scene: the centre of mass is the given problem's", tuple(self.b) == b,
+                   f"the certificate's is {_pt(self.b)}, the given problem's {_pt(b)}")
+        for i, (mine, theirs) in enumerate(zip(self.x, problem.finger_points)):
+            self.claim(f"scene: finger {i + 1} is where the given problem puts it", tuple(mine) == tuple(theirs),
+                       f"the certificate's finger {i + 1} is at {_pt(mine)}, the given problem's at {_pt(theirs)}")
+
     def coordinate(self, v: Any, where: str):
         """An exact rational coordinate written as text."""
         if isinstance(v, bool) or not isinstance(v, str):
@@ -119,3 +138,16 @@ class SceneClaims:
         return P
 
     # -- geometry helpers -----------------------------------------------------------
+
+
+def _same_cycle(a: Tuple, b: Tuple) -> bool:
+    """Whether two vertex lists are the same cycle (one may start at another vertex)."""
+    if len(a) != len(b):
+        return False
+    if not a:
+        return True
+    return any(a[k:] + a[:k] == b for k in range(len(a)) if a[k] == b[0])
+
+
+def _pt(p) -> str:
+    return f"({_text(p[0])}, {_text(p[1])})"
