@@ -235,11 +235,73 @@ class Boxes:
         return True
 
     def blocked(self, key: Key) -> bool:
+        """Every pose of the box has a finger inside its polygon: one finger alone
+        (``proofs/box_filter.md`` Lemma 3), or the two together (Lemma 5)."""
         cx, cy, ax, ay, co, si, dth, _ = self._centre(key)
         for f in (0, 1):
             missed, inside = self._finger(f, cx, cy, ax, ay, co, si, dth)
             if missed and inside:
                 return True
+        return self._pair_blocked(cx, cy, ax, ay, co, si, dth)
+
+    def _governing(self, f: int, cx, cy, ax, ay, co, si, dth):
+        """``(edges, lever)``: the edges ``j`` that govern finger ``f`` on the box (Lemma 4: every
+        other edge is missed, the tangential coordinate stays strictly inside ``j``, and the
+        centre is not on the inner side of ``j``'s line while outside the polygon), each with
+        its normal coordinate at the centre; ``lever`` bounds ``|x_f - c|`` over the box."""
+        b = self.b
+        vx, vy = self.x[f][0] - cx, self.x[f][1] - cy
+        lever = sqrt_up(vx * vx + vy * vy) + sqrt_up(ax * ax + ay * ay)
+        px, py = b[0] + co * vx + si * vy, b[1] - si * vx + co * vy
+        rows = []
+        met = []
+        for j, (a, e, n, e2, nlen) in enumerate(self.edges[f]):
+            dx, dy = px - a[0], py - a[1]
+            g = n[0] * dx + n[1] * dy
+            s = e[0] * dx + e[1] * dy
+            rot = dth * nlen * lever
+            rg = abs(co * n[0] - si * n[1]) * ax + abs(si * n[0] + co * n[1]) * ay + rot
+            rs = abs(co * e[0] - si * e[1]) * ax + abs(si * e[0] + co * e[1]) * ay + rot
+            if not (abs(g) > rg or s + rs < 0 or s - rs > e2):
+                met.append(j)
+                if len(met) > 1:
+                    return [], lever
+            rows.append((j, g, s - rs > 0 and s + rs < e2))
+        if met:
+            rows = [rows[met[0]]]
+        inside = None
+        out = []
+        for j, g, strict in rows:
+            if not strict:
+                continue
+            if g > 0:
+                if inside is None:
+                    inside = point_in_polygon(self.Ps[f].vertices, (px, py), strict=True)
+                if not inside:
+                    continue
+            out.append((j, g))
+        return out, lever
+
+    def _pair_blocked(self, cx, cy, ax, ay, co, si, dth) -> bool:
+        """Lemma 5: fingers governed by edges ``j``, ``k`` and ``g_j/|n_j| + g_k/|n_k| > 0``
+        over the box (the lengths replaced by rational upper bounds: any positive weights do)."""
+        gov0, _ = self._governing(0, cx, cy, ax, ay, co, si, dth)
+        if not gov0:
+            return False
+        gov1, lever1 = self._governing(1, cx, cy, ax, ay, co, si, dth)
+        if not gov1:
+            return False
+        (x0, y0), (x1, y1) = self.x
+        sep = sqrt_up((x0 - x1) ** 2 + (y0 - y1) ** 2)
+        for j, g0 in gov0:
+            n0, l0 = self.edges[0][j][2], self.edges[0][j][4]
+            for k, g1 in gov1:
+                n1, l1 = self.edges[1][k][2], self.edges[1][k][4]
+                u = (n0[0] / l0 + n1[0] / l1, n0[1] / l0 + n1[1] / l1)
+                wx, wy = co * u[0] - si * u[1], si * u[0] + co * u[1]
+                bound = dth * (sep + sqrt_up(u[0] * u[0] + u[1] * u[1]) * lever1) + abs(wx) * ax + abs(wy) * ay
+                if g0 / l0 + g1 / l1 > bound:
+                    return True
         return False
 
     def _vertex_ranges(self, key: Key, f: int):
