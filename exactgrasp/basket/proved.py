@@ -520,8 +520,15 @@ class _Search:
         _, reached = self._search(self._lower_eligible(level), self.starts(), None)
         return np.flatnonzero(reached).tolist()
 
-    def near_boxes(self, goals: Sequence[Tuple[float, float, float]]) -> np.ndarray:
-        """The leaves holding each goal pose ``(cx, cy, theta)`` and their neighbours."""
+    def near_boxes(self, goals: Sequence[Tuple[float, float, float]], radius: float = 0.0) -> np.ndarray:
+        """The leaves near each goal pose ``(cx, cy, theta)``: the neighbours of the leaves holding
+        it and every leaf whose centre is within ``radius`` of it (:meth:`_distance`).
+
+        The leaves holding a goal are left out when others are near: a goal is a critical pose,
+        with the fingers on the part's boundary, so a box holding it is mixed at every size -- a
+        way forced through it (rather than past it, through the free boxes of the neck at the
+        upper level) is refined to the resolution limit and never resolves.
+        """
         t = self.tree
         ids: List[int] = []
         for cx, cy, th in goals:
@@ -538,7 +545,16 @@ class _Search:
         mark = np.zeros(t.n, dtype=bool)
         mark[ids] = True
         mark[t.neighbours(np.flatnonzero(mark))] = True
-        return np.flatnonzero(mark & t.alive[:t.n])
+        if radius > 0:
+            leaves = t.leaves()
+            for g in goals:
+                mark[leaves[self._distance(leaves, g) <= radius]] = True
+        holding = np.zeros(t.n, dtype=bool)
+        holding[ids] = True
+        near = mark & t.alive[:t.n]
+        if np.any(near & ~holding):
+            near &= ~holding
+        return np.flatnonzero(near)
 
     def tube_path(self, start: int, level: Rational, within: float,
                   via: Optional[np.ndarray] = None) -> Optional[List[int]]:
@@ -556,10 +572,13 @@ class _Search:
         t = self.tree
         n = t.n
         lv = float(level)
-        eligible = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.cylo[:n] <= within)
+        good = (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
+        # A box that is neither resolved nor splittable (at the resolution limit, or a grasp box
+        # at its cap: it holds the contacts at every size) can never join a chain: a way through
+        # it -- a cheap shortcut past the grasp -- would be refined round after round in vain.
+        eligible = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.cylo[:n] <= within) & (good | self._needs_mask(level, False))
         if not eligible[start]:
             return None
-        good = (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
         unit = max((lv - within) / 2, 1e-300)
         cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, (t.cyhi[:n] - t.cylo[:n]) / unit))
         # Only an upper target ends a chain (a box touching the domain's top, say, is a lower
@@ -1080,7 +1099,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
             for _ in range(TUBE_ROUNDS):
                 if s.over_budget():
                     break
-                way = s.tube_path(start, hi, within, s.near_boxes(goals))
+                way = s.tube_path(start, hi, within, s.near_boxes(goals, float(hi) - float(tops[k])))
                 if way is None:
                     break
                 if s.resolved(way, hi):
