@@ -11,18 +11,21 @@ independent of both the float filter and the checker's bound.
 """
 from __future__ import annotations
 
+import json
 import time
-from fractions import Fraction
 
 import numpy as np
+import pytest
 from hypothesis import example, given, settings, strategies as st
 
-from exactgrasp import load_scene, problem_of
+from exactgrasp import depth, load_scene, problem_of
 from exactgrasp.basket.boxes import BLOCKED, FREE, BoxTree, rotation_of
 from exactgrasp.basket.proved import _level_between, _Search, clusters, TIE
 from exactgrasp.basket.critical import critical_values
 from exactgrasp.geometry.polygon import point_in_polygon
-from exactgrasp.numbers import Rational
+from exactgrasp.io.certificate import depth_certificate
+from exactgrasp.numbers.kernel import compare
+from exactgrasp.verify import verify
 from exactgrasp.verify.escape import Boxes
 
 SLIVER = {"vertices": [["-9", "-12"], ["12", "5"], ["2", "-3"]],
@@ -137,3 +140,35 @@ def test_the_lower_flood_of_the_pinched_sliver_is_sealed():
             if not any(all(exact._finger(f, cx, cy, ax, ay, co, si, dth)) for f in (0, 1)):
                 pair_only += 1
     assert pair_only > 0
+
+
+@pytest.mark.slow
+def test_the_sliver_certificate_with_pair_blocked_walls_verifies():
+    # The default budget stops the sliver's proof before an upper bound (its free way out is a
+    # channel about 1e-4 wide), but the lower bound now stands, and the certificate's walls --
+    # some of them blocked only by the pair test -- are re-decided exactly by the checker.
+    s = load_scene(SLIVER)
+    r = depth(s)
+    e = r.escape
+    assert e.lower is not None and compare(e.lower, e.U0) > 0, (e, r.notes)
+    cert = json.loads(json.dumps(depth_certificate(problem_of(s), r)))
+    assert cert["escape"] is not None
+    rep = verify(cert)
+    assert rep.ok, rep.failure
+
+
+@pytest.mark.slow
+def test_the_disc_diamond_gets_a_certified_bracket_over_its_tied_candidates():
+    # Thin walls at 45 degrees (least width 4.243 against a gap of 4.113 between the discs):
+    # without the pair test the proof stopped at the box budget with no upper bound; now both
+    # bounds stand and the bracket holds the reduction's two escapes 7.7e-14 apart, reported as
+    # such (not certified: the theorem needs one candidate), inside the brute force's bracket.
+    from exactgrasp.basket.proved import prove_escape
+
+    p = problem_of(load_scene({"vertices": [["3", "0"], ["0", "3"], ["-3", "0"], ["0", "-3"]],
+                               "fingers": [["-69/32", "-27/32"], ["69/32", "-27/32"]], "finger_radius": "1/10"}))
+    r = prove_escape(p)
+    assert r.lower is not None and r.upper is not None, r
+    assert any("candidate values within" in n for n in r.notes), r.notes
+    lo, hi = float(r.lower - r.U0), float(r.upper - r.U0)
+    assert 0.7455 - 0.0045 <= hi and lo <= 1.5045 + 0.0045

@@ -1072,29 +1072,12 @@ class PassageTree:
             inside = _inside(px, py, A, E) & ~far
             free &= missed & ~inside
             blocked |= missed & inside
-            # Governed by edge j (proofs/box_filter.md, Lemma 4): only j may be met, the
-            # tangential coordinate stays strictly inside the edge, and the centre is not on
-            # the inner side of j's line while outside the polygon.
-            one = meets.sum(axis=1) == 1
-            j = np.argmax(meets, axis=1)
-            r_ = np.arange(n)
-            gs = (-ey * dx + ex * dy)[r_, j]
-            sj, rsj, tj = S[r_, j], rs[r_, j], tol[0, j]
-            ok = one & (sj - rsj - tj > 0) & (sj + rsj + tj < E2[j])
-            pos = ok & (gs > tj)
-            ok &= gs < -tj
-            sel = np.flatnonzero(pos)
-            if len(sel):
-                ok[sel] = _inside(px[sel], py[sel], A, E)
-            gov.append(np.where(ok, j, -1))
-            gsig.append(gs)
             wsum = np.where(meets, 1.0, 0.0)
             contrib[:, 0] += (wsum * np.abs(wnx)).sum(axis=1) * ax
             contrib[:, 1] += (wsum * np.abs(wny)).sum(axis=1) * ay
             contrib[:, 2] += (wsum * rot).sum(axis=1)
             if f:
                 contrib[:, 3] += (wsum * np.abs(wnx)).sum(axis=1) * al
-        blocked |= self._pair_blocked(gov, gsig, levers, co, si, ax, ay, dth) & ~free
         cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
         hint = np.argmax(contrib, axis=1).astype(np.int8)
         # Passed: every vertex of both polygons strictly below the line y = 0.
@@ -1110,35 +1093,6 @@ class PassageTree:
         boundary = (I == 0) | (J == 0) | (I == np.left_shift(1, Lx) - 1) | (J == np.left_shift(1, Ly) - 1)
         lower = may_be_below | (boundary & ~upper_side)
         return cls, lower, all_below & free, llo, llo + wl, hint, upper_side, boundary
-
-    def _pair_blocked(self, gov, gsig, levers, co, si, ax, ay, dth) -> np.ndarray:
-        """The pair test (``proofs/box_filter.md``, Lemma 5): both fingers governed by edges
-        ``j``, ``k`` and ``g_j / |n_j| + g_k / |n_k| > 0`` over the box, so one finger is inside.
-
-        The bound keeps the two fingers' rotation terms together: with ``u = n_j / |n_j| +
-        n_k / |n_k|`` the sum is ``(R n_j / |n_j|) . (x_1 - x_2) + (R u) . (x_2 - c)`` plus a
-        constant, and ``u`` is short when the two edges face each other (a thin wall between
-        the fingers' obstacles), where each finger alone stays undecided at every box size.
-        """
-        both = np.flatnonzero((gov[0] >= 0) & (gov[1] >= 0))
-        out = np.zeros(len(co), dtype=bool)
-        if len(both) == 0:
-            return out
-        j, k = gov[0][both], gov[1][both]
-        _, E0, _, N0 = self._poly_arrays[0]
-        _, E1, _, N1 = self._poly_arrays[1]
-        n0 = np.stack([-E0[j, 1], E0[j, 0]], axis=1) / N0[j][:, None]
-        n1 = np.stack([-E1[k, 1], E1[k, 0]], axis=1) / N1[k][:, None]
-        u = n0 + n1
-        c_, s_ = co[both], si[both]
-        wx, wy = c_ * u[:, 0] - s_ * u[:, 1], s_ * u[:, 0] + c_ * u[:, 1]
-        x0, x1 = self.x
-        sep = math.hypot(float(x0[0]) - float(x1[0]), float(x0[1]) - float(x1[1]))
-        val = gsig[0][both] / N0[j] + gsig[1][both] / N1[k]
-        bound = dth[both] * (sep + np.hypot(u[:, 0], u[:, 1]) * levers[1][both]) \
-            + np.abs(wx) * ax[both] + np.abs(wy) * ay[both]
-        out[both] = val - bound > PAIR_MARGIN * self.err
-        return out
 
     # -- refinement --------------------------------------------------------------------------
     def split(self, ids: Sequence[int], dims: Optional[Sequence[int]] = None) -> np.ndarray:
