@@ -1037,10 +1037,11 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         k = below[-1] if below else 0
     proved_below: Dict[int, bool] = {}  # lower bound proved at the level just below heights[k]
     quotas: Dict[int, int] = {}  # new boxes each side may add per attempt at heights[k]
+    chain_at: Dict[int, bool] = {}  # an upper chain was found at the level just below heights[k + 1]
     top = s.tree.domain.y0 + 2 * s.tree.domain.size
     def screen_near(k: int) -> int:
         """Drop the candidates among ``heights[k - 1 .. k + 1]`` that merge nothing; the new ``k``."""
-        nonlocal proved_below, quotas
+        nonlocal proved_below, quotas, chain_at
         while True:
             for i in range(max(0, k - 1), min(len(heights), k + 2)):
                 if genuine[i] is None:
@@ -1053,6 +1054,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                 lst.pop(i)
             proved_below = {(j if j < i else j - 1): v for j, v in proved_below.items() if j != i}
             quotas = {(j if j < i else j - 1): v for j, v in quotas.items() if j != i}
+            chain_at = {(j if j < i else j - 1): v for j, v in chain_at.items() if j != i}
             if k > i:
                 k -= 1
 
@@ -1074,9 +1076,15 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         # most room), the upper one just below the candidate above (likewise).
         lo = _level_between(tops[k - 1] if k > 0 else U0, heights[k], 1 / 16)
         hi = _level_between(tops[k], heights[k + 1] if k + 1 < len(heights) else None, 15 / 16)
+        # The lower bound at a candidate not reached from below (the hinted one, or one below a
+        # leak) gets a few rounds per attempt until an upper chain at hi exists, and all it
+        # needs after that: a seal just above the grasp level can cost more than all the rest
+        # (a disc finger's reduction puts candidates 1e-7 above the grasp), and it is wasted
+        # when the escape is higher -- then the seal just above the candidate proves that at
+        # a far larger scale.  Only the order of the work changes.
         if not proved_below.get(k):
-            sealed = s.seal(lo, float(heights[k]) - float(lo))
-            if sealed is None:
+            sealed = s.seal(lo, float(heights[k]) - float(lo), rounds=32 if chain_at.get(k) else 4)
+            if sealed is None and chain_at.get(k):
                 continue
             if sealed is False:
                 # The leak is made of free boxes below lo: the escape level is lower.
@@ -1086,8 +1094,9 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                     break
                 k -= 1
                 continue
-            proved_below[k] = True
-            res.lower = lo
+            if sealed is True:
+                proved_below[k] = True
+                res.lower = lo
         lift = lift_for(hi)
         start = s.lift_box(lift, hi) if lift is not None and compare(lift.top(U0), hi) <= 0 else None
         chain = None
@@ -1109,6 +1118,11 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                     break
             if chain is None:
                 chain = s.upper_chain(start, hi)
+        if chain is not None and not proved_below.get(k):
+            # An upper bound in its own right (c* <= hi); the lower bound is proved next.
+            chain_at[k] = True
+            res.upper, res.chain, res.lift = hi, chain, lift
+            continue
         if chain is not None:
             if s.lower_path(res.lower) is not None:
                 # Refining for the chain re-opened the lower flood (a child box classified less
