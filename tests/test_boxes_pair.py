@@ -163,11 +163,8 @@ def test_the_disc_diamond_gets_a_certified_bracket_over_its_tied_candidates():
     # without the pair test the proof stopped at the box budget with no upper bound; now both
     # bounds stand and the bracket holds the reduction's two escapes 7.7e-14 apart, reported as
     # such (not certified: the theorem needs one candidate), inside the brute force's bracket.
-    from exactgrasp.basket.proved import prove_escape
-
-    p = problem_of(load_scene({"vertices": [["3", "0"], ["0", "3"], ["-3", "0"], ["0", "-3"]],
-                               "fingers": [["-69/32", "-27/32"], ["69/32", "-27/32"]], "finger_radius": "1/10"}))
-    r = prove_escape(p)
+    r = depth(load_scene({"vertices": [["3", "0"], ["0", "3"], ["-3", "0"], ["0", "-3"]],
+                          "fingers": [["-69/32", "-27/32"], ["69/32", "-27/32"]], "finger_radius": "1/10"})).escape
     assert r.lower is not None and r.upper is not None, r
     assert any("candidate values within" in n for n in r.notes), r.notes
     lo, hi = float(r.lower - r.U0), float(r.upper - r.U0)
