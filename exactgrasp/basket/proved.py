@@ -59,6 +59,8 @@ TIE = 2.0 ** -32
 BRANCHES = 16
 #: ... from this many boxes of the subdivision on (below it more leaks per round only add boxes).
 BRANCH_FROM = 50_000
+#: New boxes the first lower seal at a candidate may add before an upper chain exists there.
+LOWER_QUOTA = 8192
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
@@ -1038,10 +1040,11 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
     proved_below: Dict[int, bool] = {}  # lower bound proved at the level just below heights[k]
     quotas: Dict[int, int] = {}  # new boxes each side may add per attempt at heights[k]
     chain_at: Dict[int, bool] = {}  # an upper chain was found at the level just below heights[k + 1]
+    lower_quota: Dict[int, int] = {}  # new boxes the next early lower seal at heights[k] may add
     top = s.tree.domain.y0 + 2 * s.tree.domain.size
     def screen_near(k: int) -> int:
         """Drop the candidates among ``heights[k - 1 .. k + 1]`` that merge nothing; the new ``k``."""
-        nonlocal proved_below, quotas, chain_at
+        nonlocal proved_below, quotas, chain_at, lower_quota
         while True:
             for i in range(max(0, k - 1), min(len(heights), k + 2)):
                 if genuine[i] is None:
@@ -1055,6 +1058,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
             proved_below = {(j if j < i else j - 1): v for j, v in proved_below.items() if j != i}
             quotas = {(j if j < i else j - 1): v for j, v in quotas.items() if j != i}
             chain_at = {(j if j < i else j - 1): v for j, v in chain_at.items() if j != i}
+            lower_quota = {(j if j < i else j - 1): v for j, v in lower_quota.items() if j != i}
             if k > i:
                 k -= 1
 
@@ -1083,9 +1087,16 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         # when the escape is higher -- then the seal just above the candidate proves that at
         # a far larger scale.  Only the order of the work changes.
         if not proved_below.get(k):
-            sealed = s.seal(lo, float(heights[k]) - float(lo), rounds=32 if chain_at.get(k) else 4)
-            if sealed is None and chain_at.get(k):
-                continue
+            if chain_at.get(k):
+                sealed = s.seal(lo, float(heights[k]) - float(lo))
+                if sealed is None:
+                    continue
+            else:
+                # A share of new boxes, doubling with each attempt (a cheap seal still closes
+                # first, so a stopped proof keeps its lower bound).
+                quota = lower_quota.get(k, LOWER_QUOTA)
+                lower_quota[k] = 2 * quota
+                sealed = s.seal(lo, float(heights[k]) - float(lo), max_new=quota)
             if sealed is False:
                 # The leak is made of free boxes below lo: the escape level is lower.
                 if k == 0:
