@@ -124,21 +124,22 @@ def test_the_lower_flood_of_the_pinched_sliver_is_sealed():
             break
     assert sealed is True
     assert s.tree.size() < 100_000
-    # The closed region's walls, re-decided by the checker: every leaf touching the region is
-    # in it, above the level or blocked (some of them by the pair test alone).
+    # The closed region's walls, re-decided by the checker (a sample here; the whole
+    # certificate in the slow test below): a leaf touching the region is in it, above the
+    # level or blocked -- some of them by the pair test alone.
     t = s.tree
     region = set(s.region(lo))
     exact = _checker(p, t)
+    walls = sorted(set(t.neighbours(sorted(region)).tolist()) - region)
+    walls = [j for j in walls if float(t.cylo[j]) <= float(lo)]
+    assert walls
     pair_only = 0
-    for i in region:
-        for j in set(t.neighbours([i]).tolist()) - region:
-            if float(t.cylo[j]) > float(lo):
-                continue
-            key = t.key(j)
-            assert exact.blocked(key)
-            cx, cy, ax, ay, co, si, dth, _ = exact._centre(key)
-            if not any(all(exact._finger(f, cx, cy, ax, ay, co, si, dth)) for f in (0, 1)):
-                pair_only += 1
+    for j in walls[::max(1, len(walls) // 300)]:
+        key = t.key(j)
+        assert exact.blocked(key)
+        cx, cy, ax, ay, co, si, dth, _ = exact._centre(key)
+        if not any(all(exact._finger(f, cx, cy, ax, ay, co, si, dth)) for f in (0, 1)):
+            pair_only += 1
     assert pair_only > 0
 
 
