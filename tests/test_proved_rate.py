@@ -156,11 +156,16 @@ def test_former_stalls_stay_inside_the_brute_force_bracket(data, bracket):
         assert e.budget is not None or e.notes, e
 
 
+_STILL = {"star9-a": "a way out along a thin channel beside the two-contact curve, longer than the box budget "
+                      "resolves",
+          "disc-diamond": "the certified bracket holds the reduction's two escapes 7.7e-14 apart (one candidate "
+                          "is needed to name the depth)"}
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(reason="issue 14: these still stop at the default budget (a large sealed region and a narrow "
-                          "way out for the star; thin walls and sub-resolution candidate pairs for the disc "
-                          "diamond); see the notes of the branch issue-14-depth-rate", strict=False)
-@pytest.mark.parametrize("data, bracket", FORMER_STALLS, ids=_STALL_IDS)
+@pytest.mark.parametrize("data, bracket", [
+    pytest.param(d, b, id=i, marks=[pytest.mark.xfail(reason=f"issue 14: {_STILL[i]}", strict=False)] if i in _STILL else [])
+    for (d, b), i in zip(FORMER_STALLS, _STALL_IDS)])
 def test_former_stalls_are_certified_within_the_default_budget(data, bracket):
     r = depth(load_scene(data))
     assert r.escape.certified, (r.escape, r.notes)
