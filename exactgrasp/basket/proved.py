@@ -59,6 +59,8 @@ TIE = 2.0 ** -32
 BRANCHES = 16
 #: ... from this many boxes of the subdivision on (below it more leaks per round only add boxes).
 BRANCH_FROM = 50_000
+#: New boxes the first lower seal at a candidate may add before an upper chain exists there.
+LOWER_QUOTA = 8192
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
@@ -520,8 +522,15 @@ class _Search:
         _, reached = self._search(self._lower_eligible(level), self.starts(), None)
         return np.flatnonzero(reached).tolist()
 
-    def near_boxes(self, goals: Sequence[Tuple[float, float, float]]) -> np.ndarray:
-        """The leaves holding each goal pose ``(cx, cy, theta)`` and their neighbours."""
+    def near_boxes(self, goals: Sequence[Tuple[float, float, float]], radius: float = 0.0) -> np.ndarray:
+        """The leaves near each goal pose ``(cx, cy, theta)``: the neighbours of the leaves holding
+        it and every leaf whose centre is within ``radius`` of it (:meth:`_distance`).
+
+        The leaves holding a goal are left out when others are near: a goal is a critical pose,
+        with the fingers on the part's boundary, so a box holding it is mixed at every size -- a
+        way forced through it (rather than past it, through the free boxes of the neck at the
+        upper level) is refined to the resolution limit and never resolves.
+        """
         t = self.tree
         ids: List[int] = []
         for cx, cy, th in goals:
@@ -538,7 +547,16 @@ class _Search:
         mark = np.zeros(t.n, dtype=bool)
         mark[ids] = True
         mark[t.neighbours(np.flatnonzero(mark))] = True
-        return np.flatnonzero(mark & t.alive[:t.n])
+        if radius > 0:
+            leaves = t.leaves()
+            for g in goals:
+                mark[leaves[self._distance(leaves, g) <= radius]] = True
+        holding = np.zeros(t.n, dtype=bool)
+        holding[ids] = True
+        near = mark & t.alive[:t.n]
+        if np.any(near & ~holding):
+            near &= ~holding
+        return np.flatnonzero(near)
 
     def tube_path(self, start: int, level: Rational, within: float,
                   via: Optional[np.ndarray] = None) -> Optional[List[int]]:
@@ -556,10 +574,13 @@ class _Search:
         t = self.tree
         n = t.n
         lv = float(level)
-        eligible = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.cylo[:n] <= within)
+        good = (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
+        # A box that is neither resolved nor splittable (at the resolution limit, or a grasp box
+        # at its cap: it holds the contacts at every size) can never join a chain: a way through
+        # it -- a cheap shortcut past the grasp -- would be refined round after round in vain.
+        eligible = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.cylo[:n] <= within) & (good | self._needs_mask(level, False))
         if not eligible[start]:
             return None
-        good = (t.cls[:n] == FREE) & (t.cyhi[:n] <= lv)
         unit = max((lv - within) / 2, 1e-300)
         cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, (t.cyhi[:n] - t.cylo[:n]) / unit))
         # Only an upper target ends a chain (a box touching the domain's top, say, is a lower
@@ -1018,10 +1039,12 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         k = below[-1] if below else 0
     proved_below: Dict[int, bool] = {}  # lower bound proved at the level just below heights[k]
     quotas: Dict[int, int] = {}  # new boxes each side may add per attempt at heights[k]
+    chain_at: Dict[int, bool] = {}  # an upper chain was found at the level just below heights[k + 1]
+    lower_quota: Dict[int, int] = {}  # new boxes the next early lower seal at heights[k] may add
     top = s.tree.domain.y0 + 2 * s.tree.domain.size
     def screen_near(k: int) -> int:
         """Drop the candidates among ``heights[k - 1 .. k + 1]`` that merge nothing; the new ``k``."""
-        nonlocal proved_below, quotas
+        nonlocal proved_below, quotas, chain_at, lower_quota
         while True:
             for i in range(max(0, k - 1), min(len(heights), k + 2)):
                 if genuine[i] is None:
@@ -1034,6 +1057,8 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                 lst.pop(i)
             proved_below = {(j if j < i else j - 1): v for j, v in proved_below.items() if j != i}
             quotas = {(j if j < i else j - 1): v for j, v in quotas.items() if j != i}
+            chain_at = {(j if j < i else j - 1): v for j, v in chain_at.items() if j != i}
+            lower_quota = {(j if j < i else j - 1): v for j, v in lower_quota.items() if j != i}
             if k > i:
                 k -= 1
 
@@ -1055,10 +1080,23 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         # most room), the upper one just below the candidate above (likewise).
         lo = _level_between(tops[k - 1] if k > 0 else U0, heights[k], 1 / 16)
         hi = _level_between(tops[k], heights[k + 1] if k + 1 < len(heights) else None, 15 / 16)
+        # The lower bound at a candidate not reached from below (the hinted one, or one below a
+        # leak) gets a few rounds per attempt until an upper chain at hi exists, and all it
+        # needs after that: a seal just above the grasp level can cost more than all the rest
+        # (a disc finger's reduction puts candidates 1e-7 above the grasp), and it is wasted
+        # when the escape is higher -- then the seal just above the candidate proves that at
+        # a far larger scale.  Only the order of the work changes.
         if not proved_below.get(k):
-            sealed = s.seal(lo, float(heights[k]) - float(lo))
-            if sealed is None:
-                continue
+            if chain_at.get(k):
+                sealed = s.seal(lo, float(heights[k]) - float(lo))
+                if sealed is None:
+                    continue
+            else:
+                # A share of new boxes, doubling with each attempt (a cheap seal still closes
+                # first, so a stopped proof keeps its lower bound).
+                quota = lower_quota.get(k, LOWER_QUOTA)
+                lower_quota[k] = 2 * quota
+                sealed = s.seal(lo, float(heights[k]) - float(lo), max_new=quota)
             if sealed is False:
                 # The leak is made of free boxes below lo: the escape level is lower.
                 if k == 0:
@@ -1067,8 +1105,9 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                     break
                 k -= 1
                 continue
-            proved_below[k] = True
-            res.lower = lo
+            if sealed is True:
+                proved_below[k] = True
+                res.lower = lo
         lift = lift_for(hi)
         start = s.lift_box(lift, hi) if lift is not None and compare(lift.top(U0), hi) <= 0 else None
         chain = None
@@ -1080,7 +1119,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
             for _ in range(TUBE_ROUNDS):
                 if s.over_budget():
                     break
-                way = s.tube_path(start, hi, within, s.near_boxes(goals))
+                way = s.tube_path(start, hi, within, s.near_boxes(goals, float(hi) - float(tops[k])))
                 if way is None:
                     break
                 if s.resolved(way, hi):
@@ -1090,6 +1129,11 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
                     break
             if chain is None:
                 chain = s.upper_chain(start, hi)
+        if chain is not None and not proved_below.get(k):
+            # An upper bound in its own right (c* <= hi); the lower bound is proved next.
+            chain_at[k] = True
+            res.upper, res.chain, res.lift = hi, chain, lift
+            continue
         if chain is not None:
             if s.lower_path(res.lower) is not None:
                 # Refining for the chain re-opened the lower flood (a child box classified less
