@@ -430,6 +430,16 @@ class _Search:
         return bool(t.cls[i] == MIXED or (t.cls[i] == FREE and straddles) or
                     (leak and t.lower_target[i] and not self._genuine_target(i)))
 
+    def _frozen(self, n: int) -> np.ndarray:
+        """The leaves :meth:`_needs` never asks to split whatever their class: those holding
+        the grasp pose (a finger touches the part there: never proved free) and those at the
+        resolution limit in every coordinate."""
+        t = self.tree
+        out = (t.Lx[:n] >= MAX_LEVEL) & (t.Ly[:n] >= MAX_LEVEL) & (t.Lt[:n] >= MAX_LEVEL) & (t.Ll[:n] >= MAX_LEVEL)
+        st = np.asarray([i for i in self.starts() if i < n], dtype=np.int64)
+        out[st] = True
+        return out
+
     def _start_set(self) -> set:
         if getattr(self, "_sset", None) is None or self._sset[0] != self.tree.n:
             self._sset = (self.tree.n, set(self.starts()))
@@ -668,6 +678,11 @@ class _Search:
                 return None
             el = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.lam_lo[:n] <= within)
             good = (t.cls[:n] == FREE) & (t.lam_hi[:n] <= lv)
+            # A leaf that can be neither in a chain (not proved free below the level) nor
+            # split (a leaf holding the grasp pose, where a finger touches the part, is never
+            # free and is not refined; one at the resolution limit) is no way through: a
+            # cheapest way through it would end the search with nothing to split.
+            el &= good | ~self._frozen(n)
             unit = max((lv - within) / 2, 1e-300)
             cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, self._extents(n) / unit))
             masks = []
