@@ -925,22 +925,30 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         leaks = [i for i, v in leaked.items() if v and i >= lo_idx]
         if leaks:
             top = min(top, min(leaks))
+        probe_up = False
         if stage_hint:
             # The hinted candidate: a chain in the gap above it, a seal in the gap below it.
             c = min(max(first, lo_idx), top)
             d = c - 1
+            if lo_idx >= c and tries.get(("chain", c), 0) > tries.get(("seal", c), 0) and not leaked.get(c):
+                # The seal below the hint holds and the chain above it failed: before the chain
+                # is tried again (with more rounds), ask whether the answer is above the hint
+                # (a seal in its own gap).  A chain below the answer can never succeed and
+                # costs its whole share of rounds; when the seal holds, the search moves up.
+                d = c
+                probe_up = True
         else:
             # Bisection: one gap in the middle, settled by its chain or by its seal.
             c = d = (lo_idx + top) // 2
         # The chain first: above the answer it usually succeeds quickly, while a seal above the
         # answer never can and costs its whole share of rounds.
         moved = False
-        if not chain_dead and (hi_idx is None or hi_idx > c):
+        if not chain_dead and not probe_up and (hi_idx is None or hi_idx > c):
             moved = try_chain(c)
         seal_wanted = d >= lo_idx and not (leaked.get(d) and not chain_dead)
         if not moved and seal_wanted:
             moved = try_seal(d)
-            if stage_hint and not moved and (hi_idx is not None or leaked.get(d)):
+            if stage_hint and not moved and not probe_up and (hi_idx is not None or leaked.get(d)):
                 stage_hint = False  # at most the hint (or a leak below it), not above the one below: bisect
         if stage_hint:
             hint_rounds += 1
