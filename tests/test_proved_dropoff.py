@@ -32,6 +32,12 @@ DIAMOND = {"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]], "finge
 LIFT_NEAR_LINE = {"vertices": [["-2", "-2"], ["-2", "9"], ["-7", "9"], ["-7", "4"], ["-5", "3"], ["-7", "2"],
                                ["-7", "-2"]],
                   "fingers": [["-2", "6037/1272"], ["-16673/3180", "19853/6360"]]}
+# A block with a V notch in its top edge, finger 1 in the notch's reflex corner (0, 4), finger 2
+# on the bottom edge (seed 31-36 cross-check): the leaves holding the grasp pose are never
+# proved free, and a chain search routed through them gave up at every level (no upper bound
+# after 200k boxes).  sigma1 = 3, the block's height.
+REFLEX_CORNER = {"vertices": [["-2", "2"], ["4", "2"], ["4", "5"], ["1", "5"], ["0", "4"], ["-1", "5"], ["-2", "5"]],
+                 "fingers": [["0", "4"], ["81/136", "2"]]}
 with open(os.path.join(HERE, "..", "exactgrasp", "examples", "hexagon.json")) as fh:
     HEXAGON = {k: v for k, v in json.load(fh).items() if k in ("vertices", "fingers")}
 
@@ -195,7 +201,7 @@ def test_sqrt_exact_of_an_algebraic_number():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(SCENES) + ["lift-near-line"])
+@pytest.mark.parametrize("name", sorted(SCENES) + ["lift-near-line", "reflex-corner"])
 def test_non_convex_scenes_against_the_brute_force(name):
     """Against the independent voxel search with the definition's rule (``rule="com-gap"``: the
     centre of mass crosses the finger line only between the fingers, proofs/passage.md section 1),
@@ -204,7 +210,7 @@ def test_non_convex_scenes_against_the_brute_force(name):
     (it passes at sigma0), the step block's is interior, lift-near-line's is close above the line.
     """
     bf = pytest.importorskip("bruteforce")
-    sc = LIFT_NEAR_LINE if name == "lift-near-line" else SCENES[name]
+    sc = {"lift-near-line": LIFT_NEAR_LINE, "reflex-corner": REFLEX_CORNER}.get(name) or SCENES[name]
     r = _proof(sc, budget_seconds=120)
     assert r.certified
     s1 = float(r.sigma1)
@@ -286,5 +292,50 @@ def test_no_candidate_above_sigma0_is_settled_by_a_chain():
                     "fingers": [["-3/2", "-1/2"], ["3/2", "-1/2"]]})
     d = drop_off(s)
     assert d.passage.certified and compare(d.sigma1, Rational(3)) == 0
+    rep = verify(json.loads(json.dumps(dropoff_certificate(s, d))))
+    assert rep.verdict == "verified", (rep.failure, rep.unchecked)
+
+
+
+def test_a_finger_in_a_reflex_corner_gets_an_upper_chain_within_a_small_box_budget():
+    """The chain search never routes through a leaf it can neither use nor split (one holding the
+    grasp pose, where a finger touches the part): with a finger in a reflex corner every chain
+    used to end there, at every level (no upper bound within 200k boxes).  Now one within 10k
+    boxes; it is an upper bound of sigma1 = 3 (the brute force, rule com-gap at 48 cells,
+    passes at 3.1 and not at 2.9)."""
+    r = _proof(REFLEX_CORNER, hint=Rational(3), budget_seconds=120, max_boxes=10000)
+    assert r.upper is not None, (r, r.steps)
+    assert compare(r.upper, 3) >= 0 and r.chain
+
+
+def test_the_search_cuts_gaps_at_the_checkers_saddle_values():
+    """The certificate checker's enumeration keeps the vertex pair at the reflex corner a finger
+    sits in (mu = 147968/80545, below the answer); section V's conditions drop it.  The search's
+    list holds it too, so that no certified bracket holds a second value of the checker's."""
+    from exactgrasp.basket.proved_dropoff import _checker_saddles
+    from exactgrasp.verify.passage_values import saddle_values
+
+    p = problem_of(load_scene(REFLEX_CORNER))
+    cands = passage_candidates(p)
+    extra = _checker_saddles(p, cands)
+    mus = distinct_values(cands + extra)
+    assert any(compare(m, Rational(147968, 80545)) == 0 for m in mus)
+    assert not any(compare(c.mu, Rational(147968, 80545)) == 0 for c in cands)
+    top = max(mus, key=float)
+    for v in saddle_values(p.polygons, p.sigma0_squared, Rational(1), top):
+        assert any(compare(v.mu, m) == 0 for m in mus), v.describe()
+
+
+@pytest.mark.slow
+def test_a_finger_in_a_reflex_corner_is_certified_and_verified():
+    """The full flow on the reflex corner: certified sigma1 = 3 within 80k boxes (about 50k), the
+    certificate verified by the independent checker."""
+    from exactgrasp.io.certificate import dropoff_certificate
+    from exactgrasp.verify import verify
+
+    s = load_scene(REFLEX_CORNER)
+    d = drop_off(s, budget_seconds=300, max_boxes=80000)
+    assert d.passage.certified, d.passage
+    assert compare(d.sigma1, Rational(3)) == 0
     rep = verify(json.loads(json.dumps(dropoff_certificate(s, d))))
     assert rep.verdict == "verified", (rep.failure, rep.unchecked)

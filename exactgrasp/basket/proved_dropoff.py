@@ -327,6 +327,30 @@ def _unframe(fr: Frame, z: Tuple[float, float]) -> Tuple[float, float]:
     return (float(fr.origin[0]) + dx * x - dy * y, float(fr.origin[1]) + dy * x + dx * y)
 
 
+def _checker_saddles(problem: Problem, cands: Sequence[PassageCritical]) -> List[PassageCritical]:
+    """The certificate checker's two-finger saddle values (``verify/passage_values.py``, class 2)
+    that the engine's own list lacks, as candidates.
+
+    The checker keeps degenerate points that section V's conditions drop (a vertex-vertex pair
+    at the reflex vertex a finger sits in, say); a bracket holding one of them besides the
+    answer is rejected by the checker.  Gaps are cut at them too: a finer candidate list is
+    sound (``proofs/passage.md`` section 5 needs only that it holds the answer), and a
+    certified bracket then holds one value of both lists.  The checker's code is only called
+    (it imports nothing from the search), not changed.
+    """
+    from ..verify.passage_values import saddle_values
+
+    if not cands:
+        return []
+    top = max((c.mu for c in cands), key=float) * 4
+    have = distinct_values(list(cands))
+    out: List[PassageCritical] = []
+    for v in saddle_values(problem.polygons, problem.sigma0_squared, Rational(1), top):
+        if not any(compare(v.mu, m) == 0 for m in have):
+            out.append(PassageCritical(PassageKind(v.kind), v.mu, v.features))
+    return out
+
+
 def _chain_holds(tree: PassageTree, found: Tuple[int, List[int]], level: Rational) -> bool:
     """Whether a chain found earlier still stands on the current tree: every leaf alive, proved
     free with ``lambda_hi <= level``, consecutive leaves adjacent, the last one Passed."""
@@ -788,6 +812,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     R2 = max((v[0] - b[0]) ** 2 + (v[1] - b[1]) ** 2 for Q in (Qa, Qb) for v in Q.vertices)
     reach = sqrt_upper(R2)
     cands = passage_candidates(problem)
+    cands += _checker_saddles(problem, cands)
     mus = distinct_values(cands)
     res.candidates = len(mus) + 1
     # Every candidate is a distance between two points of the part (at most 2 reach): the box

@@ -45,7 +45,7 @@ from ..numbers.exactops import ratfun_at_exact
 from ..numbers.kernel import compare
 from ..numbers.upoly import padd, pderiv, pmul, psub, trim
 
-__all__ = ["PassageValue", "passage_values", "PASSAGE_KINDS"]
+__all__ = ["PassageValue", "passage_values", "saddle_values", "PASSAGE_KINDS"]
 
 #: The certificate's names of the strata (``passage.critical[].kind``).
 PASSAGE_KINDS = ("saddle", "wall-edge-edge", "wall-vertex", "finger-at-com")
@@ -320,6 +320,26 @@ def _finger_at_com(b, Pat, Po, s0, win: _Window, out: List[PassageValue]) -> Non
         for mu in vals:
             if win.holds(mu):
                 out.append(PassageValue(mu, "finger-at-com", (None, None)))
+
+
+def saddle_values(Ps, s0, lo, hi, closed: bool = False) -> List[PassageValue]:
+    """Class 2 alone (the two-finger saddles, degenerate points kept): the values
+    :func:`passage_values` lists of kind ``"saddle"`` in the same window.
+
+    The search uses it to make its own candidate list at least as fine as this enumeration's
+    (a finer list is sound, ``proofs/passage.md`` section 5): a bracket the search certifies
+    then never holds a second value here.
+
+    Examples
+    --------
+    >>> from exactgrasp.geometry.polygon import Polygon
+    >>> P = Polygon.from_vertices([(0, 0), (2, -2), (4, 0), (2, 2)])
+    >>> sorted({str(v.mu) for v in saddle_values((P, P), Rational(4), Rational(1), Rational(3))})
+    ['2']
+    """
+    out: List[PassageValue] = []
+    _class2(Ps[0], Ps[1], s0, _Window(lo, hi, closed), out)
+    return out
 
 
 def passage_values(Ps, b, s0, lo, hi, closed: bool) -> List[PassageValue]:
