@@ -955,8 +955,10 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             # The hinted candidate: a chain in the gap above it, a seal in the gap below it.
             c = min(max(first, lo_idx), top)
             d = c - 1
-            if lo_idx >= c and tries.get(("chain", c), 0) > tries.get(("seal", c), 0) and not leaked.get(c):
-                # The seal below the hint holds and the chain above it failed: before the chain
+            if (c > 0 and not trusted and lo_idx >= c and tries.get(("chain", c), 0) > tries.get(("seal", c), 0)
+                    and not leaked.get(c)):
+                # The seal below the hint holds and the chain above it failed (a convex part's
+                # guess, the minimum width, is the answer by section 1: no probe): before the chain
                 # is tried again (with more rounds), ask whether the answer is above the hint
                 # (a seal in its own gap).  A chain below the answer can never succeed and
                 # costs its whole share of rounds; when the seal holds, the search moves up.
