@@ -327,6 +327,30 @@ def _unframe(fr: Frame, z: Tuple[float, float]) -> Tuple[float, float]:
     return (float(fr.origin[0]) + dx * x - dy * y, float(fr.origin[1]) + dy * x + dx * y)
 
 
+def _checker_saddles(problem: Problem, cands: Sequence[PassageCritical]) -> List[PassageCritical]:
+    """The certificate checker's two-finger saddle values (``verify/passage_values.py``, class 2)
+    that the engine's own list lacks, as candidates.
+
+    The checker keeps degenerate points that section V's conditions drop (a vertex-vertex pair
+    at the reflex vertex a finger sits in, say); a bracket holding one of them besides the
+    answer is rejected by the checker.  Gaps are cut at them too: a finer candidate list is
+    sound (``proofs/passage.md`` section 5 needs only that it holds the answer), and a
+    certified bracket then holds one value of both lists.  The checker's code is only called
+    (it imports nothing from the search), not changed.
+    """
+    from ..verify.passage_values import saddle_values
+
+    if not cands:
+        return []
+    top = max((c.mu for c in cands), key=float) * 4
+    have = distinct_values(list(cands))
+    out: List[PassageCritical] = []
+    for v in saddle_values(problem.polygons, problem.sigma0_squared, Rational(1), top):
+        if not any(compare(v.mu, m) == 0 for m in have):
+            out.append(PassageCritical(PassageKind(v.kind), v.mu, v.features))
+    return out
+
+
 def _chain_holds(tree: PassageTree, found: Tuple[int, List[int]], level: Rational) -> bool:
     """Whether a chain found earlier still stands on the current tree: every leaf alive, proved
     free with ``lambda_hi <= level``, consecutive leaves adjacent, the last one Passed."""
@@ -429,6 +453,16 @@ class _Search:
         straddles = t.lam_lo[i] < level < t.lam_hi[i]
         return bool(t.cls[i] == MIXED or (t.cls[i] == FREE and straddles) or
                     (leak and t.lower_target[i] and not self._genuine_target(i)))
+
+    def _frozen(self, n: int) -> np.ndarray:
+        """The leaves :meth:`_needs` never asks to split whatever their class: those holding
+        the grasp pose (a finger touches the part there: never proved free) and those at the
+        resolution limit in every coordinate."""
+        t = self.tree
+        out = (t.Lx[:n] >= MAX_LEVEL) & (t.Ly[:n] >= MAX_LEVEL) & (t.Lt[:n] >= MAX_LEVEL) & (t.Ll[:n] >= MAX_LEVEL)
+        st = np.asarray([i for i in self.starts() if i < n], dtype=np.int64)
+        out[st] = True
+        return out
 
     def _start_set(self) -> set:
         if getattr(self, "_sset", None) is None or self._sset[0] != self.tree.n:
@@ -668,6 +702,11 @@ class _Search:
                 return None
             el = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.lam_lo[:n] <= within)
             good = (t.cls[:n] == FREE) & (t.lam_hi[:n] <= lv)
+            # A leaf that can be neither in a chain (not proved free below the level) nor
+            # split (a leaf holding the grasp pose, where a finger touches the part, is never
+            # free and is not refined; one at the resolution limit) is no way through: a
+            # cheapest way through it would end the search with nothing to split.
+            el &= good | ~self._frozen(n)
             unit = max((lv - within) / 2, 1e-300)
             cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, self._extents(n) / unit))
             masks = []
@@ -773,6 +812,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     R2 = max((v[0] - b[0]) ** 2 + (v[1] - b[1]) ** 2 for Q in (Qa, Qb) for v in Q.vertices)
     reach = sqrt_upper(R2)
     cands = passage_candidates(problem)
+    cands += _checker_saddles(problem, cands)
     mus = distinct_values(cands)
     res.candidates = len(mus) + 1
     # Every candidate is a distance between two points of the part (at most 2 reach): the box
@@ -910,22 +950,32 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         leaks = [i for i, v in leaked.items() if v and i >= lo_idx]
         if leaks:
             top = min(top, min(leaks))
+        probe_up = False
         if stage_hint:
             # The hinted candidate: a chain in the gap above it, a seal in the gap below it.
             c = min(max(first, lo_idx), top)
             d = c - 1
+            if (c > 0 and not trusted and lo_idx >= c and tries.get(("chain", c), 0) > tries.get(("seal", c), 0)
+                    and not leaked.get(c)):
+                # The seal below the hint holds and the chain above it failed (a convex part's
+                # guess, the minimum width, is the answer by section 1: no probe): before the chain
+                # is tried again (with more rounds), ask whether the answer is above the hint
+                # (a seal in its own gap).  A chain below the answer can never succeed and
+                # costs its whole share of rounds; when the seal holds, the search moves up.
+                d = c
+                probe_up = True
         else:
             # Bisection: one gap in the middle, settled by its chain or by its seal.
             c = d = (lo_idx + top) // 2
         # The chain first: above the answer it usually succeeds quickly, while a seal above the
         # answer never can and costs its whole share of rounds.
         moved = False
-        if not chain_dead and (hi_idx is None or hi_idx > c):
+        if not chain_dead and not probe_up and (hi_idx is None or hi_idx > c):
             moved = try_chain(c)
         seal_wanted = d >= lo_idx and not (leaked.get(d) and not chain_dead)
         if not moved and seal_wanted:
             moved = try_seal(d)
-            if stage_hint and not moved and (hi_idx is not None or leaked.get(d)):
+            if stage_hint and not moved and not probe_up and (hi_idx is not None or leaked.get(d)):
                 stage_hint = False  # at most the hint (or a leak below it), not above the one below: bisect
         if stage_hint:
             hint_rounds += 1
