@@ -59,8 +59,10 @@ TIE = 2.0 ** -32
 BRANCHES = 16
 #: ... from this many boxes of the subdivision on (below it more leaks per round only add boxes).
 BRANCH_FROM = 50_000
-#: New boxes the first lower seal at a candidate may add before an upper chain exists there.
+#: New boxes the first lower seal at a candidate may add before an upper chain exists there ...
 LOWER_QUOTA = 8192
+#: ... when the candidate is this close to the grasp level (a fraction of the domain's size).
+NEAR_GRASP = 2.0 ** -10
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
 LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
@@ -1087,7 +1089,11 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         # when the escape is higher -- then the seal just above the candidate proves that at
         # a far larger scale.  Only the order of the work changes.
         if not proved_below.get(k):
-            if chain_at.get(k):
+            # Deferred only where it pays: a candidate so close to the grasp level that its seal
+            # must resolve that scale over the whole neighbourhood of the grasp.  Elsewhere the
+            # seal first is cheaper (it also shapes the boxes the chain then runs through).
+            near_grasp = float(heights[k]) - float(U0) < NEAR_GRASP * float(s.tree.domain.size)
+            if chain_at.get(k) or not near_grasp:
                 sealed = s.seal(lo, float(heights[k]) - float(lo))
                 if sealed is None:
                     continue
