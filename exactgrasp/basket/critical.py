@@ -313,7 +313,8 @@ def _merges(problem: Problem, feats, cts, rot) -> bool:
     non-empty iff gravity is *not* balanced by those normals with non-negative multipliers
     (Farkas), and two parts meet iff the union of their normals does not balance it.  The
     point can merge components only if the non-empty parts are not all connected.  A balance
-    with a zero multiplier is a degenerate, second-order case: then the point is kept.
+    on the boundary of a cone (:func:`~exactgrasp.mechanics.wrench.interior_of_cone`) is a
+    degenerate, second-order case: then the point is kept.
     """
     P = problem.polygons
     b = problem.center_of_mass

@@ -75,7 +75,7 @@ def interior_of_cone(cols: Sequence[Wrench], t: Wrench) -> bool:
     >>> interior_of_cone(e[:2], (Q(1), Q(1), Q(0)))   # not full-dimensional
     False
     """
-    if all(_dot3(a, _cross3(b, c)) == 0 for a, b, c in combinations(cols, 3)):
+    if all(det3(a, b, c) == 0 for a, b, c in combinations(cols, 3)):
         return False
     for g, h in combinations(cols, 2):
         m = _cross3(g, h)
