@@ -201,12 +201,17 @@ class Boxes:
         # |theta - theta_m| <= 2 |t - t_m| <= t1 - t0 (theta = 2 atan t has slope <= 2).
         return cx, cy, (x1 - x0) / 2, (y1 - y0) / 2, co, si, t1 - t0, (y0, y1)
 
-    def _finger(self, f: int, cx, cy, ax, ay, co, si, dth) -> Tuple[bool, bool]:
-        """``(missed, inside)``: the finger's image of the box crosses no edge / its centre is inside."""
+    def _image(self, f: int, cx, cy, ax, ay, co, si):
+        """``(lever, px, py)``: a bound of ``|x_f - c|`` over the box and the finger's body-frame
+        image ``m = b + R^T (x_f - c)`` at the box centre."""
         b = self.b
         vx, vy = self.x[f][0] - cx, self.x[f][1] - cy
         lever = sqrt_up(vx * vx + vy * vy) + sqrt_up(ax * ax + ay * ay)
-        px, py = b[0] + co * vx + si * vy, b[1] - si * vx + co * vy
+        return lever, b[0] + co * vx + si * vy, b[1] - si * vx + co * vy
+
+    def _finger(self, f: int, cx, cy, ax, ay, co, si, dth) -> Tuple[bool, bool]:
+        """``(missed, inside)``: the finger's image of the box crosses no edge / its centre is inside."""
+        lever, px, py = self._image(f, cx, cy, ax, ay, co, si)
         # Each component of a rotated normal is at most its length (co^2 + si^2 = 1 exactly), so
         # rg <= nlen * reach: an edge the box is far from is passed with one product.
         reach = ax + ay + dth * lever
@@ -249,10 +254,7 @@ class Boxes:
         other edge is missed, the tangential coordinate stays strictly inside ``j``, and the
         centre is not on the inner side of ``j``'s line while outside the polygon), each with
         its normal coordinate at the centre; ``lever`` bounds ``|x_f - c|`` over the box."""
-        b = self.b
-        vx, vy = self.x[f][0] - cx, self.x[f][1] - cy
-        lever = sqrt_up(vx * vx + vy * vy) + sqrt_up(ax * ax + ay * ay)
-        px, py = b[0] + co * vx + si * vy, b[1] - si * vx + co * vy
+        lever, px, py = self._image(f, cx, cy, ax, ay, co, si)
         rows = []
         met = []
         for j, (a, e, n, e2, nlen) in enumerate(self.edges[f]):
