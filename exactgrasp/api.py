@@ -32,7 +32,7 @@ from typing import Any, Dict, Tuple
 from . import fingers
 from .basket import depth as _depth
 from .basket import dropoff as _dropoff
-from .basket.proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES
+from .basket.proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, DEFAULT_PASSAGE_MAX_BOXES
 from .numbers.ball import Ball
 from .numbers.field import field_for, using
 from .numbers.kernel import to_algebraic
@@ -165,7 +165,7 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
 
 
 def drop_off(scene, *, mode: str = "exact", fast: bool = False,
-             budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_MAX_BOXES):
+             budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES):
     """The drop-off opening ``sigma1`` and the safety margin ``sigma1 - sigma0`` (paper section V, extended).
 
     ``sigma1`` is the least finger opening at which the part passes between the fingers (fingers

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from exactgrasp import load_scene, problem_of
+from exactgrasp.basket import boxes
 from exactgrasp.basket.boxes import Adjacency, BoxTree, PassageDomain, PassageTree
 from exactgrasp.geometry.polygon import Polygon
 from exactgrasp.numbers import Rational
@@ -67,6 +68,28 @@ def _check(tree, touch):
     assert arcs == {p for a, b in want if mask[a] and mask[b] for p in ((a, b), (b, a))}
 
 
+def _check_points(tree, rng):
+    """``leaves_containing`` (a descent through the split rows) against a scan of every leaf's
+    exact closed box, at the centres and corners of random leaves (points on shared faces)."""
+    leaves = tree.leaves().tolist()
+    bounds = {i: tree.bounds(tree.key(i)) for i in leaves}
+    for i in rng.choice(leaves, size=min(12, len(leaves)), replace=False).tolist():
+        b = bounds[i]
+        pairs = [(b[0], b[1]), (b[2], b[3]), (b[5], b[6])] + ([(b[7], b[8])] if len(b) == 9 else [])
+        for pick in ((0.5, 0.5, 0.5, 0.5), (0, 1, 0, 1), (1, 0, 1, 0)):
+            pt = [lo_ + (hi_ - lo_) * Rational(f) for (lo_, hi_), f in zip(pairs, pick)]
+            x, y, t = pt[0], pt[1], pt[2]
+            if len(b) == 9:
+                got = tree.leaves_containing(x, y, b[4], t, pt[3])
+                want = [j for j, c in bounds.items() if c[0] <= x <= c[1] and c[2] <= y <= c[3] and c[4] == b[4]
+                        and c[5] <= t <= c[6] and c[7] <= pt[3] <= c[8]]
+            else:
+                got = tree.leaves_containing(x, y, b[4], t)
+                want = [j for j, c in bounds.items() if c[0] <= x <= c[1] and c[2] <= y <= c[3] and c[4] == b[4]
+                        and c[5] <= t <= c[6]]
+            assert sorted(got) == sorted(want)
+
+
 def _tiny_pool(tree):
     """Swap in an adjacency with a tiny pool (every few splits relays rows and repacks)."""
     u, v = tree.edges()
@@ -75,8 +98,11 @@ def _tiny_pool(tree):
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_box_tree_adjacency_is_the_closed_boxes_sharing_a_point(seed):
+def test_box_tree_adjacency_is_the_closed_boxes_sharing_a_point(seed, monkeypatch):
     rng = np.random.default_rng(seed)
+    if seed == 2:
+        # Batches larger than a chunk are halved chunk after chunk: the same leaves and edges.
+        monkeypatch.setattr(boxes, "HALVE_CHUNK", 3)
     tree = BoxTree(problem_of(load_scene(DIAMOND)))
     _tiny_pool(tree)
     tree.uniform(1)
@@ -88,11 +114,14 @@ def test_box_tree_adjacency_is_the_closed_boxes_sharing_a_point(seed):
         ids = np.unique(np.concatenate([pick, near[:8]]))
         tree.split(ids, rng.integers(0, 3, len(ids)))
     _check(tree, _box_touch)
+    _check_points(tree, rng)
 
 
 @pytest.mark.parametrize("seed", [0, 1])
-def test_passage_tree_adjacency_keeps_the_gap_rule(seed):
+def test_passage_tree_adjacency_keeps_the_gap_rule(seed, monkeypatch):
     rng = np.random.default_rng(seed)
+    if seed == 1:
+        monkeypatch.setattr(boxes, "HALVE_CHUNK", 5)
     P = Polygon.from_vertices([(-1, 1), (1, 1), (1, 3), (-1, 3)])
     tree = PassageTree((P, P), (Rational(0), Rational(2)), PassageDomain.of(Rational(2), Rational(3)))
     _tiny_pool(tree)
@@ -101,3 +130,4 @@ def test_passage_tree_adjacency_keeps_the_gap_rule(seed):
         pick = rng.choice(leaves, size=max(1, len(leaves) // 8), replace=False)
         tree.split(pick, rng.integers(0, 4, len(pick)))
     _check(tree, _passage_touch)
+    _check_points(tree, rng)

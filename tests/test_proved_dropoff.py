@@ -135,6 +135,26 @@ def test_a_budget_gives_a_bracket_never_a_guess():
     assert any("bracket" in n for n in res.notes)
 
 
+@pytest.mark.parametrize("scene", [REFLEX_CORNER, LIFT_NEAR_LINE, HEXAGON], ids=["reflex", "lift", "hexagon"])
+def test_the_box_budget_is_never_exceeded(scene, monkeypatch):
+    # A chain's tube once split 1.5 million boxes in one batch past a 400 k budget (12 GiB):
+    # the subdivision may reach the budget, never pass it, at any moment of the proof.
+    from exactgrasp.basket import boxes
+
+    most = [0]
+    split = boxes.PassageTree.split
+
+    def watched(self, ids, dims=None):
+        out = split(self, ids, dims)
+        most[0] = max(most[0], self.size())
+        return out
+
+    monkeypatch.setattr(boxes.PassageTree, "split", watched)
+    r = _proof(scene, budget_seconds=60, max_boxes=1500)
+    assert r.budget == "max_boxes" and not r.certified
+    assert most[0] <= 1500 and r.boxes <= 1500
+
+
 def test_translation_and_mirror_keep_the_candidates_exactly():
     base = problem_of(load_scene(SCENES["step-block"]))
     moved = {"vertices": [[str(Rational(x) + Rational(7, 3)), str(Rational(y) - 5)] for x, y in SCENES["step-block"]["vertices"]],

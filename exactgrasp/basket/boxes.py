@@ -187,7 +187,7 @@ def child_keys(key: Key, dim: int) -> Tuple[Key, Key]:
 ROOTS: Tuple[Key, Key] = ((0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 1))
 
 _FIELDS = ("Lx", "Ly", "Lt", "I", "J", "K", "cls", "cylo", "cyhi", "lower_target", "upper_target", "alive",
-           "hint", "thint", "born")
+           "hint", "thint", "born", "sdim", "kid")
 
 
 def _ranges(starts: np.ndarray, lens: np.ndarray) -> np.ndarray:
@@ -350,6 +350,12 @@ class Adjacency:
         return self._edges
 
 
+#: Parents halved per batch of :func:`_halve`: the batch's temporaries (arcs, candidate pairs,
+#: classification) grow with it, several hundred bytes per arc; one batch of 1.5 million boxes
+#: once needed gigabytes.  The children's ids do not depend on it.
+HALVE_CHUNK = 1 << 14
+
+
 def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndarray:
     """Split the leaves ``ids`` of ``tree`` (a :class:`BoxTree` or :class:`PassageTree`) along
     ``dims``; ``keys`` holds their integer keys as (level, index) column pairs, one per
@@ -357,8 +363,13 @@ def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndar
     parents' neighbours they touch (``tree._touch``, which holds each tree's own adjacency rule).
 
     Only the parents' own rows of the adjacency are read: the cost is that of the boxes
-    involved, not of the whole subdivision.
+    involved, not of the whole subdivision.  Large batches are halved in chunks of
+    ``HALVE_CHUNK`` parents, in order (a parent split in an earlier chunk is an ordinary
+    neighbour's parent to a later one), so the memory of one call stays bounded.
     """
+    if len(ids) > HALVE_CHUNK:
+        return np.concatenate([_halve(tree, ids[k:k + HALVE_CHUNK], dims[k:k + HALVE_CHUNK],
+                                      keys[k:k + HALVE_CHUNK]) for k in range(0, len(ids), HALVE_CHUNK)])
     parents = np.zeros(tree.n, dtype=bool)
     parents[ids] = True
     # Every edge at a parent: once from each parent end (an edge between two parents twice).
@@ -370,13 +381,13 @@ def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndar
         sel = dd == dim
         kids[sel, 2 * dim] += 1
         kids[sel, 2 * dim + 1] = kids[sel, 2 * dim + 1] * 2 + half[sel]
-    split_keys = list(map(tuple, keys.tolist()))
-    tree.splits.update(zip(split_keys, dims.tolist()))
-    index = tree.index
-    for key in split_keys:
-        del index[key]
     tree.alive[ids] = False
+    tree.live -= len(ids)
     child = tree._add(kids)
+    # The tree lives in the rows: a split row records its coordinate (+1) and its first child
+    # (the second is the next row), so no key dictionary is kept (memory and time per box).
+    tree.sdim[ids] = dims + 1
+    tree.kid[ids] = child[::2]
     tree.born[child] = dd
     base = np.full(tree.n, -1, dtype=np.int64)
     base[ids] = child[::2]
@@ -432,9 +443,8 @@ class BoxTree:
         cap = 1024
         for name in _FIELDS:
             setattr(self, name, np.zeros(cap, dtype=_dtype(name)))
-        self.index: Dict[Key, int] = {}
-        #: Internal nodes: key -> the coordinate it was split along.
-        self.splits: Dict[Key, int] = {}
+        #: Live leaves (the rows of split boxes stay, with ``sdim`` and ``kid``).
+        self.live = 0
         #: The leaves' adjacency (:class:`Adjacency`).
         self.adj = Adjacency()
         self._tracked: Dict[Tuple, Tuple[int, List[int]]] = {}
@@ -469,7 +479,7 @@ class BoxTree:
             self.cylo[sl], self.cyhi[sl] = lo, hi
             self.hint[sl], self.thint[sl] = hint, thint
         self.alive[ids] = True
-        self.index.update(zip(map(tuple, keys.tolist()), ids.tolist()))
+        self.live += m
         self.n += m
         return ids
 
@@ -491,7 +501,7 @@ class BoxTree:
                 int(self.K[idx]))
 
     def size(self) -> int:
-        return len(self.index)
+        return self.live
 
     def leaves(self) -> np.ndarray:
         return np.flatnonzero(self.alive[:self.n])
@@ -747,19 +757,18 @@ class BoxTree:
             return list(known[1])
         if known is not None:
             out: List[int] = []
-            stack = [self.key(i) for i in known[1]]
+            stack = list(known[1])
             seen = set()
             while stack:
-                key = stack.pop()
-                if key in seen:
+                r = stack.pop()
+                if r in seen:
                     continue
-                seen.add(key)
-                if key in self.index:
-                    out.append(self.index[key])
-                elif key in self.splits:
-                    for ck in child_keys(key, self.splits[key]):
-                        if _holds(self.bounds(ck), point):
-                            stack.append(ck)
+                seen.add(r)
+                if self.alive[r]:
+                    out.append(r)
+                elif self.sdim[r]:
+                    k = int(self.kid[r])
+                    stack.extend(c for c in (k, k + 1) if _holds(self.bounds(self.key(c)), point))
             self._tracked[point] = (self.n, out)
             return list(out)
         out = self._descend(point)
@@ -769,16 +778,17 @@ class BoxTree:
     def _descend(self, point) -> List[int]:
         cx, cy, chart, t = point
         out = []
-        stack = [ROOTS[chart]]
+        stack = [chart]  # the roots are rows 0 and 1, one per chart
         while stack:
-            key = stack.pop()
-            b = self.bounds(key)
+            r = stack.pop()
+            b = self.bounds(self.key(r))
             if not (b[0] <= cx <= b[1] and b[2] <= cy <= b[3] and b[4] == chart and b[5] <= t <= b[6]):
                 continue
-            if key in self.index:
-                out.append(self.index[key])
-            elif key in self.splits:
-                stack.extend(child_keys(key, self.splits[key]))
+            if self.alive[r]:
+                out.append(r)
+            elif self.sdim[r]:
+                k = int(self.kid[r])
+                stack.extend((k, k + 1))
         return out
 
 
@@ -865,7 +875,7 @@ class PassageDomain:
 PKey = Tuple[int, int, int, int, int, int, int, int]
 
 _PFIELDS = ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q", "cls", "lam_lo", "lam_hi", "lower_target",
-            "upper_target", "alive", "hint", "born", "upper_side", "boundary")
+            "upper_target", "alive", "hint", "born", "upper_side", "boundary", "sdim", "kid")
 
 
 def passage_child_keys(key: PKey, dim: int) -> Tuple[PKey, PKey]:
@@ -933,8 +943,8 @@ class PassageTree:
         self.n = 0
         for name in _PFIELDS:
             setattr(self, name, np.zeros(1024, dtype=_pdtype(name)))
-        self.index: Dict[PKey, int] = {}
-        self.splits: Dict[PKey, int] = {}
+        #: Live leaves (the rows of split boxes stay, with ``sdim`` and ``kid``).
+        self.live = 0
         #: The leaves' adjacency (:class:`Adjacency`; the gap rule applied when arcs are added).
         self.adj = Adjacency()
         ids = self._add(np.array(PASSAGE_ROOTS, dtype=np.int64))
@@ -968,7 +978,7 @@ class PassageTree:
             (self.cls[sl], self.lower_target[sl], self.upper_target[sl], self.lam_lo[sl], self.lam_hi[sl],
              self.hint[sl], self.upper_side[sl], self.boundary[sl]) = out
         self.alive[ids] = True
-        self.index.update(zip(map(tuple, keys.tolist()), ids.tolist()))
+        self.live += m
         self.n += m
         return ids
 
@@ -983,7 +993,7 @@ class PassageTree:
         return tuple(int(getattr(self, f)[idx]) for f in ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q"))
 
     def size(self) -> int:
-        return len(self.index)
+        return self.live
 
     def leaves(self) -> np.ndarray:
         return np.flatnonzero(self.alive[:self.n])
@@ -1167,11 +1177,12 @@ class PassageTree:
         """``(J, id)`` of the leaves whose closed box holds the point ``(X, chart, Tn, Lm)``
         (normalised) and meets the normalised heights ``[ylo, yhi]``."""
         out = []
-        stack = [k for k in PASSAGE_ROOTS if (k[5] >> k[4]) == chart]
-        index, splits = self.index, self.splits
+        # The roots are rows 0 .. 3, in the order of PASSAGE_ROOTS.
+        stack = [r for r, k in enumerate(PASSAGE_ROOTS) if (k[5] >> k[4]) == chart]
+        alive, sdim, kid = self.alive, self.sdim, self.kid
         while stack:
-            key = stack.pop()
-            Lx, i, Ly, j, Lt, K, Ll, q = key
+            r = stack.pop()
+            Lx, i, Ly, j, Lt, K, Ll, q = self.key(r)
             if (K >> Lt) != chart:
                 continue
             kk = K - (chart << Lt)
@@ -1186,13 +1197,11 @@ class PassageTree:
                 continue
             if yhi * (1 << Ly) < j or ylo * (1 << Ly) > j + 1:
                 continue
-            idx = index.get(key)
-            if idx is not None:
-                out.append((Ly, j, idx))
-            else:
-                dim = splits.get(key)
-                if dim is not None:
-                    stack.extend(passage_child_keys(key, dim))
+            if alive[r]:
+                out.append((Ly, j, r))
+            elif sdim[r]:
+                k = int(kid[r])
+                stack.extend((k, k + 1))
         return out
 
     def leaves_containing(self, x: Rational, y: Rational, chart: int, t: Rational, lam: Rational) -> List[int]:

@@ -57,7 +57,7 @@ from ..geometry.vector import Vec
 from ..numbers import Algebraic, Rational
 from ..numbers.kernel import bounds, compare, sqrt, to_algebraic
 from .boxes import BLOCKED, FREE, MAX_LEVEL, MIXED, PL, PassageDomain, PassageTree, sqrt_upper
-from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES
+from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES
 from .proved import Lift, choose_lift
 from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
 
@@ -564,16 +564,33 @@ class _Search:
             near = near[self._needs_v(near, level, leak)]
             ids += near.tolist()
         before = t.n
-        arr = np.asarray(ids, dtype=np.int64)
+        # A batch never outgrows the box budget: each split adds one leaf, and one unbounded
+        # batch of a chain's tube (it doubles as the boxes shrink) once took a proof to 3 million
+        # boxes and 12 GiB past a 400 k budget.  The leaves left unsplit stay undecided; the
+        # budget is then reported (``over_budget``).
+        arr = self._within_budget(np.asarray(ids, dtype=np.int64))
+        if not len(arr):
+            return 0
         t.split(arr, self._dim_v(arr, level))
         for _ in range(deep):
             kids = np.arange(before, t.n, dtype=np.int64)
             before = t.n
-            kids = kids[self._needs_v(kids, level, leak)]
+            kids = self._within_budget(kids[self._needs_v(kids, level, leak)])
             if not len(kids):
                 break
             t.split(kids, self._dim_v(kids, level))
-        return len(ids)
+        return len(arr)
+
+    def _within_budget(self, ids: np.ndarray) -> np.ndarray:
+        """The first of ``ids`` (in their order of priority) that the box and time budgets allow
+        to be split now; empty, with the budget recorded, when none."""
+        room = self.max_boxes - self.tree.size()
+        if room < len(ids) or time.monotonic() > self.deadline:
+            ids = ids[:max(0, room)] if time.monotonic() <= self.deadline else ids[:0]
+            if not len(ids):
+                self.over_budget()
+                self.budget = self.budget or "max_boxes"
+        return ids
 
     def seal(self, level: Rational, rounds: int = 200, paths: int = 16) -> Optional[bool]:
         """Refine until the lower flood at ``level`` is sealed (``True``), a leak through
@@ -754,7 +771,7 @@ class _Search:
 
 
 def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-                   max_boxes: int = DEFAULT_MAX_BOXES, guess: str = "auto") -> PassageProof:
+                   max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES, guess: str = "auto") -> PassageProof:
     """Bracket the drop-off opening of ``problem``'s basket grasp and, when possible, prove it exactly.
 
     Parameters
@@ -1037,7 +1054,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
 
 
 def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-           max_boxes: int = DEFAULT_MAX_BOXES) -> None:
+           max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES) -> None:
     """Prove the drop-off opening of a water-filling result and make it the headline ``sigma1``.
 
     ``res.paper_sigma1`` keeps the water filling's value; ``res.passage`` is the proof;

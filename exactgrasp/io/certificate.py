@@ -324,13 +324,13 @@ def escape_certificate_block(problem, proof) -> Dict[str, Any]:
     is one leaf each; ``region`` is a bit mask over the written leaves, ``chain`` their
     ordinals.
     """
-    from ..basket.boxes import ROOTS, child_keys
+    from ..basket.boxes import ROOTS
     from ..numbers import rational_to_text
 
     tree = proof.tree
     region = set(int(i) for i in proof.region)
     kept = region | _neighbours(tree, region) | set(int(i) for i in proof.chain)
-    codes, ordinal, mask = _pruned_preorder(tree, [ROOTS[0], ROOTS[1]], child_keys, kept, region)
+    codes, ordinal, mask = _pruned_preorder(tree, [ROOTS[0], ROOTS[1]], kept, region)
 
     d = tree.domain
     out: Dict[str, Any] = {
@@ -350,7 +350,7 @@ def escape_certificate_block(problem, proof) -> Dict[str, Any]:
         out["upper"] = rational_to_text(proof.upper)
         out["lift"] = {"dc": [rational_to_text(lift.dc[0]), rational_to_text(lift.dc[1])],
                        "dt": rational_to_text(lift.dt), "length": rational_to_text(lift.length)}
-        out["chain"] = [ordinal[tree.key(int(i))] for i in proof.chain]
+        out["chain"] = [ordinal[int(i)] for i in proof.chain]
     else:
         out["upper"] = None
     return out
@@ -381,7 +381,7 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
     """
     import numpy as np
 
-    from ..basket.boxes import PASSAGE_ROOTS, passage_child_keys
+    from ..basket.boxes import PASSAGE_ROOTS
     from ..numbers import rational_to_text
 
     tree = proof.tree
@@ -398,7 +398,7 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
             # The region reaches the outer region: the checker re-decides every leaf beside it.
             kept |= set(np.flatnonzero(side).tolist())
     kept |= set(int(i) for i in proof.chain)
-    codes, ordinal, mask = _pruned_preorder(tree, list(PASSAGE_ROOTS), passage_child_keys, kept, region)
+    codes, ordinal, mask = _pruned_preorder(tree, list(PASSAGE_ROOTS), kept, region)
     d = tree.domain
     q = rational_to_text
     out: Dict[str, Any] = {
@@ -417,7 +417,7 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
         lift = proof.lift
         out["lam_upper"] = q(proof.lam_upper)
         out["lift"] = {"dc": [q(lift.dc[0]), q(lift.dc[1])], "dt": q(lift.dt), "length": q(lift.length)}
-        out["chain"] = [ordinal[tree.key(int(i))] for i in proof.chain]
+        out["chain"] = [ordinal[int(i)] for i in proof.chain]
         out["mu"] = exact_text(proof.mu)
         out["sigma1"] = exact_text(proof.sigma1)
         out["critical"] = [{"kind": str(c.kind), "features": [list(f) if f is not None else None for f in c.features]}
@@ -440,38 +440,44 @@ def _neighbours(tree, region: set) -> set:
     return set(np.concatenate([v[on[u]], u[on[v]]]).tolist())
 
 
-def _pruned_preorder(tree, roots, child_keys, kept: set, region: set):
+def _pruned_preorder(tree, roots, kept: set, region: set):
     """``(codes, ordinal, mask)``: the box tree in preorder over ``roots``, pruned so that only the
     ancestors of the ``kept`` leaves stay split (everything else is written as one leaf);
     ``codes`` are ``0`` for a leaf and ``dim + 1`` for a split, ``ordinal`` maps a written
-    leaf's key to its position among the leaves and ``mask`` marks the region's leaves."""
-    parents = {}
-    for key, dim in tree.splits.items():
-        for ck in child_keys(key, dim):
-            parents[ck] = key
+    leaf's row to its position among the leaves and ``mask`` marks the region's leaves."""
+    import numpy as np
+
+    n = tree.n
+    sdim = tree.sdim[:n].tolist()
+    split = np.flatnonzero(tree.sdim[:n])
+    parent = np.full(n, -1, dtype=np.int64)
+    first = tree.kid[split]
+    parent[first] = split
+    parent[first + 1] = split
+    parent = parent.tolist()
+    alive = tree.alive[:n].tolist()
     ancestors = set()
-    for key in (tree.key(i) for i in kept):
-        p = parents.get(key)
-        while p is not None and p not in ancestors:
+    for r in kept:
+        p = parent[r]
+        while p >= 0 and p not in ancestors:
             ancestors.add(p)
-            p = parents.get(p)
+            p = parent[p]
+    kid = tree.kid[:n].tolist()
     codes: List[int] = []
-    ordinal: Dict[Any, int] = {}
+    ordinal: Dict[int, int] = {}
     mask: List[int] = []
-    stack = list(roots[::-1])
+    # The roots are the tree's first rows, in the order of ``roots``.
+    stack = list(range(len(roots)))[::-1]
     while stack:
-        key = stack.pop()
-        if key in ancestors:
-            dim = tree.splits[key]
-            codes.append(dim + 1)
-            lo, hi = child_keys(key, dim)
-            stack.append(hi)
-            stack.append(lo)
+        r = stack.pop()
+        if r in ancestors:
+            codes.append(sdim[r])
+            stack.append(kid[r] + 1)
+            stack.append(kid[r])
             continue
         codes.append(0)
-        ordinal[key] = len(mask)
-        idx = tree.index.get(key)
-        mask.append(1 if idx is not None and idx in region else 0)
+        ordinal[r] = len(mask)
+        mask.append(1 if alive[r] and r in region else 0)
     return codes, ordinal, mask
 
 
