@@ -333,12 +333,20 @@ class Adjacency:
         """``(indptr, indices)`` of the graph on the nodes of ``mask`` (``len(mask)`` rows)."""
         m = len(mask)
         ids = np.flatnonzero(mask)
-        src, dst = self.arcs(ids, alive)
-        keep = mask[dst]
-        src, dst = src[keep], dst[keep]
+        self._nodes(m)
+        deg = self.deg[ids]
+        dst = self.pool[_ranges(self.start[ids], deg)]
+        # Rows are read in order, so a row's kept arcs are counted off a running sum (no
+        # source column, no sort): the searches build this graph every round.
+        keep = (mask & alive[:m])[dst]
+        run = np.zeros(len(dst) + 1, dtype=np.int64)
+        np.cumsum(keep, out=run[1:])
+        ends = np.cumsum(deg)
+        counts = np.zeros(m, dtype=np.int64)
+        counts[ids] = run[ends] - run[ends - deg]
         indptr = np.zeros(m + 1, dtype=np.int64)
-        np.cumsum(np.bincount(src, minlength=m), out=indptr[1:])
-        return indptr, dst
+        np.cumsum(counts, out=indptr[1:])
+        return indptr, dst[keep].astype(np.int64)
 
     def edges(self, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """The live undirected edges ``(u, v)``, each once (``u < v``)."""

@@ -44,7 +44,7 @@ from ..errors import EngineLimitError, UncertainPredicateError
 from ..numbers.ball import Ball
 from ..numbers.field import ExactField, using
 from ..numbers.kernel import OrderKey, bounds, compare, to_algebraic
-from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, Y, BoxTree
+from .boxes import BLOCKED, FREE, MIXED, MAX_LEVEL, Y, BoxTree, _ranges
 from .critical import Critical, critical_values, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "clusters", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
@@ -65,9 +65,8 @@ LOWER_QUOTA = 8192
 NEAR_GRASP = 2.0 ** -10
 #: Coarse-to-fine rounds on the way out before the lower flood is checked again.
 TUBE_ROUNDS = 24
-LEAK_MODE = __import__("os").environ.get("EG_LEAK", "all")
 #: Extra halvings of the unresolved halves in one coarse-to-fine round.
-DEEP = int(__import__("os").environ.get("EG_DEEP", "1"))
+DEEP = 1
 
 
 @dataclass(frozen=True)
@@ -440,6 +439,25 @@ class _Search:
         m = len(indptr) - 1
         return csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
 
+    @staticmethod
+    def _cut(G: csr_matrix, ids: Sequence[int], cut: np.ndarray, n: int) -> None:
+        """Cut the boxes ``ids`` out of the (symmetric) graph ``G`` for the next searches: every arc
+        into one of them is sent to the virtual source ``n`` (visited first, so it leads nowhere).
+
+        Only the rows of their neighbours (and the source's) are rewritten -- not every arc of the
+        graph, which a seal round of a large subdivision would rewrite several times."""
+        new = np.unique(np.asarray(ids, dtype=np.int64))
+        new = new[~cut[new]]
+        if not len(new):
+            return
+        cut[new] = True
+        ptr, ind = G.indptr, G.indices
+        nb = ind[_ranges(ptr[new].astype(np.int64), (ptr[new + 1] - ptr[new]).astype(np.int64))]
+        rows = np.unique(np.append(nb[nb != n], n))
+        pos = _ranges(ptr[rows].astype(np.int64), (ptr[rows + 1] - ptr[rows]).astype(np.int64))
+        hit = pos[cut[ind[pos]]]
+        ind[hit] = n
+
     def _lower_eligible(self, level: Rational) -> np.ndarray:
         t = self.tree
         return t.alive[:t.n] & (t.cls[:t.n] != BLOCKED) & (t.cylo[:t.n] <= float(level))
@@ -504,8 +522,7 @@ class _Search:
                 for seg in ways[1:]:
                     bad += self.unresolved(seg, level, leak=True, mask=needs)
                 todo += bad
-                cut[bad] = True
-                G.indices[cut[G.indices]] = n
+                self._cut(G, bad, cut, n)
             if not todo:
                 return True
             before = t.n
@@ -796,28 +813,14 @@ class _Search:
 
     def unresolved(self, path: Sequence[int], level: Rational, leak: bool = False,
                    mask: Optional[np.ndarray] = None) -> List[int]:
-        """The boxes of ``path`` to split for a bound at ``level`` (see :meth:`refine_path`).
-
-        For a leak below the level (``leak``) only the boxes straddling the level, while there
-        are any: a leak crosses the level at a neck, and their upper halves can rise above it
-        and wall the flood in; boxes wholly below it matter only where a mixed box bridges a
-        thin obstacle between two free regions.
+        """The boxes of ``path`` to split for a bound at ``level`` (see :meth:`refine_path`), in
+        the path's order: every box :meth:`_needs_mask` marks (``leak``: for a leak of the lower
+        flood, where the boxes straddling the level and the mixed boxes wholly below it -- a
+        mixed box can bridge a thin obstacle between two free regions -- both matter).
         """
-        t = self.tree
         if mask is None:
             mask = self._needs_mask(level, leak)
-        todo = [i for i in dict.fromkeys(path) if mask[i]]
-        if leak and LEAK_MODE == "straddle":
-            lv = float(level)
-            straddle = [i for i in todo if t.cyhi[i] > lv]
-            todo = straddle or todo
-        elif leak and LEAK_MODE == "mix":
-            # Straddlers, and the largest boxes wholly below the level as many again.
-            lv = float(level)
-            straddle = [i for i in todo if t.cyhi[i] > lv]
-            below = sorted((i for i in todo if t.cyhi[i] <= lv), key=lambda i: -self.extent(i))
-            todo = straddle + below[:max(1, len(straddle))]
-        return todo
+        return [i for i in dict.fromkeys(path) if mask[i]]
 
     def extent(self, i: int) -> float:
         """The box's largest side, the angular one as the distance the part's reach sweeps."""
