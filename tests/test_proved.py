@@ -223,3 +223,23 @@ def test_a_plateau_of_both_fingers_on_one_edge_is_a_candidate(bench_scene):
     assert r.escape.lower - r.h0 > max(float(c.height - r.h0) for c in plateaus if c.height - r.h0 < r.depth)
     rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
     assert rep.ok and rep.verdict == "verified", rep.failure
+
+
+@pytest.mark.parametrize("name", ["cup", "hexagon", "notched-block"])
+def test_the_box_budget_is_never_exceeded(name, monkeypatch):
+    # One batch of splits (a seal round's leaks and their halves, a way's tube) once carried the
+    # subdivision a few per cent past its budget: it may reach the budget, never pass it.
+    from exactgrasp.basket import boxes
+
+    most = [0]
+    split = boxes.BoxTree.split
+
+    def watched(self, ids, dims=None):
+        out = split(self, ids, dims)
+        most[0] = max(most[0], self.size())
+        return out
+
+    monkeypatch.setattr(boxes.BoxTree, "split", watched)
+    r = depth(load_scene(os.path.join(EX, f"{name}.json")), budget_seconds=60, max_boxes=1500)
+    assert r.escape.budget == "max_boxes" and not r.escape.certified
+    assert most[0] <= 1500 and r.escape.boxes <= 1500

@@ -1,8 +1,10 @@
-"""The escape proof's default budgets (one place; imported without the proof's numpy/scipy).
+"""The proofs' default budgets and how a batch of splits is held to them (one place; imported
+without the proofs' numpy/scipy).
 
 A proof stopped by a budget reports its certified bracket, never a guess
-(:mod:`exactgrasp.basket.proved`).
+(:mod:`exactgrasp.basket.proved`, :mod:`exactgrasp.basket.proved_dropoff`).
 """
+import time
 
 #: Wall-clock seconds per proof: typical parts finish in well under it (benchmarks/README.md).
 DEFAULT_BUDGET_SECONDS = 30.0
@@ -12,3 +14,21 @@ DEFAULT_MAX_BOXES = 700_000
 #: Boxes of the drop-off proof's 4-D subdivision: a 4-D box has about 40 neighbours, twice a
 #: 3-D one's, so the same memory holds fewer (stopped here: under 0.9 GiB resident).
 DEFAULT_PASSAGE_MAX_BOXES = 400_000
+
+
+def within_budget(ids, size: int, max_boxes: int, deadline: float):
+    """The first of ``ids`` (a sequence in order of priority) that may be split now.
+
+    A split adds one leaf, so a subdivision of ``size`` leaves may split ``max_boxes - size``
+    more (none past the ``deadline``, a ``time.monotonic()`` value): one batch never carries a
+    proof past its box budget.  Leaves left unsplit stay undecided; the caller records the
+    budget when nothing is left.
+
+    Examples
+    --------
+    >>> within_budget([7, 3, 9], size=98, max_boxes=100, deadline=float("inf"))
+    [7, 3]
+    """
+    if time.monotonic() > deadline:
+        return ids[:0]
+    return ids[:max(0, max_boxes - size)]

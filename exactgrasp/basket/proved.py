@@ -49,7 +49,7 @@ from .critical import Critical, critical_values, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "clusters", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
-from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES  # noqa: E402  (re-exported)
+from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, within_budget  # noqa: E402  (re-exported)
 #: Candidate values closer than this fraction of the domain's size form one cluster (the
 #: finest boxes are ``2^-MAX_LEVEL`` of it and the float filter's margin about ``2^-40`` of the
 #: coordinates: no bound can be set between two such values).
@@ -527,7 +527,7 @@ class _Search:
                 return True
             before = t.n
             if forced:
-                ids = np.unique(np.asarray(forced, dtype=np.int64))
+                ids = self._within_budget(np.unique(np.asarray(forced, dtype=np.int64)))
                 t.split(ids, self._dims(ids, float(level), gap))
             self.refine_path(todo, level, tube=False, leak=True, gap=gap)
             kids = np.arange(before, t.n, dtype=np.int64)
@@ -776,8 +776,23 @@ class _Search:
             near = near[mask[near]]
             todo = np.concatenate([todo, near])
         ids = np.unique(todo)
+        if len(ids) > self.max_boxes - t.size():
+            # Past the box budget: the path's own boxes first, then its tube.
+            _, first = np.unique(todo, return_index=True)
+            ids = self._within_budget(todo[np.sort(first)])
+        if not len(ids):
+            return 0
         t.split(ids, self._dims(ids, lv, gap))
         return len(ids)
+
+    def _within_budget(self, ids: np.ndarray) -> np.ndarray:
+        """As :func:`~exactgrasp.basket.proof_budget.within_budget`, the budget recorded when
+        nothing is left."""
+        out = within_budget(ids, self.tree.size(), self.max_boxes, self.deadline)
+        if len(ids) and not len(out):
+            self.over_budget()
+            self.budget = self.budget or "max_boxes"
+        return out
 
     def _needs_mask(self, level: Rational, leak: bool = True) -> np.ndarray:
         """:meth:`_needs` for every box at once (a mask over the tree's ids)."""
