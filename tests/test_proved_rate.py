@@ -156,8 +156,8 @@ def test_former_stalls_stay_inside_the_brute_force_bracket(data, bracket):
         assert e.budget is not None or e.notes, e
 
 
-_STILL = {"star9-a": "a way out along a thin channel beside the two-contact curve, longer than the box budget "
-                      "resolves",
+_STILL = {"star9-a": "a way out along a thin channel beside the two-contact curve: 652k boxes and about 25 s CPU "
+                      "at the 700k box budget, so within the 30 s wall budget on a quiet machine only",
           "disc-diamond": "the certified bracket holds the reduction's two escapes 7.7e-14 apart (one candidate "
                           "is needed to name the depth)"}
 
