@@ -30,10 +30,12 @@ from json.encoder import encode_basestring_ascii as _enc_str
 from .jsonout import REPORT_FORMAT, Encoder, RawJSON, Streamed
 
 _MPQ = type(Rational(0))
+_ZERO = Rational(0)
 
 #: Why a sum of edge lengths has no exact text (the exact degree of such a sum is 2^edges).
 ARCLENGTH_REASON = "a sum of square roots (the contact is exact as edge and u)"
 ANGLE_REASON = "transcendental (the rotation is exact as cos and sin)"
+_ARCLENGTH_REASON_TEXT = _enc_str(ARCLENGTH_REASON)
 
 
 def report_header() -> Dict[str, Any]:
@@ -216,6 +218,16 @@ class _Memo:
             d = self.contacts[key] = self.enc.frozen(contact_json(polygon, edge, u))
         return d
 
+    def contact_memo_text(self, polygon, edge: int, u: Any, level: int) -> str:
+        """:meth:`contact_text`, converted once per polygon, contact and level."""
+        key = (id(polygon), edge, u, level)
+        t = self.texts.get(key)
+        if t is None:
+            if len(self.texts) >= self.enc.limit:
+                self.texts.clear()
+            t = self.texts[key] = self.contact_text(polygon, edge, u, level)
+        return t
+
     def num_text(self, x: Any, level: int) -> str:
         """The text of ``num(x)`` at nesting ``level`` (a rational's is formatted directly, once)."""
         if type(x) is not _MPQ:
@@ -244,8 +256,28 @@ class _Memo:
         if t is None:
             if len(self.ref_contacts) >= self.enc.limit:
                 self.ref_contacts.clear()
-            t = self.ref_contacts[key] = self.enc.text(contact_json(polygon, edge, table.number(ref)), level)
+            t = self.ref_contacts[key] = self.contact_text(polygon, edge, table.number(ref), level)
         return t
+
+    def contact_text(self, polygon, edge: int, u: Any, level: int) -> str:
+        """The text of ``contact_json(polygon, edge, u)`` at nesting ``level`` (a rational ``u``'s
+        formatted directly: the contact, its ``u`` and its arclength, without a dict)."""
+        if type(u) is not _MPQ:
+            return self.enc.text(contact_json(polygon, edge, u), level)
+        n = polygon.n
+        e = edge % n
+        if u == 1:
+            e, u = (e + 1) % n, _ZERO
+        ind = self.enc._ind
+        i0, i1, i2 = ind(level), ind(level + 1), ind(level + 2)
+        d = arclength_decimal(polygon, e, u, JSON_DIGITS)
+        f = float(d)
+        ft = float.__repr__(f) if math.isfinite(f) else "null"
+        text = (f'{{{i1}"edge": {e},{i1}"u": {self.num_text(u, level + 1)},{i1}"s": {{{i2}"exact": null,'
+                f'{i2}"decimal": "{d}",{i2}"float": {ft},{i2}"reason": {_ARCLENGTH_REASON_TEXT}{i1}}}')
+        if not u:
+            text += f',{i1}"vertex": {e}'
+        return text + i0 + "}"
 
     def encoded_text(self, table, item, P, level: int):
         """The JSON text of one item of :meth:`PieceTable.encoded` (numbers by reference)."""
@@ -271,6 +303,70 @@ class _Memo:
         return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
                        f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)}{i0}}}', level)
 
+    def table_texts(self, table, P, level: int):
+        """The JSON texts of a :class:`~exactgrasp.statics.pieces.PieceTable`'s stances at nesting
+        ``level``, in order: :meth:`encoded_text` of each item, with the loop's lookups hoisted
+        (a large layout writes hundreds of thousands of them)."""
+        ind = self.enc._ind
+        i0, i1, i2, i3 = ind(level), ind(level + 1), ind(level + 2), ind(level + 3)
+        sep2, lv2 = "," + i2, level + 2
+        number = table.number
+        contact_text, num_text = self.contact_text, self.num_text
+        limit = self.enc.limit
+        P0, P1 = P
+        contacts: Dict[Any, str] = {}
+        nums: Dict[int, str] = {}
+        strs: Dict[str, str] = {}
+
+        def sx(k: str) -> str:
+            t = strs.get(k)
+            if t is None:
+                t = strs[k] = _enc_str(k)
+            return t
+
+        def c1(x: int, r: int) -> str:
+            key = (x, r)
+            t = contacts.get(key)
+            if t is None:
+                if len(contacts) >= limit:
+                    contacts.clear()
+                t = contacts[key] = contact_text(P0, x, number(r), lv2)
+            return t
+
+        def c2(x: int, r: int) -> str:
+            key = (-1 - x, r)
+            t = contacts.get(key)
+            if t is None:
+                if len(contacts) >= limit:
+                    contacts.clear()
+                t = contacts[key] = contact_text(P1, x, number(r), lv2)
+            return t
+
+        def nt(r: int) -> str:
+            t = nums.get(r)
+            if t is None:
+                if len(nums) >= limit:
+                    nums.clear()
+                t = nums[r] = num_text(number(r), lv2)
+            return t
+
+        for item in table.encoded():
+            if not isinstance(item, tuple):
+                yield self.stance_text(item, P, level)
+                continue
+            kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
+            fr = f'{{{i2}"finger1": {c1(x1, s1)},{i2}"finger2": {c2(x2, s2)}{i1}}}'
+            if e1 == s1 and e2 == s2:
+                to = fr  # a point piece: the same contacts
+            else:
+                to = f'{{{i2}"finger1": {c1(x1, e1)},{i2}"finger2": {c2(x2, e2)}{i1}}}'
+            head = (f'{{{i1}"kind": {sx(kind)},{i1}"features": [{i2}[{i3}{sx(k1)},{i3}{x1}{i2}],{i2}[{i3}{sx(k2)},'
+                    f'{i3}{x2}{i2}]{i1}],{i1}"from": {fr},{i1}"to": {to},{i1}"stability": {sx(stab)}')
+            if mult:
+                yield RawJSON(f'{head},{i1}"multipliers": [{i2}{sep2.join([nt(r) for r in mult])}{i1}]{i0}}}', level)
+            else:
+                yield RawJSON(head + i0 + "}", level)
+
     def stance_text(self, p, P, level: int):
         """A layout stance as JSON text at nesting ``level`` (what ``_stance_json`` encodes to).
 
@@ -285,8 +381,8 @@ class _Memo:
         feats = (f'[{i2}[{i3}{_enc_str(k1)},{i3}{int(x1)}{i2}],{i2}[{i3}{_enc_str(k2)},{i3}{int(x2)}{i2}]{i1}]')
         pairs = []
         for (e1, u1), (e2, u2) in (p.start, p.end):
-            c1 = enc.text(self.contact(P[0], e1, u1), level + 2)
-            c2 = enc.text(self.contact(P[1], e2, u2), level + 2)
+            c1 = self.contact_memo_text(P[0], e1, u1, level + 2)
+            c2 = self.contact_memo_text(P[1], e2, u2, level + 2)
             pairs.append(f'{{{i2}"finger1": {c1},{i2}"finger2": {c2}{i1}}}')
         text = (f'{{{i1}"kind": {_enc_str(p.kind)},{i1}"features": {feats},{i1}"from": {pairs[0]},'
                 f'{i1}"to": {pairs[1]},{i1}"stability": {_enc_str(p.stability)}')
@@ -395,8 +491,7 @@ def layout_json(L, grasp=None, encoder: Optional[Encoder] = None, lazy: bool = F
         memo = _Memo(encoder)
         # The report's stances sit at nesting level 2 ({"stances": [...]}).
         if hasattr(pieces, "encoded"):  # a compact PieceTable: numbers converted once per reference
-            stances: Any = Streamed(len(pieces), lambda: (memo.encoded_text(pieces, it, P, 2)
-                                                          for it in pieces.encoded()))
+            stances: Any = Streamed(len(pieces), lambda: memo.table_texts(pieces, P, 2))
         else:
             stances = Streamed(len(pieces), lambda: (memo.stance_text(p, P, 2) for p in pieces))
     elif lazy:
