@@ -239,15 +239,17 @@ def test_vertex_contact_not_in_equilibrium_reports_a_net_wrench():
 @example({"vertices": [["0", "0"], ["1/3", "-1/3"], ["2/3", "0"], ["1/3", "1/3"]]})
 def test_certified_pruning_changes_nothing(data):
     # statics/prefilter.py drops only pairs the doubles prove cannot balance gravity (run
-    # here on parts of every size: by default only parts above _PRUNE_FROM vertices are pruned).
+    # here on parts of every size: by default only parts above _PRUNE_FROM vertices are pruned, _PRUNE_FROM_COLD
+    # while numpy is not imported).
     import exactgrasp.statics.layout as layout_module
 
     s = load_scene(data)
-    saved, layout_module._PRUNE_FROM = layout_module._PRUNE_FROM, 0
+    saved = layout_module._PRUNE_FROM, layout_module._PRUNE_FROM_COLD
+    layout_module._PRUNE_FROM = layout_module._PRUNE_FROM_COLD = 0
     try:
         a = layout(s)
     finally:
-        layout_module._PRUNE_FROM = saved
+        layout_module._PRUNE_FROM, layout_module._PRUNE_FROM_COLD = saved
     b = layout(s, prune=False)
     assert [(p.kind, p.features, p.stability, p.start, p.end) for p in a.pieces] == \
            [(p.kind, p.features, p.stability, p.start, p.end) for p in b.pieces]

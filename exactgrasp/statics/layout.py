@@ -24,6 +24,7 @@ direction along which the unloaded finger separates.
 """
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -386,8 +387,13 @@ def _horizontal_pair(P: Polygon, b: Vec, j: int, k: int, P2: Optional[Polygon] =
     return pieces
 
 
-#: Parts with more vertices than this are pruned by the certified filter.
+#: Parts with more vertices than this are pruned by the certified filter when numpy is loaded.
 _PRUNE_FROM = 16
+#: ... and parts with more than this when the filter would import numpy first: the import
+#: costs about 0.14 s of CPU, more than pruning saves below about 64 edges (0.02 s at 32 edges,
+#: 0.1 s at 64, 0.2-0.35 s at 96 on the benchmark families), so a process that lays out one
+#: small part does not pay it.  The layout is the same either way.
+_PRUNE_FROM_COLD = 64
 
 
 def layout(problem: Problem, prune: bool = True) -> Layout:
@@ -401,7 +407,8 @@ def layout(problem: Problem, prune: bool = True) -> Layout:
     prune : bool
         Skip the pairs that a certified double-precision test proves cannot
         balance gravity (:mod:`exactgrasp.statics.prefilter`; parts of more than
-        ``_PRUNE_FROM`` vertices); the result is identical either way, ``False``
+        ``_PRUNE_FROM`` vertices, ``_PRUNE_FROM_COLD`` while numpy is not imported yet);
+        the result is identical either way, ``False``
         only for testing that.
 
     Returns
@@ -430,7 +437,7 @@ def layout(problem: Problem, prune: bool = True) -> Layout:
     # cannot rule out reach the exact tests; the result is the same, in the same order.
     filt = None
     # A part of a few vertices has few pairs: testing them all is cheaper than importing numpy.
-    if prune and P2 is P and P.n > _PRUNE_FROM:
+    if prune and P2 is P and P.n > (_PRUNE_FROM if "numpy" in sys.modules else _PRUNE_FROM_COLD):
         from .prefilter import pair_filter
 
         filt = pair_filter(P, b)
