@@ -1,0 +1,65 @@
+"""The ``--json`` reports do not change when their writer does (issue 19's faster reports).
+
+Each stored report (``tests/data/reports/*.json.gz``) is the output of main before the
+integer arclengths and the direct contact text (commit 1dd1182): the command is run again
+in-process and must give the same bytes, the tool's version line aside.  The streamed
+layout writer is also compared with the plain ``json.dumps`` of the report's dicts, in every
+mode (a contact's text is formatted without its dict there).
+"""
+from __future__ import annotations
+
+import gzip
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from exactgrasp import layout, load_scene
+from exactgrasp.cli import main
+from exactgrasp.io.jsonout import Encoder, dumps
+from exactgrasp.io.report import layout_json
+
+DATA = Path(__file__).parent / "data" / "reports"
+EX = Path(__file__).resolve().parent.parent / "examples"
+
+#: stored report -> the command that made it (scene files: the examples, or the benchmark
+#: scenes of benchmarks/scenes.py at 8 edges, stored beside the reports).
+CASES = {
+    "diamond-layout-auto": ["layout", EX / "diamond.json"],
+    "hexagon-layout-auto": ["layout", EX / "hexagon.json"],
+    "notched-block-layout-auto": ["layout", EX / "notched-block.json"],
+    "cup-layout-float": ["layout", EX / "cup.json", "--mode", "float"],
+    "cup-depth-auto": ["depth", EX / "cup.json", "--fast"],
+    "hexagon-depth-float": ["depth", EX / "hexagon.json", "--fast", "--mode", "float"],
+    "hexagon-dropoff-auto": ["drop-off", EX / "hexagon.json", "--fast"],
+    "cup-check": ["check", EX / "cup.json"],
+    "convex-generic-8-layout": ["layout", DATA / "convex-generic-8.json"],
+    "star-generic-8-layout": ["layout", DATA / "star-generic-8.json"],
+    "convex-generic-8-depth": ["depth", DATA / "convex-generic-8.json", "--fast"],
+    "star-8-dropoff": ["drop-off", DATA / "star-8.json", "--fast"],
+}
+
+_VERSION = re.compile(r'^  "version": "[^"]*",$', re.M)
+
+
+def _unversioned(text: str) -> str:
+    return _VERSION.sub('  "version": null,', text, count=1)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_report_is_byte_identical_to_the_stored_one(capsys, name):
+    argv = [str(a) for a in CASES[name]] + ["--json"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    want = gzip.decompress((DATA / f"{name}.json.gz").read_bytes()).decode()
+    assert _unversioned(out) == _unversioned(want)
+
+
+@pytest.mark.parametrize("mode", ["auto", "exact", "float"])
+@pytest.mark.parametrize("scene", [EX / "cup.json", EX / "disc-notched-block.json", DATA / "star-generic-8.json"])
+def test_streamed_layout_text_is_the_plain_dumps(scene, mode):
+    L = layout(load_scene(str(scene)), mode=mode)
+    enc = Encoder()
+    streamed = dumps(layout_json(L, encoder=enc), enc)
+    assert streamed == json.dumps(layout_json(L), indent=2)
