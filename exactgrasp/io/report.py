@@ -21,7 +21,7 @@ from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
 import gmpy2
 
-from ..numbers import Algebraic, Quadratic, Rational, number_to_json
+from ..numbers import Algebraic, Rational, number_to_json
 from ..numbers.rational import format_decimal
 from ..numbers._json import JSON_DIGITS
 from ..numbers.doubles import double_above, double_below, to_double
@@ -96,8 +96,8 @@ def num(x: Any) -> Dict[str, Any]:
             return {"exact": None, "decimal": x.to_decimal(16), "float": _finite(to_double((lo + hi) / 2)),
                     "interval": [_finite(double_below(lo)), _finite(double_above(hi))]}
         x = x.exact()
-    if isinstance(x, Quadratic) and not x.is_rational:
-        x = x.to_algebraic()
+    # A quadratic is written by its own text, decimal and double: the same as its Algebraic's
+    # (the same canonical root text, both correctly rounded), without the conversion.
     return number_to_json(x)
 
 
@@ -581,9 +581,7 @@ def _long_decimal(x) -> str:
     """``x`` with 45 significant digits (guard digits for a 30-digit angle)."""
     if type(x) is _MPQ or isinstance(x, int):
         return _decimal(Rational(x), JSON_DIGITS + 15)
-    if isinstance(x, Quadratic) and not x.is_rational:
-        x = x.to_algebraic()
-    return x.to_decimal(JSON_DIGITS + 15)
+    return x.to_decimal(JSON_DIGITS + 15)  # a Quadratic's own, correctly rounded like an Algebraic's
 
 
 def _display_float(x) -> float:

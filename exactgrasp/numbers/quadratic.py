@@ -26,7 +26,8 @@ from functools import lru_cache
 
 import gmpy2
 
-from exactgrasp.numbers.algebraic import Algebraic, _irrational
+from exactgrasp.numbers.algebraic import Algebraic, _irrational, _simplest_between
+from exactgrasp.numbers._text import format_root
 from exactgrasp.numbers._flint import fmpz_poly
 from exactgrasp.numbers._poly import irrational_hash, sign_at
 from exactgrasp.numbers._rounding import decimal_from_enclosure, float_from_enclosure
@@ -47,6 +48,8 @@ from exactgrasp.numbers.rational import to_decimal as _rational_to_decimal
 __all__ = ["Quadratic", "sqrt_of_rational", "squarefree_split"]
 
 _mpq = gmpy2.mpq
+_SIXTEENTH = _mpq(1, 16)
+_CLOSE_CONJUGATE = _mpq(1, 1024)  # (1/32)^2
 _ZERO = _mpq(0)
 
 
@@ -477,7 +480,17 @@ class Quadratic:
         """
         if self._b == 0:
             return rational_to_text(self._a)
-        return self.to_algebraic().to_text()
+        # Algebraic.to_text's canonical interval, in quadratic arithmetic: the conjugates are
+        # a - |b| sqrt d < a + |b| sqrt d, so each end is the simplest rational between the
+        # number and the nearer of its conjugate and the number -+ 1/16, all quadratics here
+        # (no conversion to an Algebraic, no resultants).  The conjugate is the nearer one
+        # exactly when 2 |b| sqrt d < 1/16.
+        a, b, d = self._a, self._b, self._d
+        near = b * b * d < _CLOSE_CONJUGATE
+        conjugate = _make(a, -b, d)
+        left = conjugate if near and b > 0 else _make(a - _SIXTEENTH, b, d)
+        right = conjugate if near and b < 0 else _make(a + _SIXTEENTH, b, d)
+        return format_root(self.minimal_polynomial(), _simplest_between(left, self), _simplest_between(self, right))
 
     def __repr__(self) -> str:
         if self._b == 0:
