@@ -219,6 +219,19 @@ def test_to_algebraic_and_text():
     assert Algebraic.from_quadratic(x) == x
 
 
+@given(quadratics(), st.integers(0, 12))
+@example(Quadratic(Rational(1, 3), Rational(1, 100), 2), 0)    # the conjugate nearer than 1/16 (b > 0)
+@example(Quadratic(Rational(-1, 3), Rational(-1, 100), 2), 0)  # ... and b < 0
+@example(Quadratic(0, Rational(1, 32), 2), 0)                  # 2 |b| sqrt d just above 1/16
+def test_text_is_the_algebraic_canonical_text(x, scale):
+    # Quadratic.to_text finds the canonical interval in quadratic arithmetic; Algebraic.to_text
+    # (through the conversion, resultants and root isolation) is the independent reference.
+    x = Quadratic(x.a / 7**scale, x.b / 7**scale, x.d)  # conjugates ever closer
+    assert x.to_text() == Quadratic(x.a, x.b, x.d).to_algebraic().to_text()
+    if not x.is_rational:
+        assert Algebraic.from_text(x.to_text()) == x
+
+
 def test_repr_str_pickle():
     x = Quadratic(Rational(1, 2), -3, 5)
     assert eval(repr(x), {"Quadratic": Quadratic}) == x
