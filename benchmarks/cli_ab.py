@@ -66,19 +66,21 @@ sys.exit(rc)
 
 
 def _env(src: str):
+    # The children run with -P: python -c would put the working directory first on sys.path,
+    # and from a checkout that would import its exactgrasp instead of src's.
     env = dict(os.environ)
     env["PYTHONPATH"] = os.path.abspath(src)
     return env
 
 
 def api(src: str, scenes: str, cmd: str, fam: str, n: str):
-    out = subprocess.run([sys.executable, "-c", API, cmd, f"{scenes}/{fam}-{n}.json", f"{scenes}/{fam}-8.json", "1"],
+    out = subprocess.run([sys.executable, "-P", "-c", API, cmd, f"{scenes}/{fam}-{n}.json", f"{scenes}/{fam}-8.json", "1"],
                          env=_env(src), capture_output=True, text=True, check=True).stdout
     return json.loads(out)[0]
 
 
 def cli(src: str, scenes: str, cmd: str, fam: str, n: str):
-    argv = [sys.executable, "-c", CLI, cmd, f"{scenes}/{fam}-{n}.json", "--json", "--mode", "auto"]
+    argv = [sys.executable, "-P", "-c", CLI, cmd, f"{scenes}/{fam}-{n}.json", "--json", "--mode", "auto"]
     if cmd != "layout":
         argv.append("--fast")
     t0 = time.perf_counter()
