@@ -40,7 +40,7 @@ CASES = {
     "star-8-dropoff": ["drop-off", DATA / "star-8.json", "--fast"],
 }
 
-_VERSION = re.compile(r'^  "version": "[^"]*",$', re.M)
+_VERSION = re.compile(r'^  "version": "[^"]*",$', re.MULTILINE)
 
 
 def _unversioned(text: str) -> str:

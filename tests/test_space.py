@@ -44,7 +44,7 @@ def _nstr_of_rational(q, digits):
     """A rational rounded half to even, laid out as ``mpmath.nstr`` lays out its digits."""
     if q == 0:
         return "0.0"
-    sign, text, e = decimal_digits(q, digits)
+    _, text, e = decimal_digits(q, digits)
     with mpmath.workdps(digits + 10):
         # nstr of a number that has exactly these digits (exact in binary at this precision:
         # the layout only depends on the digits and the exponent).

@@ -161,10 +161,10 @@ class ArcLengths:
     '3.41421356237309504880168872421'
     """
 
-    def __init__(self, squared: Tuple[Any, ...], bits: int, owner: Optional[Dict[int, "ArcLengths"]] = None) -> None:
+    def __init__(self, squared: Tuple[Any, ...], bits: int) -> None:
         # No reference to the polygon: the cache that holds this table must not keep it alive.
         self.n, self.bits, self.squared = len(squared), bits, squared
-        self._owner = owner
+        self._finer: Optional["ArcLengths"] = None
         two = 2 * bits
         lengths = []
         prefix = [gmpy2.mpz(0)]
@@ -187,14 +187,10 @@ class ArcLengths:
         self._exact = exact  # exact prefix sums of the leading rational lengths
 
     def finer(self) -> "ArcLengths":
-        """The table at twice the precision (cached beside this one)."""
-        bits = 2 * self.bits
-        if self._owner is not None:
-            got = self._owner.get(bits)
-            if got is None:
-                got = self._owner[bits] = ArcLengths(self.squared, bits, self._owner)
-            return got
-        return ArcLengths(self.squared, bits)
+        """The table at twice the precision (built once, held by this one)."""
+        if self._finer is None:
+            self._finer = ArcLengths(self.squared, 2 * self.bits)
+        return self._finer
 
     def digits(self, edge: int, u: Any, digits: int) -> str:
         """``s`` of the contact ``(edge, u)`` rounded to ``digits`` significant digits.
@@ -278,8 +274,9 @@ class ArcLengths:
             bits = t.bits
 
 
-# Per polygon object (polygons are immutable; a weak reference drops the entry with it).
-_CACHE: Dict[int, Tuple[Any, Dict[int, ArcLengths]]] = {}
+# Per polygon object (polygons are immutable; a weak reference drops the entry with it): the
+# table at the starting precision (finer ones hang off it) and any other precision asked for.
+_CACHE: Dict[int, Tuple[Any, ArcLengths, Dict[int, ArcLengths]]] = {}
 
 
 def _forget(ref, key: int, cache: Dict = _CACHE) -> None:
@@ -310,17 +307,19 @@ def arclengths(polygon: Polygon, bits: Optional[int] = None) -> ArcLengths:
     got = _CACHE.get(key)
     if got is None or got[0]() is not polygon:
         ref = weakref.ref(polygon, lambda r, k=key, forget=_forget: forget(r, k))
-        got = _CACHE[key] = (ref, {})
-    table = got[1]
-    if bits is None:
-        bits = table.get(None)
-        if bits is None:
-            bits = table[None] = _start_bits(tuple(polygon.edge_length2(j) for j in range(polygon.n)))
-    a = table.get(bits)
-    if a is None:
-        a = table[bits] = ArcLengths(tuple(gmpy2.mpq(polygon.edge_length2(j)) for j in range(polygon.n)), bits,
-                                     table)
-    return a
+        squared = tuple(gmpy2.mpq(polygon.edge_length2(j)) for j in range(polygon.n))
+        got = _CACHE[key] = (ref, ArcLengths(squared, _start_bits(squared)), {})
+    a = got[1]
+    if bits is None or bits == a.bits:
+        return a
+    while a.bits < bits:
+        a = a.finer()
+    if a.bits == bits:
+        return a
+    other = got[2].get(bits)
+    if other is None:
+        other = got[2][bits] = ArcLengths(a.squared, bits)
+    return other
 
 
 def edge_lengths(polygon: Polygon, dps: int = 40) -> List[Any]:
