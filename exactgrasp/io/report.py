@@ -414,17 +414,16 @@ def _decimal(q, digits: int) -> str:
     num, den = q.numerator, q.denominator
     if not num:
         return "0"
-    sign = -1 if num < 0 else 1
-    a = -num if num < 0 else num
-    # e = floor(log10(a / den)), from the digit counts, corrected by exact comparisons.
+    if num < 0:
+        sign, a = -1, -num
+    else:
+        sign, a = 1, num
+    # e = floor(log10(a / den)), from the digit counts, corrected by exact comparisons (inline:
+    # a layout writes hundreds of thousands of these).
     e = gmpy2.num_digits(a, 10) - gmpy2.num_digits(den, 10)
-
-    def at_least(e: int) -> bool:  # a / den >= 10^e
-        return a >= den * _pow10(e) if e >= 0 else a * _pow10(-e) >= den
-
-    while at_least(e + 1):
+    while (a >= den * _pow10(e + 1)) if e >= -1 else (a * _pow10(-e - 1) >= den):
         e += 1
-    while not at_least(e):
+    while not ((a >= den * _pow10(e)) if e >= 0 else (a * _pow10(-e) >= den)):
         e -= 1
     shift = digits - 1 - e
     if shift >= 0:
@@ -433,12 +432,12 @@ def _decimal(q, digits: int) -> str:
     else:
         d = den * _pow10(-shift)
         n, r = gmpy2.f_divmod(a, d)
-    t = 2 * r
-    if t > d or (t == d and n % 2 == 1):
+    t = r + r
+    if t > d or (t == d and n & 1):
         n += 1
-    if n == _pow10(digits):
-        n //= 10
-        e += 1
+        if n == _pow10(digits):
+            n //= 10
+            e += 1
     return format_decimal(sign, str(n), e)
 
 
