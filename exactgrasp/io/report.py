@@ -21,7 +21,7 @@ from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
 import gmpy2
 
-from ..numbers import Algebraic, Quadratic, Rational, number_to_json
+from ..numbers import Algebraic, Rational, number_to_json
 from ..numbers.rational import format_decimal
 from ..numbers._json import JSON_DIGITS
 from ..numbers.doubles import double_above, double_below, to_double
@@ -30,10 +30,12 @@ from json.encoder import encode_basestring_ascii as _enc_str
 from .jsonout import REPORT_FORMAT, Encoder, RawJSON, Streamed
 
 _MPQ = type(Rational(0))
+_ZERO = Rational(0)
 
 #: Why a sum of edge lengths has no exact text (the exact degree of such a sum is 2^edges).
 ARCLENGTH_REASON = "a sum of square roots (the contact is exact as edge and u)"
 ANGLE_REASON = "transcendental (the rotation is exact as cos and sin)"
+_ARCLENGTH_REASON_TEXT = _enc_str(ARCLENGTH_REASON)
 
 
 def report_header() -> Dict[str, Any]:
@@ -94,8 +96,8 @@ def num(x: Any) -> Dict[str, Any]:
             return {"exact": None, "decimal": x.to_decimal(16), "float": _finite(to_double((lo + hi) / 2)),
                     "interval": [_finite(double_below(lo)), _finite(double_above(hi))]}
         x = x.exact()
-    if isinstance(x, Quadratic) and not x.is_rational:
-        x = x.to_algebraic()
+    # A quadratic is written by its own text, decimal and double: the same as its Algebraic's
+    # (the same canonical root text, both correctly rounded), without the conversion.
     return number_to_json(x)
 
 
@@ -216,6 +218,16 @@ class _Memo:
             d = self.contacts[key] = self.enc.frozen(contact_json(polygon, edge, u))
         return d
 
+    def contact_memo_text(self, polygon, edge: int, u: Any, level: int) -> str:
+        """:meth:`contact_text`, converted once per polygon, contact and level."""
+        key = (id(polygon), edge, u, level)
+        t = self.texts.get(key)
+        if t is None:
+            if len(self.texts) >= self.enc.limit:
+                self.texts.clear()
+            t = self.texts[key] = self.contact_text(polygon, edge, u, level)
+        return t
+
     def num_text(self, x: Any, level: int) -> str:
         """The text of ``num(x)`` at nesting ``level`` (a rational's is formatted directly, once)."""
         if type(x) is not _MPQ:
@@ -244,8 +256,28 @@ class _Memo:
         if t is None:
             if len(self.ref_contacts) >= self.enc.limit:
                 self.ref_contacts.clear()
-            t = self.ref_contacts[key] = self.enc.text(contact_json(polygon, edge, table.number(ref)), level)
+            t = self.ref_contacts[key] = self.contact_text(polygon, edge, table.number(ref), level)
         return t
+
+    def contact_text(self, polygon, edge: int, u: Any, level: int) -> str:
+        """The text of ``contact_json(polygon, edge, u)`` at nesting ``level`` (a rational ``u``'s
+        formatted directly: the contact, its ``u`` and its arclength, without a dict)."""
+        if type(u) is not _MPQ:
+            return self.enc.text(contact_json(polygon, edge, u), level)
+        n = polygon.n
+        e = edge % n
+        if u == 1:
+            e, u = (e + 1) % n, _ZERO
+        ind = self.enc._ind
+        i0, i1, i2 = ind(level), ind(level + 1), ind(level + 2)
+        d = arclength_decimal(polygon, e, u, JSON_DIGITS)
+        f = float(d)
+        ft = float.__repr__(f) if math.isfinite(f) else "null"
+        text = (f'{{{i1}"edge": {e},{i1}"u": {self.num_text(u, level + 1)},{i1}"s": {{{i2}"exact": null,'
+                f'{i2}"decimal": "{d}",{i2}"float": {ft},{i2}"reason": {_ARCLENGTH_REASON_TEXT}{i1}}}')
+        if not u:
+            text += f',{i1}"vertex": {e}'
+        return text + i0 + "}"
 
     def encoded_text(self, table, item, P, level: int):
         """The JSON text of one item of :meth:`PieceTable.encoded` (numbers by reference)."""
@@ -271,6 +303,70 @@ class _Memo:
         return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
                        f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)}{i0}}}', level)
 
+    def table_texts(self, table, P, level: int):
+        """The JSON texts of a :class:`~exactgrasp.statics.pieces.PieceTable`'s stances at nesting
+        ``level``, in order: :meth:`encoded_text` of each item, with the loop's lookups hoisted
+        (a large layout writes hundreds of thousands of them)."""
+        ind = self.enc._ind
+        i0, i1, i2, i3 = ind(level), ind(level + 1), ind(level + 2), ind(level + 3)
+        sep2, lv2 = "," + i2, level + 2
+        number = table.number
+        contact_text, num_text = self.contact_text, self.num_text
+        limit = self.enc.limit
+        P0, P1 = P
+        contacts: Dict[Any, str] = {}
+        nums: Dict[int, str] = {}
+        strs: Dict[str, str] = {}
+
+        def sx(k: str) -> str:
+            t = strs.get(k)
+            if t is None:
+                t = strs[k] = _enc_str(k)
+            return t
+
+        def c1(x: int, r: int) -> str:
+            key = (x, r)
+            t = contacts.get(key)
+            if t is None:
+                if len(contacts) >= limit:
+                    contacts.clear()
+                t = contacts[key] = contact_text(P0, x, number(r), lv2)
+            return t
+
+        def c2(x: int, r: int) -> str:
+            key = (-1 - x, r)
+            t = contacts.get(key)
+            if t is None:
+                if len(contacts) >= limit:
+                    contacts.clear()
+                t = contacts[key] = contact_text(P1, x, number(r), lv2)
+            return t
+
+        def nt(r: int) -> str:
+            t = nums.get(r)
+            if t is None:
+                if len(nums) >= limit:
+                    nums.clear()
+                t = nums[r] = num_text(number(r), lv2)
+            return t
+
+        for item in table.encoded():
+            if not isinstance(item, tuple):
+                yield self.stance_text(item, P, level)
+                continue
+            kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
+            fr = f'{{{i2}"finger1": {c1(x1, s1)},{i2}"finger2": {c2(x2, s2)}{i1}}}'
+            if e1 == s1 and e2 == s2:
+                to = fr  # a point piece: the same contacts
+            else:
+                to = f'{{{i2}"finger1": {c1(x1, e1)},{i2}"finger2": {c2(x2, e2)}{i1}}}'
+            head = (f'{{{i1}"kind": {sx(kind)},{i1}"features": [{i2}[{i3}{sx(k1)},{i3}{x1}{i2}],{i2}[{i3}{sx(k2)},'
+                    f'{i3}{x2}{i2}]{i1}],{i1}"from": {fr},{i1}"to": {to},{i1}"stability": {sx(stab)}')
+            if mult:
+                yield RawJSON(f'{head},{i1}"multipliers": [{i2}{sep2.join([nt(r) for r in mult])}{i1}]{i0}}}', level)
+            else:
+                yield RawJSON(head + i0 + "}", level)
+
     def stance_text(self, p, P, level: int):
         """A layout stance as JSON text at nesting ``level`` (what ``_stance_json`` encodes to).
 
@@ -285,8 +381,8 @@ class _Memo:
         feats = (f'[{i2}[{i3}{_enc_str(k1)},{i3}{int(x1)}{i2}],{i2}[{i3}{_enc_str(k2)},{i3}{int(x2)}{i2}]{i1}]')
         pairs = []
         for (e1, u1), (e2, u2) in (p.start, p.end):
-            c1 = enc.text(self.contact(P[0], e1, u1), level + 2)
-            c2 = enc.text(self.contact(P[1], e2, u2), level + 2)
+            c1 = self.contact_memo_text(P[0], e1, u1, level + 2)
+            c2 = self.contact_memo_text(P[1], e2, u2, level + 2)
             pairs.append(f'{{{i2}"finger1": {c1},{i2}"finger2": {c2}{i1}}}')
         text = (f'{{{i1}"kind": {_enc_str(p.kind)},{i1}"features": {feats},{i1}"from": {pairs[0]},'
                 f'{i1}"to": {pairs[1]},{i1}"stability": {_enc_str(p.stability)}')
@@ -318,17 +414,16 @@ def _decimal(q, digits: int) -> str:
     num, den = q.numerator, q.denominator
     if not num:
         return "0"
-    sign = -1 if num < 0 else 1
-    a = -num if num < 0 else num
-    # e = floor(log10(a / den)), from the digit counts, corrected by exact comparisons.
+    if num < 0:
+        sign, a = -1, -num
+    else:
+        sign, a = 1, num
+    # e = floor(log10(a / den)), from the digit counts, corrected by exact comparisons (inline:
+    # a layout writes hundreds of thousands of these).
     e = gmpy2.num_digits(a, 10) - gmpy2.num_digits(den, 10)
-
-    def at_least(e: int) -> bool:  # a / den >= 10^e
-        return a >= den * _pow10(e) if e >= 0 else a * _pow10(-e) >= den
-
-    while at_least(e + 1):
+    while (a >= den * _pow10(e + 1)) if e >= -1 else (a * _pow10(-e - 1) >= den):
         e += 1
-    while not at_least(e):
+    while not ((a >= den * _pow10(e)) if e >= 0 else (a * _pow10(-e) >= den)):
         e -= 1
     shift = digits - 1 - e
     if shift >= 0:
@@ -337,12 +432,12 @@ def _decimal(q, digits: int) -> str:
     else:
         d = den * _pow10(-shift)
         n, r = gmpy2.f_divmod(a, d)
-    t = 2 * r
-    if t > d or (t == d and n % 2 == 1):
+    t = r + r
+    if t > d or (t == d and n & 1):
         n += 1
-    if n == _pow10(digits):
-        n //= 10
-        e += 1
+        if n == _pow10(digits):
+            n //= 10
+            e += 1
     return format_decimal(sign, str(n), e)
 
 
@@ -395,8 +490,7 @@ def layout_json(L, grasp=None, encoder: Optional[Encoder] = None, lazy: bool = F
         memo = _Memo(encoder)
         # The report's stances sit at nesting level 2 ({"stances": [...]}).
         if hasattr(pieces, "encoded"):  # a compact PieceTable: numbers converted once per reference
-            stances: Any = Streamed(len(pieces), lambda: (memo.encoded_text(pieces, it, P, 2)
-                                                          for it in pieces.encoded()))
+            stances: Any = Streamed(len(pieces), lambda: memo.table_texts(pieces, P, 2))
         else:
             stances = Streamed(len(pieces), lambda: (memo.stance_text(p, P, 2) for p in pieces))
     elif lazy:
@@ -486,9 +580,7 @@ def _long_decimal(x) -> str:
     """``x`` with 45 significant digits (guard digits for a 30-digit angle)."""
     if type(x) is _MPQ or isinstance(x, int):
         return _decimal(Rational(x), JSON_DIGITS + 15)
-    if isinstance(x, Quadratic) and not x.is_rational:
-        x = x.to_algebraic()
-    return x.to_decimal(JSON_DIGITS + 15)
+    return x.to_decimal(JSON_DIGITS + 15)  # a Quadratic's own, correctly rounded like an Algebraic's
 
 
 def _display_float(x) -> float:
