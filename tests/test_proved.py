@@ -17,6 +17,7 @@ from fractions import Fraction
 
 import pytest
 
+from _budget_watch import watch_sizes
 from exactgrasp import depth, load_scene
 from exactgrasp.api import problem_of
 from exactgrasp.io.certificate import depth_certificate
@@ -231,15 +232,7 @@ def test_the_box_budget_is_never_exceeded(name, monkeypatch):
     # subdivision a few per cent past its budget: it may reach the budget, never pass it.
     from exactgrasp.basket import boxes
 
-    most = [0]
-    split = boxes.BoxTree.split
-
-    def watched(self, ids, dims=None):
-        out = split(self, ids, dims)
-        most[0] = max(most[0], self.size())
-        return out
-
-    monkeypatch.setattr(boxes.BoxTree, "split", watched)
+    most = watch_sizes(monkeypatch, boxes.BoxTree)
     r = depth(load_scene(os.path.join(EX, f"{name}.json")), budget_seconds=60, max_boxes=1500)
     assert r.escape.budget == "max_boxes" and not r.escape.certified
     assert most[0] <= 1500 and r.escape.boxes <= 1500

@@ -13,6 +13,7 @@ import pickle
 
 import pytest
 
+from _budget_watch import watch_sizes
 from exactgrasp import drop_off, load_scene, problem_of
 from exactgrasp.basket.proved_dropoff import frame_of, prove_drop_off, sqrt_exact
 from exactgrasp.basket.sigma_critical import PassageKind, distinct_values, passage_candidates
@@ -141,15 +142,7 @@ def test_the_box_budget_is_never_exceeded(scene, monkeypatch):
     # the subdivision may reach the budget, never pass it, at any moment of the proof.
     from exactgrasp.basket import boxes
 
-    most = [0]
-    split = boxes.PassageTree.split
-
-    def watched(self, ids, dims=None):
-        out = split(self, ids, dims)
-        most[0] = max(most[0], self.size())
-        return out
-
-    monkeypatch.setattr(boxes.PassageTree, "split", watched)
+    most = watch_sizes(monkeypatch, boxes.PassageTree)
     r = _proof(scene, budget_seconds=60, max_boxes=1500)
     assert r.budget == "max_boxes" and not r.certified
     assert most[0] <= 1500 and r.boxes <= 1500

@@ -324,23 +324,20 @@ class _Memo:
                 t = strs[k] = _enc_str(k)
             return t
 
-        def c1(x: int, r: int) -> str:
-            key = (x, r)
+        def contact(P, key, x: int, r: int) -> str:
             t = contacts.get(key)
             if t is None:
                 if len(contacts) >= limit:
                     contacts.clear()
-                t = contacts[key] = contact_text(P0, x, number(r), lv2)
+                t = contacts[key] = contact_text(P, x, number(r), lv2)
             return t
 
+        def c1(x: int, r: int) -> str:
+            return contact(P0, (x, r), x, r)
+
         def c2(x: int, r: int) -> str:
-            key = (-1 - x, r)
-            t = contacts.get(key)
-            if t is None:
-                if len(contacts) >= limit:
-                    contacts.clear()
-                t = contacts[key] = contact_text(P1, x, number(r), lv2)
-            return t
+            # Finger 2's edges keyed apart from finger 1's (the polygons may differ).
+            return contact(P1, (-1 - x, r), x, r)
 
         def nt(r: int) -> str:
             t = nums.get(r)
