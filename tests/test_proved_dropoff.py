@@ -54,13 +54,32 @@ def min_width2(vertices):
 
 
 def _proof(scene, **kw):
+    # The box proof (these tests are about it): the convex lemma, which settles a convex part
+    # without boxes (proofs/passage.md section 9), is switched off unless asked for.
+    kw.setdefault("lemma", False)
     with using(ExactField()):
         return prove_drop_off(problem_of(load_scene(scene)), **kw)
 
 
+def boxes_only():
+    """A context in which the front door runs the box proof on convex parts too."""
+    import contextlib
+
+    import exactgrasp.basket.proved_dropoff as pd
+
+    @contextlib.contextmanager
+    def ctx():
+        with pytest.MonkeyPatch.context() as m:
+            m.setattr(pd, "convex_lemma", lambda problem, fr: None)
+            yield
+
+    return ctx()
+
+
 @pytest.fixture(scope="module")
 def hexagon_result():
-    return drop_off(load_scene(HEXAGON))
+    with boxes_only():
+        return drop_off(load_scene(HEXAGON))
 
 
 def test_grasp_opening_above_the_width_passes_at_sigma0(hexagon_result):
@@ -96,7 +115,7 @@ def test_a_wrong_hint_is_corrected_by_bisection():
     p = problem_of(load_scene(HEXAGON))
     hint = drop_off(load_scene(HEXAGON), fast=True).paper_sigma1
     with using(ExactField()):
-        r = prove_drop_off(p, hint=hint, budget_seconds=600, guess="hint")
+        r = prove_drop_off(p, hint=hint, budget_seconds=600, guess="hint", lemma=False)
     assert r.hint_index == 1
     assert r.steps[0] == ("chain", 1, True) and r.steps[-1] == ("chain", 0, True)
     assert ("seal", 0, True) not in r.steps
@@ -107,7 +126,7 @@ def test_a_wrong_hint_is_corrected_by_bisection():
 def test_bisection_from_the_start():
     p = problem_of(load_scene(HEXAGON))
     with using(ExactField()):
-        b = prove_drop_off(p, budget_seconds=600, guess="none")
+        b = prove_drop_off(p, budget_seconds=600, guess="none", lemma=False)
     assert b.hint_index is None and b.steps[0] == ("chain", 1, True) and b.steps[-1] == ("chain", 0, True)
     assert b.certified and b.sigma1 * b.sigma1 == p.sigma0_squared
 
@@ -126,7 +145,8 @@ def test_the_api_headline_and_the_paper_value_side_by_side(hexagon_result):
 
 
 def test_a_budget_gives_a_bracket_never_a_guess():
-    res = drop_off(load_scene(DIAMOND), max_boxes=2000)
+    with boxes_only():
+        res = drop_off(load_scene(DIAMOND), max_boxes=2000)
     assert res.passage.budget == "max_boxes" and not res.passage.certified
     assert res.sigma1 is None and res.margin is None
     assert res.paper_sigma1 is not None
@@ -339,3 +359,55 @@ def test_a_finger_in_a_reflex_corner_is_certified_and_verified():
     assert compare(d.sigma1, Rational(3)) == 0
     rep = verify(json.loads(json.dumps(dropoff_certificate(s, d))))
     assert rep.verdict == "verified", (rep.failure, rep.unchecked)
+
+
+#: A convex triangle whose minimum width (4.72896) is within 0.4 % of its grasp opening (4.71189):
+#: a box seal must resolve that clearance at every orientation, and with a 30 s budget the box
+#: proof stops with the bracket (4.71, 6.92] (random cross-check seed 61, scene 22 of its
+#: failures).  The convex lemma (proofs/passage.md section 9) settles it exactly, without boxes.
+THIN_CLEARANCE = {"vertices": [["-10", "6"], ["12", "9"], ["-1", "12"]],
+                  "fingers": [["-149/104", "609/52"], ["6563/11832", "58681/7888"]]}
+#: A convex quadrilateral whose centre of mass lies *below* the finger line in the normalised
+#: frame (the line through its interior, the support lines at the contacts meeting below it:
+#: hypothesis (H4b) of section 9); width within 0.9 % of sigma0.
+COM_BELOW = {"vertices": [["80/17", "-150/17"], ["147/29", "140/29"], ["-14/5", "48/5"], ["-9/5", "12/5"]],
+             "fingers": [["-135276436381827/67418270637580", "327566755020387/84272838296975"],
+                         ["312778443453283921/61868484636077880", "26744028095537027/6186848463607788"]]}
+
+
+@pytest.mark.parametrize("scene", [THIN_CLEARANCE, COM_BELOW, DIAMOND, HEXAGON], ids=["thin", "com-below", "diamond",
+                                                                                     "hexagon"])
+def test_the_convex_lemma_gives_max_of_sigma0_and_the_width(scene):
+    # The width computed here from the vertices, independently of the engine and the checker.
+    p = problem_of(load_scene(scene))
+    r = _proof(scene, budget_seconds=5, lemma=True)
+    assert r.method == "convex-lemma" and r.certified and r.boxes == 0 and r.seconds < 5
+    w2 = min_width2(scene["vertices"])
+    assert r.sigma1 * r.sigma1 == max(w2, p.sigma0_squared)
+    assert r.mu == max(w2 / p.sigma0_squared, Rational(1))
+    assert r.lower == r.sigma1 == r.upper
+    if w2 > p.sigma0_squared:
+        assert r.critical and all(c.kind is PassageKind.SADDLE for c in r.critical)
+
+
+def test_the_thin_clearance_part_through_the_front_door():
+    res = drop_off(load_scene(THIN_CLEARANCE), budget_seconds=5)
+    assert res.passage.method == "convex-lemma" and res.sigma1 * res.sigma1 == min_width2(THIN_CLEARANCE["vertices"])
+    assert pickle.loads(pickle.dumps(res)).passage.sigma1 == res.sigma1
+
+
+#: A convex pentagon hanging from the fingers: the finger line crosses it near its top, the
+#: support lines at the contacts (two vertices) meet above the line, and the part drops straight
+#: down at sigma0 although its width is larger -- hypothesis (H4) fails, the lemma must not apply.
+HANGING = {"vertices": [["-2", "-4"], ["3", "-4"], ["1", "0"], ["1/2", "1/2"], ["0", "0"]],
+           "fingers": [["0", "0"], ["1", "0"]]}
+
+
+def test_the_convex_lemma_refuses_a_part_hanging_below_the_fingers():
+    from exactgrasp.basket.proved_dropoff import convex_lemma
+
+    p = problem_of(load_scene(HANGING))
+    assert p.polygons[0].is_convex and min_width2(HANGING["vertices"]) > p.sigma0_squared
+    assert convex_lemma(p, frame_of(p)) is None
+    r = _proof(HANGING, max_boxes=3000, lemma=True)
+    assert r.method == "boxes"

@@ -62,9 +62,28 @@ def min_width2(vertices):
     return best
 
 
-def _cert(data):
+def boxes_only():
+    """A context in which the front door runs the box proof on convex parts too (the tests of
+    the box certificate use convex parts, which the convex lemma settles without boxes)."""
+    import contextlib
+
+    import exactgrasp.basket.proved_dropoff as pd
+
+    @contextlib.contextmanager
+    def ctx():
+        with pytest.MonkeyPatch.context() as m:
+            m.setattr(pd, "convex_lemma", lambda problem, fr: None)
+            yield
+
+    return ctx()
+
+
+def _cert(data, lemma=False, **kw):
     s = problem_of(load_scene(data))
-    return json.loads(json.dumps(dropoff_certificate(s, drop_off(s)))), s
+    if lemma:
+        return json.loads(json.dumps(dropoff_certificate(s, drop_off(s, **kw)))), s
+    with boxes_only():
+        return json.loads(json.dumps(dropoff_certificate(s, drop_off(s, **kw)))), s
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +100,7 @@ def square():
     s = problem_of(load_scene(SQUARE))
     c = {"format": "exactgrasp-certificate/3", "scene": problem_mapping(s), "basket": True,
          "sigma0_squared": rational_to_text(s.sigma0_squared), "h0": rational_to_text(s.center_of_mass[1]),
-         "passage": passage_certificate_block(s, prove_drop_off(s))}
+         "passage": passage_certificate_block(s, prove_drop_off(s, lemma=False))}
     return json.loads(json.dumps(c)), s
 
 
@@ -284,8 +303,7 @@ def test_another_candidate_with_its_stance_is_rejected(hexagon):
 
 
 def test_a_bracket_only_certificate_is_partial():
-    s = problem_of(load_scene(SQUARE_BASKET))
-    c = json.loads(json.dumps(dropoff_certificate(s, drop_off(s, max_boxes=4000))))
+    c, s = _cert(SQUARE_BASKET, max_boxes=4000)
     psg = c["passage"]
     assert not psg["certified"] and psg["lam_upper"] is None and psg["budget"] == "max_boxes"
     rep = verify(c)
@@ -376,3 +394,98 @@ def test_swapped_fingers_put_the_second_finger_at_the_origin():
     forged = copy.deepcopy(c)
     forged["passage"]["frame"]["fixed"] = 0
     assert _verdict(forged) == "rejected"
+
+
+# -- the convex lemma (proofs/passage.md section 9): a certificate entry without boxes ---------
+
+#: The convex pentagon of tests/test_proved_dropoff.py hanging from its fingers (support lines at
+#: the contacts meeting above the finger line): it drops at sigma0, below its width.
+HANGING = {"vertices": [["-2", "-4"], ["3", "-4"], ["1", "0"], ["1/2", "1/2"], ["0", "0"]],
+           "fingers": [["0", "0"], ["1", "0"]]}
+#: Not convex (a notch in the top edge), fingers on its lower corners' sides.
+NOTCHED = {"vertices": [["-2", "0"], ["0", "-2"], ["2", "0"], ["1", "1"], ["0", "0"], ["-1", "1"]],
+           "fingers": [["-5/4", "-3/4"], ["5/4", "-3/4"]]}
+
+
+@pytest.fixture(scope="module")
+def lemma_square():
+    return _cert(SQUARE_BASKET, lemma=True)
+
+
+def _lemma_claim(data, mu=None):
+    """A ``passage-convex/1`` entry for ``data`` assembled by hand (the engine would not write
+    it for a part that misses a hypothesis): its genuine frame, ``mu`` (default: the polygon's
+    own squared width over sigma0^2, at least 1) and the matching ``sigma1``."""
+    from exactgrasp.basket.proved_dropoff import frame_of
+    from exactgrasp.io.certificate import exact_text, problem_mapping
+    from exactgrasp.numbers import Algebraic, rational_to_text
+
+    s = problem_of(load_scene(data))
+    fr = frame_of(s)
+    if mu is None:
+        mu = max(min_width2([[str(x), str(y)] for x, y in s.polygons[0].vertices]) / s.sigma0_squared, Rational(1))
+    q = rational_to_text
+    psg = {"method": "passage-convex/1",
+           "frame": {"origin": [q(fr.origin[0]), q(fr.origin[1])], "d": [q(fr.d[0]), q(fr.d[1])], "fixed": fr.fixed},
+           "mu": exact_text(mu), "sigma1": exact_text(Algebraic.sqrt(mu * s.sigma0_squared)), "certified": True,
+           "budget": None}
+    c = json.loads(json.dumps(dropoff_certificate(s, drop_off(s, fast=True))))
+    if not c["basket"]:  # not a basket grasp: assembled as the square's fixture is
+        c = {"format": "exactgrasp-certificate/3", "scene": problem_mapping(s), "basket": True,
+             "sigma0_squared": rational_to_text(s.sigma0_squared), "h0": rational_to_text(s.center_of_mass[1])}
+    c.pop("drop_off", None)
+    c["passage"] = psg
+    return c
+
+
+def test_genuine_convex_lemma_certificate_is_verified(lemma_square):
+    c, s = lemma_square
+    psg = c["passage"]
+    assert psg["method"] == "passage-convex/1" and "tree" not in psg
+    assert Rational(psg["mu"]) * s.sigma0_squared == min_width2(SQUARE_BASKET["vertices"])
+    rep = verify(c)
+    assert rep.verdict == "verified", rep.failure or rep.unchecked
+    assert rep.passage["exact"] and rep.passage["lemma"] == "convex" and rep.passage["mu"] == psg["mu"]
+    assert any("convex lemma" in p for p in rep.proved)
+    assert _verdict(_lemma_claim(SQUARE_BASKET)) == "verified"  # the hand-made entry is the same claim
+    assert len(json.dumps(psg)) < 1000
+
+
+def test_convex_lemma_forgeries_are_rejected(lemma_square):
+    c, s = lemma_square
+    w2 = min_width2(SQUARE_BASKET["vertices"]) / s.sigma0_squared
+
+    def forged(**kw):
+        d = copy.deepcopy(c)
+        d["passage"].update(kw)
+        return _verdict(d)
+
+    from exactgrasp.io.certificate import exact_text
+    from exactgrasp.numbers import Algebraic
+
+    wrong = w2 * Rational(1001, 1000)
+    assert forged(mu=exact_text(wrong), sigma1=exact_text(Algebraic.sqrt(wrong * s.sigma0_squared))) == "rejected"
+    assert forged(mu="1", sigma1=exact_text(Algebraic.sqrt(s.sigma0_squared))) == "rejected"  # the grasp opening
+    assert forged(sigma1="3") == "rejected"  # sigma1^2 != mu sigma0^2
+    assert forged(certified=False) == "rejected"
+    assert forged(method="passage-convex/2") == "malformed"
+    d = copy.deepcopy(c)
+    d["passage"]["frame"]["fixed"] = 1 - d["passage"]["frame"]["fixed"]
+    assert _verdict(d) == "rejected"
+
+
+@pytest.mark.parametrize("data", [NOTCHED, HANGING], ids=["not-convex", "hanging"])
+def test_the_convex_lemma_claimed_for_a_part_it_does_not_cover_is_rejected(data):
+    c = _lemma_claim(data)
+    rep = verify(c)
+    assert not rep.ok and "passage.convex" in rep.failure
+    for mu in ("1", "4"):
+        assert _verdict(_lemma_claim(data, Rational(mu))) == "rejected"
+
+
+def test_the_convex_lemma_claimed_for_unequal_disc_fingers_is_rejected():
+    # Disc fingers of two radii: one grown polygon per finger, the lemma needs one.
+    data = dict(SQUARE_BASKET, finger_radius=["1/4", "0"])
+    c = _lemma_claim(data)
+    rep = verify(c)
+    assert not rep.ok and "one convex polygon for both fingers" in rep.failure

@@ -61,7 +61,7 @@ from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES
 from .proved import Lift, choose_lift
 from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
 
-__all__ = ["PassageProof", "prove_drop_off", "Frame", "frame_of", "sqrt_exact"]
+__all__ = ["PassageProof", "prove_drop_off", "Frame", "frame_of", "sqrt_exact", "convex_lemma"]
 
 #: Coarse-to-fine rounds for an upper chain at one level.
 CHAIN_ROUNDS = 40
@@ -169,6 +169,10 @@ class PassageProof:
     boxes, seconds : int, float
     budget : str or None
         ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search.
+    method : str
+        ``"boxes"`` (the box proof of ``proofs/passage.md`` sections 3 and 4) or
+        ``"convex-lemma"`` (section 9: a convex part passes exactly at ``max(sigma0, w)``,
+        ``w`` its minimum width; no boxes, the bracket is the point ``lower = upper = sigma1``).
     """
 
     certified: bool
@@ -192,6 +196,7 @@ class PassageProof:
     notes: List[str] = field(default_factory=list)
     hint_index: Optional[int] = None
     steps: List[Tuple[str, int, bool]] = field(default_factory=list, repr=False)
+    method: str = "boxes"
 
     def __repr__(self) -> str:
         what = f"sigma1={float(self.sigma1):.6g}" if self.sigma1 is not None else \
@@ -753,8 +758,63 @@ class _Search:
         return None
 
 
+def convex_lemma(problem: Problem, fr: Frame) -> Optional[Rational]:
+    """The squared minimum width of the part over ``sigma0^2`` when the convex lemma applies
+    (``proofs/passage.md`` section 9), else ``None``.
+
+    Hypotheses, each decided exactly in the normalised frame: one polygon for both fingers
+    (point fingers, or disc fingers of one radius after the front door's reduction), convex;
+    the centre of mass strictly inside it; each finger on the polygon's boundary; and either
+    the whole polygon on the basket side (``y >= 0``), or the finger line through its interior
+    with the support lines at the two contacts (an edge's outward normal at each) meeting
+    strictly below the finger line.  Then ``sigma1 = sigma0 max(1, sqrt(w2))``.
+
+    Examples
+    --------
+    >>> from exactgrasp import load_scene, problem_of
+    >>> p = problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
+    ...                             "fingers": [["1", "-1"], ["3", "-1"]]}))
+    >>> convex_lemma(p, frame_of(p))      # the square's width 2 sqrt(2) over sigma0 = 2
+    mpq(2,1)
+    """
+    P1, P2 = problem.polygons
+    if not (P1 is P2 or P1.vertices == P2.vertices) or not P1.is_convex:
+        return None
+    V = [fr.point(v) for v in P1.vertices]
+    b = fr.point(problem.center_of_mass)
+    if not point_in_polygon(V, b, strict=True):
+        return None
+    n = len(V)
+
+    def normal_at(f: Vec) -> Optional[Vec]:
+        for j in range(n):
+            a, c = V[j], V[(j + 1) % n]
+            e = (c[0] - a[0], c[1] - a[1])
+            d = (f[0] - a[0], f[1] - a[1])
+            if e[0] * d[1] - e[1] * d[0] == 0 and 0 <= e[0] * d[0] + e[1] * d[1] <= e[0] * e[0] + e[1] * e[1]:
+                return (e[1], -e[0])  # outward (the polygon is counter-clockwise)
+        return None
+
+    na, nb = normal_at((Rational(0), Rational(0))), normal_at((Rational(1), Rational(0)))
+    if na is None or nb is None:
+        return None
+    if not all(v[1] >= 0 for v in V):
+        # The finger line crosses the polygon's interior (some vertex on each side), and the
+        # support lines n_a . p = 0 and n_b . p = n_b . (1, 0) meet at X with y_X = a1 b1 / det < 0.
+        det = na[0] * nb[1] - na[1] * nb[0]
+        if not any(v[1] > 0 for v in V) or det == 0 or na[0] * nb[0] / det >= 0:
+            return None
+    w2 = None
+    for j in range(n):
+        a, c = V[j], V[(j + 1) % n]
+        e = (c[0] - a[0], c[1] - a[1])
+        far = max((e[0] * (v[1] - a[1]) - e[1] * (v[0] - a[0])) ** 2 for v in V) / (e[0] * e[0] + e[1] * e[1])
+        w2 = far if w2 is None or far < w2 else w2
+    return w2
+
+
 def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-                   max_boxes: int = DEFAULT_MAX_BOXES, guess: str = "auto") -> PassageProof:
+                   max_boxes: int = DEFAULT_MAX_BOXES, guess: str = "auto", lemma: bool = True) -> PassageProof:
     """Bracket the drop-off opening of ``problem``'s basket grasp and, when possible, prove it exactly.
 
     Parameters
@@ -771,6 +831,10 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         Where the search starts: ``"auto"`` (the minimum width for a convex part, else
         ``hint``), ``"hint"`` (always ``hint``), ``"none"`` (bisect the candidate list from the
         start).  The evidence and the answer do not depend on it.
+    lemma : bool
+        Settle a convex part by the convex lemma (``proofs/passage.md`` section 9, hypotheses
+        decided by :func:`convex_lemma`) instead of boxes; ``False`` runs the box proof on every
+        part.
 
     Returns
     -------
@@ -792,8 +856,14 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     ...                                         ["-3", "3"]],
     ...                            "fingers": [["-3487/1079", "-2487/2158"], ["3817/996", "-2159/996"]]}))
     >>> r = prove_drop_off(p, budget_seconds=300)
-    >>> r.certified, r.sigma1 == r.sigma0, r.lam_lower
-    (True, True, mpq(1,1))
+    >>> r.method, r.certified, r.sigma1 == r.sigma0, r.boxes
+    ('convex-lemma', True, True, 0)
+
+    The same by boxes (the lemma switched off): the closed lower bound and a chain.
+
+    >>> r = prove_drop_off(p, budget_seconds=300, lemma=False)
+    >>> r.method, r.certified, r.sigma1 == r.sigma0, r.lam_lower
+    ('boxes', True, True, mpq(1,1))
     """
     t0 = time.monotonic()
     s0 = problem.sigma0_squared
@@ -805,6 +875,20 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         return res
     res.frame = fr
     P1, P2 = problem.polygons
+    w2 = convex_lemma(problem, fr) if lemma else None
+    if w2 is not None:
+        # A convex part passes exactly at max(sigma0, w) (section 9): no boxes.
+        res.method = "convex-lemma"
+        res.certified = True
+        res.mu = w2 if w2 > 1 else Rational(1)
+        res.sigma1 = sqrt_exact(res.mu * s0)
+        res.lam_lower = res.lam_upper = sqrt_exact(res.mu)
+        res.lower = res.upper = res.sigma1
+        if res.mu != 1:
+            res.critical = [c for c in passage_candidates(problem) if compare(c.mu, res.mu) == 0]
+        res.candidates = 1
+        res.seconds = time.monotonic() - t0
+        return res
     Pa, Pb = (P1, P2) if fr.fixed == 0 else (P2, P1)
     Qa = Polygon.from_vertices([fr.point(v) for v in Pa.vertices])
     Qb = Qa if Pb is Pa else Polygon.from_vertices([fr.point(v) for v in Pb.vertices])

@@ -367,7 +367,8 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
     reaches the domain's side on the basket side, every basket-side leaf on that side; the
     upper bound's chain.  ``region`` is a bit mask over the written leaves, ``null`` when
     ``lam_lower`` is 1 (the lower bound ``sigma1 >= sigma0`` is the definition, no evidence).
-    ``None`` when the proof holds nothing to check (no frame, or no tree).
+    ``None`` when the proof holds nothing to check (no frame, or no tree).  A proof by the convex
+    lemma is written as ``method: "passage-convex/1"`` with the frame, ``mu`` and ``sigma1`` only.
 
     Examples
     --------
@@ -375,17 +376,32 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
     >>> from exactgrasp.basket.proved_dropoff import prove_drop_off
     >>> p = problem_of(load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]],
     ...                             "fingers": [["1", "-1"], ["3", "-1"]]}))
-    >>> b = passage_certificate_block(p, prove_drop_off(p, max_boxes=3000))
+    >>> b = passage_certificate_block(p, prove_drop_off(p, max_boxes=3000, lemma=False))
     >>> b["method"], b["frame"]["fixed"], b["certified"], b["lam_lower"]
     ('passage-boxes/1', 0, False, '1')
+
+    A convex part settled by the convex lemma (``proofs/passage.md`` section 9): no boxes.
+
+    >>> b = passage_certificate_block(p, prove_drop_off(p))
+    >>> b["method"], b["mu"], "tree" in b
+    ('passage-convex/1', '2', False)
     """
     import numpy as np
 
     from ..basket.boxes import PASSAGE_ROOTS, passage_child_keys
+
     from ..numbers import rational_to_text
 
     tree = proof.tree
     fr = proof.frame
+    if getattr(proof, "method", "boxes") == "convex-lemma" and fr is not None:
+        # proofs/passage.md section 9: no boxes; the checker re-decides the lemma's hypotheses
+        # and computes the minimum width itself.
+        q = rational_to_text
+        return {"method": "passage-convex/1",
+                "frame": {"origin": [q(fr.origin[0]), q(fr.origin[1])], "d": [q(fr.d[0]), q(fr.d[1])],
+                          "fixed": int(fr.fixed)},
+                "mu": exact_text(proof.mu), "sigma1": exact_text(proof.sigma1), "certified": True, "budget": None}
     if tree is None or fr is None or proof.lam_lower is None:
         return None
     with_region = proof.lam_lower != 1

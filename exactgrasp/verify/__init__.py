@@ -261,6 +261,9 @@ def _passage_json(cert: Mapping, pr):
         return None
     from ..numbers import rational_to_text
 
+    if pr.get("lemma"):
+        return {"sigma1": cert["passage"]["sigma1"], "mu": cert["passage"]["mu"], "lower_over_sigma0": None,
+                "lower_closed": True, "upper_over_sigma0": None, "exact": True, "lemma": pr["lemma"]}
     return {"sigma1": cert["passage"]["sigma1"] if pr["unique"] else None,
             "mu": cert["passage"]["mu"] if pr["unique"] else None,
             "lower_over_sigma0": rational_to_text(pr["lam_lower"]), "lower_closed": pr["closed"],
@@ -322,6 +325,11 @@ def _passage_statements(cert: Mapping, ch: Checker, pr, proved: list, unchecked:
     if pr.get("empty"):
         unchecked.append("the drop-off opening: the passage entry is null (the proof found no basket side: "
                          "a vertical finger line through the centre of mass), nothing about sigma1 is proved")
+        return
+    if pr.get("lemma"):
+        proved.append(f"sigma1 = {cert['passage']['sigma1']} (the drop-off opening: the convex lemma of "
+                      "proofs/passage.md section 9, every hypothesis checked; (sigma1/sigma0)^2 = "
+                      f"{cert['passage']['mu']} = max(1, (w/sigma0)^2) with the checker's minimum width w)")
         return
     sigma0 = Algebraic.sqrt(ch.sigma0_sq)
     lo, hi = pr["lam_lower"], pr["lam_upper"]

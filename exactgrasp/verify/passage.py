@@ -36,6 +36,11 @@ the escape's) and keeps to one side of the finger line; the chain's leaves are f
 lift's end at ``lambda = 1`` and the last is Passed.  Then the checker's own enumeration of the
 candidate openings (:mod:`.passage_values`) must find the claimed ``mu`` the only one in the
 bracket.  Nothing here imports the engine (``exactgrasp.basket``).
+
+``method: "passage-convex/1"`` states the convex lemma instead (``proofs/passage.md`` section
+9: no boxes, only ``frame``, ``mu``, ``sigma1``): every hypothesis is re-decided here
+(:func:`convex_lemma_hypotheses`) and ``mu`` must be ``max(1, w^2)`` with this module's own
+minimum width ``w`` (over ``sigma0``).
 """
 from __future__ import annotations
 
@@ -393,6 +398,64 @@ class PassageIndex:
         return out
 
 
+def convex_lemma_hypotheses(polys, b) -> Tuple[Optional[Any], str]:
+    """``(w2, "")`` when the convex lemma of ``proofs/passage.md`` section 9 applies to the
+    normalised-frame polygons ``polys`` (the fixed finger's first; fingers at ``(0, 0)`` and
+    ``(1, 0)``) and centre of mass ``b``, ``w2`` the squared minimum width; else ``(None, why)``.
+
+    Exact rational tests: the two polygons are one; counter-clockwise and convex (every turn
+    positive); ``b`` strictly inside; each finger on a closed edge (that edge's outward normal
+    is a normal of the polygon there); and either no vertex below the finger line, or vertices
+    on both sides and the two support lines meeting at ``X`` with ``X_y < 0``.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> sq = [(F(0), F(0)), (F(1), F(-1)), (F(2), F(0)), (F(1), F(1))]   # fingers at (0,0), (1,0)
+    >>> sq = [(x - F(1, 2), y + F(1, 2)) for x, y in sq]
+    >>> convex_lemma_hypotheses([sq, sq], (F(1, 2), F(1, 2)))
+    (Fraction(2, 1), '')
+    """
+    P, Q = polys
+    if list(P) != list(Q):
+        return None, "the two fingers' polygons differ"
+    n = len(P)
+    if n < 3:
+        return None, "fewer than three vertices"
+    edges = [((P[(j + 1) % n][0] - P[j][0], P[(j + 1) % n][1] - P[j][1])) for j in range(n)]
+    area2 = sum(P[j][0] * P[(j + 1) % n][1] - P[(j + 1) % n][0] * P[j][1] for j in range(n))
+    if area2 <= 0 or not all(edges[j - 1][0] * edges[j][1] - edges[j - 1][1] * edges[j][0] > 0 for j in range(n)):
+        return None, "the polygon is not convex (counter-clockwise, every turn positive)"
+    if not point_in_polygon(P, b, strict=True):
+        return None, "the centre of mass is not strictly inside the polygon"
+
+    def normal_at(f):
+        for j in range(n):
+            a, e = P[j], edges[j]
+            d = (f[0] - a[0], f[1] - a[1])
+            if e[0] * d[1] - e[1] * d[0] == 0 and 0 <= e[0] * d[0] + e[1] * d[1] <= e[0] * e[0] + e[1] * e[1]:
+                return (e[1], -e[0])
+        return None
+
+    na, nb = normal_at((0, 0)), normal_at((1, 0))
+    if na is None or nb is None:
+        return None, "a finger is not on the polygon's boundary at the grasp"
+    if any(v[1] < 0 for v in P):
+        if not any(v[1] > 0 for v in P):
+            return None, "the polygon lies below the finger line at the grasp"
+        det = na[0] * nb[1] - na[1] * nb[0]
+        if det == 0:
+            return None, "the support lines at the contacts are parallel"
+        if na[0] * nb[0] / det >= 0:
+            return None, "the support lines at the contacts meet on or above the finger line"
+    w2 = None
+    for j in range(n):
+        a, e = P[j], edges[j]
+        far = max((e[0] * (v[1] - a[1]) - e[1] * (v[0] - a[0])) ** 2 for v in P) / (e[0] * e[0] + e[1] * e[1])
+        w2 = far if w2 is None or far < w2 else w2
+    return w2, ""
+
+
 def expected_frame(x1, x2, b):
     """``(origin, d, fixed)`` of ``proofs/passage.md`` section 1, or ``None`` (a vertical finger
     line through the centre of mass: no basket side)."""
@@ -458,9 +521,13 @@ class PassageClaims:
         if not isinstance(psg, dict):
             raise _malformed("'passage' must be an object or null", where)
         method = _get(psg, "method", str, where)
-        if method != "passage-boxes/1":
-            raise _malformed(f"unknown method {method!r} (expected 'passage-boxes/1')", f"{where}.method")
+        if method not in ("passage-boxes/1", "passage-convex/1"):
+            raise _malformed(f"unknown method {method!r} (expected 'passage-boxes/1' or 'passage-convex/1')",
+                             f"{where}.method")
         polys, b = self._passage_frame(psg, where)
+        if method == "passage-convex/1":
+            self._passage_convex(psg, polys, b, where)
+            return
         dom = _get(psg, "domain", dict, where)
         x0, size, width = (self._prat(_get(dom, k, str, f"{where}.domain"), f"{where}.domain.{k}")
                            for k in ("x0", "size", "width"))
@@ -511,6 +578,30 @@ class PassageClaims:
         if lam_upper is None or not certified:
             return
         self._passage_headline(psg, res, where)
+
+    # -- the convex lemma ---------------------------------------------------------------
+    def _passage_convex(self, psg, polys, b, where) -> None:
+        """``proofs/passage.md`` section 9: every hypothesis of the convex lemma decided here,
+        exactly, in the normalised frame; then ``mu = max(1, w^2)`` with the checker's own
+        minimum width ``w`` (over ``sigma0``)."""
+        certified = _get(psg, "certified", bool, where)
+        self.claim("passage.convex: the lemma states a certified value", certified, "'certified' is false")
+        w2, why = convex_lemma_hypotheses(polys, b)
+        self.claim("passage.convex: one convex polygon for both fingers, the centre of mass inside it, the "
+                   "fingers on its boundary, and the grasp either on the basket side or in the support "
+                   "lines' wedge", w2 is not None, why)
+        mu = self.num(_get(psg, "mu", str, where), f"{where}.mu")
+        sigma1 = self.num(_get(psg, "sigma1", str, where), f"{where}.sigma1")
+        want = w2 if w2 > 1 else Rational(1)
+        self.claim("passage.convex: mu = max(1, (w/sigma0)^2), w the part's minimum width (computed here)",
+                   compare(mu, want) == 0, f"stated mu = {_text(mu)}, the checker's max(1, w^2/sigma0^2) = "
+                   f"{_text(want)}")
+        s0 = self.sigma0_sq
+        self.claim("passage: sigma1 > 0 and sigma1^2 = mu sigma0^2",
+                   compare(sigma1, 0) > 0 and compare(sigma1 * sigma1, mu * s0) == 0,
+                   f"sigma1 = {_text(sigma1)}, mu sigma0^2 = {_text(mu * s0)}")
+        self.passage_result = {"lam_lower": None, "lam_upper": None, "closed": True, "mu": mu, "sigma1": sigma1,
+                               "unique": True, "certified": True, "budget": None, "lemma": "convex"}
 
     # -- parsing -----------------------------------------------------------------------
     def _prat(self, text, where):
