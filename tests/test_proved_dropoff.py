@@ -411,3 +411,31 @@ def test_the_convex_lemma_refuses_a_part_hanging_below_the_fingers():
     assert convex_lemma(p, frame_of(p)) is None
     r = _proof(HANGING, max_boxes=3000, lemma=True)
     assert r.method == "boxes"
+
+
+def test_a_test_stops_at_the_end_of_its_time_share():
+    # proofs/passage.md section 8: a seal or a chain runs for its share of the budget (in
+    # seconds, not rounds): past the share's end neither refines a single box.
+    import time
+
+    from exactgrasp.basket.proved_dropoff import _Search
+    from exactgrasp.basket.boxes import PassageDomain, PassageTree
+
+    p = problem_of(load_scene(REFLEX_CORNER))
+    fr = frame_of(p)
+    P = p.polygons[0]
+    from exactgrasp.geometry.polygon import Polygon
+
+    Q = Polygon.from_vertices([fr.point(v) for v in P.vertices])
+    b = fr.point(p.center_of_mass)
+    tree = PassageTree((Q, Q), b, PassageDomain.of(Rational(8), Rational(3)))
+    tree.uniform(1)
+    s = _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), time.monotonic() + 60, 10 ** 6)
+    n = tree.size()
+    s.slice_end = time.monotonic() - 1
+    assert s.seal(Rational(5, 4), rounds=50) is None and tree.size() == n
+    assert s.chain(tree.leaves()[0], Rational(5, 4), 1.1, rounds=50) is None and tree.size() == n
+    assert s.budget is None  # the share ran out, not the budget
+    s.slice_end = None
+    s.seal(Rational(5, 4), rounds=1)
+    assert tree.size() > n

@@ -65,6 +65,12 @@ __all__ = ["PassageProof", "prove_drop_off", "Frame", "frame_of", "sqrt_exact", 
 
 #: Coarse-to-fine rounds for an upper chain at one level.
 CHAIN_ROUNDS = 40
+#: A test's share of the time budget at its ``a``-th attempt: ``a * SLICE * budget_seconds``.
+#: A seal above the answer and a chain below it can never succeed; their rounds cost very
+#: different times (a seal round floods the whole tree), so the shares are in seconds.
+SLICE = 1 / 20
+#: Rounds of a chain's ``a``-th attempt: ``a * CHAIN_SHARE`` (the time share usually binds first).
+CHAIN_SHARE = 24
 
 
 @dataclass(frozen=True)
@@ -381,6 +387,13 @@ class _Search:
         self.budget: Optional[str] = None
         self._starts: Optional[Tuple[int, List[int]]] = None
 
+    #: The end of the current test's share of time (``None``: the whole budget).
+    slice_end: Optional[float] = None
+
+    def out_of_slice(self) -> bool:
+        """The budget is spent, or the current test's share of it."""
+        return self.over_budget() or (self.slice_end is not None and time.monotonic() > self.slice_end)
+
     def over_budget(self) -> bool:
         if time.monotonic() > self.deadline:
             self.budget = "budget_seconds"
@@ -591,7 +604,7 @@ class _Search:
         t = self.tree
         lv = float(level)
         for _ in range(rounds):
-            if self.over_budget():
+            if self.out_of_slice():
                 return None
             n = t.n
             el = self.eligible_lower(level)
@@ -631,7 +644,7 @@ class _Search:
         x, y, chart, tt, lam = q
         y_lo = y - depth
         for _ in range(rounds):
-            if self.over_budget():
+            if self.out_of_slice():
                 return None
             ids = np.asarray(t.leaves_on_column(x, y_lo, y, chart, tt, lam), dtype=np.int64)
             if not len(ids) or (t.cls[ids] == BLOCKED).any():
@@ -700,7 +713,7 @@ class _Search:
         lv = float(level)
         tube_ids: Optional[np.ndarray] = None
         for _ in range(rounds):
-            if self.over_budget():
+            if self.out_of_slice():
                 return None
             n = t.n
             if not t.alive[start]:
@@ -998,7 +1011,11 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             chain_dead = True
             return False
         a = tries[("chain", i)] = tries.get(("chain", i), 0) + 1
-        ch = build_chain(i, start, (40 if leaked.get(i) else 12) * a)
+        s.slice_end = time.monotonic() + SLICE * budget_seconds * a
+        try:
+            ch = build_chain(i, start, (40 if leaked.get(i) else CHAIN_SHARE) * a)
+        finally:
+            s.slice_end = None
         res.steps.append(("chain", i, ch is not None))
         if ch is None:
             return False
@@ -1012,7 +1029,11 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     def try_seal(i: int) -> bool:
         nonlocal lo_idx
         a = tries[("seal", i)] = tries.get(("seal", i), 0) + 1
-        r = s.seal(seal_at[i], rounds=(48 if stage_hint and trusted else 24) * a)
+        s.slice_end = time.monotonic() + SLICE * budget_seconds * a
+        try:
+            r = s.seal(seal_at[i], rounds=(48 if stage_hint and trusted else 24) * a)
+        finally:
+            s.slice_end = None
         res.steps.append(("seal", i, r is True))
         if r is True:
             lo_idx = i + 1
