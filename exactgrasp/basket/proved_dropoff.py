@@ -964,8 +964,9 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     found: Optional[Tuple[int, List[int]]] = None  # (lift leaf, chain) at chain_at[hi_idx]
     leaked: Dict[int, bool] = {}
     chain_dead = q1 is None
-    # Where to look first.  A convex part passes at max(sigma0, its minimum width)
-    # (proofs/passage.md section 1): that candidate is the guess, and its seal gets a larger
+    # Where to look first.  A convex part passes at max(sigma0, its minimum width) under the
+    # lemma's hypotheses (proofs/passage.md section 9; one that meets them all never gets here):
+    # that candidate is the guess, and its seal gets a larger
     # first share of rounds.  Otherwise the hint (the water filling).  Either only orders the
     # tests: the answer is whatever the seal and the chain prove.
     if guess not in ("auto", "hint", "none"):
