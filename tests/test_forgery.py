@@ -40,7 +40,14 @@ def genuine():
     with_dropoff = json.loads(json.dumps(depth_certificate(s, r, drop_off(s, fast=True))))
     fast = json.loads(json.dumps(depth_certificate(s, depth(s, fast=True), drop_off(s, fast=True))))
     h = problem_of(load_scene(_load("hexagon")))
-    with_passage = json.loads(json.dumps(depth_certificate(h, depth(h), drop_off(h))))
+    # The box proof of the drop-off opening (the hexagon is convex: the convex lemma would
+    # settle it without boxes, proofs/passage.md section 9; its forgeries are in
+    # tests/test_verify_passage.py).
+    import exactgrasp.basket.proved_dropoff as pd
+
+    with pytest.MonkeyPatch.context() as m:
+        m.setattr(pd, "convex_lemma", lambda problem, fr: None)
+        with_passage = json.loads(json.dumps(depth_certificate(h, depth(h), drop_off(h))))
     return proved, with_dropoff, fast, with_passage
 
 
