@@ -167,7 +167,8 @@ class PassageProof:
     lower, upper : exact numbers or None
         The certified bracket of the opening: ``lower < sigma1 <= upper`` (``upper`` ``None``
         when no upper bound was found); ``lam_lower``, ``lam_upper`` are the same as rational
-        multiples of ``sigma0``.
+        multiples of ``sigma0`` (for ``method == "convex-lemma"`` the exact point
+        ``sqrt(mu)``, algebraic, and ``lower == sigma1 == upper``).
     critical : list of PassageCritical
         The candidate(s) at ``sigma1``.
     candidates : int
