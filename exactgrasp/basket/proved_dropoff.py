@@ -44,6 +44,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -61,7 +62,7 @@ from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES, wit
 from .proved import Lift, choose_lift
 from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
 
-__all__ = ["PassageProof", "prove_drop_off", "Frame", "frame_of", "sqrt_exact", "convex_lemma"]
+__all__ = ["PassageProof", "PassageMethod", "prove_drop_off", "Frame", "frame_of", "sqrt_exact", "convex_lemma"]
 
 #: Coarse-to-fine rounds for an upper chain at one level.
 CHAIN_ROUNDS = 40
@@ -71,6 +72,15 @@ CHAIN_ROUNDS = 40
 SLICE = 1 / 20
 #: Rounds of a chain's ``a``-th attempt: ``a * CHAIN_SHARE`` (the time share usually binds first).
 CHAIN_SHARE = 24
+
+
+class PassageMethod(StrEnum):
+    """How a :class:`PassageProof` settled the opening."""
+
+    #: The box proof of ``proofs/passage.md`` sections 3 and 4 (a seal below, a chain above).
+    BOXES = "boxes"
+    #: Section 9: a convex part passes exactly at ``max(sigma0, w)``, ``w`` its minimum width.
+    CONVEX_LEMMA = "convex-lemma"
 
 
 @dataclass(frozen=True)
@@ -176,7 +186,7 @@ class PassageProof:
     boxes, seconds : int, float
     budget : str or None
         ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search.
-    method : str
+    method : PassageMethod
         ``"boxes"`` (the box proof of ``proofs/passage.md`` sections 3 and 4) or
         ``"convex-lemma"`` (section 9: a convex part passes exactly at ``max(sigma0, w)``,
         ``w`` its minimum width; no boxes, the bracket is the point ``lower = upper = sigma1``).
@@ -203,7 +213,7 @@ class PassageProof:
     notes: List[str] = field(default_factory=list)
     hint_index: Optional[int] = None
     steps: List[Tuple[str, int, bool]] = field(default_factory=list, repr=False)
-    method: str = "boxes"
+    method: PassageMethod = PassageMethod.BOXES
 
     def __repr__(self) -> str:
         what = f"sigma1={float(self.sigma1):.6g}" if self.sigma1 is not None else \
@@ -886,13 +896,13 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     ...                                         ["-3", "3"]],
     ...                            "fingers": [["-3487/1079", "-2487/2158"], ["3817/996", "-2159/996"]]}))
     >>> r = prove_drop_off(p, budget_seconds=300)
-    >>> r.method, r.certified, r.sigma1 == r.sigma0, r.boxes
+    >>> str(r.method), r.certified, r.sigma1 == r.sigma0, r.boxes
     ('convex-lemma', True, True, 0)
 
     The same by boxes (the lemma switched off): the closed lower bound and a chain.
 
     >>> r = prove_drop_off(p, budget_seconds=300, lemma=False)
-    >>> r.method, r.certified, r.sigma1 == r.sigma0, r.lam_lower
+    >>> str(r.method), r.certified, r.sigma1 == r.sigma0, r.lam_lower
     ('boxes', True, True, mpq(1,1))
     """
     t0 = time.monotonic()
@@ -908,7 +918,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     w2 = convex_lemma(problem, fr) if lemma else None
     if w2 is not None:
         # A convex part passes exactly at max(sigma0, w) (section 9): no boxes.
-        res.method = "convex-lemma"
+        res.method = PassageMethod.CONVEX_LEMMA
         res.certified = True
         res.mu = w2 if w2 > 1 else Rational(1)
         res.sigma1 = sqrt_exact(res.mu * s0)

@@ -125,12 +125,18 @@ def dropoff_human(out: Dict[str, Any]) -> None:
             why = "; ".join(out.get("notes", [])) or "no drop-off opening"
             print(f"  drop-off opening sigma1 = {dec(None, why)}")
     else:
-        print(f"  drop-off opening sigma1 = {dec(out['sigma1'])}" + (
-            " (proved by the passage search; --certificate writes its evidence for verify)" if pas is not None
-            else " (water filling)"))
+        lemma = pas is not None and pas.get("method") == "convex-lemma"
+        how = (" (proved by the convex lemma: sigma1 = max(sigma0, minimum width), proofs/passage.md section 9; "
+               "--certificate writes it for verify)" if lemma else
+               " (proved by the passage search; --certificate writes its evidence for verify)" if pas is not None
+               else " (water filling)")
+        print(f"  drop-off opening sigma1 = {dec(out['sigma1'])}{how}")
         print(f"  safety margin sigma1 - sigma0 = {dec(out['margin'])}")
     if pas is not None:
-        print(f"  passage proof: certified {pas['certified']}, {pas['boxes']} boxes, {pas['seconds']} s")
+        if pas.get("method") == "convex-lemma":
+            print(f"  passage proof: certified {pas['certified']} by the convex lemma (no boxes), {pas['seconds']} s")
+        else:
+            print(f"  passage proof: certified {pas['certified']}, {pas['boxes']} boxes, {pas['seconds']} s")
         if out.get("paper_sigma1") is not None:
             print(f"  water filling (paper section V) = {dec(out['paper_sigma1'])}")
     if out.get("sigma1") is None and pas is None:

@@ -707,14 +707,16 @@ def dropoff_json(res) -> Dict[str, Any]:
 def passage_json(proof) -> Any:
     """The proved drop-off opening (:class:`~exactgrasp.basket.proved_dropoff.PassageProof`).
 
-    ``null`` when no proof was run (``fast``).  ``lower``/``upper`` are the certified bracket
+    ``null`` when no proof was run (``fast``).  ``method``: ``"boxes"`` (the box proof) or
+    ``"convex-lemma"`` (``proofs/passage.md`` section 9: a convex part, no boxes, the bracket the
+    point ``lower = upper = sigma1``).  ``lower``/``upper`` are the certified bracket
     ``lower < sigma1 <= upper`` of the opening (``lower`` equal to ``sigma0`` is the closed bound
     ``sigma1 >= sigma0``; ``upper`` null when no passage was certified); ``critical`` the
     candidate(s) at the proved opening.
     """
     if proof is None:
         return None
-    return {"certified": proof.certified,
+    return {"certified": proof.certified, "method": str(proof.method),
             "sigma1": num(proof.sigma1) if proof.sigma1 is not None else None,
             "lower": num(proof.lower) if proof.lower is not None else None,
             "upper": num(proof.upper) if proof.upper is not None else None,
