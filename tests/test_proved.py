@@ -17,7 +17,7 @@ from fractions import Fraction
 
 import pytest
 
-from _budget_watch import watch_sizes
+from _proof_helpers import watch_sizes
 from exactgrasp import depth, load_scene
 from exactgrasp.api import problem_of
 from exactgrasp.io.certificate import depth_certificate

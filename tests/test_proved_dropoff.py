@@ -13,7 +13,7 @@ import pickle
 
 import pytest
 
-from _budget_watch import watch_sizes
+from _proof_helpers import boxes_only, watch_sizes
 from exactgrasp import drop_off, load_scene, problem_of
 from exactgrasp.basket.proved_dropoff import frame_of, prove_drop_off, sqrt_exact
 from exactgrasp.basket.sigma_critical import PassageKind, distinct_values, passage_candidates
@@ -60,21 +60,6 @@ def _proof(scene, **kw):
     kw.setdefault("lemma", False)
     with using(ExactField()):
         return prove_drop_off(problem_of(load_scene(scene)), **kw)
-
-
-def boxes_only():
-    """A context in which the front door runs the box proof on convex parts too."""
-    import contextlib
-
-    import exactgrasp.basket.proved_dropoff as pd
-
-    @contextlib.contextmanager
-    def ctx():
-        with pytest.MonkeyPatch.context() as m:
-            m.setattr(pd, "convex_lemma", lambda problem, fr: None)
-            yield
-
-    return ctx()
 
 
 @pytest.fixture(scope="module")
@@ -327,7 +312,6 @@ def test_no_candidate_above_sigma0_is_settled_by_a_chain():
     assert d.passage.certified and compare(d.sigma1, Rational(3)) == 0
     rep = verify(json.loads(json.dumps(dropoff_certificate(s, d))))
     assert rep.verdict == "verified", (rep.failure, rep.unchecked)
-
 
 
 def test_a_finger_in_a_reflex_corner_gets_an_upper_chain_within_a_small_box_budget():

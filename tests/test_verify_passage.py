@@ -17,6 +17,7 @@ import os
 import pytest
 from hypothesis import example, given, settings
 
+from _proof_helpers import boxes_only
 from exactgrasp import drop_off, load_scene
 from exactgrasp.api import problem_of
 from exactgrasp.errors import InvalidCertificateError
@@ -60,22 +61,6 @@ def min_width2(vertices):
         far = max((e[0] * (v[1] - a[1]) - e[1] * (v[0] - a[0])) ** 2 / e2 for v in V)
         best = far if best is None else min(best, far)
     return best
-
-
-def boxes_only():
-    """A context in which the front door runs the box proof on convex parts too (the tests of
-    the box certificate use convex parts, which the convex lemma settles without boxes)."""
-    import contextlib
-
-    import exactgrasp.basket.proved_dropoff as pd
-
-    @contextlib.contextmanager
-    def ctx():
-        with pytest.MonkeyPatch.context() as m:
-            m.setattr(pd, "convex_lemma", lambda problem, fr: None)
-            yield
-
-    return ctx()
 
 
 def _cert(data, lemma=False, **kw):
