@@ -23,7 +23,10 @@ different formulations where there is a choice:
 Every decision is exact (rationals, :class:`~exactgrasp.numbers.Quadratic`,
 :class:`~exactgrasp.numbers.Algebraic`); rational interval bounds only prune (a feature pair
 whose height range on the contact curve misses the window, a root whose height interval
-misses it), and an undecided bound falls back to the exact value.
+misses it), and an undecided bound falls back to the exact value.  The feature pairs' distance
+pre-test (some point of one at distance ``sigma0`` from some point of the other) is first put
+to the certified double filter of ``_filter.py``, whose error bound is proved there: it rejects
+only pairs the exact test rejects, and an undecided pair is tested exactly.
 """
 from __future__ import annotations
 
@@ -39,6 +42,7 @@ from ..numbers.algebraic import real_roots
 from ..numbers.exactops import quadratic_roots_exact
 from ..numbers.kernel import OrderKey, compare, to_algebraic
 from ..numbers.upoly import padd, peval, pmul, pscale, psub, trim
+from ._filter import cover, pair_filter
 
 __all__ = ["LevelKind", "CriticalLevel", "critical_levels", "distinct_levels"]
 
@@ -291,6 +295,12 @@ class _Problem:
         self.d = sub(self.x[0], self.x[1])
         self.s0 = norm2(self.d)
         self.out: List[CriticalLevel] = []
+        # Certified double disks around every edge and vertex (``_filter.py``): they reject the
+        # feature pairs with no two points at distance sigma0 before the exact test.
+        self.filt = pair_filter(self.s0)
+        if self.filt is not None:
+            self.edge_disks = tuple(tuple(cover(P.edge(j)) for j in range(P.n)) for P in Ps)
+            self.vertex_disks = tuple(tuple(cover([P.vertex(m)]) for m in range(P.n)) for P in Ps)
 
     def in_window(self, v) -> bool:
         return compare(v, self.lo) > 0 and compare(v, self.hi) <= 0
@@ -514,9 +524,15 @@ def _vertex_contacts(pb: _Problem) -> None:
     P1, P2 = pb.Ps
     s0 = pb.s0
     points = []
+    filt = pb.filt
+    if filt is not None:
+        (E1, E2), (V1, V2) = pb.edge_disks, pb.vertex_disks
+        skip = filt.excluded
     for m in range(P1.n):
         v = P1.vertex(m)
         for k in range(P2.n):
+            if filt is not None and skip(V1[m], E2[k]):
+                continue
             a, e = P2.vertex(k), P2.edge_vector(k)
             if not _sigma_on_segment(v, a, P2.vertex(k + 1), s0):
                 continue
@@ -525,12 +541,16 @@ def _vertex_contacts(pb: _Problem) -> None:
                 if compare(u, 0) > 0 and compare(u, 1) < 0:
                     points.append((v, ("vertex", m), (a[0] + u * e[0], a[1] + u * e[1]), ("edge", k)))
         for m2 in range(P2.n):
+            if filt is not None and skip(V1[m], V2[m2]):
+                continue
             v2 = P2.vertex(m2)
             if norm2(sub(v, v2)) == s0:
                 points.append((v, ("vertex", m), v2, ("vertex", m2)))
     for k in range(P1.n):
         a, e = P1.vertex(k), P1.edge_vector(k)
         for m2 in range(P2.n):
+            if filt is not None and skip(E1[k], V2[m2]):
+                continue
             v2 = P2.vertex(m2)
             if not _sigma_on_segment(v2, a, P1.vertex(k + 1), s0):
                 continue
@@ -559,6 +579,9 @@ def _two_edges(pb: _Problem, j: int, k: int, stats: Dict[str, int]) -> None:
     a1, c1 = P1.edge(j)
     a2, c2 = P2.edge(k)
     s0 = pb.s0
+    if pb.filt is not None and pb.filt.excluded(pb.edge_disks[0][j], pb.edge_disks[1][k]):
+        stats["filtered"] = stats.get("filtered", 0) + 1
+        return
     dmin = segment_distance2(a1, c1, a2, c2)
     dmax = max(norm2(sub(p, q)) for p in (a1, c1) for q in (a2, c2))
     if not dmin <= s0 <= dmax:
@@ -782,7 +805,8 @@ def critical_levels(Ps, b, x, lo, hi, stats: Optional[Dict[str, int]] = None) ->
     lo, hi : rational
         The window ``(lo, hi]`` of absolute heights.
     stats : dict, optional
-        Filled with counts (``pruned``/``solved`` two-edge rectangles, ``fallback`` points).
+        Filled with counts (``pruned``/``solved`` two-edge rectangles, ``fallback`` points,
+        ``filtered``: edge pairs the certified double filter of ``_filter.py`` rejected).
 
     Returns
     -------
