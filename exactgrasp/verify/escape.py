@@ -145,6 +145,45 @@ def decode_mask(data: str, count: int, where: str) -> List[bool]:
     return [bool((bits >> (total - 1 - i)) & 1) for i in range(count)]
 
 
+def inside_strict(vertices: Sequence, p) -> bool:
+    """Whether the rational point ``p`` is strictly inside the polygon (exact).
+
+    The crossing-number rule of :func:`exactgrasp.geometry.polygon.point_in_polygon` with
+    ``strict=True`` (the same answer for every input, ``tests/test_verify_filter.py``), ordered
+    for the box tests' many calls: an edge wholly above or below ``p``'s horizontal line can
+    neither hold ``p`` nor cross the ray, and is passed on two rational comparisons, before any
+    cross product (box tests of ``proofs/box_filter.md`` Lemma 3).
+
+    Examples
+    --------
+    >>> sq = [(0, 0), (2, 0), (2, 2), (0, 2)]
+    >>> inside_strict(sq, (1, 1)), inside_strict(sq, (2, 1)), inside_strict(sq, (3, 1))
+    (True, False, False)
+    """
+    px, py = p
+    inside = False
+    a = vertices[-1]
+    for b in vertices:
+        ax, ay = a
+        bx, by = b
+        above_a, above_b = ay > py, by > py
+        if above_a != above_b:
+            # The edge meets p's horizontal line (not horizontal itself): p is on it iff the
+            # cross product vanishes; otherwise its side says whether the ray crosses.
+            c = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+            if c == 0:
+                return False
+            if (c > 0) == (by > ay):
+                inside = not inside
+        elif ay == py or by == py:
+            # An endpoint on p's line, the edge on one side of it: only the boundary test.
+            if (bx - ax) * (py - ay) - (by - ay) * (px - ax) == 0 and \
+                    min(ax, bx) <= px <= max(ax, bx):
+                return False
+        a = b
+    return inside
+
+
 def touch(a: Key, b: Key) -> bool:
     """Whether the closed boxes share a point (the angle is periodic over both charts)."""
     for la, ia, lb, ib in ((a[0], a[1], b[0], b[1]), (a[2], a[3], b[2], b[3])):
@@ -229,7 +268,7 @@ class Boxes:
             if s + rs < 0 or s - rs > e2:
                 continue
             return False, False
-        return True, point_in_polygon(self.Ps[f].vertices, (px, py), strict=True)
+        return True, inside_strict(self.Ps[f].vertices, (px, py))
 
     def free(self, key: Key) -> bool:
         cx, cy, ax, ay, co, si, dth, _ = self._centre(key)
@@ -278,7 +317,7 @@ class Boxes:
                 continue
             if g > 0:
                 if inside is None:
-                    inside = point_in_polygon(self.Ps[f].vertices, (px, py), strict=True)
+                    inside = inside_strict(self.Ps[f].vertices, (px, py))
                 if not inside:
                     continue
             out.append((j, g))

@@ -51,7 +51,7 @@ from ..numbers import Rational
 from ..numbers.kernel import OrderKey, compare
 
 from ._base import _chain_and_lift, _get, _malformed, _text
-from .escape import decode_mask, decode_split_codes, sqrt_up
+from .escape import decode_mask, decode_split_codes, inside_strict, sqrt_up
 from .passage_values import PASSAGE_KINDS, passage_values
 
 #: Decoding limits (a certificate is untrusted input; the tree's are the escape's).
@@ -178,7 +178,7 @@ class PassageBoxes:
             if s + rs < 0 or s - rs > e2:
                 continue
             return False, False
-        return True, point_in_polygon(self.polys[f], (px, py), strict=True)
+        return True, inside_strict(self.polys[f], (px, py))
 
     def free(self, key: PKey) -> bool:
         """No pose of the closed box has a finger in the interior of its polygon."""
