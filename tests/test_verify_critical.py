@@ -271,7 +271,28 @@ def _contour_extrema(p: Problem, j: int, k: int, samples: int = 6000):
         return u, g, U
 
     phis = np.linspace(0, 2 * np.pi, samples, endpoint=False)
+    step = 2 * np.pi / samples
     u, g, U = at(phis)
+    # An arc of the ellipse inside the square shorter than a few steps (a short edge against a long
+    # one) is sampled again, 64 times over the run of samples near it and one step either side.
+    near = (u[0] > -0.05) & (u[0] < 1.05) & (u[1] > -0.05) & (u[1] < 1.05)
+    extra = []
+    if near.any() and not near.all():
+        first = int(np.flatnonzero(~near)[0])
+        run = []
+        # From a sample off the square, cyclically, back to it (a run may wrap past phi = 0).
+        for i in list(range(first + 1, samples)) + list(range(first + 1)):
+            if near[i]:
+                run.append(i)
+                continue
+            if run and len(run) < 8:
+                a = phis[run[0]] - step
+                extra.append(np.linspace(a, a + (len(run) + 1) * step, 64))
+            run = []
+    if extra:
+        phis = np.unique(np.concatenate([phis] + extra) % (2 * np.pi))
+        samples = len(phis)
+        u, g, U = at(phis)
     # Extrema of U along the whole ellipse (U is smooth on it), kept when inside the open square:
     # an extremum very close to a side has its sample neighbours outside.
     inside = (u[0] > -0.01) & (u[0] < 1.01) & (u[1] > -0.01) & (u[1] < 1.01)
@@ -284,8 +305,9 @@ def _contour_extrema(p: Problem, j: int, k: int, samples: int = 6000):
         if dl * dr > 0:
             continue
         kind = "max" if dl > 0 or dr < 0 else "min"
-        # Golden-section refinement of the extremum on [phi_{i-1}, phi_{i+1}].
-        lo, hi = phis[i] - 2 * np.pi / samples, phis[i] + 2 * np.pi / samples
+        # Golden-section refinement of the extremum between the two neighbouring samples.
+        lo = phis[im] - (2 * np.pi if im > i else 0.0)
+        hi = phis[ip] + (2 * np.pi if ip < i else 0.0)
         sgn = -1.0 if kind == "max" else 1.0
         for _ in range(60):
             m1, m2 = lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618
@@ -363,11 +385,21 @@ def _check_two_edges_by_brute_force(p: Problem) -> int:
     return checked
 
 
+# A flat triangle (height 3.8e-5 over a base of 0.16): its short edge against the long one keeps
+# the contact curve inside the square for 1e-3 rad of the curve's angle, which the brute force's
+# grid once stepped over (a value of the checker's it "did not see").
+SHORT_ARC = problem_of(load_scene({
+    "vertices": [["-727807689/5000000000", "0"], ["0", "-188653/5000000000"], ["468931/25000000", "0"]],
+    "center_of_mass": ["-634021489/15000000000", "-188653/15000000000"],
+    "fingers": [["-727807689/5000000000", "0"], ["-2183423067/20000000000", "-188653/20000000000"]]}))
+
+
 @settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(problems())
 @example(SYMMETRIC)
 @example(FALLBACKS[1])
 @example(FALLBACKS[2])
+@example(SHORT_ARC)
 def test_two_edge_stationary_points_match_a_brute_force(p):
     _check_two_edges_by_brute_force(p)
 
