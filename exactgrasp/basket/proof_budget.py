@@ -32,3 +32,14 @@ def within_budget(ids, size: int, max_boxes: int, deadline: float):
     if time.monotonic() > deadline:
         return ids[:0]
     return ids[:max(0, max_boxes - size)]
+
+
+def allowed_splits(search, ids):
+    """:func:`within_budget` for a proof's search (``tree``, ``max_boxes``, ``deadline``,
+    ``budget`` and ``over_budget()``, as both proofs' searches have), the budget recorded on it
+    when nothing is left of a non-empty batch."""
+    out = within_budget(ids, search.tree.size(), search.max_boxes, search.deadline)
+    if len(ids) and not len(out):
+        search.over_budget()
+        search.budget = search.budget or "max_boxes"
+    return out

@@ -49,7 +49,7 @@ from .critical import Critical, critical_values, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "clusters", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
-from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, within_budget  # noqa: E402  (re-exported)
+from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, allowed_splits  # noqa: E402  (re-exported)
 #: Candidate values closer than this fraction of the domain's size form one cluster (the
 #: finest boxes are ``2^-MAX_LEVEL`` of it and the float filter's margin about ``2^-40`` of the
 #: coordinates: no bound can be set between two such values).
@@ -785,14 +785,7 @@ class _Search:
         t.split(ids, self._dims(ids, lv, gap))
         return len(ids)
 
-    def _within_budget(self, ids: np.ndarray) -> np.ndarray:
-        """As :func:`~exactgrasp.basket.proof_budget.within_budget`, the budget recorded when
-        nothing is left."""
-        out = within_budget(ids, self.tree.size(), self.max_boxes, self.deadline)
-        if len(ids) and not len(out):
-            self.over_budget()
-            self.budget = self.budget or "max_boxes"
-        return out
+    _within_budget = allowed_splits
 
     def _needs_mask(self, level: Rational, leak: bool = True) -> np.ndarray:
         """:meth:`_needs` for every box at once (a mask over the tree's ids)."""

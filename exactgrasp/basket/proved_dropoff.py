@@ -58,7 +58,7 @@ from ..geometry.vector import Vec
 from ..numbers import Algebraic, Rational
 from ..numbers.kernel import bounds, compare, sqrt, to_algebraic
 from .boxes import BLOCKED, FREE, MAX_LEVEL, MIXED, PL, PassageDomain, PassageTree, sqrt_upper
-from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES, within_budget
+from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES, allowed_splits
 from .proved import Lift, choose_lift
 from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
 
@@ -610,15 +610,7 @@ class _Search:
             t.split(kids, self._dim_v(kids, level))
         return len(arr)
 
-    def _within_budget(self, ids: np.ndarray) -> np.ndarray:
-        """The first of ``ids`` (in their order of priority) that the budgets allow to be split
-        now (:func:`~exactgrasp.basket.proof_budget.within_budget`); empty, with the budget
-        recorded, when none."""
-        out = within_budget(ids, self.tree.size(), self.max_boxes, self.deadline)
-        if len(ids) and not len(out):
-            self.over_budget()
-            self.budget = self.budget or "max_boxes"
-        return out
+    _within_budget = allowed_splits
 
     def seal(self, level: Rational, rounds: int = 200, paths: int = 16) -> Optional[bool]:
         """Refine until the lower flood at ``level`` is sealed (``True``), a leak through
