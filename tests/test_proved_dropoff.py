@@ -455,6 +455,11 @@ def test_a_hint_below_the_answer_is_overcome():
     s = load_scene(NOTCH_ABOVE_HINT)
     res = drop_off(s, budget_seconds=300)
     r = res.passage
-    assert r.certified and r.hint_index == 5 and compare(r.mu, Rational(2)) > 0, r
+    assert r.certified and compare(r.mu, Rational(2)) > 0, r
     assert abs(float(r.sigma1 / r.sigma0) - 2.17782) < 1e-4
     assert verify(json.loads(json.dumps(dropoff_certificate(problem_of(s), res)))).verdict == "verified"
+    # Started at the water filling's candidate instead of the voxel planner's guess: the same
+    # answer (the guess orders the tests, nothing else).
+    with using(ExactField()):
+        h = prove_drop_off(problem_of(s), hint=res.paper_sigma1, budget_seconds=300, guess="hint", lemma=False)
+    assert h.hint_index == 5 and h.first_guess == "hint" and h.certified and h.mu == r.mu, h

@@ -34,9 +34,10 @@ budget stops the search first, the certified bracket is reported with ``certifie
 Search (``proofs/passage.md`` section 8; it decides which tests run, not what they prove).  A
 seal at a level in the gap below a candidate and a chain at a level in the gap above it settle
 ``sigma1`` in two tests, whatever lies below or above.  The first candidate tried is the
-part's minimum width for a convex part, else the one at the hint (the water filling); when
-that is not the answer, the candidate list is bisected, each step settled by a chain or a seal
-in the middle gap.  A chain above a saddle candidate is sought through the saddle's pose: a
+part's minimum width for a convex part, else the first gap a voxel planner passes at
+(:mod:`exactgrasp.basket.passage_guess`, doubles: a guess), else the one at the hint (the water
+filling); the search then walks from there (down from a chain, up from a seal), and bisects the
+candidate list when nothing is left around the guess.  A chain above a saddle candidate is sought through the saddle's pose: a
 leg from the lift to that pose, then the part slid straight down through the gap.
 """
 from __future__ import annotations
@@ -62,7 +63,7 @@ from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES, all
 from .proved import Lift, choose_lift
 from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
 
-__all__ = ["PassageProof", "PassageMethod", "prove_drop_off", "Frame", "frame_of", "sqrt_exact", "convex_lemma"]
+__all__ = ["PassageProof", "PassageMethod", "FirstGuess", "prove_drop_off", "Frame", "frame_of", "sqrt_exact", "convex_lemma"]
 
 #: Coarse-to-fine rounds for an upper chain at one level.
 CHAIN_ROUNDS = 40
@@ -72,6 +73,19 @@ CHAIN_ROUNDS = 40
 SLICE = 1 / 20
 #: Rounds of a chain's ``a``-th attempt: ``a * CHAIN_SHARE`` (the time share usually binds first).
 CHAIN_SHARE = 24
+
+
+class FirstGuess(StrEnum):
+    """Which candidate the passage search tried first (it orders the tests, nothing else)."""
+
+    #: A convex part: the candidate at ``max(sigma0, w)``, ``w`` the minimum width (section 9).
+    MINIMUM_WIDTH = "minimum-width"
+    #: The first gap whose chain level a voxel planner passes at (:mod:`.passage_guess`).
+    VOXEL = "voxel"
+    #: The caller's hint (the paper's water filling, section V).
+    HINT = "hint"
+    #: No guess: the candidate list bisected from the start.
+    NONE = "none"
 
 
 class PassageMethod(StrEnum):
@@ -186,6 +200,8 @@ class PassageProof:
     boxes, seconds : int, float
     budget : str or None
         ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search.
+    hint_index, first_guess : int or None, FirstGuess
+        The gap tried first and where that guess came from.
     method : PassageMethod
         ``"boxes"`` (the box proof of ``proofs/passage.md`` sections 3 and 4) or
         ``"convex-lemma"`` (section 9: a convex part passes exactly at ``max(sigma0, w)``,
@@ -212,6 +228,7 @@ class PassageProof:
     chain: List[int] = field(default_factory=list, repr=False)
     notes: List[str] = field(default_factory=list)
     hint_index: Optional[int] = None
+    first_guess: FirstGuess = FirstGuess.NONE
     steps: List[Tuple[str, int, bool]] = field(default_factory=list, repr=False)
     method: PassageMethod = PassageMethod.BOXES
 
@@ -329,6 +346,19 @@ def _waypoints(problem: Problem, fr: Frame, cands: Sequence[PassageCritical], mu
             out.append((abs(th), (Rational(cx), Rational(cy), chart, Rational(tt), Rational(lam_w))))
     out.sort(key=lambda z: z[0])
     return [q for _, q in out]
+
+
+def _voxel_index(tree: PassageTree, Qa: Polygon, Qb: Polygon, b: Vec, q1: Tuple,
+                 levels: Sequence[Rational]) -> Optional[int]:
+    """The first gap whose chain level a voxel planner passes at (:mod:`.passage_guess`; a
+    guess in doubles that orders the tests), or ``None``."""
+    from .passage_guess import VoxelPassage
+
+    d = tree.domain
+    start = (float(q1[0]), float(q1[1]), 2 * math.atan(float(q1[3])) + (math.pi if q1[2] else 0.0))
+    polys = tuple(np.array([[float(v[0]), float(v[1])] for v in Q.vertices]) for Q in (Qa, Qb))
+    v = VoxelPassage(polys, (float(b[0]), float(b[1])), float(d.x0), float(d.size), start)
+    return v.first_passing([float(x) for x in levels])
 
 
 def _float_point(fr: Frame, P: Polygon, e: int, u: Any) -> Tuple[float, float]:
@@ -715,6 +745,43 @@ class _Search:
             t.split(splittable, [PL if t.lam_hi[i] > float(level) else int(t.hint[i]) for i in splittable])
         return None
 
+    def _chain_mask(self, level: float, within: float) -> np.ndarray:
+        """The leaves a chain at ``level`` may pass through: not blocked, reaching below
+        ``within``, and either proved free below the level or still splittable."""
+        t = self.tree
+        n = t.n
+        el = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.lam_lo[:n] <= within)
+        good = (t.cls[:n] == FREE) & (t.lam_hi[:n] <= level)
+        # A leaf that can be neither in a chain (not proved free below the level) nor split (a
+        # leaf holding the grasp pose, where a finger touches the part, is never free and is not
+        # refined; one at the resolution limit) is no way through.
+        return el & (good | ~self._frozen(n))
+
+    def chain_open(self, start: int, level: Rational, within: float) -> bool:
+        """Whether a Passed leaf is reachable from ``start`` through :meth:`_chain_mask`'s leaves
+        (one graph search).
+
+        Reachable means: a leaf that may hold a Passed pose (``lower_target``; a leaf all of
+        whose poses are Passed is one, and so is the parent of one).  When none is, no chain at
+        ``level`` will ever be found from there: a child lies in its parent and touches only
+        what its parent touches, a child of a blocked leaf is blocked, a child reaches no lower
+        opening than its parent and frozen leaves are never split, so refinement only shrinks
+        the region such a search can reach, and a Passed leaf found later would lie in a leaf
+        that may hold one now.  The search then stops trying that chain (it decides which tests run,
+        not what they prove).
+        """
+        t = self.tree
+        n = t.n
+        if not t.alive[start]:
+            return False
+        mask = self._chain_mask(float(level), within)
+        if not mask[start]:
+            return False
+        indptr, cols = t.graph(mask)
+        G = csr_matrix((np.ones(len(cols), dtype=np.int8), cols, indptr), shape=(n, n))
+        order = breadth_first_order(G, start, directed=True, return_predecessors=False)
+        return bool(t.lower_target[order].any())
+
     def chain(self, start: int, level: Rational, within: float, rounds: int = CHAIN_ROUNDS,
               goal: Optional[Tuple] = None) -> Optional[List[int]]:
         """Coarse-to-fine: the cheapest way from ``start`` to a Passed leaf through not-blocked
@@ -737,13 +804,8 @@ class _Search:
             n = t.n
             if not t.alive[start]:
                 return None
-            el = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.lam_lo[:n] <= within)
+            el = self._chain_mask(lv, within)
             good = (t.cls[:n] == FREE) & (t.lam_hi[:n] <= lv)
-            # A leaf that can be neither in a chain (not proved free below the level) nor
-            # split (a leaf holding the grasp pose, where a finger touches the part, is never
-            # free and is not refined; one at the resolution limit) is no way through: a
-            # cheapest way through it would end the search with nothing to split.
-            el &= good | ~self._frozen(n)
             unit = max((lv - within) / 2, 1e-300)
             cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, self._extents(n) / unit))
             masks = []
@@ -860,9 +922,10 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     budget_seconds, max_boxes : float, int
         Stop and report the certified bracket when either is exhausted.
     guess : {"auto", "hint", "none"}
-        Where the search starts: ``"auto"`` (the minimum width for a convex part, else
-        ``hint``), ``"hint"`` (always ``hint``), ``"none"`` (bisect the candidate list from the
-        start).  The evidence and the answer do not depend on it.
+        Where the search starts: ``"auto"`` (the minimum width for a convex part, else the
+        first gap a voxel planner passes at, else ``hint``), ``"hint"`` (always ``hint``),
+        ``"none"`` (bisect the candidate list from the start).  ``res.first_guess`` says which.
+        The evidence and the answer do not depend on it.
     lemma : bool
         Settle a convex part by the convex lemma (``proofs/passage.md`` section 9, hypotheses
         decided by :func:`convex_lemma`) instead of boxes; ``False`` runs the box proof on every
@@ -969,10 +1032,9 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     # in gap ``i`` proves that the answer is above candidate ``i`` by itself, whatever lies
     # below; a chain at a level in gap ``i`` proves it is at most candidate ``i``.  So the
     # answer is pinned by ONE seal in the gap below it and ONE chain in the gap above it
-    # (section 5 of proofs/passage.md): the search tries the candidate at (or just below) the
-    # hint first -- the water filling, exact for convex parts -- and otherwise bisects over the
-    # candidate list, each step settled by whichever of the two tests succeeds first.  Seals sit
-    # low in their gap and chains high (the most room for either).
+    # (section 5 of proofs/passage.md): the search starts at a guess and walks from there, or
+    # bisects over the candidate list (section 8).  Seals sit low in their gap and chains high
+    # (the most room for either).
     K = len(mus) - 1
     uppers = [mus[i + 1] if i < K else top_mu for i in range(K + 1)]
     seal_at = [level_between(mus[i], uppers[i], 1 / 16) for i in range(K + 1)]
@@ -982,12 +1044,13 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     hi_idx: Optional[int] = None  # proved: the answer is at most candidate hi_idx
     found: Optional[Tuple[int, List[int]]] = None  # (lift leaf, chain) at chain_at[hi_idx]
     leaked: Dict[int, bool] = {}
+    shut: Dict[int, bool] = {}  # gaps whose chain can no longer be found (``_Search.chain_open``)
     chain_dead = q1 is None
     # Where to look first.  A convex part passes at max(sigma0, its minimum width) under the
     # lemma's hypotheses (proofs/passage.md section 9; one that meets them all never gets here):
-    # that candidate is the guess, and its seal gets a larger
-    # first share of rounds.  Otherwise the hint (the water filling).  Either only orders the
-    # tests: the answer is whatever the seal and the chain prove.
+    # that candidate is the guess, and its seal gets a larger first share of rounds.  Otherwise
+    # the voxel planner's first passing gap, else the hint (the water filling).  Either only
+    # orders the tests: the answer is whatever the seal and the chain prove.
     if guess not in ("auto", "hint", "none"):
         raise InvalidOptionError(f"guess must be 'auto', 'hint' or 'none', not {guess!r}", field="guess")
     trusted = guess == "auto" and P1 is P2 and P1.is_convex
@@ -996,32 +1059,58 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     elif trusted:
         first = _width_index(mus, P1.vertices, s0)
     else:
-        first = _hint_index(mus, hint, s0)
+        first = None
+        if guess == "auto" and q1 is not None:
+            first = _voxel_index(tree, Qa, Qb, b, q1, chain_at)
+            res.first_guess = FirstGuess.VOXEL
+        if first is None:
+            first = _hint_index(mus, hint, s0)
+            res.first_guess = FirstGuess.NONE if first is None else FirstGuess.HINT
+    if trusted and first is not None:
+        res.first_guess = FirstGuess.MINIMUM_WIDTH
     res.hint_index = first
-    stage_hint = first is not None
-    hint_rounds = 0
     tries: Dict[Tuple[str, int], int] = {}
 
-    def build_chain(i: int, start: int, rounds: int) -> Optional[List[int]]:
+    def build_chain(i: int, start: int, rounds: int, attempt: int) -> Optional[List[int]]:
         """A chain at ``chain_at[i]`` from the lift's leaf ``start``: through a saddle's pose of
-        candidate ``i`` when there is one, else (or when that fails) by the plain search."""
+        candidate ``i`` when there is one, or by the plain search.
+
+        The ways are tried in turn, each with its share of the test's time (what one leaves
+        unused passes to the next), first the ``attempt``-th: a way that cannot be completed
+        (a saddle's pose with no way down from it) then never takes the whole test's time at
+        every attempt.
+        """
+        ways: List[Optional[Tuple]] = []
         if i > 0:
             # Through the saddle's pose: the narrow part of the way is resolved by a leg that
             # ends in one known place and a straight slide down from there (at the saddle's
             # rotation the part's extent along the finger line is the saddle's opening, below
             # this one), instead of a search for the squeeze.
-            for w in _waypoints(problem, fr, cands, mus[i], chain_at[i])[:2]:
-                leg = s.chain(start, chain_at[i], within[i], rounds=rounds, goal=w)
-                if leg is None:
-                    continue
-                rest = s.column(w, w[1] + tree.domain.size / 2 - tree.domain.size / 1024, chain_at[i])
-                if rest is None:
-                    rest = s.chain(leg[-1], chain_at[i], within[i], rounds=rounds)
-                if rest is not None and t_alive(leg):
-                    ch = leg + [j for j in rest if j != leg[-1]]
-                    if _chain_holds(tree, (start, ch), chain_at[i]):
-                        return ch
-        return s.chain(start, chain_at[i], within[i], rounds=rounds)
+            ways = list(_waypoints(problem, fr, cands, mus[i], chain_at[i])[:2])
+        ways.append(None)
+        k = (attempt - 1) % len(ways)
+        ways = ways[k:] + ways[:k]
+        end = s.slice_end
+        now = time.monotonic()
+        for j, w in enumerate(ways):
+            if end is not None:
+                s.slice_end = now + (end - now) * (j + 1) / len(ways)
+            if w is None:
+                ch = s.chain(start, chain_at[i], within[i], rounds=rounds)
+                if ch is not None:
+                    return ch
+                continue
+            leg = s.chain(start, chain_at[i], within[i], rounds=rounds, goal=w)
+            if leg is None:
+                continue
+            rest = s.column(w, w[1] + tree.domain.size / 2 - tree.domain.size / 1024, chain_at[i])
+            if rest is None:
+                rest = s.chain(leg[-1], chain_at[i], within[i], rounds=rounds)
+            if rest is not None and t_alive(leg):
+                ch = leg + [j_ for j_ in rest if j_ != leg[-1]]
+                if _chain_holds(tree, (start, ch), chain_at[i]):
+                    return ch
+        return None
 
     def try_chain(i: int) -> bool:
         nonlocal found, hi_idx, chain_dead
@@ -1030,14 +1119,22 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             res.notes.append("no free box at the end of the lift within the resolution limit")
             chain_dead = True
             return False
+        if not s.chain_open(start, chain_at[i], within[i]):
+            # No way to a Passed leaf at this level is left, nor will be: the answer is very
+            # likely above candidate i; this chain is never tried again.
+            shut[i] = True
+            res.steps.append(("chain", i, False))
+            return False
         a = tries[("chain", i)] = tries.get(("chain", i), 0) + 1
         s.slice_end = time.monotonic() + SLICE * budget_seconds * a
         try:
-            ch = build_chain(i, start, (40 if leaked.get(i) else CHAIN_SHARE) * a)
+            ch = build_chain(i, start, (40 if leaked.get(i) else CHAIN_SHARE) * a, a)
         finally:
             s.slice_end = None
         res.steps.append(("chain", i, ch is not None))
         if ch is None:
+            if not s.over_budget() and not s.chain_open(start, chain_at[i], within[i]):
+                shut[i] = True
             return False
         found = (start, ch)
         hi_idx = i
@@ -1051,7 +1148,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         a = tries[("seal", i)] = tries.get(("seal", i), 0) + 1
         s.slice_end = time.monotonic() + SLICE * budget_seconds * a
         try:
-            r = s.seal(seal_at[i], rounds=(48 if stage_hint and trusted else 24) * a)
+            r = s.seal(seal_at[i], rounds=(48 if trusted and first is not None and i == first - 1 else 24) * a)
         finally:
             s.slice_end = None
         res.steps.append(("seal", i, r is True))
@@ -1075,39 +1172,41 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         leaks = [i for i, v in leaked.items() if v and i >= lo_idx]
         if leaks:
             top = min(top, min(leaks))
-        probe_up = False
-        if stage_hint:
-            # The hinted candidate: a chain in the gap above it, a seal in the gap below it.
-            c = min(max(first, lo_idx), top)
-            d = c - 1
-            if (c > 0 and not trusted and lo_idx >= c and tries.get(("chain", c), 0) > tries.get(("seal", c), 0)
-                    and not leaked.get(c)):
-                # The seal below the hint holds and the chain above it failed (a convex part's
-                # guess, the minimum width, is the answer by section 1: no probe): before the chain
-                # is tried again (with more rounds), ask whether the answer is above the hint
-                # (a seal in its own gap).  A chain below the answer can never succeed and
-                # costs its whole share of rounds; when the seal holds, the search moves up.
-                d = c
-                probe_up = True
-        else:
+        if first is None:
             # Bisection: one gap in the middle, settled by its chain or by its seal.
-            c = d = (lo_idx + top) // 2
-        # The chain first: above the answer it usually succeeds quickly, while a seal above the
-        # answer never can and costs its whole share of rounds.
-        moved = False
-        if not chain_dead and not probe_up and (hi_idx is None or hi_idx > c):
-            moved = try_chain(c)
-        seal_wanted = d >= lo_idx and not (leaked.get(d) and not chain_dead)
-        if not moved and seal_wanted:
-            moved = try_seal(d)
-            if stage_hint and not moved and not probe_up and (hi_idx is not None or leaked.get(d)):
-                stage_hint = False  # at most the hint (or a leak below it), not above the one below: bisect
-        if stage_hint:
-            hint_rounds += 1
-            if hint_rounds >= 3:
-                stage_hint = False
-        if not moved and chain_dead and not seal_wanted:
-            break  # nothing left to try: no upper bound, and the seal leaks
+            cg = sg = (lo_idx + top) // 2
+        elif hi_idx is not None and top == hi_idx:
+            # Proved at most candidate hi: the gap just below it decides the next step (its
+            # chain lowers the bound, its seal settles the answer at hi).  From a good guess the
+            # answer is near: walking down costs chains above the answer, which hold quickly.
+            cg = sg = hi_idx - 1
+        else:
+            # No upper bound yet (or a leak): a chain in the guess's gap, a seal in the gap below
+            # it; once that seal holds, the seal in the guess's own gap (the answer may be above).
+            g = top if hi_idx is None and leaks else max(first, lo_idx)
+            g = min(g, top)
+            # (A convex part's guess, the minimum width, is the answer by section 9: no seal in
+            # its own gap, which could only fail.)
+            cg, sg = g, (g - 1 if lo_idx < g or trusted else g)
+        can_chain = not chain_dead and not shut.get(cg) and (hi_idx is None or hi_idx > cg)
+        can_seal = sg >= lo_idx and not leaked.get(sg)
+        if not can_chain and not can_seal:
+            if first is not None:
+                first = None  # nothing left around the guess: bisect
+                continue
+            res.notes.append("no test is left at the middle gap: its seal leaks through resolved leaves and its "
+                             "chain cannot be found")
+            break
+        # The test tried fewer times goes first, the chain on a tie (above the answer it usually
+        # holds quickly, while a seal above the answer never can), except the seal below a
+        # guess whose chain just held: the guess is then most likely the answer.
+        nc, ns = tries.get(("chain", cg), 0), tries.get(("seal", sg), 0)
+        seal_first = can_seal and (not can_chain or ns < nc or
+                                   (ns == nc == 0 and first is not None and hi_idx == first and sg == first - 1))
+        if seal_first:
+            try_seal(sg)
+        else:
+            try_chain(cg)
     # Refining for one bound can split the leaves the other relies on: re-establish both on the
     # final tree (each is a graph search; it refines again only if a leaf changed class).
     for _ in range(8):
@@ -1120,7 +1219,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         if found is not None and not _chain_holds(tree, found, chain_at[hi_idx]):
             stable = False
             start = s.lift_box(q1, chain_at[hi_idx])
-            ch = build_chain(hi_idx, start, 200) if start is not None else None
+            ch = build_chain(hi_idx, start, 200, 1) if start is not None else None
             found = None if ch is None else (start, ch)
             if found is None:
                 hi_idx = None
