@@ -4,6 +4,7 @@ It only orders the proof's tests, so what is checked here is that it is a sensib
 convex part passes near its minimum width, not far below it; a wall blocks; the finger line is
 crossed only inside the gap) and that the proved answer does not depend on it.
 """
+import functools
 import math
 
 import numpy as np
@@ -27,7 +28,7 @@ def _rectangle(w, h, angle):
 def test_a_rectangle_passes_near_its_width(w, h, angle):
     P = _rectangle(w, h, angle)
     com = (0.0, float(P[:, 1].mean()))
-    v = VoxelPassage((P, P), com, -4.0, 8.0, (0.5, 2.5, 0.0))
+    v = VoxelPassage((P, P), com, -4.0, 8.0, (0.5, 2.5, 0.0), cells=40)
     cell = 8.0 / v.N
     width = min(w, h)
     # Below the width less a cell's slack (centre poses only) it cannot pass; well above, it must.
@@ -53,3 +54,44 @@ def test_no_free_cell_at_the_start_is_no_answer():
     v = VoxelPassage((P, P), (0.0, 0.0), -8.0, 16.0, (0.3, 0.3, 0.0))
     assert v.passes(1.0) is None
     assert v.first_passing([1.0, 2.0]) is None
+
+
+@functools.lru_cache(maxsize=None)
+def _square_planner():
+    sq = np.array([[-0.5, 0.01], [0.5, 0.01], [0.5, 1.01], [-0.5, 1.01]])
+    v = VoxelPassage((sq, sq), (0.0, 0.51), -2.0, 6.0, (0.5, 1.6, 0.0), cells=32)
+    return v, v.tube(1.8)
+
+
+def test_the_tube_is_a_way_from_the_start_to_a_passed_cell():
+    v, _ = _square_planner()
+    assert v.tube(0.9) is None
+    t = v.tube(1.8, radius=0)
+    flat = t.ravel()
+    # It starts next to the lift's end, ends below the line, and is face-connected.
+    free = v.free1 & ~v._finger_inside(1.8, 1)
+    assert flat[v._seeds(v.start, free)].any()
+    assert (flat & v.below).any()
+    assert not (flat & ~free).any()
+    from scipy.ndimage import label
+    _, parts = label(t)
+    assert parts == 1 or (parts == 2 and (t[:, :, 0] & t[:, :, -1]).any())  # the angle wraps
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(-3, 5), min_size=2, max_size=2), st.lists(st.floats(-3.5, 3.5), min_size=2, max_size=2),
+       st.lists(st.floats(-math.pi / 2, 3 * math.pi / 2), min_size=2, max_size=2))
+@example([-2.0, 4.0], [-3.0, 3.0], [-1.0, 1.0])
+@example([0.0, 0.0], [1.6, 1.6], [math.pi, math.pi])
+def test_meets_agrees_with_the_cells_themselves(xs, ys, ts):
+    v, t = _square_planner()
+    (xlo, xhi), (ylo, yhi), (tlo, thi) = sorted(xs), sorted(ys), sorted(ts)
+    got = v.meets(t, [xlo], [xhi], [ylo], [yhi], [tlo], [thi])[0]
+    h, dth = v.size / v.N, 2 * math.pi / v.M
+    # The cells a closed box meets, enumerated one by one (the angle modulo 2 pi).
+    ii = range(max(0, int(math.floor((xlo - v.x0) / h))), min(v.N - 1, int(math.floor((xhi - v.x0) / h))) + 1)
+    jj = range(max(0, int(math.floor((ylo + v.size / 2) / h))), min(v.N - 1, int(math.floor((yhi + v.size / 2) / h))) + 1)
+    kk = {int(math.floor((a + math.pi) / dth)) % v.M
+          for a in np.linspace(tlo, thi, 4 * v.M)} | {int(math.floor((thi + math.pi) / dth)) % v.M}
+    want = any(t[i, j, k] for i in ii for j in jj for k in kk)
+    assert got == want

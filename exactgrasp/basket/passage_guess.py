@@ -22,7 +22,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
+from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 __all__ = ["VoxelPassage"]
 
@@ -145,6 +145,14 @@ class VoxelPassage:
                 return cells
         return np.zeros(0, dtype=np.int64)
 
+    def _pairs(self, lam: float, free: np.ndarray) -> list:
+        """The face pairs of free cells at opening ``lam`` (across the line only in the gap)."""
+        pairs = [p[:, free[p[0]] & free[p[1]]] for p in (self.px, self.py, self.pt)]
+        gap = (self.cross_x > 0) & (self.cross_x < lam)
+        c = self.cross[:, gap]
+        pairs.append(c[:, free[c[0]] & free[c[1]]])
+        return pairs
+
     def passes(self, lam: float) -> Optional[bool]:
         """Whether the free cells next to the lift's end reach a Passed cell at opening ``lam``
         (``None``: none of them is free at that opening)."""
@@ -153,17 +161,70 @@ class VoxelPassage:
         if not len(seeds):
             return None
         n = len(free)
-        pairs = [p[:, free[p[0]] & free[p[1]]] for p in (self.px, self.py, self.pt)]
-        gap = (self.cross_x > 0) & (self.cross_x < lam)
-        c = self.cross[:, gap]
-        pairs.append(c[:, free[c[0]] & free[c[1]]])
+        pairs = self._pairs(lam, free)
         outer = np.flatnonzero(free & self.boundary & self.upper)
         pairs.append(np.stack([outer, np.full(len(outer), n)]))
         e = np.concatenate(pairs, axis=1)
-        G = coo_matrix((np.ones(e.shape[1], dtype=np.int8), (e[0], e[1])), shape=(n + 1, n + 1))
+        G = coo_matrix((np.ones(e.shape[1]), (e[0], e[1])), shape=(n + 1, n + 1))
         _, lab = connected_components(G, directed=False)
         target = free & (self.below | (self.boundary & ~self.upper))
         return bool(target[np.isin(lab[:n], lab[seeds])].any())
+
+    def tube(self, lam: float, radius: int = 1) -> Optional[np.ndarray]:
+        """A shortest way of free cells at opening ``lam`` from the lift's end to a cell whose
+        pose has every vertex below the line (no outer region: the way a chain could take),
+        widened by ``radius`` cells, as a boolean array of shape ``(N, N, M)``; ``None`` when
+        there is none."""
+        free = self.free1 & ~self._finger_inside(float(lam), 1)
+        seeds = self._seeds(self.start, free)
+        if not len(seeds):
+            return None
+        n = len(free)
+        e = np.concatenate(self._pairs(lam, free), axis=1)
+        src = np.stack([np.full(len(seeds), n), seeds])
+        rows = np.concatenate([e[0], e[1], src[0]])
+        cols = np.concatenate([e[1], e[0], src[1]])
+        G = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n + 1, n + 1)).tocsr()
+        order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
+        target = free & self.below
+        hit = order[target[np.minimum(order, n - 1)] & (order < n)]
+        if not len(hit):
+            return None
+        way = [int(hit[0])]
+        while pred[way[-1]] != n and pred[way[-1]] >= 0:
+            way.append(int(pred[way[-1]]))
+        N, M = self.N, self.M
+        out = np.zeros((N, N, M), dtype=bool)
+        i, rem = np.divmod(np.asarray(way), N * M)
+        j, k = np.divmod(rem, M)
+        for di in range(-radius, radius + 1):
+            for dj in range(-radius, radius + 1):
+                for dk in range(-radius, radius + 1):
+                    out[np.clip(i + di, 0, N - 1), np.clip(j + dj, 0, N - 1), (k + dk) % M] = True
+        return out
+
+    def meets(self, tube: np.ndarray, xlo, xhi, ylo, yhi, tlo, thi) -> np.ndarray:
+        """For boxes of poses (arrays of ranges: centre ``x``, ``y`` and rotation ``theta`` in
+        ``[-pi, 5 pi / 2)``), whether each meets a cell of ``tube`` (closed ranges: a box on a
+        cell's side meets both; one 3-D prefix sum, eight look-ups a box)."""
+        N, M = self.N, self.M
+        h = self.size / N
+        dth = 2 * math.pi / M
+        T = np.concatenate([tube, tube], axis=2).astype(np.int32)
+        S = np.zeros((N + 1, N + 1, 2 * M + 1), dtype=np.int32)
+        S[1:, 1:, 1:] = T.cumsum(0).cumsum(1).cumsum(2)
+
+        def rng(lo, hi, origin, step, top):
+            a = np.clip(np.floor((np.asarray(lo) - origin) / step).astype(np.int64), 0, top - 1)
+            b = np.clip(np.floor((np.asarray(hi) - origin) / step).astype(np.int64), 0, top - 1)
+            return a, b + 1
+
+        i0, i1 = rng(xlo, xhi, self.x0, h, N)
+        j0, j1 = rng(ylo, yhi, -self.size / 2, h, N)
+        k0, k1 = rng(tlo, thi, -math.pi, dth, 2 * M)
+        cnt = (S[i1, j1, k1] - S[i0, j1, k1] - S[i1, j0, k1] - S[i1, j1, k0] + S[i0, j0, k1] + S[i0, j1, k0] +
+               S[i1, j0, k0] - S[i0, j0, k0])
+        return cnt > 0
 
     def first_passing(self, levels: Sequence[float]) -> Optional[int]:
         """The least index ``i`` with :meth:`passes` true at ``levels[i]`` (increasing levels),

@@ -348,17 +348,47 @@ def _waypoints(problem: Problem, fr: Frame, cands: Sequence[PassageCritical], mu
     return [q for _, q in out]
 
 
-def _voxel_index(tree: PassageTree, Qa: Polygon, Qb: Polygon, b: Vec, q1: Tuple,
-                 levels: Sequence[Rational]) -> Optional[int]:
-    """The first gap whose chain level a voxel planner passes at (:mod:`.passage_guess`; a
-    guess in doubles that orders the tests), or ``None``."""
+def _voxel(tree: PassageTree, Qa: Polygon, Qb: Polygon, b: Vec, q1: Tuple):
+    """The voxel planner of the problem (:mod:`.passage_guess`: doubles, guidance only), on the
+    tree's domain, started at the lift's end ``q1``."""
     from .passage_guess import VoxelPassage
 
     d = tree.domain
     start = (float(q1[0]), float(q1[1]), 2 * math.atan(float(q1[3])) + (math.pi if q1[2] else 0.0))
     polys = tuple(np.array([[float(v[0]), float(v[1])] for v in Q.vertices]) for Q in (Qa, Qb))
-    v = VoxelPassage(polys, (float(b[0]), float(b[1])), float(d.x0), float(d.size), start)
-    return v.first_passing([float(x) for x in levels])
+    return VoxelPassage(polys, (float(b[0]), float(b[1])), float(d.x0), float(d.size), start)
+
+
+class _Guide:
+    """Which leaves meet the voxel planner's way at one opening, widened by a cell: the region
+    a chain at that level is sought in first (guidance: the chain is proved like any other, and
+    a wrong way costs time, never correctness).  Leaves are classified once each (their boxes
+    never change)."""
+
+    def __init__(self, tree: PassageTree, voxel, tube: np.ndarray) -> None:
+        self.tree, self.voxel, self.tube = tree, voxel, tube
+        self.mask = np.zeros(0, dtype=bool)
+
+    def __call__(self, n: int) -> np.ndarray:
+        done = len(self.mask)
+        if n > done:
+            t = self.tree
+            d = t.domain
+            ids = np.arange(done, n)
+            size = float(d.size)
+            wx, wy = size / np.exp2(t.Lx[ids]), size / np.exp2(t.Ly[ids])
+            xlo = float(d.x0) + t.I[ids] * wx
+            ylo = -size / 2 + t.J[ids] * wy
+            Lt, K = t.Lt[ids].astype(np.int64), t.K[ids].astype(np.int64)
+            chart = K >> Lt
+            kk = K - (chart << Lt)
+            wt = 2.0 / np.exp2(Lt)
+            tlo = -1.0 + kk * wt
+            th0 = 2 * np.arctan(tlo) + np.pi * chart
+            th1 = 2 * np.arctan(tlo + wt) + np.pi * chart
+            new = self.voxel.meets(self.tube, xlo, xlo + wx, ylo, ylo + wy, th0, th1)
+            self.mask = np.concatenate([self.mask, new])
+        return self.mask[:n]
 
 
 def _float_point(fr: Frame, P: Polygon, e: int, u: Any) -> Tuple[float, float]:
@@ -472,7 +502,9 @@ class _Search:
         out[ptr[ob + 1] - 1] = n + 1
         out[ptr[n]:ptr[n + 1]] = src
         out[ptr[n + 1]:ptr[n + 2]] = ob
-        return csr_matrix((np.ones(len(out), dtype=np.int8), out, ptr.astype(np.int32)), shape=(n + 2, n + 2))
+        # Doubles: the graph searches convert any other weights to float64 and then sort and
+        # deduplicate the rows, a copy of the whole graph every round.
+        return csr_matrix((np.ones(len(out)), out, ptr.astype(np.int32)), shape=(n + 2, n + 2))
 
     def eligible_lower(self, level: Rational) -> np.ndarray:
         t = self.tree
@@ -778,12 +810,12 @@ class _Search:
         if not mask[start]:
             return False
         indptr, cols = t.graph(mask)
-        G = csr_matrix((np.ones(len(cols), dtype=np.int8), cols, indptr), shape=(n, n))
+        G = csr_matrix((np.ones(len(cols)), cols, indptr), shape=(n, n))  # doubles: see _graph
         order = breadth_first_order(G, start, directed=True, return_predecessors=False)
         return bool(t.lower_target[order].any())
 
     def chain(self, start: int, level: Rational, within: float, rounds: int = CHAIN_ROUNDS,
-              goal: Optional[Tuple] = None) -> Optional[List[int]]:
+              goal: Optional[Tuple] = None, guide=None) -> Optional[List[int]]:
         """Coarse-to-fine: the cheapest way from ``start`` to a Passed leaf through not-blocked
         leaves reaching below ``within``; split its unresolved leaves; until a way is resolved
         (every leaf free with ``lambda_hi <= level``) or nothing more can be split.
@@ -793,7 +825,8 @@ class _Search:
         subdivision: the way narrows level by level like a coarse-to-fine planner.
 
         With ``goal`` (a configuration), the way ends in a leaf holding it instead of a Passed
-        leaf (one leg of a chain through a waypoint).
+        leaf (one leg of a chain through a waypoint).  With ``guide`` (leaf count -> mask of
+        the leaves near a planner's way), the way is sought there before the whole subdivision.
         """
         t = self.tree
         lv = float(level)
@@ -817,6 +850,8 @@ class _Search:
                     tube[t.neighbours(np.flatnonzero(tube))] = True
                 tube[start] = True
                 masks.append(el & tube)
+            if guide is not None:
+                masks.append(el & guide(n))
             masks.append(el)
             path = None
             for mask in masks:
@@ -1045,6 +1080,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     found: Optional[Tuple[int, List[int]]] = None  # (lift leaf, chain) at chain_at[hi_idx]
     leaked: Dict[int, bool] = {}
     shut: Dict[int, bool] = {}  # gaps whose chain can no longer be found (``_Search.chain_open``)
+    walk = 1  # how many gaps below the best chain the next chain is sought
     chain_dead = q1 is None
     # Where to look first.  A convex part passes at max(sigma0, its minimum width) under the
     # lemma's hypotheses (proofs/passage.md section 9; one that meets them all never gets here):
@@ -1054,6 +1090,18 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     if guess not in ("auto", "hint", "none"):
         raise InvalidOptionError(f"guess must be 'auto', 'hint' or 'none', not {guess!r}", field="guess")
     trusted = guess == "auto" and P1 is P2 and P1.is_convex
+    voxel = None
+    guides: Dict[int, Optional[_Guide]] = {}
+
+    def guide(i: int) -> Optional[_Guide]:
+        """The voxel planner's way at chain level ``i`` (``None`` when it finds none)."""
+        if voxel is None:
+            return None
+        if i not in guides:
+            tube = voxel.tube(float(chain_at[i]))
+            guides[i] = None if tube is None else _Guide(tree, voxel, tube)
+        return guides[i]
+
     if guess == "none":
         first = None
     elif trusted:
@@ -1061,7 +1109,8 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     else:
         first = None
         if guess == "auto" and q1 is not None:
-            first = _voxel_index(tree, Qa, Qb, b, q1, chain_at)
+            voxel = _voxel(tree, Qa, Qb, b, q1)
+            first = voxel.first_passing([float(x) for x in chain_at])
             res.first_guess = FirstGuess.VOXEL
         if first is None:
             first = _hint_index(mus, hint, s0)
@@ -1096,7 +1145,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             if end is not None:
                 s.slice_end = now + (end - now) * (j + 1) / len(ways)
             if w is None:
-                ch = s.chain(start, chain_at[i], within[i], rounds=rounds)
+                ch = s.chain(start, chain_at[i], within[i], rounds=rounds, guide=guide(i))
                 if ch is not None:
                     return ch
                 continue
@@ -1176,10 +1225,12 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             # Bisection: one gap in the middle, settled by its chain or by its seal.
             cg = sg = (lo_idx + top) // 2
         elif hi_idx is not None and top == hi_idx:
-            # Proved at most candidate hi: the gap just below it decides the next step (its
-            # chain lowers the bound, its seal settles the answer at hi).  From a good guess the
-            # answer is near: walking down costs chains above the answer, which hold quickly.
-            cg = sg = hi_idx - 1
+            # Proved at most candidate hi: the seal just below it settles the answer at hi; a
+            # chain lowers the bound.  From a good guess the answer is near: the chains walk
+            # down one gap at a time, the step doubling while they hold (dense candidates), back
+            # to one gap when one fails.
+            sg = hi_idx - 1
+            cg = max(lo_idx, hi_idx - walk)
         else:
             # No upper bound yet (or a leak): a chain in the guess's gap, a seal in the gap below
             # it; once that seal holds, the seal in the guess's own gap (the answer may be above).
@@ -1200,13 +1251,18 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         # The test tried fewer times goes first, the chain on a tie (above the answer it usually
         # holds quickly, while a seal above the answer never can), except the seal below a
         # guess whose chain just held: the guess is then most likely the answer.
+        # A seal in the chain's own gap (is the answer above the guess?) waits for a second
+        # failed chain: from the voxel guess the chain held at its second try far more often.
         nc, ns = tries.get(("chain", cg), 0), tries.get(("seal", sg), 0)
-        seal_first = can_seal and (not can_chain or ns < nc or
+        lag = 1 if sg == cg and first is not None and hi_idx is None else 0
+        seal_first = can_seal and (not can_chain or ns < nc - lag or
                                    (ns == nc == 0 and first is not None and hi_idx == first and sg == first - 1))
         if seal_first:
             try_seal(sg)
         else:
-            try_chain(cg)
+            held = try_chain(cg)
+            if hi_idx is not None:
+                walk = 2 * walk if held else 1
     # Refining for one bound can split the leaves the other relies on: re-establish both on the
     # final tree (each is a graph search; it refines again only if a leaf changed class).
     for _ in range(8):
