@@ -344,9 +344,11 @@ class Adjacency:
         ends = np.cumsum(deg)
         counts = np.zeros(m, dtype=np.int64)
         counts[ids] = run[ends] - run[ends - deg]
-        indptr = np.zeros(m + 1, dtype=np.int64)
+        # int32, as the pool: scipy's graph searches take int32 indices, and int64 ones are
+        # copied down again (with a scan of their contents) every time a graph is built.
+        indptr = np.zeros(m + 1, dtype=np.int32 if int(run[-1]) < 2 ** 31 else np.int64)
         np.cumsum(counts, out=indptr[1:])
-        return indptr, dst[keep].astype(np.int64)
+        return indptr, dst[keep]
 
     def edges(self, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """The live undirected edges ``(u, v)``, each once (``u < v``)."""
