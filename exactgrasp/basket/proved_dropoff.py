@@ -1260,8 +1260,9 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         if seal_first:
             try_seal(sg)
         else:
+            walking = hi_idx is not None
             held = try_chain(cg)
-            if hi_idx is not None:
+            if walking:
                 walk = 2 * walk if held else 1
     # Refining for one bound can split the leaves the other relies on: re-establish both on the
     # final tree (each is a graph search; it refines again only if a leaf changed class).
