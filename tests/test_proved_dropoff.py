@@ -463,3 +463,42 @@ def test_a_hint_below_the_answer_is_overcome():
     with using(ExactField()):
         h = prove_drop_off(problem_of(s), hint=res.paper_sigma1, budget_seconds=300, guess="hint", lemma=False)
     assert h.hint_index == 5 and h.first_guess == "hint" and h.certified and h.mu == r.mu, h
+
+
+def test_the_seal_flood_is_scipys_search_on_the_explicit_graph():
+    # _Search._bfs reads the flood off the tree's adjacency rows level by level; scipy's
+    # breadth-first search on the explicit graph (_Search._graph, the outer node and the
+    # virtual source included) is the independent check: the same order, the same search tree,
+    # at several levels of a tree refined unevenly (stale arcs in the rows, leaves split since).
+    import time
+
+    import numpy as np
+    from scipy.sparse.csgraph import breadth_first_order
+
+    from exactgrasp.basket.boxes import PassageDomain, PassageTree
+    from exactgrasp.basket.proved_dropoff import _Search
+    from exactgrasp.geometry.polygon import Polygon
+
+    p = problem_of(load_scene(REFLEX_CORNER))
+    fr = frame_of(p)
+    Q = Polygon.from_vertices([fr.point(v) for v in p.polygons[0].vertices])
+    b = fr.point(p.center_of_mass)
+    tree = PassageTree((Q, Q), b, PassageDomain.of(Rational(8), Rational(3)))
+    tree.uniform(2)
+    s = _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), time.monotonic() + 60, 10 ** 6)
+    rng = np.random.default_rng(7)
+    checked = 0
+    for level in (Rational(9, 8), Rational(3, 2), Rational(5, 2)):
+        for _ in range(3):
+            live = tree.leaves()
+            tree.split(rng.choice(live, size=min(len(live), 300), replace=False))
+            el = s.eligible_lower(level)
+            for outer in (True, False):
+                n = tree.n
+                G = s._graph(el, outer, s.starts())
+                want_order, want_pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
+                order, pred = s._bfs(el, outer, s.starts())
+                assert order.tolist() == want_order.tolist()
+                assert pred.tolist() == want_pred.tolist()
+                checked += len(order)
+    assert checked > 1000

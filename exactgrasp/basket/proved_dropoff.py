@@ -58,7 +58,7 @@ from ..geometry.problem import Problem
 from ..geometry.vector import Vec
 from ..numbers import Algebraic, Rational
 from ..numbers.kernel import bounds, compare, sqrt, to_algebraic
-from .boxes import BLOCKED, FREE, MAX_LEVEL, MIXED, PL, PassageDomain, PassageTree, sqrt_upper
+from .boxes import BLOCKED, FREE, MAX_LEVEL, MIXED, PL, PassageDomain, PassageTree, _ranges, sqrt_upper
 from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES, allowed_splits
 from .proved import Lift, choose_lift
 from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
@@ -506,6 +506,70 @@ class _Search:
         # deduplicate the rows, a copy of the whole graph every round.
         return csr_matrix((np.ones(len(out)), out, ptr.astype(np.int32)), shape=(n + 2, n + 2))
 
+    def _bfs(self, eligible: np.ndarray, outer: bool, sources: Sequence[int]) -> Tuple[np.ndarray, np.ndarray]:
+        """``breadth_first_order(self._graph(eligible, outer, sources), n)`` without the graph:
+        ``(order, pred)`` over nodes ``0 .. n + 1`` (``n`` the virtual source, ``n + 1`` the outer
+        region), ``pred`` ``-9999`` off the search tree, read level by level off the tree's
+        adjacency rows.
+
+        The same order and predecessors as scipy's search on that graph (whose rows it sorts):
+        a node joins the queue behind the first queued node adjacent to it, the neighbours of
+        one node in increasing id, the outer node last.  A seal round floods the whole tree and
+        most of its time went into building that graph and scipy's conversion of it."""
+        t = self.tree
+        n = t.n
+        out_id = n + 1
+        seen = np.ones(n + 2, dtype=bool)
+        seen[:n] = ~eligible[:n]
+        ob = np.zeros(n + 2, dtype=bool)
+        if outer:
+            ob[:n] = eligible[:n] & t.boundary[:n] & t.upper_side[:n]
+            seen[out_id] = False
+        obs = np.flatnonzero(ob)
+        a = t.adj
+        a._nodes(n)
+        pred = np.full(n + 2, -9999, dtype=np.int32)
+        best = np.empty(n + 2, dtype=np.int64)
+        F = np.unique(np.asarray([i for i in sources if eligible[i]], dtype=np.int64))
+        pred[F] = n
+        seen[F] = True
+        levels = [np.array([n], dtype=np.int64), F]
+        pos = np.empty(n + 2, dtype=np.int64)
+        while len(F):
+            pos[F] = np.arange(len(F), dtype=np.int64)
+            leaves = F[F < n]
+            # The raw rows: their stale arcs (to split boxes) and arcs to ineligible leaves are
+            # all ``seen`` already (``eligible`` holds live leaves only).
+            deg = a.deg[leaves]
+            v = a.pool[_ranges(a.start[leaves], deg)].astype(np.int64)
+            p = np.repeat(pos[leaves], deg)
+            if outer:
+                o = leaves[ob[leaves]]
+                p = np.concatenate([p, pos[o]])
+                v = np.concatenate([v, np.full(len(o), out_id, dtype=np.int64)])
+                q = np.flatnonzero(F == out_id)
+                if len(q):
+                    p = np.concatenate([p, np.full(len(obs), int(q[0]), dtype=np.int64)])
+                    v = np.concatenate([v, obs])
+            new = ~seen[v]
+            p, v = p[new], v[new]
+            if not len(v):
+                break
+            # Every unseen neighbour joins at this level, behind the first frontier node
+            # adjacent to it, in increasing id behind the same one.
+            best[v] = len(F)
+            np.minimum.at(best, v, p)
+            first = best[v] == p
+            key = np.sort(p[first] * (n + 2) + v[first])
+            if len(key) > 1:
+                key = key[np.concatenate([[True], key[1:] != key[:-1]])]  # a repeated arc
+            u = key % (n + 2)
+            pred[u] = F[key // (n + 2)]
+            seen[u] = True
+            levels.append(u)
+            F = u
+        return np.concatenate(levels), pred
+
     def eligible_lower(self, level: Rational) -> np.ndarray:
         t = self.tree
         return t.alive[:t.n] & (t.cls[:t.n] != BLOCKED) & (t.lam_lo[:t.n] <= float(level))
@@ -516,8 +580,7 @@ class _Search:
         t = self.tree
         n = t.n
         el = self.eligible_lower(level)
-        G = self._graph(el, True, self.starts())
-        order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
+        order, pred = self._bfs(el, True, self.starts())
         reached = np.zeros(n + 2, dtype=bool)
         reached[order] = True
         tg = np.zeros(n + 2, dtype=bool)
@@ -689,23 +752,38 @@ class _Search:
                 return None
             n = t.n
             el = self.eligible_lower(level)
-            G = self._graph(el, True, self.starts())
-            order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
+            order, pred = self._bfs(el, True, self.starts())
             tg = np.zeros(n + 2, dtype=bool)
             tg[:n] = t.lower_target[:n] & el
             hits = order[tg[order]]
             if not len(hits):
                 return True
             pick = hits[np.unique(np.linspace(0, len(hits) - 1, min(paths, len(hits))).astype(np.int64))]
-            todo: List[int] = []
-            for rep, h in enumerate(pick.tolist()):
-                path = [h]
-                while pred[path[-1]] != n and pred[path[-1]] >= 0:
-                    path.append(int(pred[path[-1]]))
-                bad = [i for i in path if i < n and self._needs(i, lv, True)]
-                if rep == 0 and not bad:
-                    return False
-                todo += bad
+            path = [int(pick[0])]
+            while pred[path[-1]] != n and pred[path[-1]] >= 0:
+                path.append(int(pred[path[-1]]))
+            todo = [i for i in path if i < n and self._needs(i, lv, True)]
+            if not todo:
+                return False
+            if len(pick) > 1:
+                # The other leaks, traced together back along the search tree (one step of
+                # every path at a time); their leaves listed path by path, each from its target
+                # back, as one path at a time would.
+                cur = pick[1:]
+                rep = np.arange(len(cur), dtype=np.int64)
+                seen, reps = [], []
+                while len(cur):
+                    seen.append(cur)
+                    reps.append(rep)
+                    p = pred[cur]
+                    go = (p != n) & (p >= 0)
+                    cur, rep = p[go], rep[go]
+                on, rp = np.concatenate(seen), np.concatenate(reps)
+                on = on[np.argsort(rp, kind="stable")]
+                on = on[on < n]
+                _, first = np.unique(on, return_index=True)
+                on = on[np.sort(first)]
+                todo += on[self._needs_v(on, lv, True)].tolist()
             if self.refine(todo, lv, deep=self.deep, tube=self.seal_tube, leak=True) == 0:
                 return None
         return None
