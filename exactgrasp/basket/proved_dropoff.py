@@ -541,8 +541,11 @@ class _Search:
             # The raw rows: their stale arcs (to split boxes) and arcs to ineligible leaves are
             # all ``seen`` already (``eligible`` holds live leaves only).
             deg = a.deg[leaves]
-            v = a.pool[_ranges(a.start[leaves], deg)].astype(np.int64)
-            p = np.repeat(pos[leaves], deg)
+            v = a.pool[_ranges(a.start[leaves], deg)]
+            # Most arcs lead back into the flood: filter first, then find each kept arc's row.
+            kept = np.flatnonzero(~seen[v])
+            v = v[kept].astype(np.int64)
+            p = pos[leaves][np.searchsorted(np.cumsum(deg), kept, side="right")]
             if outer:
                 o = leaves[ob[leaves]]
                 p = np.concatenate([p, pos[o]])
