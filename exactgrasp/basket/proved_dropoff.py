@@ -660,10 +660,13 @@ class _Search:
         return h
 
     reach = 1.0
-    deep = 2
+    #: A seal round's split depth and whether its nearest leak is split as a tube (on three
+    #: seals just below the answer, gaps of 1-3 % of sigma, against the tube-less depth 2:
+    #: 1.7 to over 2.3 times less CPU, fewer boxes; proofs/passage.md section 8).
+    deep = 0
     chain_deep = 2
     tube = True
-    seal_tube = False
+    seal_tube = True
 
     def _needs_v(self, ids: np.ndarray, level: float, leak: bool) -> np.ndarray:
         """:meth:`_needs` for an array of leaves (the same rule, vectorised)."""
@@ -745,8 +748,10 @@ class _Search:
         resolved leaves shows the level is above ``sigma1`` (``False``), or the rounds or the
         budget ran out (``None``).
 
-        A round grows the flood once and traces up to ``paths`` leaks (to different targets)
-        back along the search tree; their unresolved leaves are split in one batch.
+        A round grows the flood once (:meth:`_bfs`) and traces up to ``paths`` leaks (to
+        different targets) back along the search tree; their unresolved leaves are halved, the
+        nearest leak's as a tube (with their unresolved neighbours; ``proofs/passage.md``
+        section 8, "A seal round").
         """
         t = self.tree
         lv = float(level)
@@ -768,6 +773,7 @@ class _Search:
             todo = [i for i in path if i < n and self._needs(i, lv, True)]
             if not todo:
                 return False
+            nearest = len(todo)
             if len(pick) > 1:
                 # The other leaks, traced together back along the search tree (one step of
                 # every path at a time); their leaves listed path by path, each from its target
@@ -787,7 +793,12 @@ class _Search:
                 _, first = np.unique(on, return_index=True)
                 on = on[np.sort(first)]
                 todo += on[self._needs_v(on, lv, True)].tolist()
-            if self.refine(todo, lv, deep=self.deep, tube=self.seal_tube, leak=True) == 0:
+            # The nearest leak's leaves with their unresolved neighbours (a tube: the leaks of
+            # successive rounds cross the same narrow place side by side, and one path a round
+            # walked it a box's width at a time), the other leaks' leaves alone; each leaf
+            # halved once (deeper batches spent boxes on the leaks' far ends).
+            if self.refine(todo[:nearest], lv, deep=self.deep, tube=self.seal_tube, leak=True) + \
+                    self.refine(todo[nearest:], lv, deep=self.deep, tube=False, leak=True) == 0:
                 return None
         return None
 
