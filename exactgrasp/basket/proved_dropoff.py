@@ -660,9 +660,8 @@ class _Search:
         return h
 
     reach = 1.0
-    #: A seal round's split depth and whether its nearest leak is split as a tube (on three
-    #: seals just below the answer, gaps of 1-3 % of sigma, against the tube-less depth 2:
-    #: 1.7 to over 2.3 times less CPU, fewer boxes; proofs/passage.md section 8).
+    #: A seal round's split depth and whether its leaks are split as tubes (proofs/passage.md
+    #: section 8, "A seal round": measured against the tube-less depth 2).
     deep = 0
     chain_deep = 2
     tube = True
@@ -749,9 +748,8 @@ class _Search:
         budget ran out (``None``).
 
         A round grows the flood once (:meth:`_bfs`) and traces up to ``paths`` leaks (to
-        different targets) back along the search tree; their unresolved leaves are halved, the
-        nearest leak's as a tube (with their unresolved neighbours; ``proofs/passage.md``
-        section 8, "A seal round").
+        different targets) back along the search tree; their unresolved leaves are halved, with
+        their unresolved neighbours (a tube; ``proofs/passage.md`` section 8, "A seal round").
         """
         t = self.tree
         lv = float(level)
@@ -773,7 +771,6 @@ class _Search:
             todo = [i for i in path if i < n and self._needs(i, lv, True)]
             if not todo:
                 return False
-            nearest = len(todo)
             if len(pick) > 1:
                 # The other leaks, traced together back along the search tree (one step of
                 # every path at a time); their leaves listed path by path, each from its target
@@ -793,12 +790,11 @@ class _Search:
                 _, first = np.unique(on, return_index=True)
                 on = on[np.sort(first)]
                 todo += on[self._needs_v(on, lv, True)].tolist()
-            # The nearest leak's leaves with their unresolved neighbours (a tube: the leaks of
-            # successive rounds cross the same narrow place side by side, and one path a round
-            # walked it a box's width at a time), the other leaks' leaves alone; each leaf
-            # halved once (deeper batches spent boxes on the leaks' far ends).
-            if self.refine(todo[:nearest], lv, deep=self.deep, tube=self.seal_tube, leak=True) + \
-                    self.refine(todo[nearest:], lv, deep=self.deep, tube=False, leak=True) == 0:
+            # The leaks' leaves with their unresolved neighbours (a tube: the leaks of successive
+            # rounds cross the same narrow place side by side, and split one path wide the seal
+            # walked it a box's width a round), each leaf halved once (three times over spent
+            # boxes on the leaks' far ends).
+            if self.refine(todo, lv, deep=self.deep, tube=self.seal_tube, leak=True) == 0:
                 return None
         return None
 
