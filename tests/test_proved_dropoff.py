@@ -468,7 +468,7 @@ def test_a_hint_below_the_answer_is_overcome():
 def test_the_seal_flood_is_scipys_search_on_the_explicit_graph():
     # _Search._bfs reads the flood off the tree's adjacency rows level by level; scipy's
     # breadth-first search on the explicit graph (_Search._graph, the outer node and the
-    # virtual source included) is the independent check: the same order, the same search tree,
+    # virtual source included, its rows sorted) is the independent check: the same order, the same search tree,
     # at several levels of a tree refined unevenly (stale arcs in the rows, leaves split since).
     import time
 
@@ -496,6 +496,7 @@ def test_the_seal_flood_is_scipys_search_on_the_explicit_graph():
             for outer in (True, False):
                 n = tree.n
                 G = s._graph(el, outer, s.starts())
+                G.sum_duplicates()  # rows sorted: the order _bfs keeps
                 want_order, want_pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
                 order, pred = s._bfs(el, outer, s.starts())
                 assert order.tolist() == want_order.tolist()

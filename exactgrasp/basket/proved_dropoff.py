@@ -512,7 +512,7 @@ class _Search:
         region), ``pred`` ``-9999`` off the search tree, read level by level off the tree's
         adjacency rows.
 
-        The same order and predecessors as scipy's search on that graph (whose rows it sorts):
+        The same order and predecessors as scipy's search on that graph with its rows sorted:
         a node joins the queue behind the first queued node adjacent to it, the neighbours of
         one node in increasing id, the outer node last.  A seal round floods the whole tree and
         most of its time went into building that graph and scipy's conversion of it."""
