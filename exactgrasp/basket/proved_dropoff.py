@@ -483,7 +483,9 @@ class _Search:
         ``outer``, node ``n + 1`` (the outer region on the basket side).
 
         Read off the tree's adjacency rows (grouped by leaf already); the arcs into the outer
-        node are slotted in at the end of their rows (no sort)."""
+        node are slotted in at the end of their rows (no sort).  The searches use :meth:`_bfs`,
+        which floods the same graph without building it; this explicit graph is its reference
+        (scipy's search on it must give the same order, ``tests/test_proved_dropoff.py``)."""
         t = self.tree
         n = t.n
         indptr, cols = t.graph(eligible[:n])
