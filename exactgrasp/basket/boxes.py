@@ -1035,6 +1035,22 @@ class PassageTree:
         llo = 1.0 + self.Q[ids] * wl
         return xlo, xlo + wx, llo, llo + wl
 
+    def float_pose_ranges(self, ids) -> Tuple[np.ndarray, ...]:
+        """Float ``(x_lo, x_hi, y_lo, y_hi, theta_lo, theta_hi)`` of the boxes (for guidance
+        only: ``theta = 2 atan t`` in chart 0, ``pi + 2 atan t`` in chart 1, so ``theta`` lies
+        in ``[-pi/2, 3 pi/2]``)."""
+        d = self.domain
+        size = float(d.size)
+        xlo, xhi, _, _ = self.float_bounds(ids)
+        wy = size / np.exp2(self.Ly[ids])
+        ylo = -size / 2 + self.J[ids] * wy
+        Lt, K = self.Lt[ids].astype(np.int64), self.K[ids].astype(np.int64)
+        chart = K >> Lt
+        wt = 2.0 / np.exp2(Lt)
+        tlo = -1.0 + (K - (chart << Lt)) * wt
+        return (xlo, xhi, ylo, ylo + wy, 2 * np.arctan(tlo) + np.pi * chart,
+                2 * np.arctan(tlo + wt) + np.pi * chart)
+
     def _classify(self, ids):
         Lx, I, Ly, J, Lt, K, Ll, Q = (getattr(self, f)[ids] for f in ("Lx", "I", "Ly", "J", "Lt", "K", "Ll", "Q"))
         n = len(ids)

@@ -103,6 +103,7 @@ class VoxelPassage:
         self.below = below
         # Finger 1 (the origin) does not depend on the opening.
         self.free1 = ~self._finger_inside(0.0, 0)
+        self._at: dict = {}
         idx = np.arange(N * N * M).reshape(N, N, M)
         self.idx = idx
         ix = np.repeat(np.arange(N), N * M)
@@ -145,6 +146,15 @@ class VoxelPassage:
                 return cells
         return np.zeros(0, dtype=np.int64)
 
+    def _free(self, lam: float) -> Tuple[np.ndarray, np.ndarray]:
+        """``(free, seeds)`` at opening ``lam``: the free cells and those next to the lift's end
+        (kept per opening: the guess and the chains' ways ask at the same levels)."""
+        lam = float(lam)
+        if lam not in self._at:
+            free = self.free1 & ~self._finger_inside(lam, 1)
+            self._at[lam] = (free, self._seeds(self.start, free))
+        return self._at[lam]
+
     def _pairs(self, lam: float, free: np.ndarray) -> list:
         """The face pairs of free cells at opening ``lam`` (across the line only in the gap)."""
         pairs = [p[:, free[p[0]] & free[p[1]]] for p in (self.px, self.py, self.pt)]
@@ -156,8 +166,7 @@ class VoxelPassage:
     def passes(self, lam: float) -> Optional[bool]:
         """Whether the free cells next to the lift's end reach a Passed cell at opening ``lam``
         (``None``: none of them is free at that opening)."""
-        free = self.free1 & ~self._finger_inside(float(lam), 1)
-        seeds = self._seeds(self.start, free)
+        free, seeds = self._free(lam)
         if not len(seeds):
             return None
         n = len(free)
@@ -175,8 +184,7 @@ class VoxelPassage:
         pose has every vertex below the line (no outer region: the way a chain could take),
         widened by ``radius`` cells, as a boolean array of shape ``(N, N, M)``; ``None`` when
         there is none."""
-        free = self.free1 & ~self._finger_inside(float(lam), 1)
-        seeds = self._seeds(self.start, free)
+        free, seeds = self._free(lam)
         if not len(seeds):
             return None
         n = len(free)

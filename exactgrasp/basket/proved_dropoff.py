@@ -372,21 +372,7 @@ class _Guide:
     def __call__(self, n: int) -> np.ndarray:
         done = len(self.mask)
         if n > done:
-            t = self.tree
-            d = t.domain
-            ids = np.arange(done, n)
-            size = float(d.size)
-            wx, wy = size / np.exp2(t.Lx[ids]), size / np.exp2(t.Ly[ids])
-            xlo = float(d.x0) + t.I[ids] * wx
-            ylo = -size / 2 + t.J[ids] * wy
-            Lt, K = t.Lt[ids].astype(np.int64), t.K[ids].astype(np.int64)
-            chart = K >> Lt
-            kk = K - (chart << Lt)
-            wt = 2.0 / np.exp2(Lt)
-            tlo = -1.0 + kk * wt
-            th0 = 2 * np.arctan(tlo) + np.pi * chart
-            th1 = 2 * np.arctan(tlo + wt) + np.pi * chart
-            new = self.voxel.meets(self.tube, xlo, xlo + wx, ylo, ylo + wy, th0, th1)
+            new = self.voxel.meets(self.tube, *self.tree.float_pose_ranges(np.arange(done, n)))
             self.mask = np.concatenate([self.mask, new])
         return self.mask[:n]
 
@@ -867,9 +853,10 @@ class _Search:
             t.split(splittable, [PL if t.lam_hi[i] > float(level) else int(t.hint[i]) for i in splittable])
         return None
 
-    def _chain_mask(self, level: float, within: float) -> np.ndarray:
-        """The leaves a chain at ``level`` may pass through: not blocked, reaching below
-        ``within``, and either proved free below the level or still splittable."""
+    def _chain_mask(self, level: float, within: float) -> Tuple[np.ndarray, np.ndarray]:
+        """``(mask, good)``: the leaves a chain at ``level`` may pass through (not blocked,
+        reaching below ``within``, and either proved free below the level or still splittable)
+        and those proved free below the level."""
         t = self.tree
         n = t.n
         el = t.alive[:n] & (t.cls[:n] != BLOCKED) & (t.lam_lo[:n] <= within)
@@ -877,7 +864,7 @@ class _Search:
         # A leaf that can be neither in a chain (not proved free below the level) nor split (a
         # leaf holding the grasp pose, where a finger touches the part, is never free and is not
         # refined; one at the resolution limit) is no way through.
-        return el & (good | ~self._frozen(n))
+        return el & (good | ~self._frozen(n)), good
 
     def chain_open(self, start: int, level: Rational, within: float) -> bool:
         """Whether a Passed leaf is reachable from ``start`` through :meth:`_chain_mask`'s leaves
@@ -896,7 +883,7 @@ class _Search:
         n = t.n
         if not t.alive[start]:
             return False
-        mask = self._chain_mask(float(level), within)
+        mask, _ = self._chain_mask(float(level), within)
         if not mask[start]:
             return False
         indptr, cols = t.graph(mask)
@@ -927,8 +914,7 @@ class _Search:
             n = t.n
             if not t.alive[start]:
                 return None
-            el = self._chain_mask(lv, within)
-            good = (t.cls[:n] == FREE) & (t.lam_hi[:n] <= lv)
+            el, good = self._chain_mask(lv, within)
             unit = max((lv - within) / 2, 1e-300)
             cost = np.where(good, 1.0 / (n + 1), np.maximum(1.0, self._extents(n) / unit))
             masks = []
