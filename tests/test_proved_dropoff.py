@@ -503,3 +503,58 @@ def test_the_seal_flood_is_scipys_search_on_the_explicit_graph():
                 assert pred.tolist() == want_pred.tolist()
                 checked += len(order)
     assert checked > 1000
+
+
+def _with_extra_candidates(monkeypatch, mus):
+    """Make the search's candidate list a superset: extra values only cost tests (the proof
+    never relies on a candidate being real, only on every real one being listed)."""
+    from exactgrasp.basket import proved_dropoff as PD
+    from exactgrasp.basket.sigma_critical import PassageCritical
+
+    real = PD.passage_candidates
+    monkeypatch.setattr(PD, "passage_candidates",
+                        lambda p: real(p) + [PassageCritical(PassageKind.SADDLE, m, (None, None)) for m in mus])
+
+
+def test_two_candidates_closer_than_a_level_separates_are_bracketed_not_an_error(monkeypatch):
+    # The diamond passes at its width 2 sqrt(2) (mu = 2 over sigma0 = 2).  A second candidate
+    # 2^-60 above the answer leaves no 48-bit level between the two: that gap is not tested,
+    # and the proof reports the two-candidate bracket (both sides proved) with a note, instead
+    # of stopping with an engine limit before any box.
+    _with_extra_candidates(monkeypatch, [Rational(2) + Rational(1, 2 ** 60)])
+    r = _proof(DIAMOND, budget_seconds=120)
+    assert not r.certified and r.boxes > 0
+    assert r.lower is not None and r.upper is not None
+    s1 = sqrt_exact(Rational(8))
+    assert compare(r.lower, s1) < 0 < compare(r.upper, s1)
+    assert compare(r.lam_lower * r.lam_lower, 2) < 0 and compare(r.lam_upper * r.lam_upper, Rational(2) + Rational(1, 2 ** 60)) > 0
+    assert any("two candidates closer" in n for n in r.notes), r.notes
+
+
+def test_an_untestable_gap_away_from_the_answer_does_not_stop_the_proof(monkeypatch):
+    _with_extra_candidates(monkeypatch, [Rational(3), Rational(3) + Rational(1, 2 ** 60)])
+    r = _proof(DIAMOND, budget_seconds=120)
+    assert r.certified and r.mu == 2, (r, r.steps, r.notes)
+    assert any("too narrow for a test" in n for n in r.notes)
+
+
+#: A block with a V notch in its top edge, finger 1 in the notch's reflex corner (8, 3), finger 2
+#: on the bottom edge (random rate run, seed 17).  Its leaves holding the grasp pose stayed as
+#: wide as the gap (the old rule stopped their splitting at ``4 (level - 1)``), and every seal
+#: just below the answer leaked through them from the grasp to a leaf at the finger line
+#: rotated by 53 degrees: no certificate in 400k boxes.
+NOTCH_CORNER = {"vertices": [["3", "-2"], ["14", "-2"], ["14", "8"], ["9", "8"], ["8", "3"], ["7", "8"], ["3", "8"]],
+                "fingers": [["8", "3"], ["235/28", "-2"]]}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("factor", [0.05, 4.0], ids=["now", "old-rule"])
+def test_the_grasp_leaves_are_split_on_a_leak(factor, monkeypatch):
+    from exactgrasp.basket import proved_dropoff as PD
+
+    monkeypatch.setattr(PD._Search, "start_factor", factor)
+    r = _proof(NOTCH_CORNER, budget_seconds=90, max_boxes=350000)
+    if factor < 1:
+        assert r.certified, (r, r.steps)
+    else:
+        assert not r.certified, "the old rule certified: this test no longer pins the start leaves"

@@ -195,8 +195,15 @@ def _ranges(starts: np.ndarray, lens: np.ndarray) -> np.ndarray:
     total = int(lens.sum())
     if total == 0:
         return np.zeros(0, dtype=np.int64)
-    offs = np.cumsum(lens) - lens
-    return np.repeat(starts - offs, lens) + np.arange(total, dtype=np.int64)
+    # int32 positions while they fit (a graph of every arc is read this way each round: half
+    # the memory and traffic of int64 temporaries, which set a long proof's peak).
+    dt = np.int32 if len(starts) == 0 or int(starts.max()) + total < 2 ** 31 else np.int64
+    offs = np.cumsum(lens, dtype=np.int64) - lens
+    return np.repeat((starts - offs).astype(dt), lens) + np.arange(total, dtype=dt)
+
+
+#: Raw arcs read per slice by :meth:`Adjacency._read` (bounds its temporaries).
+CSR_CHUNK = 1 << 22
 
 
 class Adjacency:
@@ -243,12 +250,36 @@ class Adjacency:
             b[:cap] = getattr(self, name)
             setattr(self, name, b)
 
+    def _read(self, rows: np.ndarray, on: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """The arcs of ``rows`` (in order) to nodes of the mask ``on``, concatenated, and how many
+        each row kept.
+
+        Rows are read a slice at a time: the raw rows (stale arcs included) and their positions
+        are several times what is kept, and read whole (a search's graph, a repack) they set a
+        long proof's peak memory.  A row's kept arcs are counted off a running sum (no source
+        column, no sort)."""
+        deg = self.deg[rows]
+        counts = np.zeros(len(rows), dtype=np.int64)
+        parts = []
+        ends = np.cumsum(deg)
+        total = int(ends[-1]) if len(ends) else 0
+        cut = np.searchsorted(ends, np.arange(CSR_CHUNK, total, CSR_CHUNK), side="right")
+        for lo, hi in zip(np.concatenate([[0], cut]).tolist(), np.concatenate([cut, [len(rows)]]).tolist()):
+            if lo >= hi:
+                continue
+            d = deg[lo:hi]
+            dst = self.pool[_ranges(self.start[rows[lo:hi]], d)]
+            keep = on[dst]
+            run = np.zeros(len(dst) + 1, dtype=np.int64)
+            np.cumsum(keep, out=run[1:])
+            e = np.cumsum(d)
+            counts[lo:hi] = run[e] - run[e - d]
+            parts.append(dst[keep])
+        return (np.concatenate(parts) if parts else np.zeros(0, dtype=self.pool.dtype)), counts
+
     def _gather(self, rows: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """The live arcs of ``rows`` and their live lengths (stale arcs dropped), grouped by row."""
-        old = self.pool[_ranges(self.start[rows], self.deg[rows])]
-        owner = np.repeat(np.arange(len(rows), dtype=np.int64), self.deg[rows])
-        keep = alive[old]
-        return old[keep], np.bincount(owner[keep], minlength=len(rows)).astype(np.int64)
+        return self._read(rows, alive)
 
     def _make_room(self, rows: np.ndarray, counts: np.ndarray, alive: np.ndarray) -> None:
         """Room for ``counts[k]`` more arcs in each row ``rows[k]`` (distinct): the rows that lack
@@ -334,21 +365,14 @@ class Adjacency:
         m = len(mask)
         ids = np.flatnonzero(mask)
         self._nodes(m)
-        deg = self.deg[ids]
-        dst = self.pool[_ranges(self.start[ids], deg)]
-        # Rows are read in order, so a row's kept arcs are counted off a running sum (no
-        # source column, no sort): the searches build this graph every round.
-        keep = (mask & alive[:m])[dst]
-        run = np.zeros(len(dst) + 1, dtype=np.int64)
-        np.cumsum(keep, out=run[1:])
-        ends = np.cumsum(deg)
+        indices, kept = self._read(ids, mask & alive[:m])
         counts = np.zeros(m, dtype=np.int64)
-        counts[ids] = run[ends] - run[ends - deg]
+        counts[ids] = kept
         # int32, as the pool: scipy's graph searches take int32 indices, and int64 ones are
         # copied down again (with a scan of their contents) every time a graph is built.
-        indptr = np.zeros(m + 1, dtype=np.int32 if int(run[-1]) < 2 ** 31 else np.int64)
+        indptr = np.zeros(m + 1, dtype=np.int32 if len(indices) < 2 ** 31 else np.int64)
         np.cumsum(counts, out=indptr[1:])
-        return indptr, dst[keep]
+        return indptr, indices
 
     def edges(self, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """The live undirected edges ``(u, v)``, each once (``u < v``)."""

@@ -263,6 +263,14 @@ def level_between(mu_a: Any, mu_b: Any, frac: float) -> Rational:
                            "separate (closer than double precision resolves)", limit="candidate_separation")
 
 
+def _level_or_none(mu_a: Any, mu_b: Any, frac: float) -> Optional[Rational]:
+    """:func:`level_between`, or ``None`` when no 48-bit level separates the two values."""
+    try:
+        return level_between(mu_a, mu_b, frac)
+    except EngineLimitError:
+        return None
+
+
 def _width_index(mus: Sequence[Any], V: Sequence[Vec], s0: Any) -> int:
     """The candidate at (or just below) the squared minimum width of the convex polygon ``V``
     over ``s0`` (0 when the width is at most the grasp opening)."""
@@ -593,7 +601,7 @@ class _Search:
         t = self.tree
         if not t.alive[i] or t.exhausted(i):
             return False
-        if i in self._start_set() and self._extent(i) <= 4 * (level - 1.0):
+        if i in self._start_set() and self._extent(i) <= self.start_factor * (level - 1.0):
             return False
         straddles = t.lam_lo[i] < level < t.lam_hi[i]
         return bool(t.cls[i] == MIXED or (t.cls[i] == FREE and straddles) or
@@ -648,6 +656,9 @@ class _Search:
         return h
 
     reach = 1.0
+    #: The grasp's leaves are split on a leak until their largest side is this times
+    #: ``level - 1`` (proofs/passage.md section 8, "The grasp's leaves in a seal").
+    start_factor = 0.05
     #: A seal round's split depth and whether its leaks are split as tubes (proofs/passage.md
     #: section 8, "A seal round": measured against the tube-less depth 2).
     deep = 0
@@ -663,7 +674,7 @@ class _Search:
                               (t.Ll[ids] >= MAX_LEVEL))
         st = np.isin(ids, np.asarray(list(self._start_set()), dtype=np.int64))
         if st.any():
-            ok &= ~(st & (self._extents_of(ids) <= 4 * (level - 1.0)))
+            ok &= ~(st & (self._extents_of(ids) <= self.start_factor * (level - 1.0)))
         cls = t.cls[ids]
         straddles = (t.lam_lo[ids] < level) & (level < t.lam_hi[ids])
         want = (cls == MIXED) | ((cls == FREE) & straddles)
@@ -818,6 +829,37 @@ class _Search:
             t.split(todo, self._dim_v(todo, lv))
         return None
 
+    #: Whether a chain round also tries a straight slide down from the end of its way's resolved
+    #: start once that end lies below the finger line (``_drop``).
+    drop_columns = True
+
+    def _drop(self, path: List[int], good: np.ndarray, level: Rational, tried: set) -> Optional[List[int]]:
+        """A chain made of the resolved start of ``path`` and a straight slide down (:meth:`column`)
+        from the centre of its last leaf, when that leaf lies below the finger line (each leaf
+        tried once per chain search), or ``None``.
+
+        Past the gap the rest of a way is usually a fall: one column resolves it along a segment
+        instead of a search through the coarse leaves below.  Guidance only: the joined chain is
+        kept when :func:`_chain_holds` passes (``proofs/passage.md`` section 4)."""
+        t = self.tree
+        k = 0
+        while k < len(path) and good[path[k]]:
+            k += 1
+        if k == 0:
+            return None
+        last = path[k - 1]
+        if t.upper_side[last] or last in tried:
+            return None
+        tried.add(last)
+        x0, x1, y0, y1, chart, t0, t1, l0, l1 = t.bounds(t.key(last))
+        q = ((x0 + x1) / 2, (y0 + y1) / 2, chart, (t0 + t1) / 2, (l0 + l1) / 2)
+        d = t.domain
+        col = self.column(q, q[1] + d.size / 2 - d.size / 1024, level)
+        if col is None or not t.alive[path[:k]].all():
+            return None
+        ch = path[:k] + [i for i in col if i != last]
+        return ch if _chain_holds(t, (path[0], ch), level) else None
+
     def resolved_chain(self, q1: Tuple, level: Rational) -> Optional[Tuple[int, List[int]]]:
         """A chain through leaves already proved free with ``lambda_hi <= level`` (no splitting:
         one graph search), from a leaf holding the lift's end to a Passed leaf, or ``None``."""
@@ -908,6 +950,7 @@ class _Search:
         t = self.tree
         lv = float(level)
         tube_ids: Optional[np.ndarray] = None
+        tried: set = set()
         for _ in range(rounds):
             if self.out_of_slice():
                 return None
@@ -954,6 +997,10 @@ class _Search:
                 if all(good[i] for i in path):
                     return path
                 return None
+            if goal is None and self.drop_columns:
+                ch = self._drop(path, good, level, tried)
+                if ch is not None:
+                    return ch
             before = t.n
             if self.refine(bad, lv, deep=self.chain_deep, tube=self.tube, leak=False) == 0:
                 return None
@@ -1148,9 +1195,19 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     # (the most room for either).
     K = len(mus) - 1
     uppers = [mus[i + 1] if i < K else top_mu for i in range(K + 1)]
-    seal_at = [level_between(mus[i], uppers[i], 1 / 16) for i in range(K + 1)]
-    chain_at = [level_between(mus[i], uppers[i], 15 / 16) for i in range(K + 1)]
-    within = [(math.sqrt(float(mus[i])) + float(chain_at[i])) / 2 for i in range(K + 1)]
+    # Two candidates closer than a 48-bit level separates leave no room for a test between
+    # them (``level_between``): that gap is left untested, and an answer pinned to one of its
+    # two ends is reported as that bracket; every other gap is tested as usual.
+    seal_at = [_level_or_none(mus[i], uppers[i], 1 / 16) for i in range(K + 1)]
+    chain_at = [_level_or_none(mus[i], uppers[i], 15 / 16) for i in range(K + 1)]
+    tight = [i for i in range(K + 1) if seal_at[i] is None or chain_at[i] is None]
+    for i in tight:
+        seal_at[i] = chain_at[i] = None
+    if tight:
+        res.notes.append(f"{len(tight)} gap(s) between candidate openings too narrow for a test (closer than "
+                         "double precision resolves): left untested")
+    within = [None if chain_at[i] is None else (math.sqrt(float(mus[i])) + float(chain_at[i])) / 2
+              for i in range(K + 1)]
     lo_idx = 0          # proved: the answer is candidate lo_idx or above (lambda >= 1: closed)
     hi_idx: Optional[int] = None  # proved: the answer is at most candidate hi_idx
     found: Optional[Tuple[int, List[int]]] = None  # (lift leaf, chain) at chain_at[hi_idx]
@@ -1186,7 +1243,10 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         first = None
         if guess == "auto" and q1 is not None:
             voxel = _voxel(tree, Qa, Qb, b, q1)
-            first = voxel.first_passing([float(x) for x in chain_at])
+            first = voxel.first_passing([math.sqrt(float(mus[i])) if x is None else float(x)
+                                         for i, x in enumerate(chain_at)])
+            if first is not None and chain_at[first] is None:
+                first = next((j for j in range(first, K + 1) if chain_at[j] is not None), None)
             res.first_guess = FirstGuess.VOXEL
         if first is None:
             first = _hint_index(mus, hint, s0)
@@ -1298,8 +1358,13 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         if leaks:
             top = min(top, min(leaks))
         if first is None:
-            # Bisection: one gap in the middle, settled by its chain or by its seal.
-            cg = sg = (lo_idx + top) // 2
+            # Bisection: one gap in the middle, settled by its chain or by its seal (the testable
+            # gap nearest the middle).
+            mid = (lo_idx + top) // 2
+            span = range(lo_idx, top + 1 if hi_idx is None else top)
+            near = sorted((j for j in span if seal_at[j] is not None),
+                          key=lambda j: (abs(j - mid), j))
+            cg = sg = near[0] if near else mid
         elif hi_idx is not None and top == hi_idx:
             # Proved at most candidate hi: the seal just below it settles the answer at hi; a
             # chain lowers the bound.  From a good guess the answer is near: the chains walk
@@ -1315,14 +1380,19 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             # (A convex part's guess, the minimum width, is the answer by section 9: no seal in
             # its own gap, which could only fail.)
             cg, sg = g, (g - 1 if lo_idx < g or trusted else g)
-        can_chain = not chain_dead and not shut.get(cg) and (hi_idx is None or hi_idx > cg)
-        can_seal = sg >= lo_idx and not leaked.get(sg)
+        can_chain = (not chain_dead and not shut.get(cg) and (hi_idx is None or hi_idx > cg) and
+                     chain_at[cg] is not None)
+        can_seal = sg >= lo_idx and not leaked.get(sg) and seal_at[sg] is not None
         if not can_chain and not can_seal:
             if first is not None:
                 first = None  # nothing left around the guess: bisect
                 continue
-            res.notes.append("no test is left at the middle gap: its seal leaks through resolved leaves and its "
-                             "chain cannot be found")
+            if hi_idx is not None and all(seal_at[j] is None for j in range(lo_idx, hi_idx)):
+                res.notes.append("the drop-off opening is one of two candidates closer than the box search "
+                                 "separates: reported as their bracket")
+            else:
+                res.notes.append("no test is left at the middle gap: its seal leaks through resolved leaves and "
+                                 "its chain cannot be found")
             break
         # The test tried fewer times goes first, the chain on a tie (above the answer it usually
         # holds quickly, while a seal above the answer never can), except the seal below a
