@@ -205,6 +205,24 @@ def test_time_budget_is_exit_4_one_line(capsys, tmp_path, bench_scene):
     assert rc == 4 and e["type"] == "EngineLimitError" and e["limit"] == "budget_seconds" and e["exit_status"] == 4
 
 
+def test_a_swallowed_budget_interrupt_still_ends_the_block():
+    # Python ignores an exception raised inside a gc callback (hypothesis installs one); a
+    # command whose work then finished before the next tick exited 0 past its budget.
+    import time
+
+    from exactgrasp.cli._budget import budgets
+    from exactgrasp.errors import BudgetInterrupt
+
+    with pytest.raises(BudgetInterrupt, match="time budget"):
+        with budgets(0.01, None):
+            t = time.monotonic()
+            while time.monotonic() - t < 5:
+                try:
+                    sum(range(1000))
+                except BudgetInterrupt:
+                    break  # swallowed, as the gc callback does
+
+
 def test_memory_budget_is_exit_4_and_restored_afterwards(capsys):
     import resource
 

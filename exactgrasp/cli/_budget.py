@@ -91,7 +91,7 @@ def budgets(seconds: Optional[float], memory_mb: Optional[float]) -> Iterator[No
         return
     deadline = time.monotonic() + seconds if seconds is not None else None
 
-    raised = [None]
+    raised = [None, None]
 
     def check(signum, frame):
         if _importing(frame):
@@ -107,14 +107,16 @@ def budgets(seconds: Optional[float], memory_mb: Optional[float]) -> Iterator[No
             return
         if deadline is not None and now >= deadline:
             raised[0] = now
-            raise BudgetInterrupt(f"time budget of {seconds:g} s used up (--budget-seconds)",
-                                  limit="budget_seconds", seconds=seconds)
+            raised[1] = BudgetInterrupt(f"time budget of {seconds:g} s used up (--budget-seconds)",
+                                        limit="budget_seconds", seconds=seconds)
+            raise raised[1]
         if memory is not None:
             rss = resident_bytes()
             if rss > memory:
                 raised[0] = now
-                raise BudgetInterrupt(f"memory budget of {memory // _MIB} MiB exceeded ({rss // _MIB} MiB "
-                                      "resident; --max-memory)", limit="max_memory", bytes=rss)
+                raised[1] = BudgetInterrupt(f"memory budget of {memory // _MIB} MiB exceeded ({rss // _MIB} MiB "
+                                            "resident; --max-memory)", limit="max_memory", bytes=rss)
+                raise raised[1]
 
     old_handler = signal.signal(signal.SIGALRM, check)
     tick = TICK if seconds is None else min(TICK, seconds)
@@ -126,6 +128,12 @@ def budgets(seconds: Optional[float], memory_mb: Optional[float]) -> Iterator[No
         signal.setitimer(signal.ITIMER_REAL, 0, 0)
         signal.signal(signal.SIGALRM, old_handler if old_handler is not None else signal.SIG_DFL)
         _restore_address_space(old_rlimit)
+    if raised[1] is not None:
+        # The block ran to its end although a budget ran out: the interrupt was swallowed on
+        # the way (raised inside a gc callback, which Python reports and ignores) and the work
+        # finished before the next one.  The budget still decides the outcome, so the same
+        # command with the same budget always ends the same way.
+        raise raised[1]
 
 
 def _importing(frame) -> bool:
