@@ -24,6 +24,12 @@ examples) on both sides; the exact values must agree wherever both certify.
 
     python benchmarks/proved.py --against /work/main --families convex convex-generic star star-generic \
         --sizes 8 32 128 --budget 30 --out benchmarks/proved-against.json
+
+``--depth-only`` leaves the drop-off out of ``--against``; ``--scene FILE ...`` adds scene files
+(``--no-examples`` leaves the bundled ones out), ``--max-boxes`` sets the depth's box budget:
+
+    python benchmarks/proved.py --against BASE --depth-only --no-examples --sizes --scene top.json \
+        --budget 60 --max-boxes 400000
 """
 from __future__ import annotations
 
@@ -43,11 +49,13 @@ from exactgrasp.verify import verify  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _cases(sizes, families=("convex", "star")):
+def _cases(sizes, families=("convex", "star"), extra=(), examples=True):
     import scenes
 
-    for p in sorted((ROOT / "examples").glob("*.json")):
+    for p in sorted((ROOT / "examples").glob("*.json")) if examples else ():
         yield p.stem, json.loads(p.read_text())
+    for p in extra:
+        yield Path(p).stem, json.loads(Path(p).read_text())
     for n in sizes:
         for fam in families:
             yield f"{fam}-{n}", scenes.scene_input(scenes.make_scene(fam, n, 0))
@@ -59,7 +67,7 @@ def _text(x):
     return x.to_text() if hasattr(x, "to_text") else str(x)
 
 
-def measure_both(data, budget, verify_certificate):
+def measure_both(data, budget, verify_certificate, depth_only=False, max_boxes=None):
     """One process's row of ``--against``: the proved depth and drop-off of one part (exact text)."""
     import exactgrasp.basket.proved  # noqa: F401  (imports outside the timed calls)
     import exactgrasp.basket.proved_dropoff  # noqa: F401
@@ -70,13 +78,15 @@ def measure_both(data, budget, verify_certificate):
     if not exactgrasp.depth(s, fast=True).basket:
         return {"basket": False}
     t0 = time.process_time()
-    r = exactgrasp.depth(s, budget_seconds=budget)
+    r = exactgrasp.depth(s, budget_seconds=budget, **({} if max_boxes is None else {"max_boxes": max_boxes}))
     e = r.escape
     out["depth"] = {"cpu": time.process_time() - t0, "certified": e.certified, "caged": e.caged, "boxes": e.boxes,
                     "value": _text(r.depth), "lower": _text(e.lower), "upper": _text(e.upper), "budget": e.budget}
     if verify_certificate:
         rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
         out["depth"]["verdict"] = rep.verdict if rep.ok else "rejected"
+    if depth_only:
+        return out
     exactgrasp.drop_off(s, fast=True)
     t0 = time.process_time()
     r = exactgrasp.drop_off(s, budget_seconds=budget)
@@ -90,11 +100,15 @@ def main_against(args):
     import subprocess
 
     rows = []
-    for name, data in _cases(args.sizes, args.families):
+    for name, data in _cases(args.sizes, args.families, args.scene, not args.no_examples):
         row = {"name": name}
         for side, root in (("other", args.against), ("this", str(ROOT))):
             env = dict(os.environ, PYTHONPATH=root)
             cmd = [sys.executable, os.path.abspath(__file__), "--one", json.dumps(data), "--budget", str(args.budget)]
+            if args.max_boxes is not None:
+                cmd += ["--max-boxes", str(args.max_boxes)]
+            if args.depth_only:
+                cmd.append("--depth-only")
             if side == "this":
                 cmd.append("--verify")
             proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
@@ -106,7 +120,7 @@ def main_against(args):
     print("| part | proof | other: CPU s / boxes | this: CPU s / boxes | outcome |")
     print("|---|---|---|---|---|")
     for row in rows:
-        for what in ("depth", "sigma1"):
+        for what in ("depth",) if args.depth_only else ("depth", "sigma1"):
             a, b = row["other"].get(what), row["this"].get(what)
             if a is None or b is None:
                 print(f"| {row['name']} | {what} | {row['other'].get('error', 'not a basket')[:40]} | "
@@ -187,7 +201,8 @@ def main_drop_off(args):
     from tqdm import tqdm
 
     rows = [measure_drop_off(name, data, args.budget)
-            for name, data in tqdm(list(_cases(args.sizes, args.families)), desc="proved drop-off", unit="part")]
+            for name, data in tqdm(list(_cases(args.sizes, args.families, args.scene, not args.no_examples)),
+                           desc="proved drop-off", unit="part")]
     print("| part | n | outcome | sigma0 | water filling | proved sigma1 | bracket | vs water filling | "
           "fast CPU s | proof CPU s | boxes |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -214,11 +229,16 @@ def main(argv=None):
     ap.add_argument("--families", nargs="*", default=["convex", "star"], help="scenes.py families")
     ap.add_argument("--against", default=None, metavar="ROOT",
                     help="compare with the checkout at ROOT (depth and drop-off, fresh processes, alternately)")
+    ap.add_argument("--scene", nargs="*", default=[], metavar="FILE", help="scene files measured besides the families")
+    ap.add_argument("--no-examples", action="store_true", help="leave out the bundled examples")
+    ap.add_argument("--depth-only", action="store_true", help="with --against: the proved depth only (no drop-off)")
+    ap.add_argument("--max-boxes", type=int, default=None, help="with --against: the depth proof's box budget")
     ap.add_argument("--one", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--verify", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.one is not None:
-        print(json.dumps(measure_both(json.loads(args.one), args.budget, args.verify)))
+        print(json.dumps(measure_both(json.loads(args.one), args.budget, args.verify, args.depth_only,
+                                      args.max_boxes)))
         return None
     if args.against:
         return main_against(args)
@@ -226,7 +246,7 @@ def main(argv=None):
         return main_drop_off(args)
     from tqdm import tqdm
 
-    cases = list(_cases(args.sizes, args.families))
+    cases = list(_cases(args.sizes, args.families, args.scene, not args.no_examples))
     rows = []
     for name, data in tqdm(cases, desc="proved escape", unit="part"):
         rows.append(measure(name, data, args.budget))

@@ -67,6 +67,11 @@ NEAR_GRASP = 2.0 ** -10
 TUBE_ROUNDS = 24
 #: Extra halvings of the unresolved halves in one coarse-to-fine round.
 DEEP = 1
+#: Rings of neighbours around a seal round's new boxes searched first by the next round
+#: (:meth:`_Search._seal_tube`; 0: every round searches the whole subdivision).
+SEAL_TUBE = 1
+#: Leaks a search of that tube takes per round (each avoiding the boxes the ones before need refined).
+TUBE_PATHS = 32
 
 
 @dataclass(frozen=True)
@@ -480,10 +485,21 @@ class _Search:
         same search, and splits their unresolved boxes -- and the unresolved halves once more --
         in one batch.  Only which boxes are split depends on this; ``True`` means that no way
         out was found at all.
+
+        After a round, the next one searches the *tube* of its leaks first
+        (:meth:`_seal_tube`: the boxes they split and their neighbours), with up to
+        ``TUBE_PATHS`` leaks: successive leaks pass the same narrow place, and the tube costs a
+        small part of a search of the whole subdivision (which a long seal would otherwise
+        repeat hundreds of times).  When the tube holds no leak, the next round searches
+        everywhere: ``True`` only ever comes from a search of the whole subdivision, and a
+        round that finds nothing in the tube does not count against ``rounds``.
         """
         t = self.tree
         n_start = t.n
-        for round_ in range(rounds):
+        # The boxes the next round searches first (None: the whole subdivision).
+        tube: Optional[np.ndarray] = None
+        round_ = 0
+        while round_ < rounds:
             if self.over_budget() or (max_new is not None and t.n - n_start >= max_new):
                 return None
             # The branches grow with the rounds, on a large subdivision only: there a round's
@@ -491,21 +507,28 @@ class _Search:
             # gets many leaks per search; a small one closes in a few rounds of single leaks.
             branches = min(BRANCHES, 1 << round_) if t.n >= BRANCH_FROM else 1
             eligible = self._lower_eligible(level)
+            n = t.n
+            if tube is not None:
+                inside = np.zeros(n, dtype=bool)
+                inside[tube] = True
+                eligible &= inside
             todo: List[int] = []
             forced: List[int] = []
+            found: List[List[int]] = []
             # One graph per round: the boxes a leak needs refined are cut out of it for the next
             # search by sending the arcs into them to the (visited) virtual source instead.
-            n = t.n
             src = np.unique(np.asarray([i for i in self.starts() if eligible[i]], dtype=np.int64))
             G = self._graph(eligible, extra=src)
             cut = np.zeros(n + 1, dtype=bool)
             targets = t.lower_target[:n]
             needs = self._needs_mask(level, True)
-            for rep in range(paths):
+            # A search of the tube is cheap: it takes more leaks per round.
+            for rep in range(paths if tube is None else max(paths, TUBE_PATHS)):
                 order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
                 ways = self._ways(order, pred, n, targets, branches)
                 if not ways:
                     break
+                found += ways
                 path = ways[0]
                 bad = self.unresolved(path, level, leak=True, mask=needs)
                 if not bad:
@@ -524,7 +547,13 @@ class _Search:
                 todo += bad
                 self._cut(G, bad, cut, n)
             if not todo:
-                return True
+                if tube is None:
+                    return True
+                # The tube holds no leak any more: the next round searches everywhere (only a
+                # search of the whole subdivision can prove the seal).
+                tube = None
+                continue
+            round_ += 1
             before = t.n
             if forced:
                 ids = self._within_budget(np.unique(np.asarray(forced, dtype=np.int64)))
@@ -534,7 +563,31 @@ class _Search:
             kids = kids[t.alive[kids]]
             if DEEP and len(kids):
                 self.refine_path(kids.tolist(), level, tube=False, leak=True, gap=gap)
+            if SEAL_TUBE:
+                tube = self._seal_tube(found, before)
         return None
+
+    def _seal_tube(self, ways: Sequence[Sequence[int]], before: int) -> np.ndarray:
+        """Where the next leak is sought first after a seal round split the boxes of ``ways``:
+        their boxes still whole, the boxes split since ``before`` (the new ones) and
+        ``SEAL_TUBE`` rings of neighbours around the new ones, and the grasp boxes.
+
+        Leaks through a narrow place return there round after round, a little beside the last
+        ones; a search of this tube instead of the whole subdivision finds them at the cost of
+        the tube.  Only the order of the work depends on it: a seal is proved only by a round
+        that searched everywhere."""
+        t = self.tree
+        old = np.unique(np.concatenate([np.asarray(w, dtype=np.int64) for w in ways])) if ways else \
+            np.zeros(0, dtype=np.int64)
+        old = old[t.alive[old]]
+        new = np.arange(before, t.n, dtype=np.int64)
+        new = new[t.alive[new]]
+        ring = new
+        parts = [old, new, np.asarray(self.starts(), dtype=np.int64)]
+        for _ in range(SEAL_TUBE):
+            ring = np.unique(t.neighbours(ring))
+            parts.append(ring)
+        return np.unique(np.concatenate(parts))
 
     def region(self, level: Rational) -> List[int]:
         """The boxes the lower flood reaches at ``level`` (the closed set of the lower bound)."""
