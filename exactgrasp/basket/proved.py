@@ -67,8 +67,8 @@ NEAR_GRASP = 2.0 ** -10
 TUBE_ROUNDS = 24
 #: Extra halvings of the unresolved halves in one coarse-to-fine round.
 DEEP = 1
-#: Rings of neighbours around a seal round's new boxes searched first by the next round
-#: (:meth:`_Search._seal_tube`; 0: every round searches the whole subdivision).
+#: Rings of neighbours around a seal round's new boxes searched first by the next round, from
+#: ``BRANCH_FROM`` boxes on (:meth:`_Search._seal_tube`; 0: every round searches everything).
 SEAL_TUBE = 1
 #: Leaks a search of that tube takes per round (each avoiding the boxes the ones before need refined).
 TUBE_PATHS = 32
@@ -486,7 +486,7 @@ class _Search:
         in one batch.  Only which boxes are split depends on this; ``True`` means that no way
         out was found at all.
 
-        After a round, the next one searches the *tube* of its leaks first
+        On a large subdivision, after a round the next one searches the *tube* of its leaks first
         (:meth:`_seal_tube`: the boxes they split and their neighbours), with up to
         ``TUBE_PATHS`` leaks: successive leaks pass the same narrow place, and the tube costs a
         small part of a search of the whole subdivision (which a long seal would otherwise
@@ -508,26 +508,32 @@ class _Search:
             branches = min(BRANCHES, 1 << round_) if t.n >= BRANCH_FROM else 1
             eligible = self._lower_eligible(level)
             n = t.n
-            if tube is not None:
-                inside = np.zeros(n, dtype=bool)
-                inside[tube] = True
-                eligible &= inside
             todo: List[int] = []
             forced: List[int] = []
             found: List[List[int]] = []
             # One graph per round: the boxes a leak needs refined are cut out of it for the next
             # search by sending the arcs into them to the (visited) virtual source instead.
-            src = np.unique(np.asarray([i for i in self.starts() if eligible[i]], dtype=np.int64))
-            G = self._graph(eligible, extra=src)
-            cut = np.zeros(n + 1, dtype=bool)
-            targets = t.lower_target[:n]
+            if tube is None:
+                ids = None
+                src = np.unique(np.asarray([i for i in self.starts() if eligible[i]], dtype=np.int64))
+                G = self._graph(eligible, extra=src)
+                N, targets = n, t.lower_target[:n]
+            else:
+                # The tube's graph on its own nodes, numbered 0 .. N - 1 in the order of their ids
+                # (the same searches as on the whole graph restricted to the tube, at its cost).
+                ids = tube[eligible[tube]]
+                G, local = self._local_graph(ids)
+                N, targets = len(ids), t.lower_target[ids]
+            cut = np.zeros(N + 1, dtype=bool)
             needs = self._needs_mask(level, True)
             # A search of the tube is cheap: it takes more leaks per round.
             for rep in range(paths if tube is None else max(paths, TUBE_PATHS)):
-                order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
-                ways = self._ways(order, pred, n, targets, branches)
+                order, pred = breadth_first_order(G, N, directed=True, return_predecessors=True)
+                ways = self._ways(order, pred, N, targets, branches)
                 if not ways:
                     break
+                if ids is not None:
+                    ways = [ids[np.asarray(w, dtype=np.int64)].tolist() for w in ways]
                 found += ways
                 path = ways[0]
                 bad = self.unresolved(path, level, leak=True, mask=needs)
@@ -545,7 +551,7 @@ class _Search:
                 for seg in ways[1:]:
                     bad += self.unresolved(seg, level, leak=True, mask=needs)
                 todo += bad
-                self._cut(G, bad, cut, n)
+                self._cut(G, bad if ids is None else local[np.asarray(bad, dtype=np.int64)], cut, N)
             if not todo:
                 if tube is None:
                     return True
@@ -563,9 +569,31 @@ class _Search:
             kids = kids[t.alive[kids]]
             if DEEP and len(kids):
                 self.refine_path(kids.tolist(), level, tube=False, leak=True, gap=gap)
-            if SEAL_TUBE:
+            if SEAL_TUBE and t.n >= BRANCH_FROM:
+                # On a large subdivision (where a search of everything is what a round costs).
                 tube = self._seal_tube(found, before)
         return None
+
+    def _local_graph(self, ids: np.ndarray) -> Tuple[csr_matrix, np.ndarray]:
+        """The adjacency graph on the leaves ``ids`` (increasing) alone, node ``k`` for ``ids[k]``,
+        with a virtual node ``len(ids)`` holding arcs to the grasp boxes among them; and the map
+        from ids to nodes (``-1`` off the graph).  The rows keep the order of the tree's rows
+        (the searches on it are those on the whole graph restricted to ``ids``)."""
+        t = self.tree
+        k = len(ids)
+        local = np.full(t.n, -1, dtype=np.int64)
+        local[ids] = np.arange(k, dtype=np.int64)
+        src, dst = t.adj.arcs(ids, t.alive[:t.n])
+        col = local[dst]
+        keep = col >= 0
+        counts = np.bincount(local[src[keep]], minlength=k)
+        starts = local[np.asarray(self.starts(), dtype=np.int64)]
+        starts = np.unique(starts[starts >= 0])
+        indptr = np.zeros(k + 2, dtype=np.int64)
+        np.cumsum(counts, out=indptr[1:k + 1])
+        indptr[k + 1] = indptr[k] + len(starts)
+        c = np.concatenate([col[keep], starts]).astype(np.int32)
+        return csr_matrix((np.ones(len(c)), c, indptr.astype(np.int32)), shape=(k + 1, k + 1)), local
 
     def _seal_tube(self, ways: Sequence[Sequence[int]], before: int) -> np.ndarray:
         """Where the next leak is sought first after a seal round split the boxes of ``ways``:

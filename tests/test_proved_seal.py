@@ -1,0 +1,110 @@
+"""The lower seal of the proved escape (``basket/proved.py`` ``_Search.seal``) and its tube.
+
+On a large subdivision a seal round searches the tube of the last round's leaks first
+(``_Search._seal_tube``) on a graph of the tube's own nodes (``_Search._local_graph``).  These
+tests pin what that must not change: the tube's searches are those of the whole graph
+restricted to the tube (the same order and predecessors), a seal is proved only by a search of
+the whole subdivision (a tube that holds no leak proves nothing), and proofs made with the tube
+on every subdivision give the same exact values and verified certificates as without it.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+from scipy.sparse.csgraph import breadth_first_order
+
+from exactgrasp import depth, load_scene
+from exactgrasp.api import problem_of
+from exactgrasp.basket import proved
+from exactgrasp.io.certificate import depth_certificate
+from exactgrasp.numbers import Rational
+from exactgrasp.verify import verify
+
+EX = os.path.join(os.path.dirname(__file__), "..", "examples")
+
+
+def _problem(name):
+    return problem_of(load_scene(os.path.join(EX, f"{name}.json")))
+
+
+def _search(name, splits, seed):
+    """A search on ``name`` with a uniform start and ``splits`` rounds of random splits."""
+    s = proved._Search(_problem(name), deadline=math.inf, max_boxes=10 ** 7)
+    s.uniform(2)
+    rng = np.random.default_rng(seed)
+    for _ in range(splits):
+        leaves = s.tree.leaves()
+        s.tree.split(rng.choice(leaves, max(1, len(leaves) // 5), replace=False).tolist())
+    return s
+
+
+@settings(max_examples=12, deadline=None)
+@given(name=st.sampled_from(["diamond", "hexagon", "cup"]), splits=st.integers(0, 3),
+       seed=st.integers(0, 2 ** 32 - 1), share=st.sampled_from([0.05, 0.3, 1.0]))
+def test_the_tube_graph_searches_as_the_whole_graph_restricted_to_the_tube(name, splits, seed, share):
+    s = _search(name, splits, seed)
+    t = s.tree
+    n = t.n
+    level = Rational(1, 2) + s.U0
+    rng = np.random.default_rng(seed + 1)
+    leaves = t.leaves()
+    pick = rng.choice(leaves, max(1, int(share * len(leaves))), replace=False)
+    tube = np.unique(np.concatenate([pick, np.asarray(s.starts(), dtype=np.int64)]))
+    eligible = s._lower_eligible(level)
+    mask = np.zeros(n, dtype=bool)
+    mask[tube] = True
+    mask &= eligible
+    src = np.unique(np.asarray([i for i in s.starts() if mask[i]], dtype=np.int64))
+    order, pred = breadth_first_order(s._graph(mask, extra=src), n, directed=True, return_predecessors=True)
+    ids = tube[eligible[tube]]
+    G, local = s._local_graph(ids)
+    N = len(ids)
+    order2, pred2 = breadth_first_order(G, N, directed=True, return_predecessors=True)
+    assert order2[0] == N and order[0] == n
+    assert ids[order2[1:]].tolist() == order[1:].tolist()
+    back = np.where(pred2[order2[1:]] == N, n, ids[np.minimum(pred2[order2[1:]], N - 1)])
+    assert back.tolist() == pred[order[1:]].tolist()
+    assert (local[ids] == np.arange(N)).all() and (np.delete(local, ids) == -1).all()
+    # The leaks of both searches are the same boxes.
+    ways = s._ways(order, pred, n, t.lower_target[:n], 4)
+    ways2 = [ids[np.asarray(w)].tolist() for w in s._ways(order2, pred2, N, t.lower_target[ids], 4)]
+    assert ways == ways2
+
+
+@pytest.mark.parametrize("name", ["diamond", "hexagon"])
+def test_a_tube_without_leaks_proves_no_seal(name, monkeypatch):
+    # The tube searched after every round holds only the grasp boxes: it never has a leak, so
+    # every seal must come from a search of the whole subdivision.  Above the escape level the
+    # seal never holds; below it, it holds and the whole flood is closed.
+    monkeypatch.setattr(proved, "BRANCH_FROM", 0)
+    monkeypatch.setattr(proved._Search, "_seal_tube", lambda self, ways, before: np.asarray(self.starts()))
+    r = depth(load_scene(os.path.join(EX, f"{name}.json")))
+    assert r.escape.certified
+    lo, hi = r.escape.lower, r.escape.upper
+    s = proved._Search(_problem(name), deadline=math.inf, max_boxes=10 ** 6)
+    s.uniform(3)
+    assert s.seal(hi + 1, rounds=40) is not True
+    s = proved._Search(_problem(name), deadline=math.inf, max_boxes=10 ** 6)
+    s.uniform(3)
+    assert s.seal(lo, rounds=400) is True
+    assert s.lower_path(lo) is None
+
+
+@pytest.mark.parametrize("name", ["diamond", "hexagon", "notched-block"])
+def test_the_tube_on_every_subdivision_proves_the_same_depth(name, monkeypatch):
+    # The tube normally starts at BRANCH_FROM boxes, beyond these examples: forced on from the
+    # first round it changes which boxes are split, never the proved value, and the certificate
+    # (its lower region found by a search of everything) verifies.
+    base = depth(load_scene(os.path.join(EX, f"{name}.json")))
+    monkeypatch.setattr(proved, "BRANCH_FROM", 0)
+    s = problem_of(load_scene(os.path.join(EX, f"{name}.json")))
+    r = depth(s)
+    assert base.escape.certified and r.escape.certified
+    assert r.depth == base.depth
+    rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
+    assert rep.ok and rep.verdict == "verified", rep.failure
