@@ -845,8 +845,10 @@ class _Search:
         """
         t = self.tree
         lv = float(level)
-        mask = self._needs_mask(level, leak)
-        todo = np.asarray(self.unresolved(path, level, leak, mask=mask), dtype=np.int64)
+        # The test on the path's boxes and their neighbours only (a round's splits read a few
+        # hundred boxes of a subdivision of a hundred thousand).
+        order = np.fromiter(dict.fromkeys(path), dtype=np.int64)
+        todo = order[self._needs_at(order, level, leak)]
         if len(todo) and tube:
             # The tube around the path: a leak through one box is usually a leak through its
             # neighbours too; splitting them in the same round saves rounds.
@@ -854,7 +856,7 @@ class _Search:
             near = near[(t.cls[near] == MIXED) & (t.cylo[near] <= lv)]
             if leak and np.any(t.cyhi[todo] > lv):
                 near = near[t.cyhi[near] > lv]
-            near = near[mask[near]]
+            near = near[self._needs_at(near, level, leak)]
             todo = np.concatenate([todo, near])
         ids = np.unique(todo)
         if len(ids) > self.max_boxes - t.size():
@@ -870,19 +872,27 @@ class _Search:
 
     def _needs_mask(self, level: Rational, leak: bool = True) -> np.ndarray:
         """:meth:`_needs` for every box at once (a mask over the tree's ids)."""
+        return self._needs_at(slice(0, self.tree.n), level, leak)
+
+    def _needs_at(self, sel, level: Rational, leak: bool = True) -> np.ndarray:
+        """:meth:`_needs_mask` at ``sel`` only (an array of ids, or a slice of them)."""
         t = self.tree
-        n = t.n
         lv = float(level)
         lim = MAX_LEVEL
-        splittable = (t.Lx[:n] < lim) | (t.Ly[:n] < lim) | (t.Lt[:n] < lim)
-        want = (t.cls[:n] == MIXED) | ((t.cls[:n] == FREE) & (t.cyhi[:n] > lv))
+        splittable = (t.Lx[sel] < lim) | (t.Ly[sel] < lim) | (t.Lt[sel] < lim)
+        cls = t.cls[sel]
+        want = (cls == MIXED) | ((cls == FREE) & (t.cyhi[sel] > lv))
         if leak:
-            want |= t.lower_target[:n] & ~t.upper_target[:n]
-        mask = t.alive[:n] & splittable & want
+            want |= t.lower_target[sel] & ~t.upper_target[sel]
+        mask = t.alive[sel] & splittable & want
         starts = np.asarray(self.starts(), dtype=np.int64)
         if len(starts):
             start_cap = min(4 * (lv - float(self.U0)), self.reach / 32)
-            mask[starts[self._extents(starts) <= start_cap]] = False
+            capped = starts[self._extents(starts) <= start_cap]
+            if isinstance(sel, slice):
+                mask[capped - sel.start] = False
+            elif len(capped):
+                mask &= ~np.isin(sel, capped)
         return mask
 
     def _coarse_starts(self, path: Sequence[int], level: Rational) -> List[int]:
