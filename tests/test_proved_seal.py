@@ -108,3 +108,42 @@ def test_the_tube_on_every_subdivision_proves_the_same_depth(name, monkeypatch):
     assert r.depth == base.depth
     rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
     assert rep.ok and rep.verdict == "verified", rep.failure
+
+
+def test_a_long_seal_searches_tubes_not_the_whole_subdivision(monkeypatch):
+    # The point of the tube: most rounds of a seal that needs many search the tube of the last
+    # leaks, not the whole subdivision (on main every round built the whole graph).
+    monkeypatch.setattr(proved, "BRANCH_FROM", 0)
+    calls = {"whole": 0, "tube": 0}
+    graph, local = proved._Search._graph, proved._Search._local_graph
+
+    def whole(self, mask, weight=None, extra=None):
+        calls["whole"] += extra is not None
+        return graph(self, mask, weight, extra)
+
+    def tube(self, ids):
+        calls["tube"] += 1
+        return local(self, ids)
+
+    monkeypatch.setattr(proved._Search, "_graph", whole)
+    monkeypatch.setattr(proved._Search, "_local_graph", tube)
+    s = proved._Search(_problem("hexagon"), deadline=math.inf, max_boxes=10 ** 6)
+    s.uniform(3)
+    r = depth(load_scene(os.path.join(EX, "hexagon.json")))
+    calls["whole"] = calls["tube"] = 0
+    assert s.seal(r.escape.lower, rounds=400) is True
+    assert calls["tube"] > 3 * calls["whole"], calls
+
+
+@pytest.mark.slow
+def test_the_convex_32_top_grasp_of_select_is_proved():
+    # select's top grasp of the symmetric convex-32 part (the fingers 0.15 % short of the part's
+    # width): a seal of about 200 rounds at one level, 900 on main (50 s of CPU, beyond select's
+    # share of its time box); now about 8 s (benchmarks/README.md, *The escape seal's tube*).
+    path = os.path.join(os.path.dirname(__file__), "..", "benchmarks", "proved-top-convex-32.json")
+    s = problem_of(load_scene(path))
+    r = depth(s, budget_seconds=120, max_boxes=400_000)
+    assert r.escape.certified and not r.caged
+    assert (r.escape.lower - r.h0, r.escape.upper - r.h0) == (Rational(5, 64), Rational(737, 2048))
+    rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
+    assert rep.ok and rep.verdict == "verified", rep.failure
