@@ -132,7 +132,7 @@ def test_a_long_seal_searches_tubes_not_the_whole_subdivision(monkeypatch):
     r = depth(load_scene(os.path.join(EX, "hexagon.json")))
     calls["whole"] = calls["tube"] = 0
     assert s.seal(r.escape.lower, rounds=400) is True
-    assert calls["tube"] > 3 * calls["whole"], calls
+    assert calls["tube"] > calls["whole"], calls
 
 
 @pytest.mark.slow

@@ -72,6 +72,9 @@ DEEP = 1
 SEAL_TUBE = 1
 #: Leaks a search of that tube takes per round (each avoiding the boxes the ones before need refined).
 TUBE_PATHS = 32
+#: A leak in the tube longer than this many times the last shortest leak of the whole
+#: subdivision ends the tube's search (it is a detour, not the narrow place again).
+TUBE_STRETCH = 1.25
 
 
 @dataclass(frozen=True)
@@ -490,14 +493,17 @@ class _Search:
         (:meth:`_seal_tube`: the boxes they split and their neighbours), with up to
         ``TUBE_PATHS`` leaks: successive leaks pass the same narrow place, and the tube costs a
         small part of a search of the whole subdivision (which a long seal would otherwise
-        repeat hundreds of times).  When the tube holds no leak, the next round searches
-        everywhere: ``True`` only ever comes from a search of the whole subdivision, and a
-        round that finds nothing in the tube does not count against ``rounds``.
+        repeat hundreds of times).  When the tube holds no leak, or only leaks longer than
+        ``TUBE_STRETCH`` times the shortest one the last search of everything found (a detour
+        round the tube: refining it would split boxes no shortest leak needs), the next round
+        searches everywhere: ``True`` only ever comes from a search of the whole subdivision,
+        and a round that finds nothing in the tube does not count against ``rounds``.
         """
         t = self.tree
         n_start = t.n
         # The boxes the next round searches first (None: the whole subdivision).
         tube: Optional[np.ndarray] = None
+        shortest = 0  # boxes of the shortest leak the last search of everything found
         round_ = 0
         while round_ < rounds:
             if self.over_budget() or (max_new is not None and t.n - n_start >= max_new):
@@ -532,7 +538,14 @@ class _Search:
                 ways = self._ways(order, pred, N, targets, branches)
                 if not ways:
                     break
-                if ids is not None:
+                if ids is None:
+                    if rep == 0:
+                        shortest = len(ways[0])
+                else:
+                    if len(ways[0]) > TUBE_STRETCH * shortest:
+                        # A way round through the tube, far longer than the shortest leak of the
+                        # whole subdivision: splitting along it would refine a detour.
+                        break
                     ways = [ids[np.asarray(w, dtype=np.int64)].tolist() for w in ways]
                 found += ways
                 path = ways[0]
