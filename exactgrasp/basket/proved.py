@@ -67,6 +67,14 @@ NEAR_GRASP = 2.0 ** -10
 TUBE_ROUNDS = 24
 #: Extra halvings of the unresolved halves in one coarse-to-fine round.
 DEEP = 1
+#: Rings of neighbours around a seal round's new boxes searched first by the next round, from
+#: ``BRANCH_FROM`` boxes on (:meth:`_Search._seal_tube`; 0: every round searches everything).
+SEAL_TUBE = 1
+#: Leaks a search of that tube takes per round (each avoiding the boxes the ones before need refined).
+TUBE_PATHS = 32
+#: A leak in the tube longer than this many times the last shortest leak of the whole
+#: subdivision ends the tube's search (it is a detour, not the narrow place again).
+TUBE_STRETCH = 1.25
 
 
 @dataclass(frozen=True)
@@ -480,10 +488,24 @@ class _Search:
         same search, and splits their unresolved boxes -- and the unresolved halves once more --
         in one batch.  Only which boxes are split depends on this; ``True`` means that no way
         out was found at all.
+
+        On a large subdivision, after a round the next one searches the *tube* of its leaks first
+        (:meth:`_seal_tube`: the boxes they split and their neighbours), with up to
+        ``TUBE_PATHS`` leaks: successive leaks pass the same narrow place, and the tube costs a
+        small part of a search of the whole subdivision (which a long seal would otherwise
+        repeat hundreds of times).  When the tube holds no leak, or only leaks longer than
+        ``TUBE_STRETCH`` times the shortest one the last search of everything found (a detour
+        round the tube: refining it would split boxes no shortest leak needs), the next round
+        searches everywhere: ``True`` only ever comes from a search of the whole subdivision,
+        and a round that finds nothing in the tube does not count against ``rounds``.
         """
         t = self.tree
         n_start = t.n
-        for round_ in range(rounds):
+        # The boxes the next round searches first (None: the whole subdivision).
+        tube: Optional[np.ndarray] = None
+        shortest = 0  # boxes of the shortest leak the last search of everything found
+        round_ = 0
+        while round_ < rounds:
             if self.over_budget() or (max_new is not None and t.n - n_start >= max_new):
                 return None
             # The branches grow with the rounds, on a large subdivision only: there a round's
@@ -491,21 +513,41 @@ class _Search:
             # gets many leaks per search; a small one closes in a few rounds of single leaks.
             branches = min(BRANCHES, 1 << round_) if t.n >= BRANCH_FROM else 1
             eligible = self._lower_eligible(level)
+            n = t.n
             todo: List[int] = []
             forced: List[int] = []
+            found: List[List[int]] = []
             # One graph per round: the boxes a leak needs refined are cut out of it for the next
             # search by sending the arcs into them to the (visited) virtual source instead.
-            n = t.n
-            src = np.unique(np.asarray([i for i in self.starts() if eligible[i]], dtype=np.int64))
-            G = self._graph(eligible, extra=src)
-            cut = np.zeros(n + 1, dtype=bool)
-            targets = t.lower_target[:n]
+            if tube is None:
+                ids = None
+                src = np.unique(np.asarray([i for i in self.starts() if eligible[i]], dtype=np.int64))
+                G = self._graph(eligible, extra=src)
+                N, targets = n, t.lower_target[:n]
+            else:
+                # The tube's graph on its own nodes, numbered 0 .. N - 1 in the order of their ids
+                # (the same searches as on the whole graph restricted to the tube, at its cost).
+                ids = tube[eligible[tube]]
+                G, local = self._local_graph(ids)
+                N, targets = len(ids), t.lower_target[ids]
+            cut = np.zeros(N + 1, dtype=bool)
             needs = self._needs_mask(level, True)
-            for rep in range(paths):
-                order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
-                ways = self._ways(order, pred, n, targets, branches)
+            # A search of the tube is cheap: it takes more leaks per round.
+            for rep in range(paths if tube is None else max(paths, TUBE_PATHS)):
+                order, pred = breadth_first_order(G, N, directed=True, return_predecessors=True)
+                ways = self._ways(order, pred, N, targets, branches)
                 if not ways:
                     break
+                if ids is None:
+                    if rep == 0:
+                        shortest = len(ways[0])
+                else:
+                    if len(ways[0]) > TUBE_STRETCH * shortest:
+                        # A way round through the tube, far longer than the shortest leak of the
+                        # whole subdivision: splitting along it would refine a detour.
+                        break
+                    ways = [ids[np.asarray(w, dtype=np.int64)].tolist() for w in ways]
+                found += ways
                 path = ways[0]
                 bad = self.unresolved(path, level, leak=True, mask=needs)
                 if not bad:
@@ -522,9 +564,15 @@ class _Search:
                 for seg in ways[1:]:
                     bad += self.unresolved(seg, level, leak=True, mask=needs)
                 todo += bad
-                self._cut(G, bad, cut, n)
+                self._cut(G, bad if ids is None else local[np.asarray(bad, dtype=np.int64)], cut, N)
             if not todo:
-                return True
+                if tube is None:
+                    return True
+                # The tube holds no leak any more: the next round searches everywhere (only a
+                # search of the whole subdivision can prove the seal).
+                tube = None
+                continue
+            round_ += 1
             before = t.n
             if forced:
                 ids = self._within_budget(np.unique(np.asarray(forced, dtype=np.int64)))
@@ -534,7 +582,53 @@ class _Search:
             kids = kids[t.alive[kids]]
             if DEEP and len(kids):
                 self.refine_path(kids.tolist(), level, tube=False, leak=True, gap=gap)
+            if SEAL_TUBE and t.n >= BRANCH_FROM:
+                # On a large subdivision (where a search of everything is what a round costs).
+                tube = self._seal_tube(found, before)
         return None
+
+    def _local_graph(self, ids: np.ndarray) -> Tuple[csr_matrix, np.ndarray]:
+        """The adjacency graph on the leaves ``ids`` (increasing) alone, node ``k`` for ``ids[k]``,
+        with a virtual node ``len(ids)`` holding arcs to the grasp boxes among them; and the map
+        from ids to nodes (``-1`` off the graph).  The rows keep the order of the tree's rows
+        (the searches on it are those on the whole graph restricted to ``ids``)."""
+        t = self.tree
+        k = len(ids)
+        local = np.full(t.n, -1, dtype=np.int64)
+        local[ids] = np.arange(k, dtype=np.int64)
+        src, dst = t.adj.arcs(ids, t.alive[:t.n])
+        col = local[dst]
+        keep = col >= 0
+        counts = np.bincount(local[src[keep]], minlength=k)
+        starts = local[np.asarray(self.starts(), dtype=np.int64)]
+        starts = np.unique(starts[starts >= 0])
+        indptr = np.zeros(k + 2, dtype=np.int64)
+        np.cumsum(counts, out=indptr[1:k + 1])
+        indptr[k + 1] = indptr[k] + len(starts)
+        c = np.concatenate([col[keep], starts]).astype(np.int32)
+        return csr_matrix((np.ones(len(c)), c, indptr.astype(np.int32)), shape=(k + 1, k + 1)), local
+
+    def _seal_tube(self, ways: Sequence[Sequence[int]], before: int) -> np.ndarray:
+        """Where the next leak is sought first after a seal round split the boxes of ``ways``:
+        their boxes still whole, the boxes split since ``before`` (the new ones) and
+        ``SEAL_TUBE`` rings of neighbours around the new ones, and the grasp boxes.
+
+        Leaks through a narrow place return there round after round, a little beside the last
+        ones; a search of this tube instead of the whole subdivision finds them at the cost of
+        the tube.  Only the order of the work depends on it: a seal is proved only by a round
+        that searched everywhere."""
+        t = self.tree
+        old = np.unique(np.concatenate([np.asarray(w, dtype=np.int64) for w in ways])) if ways else \
+            np.zeros(0, dtype=np.int64)
+        old = old[t.alive[old]]
+        new = np.arange(before, t.n, dtype=np.int64)
+        new = new[t.alive[new]]
+        ring = new
+        parts = [old, new, np.asarray(self.starts(), dtype=np.int64)]
+        for _ in range(SEAL_TUBE):
+            ring = np.unique(t.neighbours(ring))
+            parts.append(ring)
+        return np.unique(np.concatenate(parts))
 
     def region(self, level: Rational) -> List[int]:
         """The boxes the lower flood reaches at ``level`` (the closed set of the lower bound)."""
@@ -764,8 +858,10 @@ class _Search:
         """
         t = self.tree
         lv = float(level)
-        mask = self._needs_mask(level, leak)
-        todo = np.asarray(self.unresolved(path, level, leak, mask=mask), dtype=np.int64)
+        # The test on the path's boxes and their neighbours only (a round's splits read a few
+        # hundred boxes of a subdivision of a hundred thousand).
+        order = np.fromiter(dict.fromkeys(path), dtype=np.int64)
+        todo = order[self._needs_at(order, level, leak)]
         if len(todo) and tube:
             # The tube around the path: a leak through one box is usually a leak through its
             # neighbours too; splitting them in the same round saves rounds.
@@ -773,7 +869,7 @@ class _Search:
             near = near[(t.cls[near] == MIXED) & (t.cylo[near] <= lv)]
             if leak and np.any(t.cyhi[todo] > lv):
                 near = near[t.cyhi[near] > lv]
-            near = near[mask[near]]
+            near = near[self._needs_at(near, level, leak)]
             todo = np.concatenate([todo, near])
         ids = np.unique(todo)
         if len(ids) > self.max_boxes - t.size():
@@ -789,19 +885,27 @@ class _Search:
 
     def _needs_mask(self, level: Rational, leak: bool = True) -> np.ndarray:
         """:meth:`_needs` for every box at once (a mask over the tree's ids)."""
+        return self._needs_at(slice(0, self.tree.n), level, leak)
+
+    def _needs_at(self, sel, level: Rational, leak: bool = True) -> np.ndarray:
+        """:meth:`_needs_mask` at ``sel`` only (an array of ids, or a slice of them)."""
         t = self.tree
-        n = t.n
         lv = float(level)
         lim = MAX_LEVEL
-        splittable = (t.Lx[:n] < lim) | (t.Ly[:n] < lim) | (t.Lt[:n] < lim)
-        want = (t.cls[:n] == MIXED) | ((t.cls[:n] == FREE) & (t.cyhi[:n] > lv))
+        splittable = (t.Lx[sel] < lim) | (t.Ly[sel] < lim) | (t.Lt[sel] < lim)
+        cls = t.cls[sel]
+        want = (cls == MIXED) | ((cls == FREE) & (t.cyhi[sel] > lv))
         if leak:
-            want |= t.lower_target[:n] & ~t.upper_target[:n]
-        mask = t.alive[:n] & splittable & want
+            want |= t.lower_target[sel] & ~t.upper_target[sel]
+        mask = t.alive[sel] & splittable & want
         starts = np.asarray(self.starts(), dtype=np.int64)
         if len(starts):
             start_cap = min(4 * (lv - float(self.U0)), self.reach / 32)
-            mask[starts[self._extents(starts) <= start_cap]] = False
+            capped = starts[self._extents(starts) <= start_cap]
+            if isinstance(sel, slice):
+                mask[capped - sel.start] = False
+            elif len(capped):
+                mask &= ~np.isin(sel, capped)
         return mask
 
     def _coarse_starts(self, path: Sequence[int], level: Rational) -> List[int]:
