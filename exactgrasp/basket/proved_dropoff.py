@@ -829,37 +829,6 @@ class _Search:
             t.split(todo, self._dim_v(todo, lv))
         return None
 
-    #: Whether a chain round also tries a straight slide down from the end of its way's resolved
-    #: start once that end lies below the finger line (``_drop``).
-    drop_columns = True
-
-    def _drop(self, path: List[int], good: np.ndarray, level: Rational, tried: set) -> Optional[List[int]]:
-        """A chain made of the resolved start of ``path`` and a straight slide down (:meth:`column`)
-        from the centre of its last leaf, when that leaf lies below the finger line (each leaf
-        tried once per chain search), or ``None``.
-
-        Past the gap the rest of a way is usually a fall: one column resolves it along a segment
-        instead of a search through the coarse leaves below.  Guidance only: the joined chain is
-        kept when :func:`_chain_holds` passes (``proofs/passage.md`` section 4)."""
-        t = self.tree
-        k = 0
-        while k < len(path) and good[path[k]]:
-            k += 1
-        if k == 0:
-            return None
-        last = path[k - 1]
-        if t.upper_side[last] or last in tried:
-            return None
-        tried.add(last)
-        x0, x1, y0, y1, chart, t0, t1, l0, l1 = t.bounds(t.key(last))
-        q = ((x0 + x1) / 2, (y0 + y1) / 2, chart, (t0 + t1) / 2, (l0 + l1) / 2)
-        d = t.domain
-        col = self.column(q, q[1] + d.size / 2 - d.size / 1024, level)
-        if col is None or not t.alive[path[:k]].all():
-            return None
-        ch = path[:k] + [i for i in col if i != last]
-        return ch if _chain_holds(t, (path[0], ch), level) else None
-
     def resolved_chain(self, q1: Tuple, level: Rational) -> Optional[Tuple[int, List[int]]]:
         """A chain through leaves already proved free with ``lambda_hi <= level`` (no splitting:
         one graph search), from a leaf holding the lift's end to a Passed leaf, or ``None``."""
@@ -950,7 +919,6 @@ class _Search:
         t = self.tree
         lv = float(level)
         tube_ids: Optional[np.ndarray] = None
-        tried: set = set()
         for _ in range(rounds):
             if self.out_of_slice():
                 return None
@@ -997,10 +965,6 @@ class _Search:
                 if all(good[i] for i in path):
                     return path
                 return None
-            if goal is None and self.drop_columns:
-                ch = self._drop(path, good, level, tried)
-                if ch is not None:
-                    return ch
             before = t.n
             if self.refine(bad, lv, deep=self.chain_deep, tube=self.tube, leak=False) == 0:
                 return None
