@@ -36,7 +36,7 @@ import json
 from json.encoder import encode_basestring_ascii as _enc_str
 from typing import Any, Callable, Dict, Iterator, List, Optional, TextIO, Tuple
 
-__all__ = ["Encoder", "Streamed", "RawJSON", "write_json", "dumps"]
+__all__ = ["Encoder", "Streamed", "StreamedText", "RawJSON", "write_json", "dumps"]
 
 _INF = float("inf")
 
@@ -68,6 +68,36 @@ class Streamed(list):
 
     def __repr__(self) -> str:
         return f"Streamed({self._n} items)"
+
+
+class StreamedText(Streamed):
+    """A streamed JSON array whose items are made as JSON text at nesting ``level``, in batches.
+
+    ``batches()`` returns a fresh iterator over lists of item texts (``n`` items in all); each
+    text is what the item encodes to at ``level`` (an item of a top-level value's array at
+    ``level``).  :class:`Encoder` writes each batch as one join, with no per-item work;
+    iterating gives the items as :class:`RawJSON`, so the array placed at another level is
+    still written right (re-encoded).
+
+    Examples
+    --------
+    >>> obj = {"a": StreamedText(3, lambda: iter([["0", "[]"], ['"x"']]), 2)}
+    >>> dumps(obj) == json.dumps({"a": [0, [], "x"]}, indent=2)
+    True
+    """
+
+    def __init__(self, n: int, batches: Callable[[], Iterator[List[str]]], level: int) -> None:
+        super().__init__(n, self._items)
+        self.batches, self.level = batches, level
+
+    def _items(self) -> Iterator["RawJSON"]:
+        level = self.level
+        for batch in self.batches():
+            for text in batch:
+                yield RawJSON(text, level)
+
+    def __repr__(self) -> str:
+        return f"StreamedText({len(self)} items at level {self.level})"
 
 
 class RawJSON(str):
@@ -209,6 +239,24 @@ class Encoder:
             yield "".join(out)
 
     def _chunks(self, o: Any, level: int, out: List[str], size: int) -> Iterator[str]:
+        if type(o) is StreamedText and o.level == level + 1 and o:
+            # Items already text at their level: each batch is one join, written at once.
+            ind = self._ind(level + 1)
+            sep = "," + ind
+            out.append("[" + ind)
+            first = True
+            for batch in o.batches():
+                if not batch:
+                    continue
+                if not first:
+                    out.append(sep)
+                first = False
+                out.append(sep.join(batch))
+                text = "".join(out)
+                out.clear()
+                yield text
+            out.append(self._ind(level) + "]")
+            return
         if isinstance(o, Streamed) or ((type(o) is dict or type(o) is list) and _has_streamed(o)):
             t = dict if type(o) is dict else list
             if t is dict and any(type(k) is not str for k in o):

@@ -15,7 +15,7 @@ Every command's report starts with :func:`report_header`: ``"format":
 from __future__ import annotations
 
 import math
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, Iterator, List, Optional
 
 from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
@@ -27,7 +27,7 @@ from ..numbers._json import JSON_DIGITS
 from ..numbers.doubles import double_above, double_below, to_double
 from json.encoder import encode_basestring_ascii as _enc_str
 
-from .jsonout import REPORT_FORMAT, Encoder, RawJSON, Streamed
+from .jsonout import REPORT_FORMAT, Encoder, RawJSON, Streamed, StreamedText
 
 _MPQ = type(Rational(0))
 _ZERO = Rational(0)
@@ -240,25 +240,6 @@ class _Memo:
             t = self.texts[key] = _rational_text(x, self.enc._ind(level + 1), self.enc._ind(level))
         return t
 
-    def ref_num_text(self, table, ref: int, level: int) -> str:
-        """:meth:`num_text` of a piece table's number reference (converted once per reference)."""
-        key = (ref, level)
-        t = self.ref_texts.get(key)
-        if t is None:
-            if len(self.ref_texts) >= self.enc.limit:
-                self.ref_texts.clear()
-            t = self.ref_texts[key] = self.num_text(table.number(ref), level)
-        return t
-
-    def ref_contact_text(self, table, finger: int, polygon, edge: int, ref: int, level: int) -> str:
-        key = (finger, edge, ref, level)
-        t = self.ref_contacts.get(key)
-        if t is None:
-            if len(self.ref_contacts) >= self.enc.limit:
-                self.ref_contacts.clear()
-            t = self.ref_contacts[key] = self.contact_text(polygon, edge, table.number(ref), level)
-        return t
-
     def contact_text(self, polygon, edge: int, u: Any, level: int) -> str:
         """The text of ``contact_json(polygon, edge, u)`` at nesting ``level`` (a rational ``u``'s
         formatted directly: the contact, its ``u`` and its arclength, without a dict)."""
@@ -279,44 +260,41 @@ class _Memo:
             text += f',{i1}"vertex": {e}'
         return text + i0 + "}"
 
-    def encoded_text(self, table, item, P, level: int):
-        """The JSON text of one item of :meth:`PieceTable.encoded` (numbers by reference)."""
-        if not isinstance(item, tuple):
-            return self.stance_text(item, P, level)
-        kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
-        enc = self.enc
-        i0, i1, i2, i3 = (enc._ind(level + k) for k in (0, 1, 2, 3))
-        feats = (f'[{i2}[{i3}{_enc_str(k1)},{i3}{x1}{i2}],{i2}[{i3}{_enc_str(k2)},{i3}{x2}{i2}]{i1}]')
-        c = self.ref_contact_text
-        fr = (f'{{{i2}"finger1": {c(table, 0, P[0], x1, s1, level + 2)},'
-              f'{i2}"finger2": {c(table, 1, P[1], x2, s2, level + 2)}{i1}}}')
-        if e1 == s1 and e2 == s2:
-            to = fr  # a point piece: the same contacts
-        else:
-            to = (f'{{{i2}"finger1": {c(table, 0, P[0], x1, e1, level + 2)},'
-                  f'{i2}"finger2": {c(table, 1, P[1], x2, e2, level + 2)}{i1}}}')
-        if mult:
-            nums = ("," + i2).join([self.ref_num_text(table, r, level + 2) for r in mult])
-            return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
-                           f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)},'
-                           f'{i1}"multipliers": [{i2}{nums}{i1}]{i0}}}', level)
-        return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
-                       f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)}{i0}}}', level)
-
-    def table_texts(self, table, P, level: int):
+    def table_batches(self, table, P, level: int, batch: int = 256) -> Iterator[List[str]]:
         """The JSON texts of a :class:`~exactgrasp.statics.pieces.PieceTable`'s stances at nesting
-        ``level``, in order: :meth:`encoded_text` of each item, with the loop's lookups hoisted
-        (a large layout writes hundreds of thousands of them)."""
+        ``level``, in order, in lists of about ``batch`` (what :class:`~exactgrasp.io.jsonout.StreamedText`
+        writes joined).
+
+        Each distinct number reference and each distinct contact is formatted once (a piece shares
+        its ends' contacts with its neighbours and its multipliers with its mirror image), equal
+        numbers under different references once too; a stance is one string made of those texts
+        and its own fixed keys.  The caches are bounded by the encoder's ``limit``.
+        """
         ind = self.enc._ind
         i0, i1, i2, i3 = ind(level), ind(level + 1), ind(level + 2), ind(level + 3)
-        sep2, lv2 = "," + i2, level + 2
+        lv2 = level + 2
         number = table.number
-        contact_text, num_text = self.contact_text, self.num_text
-        limit = self.enc.limit
-        P0, P1 = P
-        contacts: Dict[Any, str] = {}
-        nums: Dict[int, str] = {}
+        contact_text, limit = self.contact_text, self.enc.limit
+        # A stance's fixed text between the parts that vary.
+        h1 = "{" + i1 + '"kind": '
+        h2 = "," + i1 + '"features": [' + i2 + "[" + i3
+        h3 = "," + i3
+        h4 = i2 + "]," + i2 + "[" + i3
+        h5 = i2 + "]" + i1 + "]," + i1 + '"from": {' + i2 + '"finger1": '
+        h6 = "," + i2 + '"finger2": '
+        h7 = i1 + "}," + i1 + '"to": {' + i2 + '"finger1": '
+        h8 = i1 + "}," + i1 + '"stability": '
+        m1 = "," + i1 + '"multipliers": [' + i2
+        m2 = i1 + "]"
+        sep2 = "," + i2
+        close = i0 + "}"
         strs: Dict[str, str] = {}
+        nums: Dict[int, str] = {}        # reference -> text at level + 2
+        values: Dict[Any, str] = {}      # value -> the same text (equal numbers, other references)
+        # Per finger: r * M + edge -> contact text at level + 2; one table when both fingers touch
+        # the same polygon (point fingers), as a piece's mirror image has its contacts swapped.
+        contacts = ({}, {}) if P[0] is not P[1] else (({},) * 2)
+        M = max(P[0].n, P[1].n) + 1      # an edge index is below M: the key is unique per (edge, r)
 
         def sx(k: str) -> str:
             t = strs.get(k)
@@ -324,45 +302,52 @@ class _Memo:
                 t = strs[k] = _enc_str(k)
             return t
 
-        def contact(P, key, x: int, r: int) -> str:
-            t = contacts.get(key)
-            if t is None:
-                if len(contacts) >= limit:
-                    contacts.clear()
-                t = contacts[key] = contact_text(P, x, number(r), lv2)
-            return t
-
-        def c1(x: int, r: int) -> str:
-            return contact(P0, (x, r), x, r)
-
-        def c2(x: int, r: int) -> str:
-            # Finger 2's edges keyed apart from finger 1's (the polygons may differ).
-            return contact(P1, (-1 - x, r), x, r)
-
         def nt(r: int) -> str:
             t = nums.get(r)
             if t is None:
                 if len(nums) >= limit:
                     nums.clear()
-                t = nums[r] = num_text(number(r), lv2)
+                    values.clear()
+                x = number(r)
+                if type(x) is _MPQ:
+                    t = values.get(x)
+                    if t is None:
+                        t = values[x] = _rational_text(x, i3, i2)
+                else:
+                    t = self.num_text(x, lv2)
+                nums[r] = t
             return t
 
+        def ct(finger: int, x: int, r: int) -> str:
+            cache = contacts[finger]
+            if len(cache) >= limit:
+                cache.clear()
+            t = cache[r * M + x] = contact_text(P[finger], x, number(r), lv2)
+            return t
+
+        c1, c2 = contacts[0].get, contacts[1].get
+        out: List[str] = []
+        append = out.append
         for item in table.encoded():
-            if not isinstance(item, tuple):
-                yield self.stance_text(item, P, level)
-                continue
-            kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
-            fr = f'{{{i2}"finger1": {c1(x1, s1)},{i2}"finger2": {c2(x2, s2)}{i1}}}'
-            if e1 == s1 and e2 == s2:
-                to = fr  # a point piece: the same contacts
+            if type(item) is not tuple:
+                t = self.stance_text(item, P, level)
+                append(t if type(t) is RawJSON else self.enc.text(t, level))
             else:
-                to = f'{{{i2}"finger1": {c1(x1, e1)},{i2}"finger2": {c2(x2, e2)}{i1}}}'
-            head = (f'{{{i1}"kind": {sx(kind)},{i1}"features": [{i2}[{i3}{sx(k1)},{i3}{x1}{i2}],{i2}[{i3}{sx(k2)},'
-                    f'{i3}{x2}{i2}]{i1}],{i1}"from": {fr},{i1}"to": {to},{i1}"stability": {sx(stab)}')
-            if mult:
-                yield RawJSON(f'{head},{i1}"multipliers": [{i2}{sep2.join([nt(r) for r in mult])}{i1}]{i0}}}', level)
-            else:
-                yield RawJSON(head + i0 + "}", level)
+                kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
+                a = c1(s1 * M + x1) or ct(0, x1, s1)
+                b = c2(s2 * M + x2) or ct(1, x2, s2)
+                c = a if e1 == s1 else (c1(e1 * M + x1) or ct(0, x1, e1))
+                d = b if e2 == s2 else (c2(e2 * M + x2) or ct(1, x2, e2))
+                mt = (m1 + sep2.join([nums.get(r) or nt(r) for r in mult]) + m2) if mult else ""
+                append(f"{h1}{strs.get(kind) or sx(kind)}{h2}{strs.get(k1) or sx(k1)}{h3}{x1}{h4}"
+                       f"{strs.get(k2) or sx(k2)}{h3}{x2}{h5}{a}{h6}{b}{h7}{c}{h6}{d}{h8}"
+                       f"{strs.get(stab) or sx(stab)}{mt}{close}")
+            if len(out) >= batch:
+                yield out
+                out = []
+                append = out.append
+        if out:
+            yield out
 
     def stance_text(self, p, P, level: int):
         """A layout stance as JSON text at nesting ``level`` (what ``_stance_json`` encodes to).
@@ -396,7 +381,8 @@ def _rational_text(q, ind: str, ind_close: str) -> str:
     except OverflowError:
         f = "null"
     # gmpy2 writes an mpq as "p/q" ("p" for an integer): rational_to_text's form.
-    return f'{{{ind}"exact": "{q}",{ind}"decimal": "{_decimal(q, JSON_DIGITS)}",{ind}"float": {f}{ind_close}}}'
+    return ("{" + ind + '"exact": "' + str(q) + '",' + ind + '"decimal": "' + _decimal(q, JSON_DIGITS)
+            + '",' + ind + '"float": ' + f + ind_close + "}")
 
 
 _P10 = [gmpy2.mpz(10) ** i for i in range(64)]
@@ -487,7 +473,7 @@ def layout_json(L, grasp=None, encoder: Optional[Encoder] = None, lazy: bool = F
         memo = _Memo(encoder)
         # The report's stances sit at nesting level 2 ({"stances": [...]}).
         if hasattr(pieces, "encoded"):  # a compact PieceTable: numbers converted once per reference
-            stances: Any = Streamed(len(pieces), lambda: memo.table_texts(pieces, P, 2))
+            stances: Any = StreamedText(len(pieces), lambda: memo.table_batches(pieces, P, 2), 2)
         else:
             stances = Streamed(len(pieces), lambda: (memo.stance_text(p, P, 2) for p in pieces))
     elif lazy:
