@@ -273,7 +273,8 @@ class _Memo:
         ind = self.enc._ind
         i0, i1, i2, i3 = ind(level), ind(level + 1), ind(level + 2), ind(level + 3)
         lv2 = level + 2
-        number = table.number
+        number, raw = table.number, getattr(table, "raw", None)
+        from_binary = gmpy2.from_binary
         contact_text, limit = self.contact_text, self.enc.limit
         # A stance's fixed text between the parts that vary.
         h1 = "{" + i1 + '"kind": '
@@ -290,7 +291,7 @@ class _Memo:
         close = i0 + "}"
         strs: Dict[str, str] = {}
         nums: Dict[int, str] = {}        # reference -> text at level + 2
-        values: Dict[Any, str] = {}      # value -> the same text (equal numbers, other references)
+        values: Dict[bytes, str] = {}    # stored bytes -> the same text (equal numbers, other references)
         # Per finger: r * M + edge -> contact text at level + 2; one table when both fingers touch
         # the same polygon (point fingers), as a piece's mirror image has its contacts swapped.
         contacts = ({}, {}) if P[0] is not P[1] else (({},) * 2)
@@ -308,13 +309,13 @@ class _Memo:
                 if len(nums) >= limit:
                     nums.clear()
                     values.clear()
-                x = number(r)
-                if type(x) is _MPQ:
-                    t = values.get(x)
+                b = raw(r) if raw is not None else None
+                if b is not None:  # a rational in the table's buffer: decoded only when new
+                    t = values.get(b)
                     if t is None:
-                        t = values[x] = _rational_text(x, i3, i2)
+                        t = values[b] = _rational_text(from_binary(b), i3, i2)
                 else:
-                    t = self.num_text(x, lv2)
+                    t = self.num_text(number(r), lv2)
                 nums[r] = t
             return t
 
@@ -325,7 +326,7 @@ class _Memo:
             t = cache[r * M + x] = contact_text(P[finger], x, number(r), lv2)
             return t
 
-        c1, c2 = contacts[0].get, contacts[1].get
+        c1, c2, nget = contacts[0].get, contacts[1].get, nums.get
         out: List[str] = []
         append = out.append
         for item in table.encoded():
@@ -338,7 +339,13 @@ class _Memo:
                 b = c2(s2 * M + x2) or ct(1, x2, s2)
                 c = a if e1 == s1 else (c1(e1 * M + x1) or ct(0, x1, e1))
                 d = b if e2 == s2 else (c2(e2 * M + x2) or ct(1, x2, e2))
-                mt = (m1 + sep2.join([nums.get(r) or nt(r) for r in mult]) + m2) if mult else ""
+                if mult:
+                    texts = [*map(nget, mult)]
+                    if None in texts:
+                        texts = [nget(r) or nt(r) for r in mult]
+                    mt = m1 + sep2.join(texts) + m2
+                else:
+                    mt = ""
                 append(f"{h1}{strs.get(kind) or sx(kind)}{h2}{strs.get(k1) or sx(k1)}{h3}{x1}{h4}"
                        f"{strs.get(k2) or sx(k2)}{h3}{x2}{h5}{a}{h6}{b}{h7}{c}{h6}{d}{h8}"
                        f"{strs.get(stab) or sx(stab)}{mt}{close}")
@@ -377,11 +384,12 @@ class _Memo:
 def _rational_text(q, ind: str, ind_close: str) -> str:
     """``num(q)`` of a rational as JSON text (``ind``: the indentation of its keys)."""
     try:
-        f = float.__repr__(float(q))
+        x = float(q)
+        f = float.__repr__(x)
     except OverflowError:
-        f = "null"
+        x, f = None, "null"
     # gmpy2 writes an mpq as "p/q" ("p" for an integer): rational_to_text's form.
-    return ("{" + ind + '"exact": "' + str(q) + '",' + ind + '"decimal": "' + _decimal(q, JSON_DIGITS)
+    return ("{" + ind + '"exact": "' + str(q) + '",' + ind + '"decimal": "' + _decimal(q, JSON_DIGITS, x)
             + '",' + ind + '"float": ' + f + ind_close + "}")
 
 
@@ -389,39 +397,67 @@ _P10 = [gmpy2.mpz(10) ** i for i in range(64)]
 
 
 def _pow10(e: int):
-    return _P10[e] if e < len(_P10) else gmpy2.mpz(10) ** e
+    return _P10[e] if 0 <= e < len(_P10) else gmpy2.mpz(10) ** e
 
 
-def _decimal(q, digits: int) -> str:
-    """``to_decimal(q, digits)`` for a rational, in gmpy2 integers (the same rounding, half to even)."""
-    num, den = q.numerator, q.denominator
-    if not num:
+def _decimal(q, digits: int, approx: Optional[float] = None) -> str:
+    """``to_decimal(q, digits)`` for a rational, in gmpy2 integers (the same rounding, half to even).
+
+    The decimal exponent ``e = floor(log10 |q|)`` is guessed -- from ``approx`` (``float(q)``,
+    when the caller has it) or from the digit counts -- and made exact by the one division
+    the rounding needs anyway: with ``shift = digits - 1 - e``, ``floor(|q| 10^shift)`` has
+    exactly ``digits`` digits if and only if ``10^e <= |q| < 10^(e+1)``; a wrong guess moves
+    ``e`` one step towards it.  (Inline: a layout writes hundreds of thousands of these.)
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> _decimal(Rational(2, 3), 5), _decimal(Rational(-1, 8), 2), _decimal(Rational(999995, 10**6), 5)
+    ('0.66667', '-0.12', '1.0000')
+    """
+    a = q.numerator
+    if not a:
         return "0"
-    if num < 0:
-        sign, a = -1, -num
+    den = q.denominator
+    if a < 0:
+        sign, a = -1, -a
+        if approx is not None:
+            approx = -approx
     else:
-        sign, a = 1, num
-    # e = floor(log10(a / den)), from the digit counts, corrected by exact comparisons (inline:
-    # a layout writes hundreds of thousands of these).
-    e = gmpy2.num_digits(a, 10) - gmpy2.num_digits(den, 10)
-    while (a >= den * _pow10(e + 1)) if e >= -1 else (a * _pow10(-e - 1) >= den):
-        e += 1
-    while not ((a >= den * _pow10(e)) if e >= 0 else (a * _pow10(-e) >= den)):
-        e -= 1
-    shift = digits - 1 - e
-    if shift >= 0:
-        d = den
-        n, r = gmpy2.f_divmod(a * _pow10(shift), d)
+        sign = 1
+    if approx is not None and 1e-300 < approx < 1e300:
+        e = math.floor(math.log10(approx))
     else:
-        d = den * _pow10(-shift)
-        n, r = gmpy2.f_divmod(a, d)
+        e = gmpy2.num_digits(a, 10) - gmpy2.num_digits(den, 10)
+    if digits < len(_P10):
+        top, low = _P10[digits], _P10[digits - 1]
+    else:
+        top, low = _pow10(digits), _pow10(digits - 1)
+    while True:
+        shift = digits - 1 - e
+        if shift >= 0:
+            d = den
+            n, r = gmpy2.f_divmod(a * (_P10[shift] if shift < 64 else _pow10(shift)), d)
+        else:
+            d = den * _pow10(-shift)
+            n, r = gmpy2.f_divmod(a, d)
+        if n >= top:
+            e += 1
+        elif n < low:
+            e -= 1
+        else:
+            break
     t = r + r
     if t > d or (t == d and n & 1):
         n += 1
-        if n == _pow10(digits):
-            n //= 10
+        if n == top:
+            n = low
             e += 1
-    return format_decimal(sign, str(n), e)
+    text = str(n)
+    if 0 <= e < digits - 1:
+        # format_decimal's positional case, inline.
+        return ("-" if sign < 0 else "") + text[:e + 1] + "." + text[e + 1:]
+    return format_decimal(sign, text, e)
 
 
 def _rational_piece(p) -> bool:

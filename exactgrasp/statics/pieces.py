@@ -27,7 +27,7 @@ from __future__ import annotations
 from array import array
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Dict, Iterator, List, Tuple
+from typing import Any, Dict, Iterator, List, Optional, Tuple
 
 import gmpy2
 
@@ -237,6 +237,16 @@ class PieceTable(Sequence):
     def number(self, ref: int) -> Any:
         """The number stored under reference ``ref`` (see :meth:`encoded`)."""
         return self._num(ref)
+
+    def raw(self, ref: int) -> Optional[bytes]:
+        """The stored bytes of the rational under reference ``ref`` (``gmpy2.to_binary`` of it:
+        equal bytes are equal numbers, so a writer can recognise a number it has formatted
+        before without decoding it), or ``None`` for a reference outside the byte buffer (the
+        rationals 0 and 1 and numbers kept as objects: :meth:`number` gives those)."""
+        if ref < 2:
+            return None
+        at = self._pool_at
+        return bytes(self._pool[at[ref - 2]:at[ref - 1]])
 
     def encoded(self) -> Iterator[Any]:
         """The pieces in order without rebuilding them, for writers that convert numbers once.
