@@ -70,3 +70,24 @@ def test_raw_text_is_verbatim_at_its_level_and_re_encoded_elsewhere():
     raw = RawJSON(dumps([inner]).replace("\n", "\n  "), 1)  # the text of [inner] at level 1
     assert dumps({"x": raw}) == json.dumps({"x": [inner]}, indent=2)
     assert dumps([[raw]]) == json.dumps([[[inner]]], indent=2)  # level 2: parsed and encoded again
+
+
+@given(st.lists(st.lists(_json, max_size=5), max_size=6), st.integers(0, 3))
+@example([[1, [2]], [], [{"a": []}]], 2)
+@example([[1, [2]], [], [{"a": []}]], 1)
+def test_streamed_text_batches_are_the_items_text(batches, level):
+    """Items given as their text at their level, in batches (some empty), write as the items would;
+    the array placed one level deeper than its texts is re-encoded, not copied."""
+    from exactgrasp.io.jsonout import StreamedText
+
+    items = [it for b in batches for it in b]
+    ind = "\n" + "  " * level
+
+    def texts():
+        return iter([[json.dumps(it, indent=2).replace("\n", ind) for it in b] for b in batches])
+
+    arr = StreamedText(len(items), texts, level)
+    # Top level: items at level 1; a value of a top-level dict: items at level 2.
+    assert dumps(arr) == json.dumps(items, indent=2)
+    assert dumps({"x": arr, "y": [arr]}) == json.dumps({"x": items, "y": [items]}, indent=2)
+    assert list(arr) == [RawJSON(t, level) for b in texts() for t in b]

@@ -58,3 +58,36 @@ def test_far_smaller_than_objects(bench_scene):
     L = layout(load_scene(bench_scene("star-generic-32")))
     assert isinstance(L.pieces, PieceTable)
     assert L.pieces.nbytes() < 200 * len(L.pieces)
+
+
+@settings(max_examples=20)
+@given(scenes(st.one_of(any_polygons(), polygons_with_horizontal_edges())))
+def test_raw_bytes_name_the_numbers(data):
+    """A reference's stored bytes decode to its number, and equal bytes are equal numbers (a
+    writer keys the numbers it has formatted by them); references outside the buffer have none."""
+    import gmpy2
+
+    t = PieceTable(layout(load_scene(data)).pieces)
+    refs = {r for item in t.encoded() if isinstance(item, tuple) for r in item[3] + item[4]}
+    by_bytes = {}
+    for r in refs:
+        b = t.raw(r)
+        if r < 2:  # 0 and 1, or an object
+            assert b is None and (r < 0 or t.number(r) == r)
+            continue
+        assert b is not None and gmpy2.from_binary(b) == t.number(r)
+        assert by_bytes.setdefault(b, t.number(r)) == t.number(r)
+    assert len({t.number(r) for r in refs if r >= 2}) == len(by_bytes)
+
+
+def test_raw_bytes_of_objects_and_of_zero_and_one():
+    import gmpy2
+
+    t = PieceTable()
+    p = StancePiece(StanceKind.EDGE_EDGE, (("edge", 0), ("edge", 1)), ((0, Q(0)), (1, Q(1, 2))),
+                    ((0, Quadratic(Q(1, 3), Q(1, 5), 2)), (1, Q(1))), Stability.UNSTABLE, (Q(1), Q(3, 4)))
+    t.append(p)
+    (_, _, _, (s1, s2, e1, e2), mult), = t.encoded()
+    assert (t.raw(s1), t.raw(e2), t.raw(mult[0])) == (None, None, None)  # 0, 1, 1
+    assert t.raw(e1) is None and t.number(e1) == Quadratic(Q(1, 3), Q(1, 5), 2)  # an object
+    assert gmpy2.from_binary(t.raw(s2)) == Q(1, 2) and gmpy2.from_binary(t.raw(mult[1])) == Q(3, 4)

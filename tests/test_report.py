@@ -7,7 +7,7 @@ import os
 import sys
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from exactgrasp import layout, load_scene
 from exactgrasp.api import grasp_status, problem_of
@@ -111,3 +111,71 @@ def test_fast_decimal_is_to_decimal():
     for q in qs:
         assert _decimal(q, 30) == to_decimal(q, 30)
         assert str(q) == __import__("exactgrasp.numbers", fromlist=["rational_to_text"]).rational_to_text(q)
+
+
+_q = st.builds(lambda a, b: __import__("gmpy2").mpq(a, b), st.integers(-10 ** 60, 10 ** 60),
+               st.integers(1, 10 ** 60))
+
+
+def _mpq(a, b=1):
+    import gmpy2
+
+    return gmpy2.mpq(a, b)
+
+
+@settings(max_examples=400)
+@given(_q, st.sampled_from([1, 2, 5, 17, 30, 45, 70]), st.sampled_from([None, 1.0, 10.0, 0.1, 1e5]))
+@example(_mpq(999995, 10 ** 6), 5, 1.0)        # rounds up into a new leading digit: 1.0000
+@example(_mpq(25, 100), 1, 1.0)                # a tie: half to even, 0.2
+@example(_mpq(35, 100), 1, 1.0)                # a tie: half to even, 0.4
+@example(_mpq(10 ** 40 + 1, 10 ** 40), 30, 1.0)  # just above a power of ten (the double is 1.0)
+@example(_mpq(10 ** 40 - 1, 10 ** 40), 30, 1.0)  # just below it (the double is 1.0 too)
+@example(_mpq(10 ** 400, 3), 30, 1.0)          # beyond the doubles: the digit counts guess
+@example(_mpq(-1, 10 ** 330), 30, 1.0)         # below the normal doubles
+@example(_mpq(0), 30, 1.0)
+def test_decimal_is_to_decimal_whatever_the_exponent_guess(q, digits, scale):
+    """``_decimal`` fixes its exponent guess exactly: a good guess (``float(q)``), one or five
+    decades off, or none at all give ``to_decimal``'s digits."""
+    from exactgrasp.io.report import _decimal
+    from exactgrasp.numbers import to_decimal
+
+    try:
+        approx = None if scale is None else float(q) * scale
+    except OverflowError:
+        approx = None
+    assert _decimal(q, digits, approx) == to_decimal(q, digits)
+
+
+TWO_DISCS = os.path.join(os.path.dirname(__file__), "data", "reports", "rectangle-two-discs.json")
+
+
+@pytest.mark.parametrize("mode", ["auto", "exact", "float"])
+@pytest.mark.parametrize("path", [TWO_DISCS, os.path.join(EX, "cup.json")])
+def test_layout_writer_on_one_and_on_two_finger_polygons(path, mode):
+    """Both fingers on one polygon share the contact texts; discs of two radii give two polygons,
+    whose contacts must not be mixed up."""
+    L = layout(load_scene(path), mode=mode)
+    assert (L.polygons[0] is L.polygons[1]) == (path != TWO_DISCS)
+    assert _streamed_text(L) == json.dumps(layout_json(L), indent=2)
+
+
+@pytest.fixture(scope="module")
+def two_discs_layout():
+    L = layout(load_scene(TWO_DISCS))
+    return L, json.dumps(layout_json(L), indent=2)
+
+
+@pytest.mark.parametrize("limit", [1, 5, 200_000])
+@pytest.mark.parametrize("batch", [1, 7, 256])
+def test_layout_writer_caches_and_batches_do_not_change_the_text(two_discs_layout, limit, batch):
+    """The writer's bounded caches (cleared when full) and its batches give the plain report's text."""
+    from exactgrasp.io.jsonout import StreamedText
+    from exactgrasp.io.report import _Memo
+
+    L, plain = two_discs_layout
+    enc = Encoder(limit=limit)
+    memo = _Memo(enc)
+    out = layout_json(L)
+    out["stances"] = StreamedText(len(L.pieces), lambda: memo.table_batches(L.pieces, L.polygons, 2, batch), 2)
+    assert dumps(out, enc) == plain
+    assert dumps(out, enc) == plain  # a second pass over the same writer

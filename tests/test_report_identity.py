@@ -9,6 +9,7 @@ mode (a contact's text is formatted without its dict there).
 from __future__ import annotations
 
 import gzip
+import hashlib
 import json
 import re
 from pathlib import Path
@@ -63,3 +64,25 @@ def test_streamed_layout_text_is_the_plain_dumps(scene, mode):
     enc = Encoder()
     streamed = dumps(layout_json(L, encoder=enc), enc)
     assert streamed == json.dumps(layout_json(L), indent=2)
+
+
+#: name -> {"bytes", "sha256"} of main's layout reports (4fa3292, before the batched writer):
+#: every example and the 32-edge benchmark parts in three modes, the 128-edge ones in auto.
+DIGESTS = json.loads((DATA / "layout-digests.json").read_text())["reports"]
+
+
+def _layout_case(name):
+    scene, mode = name.split("/")
+    path = EX / f"{scene}.json" if (EX / f"{scene}.json").exists() else DATA / f"{scene}.json"
+    marks = [pytest.mark.slow] if scene.endswith("-128") else []
+    return pytest.param(name, path, mode, marks=marks, id=name)
+
+
+@pytest.mark.parametrize("name,path,mode", [_layout_case(n) for n in sorted(DIGESTS)])
+def test_layout_report_has_main_s_digest(capsys, name, path, mode):
+    """The batched layout writer writes main's bytes, on parts with hundreds (32 edges) and, in the
+    slow run, thousands of stances (128 edges: 1 200 - 11 328)."""
+    assert main(["layout", str(path), "--mode", mode, "--json"]) == 0
+    text = _unversioned(capsys.readouterr().out).encode()
+    want = DIGESTS[name]
+    assert (len(text), hashlib.sha256(text).hexdigest()) == (want["bytes"], want["sha256"])
