@@ -240,22 +240,22 @@ class Encoder:
 
     def _chunks(self, o: Any, level: int, out: List[str], size: int) -> Iterator[str]:
         if type(o) is StreamedText and o.level == level + 1 and o:
-            # Items already text at their level: each batch is one join, written at once.
+            # Items already text at their level: each batch is one join, written as it is (the
+            # text before it goes out first, not copied into it).
             ind = self._ind(level + 1)
             sep = "," + ind
             out.append("[" + ind)
-            first = True
+            wrote = False
             for batch in o.batches():
                 if not batch:
                     continue
-                if not first:
-                    out.append(sep)
-                first = False
-                out.append(sep.join(batch))
-                text = "".join(out)
+                yield "".join(out)
                 out.clear()
-                yield text
-            out.append(self._ind(level) + "]")
+                yield sep.join(batch)
+                out.append(sep)
+                wrote = True
+            # The separator after the last batch closes the array (or no item came: empty).
+            out[-1] = self._ind(level) + "]" if wrote else "[]"
             return
         if isinstance(o, Streamed) or ((type(o) is dict or type(o) is list) and _has_streamed(o)):
             t = dict if type(o) is dict else list

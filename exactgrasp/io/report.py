@@ -389,8 +389,8 @@ def _rational_text(q, ind: str, ind_close: str) -> str:
     except OverflowError:
         x, f = None, "null"
     # gmpy2 writes an mpq as "p/q" ("p" for an integer): rational_to_text's form.
-    return ("{" + ind + '"exact": "' + str(q) + '",' + ind + '"decimal": "' + _decimal(q, JSON_DIGITS, x)
-            + '",' + ind + '"float": ' + f + ind_close + "}")
+    e, d = str(q), _decimal(q, JSON_DIGITS, x)
+    return f'{{{ind}"exact": "{e}",{ind}"decimal": "{d}",{ind}"float": {f}{ind_close}}}'
 
 
 _P10 = [gmpy2.mpz(10) ** i for i in range(64)]
