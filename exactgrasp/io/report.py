@@ -194,8 +194,6 @@ class _Memo:
         self.nums: Dict[Any, Dict[str, Any]] = {}
         self.contacts: Dict[Any, Dict[str, Any]] = {}
         self.texts: Dict[Any, str] = {}
-        self.ref_texts: Dict[Any, str] = {}
-        self.ref_contacts: Dict[Any, str] = {}
 
     def num(self, x: Any) -> Dict[str, Any]:
         if type(x) is not _MPQ:
@@ -292,10 +290,10 @@ class _Memo:
         strs: Dict[str, str] = {}
         nums: Dict[int, str] = {}        # reference -> text at level + 2
         values: Dict[bytes, str] = {}    # stored bytes -> the same text (equal numbers, other references)
-        # Per finger: r * M + edge -> contact text at level + 2; one table when both fingers touch
-        # the same polygon (point fingers), as a piece's mirror image has its contacts swapped.
+        # Per finger: (r << 32) + edge -> contact text at level + 2 (the table's edges are 32-bit:
+        # one key per edge and reference); one table when both fingers touch the same polygon
+        # (point fingers), as a piece's mirror image has its contacts swapped.
         contacts = ({}, {}) if P[0] is not P[1] else (({},) * 2)
-        M = max(P[0].n, P[1].n) + 1      # an edge index is below M: the key is unique per (edge, r)
 
         def sx(k: str) -> str:
             t = strs.get(k)
@@ -323,7 +321,7 @@ class _Memo:
             cache = contacts[finger]
             if len(cache) >= limit:
                 cache.clear()
-            t = cache[r * M + x] = contact_text(P[finger], x, number(r), lv2)
+            t = cache[(r << 32) + x] = contact_text(P[finger], x, number(r), lv2)
             return t
 
         c1, c2, nget = contacts[0].get, contacts[1].get, nums.get
@@ -335,10 +333,10 @@ class _Memo:
                 append(t if type(t) is RawJSON else self.enc.text(t, level))
             else:
                 kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
-                a = c1(s1 * M + x1) or ct(0, x1, s1)
-                b = c2(s2 * M + x2) or ct(1, x2, s2)
-                c = a if e1 == s1 else (c1(e1 * M + x1) or ct(0, x1, e1))
-                d = b if e2 == s2 else (c2(e2 * M + x2) or ct(1, x2, e2))
+                a = c1((s1 << 32) + x1) or ct(0, x1, s1)
+                b = c2((s2 << 32) + x2) or ct(1, x2, s2)
+                c = a if e1 == s1 else (c1((e1 << 32) + x1) or ct(0, x1, e1))
+                d = b if e2 == s2 else (c2((e2 << 32) + x2) or ct(1, x2, e2))
                 if mult:
                     texts = [*map(nget, mult)]
                     if None in texts:
@@ -407,7 +405,8 @@ def _decimal(q, digits: int, approx: Optional[float] = None) -> str:
     when the caller has it) or from the digit counts -- and made exact by the one division
     the rounding needs anyway: with ``shift = digits - 1 - e``, ``floor(|q| 10^shift)`` has
     exactly ``digits`` digits if and only if ``10^e <= |q| < 10^(e+1)``; a wrong guess moves
-    ``e`` one step towards it.  (Inline: a layout writes hundreds of thousands of these.)
+    ``e`` one step towards it.  The double only chooses where that exact search starts; the
+    digits are decided by integers.  (Inline: a layout writes hundreds of thousands of these.)
 
     Examples
     --------

@@ -242,7 +242,18 @@ class PieceTable(Sequence):
         """The stored bytes of the rational under reference ``ref`` (``gmpy2.to_binary`` of it:
         equal bytes are equal numbers, so a writer can recognise a number it has formatted
         before without decoding it), or ``None`` for a reference outside the byte buffer (the
-        rationals 0 and 1 and numbers kept as objects: :meth:`number` gives those)."""
+        rationals 0 and 1 and numbers kept as objects: :meth:`number` gives those).
+
+        Examples
+        --------
+        >>> import gmpy2
+        >>> from exactgrasp.numbers import Rational as Q
+        >>> t = PieceTable([StancePiece(StanceKind.EDGE_EDGE, (("edge", 0), ("edge", 1)), ((0, Q(1, 3)), (1, Q(0))),
+        ...                             ((0, Q(1, 3)), (1, Q(0))), Stability.UNSTABLE, (Q(1, 3), Q(1)))])
+        >>> (_, _, _, (s1, s2, _, _), (m1, m2)), = t.encoded()
+        >>> t.raw(s1) is not None and gmpy2.from_binary(t.raw(s1)) == Q(1, 3), t.raw(s2), t.raw(m2)
+        (True, None, None)
+        """
         if ref < 2:
             return None
         at = self._pool_at
@@ -256,16 +267,14 @@ class PieceTable(Sequence):
         whose numbers are *references*: equal references are equal numbers, and
         :meth:`number` gives the value (references 0 and 1 are the rationals 0 and 1).
         """
-        refs = self._refs
-        for i in range(len(self)):
-            nm = self._nm[i]
-            if nm == _OBJECT or self._nreg[i]:
+        refs, kinds, stabs, feature = self._refs, _KINDS, _STABS, _FEATURE
+        # The columns side by side (a writer walks hundreds of thousands of pieces).
+        columns = zip(self._nm, self._nreg, self._at, self._feat, self._kind, self._stab, self._f1, self._f2)
+        for i, (nm, nreg, at, feat, kind, stab, x1, x2) in enumerate(columns):
+            if nm == _OBJECT or nreg:
                 yield self._piece(i)
                 continue
-            at = self._at[i]
-            feat = self._feat[i]
-            yield (_KINDS[self._kind[i]], _STABS[self._stab[i]],
-                   ((_FEATURE[feat & 1], self._f1[i]), (_FEATURE[feat >> 1], self._f2[i])),
+            yield (kinds[kind], stabs[stab], ((feature[feat & 1], x1), (feature[feat >> 1], x2)),
                    tuple(refs[at:at + 4]), tuple(refs[at + 4:at + 4 + nm]))
 
     def __getitem__(self, i):
