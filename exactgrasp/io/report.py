@@ -258,7 +258,7 @@ class _Memo:
             text += f',{i1}"vertex": {e}'
         return text + i0 + "}"
 
-    def table_batches(self, table, P, level: int, batch: int = 256) -> Iterator[List[str]]:
+    def table_batches(self, table, P, level: int, batch: int = 64) -> Iterator[List[str]]:
         """The JSON texts of a :class:`~exactgrasp.statics.pieces.PieceTable`'s stances at nesting
         ``level``, in order, in lists of about ``batch`` (what :class:`~exactgrasp.io.jsonout.StreamedText`
         writes joined).
@@ -287,19 +287,18 @@ class _Memo:
         m2 = i1 + "]"
         sep2 = "," + i2
         close = i0 + "}"
-        strs: Dict[str, str] = {}
+        # The fixed text around a kind, a feature of either finger and a stability, joined once
+        # per value (the few kinds, stabilities and feature names there are).
+        kinds = _Joined(lambda k: h1 + _enc_str(k) + h2)
+        feats1 = _Joined(lambda k: _enc_str(k) + h3)
+        feats2 = _Joined(lambda k: h4 + _enc_str(k) + h3)
+        stabs = _Joined(lambda k: h8 + _enc_str(k))
         nums: Dict[int, str] = {}        # reference -> text at level + 2
         values: Dict[bytes, str] = {}    # stored bytes -> the same text (equal numbers, other references)
         # Per finger: (r << 32) + edge -> contact text at level + 2 (the table's edges are 32-bit:
         # one key per edge and reference); one table when both fingers touch the same polygon
         # (point fingers), as a piece's mirror image has its contacts swapped.
         contacts = ({}, {}) if P[0] is not P[1] else (({},) * 2)
-
-        def sx(k: str) -> str:
-            t = strs.get(k)
-            if t is None:
-                t = strs[k] = _enc_str(k)
-            return t
 
         def nt(r: int) -> str:
             t = nums.get(r)
@@ -344,9 +343,8 @@ class _Memo:
                     mt = m1 + sep2.join(texts) + m2
                 else:
                     mt = ""
-                append(f"{h1}{strs.get(kind) or sx(kind)}{h2}{strs.get(k1) or sx(k1)}{h3}{x1}{h4}"
-                       f"{strs.get(k2) or sx(k2)}{h3}{x2}{h5}{a}{h6}{b}{h7}{c}{h6}{d}{h8}"
-                       f"{strs.get(stab) or sx(stab)}{mt}{close}")
+                append(f"{kinds[kind]}{feats1[k1]}{x1}{feats2[k2]}{x2}{h5}{a}{h6}{b}{h7}{c}{h6}{d}"
+                       f"{stabs[stab]}{mt}{close}")
             if len(out) >= batch:
                 yield out
                 out = []
@@ -377,6 +375,18 @@ class _Memo:
             nums = ("," + i2).join([self.num_text(x, level + 2) for x in p.multipliers])
             text += f',{i1}"multipliers": [{i2}{nums}{i1}]'
         return RawJSON(text + enc._ind(level) + "}", level)
+
+
+class _Joined(dict):
+    """``make(key)`` for each key, made on first use (``d[key]`` is a plain dict hit after that)."""
+
+    def __init__(self, make) -> None:
+        super().__init__()
+        self._make = make
+
+    def __missing__(self, key):
+        text = self[key] = self._make(key)
+        return text
 
 
 def _rational_text(q, ind: str, ind_close: str) -> str:
