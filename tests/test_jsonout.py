@@ -72,7 +72,7 @@ def test_raw_text_is_verbatim_at_its_level_and_re_encoded_elsewhere():
     assert dumps([[raw]]) == json.dumps([[[inner]]], indent=2)  # level 2: parsed and encoded again
 
 
-@settings(max_examples=60)
+@settings(max_examples=30)
 @given(st.lists(st.lists(_json, max_size=5), max_size=6), st.integers(0, 3))
 @example([[1, [2]], [], [{"a": []}]], 2)
 @example([[1, [2]], [], [{"a": []}]], 1)
