@@ -179,3 +179,12 @@ def test_layout_writer_caches_and_batches_do_not_change_the_text(two_discs_layou
     out["stances"] = StreamedText(len(L.pieces), lambda: memo.table_batches(L.pieces, L.polygons, 2, batch), 2)
     assert dumps(out, enc) == plain
     assert dumps(out, enc) == plain  # a second pass over the same writer
+
+
+def test_a_full_writer_cache_forgets_its_older_half():
+    from exactgrasp.io.report import TABLE_CACHE, _Memo, _forget_older_half
+
+    d = {k: str(k) for k in range(7)}
+    _forget_older_half(d)
+    assert list(d) == [4, 5, 6]
+    assert _Memo(Encoder()).limit == TABLE_CACHE and _Memo(Encoder(limit=3)).limit == 3

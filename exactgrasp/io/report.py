@@ -14,6 +14,7 @@ Every command's report starts with :func:`report_header`: ``"format":
 """
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Any, Dict, Iterator, List, Optional
 
@@ -180,6 +181,10 @@ def grasp_json(g) -> Dict[str, Any]:
     return out
 
 
+#: The most entries each cache of the layout writer holds before it starts afresh (see ``_Memo``).
+TABLE_CACHE = 1 << 16
+
+
 class _Memo:
     """The JSON of repeated rationals and contacts, built once and marked frozen in an encoder.
 
@@ -191,6 +196,10 @@ class _Memo:
 
     def __init__(self, encoder: Encoder) -> None:
         self.enc = encoder
+        # Each cache starts afresh past this many entries: a piece shares its numbers and
+        # contacts with its neighbours, so a small cache keeps the hits, and a 2048-edge layout
+        # (3.6 million stances) is written with tens, not hundreds, of MiB of caches.
+        self.limit = min(encoder.limit, TABLE_CACHE)
         self.nums: Dict[Any, Dict[str, Any]] = {}
         self.contacts: Dict[Any, Dict[str, Any]] = {}
         self.texts: Dict[Any, str] = {}
@@ -200,7 +209,7 @@ class _Memo:
             return num(x)
         d = self.nums.get(x)
         if d is None:
-            if len(self.nums) >= self.enc.limit:
+            if len(self.nums) >= self.limit:
                 self.nums.clear()
             d = self.nums[x] = self.enc.frozen(num(x))
         return d
@@ -211,7 +220,7 @@ class _Memo:
         key = (id(polygon), edge, u)
         d = self.contacts.get(key)
         if d is None:
-            if len(self.contacts) >= self.enc.limit:
+            if len(self.contacts) >= self.limit:
                 self.contacts.clear()
             d = self.contacts[key] = self.enc.frozen(contact_json(polygon, edge, u))
         return d
@@ -221,7 +230,7 @@ class _Memo:
         key = (id(polygon), edge, u, level)
         t = self.texts.get(key)
         if t is None:
-            if len(self.texts) >= self.enc.limit:
+            if len(self.texts) >= self.limit:
                 self.texts.clear()
             t = self.texts[key] = self.contact_text(polygon, edge, u, level)
         return t
@@ -233,7 +242,7 @@ class _Memo:
         key = (x, level)
         t = self.texts.get(key)
         if t is None:
-            if len(self.texts) >= self.enc.limit:
+            if len(self.texts) >= self.limit:
                 self.texts.clear()
             t = self.texts[key] = _rational_text(x, self.enc._ind(level + 1), self.enc._ind(level))
         return t
@@ -266,14 +275,17 @@ class _Memo:
         Each distinct number reference and each distinct contact is formatted once (a piece shares
         its ends' contacts with its neighbours and its multipliers with its mirror image), equal
         numbers under different references once too; a stance is one string made of those texts
-        and its own fixed keys.  The caches are bounded by the encoder's ``limit``.
+        and its own fixed keys.  Each cache holds at most ``self.limit`` entries.
         """
         ind = self.enc._ind
         i0, i1, i2, i3 = ind(level), ind(level + 1), ind(level + 2), ind(level + 3)
         lv2 = level + 2
         number, raw = table.number, getattr(table, "raw", None)
         from_binary = gmpy2.from_binary
-        contact_text, limit = self.contact_text, self.enc.limit
+        # Each cache starts afresh past TABLE_CACHE entries: a piece shares its numbers and contacts
+        # with its neighbours, so a small cache keeps the hits and a 2048-edge layout's text (3.6
+        # million stances) is written with tens, not hundreds, of MiB of caches.
+        contact_text, limit = self.contact_text, self.limit
         # A stance's fixed text between the parts that vary.
         h1 = "{" + i1 + '"kind": '
         h2 = "," + i1 + '"features": [' + i2 + "[" + i3
@@ -304,8 +316,9 @@ class _Memo:
             t = nums.get(r)
             if t is None:
                 if len(nums) >= limit:
-                    nums.clear()
-                    values.clear()
+                    _forget_older_half(nums)
+                if len(values) >= limit:
+                    _forget_older_half(values)
                 b = raw(r) if raw is not None else None
                 if b is not None:  # a rational in the table's buffer: decoded only when new
                     t = values.get(b)
@@ -319,7 +332,7 @@ class _Memo:
         def ct(finger: int, x: int, r: int) -> str:
             cache = contacts[finger]
             if len(cache) >= limit:
-                cache.clear()
+                _forget_older_half(cache)
             t = cache[(r << 32) + x] = contact_text(P[finger], x, number(r), lv2)
             return t
 
@@ -387,6 +400,13 @@ class _Joined(dict):
     def __missing__(self, key):
         text = self[key] = self._make(key)
         return text
+
+
+def _forget_older_half(cache: Dict[Any, Any]) -> None:
+    """Drop the older half of a full cache (a dict keeps insertion order): the layout writer's
+    numbers and contacts are used again by nearby pieces, so the newer half keeps the hits."""
+    for key in list(itertools.islice(cache, (len(cache) + 1) // 2)):
+        del cache[key]
 
 
 def _rational_text(q, ind: str, ind_close: str) -> str:
