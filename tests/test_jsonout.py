@@ -92,3 +92,32 @@ def test_streamed_text_batches_are_the_items_text(batches, level):
     assert dumps(arr) == json.dumps(items, indent=2)
     assert dumps({"x": arr, "y": [arr]}) == json.dumps({"x": items, "y": [items]}, indent=2)
     assert list(arr) == [RawJSON(t, level) for b in texts() for t in b]
+
+
+class _ShortWrites(io.RawIOBase):
+    """An unbuffered binary file that takes at most 1000 bytes per write (a pipe interrupted by
+    a signal mid-write does that)."""
+
+    def __init__(self):
+        self.data = bytearray()
+
+    def writable(self):
+        return True
+
+    def write(self, b):
+        n = min(len(b), 1000)
+        self.data += bytes(b[:n])
+        return n
+
+
+def test_every_byte_is_written_through_an_unbuffered_stream_with_short_writes():
+    """``python -u`` / ``PYTHONUNBUFFERED`` gives a text stream over a raw file; the text layer
+    ignores a short write, so a report piped elsewhere lost parts of its text."""
+    obj = {"stances": Streamed(300, lambda: iter([{"i": i, "s": "x" * 50} for i in range(300)])), "n": [1.5] * 40}
+    raw = _ShortWrites()
+    fh = io.TextIOWrapper(raw, encoding="ascii", write_through=True)
+    fh.write("before ")
+    write_json(obj, fh)
+    fh.write("after")
+    fh.flush()
+    assert raw.data.decode() == "before " + json.dumps(obj, indent=2) + "\nafter"

@@ -32,7 +32,9 @@ from __future__ import annotations
 #: have their own); defined here, beside the writer, so an error report needs no number code.
 REPORT_FORMAT = "exactgrasp-report/1"
 
+import io
 import json
+import select
 from json.encoder import encode_basestring_ascii as _enc_str
 from typing import Any, Callable, Dict, Iterator, List, Optional, TextIO, Tuple
 
@@ -316,7 +318,36 @@ def dumps(o: Any, encoder: Optional[Encoder] = None) -> str:
 
 def write_json(o: Any, fh: TextIO, encoder: Optional[Encoder] = None) -> None:
     """Write ``json.dumps(o, indent=2)`` and a newline to ``fh``, in chunks (streamed arrays
-    item by item, so their items need never be held together)."""
+    item by item, so their items need never be held together).
+
+    Every byte is written even when ``fh`` is a text stream over an *unbuffered* binary file
+    (``python -u``, ``PYTHONUNBUFFERED``): there a large write to a pipe may be cut short by a
+    signal (the command line's budget timer ticks every 50 ms), the text layer drops the rest,
+    and a report piped into another program lost parts of its text.  :func:`_write_all`
+    writes the bytes itself and resumes after a short write.
+    """
+    write = _writer(fh)
     for text in (encoder or Encoder()).chunks(o):
-        fh.write(text)
-    fh.write("\n")
+        write(text)
+    write("\n")
+
+
+def _writer(fh: TextIO) -> Callable[[str], Any]:
+    """``fh.write``, or, when ``fh``'s binary layer is unbuffered, a writer of every byte."""
+    raw = getattr(fh, "buffer", None)
+    if not isinstance(raw, io.RawIOBase):
+        return fh.write  # a buffered layer finishes short writes itself
+    fh.flush()
+    encoding, errors = fh.encoding or "utf-8", fh.errors or "strict"
+    return lambda text: _write_all(raw, text.encode(encoding, errors))
+
+
+def _write_all(raw: Any, data: bytes) -> None:
+    """Write all of ``data`` to an unbuffered binary file, resuming after short writes."""
+    view = memoryview(data)
+    while view:
+        n = raw.write(view)
+        if n is None:  # a non-blocking file that is full: wait until it takes more
+            select.select([], [raw], [])
+            continue
+        view = view[n:]
