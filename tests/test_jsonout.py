@@ -4,7 +4,7 @@ from __future__ import annotations
 import io
 import json
 
-from hypothesis import example, given, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from exactgrasp.io.jsonout import Encoder, RawJSON, Streamed, dumps, write_json
 from exactgrasp.mechanics.kinds import StanceKind
@@ -70,3 +70,54 @@ def test_raw_text_is_verbatim_at_its_level_and_re_encoded_elsewhere():
     raw = RawJSON(dumps([inner]).replace("\n", "\n  "), 1)  # the text of [inner] at level 1
     assert dumps({"x": raw}) == json.dumps({"x": [inner]}, indent=2)
     assert dumps([[raw]]) == json.dumps([[[inner]]], indent=2)  # level 2: parsed and encoded again
+
+
+@settings(max_examples=30)
+@given(st.lists(st.lists(_json, max_size=5), max_size=6), st.integers(0, 3))
+@example([[1, [2]], [], [{"a": []}]], 2)
+@example([[1, [2]], [], [{"a": []}]], 1)
+def test_streamed_text_batches_are_the_items_text(batches, level):
+    """Items given as their text at their level, in batches (some empty), write as the items would;
+    the array placed one level deeper than its texts is re-encoded, not copied."""
+    from exactgrasp.io.jsonout import StreamedText
+
+    items = [it for b in batches for it in b]
+    ind = "\n" + "  " * level
+
+    def texts():
+        return iter([[json.dumps(it, indent=2).replace("\n", ind) for it in b] for b in batches])
+
+    arr = StreamedText(len(items), texts, level)
+    # Top level: items at level 1; a value of a top-level dict: items at level 2.
+    assert dumps(arr) == json.dumps(items, indent=2)
+    assert dumps({"x": arr, "y": [arr]}) == json.dumps({"x": items, "y": [items]}, indent=2)
+    assert list(arr) == [RawJSON(t, level) for b in texts() for t in b]
+
+
+class _ShortWrites(io.RawIOBase):
+    """An unbuffered binary file that takes at most 1000 bytes per write (a pipe interrupted by
+    a signal mid-write does that)."""
+
+    def __init__(self):
+        self.data = bytearray()
+
+    def writable(self):
+        return True
+
+    def write(self, b):
+        n = min(len(b), 1000)
+        self.data += bytes(b[:n])
+        return n
+
+
+def test_every_byte_is_written_through_an_unbuffered_stream_with_short_writes():
+    """``python -u`` / ``PYTHONUNBUFFERED`` gives a text stream over a raw file; the text layer
+    ignores a short write, so a report piped elsewhere lost parts of its text."""
+    obj = {"stances": Streamed(300, lambda: iter([{"i": i, "s": "x" * 50} for i in range(300)])), "n": [1.5] * 40}
+    raw = _ShortWrites()
+    fh = io.TextIOWrapper(raw, encoding="ascii", write_through=True)
+    fh.write("before ")
+    write_json(obj, fh)
+    fh.write("after")
+    fh.flush()
+    assert raw.data.decode() == "before " + json.dumps(obj, indent=2) + "\nafter"

@@ -32,11 +32,13 @@ from __future__ import annotations
 #: have their own); defined here, beside the writer, so an error report needs no number code.
 REPORT_FORMAT = "exactgrasp-report/1"
 
+import io
 import json
+import select
 from json.encoder import encode_basestring_ascii as _enc_str
 from typing import Any, Callable, Dict, Iterator, List, Optional, TextIO, Tuple
 
-__all__ = ["Encoder", "Streamed", "RawJSON", "write_json", "dumps"]
+__all__ = ["Encoder", "Streamed", "StreamedText", "RawJSON", "write_json", "dumps"]
 
 _INF = float("inf")
 
@@ -68,6 +70,36 @@ class Streamed(list):
 
     def __repr__(self) -> str:
         return f"Streamed({self._n} items)"
+
+
+class StreamedText(Streamed):
+    """A streamed JSON array whose items are made as JSON text at nesting ``level``, in batches.
+
+    ``batches()`` returns a fresh iterator over lists of item texts (``n`` items in all); each
+    text is what the item encodes to at ``level`` (an item of a top-level value's array at
+    ``level``).  :class:`Encoder` writes each batch as one join, with no per-item work;
+    iterating gives the items as :class:`RawJSON`, so the array placed at another level is
+    still written right (re-encoded).
+
+    Examples
+    --------
+    >>> obj = {"a": StreamedText(3, lambda: iter([["0", "[]"], ['"x"']]), 2)}
+    >>> dumps(obj) == json.dumps({"a": [0, [], "x"]}, indent=2)
+    True
+    """
+
+    def __init__(self, n: int, batches: Callable[[], Iterator[List[str]]], level: int) -> None:
+        super().__init__(n, self._items)
+        self.batches, self.level = batches, level
+
+    def _items(self) -> Iterator["RawJSON"]:
+        level = self.level
+        for batch in self.batches():
+            for text in batch:
+                yield RawJSON(text, level)
+
+    def __repr__(self) -> str:
+        return f"StreamedText({len(self)} items at level {self.level})"
 
 
 class RawJSON(str):
@@ -209,6 +241,24 @@ class Encoder:
             yield "".join(out)
 
     def _chunks(self, o: Any, level: int, out: List[str], size: int) -> Iterator[str]:
+        if type(o) is StreamedText and o.level == level + 1 and o:
+            # Items already text at their level: each batch is one join, written as it is (the
+            # text before it goes out first, not copied into it).
+            ind = self._ind(level + 1)
+            sep = "," + ind
+            out.append("[" + ind)
+            wrote = False
+            for batch in o.batches():
+                if not batch:
+                    continue
+                yield "".join(out)
+                out.clear()
+                yield sep.join(batch)
+                out.append(sep)
+                wrote = True
+            # The separator after the last batch closes the array (or no item came: empty).
+            out[-1] = self._ind(level) + "]" if wrote else "[]"
+            return
         if isinstance(o, Streamed) or ((type(o) is dict or type(o) is list) and _has_streamed(o)):
             t = dict if type(o) is dict else list
             if t is dict and any(type(k) is not str for k in o):
@@ -268,7 +318,36 @@ def dumps(o: Any, encoder: Optional[Encoder] = None) -> str:
 
 def write_json(o: Any, fh: TextIO, encoder: Optional[Encoder] = None) -> None:
     """Write ``json.dumps(o, indent=2)`` and a newline to ``fh``, in chunks (streamed arrays
-    item by item, so their items need never be held together)."""
+    item by item, so their items need never be held together).
+
+    Every byte is written even when ``fh`` is a text stream over an *unbuffered* binary file
+    (``python -u``, ``PYTHONUNBUFFERED``): there a large write to a pipe may be cut short by a
+    signal (the command line's budget timer ticks every 50 ms), the text layer drops the rest,
+    and a report piped into another program lost parts of its text.  :func:`_write_all`
+    writes the bytes itself and resumes after a short write.
+    """
+    write = _writer(fh)
     for text in (encoder or Encoder()).chunks(o):
-        fh.write(text)
-    fh.write("\n")
+        write(text)
+    write("\n")
+
+
+def _writer(fh: TextIO) -> Callable[[str], Any]:
+    """``fh.write``, or, when ``fh``'s binary layer is unbuffered, a writer of every byte."""
+    raw = getattr(fh, "buffer", None)
+    if not isinstance(raw, io.RawIOBase):
+        return fh.write  # a buffered layer finishes short writes itself
+    fh.flush()
+    encoding, errors = fh.encoding or "utf-8", fh.errors or "strict"
+    return lambda text: _write_all(raw, text.encode(encoding, errors))
+
+
+def _write_all(raw: Any, data: bytes) -> None:
+    """Write all of ``data`` to an unbuffered binary file, resuming after short writes."""
+    view = memoryview(data)
+    while view:
+        n = raw.write(view)
+        if n is None:  # a non-blocking file that is full: wait until it takes more
+            select.select([], [raw], [])
+            continue
+        view = view[n:]

@@ -14,8 +14,9 @@ Every command's report starts with :func:`report_header`: ``"format":
 """
 from __future__ import annotations
 
+import itertools
 import math
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, Iterator, List, Optional
 
 from ..numbers.kernel import to_algebraic
 from ..contact.space import arclength_decimal, perimeter_decimal
@@ -27,7 +28,7 @@ from ..numbers._json import JSON_DIGITS
 from ..numbers.doubles import double_above, double_below, to_double
 from json.encoder import encode_basestring_ascii as _enc_str
 
-from .jsonout import REPORT_FORMAT, Encoder, RawJSON, Streamed
+from .jsonout import REPORT_FORMAT, Encoder, RawJSON, Streamed, StreamedText
 
 _MPQ = type(Rational(0))
 _ZERO = Rational(0)
@@ -180,6 +181,10 @@ def grasp_json(g) -> Dict[str, Any]:
     return out
 
 
+#: The most entries each cache of the layout writer holds before it starts afresh (see ``_Memo``).
+TABLE_CACHE = 1 << 16
+
+
 class _Memo:
     """The JSON of repeated rationals and contacts, built once and marked frozen in an encoder.
 
@@ -191,18 +196,20 @@ class _Memo:
 
     def __init__(self, encoder: Encoder) -> None:
         self.enc = encoder
+        # Each cache starts afresh past this many entries: a piece shares its numbers and
+        # contacts with its neighbours, so a small cache keeps the hits, and a 2048-edge layout
+        # (3.6 million stances) is written with tens, not hundreds, of MiB of caches.
+        self.limit = min(encoder.limit, TABLE_CACHE)
         self.nums: Dict[Any, Dict[str, Any]] = {}
         self.contacts: Dict[Any, Dict[str, Any]] = {}
         self.texts: Dict[Any, str] = {}
-        self.ref_texts: Dict[Any, str] = {}
-        self.ref_contacts: Dict[Any, str] = {}
 
     def num(self, x: Any) -> Dict[str, Any]:
         if type(x) is not _MPQ:
             return num(x)
         d = self.nums.get(x)
         if d is None:
-            if len(self.nums) >= self.enc.limit:
+            if len(self.nums) >= self.limit:
                 self.nums.clear()
             d = self.nums[x] = self.enc.frozen(num(x))
         return d
@@ -213,7 +220,7 @@ class _Memo:
         key = (id(polygon), edge, u)
         d = self.contacts.get(key)
         if d is None:
-            if len(self.contacts) >= self.enc.limit:
+            if len(self.contacts) >= self.limit:
                 self.contacts.clear()
             d = self.contacts[key] = self.enc.frozen(contact_json(polygon, edge, u))
         return d
@@ -223,7 +230,7 @@ class _Memo:
         key = (id(polygon), edge, u, level)
         t = self.texts.get(key)
         if t is None:
-            if len(self.texts) >= self.enc.limit:
+            if len(self.texts) >= self.limit:
                 self.texts.clear()
             t = self.texts[key] = self.contact_text(polygon, edge, u, level)
         return t
@@ -235,28 +242,9 @@ class _Memo:
         key = (x, level)
         t = self.texts.get(key)
         if t is None:
-            if len(self.texts) >= self.enc.limit:
+            if len(self.texts) >= self.limit:
                 self.texts.clear()
             t = self.texts[key] = _rational_text(x, self.enc._ind(level + 1), self.enc._ind(level))
-        return t
-
-    def ref_num_text(self, table, ref: int, level: int) -> str:
-        """:meth:`num_text` of a piece table's number reference (converted once per reference)."""
-        key = (ref, level)
-        t = self.ref_texts.get(key)
-        if t is None:
-            if len(self.ref_texts) >= self.enc.limit:
-                self.ref_texts.clear()
-            t = self.ref_texts[key] = self.num_text(table.number(ref), level)
-        return t
-
-    def ref_contact_text(self, table, finger: int, polygon, edge: int, ref: int, level: int) -> str:
-        key = (finger, edge, ref, level)
-        t = self.ref_contacts.get(key)
-        if t is None:
-            if len(self.ref_contacts) >= self.enc.limit:
-                self.ref_contacts.clear()
-            t = self.ref_contacts[key] = self.contact_text(polygon, edge, table.number(ref), level)
         return t
 
     def contact_text(self, polygon, edge: int, u: Any, level: int) -> str:
@@ -279,90 +267,103 @@ class _Memo:
             text += f',{i1}"vertex": {e}'
         return text + i0 + "}"
 
-    def encoded_text(self, table, item, P, level: int):
-        """The JSON text of one item of :meth:`PieceTable.encoded` (numbers by reference)."""
-        if not isinstance(item, tuple):
-            return self.stance_text(item, P, level)
-        kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
-        enc = self.enc
-        i0, i1, i2, i3 = (enc._ind(level + k) for k in (0, 1, 2, 3))
-        feats = (f'[{i2}[{i3}{_enc_str(k1)},{i3}{x1}{i2}],{i2}[{i3}{_enc_str(k2)},{i3}{x2}{i2}]{i1}]')
-        c = self.ref_contact_text
-        fr = (f'{{{i2}"finger1": {c(table, 0, P[0], x1, s1, level + 2)},'
-              f'{i2}"finger2": {c(table, 1, P[1], x2, s2, level + 2)}{i1}}}')
-        if e1 == s1 and e2 == s2:
-            to = fr  # a point piece: the same contacts
-        else:
-            to = (f'{{{i2}"finger1": {c(table, 0, P[0], x1, e1, level + 2)},'
-                  f'{i2}"finger2": {c(table, 1, P[1], x2, e2, level + 2)}{i1}}}')
-        if mult:
-            nums = ("," + i2).join([self.ref_num_text(table, r, level + 2) for r in mult])
-            return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
-                           f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)},'
-                           f'{i1}"multipliers": [{i2}{nums}{i1}]{i0}}}', level)
-        return RawJSON(f'{{{i1}"kind": {_enc_str(kind)},{i1}"features": {feats},{i1}"from": {fr},'
-                       f'{i1}"to": {to},{i1}"stability": {_enc_str(stab)}{i0}}}', level)
-
-    def table_texts(self, table, P, level: int):
+    def table_batches(self, table, P, level: int, batch: int = 64) -> Iterator[List[str]]:
         """The JSON texts of a :class:`~exactgrasp.statics.pieces.PieceTable`'s stances at nesting
-        ``level``, in order: :meth:`encoded_text` of each item, with the loop's lookups hoisted
-        (a large layout writes hundreds of thousands of them)."""
+        ``level``, in order, in lists of about ``batch`` (what :class:`~exactgrasp.io.jsonout.StreamedText`
+        writes joined).
+
+        Each distinct number reference and each distinct contact is formatted once (a piece shares
+        its ends' contacts with its neighbours and its multipliers with its mirror image), equal
+        numbers under different references once too; a stance is one string made of those texts
+        and its own fixed keys.  Each cache holds at most ``self.limit`` entries.
+        """
         ind = self.enc._ind
         i0, i1, i2, i3 = ind(level), ind(level + 1), ind(level + 2), ind(level + 3)
-        sep2, lv2 = "," + i2, level + 2
-        number = table.number
-        contact_text, num_text = self.contact_text, self.num_text
-        limit = self.enc.limit
-        P0, P1 = P
-        contacts: Dict[Any, str] = {}
-        nums: Dict[int, str] = {}
-        strs: Dict[str, str] = {}
-
-        def sx(k: str) -> str:
-            t = strs.get(k)
-            if t is None:
-                t = strs[k] = _enc_str(k)
-            return t
-
-        def contact(P, key, x: int, r: int) -> str:
-            t = contacts.get(key)
-            if t is None:
-                if len(contacts) >= limit:
-                    contacts.clear()
-                t = contacts[key] = contact_text(P, x, number(r), lv2)
-            return t
-
-        def c1(x: int, r: int) -> str:
-            return contact(P0, (x, r), x, r)
-
-        def c2(x: int, r: int) -> str:
-            # Finger 2's edges keyed apart from finger 1's (the polygons may differ).
-            return contact(P1, (-1 - x, r), x, r)
+        lv2 = level + 2
+        number, raw = table.number, getattr(table, "raw", None)
+        from_binary = gmpy2.from_binary
+        # Each cache starts afresh past TABLE_CACHE entries: a piece shares its numbers and contacts
+        # with its neighbours, so a small cache keeps the hits and a 2048-edge layout's text (3.6
+        # million stances) is written with tens, not hundreds, of MiB of caches.
+        contact_text, limit = self.contact_text, self.limit
+        # A stance's fixed text between the parts that vary.
+        h1 = "{" + i1 + '"kind": '
+        h2 = "," + i1 + '"features": [' + i2 + "[" + i3
+        h3 = "," + i3
+        h4 = i2 + "]," + i2 + "[" + i3
+        h5 = i2 + "]" + i1 + "]," + i1 + '"from": {' + i2 + '"finger1": '
+        h6 = "," + i2 + '"finger2": '
+        h7 = i1 + "}," + i1 + '"to": {' + i2 + '"finger1": '
+        h8 = i1 + "}," + i1 + '"stability": '
+        m1 = "," + i1 + '"multipliers": [' + i2
+        m2 = i1 + "]"
+        sep2 = "," + i2
+        close = i0 + "}"
+        # The fixed text around a kind, a feature of either finger and a stability, joined once
+        # per value (the few kinds, stabilities and feature names there are).
+        kinds = _Joined(lambda k: h1 + _enc_str(k) + h2)
+        feats1 = _Joined(lambda k: _enc_str(k) + h3)
+        feats2 = _Joined(lambda k: h4 + _enc_str(k) + h3)
+        stabs = _Joined(lambda k: h8 + _enc_str(k))
+        nums: Dict[int, str] = {}        # reference -> text at level + 2
+        values: Dict[bytes, str] = {}    # stored bytes -> the same text (equal numbers, other references)
+        # Per finger: (r << 32) + edge -> contact text at level + 2 (the table's edges are 32-bit:
+        # one key per edge and reference); one table when both fingers touch the same polygon
+        # (point fingers), as a piece's mirror image has its contacts swapped.
+        contacts = ({}, {}) if P[0] is not P[1] else (({},) * 2)
 
         def nt(r: int) -> str:
             t = nums.get(r)
             if t is None:
                 if len(nums) >= limit:
-                    nums.clear()
-                t = nums[r] = num_text(number(r), lv2)
+                    _forget_older_half(nums)
+                if len(values) >= limit:
+                    _forget_older_half(values)
+                b = raw(r) if raw is not None else None
+                if b is not None:  # a rational in the table's buffer: decoded only when new
+                    t = values.get(b)
+                    if t is None:
+                        t = values[b] = _rational_text(from_binary(b), i3, i2)
+                else:
+                    t = self.num_text(number(r), lv2)
+                nums[r] = t
             return t
 
+        def ct(finger: int, x: int, r: int) -> str:
+            cache = contacts[finger]
+            if len(cache) >= limit:
+                _forget_older_half(cache)
+            t = cache[(r << 32) + x] = contact_text(P[finger], x, number(r), lv2)
+            return t
+
+        c1, c2, nget = contacts[0].get, contacts[1].get, nums.get
+        out: List[str] = []
+        append = out.append
         for item in table.encoded():
-            if not isinstance(item, tuple):
-                yield self.stance_text(item, P, level)
-                continue
-            kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
-            fr = f'{{{i2}"finger1": {c1(x1, s1)},{i2}"finger2": {c2(x2, s2)}{i1}}}'
-            if e1 == s1 and e2 == s2:
-                to = fr  # a point piece: the same contacts
+            if type(item) is not tuple:
+                t = self.stance_text(item, P, level)
+                append(t if type(t) is RawJSON else self.enc.text(t, level))
             else:
-                to = f'{{{i2}"finger1": {c1(x1, e1)},{i2}"finger2": {c2(x2, e2)}{i1}}}'
-            head = (f'{{{i1}"kind": {sx(kind)},{i1}"features": [{i2}[{i3}{sx(k1)},{i3}{x1}{i2}],{i2}[{i3}{sx(k2)},'
-                    f'{i3}{x2}{i2}]{i1}],{i1}"from": {fr},{i1}"to": {to},{i1}"stability": {sx(stab)}')
-            if mult:
-                yield RawJSON(f'{head},{i1}"multipliers": [{i2}{sep2.join([nt(r) for r in mult])}{i1}]{i0}}}', level)
-            else:
-                yield RawJSON(head + i0 + "}", level)
+                kind, stab, ((k1, x1), (k2, x2)), (s1, s2, e1, e2), mult = item
+                a = c1((s1 << 32) + x1) or ct(0, x1, s1)
+                b = c2((s2 << 32) + x2) or ct(1, x2, s2)
+                c = a if e1 == s1 else (c1((e1 << 32) + x1) or ct(0, x1, e1))
+                d = b if e2 == s2 else (c2((e2 << 32) + x2) or ct(1, x2, e2))
+                if mult:
+                    texts = [*map(nget, mult)]
+                    if None in texts:
+                        texts = [nget(r) or nt(r) for r in mult]
+                    mt = m1 + sep2.join(texts) + m2
+                else:
+                    mt = ""
+                append(f"{kinds[kind]}{feats1[k1]}{x1}{feats2[k2]}{x2}{h5}{a}{h6}{b}{h7}{c}{h6}{d}"
+                       f"{stabs[stab]}{mt}{close}")
+            if len(out) >= batch:
+                yield out
+                out = []
+                append = out.append
+        if out:
+            yield out
 
     def stance_text(self, p, P, level: int):
         """A layout stance as JSON text at nesting ``level`` (what ``_stance_json`` encodes to).
@@ -389,53 +390,103 @@ class _Memo:
         return RawJSON(text + enc._ind(level) + "}", level)
 
 
+class _Joined(dict):
+    """``make(key)`` for each key, made on first use (``d[key]`` is a plain dict hit after that)."""
+
+    def __init__(self, make) -> None:
+        super().__init__()
+        self._make = make
+
+    def __missing__(self, key):
+        text = self[key] = self._make(key)
+        return text
+
+
+def _forget_older_half(cache: Dict[Any, Any]) -> None:
+    """Drop the older half of a full cache (a dict keeps insertion order): the layout writer's
+    numbers and contacts are used again by nearby pieces, so the newer half keeps the hits."""
+    for key in list(itertools.islice(cache, (len(cache) + 1) // 2)):
+        del cache[key]
+
+
 def _rational_text(q, ind: str, ind_close: str) -> str:
     """``num(q)`` of a rational as JSON text (``ind``: the indentation of its keys)."""
     try:
-        f = float.__repr__(float(q))
+        x = float(q)
+        f = float.__repr__(x)
     except OverflowError:
-        f = "null"
+        x, f = None, "null"
     # gmpy2 writes an mpq as "p/q" ("p" for an integer): rational_to_text's form.
-    return f'{{{ind}"exact": "{q}",{ind}"decimal": "{_decimal(q, JSON_DIGITS)}",{ind}"float": {f}{ind_close}}}'
+    e, d = str(q), _decimal(q, JSON_DIGITS, x)
+    return f'{{{ind}"exact": "{e}",{ind}"decimal": "{d}",{ind}"float": {f}{ind_close}}}'
 
 
 _P10 = [gmpy2.mpz(10) ** i for i in range(64)]
 
 
 def _pow10(e: int):
-    return _P10[e] if e < len(_P10) else gmpy2.mpz(10) ** e
+    return _P10[e] if 0 <= e < len(_P10) else gmpy2.mpz(10) ** e
 
 
-def _decimal(q, digits: int) -> str:
-    """``to_decimal(q, digits)`` for a rational, in gmpy2 integers (the same rounding, half to even)."""
-    num, den = q.numerator, q.denominator
-    if not num:
+def _decimal(q, digits: int, approx: Optional[float] = None) -> str:
+    """``to_decimal(q, digits)`` for a rational, in gmpy2 integers (the same rounding, half to even).
+
+    The decimal exponent ``e = floor(log10 |q|)`` is guessed -- from ``approx`` (``float(q)``,
+    when the caller has it) or from the digit counts -- and made exact by the one division
+    the rounding needs anyway: with ``shift = digits - 1 - e``, ``floor(|q| 10^shift)`` has
+    exactly ``digits`` digits if and only if ``10^e <= |q| < 10^(e+1)``; a wrong guess moves
+    ``e`` one step towards it.  The double only chooses where that exact search starts; the
+    digits are decided by integers.  (Inline: a layout writes hundreds of thousands of these.)
+
+    Examples
+    --------
+    >>> from exactgrasp.numbers import Rational
+    >>> _decimal(Rational(2, 3), 5), _decimal(Rational(-1, 8), 2), _decimal(Rational(999995, 10**6), 5)
+    ('0.66667', '-0.12', '1.0000')
+    """
+    a = q.numerator
+    if not a:
         return "0"
-    if num < 0:
-        sign, a = -1, -num
+    den = q.denominator
+    if a < 0:
+        sign, a = -1, -a
+        if approx is not None:
+            approx = -approx
     else:
-        sign, a = 1, num
-    # e = floor(log10(a / den)), from the digit counts, corrected by exact comparisons (inline:
-    # a layout writes hundreds of thousands of these).
-    e = gmpy2.num_digits(a, 10) - gmpy2.num_digits(den, 10)
-    while (a >= den * _pow10(e + 1)) if e >= -1 else (a * _pow10(-e - 1) >= den):
-        e += 1
-    while not ((a >= den * _pow10(e)) if e >= 0 else (a * _pow10(-e) >= den)):
-        e -= 1
-    shift = digits - 1 - e
-    if shift >= 0:
-        d = den
-        n, r = gmpy2.f_divmod(a * _pow10(shift), d)
+        sign = 1
+    if approx is not None and 1e-300 < approx < 1e300:
+        e = math.floor(math.log10(approx))
     else:
-        d = den * _pow10(-shift)
-        n, r = gmpy2.f_divmod(a, d)
+        e = gmpy2.num_digits(a, 10) - gmpy2.num_digits(den, 10)
+    if digits < len(_P10):
+        top, low = _P10[digits], _P10[digits - 1]
+    else:
+        top, low = _pow10(digits), _pow10(digits - 1)
+    while True:
+        shift = digits - 1 - e
+        if shift >= 0:
+            d = den
+            n, r = gmpy2.f_divmod(a * (_P10[shift] if shift < 64 else _pow10(shift)), d)
+        else:
+            d = den * _pow10(-shift)
+            n, r = gmpy2.f_divmod(a, d)
+        if n >= top:
+            e += 1
+        elif n < low:
+            e -= 1
+        else:
+            break
     t = r + r
     if t > d or (t == d and n & 1):
         n += 1
-        if n == _pow10(digits):
-            n //= 10
+        if n == top:
+            n = low
             e += 1
-    return format_decimal(sign, str(n), e)
+    text = str(n)
+    if 0 <= e < digits - 1:
+        # format_decimal's positional case, inline.
+        return ("-" if sign < 0 else "") + text[:e + 1] + "." + text[e + 1:]
+    return format_decimal(sign, text, e)
 
 
 def _rational_piece(p) -> bool:
@@ -487,7 +538,7 @@ def layout_json(L, grasp=None, encoder: Optional[Encoder] = None, lazy: bool = F
         memo = _Memo(encoder)
         # The report's stances sit at nesting level 2 ({"stances": [...]}).
         if hasattr(pieces, "encoded"):  # a compact PieceTable: numbers converted once per reference
-            stances: Any = Streamed(len(pieces), lambda: memo.table_texts(pieces, P, 2))
+            stances: Any = StreamedText(len(pieces), lambda: memo.table_batches(pieces, P, 2), 2)
         else:
             stances = Streamed(len(pieces), lambda: (memo.stance_text(p, P, 2) for p in pieces))
     elif lazy:
