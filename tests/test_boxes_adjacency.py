@@ -103,6 +103,9 @@ def test_box_tree_adjacency_is_the_closed_boxes_sharing_a_point(seed, monkeypatc
     if seed == 2:
         # Batches larger than a chunk are halved chunk after chunk: the same leaves and edges.
         monkeypatch.setattr(boxes, "HALVE_CHUNK", 3)
+    if seed == 1:
+        # Rows read a few arcs' slice at a time (relayouts, repacks, the searches' graphs).
+        monkeypatch.setattr(boxes, "CSR_CHUNK", 7)
     tree = BoxTree(problem_of(load_scene(DIAMOND)))
     _tiny_pool(tree)
     tree.uniform(1)
@@ -122,6 +125,7 @@ def test_passage_tree_adjacency_keeps_the_gap_rule(seed, monkeypatch):
     rng = np.random.default_rng(seed)
     if seed == 1:
         monkeypatch.setattr(boxes, "HALVE_CHUNK", 5)
+        monkeypatch.setattr(boxes, "CSR_CHUNK", 11)
     P = Polygon.from_vertices([(-1, 1), (1, 1), (1, 3), (-1, 3)])
     tree = PassageTree((P, P), (Rational(0), Rational(2)), PassageDomain.of(Rational(2), Rational(3)))
     _tiny_pool(tree)

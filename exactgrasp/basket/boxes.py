@@ -277,10 +277,6 @@ class Adjacency:
             parts.append(dst[keep])
         return (np.concatenate(parts) if parts else np.zeros(0, dtype=self.pool.dtype)), counts
 
-    def _gather(self, rows: np.ndarray, alive: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-        """The live arcs of ``rows`` and their live lengths (stale arcs dropped), grouped by row."""
-        return self._read(rows, alive)
-
     def _make_room(self, rows: np.ndarray, counts: np.ndarray, alive: np.ndarray) -> None:
         """Room for ``counts[k]`` more arcs in each row ``rows[k]`` (distinct): the rows that lack
         it are laid out again at the pool's end (stale arcs dropped, half again as much room),
@@ -290,7 +286,7 @@ class Adjacency:
             return
         r, extra = rows[over], counts[over]
         if self.deg[r].any():
-            old, deg = self._gather(r, alive)
+            old, deg = self._read(r, alive)
         else:
             # New boxes only (the children of a split): nothing to carry over.
             old, deg = np.zeros(0, dtype=np.int32), np.zeros(len(r), dtype=np.int64)
@@ -312,7 +308,7 @@ class Adjacency:
         mark = alive & (self.cap[:n] > 0)
         mark[rows] = True
         live = np.flatnonzero(mark)
-        old, deg = self._gather(live, alive)
+        old, deg = self._read(live, alive)
         extra = np.zeros(n, dtype=np.int64)
         extra[rows] = counts
         want = deg + extra[live]
