@@ -181,7 +181,8 @@ def grasp_json(g) -> Dict[str, Any]:
     return out
 
 
-#: The most entries each cache of the layout writer holds before it starts afresh (see ``_Memo``).
+#: The most entries each cache of the layout writer holds (``_Memo`` starts a full cache afresh,
+#: ``_Memo.table_batches`` forgets its older half).
 TABLE_CACHE = 1 << 16
 
 
@@ -282,9 +283,8 @@ class _Memo:
         lv2 = level + 2
         number, raw = table.number, getattr(table, "raw", None)
         from_binary = gmpy2.from_binary
-        # Each cache starts afresh past TABLE_CACHE entries: a piece shares its numbers and contacts
-        # with its neighbours, so a small cache keeps the hits and a 2048-edge layout's text (3.6
-        # million stances) is written with tens, not hundreds, of MiB of caches.
+        # The caches below forget their older half when they reach ``self.limit`` entries (the
+        # neighbours' numbers and contacts, the ones used again, are the newer ones).
         contact_text, limit = self.contact_text, self.limit
         # A stance's fixed text between the parts that vary.
         h1 = "{" + i1 + '"kind": '
