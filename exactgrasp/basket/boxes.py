@@ -426,7 +426,10 @@ def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndar
     xa, ya = x[~both], y[~both]
     cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
     cv = np.repeat(ya, 2)
-    ok = tree._touch(cu, cv)
+    # A child lies in its parent, which touches ``ya``: a tree that knows its rule can test the
+    # split coordinate alone (``_touch_along``); the other test all of them.
+    along = getattr(tree, "_touch_along", None)
+    ok = tree._touch(cu, cv) if along is None else along(cu, cv, tree.born[cu])
     us.append(cu[ok])
     vs.append(cv[ok])
     xb, yb = x[both], y[both]
@@ -1198,6 +1201,49 @@ class PassageTree:
         cross = np.flatnonzero(ok & (self.upper_side[a] != self.upper_side[b]))
         if len(cross):
             # Dyadic bounds with few bits: exact in double precision.
+            xa0, xa1, la0, la1 = self.float_bounds(a[cross])
+            xb0, xb1, lb0, lb1 = self.float_bounds(b[cross])
+            A0, A1 = np.maximum(xa0, xb0), np.minimum(xa1, xb1)
+            L1 = np.minimum(la1, lb1)
+            ok[cross] = (A1 > 0) & (A0 < L1)
+        return ok
+
+    def _touch_along(self, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndarray:
+        """:meth:`_touch` for pairs where ``a[k]`` is a child, split along ``dims[k]``, of a
+        leaf adjacent to ``b[k]``.
+
+        The child's box is its parent's except along the split coordinate, so the closed boxes
+        share a point exactly when they overlap along that coordinate.  The gap rule reads only
+        the ``x`` and opening ranges and the sides of ``y = 0`` (a grid plane: a box's side is
+        its parent's): it is re-tested only after an ``x`` or opening split.
+        """
+        a = np.asarray(a, dtype=np.int64)
+        b = np.asarray(b, dtype=np.int64)
+        dims = np.asarray(dims, dtype=np.int64)
+        ok = np.ones(len(a), dtype=bool)
+        for dim, (Lv, Iv) in ((PX, (self.Lx, self.I)), (PY, (self.Ly, self.J)), (PL, (self.Ll, self.Q))):
+            k = np.flatnonzero(dims == dim)
+            if len(k):
+                ak, bk = a[k], b[k]
+                La, Lb = Lv[ak], Lv[bk]
+                Lc = np.maximum(La, Lb)
+                sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+                ok[k] = np.maximum(Iv[ak] * sa, Iv[bk] * sb) <= np.minimum((Iv[ak] + 1) * sa, (Iv[bk] + 1) * sb)
+        k = np.flatnonzero(dims == PT)
+        if len(k):
+            ak, bk = a[k], b[k]
+            La, Lb = self.Lt[ak], self.Lt[bk]
+            Lc = np.maximum(La, Lb)
+            sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+            period = np.left_shift(1, Lc + 1)
+            a0, a1 = self.K[ak] * sa, (self.K[ak] + 1) * sa
+            b0, b1 = self.K[bk] * sb, (self.K[bk] + 1) * sb
+            ang = np.zeros(len(k), dtype=bool)
+            for shift in (0, 1, -1):
+                ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
+            ok[k] = ang
+        cross = np.flatnonzero(ok & ((dims == PX) | (dims == PL)) & (self.upper_side[a] != self.upper_side[b]))
+        if len(cross):
             xa0, xa1, la0, la1 = self.float_bounds(a[cross])
             xb0, xb1, lb0, lb1 = self.float_bounds(b[cross])
             A0, A1 = np.maximum(xa0, xb0), np.minimum(xa1, xb1)

@@ -211,16 +211,24 @@ class VoxelPassage:
                     out[np.clip(i + di, 0, N - 1), np.clip(j + dj, 0, N - 1), (k + dk) % M] = True
         return out
 
-    def meets(self, tube: np.ndarray, xlo, xhi, ylo, yhi, tlo, thi) -> np.ndarray:
-        """For boxes of poses (arrays of ranges: centre ``x``, ``y`` and rotation ``theta`` in
-        ``[-pi, 5 pi / 2)``), whether each meets a cell of ``tube`` (closed ranges: a box on a
-        cell's side meets both; one 3-D prefix sum, eight look-ups a box)."""
+    def tube_sums(self, tube: np.ndarray) -> np.ndarray:
+        """The 3-D prefix sums of ``tube`` (its angular range doubled, for rotations up to
+        ``5 pi / 2``) that :meth:`meets` reads: built once per tube, not once per call."""
         N, M = self.N, self.M
-        h = self.size / N
-        dth = 2 * math.pi / M
         T = np.concatenate([tube, tube], axis=2).astype(np.int32)
         S = np.zeros((N + 1, N + 1, 2 * M + 1), dtype=np.int32)
         S[1:, 1:, 1:] = T.cumsum(0).cumsum(1).cumsum(2)
+        return S
+
+    def meets(self, tube: np.ndarray, xlo, xhi, ylo, yhi, tlo, thi, sums: Optional[np.ndarray] = None) -> np.ndarray:
+        """For boxes of poses (arrays of ranges: centre ``x``, ``y`` and rotation ``theta`` in
+        ``[-pi, 5 pi / 2)``), whether each meets a cell of ``tube`` (closed ranges: a box on a
+        cell's side meets both; one 3-D prefix sum, eight look-ups a box).  ``sums``:
+        :meth:`tube_sums` of ``tube``, when the caller keeps it."""
+        N, M = self.N, self.M
+        h = self.size / N
+        dth = 2 * math.pi / M
+        S = self.tube_sums(tube) if sums is None else sums
 
         def rng(lo, hi, origin, step, top):
             a = np.clip(np.floor((np.asarray(lo) - origin) / step).astype(np.int64), 0, top - 1)

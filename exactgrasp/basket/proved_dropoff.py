@@ -375,12 +375,13 @@ class _Guide:
 
     def __init__(self, tree: PassageTree, voxel, tube: np.ndarray) -> None:
         self.tree, self.voxel, self.tube = tree, voxel, tube
+        self.sums = voxel.tube_sums(tube)
         self.mask = np.zeros(0, dtype=bool)
 
     def __call__(self, n: int) -> np.ndarray:
         done = len(self.mask)
         if n > done:
-            new = self.voxel.meets(self.tube, *self.tree.float_pose_ranges(np.arange(done, n)))
+            new = self.voxel.meets(self.tube, *self.tree.float_pose_ranges(np.arange(done, n)), sums=self.sums)
             self.mask = np.concatenate([self.mask, new])
         return self.mask[:n]
 
@@ -629,11 +630,14 @@ class _Search:
                    float(d.width) / 2.0 ** t.Ll[i])
 
     def _extents(self, n: int) -> np.ndarray:
-        """Every leaf's largest side (the angular one as the distance the part's reach sweeps)."""
-        t = self.tree
-        d = t.domain
-        return np.maximum.reduce([float(d.size) / np.exp2(t.Lx[:n]), float(d.size) / np.exp2(t.Ly[:n]),
-                                  self.reach * 4.0 / np.exp2(t.Lt[:n]), float(d.width) / np.exp2(t.Ll[:n])])
+        """Every leaf's largest side (the angular one as the distance the part's reach sweeps).
+
+        A row's box never changes (a split adds rows), so the sides are computed once per row
+        and kept: a chain round asks for all of them."""
+        done = len(self._ext)
+        if n > done:
+            self._ext = np.concatenate([self._ext, self._extents_of(np.arange(done, n, dtype=np.int64))])
+        return self._ext[:n]
 
     def _dim(self, i: int, level: float) -> int:
         """The coordinate to halve in leaf ``i`` for a bound at opening ``level``."""
@@ -656,6 +660,7 @@ class _Search:
         return h
 
     reach = 1.0
+    _ext = np.zeros(0)
     #: The grasp's leaves are split on a leak until their largest side is this times
     #: ``level - 1`` (proofs/passage.md section 8, "The grasp's leaves in a seal").
     start_factor = 0.05
