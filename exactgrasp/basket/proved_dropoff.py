@@ -613,7 +613,13 @@ class _Search:
         the grasp pose (a finger touches the part there: never proved free) and those at the
         resolution limit in every coordinate."""
         t = self.tree
-        out = (t.Lx[:n] >= MAX_LEVEL) & (t.Ly[:n] >= MAX_LEVEL) & (t.Lt[:n] >= MAX_LEVEL) & (t.Ll[:n] >= MAX_LEVEL)
+        done = len(self._limit)
+        if n > done:
+            # A row's levels never change: its resolution limit is decided once.
+            r = slice(done, n)
+            self._limit = np.concatenate([self._limit, (t.Lx[r] >= MAX_LEVEL) & (t.Ly[r] >= MAX_LEVEL) &
+                                          (t.Lt[r] >= MAX_LEVEL) & (t.Ll[r] >= MAX_LEVEL)])
+        out = self._limit[:n].copy()
         st = np.asarray([i for i in self.starts() if i < n], dtype=np.int64)
         out[st] = True
         return out
@@ -661,6 +667,7 @@ class _Search:
 
     reach = 1.0
     _ext = np.zeros(0)
+    _limit = np.zeros(0, dtype=bool)
     #: The grasp's leaves are split on a leak until their largest side is this times
     #: ``level - 1`` (proofs/passage.md section 8, "The grasp's leaves in a seal").
     start_factor = 0.05
