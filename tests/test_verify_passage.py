@@ -268,6 +268,24 @@ def test_no_passage_forgery_is_verified(which, request):
     assert not [n for n, v in verdicts.items() if v not in ("rejected", "malformed")], verdicts
 
 
+@pytest.mark.parametrize("which", ["hexagon", "square"])
+def test_the_numpy_path_decides_as_the_python_one(which, request, monkeypatch):
+    """Every tree through the numpy decoder and adjacency enumeration (verify/passage.py, used
+    from ``NUMPY_LEAVES`` leaves on): the genuine certificate is verified with the same claims,
+    and every forgery is still caught."""
+    import exactgrasp.verify.passage as vp
+
+    c, _ = request.getfixturevalue(which)
+    base = verify(c)
+    monkeypatch.setattr(vp, "NUMPY_LEAVES", 1)
+    rep = verify(c)
+    assert rep.verdict == base.verdict == "verified" and rep.checked == base.checked
+    facts = _leaf_facts(c)
+    verdicts = {name: _verdict(forged) for name, forged in _forgeries(c, facts)
+                if which == "hexagon" or name.startswith(SQUARE_FORGERIES)}
+    assert not [n for n, v in verdicts.items() if v not in ("rejected", "malformed")], verdicts
+
+
 def test_another_candidate_with_its_stance_is_rejected(hexagon):
     """sigma1 moved to another candidate value (its stance stated with it, the bracket widened to
     hold it): the boxes no longer match, or the bracket holds two candidates."""

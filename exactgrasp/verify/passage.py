@@ -44,6 +44,8 @@ minimum width ``w`` (over ``sigma0``).
 """
 from __future__ import annotations
 
+import base64
+import binascii
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from ..geometry.polygon import point_in_polygon
@@ -51,11 +53,17 @@ from ..numbers import Rational
 from ..numbers.kernel import OrderKey, compare
 
 from ._base import _chain_and_lift, _get, _malformed, _text
-from .escape import decode_mask, decode_split_codes, inside_strict, sqrt_up
+from .escape import MAX_NODES, decode_mask, decode_split_codes, inside_strict, sqrt_up
 from .passage_values import PASSAGE_KINDS, passage_values
 
 #: Decoding limits (a certificate is untrusted input; the tree's are the escape's).
 MAX_CRITICAL = 10_000
+#: Trees with at least this many leaves enumerate their adjacent pairs in numpy; smaller ones
+#: in Python (a small certificate is checked without importing numpy).
+NUMPY_LEAVES = 4096
+#: The numpy enumeration's deepest level per coordinate: grid coordinates, with the angle's
+#: period added, stay below ``2^62`` (exact in int64); deeper trees take the Python descent.
+_NUMPY_MAX_LEVEL = 60
 
 _MPQ = type(Rational(0))
 
@@ -77,7 +85,108 @@ def children(key: PKey, dim: int) -> Tuple[PKey, PKey]:
 
 def decode_tree(data: str, nodes: int, where: str):
     """``(leaves, splits)``: the leaf keys in preorder and ``{key: dim}`` of the split nodes."""
-    return decode_split_codes(data, nodes, where, 3, 4, ROOTS, children)
+    return decode_tree_structure(data, nodes, where)[:2]
+
+
+def decode_tree_structure(data: str, nodes: int, where: str):
+    """``(leaves, splits, structure)``: :func:`decode_tree`'s answer and, for a large tree
+    decoded in numpy, the tree as arrays for :class:`PassageIndex` (else ``None``).
+
+    A large tree is decoded in numpy (:func:`_decode_tree_numpy`) when it is well formed and no
+    level exceeds ``_NUMPY_MAX_LEVEL``; anything else -- every malformed tree -- goes to the
+    escape's sequential decoder, which decides it and names the first fault."""
+    if isinstance(nodes, int) and not isinstance(nodes, bool) and 2 * NUMPY_LEAVES <= nodes <= MAX_NODES:
+        fast = _decode_tree_numpy(data, nodes)
+        if fast is not None:
+            return fast
+    leaves, splits = decode_split_codes(data, nodes, where, 3, 4, ROOTS, children)
+    return leaves, splits, None
+
+
+def _decode_tree_numpy(data: str, nodes: int):
+    """:func:`decode_tree_structure` in numpy, or ``None`` when the tree is not well formed or is
+    deeper than ``_NUMPY_MAX_LEVEL`` (the caller then runs the sequential decoder).
+
+    With ``w = +1`` for a split and ``-1`` for a leaf and ``P`` its prefix sums, the
+    sequential decoder's stack holds ``4 + P[k]`` nodes before code ``k``: it decodes exactly
+    ``nodes`` codes when ``4 + P[k] > 0`` for ``k < nodes`` and ``4 + P[nodes] = 0``.  A
+    subtree starting at ``m`` is the preorder run up to the first ``k > m`` with ``P[k] = P[m]
+    - 1``; so a split at ``n`` has its lower half at ``n + 1`` and its upper half where the
+    lower one ends.  Keys are then assigned top-down, one depth at a time, by the rule of
+    :func:`children`."""
+    import numpy as np
+
+    try:
+        raw = base64.b64decode(data, validate=True)
+    except (binascii.Error, ValueError, TypeError):
+        return None
+    if len(raw) != (3 * nodes + 7) // 8:
+        return None
+    bits = np.unpackbits(np.frombuffer(raw, dtype=np.uint8))
+    if bits[3 * nodes:].any():
+        return None
+    b3 = bits[:3 * nodes].reshape(nodes, 3).astype(np.int64)
+    code = 4 * b3[:, 0] + 2 * b3[:, 1] + b3[:, 2]
+    if (code > 4).any():
+        return None
+    P = np.zeros(nodes + 1, dtype=np.int64)
+    np.cumsum(np.where(code > 0, 1, -1), out=P[1:])
+    if P[nodes] != -4 or (P[:nodes] <= -4).any():
+        return None
+    # end(m): the first k > m with P[k] = P[m] - 1, by one sort of (P[k], k).
+    span = nodes + 1
+    flat = np.sort((P + 4) * span + np.arange(span, dtype=np.int64))
+
+    def end(m):
+        want = (P[m] + 3) * span
+        at = np.searchsorted(flat, want + m + 1)
+        if (at >= flat.size).any():
+            return None
+        got = flat[at]
+        if (got // span != P[m] + 3).any():
+            return None
+        return got % span
+
+    K = np.zeros((nodes, 8), dtype=np.int64)
+    pos, r = [], 0
+    for root in ROOTS:
+        if r >= nodes:
+            return None
+        pos.append(r)
+        K[r] = root
+        e = end(np.array([r]))
+        if e is None:
+            return None
+        r = int(e[0])
+    F = np.array(pos, dtype=np.int64)
+    while F.size:
+        F = F[code[F] > 0]
+        d = code[F] - 1
+        if (K[F, 2 * d] >= _NUMPY_MAX_LEVEL).any():
+            return None
+        lo = F + 1
+        hi = end(lo)
+        if hi is None:
+            return None
+        for c, bit in ((lo, 0), (hi, 1)):
+            K[c] = K[F]
+            K[c, 2 * d] += 1
+            K[c, 2 * d + 1] = 2 * K[F, 2 * d + 1] + bit
+        F = np.concatenate([lo, hi])
+    leaf_pos = np.flatnonzero(code == 0)
+    split_pos = np.flatnonzero(code > 0)
+    leaves = list(map(tuple, K[leaf_pos].tolist()))
+    splits = dict(zip(map(tuple, K[split_pos].tolist()), (code[split_pos] - 1).tolist()))
+    # The nodes as PassageIndex numbers them: the leaves (ordinals), then the split nodes.
+    nid = np.empty(nodes, dtype=np.int64)
+    nid[leaf_pos] = np.arange(leaf_pos.size)
+    nid[split_pos] = leaf_pos.size + np.arange(split_pos.size)
+    structure = {"K": K[np.concatenate([leaf_pos, split_pos])],
+                 "dim": np.concatenate([np.full(leaf_pos.size, -1, dtype=np.int64), code[split_pos] - 1]),
+                 "lo": np.concatenate([np.full(leaf_pos.size, -1, dtype=np.int64), nid[split_pos + 1]]),
+                 "hi": np.concatenate([np.full(leaf_pos.size, -1, dtype=np.int64),
+                                       nid[end(split_pos + 1)] if split_pos.size else split_pos])}
+    return leaves, splits, structure
 
 
 def upper_side(key: PKey) -> bool:
@@ -260,15 +369,22 @@ class PassageIndex:
     Adjacency queries descend the tree with every node's box as integer intervals on the finest
     grid of the leaves (per coordinate ``2^-M`` of the root, ``M`` the deepest level), so that
     the pruning test is a few integer comparisons; the gap rule across ``y = 0`` is decided on
-    the exact rational bounds.
+    the exact rational bounds (in numpy: on integer thresholds derived from them exactly).
+    ``structure`` is the tree as arrays from :func:`decode_tree_structure` (built here from
+    ``leaves`` and ``splits`` when the numpy descent first needs it).
     """
 
-    def __init__(self, leaves: Sequence[PKey], splits, boxes: "PassageBoxes") -> None:
+    def __init__(self, leaves: Sequence[PKey], splits, boxes: "PassageBoxes", structure=None) -> None:
         self.splits = splits
         self.leaves = leaves
         self.boxes = boxes
         self.ordinal = {k: i for i, k in enumerate(leaves)}
-        self.M = [max(k[2 * d] for k in leaves) for d in range(4)]
+        #: The tree as arrays (:func:`decode_tree_structure`), built on first use when not given.
+        self._structure = structure
+        if structure is not None:
+            self.M = [int(v) for v in structure["K"][:len(leaves), 0:8:2].max(axis=0)]
+        else:
+            self.M = [max(k[2 * d] for k in leaves) for d in range(4)]
 
     def _ints(self, key: PKey) -> Tuple[int, ...]:
         out = []
@@ -307,10 +423,72 @@ class PassageIndex:
         return out
 
     def adjacent_pairs(self, marked_leaves: Sequence[int]) -> List[Tuple[int, int]]:
-        """Every adjacent pair ``(i, j)`` of leaves (ordinals) with exactly one of ``i``, ``j`` in
-        ``marked_leaves`` (and possibly some with both): one simultaneous descent of the tree
-        against itself, pruned to the subtrees holding a marked leaf and skipping pairs of
-        subtrees that hold only marked leaves (every query shares its ancestors' work)."""
+        """Every adjacent pair ``(i, j)``, ``i < j``, of leaves (ordinals) with exactly one of
+        ``i``, ``j`` in ``marked_leaves``, each once, in increasing order.
+
+        One simultaneous descent of the tree against itself, pruned to the subtrees holding a
+        marked leaf and skipping pairs of subtrees that hold only marked leaves (every query
+        shares its ancestors' work).  Large trees descend breadth-first in numpy
+        (:meth:`_adjacent_arrays`: the same pairs of nodes visited, a level of them at once),
+        small ones depth-first in Python (a small certificate is checked without numpy).
+
+        Parameters
+        ----------
+        marked_leaves : sequence of int
+            Leaf ordinals (the region's leaves).
+
+        Returns
+        -------
+        list of (int, int)
+            The pairs, :meth:`PassageBoxes.adjacent`'s rule.
+        """
+        if self._numpy():
+            I, J = self._adjacent_arrays(marked_leaves)
+            return list(zip(I.tolist(), J.tolist()))
+        return self._adjacent_pairs_python(marked_leaves)
+
+    def boundary(self, marked_leaves: Sequence[int]) -> List[Tuple[int, int]]:
+        """The leaves adjacent to a marked leaf and not marked themselves.
+
+        Parameters
+        ----------
+        marked_leaves : sequence of int
+            Leaf ordinals (the region's leaves).
+
+        Returns
+        -------
+        list of (int, int)
+            ``(j, i)`` per such leaf ``j``, in increasing ``j``; ``i`` is the least marked leaf
+            adjacent to it (:meth:`adjacent_pairs`' pairs, one per unmarked leaf).
+        """
+        if self._numpy():
+            import numpy as np
+
+            I, J = self._adjacent_arrays(marked_leaves)
+            mk = np.zeros(len(self.leaves), dtype=bool)
+            mk[np.asarray(marked_leaves, dtype=np.int64)] = True
+            inside = mk[I]
+            out, ins = np.where(inside, J, I), np.where(inside, I, J)
+            o = np.lexsort((ins, out))
+            out, ins = out[o], ins[o]
+            first = np.ones(out.size, dtype=bool)
+            first[1:] = out[1:] != out[:-1]
+            return list(zip(out[first].tolist(), ins[first].tolist()))
+        marked = set(marked_leaves)
+        best: Dict[int, int] = {}
+        for i, j in self._adjacent_pairs_python(marked_leaves):
+            o, m = (j, i) if i in marked else (i, j)
+            if o not in best or m < best[o]:
+                best[o] = m
+        return sorted(best.items())
+
+    def _numpy(self) -> bool:
+        """Whether the numpy descent applies: a large tree, every level within int64's exact range."""
+        return (len(self.leaves) >= NUMPY_LEAVES and max(self.M) <= _NUMPY_MAX_LEVEL
+                and self.boxes.size > 0)
+
+    def _adjacent_pairs_python(self, marked_leaves: Sequence[int]) -> List[Tuple[int, int]]:
+        """:meth:`adjacent_pairs` by a depth-first descent in Python."""
         parent: Dict[PKey, PKey] = {}
         for key, dim in self.splits.items():
             for ch in children(key, dim):
@@ -371,7 +549,166 @@ class PassageIndex:
             else:
                 lo, hi = halves(kb, cb)
                 stack += [(A, lo), (A, hi)]
-        return out
+        mk = set(marked_leaves)
+        return sorted((i, j) if i < j else (j, i) for i, j in out if (i in mk) != (j in mk))
+
+    def _arrays(self):
+        """The tree as arrays, node ``n < len(leaves)`` the leaf of ordinal ``n`` and the split
+        nodes after them: ``dim`` (``-1`` a leaf), children ``lo``/``hi``, ``C`` (per node the
+        box as integer intervals ``[C[:, 2d], C[:, 2d + 1]]`` on the finest grid), ``lsum`` (the
+        sum of levels) and ``upper`` (:func:`upper_side`)."""
+        import numpy as np
+
+        st = self._structure
+        if st is None:
+            leaves, splits = self.leaves, self.splits
+            n_leaf = len(leaves)
+            keys = list(leaves) + list(splits)
+            node = dict(zip(keys, range(len(keys))))
+            n = len(keys)
+            K = np.array(keys, dtype=np.int64).reshape(n, 8)
+            dim = np.full(n, -1, dtype=np.int64)
+            lo = np.full(n, -1, dtype=np.int64)
+            hi = np.full(n, -1, dtype=np.int64)
+            if splits:
+                sd = np.fromiter(splits.values(), dtype=np.int64, count=len(splits))
+                dim[n_leaf:] = sd
+                r = np.arange(len(splits))
+                ck = K[n_leaf:].copy()
+                ck[r, 2 * sd] += 1
+                ck[r, 2 * sd + 1] *= 2
+                lo[n_leaf:] = [node[k] for k in map(tuple, ck.tolist())]
+                ck[r, 2 * sd + 1] += 1
+                hi[n_leaf:] = [node[k] for k in map(tuple, ck.tolist())]
+            st = self._structure = {"K": K, "dim": dim, "lo": lo, "hi": hi}
+        if "C" not in st:
+            K = st["K"]
+            C = np.empty((K.shape[0], 8), dtype=np.int64)
+            for d in range(4):
+                sh = np.left_shift(np.int64(1), np.int64(self.M[d]) - K[:, 2 * d])
+                C[:, 2 * d] = K[:, 2 * d + 1] * sh
+                C[:, 2 * d + 1] = (K[:, 2 * d + 1] + 1) * sh
+            st["C"] = C
+            st["lsum"] = K[:, 0] + K[:, 2] + K[:, 4] + K[:, 6]
+            st["upper"] = K[:, 3] >= np.left_shift(np.int64(1), K[:, 2] - 1)
+            st["roots"] = [int(np.flatnonzero((K == np.array(r)).all(axis=1))[0]) for r in ROOTS]
+        return st
+
+    def _adjacent_arrays(self, marked_leaves: Sequence[int]):
+        """:meth:`adjacent_pairs` as two int64 arrays ``(I, J)``, breadth-first in numpy: the same
+        descent as :meth:`_adjacent_pairs_python`, one level of node pairs at a time.
+
+        Every test is on int64 integers of the finest grid (exact while every level is at most
+        ``_NUMPY_MAX_LEVEL``: coordinates below ``2^62`` with the angle's period added); the gap
+        rule across ``y = 0`` becomes integer thresholds derived exactly from the rational
+        domain (:meth:`_gap_thresholds`)."""
+        import numpy as np
+
+        st = self._arrays()
+        dim, lo, hi, C, lsum, upper = st["dim"], st["lo"], st["hi"], st["C"], st["lsum"], st["upper"]
+        n_leaf = len(self.leaves)
+        n = dim.size
+        # marked: the node holds a marked leaf; full: it holds only marked leaves (bottom-up,
+        # deepest split nodes first: a node's children are one level deeper).
+        marked = np.zeros(n, dtype=bool)
+        marked[np.asarray(marked_leaves, dtype=np.int64)] = True
+        full = marked.copy()
+        if n > n_leaf:
+            order = n_leaf + np.argsort(-lsum[n_leaf:], kind="stable")
+            cuts = np.flatnonzero(np.diff(lsum[order])) + 1
+            for grp in np.split(order, cuts):
+                marked[grp] = marked[lo[grp]] | marked[hi[grp]]
+                full[grp] = full[lo[grp]] & full[hi[grp]]
+        period = np.int64(1) << np.int64(self.M[2] + 1)
+        t_above, a0_max = self._gap_thresholds()
+        roots = st["roots"]
+        A = np.array([roots[a] for a in range(4) for b in range(a, 4)], dtype=np.int64)
+        B = np.array([roots[b] for a in range(4) for b in range(a, 4)], dtype=np.int64)
+        C0, C1, C2, C3, C4, C5, C6, C7 = (np.ascontiguousarray(C[:, k]) for k in range(8))
+        found_a, found_b = [], []
+        while A.size:
+            keep = (marked[A] | marked[B]) & ~(full[A] & full[B])
+            A, B = A[keep], B[keep]
+            same = A == B
+            S = A[same]
+            S = S[dim[S] >= 0]
+            nxt_a = [lo[S], lo[S], hi[S]]
+            nxt_b = [lo[S], hi[S], hi[S]]
+            A, B = A[~same], B[~same]
+            ok = (C0[A] <= C1[B]) & (C0[B] <= C1[A])
+            A, B = A[ok], B[ok]
+            ok = (C2[A] <= C3[B]) & (C2[B] <= C3[A]) & (C6[A] <= C7[B]) & (C6[B] <= C7[A])
+            A, B = A[ok], B[ok]
+            a4, a5, b4, b5 = C4[A], C5[A], C4[B], C5[B]
+            # The angle is periodic: the intervals may also meet one period apart.
+            ok = ((np.maximum(a4, b4) <= np.minimum(a5, b5))
+                  | (np.maximum(a4, b4 + period) <= np.minimum(a5, b5 + period))
+                  | (np.maximum(a4, b4 - period) <= np.minimum(a5, b5 - period)))
+            A, B = A[ok], B[ok]
+            la, lb = dim[A] < 0, dim[B] < 0
+            both = la & lb
+            PA, PB = A[both], B[both]
+            take = (marked[PA] != marked[PB])
+            PA, PB = PA[take], PB[take]
+            take = upper[PA] == upper[PB]
+            cross = np.flatnonzero(~take)
+            if cross.size:
+                XA, XB = PA[cross], PB[cross]
+                a0 = np.maximum(C0[XA], C0[XB])
+                a1 = np.minimum(C1[XA], C1[XB])
+                l1 = np.minimum(C7[XA], C7[XB])
+                take[cross] = (a1 > t_above) & (a0 <= a0_max(l1))
+            found_a.append(PA[take])
+            found_b.append(PB[take])
+            split_a = ~la & (lb | (lsum[A] <= lsum[B]))
+            split_b = ~both & ~split_a
+            SA, SB = A[split_a], B[split_a]
+            nxt_a += [lo[SA], hi[SA]]
+            nxt_b += [SB, SB]
+            SA, SB = A[split_b], B[split_b]
+            nxt_a += [SA, SA]
+            nxt_b += [lo[SB], hi[SB]]
+            A, B = np.concatenate(nxt_a), np.concatenate(nxt_b)
+        I = np.concatenate(found_a) if found_a else np.zeros(0, dtype=np.int64)
+        J = np.concatenate(found_b) if found_b else np.zeros(0, dtype=np.int64)
+        I, J = np.minimum(I, J), np.maximum(I, J)
+        o = np.lexsort((J, I))
+        return I[o], J[o]
+
+    def _gap_thresholds(self):
+        """The gap rule of :meth:`_gap` as integer thresholds on the finest grid, exact:
+        ``(t_above, a0_max)`` with ``A1 > 0`` iff ``min(c1, q1) > t_above`` and ``A0 < L1`` iff
+        ``max(c0, q0) <= a0_max(l1)`` for the common ``lambda``-top ``l1`` (an int64 array; one
+        rational threshold per distinct value, cached).  Thresholds are clamped to
+        ``[-1, 2^M_x + 1]``, which decides the same for every grid value ``0 .. 2^M_x``."""
+        import numpy as np
+
+        bx = self.boxes
+        mx, ml = self.M[0], self.M[3]
+        top = (1 << mx) + 1
+
+        def clamp(v: int) -> int:
+            return max(-1, min(top, v))
+
+        # x0 + size n / 2^mx > 0  iff  n > -x0 2^mx / size  iff  n > floor(-x0 2^mx / size).
+        r = -bx.x0 * (1 << mx) / bx.size
+        t_above = clamp(int(r.numerator // r.denominator))
+        # x0 + size a / 2^mx < 1 + width l / 2^ml  iff  a < R(l)  iff  a <= ceil(R(l)) - 1.
+        base = (1 - bx.x0) * (1 << mx) / bx.size
+        step = bx.width * (1 << mx) / (bx.size * (1 << ml))
+        cache: Dict[int, int] = {}
+
+        def a0_max(l1):
+            u, inv = np.unique(l1, return_inverse=True)
+            out = np.empty(u.size, dtype=np.int64)
+            for k, lv in enumerate(u.tolist()):
+                if lv not in cache:
+                    v = base + step * lv
+                    cache[lv] = clamp(int(-((-v.numerator) // v.denominator)) - 1)
+                out[k] = cache[lv]
+            return out[inv.reshape(-1)]
+
+        return t_above, a0_max
 
     def _gap(self, c, q) -> bool:
         """The shared face of two closed boxes on opposite sides of ``y = 0`` holds a point with
@@ -547,10 +884,11 @@ class PassageClaims:
                        f"({_text(lam_lower)}, {_text(lam_upper)}]")
         self.claim("passage: certified only with an upper bound", not certified or lam_upper is not None,
                    "'certified' is true but 'lam_upper' is null")
-        leaves, splits = decode_tree(_get(psg, "tree", str, where), _get(psg, "nodes", int, where), f"{where}.tree")
+        leaves, splits, structure = decode_tree_structure(_get(psg, "tree", str, where),
+                                                          _get(psg, "nodes", int, where), f"{where}.tree")
         self.claim(f"passage: the box tree decodes exactly ({len(leaves)} leaves)", True)
         boxes = PassageBoxes(polys, b, (x0, size, width))
-        index = PassageIndex(leaves, splits, boxes)
+        index = PassageIndex(leaves, splits, boxes, structure)
         closed = lam_lower == 1
         region_t = psg.get("region", "missing")
         if region_t == "missing":
@@ -662,12 +1000,7 @@ class PassageClaims:
                    True)
         walls = 0
         seen = set()
-        todo = []
-        for i, j in index.adjacent_pairs(reg):
-            if region[i] and not region[j]:
-                todo.append((j, i))
-            elif region[j] and not region[i]:
-                todo.append((i, j))
+        todo: List[Tuple[int, Optional[int]]] = list(index.boundary(reg))
         if outer:
             # The region reaches the outer region (the basket side outside the domain): every
             # leaf on the domain's side above the line touches it too.
