@@ -244,3 +244,64 @@ def test_the_numpy_decoder_is_the_sequential_one(seed, monkeypatch):
         want = _decode_outcome(_reference, t, n)
         got = _decode_outcome(lambda a, b: vp.decode_tree_structure(a, b, "t")[:2], t, n)
         assert got == want, (t, n)
+
+
+@pytest.mark.parametrize("count", [4095, 4096, 5003])
+def test_the_region_mask_decodes_as_the_escape_mask(count, monkeypatch):
+    from exactgrasp.verify.escape import decode_mask
+
+    rng = random.Random(count)
+    mask = [rng.random() < 0.3 for _ in range(count)]
+    total = (count + 7) // 8 * 8
+    bits = int("".join("1" if m else "0" for m in mask), 2) << (total - count)
+    raw = bits.to_bytes(total // 8, "big")
+
+    def b64(b):
+        return base64.b64encode(bytes(b)).decode("ascii")
+
+    cases = [b64(raw), b64(raw[:-1]), b64(raw + b"\x00"), "!!", b64(raw)[:-4]]
+    if count % 8:
+        cases.append(b64(raw[:-1] + bytes([raw[-1] | 1])))  # a padding bit set
+    for data in cases:
+        assert _decode_outcome(vp.decode_region, data, count, "r") == _decode_outcome(decode_mask, data, count, "r")
+    assert vp.decode_region(cases[0], count, "r") == mask
+
+
+def test_the_box_predicates_do_not_depend_on_the_order_of_the_boxes():
+    """``blocked`` and ``cannot_hold_passed`` try first where the previous box was settled: the
+    answers must be those of the plain exact tests, in any order of the boxes."""
+    from exactgrasp import load_scene
+    from exactgrasp.api import problem_of
+    from exactgrasp.verify.passage import _map, expected_frame
+
+    s = problem_of(load_scene({"vertices": [["3", "-2"], ["14", "-2"], ["14", "8"], ["9", "8"], ["8", "3"],
+                                            ["7", "8"], ["3", "8"]], "fingers": [["8", "3"], ["235/28", "-2"]]}))
+    x1, x2 = (F(8), F(3)), (F(235, 28), F(-2))
+    origin, d, fixed = expected_frame(x1, x2, s.center_of_mass)
+    P = [[_map(origin, d, v) for v in poly.vertices] for poly in s.polygons]
+    polys = [P[0], P[1]] if fixed == 0 else [P[1], P[0]]
+    b = _map(origin, d, s.center_of_mass)
+    dom = (F(-3, 2), F(4), F(2))
+    rng = random.Random(3)
+    # Boxes of a few levels (not a tree: each box is tested on its own), small enough to be blocked.
+    leaves = []
+    for _ in range(1500):
+        Lx, Ly, Lt, Ll = rng.randint(5, 9), rng.randint(5, 9), rng.randint(3, 7), rng.randint(1, 4)
+        leaves.append((Lx, rng.randrange(1 << Lx), Ly, rng.randrange(1 << Ly), Lt, rng.randrange(2 << Lt), Ll,
+                       rng.randrange(1 << Ll)))
+
+    def plain(bx, key):
+        c = bx._centre(key)
+        blocked = any(m and i for m, i in (bx._finger(f, c) for f in (0, 1)))
+        y = bx.box(key)[1]
+        hold = any(y - bx.reach[f] >= 0 or any(lo >= 0 for lo, _ in bx._heights(key, f)) for f in (0, 1))
+        return blocked, hold
+
+    ref = PassageBoxes(polys, b, dom)
+    want = [plain(ref, k) for k in leaves]
+    assert any(w[0] for w in want) and not all(w[0] for w in want)
+    assert any(w[1] for w in want) and not all(w[1] for w in want)
+    for order in (list(range(len(leaves))), list(range(len(leaves)))[::-1], rng.sample(range(len(leaves)), len(leaves))):
+        bx = PassageBoxes(polys, b, dom)
+        got = {i: (bx.blocked(leaves[i]), bx.cannot_hold_passed(leaves[i])) for i in order}
+        assert [got[i] for i in range(len(leaves))] == want

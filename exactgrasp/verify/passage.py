@@ -189,6 +189,24 @@ def _decode_tree_numpy(data: str, nodes: int):
     return leaves, splits, structure
 
 
+def decode_region(data: str, count: int, where: str) -> List[bool]:
+    """The region's bit mask: :func:`~exactgrasp.verify.escape.decode_mask`'s answer, in numpy
+    for a large tree when the mask is well formed (else that decoder decides and names the
+    fault)."""
+    if count >= NUMPY_LEAVES:
+        try:
+            raw = base64.b64decode(data, validate=True)
+        except (binascii.Error, ValueError, TypeError):
+            raw = None
+        if raw is not None and len(raw) == (count + 7) // 8:
+            import numpy as np
+
+            bits = np.unpackbits(np.frombuffer(raw, dtype=np.uint8))
+            if not bits[count:].any():
+                return bits[:count].astype(bool).tolist()
+    return decode_mask(data, count, where)
+
+
 def upper_side(key: PKey) -> bool:
     """The box lies in ``y >= 0`` (``y = 0`` is the middle grid plane: ``J >= 2^(Ly - 1)``)."""
     return key[3] >= 1 << (key[2] - 1)
@@ -225,15 +243,29 @@ class PassageBoxes:
                       for P in polys]
         #: Per polygon, a rational upper bound of its reach ``max |v - b|``.
         self.reach = [max(r for _, _, r in V) for V in self.verts]
+        #: Where :meth:`blocked` and :meth:`cannot_hold_passed` look first (an order, not an answer).
+        self._block_hint = 0
+        self._hold_hint = (0, 0)
+        self._steps: Dict[int, Tuple] = {}
+        self._y_lo = -self.size / 2
+        #: ``sqrt_up`` of a box's squared half-diagonal, per value (a few per tree level).
+        self._diag: Dict[Any, Any] = {}
+
+    def _step(self, level: int) -> Tuple:
+        """``(size, width, 2) / 2^level``: a cell's sides at ``level`` (exact, cached per level)."""
+        st = self._steps.get(level)
+        if st is None:
+            st = self._steps[level] = (self.size / (1 << level), self.width / (1 << level), Rational(2, 1 << level))
+        return st
 
     def box(self, key: PKey) -> Tuple:
         """``(x_lo, x_hi, y_lo, y_hi, chart, t_lo, t_hi, lam_lo, lam_hi)``, exact."""
         Lx, i, Ly, j, Lt, K, Ll, q = key
-        hx, hy, hl = self.size / (1 << Lx), self.size / (1 << Ly), self.width / (1 << Ll)
+        step = self._step
+        hx, hy, hl, ht = step(Lx)[0], step(Ly)[0], step(Ll)[1], step(Lt)[2]
         chart = K >> Lt
         kk = K - (chart << Lt)
-        ht = Rational(2, 1 << Lt)
-        y0 = -self.size / 2
+        y0 = self._y_lo
         return (self.x0 + i * hx, self.x0 + (i + 1) * hx, y0 + j * hy, y0 + (j + 1) * hy, chart,
                 -1 + kk * ht, -1 + (kk + 1) * ht, 1 + q * hl, 1 + (q + 1) * hl)
 
@@ -247,8 +279,8 @@ class PassageBoxes:
         Lx, i, Ly, j = key[:4]
         return i == 0 or j == 0 or i == (1 << Lx) - 1 or j == (1 << Ly) - 1
 
-    def _centre(self, key: PKey):
-        x0, x1, y0, y1, chart, t0, t1, l0, l1 = self.box(key)
+    def _centre(self, key: PKey, box=None):
+        x0, x1, y0, y1, chart, t0, t1, l0, l1 = self.box(key) if box is None else box
         tm = (t0 + t1) / 2
         m = 1 + tm * tm
         co, si = (1 - tm * tm) / m, 2 * tm / m
@@ -268,7 +300,10 @@ class PassageBoxes:
         vy = -cy
         hx = ax + (al if f else 0)
         v2 = vx * vx + vy * vy
-        hd = sqrt_up(hx * hx + ay * ay)
+        h2 = hx * hx + ay * ay
+        hd = self._diag.get(h2)
+        if hd is None:
+            hd = self._diag[h2] = sqrt_up(h2)
         # |p - b| = |offset| >= |v_m| - |h| > reach: the finger misses the polygon in the box.
         far = self.reach[f] + hd
         if v2 > far * far:
@@ -299,11 +334,16 @@ class PassageBoxes:
         return True
 
     def blocked(self, key: PKey) -> bool:
-        """Every pose of the closed box has a finger in the interior of its polygon."""
+        """Every pose of the closed box has a finger in the interior of its polygon.
+
+        The finger that blocked the previous box is tried first (neighbouring walls are mostly
+        blocked by the same finger): an order of exact tests, the answer is the same."""
         c = self._centre(key)
-        for f in (0, 1):
+        first = self._block_hint
+        for f in (first, 1 - first):
             missed, inside = self._finger(f, c)
             if missed and inside:
+                self._block_hint = f
                 return True
         return False
 
@@ -316,13 +356,25 @@ class PassageBoxes:
             yield wy - ay - r, wy + ay + r
 
     def cannot_hold_passed(self, key: PKey) -> bool:
-        """Some vertex is at ``y >= 0`` in every pose of the box (so none is Passed)."""
-        _, y0, _, _, _, _, _, _, _ = self.box(key)
+        """Some vertex is at ``y >= 0`` in every pose of the box (so none is Passed).
+
+        The vertex that settled the previous box is tried first (neighbouring boxes are mostly
+        settled by the same vertex): an order of exact tests, the answer is the same."""
+        bx = self.box(key)
+        _, y0, _, _, _, _, _, _, _ = bx
+        if y0 - self.reach[0] >= 0 or y0 - self.reach[1] >= 0:
+            return True
+        _, cy, _, _, ay, _, co, si, dth = self._centre(key, bx)
+        f, k = self._hold_hint
+        vx, vy, vlen = self.verts[f][k]
+        if cy + si * vx + co * vy - ay - dth * vlen >= 0:
+            return True
         for f in (0, 1):
-            if y0 - self.reach[f] >= 0:
-                return True
-            if any(lo >= 0 for lo, _ in self._heights(key, f)):
-                return True
+            for k, (vx, vy, vlen) in enumerate(self.verts[f]):
+                # The lower bound of the vertex's height over the box (as _heights).
+                if cy + si * vx + co * vy - ay - dth * vlen >= 0:
+                    self._hold_hint = (f, k)
+                    return True
         return False
 
     def passed(self, key: PKey) -> bool:
@@ -900,7 +952,7 @@ class PassageClaims:
         else:
             if not isinstance(region_t, str):
                 raise _malformed("'region' must be a base64 string when lam_lower > 1", f"{where}.region")
-            region = decode_mask(region_t, len(leaves), f"{where}.region")
+            region = decode_region(region_t, len(leaves), f"{where}.region")
         res = {"lam_lower": lam_lower, "lam_upper": lam_upper, "closed": closed, "mu": None, "sigma1": None,
                "unique": False, "certified": certified, "budget": psg.get("budget")}
         if lam_upper is None:
