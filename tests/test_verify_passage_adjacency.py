@@ -293,7 +293,7 @@ def test_the_box_predicates_do_not_depend_on_the_order_of_the_boxes():
     def plain(bx, key):
         c = bx._centre(key)
         blocked = any(m and i for m, i in (bx._finger(f, c) for f in (0, 1)))
-        y = bx.box(key)[1]
+        y = bx.box(key)[2]
         hold = any(y - bx.reach[f] >= 0 or any(lo >= 0 for lo, _ in bx._heights(key, f)) for f in (0, 1))
         return blocked, hold
 
@@ -305,3 +305,16 @@ def test_the_box_predicates_do_not_depend_on_the_order_of_the_boxes():
         bx = PassageBoxes(polys, b, dom)
         got = {i: (bx.blocked(leaves[i]), bx.cannot_hold_passed(leaves[i])) for i in order}
         assert [got[i] for i in range(len(leaves))] == want
+
+
+def test_a_box_that_holds_only_passed_poses_can_hold_one():
+    """``cannot_hold_passed`` bounds the vertices' heights from the box's lowest centre of mass
+    ``y_lo``: a box far right of the fingers (``x_hi`` beyond the reach) and wholly below the
+    line is Passed, so it can hold a Passed pose (an ``x`` bound in place of ``y_lo`` said not)."""
+    boxes = PassageBoxes([_TRI, _TRI], (F(1, 3), F(1, 3)), (F(-1), F(8), F(1)))  # x in [-1, 7], y in [-4, 4]
+    key = (3, 7, 3, 0, 0, 0, 0, 0)  # x in [6, 7], y in [-4, -3], chart 0, lambda in [1, 2]
+    assert boxes.box(key)[1] - boxes.reach[0] >= 0 and boxes.box(key)[3] + boxes.reach[0] < 0
+    assert boxes.passed(key)
+    assert not boxes.cannot_hold_passed(key)
+    above = (3, 7, 3, 7, 0, 0, 0, 0)  # y in [3, 4]: every vertex above the line
+    assert boxes.cannot_hold_passed(above) and not boxes.passed(above)

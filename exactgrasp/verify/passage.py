@@ -361,7 +361,8 @@ class PassageBoxes:
         The vertex that settled the previous box is tried first (neighbouring boxes are mostly
         settled by the same vertex): an order of exact tests, the answer is the same."""
         bx = self.box(key)
-        _, y0, _, _, _, _, _, _, _ = bx
+        _, _, y0, _, _, _, _, _, _ = bx
+        # Every vertex is within the reach of the centre of mass: at y >= y_lo - reach.
         if y0 - self.reach[0] >= 0 or y0 - self.reach[1] >= 0:
             return True
         _, cy, _, _, ay, _, co, si, dth = self._centre(key, bx)
