@@ -655,9 +655,17 @@ class BoxTree:
             contrib[:, 0] += np.einsum("ij,ij->i", wsum, aey) * ax
             contrib[:, 1] += np.einsum("ij,ij->i", wsum, aex) * ay
             contrib[:, 2] += np.einsum("ij,ij->i", wsum, rot)
-        blocked |= self._pair_blocked(gov, gsig, levers, co, si, ax, ay, dth) & ~free
+        pair, near, terms = self._pair_blocked(gov, gsig, levers, co, si, ax, ay, dth)
+        blocked |= pair & ~free
         cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
         hint = np.argmax(contrib, axis=1).astype(np.int8)
+        if len(near):
+            # A box on a thin wall (both fingers governed, their depths summing positive) that
+            # the pair test does not decide yet: its own bound says which half-width keeps it
+            # from deciding -- the rotation's when the edges face each other, while the fingers'
+            # own contributions would pick a translation, which the pair's sum cancels.
+            und = cls[near] == MIXED
+            hint[near[und]] = np.argmax(terms[und], axis=1)
         lower = np.ones(n, dtype=bool)
         upper = free.copy()
         tcontrib = np.zeros((n, 3))
@@ -685,9 +693,13 @@ class BoxTree:
         thint = np.argmax(tcontrib, axis=1).astype(np.int8)
         return cls, lower, upper, cylo, cyhi, hint, thint
 
-    def _pair_blocked(self, gov, gsig, levers, co, si, ax, ay, dth) -> np.ndarray:
+    def _pair_blocked(self, gov, gsig, levers, co, si, ax, ay, dth) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pair test (``proofs/box_filter.md``, Lemma 5): both fingers governed by edges
         ``j``, ``k`` and ``g_j / |n_j| + g_k / |n_k| > 0`` over the box, so one finger is inside.
+
+        Returns the mask of boxes it blocks, and for the boxes where both fingers are governed
+        and the sum is positive at the centre (where halving can decide the test), their ids and
+        the bound's three terms (``x``, ``y``, rotation), which steer the split (not the claim).
 
         The bound keeps the two fingers' rotation terms together: with ``u = n_j / |n_j| +
         n_k / |n_k|`` the sum is ``(R n_j / |n_j|) . (x_1 - x_2) + (R u) . (x_2 - c)`` plus a
@@ -697,7 +709,7 @@ class BoxTree:
         both = np.flatnonzero((gov[0] >= 0) & (gov[1] >= 0))
         out = np.zeros(len(co), dtype=bool)
         if len(both) == 0:
-            return out
+            return out, both, np.zeros((0, 3))
         j, k = gov[0][both], gov[1][both]
         _, E0, _, N0 = self._poly_arrays[0]
         _, E1, _, N1 = self._poly_arrays[1]
@@ -709,10 +721,11 @@ class BoxTree:
         x0, x1 = self.x
         sep = math.hypot(float(x0[0]) - float(x1[0]), float(x0[1]) - float(x1[1]))
         val = gsig[0][both] / N0[j] + gsig[1][both] / N1[k]
-        bound = dth[both] * (sep + np.hypot(u[:, 0], u[:, 1]) * levers[1][both]) \
-            + np.abs(wx) * ax[both] + np.abs(wy) * ay[both]
+        rterm = dth[both] * (sep + np.hypot(u[:, 0], u[:, 1]) * levers[1][both])
+        xterm, yterm = np.abs(wx) * ax[both], np.abs(wy) * ay[both]
+        bound = rterm + xterm + yterm
         out[both] = val - bound > PAIR_MARGIN * self.err
-        return out
+        return out, both[val > 0], np.stack([xterm, yterm, rterm], axis=1)[val > 0]
 
     # -- refinement --------------------------------------------------------------------------
     def split(self, ids: Sequence[int], dims: Optional[Sequence[int]] = None) -> np.ndarray:

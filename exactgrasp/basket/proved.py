@@ -406,29 +406,42 @@ class _Search:
         return (ways[0] if ways else None), reached
 
     @staticmethod
-    def _ways(order: np.ndarray, pred: np.ndarray, n: int, targets: np.ndarray, branches: int) -> List[List[int]]:
+    def _ways(order: np.ndarray, pred: np.ndarray, n: int, targets: np.ndarray, branches: int,
+              joins: Optional[List[int]] = None) -> List[List[int]]:
         """From a breadth-first search out of the virtual source ``n``: the shortest way to the
         nearest target, then up to ``branches - 1`` branches of the search tree to the next
-        nearest targets, each from where it leaves the ways before it (``[]`` if none is reached)."""
+        nearest targets, each from where it leaves the ways before it (``[]`` if none is reached).
+
+        ``joins`` (a list) receives, per way, the node of an earlier way it leaves from (its
+        predecessor in the search tree; ``n`` for a way from the source)."""
         hits = order[1:][targets[order[1:]]]
         if len(hits) == 0:
             return []
+        # Scalar reads through ``item`` (a Python int each): the ways are traced node by node.
+        up = pred.item
         path = [int(hits[0])]
-        while pred[path[-1]] != n:
-            path.append(int(pred[path[-1]]))
+        x = up(path[0])
+        while x != n:
+            path.append(x)
+            x = up(x)
         out = [path[::-1]]
+        if joins is not None:
+            joins.append(n)
         seen = set(path)
-        for h in hits[1:]:
+        for h in hits[1:].tolist() if branches > 1 else ():
             if len(out) >= branches:
                 break
-            h = int(h)
             if h in seen:
                 continue
             seg = [h]
-            while pred[seg[-1]] != n and int(pred[seg[-1]]) not in seen:
-                seg.append(int(pred[seg[-1]]))
+            x = up(h)
+            while x != n and x not in seen:
+                seg.append(x)
+                x = up(x)
             seen.update(seg)
             out.append(seg[::-1])
+            if joins is not None:
+                joins.append(x)
         return out
 
     def _graph(self, mask: np.ndarray, weight: Optional[np.ndarray] = None,
@@ -449,22 +462,19 @@ class _Search:
 
     @staticmethod
     def _cut(G: csr_matrix, ids: Sequence[int], cut: np.ndarray, n: int) -> None:
-        """Cut the boxes ``ids`` out of the (symmetric) graph ``G`` for the next searches: every arc
-        into one of them is sent to the virtual source ``n`` (visited first, so it leads nowhere).
+        """Cut the boxes ``ids`` out of the graph ``G`` for the next searches: every arc *out of*
+        one of them is sent to the virtual source ``n`` (visited first), so a search may reach
+        them but never goes on through them; the caller leaves them out of its targets (``cut``).
 
-        Only the rows of their neighbours (and the source's) are rewritten -- not every arc of the
-        graph, which a seal round of a large subdivision would rewrite several times."""
-        new = np.unique(np.asarray(ids, dtype=np.int64))
+        Only their own rows are rewritten (a search from ``n`` then visits every other node in
+        the same order, with the same predecessors, as on the graph without them)."""
+        new = np.asarray(ids, dtype=np.int64)
         new = new[~cut[new]]
         if not len(new):
             return
         cut[new] = True
-        ptr, ind = G.indptr, G.indices
-        nb = ind[_ranges(ptr[new].astype(np.int64), (ptr[new + 1] - ptr[new]).astype(np.int64))]
-        rows = np.unique(np.append(nb[nb != n], n))
-        pos = _ranges(ptr[rows].astype(np.int64), (ptr[rows + 1] - ptr[rows]).astype(np.int64))
-        hit = pos[cut[ind[pos]]]
-        ind[hit] = n
+        ptr = G.indptr
+        G.indices[_ranges(ptr[new].astype(np.int64), (ptr[new + 1] - ptr[new]).astype(np.int64))] = n
 
     def _lower_eligible(self, level: Rational) -> np.ndarray:
         t = self.tree
@@ -535,7 +545,9 @@ class _Search:
             # A search of the tube is cheap: it takes more leaks per round.
             for rep in range(paths if tube is None else max(paths, TUBE_PATHS)):
                 order, pred = breadth_first_order(G, N, directed=True, return_predecessors=True)
-                ways = self._ways(order, pred, N, targets, branches)
+                joins: List[int] = []
+                # The boxes cut out are reached but lead nowhere (:meth:`_cut`): not targets either.
+                ways = self._ways(order, pred, N, targets & ~cut[:N], branches, joins)
                 if not ways:
                     break
                 if ids is None:
@@ -547,9 +559,11 @@ class _Search:
                         # whole subdivision: splitting along it would refine a detour.
                         break
                     ways = [ids[np.asarray(w, dtype=np.int64)].tolist() for w in ways]
+                joins = [-1 if j == N else (j if ids is None else int(ids[j])) for j in joins]
                 found += ways
                 path = ways[0]
-                bad = self.unresolved(path, level, leak=True, mask=needs)
+                cuts = self._leak_cuts(ways, joins, level, needs)
+                bad = cuts[0]
                 if not bad:
                     # A grasp box is not refined below its cap (it always holds obstacle points),
                     # but one that is as wide as a wall of the part lets the flood step across
@@ -561,8 +575,8 @@ class _Search:
                     if todo:
                         break
                     return False
-                for seg in ways[1:]:
-                    bad += self.unresolved(seg, level, leak=True, mask=needs)
+                for c in cuts[1:]:
+                    bad += c
                 todo += bad
                 self._cut(G, bad if ids is None else local[np.asarray(bad, dtype=np.int64)], cut, N)
             if not todo:
@@ -933,6 +947,37 @@ class _Search:
         if mask is None:
             mask = self._needs_mask(level, leak)
         return [i for i in dict.fromkeys(path) if mask[i]]
+
+    def _leak_cuts(self, ways: Sequence[Sequence[int]], joins: Sequence[int], level: Rational,
+                   needs: np.ndarray) -> List[List[int]]:
+        """The boxes to split on each way out one search of the lower flood found (:meth:`_ways`;
+        ``joins[k]`` the box where way ``k`` leaves the ways before it, ``-1`` for the grasp).
+
+        Every box ``needs`` marks (:meth:`unresolved`), except the lower targets that are free and
+        wholly below the level: such a box is split only when nothing before it on its leak is
+        unresolved.  A branch of the search tree that leaves an earlier way beyond that way's
+        first unresolved box shares it, so the next nearest targets its branches reach are no
+        question while it stands: refining them only adds boxes beyond the wall the seal must
+        close (on the convex-32 top grasp of ``select``, a quarter of all splits).  Only which
+        boxes are split depends on this: a leak with nothing to split is still genuine (the
+        first list is then empty).
+        """
+        t = self.tree
+        lv = float(level)
+        out: List[List[int]] = []
+        # Per box of the ways so far: whether an unresolved box lies between it and the grasp.
+        behind = np.zeros(t.n + 1, dtype=bool)
+        for w, j in zip(ways, joins):
+            ids = np.asarray(w, dtype=np.int64)
+            prior = j >= 0 and bool(behind[j])
+            need = needs[ids]
+            hard = need & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
+            if prior or hard.any():
+                out.append(ids[hard].tolist())
+                behind[ids[int(np.argmax(hard)):] if not prior else ids] = True
+            else:
+                out.append(ids[need].tolist())
+        return out
 
     def extent(self, i: int) -> float:
         """The box's largest side, the angular one as the distance the part's reach sweeps."""
