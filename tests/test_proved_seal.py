@@ -6,6 +6,9 @@ tests pin what that must not change: the tube's searches are those of the whole 
 restricted to the tube (the same order and predecessors), a seal is proved only by a search of
 the whole subdivision (a tube that holds no leak proves nothing), and proofs made with the tube
 on every subdivision give the same exact values and verified certificates as without it.
+The searches' cut (boxes a round will split, left out of its next searches), which boxes a leak
+has split (``_Search._leak_cuts``) and the thin-wall boxes' split coordinate only order the
+work: they are pinned on what they promise, and the top grasp's box count on what they save.
 """
 from __future__ import annotations
 
@@ -138,12 +141,105 @@ def test_a_long_seal_searches_tubes_not_the_whole_subdivision(monkeypatch):
 @pytest.mark.slow
 def test_the_convex_32_top_grasp_of_select_is_proved():
     # select's top grasp of the symmetric convex-32 part (the fingers 0.15 % short of the part's
-    # width): a seal of about 200 rounds at one level, 900 on main (50 s of CPU, beyond select's
-    # share of its time box); now about 8 s (benchmarks/README.md, *The escape seal's tube*).
+    # width): a seal of about 200 rounds at one level, 900 before the tube (50 s of CPU, beyond
+    # select's share of its time box); 151 327 boxes with the tube (benchmarks/README.md, *The
+    # escape seal's tube*), under 100 000 since the seal leaves the far side of the wall alone
+    # (*Issue 16: the convex-32 top grasp*).
     path = os.path.join(os.path.dirname(__file__), "..", "benchmarks", "proved-top-convex-32.json")
     s = problem_of(load_scene(path))
     r = depth(s, budget_seconds=120, max_boxes=400_000)
     assert r.escape.certified and not r.caged
     assert (r.escape.lower - r.h0, r.escape.upper - r.h0) == (Rational(5, 64), Rational(737, 2048))
+    assert r.escape.boxes < 100_000, r.escape.boxes
     rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
     assert rep.ok and rep.verdict == "verified", rep.failure
+
+
+@settings(max_examples=12, deadline=None)
+@given(name=st.sampled_from(["diamond", "hexagon", "cup"]), splits=st.integers(0, 3),
+       seed=st.integers(0, 2 ** 32 - 1), share=st.sampled_from([0.02, 0.1, 0.4]))
+def test_a_cut_search_visits_the_rest_as_a_search_without_the_cut_boxes(name, splits, seed, share):
+    # _cut sends the arcs out of the cut boxes to the (visited) source: every other box is then
+    # reached in the same order, through the same predecessor, as when the cut boxes are left
+    # out of the graph; the cut ones are reached at most as dead ends.
+    s = _search(name, splits, seed)
+    t = s.tree
+    n = t.n
+    eligible = s._lower_eligible(Rational(1, 2) + s.U0)
+    src = np.unique(np.asarray([i for i in s.starts() if eligible[i]], dtype=np.int64))
+    rng = np.random.default_rng(seed + 7)
+    cand = np.flatnonzero(eligible)
+    drop = rng.choice(cand, max(1, int(share * len(cand))), replace=False)
+    G = s._graph(eligible, extra=src)
+    cut = np.zeros(n + 1, dtype=bool)
+    proved._Search._cut(G, drop[: len(drop) // 2], cut, n)
+    proved._Search._cut(G, drop, cut, n)
+    order, pred = breadth_first_order(G, n, directed=True, return_predecessors=True)
+    kept = eligible.copy()
+    kept[drop] = False
+    order2, pred2 = breadth_first_order(s._graph(kept, extra=src[kept[src]]), n, directed=True,
+                                        return_predecessors=True)
+    rest = order[~cut[order]]
+    assert rest.tolist() == order2.tolist()
+    assert pred[rest[1:]].tolist() == pred2[order2[1:]].tolist()
+    assert not np.isin(pred[order[1:]], drop).any()
+
+
+def test_a_free_target_is_split_only_when_nothing_before_it_is():
+    # _leak_cuts: a way whose only unresolved boxes are free lower targets splits them; one with
+    # an unresolved box before them splits that box alone, and so does a branch leaving it
+    # beyond that box (it shares the box); a branch leaving before it is judged on its own.
+    s = proved._Search(_problem("diamond"), deadline=math.inf, max_boxes=10 ** 6)
+    s.uniform(3)
+    t = s.tree
+    level = Rational(1, 2) + s.U0
+    lv = float(level)
+    needs = s._needs_mask(level, True)
+    ids = np.flatnonzero(t.alive[:t.n])
+    target = ids[needs[ids] & (t.cls[ids] == proved.FREE) & (t.cyhi[ids] <= lv)]
+    hard = ids[needs[ids] & (t.cls[ids] == proved.MIXED)]
+    plain = ids[~needs[ids]]
+    assert len(target) >= 4 and len(hard) >= 3 and len(plain) >= 4
+    a, b, c = target[:3].tolist()
+    h, h2, h3 = hard[:3].tolist()
+    p1, p2, p3, p4 = plain[:4].tolist()
+    assert s._leak_cuts([[p1, p2, a]], [-1], level, needs) == [[a]]
+    assert s._leak_cuts([[p1, h, p2, a]], [-1], level, needs) == [[h]]
+    # Branches: one from p2 (beyond h) to b, one from p1 (before h) through h2 to c, one from
+    # p1 to a free target alone, one from the second branch's end region beyond h2.
+    cuts = s._leak_cuts([[p1, h, p2, a], [p3, b], [h2, p4, c], [target[3]], [h3]],
+                        [-1, p2, p1, p1, p4], level, needs)
+    assert cuts == [[h], [], [h2], [int(target[3])], [h3]]
+
+
+def test_the_pair_test_steers_the_split_of_the_wall_boxes_it_leaves_undecided(monkeypatch):
+    # On the thin wall of select's convex-32 top grasp (the fingers 0.15 % short of the part's
+    # width) a box with both fingers governed and their depths summing positive is decided by
+    # the pair test once the right half-width is small: its hint is the largest term of that
+    # bound (mostly the rotation's, where the per-finger contributions pick a translation).
+    from exactgrasp.basket.boxes import MIXED, T, BoxTree
+
+    path = os.path.join(os.path.dirname(__file__), "..", "benchmarks", "proved-top-convex-32.json")
+    search = proved._Search(problem_of(load_scene(path)), deadline=math.inf, max_boxes=10 ** 6)
+    search.uniform(3)
+    search.seal(Rational(5, 64) + search.U0, rounds=20)
+    tree = search.tree
+    seen = []
+    pair = BoxTree._pair_blocked
+
+    def record(self, *a):
+        out = pair(self, *a)
+        seen.append(out)
+        return out
+
+    monkeypatch.setattr(BoxTree, "_pair_blocked", record)
+    ids = tree.leaves()
+    k = np.stack([tree.Lx[ids], tree.I[ids], tree.Ly[ids], tree.J[ids], tree.Lt[ids], tree.K[ids]], axis=1)
+    seen.clear()
+    cls, _, _, _, _, hint, _ = tree._classify(*(k[:, c] for c in range(6)))
+    assert (cls == tree.cls[ids]).all() and (hint == tree.hint[ids]).all()
+    (_, near, terms), = seen
+    und = cls[near] == MIXED
+    assert und.sum() >= 10
+    assert (hint[near[und]] == np.argmax(terms[und], axis=1)).all()
+    assert (hint[near[und]] == T).any()
