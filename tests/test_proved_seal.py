@@ -143,14 +143,14 @@ def test_the_convex_32_top_grasp_of_select_is_proved():
     # select's top grasp of the symmetric convex-32 part (the fingers 0.15 % short of the part's
     # width): a seal of about 200 rounds at one level, 900 before the tube (50 s of CPU, beyond
     # select's share of its time box); 151 327 boxes with the tube (benchmarks/README.md, *The
-    # escape seal's tube*), under 100 000 since the seal leaves the far side of the wall alone
+    # escape seal's tube*), under 110 000 since the seal leaves the far side of the wall alone
     # (*Issue 16: the convex-32 top grasp*).
     path = os.path.join(os.path.dirname(__file__), "..", "benchmarks", "proved-top-convex-32.json")
     s = problem_of(load_scene(path))
     r = depth(s, budget_seconds=120, max_boxes=400_000)
     assert r.escape.certified and not r.caged
     assert (r.escape.lower - r.h0, r.escape.upper - r.h0) == (Rational(5, 64), Rational(737, 2048))
-    assert r.escape.boxes < 100_000, r.escape.boxes
+    assert r.escape.boxes < 110_000, r.escape.boxes
     rep = verify(json.loads(json.dumps(depth_certificate(s, r))))
     assert rep.ok and rep.verdict == "verified", rep.failure
 
@@ -185,10 +185,10 @@ def test_a_cut_search_visits_the_rest_as_a_search_without_the_cut_boxes(name, sp
     assert not np.isin(pred[order[1:]], drop).any()
 
 
-def test_a_free_target_is_split_only_when_nothing_before_it_is():
-    # _leak_cuts: a way whose only unresolved boxes are free lower targets splits them; one with
-    # an unresolved box before them splits that box alone, and so does a branch leaving it
-    # beyond that box (it shares the box); a branch leaving before it is judged on its own.
+def test_a_branch_splits_a_free_target_only_when_nothing_before_it_is():
+    # _leak_cuts: a way from the grasp splits every box that needs it, free lower targets too;
+    # a branch of the search tree leaves those out when an unresolved box lies before them (on
+    # itself, or on the way it leaves before it leaves), and is judged on its own otherwise.
     s = proved._Search(_problem("diamond"), deadline=math.inf, max_boxes=10 ** 6)
     s.uniform(3)
     t = s.tree
@@ -199,17 +199,17 @@ def test_a_free_target_is_split_only_when_nothing_before_it_is():
     target = ids[needs[ids] & (t.cls[ids] == proved.FREE) & (t.cyhi[ids] <= lv)]
     hard = ids[needs[ids] & (t.cls[ids] == proved.MIXED)]
     plain = ids[~needs[ids]]
-    assert len(target) >= 4 and len(hard) >= 3 and len(plain) >= 4
-    a, b, c = target[:3].tolist()
+    assert len(target) >= 5 and len(hard) >= 3 and len(plain) >= 4
+    a, b, c, d, e = target[:5].tolist()
     h, h2, h3 = hard[:3].tolist()
     p1, p2, p3, p4 = plain[:4].tolist()
     assert s._leak_cuts([[p1, p2, a]], [-1], level, needs) == [[a]]
-    assert s._leak_cuts([[p1, h, p2, a]], [-1], level, needs) == [[h]]
-    # Branches: one from p2 (beyond h) to b, one from p1 (before h) through h2 to c, one from
-    # p1 to a free target alone, one from the second branch's end region beyond h2.
-    cuts = s._leak_cuts([[p1, h, p2, a], [p3, b], [h2, p4, c], [target[3]], [h3]],
+    assert s._leak_cuts([[p1, h, p2, a]], [-1], level, needs) == [[h, a]]
+    # Branches: from p2 (beyond h) to b; from p1 (before h) through h2 to c; from p1 to a free
+    # target alone; from p4 (beyond h2 on the third way) through h3 to e.
+    cuts = s._leak_cuts([[p1, h, p2, a], [p3, b], [h2, p4, c], [d], [h3, e]],
                         [-1, p2, p1, p1, p4], level, needs)
-    assert cuts == [[h], [], [h2], [int(target[3])], [h3]]
+    assert cuts == [[h, a], [], [h2], [d], [h3]]
 
 
 def test_the_pair_test_steers_the_split_of_the_wall_boxes_it_leaves_undecided(monkeypatch):

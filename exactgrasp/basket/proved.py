@@ -953,14 +953,14 @@ class _Search:
         """The boxes to split on each way out one search of the lower flood found (:meth:`_ways`;
         ``joins[k]`` the box where way ``k`` leaves the ways before it, ``-1`` for the grasp).
 
-        Every box ``needs`` marks (:meth:`unresolved`), except the lower targets that are free and
-        wholly below the level: such a box is split only when nothing before it on its leak is
-        unresolved.  A branch of the search tree that leaves an earlier way beyond that way's
-        first unresolved box shares it, so the next nearest targets its branches reach are no
-        question while it stands: refining them only adds boxes beyond the wall the seal must
-        close (on the convex-32 top grasp of ``select``, a quarter of all splits).  Only which
-        boxes are split depends on this: a leak with nothing to split is still genuine (the
-        first list is then empty).
+        A way from the grasp splits every box ``needs`` marks (:meth:`unresolved`).  A branch of
+        the search tree splits them too, except the lower targets that are free and wholly below
+        the level when an unresolved box lies before them -- on the branch, or on the way it
+        leaves, before the point where it leaves: the branch shares that box, so the next nearest
+        targets the branches reach are no question while it stands, and refining them only adds
+        boxes beyond the wall the seal must close (on the convex-32 top grasp of ``select``, a
+        fifth of all splits).  Only which boxes are split depends on this: a leak with nothing to
+        split is still genuine (the first list is then empty).
         """
         t = self.tree
         lv = float(level)
@@ -972,11 +972,11 @@ class _Search:
             prior = j >= 0 and bool(behind[j])
             need = needs[ids]
             hard = need & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
-            if prior or hard.any():
-                out.append(ids[hard].tolist())
-                behind[ids[int(np.argmax(hard)):] if not prior else ids] = True
-            else:
-                out.append(ids[need].tolist())
+            out.append(ids[hard if j >= 0 and (prior or hard.any()) else need].tolist())
+            if prior:
+                behind[ids] = True
+            elif hard.any():
+                behind[ids[int(np.argmax(hard)):]] = True
         return out
 
     def extent(self, i: int) -> float:
