@@ -959,7 +959,7 @@ class _Search:
         leaves, before the point where it leaves: the branch shares that box, so the next nearest
         targets the branches reach are no question while it stands, and refining them only adds
         boxes beyond the wall the seal must close (on the convex-32 top grasp of ``select``, a
-        fifth of all splits).  Only which boxes are split depends on this: a leak with nothing to
+        tenth of all splits).  Only which boxes are split depends on this: a leak with nothing to
         split is still genuine (the first list is then empty).
         """
         t = self.tree
