@@ -509,3 +509,51 @@ def test_immutable_value_semantics():
         x.as_rational()
     with pytest.raises(AttributeError):
         x.foo = 1
+
+
+def test_long_quadratics_are_isolated_from_the_discriminant():
+    """Above ``QUADRATIC_EXACT_BITS`` a quadratic's roots come from ``isqrt`` of its discriminant;
+    below it from flint's root finder: on random irreducible quadratics both give one interval
+    per real root, each holding it (the intervals meet), with the same signs."""
+    import random
+
+    from flint import fmpz_poly
+
+    from exactgrasp.numbers._isolate import _isolate_quadratic, isolate
+    from exactgrasp.numbers._poly import sign_at
+
+    rng = random.Random(7)
+    seen = 0
+    for _ in range(400):
+        a = rng.choice([-1, 1]) * rng.randint(1, 10 ** 6)
+        f = fmpz_poly([rng.randint(-10 ** 6, 10 ** 6), rng.randint(-10 ** 6, 10 ** 6), a])
+        _, factors = f.factor()
+        if len(factors) != 1 or factors[0][0].degree() != 2 or factors[0][1] != 1:
+            continue
+        g = factors[0][0]
+        exact, flint_ = _isolate_quadratic(g), isolate(g)
+        assert len(exact) == len(flint_)
+        for (l1, h1, s1), (l2, h2, s2) in zip(exact, flint_):
+            assert s1 == s2 and max(l1, l2) < min(h1, h2)
+            assert s1 * sign_at(g, h1) < 0  # a sign change inside: the root is there
+        seen += bool(exact)
+    assert seen > 50
+
+
+def test_the_text_of_a_quadratic_with_huge_coefficients_is_quick():
+    """``cos^2 + sin^2`` of a certificate's rotation ``["1e400", root(...)]`` is a quadratic with
+    5,000-bit coefficients whose roots agree to 800 digits: its canonical text asked flint's
+    root finder for every conjugate, which ran for minutes (a fuzzed certificate hung
+    ``verify``).  Run in a subprocess so that a regression fails here instead of hanging."""
+    import subprocess
+    import sys
+
+    code = ("from exactgrasp.numbers.algebraic import Algebraic\n"
+            "c = Algebraic.from_text('1e400').as_rational()\n"
+            "s = Algebraic.from_text('root([27, 96, 73], [-3/7, -2/5])')\n"
+            "x = c * c + s * s\n"
+            "t = x.to_text()\n"
+            "assert Algebraic.from_text(t) == x and t.startswith('root([')\n"
+            "print('ok')\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

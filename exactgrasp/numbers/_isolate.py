@@ -61,6 +61,43 @@ def log2_floor(q) -> int:
     return int(q.numerator).bit_length() - int(q.denominator).bit_length()
 
 
+#: Quadratics with a coefficient longer than this are isolated from the discriminant's integer
+#: square root (:func:`_isolate_quadratic`): flint's complex root finder, asked for the roots of
+#: a quadratic with thousands of bits whose two roots agree to hundreds of digits (a certificate
+#: may hold a rational like ``1e400``), was seen to run for minutes at 64 bits.  Shorter
+#: quadratics keep the root finder's intervals (the same numbers either way).
+QUADRATIC_EXACT_BITS = 512
+
+
+def _isolate_quadratic(f: fmpz_poly) -> list:
+    """:func:`isolate` of an irreducible quadratic ``a x^2 + b x + c``, exactly.
+
+    Irreducible, so the discriminant ``D = b^2 - 4ac`` is not a square: no real root when it is
+    negative, else ``r = (-b +- sqrt(D)) / 2a`` with ``s = isqrt(D)``, ``s < sqrt(D) < s + 1``
+    and ``s >= 1`` (``D >= 2``), which puts the two roots strictly inside disjoint intervals.
+
+    Examples
+    --------
+    >>> [(str(lo), str(hi), s) for lo, hi, s in _isolate_quadratic(fmpz_poly([-2, 0, 1]))]
+    [('-3/2', '-1', 1), ('1', '3/2', -1)]
+    """
+    c, b, a = (int(v) for v in f.coeffs())
+    D = b * b - 4 * a * c
+    if D < 0:
+        return []
+    r = gmpy2.isqrt(D)
+    two_a = 2 * a
+    ends = [(-b - r - 1, -b - r), (-b + r, -b + r + 1)]
+    out = []
+    for u, v in ends:
+        lo, hi = _mpq(u, two_a), _mpq(v, two_a)
+        if lo > hi:
+            lo, hi = hi, lo
+        out.append((lo, hi, sign_at(f, lo)))
+    out.sort(key=lambda item: item[0])
+    return out
+
+
 def isolate(f: fmpz_poly) -> list:
     """Isolating intervals of the real roots of an irreducible ``f``.
 
@@ -83,6 +120,8 @@ def isolate(f: fmpz_poly) -> list:
     []
     """
     degree = f.degree()
+    if degree == 2 and max(abs(int(c)).bit_length() for c in f.coeffs()) > QUADRATIC_EXACT_BITS:
+        return _isolate_quadratic(f)
     prec = ISOLATION_PREC
     while prec <= _MAX_PREC:
         with workprec(prec):
