@@ -380,6 +380,28 @@ class Adjacency:
         return self._edges
 
 
+def _meet(La: np.ndarray, Ia: np.ndarray, Lb: np.ndarray, Ib: np.ndarray) -> np.ndarray:
+    """Whether the closed dyadic intervals ``[Ia, Ia + 1] / 2^La`` and ``[Ib, Ib + 1] / 2^Lb``
+    share a point (on the finer level's integers: exact)."""
+    Lc = np.maximum(La, Lb)
+    sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+    return np.maximum(Ia * sa, Ib * sb) <= np.minimum((Ia + 1) * sa, (Ib + 1) * sb)
+
+
+def _meet_angle(La: np.ndarray, Ka: np.ndarray, Lb: np.ndarray, Kb: np.ndarray) -> np.ndarray:
+    """:func:`_meet` for angular cells ``K`` of ``2^(L+1)`` over both charts: the angle is
+    periodic, so the intervals may also meet one period apart."""
+    Lc = np.maximum(La, Lb)
+    sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
+    period = np.left_shift(1, Lc + 1)
+    a0, a1 = Ka * sa, (Ka + 1) * sa
+    b0, b1 = Kb * sb, (Kb + 1) * sb
+    ang = np.zeros(len(a0), dtype=bool)
+    for shift in (0, 1, -1):
+        ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
+    return ang
+
+
 #: Parents halved per batch of :func:`_halve`: the batch's temporaries (arcs, candidate pairs,
 #: classification) grow with it, several hundred bytes per arc; one batch of 1.5 million boxes
 #: once needed gigabytes.  The children's ids do not depend on it.
@@ -769,20 +791,8 @@ class BoxTree:
         """Whether the closed boxes ``a[k]`` and ``b[k]`` share a point (vectorised; periodic angle)."""
         ok = np.ones(len(a), dtype=bool)
         for Lv, Iv in ((self.Lx, self.I), (self.Ly, self.J)):
-            La, Lb = Lv[a], Lv[b]
-            Lc = np.maximum(La, Lb)
-            sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
-            ok &= np.maximum(Iv[a] * sa, Iv[b] * sb) <= np.minimum((Iv[a] + 1) * sa, (Iv[b] + 1) * sb)
-        La, Lb = self.Lt[a], self.Lt[b]
-        Lc = np.maximum(La, Lb)
-        sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
-        period = np.left_shift(1, Lc + 1)
-        a0, a1 = self.K[a] * sa, (self.K[a] + 1) * sa
-        b0, b1 = self.K[b] * sb, (self.K[b] + 1) * sb
-        ang = np.zeros(len(a), dtype=bool)
-        for shift in (0, 1, -1):
-            ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
-        return ok & ang
+            ok &= _meet(Lv[a], Iv[a], Lv[b], Iv[b])
+        return ok & _meet_angle(self.Lt[a], self.K[a], self.Lt[b], self.K[b])
 
     def uniform(self, rounds: int) -> None:
         """Halve every leaf along each coordinate ``rounds`` times (``8^rounds`` boxes per chart)."""
@@ -1197,21 +1207,14 @@ class PassageTree:
         b = np.asarray(b, dtype=np.int64)
         ok = np.ones(len(a), dtype=bool)
         for Lv, Iv in ((self.Lx, self.I), (self.Ly, self.J), (self.Ll, self.Q)):
-            La, Lb = Lv[a], Lv[b]
-            Lc = np.maximum(La, Lb)
-            sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
-            ok &= np.maximum(Iv[a] * sa, Iv[b] * sb) <= np.minimum((Iv[a] + 1) * sa, (Iv[b] + 1) * sb)
-        La, Lb = self.Lt[a], self.Lt[b]
-        Lc = np.maximum(La, Lb)
-        sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
-        period = np.left_shift(1, Lc + 1)
-        a0, a1 = self.K[a] * sa, (self.K[a] + 1) * sa
-        b0, b1 = self.K[b] * sb, (self.K[b] + 1) * sb
-        ang = np.zeros(len(a), dtype=bool)
-        for shift in (0, 1, -1):
-            ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
-        ok &= ang
-        cross = np.flatnonzero(ok & (self.upper_side[a] != self.upper_side[b]))
+            ok &= _meet(Lv[a], Iv[a], Lv[b], Iv[b])
+        ok &= _meet_angle(self.Lt[a], self.K[a], self.Lt[b], self.K[b])
+        self._gap_rule(a, b, np.flatnonzero(ok & (self.upper_side[a] != self.upper_side[b])), ok)
+        return ok
+
+    def _gap_rule(self, a: np.ndarray, b: np.ndarray, cross: np.ndarray, ok: np.ndarray) -> None:
+        """For the pairs ``cross`` (boxes on opposite sides of ``y = 0`` that share a point), set
+        ``ok`` to whether the shared face holds a point with ``0 < x < lambda``."""
         if len(cross):
             # Dyadic bounds with few bits: exact in double precision.
             xa0, xa1, la0, la1 = self.float_bounds(a[cross])
@@ -1219,7 +1222,6 @@ class PassageTree:
             A0, A1 = np.maximum(xa0, xb0), np.minimum(xa1, xb1)
             L1 = np.minimum(la1, lb1)
             ok[cross] = (A1 > 0) & (A0 < L1)
-        return ok
 
     def _touch_along(self, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndarray:
         """:meth:`_touch` for pairs where ``a[k]`` is a child, split along ``dims[k]``, of a
@@ -1234,34 +1236,15 @@ class PassageTree:
         b = np.asarray(b, dtype=np.int64)
         dims = np.asarray(dims, dtype=np.int64)
         ok = np.ones(len(a), dtype=bool)
-        for dim, (Lv, Iv) in ((PX, (self.Lx, self.I)), (PY, (self.Ly, self.J)), (PL, (self.Ll, self.Q))):
+        for dim, (Lv, Iv) in ((PX, (self.Lx, self.I)), (PY, (self.Ly, self.J)), (PL, (self.Ll, self.Q)),
+                              (PT, (self.Lt, self.K))):
             k = np.flatnonzero(dims == dim)
             if len(k):
                 ak, bk = a[k], b[k]
-                La, Lb = Lv[ak], Lv[bk]
-                Lc = np.maximum(La, Lb)
-                sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
-                ok[k] = np.maximum(Iv[ak] * sa, Iv[bk] * sb) <= np.minimum((Iv[ak] + 1) * sa, (Iv[bk] + 1) * sb)
-        k = np.flatnonzero(dims == PT)
-        if len(k):
-            ak, bk = a[k], b[k]
-            La, Lb = self.Lt[ak], self.Lt[bk]
-            Lc = np.maximum(La, Lb)
-            sa, sb = np.left_shift(1, Lc - La), np.left_shift(1, Lc - Lb)
-            period = np.left_shift(1, Lc + 1)
-            a0, a1 = self.K[ak] * sa, (self.K[ak] + 1) * sa
-            b0, b1 = self.K[bk] * sb, (self.K[bk] + 1) * sb
-            ang = np.zeros(len(k), dtype=bool)
-            for shift in (0, 1, -1):
-                ang |= np.maximum(a0, b0 + shift * period) <= np.minimum(a1, b1 + shift * period)
-            ok[k] = ang
-        cross = np.flatnonzero(ok & ((dims == PX) | (dims == PL)) & (self.upper_side[a] != self.upper_side[b]))
-        if len(cross):
-            xa0, xa1, la0, la1 = self.float_bounds(a[cross])
-            xb0, xb1, lb0, lb1 = self.float_bounds(b[cross])
-            A0, A1 = np.maximum(xa0, xb0), np.minimum(xa1, xb1)
-            L1 = np.minimum(la1, lb1)
-            ok[cross] = (A1 > 0) & (A0 < L1)
+                meet = _meet_angle if dim == PT else _meet
+                ok[k] = meet(Lv[ak], Iv[ak], Lv[bk], Iv[bk])
+        self._gap_rule(a, b, np.flatnonzero(ok & ((dims == PX) | (dims == PL)) &
+                                            (self.upper_side[a] != self.upper_side[b])), ok)
         return ok
 
     def uniform(self, rounds: int, dims: Sequence[int] = (PX, PY, PT, PL)) -> None:
