@@ -12,8 +12,10 @@ DEFAULT_BUDGET_SECONDS = 30.0
 #: stopped here stays under 0.8 GiB resident; benchmarks/README.md).
 DEFAULT_MAX_BOXES = 700_000
 #: Boxes of the drop-off proof's 4-D subdivision: a 4-D box has about 40 neighbours, twice a
-#: 3-D one's, so the same memory holds fewer (stopped here: under 0.9 GiB resident).
-DEFAULT_PASSAGE_MAX_BOXES = 400_000
+#: 3-D one's, so the same memory holds fewer (stopped here: 0.93 GiB resident on the 128-edge
+#: star part, whose peak jumps with an adjacency repack between 400 k and 500 k boxes;
+#: benchmarks/README.md, "The proved drop-off opening on random scenes").
+DEFAULT_PASSAGE_MAX_BOXES = 500_000
 
 
 def within_budget(ids, size: int, max_boxes: int, deadline: float):
