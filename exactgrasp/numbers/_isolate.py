@@ -61,16 +61,13 @@ def log2_floor(q) -> int:
     return int(q.numerator).bit_length() - int(q.denominator).bit_length()
 
 
-#: Polynomials with a coefficient longer than these are isolated exactly: a quadratic from the
+#: Polynomials with a coefficient longer than this are isolated exactly: a quadratic from the
 #: discriminant's integer square root (:func:`_isolate_quadratic`), higher degrees by sympy's
 #: continued-fraction isolation (:func:`_isolate_exact`).  flint's complex root finder, asked for
 #: the roots of a polynomial with thousands of bits whose roots agree to hundreds of digits (a
 #: certificate may hold a rational like ``1e400``), was seen to run for minutes at 64 bits.
-#: Shorter polynomials keep the root finder's intervals (the same numbers either way).  The
-#: exact path of higher degrees is far slower than flint's on the engine's own quartics of a few
-#: hundred bits (the test suite's CPU doubled with it at 512 bits), hence its higher bound.
+#: Shorter polynomials keep the root finder's intervals (the same numbers either way).
 QUADRATIC_EXACT_BITS = 512
-EXACT_ISOLATION_BITS = 4096
 
 
 def _isolate_exact(f: fmpz_poly) -> list:
@@ -148,11 +145,8 @@ def isolate(f: fmpz_poly) -> list:
     []
     """
     degree = f.degree()
-    bits = max(abs(int(c)).bit_length() for c in f.coeffs())
-    if degree == 2 and bits > QUADRATIC_EXACT_BITS:
-        return _isolate_quadratic(f)
-    if degree > 2 and bits > EXACT_ISOLATION_BITS:
-        return _isolate_exact(f)
+    if max(abs(int(c)).bit_length() for c in f.coeffs()) > QUADRATIC_EXACT_BITS:
+        return _isolate_quadratic(f) if degree == 2 else _isolate_exact(f)
     prec = ISOLATION_PREC
     while prec <= _MAX_PREC:
         with workprec(prec):
