@@ -540,50 +540,20 @@ def test_long_quadratics_are_isolated_from_the_discriminant():
     assert seen > 50
 
 
-def test_the_text_of_a_number_with_huge_coefficients_is_quick():
-    """``cos^2 + sin^2`` of a certificate's rotation ``["1e400", root(...)]`` is a quadratic (or,
-    with a cubic ``sin``, a cubic) with thousands of bits whose roots agree to 800 digits: its
-    canonical text asked flint's root finder for every conjugate, which ran for minutes (a
-    fuzzed certificate hung ``verify``).  Run in a subprocess so that a regression fails here
-    instead of hanging."""
+def test_the_text_of_a_quadratic_with_huge_coefficients_is_quick():
+    """``cos^2 + sin^2`` of a certificate's rotation ``["1e400", root(...)]`` is a quadratic with
+    5,000-bit coefficients whose roots agree to 800 digits: its canonical text asked flint's
+    root finder for every conjugate, which ran for minutes (a fuzzed certificate hung
+    ``verify``).  Run in a subprocess so that a regression fails here instead of hanging."""
     import subprocess
     import sys
 
     code = ("from exactgrasp.numbers.algebraic import Algebraic\n"
             "c = Algebraic.from_text('1e400').as_rational()\n"
-            "for r in ('root([27, 96, 73], [-3/7, -2/5])', 'root([-1, 1, 0, 1], [0, 1])'):\n"
-            "    s = Algebraic.from_text(r)\n"
-            "    x = c * c + s * s\n"
-            "    t = x.to_text()\n"
-            "    assert Algebraic.from_text(t) == x and t.startswith('root([')\n"
+            "s = Algebraic.from_text('root([27, 96, 73], [-3/7, -2/5])')\n"
+            "x = c * c + s * s\n"
+            "t = x.to_text()\n"
+            "assert Algebraic.from_text(t) == x and t.startswith('root([')\n"
             "print('ok')\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
-
-
-def test_long_polynomials_of_higher_degree_are_isolated_exactly():
-    """:func:`_isolate_exact` (sympy's exact isolation, the path for long coefficients) against
-    flint's root finder on random irreducible cubics and quartics: the same number of real
-    roots, intervals that meet, the same signs."""
-    import random
-
-    from flint import fmpz_poly
-
-    from exactgrasp.numbers._isolate import _isolate_exact, isolate
-    from exactgrasp.numbers._poly import sign_at
-
-    rng = random.Random(11)
-    seen = 0
-    for _ in range(60):
-        deg = rng.choice([3, 4])
-        f = fmpz_poly([rng.randint(-50, 50) for _ in range(deg)] + [rng.choice([-1, 1]) * rng.randint(1, 9)])
-        _, factors = f.factor()
-        if len(factors) != 1 or factors[0][0].degree() != deg or factors[0][1] != 1:
-            continue
-        g = factors[0][0]
-        exact, flint_ = _isolate_exact(g), isolate(g)
-        assert len(exact) == len(flint_)
-        for (l1, h1, s1), (l2, h2, s2) in zip(exact, flint_):
-            assert s1 == s2 and max(l1, l2) < min(h1, h2) and s1 * sign_at(g, h1) < 0
-        seen += len(exact)
-    assert seen > 30

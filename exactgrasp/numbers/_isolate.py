@@ -61,37 +61,12 @@ def log2_floor(q) -> int:
     return int(q.numerator).bit_length() - int(q.denominator).bit_length()
 
 
-#: Polynomials with a coefficient longer than this are isolated exactly: a quadratic from the
-#: discriminant's integer square root (:func:`_isolate_quadratic`), higher degrees by sympy's
-#: continued-fraction isolation (:func:`_isolate_exact`).  flint's complex root finder, asked for
-#: the roots of a polynomial with thousands of bits whose roots agree to hundreds of digits (a
-#: certificate may hold a rational like ``1e400``), was seen to run for minutes at 64 bits.
-#: Shorter polynomials keep the root finder's intervals (the same numbers either way).
+#: Quadratics with a coefficient longer than this are isolated from the discriminant's integer
+#: square root (:func:`_isolate_quadratic`): flint's complex root finder, asked for the roots of
+#: a quadratic with thousands of bits whose two roots agree to hundreds of digits (a certificate
+#: may hold a rational like ``1e400``), was seen to run for minutes at 64 bits.  Shorter
+#: quadratics keep the root finder's intervals (the same numbers either way).
 QUADRATIC_EXACT_BITS = 512
-
-
-def _isolate_exact(f: fmpz_poly) -> list:
-    """:func:`isolate` of an irreducible ``f`` of degree >= 3 by exact integer arithmetic
-    (sympy's Vincent-Akritas-Strzebonski isolation; imported only here, for long coefficients).
-
-    ``f`` is irreducible of degree >= 2, so no root is rational: sympy's closed isolating
-    intervals hold their roots strictly inside, and ``f`` changes sign across each.
-
-    Examples
-    --------
-    >>> [(str(lo), str(hi), s) for lo, hi, s in _isolate_exact(fmpz_poly([-2, 0, 0, 1]))]
-    [('1', '2', -1)]
-    """
-    import sympy
-
-    x = sympy.Symbol("x")
-    P = sympy.Poly([int(c) for c in reversed(f.coeffs())], x)
-    out = []
-    for (a, b), _mult in P.intervals():
-        lo, hi = _mpq(int(a.p), int(a.q)), _mpq(int(b.p), int(b.q))
-        out.append((lo, hi, sign_at(f, lo)))
-    out.sort(key=lambda item: item[0])
-    return out
 
 
 def _isolate_quadratic(f: fmpz_poly) -> list:
@@ -145,8 +120,8 @@ def isolate(f: fmpz_poly) -> list:
     []
     """
     degree = f.degree()
-    if max(abs(int(c)).bit_length() for c in f.coeffs()) > QUADRATIC_EXACT_BITS:
-        return _isolate_quadratic(f) if degree == 2 else _isolate_exact(f)
+    if degree == 2 and max(abs(int(c)).bit_length() for c in f.coeffs()) > QUADRATIC_EXACT_BITS:
+        return _isolate_quadratic(f)
     prec = ISOLATION_PREC
     while prec <= _MAX_PREC:
         with workprec(prec):
