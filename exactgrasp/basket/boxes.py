@@ -402,6 +402,21 @@ def _meet_angle(La: np.ndarray, Ka: np.ndarray, Lb: np.ndarray, Kb: np.ndarray) 
     return ang
 
 
+def _meet_along(axes, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndarray:
+    """Whether boxes ``a[k]`` and ``b[k]`` meet along coordinate ``dims[k]`` alone; ``axes[d]`` is
+    ``(levels, indices, meet)`` of coordinate ``d`` (``meet``: :func:`_meet` or
+    :func:`_meet_angle`).  For a child ``a[k]`` of a leaf adjacent to ``b[k]``, split along
+    ``dims[k]``, this is whether the closed boxes share a point: the child's box is its parent's
+    except along that coordinate."""
+    ok = np.ones(len(a), dtype=bool)
+    for dim, (Lv, Iv, meet) in enumerate(axes):
+        k = np.flatnonzero(dims == dim)
+        if len(k):
+            ak, bk = a[k], b[k]
+            ok[k] = meet(Lv[ak], Iv[ak], Lv[bk], Iv[bk])
+    return ok
+
+
 #: Parents halved per batch of :func:`_halve`: the batch's temporaries (arcs, candidate pairs,
 #: classification) grow with it, several hundred bytes per arc; one batch of 1.5 million boxes
 #: once needed gigabytes.  The children's ids do not depend on it.
@@ -448,10 +463,8 @@ def _halve(tree, ids: np.ndarray, dims: np.ndarray, keys: np.ndarray) -> np.ndar
     xa, ya = x[~both], y[~both]
     cu = (base[xa][:, None] + np.arange(2)[None, :]).ravel()
     cv = np.repeat(ya, 2)
-    # A child lies in its parent, which touches ``ya``: a tree that knows its rule can test the
-    # split coordinate alone (``_touch_along``); the other test all of them.
-    along = getattr(tree, "_touch_along", None)
-    ok = tree._touch(cu, cv) if along is None else along(cu, cv, tree.born[cu])
+    # A child lies in its parent, which touches ``ya``: only the split coordinate is tested.
+    ok = tree._touch_along(cu, cv, tree.born[cu])
     us.append(cu[ok])
     vs.append(cv[ok])
     xb, yb = x[both], y[both]
@@ -793,6 +806,13 @@ class BoxTree:
         for Lv, Iv in ((self.Lx, self.I), (self.Ly, self.J)):
             ok &= _meet(Lv[a], Iv[a], Lv[b], Iv[b])
         return ok & _meet_angle(self.Lt[a], self.K[a], self.Lt[b], self.K[b])
+
+    def _touch_along(self, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndarray:
+        """:meth:`_touch` for pairs where ``a[k]`` is a child, split along ``dims[k]``, of a
+        leaf adjacent to ``b[k]`` (:func:`_meet_along`)."""
+        axes = ((self.Lx, self.I, _meet), (self.Ly, self.J, _meet), (self.Lt, self.K, _meet_angle))
+        return _meet_along(axes, np.asarray(a, dtype=np.int64), np.asarray(b, dtype=np.int64),
+                           np.asarray(dims, dtype=np.int64))
 
     def uniform(self, rounds: int) -> None:
         """Halve every leaf along each coordinate ``rounds`` times (``8^rounds`` boxes per chart)."""
@@ -1235,14 +1255,9 @@ class PassageTree:
         a = np.asarray(a, dtype=np.int64)
         b = np.asarray(b, dtype=np.int64)
         dims = np.asarray(dims, dtype=np.int64)
-        ok = np.ones(len(a), dtype=bool)
-        for dim, (Lv, Iv) in ((PX, (self.Lx, self.I)), (PY, (self.Ly, self.J)), (PL, (self.Ll, self.Q)),
-                              (PT, (self.Lt, self.K))):
-            k = np.flatnonzero(dims == dim)
-            if len(k):
-                ak, bk = a[k], b[k]
-                meet = _meet_angle if dim == PT else _meet
-                ok[k] = meet(Lv[ak], Iv[ak], Lv[bk], Iv[bk])
+        axes = ((self.Lx, self.I, _meet), (self.Ly, self.J, _meet), (self.Lt, self.K, _meet_angle),
+                (self.Ll, self.Q, _meet))  # PX, PY, PT, PL
+        ok = _meet_along(axes, a, b, dims)
         self._gap_rule(a, b, np.flatnonzero(ok & ((dims == PX) | (dims == PL)) &
                                             (self.upper_side[a] != self.upper_side[b])), ok)
         return ok
