@@ -612,17 +612,21 @@ class _Search:
         """The leaves :meth:`_needs` never asks to split whatever their class: those holding
         the grasp pose (a finger touches the part there: never proved free) and those at the
         resolution limit in every coordinate."""
-        t = self.tree
-        done = len(self._limit)
-        if n > done:
-            # A row's levels never change: its resolution limit is decided once.
-            r = slice(done, n)
-            self._limit = np.concatenate([self._limit, (t.Lx[r] >= MAX_LEVEL) & (t.Ly[r] >= MAX_LEVEL) &
-                                          (t.Lt[r] >= MAX_LEVEL) & (t.Ll[r] >= MAX_LEVEL)])
-        out = self._limit[:n].copy()
+        out = self._at_limit(n).copy()
         st = np.asarray([i for i in self.starts() if i < n], dtype=np.int64)
         out[st] = True
         return out
+
+    def _at_limit(self, n: int) -> np.ndarray:
+        """Per row ``0 .. n - 1``: the box is at the resolution limit in every coordinate (a
+        row's levels never change, so each is decided once)."""
+        done = len(self._limit)
+        if n > done:
+            t = self.tree
+            r = slice(done, n)
+            self._limit = np.concatenate([self._limit, (t.Lx[r] >= MAX_LEVEL) & (t.Ly[r] >= MAX_LEVEL) &
+                                          (t.Lt[r] >= MAX_LEVEL) & (t.Ll[r] >= MAX_LEVEL)])
+        return self._limit[:n]
 
     def _start_set(self) -> set:
         if getattr(self, "_sset", None) is None or self._sset[0] != self.tree.n:
@@ -682,8 +686,7 @@ class _Search:
         """:meth:`_needs` for an array of leaves (the same rule, vectorised)."""
         t = self.tree
         ids = np.asarray(ids, dtype=np.int64)
-        ok = t.alive[ids] & ~((t.Lx[ids] >= MAX_LEVEL) & (t.Ly[ids] >= MAX_LEVEL) & (t.Lt[ids] >= MAX_LEVEL) &
-                              (t.Ll[ids] >= MAX_LEVEL))
+        ok = t.alive[ids] & ~self._at_limit(t.n)[ids]
         st = np.isin(ids, np.asarray(list(self._start_set()), dtype=np.int64))
         if st.any():
             ok &= ~(st & (self._extents_of(ids) <= self.start_factor * (level - 1.0)))
