@@ -127,7 +127,8 @@ def layout(scene, prune: bool = True, *, mode: str = "exact"):
 
 
 def depth(scene, *, mode: str = "exact", fast: bool = False,
-          budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_MAX_BOXES):
+          budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_MAX_BOXES,
+          stop=None):
     """The depth of the basket grasp formed by the scene's fingers, proved (paper section III, extended).
 
     ``depth`` is the true escape height above the grasp (the least rise of the centre of mass
@@ -137,6 +138,8 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
     When a budget stops the proof, ``depth`` is ``None`` and ``escape`` holds the certified
     bracket; a caged part has ``caged = True``.  ``fast=True`` skips the proof: ``depth`` is
     then the contour search's value, a lower bound unless its ``escape_certified`` is true.
+    ``stop`` (a callable, polled between the proof's rounds) ends the proof early the same way
+    as its budgets, with ``escape.budget == "stopped"``.
 
     Disc fingers also report (in ``reduction``) the point-finger depth at the same contacts, a
     rigorous lower bound (``proofs/disc_bound.md``, Lemma 3), and the first-order error term;
@@ -156,7 +159,7 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
         with using(field):
             from .basket import proved as _proved  # numpy and scipy only when a proof runs
 
-            _proved.attach(problem, res, budget_seconds, max_boxes)
+            _proved.attach(problem, res, budget_seconds, max_boxes, stop=stop)
     _exact_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth"),
                     ("depth", "first_puncture", "sigma0", "depth_upper_bound", "fast_depth"))
     _stamp(res, mode, field)

@@ -89,3 +89,25 @@ def test_engine_functions_take_problems(hexagon):
 
     r = engine_depth(problem_of(hexagon))
     assert r.depth == depth(hexagon, fast=True).depth and r.mode == "exact" and r.reduction is None
+
+
+def test_a_stop_request_ends_the_proof_as_a_budget_does(hexagon):
+    """``stop`` is polled between the proof's rounds: a stop requested after a few polls leaves
+    the certified bracket, ``budget == "stopped"`` and a note saying so; one that never fires
+    changes nothing."""
+    whole = depth(hexagon, budget_seconds=120)
+    assert whole.escape.certified
+    polls = []
+
+    def stop():
+        polls.append(1)
+        return len(polls) > 2
+
+    cut = depth(hexagon, budget_seconds=120, stop=stop)
+    assert len(polls) >= 3
+    assert cut.depth is None and not cut.escape.certified and cut.escape.budget == "stopped"
+    assert any("stop request" in n for n in cut.notes)
+    lo = cut.escape.lower
+    assert lo is None or lo - cut.escape.U0 <= whole.depth  # still a certified lower bound
+    same = depth(hexagon, budget_seconds=120, stop=lambda: False)
+    assert same.escape.certified and same.depth == whole.depth and same.escape.boxes == whole.escape.boxes

@@ -163,41 +163,82 @@ def test_proofs_run_side_by_side_on_a_pool():
         assert compare(g.depth, api.depth(load_scene(g.scene), budget_seconds=120).depth) == 0
 
 
-def test_side_by_side_shares_grow_as_the_queue_empties(monkeypatch):
-    """The pool scheduler: at most ``workers`` proofs in flight, started in ranking order, each
-    with an equal share of the processes' remaining time among the proofs not started yet (the
-    last one all of it), results in the calls' order."""
+def _fake_pool_runner(monkeypatch, needs, deadline_in):
+    """The pool scheduler with threads for processes and fake proofs: ``needs[k]`` seconds each,
+    stopping early at the deadline or when their slot's stop byte is set (as a real proof does
+    between rounds).  Returns the grasps, the (k, slot, start) log and the stop log."""
+    import importlib
     import threading
     import time as _time
     from concurrent.futures import ThreadPoolExecutor
-
-    import importlib
+    from types import SimpleNamespace
 
     sel = importlib.import_module("exactgrasp.planning.select")
-
-    seen, lock, live = [], threading.Lock(), [0, 0]
-
-    def fake(deadline, share, problem, seg, t, **kw):
-        with lock:
-            live[0] += 1
-            live[1] = max(live[1], live[0])
-            seen.append((problem, share, deadline - _time.time()))
-        _time.sleep(0.05)
-        with lock:
-            live[0] -= 1
-        return problem
+    log, stops_seen, lock, live = [], [], threading.Lock(), [0, 0]
+    T0 = _time.time()
 
     class Runner:
         workers = 2
         pool = ThreadPoolExecutor(max_workers=2)
+        stops = [0, 0]
+
+    def fake(slot, deadline, k, seg, t, **kw):
+        start = _time.time()
+        with lock:
+            live[0] += 1
+            live[1] = max(live[1], live[0])
+            log.append((k, slot, start - T0))
+        budget = None
+        while _time.time() - start < needs[k]:
+            if _time.time() > deadline:
+                budget = "budget_seconds"
+                break
+            if Runner.stops[slot]:
+                budget = "stopped"
+                with lock:
+                    stops_seen.append((k, _time.time() - T0))
+                break
+            _time.sleep(0.005)
+        with lock:
+            live[0] -= 1
+        status = sel.DepthStatus.PROVED if budget is None else sel.DepthStatus.LOWER_BOUND
+        return SimpleNamespace(k=k, depth_status=status, proof_budget=budget, notes=[])
 
     monkeypatch.setattr(sel, "_prove_by", fake)
-    calls = [(k, None, None, {}) for k in range(5)]
-    out, shares = sel._prove_side_by_side(Runner, calls, range(5), _time.time() + 10)
-    assert out == [0, 1, 2, 3, 4] and live[1] == 2
-    assert [k for k, _, _ in seen[:2]] == [0, 1]  # ranking order
-    for k, share, left in seen:
-        assert abs(share - left * 2 / (5 - k)) < 0.05  # remaining x workers / (not started yet)
-    assert shares[4] >= seen[4][2]  # the last one may use everything that is left
-    again, _ = sel._prove_side_by_side(Runner, calls, [3], _time.time() + 1)
-    assert again[3] == 3 and again[0] is None
+    calls = [(k, None, None, {}) for k in range(len(needs))]
+    out = sel._prove_side_by_side(Runner, calls, _time.time() + deadline_in)
+    assert [g.k for g in out] == list(range(len(needs))) and live[1] == 2
+    assert [k for k, _, _ in log[:2]] == [0, 1]  # ranking order
+    return out, log, stops_seen
+
+
+def test_side_by_side_a_hard_proof_keeps_its_process_while_nobody_waits(monkeypatch):
+    """The first proof needs 0.7 s, more than its share (1.2 s x 2 / 5 = 0.48 s); the four quick
+    ones are served by the other process, so it is never stopped and proves."""
+    out, log, stops = _fake_pool_runner(monkeypatch, [0.7, 0.05, 0.05, 0.05, 0.05], 1.2)
+    assert not stops and all(g.depth_status == "proved" for g in out)
+    assert [slot for k, slot, _ in log if k > 0] == [log[1][1]] * 4  # all on the other process
+
+
+def test_side_by_side_a_proof_past_its_share_gives_way_to_those_waiting(monkeypatch):
+    """Two hard proofs first (1 s each) and three quick ones, 1 s in all: the hard ones are
+    stopped at the ends of their shares (about 0.4 s and 0.5 s), only because proofs wait and no
+    process is free, and the quick ones prove; the time left is too short to run them again."""
+    out, log, stops = _fake_pool_runner(monkeypatch, [1.0, 1.0, 0.05, 0.05, 0.05], 1.0)
+    assert sorted(k for k, _ in stops) == [0, 1]
+    (k0, t0), (k1, t1) = sorted(stops)
+    assert 0.35 < t0 < 0.6 and 0.45 < t1 < 0.75, stops
+    assert [g.depth_status for g in out] == ["lower-bound", "lower-bound", "proved", "proved", "proved"]
+    assert out[0].proof_budget == "stopped" and any("taken back" in n for n in out[0].notes)
+    assert len(log) == 5  # no second run
+
+
+def test_side_by_side_a_stopped_proof_runs_again_with_what_is_left(monkeypatch):
+    """A hard proof (0.9 s) is stopped at its share (2 s x 2 / 5 = 0.8 s) while the second one
+    (0.9 s) holds the other process and three quick ones wait; once nobody waits and a process is
+    free, 1.1 s are left, well above the 0.8 s it had: it runs again from the start and proves."""
+    out, log, stops = _fake_pool_runner(monkeypatch, [0.9, 0.9, 0.03, 0.03, 0.03], 2.0)
+    assert [k for k, _ in stops] == [0] and 0.75 < stops[0][1] < 0.95, stops
+    assert [k for k, _, _ in log].count(0) == 2
+    assert all(g.depth_status == "proved" for g in out)
+    assert any("second run" in n for n in out[0].notes)

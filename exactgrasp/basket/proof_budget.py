@@ -38,9 +38,14 @@ def within_budget(ids, size: int, max_boxes: int, deadline: float):
 
 def allowed_splits(search, ids):
     """:func:`within_budget` for a proof's search (``tree``, ``max_boxes``, ``deadline``,
-    ``budget`` and ``over_budget()``, as both proofs' searches have), the budget recorded on it
-    when nothing is left of a non-empty batch."""
-    out = within_budget(ids, search.tree.size(), search.max_boxes, search.deadline)
+    ``budget`` and ``over_budget()``, as both proofs' searches have, and an optional ``stop``
+    callable: nothing may split once it returns true), the budget recorded on it when nothing is
+    left of a non-empty batch."""
+    stop = getattr(search, "stop", None)
+    if stop is not None and stop():
+        out = ids[:0]
+    else:
+        out = within_budget(ids, search.tree.size(), search.max_boxes, search.deadline)
     if len(ids) and not len(out):
         search.over_budget()
         search.budget = search.budget or "max_boxes"

@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -124,7 +124,8 @@ class EscapeProof:
     boxes, seconds : int, float
         Leaves of the final subdivision and time spent.
     budget : str or None
-        ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search.
+        ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search,
+        ``"stopped"`` when the caller's ``stop`` did.
     """
 
     certified: bool
@@ -357,11 +358,13 @@ def _level_between(a: Any, b: Any, frac: float) -> Rational:
 
 
 class _Search:
-    def __init__(self, problem: Problem, deadline: float, max_boxes: int) -> None:
+    def __init__(self, problem: Problem, deadline: float, max_boxes: int,
+                 stop: Optional[Callable[[], bool]] = None) -> None:
         self.problem = problem
         self.tree = BoxTree(problem)
         self.deadline = deadline
         self.max_boxes = max_boxes
+        self.stop = stop
         self.b = problem.center_of_mass
         self.U0 = self.b[1]
         self.budget: Optional[str] = None
@@ -374,6 +377,8 @@ class _Search:
     def over_budget(self) -> bool:
         if time.monotonic() > self.deadline:
             self.budget = "budget_seconds"
+        elif self.stop is not None and self.stop():
+            self.budget = "stopped"
         elif self.tree.size() > self.max_boxes:
             self.budget = "max_boxes"
         return self.budget is not None
@@ -1128,7 +1133,7 @@ def clusters(crits: Sequence[Critical], U0: Any, tie: float) -> Tuple[List[Any],
 
 
 def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-                 max_boxes: int = DEFAULT_MAX_BOXES) -> EscapeProof:
+                 max_boxes: int = DEFAULT_MAX_BOXES, stop: Optional[Callable[[], bool]] = None) -> EscapeProof:
     """Bracket the escape level of ``problem``'s basket grasp and, when possible, prove it exactly.
 
     Parameters
@@ -1139,6 +1144,10 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         A likely escape level (the fast contour search's), where the search starts.
     budget_seconds, max_boxes : float, int
         Stop and report the certified bracket when either is exhausted.
+    stop : callable, optional
+        Polled with the time budget (between rounds of splits); when it returns true the proof
+        stops the same way, with ``budget = "stopped"`` (a scheduler taking a worker back, a
+        user's cancel).
 
     Returns
     -------
@@ -1168,9 +1177,9 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
         f = Rational(2) ** k
         hint_m = None if hint is None else (hint - T[1]) / f
         inner = prove_escape(_moved(problem, T, k), hint=hint_m, budget_seconds=budget_seconds,
-                             max_boxes=max_boxes)
+                             max_boxes=max_boxes, stop=stop)
         return _moved_back(inner, T, k)
-    s = _Search(problem, t0 + budget_seconds, max_boxes)
+    s = _Search(problem, t0 + budget_seconds, max_boxes, stop)
     U0 = s.U0
     # The candidates unscreened (a superset, cheap); the exact merge test runs only on the few
     # the search comes near (``screen_near``): a candidate that merges nothing is dropped
@@ -1366,7 +1375,7 @@ def prove_escape(problem: Problem, hint: Any = None, budget_seconds: float = DEF
 
 
 def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-           max_boxes: int = DEFAULT_MAX_BOXES) -> None:
+           max_boxes: int = DEFAULT_MAX_BOXES, stop: Optional[Callable[[], bool]] = None) -> None:
     """Prove the escape of a fast :func:`~exactgrasp.basket.depth.depth` result and make it the depth.
 
     ``res.depth`` becomes the proved depth (``None`` when a budget stopped the proof, with the
@@ -1385,7 +1394,8 @@ def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS
     # float-mode call never declines here and every mode proves the same value.
     with using(ExactField()):
         try:
-            proof = prove_escape(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes)
+            proof = prove_escape(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes,
+                                 stop=stop)
         except EngineLimitError as exc:
             # A limit of the proof (not of the contour search): the result says so, unproved.
             proof = EscapeProof(False, U0=problem.center_of_mass[1], budget=exc.limit, notes=[str(exc)])
@@ -1398,7 +1408,7 @@ def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS
         res.notes.append("the part is caged: no collision-free path frees it (proved)")
     elif not proof.certified:
         what = {"budget_seconds": "the time budget", "max_boxes": "the box budget",
-                "scale": "the part's scale"}.get(proof.budget, "the search")
+                "stopped": "the caller's stop request", "scale": "the part's scale"}.get(proof.budget, "the search")
         res.notes.append(f"{what} stopped the proof of the escape: the depth is reported as the certified "
                          "bracket (escape.lower, escape.upper]")
     elif res.fast_depth is not None and _differs(res.depth, res.fast_depth):

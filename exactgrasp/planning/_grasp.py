@@ -211,11 +211,12 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
              max_boxes: int = _proved.DEFAULT_MAX_BOXES, eval_t: Any = None,
              scene_mapping: Optional[dict] = None, check: Optional[dict] = None,
              known_fast: Optional[Tuple[Any, Any]] = None,
-             known_dropoff: Optional[Tuple[Any, Any]] = None) -> PlannedGrasp:
+             known_dropoff: Optional[Tuple[Any, Any]] = None, stop=None) -> PlannedGrasp:
     """The grasp at ``t`` on ``seg`` with its certified numbers (the engine runs at ``eval_t``, rational).
 
     ``known_fast`` (``(lower, upper)`` of :func:`_fast_bounds`) and ``known_dropoff`` (``(sigma1,
     margin)``) are results already computed at ``eval_t`` (select's candidates): not recomputed.
+    ``stop`` is passed to the depth proof (:func:`exactgrasp.depth`).
     Without a proof, ``depth_status`` is ``bracket`` when the contour search also certified an
     escape route (``depth_bracket = (lower, upper)``, both sides certified), else ``lower-bound``.
     """
@@ -245,7 +246,8 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
         return g
     upper = None
     if prove or known_fast is None:
-        r = api.depth(sp, mode=mode, fast=not prove, budget_seconds=budget_seconds, max_boxes=max_boxes)
+        r = api.depth(sp, mode=mode, fast=not prove, budget_seconds=budget_seconds, max_boxes=max_boxes,
+                      stop=stop)
         g.fast_depth = r.fast_depth if prove else r.depth
         upper = r.depth_upper_bound if r.escape_certified else None
     else:

@@ -30,6 +30,7 @@ is not bounded.
 """
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -167,15 +168,24 @@ def _dropoff(problem, seg: Segment, t, mode):
 
 
 class _Runner:
-    """Runs independent engine calls, in this process or in a pool of ``workers`` processes (results pickle)."""
+    """Runs independent engine calls, in this process or in a pool of ``workers`` processes (results pickle).
+
+    With a pool, ``stops`` holds one shared byte per worker slot: a proof started in slot ``i``
+    polls ``stops[i]`` (:func:`_prove_by`), so the caller can take a process back from a proof
+    that has had its share while others wait (:func:`_prove_side_by_side`).
+    """
 
     def __init__(self, workers: int):
         self.pool = None
+        self.stops = None
         self.workers = max(1, workers)
         if workers > 1:
+            import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
 
-            self.pool = ProcessPoolExecutor(max_workers=workers)
+            self.stops = multiprocessing.RawArray("b", self.workers)
+            self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker,
+                                            initargs=(self.stops,))
 
     def map(self, fn, calls):
         if self.pool is None or len(calls) < 2:
@@ -185,6 +195,19 @@ class _Runner:
     def close(self):
         if self.pool is not None:
             self.pool.shutdown()
+
+
+#: In a pool process: the runner's shared stop bytes (set once, when the process starts).
+_STOPS = None
+
+
+def _init_worker(stops) -> None:
+    global _STOPS
+    _STOPS = stops
+
+
+def _stop_requested(slot: int) -> bool:
+    return _STOPS[slot] != 0
 
 
 class _Pose:
@@ -330,8 +353,6 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
 
 
 def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) -> None:
-    import functools
-
     # 1. each piece's ends
     spans: List[Tuple[_Pose, Segment, Any, Any]] = []
     for pose in poses:
@@ -395,46 +416,83 @@ def _search(res, poses, runner, A, B, samples, tol, top, refine_pieces, mode) ->
         _run_batch(runner, batch, mode)
 
 
-def _prove_by(wall_deadline: float, share: float, problem, seg, t, **kw):
-    """One chosen grasp proved in a pool process: at most ``share`` seconds, and never past the
-    call's deadline (``time.time()``, shared by the processes)."""
-    budget = max(0.0, min(share, wall_deadline - time.time()))
-    g = evaluate(problem, seg, t, prove=budget > 0, dropoff=True, budget_seconds=budget, **kw)
+def _prove_by(slot: int, wall_deadline: float, problem, seg, t, **kw):
+    """One chosen grasp proved in a pool process until the call's deadline (``time.time()``,
+    shared by the processes) or until the caller sets this slot's stop byte."""
+    budget = max(0.0, wall_deadline - time.time())
+    stop = functools.partial(_stop_requested, slot) if _STOPS is not None else None
+    g = evaluate(problem, seg, t, prove=budget > 0, dropoff=True, budget_seconds=budget, stop=stop, **kw)
     if budget <= 0:
         g.notes.append(f"not proved: the proofs' budget was spent on the grasps ranked above; {g.proved_sides}")
     return g
 
 
-def _prove_side_by_side(runner, calls, which, wall_deadline: float):
-    """Prove ``calls[k]`` for ``k`` in ``which`` on the runner's pool, at most one per process, in
-    that order; returns the grasps (indexed like ``calls``) and each one's time share.
+def _prove_side_by_side(runner, calls, wall_deadline: float):
+    """Prove every ``calls[k]`` on the runner's pool, at most one per process, in ranking order;
+    returns the grasps (indexed like ``calls``).
 
-    Each proof, when it starts, may use an equal share of the processes' remaining time among the
-    proofs not started yet (itself included), and none runs past ``wall_deadline``: the time a
-    quick proof leaves goes to the proofs after it, and the last one started may use all that is
-    left.
+    A proof runs until it ends or the call's deadline, with one exception: while proofs wait for
+    a process and none is free, a proof that has used its *share* (when it started, an equal
+    share of the processes' remaining time among the proofs not started yet, itself included)
+    is stopped and its process goes to the next one.  So a hard proof keeps its process as long
+    as the others are served without it (no time is lost to a fixed share ending early), and
+    one hard proof does not take the time of every grasp ranked below it.  A stopped proof runs
+    again, from the start, once no proof waits, a process is free and the time left is well
+    above what it had; the second run replaces the first when it proves.
     """
     from concurrent.futures import FIRST_COMPLETED, wait
 
-    queue = list(which)
-    running: Dict[Any, int] = {}
+    queue = list(range(len(calls)))
+    slots = list(range(runner.workers))
+    running: Dict[Any, Tuple[int, int, float, float]] = {}  # future -> (k, slot, start, end of share)
     out: Dict[int, Any] = {}
-    shares: Dict[int, float] = {}
+    had: Dict[int, float] = {}
+    stopped: List[int] = []
+    again = set()
     while queue or running:
         while queue and len(running) < runner.workers:
             k = queue.pop(0)
-            shares[k] = max(0.0, wall_deadline - time.time()) * runner.workers / (len(queue) + 1)
+            now = time.time()
+            share = max(0.0, wall_deadline - now) * runner.workers / (len(queue) + 1)
+            slot = slots.pop()
+            runner.stops[slot] = 0
             problem, seg, t, kw = calls[k]
-            running[runner.pool.submit(_prove_by, wall_deadline, shares[k], problem, seg, t, **kw)] = k
-        done, _ = wait(list(running), return_when=FIRST_COMPLETED)
+            running[runner.pool.submit(_prove_by, slot, wall_deadline, problem, seg, t, **kw)] = \
+                (k, slot, now, now + share)
+        timeout = None
+        if queue and len(running) == runner.workers:
+            timeout = max(0.0, min(end for _, _, _, end in running.values()) - time.time()) + 0.01
+        done, _ = wait(list(running), timeout=timeout, return_when=FIRST_COMPLETED)
         for f in done:
-            out[running.pop(f)] = f.result()
-    return [out.get(k) for k in range(len(calls))], shares
+            k, slot, start, _ = running.pop(f)
+            slots.append(slot)
+            g = f.result()
+            had[k] = time.time() - start
+            if k not in out:
+                out[k] = g
+            elif g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED):
+                g.notes.append("proved on a second run, with the time the other proofs left")
+                out[k] = g
+            if g.proof_budget == "stopped":
+                g.notes.append("its process was taken back after its share of the proofs' time, for the "
+                               "grasps waiting behind it")
+                if k not in again:
+                    stopped.append(k)
+        now = time.time()
+        if queue and len(running) == runner.workers:
+            over = [(end, slot) for _, slot, _, end in running.values() if end <= now and not runner.stops[slot]]
+            if over:
+                runner.stops[min(over)[1]] = 1
+        if not queue and len(running) < runner.workers:
+            left = wall_deadline - now
+            for k in [k for k in stopped if left > 1.25 * had[k]]:
+                queue.append(k)
+                again.add(k)
+            stopped = []
+    return [out.get(k) for k in range(len(calls))]
 
 
 def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, box) -> None:
-    import functools
-
     for pose in poses:
         for cs in pose.cands.values():
             res.candidates.extend(cs)
@@ -479,20 +537,7 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
                                                 scene_mapping=pose.mapping, known_fast=(c.fast_depth, c.upper),
                                                 known_dropoff=(c.sigma1, c.margin)))
                  for c, pose, seg in chosen]
-        gs, shares = _prove_side_by_side(runner, calls, range(len(calls)), wall_deadline)
-        # Time the quick proofs leave once all have ended goes to those the time budget stopped
-        # (a hard proof started first had the smallest share): each runs again, from the start,
-        # when its new share is well above the old one; it replaces the first result if it proves.
-        again = [k for k, g in enumerate(gs) if g.proof_budget == "budget_seconds"]
-        if again:
-            left = wall_deadline - time.time()
-            again = [k for k in again if left * min(runner.workers, len(again)) / len(again) > 1.25 * shares[k]]
-        if again:
-            second, _ = _prove_side_by_side(runner, calls, again, wall_deadline)
-            for k in again:
-                if second[k].depth_status in (DepthStatus.PROVED, DepthStatus.CAGED):
-                    second[k].notes.append("proved on a second run with the time the other proofs left")
-                    gs[k] = second[k]
+        gs = _prove_side_by_side(runner, calls, wall_deadline)
         chosen = []
     for i, (c, pose, seg) in enumerate(chosen):
         left = deadline - time.monotonic()
@@ -515,9 +560,9 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     nrot = len(res.rotations)
     M_text = f" >= {M}" if M is not None else ""
     proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
-    how = (f"proved side by side on {runner.workers} processes ({res.proof_seconds:.3g} s each), each "
-           "proof at most an equal share of the processes' remaining time among those not started yet, "
-           "none past the deadline"
+    how = (f"proved side by side on {runner.workers} processes ({res.proof_seconds:.3g} s each), none past "
+           "the deadline; a proof past its equal share of the processes' remaining time gives its process "
+           "up while others wait"
            if prove and runner.pool is not None and len(res.grasps) > 1 else
            f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget")
     proofs = (f"{how} ({proved} of {len(res.grasps)} proved, the others reported by their certified "
