@@ -270,7 +270,8 @@ class Adjacency:
             d = deg[lo:hi]
             dst = self.pool[_ranges(self.start[rows[lo:hi]], d)]
             keep = on[dst]
-            run = np.zeros(len(dst) + 1, dtype=np.int64)
+            # int32 while it fits (a slice holds about CSR_CHUNK arcs): half the running sum's traffic.
+            run = np.zeros(len(dst) + 1, dtype=np.int32 if len(dst) < 2 ** 31 else np.int64)
             np.cumsum(keep, out=run[1:])
             e = np.cumsum(d)
             counts[lo:hi] = run[e] - run[e - d]
@@ -504,6 +505,16 @@ class BoxTree:
         self.M = max(coords + [1.0])
         self.err = MARGIN * self.M
         self._poly_arrays = [_arrays(P) for P in self.polygons]
+        # Per edge the unit normal's line (-e_y, e_x, -n . a) / |n|, and the slack of the
+        # classification's candidate test (:meth:`_classify`): its margin over every edge plus
+        # 2^-30 M for the rounding of a matrix product of coordinates at most 4 M.
+        self._unit_lines = []
+        self._line_slack = []
+        for A, E, _, N in self._poly_arrays:
+            nx, ny = -E[:, 1] / N, E[:, 0] / N
+            self._unit_lines.append(np.stack([nx, ny, -(nx * A[:, 0] + ny * A[:, 1])]))
+            self._line_slack.append(float(np.max(self.err * (N + 1.0) / N)) * (1.0 + 2.0 ** -20)
+                                    + 2.0 ** -30 * self.M)
         self._verts = [np.array([[float(v[0] - self.b[0]), float(v[1] - self.b[1])] for v in P.vertices])
                        for P in self.polygons]
         self._vlen = [np.hypot(V[:, 0], V[:, 1]) for V in self._verts]
@@ -650,21 +661,35 @@ class BoxTree:
             # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.  With
             # n = rot90(e) = (-e_y, e_x): R_m n = (-(R_m e)_y, (R_m e)_x), so |w_x| = |w'_y| and
             # |w_y| = |w'_x| (the same doubles: negation and commutation are exact).
-            dx = px[:, None] - A[None, :, 0]
-            dy = py[:, None] - A[None, :, 1]
-            ex, ey = E[None, :, 0], E[None, :, 1]
-            Gs = -ey * dx + ex * dy
-            G = np.abs(Gs)
-            S = ex * dx + ey * dy
-            aex = np.abs(co[:, None] * ex - si[:, None] * ey)
-            aey = np.abs(si[:, None] * ex + co[:, None] * ey)
-            rot = dth[:, None] * Nlen[None, :] * lever[:, None]
-            tol = err * (Nlen[None, :] + 1.0)
-            rg = aey * ax[:, None] + aex * ay[:, None] + rot
+            ex, ey = E[:, 0], E[:, 1]
+            # A box meets few of the edges: every test below runs on the pairs (box, edge) that
+            # pass a cheaper necessary condition (a superset of the pairs that meet), and the
+            # tests on those pairs are the same expressions on the same doubles as on every
+            # pair.  The condition: the unit-normal distance of m from the edge's line is at
+            # most h_x + h_y + dth L plus the margin, the normal test's bound with |w_x|, |w_y|
+            # <= |n|; the distances come from one matrix product, whose rounding (and that of
+            # the bound) the slack covers many times over.
+            cand = np.abs(np.stack([px, py, np.ones(n)], axis=1) @ self._unit_lines[f])
+            reach = (ax + ay + dth * lever) * (1.0 + 2.0 ** -20) + self._line_slack[f]
+            r_, c_ = np.nonzero(cand <= reach[:, None])
+            ec, eyc = ex[c_], ey[c_]
+            dxc = px[r_] - A[c_, 0]
+            dyc = py[r_] - A[c_, 1]
+            gsc = -eyc * dxc + ec * dyc
+            Sc = ec * dxc + eyc * dyc
+            cor, sir = co[r_], si[r_]
+            aex = np.abs(cor * ec - sir * eyc)
+            aey = np.abs(sir * ec + cor * eyc)
+            rot = dth[r_] * Nlen[c_] * lever[r_]
+            tol = err * (Nlen[c_] + 1.0)
+            axr, ayr = ax[r_], ay[r_]
+            rg = aey * axr + aex * ayr + rot
             rg += tol
-            rs = aex * ax[:, None] + aey * ay[:, None] + rot
-            meets = (G <= rg) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
-            missed = ~meets.any(axis=1)
+            rs = aex * axr + aey * ayr + rot
+            mt = (np.abs(gsc) <= rg) & (Sc + rs + tol >= 0) & (Sc - rs - tol <= E2[c_])
+            rm, cm = r_[mt], c_[mt]
+            count = np.bincount(rm, minlength=n)
+            missed = count == 0
             # The crossing test only where it decides (every edge missed).
             inside = np.zeros(n, dtype=bool)
             sel = np.flatnonzero(missed)
@@ -675,24 +700,34 @@ class BoxTree:
             # Governed by edge j (proofs/box_filter.md, Lemma 4): only j may be met, the
             # tangential coordinate stays strictly inside the edge, and the centre is not on
             # the inner side of j's line while outside the polygon.
-            one = meets.sum(axis=1) == 1
-            j = np.argmax(meets, axis=1)
-            r_ = np.arange(n)
-            gs = Gs[r_, j]
-            sj, rsj, tj = S[r_, j], rs[r_, j], tol[0, j]
-            ok = one & (sj - rsj - tj > 0) & (sj + rsj + tj < E2[j])
-            pos = ok & (gs > tj)
-            ok &= gs < -tj
-            sel = np.flatnonzero(pos)
+            one = count == 1
+            # Per box its first met edge (edge 0 where none is).
+            j = np.zeros(n, dtype=np.int64)
+            firsts = np.flatnonzero(np.concatenate([[True], rm[1:] != rm[:-1]])) if len(rm) else rm
+            j[rm[firsts]] = cm[firsts]
+            # The tangential data of the governed boxes, from their one met pair.
+            k1 = np.flatnonzero(mt)
+            k1 = k1[one[rm]]
+            b1 = r_[k1]
+            ok = np.zeros(n, dtype=bool)
+            sj, rsj, tj = Sc[k1], rs[k1], tol[k1]
+            gb = gsc[k1]
+            okb = (sj - rsj - tj > 0) & (sj + rsj + tj < E2[c_[k1]])
+            posb = okb & (gb > tj)
+            okb &= gb < -tj
+            ok[b1] = okb
+            sel = b1[posb]
             if len(sel):
                 ok[sel] = _inside(px[sel], py[sel], A, E)
             gov.append(np.where(ok, j, -1))
+            # The normal coordinate at the centre, of the governed boxes only (the pair test's).
+            gs = np.zeros(n)
+            gs[b1] = gb
             gsig.append(gs)
             # Which half-width to halve: the largest share of r over the undecided edges.
-            wsum = meets.astype(np.float64)
-            contrib[:, 0] += np.einsum("ij,ij->i", wsum, aey) * ax
-            contrib[:, 1] += np.einsum("ij,ij->i", wsum, aex) * ay
-            contrib[:, 2] += np.einsum("ij,ij->i", wsum, rot)
+            contrib[:, 0] += np.bincount(rm, weights=aey[mt], minlength=n) * ax
+            contrib[:, 1] += np.bincount(rm, weights=aex[mt], minlength=n) * ay
+            contrib[:, 2] += np.bincount(rm, weights=rot[mt], minlength=n)
         pair, near, terms = self._pair_blocked(gov, gsig, levers, co, si, ax, ay, dth)
         blocked |= pair & ~free
         cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
@@ -895,12 +930,15 @@ def _inside(px: np.ndarray, py: np.ndarray, A: np.ndarray, E: np.ndarray) -> np.
     boundary, where the edge tests already fail)."""
     ay = A[None, :, 1]
     by = ay + E[None, :, 1]
-    straddle = (ay > py[:, None]) != (by > py[:, None])
-    ey = E[None, :, 1]
+    # The crossings are counted on the edges that straddle each point's height only (the same
+    # doubles as on every edge: a point's count adds nothing elsewhere).
+    r, c = np.nonzero((ay > py[:, None]) != (by > py[:, None]))
+    ey = E[:, 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        xint = A[None, :, 0] + (py[:, None] - ay) * (E[None, :, 0] / np.where(ey == 0, 1.0, ey))
-    cross = straddle & (px[:, None] < xint)
-    return (cross.sum(axis=1) % 2) == 1
+        slope = E[:, 0] / np.where(ey == 0, 1.0, ey)
+    xint = A[c, 0] + (py[r] - A[c, 1]) * slope[c]
+    cross = px[r] < xint
+    return (np.bincount(r[cross], minlength=len(px)) % 2) == 1
 
 
 # ======================================================================================

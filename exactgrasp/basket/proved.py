@@ -964,20 +964,43 @@ class _Search:
         """
         t = self.tree
         lv = float(level)
-        out: List[List[int]] = []
-        # Per box of the ways so far: whether an unresolved box lies between it and the grasp.
-        behind = np.zeros(t.n + 1, dtype=bool)
-        for w, j in zip(ways, joins):
-            ids = np.asarray(w, dtype=np.int64)
-            prior = j >= 0 and bool(behind[j])
-            need = needs[ids]
-            hard = need & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
-            out.append(ids[hard if j >= 0 and (prior or hard.any()) else need].tolist())
-            if prior:
-                behind[ids] = True
-            elif hard.any():
-                behind[ids[int(np.argmax(hard)):]] = True
-        return out
+        # All ways at once (they share no box): per box whether it needs refining (``need``)
+        # and whether it is more than a free box below the level (``hard``).
+        lens = np.fromiter((len(w) for w in ways), dtype=np.int64, count=len(ways))
+        offs = np.zeros(len(ways) + 1, dtype=np.int64)
+        np.cumsum(lens, out=offs[1:])
+        ids = np.fromiter((x for w in ways for x in w), dtype=np.int64, count=int(offs[-1]))
+        need = needs[ids]
+        hard = need & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
+        # Per way the position of its first hard box (its end when it has none).
+        first = offs[1:].copy()
+        hp = np.flatnonzero(hard)
+        if len(hp):
+            way_of = np.searchsorted(offs, hp, side="right") - 1
+            lead = np.concatenate([[True], way_of[1:] != way_of[:-1]])
+            first[way_of[lead]] = hp[lead]
+        # Where each join lies among the ways before it.
+        jn = np.asarray(joins, dtype=np.int64)
+        at = np.full(len(ways), -1, dtype=np.int64)
+        on = np.flatnonzero(jn >= 0)
+        if len(on):
+            srt = np.argsort(ids, kind="stable")
+            at[on] = srt[np.searchsorted(ids, jn[on], sorter=srt)]
+        # Per way the position from which an unresolved box lies between its boxes and the
+        # grasp (its end: none does).
+        behind = offs[1:].copy()
+        use_hard = np.zeros(len(ways), dtype=bool)
+        first_l, offs_l, at_l = first.tolist(), offs.tolist(), at.tolist()
+        for k in range(len(ways)):
+            a = at_l[k]
+            prior = a >= 0 and a >= behind[int(np.searchsorted(offs, a, side="right")) - 1]
+            has_hard = first_l[k] < offs_l[k + 1]
+            use_hard[k] = a >= 0 and (prior or has_hard)
+            behind[k] = offs_l[k] if prior else first_l[k]
+        pick = np.where(np.repeat(use_hard, lens), hard, need)
+        kept = ids[pick].tolist()
+        ends = np.cumsum(np.add.reduceat(pick, offs[:-1], dtype=np.int64)).tolist() if len(ids) else [0] * len(ways)
+        return [kept[b:e] for b, e in zip([0] + ends[:-1], ends)]
 
     def extent(self, i: int) -> float:
         """The box's largest side, the angular one as the distance the part's reach sweeps."""
