@@ -202,6 +202,16 @@ def _ranges(starts: np.ndarray, lens: np.ndarray) -> np.ndarray:
     return np.repeat((starts - offs).astype(dt), lens) + np.arange(total, dtype=dt)
 
 
+def _stable_order(keys: np.ndarray) -> np.ndarray:
+    """``np.argsort(keys, kind="stable")`` for non-negative integer keys below ``2^32``, as a
+    two-pass radix sort on 16-bit halves (numpy's stable sort is a radix sort only for
+    16-bit keys, a merge sort otherwise: several times slower on the adjacency's batches)."""
+    if len(keys) == 0 or int(keys.max()) >= 1 << 32 or int(keys.min()) < 0:
+        return np.argsort(keys, kind="stable")
+    low = np.argsort((keys & 0xFFFF).astype(np.uint16), kind="stable")
+    return low[np.argsort((keys[low] >> 16).astype(np.uint16), kind="stable")]
+
+
 #: Raw arcs read per slice by :meth:`Adjacency._read` (bounds its temporaries).
 CSR_CHUNK = 1 << 22
 
@@ -332,7 +342,7 @@ class Adjacency:
         src = np.concatenate([u, v]).astype(np.int64)
         dst = np.concatenate([v, u]).astype(np.int64)
         self._nodes(max(int(src.max()) + 1, len(alive)))
-        order = np.argsort(src, kind="stable")
+        order = _stable_order(src)
         src, dst = src[order], dst[order]
         first = np.flatnonzero(np.concatenate([[True], src[1:] != src[:-1]]))
         rows = src[first]

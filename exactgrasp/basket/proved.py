@@ -632,17 +632,22 @@ class _Search:
         the tube.  Only the order of the work depends on it: a seal is proved only by a round
         that searched everywhere."""
         t = self.tree
-        old = np.unique(np.concatenate([np.asarray(w, dtype=np.int64) for w in ways])) if ways else \
-            np.zeros(0, dtype=np.int64)
-        old = old[t.alive[old]]
+        # Sets of ids as masks over the tree's rows (cheaper than sorting the repeats away).
+        tube = np.zeros(t.n, dtype=bool)
+        if ways:
+            old = np.fromiter((x for w in ways for x in w), dtype=np.int64)
+            tube[old[t.alive[old]]] = True
         new = np.arange(before, t.n, dtype=np.int64)
         new = new[t.alive[new]]
+        tube[new] = True
+        tube[np.asarray(self.starts(), dtype=np.int64)] = True
         ring = new
-        parts = [old, new, np.asarray(self.starts(), dtype=np.int64)]
         for _ in range(SEAL_TUBE):
-            ring = np.unique(t.neighbours(ring))
-            parts.append(ring)
-        return np.unique(np.concatenate(parts))
+            near = np.zeros(t.n, dtype=bool)
+            near[t.neighbours(ring)] = True
+            ring = np.flatnonzero(near)
+            tube |= near
+        return np.flatnonzero(tube)
 
     def region(self, level: Rational) -> List[int]:
         """The boxes the lower flood reaches at ``level`` (the closed set of the lower bound)."""
@@ -962,6 +967,10 @@ class _Search:
         tenth of all splits).  Only which boxes are split depends on this: a leak with nothing to
         split is still genuine (the first list is then empty).
         """
+        if len(ways) == 1:
+            # The way from the grasp alone (the common case): every box it needs.
+            ids = np.asarray(ways[0], dtype=np.int64)
+            return [ids[needs[ids]].tolist()]
         t = self.tree
         lv = float(level)
         # All ways at once (they share no box): per box whether it needs refining (``need``)
@@ -988,15 +997,14 @@ class _Search:
             at[on] = srt[np.searchsorted(ids, jn[on], sorter=srt)]
         # Per way the position from which an unresolved box lies between its boxes and the
         # grasp (its end: none does).
-        behind = offs[1:].copy()
-        use_hard = np.zeros(len(ways), dtype=bool)
-        first_l, offs_l, at_l = first.tolist(), offs.tolist(), at.tolist()
-        for k in range(len(ways)):
-            a = at_l[k]
-            prior = a >= 0 and a >= behind[int(np.searchsorted(offs, a, side="right")) - 1]
-            has_hard = first_l[k] < offs_l[k + 1]
-            use_hard[k] = a >= 0 and (prior or has_hard)
-            behind[k] = offs_l[k] if prior else first_l[k]
+        behind: List[int] = []
+        use_hard: List[bool] = []
+        way_at = (np.searchsorted(offs, at, side="right") - 1).tolist()
+        for k, (a, f, b, e, w) in enumerate(zip(at.tolist(), first.tolist(), offs[:-1].tolist(), offs[1:].tolist(),
+                                                way_at)):
+            prior = a >= 0 and a >= behind[w]
+            use_hard.append(a >= 0 and (prior or f < e))
+            behind.append(b if prior else f)
         pick = np.where(np.repeat(use_hard, lens), hard, need)
         kept = ids[pick].tolist()
         ends = np.cumsum(np.add.reduceat(pick, offs[:-1], dtype=np.int64)).tolist() if len(ids) else [0] * len(ways)
