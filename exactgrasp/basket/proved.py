@@ -28,6 +28,7 @@ result is the certified bracket with ``certified = False`` and the budget named.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -428,7 +429,9 @@ class _Search:
         if joins is not None:
             joins.append(n)
         seen = set(path)
-        for h in hits[1:].tolist() if branches > 1 else ():
+        # The further hits a chunk at a time (most searches need few of them).
+        rest = (h for k in range(1, len(hits), 64) for h in hits[k:k + 64].tolist()) if branches > 1 else ()
+        for h in rest:
             if len(out) >= branches:
                 break
             if h in seen:
@@ -635,7 +638,7 @@ class _Search:
         # Sets of ids as masks over the tree's rows (cheaper than sorting the repeats away).
         tube = np.zeros(t.n, dtype=bool)
         if ways:
-            old = np.fromiter((x for w in ways for x in w), dtype=np.int64)
+            old = np.fromiter(itertools.chain.from_iterable(ways), dtype=np.int64)
             tube[old[t.alive[old]]] = True
         new = np.arange(before, t.n, dtype=np.int64)
         new = new[t.alive[new]]
@@ -975,10 +978,10 @@ class _Search:
         lv = float(level)
         # All ways at once (they share no box): per box whether it needs refining (``need``)
         # and whether it is more than a free box below the level (``hard``).
-        lens = np.fromiter((len(w) for w in ways), dtype=np.int64, count=len(ways))
+        lens = np.fromiter(map(len, ways), dtype=np.int64, count=len(ways))
         offs = np.zeros(len(ways) + 1, dtype=np.int64)
         np.cumsum(lens, out=offs[1:])
-        ids = np.fromiter((x for w in ways for x in w), dtype=np.int64, count=int(offs[-1]))
+        ids = np.fromiter(itertools.chain.from_iterable(ways), dtype=np.int64, count=int(offs[-1]))
         need = needs[ids]
         hard = need & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
         # Per way the position of its first hard box (its end when it has none).
