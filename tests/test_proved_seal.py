@@ -212,6 +212,78 @@ def test_a_branch_splits_a_free_target_only_when_nothing_before_it_is():
     assert cuts == [[h, a], [], [h2], [d], [h3]]
 
 
+def _leak_cuts_one_way_at_a_time(s, ways, joins, level, needs):
+    """``_Search._leak_cuts`` as a loop over the ways, one mask of the boxes behind an
+    unresolved one (the plain statement of the rule)."""
+    t = s.tree
+    lv = float(level)
+    out = []
+    behind = np.zeros(t.n + 1, dtype=bool)
+    for w, j in zip(ways, joins):
+        ids = np.asarray(w, dtype=np.int64)
+        prior = j >= 0 and bool(behind[j])
+        need = needs[ids]
+        hard = need & ~((t.cls[ids] == proved.FREE) & (t.cyhi[ids] <= lv))
+        out.append(ids[hard if j >= 0 and (prior or hard.any()) else need].tolist())
+        if prior:
+            behind[ids] = True
+        elif hard.any():
+            behind[ids[int(np.argmax(hard)):]] = True
+    return out
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), k=st.integers(1, 16))
+def test_the_leak_cuts_of_all_ways_at_once_are_those_of_one_way_at_a_time(seed, k):
+    s = proved._Search(_problem("diamond"), deadline=math.inf, max_boxes=10 ** 6)
+    s.uniform(3)
+    t = s.tree
+    level = Rational(1, 2) + s.U0
+    needs = s._needs_mask(level, True)
+    # k disjoint ways; each after the first leaves an earlier way's box (or the grasp).
+    rng = np.random.default_rng(seed)
+    ids = np.flatnonzero(t.alive[:t.n])
+    lv = float(level)
+    free_below = (t.cls[ids] == proved.FREE) & (t.cyhi[ids] <= lv)
+    # Boxes of the three kinds the rule tells apart, mostly boxes that need nothing (so that
+    # branches leave ways before, at and after their unresolved boxes).
+    pools = [rng.permutation(ids[~needs[ids]]), rng.permutation(ids[needs[ids] & free_below]),
+             rng.permutation(ids[needs[ids] & ~free_below])]
+    taken = [0, 0, 0]
+    ways = []
+    for _ in range(k):
+        w = []
+        for kind in rng.choice(3, int(rng.integers(1, 6)), p=[0.7, 0.15, 0.15]).tolist():
+            if taken[kind] >= len(pools[kind]):
+                kind = 2
+            w.append(int(pools[kind][taken[kind]]))
+            taken[kind] += 1
+        ways.append(w)
+    joins = [-1]
+    for i in range(1, k):
+        before = [x for w in ways[:i] for x in w]
+        joins.append(-1 if rng.random() < 0.1 else int(rng.choice(before)))
+    assert s._leak_cuts(ways, joins, level, needs) == _leak_cuts_one_way_at_a_time(s, ways, joins, level, needs)
+
+
+@settings(max_examples=12, deadline=None)
+@given(name=st.sampled_from(["diamond", "hexagon", "cup"]), splits=st.integers(0, 3),
+       seed=st.integers(0, 2 ** 32 - 1))
+def test_the_seal_tube_is_the_ways_the_new_boxes_and_their_neighbours(name, splits, seed):
+    s = _search(name, splits, seed)
+    t = s.tree
+    rng = np.random.default_rng(seed)
+    ways = [rng.choice(t.leaves(), int(rng.integers(1, 30)), replace=False).tolist() for _ in range(3)]
+    before = t.n
+    t.split(rng.choice(t.leaves(), 20, replace=False).tolist())
+    old = np.unique(np.concatenate([np.asarray(w) for w in ways]))
+    new = np.arange(before, t.n)
+    new = new[t.alive[new]]
+    want = np.unique(np.concatenate([old[t.alive[old]], new, np.asarray(s.starts()),
+                                     np.unique(t.neighbours(new))]))
+    assert np.array_equal(s._seal_tube(ways, before), want)
+
+
 def test_the_pair_test_steers_the_split_of_the_wall_boxes_it_leaves_undecided(monkeypatch):
     # On the thin wall of select's convex-32 top grasp (the fingers 0.15 % short of the part's
     # width) a box with both fingers governed and their depths summing positive is decided by
