@@ -528,6 +528,9 @@ class BoxTree:
         self._verts = [np.array([[float(v[0] - self.b[0]), float(v[1] - self.b[1])] for v in P.vertices])
                        for P in self.polygons]
         self._vlen = [np.hypot(V[:, 0], V[:, 1]) for V in self._verts]
+        #: Both fingers' polygon is the same (the classification then tests both at once).
+        self._shared = self.polygons[0] is self.polygons[1] or \
+            tuple(self.polygons[0].vertices) == tuple(self.polygons[1].vertices)
         self.n = 0
         cap = 1024
         for name in _FIELDS:
@@ -659,85 +662,31 @@ class BoxTree:
         # Per finger, for the pair test: the one edge it may meet (-1: none or several may),
         # its signed normal coordinate at the centre, and the finger's lever.
         gov, gsig, levers = [], [], []
+        rows = []
         for f in (0, 1):
             xf = self.x[f]
             vx, vy = float(xf[0]) - cx, float(xf[1]) - cy
             lever = np.hypot(vx, vy) + hd
             levers.append(lever)
             # m = b + R^T v
-            px = bx + co * vx + si * vy
-            py = by - si * vx + co * vy
-            A, E, E2, Nlen = self._poly_arrays[f]
-            # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.  With
-            # n = rot90(e) = (-e_y, e_x): R_m n = (-(R_m e)_y, (R_m e)_x), so |w_x| = |w'_y| and
-            # |w_y| = |w'_x| (the same doubles: negation and commutation are exact).
-            ex, ey = E[:, 0], E[:, 1]
-            # A box meets few of the edges: every test below runs on the pairs (box, edge) that
-            # pass a cheaper necessary condition (a superset of the pairs that meet), and the
-            # tests on those pairs are the same expressions on the same doubles as on every
-            # pair.  The condition: the unit-normal distance of m from the edge's line is at
-            # most h_x + h_y + dth L plus the margin, the normal test's bound with |w_x|, |w_y|
-            # <= |n|; the distances come from one matrix product, whose rounding (and that of
-            # the bound) the slack covers many times over.
-            cand = np.abs(np.stack([px, py, np.ones(n)], axis=1) @ self._unit_lines[f])
-            reach = (ax + ay + dth * lever) * (1.0 + 2.0 ** -20) + self._line_slack[f]
-            r_, c_ = np.nonzero(cand <= reach[:, None])
-            ec, eyc = ex[c_], ey[c_]
-            dxc = px[r_] - A[c_, 0]
-            dyc = py[r_] - A[c_, 1]
-            gsc = -eyc * dxc + ec * dyc
-            Sc = ec * dxc + eyc * dyc
-            cor, sir = co[r_], si[r_]
-            aex = np.abs(cor * ec - sir * eyc)
-            aey = np.abs(sir * ec + cor * eyc)
-            rot = dth[r_] * Nlen[c_] * lever[r_]
-            tol = err * (Nlen[c_] + 1.0)
-            axr, ayr = ax[r_], ay[r_]
-            rg = aey * axr + aex * ayr + rot
-            rg += tol
-            rs = aex * axr + aey * ayr + rot
-            mt = (np.abs(gsc) <= rg) & (Sc + rs + tol >= 0) & (Sc - rs - tol <= E2[c_])
-            rm, cm = r_[mt], c_[mt]
-            count = np.bincount(rm, minlength=n)
-            missed = count == 0
-            # The crossing test only where it decides (every edge missed).
-            inside = np.zeros(n, dtype=bool)
-            sel = np.flatnonzero(missed)
-            if len(sel):
-                inside[sel] = _inside(px[sel], py[sel], A, E)
+            rows.append((bx + co * vx + si * vy, by - si * vx + co * vy, lever))
+        if self._shared:
+            # One polygon for both fingers: its edges are tested on the two fingers' rows at
+            # once (the same doubles row by row, half the calls).
+            two = [np.concatenate([a, b]) for a, b in zip(rows[0], rows[1])]
+            both = self._edge_tests(0, *two, *(np.concatenate([v, v]) for v in (co, si, ax, ay, dth)))
+            tests = [[v[:n] for v in both], [v[n:] for v in both]]
+        else:
+            tests = [self._edge_tests(f, *rows[f], co, si, ax, ay, dth) for f in (0, 1)]
+        for missed, inside, ok, j, gs, s0, s1, s2 in tests:
             free &= missed & ~inside
             blocked |= missed & inside
-            # Governed by edge j (proofs/box_filter.md, Lemma 4): only j may be met, the
-            # tangential coordinate stays strictly inside the edge, and the centre is not on
-            # the inner side of j's line while outside the polygon.
-            one = count == 1
-            # Per box its first met edge (edge 0 where none is).
-            j = np.zeros(n, dtype=np.int64)
-            firsts = np.flatnonzero(np.concatenate([[True], rm[1:] != rm[:-1]])) if len(rm) else rm
-            j[rm[firsts]] = cm[firsts]
-            # The tangential data of the governed boxes, from their one met pair.
-            k1 = np.flatnonzero(mt)
-            k1 = k1[one[rm]]
-            b1 = r_[k1]
-            ok = np.zeros(n, dtype=bool)
-            sj, rsj, tj = Sc[k1], rs[k1], tol[k1]
-            gb = gsc[k1]
-            okb = (sj - rsj - tj > 0) & (sj + rsj + tj < E2[c_[k1]])
-            posb = okb & (gb > tj)
-            okb &= gb < -tj
-            ok[b1] = okb
-            sel = b1[posb]
-            if len(sel):
-                ok[sel] = _inside(px[sel], py[sel], A, E)
             gov.append(np.where(ok, j, -1))
-            # The normal coordinate at the centre, of the governed boxes only (the pair test's).
-            gs = np.zeros(n)
-            gs[b1] = gb
             gsig.append(gs)
             # Which half-width to halve: the largest share of r over the undecided edges.
-            contrib[:, 0] += np.bincount(rm, weights=aey[mt], minlength=n) * ax
-            contrib[:, 1] += np.bincount(rm, weights=aex[mt], minlength=n) * ay
-            contrib[:, 2] += np.bincount(rm, weights=rot[mt], minlength=n)
+            contrib[:, 0] += s0 * ax
+            contrib[:, 1] += s1 * ay
+            contrib[:, 2] += s2
         pair, near, terms = self._pair_blocked(gov, gsig, levers, co, si, ax, ay, dth)
         blocked |= pair & ~free
         cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
@@ -753,20 +702,34 @@ class BoxTree:
         upper = free.copy()
         tcontrib = np.zeros((n, 3))
         touches = (I == 0) | (J == 0) | (I == np.exp2(Lx) - 1) | (J == np.exp2(Ly) - 1)
+        # Per polygon (one when the fingers share it) the vertices' extents over the box.
+        spans: Dict[int, Tuple] = {}
         for f in (0, 1):
+            key = 0 if self._shared else f
             V = self._verts[f]
-            rot = dth[:, None] * self._vlen[f][None, :]
-            # World vertex positions at the centre: c + R_m (v - b).
-            vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
+            if key not in spans:
+                rot = dth[:, None] * self._vlen[f][None, :]
+                # World vertex positions at the centre: c + R_m (v - b).
+                vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
+                # Filled in for the free boxes (the only ones that can be upper targets) as the
+                # first finger's test asks; the second asks for fewer.
+                spans[key] = (rot, vy_, (vy_ - ay[:, None] - rot).max(axis=1), np.zeros(n, dtype=bool),
+                              np.zeros(n), np.zeros(n), np.zeros(n))
+            rot, vy_, top_low, known, top_high, x_high, x_low = spans[key]
             xf, yf = float(self.x[f][0]), float(self.x[f][1])
-            lower &= (vy_ - ay[:, None] - rot).max(axis=1) < yf + err
-            # Only a free box can be an upper target: the x extents for those alone.
+            lower &= top_low < yf + err
             up = np.flatnonzero(upper)
             if len(up):
-                r_, ax_ = rot[up], ax[up][:, None]
-                vx_ = cx[up][:, None] + co[up][:, None] * V[None, :, 0] - si[up][:, None] * V[None, :, 1]
-                below = (vy_[up] + ay[up][:, None] + r_).max(axis=1) < yf - err
-                beside = ((vx_ + ax_ + r_).max(axis=1) < xf - err) | ((vx_ - ax_ - r_).min(axis=1) > xf + err)
+                new = up[~known[up]]
+                if len(new):
+                    r_, ax_ = rot[new], ax[new][:, None]
+                    vx_ = cx[new][:, None] + co[new][:, None] * V[None, :, 0] - si[new][:, None] * V[None, :, 1]
+                    top_high[new] = (vy_[new] + ay[new][:, None] + r_).max(axis=1)
+                    x_high[new] = (vx_ + ax_ + r_).max(axis=1)
+                    x_low[new] = (vx_ - ax_ - r_).min(axis=1)
+                    known[new] = True
+                below = top_high[up] < yf - err
+                beside = (x_high[up] < xf - err) | (x_low[up] > xf + err)
                 upper[up] = below | beside
             tcontrib[:, 0] += ax
             tcontrib[:, 1] += ay
@@ -775,6 +738,83 @@ class BoxTree:
         lower |= touches
         thint = np.argmax(tcontrib, axis=1).astype(np.int8)
         return cls, lower, upper, cylo, cyhi, hint, thint
+
+    def _edge_tests(self, f, px, py, lever, co, si, ax, ay, dth):
+        """Finger ``f``'s edge tests on rows of boxes (body position ``(px, py)`` of the finger at
+        the box centre, its lever, the centre's rotation, half sizes and angular width).
+
+        Returns per row: whether every edge is missed, whether the centre is inside (where
+        every edge is missed), whether the finger is governed by one edge (Lemma 4), that
+        edge, its signed normal coordinate (where governed), and the three half-widths'
+        shares of the met edges' bounds (the split coordinate's contributions).
+        """
+        n = len(px)
+        err = self.err
+        A, E, E2, Nlen = self._poly_arrays[f]
+        # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.  With
+        # n = rot90(e) = (-e_y, e_x): R_m n = (-(R_m e)_y, (R_m e)_x), so |w_x| = |w'_y| and
+        # |w_y| = |w'_x| (the same doubles: negation and commutation are exact).
+        ex, ey = E[:, 0], E[:, 1]
+        # A box meets few of the edges: every test below runs on the pairs (box, edge) that
+        # pass a cheaper necessary condition (a superset of the pairs that meet), and the
+        # tests on those pairs are the same expressions on the same doubles as on every
+        # pair.  The condition: the unit-normal distance of m from the edge's line is at
+        # most h_x + h_y + dth L plus the margin, the normal test's bound with |w_x|, |w_y|
+        # <= |n|; the distances come from one matrix product, whose rounding (and that of
+        # the bound) the slack covers many times over.
+        cand = np.abs(np.stack([px, py, np.ones(n)], axis=1) @ self._unit_lines[f])
+        reach = (ax + ay + dth * lever) * (1.0 + 2.0 ** -20) + self._line_slack[f]
+        r_, c_ = np.nonzero(cand <= reach[:, None])
+        ec, eyc = ex[c_], ey[c_]
+        dxc = px[r_] - A[c_, 0]
+        dyc = py[r_] - A[c_, 1]
+        gsc = -eyc * dxc + ec * dyc
+        Sc = ec * dxc + eyc * dyc
+        cor, sir = co[r_], si[r_]
+        aex = np.abs(cor * ec - sir * eyc)
+        aey = np.abs(sir * ec + cor * eyc)
+        rot = dth[r_] * Nlen[c_] * lever[r_]
+        tol = err * (Nlen[c_] + 1.0)
+        axr, ayr = ax[r_], ay[r_]
+        rg = aey * axr + aex * ayr + rot
+        rg += tol
+        rs = aex * axr + aey * ayr + rot
+        mt = (np.abs(gsc) <= rg) & (Sc + rs + tol >= 0) & (Sc - rs - tol <= E2[c_])
+        rm, cm = r_[mt], c_[mt]
+        count = np.bincount(rm, minlength=n)
+        missed = count == 0
+        # The crossing test only where it decides (every edge missed).
+        inside = np.zeros(n, dtype=bool)
+        sel = np.flatnonzero(missed)
+        if len(sel):
+            inside[sel] = _inside(px[sel], py[sel], A, E)
+        # Governed by edge j (proofs/box_filter.md, Lemma 4): only j may be met, the
+        # tangential coordinate stays strictly inside the edge, and the centre is not on
+        # the inner side of j's line while outside the polygon.
+        one = count == 1
+        # Per box its first met edge (edge 0 where none is).
+        j = np.zeros(n, dtype=np.int64)
+        firsts = np.flatnonzero(np.concatenate([[True], rm[1:] != rm[:-1]])) if len(rm) else rm
+        j[rm[firsts]] = cm[firsts]
+        # The tangential data of the governed boxes, from their one met pair.
+        k1 = np.flatnonzero(mt)
+        k1 = k1[one[rm]]
+        b1 = r_[k1]
+        ok = np.zeros(n, dtype=bool)
+        sj, rsj, tj = Sc[k1], rs[k1], tol[k1]
+        gb = gsc[k1]
+        okb = (sj - rsj - tj > 0) & (sj + rsj + tj < E2[c_[k1]])
+        posb = okb & (gb > tj)
+        okb &= gb < -tj
+        ok[b1] = okb
+        sel = b1[posb]
+        if len(sel):
+            ok[sel] = _inside(px[sel], py[sel], A, E)
+        # The normal coordinate at the centre, of the governed boxes only (the pair test's).
+        gs = np.zeros(n)
+        gs[b1] = gb
+        return (missed, inside, ok, j, gs, np.bincount(rm, weights=aey[mt], minlength=n),
+                np.bincount(rm, weights=aex[mt], minlength=n), np.bincount(rm, weights=rot[mt], minlength=n))
 
     def _pair_blocked(self, gov, gsig, levers, co, si, ax, ay, dth) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pair test (``proofs/box_filter.md``, Lemma 5): both fingers governed by edges
