@@ -976,42 +976,28 @@ class _Search:
             return [ids[needs[ids]].tolist()]
         t = self.tree
         lv = float(level)
-        # All ways at once (they share no box): per box whether it needs refining (``need``)
-        # and whether it is more than a free box below the level (``hard``).
-        lens = np.fromiter(map(len, ways), dtype=np.int64, count=len(ways))
-        offs = np.zeros(len(ways) + 1, dtype=np.int64)
-        np.cumsum(lens, out=offs[1:])
-        ids = np.fromiter(itertools.chain.from_iterable(ways), dtype=np.int64, count=int(offs[-1]))
-        need = needs[ids]
-        hard = need & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
-        # Per way the position of its first hard box (its end when it has none).
-        first = offs[1:].copy()
-        hp = np.flatnonzero(hard)
-        if len(hp):
-            way_of = np.searchsorted(offs, hp, side="right") - 1
-            lead = np.concatenate([[True], way_of[1:] != way_of[:-1]])
-            first[way_of[lead]] = hp[lead]
-        # Where each join lies among the ways before it.
-        jn = np.asarray(joins, dtype=np.int64)
-        at = np.full(len(ways), -1, dtype=np.int64)
-        on = np.flatnonzero(jn >= 0)
-        if len(on):
-            srt = np.argsort(ids, kind="stable")
-            at[on] = srt[np.searchsorted(ids, jn[on], sorter=srt)]
-        # Per way the position from which an unresolved box lies between its boxes and the
-        # grasp (its end: none does).
-        behind: List[int] = []
-        use_hard: List[bool] = []
-        way_at = (np.searchsorted(offs, at, side="right") - 1).tolist()
-        for k, (a, f, b, e, w) in enumerate(zip(at.tolist(), first.tolist(), offs[:-1].tolist(), offs[1:].tolist(),
-                                                way_at)):
-            prior = a >= 0 and a >= behind[w]
-            use_hard.append(a >= 0 and (prior or f < e))
-            behind.append(b if prior else f)
-        pick = np.where(np.repeat(use_hard, lens), hard, need)
-        kept = ids[pick].tolist()
-        ends = np.cumsum(np.add.reduceat(pick, offs[:-1], dtype=np.int64)).tolist() if len(ids) else [0] * len(ways)
-        return [kept[b:e] for b, e in zip([0] + ends[:-1], ends)]
+        # The masks for all ways at once (they share no box), the rule way by way in plain ints
+        # (a search's ways hold a few hundred boxes: numpy calls per way would cost more).
+        ids = np.fromiter(itertools.chain.from_iterable(ways), dtype=np.int64)
+        need_a = needs[ids]
+        need = need_a.tolist()
+        hard = (need_a & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))).tolist()
+        # Per box of the ways so far: whether an unresolved box lies between it and the grasp.
+        behind: Dict[int, bool] = {}
+        out: List[List[int]] = []
+        pos = 0
+        for w, j in zip(ways, joins):
+            e = pos + len(w)
+            prior = j >= 0 and behind.get(j, False)
+            h = hard[pos:e]
+            use = h if j >= 0 and (prior or True in h) else need[pos:e]
+            out.append([x for x, u in zip(w, use) if u])
+            if prior:
+                behind.update(dict.fromkeys(w, True))
+            elif True in h:
+                behind.update(dict.fromkeys(w[h.index(True):], True))
+            pos = e
+        return out
 
     def extent(self, i: int) -> float:
         """The box's largest side, the angular one as the distance the part's reach sweeps."""
