@@ -278,14 +278,16 @@ class Adjacency:
             if lo >= hi:
                 continue
             d = deg[lo:hi]
-            dst = self.pool[_ranges(self.start[rows[lo:hi]], d)]
-            keep = on[dst]
+            # np.take / np.compress: the same elements as fancy indexing, without its general
+            # machinery (a third less time on the millions of arcs a search's graph reads).
+            dst = np.take(self.pool, _ranges(self.start[rows[lo:hi]], d))
+            keep = np.take(on, dst)
             # int32 while it fits (a slice holds about CSR_CHUNK arcs): half the running sum's traffic.
             run = np.zeros(len(dst) + 1, dtype=np.int32 if len(dst) < 2 ** 31 else np.int64)
             np.cumsum(keep, out=run[1:])
             e = np.cumsum(d)
             counts[lo:hi] = run[e] - run[e - d]
-            parts.append(dst[keep])
+            parts.append(np.compress(keep, dst))
         return (np.concatenate(parts) if parts else np.zeros(0, dtype=self.pool.dtype)), counts
 
     def _make_room(self, rows: np.ndarray, counts: np.ndarray, alive: np.ndarray) -> None:
@@ -358,10 +360,10 @@ class Adjacency:
         ids = np.asarray(ids, dtype=np.int64)
         self._nodes(len(alive))
         deg = self.deg[ids]
-        dst = self.pool[_ranges(self.start[ids], deg)]
+        dst = np.take(self.pool, _ranges(self.start[ids], deg))
         src = np.repeat(ids, deg)
-        keep = alive[dst]
-        return src[keep], dst[keep]
+        keep = np.take(alive, dst)
+        return np.compress(keep, src), np.compress(keep, dst)
 
     def neighbours(self, ids: np.ndarray, alive: np.ndarray) -> np.ndarray:
         """The live neighbours of the nodes ``ids`` (with repeats)."""
