@@ -415,7 +415,8 @@ class _Search:
 
         ``joins`` (a list) receives, per way, the node of an earlier way it leaves from (its
         predecessor in the search tree; ``n`` for a way from the source)."""
-        hits = order[1:][targets[order[1:]]]
+        visited = order[1:]
+        hits = np.compress(np.take(targets, visited), visited)
         if len(hits) == 0:
             return []
         # Scalar reads through ``item`` (a Python int each): the ways are traced node by node.
@@ -614,15 +615,15 @@ class _Search:
         local = np.full(t.n, -1, dtype=np.int64)
         local[ids] = np.arange(k, dtype=np.int64)
         src, dst = t.adj.arcs(ids, t.alive[:t.n])
-        col = local[dst]
+        col = np.take(local, dst)
         keep = col >= 0
-        counts = np.bincount(local[src[keep]], minlength=k)
+        counts = np.bincount(np.take(local, np.compress(keep, src)), minlength=k)
         starts = local[np.asarray(self.starts(), dtype=np.int64)]
         starts = np.unique(starts[starts >= 0])
         indptr = np.zeros(k + 2, dtype=np.int64)
         np.cumsum(counts, out=indptr[1:k + 1])
         indptr[k + 1] = indptr[k] + len(starts)
-        c = np.concatenate([col[keep], starts]).astype(np.int32)
+        c = np.concatenate([np.compress(keep, col), starts]).astype(np.int32)
         return csr_matrix((np.ones(len(c)), c, indptr.astype(np.int32)), shape=(k + 1, k + 1)), local
 
     def _seal_tube(self, ways: Sequence[Sequence[int]], before: int) -> np.ndarray:
