@@ -23,6 +23,11 @@ from exactgrasp.basket.proved import _Search
 
 EX = os.path.join(os.path.dirname(__file__), "..", "examples")
 TOP = os.path.join(os.path.dirname(__file__), "..", "benchmarks", "proved-top-convex-32.json")
+#: Two draws of ``crosscheck_random.py escape --seed 41`` with axis-parallel edges: coarse boxes
+#: meet three edges or more with shares that tie but for the sum's rounding.
+L_HOOK = {"vertices": [["-3", "-3"], ["-3", "-6"], ["-2", "-6"], ["-2", "-4"], ["6", "-4"], ["6", "-3"]],
+          "fingers": [["-2", "-4"], ["-3", "-45/8"]]}
+NOTCH = {"vertices": [["0", "0"], ["6", "0"], ["6", "3"], ["2", "3"], ["3/2", "2"], ["1", "3"], ["0", "3"]], "fingers": [["3/2", "2"], ["663/280", "0"]]}
 
 
 def _dense_inside(px, py, A, E):
@@ -179,7 +184,8 @@ def _keys(t):
 
 
 @pytest.mark.parametrize("path", [os.path.join(EX, f"{n}.json") for n in ("diamond", "cup", "disc-notched-block")]
-                         + [TOP])
+                         + [TOP, L_HOOK, NOTCH],
+                         ids=["diamond", "cup", "disc-notched-block", "top-convex-32", "l-hook", "notch"])
 def test_the_candidate_pairs_classify_every_box_as_every_pair_does(path):
     t = _tree(path, 6000)
     keys = _keys(t)

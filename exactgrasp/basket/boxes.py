@@ -815,8 +815,23 @@ class BoxTree:
         # The normal coordinate at the centre, of the governed boxes only (the pair test's).
         gs = np.zeros(n)
         gs[b1] = gb
-        return (missed, inside, ok, j, gs, np.bincount(rm, weights=aey[mt], minlength=n),
-                np.bincount(rm, weights=aex[mt], minlength=n), np.bincount(rm, weights=rot[mt], minlength=n))
+        shares = [np.bincount(rm, weights=v[mt], minlength=n) for v in (aey, aex, rot)]
+        many = np.flatnonzero(count >= 3)
+        if len(many):
+            # Three terms or more: their sum is rounded as the sum over every edge of the
+            # (0 or 1) x term products is, row by row (``einsum``'s order; with two terms or
+            # fewer every order rounds alike), so the split coordinate is the same double.
+            at = np.full(n, -1, dtype=np.int64)
+            at[many] = np.arange(len(many))
+            on = at[rm] >= 0
+            ri, ci = at[rm[on]], cm[on]
+            W = np.zeros((len(many), len(E)))
+            W[ri, ci] = 1.0
+            for out, v in zip(shares, (aey, aex, rot)):
+                D = np.zeros((len(many), len(E)))
+                D[ri, ci] = v[mt][on]
+                out[many] = np.einsum("ij,ij->i", W, D)
+        return (missed, inside, ok, j, gs, *shares)
 
     def _pair_blocked(self, gov, gsig, levers, co, si, ax, ay, dth) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pair test (``proofs/box_filter.md``, Lemma 5): both fingers governed by edges
