@@ -426,7 +426,7 @@ def _meet_along(axes, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndar
         k = np.flatnonzero(dims == dim)
         if len(k):
             ak, bk = a[k], b[k]
-            ok[k] = meet(Lv[ak], Iv[ak], Lv[bk], Iv[bk])
+            ok[k] = meet(np.take(Lv, ak), np.take(Iv, ak), np.take(Lv, bk), np.take(Iv, bk))
     return ok
 
 
@@ -905,9 +905,10 @@ class BoxTree:
     def _touch(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Whether the closed boxes ``a[k]`` and ``b[k]`` share a point (vectorised; periodic angle)."""
         ok = np.ones(len(a), dtype=bool)
+        tk = np.take
         for Lv, Iv in ((self.Lx, self.I), (self.Ly, self.J)):
-            ok &= _meet(Lv[a], Iv[a], Lv[b], Iv[b])
-        return ok & _meet_angle(self.Lt[a], self.K[a], self.Lt[b], self.K[b])
+            ok &= _meet(tk(Lv, a), tk(Iv, a), tk(Lv, b), tk(Iv, b))
+        return ok & _meet_angle(tk(self.Lt, a), tk(self.K, a), tk(self.Lt, b), tk(self.K, b))
 
     def _touch_along(self, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndarray:
         """:meth:`_touch` for pairs where ``a[k]`` is a child, split along ``dims[k]``, of a

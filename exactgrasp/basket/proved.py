@@ -368,6 +368,7 @@ class _Search:
         self.budget: Optional[str] = None
         self._starts: Optional[Tuple[int, List[int]]] = None
         self._tube: Optional[Tuple[Rational, np.ndarray]] = None
+        self._ones = np.ones(0)
         b = self.b
         self.reach = max(math.hypot(float(v[0] - b[0]), float(v[1] - b[1])) for P in problem.polygons
                          for v in P.vertices)
@@ -458,11 +459,21 @@ class _Search:
         n = self.tree.n
         indptr, c = self.tree.graph(mask[:n])
         if extra is not None:
-            c = np.concatenate([c, np.asarray(extra, dtype=np.int64)])
+            c = np.concatenate([c, np.asarray(extra, dtype=c.dtype)])
             indptr = np.append(indptr, len(c))
-        data = np.ones(len(c)) if weight is None else weight[c].astype(np.float64)
+        if weight is None:
+            data = self._unit(len(c))
+        else:
+            data = weight[c].astype(np.float64)
         m = len(indptr) - 1
-        return csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
+        return csr_matrix((data, c.astype(np.int32, copy=False), indptr.astype(np.int32, copy=False)), shape=(m, m))
+
+    def _unit(self, m: int) -> np.ndarray:
+        """Unit arc costs for a graph of ``m`` arcs: a view of one shared array of ones (no
+        search writes a graph's data)."""
+        if len(self._ones) < m:
+            self._ones = np.ones(max(m, 2 * len(self._ones)))
+        return self._ones[:m]
 
     @staticmethod
     def _cut(G: csr_matrix, ids: Sequence[int], cut: np.ndarray, n: int) -> None:
@@ -624,7 +635,7 @@ class _Search:
         np.cumsum(counts, out=indptr[1:k + 1])
         indptr[k + 1] = indptr[k] + len(starts)
         c = np.concatenate([np.compress(keep, col), starts]).astype(np.int32)
-        return csr_matrix((np.ones(len(c)), c, indptr.astype(np.int32)), shape=(k + 1, k + 1)), local
+        return csr_matrix((self._unit(len(c)), c, indptr.astype(np.int32)), shape=(k + 1, k + 1)), local
 
     def _seal_tube(self, ways: Sequence[Sequence[int]], before: int) -> np.ndarray:
         """Where the next leak is sought first after a seal round split the boxes of ``ways``:
