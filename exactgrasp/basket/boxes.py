@@ -202,6 +202,16 @@ def _ranges(starts: np.ndarray, lens: np.ndarray) -> np.ndarray:
     return np.repeat((starts - offs).astype(dt), lens) + np.arange(total, dtype=dt)
 
 
+def _stable_order(keys: np.ndarray) -> np.ndarray:
+    """``np.argsort(keys, kind="stable")`` for non-negative integer keys below ``2^32``, as a
+    two-pass radix sort on 16-bit halves (numpy's stable sort is a radix sort only for
+    16-bit keys, a merge sort otherwise: several times slower on the adjacency's batches)."""
+    if len(keys) == 0 or int(keys.max()) >= 1 << 32 or int(keys.min()) < 0:
+        return np.argsort(keys, kind="stable")
+    low = np.argsort((keys & 0xFFFF).astype(np.uint16), kind="stable")
+    return low[np.argsort((keys[low] >> 16).astype(np.uint16), kind="stable")]
+
+
 #: Raw arcs read per slice by :meth:`Adjacency._read` (bounds its temporaries).
 CSR_CHUNK = 1 << 22
 
@@ -268,13 +278,16 @@ class Adjacency:
             if lo >= hi:
                 continue
             d = deg[lo:hi]
-            dst = self.pool[_ranges(self.start[rows[lo:hi]], d)]
-            keep = on[dst]
-            run = np.zeros(len(dst) + 1, dtype=np.int64)
+            # np.take / np.compress: the same elements as fancy indexing, without its general
+            # machinery (a third less time on the millions of arcs a search's graph reads).
+            dst = np.take(self.pool, _ranges(self.start[rows[lo:hi]], d))
+            keep = np.take(on, dst)
+            # int32 while it fits (a slice holds about CSR_CHUNK arcs): half the running sum's traffic.
+            run = np.zeros(len(dst) + 1, dtype=np.int32 if len(dst) < 2 ** 31 else np.int64)
             np.cumsum(keep, out=run[1:])
             e = np.cumsum(d)
             counts[lo:hi] = run[e] - run[e - d]
-            parts.append(dst[keep])
+            parts.append(np.compress(keep, dst))
         return (np.concatenate(parts) if parts else np.zeros(0, dtype=self.pool.dtype)), counts
 
     def _make_room(self, rows: np.ndarray, counts: np.ndarray, alive: np.ndarray) -> None:
@@ -331,7 +344,7 @@ class Adjacency:
         src = np.concatenate([u, v]).astype(np.int64)
         dst = np.concatenate([v, u]).astype(np.int64)
         self._nodes(max(int(src.max()) + 1, len(alive)))
-        order = np.argsort(src, kind="stable")
+        order = _stable_order(src)
         src, dst = src[order], dst[order]
         first = np.flatnonzero(np.concatenate([[True], src[1:] != src[:-1]]))
         rows = src[first]
@@ -347,10 +360,10 @@ class Adjacency:
         ids = np.asarray(ids, dtype=np.int64)
         self._nodes(len(alive))
         deg = self.deg[ids]
-        dst = self.pool[_ranges(self.start[ids], deg)]
+        dst = np.take(self.pool, _ranges(self.start[ids], deg))
         src = np.repeat(ids, deg)
-        keep = alive[dst]
-        return src[keep], dst[keep]
+        keep = np.take(alive, dst)
+        return np.compress(keep, src), np.compress(keep, dst)
 
     def neighbours(self, ids: np.ndarray, alive: np.ndarray) -> np.ndarray:
         """The live neighbours of the nodes ``ids`` (with repeats)."""
@@ -413,7 +426,7 @@ def _meet_along(axes, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndar
         k = np.flatnonzero(dims == dim)
         if len(k):
             ak, bk = a[k], b[k]
-            ok[k] = meet(Lv[ak], Iv[ak], Lv[bk], Iv[bk])
+            ok[k] = meet(np.take(Lv, ak), np.take(Iv, ak), np.take(Lv, bk), np.take(Iv, bk))
     return ok
 
 
@@ -504,9 +517,22 @@ class BoxTree:
         self.M = max(coords + [1.0])
         self.err = MARGIN * self.M
         self._poly_arrays = [_arrays(P) for P in self.polygons]
+        # Per edge the unit normal's line (-e_y, e_x, -n . a) / |n|, and the slack of the
+        # classification's candidate test (:meth:`_classify`): its margin over every edge plus
+        # 2^-30 M for the rounding of a matrix product of coordinates at most 4 M.
+        self._unit_lines = []
+        self._line_slack = []
+        for A, E, _, N in self._poly_arrays:
+            nx, ny = -E[:, 1] / N, E[:, 0] / N
+            self._unit_lines.append(np.stack([nx, ny, -(nx * A[:, 0] + ny * A[:, 1])]))
+            self._line_slack.append(float(np.max(self.err * (N + 1.0) / N)) * (1.0 + 2.0 ** -20)
+                                    + 2.0 ** -30 * self.M)
         self._verts = [np.array([[float(v[0] - self.b[0]), float(v[1] - self.b[1])] for v in P.vertices])
                        for P in self.polygons]
         self._vlen = [np.hypot(V[:, 0], V[:, 1]) for V in self._verts]
+        #: Both fingers' polygon is the same (the classification then tests both at once).
+        self._shared = self.polygons[0] is self.polygons[1] or \
+            tuple(self.polygons[0].vertices) == tuple(self.polygons[1].vertices)
         self.n = 0
         cap = 1024
         for name in _FIELDS:
@@ -638,61 +664,31 @@ class BoxTree:
         # Per finger, for the pair test: the one edge it may meet (-1: none or several may),
         # its signed normal coordinate at the centre, and the finger's lever.
         gov, gsig, levers = [], [], []
+        rows = []
         for f in (0, 1):
             xf = self.x[f]
             vx, vy = float(xf[0]) - cx, float(xf[1]) - cy
             lever = np.hypot(vx, vy) + hd
             levers.append(lever)
             # m = b + R^T v
-            px = bx + co * vx + si * vy
-            py = by - si * vx + co * vy
-            A, E, E2, Nlen = self._poly_arrays[f]
-            # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.  With
-            # n = rot90(e) = (-e_y, e_x): R_m n = (-(R_m e)_y, (R_m e)_x), so |w_x| = |w'_y| and
-            # |w_y| = |w'_x| (the same doubles: negation and commutation are exact).
-            dx = px[:, None] - A[None, :, 0]
-            dy = py[:, None] - A[None, :, 1]
-            ex, ey = E[None, :, 0], E[None, :, 1]
-            Gs = -ey * dx + ex * dy
-            G = np.abs(Gs)
-            S = ex * dx + ey * dy
-            aex = np.abs(co[:, None] * ex - si[:, None] * ey)
-            aey = np.abs(si[:, None] * ex + co[:, None] * ey)
-            rot = dth[:, None] * Nlen[None, :] * lever[:, None]
-            tol = err * (Nlen[None, :] + 1.0)
-            rg = aey * ax[:, None] + aex * ay[:, None] + rot
-            rg += tol
-            rs = aex * ax[:, None] + aey * ay[:, None] + rot
-            meets = (G <= rg) & (S + rs + tol >= 0) & (S - rs - tol <= E2[None, :])
-            missed = ~meets.any(axis=1)
-            # The crossing test only where it decides (every edge missed).
-            inside = np.zeros(n, dtype=bool)
-            sel = np.flatnonzero(missed)
-            if len(sel):
-                inside[sel] = _inside(px[sel], py[sel], A, E)
+            rows.append((bx + co * vx + si * vy, by - si * vx + co * vy, lever))
+        if self._shared:
+            # One polygon for both fingers: its edges are tested on the two fingers' rows at
+            # once (the same doubles row by row, half the calls).
+            two = [np.concatenate([a, b]) for a, b in zip(rows[0], rows[1])]
+            both = self._edge_tests(0, *two, *(np.concatenate([v, v]) for v in (co, si, ax, ay, dth)))
+            tests = [[v[:n] for v in both], [v[n:] for v in both]]
+        else:
+            tests = [self._edge_tests(f, *rows[f], co, si, ax, ay, dth) for f in (0, 1)]
+        for missed, inside, ok, j, gs, s0, s1, s2 in tests:
             free &= missed & ~inside
             blocked |= missed & inside
-            # Governed by edge j (proofs/box_filter.md, Lemma 4): only j may be met, the
-            # tangential coordinate stays strictly inside the edge, and the centre is not on
-            # the inner side of j's line while outside the polygon.
-            one = meets.sum(axis=1) == 1
-            j = np.argmax(meets, axis=1)
-            r_ = np.arange(n)
-            gs = Gs[r_, j]
-            sj, rsj, tj = S[r_, j], rs[r_, j], tol[0, j]
-            ok = one & (sj - rsj - tj > 0) & (sj + rsj + tj < E2[j])
-            pos = ok & (gs > tj)
-            ok &= gs < -tj
-            sel = np.flatnonzero(pos)
-            if len(sel):
-                ok[sel] = _inside(px[sel], py[sel], A, E)
             gov.append(np.where(ok, j, -1))
             gsig.append(gs)
             # Which half-width to halve: the largest share of r over the undecided edges.
-            wsum = meets.astype(np.float64)
-            contrib[:, 0] += np.einsum("ij,ij->i", wsum, aey) * ax
-            contrib[:, 1] += np.einsum("ij,ij->i", wsum, aex) * ay
-            contrib[:, 2] += np.einsum("ij,ij->i", wsum, rot)
+            contrib[:, 0] += s0 * ax
+            contrib[:, 1] += s1 * ay
+            contrib[:, 2] += s2
         pair, near, terms = self._pair_blocked(gov, gsig, levers, co, si, ax, ay, dth)
         blocked |= pair & ~free
         cls = np.where(blocked, BLOCKED, np.where(free, FREE, MIXED)).astype(np.int8)
@@ -708,20 +704,34 @@ class BoxTree:
         upper = free.copy()
         tcontrib = np.zeros((n, 3))
         touches = (I == 0) | (J == 0) | (I == np.exp2(Lx) - 1) | (J == np.exp2(Ly) - 1)
+        # Per polygon (one when the fingers share it) the vertices' extents over the box.
+        spans: Dict[int, Tuple] = {}
         for f in (0, 1):
+            key = 0 if self._shared else f
             V = self._verts[f]
-            rot = dth[:, None] * self._vlen[f][None, :]
-            # World vertex positions at the centre: c + R_m (v - b).
-            vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
+            if key not in spans:
+                rot = dth[:, None] * self._vlen[f][None, :]
+                # World vertex positions at the centre: c + R_m (v - b).
+                vy_ = cy[:, None] + si[:, None] * V[None, :, 0] + co[:, None] * V[None, :, 1]
+                # Filled in for the free boxes (the only ones that can be upper targets) as the
+                # first finger's test asks; the second asks for fewer.
+                spans[key] = (rot, vy_, (vy_ - ay[:, None] - rot).max(axis=1), np.zeros(n, dtype=bool),
+                              np.zeros(n), np.zeros(n), np.zeros(n))
+            rot, vy_, top_low, known, top_high, x_high, x_low = spans[key]
             xf, yf = float(self.x[f][0]), float(self.x[f][1])
-            lower &= (vy_ - ay[:, None] - rot).max(axis=1) < yf + err
-            # Only a free box can be an upper target: the x extents for those alone.
+            lower &= top_low < yf + err
             up = np.flatnonzero(upper)
             if len(up):
-                r_, ax_ = rot[up], ax[up][:, None]
-                vx_ = cx[up][:, None] + co[up][:, None] * V[None, :, 0] - si[up][:, None] * V[None, :, 1]
-                below = (vy_[up] + ay[up][:, None] + r_).max(axis=1) < yf - err
-                beside = ((vx_ + ax_ + r_).max(axis=1) < xf - err) | ((vx_ - ax_ - r_).min(axis=1) > xf + err)
+                new = up[~known[up]]
+                if len(new):
+                    r_, ax_ = rot[new], ax[new][:, None]
+                    vx_ = cx[new][:, None] + co[new][:, None] * V[None, :, 0] - si[new][:, None] * V[None, :, 1]
+                    top_high[new] = (vy_[new] + ay[new][:, None] + r_).max(axis=1)
+                    x_high[new] = (vx_ + ax_ + r_).max(axis=1)
+                    x_low[new] = (vx_ - ax_ - r_).min(axis=1)
+                    known[new] = True
+                below = top_high[up] < yf - err
+                beside = (x_high[up] < xf - err) | (x_low[up] > xf + err)
                 upper[up] = below | beside
             tcontrib[:, 0] += ax
             tcontrib[:, 1] += ay
@@ -730,6 +740,98 @@ class BoxTree:
         lower |= touches
         thint = np.argmax(tcontrib, axis=1).astype(np.int8)
         return cls, lower, upper, cylo, cyhi, hint, thint
+
+    def _edge_tests(self, f, px, py, lever, co, si, ax, ay, dth):
+        """Finger ``f``'s edge tests on rows of boxes (body position ``(px, py)`` of the finger at
+        the box centre, its lever, the centre's rotation, half sizes and angular width).
+
+        Returns per row: whether every edge is missed, whether the centre is inside (where
+        every edge is missed), whether the finger is governed by one edge (Lemma 4), that
+        edge, its signed normal coordinate (where governed), and the three half-widths'
+        shares of the met edges' bounds (the split coordinate's contributions).
+        """
+        n = len(px)
+        err = self.err
+        A, E, E2, Nlen = self._poly_arrays[f]
+        # Edge-frame coordinates of m, and the world images w = R_m n, w' = R_m e.  With
+        # n = rot90(e) = (-e_y, e_x): R_m n = (-(R_m e)_y, (R_m e)_x), so |w_x| = |w'_y| and
+        # |w_y| = |w'_x| (the same doubles: negation and commutation are exact).
+        ex, ey = E[:, 0], E[:, 1]
+        # A box meets few of the edges: every test below runs on the pairs (box, edge) that
+        # pass a cheaper necessary condition (a superset of the pairs that meet), and the
+        # tests on those pairs are the same expressions on the same doubles as on every
+        # pair.  The condition: the unit-normal distance of m from the edge's line is at
+        # most h_x + h_y + dth L plus the margin, the normal test's bound with |w_x|, |w_y|
+        # <= |n|; the distances come from one matrix product, whose rounding (and that of
+        # the bound) the slack covers many times over.
+        cand = np.abs(np.stack([px, py, np.ones(n)], axis=1) @ self._unit_lines[f])
+        reach = (ax + ay + dth * lever) * (1.0 + 2.0 ** -20) + self._line_slack[f]
+        r_, c_ = np.nonzero(cand <= reach[:, None])
+        ec, eyc = ex[c_], ey[c_]
+        dxc = px[r_] - A[c_, 0]
+        dyc = py[r_] - A[c_, 1]
+        gsc = -eyc * dxc + ec * dyc
+        Sc = ec * dxc + eyc * dyc
+        cor, sir = co[r_], si[r_]
+        aex = np.abs(cor * ec - sir * eyc)
+        aey = np.abs(sir * ec + cor * eyc)
+        rot = dth[r_] * Nlen[c_] * lever[r_]
+        tol = err * (Nlen[c_] + 1.0)
+        axr, ayr = ax[r_], ay[r_]
+        rg = aey * axr + aex * ayr + rot
+        rg += tol
+        rs = aex * axr + aey * ayr + rot
+        mt = (np.abs(gsc) <= rg) & (Sc + rs + tol >= 0) & (Sc - rs - tol <= E2[c_])
+        rm, cm = r_[mt], c_[mt]
+        count = np.bincount(rm, minlength=n)
+        missed = count == 0
+        # The crossing test only where it decides (every edge missed).
+        inside = np.zeros(n, dtype=bool)
+        sel = np.flatnonzero(missed)
+        if len(sel):
+            inside[sel] = _inside(px[sel], py[sel], A, E)
+        # Governed by edge j (proofs/box_filter.md, Lemma 4): only j may be met, the
+        # tangential coordinate stays strictly inside the edge, and the centre is not on
+        # the inner side of j's line while outside the polygon.
+        one = count == 1
+        # Per box its first met edge (edge 0 where none is).
+        j = np.zeros(n, dtype=np.int64)
+        firsts = np.flatnonzero(np.concatenate([[True], rm[1:] != rm[:-1]])) if len(rm) else rm
+        j[rm[firsts]] = cm[firsts]
+        # The tangential data of the governed boxes, from their one met pair.
+        k1 = np.flatnonzero(mt)
+        k1 = k1[one[rm]]
+        b1 = r_[k1]
+        ok = np.zeros(n, dtype=bool)
+        sj, rsj, tj = Sc[k1], rs[k1], tol[k1]
+        gb = gsc[k1]
+        okb = (sj - rsj - tj > 0) & (sj + rsj + tj < E2[c_[k1]])
+        posb = okb & (gb > tj)
+        okb &= gb < -tj
+        ok[b1] = okb
+        sel = b1[posb]
+        if len(sel):
+            ok[sel] = _inside(px[sel], py[sel], A, E)
+        # The normal coordinate at the centre, of the governed boxes only (the pair test's).
+        gs = np.zeros(n)
+        gs[b1] = gb
+        shares = [np.bincount(rm, weights=v[mt], minlength=n) for v in (aey, aex, rot)]
+        many = np.flatnonzero(count >= 3)
+        if len(many):
+            # Three terms or more: their sum is rounded as the sum over every edge of the
+            # (0 or 1) x term products is, row by row (``einsum``'s order; with two terms or
+            # fewer every order rounds alike), so the split coordinate is the same double.
+            at = np.full(n, -1, dtype=np.int64)
+            at[many] = np.arange(len(many))
+            on = at[rm] >= 0
+            ri, ci = at[rm[on]], cm[on]
+            W = np.zeros((len(many), len(E)))
+            W[ri, ci] = 1.0
+            for out, v in zip(shares, (aey, aex, rot)):
+                D = np.zeros((len(many), len(E)))
+                D[ri, ci] = v[mt][on]
+                out[many] = np.einsum("ij,ij->i", W, D)
+        return (missed, inside, ok, j, gs, *shares)
 
     def _pair_blocked(self, gov, gsig, levers, co, si, ax, ay, dth) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pair test (``proofs/box_filter.md``, Lemma 5): both fingers governed by edges
@@ -803,9 +905,10 @@ class BoxTree:
     def _touch(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Whether the closed boxes ``a[k]`` and ``b[k]`` share a point (vectorised; periodic angle)."""
         ok = np.ones(len(a), dtype=bool)
+        tk = np.take
         for Lv, Iv in ((self.Lx, self.I), (self.Ly, self.J)):
-            ok &= _meet(Lv[a], Iv[a], Lv[b], Iv[b])
-        return ok & _meet_angle(self.Lt[a], self.K[a], self.Lt[b], self.K[b])
+            ok &= _meet(tk(Lv, a), tk(Iv, a), tk(Lv, b), tk(Iv, b))
+        return ok & _meet_angle(tk(self.Lt, a), tk(self.K, a), tk(self.Lt, b), tk(self.K, b))
 
     def _touch_along(self, a: np.ndarray, b: np.ndarray, dims: np.ndarray) -> np.ndarray:
         """:meth:`_touch` for pairs where ``a[k]`` is a child, split along ``dims[k]``, of a
@@ -895,12 +998,15 @@ def _inside(px: np.ndarray, py: np.ndarray, A: np.ndarray, E: np.ndarray) -> np.
     boundary, where the edge tests already fail)."""
     ay = A[None, :, 1]
     by = ay + E[None, :, 1]
-    straddle = (ay > py[:, None]) != (by > py[:, None])
-    ey = E[None, :, 1]
+    # The crossings are counted on the edges that straddle each point's height only (the same
+    # doubles as on every edge: a point's count adds nothing elsewhere).
+    r, c = np.nonzero((ay > py[:, None]) != (by > py[:, None]))
+    ey = E[:, 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        xint = A[None, :, 0] + (py[:, None] - ay) * (E[None, :, 0] / np.where(ey == 0, 1.0, ey))
-    cross = straddle & (px[:, None] < xint)
-    return (cross.sum(axis=1) % 2) == 1
+        slope = E[:, 0] / np.where(ey == 0, 1.0, ey)
+    xint = A[c, 0] + (py[r] - A[c, 1]) * slope[c]
+    cross = px[r] < xint
+    return (np.bincount(r[cross], minlength=len(px)) % 2) == 1
 
 
 # ======================================================================================

@@ -28,6 +28,7 @@ result is the certified bracket with ``certified = False`` and the budget named.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -370,6 +371,7 @@ class _Search:
         self.budget: Optional[str] = None
         self._starts: Optional[Tuple[int, List[int]]] = None
         self._tube: Optional[Tuple[Rational, np.ndarray]] = None
+        self._ones = np.ones(0)
         b = self.b
         self.reach = max(math.hypot(float(v[0] - b[0]), float(v[1] - b[1])) for P in problem.polygons
                          for v in P.vertices)
@@ -419,7 +421,8 @@ class _Search:
 
         ``joins`` (a list) receives, per way, the node of an earlier way it leaves from (its
         predecessor in the search tree; ``n`` for a way from the source)."""
-        hits = order[1:][targets[order[1:]]]
+        visited = order[1:]
+        hits = np.compress(np.take(targets, visited), visited)
         if len(hits) == 0:
             return []
         # Scalar reads through ``item`` (a Python int each): the ways are traced node by node.
@@ -433,7 +436,9 @@ class _Search:
         if joins is not None:
             joins.append(n)
         seen = set(path)
-        for h in hits[1:].tolist() if branches > 1 else ():
+        # The further hits a chunk at a time (most searches need few of them).
+        rest = (h for k in range(1, len(hits), 64) for h in hits[k:k + 64].tolist()) if branches > 1 else ()
+        for h in rest:
             if len(out) >= branches:
                 break
             if h in seen:
@@ -459,11 +464,21 @@ class _Search:
         n = self.tree.n
         indptr, c = self.tree.graph(mask[:n])
         if extra is not None:
-            c = np.concatenate([c, np.asarray(extra, dtype=np.int64)])
+            c = np.concatenate([c, np.asarray(extra, dtype=c.dtype)])
             indptr = np.append(indptr, len(c))
-        data = np.ones(len(c)) if weight is None else weight[c].astype(np.float64)
+        if weight is None:
+            data = self._unit(len(c))
+        else:
+            data = weight[c].astype(np.float64)
         m = len(indptr) - 1
-        return csr_matrix((data, c.astype(np.int32), indptr.astype(np.int32)), shape=(m, m))
+        return csr_matrix((data, c.astype(np.int32, copy=False), indptr.astype(np.int32, copy=False)), shape=(m, m))
+
+    def _unit(self, m: int) -> np.ndarray:
+        """Unit arc costs for a graph of ``m`` arcs: a view of one shared array of ones (no
+        search writes a graph's data)."""
+        if len(self._ones) < m:
+            self._ones = np.ones(max(m, 2 * len(self._ones)))
+        return self._ones[:m]
 
     @staticmethod
     def _cut(G: csr_matrix, ids: Sequence[int], cut: np.ndarray, n: int) -> None:
@@ -616,16 +631,16 @@ class _Search:
         local = np.full(t.n, -1, dtype=np.int64)
         local[ids] = np.arange(k, dtype=np.int64)
         src, dst = t.adj.arcs(ids, t.alive[:t.n])
-        col = local[dst]
+        col = np.take(local, dst)
         keep = col >= 0
-        counts = np.bincount(local[src[keep]], minlength=k)
+        counts = np.bincount(np.take(local, np.compress(keep, src)), minlength=k)
         starts = local[np.asarray(self.starts(), dtype=np.int64)]
         starts = np.unique(starts[starts >= 0])
         indptr = np.zeros(k + 2, dtype=np.int64)
         np.cumsum(counts, out=indptr[1:k + 1])
         indptr[k + 1] = indptr[k] + len(starts)
-        c = np.concatenate([col[keep], starts]).astype(np.int32)
-        return csr_matrix((np.ones(len(c)), c, indptr.astype(np.int32)), shape=(k + 1, k + 1)), local
+        c = np.concatenate([np.compress(keep, col), starts]).astype(np.int32)
+        return csr_matrix((self._unit(len(c)), c, indptr.astype(np.int32)), shape=(k + 1, k + 1)), local
 
     def _seal_tube(self, ways: Sequence[Sequence[int]], before: int) -> np.ndarray:
         """Where the next leak is sought first after a seal round split the boxes of ``ways``:
@@ -637,17 +652,22 @@ class _Search:
         the tube.  Only the order of the work depends on it: a seal is proved only by a round
         that searched everywhere."""
         t = self.tree
-        old = np.unique(np.concatenate([np.asarray(w, dtype=np.int64) for w in ways])) if ways else \
-            np.zeros(0, dtype=np.int64)
-        old = old[t.alive[old]]
+        # Sets of ids as masks over the tree's rows (cheaper than sorting the repeats away).
+        tube = np.zeros(t.n, dtype=bool)
+        if ways:
+            old = np.fromiter(itertools.chain.from_iterable(ways), dtype=np.int64)
+            tube[old[t.alive[old]]] = True
         new = np.arange(before, t.n, dtype=np.int64)
         new = new[t.alive[new]]
+        tube[new] = True
+        tube[np.asarray(self.starts(), dtype=np.int64)] = True
         ring = new
-        parts = [old, new, np.asarray(self.starts(), dtype=np.int64)]
         for _ in range(SEAL_TUBE):
-            ring = np.unique(t.neighbours(ring))
-            parts.append(ring)
-        return np.unique(np.concatenate(parts))
+            near = np.zeros(t.n, dtype=bool)
+            near[t.neighbours(ring)] = True
+            ring = np.flatnonzero(near)
+            tube |= near
+        return np.flatnonzero(tube)
 
     def region(self, level: Rational) -> List[int]:
         """The boxes the lower flood reaches at ``level`` (the closed set of the lower bound)."""
@@ -967,21 +987,33 @@ class _Search:
         tenth of all splits).  Only which boxes are split depends on this: a leak with nothing to
         split is still genuine (the first list is then empty).
         """
+        if len(ways) == 1:
+            # The way from the grasp alone (the common case): every box it needs.
+            ids = np.asarray(ways[0], dtype=np.int64)
+            return [ids[needs[ids]].tolist()]
         t = self.tree
         lv = float(level)
-        out: List[List[int]] = []
+        # The masks for all ways at once (they share no box), the rule way by way in plain ints
+        # (a search's ways hold a few hundred boxes: numpy calls per way would cost more).
+        ids = np.fromiter(itertools.chain.from_iterable(ways), dtype=np.int64)
+        need_a = needs[ids]
+        need = need_a.tolist()
+        hard = (need_a & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))).tolist()
         # Per box of the ways so far: whether an unresolved box lies between it and the grasp.
-        behind = np.zeros(t.n + 1, dtype=bool)
+        behind: Dict[int, bool] = {}
+        out: List[List[int]] = []
+        pos = 0
         for w, j in zip(ways, joins):
-            ids = np.asarray(w, dtype=np.int64)
-            prior = j >= 0 and bool(behind[j])
-            need = needs[ids]
-            hard = need & ~((t.cls[ids] == FREE) & (t.cyhi[ids] <= lv))
-            out.append(ids[hard if j >= 0 and (prior or hard.any()) else need].tolist())
+            e = pos + len(w)
+            prior = j >= 0 and behind.get(j, False)
+            h = hard[pos:e]
+            use = h if j >= 0 and (prior or True in h) else need[pos:e]
+            out.append([x for x, u in zip(w, use) if u])
             if prior:
-                behind[ids] = True
-            elif hard.any():
-                behind[ids[int(np.argmax(hard)):]] = True
+                behind.update(dict.fromkeys(w, True))
+            elif True in h:
+                behind.update(dict.fromkeys(w[h.index(True):], True))
+            pos = e
         return out
 
     def extent(self, i: int) -> float:
