@@ -615,6 +615,10 @@ def _check_vertex_points_by_sampling(p: Problem, count_kept: bool = False):
 @example(SLIVER)
 @example(HOOK_SLIVER)
 def test_vertex_points_with_a_disconnected_lower_halflink_are_listed(p):
+    if p not in (CORNERS_SQUARE, SLIVER, HOOK_SLIVER):
+        # A random sliver (a vertex 1e-6 of its 78 length from an edge) is below what the
+        # halflink sampling resolves: it saw two components where the exact test sees one.
+        assume(_float_resolvable(p))
     _check_vertex_points_by_sampling(p)
 
 
