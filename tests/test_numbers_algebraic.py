@@ -557,3 +557,28 @@ def test_the_text_of_a_quadratic_with_huge_coefficients_is_quick():
             "print('ok')\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_the_text_of_a_cubic_with_huge_coefficients_is_quick():
+    """The same sum with a cubic ``sin`` (the real root of ``x^3 + x - 1``) is a cubic with
+    8,000-bit coefficients, and Mignotte's ``x^16 - 2 (2^128 x - 1)^2`` (258 bits) has two
+    roots 2^-1152 apart: flint's complex root finder ran for minutes on each (it has no
+    precision bound); the exact Descartes isolation takes a fraction of a second.  In a
+    subprocess, so that a regression fails here instead of hanging."""
+    import subprocess
+    import sys
+
+    code = ("from exactgrasp.numbers.algebraic import Algebraic, real_roots\n"
+            "c = Algebraic.from_text('1e400').as_rational()\n"
+            "s = Algebraic.from_text('root([-1, 1, 0, 1], [0, 1])')\n"
+            "x = c * c + s * s\n"
+            "t = x.to_text()\n"
+            "assert Algebraic.from_text(t) == x and t.startswith('root([') and x.degree == 3\n"
+            "m = [0] * 17\n"
+            "m[16], m[2], m[1], m[0] = 1, -2 * 4 ** 128, 4 * 2 ** 128, -2\n"
+            "r = real_roots(m)\n"
+            "assert len(r) == 4 and r[1] < r[2] and (r[2] - r[1]) * 2 ** 1100 < 1\n"
+            "assert [Algebraic.from_text(v.to_text()) for v in r] == r\n"
+            "print('ok')\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

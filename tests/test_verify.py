@@ -349,6 +349,34 @@ def test_invalid_root_number(example_certs):
     _fails(c, "contour-", "not a valid exact number")
 
 
+def _verify_cli(cert, tmp_path, timeout=60):
+    """``exactgrasp verify --json`` of ``cert`` in a child process, under a hard time limit."""
+    path = tmp_path / "cert.json"
+    path.write_text(json.dumps(cert), encoding="utf-8")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "exactgrasp", "verify", "--json", str(path)],
+                          capture_output=True, text=True, env=env, timeout=timeout)
+
+
+def test_huge_numbers_in_a_rotation_are_rejected_quickly(example_certs, tmp_path):
+    """A rotation ``["1e400", root(x^3 + x - 1)]``: cos^2 + sin^2 is a cubic with 8,000-bit
+    coefficients, whose canonical text (for the failure message) once needed flint's root
+    finder for minutes.  An exponent beyond the limit is a bad number; a root(...) of degree
+    1,000 is refused before anything is computed (exit 2)."""
+    c = copy.deepcopy(example_certs["hexagon"])
+    b = _basket(c)
+    _stance(c, b)["rotation"] = ["1e400", "root([-1, 1, 0, 1], [0, 1])"]
+    out = _verify_cli(c, tmp_path)
+    assert out.returncode == 1, out.stderr[-2000:]
+    assert "cos^2 + sin^2 == 1" in json.loads(out.stdout)["failure"]
+    _stance(c, b)["rotation"] = ["1e400000", "0"]
+    out = _verify_cli(c, tmp_path)
+    assert out.returncode == 1 and "exponent 400000 is out of the supported range" in out.stdout
+    _stance(c, b)["rotation"] = ["root([-1, " + "0, " * 999 + "1], [0, 2])", "0"]
+    out = _verify_cli(c, tmp_path)
+    assert out.returncode == 2 and json.loads(out.stdout)["error"]["limit"] == "max_root_degree"
+
+
 def test_malformed_certificates_raise(example_certs):
     with pytest.raises(InvalidCertificateError):
         verify([])

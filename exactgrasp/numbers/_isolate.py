@@ -3,10 +3,14 @@
 Three jobs, all on irreducible ``fmpz_poly`` of degree >= 2 (their roots are
 simple and irrational, so no rational point is ever a root):
 
-* :func:`isolate` -- rational isolating intervals of every real root.  flint's
-  ``complex_roots`` returns pairwise disjoint boxes, each holding exactly one
-  root; a box meeting the real axis holds a *real* root iff the polynomial
-  changes sign across its real segment, which is checked exactly.
+* :func:`isolate` -- rational isolating intervals of every real root.  Degree 3
+  and more: Descartes' rule of signs on integer polynomials
+  (:func:`~exactgrasp.numbers._descartes.isolate_exact`), exact and bounded by the
+  input's size.  Quadratics: the integer square root of the discriminant when a
+  coefficient is long, else flint's ``complex_roots``, which returns pairwise
+  disjoint boxes, each holding exactly one root; a box meeting the real axis
+  holds a *real* root iff the polynomial changes sign across its real segment,
+  which is checked exactly.
 * :func:`refine` -- shrink an isolating interval by exact bisection combined
   with interval Newton steps in arb (quadratic convergence).
 * :func:`pick_root` -- given a polynomial known to vanish at a number and
@@ -36,6 +40,7 @@ from exactgrasp.numbers._flint import (
     to_fmpq,
     workprec,
 )
+from exactgrasp.numbers._descartes import isolate_exact
 from exactgrasp.numbers._poly import primitive_positive, sign_at
 
 __all__ = ["isolate", "refine", "pick_root", "log2_floor", "ISOLATION_PREC"]
@@ -101,6 +106,15 @@ def _isolate_quadratic(f: fmpz_poly) -> list:
 def isolate(f: fmpz_poly) -> list:
     """Isolating intervals of the real roots of an irreducible ``f``.
 
+    Degree 3 and more go to the exact Descartes isolation: flint's complex root finder
+    (Durand-Kerner iterations under a doubling precision, with no bound of its own) was seen
+    to run for minutes on inputs a certificate may hold -- the cubic ``c^2 + s^2`` of a
+    rotation ``["1e400", root([-1, 1, 0, 1], [0, 1])]`` (8,000-bit coefficients), or the
+    Mignotte polynomial ``x^16 - 2 (2^128 x - 1)^2`` (258 bits, two roots 2^-1152 apart) --
+    and the exact isolation is no slower on the engine's own polynomials.  The intervals
+    are wider than the root finder's (dyadic, from a root bound down); the numbers, and
+    every canonical text, are the same.
+
     Parameters
     ----------
     f : fmpz_poly
@@ -120,8 +134,23 @@ def isolate(f: fmpz_poly) -> list:
     []
     """
     degree = f.degree()
-    if degree == 2 and max(abs(int(c)).bit_length() for c in f.coeffs()) > QUADRATIC_EXACT_BITS:
+    if degree > 2:
+        return isolate_exact(f)
+    if max(abs(int(c)).bit_length() for c in f.coeffs()) > QUADRATIC_EXACT_BITS:
         return _isolate_quadratic(f)
+    return _isolate_flint(f)
+
+
+def _isolate_flint(f: fmpz_poly) -> list:
+    """:func:`isolate` from flint's complex root finder (any degree; unbounded in time on
+    long polynomials with close roots, hence used for short quadratics only).
+
+    Examples
+    --------
+    >>> [s for lo, hi, s in _isolate_flint(fmpz_poly([-1, 1, 0, 1]))]
+    [-1]
+    """
+    degree = f.degree()
     prec = ISOLATION_PREC
     while prec <= _MAX_PREC:
         with workprec(prec):

@@ -1000,7 +1000,9 @@ def _equal(x: Algebraic, y) -> bool:
 
 def _sorted(roots: list) -> list:
     roots.sort(key=lambda r: r._wlo)
-    if all(a._whi < b._wlo for a, b in zip(roots, roots[1:])):
+    # Ends are never roots of an irrational (and a rational's interval is its point), so
+    # intervals that only touch are ordered too: exact isolation leaves touching neighbours.
+    if all(a._whi <= b._wlo for a, b in zip(roots, roots[1:])):
         return roots
     return sorted(roots, key=cmp_to_key(lambda a, b: _compare(a, _value(b))))
 

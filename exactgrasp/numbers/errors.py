@@ -13,12 +13,13 @@ Examples
 """
 from __future__ import annotations
 
-from exactgrasp.errors import (IncompatibleFieldsError, InvalidNumberError, InvalidNumberTypeError,
-                               NumberZeroDivisionError)
+from exactgrasp.errors import (EngineLimitError, IncompatibleFieldsError, InvalidNumberError,
+                               InvalidNumberTypeError, NumberZeroDivisionError)
 
 __all__ = [
     "InvalidNumberError",
     "IncompatibleFieldsError",
     "NumberZeroDivisionError",
     "InvalidNumberTypeError",
+    "EngineLimitError",
 ]

@@ -26,7 +26,16 @@ limit                     value               what it bounds
 ``MAX_ROOT_SIZE``         1,048,576           degree x largest coefficient bits of one ``root``
                                               (the cost of isolating its roots grows with both)
 ``MAX_ROOT_NUMBERS``      200,000             ``root(...)`` numbers in one certificate
+``MAX_ISOLATION_WORK``    2**28               word operations (64-bit additions) of one exact
+                                              real root isolation of degree 3 or more (a
+                                              second or two); beyond it the engine stops
+                                              with exit status 4 (``EngineLimitError``)
 ========================  ==================  ==================================================
+
+The last one bounds work rather than input: a polynomial inside the other limits, or one
+computed from such numbers, can have roots so close for its size (``2^-6000`` apart at
+degree 64) that isolating them exactly takes longer than any certificate should; the
+engine's own polynomials need at most a few hundred thousand (most a few hundred).
 
 The engine writes ``root`` numbers of degree at most 4 in practice (roots of the moment
 quartic and their rational shifts), with coefficients of a few hundred bits for inputs of
@@ -62,6 +71,7 @@ __all__ = [
     "MAX_ROOT_BITS",
     "MAX_ROOT_SIZE",
     "MAX_ROOT_NUMBERS",
+    "MAX_ISOLATION_WORK",
     "check_digits",
     "check_root",
     "table",
@@ -85,6 +95,8 @@ MAX_ROOT_BITS = 65_536
 MAX_ROOT_SIZE = 1 << 20
 #: ``root(...)`` numbers in one certificate.
 MAX_ROOT_NUMBERS = 200_000
+#: Word operations (additions of 64-bit words) of one exact real root isolation.
+MAX_ISOLATION_WORK = 1 << 28
 
 
 def check_digits(digits: str, what: str, text: str = "") -> None:

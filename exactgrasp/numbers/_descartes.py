@@ -1,0 +1,198 @@
+"""Exact real root isolation of integer polynomials by Descartes' rule of signs.
+
+The isolation of last resort of :func:`exactgrasp.numbers._isolate.isolate`: integer
+arithmetic only, no precision to raise, and a number of steps bounded by the degree and
+the coefficients' length (see ``proofs/real_root_isolation.md``), so a polynomial with
+coefficients of thousands of bits whose roots agree to hundreds of digits -- which an
+untrusted certificate can produce and on which a numerical root finder can stall -- is
+isolated in time polynomial in its size.
+
+The method (Collins and Akritas, 1976): the positive roots of ``g`` lie in ``(0, 2^k)``
+(:func:`positive_root_bound_log2`).  For a polynomial ``q`` of degree ``n``, the number
+``V`` of sign changes in the coefficients of ``(x + 1)^n q(1 / (x + 1))`` exceeds the
+number of roots of ``q`` in ``(0, 1)`` by an even number (Descartes' rule of signs
+through the Moebius map ``x -> 1 / (x + 1)``, which sends ``(0, inf)`` onto ``(0, 1)``),
+so ``V = 0`` means no root and ``V = 1`` exactly one.  An interval with ``V >= 2`` is
+halved: ``2^n q(x / 2)`` and ``2^n q((x + 1) / 2)`` describe its halves on ``(0, 1)``.
+The halving stops (Vincent's theorem, in the form of Obreshkoff's circles) once an
+interval is small against the distance between roots, which bounds the depth.
+
+Examples
+--------
+>>> from exactgrasp.numbers._flint import fmpz_poly
+>>> [(str(lo), str(hi)) for lo, hi, s in isolate_exact(fmpz_poly([-2, 0, 1]))]
+[('-4', '0'), ('0', '4')]
+"""
+from __future__ import annotations
+
+import gmpy2
+
+from exactgrasp.numbers import limits
+from exactgrasp.numbers._flint import fmpz_poly
+from exactgrasp.numbers._poly import sign_at
+from exactgrasp.numbers.errors import EngineLimitError
+
+__all__ = ["isolate_exact", "positive_root_bound_log2", "sign_variations"]
+
+_mpq = gmpy2.mpq
+
+# The fixed cost of one bisection node, in the word operations of limits.MAX_ISOLATION_WORK.
+_NODE_WORK = 1000
+
+
+def sign_variations(cs, stop: int = 2) -> int:
+    """Sign changes in the sequence ``cs`` (zeros skipped), counted up to ``stop``.
+
+    Examples
+    --------
+    >>> sign_variations([1, 0, -2, 3, 5, -1], stop=9), sign_variations([1, -1, 1, -1])
+    (3, 2)
+    """
+    count = 0
+    last = 0
+    for c in cs:
+        if c:
+            s = c > 0
+            if last and s != (last > 0):
+                count += 1
+                if count >= stop:
+                    return count
+            last = 1 if s else -1
+    return count
+
+
+def positive_root_bound_log2(cs) -> int | None:
+    """An integer ``k`` with every positive root of ``sum cs[i] x^i`` below ``2^k``, or ``None``
+    when the polynomial has no positive root for the rule of signs (no sign change).
+
+    Kioustelidis' bound: a positive root is below ``2 max (-a_i / a_n)^(1 / (n - i))`` over the
+    coefficients ``a_i`` of sign opposite to the leading ``a_n``; each term is bounded above by
+    a power of two from the bit lengths alone.
+
+    Examples
+    --------
+    >>> positive_root_bound_log2([-2, 0, 1])   # sqrt(2) < 2^2
+    2
+    >>> positive_root_bound_log2([2, 0, 1]) is None
+    True
+    """
+    n = len(cs) - 1
+    lead = cs[n]
+    lead_bits = abs(lead).bit_length() - 1  # 2^lead_bits <= |a_n|
+    best = None
+    for i in range(n):
+        a = cs[i]
+        if a and (a > 0) != (lead > 0):
+            # |a_i / a_n| < 2^(bits(a_i) - lead_bits), so its (n-i)-th root is below 2^e.
+            e = -((lead_bits - abs(a).bit_length()) // (n - i))  # ceil((bits - lead_bits) / (n - i))
+            if best is None or e > best:
+                best = e
+    return None if best is None else best + 1
+
+
+def _taylor1(cs: list) -> list:
+    """The coefficients of ``q(x + 1)`` (classical shift: n(n+1)/2 additions)."""
+    a = list(cs)
+    n = len(a) - 1
+    for i in range(n):
+        for j in range(n - 1, i - 1, -1):
+            a[j] += a[j + 1]
+    return a
+
+
+def _drop_twos(cs: list) -> list:
+    """``cs`` divided by the largest power of two dividing every coefficient (same roots)."""
+    low = min(((c & -c).bit_length() - 1 for c in cs if c), default=0)
+    return [c >> low for c in cs] if low > 0 else cs
+
+
+def _unit_roots(cs: list) -> list:
+    """``(c, j)`` for each root of ``q`` (coefficients ``cs``, no multiple root) in ``(0, 1)``,
+    the root lying in ``(c / 2^j, (c + 1) / 2^j)``, ascending.  ``q`` must not vanish at a
+    dyadic point of ``(0, 1)`` (no rational root, for the caller's irreducible polynomials)."""
+    n = len(cs) - 1
+    out = []
+    stack = [(cs, 0, 0)]
+    budget = limits.MAX_ISOLATION_WORK
+    work = 0
+    while stack:
+        q, c, j = stack.pop()
+        # Two shifts of n(n+1)/2 additions each, on integers of this many 64-bit words, and
+        # the node's fixed cost (about a microsecond) in the same unit.
+        work += n * (n + 1) * (1 + max(abs(a).bit_length() for a in q) // 64) + _NODE_WORK
+        if work > budget:
+            raise EngineLimitError(
+                f"isolating the real roots of a polynomial of degree {n} needs more than "
+                f"{budget} word operations (exactgrasp.numbers.limits.MAX_ISOLATION_WORK): its "
+                "roots are too close for their size", limit="max_isolation_work", degree=n)
+        v = sign_variations(_taylor1(q[::-1]))
+        if v == 0:
+            continue
+        if v == 1:
+            out.append((c, j))
+            continue
+        left = _drop_twos([a << (n - i) for i, a in enumerate(q)])  # 2^n q(x / 2)
+        right = _taylor1(left)  # 2^n q((x + 1) / 2)
+        if right[0] == 0:
+            raise ArithmeticError("a rational root at a bisection point; the polynomial must "
+                                  "have no rational root")
+        stack.append((right, 2 * c + 1, j + 1))
+        stack.append((left, 2 * c, j + 1))
+    return out
+
+
+def _positive_roots(cs: list) -> list:
+    """Isolating intervals ``(lo, hi)`` of the positive roots of ``cs``, ascending."""
+    k = positive_root_bound_log2(cs)
+    if k is None:
+        return []
+    n = len(cs) - 1
+    # h(x) = g(2^k x) (times 2^(-k n) when k < 0): its roots in (0, 1) are g's over 2^k.
+    if k >= 0:
+        h = [a << (k * i) for i, a in enumerate(cs)]
+    else:
+        h = [a << (-k * (n - i)) for i, a in enumerate(cs)]
+    h = _drop_twos(h)
+    out = []
+    for c, j in _unit_roots(h):
+        e = k - j
+        if e >= 0:
+            out.append((_mpq(c << e), _mpq((c + 1) << e)))
+        else:
+            out.append((_mpq(c, 1 << -e), _mpq(c + 1, 1 << -e)))
+    return out
+
+
+def isolate_exact(f: fmpz_poly) -> list:
+    """Isolating intervals of the real roots of ``f``, in integer arithmetic only.
+
+    Parameters
+    ----------
+    f : fmpz_poly
+        Square-free, degree >= 1, with no rational root (an irreducible polynomial of
+        degree >= 2 qualifies); zero and the dyadic bisection points are then never roots.
+
+    Returns
+    -------
+    list of (lo, hi, s)
+        Ascending, one per real root; ``lo < root < hi`` are dyadic rationals, ``s`` is the
+        sign of ``f(lo)`` (non zero).  Neighbouring intervals may share an end, which is
+        then not a root.
+
+    Raises
+    ------
+    ArithmeticError
+        When a bisection point or zero is a root (a rational root: not a valid input).
+
+    Examples
+    --------
+    >>> [(str(lo), str(hi), s) for lo, hi, s in isolate_exact(fmpz_poly([-1, 1, 0, 1]))]
+    [('0', '4', -1)]
+    """
+    cs = [int(c) for c in f.coeffs()]
+    if cs[0] == 0:
+        raise ArithmeticError("zero is a root; the polynomial must have no rational root")
+    neg = [-c if i % 2 else c for i, c in enumerate(cs)]  # f(-x)
+    out = [(-hi, -lo) for lo, hi in reversed(_positive_roots(neg))]
+    out.extend(_positive_roots(cs))
+    return [(lo, hi, sign_at(f, lo)) for lo, hi in out]
