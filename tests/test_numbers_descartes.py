@@ -10,7 +10,7 @@ from flint import fmpz_poly
 from exactgrasp.errors import EngineLimitError
 from exactgrasp.numbers import algebraic, limits
 from exactgrasp.numbers._descartes import isolate_exact, positive_root_bound_log2, sign_variations
-from exactgrasp.numbers._isolate import _isolate_flint
+from exactgrasp.numbers._isolate import _isolate_flint, refine
 from exactgrasp.numbers._poly import primitive_positive, sign_at
 
 X = fmpz_poly([0, 1])
@@ -32,6 +32,10 @@ def _samples(rng: random.Random):
         d = rng.randint(3, 5)
         bits = rng.randint(300, 700)
         yield fmpz_poly([rng.randint(-(1 << bits), 1 << bits) for _ in range(d)] + [rng.randint(1, 1 << bits)])
+    for _ in range(30):
+        # monic, long other coefficients: roots from about 1 to 2^300 (sorted by magnitude first)
+        d = rng.randint(3, 5)
+        yield fmpz_poly([rng.randint(-(1 << 300), 1 << 300) for _ in range(d)] + [1])
     for _ in range(60):
         # (q x - p)^2 h(x) + e: two roots near p/q, about sqrt(e) / q apart.
         p, q = rng.randint(-10 ** 4, 10 ** 4), rng.randint(1, 10 ** 4)
@@ -120,6 +124,23 @@ def test_roots_far_apart_in_size():
         r = isolate_exact(h)
         _check_isolation(h, r)
         assert len(r) == 1
+
+
+def test_roots_of_all_magnitudes(monkeypatch):
+    """A monic quartic with 20,000-bit coefficients has roots from about 1 to 2^20000: the
+    halving of the value alone took 20,000 levels to reach the small ones (and ran out of
+    work), the halving of the exponent first takes 15."""
+    rng = random.Random(11)
+    f = fmpz_poly([rng.randint(-(1 << 20000), 1 << 20000) for _ in range(4)] + [1])
+    (g,) = _irreducible_factors(f)
+    sympy = pytest.importorskip("sympy")
+    monkeypatch.setattr(limits, "MAX_ISOLATION_WORK", 1 << 22)  # enough by magnitude, not by value
+    roots = isolate_exact(g)
+    _check_isolation(g, roots)
+    p = sympy.Poly([int(c) for c in reversed(g.coeffs())], sympy.Symbol("x"))
+    assert len(roots) == p.count_roots() == 4  # Sturm's count
+    tight = [refine(g, g.derivative(), lo, hi, s, gmpy2.mpq(1)) for lo, hi, s in roots]
+    assert sum(abs(lo) < 2 ** 64 for lo, _ in tight) == p.count_roots(-2 ** 64, 2 ** 64) == 3
 
 
 def test_a_rational_root_is_refused():

@@ -106,25 +106,33 @@ def _drop_twos(cs: list) -> list:
     return [c >> low for c in cs] if low > 0 else cs
 
 
-def _unit_roots(cs: list) -> list:
+def _charge(work: list, q: list, shifts: int) -> None:
+    """Count ``shifts`` Taylor shifts of ``q`` (n(n+1)/2 additions each, on integers of this
+    many 64-bit words) and a node's fixed cost (about a microsecond) against the budget."""
+    n = len(q) - 1
+    work[0] += shifts * (n * (n + 1) // 2) * (1 + max(abs(a).bit_length() for a in q) // 64) + _NODE_WORK
+    if work[0] > limits.MAX_ISOLATION_WORK:
+        raise EngineLimitError(
+            f"isolating the real roots of a polynomial of degree {n} needs more than "
+            f"{limits.MAX_ISOLATION_WORK} word operations (exactgrasp.numbers.limits.MAX_ISOLATION_WORK): "
+            "its roots are too close for their size", limit="max_isolation_work", degree=n)
+
+
+def _no_rational_root() -> ArithmeticError:
+    return ArithmeticError("a rational root at a bisection point; the polynomial must have no "
+                           "rational root")
+
+
+def _unit_roots(cs: list, work: list) -> list:
     """``(c, j)`` for each root of ``q`` (coefficients ``cs``, no multiple root) in ``(0, 1)``,
     the root lying in ``(c / 2^j, (c + 1) / 2^j)``, ascending.  ``q`` must not vanish at a
     dyadic point of ``(0, 1)`` (no rational root, for the caller's irreducible polynomials)."""
     n = len(cs) - 1
     out = []
     stack = [(cs, 0, 0)]
-    budget = limits.MAX_ISOLATION_WORK
-    work = 0
     while stack:
         q, c, j = stack.pop()
-        # Two shifts of n(n+1)/2 additions each, on integers of this many 64-bit words, and
-        # the node's fixed cost (about a microsecond) in the same unit.
-        work += n * (n + 1) * (1 + max(abs(a).bit_length() for a in q) // 64) + _NODE_WORK
-        if work > budget:
-            raise EngineLimitError(
-                f"isolating the real roots of a polynomial of degree {n} needs more than "
-                f"{budget} word operations (exactgrasp.numbers.limits.MAX_ISOLATION_WORK): its "
-                "roots are too close for their size", limit="max_isolation_work", degree=n)
+        _charge(work, q, 2)
         v = sign_variations(_taylor1(q[::-1]))
         if v == 0:
             continue
@@ -134,19 +142,47 @@ def _unit_roots(cs: list) -> list:
         left = _drop_twos([a << (n - i) for i, a in enumerate(q)])  # 2^n q(x / 2)
         right = _taylor1(left)  # 2^n q((x + 1) / 2)
         if right[0] == 0:
-            raise ArithmeticError("a rational root at a bisection point; the polynomial must "
-                                  "have no rational root")
+            raise _no_rational_root()
         stack.append((right, 2 * c + 1, j + 1))
         stack.append((left, 2 * c, j + 1))
     return out
 
 
-def _positive_roots(cs: list) -> list:
+def _on_interval(cs: list, a: int, b: int):
+    """An integer multiple of ``g(l + w x)`` with ``l = 2^a``, ``w = 2^b - 2^a``: its roots in
+    ``(0, 1)`` are those of ``g`` in ``(2^a, 2^b)``; with ``l`` and ``w`` as rationals."""
+    n = len(cs) - 1
+    m = max(0, -a)
+    ua, v = a + m, (1 << (b + m)) - (1 << (a + m))
+    # 2^(m n) g((u + v x) / 2^m) = sum_i g_i 2^(m (n - i)) (u + v x)^i, u = 2^ua.
+    q = [c << (m * (n - i)) for i, c in enumerate(cs)]
+    for i in range(n):  # q(y + u)
+        for j in range(n - 1, i - 1, -1):
+            q[j] += q[j + 1] << ua
+    p = 1
+    for i in range(n + 1):
+        q[i] *= p
+        p *= v
+    return _drop_twos(q), _mpq(1 << ua, 1 << m), _mpq(v, 1 << m)
+
+
+#: Above this many binary orders of magnitude between the bounds of the positive roots, they
+#: are first sorted by magnitude (halving ``[lo, hi]`` in the exponent, ``(2^a, 2^b)``): from
+#: a root bound of ``2^20000`` down to a root near 1 is 20,000 halvings of the value, but 15
+#: of the exponent.
+_WIDE = 64
+
+
+def _positive_roots(cs: list, work: list) -> list:
     """Isolating intervals ``(lo, hi)`` of the positive roots of ``cs``, ascending."""
     k = positive_root_bound_log2(cs)
     if k is None:
         return []
     n = len(cs) - 1
+    # Every positive root is above 2^-k_low (1 / a root of the reversed polynomial).
+    k_low = positive_root_bound_log2(cs[::-1])
+    if k + k_low > _WIDE:
+        return _positive_roots_by_magnitude(cs, -k_low, k, work)
     # h(x) = g(2^k x) (times 2^(-k n) when k < 0): its roots in (0, 1) are g's over 2^k.
     if k >= 0:
         h = [a << (k * i) for i, a in enumerate(cs)]
@@ -154,12 +190,34 @@ def _positive_roots(cs: list) -> list:
         h = [a << (-k * (n - i)) for i, a in enumerate(cs)]
     h = _drop_twos(h)
     out = []
-    for c, j in _unit_roots(h):
+    for c, j in _unit_roots(h, work):
         e = k - j
         if e >= 0:
             out.append((_mpq(c << e), _mpq((c + 1) << e)))
         else:
             out.append((_mpq(c, 1 << -e), _mpq(c + 1, 1 << -e)))
+    return out
+
+
+def _positive_roots_by_magnitude(cs: list, lo: int, hi: int, work: list) -> list:
+    """:func:`_positive_roots` of a polynomial whose positive roots lie in ``(2^lo, 2^hi)``."""
+    out = []
+    stack = [(lo, hi)]
+    while stack:
+        a, b = stack.pop()
+        q, l, w = _on_interval(cs, a, b)
+        _charge(work, q, 4)
+        v = sign_variations(_taylor1(q[::-1]))
+        if v == 0:
+            continue
+        if v == 1:
+            out.append((l, l + w))
+        elif b - a == 1:
+            out.extend((l + w * _mpq(c, 1 << j), l + w * _mpq(c + 1, 1 << j)) for c, j in _unit_roots(q, work))
+        else:
+            mid = (a + b) // 2  # 2^mid is not a root: the polynomial has no rational root
+            stack.append((mid, b))
+            stack.append((a, mid))
     return out
 
 
@@ -193,6 +251,7 @@ def isolate_exact(f: fmpz_poly) -> list:
     if cs[0] == 0:
         raise ArithmeticError("zero is a root; the polynomial must have no rational root")
     neg = [-c if i % 2 else c for i, c in enumerate(cs)]  # f(-x)
-    out = [(-hi, -lo) for lo, hi in reversed(_positive_roots(neg))]
-    out.extend(_positive_roots(cs))
+    work = [0]  # word operations so far, against limits.MAX_ISOLATION_WORK
+    out = [(-hi, -lo) for lo, hi in reversed(_positive_roots(neg, work))]
+    out.extend(_positive_roots(cs, work))
     return [(lo, hi, sign_at(f, lo)) for lo, hi in out]
