@@ -582,3 +582,25 @@ def test_the_text_of_a_cubic_with_huge_coefficients_is_quick():
             "print('ok')\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_a_square_keeps_the_degree_of_its_operand():
+    """``x * x`` is ``x ** 2`` (a polynomial of degree d, not a product's resultant of d^2)."""
+    x = Algebraic.from_text("root([-1, 1, 0, 1], [0, 1])")
+    assert x * x == x ** 2 and (x * x).degree == 3
+    y = SQRT2 + SQRT3
+    assert (y * y).degree == 2 and y * y == 5 + 2 * Algebraic.sqrt(6)
+
+
+def test_arithmetic_beyond_the_resultant_degree_is_an_engine_limit(monkeypatch):
+    from exactgrasp.errors import EngineLimitError
+    from exactgrasp.numbers import limits
+
+    x, y = SQRT2 + SQRT3, SQRT2 - SQRT3 + 1  # degree 4 each
+    monkeypatch.setattr(limits, "MAX_RESULTANT_DEGREE", 15)
+    assert (x * x).degree == 2 and (SQRT2 * SQRT3).degree == 2  # degrees 4 and 2 * 2
+    with pytest.raises(EngineLimitError) as info:
+        x + y
+    assert info.value.limit == "max_resultant_degree" and info.value.exit_status == 4
+    monkeypatch.setattr(limits, "MAX_RESULTANT_DEGREE", 16)
+    assert (x + y).degree <= 16

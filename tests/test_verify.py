@@ -362,7 +362,8 @@ def test_huge_numbers_in_a_rotation_are_rejected_quickly(example_certs, tmp_path
     """A rotation ``["1e400", root(x^3 + x - 1)]``: cos^2 + sin^2 is a cubic with 8,000-bit
     coefficients, whose canonical text (for the failure message) once needed flint's root
     finder for minutes.  An exponent beyond the limit is a bad number; a root(...) of degree
-    1,000 is refused before anything is computed (exit 2)."""
+    1,000 is refused before anything is computed (exit 2); arithmetic whose polynomial would
+    be of degree 4,032 is an engine limit (exit 4)."""
     c = copy.deepcopy(example_certs["hexagon"])
     b = _basket(c)
     _stance(c, b)["rotation"] = ["1e400", "root([-1, 1, 0, 1], [0, 1])"]
@@ -375,6 +376,11 @@ def test_huge_numbers_in_a_rotation_are_rejected_quickly(example_certs, tmp_path
     _stance(c, b)["rotation"] = ["root([-1, " + "0, " * 999 + "1], [0, 2])", "0"]
     out = _verify_cli(c, tmp_path)
     assert out.returncode == 2 and json.loads(out.stdout)["error"]["limit"] == "max_root_degree"
+    # cos^2 + sin^2 of numbers of degrees 64 and 63: a polynomial of degree 4,032 (exit 4)
+    _stance(c, b)["rotation"] = ["root([-1, -3, " + "0, " * 62 + "1], [1, 2])",
+                                 "root([1, -5, " + "0, " * 61 + "1], [1, 2])"]
+    out = _verify_cli(c, tmp_path)
+    assert out.returncode == 4 and json.loads(out.stdout)["error"]["limit"] == "max_resultant_degree"
 
 
 def test_malformed_certificates_raise(example_certs):

@@ -53,9 +53,11 @@ from exactgrasp.numbers._poly import (
 )
 from exactgrasp.numbers._resultant import rational_function_resultant, resultant_of
 from exactgrasp.numbers._rounding import decimal_from_enclosure, float_from_enclosure
+from exactgrasp.numbers import limits
 from exactgrasp.numbers.context import active_stats
 from exactgrasp.numbers._text import format_root, looks_like_root, parse_root
 from exactgrasp.numbers.errors import (
+    EngineLimitError,
     InvalidNumberError,
     InvalidNumberTypeError,
     NumberZeroDivisionError,
@@ -847,6 +849,13 @@ _ARB_OPS = {
 
 
 def _combine(op: str, x: Algebraic, y: Algebraic) -> Algebraic:
+    degree = x._f.degree() * y._f.degree()
+    if degree > limits.MAX_RESULTANT_DEGREE:
+        raise EngineLimitError(
+            f"{op} of algebraic numbers of degrees {x._f.degree()} and {y._f.degree()} needs a "
+            f"polynomial of degree {degree}, beyond the limit of {limits.MAX_RESULTANT_DEGREE} "
+            "(exactgrasp.numbers.limits.MAX_RESULTANT_DEGREE)", limit="max_resultant_degree",
+            degree=degree)
     poly = resultant_of(op, x._f, y._f)
     arb_op = _ARB_OPS[op]
 
@@ -881,6 +890,9 @@ def _mul(x, y) -> Algebraic:
         x, y = y, x
     if isinstance(y, _MPQ):
         return _rational(_mpq(0)) if y == 0 else _scale(x, y)
+    if x is y:
+        # A square has a polynomial of the operand's degree d, the product's resultant d^2.
+        return x.apply_rational_function([0, 0, 1])
     return _combine("mul", x, y)
 
 

@@ -30,12 +30,18 @@ limit                     value               what it bounds
                                               real root isolation of degree 3 or more (a
                                               second or two); beyond it the engine stops
                                               with exit status 4 (``EngineLimitError``)
+``MAX_RESULTANT_DEGREE``  512                 degree of the polynomial of ``x + y``, ``x * y``...
+                                              of two algebraic numbers (``deg x * deg y``; a
+                                              few seconds at the limit), exit status 4 beyond
 ========================  ==================  ==================================================
 
-The last one bounds work rather than input: a polynomial inside the other limits, or one
+The last two bound work rather than input: a polynomial inside the other limits, or one
 computed from such numbers, can have roots so close for its size (``2^-6000`` apart at
-degree 64) that isolating them exactly takes longer than any certificate should; the
-engine's own polynomials need at most a few hundred thousand (most a few hundred).
+degree 64) that isolating them exactly takes longer than any certificate should (the
+engine's own polynomials need at most a few hundred thousand word operations, most a few
+hundred); and ``cos^2 + sin^2`` of two ``root`` numbers of degree 64 is a number of degree up
+to 4,096, whose resultant and factorisation take hours (the engine's own arithmetic stays
+at degree 64 or less, the test suite's at 256).
 
 The engine writes ``root`` numbers of degree at most 4 in practice (roots of the moment
 quartic and their rational shifts), with coefficients of a few hundred bits for inputs of
@@ -72,6 +78,7 @@ __all__ = [
     "MAX_ROOT_SIZE",
     "MAX_ROOT_NUMBERS",
     "MAX_ISOLATION_WORK",
+    "MAX_RESULTANT_DEGREE",
     "check_digits",
     "check_root",
     "table",
@@ -95,6 +102,9 @@ MAX_ROOT_BITS = 65_536
 MAX_ROOT_SIZE = 1 << 20
 #: ``root(...)`` numbers in one certificate.
 MAX_ROOT_NUMBERS = 200_000
+#: Degree of the polynomial of a sum, difference, product or quotient of two algebraic numbers
+#: (the product of their degrees; about 5 seconds at 512 for short coefficients).
+MAX_RESULTANT_DEGREE = 512
 #: Word operations (additions of 64-bit words) of one exact real root isolation.
 MAX_ISOLATION_WORK = 1 << 28
 
