@@ -143,6 +143,24 @@ def test_roots_of_all_magnitudes(monkeypatch):
     assert sum(abs(lo) < 2 ** 64 for lo, _ in tight) == p.count_roots(-2 ** 64, 2 ** 64) == 3
 
 
+def test_a_cluster_far_from_zero(monkeypatch):
+    """Roots ``10^3000 + r`` for the roots ``r`` of small cubics and quartics: value halving
+    from zero needs 10,000 levels to split them, from their centroid a few."""
+    monkeypatch.setattr(limits, "MAX_ISOLATION_WORK", 1 << 22)  # enough from the centroid only
+    rng = random.Random(17)
+    seen = 0
+    while seen < 6:
+        g = fmpz_poly([rng.randint(-50, 50) for _ in range(rng.randint(3, 4))] + [1])
+        for h in _irreducible_factors(g):
+            far = h(X - 10 ** 3000)
+            roots, near = isolate_exact(far), _isolate_flint(h)
+            _check_isolation(far, roots)
+            assert len(roots) == len(near)
+            for (l1, h1, _), (l2, h2, _) in zip(roots, near):
+                assert max(l1 - 10 ** 3000, l2) < min(h1 - 10 ** 3000, h2)
+            seen += 1
+
+
 def test_a_rational_root_is_refused():
     with pytest.raises(ArithmeticError):
         isolate_exact(X * (X ** 2 - 2))

@@ -248,10 +248,37 @@ def isolate_exact(f: fmpz_poly) -> list:
     [('0', '4', -1)]
     """
     cs = [int(c) for c in f.coeffs()]
-    if cs[0] == 0:
-        raise ArithmeticError("zero is a root; the polynomial must have no rational root")
-    neg = [-c if i % 2 else c for i, c in enumerate(cs)]  # f(-x)
+    n = len(cs) - 1
     work = [0]  # word operations so far, against limits.MAX_ISOLATION_WORK
+    centre = _far_centroid(cs)
+    if centre:
+        # Roots 10^800 + O(1) are 2^2657 halvings deep from zero, O(1) from their centroid:
+        # isolate the roots of f(y + centre) (the same roots, moved) instead.
+        for i in range(n):
+            for j in range(n - 1, i - 1, -1):
+                cs[j] += centre * cs[j + 1]
+        _charge(work, cs, 2)
+    if cs[0] == 0:
+        raise ArithmeticError("a root at zero or at the centroid; the polynomial must have no "
+                              "rational root")
+    neg = [-c if i % 2 else c for i, c in enumerate(cs)]  # f(-x)
     out = [(-hi, -lo) for lo, hi in reversed(_positive_roots(neg, work))]
     out.extend(_positive_roots(cs, work))
-    return [(lo, hi, sign_at(f, lo)) for lo, hi in out]
+    return [(lo + centre, hi + centre, sign_at(f, lo + centre)) for lo, hi in out]
+
+
+def _far_centroid(cs: list) -> int:
+    """The integer part of the centroid ``-a_(n-1) / (n a_n)`` of the roots when every root
+    (complex ones too) and the centroid are beyond ``2^_WIDE`` in size, else 0.  (One large
+    root among small ones also moves the centroid far, and there moving the small ones to
+    it would make a far cluster.)"""
+    n = len(cs) - 1
+    num, den = -cs[n - 1], n * cs[n]
+    if abs(num).bit_length() - abs(den).bit_length() <= _WIDE:
+        return 0
+    # |root| > 2^-k: k bounds the moduli of the roots of the reversed polynomial, which are
+    # those of the positive roots of sum -|a_i| x^i + |a_0| x^n (Cauchy's polynomial).
+    k = positive_root_bound_log2([-abs(c) for c in cs[:0:-1]] + [abs(cs[0])])
+    if k is None or -k <= _WIDE:
+        return 0
+    return num // den
