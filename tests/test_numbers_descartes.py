@@ -90,6 +90,7 @@ def test_canonical_texts_do_not_depend_on_the_isolation(monkeypatch):
         algebraic._isolated.cache_clear()
         return [[r.to_text() for r in algebraic.real_roots([int(c) for c in g.coeffs()])] for g in polys]
 
+    monkeypatch.setattr(algebraic, "isolate", isolate_exact)
     exact = texts()
     monkeypatch.setattr(algebraic, "isolate", _isolate_flint)
     assert texts() == exact and sum(map(len, exact)) > 20

@@ -21,7 +21,7 @@ Examples
 --------
 >>> from exactgrasp.numbers._flint import fmpz_poly
 >>> [(str(lo), str(hi)) for lo, hi, s in isolate_exact(fmpz_poly([-2, 0, 1]))]
-[('-4', '0'), ('0', '4')]
+[('-4', '-1/2'), ('1/2', '4')]
 """
 from __future__ import annotations
 
@@ -196,6 +196,9 @@ def _positive_roots(cs: list, work: list) -> list:
             out.append((_mpq(c << e), _mpq((c + 1) << e)))
         else:
             out.append((_mpq(c, 1 << -e), _mpq(c + 1, 1 << -e)))
+    if out and out[0][0] == 0:
+        # An interval ending at zero has no relative width; the lower bound gives it one.
+        out[0] = (_mpq(1, 1 << k_low) if k_low >= 0 else _mpq(1 << -k_low), out[0][1])
     return out
 
 
@@ -245,7 +248,7 @@ def isolate_exact(f: fmpz_poly) -> list:
     Examples
     --------
     >>> [(str(lo), str(hi), s) for lo, hi, s in isolate_exact(fmpz_poly([-1, 1, 0, 1]))]
-    [('0', '4', -1)]
+    [('1/4', '4', -1)]
     """
     cs = [int(c) for c in f.coeffs()]
     n = len(cs) - 1

@@ -3,11 +3,11 @@
 Three jobs, all on irreducible ``fmpz_poly`` of degree >= 2 (their roots are
 simple and irrational, so no rational point is ever a root):
 
-* :func:`isolate` -- rational isolating intervals of every real root.  Degree 3
-  and more: Descartes' rule of signs on integer polynomials
+* :func:`isolate` -- rational isolating intervals of every real root.  Long
+  polynomials of degree 3 and more: Descartes' rule of signs on integer polynomials
   (:func:`~exactgrasp.numbers._descartes.isolate_exact`), exact and bounded by the
-  input's size.  Quadratics: the integer square root of the discriminant when a
-  coefficient is long, else flint's ``complex_roots``, which returns pairwise
+  input's size; long quadratics: the integer square root of the discriminant; short
+  ones: flint's ``complex_roots``, which returns pairwise
   disjoint boxes, each holding exactly one root; a box meeting the real axis
   holds a *real* root iff the polynomial changes sign across its real segment,
   which is checked exactly.
@@ -43,7 +43,7 @@ from exactgrasp.numbers._flint import (
 from exactgrasp.numbers._descartes import isolate_exact
 from exactgrasp.numbers._poly import primitive_positive, sign_at
 
-__all__ = ["isolate", "refine", "pick_root", "log2_floor", "ISOLATION_PREC"]
+__all__ = ["isolate", "refine", "pick_root", "log2_floor", "ISOLATION_PREC", "FLINT_ISOLATION_SIZE"]
 
 #: Precision of the first isolation; flint raises it internally as needed.
 ISOLATION_PREC = 64
@@ -72,6 +72,13 @@ def log2_floor(q) -> int:
 #: may hold a rational like ``1e400``), was seen to run for minutes at 64 bits.  Shorter
 #: quadratics keep the root finder's intervals (the same numbers either way).
 QUADRATIC_EXACT_BITS = 512
+
+
+#: Polynomials of degree 3 and more with ``degree x coefficient bits`` up to this keep flint's
+#: root finder, whose boxes are tight (later enclosures need no refinement): on Mignotte's
+#: polynomials ``x^d - 2 (2^k x - 1)^2``, the hardest family known for it, it stays under
+#: 0.1 s there.  Beyond, the exact Descartes isolation (bounded, but wider intervals).
+FLINT_ISOLATION_SIZE = 512
 
 
 def _isolate_quadratic(f: fmpz_poly) -> list:
@@ -106,14 +113,14 @@ def _isolate_quadratic(f: fmpz_poly) -> list:
 def isolate(f: fmpz_poly) -> list:
     """Isolating intervals of the real roots of an irreducible ``f``.
 
-    Degree 3 and more go to the exact Descartes isolation: flint's complex root finder
-    (Durand-Kerner iterations under a doubling precision, with no bound of its own) was seen
-    to run for minutes on inputs a certificate may hold -- the cubic ``c^2 + s^2`` of a
-    rotation ``["1e400", root([-1, 1, 0, 1], [0, 1])]`` (8,000-bit coefficients), or the
-    Mignotte polynomial ``x^16 - 2 (2^128 x - 1)^2`` (258 bits, two roots 2^-1152 apart) --
-    and the exact isolation is no slower on the engine's own polynomials.  The intervals
-    are wider than the root finder's (dyadic, from a root bound down); the numbers, and
-    every canonical text, are the same.
+    Degree 3 and more beyond :data:`FLINT_ISOLATION_SIZE` go to the exact Descartes
+    isolation: flint's complex root finder (Durand-Kerner iterations under a doubling
+    precision, with no bound of its own) was seen to run for minutes on inputs a certificate
+    may hold -- the cubic ``c^2 + s^2`` of a rotation ``["1e400", root([-1, 1, 0, 1], [0, 1])]``
+    (8,000-bit coefficients), or the Mignotte polynomial ``x^16 - 2 (2^128 x - 1)^2``
+    (258 bits, two roots 2^-1152 apart).  The exact intervals are wider than the root
+    finder's (dyadic, from root bounds down); the numbers, and every canonical text, are the
+    same.
 
     Parameters
     ----------
@@ -134,9 +141,10 @@ def isolate(f: fmpz_poly) -> list:
     []
     """
     degree = f.degree()
+    bits = max(abs(int(c)).bit_length() for c in f.coeffs())
     if degree > 2:
-        return isolate_exact(f)
-    if max(abs(int(c)).bit_length() for c in f.coeffs()) > QUADRATIC_EXACT_BITS:
+        return isolate_exact(f) if degree * bits > FLINT_ISOLATION_SIZE else _isolate_flint(f)
+    if bits > QUADRATIC_EXACT_BITS:
         return _isolate_quadratic(f)
     return _isolate_flint(f)
 
