@@ -604,3 +604,11 @@ def test_arithmetic_beyond_the_resultant_degree_is_an_engine_limit(monkeypatch):
     assert info.value.limit == "max_resultant_degree" and info.value.exit_status == 4
     monkeypatch.setattr(limits, "MAX_RESULTANT_DEGREE", 16)
     assert (x + y).degree <= 16
+    # 16 * (4 * 4 + 4 * 4) for two quartics of 4-bit coefficients (x^4 - 10 x^2 + 1, ...)
+    size = 16 * (4 * x._f.height_bits() + 4 * y._f.height_bits())
+    monkeypatch.setattr(limits, "MAX_RESULTANT_SIZE", size - 1)
+    with pytest.raises(EngineLimitError) as info:
+        x * y
+    assert info.value.limit == "max_resultant_size" and info.value.size == size
+    monkeypatch.setattr(limits, "MAX_RESULTANT_SIZE", size)
+    assert x * y == (SQRT2 + SQRT3) * (SQRT2 - SQRT3 + 1)

@@ -381,6 +381,11 @@ def test_huge_numbers_in_a_rotation_are_rejected_quickly(example_certs, tmp_path
                                  "root([1, -5, " + "0, " * 61 + "1], [1, 2])"]
     out = _verify_cli(c, tmp_path)
     assert out.returncode == 4 and json.loads(out.stdout)["error"]["limit"] == "max_resultant_degree"
+    # degrees 16 and 16, coefficients of 4,000 and 3,000 bits: a resultant of 57 million bits
+    big = ["root([-1, -%d, " + "0, " * 14 + "1], [1, %d])", "root([1, -%d, " + "0, " * 14 + "1], [1, %d])"]
+    _stance(c, b)["rotation"] = [big[0] % (2 ** 4000 + 1, 2 ** 300), big[1] % (2 ** 3000 + 3, 2 ** 300)]
+    out = _verify_cli(c, tmp_path)
+    assert out.returncode == 4 and json.loads(out.stdout)["error"]["limit"] == "max_resultant_size"
 
 
 def test_malformed_certificates_raise(example_certs):

@@ -849,13 +849,22 @@ _ARB_OPS = {
 
 
 def _combine(op: str, x: Algebraic, y: Algebraic) -> Algebraic:
-    degree = x._f.degree() * y._f.degree()
+    d1, d2 = x._f.degree(), y._f.degree()
+    degree = d1 * d2
     if degree > limits.MAX_RESULTANT_DEGREE:
         raise EngineLimitError(
-            f"{op} of algebraic numbers of degrees {x._f.degree()} and {y._f.degree()} needs a "
-            f"polynomial of degree {degree}, beyond the limit of {limits.MAX_RESULTANT_DEGREE} "
+            f"{op} of algebraic numbers of degrees {d1} and {d2} needs a polynomial of degree "
+            f"{degree}, beyond the limit of {limits.MAX_RESULTANT_DEGREE} "
             "(exactgrasp.numbers.limits.MAX_RESULTANT_DEGREE)", limit="max_resultant_degree",
             degree=degree)
+    # The resultant's coefficients have about d2 * bits(f) + d1 * bits(g) bits.
+    size = degree * (d2 * x._f.height_bits() + d1 * y._f.height_bits())
+    if size > limits.MAX_RESULTANT_SIZE:
+        raise EngineLimitError(
+            f"{op} of algebraic numbers of degrees {d1} and {d2} with {x._f.height_bits()}- and "
+            f"{y._f.height_bits()}-bit coefficients needs a polynomial of about {size} bits "
+            f"(degree x coefficient bits), beyond the limit of {limits.MAX_RESULTANT_SIZE} "
+            "(exactgrasp.numbers.limits.MAX_RESULTANT_SIZE)", limit="max_resultant_size", size=size)
     poly = resultant_of(op, x._f, y._f)
     arb_op = _ARB_OPS[op]
 

@@ -33,15 +33,17 @@ limit                     value               what it bounds
 ``MAX_RESULTANT_DEGREE``  512                 degree of the polynomial of ``x + y``, ``x * y``...
                                               of two algebraic numbers (``deg x * deg y``; a
                                               few seconds at the limit), exit status 4 beyond
+``MAX_RESULTANT_SIZE``    8,388,608           its degree x coefficient bits, estimated before
+                                              it is computed; exit status 4 beyond
 ========================  ==================  ==================================================
 
-The last two bound work rather than input: a polynomial inside the other limits, or one
+The last three bound work rather than input: a polynomial inside the other limits, or one
 computed from such numbers, can have roots so close for its size (``2^-6000`` apart at
 degree 64) that isolating them exactly takes longer than any certificate should (the
 engine's own polynomials need at most a few hundred thousand word operations, most a few
 hundred); and ``cos^2 + sin^2`` of two ``root`` numbers of degree 64 is a number of degree up
 to 4,096, whose resultant and factorisation take hours (the engine's own arithmetic stays
-at degree 64 or less, the test suite's at 256).
+at degree 64 or less, the test suite's at 256 and size 2.1 million).
 
 The engine writes ``root`` numbers of degree at most 4 in practice (roots of the moment
 quartic and their rational shifts), with coefficients of a few hundred bits for inputs of
@@ -79,6 +81,7 @@ __all__ = [
     "MAX_ROOT_NUMBERS",
     "MAX_ISOLATION_WORK",
     "MAX_RESULTANT_DEGREE",
+    "MAX_RESULTANT_SIZE",
     "check_digits",
     "check_root",
     "table",
@@ -105,6 +108,9 @@ MAX_ROOT_NUMBERS = 200_000
 #: Degree of the polynomial of a sum, difference, product or quotient of two algebraic numbers
 #: (the product of their degrees; about 5 seconds at 512 for short coefficients).
 MAX_RESULTANT_DEGREE = 512
+#: Degree times coefficient bits (estimated before it is computed) of that polynomial (about
+#: 4 seconds at the limit).
+MAX_RESULTANT_SIZE = 1 << 23
 #: Word operations (additions of 64-bit words) of one exact real root isolation.
 MAX_ISOLATION_WORK = 1 << 28
 
