@@ -557,3 +557,58 @@ def test_the_text_of_a_quadratic_with_huge_coefficients_is_quick():
             "print('ok')\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_the_text_of_a_cubic_with_huge_coefficients_is_quick():
+    """The same sum with a cubic ``sin`` (the real root of ``x^3 + x - 1``) is a cubic with
+    8,000-bit coefficients, and Mignotte's ``x^16 - 2 (2^128 x - 1)^2`` (258 bits) has two
+    roots 2^-1152 apart: flint's complex root finder ran for minutes on each (it has no
+    precision bound); the exact Descartes isolation takes a fraction of a second.  In a
+    subprocess, so that a regression fails here instead of hanging."""
+    import subprocess
+    import sys
+
+    code = ("from exactgrasp.numbers.algebraic import Algebraic, real_roots\n"
+            "c = Algebraic.from_text('1e400').as_rational()\n"
+            "s = Algebraic.from_text('root([-1, 1, 0, 1], [0, 1])')\n"
+            "x = c * c + s * s\n"
+            "t = x.to_text()\n"
+            "assert Algebraic.from_text(t) == x and t.startswith('root([') and x.degree == 3\n"
+            "m = [0] * 17\n"
+            "m[16], m[2], m[1], m[0] = 1, -2 * 4 ** 128, 4 * 2 ** 128, -2\n"
+            "r = real_roots(m)\n"
+            "assert len(r) == 4 and r[1] < r[2] and (r[2] - r[1]) * 2 ** 1100 < 1\n"
+            "assert [Algebraic.from_text(v.to_text()) for v in r] == r\n"
+            "print('ok')\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_a_square_keeps_the_degree_of_its_operand():
+    """``x * x`` is ``x ** 2`` (a polynomial of degree d, not a product's resultant of d^2)."""
+    x = Algebraic.from_text("root([-1, 1, 0, 1], [0, 1])")
+    assert x * x == x ** 2 and (x * x).degree == 3
+    y = SQRT2 + SQRT3
+    assert (y * y).degree == 2 and y * y == 5 + 2 * Algebraic.sqrt(6)
+
+
+def test_arithmetic_beyond_the_resultant_degree_is_an_engine_limit(monkeypatch):
+    from exactgrasp.errors import EngineLimitError
+    from exactgrasp.numbers import limits
+
+    x, y = SQRT2 + SQRT3, SQRT2 - SQRT3 + 1  # degree 4 each
+    monkeypatch.setattr(limits, "MAX_RESULTANT_DEGREE", 15)
+    assert (x * x).degree == 2 and (SQRT2 * SQRT3).degree == 2  # degrees 4 and 2 * 2
+    with pytest.raises(EngineLimitError) as info:
+        x + y
+    assert info.value.limit == "max_resultant_degree" and info.value.exit_status == 4
+    monkeypatch.setattr(limits, "MAX_RESULTANT_DEGREE", 16)
+    assert (x + y).degree <= 16
+    # 16 * (4 * 4 + 4 * 4) for two quartics of 4-bit coefficients (x^4 - 10 x^2 + 1, ...)
+    size = 16 * (4 * x._f.height_bits() + 4 * y._f.height_bits())
+    monkeypatch.setattr(limits, "MAX_RESULTANT_SIZE", size - 1)
+    with pytest.raises(EngineLimitError) as info:
+        x * y
+    assert info.value.limit == "max_resultant_size" and info.value.size == size
+    monkeypatch.setattr(limits, "MAX_RESULTANT_SIZE", size)
+    assert x * y == (SQRT2 + SQRT3) * (SQRT2 - SQRT3 + 1)

@@ -53,9 +53,11 @@ from exactgrasp.numbers._poly import (
 )
 from exactgrasp.numbers._resultant import rational_function_resultant, resultant_of
 from exactgrasp.numbers._rounding import decimal_from_enclosure, float_from_enclosure
+from exactgrasp.numbers import limits
 from exactgrasp.numbers.context import active_stats
 from exactgrasp.numbers._text import format_root, looks_like_root, parse_root
 from exactgrasp.numbers.errors import (
+    EngineLimitError,
     InvalidNumberError,
     InvalidNumberTypeError,
     NumberZeroDivisionError,
@@ -847,6 +849,22 @@ _ARB_OPS = {
 
 
 def _combine(op: str, x: Algebraic, y: Algebraic) -> Algebraic:
+    d1, d2 = x._f.degree(), y._f.degree()
+    degree = d1 * d2
+    if degree > limits.MAX_RESULTANT_DEGREE:
+        raise EngineLimitError(
+            f"{op} of algebraic numbers of degrees {d1} and {d2} needs a polynomial of degree "
+            f"{degree}, beyond the limit of {limits.MAX_RESULTANT_DEGREE} "
+            "(exactgrasp.numbers.limits.MAX_RESULTANT_DEGREE)", limit="max_resultant_degree",
+            degree=degree)
+    # The resultant's coefficients have about d2 * bits(f) + d1 * bits(g) bits.
+    size = degree * (d2 * x._f.height_bits() + d1 * y._f.height_bits())
+    if size > limits.MAX_RESULTANT_SIZE:
+        raise EngineLimitError(
+            f"{op} of algebraic numbers of degrees {d1} and {d2} with {x._f.height_bits()}- and "
+            f"{y._f.height_bits()}-bit coefficients needs a polynomial of about {size} bits "
+            f"(degree x coefficient bits), beyond the limit of {limits.MAX_RESULTANT_SIZE} "
+            "(exactgrasp.numbers.limits.MAX_RESULTANT_SIZE)", limit="max_resultant_size", size=size)
     poly = resultant_of(op, x._f, y._f)
     arb_op = _ARB_OPS[op]
 
@@ -881,6 +899,9 @@ def _mul(x, y) -> Algebraic:
         x, y = y, x
     if isinstance(y, _MPQ):
         return _rational(_mpq(0)) if y == 0 else _scale(x, y)
+    if x is y:
+        # A square has a polynomial of the operand's degree d, the product's resultant d^2.
+        return x.apply_rational_function([0, 0, 1])
     return _combine("mul", x, y)
 
 
@@ -1000,7 +1021,9 @@ def _equal(x: Algebraic, y) -> bool:
 
 def _sorted(roots: list) -> list:
     roots.sort(key=lambda r: r._wlo)
-    if all(a._whi < b._wlo for a, b in zip(roots, roots[1:])):
+    # Ends are never roots of an irrational (and a rational's interval is its point), so
+    # intervals that only touch are ordered too: exact isolation leaves touching neighbours.
+    if all(a._whi <= b._wlo for a, b in zip(roots, roots[1:])):
         return roots
     return sorted(roots, key=cmp_to_key(lambda a, b: _compare(a, _value(b))))
 
