@@ -32,6 +32,7 @@ from typing import Any, Dict, Tuple
 from . import fingers
 from .basket import depth as _depth
 from .basket import dropoff as _dropoff
+from .errors import UncertainPredicateError
 from .basket.proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, DEFAULT_PASSAGE_MAX_BOXES
 from .numbers.ball import Ball
 from .numbers.field import field_for, using
@@ -73,6 +74,35 @@ def _exact_headline(res, mode: str, names: Tuple[str, ...], algebraic: Tuple[str
         if isinstance(v, Ball):
             v = v.exact()
             setattr(res, name, to_algebraic(v) if name in algebraic else v)
+
+
+#: Relative width (to ``max(1, |x|)``) above which a float-mode headline number is declined:
+#: float mode's numbers are double-precision enclosures, and a wider one (an ill-conditioned
+#: root's ball carried along a walk) says less than the user asked for.
+FLOAT_REPORT_WIDTH = 2.0 ** -24
+
+
+def _float_headline(res, mode: str, names: Tuple[str, ...]) -> None:
+    """In float mode, decline (exit 3) when a named headline ball is too wide to report.
+
+    Every sign on the way was certified, so the enclosure is right; it is declined, as an
+    undecided sign is, because a value known only to ``0.43 +/- 0.37`` is not a float answer
+    (``--mode auto`` gives it exactly).
+    """
+    if mode != "float":
+        return
+    for name in names:
+        v = getattr(res, name)
+        if not isinstance(v, Ball) or v.has_exact:
+            continue
+        b = v.finite_bounds()
+        if b is None:
+            continue
+        lo, hi = b
+        if hi - lo > FLOAT_REPORT_WIDTH * max(1, abs(lo), abs(hi)):
+            raise UncertainPredicateError(
+                f"float mode: {name} is enclosed only in [{float(lo):.9g}, {float(hi):.9g}], wider than "
+                f"{FLOAT_REPORT_WIDTH:.3g} relative; --mode auto gives it exactly", value=name)
 
 
 def _stamp(res, mode: str, field) -> Dict[str, int]:
@@ -160,6 +190,7 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
             from .basket import proved as _proved  # numpy and scipy only when a proof runs
 
             _proved.attach(problem, res, budget_seconds, max_boxes, stop=stop)
+    _float_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth"))
     _exact_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth"),
                     ("depth", "first_puncture", "sigma0", "depth_upper_bound", "fast_depth"))
     _stamp(res, mode, field)
@@ -195,6 +226,7 @@ def drop_off(scene, *, mode: str = "exact", fast: bool = False,
             from .basket import proved_dropoff as _proved_dropoff  # numpy and scipy only when a proof runs
 
             _proved_dropoff.attach(problem, res, budget_seconds, max_boxes)
+    _float_headline(res, mode, ("sigma0", "sigma1", "margin", "paper_sigma1"))
     _exact_headline(res, mode, ("sigma0", "sigma1", "margin", "paper_sigma1"),
                     ("sigma0", "sigma1", "margin", "paper_sigma1"))
     _stamp(res, mode, field)

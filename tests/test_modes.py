@@ -106,10 +106,26 @@ def test_symmetric_parts_never_certain_and_wrong(data):
     _check(data)
 
 
+#: A cup whose float-mode first puncture was enclosed only in [0.063, 0.80] (exact 0.4417...):
+#: float mode declines it (``api.FLOAT_REPORT_WIDTH``) rather than report that.
+WIDE_PUNCTURE = {"vertices": [["0", "0"], ["1", "0"], ["1", "4"], ["5", "4"], ["5", "0"], ["6", "0"], ["6", "5"],
+                              ["0", "5"]], "fingers": [["1", "4"], ["0", "1"]]}
+
+
 @given(basket_scenes(polygons=polygons_with_horizontal_edges()))
 @example(CUP)
+@example(WIDE_PUNCTURE)
 def test_horizontal_edges_never_certain_and_wrong(data):
     _check(data)
+
+
+def test_a_float_enclosure_too_wide_to_report_is_declined():
+    """Every sign was certified, but the first puncture's ball is 0.74 wide: float mode exits 3
+    (``UncertainPredicateError`` naming the number) instead of reporting it; auto is exact."""
+    s = load_scene(WIDE_PUNCTURE)
+    with pytest.raises(UncertainPredicateError, match="first_puncture is enclosed only in"):
+        _depth(s, mode="float", fast=True)
+    assert _depth(s, mode="auto", fast=True).first_puncture == _depth(s, fast=True).first_puncture
 
 
 @given(scenes())

@@ -65,6 +65,7 @@ def test_arclength_is_the_correctly_rounded_value(P, data):
 @example(1, 1, Rational(1, 8), 2)  # s = 0.125 exactly: a tie, half to even gives 0.12
 @example(1, 1, Rational(3, 8), 2)  # 0.375 -> 0.38
 @example(4, 3, Rational(1, 2), 2)  # 3-4-5 edges: s = 4 + 5/2 on edge 1 of the triangle
+@example(25, 1, Rational(0), 1)  # s = 25 at the start of edge 1 (irrational hypotenuse): 2.e+1
 def test_rational_lengths_are_rounded_exactly(a, b, u, digits):
     # A right triangle with rational legs a, b and (for 3-4-5 multiples) a rational hypotenuse;
     # on edge 0 (length a) the arclength u * a is rational whatever the hypotenuse.
@@ -76,6 +77,11 @@ def test_rational_lengths_are_rounded_exactly(a, b, u, digits):
         c = math.isqrt(c2)
         assert perimeter_decimal(P, digits) == _nstr_of_rational(Rational(a + b + c), digits)
         assert arclength_decimal(P, 1, u, digits) == _nstr_of_rational(a + u * c, digits)
+    elif u == 0:
+        # The start of edge 1 is at s = a, rational although the hypotenuse is not: a tie at
+        # `digits` (25 at one digit) rounds half to even, which mpmath's layout of the
+        # irrational reference does not model.
+        assert arclength_decimal(P, 1, u, digits) == _nstr_of_rational(Rational(a), digits)
     else:
         assert arclength_decimal(P, 1, u, digits) == _reference(P, 1, u, digits)
 
