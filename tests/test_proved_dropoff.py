@@ -558,3 +558,38 @@ def test_the_grasp_leaves_are_split_on_a_leak(factor, monkeypatch):
         assert r.certified, (r, r.steps)
     else:
         assert not r.certified, "the old rule certified: this test no longer pins the start leaves"
+
+
+def test_a_chain_round_halves_each_leaf_of_its_tube_once():
+    # proofs/passage.md section 8, "A chain round": the way's unresolved leaves and their
+    # unresolved mixed neighbours are halved once a round; no child born in the round is split
+    # again in it (halving them twice more, as before, spent a chain below the answer's boxes
+    # three times over and left the seal beside it without room).
+    import time
+
+    import numpy as np
+
+    from exactgrasp.basket.boxes import FREE, PassageDomain, PassageTree
+    from exactgrasp.basket.proved_dropoff import _Search
+    from exactgrasp.geometry.polygon import Polygon
+
+    p = problem_of(load_scene(REFLEX_CORNER))
+    fr = frame_of(p)
+    Q = Polygon.from_vertices([fr.point(v) for v in p.polygons[0].vertices])
+    b = fr.point(p.center_of_mass)
+    tree = PassageTree((Q, Q), b, PassageDomain.of(Rational(8), Rational(3)))
+    tree.uniform(2)
+    s = _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), time.monotonic() + 60, 10 ** 6)
+    live = tree.leaves()
+    free_above = live[(tree.cls[live] == FREE) & tree.upper_side[live] & ~tree.lower_target[live]]
+    start = int(free_above[0])
+    splits = 0
+    for _ in range(4):
+        before = tree.n
+        way = s.chain(start, Rational(5, 2), 2.0, rounds=1)
+        born = np.arange(before, tree.n)
+        assert tree.alive[born].all(), "a child born in the round was split again in it"
+        splits += len(born)
+        if way is not None or not tree.alive[start]:
+            break
+    assert splits > 0

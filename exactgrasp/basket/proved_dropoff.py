@@ -678,7 +678,9 @@ class _Search:
     #: A seal round's split depth and whether its leaks are split as tubes (proofs/passage.md
     #: section 8, "A seal round": measured against the tube-less depth 2).
     deep = 0
-    chain_deep = 2
+    #: A chain round's split depth (proofs/passage.md section 8, "A chain round": halving the
+    #: children twice more spent the box budget on chains below the answer).
+    chain_deep = 0
     tube = True
     seal_tube = True
 
