@@ -560,11 +560,11 @@ def test_the_grasp_leaves_are_split_on_a_leak(factor, monkeypatch):
         assert not r.certified, "the old rule certified: this test no longer pins the start leaves"
 
 
-def test_a_chain_round_halves_each_leaf_of_its_tube_once():
+def test_a_chain_round_halves_its_tube_at_most_twice():
     # proofs/passage.md section 8, "A chain round": the way's unresolved leaves and their
-    # unresolved mixed neighbours are halved once a round; no child born in the round is split
-    # again in it (halving them twice more, as before, spent a chain below the answer's boxes
-    # three times over and left the seal beside it without room).
+    # unresolved mixed neighbours are halved, and the children that still need it once more;
+    # nothing born in the round is split a third time in it (halving the children twice more,
+    # as before, spent a chain below the answer's boxes and left the seal beside it no room).
     import time
 
     import numpy as np
@@ -583,13 +583,48 @@ def test_a_chain_round_halves_each_leaf_of_its_tube_once():
     live = tree.leaves()
     free_above = live[(tree.cls[live] == FREE) & tree.upper_side[live] & ~tree.lower_target[live]]
     start = int(free_above[0])
-    splits = 0
+    again = 0
     for _ in range(4):
         before = tree.n
         way = s.chain(start, Rational(5, 2), 2.0, rounds=1)
         born = np.arange(before, tree.n)
-        assert tree.alive[born].all(), "a child born in the round was split again in it"
-        splits += len(born)
+        split = born[~tree.alive[born]]
+        again += len(split)
+        kids = np.concatenate([tree.kid[split], tree.kid[split] + 1]).astype(np.int64)
+        assert tree.alive[kids].all(), "a leaf born in the round was halved a third time in it"
         if way is not None or not tree.alive[start]:
             break
-    assert splits > 0
+    assert again > 0  # the children were halved once more
+
+
+#: A J-shaped hook (issue-14 rate run, seed 179 no. 18): a finger in the reflex corner where the
+#: hook meets the stem, the other on the stem's outer side.  sigma1 is the first candidate above
+#: sigma0 (1.23259 sigma0): the chain above it holds at once, the seal below it needs about 200 k
+#: boxes, and with the default 30 s budget the chains below the answer that the walk down tries
+#: beside it used to fill the 500 k box budget first (proofs/passage.md section 8, "A chain
+#: round"; ``test_a_chain_round_halves_its_tube_at_most_twice`` pins the change).  Here with a
+#: budget a loaded machine cannot miss: the whole flow, the certificate and one forgery.
+J_HOOK = {"vertices": [["3", "-3"], ["3", "4"], ["1", "4"], ["1", "3"], ["2", "3"], ["2", "-2"], ["1", "-2"], ["1", "-3"]],
+          "fingers": [["2", "3"], ["3", "57/16"]]}
+
+
+@pytest.mark.slow
+def test_a_finger_in_the_reflex_corner_of_a_hook_is_certified_within_the_box_budget():
+    from exactgrasp.io.certificate import dropoff_certificate
+    from exactgrasp.verify import verify
+
+    s = load_scene(J_HOOK)
+    d = drop_off(s, budget_seconds=240, max_boxes=500000)
+    r = d.passage
+    assert r.certified, (r, r.steps)
+    assert abs(float(r.sigma1 / r.sigma0) - 1.23259) < 1e-4 and compare(r.lam_lower, 1) > 0
+    c = json.loads(json.dumps(dropoff_certificate(problem_of(s), d)))
+    assert verify(c).verdict == "verified"
+    # A lower bound raised above the claimed value is caught.
+    forged = json.loads(json.dumps(c))
+    forged["passage"]["lam_lower"] = forged["passage"]["lam_upper"]
+    try:
+        rep = verify(forged)
+        assert not (rep.ok and rep.verdict == "verified")
+    except Exception as exc:  # refused as malformed
+        assert "lam" in str(exc) or exc.__class__.__name__ == "InvalidCertificateError"

@@ -679,8 +679,9 @@ class _Search:
     #: section 8, "A seal round": measured against the tube-less depth 2).
     deep = 0
     #: A chain round's split depth (proofs/passage.md section 8, "A chain round": halving the
-    #: children twice more spent the box budget on chains below the answer).
-    chain_deep = 0
+    #: children twice more spent the box budget on chains below the answer; not again at all
+    #: slowed the chains through long squeezes).
+    chain_deep = 1
     tube = True
     seal_tube = True
 
