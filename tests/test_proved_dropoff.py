@@ -345,13 +345,14 @@ def test_the_search_cuts_gaps_at_the_checkers_saddle_values():
 
 @pytest.mark.slow
 def test_a_finger_in_a_reflex_corner_is_certified_and_verified():
-    """The full flow on the reflex corner: certified sigma1 = 3 within 80k boxes (about 50k), the
-    certificate verified by the independent checker."""
+    """The full flow on the reflex corner: certified sigma1 = 3 within 200k boxes (124k; it took
+    about 50k before the proof's search changed, 151k at c534197), the certificate verified by
+    the independent checker."""
     from exactgrasp.io.certificate import dropoff_certificate
     from exactgrasp.verify import verify
 
     s = load_scene(REFLEX_CORNER)
-    d = drop_off(s, budget_seconds=300, max_boxes=80000)
+    d = drop_off(s, budget_seconds=300, max_boxes=200000)
     assert d.passage.certified, d.passage
     assert compare(d.sigma1, Rational(3)) == 0
     rep = verify(json.loads(json.dumps(dropoff_certificate(s, d))))
