@@ -199,7 +199,8 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
 
 
 def drop_off(scene, *, mode: str = "exact", fast: bool = False,
-             budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES):
+             budget_seconds: float = DEFAULT_BUDGET_SECONDS, max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES,
+             stop=None):
     """The drop-off opening ``sigma1`` and the safety margin ``sigma1 - sigma0`` (paper section V, extended).
 
     ``sigma1`` is the least finger opening at which the part passes between the fingers (fingers
@@ -209,6 +210,8 @@ def drop_off(scene, *, mode: str = "exact", fast: bool = False,
     (:mod:`exactgrasp.basket.dropoff`), always kept beside it.  When a budget stops the proof,
     ``sigma1`` and ``margin`` are ``None`` and ``passage`` holds the certified bracket (as the
     depth's convention).  ``fast=True`` skips the proof: ``sigma1`` is then the water filling's.
+    ``stop`` (a callable, polled between the proof's rounds) ends the proof early the same way
+    as its budgets, with ``passage.budget == "stopped"``.
 
     Examples
     --------
@@ -225,7 +228,7 @@ def drop_off(scene, *, mode: str = "exact", fast: bool = False,
         with using(field):
             from .basket import proved_dropoff as _proved_dropoff  # numpy and scipy only when a proof runs
 
-            _proved_dropoff.attach(problem, res, budget_seconds, max_boxes)
+            _proved_dropoff.attach(problem, res, budget_seconds, max_boxes, stop=stop)
     _float_headline(res, mode, ("sigma0", "sigma1", "margin", "paper_sigma1"))
     _exact_headline(res, mode, ("sigma0", "sigma1", "margin", "paper_sigma1"),
                     ("sigma0", "sigma1", "margin", "paper_sigma1"))

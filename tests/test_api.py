@@ -111,3 +111,20 @@ def test_a_stop_request_ends_the_proof_as_a_budget_does(hexagon):
     assert lo is None or lo - cut.escape.U0 <= whole.depth  # still a certified lower bound
     same = depth(hexagon, budget_seconds=120, stop=lambda: False)
     assert same.escape.certified and same.depth == whole.depth and same.escape.boxes == whole.escape.boxes
+
+
+def test_a_stop_request_ends_the_drop_off_proof_as_a_budget_does():
+    """The drop-off proof polls ``stop`` as the depth's does; the notched block (not convex, so
+    a box proof) is left with its certified bracket, ``budget == "stopped"``."""
+    s = load_scene(EXAMPLES / "notched-block.json")
+    polls = []
+
+    def stop():
+        polls.append(1)
+        return len(polls) > 2
+
+    cut = drop_off(s, budget_seconds=120, stop=stop)
+    assert len(polls) >= 3 and cut.sigma1 is None and cut.passage.budget == "stopped"
+    assert any("stop request" in n for n in cut.notes)
+    whole = drop_off(s, budget_seconds=120, stop=lambda: False)
+    assert whole.passage.certified and whole.passage.lower <= whole.sigma1

@@ -46,7 +46,7 @@ import math
 import time
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -199,7 +199,8 @@ class PassageProof:
         How many distinct candidate values exist (the grasp opening itself included).
     boxes, seconds : int, float
     budget : str or None
-        ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search.
+        ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the search,
+        ``"stopped"`` when the caller's ``stop`` did.
     hint_index, first_guess : int or None, FirstGuess
         The gap tried first and where that guess came from.
     method : PassageMethod
@@ -445,11 +446,13 @@ def _chain_holds(tree: PassageTree, found: Tuple[int, List[int]], level: Rationa
 
 
 class _Search:
-    def __init__(self, tree: PassageTree, start: Tuple, deadline: float, max_boxes: int) -> None:
+    def __init__(self, tree: PassageTree, start: Tuple, deadline: float, max_boxes: int,
+                 stop: Optional[Callable[[], bool]] = None) -> None:
         self.tree = tree
         self.start = start
         self.deadline = deadline
         self.max_boxes = max_boxes
+        self.stop = stop
         self.budget: Optional[str] = None
         self._starts: Optional[Tuple[int, List[int]]] = None
 
@@ -463,6 +466,8 @@ class _Search:
     def over_budget(self) -> bool:
         if time.monotonic() > self.deadline:
             self.budget = "budget_seconds"
+        elif self.stop is not None and self.stop():
+            self.budget = "stopped"
         elif self.tree.size() > self.max_boxes:
             self.budget = "max_boxes"
         return self.budget is not None
@@ -1048,7 +1053,8 @@ def convex_lemma(problem: Problem, fr: Frame) -> Optional[Rational]:
 
 
 def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-                   max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES, guess: str = "auto", lemma: bool = True) -> PassageProof:
+                   max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES, guess: str = "auto", lemma: bool = True,
+                   stop: Optional[Callable[[], bool]] = None) -> PassageProof:
     """Bracket the drop-off opening of ``problem``'s basket grasp and, when possible, prove it exactly.
 
     Parameters
@@ -1070,6 +1076,9 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         Settle a convex part by the convex lemma (``proofs/passage.md`` section 9, hypotheses
         decided by :func:`convex_lemma`) instead of boxes; ``False`` runs the box proof on every
         part.
+    stop : callable, optional
+        Polled with the time budget; when it returns true the proof stops the same way, with
+        ``budget = "stopped"``.
 
     Returns
     -------
@@ -1145,7 +1154,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     # The grasp opening itself (lambda = 1) is the least value the opening can take: the part
     # may pass without any opening (sigma1 = sigma0), proved by an upper chain alone.
     mus = [Rational(1)] + [m for m in mus if compare(m, top_mu) < 0]
-    s = _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), t0 + budget_seconds, max_boxes)
+    s = _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), t0 + budget_seconds, max_boxes, stop)
     s.reach = float(reach)
     tree.uniform(2)
     lift = choose_lift(problem)
@@ -1446,7 +1455,7 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
 
 
 def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
-           max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES) -> None:
+           max_boxes: int = DEFAULT_PASSAGE_MAX_BOXES, stop: Optional[Callable[[], bool]] = None) -> None:
     """Prove the drop-off opening of a water-filling result and make it the headline ``sigma1``.
 
     ``res.paper_sigma1`` keeps the water filling's value; ``res.passage`` is the proof;
@@ -1463,7 +1472,8 @@ def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS
         hint = hint.bounds()[1]
     with using(ExactField()):
         try:
-            proof = prove_drop_off(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes)
+            proof = prove_drop_off(problem, hint=hint, budget_seconds=budget_seconds, max_boxes=max_boxes,
+                                   stop=stop)
         except EngineLimitError as exc:
             proof = PassageProof(False, sigma0=sqrt(problem.sigma0_squared, Algebraic), budget=exc.limit,
                                  notes=[str(exc)])
@@ -1478,7 +1488,8 @@ def attach(problem: Problem, res, budget_seconds: float = DEFAULT_BUDGET_SECONDS
     else:
         res.sigma1 = None
         res.margin = None
-        what = {"budget_seconds": "the time budget", "max_boxes": "the box budget"}.get(proof.budget, "the search")
+        what = {"budget_seconds": "the time budget", "max_boxes": "the box budget",
+                "stopped": "the caller's stop request"}.get(proof.budget, "the search")
         res.notes.append(f"{what} stopped the proof of the drop-off opening: sigma1 is reported as the certified "
                          "bracket (passage.lower, passage.upper]")
 
