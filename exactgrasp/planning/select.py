@@ -461,7 +461,9 @@ def _prove_side_by_side(runner, calls, wall_deadline: float):
                 (k, slot, now, now + share)
         timeout = None
         if queue and len(running) == runner.workers:
-            timeout = max(0.0, min(end for _, _, _, end in running.values()) - time.time()) + 0.01
+            # Wake when the next proof not yet asked to stop reaches the end of its share.
+            ends = [end for _, slot, _, end in running.values() if not runner.stops[slot]]
+            timeout = max(0.0, min(ends) - time.time()) + 0.01 if ends else None
         done, _ = wait(list(running), timeout=timeout, return_when=FIRST_COMPLETED)
         for f in done:
             k, slot, start, _ = running.pop(f)
