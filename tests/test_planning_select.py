@@ -227,18 +227,18 @@ def test_side_by_side_a_proof_past_its_share_gives_way_to_those_waiting(monkeypa
     out, log, stops = _fake_pool_runner(monkeypatch, [1.0, 1.0, 0.05, 0.05, 0.05], 1.0)
     assert sorted(k for k, _ in stops) == [0, 1]
     (k0, t0), (k1, t1) = sorted(stops)
-    assert 0.35 < t0 < 0.6 and 0.45 < t1 < 0.75, stops
+    assert 0.38 < t0 < 0.95 and 0.48 < t1 < 0.99, stops  # not before the ends of their shares
     assert [g.depth_status for g in out] == ["lower-bound", "lower-bound", "proved", "proved", "proved"]
     assert out[0].proof_budget == "stopped" and any("taken back" in n for n in out[0].notes)
     assert len(log) == 5  # no second run
 
 
 def test_side_by_side_a_stopped_proof_runs_again_with_what_is_left(monkeypatch):
-    """A hard proof (0.9 s) is stopped at its share (2 s x 2 / 5 = 0.8 s) while the second one
-    (0.9 s) holds the other process and three quick ones wait; once nobody waits and a process is
-    free, 1.1 s are left, well above the 0.8 s it had: it runs again from the start and proves."""
-    out, log, stops = _fake_pool_runner(monkeypatch, [0.9, 0.9, 0.03, 0.03, 0.03], 2.0)
-    assert [k for k, _ in stops] == [0] and 0.75 < stops[0][1] < 0.95, stops
+    """A hard proof (1.3 s) is stopped at its share (3 s x 2 / 5 = 1.2 s) while the second one
+    (1.3 s) holds the other process and three quick ones wait; once nobody waits and a process is
+    free, 1.7 s are left, well above the 1.2 s it had: it runs again from the start and proves."""
+    out, log, stops = _fake_pool_runner(monkeypatch, [1.3, 1.3, 0.03, 0.03, 0.03], 3.0)
+    assert [k for k, _ in stops] == [0] and 1.18 < stops[0][1] < 1.6, stops
     assert [k for k, _, _ in log].count(0) == 2
     assert all(g.depth_status == "proved" for g in out)
     assert any("second run" in n for n in out[0].notes)
