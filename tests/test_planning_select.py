@@ -242,3 +242,27 @@ def test_side_by_side_a_stopped_proof_runs_again_with_what_is_left(monkeypatch):
     assert [k for k, _, _ in log].count(0) == 2
     assert all(g.depth_status == "proved" for g in out)
     assert any("second run" in n for n in out[0].notes)
+
+
+def test_the_command_defaults_to_one_process_per_cpu_at_most_top(monkeypatch):
+    """``exactgrasp select`` without ``--workers`` proves side by side on the machine's CPUs (at
+    most ``--top`` processes), as ``batch`` does; ``--workers 1`` and the API stay in-process."""
+    import os
+
+    import exactgrasp.planning as planning
+    from exactgrasp.cli.select import default_workers
+
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    assert default_workers(5) == 2 and default_workers(1) == 1
+    seen = []
+    real = planning.select
+
+    def spy(*a, **kw):
+        seen.append(kw["workers"])
+        return real(*a, **kw)
+
+    monkeypatch.setattr(planning, "select", spy)
+    assert main(["select", HEXAGON, "--top", "1", "--fast", "--json"]) == 0
+    assert main(["select", HEXAGON, "--top", "3", "--fast", "--json"]) == 0
+    assert main(["select", HEXAGON, "--top", "3", "--fast", "--workers", "1", "--json"]) == 0
+    assert seen == [1, 2, 1]

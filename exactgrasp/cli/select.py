@@ -19,8 +19,9 @@ def add_arguments(c) -> None:
     c.add_argument("--top", type=int, default=5, metavar="N", help="how many grasps (distinct pieces) to certify")
     c.add_argument("--samples", type=int, default=4, help="grid intervals on each refined piece")
     c.add_argument("--tolerance", default="1/16", help="refinement spacing, a fraction of each piece")
-    c.add_argument("--workers", type=int, default=1,
-                   help="processes for the independent engine calls (search, drop-offs, and the proofs side by side)")
+    c.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="processes for the independent engine calls (search, drop-offs, and the proofs side by "
+                        "side); default: one per CPU, at most --top (1 runs everything in this process)")
     add_json_option(c)
     c.add_argument("--fast", action="store_true", help="skip the proofs: report fast lower bounds")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S",
@@ -32,6 +33,21 @@ def add_arguments(c) -> None:
     add_mode_options(c)
 
 
+def default_workers(top: int) -> int:
+    """The command's default pool: one process per CPU, at most ``top``
+    (the proofs run one per process; ``batch`` defaults to one per CPU the same way).  The
+    API's default stays one process: a library call does not start processes unasked.
+
+    Examples
+    --------
+    >>> 1 <= default_workers(5) <= 5, default_workers(1)
+    (True, 1)
+    """
+    import os
+
+    return max(1, min(os.cpu_count() or 1, top))
+
+
 def cmd_select(args) -> int:
     from ..io.planning import select_json
     from ..planning import select
@@ -40,9 +56,10 @@ def cmd_select(args) -> int:
     kw = proof_options(args, follow_command_budget=False)
     if args.seconds is not None:
         kw["seconds"] = args.seconds
+    workers = args.workers if args.workers is not None else default_workers(args.top)
     r = select(args.scene, opening=args.opening, margin=args.margin, rotations=args.rotations, top=args.top,
                samples=args.samples, tolerance=args.tolerance, mode=args.mode, prove=not args.fast,
-               workers=args.workers, **kw)
+               workers=workers, **kw)
     out = select_json(r)
     mode_fields(out, args)
     if args.json:
