@@ -466,15 +466,9 @@ def test_a_hint_below_the_answer_is_overcome():
     assert h.hint_index == 5 and h.first_guess == "hint" and h.certified and h.mu == r.mu, h
 
 
-def test_the_seal_flood_is_scipys_search_on_the_explicit_graph():
-    # _Search._bfs reads the flood off the tree's adjacency rows level by level; scipy's
-    # breadth-first search on the explicit graph (_Search._graph, the outer node and the
-    # virtual source included, its rows sorted) is the independent check: the same order, the same search tree,
-    # at several levels of a tree refined unevenly (stale arcs in the rows, leaves split since).
+def _reflex_search():
+    """A drop-off search on the reflex corner's normalised problem, its tree uniform at level 2."""
     import time
-
-    import numpy as np
-    from scipy.sparse.csgraph import breadth_first_order
 
     from exactgrasp.basket.boxes import PassageDomain, PassageTree
     from exactgrasp.basket.proved_dropoff import _Search
@@ -486,7 +480,18 @@ def test_the_seal_flood_is_scipys_search_on_the_explicit_graph():
     b = fr.point(p.center_of_mass)
     tree = PassageTree((Q, Q), b, PassageDomain.of(Rational(8), Rational(3)))
     tree.uniform(2)
-    s = _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), time.monotonic() + 60, 10 ** 6)
+    return tree, _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), time.monotonic() + 60, 10 ** 6)
+
+
+def test_the_seal_flood_is_scipys_search_on_the_explicit_graph():
+    # _Search._bfs reads the flood off the tree's adjacency rows level by level; scipy's
+    # breadth-first search on the explicit graph (_Search._graph, the outer node and the
+    # virtual source included, its rows sorted) is the independent check: the same order, the same search tree,
+    # at several levels of a tree refined unevenly (stale arcs in the rows, leaves split since).
+    import numpy as np
+    from scipy.sparse.csgraph import breadth_first_order
+
+    tree, s = _reflex_search()
     rng = np.random.default_rng(7)
     checked = 0
     for level in (Rational(9, 8), Rational(3, 2), Rational(5, 2)):
@@ -566,21 +571,11 @@ def test_a_chain_round_halves_its_tube_at_most_twice():
     # unresolved mixed neighbours are halved, and the children that still need it once more;
     # nothing born in the round is split a third time in it (halving the children twice more,
     # as before, spent a chain below the answer's boxes and left the seal beside it no room).
-    import time
-
     import numpy as np
 
-    from exactgrasp.basket.boxes import FREE, PassageDomain, PassageTree
-    from exactgrasp.basket.proved_dropoff import _Search
-    from exactgrasp.geometry.polygon import Polygon
+    from exactgrasp.basket.boxes import FREE
 
-    p = problem_of(load_scene(REFLEX_CORNER))
-    fr = frame_of(p)
-    Q = Polygon.from_vertices([fr.point(v) for v in p.polygons[0].vertices])
-    b = fr.point(p.center_of_mass)
-    tree = PassageTree((Q, Q), b, PassageDomain.of(Rational(8), Rational(3)))
-    tree.uniform(2)
-    s = _Search(tree, (b[0], b[1], 0, Rational(0), Rational(1)), time.monotonic() + 60, 10 ** 6)
+    tree, s = _reflex_search()
     live = tree.leaves()
     free_above = live[(tree.cls[live] == FREE) & tree.upper_side[live] & ~tree.lower_target[live]]
     start = int(free_above[0])
