@@ -130,13 +130,13 @@ def check(data, budget, cells, margin, max_boxes=None, radius=None):
     rec["family"] = "non-convex"
     rec["com_interior"] = bool(point_in_polygon(s.polygon.vertices, s.center_of_mass, strict=True))
     try:
-        compare_brute_force(rec, data, s, cells, margin, rad)
+        compare_brute_force(rec, data, s, cells, margin, rad, arbiter=lambda: _verdict(s, r))
     except RuntimeError as e:  # the brute force could not start: keep the proof's record
         rec.update(ok=None, error=repr(e)[:300])
     return rec
 
 
-def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
+def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap", arbiter=None):
     """The voxel passage search against a non-convex record (sets ``passes_above`` /
     ``passes_below`` and ``ok``).
 
@@ -155,7 +155,10 @@ def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
     that holds the part with only first-order freedom, e.g. a finger in a reflex corner squeezed
     against the opposite edge) answers "does not pass" at every opening; when it does not pass
     even at ``sigma0 + 2 diam`` (where every part passes) its "no" is no evidence, and the record
-    says so (``ok`` = None) instead of counting a disagreement.
+    says so (``ok`` = None) instead of counting a disagreement.  The same holds when it passes
+    there but not even at 3x the proof's upper end on the finest grid: then ``arbiter`` (the
+    independent checker's verdict on the proof's certificate) decides -- a verified passage makes
+    the voxel "no" no evidence, any other verdict counts the disagreement.
     """
     com = [float(c) for c in s.center_of_mass]
     s0 = float(rec["sigma0"])
@@ -196,11 +199,30 @@ def compare_brute_force(rec, data, s, cells, margin, rad=None, rule="com-gap"):
                 rec["ok"] = None
                 rec["error"] = "the brute force's start region is isolated at this resolution (no passage at sigma0 + 2 diam)"
                 return
+            if arbiter is not None and not passes(3 * hi, 3 * cells):
+                # The voxel search passes only far above: its start region is isolated up to 3x
+                # the proof's upper end at every grid tried.  Its "no" then says nothing about
+                # the proved passage; the independent checker decides whether that passage is
+                # real (a certificate that does not verify is a disagreement).
+                rec["certificate"] = arbiter()
+                if rec["certificate"] == "verified":
+                    rec["ok"] = None
+                    rec["error"] = ("the brute force's start region is isolated up to 3x the proved upper end "
+                                    "(it passes at sigma0 + 2 diam); the proof's certificate verifies")
+                    return
         ok &= rec["passes_above"]
     if (rule == "com-gap" or rec["com_interior"]) and (1 - margin) * lo > s0 * (1 + 1e-9):
         rec["passes_below"] = settled((1 - margin) * lo, False)
         ok &= not rec["passes_below"]
     rec["ok"] = ok
+
+
+def _verdict(s, r) -> str:
+    """``exactgrasp verify``'s verdict on the drop-off certificate of result ``r``."""
+    from exactgrasp.io.certificate import dropoff_certificate
+    from exactgrasp.verify import verify
+
+    return verify(json.loads(json.dumps(dropoff_certificate(s, r)))).verdict
 
 
 def recheck(path, cells, margin, out):
