@@ -190,8 +190,9 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
             from .basket import proved as _proved  # numpy and scipy only when a proof runs
 
             _proved.attach(problem, res, budget_seconds, max_boxes, stop=stop)
-    _float_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth"))
-    _exact_headline(res, mode, ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth"),
+    headline = ("depth", "first_puncture", "h0", "sigma0", "depth_upper_bound", "fast_depth")
+    _float_headline(res, mode, headline)
+    _exact_headline(res, mode, headline,
                     ("depth", "first_puncture", "sigma0", "depth_upper_bound", "fast_depth"))
     _stamp(res, mode, field)
     res.reduction = fingers.report_for(problem, res, lambda plain: depth(plain, mode=mode, fast=True))
@@ -229,9 +230,9 @@ def drop_off(scene, *, mode: str = "exact", fast: bool = False,
             from .basket import proved_dropoff as _proved_dropoff  # numpy and scipy only when a proof runs
 
             _proved_dropoff.attach(problem, res, budget_seconds, max_boxes, stop=stop)
-    _float_headline(res, mode, ("sigma0", "sigma1", "margin", "paper_sigma1"))
-    _exact_headline(res, mode, ("sigma0", "sigma1", "margin", "paper_sigma1"),
-                    ("sigma0", "sigma1", "margin", "paper_sigma1"))
+    headline = ("sigma0", "sigma1", "margin", "paper_sigma1")
+    _float_headline(res, mode, headline)
+    _exact_headline(res, mode, headline, headline)
     _stamp(res, mode, field)
     res.reduction = fingers.report_for(problem, res, None)
     return res

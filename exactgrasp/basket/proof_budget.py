@@ -36,13 +36,25 @@ def within_budget(ids, size: int, max_boxes: int, deadline: float):
     return ids[:max(0, max_boxes - size)]
 
 
+def over_budget(search) -> bool:
+    """Whether a proof's search (``deadline``, ``stop``, ``tree``, ``max_boxes``, ``budget``, as
+    both proofs' searches have) must stop now; the first budget found spent is recorded on it:
+    the time, the caller's ``stop`` (``"stopped"``), then the boxes."""
+    if time.monotonic() > search.deadline:
+        search.budget = "budget_seconds"
+    elif search.stop is not None and search.stop():
+        search.budget = "stopped"
+    elif search.tree.size() > search.max_boxes:
+        search.budget = "max_boxes"
+    return search.budget is not None
+
+
 def allowed_splits(search, ids):
     """:func:`within_budget` for a proof's search (``tree``, ``max_boxes``, ``deadline``,
     ``budget`` and ``over_budget()``, as both proofs' searches have, and an optional ``stop``
     callable: nothing may split once it returns true), the budget recorded on it when nothing is
     left of a non-empty batch."""
-    stop = getattr(search, "stop", None)
-    if stop is not None and stop():
+    if search.stop is not None and search.stop():
         out = ids[:0]
     else:
         out = within_budget(ids, search.tree.size(), search.max_boxes, search.deadline)

@@ -50,7 +50,7 @@ from .critical import Critical, critical_values, merges
 
 __all__ = ["EscapeProof", "prove_escape", "Lift", "clusters", "DEFAULT_BUDGET_SECONDS", "DEFAULT_MAX_BOXES"]
 
-from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, allowed_splits  # noqa: E402  (re-exported)
+from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, allowed_splits, over_budget  # noqa: E402  (re-exported)
 #: Candidate values closer than this fraction of the domain's size form one cluster (the
 #: finest boxes are ``2^-MAX_LEVEL`` of it and the float filter's margin about ``2^-40`` of the
 #: coordinates: no bound can be set between two such values).
@@ -376,14 +376,7 @@ class _Search:
         self.reach = max(math.hypot(float(v[0] - b[0]), float(v[1] - b[1])) for P in problem.polygons
                          for v in P.vertices)
 
-    def over_budget(self) -> bool:
-        if time.monotonic() > self.deadline:
-            self.budget = "budget_seconds"
-        elif self.stop is not None and self.stop():
-            self.budget = "stopped"
-        elif self.tree.size() > self.max_boxes:
-            self.budget = "max_boxes"
-        return self.budget is not None
+    over_budget = over_budget  # proof_budget.over_budget: one rule for both proofs
 
     def uniform(self, level: int) -> None:
         self.tree.uniform(level)

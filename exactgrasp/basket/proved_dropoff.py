@@ -59,7 +59,7 @@ from ..geometry.vector import Vec
 from ..numbers import Algebraic, Rational
 from ..numbers.kernel import bounds, compare, sqrt, to_algebraic
 from .boxes import BLOCKED, FREE, MAX_LEVEL, MIXED, PL, PassageDomain, PassageTree, _ranges, sqrt_upper
-from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES, allowed_splits
+from .proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_PASSAGE_MAX_BOXES, allowed_splits, over_budget
 from .proved import Lift, choose_lift
 from .sigma_critical import PassageCritical, PassageKind, distinct_values, passage_candidates
 
@@ -463,14 +463,7 @@ class _Search:
         """The budget is spent, or the current test's share of it."""
         return self.over_budget() or (self.slice_end is not None and time.monotonic() > self.slice_end)
 
-    def over_budget(self) -> bool:
-        if time.monotonic() > self.deadline:
-            self.budget = "budget_seconds"
-        elif self.stop is not None and self.stop():
-            self.budget = "stopped"
-        elif self.tree.size() > self.max_boxes:
-            self.budget = "max_boxes"
-        return self.budget is not None
+    over_budget = over_budget  # proof_budget.over_budget: one rule for both proofs
 
     def starts(self) -> List[int]:
         if self._starts is None or self._starts[0] != self.tree.n:
