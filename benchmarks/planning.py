@@ -63,11 +63,12 @@ def bench(args):
             s = exactgrasp.load_scene(bench_scenes.scene_input(bench_scenes.make_scene(fam, n)))
             S = _rational_opening(s)
             t = time.perf_counter()
-            r = exactgrasp.place(s, S, budget_seconds=args.proof_seconds)
+            r = exactgrasp.place(s, S, budget_seconds=args.proof_seconds, seconds=args.place_seconds)
             dt = time.perf_counter() - t
             row = {"family": fam, "n": n, "op": f"place --opening {S}", "seconds": round(dt, 2),
-                   "grasps": len(r.grasps), "basket_pieces": r.basket_pieces,
-                   "certified": sum(g.depth_status == "proved" for g in r.grasps)}
+                   "time_box": args.place_seconds, "grasps": len(r.grasps), "basket_pieces": r.basket_pieces,
+                   "certified": sum(g.depth_status == "proved" for g in r.grasps),
+                   "not_reached": sum(any("time box" in m for m in g.notes) for g in r.grasps)}
             rows.append(row)
             print(json.dumps(row), flush=True)
             if n > args.select_max:
@@ -239,6 +240,7 @@ def main(argv=None):
     b.add_argument("--top", type=int, default=5)
     b.add_argument("--workers", type=int, default=1)
     b.add_argument("--proof-seconds", type=float, default=5.0)
+    b.add_argument("--place-seconds", type=float, default=None, help="time box of each place call (default none)")
     b.add_argument("--select-proof-seconds", type=float, default=None,
                    help="select's shared proof budget (default: what the search leaves of its 10 s)")
     b.add_argument("--select-max", type=int, default=128, help="largest n for select")

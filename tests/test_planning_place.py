@@ -159,3 +159,68 @@ def test_depth_result_repr_is_short():
     s = load_scene(HEXAGON)
     r = api.depth(s, fast=True)
     assert len(repr(r)) < 200 and "depth=0.202645" in repr(r)
+
+
+def test_a_time_box_proves_the_deepest_grasps_first_and_reports_the_rest_by_their_bounds(monkeypatch):
+    """``seconds``: proofs run deepest first by the fast lower bound; once the box is spent the
+    remaining grasps keep their certified bounds and say so.  The clock is faked so that the box
+    runs out exactly after the first proof."""
+    import importlib
+    import types
+
+    pl = importlib.import_module("exactgrasp.planning.place")    # the package exports the function as `place`
+
+    s = load_scene(HEXAGON)
+    free = place(s, "15/2")
+    assert len(free.grasps) == 2 and all(str(g.depth_status) == "proved" for g in free.grasps)
+    clock = types.SimpleNamespace(now=0.0)
+    monkeypatch.setattr(pl, "time", types.SimpleNamespace(monotonic=lambda: clock.now))
+    real = pl.evaluate
+
+    def evaluate(*a, **kw):
+        g = real(*a, **kw)
+        if kw.get("prove"):
+            clock.now += 100.0       # this proof "took" the whole box
+        return g
+
+    monkeypatch.setattr(pl, "evaluate", evaluate)
+    calls = []
+    r = place(s, "15/2", seconds=50, progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(1, 2), (2, 2)]
+    deep, shallow = r.grasps
+    assert str(deep.depth_status) == "proved" and compare(deep.depth, free.grasps[0].depth) == 0
+    assert str(shallow.depth_status) in ("bracket", "lower-bound") and shallow.depth is None
+    assert any("time box (50 s)" in n for n in shallow.notes)
+    # the unproved grasp's certified lower bound is below its proved depth (the free run's)
+    assert compare(shallow.certified_depth, free.grasps[1].depth) <= 0
+    assert r.time_box == 50 and "1 of 2 grasps proved" in r.notes[-1] and "1 not reached" in r.notes[-1]
+
+
+def test_a_generous_time_box_changes_no_result():
+    s = load_scene(HEXAGON)
+    a, b = place(s, "15/2"), place(s, "15/2", seconds=600)
+    assert [compare(x.depth, y.depth) for x, y in zip(a.grasps, b.grasps)] == [0, 0]
+    assert [x.sigma1 == y.sigma1 for x, y in zip(a.grasps, b.grasps)] == [True, True]
+    assert a.time_box is None and b.time_box == 600 and b.seconds > 0
+    pickle.loads(pickle.dumps(b))
+
+
+@pytest.mark.parametrize("bad", [0, -1.0])
+def test_a_time_box_must_be_positive(bad):
+    with pytest.raises(PlanningError) as e:
+        place(load_scene(HEXAGON), "15/2", seconds=bad)
+    assert e.value.exit_status == 2
+
+
+def test_cli_place_time_box_and_progress(capsys):
+    import json
+
+    from exactgrasp.cli import main
+
+    assert main(["place", HEXAGON, "--opening", "15/2", "--seconds", "600", "--progress", "--json"]) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    assert out["time_box"] == 600 and out["seconds"] > 0
+    assert [g["depth_status"] for g in out["grasps"]] == ["proved", "proved"]
+    assert "2/2" in cap.err          # the bar reached the last grasp
+    assert main(["place", HEXAGON, "--opening", "15/2", "--seconds", "0"]) == 2

@@ -17,6 +17,12 @@ def add_arguments(c) -> None:
     c.add_argument("--fast", action="store_true", help="skip the proofs: report the fast lower bound of each depth")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S", help="budget of each proof")
     c.add_argument("--max-boxes", type=int, default=None, metavar="N", help="box budget of each proof")
+    c.add_argument("--seconds", type=float, default=None, metavar="S",
+                   help="time box of the call: proofs run deepest first (by the fast lower bound) until it is "
+                        "spent, the rest report their certified bounds (default: none, every grasp proved)")
+    c.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="show a progress bar of the grasps on stderr (default: when stderr is a terminal)")
+    c.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
     add_mode_options(c)
 
 
@@ -48,8 +54,26 @@ def cmd_place(args) -> int:
     from ..planning import place
     from ..planning._grasp import short
 
+    import sys
+
     kw = proof_options(args, follow_command_budget=False)
-    r = place(args.scene, args.opening, mode=args.mode, prove=not args.fast, **kw)
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    bar = None
+
+    def progress(done: int, total: int) -> None:
+        nonlocal bar
+        if bar is None:
+            import tqdm
+
+            bar = tqdm.tqdm(total=total, unit="grasp", file=sys.stderr, dynamic_ncols=True, desc="proving")
+        bar.update(done - bar.n)
+
+    try:
+        r = place(args.scene, args.opening, mode=args.mode, prove=not args.fast, seconds=args.seconds,
+                  progress=progress if show and not args.fast else None, **kw)
+    finally:
+        if bar is not None:
+            bar.close()
     out = place_json(r)
     mode_fields(out, args)
     if args.json:

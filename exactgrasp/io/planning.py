@@ -62,6 +62,8 @@ def place_json(r) -> Dict[str, Any]:
                           "t_to": num(p.t_to), "sigma_squared_from": num(p.sigma2_from),
                           "sigma_squared_to": num(p.sigma2_to), "contacts_from": _contacts(p.contacts_from),
                           "contacts_to": _contacts(p.contacts_to)} for p in r.pieces]
+    out["seconds"] = round(r.seconds, 3)
+    out["time_box"] = r.time_box
     out["notes"] = list(r.notes)
     return out
 

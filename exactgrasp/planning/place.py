@@ -10,15 +10,17 @@ by substitution (zero net wrench, Lemma II.2's sign or strictly positive corner 
 """
 from __future__ import annotations
 
+import functools
+import time
 from dataclasses import dataclass, field
-from typing import Any, List, Tuple
+from typing import Any, Callable, List, Optional, Tuple
 
 from .. import api
 from ..basket import proved as _proved
 from ..errors import PlanningError
 from ..geometry.vector import norm2, sub
 from ..numbers import Rational, parse_rational
-from ._grasp import PlannedGrasp, evaluate, part_problem, short
+from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, short
 from ._segments import Segment, _is_rational, _rat, basket_segments, rational_inside, substitution_check
 
 __all__ = ["place", "PlaceResult", "OpeningPiece", "parse_opening", "between"]
@@ -107,6 +109,10 @@ class PlaceResult:
         How many basket pieces the layout has (one of each mirror pair).
     mode : str
     notes : list of str
+    seconds : float
+        Wall time of the call.
+    time_box : float or None
+        The call's time box (``seconds`` of :func:`place`), ``None`` when it had none.
     """
 
     opening: Tuple[Any, Any]
@@ -115,6 +121,8 @@ class PlaceResult:
     basket_pieces: int = 0
     mode: str = "auto"
     notes: List[str] = field(default_factory=list)
+    seconds: float = 0.0
+    time_box: Optional[float] = None
 
     def __repr__(self) -> str:
         a, b = self.opening
@@ -124,23 +132,50 @@ class PlaceResult:
         return f"PlaceResult(opening={a}:{b}, {len(self.pieces)} pieces)"
 
 
-def _ordered(gs: List[PlannedGrasp]) -> List[PlannedGrasp]:
+def _deeper_first(x: PlannedGrasp, y: PlannedGrasp) -> int:
+    """The one ordering of grasps: by certified depth (proved, else the bracket's lower end, else
+    the fast lower bound), deepest first; grasps with none last."""
     from ..numbers.kernel import compare
-    import functools
 
-    def cmp(x, y):
-        dx, dy = x.certified_depth, y.certified_depth
-        if dx is None or dy is None:
-            return (dx is None) - (dy is None)
-        return -compare(dx, dy)
+    dx, dy = x.certified_depth, y.certified_depth
+    if dx is None or dy is None:
+        return (dx is None) - (dy is None)
+    return -compare(dx, dy)
 
-    return sorted(gs, key=functools.cmp_to_key(cmp))
+
+def _ordered(gs: List[PlannedGrasp]) -> List[PlannedGrasp]:
+    return sorted(gs, key=functools.cmp_to_key(_deeper_first))
 
 
 def _contacts(problem, seg: Segment, t: Any):
     (e1, _), (e2, _) = seg.piece.start
     u1, u2 = seg.params(t)
     return ((e1, u1), (e2, u2))
+
+
+def _prove_in_box(problem, stances, gs: List[PlannedGrasp], deadline: float, seconds: float,
+                  budget_seconds: float, kw: dict, progress) -> int:
+    """Prove the evaluated grasps ``gs`` (in place) deepest first until ``deadline``
+    (``time.monotonic()``): each proof gets at most ``budget_seconds`` and half of what is left,
+    the last all of it, so one hard proof does not take the time of every grasp below it.
+    Returns how many grasps the box left no time for."""
+    unreached = 0
+    order = sorted(range(len(gs)), key=functools.cmp_to_key(lambda i, j: _deeper_first(gs[i], gs[j])))
+    for k, i in enumerate(order):
+        seg, t, eval_t, chk = stances[i]
+        left = deadline - time.monotonic()
+        if left <= 0:
+            unreached += 1
+            gs[i].notes.append(f"not proved: the call's time box ({seconds:g} s) was spent on the grasps ranked "
+                               f"above; {gs[i].proved_sides}")
+        else:
+            share = min(budget_seconds, left if k == len(order) - 1 else left / 2)
+            known = (gs[i].sigma1, gs[i].margin) if kw["dropoff"] else None
+            gs[i] = evaluate(problem, seg, t, prove=True, budget_seconds=share, eval_t=eval_t, check=chk,
+                             known_dropoff=known, **kw)
+        if progress is not None:
+            progress(k + 1, len(order))
+    return unreached
 
 
 def opening_pieces(problem, segs: List[Segment], A: Any, B: Any) -> List[OpeningPiece]:
@@ -172,7 +207,8 @@ def opening_pieces(problem, segs: List[Segment], A: Any, B: Any) -> List[Opening
 
 def place(scene, opening, *, mode: str = "auto", prove: bool = True,
           budget_seconds: float = _proved.DEFAULT_BUDGET_SECONDS, max_boxes: int = _proved.DEFAULT_MAX_BOXES,
-          dropoff: bool = True) -> PlaceResult:
+          dropoff: bool = True, seconds: Optional[float] = None,
+          progress: Optional[Callable[[int, int], None]] = None) -> PlaceResult:
     """Every basket grasp of the part at its pose with finger distance exactly ``opening``.
 
     Parameters
@@ -190,6 +226,16 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
         Per-grasp budget of the proof; a stopped proof reports its certified bracket.
     dropoff : bool
         Compute ``sigma1`` and the margin.
+    seconds : float, optional
+        Time box of the call (wall seconds, the layout included).  Every stance is first
+        evaluated without a proof (the fast lower bound, milliseconds each); the proofs then run
+        deepest first by that bound, each with at most ``budget_seconds`` and at most half of
+        what is left of the box (the last all of it).  A grasp whose proof the box leaves no time
+        for keeps its certified bounds and says so in its notes.  ``None`` (default): no time
+        box, every grasp proved with ``budget_seconds``.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each grasp is evaluated (with the time box:
+        after each proof), ``total`` the number of basket stances at the opening.
 
     Returns
     -------
@@ -219,6 +265,9 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     >>> g.points, g.sigma_squared
     (((mpq(1,1), mpq(-1,1)), (mpq(3,1), mpq(-1,1))), mpq(4,1))
     """
+    t0 = time.monotonic()
+    if seconds is not None and not seconds > 0:
+        raise PlanningError(f"seconds: the time box must be positive, got {seconds}", option="seconds")
     scene, problem = part_problem(scene)
     A, B = parse_opening(opening)
     L = api.layout(problem, mode=mode)
@@ -233,6 +282,7 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     mapping = scene.to_mapping() if hasattr(scene, "to_mapping") else None
     if mapping is not None:
         mapping.pop("fingers", None)
+    stances = []
     for seg in segs:
         for t in seg.roots(S2):
             chk = substitution_check(problem, seg, t)
@@ -244,12 +294,28 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
                 # multiplier): not a strict basket, so not offered.
                 continue
             eval_t = t if _is_rational(t) else rational_inside(t, Rational(0), Rational(1))
-            g = evaluate(problem, seg, t, mode=mode, prove=prove, dropoff=dropoff, budget_seconds=budget_seconds,
-                         max_boxes=max_boxes, eval_t=eval_t, scene_mapping=mapping, check=chk)
-            if not _is_rational(t):
-                g.notes.insert(0, f"the stance is irrational (in Q(sqrt {t.d}))")
-            res.grasps.append(g)
-    res.grasps = _ordered(res.grasps)
+            stances.append((seg, t, eval_t, chk))
+    boxed = prove and seconds is not None
+    kw = dict(mode=mode, dropoff=dropoff, max_boxes=max_boxes, scene_mapping=mapping)
+    gs: List[PlannedGrasp] = []
+    for seg, t, eval_t, chk in stances:
+        gs.append(evaluate(problem, seg, t, prove=prove and not boxed, budget_seconds=budget_seconds, eval_t=eval_t,
+                           check=chk, **kw))
+        if progress is not None and not boxed:
+            progress(len(gs), len(stances))
+    unreached = 0
+    if boxed:
+        unreached = _prove_in_box(problem, stances, gs, t0 + seconds, seconds, budget_seconds, kw, progress)
+    for (seg, t, _, _), g in zip(stances, gs):
+        if not _is_rational(t):
+            g.notes.insert(0, f"the stance is irrational (in Q(sqrt {t.d}))")
+    res.grasps = _ordered(gs)
+    res.time_box = seconds if prove else None
+    if boxed and res.grasps:
+        proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
+        res.notes.append(f"time box {seconds:g} s: {proved} of {len(res.grasps)} grasps proved, deepest first by "
+                         f"the fast lower bound; {unreached} not reached; the others report their certified bounds")
+    res.seconds = time.monotonic() - t0
     if not res.grasps:
         res.notes.append(f"no basket stance has opening {A}: the basket pieces' openings are "
                          + ", ".join(f"[{short(lo)}, {short(hi)}]^(1/2)" for lo, hi in
