@@ -156,7 +156,7 @@ def conjecture(args):
                "kinds": counts, "pairs_up": sum(p["up"] for p in pieces), "pairs_down": sum(p["down"] for p in pieces),
                "examples": {k: sum(p["kind"] == k for p in ex) for k in ("growing", "shrinking", "mixed", "flat")},
                "samples_per_piece": args.samples + 1, "seconds": round(time.perf_counter() - t0, 1),
-               "depth": "fast (contour search, a certified lower bound of the escape height)"}
+               "depth": "fast (the contour search's value; not a certified bound of the escape height)"}
     print(json.dumps(summary, indent=1))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     if args.figure:

@@ -167,13 +167,16 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
     ``fast_depth`` the contour search's (:mod:`exactgrasp.basket.depth`), both kept beside it.
     When a budget stops the proof, ``depth`` is ``None`` and ``escape`` holds the certified
     bracket; a caged part has ``caged = True``.  ``fast=True`` skips the proof: ``depth`` is
-    then the contour search's value, a lower bound unless its ``escape_certified`` is true.
+    then the contour search's value, not a certified bound (an upper bound when its
+    ``escape_certified`` is true: Theorem 1 overlooks saddles on other components of the
+    two-contact set, ``proofs/escape_critical_values.md`` §6).
     ``stop`` (a callable, polled between the proof's rounds) ends the proof early the same way
     as its budgets, with ``escape.budget == "stopped"``.
 
-    Disc fingers also report (in ``reduction``) the point-finger depth at the same contacts, a
-    rigorous lower bound (``proofs/disc_bound.md``, Lemma 3), and the first-order error term;
-    the proof is of the certified polygonal problem.
+    Disc fingers also report (in ``reduction``) a rigorous lower bound from the point-finger
+    problem at the same contacts (``proofs/disc_bound.md``, Lemma 3: its proved depth, or its
+    proof's sealed level when a quarter of the budget stops it; none with ``fast``), and the
+    first-order error term; the proof is of the certified polygonal problem.
 
     Examples
     --------
@@ -195,7 +198,13 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
     _exact_headline(res, mode, headline,
                     ("depth", "first_puncture", "sigma0", "depth_upper_bound", "fast_depth"))
     _stamp(res, mode, field)
-    res.reduction = fingers.report_for(problem, res, lambda plain: depth(plain, mode=mode, fast=True))
+    # Lemma 3's lower bound needs the point-finger escape height's certified lower side: the
+    # proof's (a quarter of the budget; its sealed level when it stops), never the contour
+    # search's value, which is not a lower bound.  None with ``fast``.
+    res.reduction = fingers.report_for(
+        problem, res, None if fast else
+        (lambda plain: depth(plain, mode=mode, budget_seconds=budget_seconds / 4, max_boxes=max(1, max_boxes // 4),
+                             stop=stop)))
     return res
 
 

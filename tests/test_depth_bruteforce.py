@@ -83,7 +83,7 @@ def test_limiting_kinds_are_all_covered():
 
 
 @pytest.mark.parametrize("name", CAUGHT_AGAIN)
-def test_caught_again_fast_depth_is_a_lower_bound_and_the_proof_lifts_it(name):
+def test_caught_again_fast_depth_is_below_the_bracket_and_the_proof_lifts_it(name):
     """Past the contour search's exit the part hangs on one finger inside the cup's cavity and
     is caught again: ``fast_depth`` stays below the true escape height, the proved depth is
     inside the brute force's bracket."""

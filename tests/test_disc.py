@@ -153,7 +153,9 @@ def test_converges_to_point_fingers_as_radius_shrinks():
     for r in radii:
         s = load_scene({"vertices": DIAMOND, "fingers": [["1", "-1"], ["3", "-1"]], "finger_radius": r})
         d = depth(s)
-        assert d.basket and float(d.reduction.lower_bound) == pytest.approx(d0)
+        assert d.basket and d.reduction.lower_bound is None      # no proof: no certified lower bound
+        if r == radii[0]:   # Lemma 3's bound comes from the point-finger proof
+            assert float(_depth(s).reduction.lower_bound) == pytest.approx(d0)
         assert float(d.depth) >= d0 - 1e-12  # Lemma 3: never below the point-finger depth
         errs.append((abs(float(d.depth) - d0), abs(float(drop_off(s, fast=True).sigma1) - s0)))
     # Linear in r: the depth grows by ~0.2929 r (1 - 1/sqrt 2 within the error terms), and
@@ -233,8 +235,10 @@ def test_layout_and_reports_carry_the_disc_block():
     L = layout(s)
     assert L.reduction.info.polygon.n == L.polygon.n > 4
     assert "disc" in layout_json(L)
-    dj = depth_json(depth(s))
+    dj = depth_json(_depth(s))
     assert dj["disc"]["eta"] == "3/1600" and "depth_lower_bound" in dj["disc"]
+    # Without a proof there is no certified lower bound to report (the contour search's value is none).
+    assert "depth_lower_bound" not in depth_json(depth(s))["disc"]
     assert "sigma1_first_order_error" in dropoff_json(drop_off(s, fast=True))["disc"]
 
 
@@ -598,7 +602,8 @@ def test_point_finger_next_to_a_shrinking_disc_converges_to_point_fingers():
         for r in (Q(1, 8), Q(1, 32), Q(1, 128)):
             s = load_scene(dict(base, finger_radius=["0", str(r)]))
             d, o = depth(s), drop_off(s, fast=True)
-            assert d.reduction.lower_bound == dp.depth and float(d.depth) >= float(dp.depth) - 1e-12
+            if r == Q(1, 8):   # Lemma 3's bound: the point-finger proof's value (none with fast=True)
+                assert _depth(s).reduction.lower_bound == _depth(pt).depth and float(d.depth) >= float(dp.depth) - 1e-12
             assert float(d.depth) - float(dp.depth) <= float(r) / 4
             assert abs(float(o.sigma1) - float(op.sigma1) - float(r)) <= 2 * float(d.reduction.info.eta)
     # The diamond's limiting exit is the point finger's own single-finger saddle on B: exact.

@@ -39,7 +39,8 @@ def test_irrational_stance_in_a_quadratic_field():
     _check_place(s, Rational(7), r)
     # the engine ran on a rational stance of the same piece within 2^-48
     assert abs(g.evaluated_t - g.t) <= Rational(1, 2 ** 48)
-    assert g.depth_status in ("lower-bound", "bracket") and g.fast_depth > 0
+    # No proof: the contour search's value is no certified bound; its route, when it has one, is.
+    assert g.depth_status in ("upper-bound", "not-proved") and g.fast_depth > 0 and g.certified_depth is None
     assert any("irrational" in n for n in g.notes)
 
 
@@ -162,7 +163,7 @@ def test_depth_result_repr_is_short():
 
 
 def test_a_time_box_proves_the_deepest_grasps_first_and_reports_the_rest_by_their_bounds(monkeypatch):
-    """``seconds``: proofs run deepest first by the fast lower bound; once the box is spent the
+    """``seconds``: proofs run deepest first by the contour search's value; once the box is spent the
     remaining grasps keep their certified bounds and say so.  The clock is faked so that the box
     runs out exactly after the first proof."""
     import importlib
@@ -189,10 +190,11 @@ def test_a_time_box_proves_the_deepest_grasps_first_and_reports_the_rest_by_thei
     assert calls == [(1, 2), (2, 2)]
     deep, shallow = r.grasps
     assert str(deep.depth_status) == "proved" and compare(deep.depth, free.grasps[0].depth) == 0
-    assert str(shallow.depth_status) in ("bracket", "lower-bound") and shallow.depth is None
+    assert str(shallow.depth_status) in ("upper-bound", "not-proved") and shallow.depth is None
     assert any("time box (50 s)" in n for n in shallow.notes)
-    # the unproved grasp's certified lower bound is below its proved depth (the free run's)
-    assert compare(shallow.certified_depth, free.grasps[1].depth) <= 0
+    assert shallow.certified_depth is None and compare(shallow.ranking_depth, shallow.fast_depth) == 0
+    if shallow.depth_bracket is not None:      # the contour search's route: above the proved depth
+        assert compare(shallow.depth_bracket[1], free.grasps[1].depth) >= 0
     assert r.time_box == 50 and "1 of 2 grasps proved" in r.notes[-1] and "1 not reached" in r.notes[-1]
 
 

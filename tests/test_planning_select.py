@@ -39,7 +39,7 @@ def test_select_hexagon_with_a_margin():
     assert len(r.grasps) == 2
     assert all(g.margin >= Rational(1, 4) for g in r.grasps)
     _check_grasps(r)
-    # the ranking is by the fast lower bound, deepest first
+    # the ranking is by the contour search's value, deepest first
     assert compare(r.grasps[0].fast_depth, r.grasps[1].fast_depth) >= 0
     # every candidate meeting the margin that beat the best was evaluated and rejected by it
     for c in r.candidates:
@@ -54,7 +54,7 @@ def test_select_proves_the_chosen_depth():
     g, = r.grasps
     assert g.depth_status == "proved" and r.certified == 1
     assert g.depth == api.depth(load_scene(g.scene)).depth
-    assert compare(g.depth, g.fast_depth) >= 0        # the fast depth is a lower bound
+    assert compare(g.depth, g.fast_depth) >= 0        # on this part the contour value is below the proved depth
 
 
 def test_select_opening_range():
@@ -85,7 +85,7 @@ def test_cli_select_and_place_json(capsys):
     assert main(["select", HEXAGON, "--top", "1", "--fast", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     g = out["grasps"][0]
-    assert g["depth_status"] in ("lower-bound", "bracket") and out["candidates"] > 0
+    assert g["depth_status"] in ("upper-bound", "not-proved") and out["candidates"] > 0
     assert "not proved" in g["proved_sides"] and g["depth"] is None
     assert main(["place", HEXAGON, "--opening", "7", "--fast", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -128,15 +128,16 @@ def test_bruteforce_sweep_finds_nothing_much_deeper(data):
 
 
 def test_proofs_share_one_budget_in_ranking_order():
-    """With no proof budget nothing is called proved: each chosen grasp keeps the contour search's
-    certified bounds; a small budget goes to the best-ranked grasp first."""
+    """With no proof budget nothing is called proved: each chosen grasp keeps what the contour
+    search certifies (an upper bound at most); a small budget goes to the best-ranked grasp first."""
     r = select(load_scene(HEXAGON), top=2, budget_seconds=0)
     assert len(r.grasps) == 2 and r.certified == 0 and r.proof_seconds == 0
     for g in r.grasps:
-        assert g.depth is None and g.depth_status in ("bracket", "lower-bound")
+        assert g.depth is None and g.depth_status in ("upper-bound", "not-proved")
         assert "not proved" in g.proved_sides and any("budget" in n for n in g.notes)
-        lo = g.depth_bracket[0] if g.depth_bracket else g.fast_depth
-        assert compare(lo, g.fast_depth) == 0
+        assert g.certified_depth is None and compare(g.ranking_depth, g.fast_depth) == 0
+        if g.depth_bracket is not None:
+            assert g.depth_bracket[0] == 0 and compare(g.depth_bracket[1], g.fast_depth) >= 0
     assert "0 of 2 proved" in r.search
     r = select(load_scene(HEXAGON), top=2, budget_seconds=0.5)
     best = max(r.grasps, key=lambda g: float(g.fast_depth))

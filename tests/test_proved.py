@@ -74,11 +74,40 @@ def test_proved_depth_moves_with_the_part(name):
     assert compare(mirrored.depth, base.depth) == 0
 
 
-def test_fast_depth_never_exceeds_the_proved_depth():
+def test_the_cups_contour_value_is_below_its_proved_depth():
     for name in ("cup",):
         r = depth(load_scene(_scene(name)))
         assert r.escape.certified
         assert compare(r.fast_depth, r.depth) <= 0
+
+
+#: A finger in the reflex corner of an L-shaped part (random draw, seed 283): the escape passes a
+#: two-contact vertex point on another component of the two-contact set, below every exit of
+#: the grasp's contour (proofs/escape_critical_values.md section 6).
+L_REFLEX = {"vertices": [["2", "-1"], ["2", "-7"], ["4", "-7"], ["4", "-3"], ["5", "-3"], ["5", "-1"]],
+            "fingers": [["4", "-3"], ["2", "-9/8"]]}
+
+
+def test_theorem1_is_not_a_lower_bound(monkeypatch):
+    """The contour search's value and Theorem 1's first puncture lie above the proved escape
+    height, and an exact route below them is checked by the independent checker."""
+    from exactgrasp.basket import proved as pr
+    from exactgrasp.numbers import Rational
+
+    s = load_scene(L_REFLEX)
+    r = depth(s)
+    assert r.escape.certified and r.depth == Rational(89, 56)
+    assert compare(r.fast_depth, r.depth) > 0 and compare(r.first_puncture, r.depth) > 0
+    assert r.escape.critical[0].kind == "two-contact-vertex"
+    # The proof with its upper level set just above the candidate: the route's certified
+    # height 1431/896 is itself below the contour search's value.
+    real = pr._level_between
+    monkeypatch.setattr(pr, "_level_between", lambda a, b, f: real(a, b, Fraction(1, 160) if f == 15 / 16 else f))
+    low = depth(s)
+    up = low.escape.upper - low.escape.U0
+    assert up == Rational(1431, 896) and compare(up, r.fast_depth) < 0
+    rep = verify(json.loads(json.dumps(depth_certificate(problem_of(s), low))))
+    assert rep.ok and rep.verdict == "verified"
 
 
 def test_a_stopped_proof_reports_a_bound_not_a_value():

@@ -132,16 +132,19 @@ class DepthResult:
     baskets : list
         Every basket visited by the search besides the grasp's own.
     escape_certified : bool or None
-        Whether the escape at the reported level is certified (:mod:`exactgrasp.basket.escape`):
-        ``True`` -- the part slides off level and falls, so ``depth`` is the escape height;
-        ``False`` -- no limiting exit passes the test, ``depth`` is a lower bound (the part may
-        be caught again past it); ``None`` -- not decided (float mode, or no exit).
+        Whether the escape route at the reported level is certified (:mod:`exactgrasp.basket.escape`):
+        ``True`` -- the part slides off level and falls there, so the contour search's value is
+        an upper bound of the escape height; ``False`` -- no limiting exit passes the test (the
+        part may be caught again past it); ``None`` -- not decided (float mode, or no exit).
+        Neither makes the contour search's value a lower bound: the escape can pass a saddle
+        on another component of the two-contact set, below it (``proofs/escape_critical_values.md``
+        §6); only the proof (``escape``) certifies the lower side.
     depth_upper_bound : exact number or None
         Height above ``h0`` of the lowest route that ends in a certified escape (an upper
         bound of the escape height; equal to ``depth`` when ``escape_certified``).
     fast_depth : exact number or None
-        The escape level of the contour search above (a lower bound of the true depth when its
-        escape is not certified; what ``depth`` is with ``fast=True``).
+        The escape level of the contour search above (what ``depth`` is with ``fast=True``;
+        not a certified bound by itself, see ``escape_certified``).
     escape : EscapeProof or None
         The proved escape (:mod:`exactgrasp.basket.proved`): the true depth exactly with a
         two-sided certificate, or the certified bracket when a budget stopped it; ``None``
@@ -532,10 +535,9 @@ class _EscapeSearch:
                 return
             # Every barrier on the contour leads back into visited baskets and no single-finger
             # exit is swept: the search cannot see where the part leaves.  Theorem 1's first
-            # puncture still bounds the escape height from below (every escape leaves the
-            # basket's cavity over one of its exits), so it is reported -- never an over-statement.
+            # puncture is reported (the paper's value); it is not a certified bound either way.
             res.notes.append("the escape search found no route out along the sigma0-contour; the depth "
-                             "reported is Theorem 1's first puncture, a lower bound of the escape height")
+                             "reported is Theorem 1's first puncture (the paper's value, not a certified bound)")
             escape_level = res.first_puncture_stance.height
             res.limiting = [res.first_puncture_stance]
             res.path = [res.first_puncture_stance.stance]
@@ -547,7 +549,8 @@ class _EscapeSearch:
         if res.escape_certified is False:
             res.notes.append("the limiting exit leaves the two-finger stratum where the part cannot be shown to "
                              "slide off level and fall free: it may be caught again (hanging on one finger, or "
-                             "landing on the other), so the depth is a lower bound"
+                             "landing on the other), so the escape height may be higher; it may also be lower (a "
+                             "saddle the contour search does not see): no side is certified"
                              + ("" if res.depth_upper_bound is None else
                                 f"; a certified escape route exists {to_double(_shown(res.depth_upper_bound)):.6g} above the grasp"))
         if res.first_puncture_stance is not None and escape_level is res.first_puncture_stance.height:

@@ -25,7 +25,7 @@ def add_arguments(c) -> None:
     c.add_argument("--drop-off", action="store_true", help="also compute the drop-off opening (one certificate)")
     c.add_argument("--fast", action="store_true",
                    help="skip the proof of the escape: report the contour search's depth (Theorem 1 extended), "
-                        "a lower bound unless its escape is certified")
+                        "not a certified bound (an upper bound when its escape is certified)")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S",
                    help="time the proof of the escape may take before the certified bracket is reported "
                         "(default %(default)s: the library's)")
@@ -88,10 +88,11 @@ def cmd_depth(args) -> int:
                   f"{dec(esc['upper'], 'none certified')}, and it is the only candidate between "
                   f"({esc['candidates']} candidates, {esc['boxes']} boxes, {esc['seconds']} s)")
         elif fast["escape_certified"] is True:
-            print("  (fast) escape certified: past the limiting exit the part slides off both fingers level and falls")
+            print("  (fast) escape route certified: past the limiting exit the part slides off both fingers level and "
+                  "falls, so depth <= this value; the lower side is not proved (run without --fast)")
         elif fast["escape_certified"] is False:
             ub = fast.get("depth_upper_bound")
-            print("  (fast) escape not certified: the depth is a lower bound"
+            print("  (fast) escape not certified: not a certified bound"
                   + (f" (a certified escape route lies {dec(ub)} above the grasp)" if ub else ""))
     elif esc is not None:
         lo = dec(esc["lower"]) if esc["lower"] else "0"

@@ -14,11 +14,12 @@ def add_arguments(c) -> None:
     c.add_argument("scene", help="scene JSON (with or without fingers)")
     c.add_argument("--opening", required=True, metavar="S|A:B", help="the finger distance S, or a range A:B")
     add_json_option(c)
-    c.add_argument("--fast", action="store_true", help="skip the proofs: report the fast lower bound of each depth")
+    c.add_argument("--fast", action="store_true", help="skip the proofs: report the contour search's value of each depth (not a certified bound) "
+                        "and its certified escape route (an upper bound)")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S", help="budget of each proof")
     c.add_argument("--max-boxes", type=int, default=None, metavar="N", help="box budget of each proof")
     c.add_argument("--seconds", type=float, default=None, metavar="S",
-                   help="time box of the call: proofs run deepest first (by the fast lower bound) until it is "
+                   help="time box of the call: proofs run deepest first (by the contour search's value) until it is "
                         "spent, the rest report their certified bounds (default: none, every grasp proved)")
     c.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="show a progress bar of the grasps on stderr (default: when stderr is a terminal)")
@@ -37,8 +38,12 @@ def fmt_grasp(g) -> str:
         d = "caged (proved)"
     elif str(g.depth_status) == "bracket":
         d = f"depth in [{short(g.depth_bracket[0], 8)}, {short(g.depth_bracket[1], 8)}] (certified bounds, not proved)"
-    elif g.certified_depth is not None:
+    elif str(g.depth_status) == "lower-bound":
         d = f"depth >= {short(g.certified_depth, 8)} (certified lower bound only)"
+    elif str(g.depth_status) == "upper-bound":
+        d = f"depth <= {short(g.depth_bracket[1], 8)} (certified upper bound only, not proved)"
+    elif str(g.depth_status) == "not-proved":
+        d = "depth not proved (no certified bound)"
     else:
         d = "depth not determined"
     m = f"sigma1 {short(g.sigma1, 8)}, margin {short(g.margin, 8)}" if g.sigma1 is not None else "no drop-off"

@@ -23,7 +23,7 @@ def add_arguments(c) -> None:
                    help="processes for the independent engine calls (search, drop-offs, and the proofs side by "
                         "side); default: one per CPU, at most --top (1 runs everything in this process)")
     add_json_option(c)
-    c.add_argument("--fast", action="store_true", help="skip the proofs: report fast lower bounds")
+    c.add_argument("--fast", action="store_true", help="skip the proofs: report the contour search's values (not certified bounds)")
     c.add_argument("--proof-seconds", type=float, default=None, metavar="S",
                    help="budget of all the proofs of the call, shared in ranking order (default: what the "
                         "search leaves of --seconds)")

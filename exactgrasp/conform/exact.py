@@ -16,7 +16,8 @@ Quantities (all heights relative to the grasp, paper section III):
   ``undetermined``;
 * ``depth_theorem1`` -- Theorem 1's first puncture ``min{h-, h+, h1, h2} - h0`` (what an
   implementation of the paper computes, and the paper's lab code);
-* ``fast_depth`` -- the contour search's escape level (a lower bound of ``depth``);
+* ``fast_depth`` -- the contour search's escape level (not a bound of ``depth`` in general:
+  ``proofs/escape_critical_values.md`` §6);
 * ``sigma1`` / ``margin`` -- the drop-off opening of section V and ``sigma1 - sigma0``;
 * ``limiting_kind`` -- the kind(s) of the critical point(s) at the proved depth
   (:class:`~exactgrasp.basket.critical.CriticalKind`), ``limiting_kind_theorem1`` -- the

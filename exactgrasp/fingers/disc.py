@@ -280,9 +280,10 @@ class DiscReduction:
     def report(self, result, depth_of) -> "DiscReport":
         """What ``result`` (computed on this reduction's problem) says about the reduction.
 
-        Depth results get the point-finger depth at the same contacts (a rigorous lower
-        bound, computed by ``depth_of`` on :func:`lower_bound_problem`) and the first-order
-        error term; drop-off results the first-order error of ``sigma1``.
+        Depth results get a certified lower bound of the point-finger escape height at the same
+        contacts (``depth_of`` on :func:`lower_bound_problem`, a proved depth result; ``None``:
+        not computed) and the first-order error term; drop-off results the first-order error of
+        ``sigma1``.
         """
         from ..basket.depth import DepthResult
         from ..basket.dropoff import DropOffResult
@@ -290,10 +291,9 @@ class DiscReduction:
         if isinstance(result, DepthResult):
             lower, error = None, None
             if result.basket:
-                plain = lower_bound_problem(self)
+                plain = lower_bound_problem(self) if depth_of is not None else None
                 if plain is not None:
-                    lb = depth_of(plain)
-                    lower = lb.depth if lb.basket and lb.depth is not None else Rational(0)
+                    lower = _certified_lower(depth_of(plain))
                 error = first_order_error(result.limiting, self)
             return DiscReport(self, lower_bound=lower, depth_error=error)
         if isinstance(result, DropOffResult):
@@ -355,6 +355,20 @@ class DiscReduction:
         return out
 
 
+def _certified_lower(lb) -> Any:
+    """A certified lower bound of a proved point-finger depth result ``lb``: the proved depth, else
+    the proof's sealed level above the grasp (0 when it sealed nothing); ``None`` when caged (the
+    bound is infinite) or when no proof ran."""
+    if not lb.basket:
+        return Rational(0)
+    esc = lb.escape
+    if esc is None or lb.caged:
+        return None
+    if lb.depth is not None:
+        return lb.depth
+    return esc.lower - esc.U0 if esc.lower is not None else Rational(0)
+
+
 @dataclass(frozen=True)
 class DiscReport:
     """What a result says about its disc reduction (the ``reduction`` of a result).
@@ -363,9 +377,11 @@ class DiscReport:
     ----------
     info : DiscReduction
     lower_bound : exact number or None
-        Depth results: the point-finger depth at the same contacts, a rigorous lower bound of
-        the exact disc depth (``proofs/disc_bound.md``, Lemma 3); ``None`` where that lemma
-        does not apply (a disc wedged in a corner) and for other results.
+        Depth results: a certified lower bound of the point-finger escape height at the same
+        contacts (its proved value, or its proof's sealed level), hence of the exact disc depth
+        (``proofs/disc_bound.md``, Lemma 3); ``None`` where that lemma does not apply (a disc
+        wedged in a corner), without a proof (``fast``; the contour search's value is not a
+        lower bound), when the point fingers are caged, and for other results.
     depth_error : float or None
         Depth results: ``Lambda * eta``, the first-order error term (:func:`first_order_error`).
     sigma1_error : float or None
@@ -395,7 +411,8 @@ class DiscReport:
             out["part_features"] = [[[k, int(i)] for k, i in f] for f in info.features_by_finger]
         if self.lower_bound is not None:
             out["depth_lower_bound"] = num(self.lower_bound)
-            out["depth_lower_bound_note"] = "point-finger depth at the same contacts (rigorous lower bound)"
+            out["depth_lower_bound_note"] = ("point-finger escape height at the same contacts, proved or the proof's "
+                                             "sealed level (rigorous lower bound)")
         if self.depth_error is not None:
             out["depth_first_order_error"] = self.depth_error
         if self.sigma1_error is not None:

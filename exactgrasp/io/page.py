@@ -144,8 +144,9 @@ def _escape_section(d: Mapping[str, Any]) -> str:
             rows.append(("note", _e(note)))
     rows.append(("first puncture (Theorem 1, the paper's value)", _num(d.get("first_puncture"))))
     cert = fast.get("escape_certified")
-    how = {True: "its escape certified (the part slides off level)", False: "a lower bound (escape not certified)",
-           None: "escape not checked"}[cert]
+    how = {True: "its escape route certified (an upper bound; the lower side is not certified)",
+           False: "not a certified bound (escape not certified)",
+           None: "escape not checked; not a certified bound"}[cert]
     rows.append(("contour search (fast_depth)", f"{_num(fast.get('depth'))}<br><span class=\"muted\">{_e(how)}"
                                                  "</span>"))
     if fast.get("depth_upper_bound") is not None:

@@ -40,7 +40,8 @@ def grasp_json(g) -> Dict[str, Any]:
                       "sigma": num(g.evaluated_sigma),
                       "distance": _opt(g.evaluated_distance)},
         "fast_depth": _opt(g.fast_depth),
-        "fast_depth_is": "a certified lower bound of the escape height (contour search)",
+        "fast_depth_is": ("the contour search's value (the ranking value): not a certified bound of the escape "
+                          "height; depth_bracket and depth_status say what is certified"),
         "depth": _opt(g.depth),
         "depth_bracket": None if g.depth_bracket is None else [num(g.depth_bracket[0]), _opt(g.depth_bracket[1])],
         "depth_status": str(g.depth_status),

@@ -674,9 +674,9 @@ def depth_json(res) -> Dict[str, Any]:
     out["path"] = [stance_json(tracer, st) if hasattr(st, "point") else single_json(st, True, res.h0)
                    for st in res.path]
     # The contour search's own answer (exactgrasp/basket/depth.py): escape_certified true --
-    # the part provably slides off level past the limiting exit; false -- its depth is a
-    # lower bound of that exit, with the lowest certified route as an upper bound when one
-    # was found; null -- not checked (a single-finger exit, float mode).
+    # the part provably slides off level past the limiting exit (an upper bound); false -- not
+    # shown, with the lowest certified route as an upper bound when one was found; null -- not
+    # checked (a single-finger exit, float mode).  Its value is never a certified lower bound.
     out["fast"] = {"depth": num(res.fast_depth) if res.fast_depth is not None else None,
                    "escape_certified": res.escape_certified,
                    "depth_upper_bound": num(res.depth_upper_bound) if res.depth_upper_bound is not None else None}

@@ -30,14 +30,21 @@ class DepthStatus(StrEnum):
 
     #: ``depth`` is the proved escape height (:mod:`exactgrasp.basket.proved`).
     PROVED = "proved"
-    #: Not proved, but certified on both sides: ``depth_bracket`` (a proof stopped by its budget,
-    #: or the contour search's certified escape route above its lower bound).
+    #: Not proved, but certified on both sides: ``depth_bracket`` (a proof stopped by its budget:
+    #: its sealed level below, its own chain or the contour search's certified escape route above).
     BRACKET = "bracket"
     #: The part is caged (proved): no escape.
     CAGED = "caged"
-    #: Not proved: ``certified_depth`` (the fast depth, or a stopped proof's better lower end) is a
-    #: certified lower bound; no upper bound.
+    #: Not proved: a stopped proof's sealed level (``certified_depth``) is a certified lower
+    #: bound; no upper bound.
     LOWER_BOUND = "lower-bound"
+    #: Not proved (no proof ran, or it proved nothing above the grasp): only an upper bound is
+    #: certified, the contour search's escape route (``depth_bracket = (0, upper)``).
+    UPPER_BOUND = "upper-bound"
+    #: No proof ran and no bound is certified: ``fast_depth`` is the contour search's value only.
+    #: It is *not* a lower bound of the escape height in general (Theorem 1 overlooks saddles on
+    #: other components of the two-contact set; ``proofs/escape_critical_values.md`` §6).
+    NOT_PROVED = "not-proved"
     #: The contour search did not determine a value and no proof was run.
     UNKNOWN = "unknown"
 
@@ -82,15 +89,16 @@ class PlannedGrasp:
         stance is rational; for a stance in ``Q(sqrt D)`` an exact upper bound of it, the root
         of a rational within ``2**-80`` above its square).
     fast_depth : exact number or None
-        The contour search's depth (:func:`exactgrasp.depth` with ``fast=True``): a certified
-        *lower bound* of the escape height (``proofs/escape_critical_values.md``).
+        The contour search's depth (:func:`exactgrasp.depth` with ``fast=True``), used to rank
+        grasps.  Not a certified bound: the escape can pass a saddle the contour search does not
+        see, below it (``proofs/escape_critical_values.md`` §6).
     depth : exact number or None
         The proved escape height when ``depth_status`` is ``proved``.
     depth_bracket : (lo, hi) or None
         Certified bounds ``lo <= depth <= hi`` (``hi`` ``None``: no upper bound): the proof's
-        bracket when a budget stopped it, the better of its lower end and the fast depth, and
-        the contour search's certified escape route as an upper end; without a proof, the
-        fast depth and that route.  ``proved_sides`` says which sides are certified.
+        bracket when a budget stopped it, with the contour search's certified escape route as
+        the upper end when that is lower; without a proof, ``(0, route)`` when the contour search
+        certified a route.  ``proved_sides`` says which sides are certified.
     depth_status : DepthStatus
     proof_budget : str or None
         ``"budget_seconds"`` or ``"max_boxes"`` when that budget stopped the escape proof.
@@ -136,23 +144,29 @@ class PlannedGrasp:
             return "depth proved (both sides)"
         if self.depth_status == DepthStatus.CAGED:
             return "caged (proved)"
-        if self.depth_bracket is not None and self.depth_bracket[1] is not None:
-            if compare(self.depth_bracket[0], self.depth_bracket[1]) == 0:
-                return ("lower and upper bounds certified and equal (the contour search's value and its "
-                        "certified escape route), not proved by the escape proof")
-            return "lower and upper bounds certified, depth not proved"
-        if self.fast_depth is not None:
-            return "lower bound certified only (no upper bound), depth not proved"
-        return "no certified bound"
+        if self.depth_status == DepthStatus.BRACKET:
+            return "lower and upper bounds certified (a stopped proof), depth not proved"
+        if self.depth_status == DepthStatus.LOWER_BOUND:
+            return "lower bound certified only (a stopped proof's sealed level), depth not proved"
+        if self.depth_status == DepthStatus.UPPER_BOUND:
+            return ("upper bound certified only (the contour search's escape route), depth not proved; the "
+                    "contour search's value is not a certified lower bound")
+        return "no certified bound (the contour search's value only), depth not proved"
 
     @property
     def certified_depth(self) -> Any:
-        """The proved depth, else the bracket's lower end, else the fast lower bound (all lower bounds)."""
+        """The proved depth, else a stopped proof's certified lower end, else ``None``."""
         if self.depth is not None:
             return self.depth
-        if self.depth_bracket is not None:
+        if self.depth_status in (DepthStatus.BRACKET, DepthStatus.LOWER_BOUND):
             return self.depth_bracket[0]
-        return self.fast_depth
+        return None
+
+    @property
+    def ranking_depth(self) -> Any:
+        """What grasps are ranked by: :attr:`certified_depth`, else the contour search's value."""
+        d = self.certified_depth
+        return self.fast_depth if d is None else d
 
     def _bracket_text(self) -> str:
         if not self.depth_bracket:
@@ -168,6 +182,9 @@ class PlannedGrasp:
              DepthStatus.BRACKET: self._bracket_text(),
              DepthStatus.CAGED: "caged",
              DepthStatus.LOWER_BOUND: f"depth>={short(self.certified_depth)}",
+             DepthStatus.UPPER_BOUND: f"depth<={short(self.depth_bracket[1]) if self.depth_bracket else '?'} "
+                                      f"(contour search {short(self.fast_depth)}, not proved)",
+             DepthStatus.NOT_PROVED: f"depth not proved (contour search {short(self.fast_depth)})",
              DepthStatus.UNKNOWN: "depth=?"}[self.depth_status]
         m = f", margin={short(self.margin)}" if self.margin is not None else ""
         rot = "" if self.rotation == 0 else f", rotation t={self.rotation}"
@@ -200,10 +217,9 @@ def _scene_mapping(scene_mapping: Optional[dict], stance) -> Optional[dict]:
 
 
 def _fast_bounds(r) -> Tuple[Any, Any]:
-    """``(lower, upper)`` of a fast depth result: the contour search's value (a certified lower bound)
+    """``(value, upper)`` of a fast depth result: the contour search's value (not a certified bound)
     and, when it found a certified escape route, that route's height (an upper bound), else ``None``."""
-    upper = r.depth_upper_bound if getattr(r, "escape_certified", None) else None
-    return r.depth, upper
+    return r.depth, getattr(r, "depth_upper_bound", None)
 
 
 def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "auto", prove: bool = False,
@@ -217,8 +233,9 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
     ``known_fast`` (``(lower, upper)`` of :func:`_fast_bounds`) and ``known_dropoff`` (``(sigma1,
     margin)``) are results already computed at ``eval_t`` (select's candidates): not recomputed.
     ``stop`` is passed to the depth proof (:func:`exactgrasp.depth`).
-    Without a proof, ``depth_status`` is ``bracket`` when the contour search also certified an
-    escape route (``depth_bracket = (lower, upper)``, both sides certified), else ``lower-bound``.
+    Without a proof, ``depth_status`` is ``upper-bound`` when the contour search certified an
+    escape route (``depth_bracket = (0, upper)``: only the upper side is certified), else
+    ``not-proved``.
     """
     from ._segments import substitution_check
 
@@ -249,7 +266,8 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
         r = api.depth(sp, mode=mode, fast=not prove, budget_seconds=budget_seconds, max_boxes=max_boxes,
                       stop=stop)
         g.fast_depth = r.fast_depth if prove else r.depth
-        upper = r.depth_upper_bound if r.escape_certified else None
+        # The contour search's lowest certified escape route (an upper bound), when it found one.
+        upper = r.depth_upper_bound
     else:
         g.fast_depth, upper = known_fast
     if prove:
@@ -261,11 +279,8 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
         elif esc is not None and esc.lower is not None:
             lo = esc.lower - esc.U0
             hi = esc.upper - esc.U0 if esc.upper is not None else None
-            if g.fast_depth is not None and compare(g.fast_depth, lo) > 0:
-                # Both are certified lower bounds: the bracket keeps the better one.
-                g.notes.append("the bracket's lower end is the fast depth (a certified lower bound above the "
-                               "proof's own)")
-                lo = g.fast_depth
+            # The contour search's value is not a lower bound (it can miss a lower saddle), so the
+            # lower end is the proof's own sealed level; its certified route can lower the upper end.
             if upper is not None and (hi is None or compare(upper, hi) < 0):
                 g.notes.append("the bracket's upper end is the contour search's certified escape route")
                 hi = upper
@@ -296,12 +311,14 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
 
 
 def _unproved(g: PlannedGrasp, upper: Any) -> None:
-    if g.fast_depth is None:
+    if upper is not None:
+        # The escape height is at least 0 (every path starts at the grasp): the only lower bound
+        # certified without a proof.
+        g.depth_bracket, g.depth_status = (Rational(0), upper), DepthStatus.UPPER_BOUND
+    elif g.fast_depth is None:
         g.depth_status = DepthStatus.UNKNOWN
-    elif upper is not None:
-        g.depth_bracket, g.depth_status = (g.fast_depth, upper), DepthStatus.BRACKET
     else:
-        g.depth_status = DepthStatus.LOWER_BOUND
+        g.depth_status = DepthStatus.NOT_PROVED
 
 
 def _evaluation_distance(points, evaluated) -> Any:

@@ -102,7 +102,7 @@ class PlaceResult:
         The opening asked for (``A == B``: one opening ``S``).
     grasps : list of PlannedGrasp
         ``A == B``: every basket stance at ``sigma = S``, deepest first (by the proved depth,
-        else the certified bracket's lower end, else the fast lower bound).
+        else a stopped proof's certified lower end, else the contour search's value).
     pieces : list of OpeningPiece
         ``A < B``: the parts of the basket pieces with ``A <= sigma <= B``, exact ends.
     basket_pieces : int
@@ -133,11 +133,11 @@ class PlaceResult:
 
 
 def _deeper_first(x: PlannedGrasp, y: PlannedGrasp) -> int:
-    """The one ordering of grasps: by certified depth (proved, else the bracket's lower end, else
-    the fast lower bound), deepest first; grasps with none last."""
+    """The one ordering of grasps: by :attr:`PlannedGrasp.ranking_depth` (proved, else a stopped
+    proof's certified lower end, else the contour search's value), deepest first; none last."""
     from ..numbers.kernel import compare
 
-    dx, dy = x.certified_depth, y.certified_depth
+    dx, dy = x.ranking_depth, y.ranking_depth
     if dx is None or dy is None:
         return (dx is None) - (dy is None)
     return -compare(dx, dy)
@@ -221,15 +221,16 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     mode : str
         Number field of the engine calls (``auto`` default; every reported number is exact).
     prove : bool
-        Prove each grasp's depth (``False``: only the fast lower bound).
+        Prove each grasp's depth (``False``: the contour search's value only, not a certified
+        bound, with its certified escape route as an upper bound when it has one).
     budget_seconds, max_boxes : float, int
         Per-grasp budget of the proof; a stopped proof reports its certified bracket.
     dropoff : bool
         Compute ``sigma1`` and the margin.
     seconds : float, optional
         Time box of the call (wall seconds, the layout included).  Every stance is first
-        evaluated without a proof (the fast lower bound, milliseconds each); the proofs then run
-        deepest first by that bound, each with at most ``budget_seconds`` and at most half of
+        evaluated without a proof (the contour search, milliseconds each); the proofs then run
+        deepest first by its value, each with at most ``budget_seconds`` and at most half of
         what is left of the box (the last all of it).  A grasp whose proof the box leaves no time
         for keeps its certified bounds and says so in its notes.  ``None`` (default): no time
         box, every grasp proved with ``budget_seconds``.
@@ -260,7 +261,7 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     >>> s = load_scene({"vertices": [["0", "0"], ["2", "-2"], ["4", "0"], ["2", "2"]]})
     >>> r = place(s, "2", prove=False)
     >>> r
-    PlaceResult(opening=2, 1 grasps, best PlannedGrasp(e0 / e1, sigma=2.00000, depth=0.414214 (certified bounds meet), margin=0.828427))
+    PlaceResult(opening=2, 1 grasps, best PlannedGrasp(e0 / e1, sigma=2.00000, depth<=0.414214 (contour search 0.414214, not proved), margin=0.828427))
     >>> g = r.grasps[0]
     >>> g.points, g.sigma_squared
     (((mpq(1,1), mpq(-1,1)), (mpq(3,1), mpq(-1,1))), mpq(4,1))
@@ -314,7 +315,7 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     if boxed and res.grasps:
         proved = sum(g.depth_status in (DepthStatus.PROVED, DepthStatus.CAGED) for g in res.grasps)
         res.notes.append(f"time box {seconds:g} s: {proved} of {len(res.grasps)} grasps proved, deepest first by "
-                         f"the fast lower bound; {unreached} not reached; the others report their certified bounds")
+                         f"the contour search's value; {unreached} not reached; the others report their certified bounds")
     res.seconds = time.monotonic() - t0
     if not res.grasps:
         res.notes.append(f"no basket stance has opening {A}: the basket pieces' openings are "

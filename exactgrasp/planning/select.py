@@ -16,14 +16,14 @@ rational points** of each piece and says how dense they are:
    piece's best candidate, the interval is bisected down to ``tolerance`` (a fraction of the
    piece).
 
-Candidates are ranked by the contour search's depth (``fast=True``: milliseconds, a
-certified lower bound of the escape height, ``proofs/escape_critical_values.md``); the
+Candidates are ranked by the contour search's depth (``fast=True``: milliseconds; a ranking
+value, not a certified bound of the escape height, ``proofs/escape_critical_values.md`` §6); the
 drop-off margin ``sigma1 - sigma`` (section V) is computed in ranking order until ``top``
 grasps on distinct pieces satisfy ``margin >= M``; those are then certified with the proof
 of the escape (:mod:`exactgrasp.basket.proved`) in ranking order, on one time budget for the
-call: a grasp whose proof does not finish keeps its certified bounds (the fast depth below,
-the contour search's certified escape route above when it has one) and says which side is
-proved.  The layout is computed once per pose and every engine number of a candidate (fast
+call: a grasp whose proof does not finish keeps its certified bounds (the stopped proof's
+sealed level below, its chain or the contour search's certified escape route above) and says
+which side is proved.  The layout is computed once per pose and every engine number of a candidate (fast
 depth, drop-off) is computed once and reused for the chosen grasps.  Nothing here claims optimality: the best
 grasp is the best *candidate*, and between candidates spaced ``tolerance`` apart the depth
 is not bounded.
@@ -285,8 +285,8 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     budget_seconds : float or None
         The proofs' budget for the **whole call**, shared in ranking order: each grasp's proof
         may use half of what the grasps ranked above it left (the last one all of it); a grasp whose proof
-        stops (or never starts) keeps its certified bounds (``depth_status`` ``bracket`` or
-        ``lower-bound``, ``PlannedGrasp.proved_sides``) and is never called proved.  ``None``
+        stops (or never starts) keeps its certified bounds (``depth_status`` ``bracket``,
+        ``lower-bound``, ``upper-bound`` or ``not-proved``, ``PlannedGrasp.proved_sides``) and is never called proved.  ``None``
         (default): what the search left of ``seconds``.
     seconds : float
         Time box of the call when ``budget_seconds`` is ``None``: the proofs get
@@ -319,7 +319,7 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
     >>> g.features, g.t, g.points
     ((('edge', 0), ('edge', 1)), mpq(7,16), ((mpq(21,32), mpq(-21,32)), (mpq(107,32), mpq(-21,32))))
     >>> r
-    SelectResult(1 grasps, 9 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth=0.757964 (certified bounds meet), margin=0.140927))
+    SelectResult(1 grasps, 9 candidates on 1 pieces, 0 certified, best PlannedGrasp(e0 / e1, sigma=2.68750, depth<=0.757964 (contour search 0.757964, not proved), margin=0.140927))
     """
     t0 = time.perf_counter()
     scene, problem = part_problem(scene)
@@ -498,7 +498,7 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     for pose in poses:
         for cs in pose.cands.values():
             res.candidates.extend(cs)
-    # Ranked by the fast lower bound; the margin is computed in that order, a few at a time.
+    # Ranked by the contour search's value; the margin is computed in that order, a few at a time.
     order = sorted([(c, pose) for pose in poses for cs in pose.cands.values() for c in cs if c.fast_depth is not None],
                    key=functools.cmp_to_key(lambda x, y: -compare(x[0].fast_depth, y[0].fast_depth)))
     chosen: List[Tuple[Candidate, _Pose, Segment]] = []
@@ -574,7 +574,7 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
                   f"{res.refined} pieces best so far a grid of {res.samples} intervals, then breakpoints of the "
                   f"limiting exit (next to a value that could enter the refined set) and the best candidate's "
                   f"neighbours bisected to {res.tolerance} of the piece; ranked "
-                  f"by the contour search's depth (a certified lower bound); {res.dropoffs} drop-offs for the margin"
+                  f"by the contour search's depth (a ranking value, not a certified bound); {res.dropoffs} drop-offs for the margin"
                   f"{M_text}; the chosen {len(res.grasps)} {proofs}. Pieces whose ends rank "
                   f"lower are not refined, and between candidates the depth is not bounded: the best grasp is the "
                   f"best candidate, not a proved optimum")

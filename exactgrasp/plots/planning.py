@@ -40,7 +40,7 @@ def _margins_along(result, pieces, limit: int = 48) -> Dict[Any, List[Any]]:
 def plot_select(scene, path: str, result=None, **kwargs) -> str:
     """Draw :func:`exactgrasp.select`'s search and choice (``kwargs`` go to ``select`` when ``result`` is None).
 
-    Panels: fast depth (a certified lower bound) and drop-off margin along each chosen piece
+    Panels: the contour search's depth (the ranking value; not a certified bound) and drop-off margin along each chosen piece
     against the piece parameter; fast depth of every candidate against the opening, the chosen
     grasps marked with their certified depth; the part with the best grasp's fingers.
     """
@@ -70,7 +70,7 @@ def plot_select(scene, path: str, result=None, **kwargs) -> str:
             ax1.plot(ts, ms, "s--", color=col, ms=3, alpha=0.7)
         ax1.plot(float(g.t), float(g.fast_depth), "*", color=col, ms=12, mec="black")
     ax1.set_xlabel("piece parameter t (start 0, end 1)")
-    ax1.set_ylabel("fast depth (solid, lower bound) / margin sigma1 - sigma (dashed)")
+    ax1.set_ylabel("contour-search depth (solid) / margin sigma1 - sigma (dashed)")
     ax1.set_title("along the chosen basket pieces")
     if result.grasps:
         ax1.legend(fontsize=7)
@@ -83,7 +83,7 @@ def plot_select(scene, path: str, result=None, **kwargs) -> str:
                     key=lambda c: c.t)
         ax2.plot([float(c.sigma_squared) ** 0.5 for c in cs], [float(c.fast_depth) for c in cs], "o-",
                  color=cmap(i % 10), ms=3)
-        d = g.certified_depth
+        d = g.ranking_depth
         ax2.plot(float(g.evaluated_sigma), float(d) if d is not None else float(g.fast_depth), "*",
                  color=cmap(i % 10), ms=13, mec="black", label=f"#{i + 1}: {g.depth_status}")
     ax2.set_xlabel("opening sigma = |p1 - p2|")

@@ -392,8 +392,8 @@ def batch(catalog: Union[str, os.PathLike, Iterable[Any]], ops: Sequence[str] = 
     stats : bool
         Add each operation's filter counts.
     fast : bool
-        ``depth`` by the contour search only (no escape proof; its value a lower bound unless
-        the line's ``escape.fast_escape_certified`` is true).
+        ``depth`` by the contour search only (no escape proof; its value is not a certified
+        bound: an upper bound when the line's ``escape.fast_escape_certified`` is true).
     retry_failed : bool
         On resume, run ``error`` and ``budget`` lines again.
     memory_limit : int, optional

@@ -127,7 +127,8 @@ def op_layout(problem, job: Job, task) -> Dict[str, Any]:
 def op_depth(problem, job: Job, task) -> Dict[str, Any]:
     """The depth of the basket grasp: the proved escape height (``proofs/escape_critical_values.md``),
     with Theorem 1's first puncture and the contour search's value beside it; ``job.fast``: the
-    contour search only (paper section III and the escape search: a lower bound unless certified)."""
+    contour search only (paper section III and the escape search: not a certified bound; an upper
+    bound when its escape route is certified)."""
     from ...api import depth
     from ..report import depth_json
 
