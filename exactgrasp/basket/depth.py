@@ -56,7 +56,7 @@ from ..numbers.kernel import OrderKey, compare, quadratic_roots, sqrt, to_algebr
 from ..numbers.upoly import pscale, psub
 from ..statics.grasp import GraspStatus, grasp_status
 from .escape import certify_exit
-from .single import SingleStance, single_finger_stances
+from .single import SingleStance, single_finger_stances, stance_geometry
 
 
 class CandidateSource(StrEnum):
@@ -394,8 +394,11 @@ class _EscapeSearch:
         b = problem.center_of_mass
         x1, x2 = problem.finger_points
         # Finger i alone on its own polygon; the other finger must be clear of the other one.
+        # Both fingers on one polygon: the stances' geometry (which features, where, how far the
+        # centre of mass rises) does not depend on the finger, only their heights and poses do.
+        shared = stance_geometry(P1, b) if P1 is P2 else None
         self.singles = [(i, st) for i, (Pi, Po, xi, xo) in enumerate(((P1, P2, x1, x2), (P2, P1, x2, x1)))
-                        for st in single_finger_stances(Pi, b, xi, xo, i, Po)]
+                        for st in single_finger_stances(Pi, b, xi, xo, i, Po, shared)]
         self.heap: List[_Queued] = []
         self.tick = count()
         self.visited: List[Optional[ContourPoint]] = [None]

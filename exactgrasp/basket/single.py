@@ -131,11 +131,14 @@ def _in_cone(a: Vec, c: Vec, r: Vec) -> bool:
 
 
 def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int,
-                          other_polygon: Optional[Polygon] = None) -> List[SingleStance]:
+                          other_polygon: Optional[Polygon] = None,
+                          geometry: Optional[List[Tuple[Any, ...]]] = None) -> List[SingleStance]:
     """All single-finger saddle stances of finger ``finger`` at ``x_i`` (free or not).
 
     Finger ``finger`` touches ``P``; the other finger (at ``x_o``) must be outside
-    ``other_polygon`` (default ``P``) for a stance to be free.
+    ``other_polygon`` (default ``P``) for a stance to be free.  ``geometry``:
+    :func:`stance_geometry` of ``(P, b)`` when the caller has it (the same for both fingers
+    on one polygon).
 
     Examples
     --------
@@ -149,37 +152,54 @@ def single_finger_stances(P: Polygon, b: Vec, x_i: Vec, x_o: Vec, finger: int,
     [('edge', 0, '1/2')]
     """
     other = None if other_polygon is None or other_polygon is P else other_polygon
+    if geometry is None:
+        geometry = stance_geometry(P, b)
+    y = x_i[1]
+    # Level fingers: an edge stance's edge is horizontal at its pose, so the other finger is on
+    # its line (a fact about P; the other finger's own polygon has no such edge by construction).
+    level = y == x_o[1] and other is None
     out: List[SingleStance] = []
+    for kind, feature, u, rise, above, up, contact in geometry:
+        if kind == "edge":
+            out.append(SingleStance(finger, "edge", feature, u, y + rise, P, above, other_polygon=other,
+                                    _pose_input=(up, contact, x_i, x_o, feature if level else None)))
+        else:
+            out.append(SingleStance(finger, "vertex", feature, u, y + rise, P, above, other_polygon=other,
+                                    _pose_input=(up, contact, x_i, x_o, None)))
+    return out
+
+
+def stance_geometry(P: Polygon, b: Vec) -> List[Tuple[Any, ...]]:
+    """The finger-independent part of :func:`single_finger_stances` on ``P`` with centre of mass ``b``.
+
+    ``(kind, feature, u, rise, cm_above, up_body, contact)`` per stance in the order reported:
+    every edge whose foot of the perpendicular from ``b`` lies on it (``rise`` the height of
+    ``b`` above the contact once the edge is level), then every vertex with ``b`` above a
+    concave one or below a convex one (the other cases are a local maximum or minimum of the
+    height, not a saddle) and the upward direction inside its cone of normals (``rise``
+    ``+-|b - V|``).  A stance's height is the finger's height plus ``rise``.
+    """
+    out: List[Tuple[Any, ...]] = []
     for j in range(P.n):
         Pj, Vj = P.vertex(j), P.edge_vector(j)
         rel = sub(b, Pj)
-        u = dot(rel, Vj) / norm2(Vj)
-        if not 0 <= u <= 1:
+        # u = (rel . V_j) / |V_j|^2 in [0, 1], decided on the numerator (|V_j|^2 > 0): most
+        # edges of a large part fail it, and a rational division costs more than the products.
+        along, vv = dot(rel, Vj), norm2(Vj)
+        if along < 0 or along > vv:
             continue
-        n = P.inward_normal(j)
+        u = along / vv
         above = cross(Vj, rel)  # = n . (b - P_j); zero when the centre of mass is on the edge's line
-        contact = P.point(j, u)
-        height = x_i[1] + times_sqrt(above / norm2(Vj), norm2(Vj))
-        # Level fingers: edge j is horizontal at this pose, so the other finger is on its line
-        # (a fact about P; the other finger's own polygon has no such edge by construction).
-        level = j if x_i[1] == x_o[1] and other is None else None
-        out.append(SingleStance(finger, "edge", j, u, height, P, above >= 0, other_polygon=other,
-                                _pose_input=(n, contact, x_i, x_o, level)))
+        out.append(("edge", j, u, times_sqrt(above / vv, vv), above >= 0, P.inward_normal(j), P.point(j, u)))
     for v in range(P.n):
         V = P.vertex(v)
         r = sub(b, V)
-        if norm2(r) == 0:
+        r2 = norm2(r)
+        if r2 == 0:
             continue
-        a, c = P.inward_normal(v - 1), P.inward_normal(v)
-        concave = P.turn(v) < 0
-        for above in (True, False):
-            up = r if above else (-r[0], -r[1])
-            if not _in_cone(a, c, up):
-                continue
-            if concave != above:
-                continue  # a local maximum (convex, above) or minimum (concave, below)
-            dist = sqrt(norm2(r))
-            height = x_i[1] + (dist if above else -dist)
-            out.append(SingleStance(finger, "vertex", v, Rational(0), height, P, above, other_polygon=other,
-                                    _pose_input=(up, V, x_i, x_o, None)))
+        above = P.turn(v) < 0
+        up = r if above else (-r[0], -r[1])
+        if _in_cone(P.inward_normal(v - 1), P.inward_normal(v), up):
+            dist = sqrt(r2)
+            out.append(("vertex", v, Rational(0), dist if above else -dist, above, up, V))
     return out
