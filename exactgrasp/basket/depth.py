@@ -35,6 +35,7 @@ Choices the paper leaves open, all made so a depth is never over-stated:
 """
 from __future__ import annotations
 
+import gc
 import heapq
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -598,6 +599,21 @@ def depth(problem: Problem) -> DepthResult:
     >>> r.basket, r.depth.to_decimal(10)
     (True, '0.4142135624')
     """
+    # The walk allocates tens of thousands of small objects per call (balls, contour points,
+    # segments, the rectangles' coefficient lists), nearly all alive until it returns, and makes
+    # no reference cycles that must be freed during it: the cyclic collector would only traverse
+    # them again and again (5-8 % of a 128-edge convex walk).  Paused for the call, restored after.
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        return _depth(problem)
+    finally:
+        if was:
+            gc.enable()
+
+
+def _depth(problem: Problem) -> DepthResult:
+    """:func:`depth` with the cyclic collector paused."""
     status = grasp_status(problem)
     if not status.basket:
         return DepthResult(False, status.reason, status)

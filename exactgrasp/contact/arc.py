@@ -144,7 +144,10 @@ def arc_polynomials(P_j: Vec, V_j: Vec, P_k: Vec, V_k: Vec, w: Vec, com: Vec, x1
     >>> a.D, a.N1, a.N2
     (mpq(1,1), [mpq(1,1), mpq(-2,1), mpq(-1,1)], [mpq(0,1), mpq(-2,1), mpq(2,1)])
     """
-    if all(type(x) is _MPQ for x in (*P_j, *V_j, *P_k, *V_k, *w, *com)):
+    q = _MPQ  # the rational builder's test, unrolled: it runs once per rectangle crossed
+    if (type(P_j[0]) is q and type(P_j[1]) is q and type(V_j[0]) is q and type(V_j[1]) is q
+            and type(P_k[0]) is q and type(P_k[1]) is q and type(V_k[0]) is q and type(V_k[1]) is q
+            and type(w[0]) is q and type(w[1]) is q and type(com[0]) is q and type(com[1]) is q):
         return _rational_arc(P_j, V_j, P_k, V_k, w, com, x1_y, chart, j, k)
     wq = quarter_inverse_apply(chart, w)
     eq = quarter_inverse_apply(chart, (0 * w[0], 0 * w[0] + 1))

@@ -424,6 +424,11 @@ class ContourTracer:
         """Sign of d(height)/d(travel) just before arriving at ``t`` in direction ``d``."""
         if type(t) is Ball:
             rd = self.doubles(a)
+            hull = rd.hull
+            if hull is not None and (hull[0] is t or hull[1] is t):
+                # The arc's stationary-point search certified Q != 0 over the hull of its entry
+                # and exit, of this sign: the height is monotone up to its end.
+                return d * rd.sD * hull[2]
             s = rd.q_sign(t)
             if s is not None:
                 return d * rd.sD * s
@@ -808,7 +813,7 @@ class _RectDoubles:
     and their double balls.
     """
 
-    __slots__ = ("a", "ok", "sD", "Qt", "dQ", "quads", "points", "lead", "_exits")
+    __slots__ = ("a", "ok", "sD", "Qt", "dQ", "quads", "points", "lead", "_exits", "hull")
 
     def __init__(self, a: ArcPolynomials) -> None:
         self.a = a
@@ -832,6 +837,7 @@ class _RectDoubles:
         self.quads = quads
         self.lead = None  # the last certified leaving_sign: (t, finger, value, sign)
         self._exits = False
+        self.hull = None  # the last no_root_on_hull that decided: (lo, hi, sign of Q over their hull)
 
     def leaving_sign(self, i: int, val: int, t: Ball) -> Optional[int]:
         """The sign of the derivative of the exit quadratic ``N_i - val D m`` at the ball ``t``
@@ -899,6 +905,7 @@ class _RectDoubles:
         pm, pr = dpoly(dQ[0], m, r)
         if pm > pr or pm < -pr:
             active_stats().certified += 1
+            self.hull = (lo, hi, 1 if pm > 0 else -1)
             return True
         return False
 
