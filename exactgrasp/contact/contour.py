@@ -145,6 +145,15 @@ def _t_from_rotation(chart: int, c: Any, s: Any) -> Any:
 _D_ONE = (1.0, 0.0)
 
 
+def _same_value(x: Ball) -> Ball:
+    """``x`` again as a fresh ball (``x + 0``: the same enclosure and exact value) without its root
+    data: ``x.root`` says that ``x`` is a root of *its* exit polynomial, which the next arc's filters
+    would read as a possible exact zero of theirs."""
+    y = x + 0
+    y.d = x.d
+    return y
+
+
 def _quarter_dballs(q: int, x, y):
     """:func:`~exactgrasp.contact.arc.quarter_inverse_apply` on double balls (negation is exact)."""
     if q == 1:
@@ -184,12 +193,14 @@ class ContourTracer:
         self.max_segments = 8 * polygon.n * self.P2.n + 32
         self._dcols: Dict[Tuple[int, int, str], Any] = {}  # double-ball wrench columns (filters)
         self._drects: Dict[Tuple[int, int], _RectDoubles] = {}  # double balls of the arcs (filters)
+        self._exit_memo: Optional[Tuple[ContourPoint, int, Ball]] = None  # the walk's last arc exit
 
     def __getstate__(self):
         # The per-rectangle double balls are a filter cache, rebuilt on demand: results that
         # carry the tracer (DepthResult.tracer) travel without them.
         state = dict(self.__dict__)
         state["_drects"] = {}
+        state["_exit_memo"] = None
         return state
 
     def polygon_of(self, finger: int) -> Polygon:
@@ -329,7 +340,13 @@ class ContourTracer:
         a = self.arc(j, k)
         t = None if ts is None else ts.get(a.chart)
         if t is None:
-            t = _t_from_rotation(a.chart, pt.c, pt.s)
+            memo = self._exit_memo
+            if memo is not None and memo[0] is pt and memo[1] == a.chart:
+                # The walk's exit point, in the chart of the arc it leaves: the same rotation has
+                # the same parameter there (theta = q pi/2 + phi), no ball arithmetic needed.
+                t = _same_value(memo[2])
+            else:
+                t = _t_from_rotation(a.chart, pt.c, pt.s)
             if ts is not None:
                 ts[a.chart] = t
         rd = self.doubles(a) if type(t) is Ball else None
@@ -591,6 +608,7 @@ class ContourTracer:
                     yield ("segment", Segment(j, k, "arc", d, p_prev, origin, a.chart, t_prev, t_stop))
                     return
                 exit_pt = self.point_on_arc(a, t_exit, leaving)
+                self._exit_memo = (exit_pt, a.chart, t_exit) if type(t_exit) is Ball else None
                 yield ("segment", Segment(j, k, "arc", d, p_prev, exit_pt, a.chart, t_prev, t_exit))
                 prev_end_slope = self.slope_before(a, t_exit, d)
             if origin_interior is None and self._same_point(exit_pt, origin):
