@@ -501,17 +501,23 @@ class ContourTracer:
         return certainly_infeasible_doubles(cols, (s, c, (0.0, 0.0)))
 
     def _dvertex_cols(self, f: int, v: int):
-        key = (f, v % self.polygon_of(f).n, "v")
+        P = self.P if f == 0 else self.P2
+        key = (f, v % P.n, "v")
         got = self._dcols.get(key, False)
         if got is False:
-            P = self.polygon_of(f)
-            V = P.vertex(v)
+            # contact_wrench(V, n, b)'s moment cross(V - b, n) for both normals, V - b formed once
+            # (a vertex is new at nearly every crossing of a long walk).
+            V, b = P.vertex(v), self.b
+            rx, ry = V[0] - b[0], V[1] - b[1]
             got = []
             for e in (v - 1, v):
                 nrm = P.inward_normal(e)
                 dn = self._dnormal(f, e, nrm)
-                w = dq(contact_wrench(V, nrm, self.b)[2])  # the moment; the force is the normal
-                got = None if dn is None or w is None or got is None else got + [(dn[0], dn[1], w)]
+                w = dq(rx * nrm[1] - ry * nrm[0])  # the moment; the force is the normal
+                if dn is None or w is None:
+                    got = None
+                    break
+                got.append((dn[0], dn[1], w))
             self._dcols[key] = got
         return got
 
