@@ -182,3 +182,45 @@ def test_rectangle_double_balls_leave_rational_exits_to_the_exact_search():
     discs = [N[1] ** 2 - 4 * (N[2] - v * a.D) * (N[0] - v * a.D) for N in (a.N1, a.N2) for v in (0, 1)]
     assert any(d == 0 or (d > 0 and _square(d)) for d in discs)
     assert _RectDoubles(a).exits() is None
+
+
+def test_walk_reuses_exact_entry_parameters_and_exit_slopes():
+    # The fast walk takes the next arc's entry parameter from the exit's ball when both arcs share
+    # a chart, and an arc's exit slope from the stationary-point search's sign of Q over the arc.
+    # Both against exact recomputation from the exact contour points, along a long convex walk.
+    import json
+    from pathlib import Path
+
+    from exactgrasp.contact.contour import _t_from_rotation
+    from exactgrasp.numbers.ball import Ball
+    from exactgrasp.numbers.field import LazyField, using
+    from exactgrasp.numbers.kernel import sign_beside
+
+    # benchmarks/scenes.py's seeded convex part, 64 edges: a walk over dozens of rectangles.
+    s = load_scene(json.loads((Path(__file__).resolve().parent / "data" / "convex-64-walk.json").read_text()))
+    x1, x2 = s.finger_points
+    checked = {"same chart": 0, "chart change": 0, "slopes": 0}
+    with using(LazyField()):
+        tracer = ContourTracer(s.polygon, s.center_of_mass, x1, x2)
+        _, gen = start_walks(tracer, s)[1]
+        prev = None
+        for n, (what, seg) in enumerate(gen):
+            if n > 400:
+                break
+            if what != "segment" or seg.kind != "arc":
+                continue
+            a = tracer.arc(seg.j, seg.k)
+            if prev is not None and (prev.j, prev.k) != (seg.j, seg.k) and type(seg.t_start) is Ball:
+                # A rectangle's entry: exactly the parameter the rotation gives in its chart.
+                t = seg.t_start
+                assert t.root is None
+                assert equal(t.exact(), _t_from_rotation(seg.chart, seg.start.c.exact(), seg.start.s.exact()))
+                checked["same chart" if prev.chart == seg.chart else "chart change"] += 1
+            rd = tracer.doubles(a)
+            if rd.hull is not None and rd.hull[1 if seg.direction > 0 else 0] is seg.t_end:
+                # The sign reused for the exit slope is Q's sign just before the exit (exact).
+                d = seg.direction
+                assert rd.hull[2] == sign_beside(a.Q, seg.t_end.exact(), -d)
+                checked["slopes"] += 1
+            prev = seg
+    assert checked["same chart"] > 20 and checked["chart change"] > 0 and checked["slopes"] > 20, checked
