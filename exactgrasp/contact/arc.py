@@ -75,7 +75,7 @@ def rotated_inverse_numerator(v: Vec) -> Tuple[Poly, Poly]:
 M_POLY = [1, 0, 1]  # m(t) = 1 + t^2
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class ArcPolynomials:
     """All polynomials of the sigma0-contour in rectangle ``R_jk`` for one chart.
 
@@ -110,6 +110,13 @@ class ArcPolynomials:
     L2: Poly
     G: Tuple[Poly, Poly]
     x1_y: Any
+
+    def __init__(self, j: int, k: int, chart: int, D: Any, Dn: Any, N1: Poly, N2: Poly, H: Poly, Q: Poly,
+                 L1: Poly, L2: Poly, G: Tuple[Poly, Poly], x1_y: Any) -> None:
+        # The fields written into the instance dict: a frozen dataclass's generated __init__
+        # sets each of the thirteen through object.__setattr__ (one arc per rectangle crossed).
+        self.__dict__.update(j=j, k=k, chart=chart, D=D, Dn=Dn, N1=N1, N2=N2, H=H, Q=Q, L1=L1, L2=L2, G=G,
+                             x1_y=x1_y)
 
     def exit_polynomial(self, finger: int, value: int) -> Poly:
         """``N_i(t) - value * D m(t)``: zero where finger ``i`` reaches ``u = value``."""

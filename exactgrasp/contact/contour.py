@@ -46,7 +46,7 @@ from ..numbers.upoly import pmul, pscale, trim
 _MPQ = type(Rational(0))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class ContourPoint:
     """A point of the contour: both contacts ``(edge, u)`` and the part rotation ``(c, s)``.
 
@@ -59,6 +59,13 @@ class ContourPoint:
     f2: Tuple[int, Any]
     c: Any
     s: Any
+
+    def __init__(self, f1: Tuple[int, Any], f2: Tuple[int, Any], c: Any, s: Any) -> None:
+        # The fields written into the instance dict: a frozen dataclass's generated __init__
+        # sets each through object.__setattr__ (twice the cost; the walk makes several per
+        # rectangle crossed).
+        d = self.__dict__
+        d["f1"], d["f2"], d["c"], d["s"] = f1, f2, c, s
 
     def contact(self, i: int) -> Tuple[int, Any]:
         return self.f1 if i == 0 else self.f2
