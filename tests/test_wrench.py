@@ -72,3 +72,50 @@ def test_interval_filter_agrees_with_the_exact_solution():
             decided += 1
             assert solve_multipliers(cols, target) is None
     assert decided > 50
+
+
+def _dsign_det_reference(x, y, z):
+    """The certain sign of ``det [x y z]`` over double-ball columns, or ``None`` (the filter's rule,
+    one determinant at a time: midpoint determinant against ``perm(|M| + R) - perm(|M|)`` plus a
+    ``2^-48`` relative and a ``2^-1000`` absolute margin)."""
+    (x0, rx0), (x1, rx1), (x2, rx2) = x
+    (y0, ry0), (y1, ry1), (y2, ry2) = y
+    (z0, rz0), (z1, rz1), (z2, rz2) = z
+    det = x0 * (y1 * z2 - y2 * z1) - y0 * (x1 * z2 - x2 * z1) + z0 * (x1 * y2 - x2 * y1)
+
+    def perm(a, b, c):
+        return a[0] * (b[1] * c[2] + b[2] * c[1]) + b[0] * (a[1] * c[2] + a[2] * c[1]) + c[0] * (a[1] * b[2] + a[2] * b[1])
+
+    ab = [[abs(m) for m, _ in col] for col in (x, y, z)]
+    bb = [[abs(m) + r for m, r in col] for col in (x, y, z)]
+    p0, p1 = perm(*ab), perm(*bb)
+    err = (p1 - p0) + p1 * 2.0 ** -48 + 2.0 ** -1000
+    return 1 if det > err else (-1 if det < -err else None)
+
+
+def test_double_ball_filter_is_the_per_determinant_rule_and_sound():
+    # certainly_infeasible_doubles (the four determinants written out) decides exactly as the rule
+    # applied determinant by determinant, and only where the exact Cramer solution is infeasible.
+    import random
+
+    from exactgrasp.mechanics.wrench import certainly_infeasible_doubles, solve_multipliers
+    from exactgrasp.numbers import Rational as R
+    rnd = random.Random(5)
+    counts = {True: 0, False: 0}
+    for trial in range(3000):
+        exact = [tuple(R(rnd.randrange(-9, 10), rnd.randrange(1, 8)) for _ in range(3)) for _ in range(3)]
+        t_exact = (R(rnd.randrange(-9, 10), rnd.randrange(1, 8)), R(rnd.randrange(-9, 10), rnd.randrange(1, 8)), R(0))
+        # Balls around the exact entries: one ulp, or wide (some undecided determinants).
+        wide = trial % 3 == 0
+        ball = (lambda q: (float(q), abs(float(q)) * 2.0 ** -52 + (0.05 if wide else 0.0)))
+        cols = [tuple(ball(q) for q in col) for col in exact]
+        target = tuple(ball(q) for q in t_exact)
+        got = certainly_infeasible_doubles(cols, target)
+        sd = _dsign_det_reference(*cols)
+        want = sd is not None and any(_dsign_det_reference(*m) == -sd for m in
+                                      ((target, cols[1], cols[2]), (cols[0], target, cols[2]), (cols[0], cols[1], target)))
+        assert got == want
+        counts[got] += 1
+        if got:
+            assert solve_multipliers(exact, t_exact) is None
+    assert counts[True] > 300 and counts[False] > 300, counts
