@@ -84,7 +84,8 @@ def _dsign_det_reference(x, y, z):
     det = x0 * (y1 * z2 - y2 * z1) - y0 * (x1 * z2 - x2 * z1) + z0 * (x1 * y2 - x2 * y1)
 
     def perm(a, b, c):
-        return a[0] * (b[1] * c[2] + b[2] * c[1]) + b[0] * (a[1] * c[2] + a[2] * c[1]) + c[0] * (a[1] * b[2] + a[2] * b[1])
+        return (a[0] * (b[1] * c[2] + b[2] * c[1]) + b[0] * (a[1] * c[2] + a[2] * c[1])
+                + c[0] * (a[1] * b[2] + a[2] * b[1]))
 
     ab = [[abs(m) for m, _ in col] for col in (x, y, z)]
     bb = [[abs(m) + r for m, r in col] for col in (x, y, z)]
@@ -95,13 +96,14 @@ def _dsign_det_reference(x, y, z):
 
 def test_double_ball_filter_is_the_per_determinant_rule_and_sound():
     # certainly_infeasible_doubles (the four determinants written out) decides exactly as the rule
-    # applied determinant by determinant, and only where the exact Cramer solution is infeasible.
+    # applied determinant by determinant, and only where the exact Cramer solution is infeasible;
+    # certainly_feasible_doubles only where it is feasible.
     import random
 
-    from exactgrasp.mechanics.wrench import certainly_infeasible_doubles, solve_multipliers
+    from exactgrasp.mechanics.wrench import certainly_feasible_doubles, certainly_infeasible_doubles, solve_multipliers
     from exactgrasp.numbers import Rational as R
     rnd = random.Random(5)
-    counts = {True: 0, False: 0}
+    counts = {True: 0, False: 0, "feasible": 0}
     for trial in range(3000):
         exact = [tuple(R(rnd.randrange(-9, 10), rnd.randrange(1, 8)) for _ in range(3)) for _ in range(3)]
         t_exact = (R(rnd.randrange(-9, 10), rnd.randrange(1, 8)), R(rnd.randrange(-9, 10), rnd.randrange(1, 8)), R(0))
@@ -112,10 +114,18 @@ def test_double_ball_filter_is_the_per_determinant_rule_and_sound():
         target = tuple(ball(q) for q in t_exact)
         got = certainly_infeasible_doubles(cols, target)
         sd = _dsign_det_reference(*cols)
-        want = sd is not None and any(_dsign_det_reference(*m) == -sd for m in
-                                      ((target, cols[1], cols[2]), (cols[0], target, cols[2]), (cols[0], cols[1], target)))
+        swapped = ((target, cols[1], cols[2]), (cols[0], target, cols[2]), (cols[0], cols[1], target))
+        want = sd is not None and any(_dsign_det_reference(*m) == -sd for m in swapped)
         assert got == want
         counts[got] += 1
         if got:
             assert solve_multipliers(exact, t_exact) is None
-    assert counts[True] > 300 and counts[False] > 300, counts
+        # The opposite verdict: Cramer's solution certainly non-negative (it exists, exactly).
+        feasible = certainly_feasible_doubles(cols, target)
+        assert feasible == (sd is not None and all(_dsign_det_reference(*m) == sd for m in swapped))
+        if feasible:
+            assert not got
+            lam = solve_multipliers(exact, t_exact)
+            assert lam is not None and all(x > 0 for x in lam)
+            counts["feasible"] += 1
+    assert counts[True] > 300 and counts[False] > 300 and counts["feasible"] > 100, counts

@@ -36,7 +36,8 @@ from ..numbers.ball import (Ball, dball_hull, double_ball, no_root_between, quad
                             ratfun_ball_doubles, real_roots_between_doubles, the_one_meeting)
 from ..numbers.context import active_stats
 from ..numbers.field import current
-from ..mechanics.wrench import certainly_infeasible, certainly_infeasible_doubles, contact_wrench, solve_multipliers
+from ..mechanics.wrench import (certainly_feasible_doubles, certainly_infeasible, certainly_infeasible_doubles,
+                                contact_wrench, solve_multipliers)
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
 from ..mechanics.kinds import Role, StanceKind
 from ..numbers.kernel import (OrderKey, compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign,
@@ -461,7 +462,8 @@ class ContourTracer:
     # -- equilibrium at a point with a vertex contact --------------------------------
     def vertex_equilibrium(self, pt: ContourPoint) -> Optional[List[Any]]:
         """Feasible multipliers for the point's contacts (vertex cones), or ``None``."""
-        if type(pt.c) is Ball and self._doubles_infeasible(pt):
+        verdict = self._doubles_verdict(pt) if type(pt.c) is Ball else None
+        if verdict is True:
             return None
         cols = []
         for P, (e, u) in ((self.P, pt.f1), (self.P2, pt.f2)):
@@ -474,13 +476,16 @@ class ContourTracer:
                 cols.append(contact_wrench(P.point(e, u), P.inward_normal(e), self.b))
         zero = 0 * pt.c
         target = (pt.s, pt.c, zero)
-        # Most vertex crossings cannot balance gravity; on balls the enclosures usually show it.
-        if type(pt.c) is Ball and certainly_infeasible(cols, target):
+        # Most vertex crossings cannot balance gravity; on balls the enclosures usually show it
+        # (not asked when the double balls have shown the opposite).
+        if verdict is None and type(pt.c) is Ball and certainly_infeasible(cols, target):
             return None
         return solve_multipliers(cols, target)
 
-    def _doubles_infeasible(self, pt: ContourPoint) -> bool:
-        """:meth:`vertex_equilibrium`'s infeasibility filter in double balls (no ball is built).
+    def _doubles_verdict(self, pt: ContourPoint) -> Optional[bool]:
+        """:meth:`vertex_equilibrium`'s filter in double balls (no ball is built): ``True`` -- no
+        compressive multipliers balance gravity; ``False`` -- Cramer's solution is certainly
+        non-negative; ``None`` -- not decided here.
 
         A vertex contact's two columns and an edge contact's ``(n, A + u B)`` (``A, B`` the
         exact moments of the edge's start and direction) are exact rationals up to ``u``; a
@@ -491,21 +496,24 @@ class ContourTracer:
             if at0 or _is_value(u, 1):
                 got = self._dvertex_cols(f, e if at0 else e + 1)
                 if got is None:
-                    return False
+                    return None
                 cols.extend(got)
             else:
                 ub = double_ball(u)
                 got = self._dedge_col(f, e)
                 if ub is None or got is None:
-                    return False
+                    return None
                 nx, ny, A, B = got
                 cols.append((nx, ny, dadd(A, dmul(ub, B))))
         if len(cols) != 3:
-            return False
+            return None
         s, c = double_ball(pt.s), double_ball(pt.c)
         if s is None or c is None:
-            return False
-        return certainly_infeasible_doubles(cols, (s, c, (0.0, 0.0)))
+            return None
+        target = (s, c, (0.0, 0.0))
+        if certainly_infeasible_doubles(cols, target):
+            return True
+        return False if certainly_feasible_doubles(cols, target) else None
 
     def _dvertex_cols(self, f: int, v: int):
         P = self.P if f == 0 else self.P2

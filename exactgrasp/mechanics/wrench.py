@@ -262,6 +262,46 @@ def certainly_infeasible_doubles(cols, target) -> bool:
 _E48, _E1000 = 2.0 ** -48, 2.0 ** -1000
 
 
+def certainly_feasible_doubles(cols, target) -> bool:
+    """Whether double balls (as in :func:`certainly_infeasible_doubles`) prove that three wrench
+    columns have a non-negative solution: Cramer's determinant and all three numerators of one
+    certain sign.  Then :func:`certainly_infeasible` cannot say otherwise (its enclosures hold the
+    same exact numbers) and :func:`solve_multipliers`'s Cramer branch finds the solution.
+
+    Examples
+    --------
+    >>> e = lambda x: (float(x), 0.0)
+    >>> cols = [(e(1), e(0), e(0)), (e(0), e(1), e(0)), (e(0), e(0), e(1))]
+    >>> certainly_feasible_doubles(cols, (e(1), e(1), e(1))), certainly_feasible_doubles(cols, (e(1), e(1), e(0)))
+    (True, False)
+    """
+    sd = _dsign_det(cols[0], cols[1], cols[2])
+    if sd is None:
+        return False
+    a, b, c = cols
+    return all(_dsign_det(*m) == sd for m in ((target, b, c), (a, target, c), (a, b, target)))
+
+
+def _dsign_det(x, y, z) -> Optional[int]:
+    """The certain sign of ``det [x y z]`` over double-ball columns, or ``None``."""
+    (x0, rx0), (x1, rx1), (x2, rx2) = x
+    (y0, ry0), (y1, ry1), (y2, ry2) = y
+    (z0, rz0), (z1, rz1), (z2, rz2) = z
+    det = x0 * (y1 * z2 - y2 * z1) - y0 * (x1 * z2 - x2 * z1) + z0 * (x1 * y2 - x2 * y1)
+    ax0, ax1, ax2, ay0, ay1, ay2, az0, az1, az2 = (abs(x0), abs(x1), abs(x2), abs(y0), abs(y1), abs(y2),
+                                                    abs(z0), abs(z1), abs(z2))
+    p0 = ax0 * (ay1 * az2 + ay2 * az1) + ay0 * (ax1 * az2 + ax2 * az1) + az0 * (ax1 * ay2 + ax2 * ay1)
+    bx0, bx1, bx2, by0, by1, by2, bz0, bz1, bz2 = (ax0 + rx0, ax1 + rx1, ax2 + rx2, ay0 + ry0, ay1 + ry1,
+                                                    ay2 + ry2, az0 + rz0, az1 + rz1, az2 + rz2)
+    p1 = bx0 * (by1 * bz2 + by2 * bz1) + by0 * (bx1 * bz2 + bx2 * bz1) + bz0 * (bx1 * by2 + bx2 * by1)
+    err = (p1 - p0) + p1 * 2.0 ** -48 + 2.0 ** -1000
+    if det > err:
+        return 1
+    if det < -err:
+        return -1
+    return None
+
+
 def net_wrench(cols: Sequence[Wrench], multipliers: Sequence[Any], target: Wrench) -> Wrench:
     """``sum lambda_i cols[i] - target``: zero exactly at an equilibrium."""
     return tuple(sum((l * c[r] for l, c in zip(multipliers, cols)), 0 * target[r]) - target[r]
