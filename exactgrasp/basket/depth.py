@@ -35,6 +35,7 @@ Choices the paper leaves open, all made so a depth is never over-stated:
 """
 from __future__ import annotations
 
+import gc
 import heapq
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -56,7 +57,7 @@ from ..numbers.kernel import OrderKey, compare, quadratic_roots, sqrt, to_algebr
 from ..numbers.upoly import pscale, psub
 from ..statics.grasp import GraspStatus, grasp_status
 from .escape import certify_exit
-from .single import SingleStance, single_finger_stances
+from .single import SingleStance, single_finger_stances, stance_geometry
 
 
 class CandidateSource(StrEnum):
@@ -397,8 +398,11 @@ class _EscapeSearch:
         b = problem.center_of_mass
         x1, x2 = problem.finger_points
         # Finger i alone on its own polygon; the other finger must be clear of the other one.
+        # Both fingers on one polygon: the stances' geometry (which features, where, how far the
+        # centre of mass rises) does not depend on the finger, only their heights and poses do.
+        shared = stance_geometry(P1, b) if P1 is P2 else None
         self.singles = [(i, st) for i, (Pi, Po, xi, xo) in enumerate(((P1, P2, x1, x2), (P2, P1, x2, x1)))
-                        for st in single_finger_stances(Pi, b, xi, xo, i, Po)]
+                        for st in single_finger_stances(Pi, b, xi, xo, i, Po, shared)]
         self.heap: List[_Queued] = []
         self.tick = count()
         self.visited: List[Optional[ContourPoint]] = [None]
@@ -598,6 +602,21 @@ def depth(problem: Problem) -> DepthResult:
     >>> r.basket, r.depth.to_decimal(10)
     (True, '0.4142135624')
     """
+    # The walk allocates tens of thousands of small objects per call (balls, contour points,
+    # segments, the rectangles' coefficient lists), nearly all alive until it returns, and makes
+    # no reference cycles that must be freed during it: the cyclic collector would only traverse
+    # them again and again (5-8 % of a 128-edge convex walk).  Paused for the call, restored after.
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        return _depth(problem)
+    finally:
+        if was:
+            gc.enable()
+
+
+def _depth(problem: Problem) -> DepthResult:
+    """:func:`depth` with the cyclic collector paused."""
     status = grasp_status(problem)
     if not status.basket:
         return DepthResult(False, status.reason, status)

@@ -75,7 +75,7 @@ def rotated_inverse_numerator(v: Vec) -> Tuple[Poly, Poly]:
 M_POLY = [1, 0, 1]  # m(t) = 1 + t^2
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class ArcPolynomials:
     """All polynomials of the sigma0-contour in rectangle ``R_jk`` for one chart.
 
@@ -111,6 +111,13 @@ class ArcPolynomials:
     G: Tuple[Poly, Poly]
     x1_y: Any
 
+    def __init__(self, j: int, k: int, chart: int, D: Any, Dn: Any, N1: Poly, N2: Poly, H: Poly, Q: Poly,
+                 L1: Poly, L2: Poly, G: Tuple[Poly, Poly], x1_y: Any) -> None:
+        # The fields written into the instance dict: a frozen dataclass's generated __init__
+        # sets each of the thirteen through object.__setattr__ (one arc per rectangle crossed).
+        self.__dict__.update(j=j, k=k, chart=chart, D=D, Dn=Dn, N1=N1, N2=N2, H=H, Q=Q, L1=L1, L2=L2, G=G,
+                             x1_y=x1_y)
+
     def exit_polynomial(self, finger: int, value: int) -> Poly:
         """``N_i(t) - value * D m(t)``: zero where finger ``i`` reaches ``u = value``."""
         n = self.N1 if finger == 0 else self.N2
@@ -144,7 +151,10 @@ def arc_polynomials(P_j: Vec, V_j: Vec, P_k: Vec, V_k: Vec, w: Vec, com: Vec, x1
     >>> a.D, a.N1, a.N2
     (mpq(1,1), [mpq(1,1), mpq(-2,1), mpq(-1,1)], [mpq(0,1), mpq(-2,1), mpq(2,1)])
     """
-    if all(type(x) is _MPQ for x in (*P_j, *V_j, *P_k, *V_k, *w, *com)):
+    q = _MPQ  # the rational builder's test, unrolled: it runs once per rectangle crossed
+    if (type(P_j[0]) is q and type(P_j[1]) is q and type(V_j[0]) is q and type(V_j[1]) is q
+            and type(P_k[0]) is q and type(P_k[1]) is q and type(V_k[0]) is q and type(V_k[1]) is q
+            and type(w[0]) is q and type(w[1]) is q and type(com[0]) is q and type(com[1]) is q):
         return _rational_arc(P_j, V_j, P_k, V_k, w, com, x1_y, chart, j, k)
     wq = quarter_inverse_apply(chart, w)
     eq = quarter_inverse_apply(chart, (0 * w[0], 0 * w[0] + 1))

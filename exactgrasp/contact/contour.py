@@ -36,7 +36,8 @@ from ..numbers.ball import (Ball, dball_hull, double_ball, no_root_between, quad
                             ratfun_ball_doubles, real_roots_between_doubles, the_one_meeting)
 from ..numbers.context import active_stats
 from ..numbers.field import current
-from ..mechanics.wrench import certainly_infeasible, certainly_infeasible_doubles, contact_wrench, solve_multipliers
+from ..mechanics.wrench import (certainly_feasible_doubles, certainly_infeasible, certainly_infeasible_doubles,
+                                contact_wrench, solve_multipliers)
 from .arc import M_POLY, QUARTER, ArcPolynomials, arc_polynomials, quarter_inverse_apply
 from ..mechanics.kinds import Role, StanceKind
 from ..numbers.kernel import (OrderKey, compare, equal, poly_sign_at, quadratic_roots, ratfun_at, real_roots, sign,
@@ -46,7 +47,7 @@ from ..numbers.upoly import pmul, pscale, trim
 _MPQ = type(Rational(0))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class ContourPoint:
     """A point of the contour: both contacts ``(edge, u)`` and the part rotation ``(c, s)``.
 
@@ -59,6 +60,13 @@ class ContourPoint:
     f2: Tuple[int, Any]
     c: Any
     s: Any
+
+    def __init__(self, f1: Tuple[int, Any], f2: Tuple[int, Any], c: Any, s: Any) -> None:
+        # The fields written into the instance dict: a frozen dataclass's generated __init__
+        # sets each through object.__setattr__ (twice the cost; the walk makes several per
+        # rectangle crossed).
+        d = self.__dict__
+        d["f1"], d["f2"], d["c"], d["s"] = f1, f2, c, s
 
     def contact(self, i: int) -> Tuple[int, Any]:
         return self.f1 if i == 0 else self.f2
@@ -145,6 +153,15 @@ def _t_from_rotation(chart: int, c: Any, s: Any) -> Any:
 _D_ONE = (1.0, 0.0)
 
 
+def _same_value(x: Ball) -> Ball:
+    """``x`` again as a fresh ball (``x + 0``: the same enclosure and exact value) without its root
+    data: ``x.root`` says that ``x`` is a root of *its* exit polynomial, which the next arc's filters
+    would read as a possible exact zero of theirs."""
+    y = x + 0
+    y.d = x.d
+    return y
+
+
 def _quarter_dballs(q: int, x, y):
     """:func:`~exactgrasp.contact.arc.quarter_inverse_apply` on double balls (negation is exact)."""
     if q == 1:
@@ -184,12 +201,14 @@ class ContourTracer:
         self.max_segments = 8 * polygon.n * self.P2.n + 32
         self._dcols: Dict[Tuple[int, int, str], Any] = {}  # double-ball wrench columns (filters)
         self._drects: Dict[Tuple[int, int], _RectDoubles] = {}  # double balls of the arcs (filters)
+        self._exit_memo: Optional[Tuple[ContourPoint, int, Ball]] = None  # the walk's last arc exit
 
     def __getstate__(self):
         # The per-rectangle double balls are a filter cache, rebuilt on demand: results that
         # carry the tracer (DepthResult.tracer) travel without them.
         state = dict(self.__dict__)
         state["_drects"] = {}
+        state["_exit_memo"] = None
         return state
 
     def polygon_of(self, finger: int) -> Polygon:
@@ -329,7 +348,13 @@ class ContourTracer:
         a = self.arc(j, k)
         t = None if ts is None else ts.get(a.chart)
         if t is None:
-            t = _t_from_rotation(a.chart, pt.c, pt.s)
+            memo = self._exit_memo
+            if memo is not None and memo[0] is pt and memo[1] == a.chart:
+                # The walk's exit point, in the chart of the arc it leaves: the same rotation has
+                # the same parameter there (theta = q pi/2 + phi), no ball arithmetic needed.
+                t = _same_value(memo[2])
+            else:
+                t = _t_from_rotation(a.chart, pt.c, pt.s)
             if ts is not None:
                 ts[a.chart] = t
         rd = self.doubles(a) if type(t) is Ball else None
@@ -424,6 +449,11 @@ class ContourTracer:
         """Sign of d(height)/d(travel) just before arriving at ``t`` in direction ``d``."""
         if type(t) is Ball:
             rd = self.doubles(a)
+            hull = rd.hull
+            if hull is not None and (hull[0] is t or hull[1] is t):
+                # The arc's stationary-point search certified Q != 0 over the hull of its entry
+                # and exit, of this sign: the height is monotone up to its end.
+                return d * rd.sD * hull[2]
             s = rd.q_sign(t)
             if s is not None:
                 return d * rd.sD * s
@@ -432,7 +462,8 @@ class ContourTracer:
     # -- equilibrium at a point with a vertex contact --------------------------------
     def vertex_equilibrium(self, pt: ContourPoint) -> Optional[List[Any]]:
         """Feasible multipliers for the point's contacts (vertex cones), or ``None``."""
-        if type(pt.c) is Ball and self._doubles_infeasible(pt):
+        verdict = self._doubles_verdict(pt) if type(pt.c) is Ball else None
+        if verdict is True:
             return None
         cols = []
         for P, (e, u) in ((self.P, pt.f1), (self.P2, pt.f2)):
@@ -445,13 +476,16 @@ class ContourTracer:
                 cols.append(contact_wrench(P.point(e, u), P.inward_normal(e), self.b))
         zero = 0 * pt.c
         target = (pt.s, pt.c, zero)
-        # Most vertex crossings cannot balance gravity; on balls the enclosures usually show it.
-        if type(pt.c) is Ball and certainly_infeasible(cols, target):
+        # Most vertex crossings cannot balance gravity; on balls the enclosures usually show it
+        # (not asked when the double balls have shown the opposite).
+        if verdict is None and type(pt.c) is Ball and certainly_infeasible(cols, target):
             return None
         return solve_multipliers(cols, target)
 
-    def _doubles_infeasible(self, pt: ContourPoint) -> bool:
-        """:meth:`vertex_equilibrium`'s infeasibility filter in double balls (no ball is built).
+    def _doubles_verdict(self, pt: ContourPoint) -> Optional[bool]:
+        """:meth:`vertex_equilibrium`'s filter in double balls (no ball is built): ``True`` -- no
+        compressive multipliers balance gravity; ``False`` -- Cramer's solution is certainly
+        non-negative; ``None`` -- not decided here.
 
         A vertex contact's two columns and an edge contact's ``(n, A + u B)`` (``A, B`` the
         exact moments of the edge's start and direction) are exact rationals up to ``u``; a
@@ -462,34 +496,43 @@ class ContourTracer:
             if at0 or _is_value(u, 1):
                 got = self._dvertex_cols(f, e if at0 else e + 1)
                 if got is None:
-                    return False
+                    return None
                 cols.extend(got)
             else:
                 ub = double_ball(u)
                 got = self._dedge_col(f, e)
                 if ub is None or got is None:
-                    return False
+                    return None
                 nx, ny, A, B = got
                 cols.append((nx, ny, dadd(A, dmul(ub, B))))
         if len(cols) != 3:
-            return False
+            return None
         s, c = double_ball(pt.s), double_ball(pt.c)
         if s is None or c is None:
-            return False
-        return certainly_infeasible_doubles(cols, (s, c, (0.0, 0.0)))
+            return None
+        target = (s, c, (0.0, 0.0))
+        if certainly_infeasible_doubles(cols, target):
+            return True
+        return False if certainly_feasible_doubles(cols, target) else None
 
     def _dvertex_cols(self, f: int, v: int):
-        key = (f, v % self.polygon_of(f).n, "v")
+        P = self.P if f == 0 else self.P2
+        key = (f, v % P.n, "v")
         got = self._dcols.get(key, False)
         if got is False:
-            P = self.polygon_of(f)
-            V = P.vertex(v)
+            # contact_wrench(V, n, b)'s moment cross(V - b, n) for both normals, V - b formed once
+            # (a vertex is new at nearly every crossing of a long walk).
+            V, b = P.vertex(v), self.b
+            rx, ry = V[0] - b[0], V[1] - b[1]
             got = []
             for e in (v - 1, v):
                 nrm = P.inward_normal(e)
                 dn = self._dnormal(f, e, nrm)
-                w = dq(contact_wrench(V, nrm, self.b)[2])  # the moment; the force is the normal
-                got = None if dn is None or w is None or got is None else got + [(dn[0], dn[1], w)]
+                w = dq(rx * nrm[1] - ry * nrm[0])  # the moment; the force is the normal
+                if dn is None or w is None:
+                    got = None
+                    break
+                got.append((dn[0], dn[1], w))
             self._dcols[key] = got
         return got
 
@@ -586,6 +629,7 @@ class ContourTracer:
                     yield ("segment", Segment(j, k, "arc", d, p_prev, origin, a.chart, t_prev, t_stop))
                     return
                 exit_pt = self.point_on_arc(a, t_exit, leaving)
+                self._exit_memo = (exit_pt, a.chart, t_exit) if type(t_exit) is Ball else None
                 yield ("segment", Segment(j, k, "arc", d, p_prev, exit_pt, a.chart, t_prev, t_exit))
                 prev_end_slope = self.slope_before(a, t_exit, d)
             if origin_interior is None and self._same_point(exit_pt, origin):
@@ -808,7 +852,7 @@ class _RectDoubles:
     and their double balls.
     """
 
-    __slots__ = ("a", "ok", "sD", "Qt", "dQ", "quads", "points", "lead", "_exits")
+    __slots__ = ("a", "ok", "sD", "Qt", "dQ", "quads", "points", "lead", "_exits", "hull")
 
     def __init__(self, a: ArcPolynomials) -> None:
         self.a = a
@@ -832,6 +876,7 @@ class _RectDoubles:
         self.quads = quads
         self.lead = None  # the last certified leaving_sign: (t, finger, value, sign)
         self._exits = False
+        self.hull = None  # the last no_root_on_hull that decided: (lo, hi, sign of Q over their hull)
 
     def leaving_sign(self, i: int, val: int, t: Ball) -> Optional[int]:
         """The sign of the derivative of the exit quadratic ``N_i - val D m`` at the ball ``t``
@@ -899,6 +944,7 @@ class _RectDoubles:
         pm, pr = dpoly(dQ[0], m, r)
         if pm > pr or pm < -pr:
             active_stats().certified += 1
+            self.hull = (lo, hi, 1 if pm > 0 else -1)
             return True
         return False
 
