@@ -568,7 +568,8 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
            if prove and runner.pool is not None and len(res.grasps) > 1 else
            f"proved in ranking order on a shared {res.proof_seconds:.3g} s budget")
     proofs = (f"{how} ({proved} of {len(res.grasps)} proved, the others reported by their certified "
-              "bounds)") if prove else "not proved (the contour search's value, its certified escape route as an upper bound)"
+              "bounds)") if prove else \
+        "not proved (the contour search's value, its certified escape route as an upper bound)"
     res.search = (f"{len(res.candidates)} exact rational candidates on {res.pieces} basket pieces"
                   f"{f' at {nrot} rational rotations' if nrot > 1 else ''}: each piece's two ends; on the "
                   f"{res.refined} pieces best so far a grid of {res.samples} intervals, then breakpoints of the "
