@@ -104,7 +104,8 @@ def test_vertex_vertex_basket_with_isolated_contour_uses_the_corner_saddles():
 
 def test_no_route_found_falls_back_to_the_first_puncture():
     """Every contour barrier leads back into visited baskets and no single-finger exit is swept:
-    the depth reported is Theorem 1's first puncture, a lower bound, never 'unbounded'."""
+    the depth reported is Theorem 1's first puncture (the paper's value, said not to be a certified
+    bound: proofs/escape_critical_values.md section 6), never 'unbounded'."""
     r = depth(load_scene(LOOP))
     assert r.depth is not None and compare(r.depth, r.first_puncture) == 0
-    assert any("lower bound" in n for n in r.notes)
+    assert any("first puncture (the paper's value, not a certified bound)" in n for n in r.notes)
