@@ -624,3 +624,60 @@ def test_a_finger_in_the_reflex_corner_of_a_hook_is_certified_within_the_box_bud
         assert not (rep.ok and rep.verdict == "verified")
     except Exception as exc:  # refused as malformed
         assert "lam" in str(exc) or exc.__class__.__name__ == "InvalidCertificateError"
+
+
+def _fake_tests(monkeypatch, cost):
+    """Replace the search's two tests by fakes that never hold (a chain's cheapest way costing
+    ``cost(k)`` at its ``k``-th attempt) and run the search for 12 of them."""
+    from exactgrasp.basket import proved_dropoff as PD
+
+    calls = []
+
+    def chain(self, start, level, within, rounds=40, goal=None, guide=None):
+        if goal is None:
+            self.way_cost = min(self.way_cost, cost(sum(1 for c in calls if c == "chain")))
+            calls.append("chain")
+        return None
+
+    def seal(self, level, rounds=200, paths=16):
+        calls.append("seal")
+        return None
+
+    monkeypatch.setattr(PD._Search, "chain", chain)
+    monkeypatch.setattr(PD._Search, "seal", seal)
+    r = _proof(REFLEX_CORNER, stop=lambda: len(calls) >= 12, budget_seconds=60)
+    assert r.budget == "stopped" and len(r.steps) == 12, r.steps
+    return [k for k, _, _ in r.steps]
+
+
+def test_a_chain_that_makes_no_progress_yields_its_turn_to_the_seal(monkeypatch):
+    # proofs/passage.md section 8, "Progress": of a chain and a seal in neighbouring gaps one can
+    # never succeed; a chain whose cheapest way got no cheaper in an attempt counts that attempt
+    # twice, so the seal beside it runs twice as often (the old rule alternated them strictly).
+    kinds = _fake_tests(monkeypatch, lambda k: 100.0)
+    # (The first two attempts are the evidence: the second made no progress.)
+    assert kinds == ["chain", "seal", "chain"] + ["seal", "seal", "chain"] * 3, kinds
+    # A chain whose way keeps getting cheaper keeps its turns: strict alternation.
+    monkeypatch.undo()
+    kinds = _fake_tests(monkeypatch, lambda k: 100.0 / 2 ** k)
+    assert kinds == ["chain", "seal"] * 6, kinds
+    # Stalled, then making progress again: the turns yielded are not won back (no two chains in
+    # a row once the way gets cheaper).
+    monkeypatch.undo()
+    kinds = _fake_tests(monkeypatch, lambda k: 100.0 if k < 3 else 100.0 / 2 ** k)
+    assert kinds == ["chain", "seal", "chain", "seal", "seal", "chain", "seal", "seal", "chain", "seal", "chain",
+                     "seal"], kinds
+
+
+def test_a_chain_records_the_cost_of_its_cheapest_way():
+    # The evidence of progress the order reads (floats: it orders the tests, proves nothing).
+    import math
+
+    from exactgrasp.basket.boxes import FREE
+
+    tree, s = _reflex_search()
+    live = tree.leaves()
+    start = int(live[(tree.cls[live] == FREE) & tree.upper_side[live] & ~tree.lower_target[live]][0])
+    assert s.way_cost == math.inf
+    s.chain(start, Rational(5, 2), 2.0, rounds=2)
+    assert 0 < s.way_cost < math.inf

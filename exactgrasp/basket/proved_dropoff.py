@@ -73,6 +73,9 @@ CHAIN_ROUNDS = 40
 SLICE = 1 / 20
 #: Rounds of a chain's ``a``-th attempt: ``a * CHAIN_SHARE`` (the time share usually binds first).
 CHAIN_SHARE = 24
+#: A chain attempt made progress when its cheapest way's cost fell below ``STALL`` times the
+#: lowest cost of the chain's earlier attempts (``proofs/passage.md`` section 8, "Progress").
+STALL = 0.9
 
 
 class FirstGuess(StrEnum):
@@ -458,6 +461,9 @@ class _Search:
 
     #: The end of the current test's share of time (``None``: the whole budget).
     slice_end: Optional[float] = None
+
+    #: The least cost of a cheapest way to a Passed leaf met by :meth:`chain` since it was reset.
+    way_cost: float = math.inf
 
     def out_of_slice(self) -> bool:
         """The budget is spent, or the current test's share of it."""
@@ -976,6 +982,8 @@ class _Search:
                     break
             if path is None:
                 return None
+            if goal is None:
+                self.way_cost = min(self.way_cost, float(dist[path[-1]]))
             bad = [i for i in path if self._needs(i, lv, False)]
             if not bad:
                 if all(good[i] for i in path):
@@ -1197,6 +1205,8 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     found: Optional[Tuple[int, List[int]]] = None  # (lift leaf, chain) at chain_at[hi_idx]
     leaked: Dict[int, bool] = {}
     shut: Dict[int, bool] = {}  # gaps whose chain can no longer be found (``_Search.chain_open``)
+    best_cost: Dict[int, float] = {}  # per gap: the cheapest way any failed chain attempt met
+    idle: Dict[int, int] = {}  # per gap: the chain's failed attempts without progress
     walk = 1  # how many gaps below the best chain the next chain is sought
     chain_dead = q1 is None
     # Where to look first.  A convex part passes at max(sigma0, its minimum width) under the
@@ -1296,12 +1306,19 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
             return False
         a = tries[("chain", i)] = tries.get(("chain", i), 0) + 1
         s.slice_end = time.monotonic() + SLICE * budget_seconds * a
+        s.way_cost = math.inf
         try:
             ch = build_chain(i, start, (40 if leaked.get(i) else CHAIN_SHARE) * a, a)
         finally:
             s.slice_end = None
         res.steps.append(("chain", i, ch is not None))
         if ch is None:
+            # Progress: the attempt's cheapest way cheaper than any earlier attempt's (an
+            # attempt spent on a waypoint's leg, with no way to a Passed leaf, says nothing).
+            b = best_cost.get(i, math.inf)
+            if s.way_cost < math.inf:
+                idle[i] = idle.get(i, 0) + (s.way_cost >= STALL * b)
+                best_cost[i] = min(b, s.way_cost)
             if not s.over_budget() and not s.chain_open(start, chain_at[i], within[i]):
                 shut[i] = True
             return False
@@ -1383,7 +1400,9 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
         # guess whose chain just held: the guess is then most likely the answer.
         # A seal in the chain's own gap (is the answer above the guess?) waits for a second
         # failed chain: from the voxel guess the chain held at its second try far more often.
-        nc, ns = tries.get(("chain", cg), 0), tries.get(("seal", sg), 0)
+        # A chain attempt that made no progress counts twice: the chain yields a turn to the
+        # seal beside it, for good (a later attempt that makes progress wins no turn back).
+        nc, ns = tries.get(("chain", cg), 0) + idle.get(cg, 0), tries.get(("seal", sg), 0)
         lag = 1 if sg == cg and first is not None and hi_idx is None else 0
         seal_first = can_seal and (not can_chain or ns < nc - lag or
                                    (ns == nc == 0 and first is not None and hi_idx == first and sg == first - 1))
