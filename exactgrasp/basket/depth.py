@@ -35,7 +35,6 @@ Choices the paper leaves open, all made so a depth is never over-stated:
 """
 from __future__ import annotations
 
-import gc
 import heapq
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -56,6 +55,7 @@ from ..numbers.field import current
 from ..numbers.kernel import OrderKey, compare, quadratic_roots, sqrt, to_algebraic
 from ..numbers.upoly import pscale, psub
 from ..statics.grasp import GraspStatus, grasp_status
+from ._gc import collector_paused
 from .escape import certify_exit
 from .single import SingleStance, single_finger_stances, stance_geometry
 
@@ -602,17 +602,11 @@ def depth(problem: Problem) -> DepthResult:
     >>> r.basket, r.depth.to_decimal(10)
     (True, '0.4142135624')
     """
-    # The walk allocates tens of thousands of small objects per call (balls, contour points,
-    # segments, the rectangles' coefficient lists), nearly all alive until it returns, and makes
-    # no reference cycles that must be freed during it: the cyclic collector would only traverse
-    # them again and again (5-8 % of a 128-edge convex walk).  Paused for the call, restored after.
-    was = gc.isenabled()
-    gc.disable()
-    try:
+    # Tens of thousands of small objects per call (balls, contour points, segments, the
+    # rectangles' coefficient lists), nearly all alive until it returns: 5-8 % of a 128-edge
+    # convex walk went to the cyclic collector.
+    with collector_paused():
         return _depth(problem)
-    finally:
-        if was:
-            gc.enable()
 
 
 def _depth(problem: Problem) -> DepthResult:

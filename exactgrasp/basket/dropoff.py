@@ -46,7 +46,6 @@ treated as regular points.
 """
 from __future__ import annotations
 
-import gc
 import heapq
 from dataclasses import dataclass, field
 from itertools import count
@@ -60,6 +59,7 @@ from ..mechanics.kinds import StanceKind
 from ..numbers import Algebraic, Rational
 from ..numbers.kernel import compare, equal, sign, sqrt
 from ..statics.grasp import GraspStatus, grasp_status
+from ._gc import collector_paused
 from .sigma_space import _PATTERNS, ContactSpaceSigma
 
 PieceId = Tuple[int, int, int]  # (j, k, index of the piece in rectangle (j, k))
@@ -465,17 +465,10 @@ def drop_off(problem: Problem) -> DropOffResult:
     >>> r.sigma1.to_decimal(8), str(r.saddles[0].kind)
     ('2.8284271', 'edge-edge')
     """
-    # The flood allocates millions of small tuples that all stay alive until it ends (piece
-    # ids, merge lists, heap entries) and are freed by reference counting when it returns:
-    # the cyclic collector would only traverse them again and again (a third of the time at
-    # 256 edges).  It is paused for the call and restored after, whatever happens.
-    was = gc.isenabled()
-    gc.disable()
-    try:
+    # Millions of small tuples that all stay alive until the flood ends (piece ids, merge
+    # lists, heap entries): a third of the time at 256 edges went to the cyclic collector.
+    with collector_paused():
         return _drop_off(problem)
-    finally:
-        if was:
-            gc.enable()
 
 
 def _drop_off(problem: Problem) -> DropOffResult:
