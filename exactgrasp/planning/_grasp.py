@@ -216,6 +216,13 @@ def _scene_mapping(scene_mapping: Optional[dict], stance) -> Optional[dict]:
     return m
 
 
+def proof_share(left: float, k: int, n: int) -> float:
+    """The time the ``k``-th of ``n`` proofs run one after another may take of the ``left`` seconds:
+    half of it, the last all of it -- proofs of neighbouring grasps differ by tens of times, so
+    one hard proof does not take the time of every grasp ranked below it."""
+    return left if k == n - 1 else left / 2
+
+
 def _fast_bounds(r) -> Tuple[Any, Any]:
     """``(value, upper)`` of a fast depth result: the contour search's value (not a certified bound)
     and, when it found a certified escape route, that route's height (an upper bound), else ``None``."""

@@ -20,7 +20,7 @@ from ..basket import proved as _proved
 from ..errors import PlanningError
 from ..geometry.vector import norm2, sub
 from ..numbers import Rational, parse_rational
-from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, short
+from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, proof_share, short
 from ._segments import Segment, _is_rational, _rat, basket_segments, rational_inside, substitution_check
 
 __all__ = ["place", "PlaceResult", "OpeningPiece", "parse_opening", "between"]
@@ -156,8 +156,8 @@ def _contacts(problem, seg: Segment, t: Any):
 def _prove_in_box(problem, stances, gs: List[PlannedGrasp], deadline: float, seconds: float,
                   budget_seconds: float, kw: dict, progress) -> int:
     """Prove the evaluated grasps ``gs`` (in place) deepest first until ``deadline``
-    (``time.monotonic()``): each proof gets at most ``budget_seconds`` and half of what is left,
-    the last all of it, so one hard proof does not take the time of every grasp below it.
+    (``time.monotonic()``): each proof gets at most ``budget_seconds`` and :func:`proof_share` of
+    what is left.
     Returns how many grasps the box left no time for."""
     unreached = 0
     order = sorted(range(len(gs)), key=functools.cmp_to_key(lambda i, j: _deeper_first(gs[i], gs[j])))
@@ -169,7 +169,7 @@ def _prove_in_box(problem, stances, gs: List[PlannedGrasp], deadline: float, sec
             gs[i].notes.append(f"not proved: the call's time box ({seconds:g} s) was spent on the grasps ranked "
                                f"above; {gs[i].proved_sides}")
         else:
-            share = min(budget_seconds, left if k == len(order) - 1 else left / 2)
+            share = min(budget_seconds, proof_share(left, k, len(order)))
             known = (gs[i].sigma1, gs[i].margin) if kw["dropoff"] else None
             gs[i] = evaluate(problem, seg, t, prove=True, budget_seconds=share, eval_t=eval_t, check=chk,
                              known_dropoff=known, **kw)

@@ -41,7 +41,7 @@ from ..basket import proved as _proved
 from ..errors import ExactGraspError, PlanningError
 from ..numbers import Rational, parse_rational
 from ..numbers.kernel import compare
-from ._grasp import DepthStatus, PlannedGrasp, _fast_bounds, evaluate, part_problem, short
+from ._grasp import DepthStatus, PlannedGrasp, _fast_bounds, evaluate, part_problem, proof_share, short
 from ._segments import (Segment, basket_segments, rational_inside, rational_rotations, rotated_mapping,
                         stance_problem)
 from .place import opening_pieces, parse_opening
@@ -544,10 +544,7 @@ def _choose(res, poses, runner, top, M, mode, prove, budget_seconds, max_boxes, 
     for i, (c, pose, seg) in enumerate(chosen):
         left = deadline - time.monotonic()
         run_proof = prove and left > 0
-        # At most half of what is left, the last grasp all of it: one hard proof (proofs of
-        # neighbouring grasps differ by tens of times) does not take the budget of every grasp
-        # ranked below it.
-        share = left if i == len(chosen) - 1 else left / 2
+        share = proof_share(left, i, len(chosen))
         g = evaluate(pose.problem, seg, c.t, rotation=pose.rotation, mode=mode, prove=run_proof, dropoff=True,
                      budget_seconds=max(share, 0.0), max_boxes=max_boxes, scene_mapping=pose.mapping,
                      known_fast=(c.fast_depth, c.upper), known_dropoff=(c.sigma1, c.margin))
