@@ -208,8 +208,8 @@ def certainly_infeasible_doubles(cols, target) -> bool:
     from that value by at most ``perm(|M| + R) - perm(|M|)`` (the determinant is multilinear: the
     difference expands into products with at least one radius factor), and the evaluation's
     own rounding by ``8 u perm(|M|)``; the permanents (sums of positive products) round by a
-    few ulps, covered by a ``2^-48`` relative margin.  The four determinants are written out
-    (the column's absolute values shared): the contour walk asks this at every vertex it crosses.
+    few ulps, covered by a ``2^-48`` relative margin.  Each column's absolute values are formed
+    once (:func:`_prepared`): the contour walk asks this at every vertex it crosses.
 
     Examples
     --------
@@ -220,43 +220,12 @@ def certainly_infeasible_doubles(cols, target) -> bool:
     >>> certainly_infeasible_doubles([(e(1), e(0), e(0)), (e(0), e(1), e(0)), (e(0), e(0), e(1))], up)
     False
     """
-    (xm0, xr0), (xm1, xr1), (xm2, xr2) = cols[0]
-    (ym0, yr0), (ym1, yr1), (ym2, yr2) = cols[1]
-    (zm0, zr0), (zm1, zr1), (zm2, zr2) = cols[2]
-    xa0, xa1, xa2, ya0, ya1, ya2, za0, za1, za2 = (abs(xm0), abs(xm1), abs(xm2), abs(ym0), abs(ym1), abs(ym2),
-                                                    abs(zm0), abs(zm1), abs(zm2))
-    xb0, xb1, xb2, yb0, yb1, yb2, zb0, zb1, zb2 = (xa0 + xr0, xa1 + xr1, xa2 + xr2, ya0 + yr0, ya1 + yr1,
-                                                    ya2 + yr2, za0 + zr0, za1 + zr1, za2 + zr2)
-    det = xm0 * (ym1 * zm2 - ym2 * zm1) - ym0 * (xm1 * zm2 - xm2 * zm1) + zm0 * (xm1 * ym2 - xm2 * ym1)
-    p0 = xa0 * (ya1 * za2 + ya2 * za1) + ya0 * (xa1 * za2 + xa2 * za1) + za0 * (xa1 * ya2 + xa2 * ya1)
-    p1 = xb0 * (yb1 * zb2 + yb2 * zb1) + yb0 * (xb1 * zb2 + xb2 * zb1) + zb0 * (xb1 * yb2 + xb2 * yb1)
-    err = (p1 - p0) + p1 * _E48 + _E1000
-    if det > err:
-        sd = 1
-    elif det < -err:
-        sd = -1
-    else:
+    a, b, c = (_prepared(x) for x in cols)
+    sd = _sign_prepared(a, b, c)
+    if sd is None:
         return False
-    (tm0, tr0), (tm1, tr1), (tm2, tr2) = target
-    ta0, ta1, ta2 = abs(tm0), abs(tm1), abs(tm2)
-    tb0, tb1, tb2 = ta0 + tr0, ta1 + tr1, ta2 + tr2
-    det = tm0 * (ym1 * zm2 - ym2 * zm1) - ym0 * (tm1 * zm2 - tm2 * zm1) + zm0 * (tm1 * ym2 - tm2 * ym1)
-    p0 = ta0 * (ya1 * za2 + ya2 * za1) + ya0 * (ta1 * za2 + ta2 * za1) + za0 * (ta1 * ya2 + ta2 * ya1)
-    p1 = tb0 * (yb1 * zb2 + yb2 * zb1) + yb0 * (tb1 * zb2 + tb2 * zb1) + zb0 * (tb1 * yb2 + tb2 * yb1)
-    err = (p1 - p0) + p1 * _E48 + _E1000
-    if (det < -err) if sd > 0 else (det > err):
-        return True
-    det = xm0 * (tm1 * zm2 - tm2 * zm1) - tm0 * (xm1 * zm2 - xm2 * zm1) + zm0 * (xm1 * tm2 - xm2 * tm1)
-    p0 = xa0 * (ta1 * za2 + ta2 * za1) + ta0 * (xa1 * za2 + xa2 * za1) + za0 * (xa1 * ta2 + xa2 * ta1)
-    p1 = xb0 * (tb1 * zb2 + tb2 * zb1) + tb0 * (xb1 * zb2 + xb2 * zb1) + zb0 * (xb1 * tb2 + xb2 * tb1)
-    err = (p1 - p0) + p1 * _E48 + _E1000
-    if (det < -err) if sd > 0 else (det > err):
-        return True
-    det = xm0 * (ym1 * tm2 - ym2 * tm1) - ym0 * (xm1 * tm2 - xm2 * tm1) + tm0 * (xm1 * ym2 - xm2 * ym1)
-    p0 = xa0 * (ya1 * ta2 + ya2 * ta1) + ya0 * (xa1 * ta2 + xa2 * ta1) + ta0 * (xa1 * ya2 + xa2 * ya1)
-    p1 = xb0 * (yb1 * tb2 + yb2 * tb1) + yb0 * (xb1 * tb2 + xb2 * tb1) + tb0 * (xb1 * yb2 + xb2 * yb1)
-    err = (p1 - p0) + p1 * _E48 + _E1000
-    return (det < -err) if sd > 0 else (det > err)
+    t = _prepared(target)
+    return any(_sign_prepared(*m) == -sd for m in ((t, b, c), (a, t, c), (a, b, t)))
 
 
 _E48, _E1000 = 2.0 ** -48, 2.0 ** -1000
@@ -275,26 +244,31 @@ def certainly_feasible_doubles(cols, target) -> bool:
     >>> certainly_feasible_doubles(cols, (e(1), e(1), e(1))), certainly_feasible_doubles(cols, (e(1), e(1), e(0)))
     (True, False)
     """
-    sd = _dsign_det(cols[0], cols[1], cols[2])
+    a, b, c = (_prepared(x) for x in cols)
+    sd = _sign_prepared(a, b, c)
     if sd is None:
         return False
-    a, b, c = cols
-    return all(_dsign_det(*m) == sd for m in ((target, b, c), (a, target, c), (a, b, target)))
+    t = _prepared(target)
+    return all(_sign_prepared(*m) == sd for m in ((t, b, c), (a, t, c), (a, b, t)))
 
 
-def _dsign_det(x, y, z) -> Optional[int]:
-    """The certain sign of ``det [x y z]`` over double-ball columns, or ``None``."""
-    (x0, rx0), (x1, rx1), (x2, rx2) = x
-    (y0, ry0), (y1, ry1), (y2, ry2) = y
-    (z0, rz0), (z1, rz1), (z2, rz2) = z
+def _prepared(col) -> Tuple[float, ...]:
+    """A double-ball column ``((m, r), (m, r), (m, r))`` as its midpoints, their absolute values and
+    ``|m| + r``: formed once per column, however many determinants it enters."""
+    (m0, r0), (m1, r1), (m2, r2) = col
+    a0, a1, a2 = abs(m0), abs(m1), abs(m2)
+    return (m0, m1, m2, a0, a1, a2, a0 + r0, a1 + r1, a2 + r2)
+
+
+def _sign_prepared(x, y, z) -> Optional[int]:
+    """The certain sign of ``det [x y z]`` over :func:`_prepared` columns, or ``None``."""
+    x0, x1, x2, ax0, ax1, ax2, bx0, bx1, bx2 = x
+    y0, y1, y2, ay0, ay1, ay2, by0, by1, by2 = y
+    z0, z1, z2, az0, az1, az2, bz0, bz1, bz2 = z
     det = x0 * (y1 * z2 - y2 * z1) - y0 * (x1 * z2 - x2 * z1) + z0 * (x1 * y2 - x2 * y1)
-    ax0, ax1, ax2, ay0, ay1, ay2, az0, az1, az2 = (abs(x0), abs(x1), abs(x2), abs(y0), abs(y1), abs(y2),
-                                                    abs(z0), abs(z1), abs(z2))
     p0 = ax0 * (ay1 * az2 + ay2 * az1) + ay0 * (ax1 * az2 + ax2 * az1) + az0 * (ax1 * ay2 + ax2 * ay1)
-    bx0, bx1, bx2, by0, by1, by2, bz0, bz1, bz2 = (ax0 + rx0, ax1 + rx1, ax2 + rx2, ay0 + ry0, ay1 + ry1,
-                                                    ay2 + ry2, az0 + rz0, az1 + rz1, az2 + rz2)
     p1 = bx0 * (by1 * bz2 + by2 * bz1) + by0 * (bx1 * bz2 + bx2 * bz1) + bz0 * (bx1 * by2 + bx2 * by1)
-    err = (p1 - p0) + p1 * 2.0 ** -48 + 2.0 ** -1000
+    err = (p1 - p0) + p1 * _E48 + _E1000
     if det > err:
         return 1
     if det < -err:
