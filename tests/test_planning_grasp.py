@@ -10,6 +10,7 @@ import importlib
 from types import SimpleNamespace
 
 from exactgrasp import api, load_scene
+from exactgrasp.basket.proved import EscapeProof
 from exactgrasp.numbers import Rational
 from exactgrasp.planning._grasp import DepthStatus, evaluate
 from exactgrasp.planning._segments import basket_segments
@@ -28,8 +29,7 @@ def _fake_depth(fast_value, lower, upper, route):
     """An api.depth stand-in: a stopped proof with the given bracket (relative to U0 = 0), and a
     contour search whose value is ``fast_value`` and whose certified route is ``route``."""
     def depth(sp, **kw):
-        esc = SimpleNamespace(lower=lower, upper=upper, U0=Rational(0), certified=False, budget="budget_seconds",
-                              boxes=10)
+        esc = EscapeProof(False, lower=lower, upper=upper, U0=Rational(0), budget="budget_seconds", boxes=10)
         return SimpleNamespace(depth=None, fast_depth=fast_value, caged=False, escape=esc, escape_certified=False,
                                depth_upper_bound=route)
     return depth

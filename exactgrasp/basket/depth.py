@@ -192,9 +192,13 @@ class DepthResult:
         if not self.basket:
             return f"DepthResult(basket=False, reason={self.reason!r})"
         esc = self.escape
-        proof = "" if esc is None else (", caged" if self.caged else ", proved" if esc.certified else
-                                        f", bracket=({d(esc.lower - esc.U0) if esc.lower is not None else '?'}, "
-                                        f"{d(esc.upper - esc.U0) if esc.upper is not None else '?'}]")
+        if esc is None:
+            proof = ""
+        elif self.caged or esc.certified:
+            proof = ", caged" if self.caged else ", proved"
+        else:
+            lo, hi = ("?" if v is None else d(v) for v in esc.relative_bracket)
+            proof = f", bracket=({lo}, {hi}]"
         return (f"DepthResult(depth={d(self.depth)}, fast_depth={d(self.fast_depth)}, sigma0={d(self.sigma0)}"
                 f"{proof}, mode={self.mode!r})")
 

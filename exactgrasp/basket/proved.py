@@ -146,6 +146,22 @@ class EscapeProof:
     chain: List[int] = field(default_factory=list, repr=False)
     notes: List[str] = field(default_factory=list)
 
+    @property
+    def relative_bracket(self) -> Tuple[Any, Any]:
+        """The certified bracket relative to the grasp: ``(lower - U0, upper - U0)``, each end
+        ``None`` where the proof has none (``lower - U0 < depth <= upper - U0``).
+
+        Examples
+        --------
+        >>> from fractions import Fraction as F
+        >>> EscapeProof(False, lower=F(5), upper=F(7), U0=F(4)).relative_bracket
+        (Fraction(1, 1), Fraction(3, 1))
+        >>> EscapeProof(False, lower=F(5), U0=F(4)).relative_bracket
+        (Fraction(1, 1), None)
+        """
+        rel = [None if v is None else v - self.U0 for v in (self.lower, self.upper)]
+        return rel[0], rel[1]
+
     def __repr__(self) -> str:
         if self.caged:
             return f"EscapeProof(caged, boxes={self.boxes})"

@@ -366,7 +366,8 @@ def _certified_lower(lb) -> Any:
         return None
     if lb.depth is not None:
         return lb.depth
-    return esc.lower - esc.U0 if esc.lower is not None else Rational(0)
+    lo = esc.relative_bracket[0]
+    return Rational(0) if lo is None else lo
 
 
 @dataclass(frozen=True)

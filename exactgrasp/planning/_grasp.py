@@ -284,8 +284,7 @@ def evaluate(problem, seg: Segment, t: Any, *, rotation: Any = 0, mode: str = "a
         elif r.depth is not None:
             g.depth, g.depth_status = r.depth, DepthStatus.PROVED
         elif esc is not None and esc.lower is not None:
-            lo = esc.lower - esc.U0
-            hi = esc.upper - esc.U0 if esc.upper is not None else None
+            lo, hi = esc.relative_bracket
             # The contour search's value is not a lower bound (it can miss a lower saddle), so the
             # lower end is the proof's own sealed level; its certified route can lower the upper end.
             if upper is not None and (hi is None or compare(upper, hi) < 0):
