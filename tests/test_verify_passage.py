@@ -486,9 +486,15 @@ def test_the_convex_lemma_claimed_for_a_part_it_does_not_cover_is_rejected(data)
         assert _verdict(_lemma_claim(data, Rational(mu))) == "rejected"
 
 
-def test_the_convex_lemma_claimed_for_unequal_disc_fingers_is_rejected():
-    # Disc fingers of two radii: one grown polygon per finger, the lemma needs one.
+def test_the_convex_lemma_for_unequal_disc_fingers_states_the_mixed_width():
+    # Disc fingers of two radii: one grown polygon per finger, nested (proofs/passage.md section
+    # 9.1).  The value is the two polygons' mixed width, not finger 1's polygon's own width (the
+    # hand-made claim's mu): that claim is rejected, the engine's verifies.
     data = dict(SQUARE_BASKET, finger_radius=["1/4", "0"])
     c = _lemma_claim(data)
     rep = verify(c)
-    assert not rep.ok and "one convex polygon for both fingers" in rep.failure
+    assert not rep.ok and "passage.convex: mu" in rep.failure
+    s = load_scene(data)
+    genuine = json.loads(json.dumps(dropoff_certificate(s, drop_off(s))))
+    assert genuine["passage"]["method"] == "passage-convex/1"
+    assert _verdict(genuine) == "verified"

@@ -999,15 +999,22 @@ class _Search:
 
 
 def convex_lemma(problem: Problem, fr: Frame) -> Optional[Rational]:
-    """The squared minimum width of the part over ``sigma0^2`` when the convex lemma applies
-    (``proofs/passage.md`` section 9), else ``None``.
+    """The squared mixed width ``m^2`` of the fingers' polygons over ``sigma0^2`` when the convex
+    lemma applies (``proofs/passage.md`` sections 9 and 9.1), else ``None``.
 
-    Hypotheses, each decided exactly in the normalised frame: one polygon for both fingers
-    (point fingers, or disc fingers of one radius after the front door's reduction), convex;
-    the centre of mass strictly inside it; each finger on the polygon's boundary; and either
-    the whole polygon on the basket side (``y >= 0``), or the finger line through its interior
-    with the support lines at the two contacts (an edge's outward normal at each) meeting
-    strictly below the finger line.  Then ``sigma1 = sigma0 max(1, sqrt(w2))``.
+    In the normalised frame, ``P_a`` the polygon of the finger at the origin and ``P_b`` that of
+    the finger at ``(1, 0)``: ``m = min over unit u of h_{P_a}(-u) + h_{P_b}(u)`` (``h`` the
+    support function), the least opening between two parallel lines, ``P_a`` to the right of the
+    first and ``P_b`` to the left of the second.  With one polygon for both fingers ``m`` is its
+    minimum width ``w`` (the same rational ``w^2``).
+
+    Hypotheses, each decided exactly in the normalised frame: each polygon convex; the two
+    nested (every vertex of one in the other, closed); the centre of mass strictly inside the
+    inner one; each finger on its own polygon's boundary; and either the inner polygon on the
+    basket side (no vertex with ``y < 0``), or the finger line through its interior with the
+    support lines at the two contacts (an edge's outward normal at each, of that finger's own
+    polygon, pointing away from the other finger) meeting strictly below the finger line.
+    Then ``sigma1 = sigma0 max(1, sqrt(m2))``.
 
     Examples
     --------
@@ -1018,15 +1025,24 @@ def convex_lemma(problem: Problem, fr: Frame) -> Optional[Rational]:
     mpq(2,1)
     """
     P1, P2 = problem.polygons
-    if not (P1 is P2 or P1.vertices == P2.vertices) or not P1.is_convex:
+    same = P1 is P2 or P1.vertices == P2.vertices
+    Pa, Pb = (P1, P2) if fr.fixed == 0 else (P2, P1)
+    if not Pa.is_convex or not (same or Pb.is_convex):
         return None
-    V = [fr.point(v) for v in P1.vertices]
+    A = [fr.point(v) for v in Pa.vertices]
+    B = A if same else [fr.point(v) for v in Pb.vertices]
+    if same or all(point_in_polygon(B, v, strict=False) for v in A):
+        inner = A
+    elif all(point_in_polygon(A, v, strict=False) for v in B):
+        inner = B
+    else:
+        return None
     b = fr.point(problem.center_of_mass)
-    if not point_in_polygon(V, b, strict=True):
+    if not point_in_polygon(inner, b, strict=True):
         return None
-    n = len(V)
 
-    def normal_at(f: Vec) -> Optional[Vec]:
+    def normal_at(V: List[Vec], f: Vec) -> Optional[Vec]:
+        n = len(V)
         for j in range(n):
             a, c = V[j], V[(j + 1) % n]
             e = (c[0] - a[0], c[1] - a[1])
@@ -1035,22 +1051,41 @@ def convex_lemma(problem: Problem, fr: Frame) -> Optional[Rational]:
                 return (e[1], -e[0])  # outward (the polygon is counter-clockwise)
         return None
 
-    na, nb = normal_at((Rational(0), Rational(0))), normal_at((Rational(1), Rational(0)))
+    na, nb = normal_at(A, (Rational(0), Rational(0))), normal_at(B, (Rational(1), Rational(0)))
     if na is None or nb is None:
         return None
-    if not all(v[1] >= 0 for v in V):
-        # The finger line crosses the polygon's interior (some vertex on each side), and the
-        # support lines n_a . p = 0 and n_b . p = n_b . (1, 0) meet at X with y_X = a1 b1 / det < 0.
-        det = na[0] * nb[1] - na[1] * nb[0]
-        if not any(v[1] > 0 for v in V) or det == 0 or na[0] * nb[0] / det >= 0:
+    if not all(v[1] >= 0 for v in inner):
+        # The finger line crosses the inner polygon's interior (hence the outer one's), each
+        # contact is its own chord's outer end (n_a points left, n_b right), and the support
+        # lines n_a . p = 0 and n_b . p = n_b . (1, 0) meet at X with y_X = a1 b1 / det < 0.
+        if not any(v[1] > 0 for v in inner) or not na[0] < 0 < nb[0]:
             return None
-    w2 = None
-    for j in range(n):
-        a, c = V[j], V[(j + 1) % n]
-        e = (c[0] - a[0], c[1] - a[1])
-        far = max((e[0] * (v[1] - a[1]) - e[1] * (v[0] - a[0])) ** 2 for v in V) / (e[0] * e[0] + e[1] * e[1])
-        w2 = far if w2 is None or far < w2 else w2
-    return w2
+        det = na[0] * nb[1] - na[1] * nb[0]
+        if det == 0 or na[0] * nb[0] / det >= 0:
+            return None
+    m2 = None
+    if same:
+        # The minimum width: over the edges, the farthest vertex from the edge's line.
+        n = len(A)
+        for j in range(n):
+            a, c = A[j], A[(j + 1) % n]
+            e = (c[0] - a[0], c[1] - a[1])
+            far = max((e[0] * (v[1] - a[1]) - e[1] * (v[0] - a[0])) ** 2 for v in A) / (e[0] * e[0] + e[1] * e[1])
+            m2 = far if m2 is None or far < m2 else m2
+        return m2
+    # The minimum over unit u of h_{P_a}(-u) + h_{P_b}(u) (the support function of P_b + (-P_a),
+    # positive: the centre of mass is inside both) is attained at an edge normal of that sum:
+    # an outward edge normal of P_b or the reverse of one of P_a (section 9.1).  The edge's own
+    # polygon has its support line there; the other's support value is a maximum over vertices.
+    for V, O, s in ((B, A, 1), (A, B, -1)):
+        n = len(V)
+        for j in range(n):
+            a, c = V[j], V[(j + 1) % n]
+            u = (s * (c[1] - a[1]), s * (a[0] - c[0]))
+            h = s * (u[0] * a[0] + u[1] * a[1]) + max(-s * (u[0] * v[0] + u[1] * v[1]) for v in O)
+            q = h * h / (u[0] * u[0] + u[1] * u[1])
+            m2 = q if m2 is None or q < m2 else m2
+    return m2
 
 
 def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = DEFAULT_BUDGET_SECONDS,
@@ -1122,7 +1157,8 @@ def prove_drop_off(problem: Problem, hint: Any = None, budget_seconds: float = D
     P1, P2 = problem.polygons
     w2 = convex_lemma(problem, fr) if lemma else None
     if w2 is not None:
-        # A convex part passes exactly at max(sigma0, w) (section 9): no boxes.
+        # A convex part passes exactly at max(sigma0, m), m the fingers' polygons' mixed width
+        # (the minimum width with one polygon; sections 9 and 9.1): no boxes.
         res.method = PassageMethod.CONVEX_LEMMA
         res.certified = True
         res.mu = w2 if w2 > 1 else Rational(1)

@@ -37,10 +37,11 @@ lift's end at ``lambda = 1`` and the last is Passed.  Then the checker's own enu
 candidate openings (:mod:`.passage_values`) must find the claimed ``mu`` the only one in the
 bracket.  Nothing here imports the engine (``exactgrasp.basket``).
 
-``method: "passage-convex/1"`` states the convex lemma instead (``proofs/passage.md`` section
-9: no boxes, only ``frame``, ``mu``, ``sigma1``): every hypothesis is re-decided here
-(:func:`convex_lemma_hypotheses`) and ``mu`` must be ``max(1, w^2)`` with this module's own
-minimum width ``w`` (over ``sigma0``).
+``method: "passage-convex/1"`` states the convex lemma instead (``proofs/passage.md`` sections
+9 and 9.1: no boxes, only ``frame``, ``mu``, ``sigma1``): every hypothesis is re-decided here
+(:func:`convex_lemma_hypotheses`) and ``mu`` must be ``max(1, m^2)`` with this module's own
+mixed width ``m`` of the two fingers' polygons (over ``sigma0``; the minimum width ``w`` when
+they are one polygon).
 """
 from __future__ import annotations
 
@@ -789,14 +790,18 @@ class PassageIndex:
 
 
 def convex_lemma_hypotheses(polys, b) -> Tuple[Optional[Any], str]:
-    """``(w2, "")`` when the convex lemma of ``proofs/passage.md`` section 9 applies to the
-    normalised-frame polygons ``polys`` (the fixed finger's first; fingers at ``(0, 0)`` and
-    ``(1, 0)``) and centre of mass ``b``, ``w2`` the squared minimum width; else ``(None, why)``.
+    """``(m2, "")`` when the convex lemma of ``proofs/passage.md`` sections 9 and 9.1 applies to
+    the normalised-frame polygons ``polys`` (the fixed finger's first; fingers at ``(0, 0)`` and
+    ``(1, 0)``) and centre of mass ``b``, ``m2`` the squared mixed width
+    ``min over unit u of (h_Pa(-u) + h_Pb(u))^2`` (the squared minimum width when the two
+    polygons are one); else ``(None, why)``.
 
-    Exact rational tests: the two polygons are one; counter-clockwise and convex (every turn
-    positive); ``b`` strictly inside; each finger on a closed edge (that edge's outward normal
-    is a normal of the polygon there); and either no vertex below the finger line, or vertices
-    on both sides and the two support lines meeting at ``X`` with ``X_y < 0``.
+    Exact rational tests: each polygon counter-clockwise and convex (every turn positive); the
+    two nested (every vertex of one in the closed other); ``b`` strictly inside the inner one;
+    each finger on a closed edge of its own polygon (that edge's outward normal is a normal of
+    the polygon there); and either no vertex of the inner polygon below the finger line, or
+    vertices of it on both sides, the fixed finger's normal pointing left, the other's right,
+    and the two support lines meeting at ``X`` with ``X_y < 0``.
 
     Examples
     --------
@@ -806,44 +811,68 @@ def convex_lemma_hypotheses(polys, b) -> Tuple[Optional[Any], str]:
     >>> convex_lemma_hypotheses([sq, sq], (F(1, 2), F(1, 2)))
     (Fraction(2, 1), '')
     """
-    P, Q = polys
-    if list(P) != list(Q):
-        return None, "the two fingers' polygons differ"
-    n = len(P)
-    if n < 3:
+    P, Q = (list(V) for V in polys)
+    if len(P) < 3 or len(Q) < 3:
         return None, "fewer than three vertices"
-    edges = [((P[(j + 1) % n][0] - P[j][0], P[(j + 1) % n][1] - P[j][1])) for j in range(n)]
-    area2 = sum(P[j][0] * P[(j + 1) % n][1] - P[(j + 1) % n][0] * P[j][1] for j in range(n))
-    if area2 <= 0 or not all(edges[j - 1][0] * edges[j][1] - edges[j - 1][1] * edges[j][0] > 0 for j in range(n)):
-        return None, "the polygon is not convex (counter-clockwise, every turn positive)"
-    if not point_in_polygon(P, b, strict=True):
-        return None, "the centre of mass is not strictly inside the polygon"
 
-    def normal_at(f):
-        for j in range(n):
-            a, e = P[j], edges[j]
+    def edges_of(V):
+        n = len(V)
+        return [(V[(j + 1) % n][0] - V[j][0], V[(j + 1) % n][1] - V[j][1]) for j in range(n)]
+
+    def convex(V, E) -> bool:
+        n = len(V)
+        area2 = sum(V[j][0] * V[(j + 1) % n][1] - V[(j + 1) % n][0] * V[j][1] for j in range(n))
+        return area2 > 0 and all(E[j - 1][0] * E[j][1] - E[j - 1][1] * E[j][0] > 0 for j in range(n))
+
+    def side(V, E, p):
+        # The least cross product over the edges: >= 0 for p in the closed convex polygon, > 0 inside.
+        return min(E[j][0] * (p[1] - V[j][1]) - E[j][1] * (p[0] - V[j][0]) for j in range(len(V)))
+
+    EP, EQ = edges_of(P), edges_of(Q)
+    if not convex(P, EP) or not convex(Q, EQ):
+        return None, "a finger's polygon is not convex (counter-clockwise, every turn positive)"
+    if all(side(Q, EQ, v) >= 0 for v in P):
+        inner = (P, EP)
+    elif all(side(P, EP, v) >= 0 for v in Q):
+        inner = (Q, EQ)
+    else:
+        return None, "the two fingers' polygons are not nested (neither lies in the other)"
+    if not side(inner[0], inner[1], b) > 0:
+        return None, "the centre of mass is not strictly inside the inner polygon"
+
+    def normal_at(V, E, f):
+        for j in range(len(V)):
+            a, e = V[j], E[j]
             d = (f[0] - a[0], f[1] - a[1])
             if e[0] * d[1] - e[1] * d[0] == 0 and 0 <= e[0] * d[0] + e[1] * d[1] <= e[0] * e[0] + e[1] * e[1]:
                 return (e[1], -e[0])
         return None
 
-    na, nb = normal_at((0, 0)), normal_at((1, 0))
+    na, nb = normal_at(P, EP, (0, 0)), normal_at(Q, EQ, (1, 0))
     if na is None or nb is None:
-        return None, "a finger is not on the polygon's boundary at the grasp"
-    if any(v[1] < 0 for v in P):
-        if not any(v[1] > 0 for v in P):
-            return None, "the polygon lies below the finger line at the grasp"
+        return None, "a finger is not on its own polygon's boundary at the grasp"
+    if any(v[1] < 0 for v in inner[0]):
+        if not any(v[1] > 0 for v in inner[0]):
+            return None, "the inner polygon lies below the finger line at the grasp"
+        if not (na[0] < 0 and nb[0] > 0):
+            return None, "a contact is not the outer end of its polygon's chord on the finger line"
         det = na[0] * nb[1] - na[1] * nb[0]
         if det == 0:
             return None, "the support lines at the contacts are parallel"
         if na[0] * nb[0] / det >= 0:
             return None, "the support lines at the contacts meet on or above the finger line"
-    w2 = None
-    for j in range(n):
-        a, e = P[j], edges[j]
-        far = max((e[0] * (v[1] - a[1]) - e[1] * (v[0] - a[0])) ** 2 for v in P) / (e[0] * e[0] + e[1] * e[1])
-        w2 = far if w2 is None or far < w2 else w2
-    return w2, ""
+    # Candidates for the minimising direction: the outward edge normals of Q (its support line
+    # there is the edge's own line) and the reversed ones of P (likewise for P).  For one polygon
+    # a normal and its reverse give the same width: the first family is all of them.
+    m2 = None
+    for V, E, O, s in ((Q, EQ, P, 1), (P, EP, Q, -1))[:1 if P == Q else 2]:
+        for j in range(len(V)):
+            u = (s * E[j][1], -s * E[j][0])
+            own = s * (u[0] * V[j][0] + u[1] * V[j][1])
+            other = max(-s * (u[0] * v[0] + u[1] * v[1]) for v in O)
+            q = (own + other) ** 2 / (u[0] * u[0] + u[1] * u[1])
+            m2 = q if m2 is None or q < m2 else m2
+    return m2, ""
 
 
 def expected_frame(x1, x2, b):
@@ -972,20 +1001,22 @@ class PassageClaims:
 
     # -- the convex lemma ---------------------------------------------------------------
     def _passage_convex(self, psg, polys, b, where) -> None:
-        """``proofs/passage.md`` section 9: every hypothesis of the convex lemma decided here,
-        exactly, in the normalised frame; then ``mu = max(1, w^2)`` with the checker's own
-        minimum width ``w`` (over ``sigma0``)."""
+        """``proofs/passage.md`` sections 9 and 9.1: every hypothesis of the convex lemma decided
+        here, exactly, in the normalised frame; then ``mu = max(1, m^2)`` with the checker's own
+        mixed width ``m`` of the fingers' polygons (over ``sigma0``; their minimum width ``w``
+        when they are one)."""
         certified = _get(psg, "certified", bool, where)
         self.claim("passage.convex: the lemma states a certified value", certified, "'certified' is false")
         w2, why = convex_lemma_hypotheses(polys, b)
-        self.claim("passage.convex: one convex polygon for both fingers, the centre of mass inside it, the "
-                   "fingers on its boundary, and the grasp either on the basket side or in the support "
-                   "lines' wedge", w2 is not None, why)
+        self.claim("passage.convex: the fingers' polygons convex and nested, the centre of mass inside the "
+                   "inner one, each finger on its own polygon's boundary, and the grasp either on the basket "
+                   "side or in the support lines' wedge", w2 is not None, why)
         mu = self.num(_get(psg, "mu", str, where), f"{where}.mu")
         sigma1 = self.num(_get(psg, "sigma1", str, where), f"{where}.sigma1")
         want = w2 if w2 > 1 else Rational(1)
-        self.claim("passage.convex: mu = max(1, (w/sigma0)^2), w the part's minimum width (computed here)",
-                   compare(mu, want) == 0, f"stated mu = {_text(mu)}, the checker's max(1, w^2/sigma0^2) = "
+        self.claim("passage.convex: mu = max(1, (m/sigma0)^2), m the fingers' polygons' mixed width (the "
+                   "part's minimum width for one polygon; computed here)",
+                   compare(mu, want) == 0, f"stated mu = {_text(mu)}, the checker's max(1, m^2/sigma0^2) = "
                    f"{_text(want)}")
         s0 = self.sigma0_sq
         self.claim("passage: sigma1 > 0 and sigma1^2 = mu sigma0^2",
