@@ -96,7 +96,8 @@ class PassageMethod(StrEnum):
 
     #: The box proof of ``proofs/passage.md`` sections 3 and 4 (a seal below, a chain above).
     BOXES = "boxes"
-    #: Section 9: a convex part passes exactly at ``max(sigma0, w)``, ``w`` its minimum width.
+    #: Section 9: a convex part passes exactly at ``max(sigma0, w)``, ``w`` its minimum width
+    #: (section 9.1: disc fingers of unequal radii, ``w`` the grown polygons' mixed width).
     CONVEX_LEMMA = "convex-lemma"
 
 

@@ -126,7 +126,8 @@ def dropoff_human(out: Dict[str, Any]) -> None:
             print(f"  drop-off opening sigma1 = {dec(None, why)}")
     else:
         lemma = pas is not None and pas.get("method") == "convex-lemma"
-        how = (" (proved by the convex lemma: sigma1 = max(sigma0, minimum width), proofs/passage.md section 9; "
+        how = (" (proved by the convex lemma: sigma1 = max(sigma0, minimum width), with disc fingers of unequal radii "
+               "the fingers' grown polygons' mixed width, proofs/passage.md sections 9 and 9.1; "
                "--certificate writes it for verify)" if lemma else
                " (proved by the passage search; --certificate writes its evidence for verify)" if pas is not None
                else " (water filling)")

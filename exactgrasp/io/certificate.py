@@ -395,7 +395,7 @@ def passage_certificate_block(problem, proof) -> Optional[Dict[str, Any]]:
     fr = proof.frame
     if getattr(proof, "method", "boxes") == "convex-lemma" and fr is not None:
         # proofs/passage.md section 9: no boxes; the checker re-decides the lemma's hypotheses
-        # and computes the minimum width itself.
+        # and computes the minimum width (two nested polygons: the mixed width, section 9.1) itself.
         q = rational_to_text
         return {"method": "passage-convex/1",
                 "frame": {"origin": [q(fr.origin[0]), q(fr.origin[1])], "d": [q(fr.d[0]), q(fr.d[1])],
