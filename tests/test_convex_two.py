@@ -162,7 +162,7 @@ def test_the_fingers_order_does_not_change_m():
 
 # -- against the box proof and the brute force --------------------------------------------------
 
-@pytest.mark.parametrize("k", ["pentagon", "random-9"])
+@pytest.mark.parametrize("k", [pytest.param("pentagon", marks=pytest.mark.slow), "random-9"])
 def test_the_box_proof_certifies_the_same_value(k):
     p = problem_of(load_scene(PENTAGON if k == "pentagon" else RANDOM_R0[2]))
     assert p.polygons[0] is not p.polygons[1]
@@ -196,7 +196,8 @@ RANDOM_R0 = [
 ]
 
 
-@pytest.mark.parametrize("k", [0, 1, pytest.param(2, marks=pytest.mark.slow), pytest.param(3, marks=pytest.mark.slow), 4])
+@pytest.mark.parametrize("k", [0, pytest.param(1, marks=pytest.mark.slow), pytest.param(2, marks=pytest.mark.slow),
+                               pytest.param(3, marks=pytest.mark.slow), 4])
 def test_the_brute_force_brackets_the_lemma(k):
     bf = pytest.importorskip("bruteforce")
     from exactgrasp.testing import disc_centers_float
