@@ -31,6 +31,8 @@ from exactgrasp.testing import basket_scenes, convex_polygons
 from exactgrasp.verify import verify
 from exactgrasp.verify.passage import convex_lemma_hypotheses
 
+from crosscheck_passage import _min_width2 as min_width2  # squared minimum width, the tests' own
+
 #: A square (side 2 sqrt 2, minimum width 2 sqrt 2) held as a basket by fingers on its lower sides.
 SQUARE_BASKET = {"vertices": [["-2", "0"], ["0", "-2"], ["2", "0"], ["0", "2"]],
                  "fingers": [["-5/4", "-3/4"], ["5/4", "-3/4"]]}
@@ -39,17 +41,6 @@ SQUARE_BASKET = {"vertices": [["-2", "0"], ["0", "-2"], ["2", "0"], ["0", "2"]],
 PENTAGON = {"vertices": [["-4", "-6"], ["7", "-5"], ["12", "0"], ["6", "5"], ["-3", "11"]],
             "fingers": [["954288/337025", "-1812842/337025"], ["-168757/47125", "52881/47125"]],
             "finger_radius": ["1/4", "0"]}
-
-
-def min_width2(V):
-    """Squared minimum width of a convex polygon: min over edges of the farthest vertex's squared
-    distance from the edge's line."""
-    best = None
-    for i in range(len(V)):
-        a, e = V[i], sub(V[(i + 1) % len(V)], V[i])
-        w2 = max(cross(e, sub(v, a)) ** 2 for v in V) / norm2(e)
-        best = w2 if best is None or w2 < best else best
-    return best
 
 
 def hull(points):

@@ -14,10 +14,11 @@ import pickle
 import pytest
 
 from _proof_helpers import boxes_only, watch_sizes
+from crosscheck_passage import _min_width2
 from exactgrasp import drop_off, load_scene, problem_of
 from exactgrasp.basket.proved_dropoff import frame_of, prove_drop_off, sqrt_exact
 from exactgrasp.basket.sigma_critical import PassageKind, distinct_values, passage_candidates
-from exactgrasp.geometry.vector import cross, norm2, sub
+from exactgrasp.geometry.vector import norm2, sub
 from exactgrasp.numbers import Rational
 from exactgrasp.numbers.kernel import compare
 from exactgrasp.numbers.field import ExactField, using
@@ -44,14 +45,8 @@ with open(os.path.join(HERE, "..", "exactgrasp", "examples", "hexagon.json")) as
 
 
 def min_width2(vertices):
-    """Squared minimum width of a convex polygon (max over vertices of the distance to each edge line)."""
-    V = [(Rational(x), Rational(y)) for x, y in vertices]
-    best = None
-    for i in range(len(V)):
-        a, e = V[i], sub(V[(i + 1) % len(V)], V[i])
-        w2 = max(cross(e, sub(v, a)) ** 2 for v in V) / norm2(e)
-        best = w2 if best is None or w2 < best else best
-    return best
+    """Squared minimum width of a convex polygon given as strings (the cross-check's own formula)."""
+    return _min_width2([(Rational(x), Rational(y)) for x, y in vertices])
 
 
 def _proof(scene, **kw):
