@@ -33,7 +33,7 @@ from . import fingers
 from .basket import depth as _depth
 from .basket import dropoff as _dropoff
 from .errors import UncertainPredicateError
-from .basket.proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, DEFAULT_PASSAGE_MAX_BOXES
+from .basket.proof_budget import DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_BOXES, DEFAULT_PASSAGE_MAX_BOXES, check_budgets
 from .numbers.ball import Ball
 from .numbers.field import field_for, using
 from .numbers.kernel import to_algebraic
@@ -187,6 +187,7 @@ def depth(scene, *, mode: str = "exact", fast: bool = False,
     >>> r.basket, r.depth.to_decimal(10), r.escape.certified
     (True, '0.4142135624', True)
     """
+    check_budgets(budget_seconds, max_boxes)
     res, problem, field = _run(_depth.depth, scene, mode)
     if not fast:
         with using(field):
@@ -232,6 +233,7 @@ def drop_off(scene, *, mode: str = "exact", fast: bool = False,
     >>> r.sigma1.to_decimal(8), str(r.saddles[0].kind), r.passage is None
     ('2.8284271', 'edge-edge', True)
     """
+    check_budgets(budget_seconds, max_boxes)
     res, problem, field = _run(_dropoff.drop_off, scene, mode)
     res.paper_sigma1 = res.sigma1
     if not fast:

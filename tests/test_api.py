@@ -128,3 +128,14 @@ def test_a_stop_request_ends_the_drop_off_proof_as_a_budget_does():
     assert any("stop request" in n for n in cut.notes)
     whole = drop_off(s, budget_seconds=120, stop=lambda: False)
     assert whole.passage.certified and whole.passage.lower <= whole.sigma1
+
+
+@pytest.mark.parametrize("kw", [{"budget_seconds": -1.0}, {"budget_seconds": float("nan")}, {"max_boxes": 0},
+                                {"max_boxes": 2.5}, {"max_boxes": True}])
+def test_budgets_no_proof_can_run_under_are_refused(hexagon, kw):
+    from exactgrasp.errors import InvalidOptionError
+
+    for call in (depth, drop_off):
+        with pytest.raises(InvalidOptionError) as e:
+            call(hexagon, **kw)
+        assert isinstance(e.value, ValueError) and e.value.field == next(iter(kw))

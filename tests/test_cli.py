@@ -318,3 +318,18 @@ def test_plots_of_parts_beyond_the_doubles(capsys, tmp_path):
 def test_bad_options_are_one_line_exit_2(capsys, argv):
     rc, out, err = run(capsys, *argv)
     assert rc == 2 and out == "" and err.count("\n") == 1 and "error:" in err and "--help" in err
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["drop-off", "cup.json", "--max-boxes", "-5"], "max_boxes"),
+    (["depth", "cup.json", "--max-boxes", "0"], "max_boxes"),
+    (["depth", "cup.json", "--proof-seconds", "-1"], "budget_seconds"),
+    (["place", "hexagon.json", "--opening", "7", "--proof-seconds", "nan"], "budget_seconds"),
+    (["select", "hexagon.json", "--seconds", "0"], "seconds")])
+def test_proof_budgets_no_proof_can_run_under_are_exit_2(capsys, argv, field):
+    argv = [argv[0], os.path.join(EX, argv[1])] + argv[2:]
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2 and out == "" and err.count("\n") == 1 and f"error: {field}:" in err
+    rc, out, err = run(capsys, *argv, "--json")
+    error = json.loads(out)["error"]
+    assert rc == 2 and err == "" and error["exit_status"] == 2 and error["message"].startswith(f"{field}:")

@@ -4,7 +4,11 @@ without the proofs' numpy/scipy).
 A proof stopped by a budget reports its certified bracket, never a guess
 (:mod:`exactgrasp.basket.proved`, :mod:`exactgrasp.basket.proved_dropoff`).
 """
+import math
 import time
+from numbers import Integral
+
+from ..errors import InvalidOptionError
 
 #: Wall-clock seconds per proof: typical parts finish in well under it (benchmarks/README.md).
 DEFAULT_BUDGET_SECONDS = 30.0
@@ -16,6 +20,32 @@ DEFAULT_MAX_BOXES = 700_000
 #: star part, whose peak jumps with an adjacency repack between 400 k and 500 k boxes;
 #: benchmarks/README.md, "The proved drop-off opening on random scenes").
 DEFAULT_PASSAGE_MAX_BOXES = 500_000
+
+
+def check_budgets(budget_seconds, max_boxes) -> None:
+    """Refuse budgets no proof can run under: seconds a number ``>= 0`` (0: the proof stops at
+    once and reports its certified bracket; ``inf``: no time limit), boxes an integer ``>= 1``.
+
+    Raises
+    ------
+    InvalidOptionError
+        Naming ``budget_seconds`` or ``max_boxes`` (exit status 2 on the command line).
+
+    Examples
+    --------
+    >>> check_budgets(30.0, 500_000)
+    >>> check_budgets(-1, 10)
+    Traceback (most recent call last):
+    ...
+    exactgrasp.errors.InvalidOptionError: budget_seconds: a proof's time budget must be a number >= 0, got -1
+    """
+    if isinstance(budget_seconds, bool) or not isinstance(budget_seconds, (int, float)) or \
+            math.isnan(budget_seconds) or budget_seconds < 0:
+        raise InvalidOptionError(f"budget_seconds: a proof's time budget must be a number >= 0, got {budget_seconds!r}",
+                                 field="budget_seconds")
+    if isinstance(max_boxes, bool) or not isinstance(max_boxes, Integral) or max_boxes < 1:
+        raise InvalidOptionError(f"max_boxes: a proof's box budget must be an integer >= 1, got {max_boxes!r}",
+                                 field="max_boxes")
 
 
 def within_budget(ids, size: int, max_boxes: int, deadline: float):

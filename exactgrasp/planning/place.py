@@ -17,6 +17,7 @@ from typing import Any, Callable, List, Optional, Tuple
 
 from .. import api
 from ..basket import proved as _proved
+from ..basket.proof_budget import check_budgets
 from ..errors import PlanningError
 from ..geometry.vector import norm2, sub
 from ..numbers import Rational, parse_rational
@@ -269,6 +270,7 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     t0 = time.monotonic()
     if seconds is not None and not seconds > 0:
         raise PlanningError(f"seconds: the time box must be positive, got {seconds}", option="seconds")
+    check_budgets(budget_seconds, max_boxes)
     scene, problem = part_problem(scene)
     A, B = parse_opening(opening)
     L = api.layout(problem, mode=mode)
