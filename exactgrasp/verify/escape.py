@@ -24,10 +24,11 @@ predicates are those of ``proofs/box_filter.md``):
 Every box the proof relies on is re-decided here in exact rational arithmetic (square roots
 only as rational upper bounds, which keep every test sound), without the engine's search or
 its float filter.  The claims are checked in the order: the tree decodes exactly; the region
-holds every leaf containing the grasp pose, none touches the domain's boundary or can hold an
-escaped pose, and every leaf touching it is in it, wholly above ``lower`` or blocked; the lift
-is free and ends in the chain's first leaf below ``upper``; the chain's leaves are free, below
-``upper``, consecutive ones touch, and the last is an upper target.
+holds every leaf containing the grasp pose (there is one: the domain holds it), none touches
+the domain's boundary or can hold an escaped pose, and every leaf touching it is in it, wholly
+above ``lower`` or blocked; the lift is free and ends in the chain's first leaf below
+``upper``; the chain's leaves are free, below ``upper``, consecutive ones touch, and the last
+is an upper target.
 
 The headline ``depth`` (:class:`ProvedDepthClaims`) is then checked to be the *only* critical
 value of the height in ``(lower, upper]``, by the checker's own enumeration of the candidates
@@ -549,8 +550,12 @@ class EscapeClaims:
         self.claim(f"escape.region: not empty ({len(reg)} leaves)", bool(reg), "the region is empty")
         grasp = index.containing(boxes, self.b[0], self.b[1], 0, Rational(0))
         missing = [i for i in grasp if not region[i]]
-        self.claim("escape.region: holds every leaf containing the grasp pose", not missing,
-                   f"leaf {missing[0] if missing else ''} holds the grasp pose but is not in the region")
+        # Without a leaf holding it, the grasp pose is outside the domain and a region sealed
+        # anywhere else says nothing about the motions that start at the grasp.
+        self.claim("escape.region: holds every leaf containing the grasp pose (at least one)",
+                   bool(grasp) and not missing,
+                   f"leaf {missing[0]} holds the grasp pose but is not in the region" if missing else
+                   "no leaf holds the grasp pose: the domain does not contain it")
         for i in reg:
             key = leaves[i]
             self.claim_quiet(f"escape.region: leaf {i} does not touch the domain's boundary",
