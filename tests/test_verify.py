@@ -674,3 +674,50 @@ def test_the_tree_index_finds_exactly_the_touching_leaves():
     assert len(leaves) > 200
     for key in leaves[:: max(1, len(leaves) // 120)]:
         assert sorted(index.touching(key)) == [i for i, other in enumerate(leaves) if touch(other, key)]
+
+
+# ----------------------------------------------------------------------------- untrusted shapes
+@pytest.mark.parametrize("where, value", [
+    (("trace",), [1]),
+    (("trace", 0, "exit"), []),
+    (("trace", 0, "segments", 0, "t"), []),
+    (("trace", 0, "segments", 0), "x"),
+    (("stances", 0), 7),
+])
+def test_wrong_shapes_are_malformed_not_a_crash(example_certs, where, value):
+    cert = copy.deepcopy(example_certs["cup"])
+    node = cert
+    for k in where[:-1]:
+        node = node[k]
+    node[where[-1]] = value
+    with pytest.raises(InvalidCertificateError):
+        verify(cert)
+
+
+def test_an_entry_no_claim_reads_is_not_verified(example_certs):
+    # A stated value the checker does not know (here the water filling's opening, which a
+    # certificate does not carry) must not pass unnoticed: it is listed as not proved.
+    cert = copy.deepcopy(example_certs["cup"])
+    cert["paper_sigma1"] = "5"
+    rep = verify(cert)
+    assert rep.ok and rep.verdict == "partial"
+    assert any("'paper_sigma1' is stated but not checked" in u for u in rep.unchecked), rep.unchecked
+    cert = copy.deepcopy(example_certs["cup"])
+    cert["escape"] = {"method": "boxes/1"}  # format /1 has no escape proof: it would be ignored
+    rep = verify(cert)
+    assert any("'escape' is stated but not checked" in u for u in rep.unchecked), rep.unchecked
+
+
+def test_a_merge_level_stated_with_no_saddle_at_it_is_said_unchecked(example_certs):
+    # Every saddle met after a merge (each states its own opening): sigma1_squared is at no
+    # saddle, so the report must not say a saddle was checked at that opening.
+    cert = copy.deepcopy(example_certs["cup"])
+    d = cert["drop_off"]
+    for sd in d["saddles"]:
+        sd["sigma_squared"] = d["sigma1_squared"]
+    d.pop("rotation", None)
+    d["sigma1_squared"] = "10000"
+    d["margin"] = (Algebraic.sqrt(10000) - Algebraic.sqrt(Algebraic.from_text(cert["sigma0_squared"]).as_rational())).to_text()
+    rep = verify(cert)
+    assert rep.ok and rep.verdict == "partial"
+    assert any("the level itself is not checked" in u for u in rep.unchecked), rep.unchecked

@@ -63,3 +63,41 @@ def test_a_cage_sealed_away_from_the_grasp_is_rejected(diamond):
     verdict, rep = _verdict(c)
     assert verdict == "rejected", (verdict, rep and rep.proved)
     assert "no leaf holds the grasp pose" in rep.failure
+
+
+def test_an_unknown_escape_method_is_refused(diamond):
+    c = copy.deepcopy(diamond)
+    c["escape"]["method"] = "trust-me/1"
+    assert _verdict(c)[0] == "malformed"
+    del c["escape"]["method"]
+    assert _verdict(c)[0] == "malformed"
+
+
+def test_entries_the_escape_check_does_not_read_are_not_verified(diamond):
+    # A stated entry no claim reads is reported as not proved (verdict partial), never passed
+    # over: an unknown key of the escape entry, critical points of a bracket-only certificate,
+    # a route stated beside a stopped proof's missing upper bound.
+    c = copy.deepcopy(diamond)
+    c["escape"]["note"] = "the part is caged"
+    verdict, rep = _verdict(c)
+    assert verdict == "partial" and any("'escape.note'" in u for u in rep.unchecked), rep.unchecked
+    c = copy.deepcopy(diamond)
+    c["depth"] = None  # a bracket: the critical points are of no depth
+    verdict, rep = _verdict(c)
+    assert verdict == "partial" and any("'critical'" in u for u in rep.unchecked), rep.unchecked
+    c = copy.deepcopy(diamond)
+    c["escape"]["upper"] = None  # a stopped proof: only the lower bound
+    c["depth"] = None
+    c["critical"] = []
+    verdict, rep = _verdict(c)
+    assert verdict == "partial" and any("'escape.chain'" in u for u in rep.unchecked), rep.unchecked
+
+
+def test_too_many_critical_points_are_refused_quickly(diamond):
+    import time
+
+    c = copy.deepcopy(diamond)
+    c["critical"] = c["critical"] * (20_000 // len(c["critical"]) + 1)
+    t = time.process_time()
+    assert _verdict(c)[0] == "malformed"
+    assert time.process_time() - t < 10

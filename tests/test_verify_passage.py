@@ -492,3 +492,25 @@ def test_the_convex_lemma_claimed_for_unequal_disc_fingers_is_rejected():
     c = _lemma_claim(data)
     rep = verify(c)
     assert not rep.ok and "one convex polygon for both fingers" in rep.failure
+
+
+def test_a_value_stated_beside_an_uncertified_bracket_is_not_verified(square):
+    # 'certified': false with an upper bound: only the bracket is claimed, and a stated value
+    # is listed as not checked instead of being passed over.
+    c, s = square
+    d = copy.deepcopy(c)
+    d["passage"]["certified"] = False
+    d["passage"]["sigma1"] = "3"
+    rep = verify(d)
+    assert rep.ok and rep.verdict == "partial"
+    assert rep.passage["sigma1"] is None
+    assert any("'passage.sigma1' is stated but not checked" in u for u in rep.unchecked), rep.unchecked
+
+
+def test_an_unknown_passage_entry_is_not_verified(lemma_square):
+    c, s = lemma_square
+    d = copy.deepcopy(c)
+    d["passage"]["paper_sigma1"] = "5"
+    rep = verify(d)
+    assert rep.ok and rep.verdict == "partial"
+    assert any("'passage.paper_sigma1'" in u for u in rep.unchecked), rep.unchecked

@@ -101,7 +101,9 @@ that the contour barriers are the *first* equilibria met along the contour,
 that no other single-finger saddle was swept, that consecutive stances of the
 path are joined by the contour, that no other route escapes lower, the
 stances' roles (``min``/``max``), and that the drop-off saddle is the lowest
-one reachable by water filling.
+one reachable by water filling.  An entry the certificate states that no claim reads (a key
+its format does not have, a value beside a proof that does not claim it) is listed there too:
+the verdict is then ``partial``, never ``verified``.
 
 Examples
 --------
@@ -132,6 +134,12 @@ __all__ = ["verify", "VerifyReport", "FORMAT", "FORMAT2", "FORMAT3", "FORMATS", 
 DEPTH_KEYS = ("stances", "first_puncture", "path", "limiting", "order", "trace", "escape", "fast_depth", "caged",
               "critical")
 
+#: The top-level entries of formats /1 and /2 (``reason`` and ``grasp``: a certificate of no basket).
+TOP_KEYS = ("format", "scene", "basket", "reason", "grasp", "sigma0_squared", "h0", "stances", "first_puncture",
+            "depth", "limiting", "path", "order", "trace", "drop_off", "passage")
+#: Format /3 adds the proved escape's entries.
+TOP_KEYS3 = TOP_KEYS + ("fast_depth", "caged", "critical", "escape")
+
 #: The name the checker's tests know for the exact cone-feasibility test.
 _cone_feasible = cone_feasible
 
@@ -161,6 +169,7 @@ class Checker(SceneClaims, StanceClaims, RouteClaims, TraceClaims, DropOffClaims
         s0 = norm2(sub(x1, x2))
         self.claim("sigma0_squared == |x1 - x2|^2", self.sigma0_sq == s0,
                    f"stated {_text(self.sigma0_sq)}, computed {_text(s0)}")
+        self.unknown_keys(self.cert, TOP_KEYS3 if fmt == FORMAT3 else TOP_KEYS, "", f"format {fmt}")
         self.h0 = self.num(_get(self.cert, "h0", str, ""), "h0")
         self.claim("h0 is the centre-of-mass height", self.h0 == self.b[1],
                    f"stated {_text(self.h0)}, centre of mass y = {_text(self.b[1])}")
@@ -277,7 +286,7 @@ def _what_is_proved(cert: Mapping, ch: Checker):
     if cert.get("basket") is False:
         return proved, ["the fingers do not form a basket grasp (a negative claim; the certificate "
                         "carries no evidence for it)"]
-    unchecked: list = []
+    unchecked: list = list(ch.ignored)
     if not ch.depth_claims:
         pass  # a drop-off certificate: it states no depth
     elif cert.get("format") != FORMAT3:
@@ -308,6 +317,11 @@ def _what_is_proved(cert: Mapping, ch: Checker):
                                  "bounds are verified; the checker's own enumeration of critical values "
                                  "did not confirm it)")
     if cert.get("drop_off") is not None:
+        if all("sigma_squared" in sd for sd in cert["drop_off"]["saddles"]):
+            # Every saddle is met above its own value: sigma1_squared is the merge level of the
+            # water filling, which no stated saddle is at.
+            unchecked.append("the drop-off block's sigma1_squared: every saddle states its own, lower opening "
+                             "(met after a merge), so the level itself is not checked")
         unchecked.append("the drop-off block is the paper's water filling (paper_sigma1): its saddle is checked "
                          "to be a squeezing equilibrium at that opening, but not that it is the lowest one "
                          "reachable from the basket; the proved passage opening (drop-off's sigma1) is not "

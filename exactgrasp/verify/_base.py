@@ -94,6 +94,9 @@ def _malformed(message: str, where: str) -> InvalidCertificateError:
 
 
 def _get(m: Mapping, key: str, types, where: str, optional: bool = False):
+    if not isinstance(m, Mapping):
+        # Untrusted input: an entry that should be an object may be anything.
+        raise _malformed(f"expected an object with key {key!r}, got {type(m).__name__}", where)
     if key not in m:
         if optional:
             return None
@@ -119,12 +122,25 @@ class Base:
     def __init__(self, cert: Mapping) -> None:
         self.cert = cert
         self.checked: List[str] = []
+        #: Entries the certificate states that no claim checks (reported as not proved).
+        self.ignored: List[str] = []
 
     # -- claims and numbers ---------------------------------------------------------
     def claim(self, name: str, holds: bool, why: str = "") -> None:
         if not holds:
             raise _ClaimFailed(f"{name}: {why}" if why else name)
         self.checked.append(name)
+
+    def not_checked(self, m: Mapping, keys, where: str, why: str) -> None:
+        """Record every entry of ``keys`` that ``m`` states (not null, not empty) but no claim reads:
+        a stated value the checker ignores must not pass for a verified one."""
+        for key in keys:
+            if m.get(key) not in (None, [], {}):
+                self.ignored.append(f"'{where}{key}' is stated but not checked ({why})")
+
+    def unknown_keys(self, m: Mapping, known, where: str, what: str) -> None:
+        """Record the entries of ``m`` outside ``known`` (:meth:`not_checked`)."""
+        self.not_checked(m, sorted(k for k in m if k not in known), where, f"not an entry of {what}")
 
     def claim_quiet(self, name: str, holds: bool, why: str = "") -> None:
         """A claim checked many times over (one per box): a failure names it, success is

@@ -53,6 +53,8 @@ from .critical import LevelKind, critical_levels, distinct_levels
 #: Decoding limits (a certificate is untrusted input).
 MAX_NODES = 20_000_000
 MAX_LEVEL = 64
+#: The most critical points a depth may be stated with (each costs exact algebraic work).
+MAX_CRITICAL = 10_000
 
 Key = Tuple[int, int, int, int, int, int]
 ROOTS: Tuple[Key, Key] = ((0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 1))
@@ -507,6 +509,10 @@ class EscapeClaims:
             return
         esc = _get(self.cert, "escape", dict, "")
         where = "escape"
+        method = _get(esc, "method", str, where)
+        if method != "boxes/1":
+            raise _malformed(f"unknown method {method!r} (expected 'boxes/1')", f"{where}.method")
+        self.unknown_keys(esc, ESCAPE_KEYS, "escape.", "the escape proof")
         dom = _get(esc, "domain", dict, where)
         x0 = self.num(_get(dom, "x0", str, f"{where}.domain"), f"{where}.domain.x0")
         y0 = self.num(_get(dom, "y0", str, f"{where}.domain"), f"{where}.domain.y0")
@@ -526,10 +532,12 @@ class EscapeClaims:
         if caged:
             self.claim("escape: a caged certificate states no upper bound", esc.get("upper") is None,
                        "'upper' given with 'caged': true")
+            self.not_checked(esc, ("lower", "lift", "chain"), "escape.", "a caged proof has no level and no route")
             self.escape_bracket = (None, None, True)
             return
         if esc.get("upper", "missing") is None:
             # A proof stopped by its budget: the lower bound alone is claimed.
+            self.not_checked(esc, ("lift", "chain"), "escape.", "no upper bound is stated")
             self.escape_bracket = (lower, None, False)
             return
         upper = self._level(esc, "upper", where)
@@ -678,9 +686,11 @@ class ProvedDepthClaims:
         self.depth_unique = None
         if caged:
             self.claim("a caged part has no depth", depth_t is None, "'depth' given for a caged part")
+            self.not_checked(self.cert, ("critical",), "", "a caged part has no depth")
             return
         if depth_t is None:
             # A bracket only: the bounds above are the claim.
+            self.not_checked(self.cert, ("critical",), "", "no depth is stated")
             self.proved_value = None
             return
         if upper is None:
@@ -690,6 +700,8 @@ class ProvedDepthClaims:
         self.claim("depth + h0 lies in the proved bracket (lower, upper]", lower < level <= upper,
                    f"{_text(level)} is outside ({_text(lower)}, {_text(upper)}]")
         crits = _get(self.cert, "critical", list, "")
+        if len(crits) > MAX_CRITICAL:
+            raise _malformed(f"more than {MAX_CRITICAL} critical points", "critical")
         self.claim("the depth is stated with the critical point(s) at it", bool(crits), "'critical' is empty")
         for k, cr in enumerate(crits):
             self._critical_point(cr, f"critical[{k}]", level)
@@ -736,6 +748,9 @@ class ProvedDepthClaims:
         self.claim(f"{where}: kind {kind!r} is a known stratum", kind in CRITICAL_KINDS,
                    f"expected one of {', '.join(CRITICAL_KINDS)}")
 
+
+#: The entries of an ``escape`` proof.
+ESCAPE_KEYS = ("method", "domain", "nodes", "tree", "region", "caged", "lower", "upper", "lift", "chain")
 
 #: The strata of ``proofs/escape_critical_values.md`` section 3.
 CRITICAL_KINDS = tuple(kind.value for kind in LevelKind)

@@ -67,6 +67,11 @@ _NUMPY_MAX_LEVEL = 60
 
 _MPQ = type(Rational(0))
 
+#: The entries of a ``passage-boxes/1`` proof, and of a ``passage-convex/1`` one.
+PASSAGE_KEYS = ("method", "frame", "domain", "nodes", "tree", "region", "lam_lower", "lam_upper", "lift", "chain",
+                "mu", "sigma1", "critical", "certified", "budget")
+CONVEX_KEYS = ("method", "frame", "mu", "sigma1", "certified", "budget")
+
 PKey = Tuple[int, int, int, int, int, int, int, int]
 #: Chart 0 below / above the finger line, chart 1 below / above (``y`` halved once).
 ROOTS: Tuple[PKey, ...] = ((0, 0, 1, 0, 0, 0, 0, 0), (0, 0, 1, 1, 0, 0, 0, 0),
@@ -915,6 +920,8 @@ class PassageClaims:
             raise _malformed(f"unknown method {method!r} (expected 'passage-boxes/1' or 'passage-convex/1')",
                              f"{where}.method")
         polys, b = self._passage_frame(psg, where)
+        self.unknown_keys(psg, PASSAGE_KEYS if method == "passage-boxes/1" else CONVEX_KEYS, "passage.",
+                          f"a {method} proof")
         if method == "passage-convex/1":
             self._passage_convex(psg, polys, b, where)
             return
@@ -960,12 +967,16 @@ class PassageClaims:
             for key in ("mu", "sigma1"):
                 self.claim(f"passage: no {key} without an upper bound", psg.get(key) is None,
                            f"'{key}' is stated but 'lam_upper' is null")
+            self.not_checked(psg, ("lift", "chain", "critical"), "passage.", "no upper bound is stated")
         else:
             # The upper bound first: a few boxes, where most forgeries are caught at once.
             self._passage_upper(boxes, index, leaves, psg, lam_upper, b, where)
         if region is not None:
             self._passage_lower(boxes, index, leaves, region, lam_lower, b)
         self.passage_result = res
+        if lam_upper is not None and not certified:
+            self.not_checked(psg, ("mu", "sigma1", "critical"), "passage.",
+                             "'certified' is false: only the bracket is claimed")
         if lam_upper is None or not certified:
             return
         self._passage_headline(psg, res, where)

@@ -67,7 +67,7 @@ class TraceClaims:
             self.claim(f"{where}: direction is '+' or '-', one trace each", label in ("+", "-") and
                        label not in seen, f"direction {label!r} (seen {sorted(seen)})")
             seen.add(label)
-            exit_id = tr.get("exit")
+            exit_id = _get(tr, "exit", str, where, optional=True)
             if exit_id is not None and segs:
                 info = self.by_id.get(exit_id)
                 self.claim(f"{where}: ends at its exit stance {exit_id!r}", info is not None and
@@ -90,7 +90,10 @@ class TraceClaims:
     def arc_interior(self, seg: Mapping, where: str, a, b) -> None:
         j, k = _get(seg, "rect", list, where)
         q = _get(seg, "chart", int, where)
-        t0, t1 = (self.num(v, f"{where}.t") for v in _get(seg, "t", list, where))
+        ts = _get(seg, "t", list, where)
+        if len(ts) != 2:
+            raise _malformed(f"'t' must be [t_start, t_end], got {len(ts)} value(s)", f"{where}.t")
+        t0, t1 = (self.num(v, f"{where}.t") for v in ts)
         P1, P2 = self.Ps
         C, S, m, Q, det = arc_height_slope(P1, P2, self.b, self.x, j, k, q)
         for tv, (_, _, cc, ss) in ((t0, a), (t1, b)):
