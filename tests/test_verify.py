@@ -721,3 +721,40 @@ def test_a_merge_level_stated_with_no_saddle_at_it_is_said_unchecked(example_cer
     rep = verify(cert)
     assert rep.ok and rep.verdict == "partial"
     assert any("the level itself is not checked" in u for u in rep.unchecked), rep.unchecked
+
+
+def _paths(o, p=()):
+    """Every path into a JSON value (into the first element of each list)."""
+    yield p
+    if isinstance(o, dict):
+        for k, v in o.items():
+            yield from _paths(v, p + (k,))
+    elif isinstance(o, list) and o:
+        yield from _paths(o[0], p + (0,))
+
+
+def wrong_shapes_sweep(cert, prefix=()):
+    """Put a value of each wrong shape at every path under ``prefix``: ``verify`` must answer (a
+    report) or refuse it as malformed, never fail with another exception.  Returns the number of
+    certificates tried."""
+    node = cert
+    for k in prefix:
+        node = node[k]
+    tried = 0
+    for p in list(_paths(node, prefix))[len(prefix) == 0:]:
+        for value in ([1], "x", {}):
+            c = copy.deepcopy(cert)
+            at = c
+            for k in p[:-1]:
+                at = at[k]
+            at[p[-1]] = value
+            try:
+                verify(c)
+            except InvalidCertificateError:
+                pass
+            tried += 1
+    return tried
+
+
+def test_every_entry_of_a_wrong_shape_is_malformed_not_a_crash(example_certs):
+    assert wrong_shapes_sweep(example_certs["cup"]) > 200

@@ -101,3 +101,10 @@ def test_too_many_critical_points_are_refused_quickly(diamond):
     t = time.process_time()
     assert _verdict(c)[0] == "malformed"
     assert time.process_time() - t < 10
+
+
+@pytest.mark.parametrize("prefix", [("escape",), ("critical",)])
+def test_escape_entries_of_a_wrong_shape_are_malformed_not_a_crash(diamond, prefix):
+    from test_verify import wrong_shapes_sweep
+
+    assert wrong_shapes_sweep(diamond, prefix) > 10
