@@ -1,6 +1,7 @@
 """Claims about the order of the stances, the first puncture, the escape route and the depth."""
 from __future__ import annotations
 
+from collections import Counter
 from typing import List, Sequence
 
 from ..numbers.kernel import OrderKey
@@ -29,7 +30,8 @@ class RouteClaims:
                 raise _malformed("each group must be a non-empty list of ids", "order")
             flat.extend(g)
         self.known("order", flat)
-        dup = sorted({i for i in flat if flat.count(i) > 1})
+        counts = Counter(flat)  # one pass: a certificate may list many stances
+        dup = sorted(i for i, n in counts.items() if n > 1)
         self.claim("order: lists each stance once", not dup, f"repeated {dup}")
         every = set(self.by_id)
         self.claim("order: lists every stance", set(flat) == every,
