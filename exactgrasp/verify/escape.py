@@ -4,8 +4,11 @@ The ``escape`` entry of a certificate states an escape level bracket ``lower < c
 and the evidence for both sides (``proofs/escape_critical_values.md`` section 5; the box
 predicates are those of ``proofs/box_filter.md``):
 
+``method``
+    ``"boxes/1"`` (anything else is refused: it would be a proof this checker cannot read).
 ``domain``
-    ``{"x0", "y0", "size"}``: the square of centre-of-mass positions the boxes tile.
+    ``{"x0", "y0", "size"}``: the square of centre-of-mass positions the boxes tile; it must
+    hold the grasp pose (a leaf of the region contains it).
 ``tree``
     The k-d tree of boxes, as 2-bit codes in preorder (``0`` a leaf, ``1``/``2``/``3`` halve
     ``cx``/``cy``/``t``, lower half first) over the two root boxes (chart 0, chart 1: the whole
