@@ -249,3 +249,14 @@ def test_genuine_certificates_verify(certificates):
         # when the diamond's proof finished in time (it does on a quiet machine).
         whole = name == "diamond" and (cert.get("passage") or {}).get("certified") is True
         assert (rc, "PARTIALLY verified" in out) == ((0, False) if whole else (5, True)), (name, rc, out[-300:])
+
+
+@pytest.mark.parametrize("where, value", [(("trace",), [1]), (("trace", 0, "exit"), []),
+                                          (("trace", 0, "segments", 0, "t"), []), (("escape", "method"), "x"),
+                                          (("critical", 0), 7)])
+def test_certificate_entries_of_a_wrong_shape_are_bad_input(certificates, where, value):
+    # Shapes that once stopped verify with an internal error: now one clean line, exit 2.
+    doc = json.loads(json.dumps(certificates["diamond"]))
+    _get(doc, where[:-1])[where[-1]] = value
+    rc, out, err = run_cli(["verify"], json.dumps(doc).encode())
+    assert rc == 2 and err.startswith("exactgrasp: error: "), (rc, err)
