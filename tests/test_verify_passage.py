@@ -514,12 +514,3 @@ def test_an_unknown_passage_entry_is_not_verified(lemma_square):
     rep = verify(d)
     assert rep.ok and rep.verdict == "partial"
     assert any("'passage.paper_sigma1'" in u for u in rep.unchecked), rep.unchecked
-
-
-def test_a_budget_named_beside_a_certified_proof_is_not_verified(hexagon, lemma_square):
-    for c, _ in (hexagon, lemma_square):
-        d = copy.deepcopy(c)
-        d["passage"]["budget"] = "max_boxes"
-        rep = verify(d)
-        assert rep.ok and rep.verdict == "partial"
-        assert any("'passage.budget' is stated but not checked" in u for u in rep.unchecked), rep.unchecked

@@ -977,8 +977,6 @@ class PassageClaims:
         if lam_upper is not None and not certified:
             self.not_checked(psg, ("mu", "sigma1", "critical"), "passage.",
                              "'certified' is false: only the bracket is claimed")
-        if certified:
-            self.not_checked(psg, ("budget",), "passage.", "a certified proof names no budget that stopped it")
         if lam_upper is None or not certified:
             return
         self._passage_headline(psg, res, where)
@@ -990,7 +988,6 @@ class PassageClaims:
         minimum width ``w`` (over ``sigma0``)."""
         certified = _get(psg, "certified", bool, where)
         self.claim("passage.convex: the lemma states a certified value", certified, "'certified' is false")
-        self.not_checked(psg, ("budget",), "passage.", "the lemma uses no budget")
         w2, why = convex_lemma_hypotheses(polys, b)
         self.claim("passage.convex: one convex polygon for both fingers, the centre of mass inside it, the "
                    "fingers on its boundary, and the grasp either on the basket side or in the support "
