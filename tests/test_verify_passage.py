@@ -514,3 +514,13 @@ def test_an_unknown_passage_entry_is_not_verified(lemma_square):
     rep = verify(d)
     assert rep.ok and rep.verdict == "partial"
     assert any("'passage.paper_sigma1'" in u for u in rep.unchecked), rep.unchecked
+
+
+def test_a_budget_of_a_wrong_type_is_malformed_not_a_crash():
+    # 'budget' names what stopped a search (the report words the bracket with it): a string or null.
+    c, s = _cert(SQUARE_BASKET, max_boxes=4000)
+    for value in ([], {}, 3):
+        d = copy.deepcopy(c)
+        d["passage"]["budget"] = value
+        with pytest.raises(InvalidCertificateError):
+            verify(d)

@@ -962,7 +962,8 @@ class PassageClaims:
                 raise _malformed("'region' must be a base64 string when lam_lower > 1", f"{where}.region")
             region = decode_region(region_t, len(leaves), f"{where}.region")
         res = {"lam_lower": lam_lower, "lam_upper": lam_upper, "closed": closed, "mu": None, "sigma1": None,
-               "unique": False, "certified": certified, "budget": psg.get("budget")}
+               "unique": False, "certified": certified,
+               "budget": _get(psg, "budget", str, where, optional=True)}
         if lam_upper is None:
             for key in ("mu", "sigma1"):
                 self.claim(f"passage: no {key} without an upper bound", psg.get(key) is None,
