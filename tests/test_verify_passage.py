@@ -498,3 +498,35 @@ def test_the_convex_lemma_for_unequal_disc_fingers_states_the_mixed_width():
     genuine = json.loads(json.dumps(dropoff_certificate(s, drop_off(s))))
     assert genuine["passage"]["method"] == "passage-convex/1"
     assert _verdict(genuine) == "verified"
+
+
+def test_a_value_stated_beside_an_uncertified_bracket_is_not_verified(square):
+    # 'certified': false with an upper bound: only the bracket is claimed, and a stated value
+    # is listed as not checked instead of being passed over.
+    c, s = square
+    d = copy.deepcopy(c)
+    d["passage"]["certified"] = False
+    d["passage"]["sigma1"] = "3"
+    rep = verify(d)
+    assert rep.ok and rep.verdict == "partial"
+    assert rep.passage["sigma1"] is None
+    assert any("'passage.sigma1' is stated but not checked" in u for u in rep.unchecked), rep.unchecked
+
+
+def test_an_unknown_passage_entry_is_not_verified(lemma_square):
+    c, s = lemma_square
+    d = copy.deepcopy(c)
+    d["passage"]["paper_sigma1"] = "5"
+    rep = verify(d)
+    assert rep.ok and rep.verdict == "partial"
+    assert any("'passage.paper_sigma1'" in u for u in rep.unchecked), rep.unchecked
+
+
+def test_a_budget_of_a_wrong_type_is_malformed_not_a_crash():
+    # 'budget' names what stopped a search (the report words the bracket with it): a string or null.
+    c, s = _cert(SQUARE_BASKET, max_boxes=4000)
+    for value in ([], {}, 3):
+        d = copy.deepcopy(c)
+        d["passage"]["budget"] = value
+        with pytest.raises(InvalidCertificateError):
+            verify(d)

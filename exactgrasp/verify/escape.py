@@ -4,8 +4,11 @@ The ``escape`` entry of a certificate states an escape level bracket ``lower < c
 and the evidence for both sides (``proofs/escape_critical_values.md`` section 5; the box
 predicates are those of ``proofs/box_filter.md``):
 
+``method``
+    ``"boxes/1"`` (anything else is refused: it would be a proof this checker cannot read).
 ``domain``
-    ``{"x0", "y0", "size"}``: the square of centre-of-mass positions the boxes tile.
+    ``{"x0", "y0", "size"}``: the square of centre-of-mass positions the boxes tile; it must
+    hold the grasp pose (a leaf of the region contains it).
 ``tree``
     The k-d tree of boxes, as 2-bit codes in preorder (``0`` a leaf, ``1``/``2``/``3`` halve
     ``cx``/``cy``/``t``, lower half first) over the two root boxes (chart 0, chart 1: the whole
@@ -24,10 +27,11 @@ predicates are those of ``proofs/box_filter.md``):
 Every box the proof relies on is re-decided here in exact rational arithmetic (square roots
 only as rational upper bounds, which keep every test sound), without the engine's search or
 its float filter.  The claims are checked in the order: the tree decodes exactly; the region
-holds every leaf containing the grasp pose, none touches the domain's boundary or can hold an
-escaped pose, and every leaf touching it is in it, wholly above ``lower`` or blocked; the lift
-is free and ends in the chain's first leaf below ``upper``; the chain's leaves are free, below
-``upper``, consecutive ones touch, and the last is an upper target.
+holds every leaf containing the grasp pose (there is one: the domain holds it), none touches
+the domain's boundary or can hold an escaped pose, and every leaf touching it is in it, wholly
+above ``lower`` or blocked; the lift is free and ends in the chain's first leaf below
+``upper``; the chain's leaves are free, below ``upper``, consecutive ones touch, and the last
+is an upper target.
 
 The headline ``depth`` (:class:`ProvedDepthClaims`) is then checked to be the *only* critical
 value of the height in ``(lower, upper]``, by the checker's own enumeration of the candidates
@@ -52,6 +56,8 @@ from .critical import LevelKind, critical_levels, distinct_levels
 #: Decoding limits (a certificate is untrusted input).
 MAX_NODES = 20_000_000
 MAX_LEVEL = 64
+#: The most critical points a depth may be stated with (each costs exact algebraic work).
+MAX_CRITICAL = 10_000
 
 Key = Tuple[int, int, int, int, int, int]
 ROOTS: Tuple[Key, Key] = ((0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 1))
@@ -506,6 +512,10 @@ class EscapeClaims:
             return
         esc = _get(self.cert, "escape", dict, "")
         where = "escape"
+        method = _get(esc, "method", str, where)
+        if method != "boxes/1":
+            raise _malformed(f"unknown method {method!r} (expected 'boxes/1')", f"{where}.method")
+        self.unknown_keys(esc, ESCAPE_KEYS, "escape.", "the escape proof")
         dom = _get(esc, "domain", dict, where)
         x0 = self.num(_get(dom, "x0", str, f"{where}.domain"), f"{where}.domain.x0")
         y0 = self.num(_get(dom, "y0", str, f"{where}.domain"), f"{where}.domain.y0")
@@ -525,10 +535,12 @@ class EscapeClaims:
         if caged:
             self.claim("escape: a caged certificate states no upper bound", esc.get("upper") is None,
                        "'upper' given with 'caged': true")
+            self.not_checked(esc, ("lower", "lift", "chain"), "escape.", "a caged proof has no level and no route")
             self.escape_bracket = (None, None, True)
             return
         if esc.get("upper", "missing") is None:
             # A proof stopped by its budget: the lower bound alone is claimed.
+            self.not_checked(esc, ("lift", "chain"), "escape.", "no upper bound is stated")
             self.escape_bracket = (lower, None, False)
             return
         upper = self._level(esc, "upper", where)
@@ -549,8 +561,12 @@ class EscapeClaims:
         self.claim(f"escape.region: not empty ({len(reg)} leaves)", bool(reg), "the region is empty")
         grasp = index.containing(boxes, self.b[0], self.b[1], 0, Rational(0))
         missing = [i for i in grasp if not region[i]]
-        self.claim("escape.region: holds every leaf containing the grasp pose", not missing,
-                   f"leaf {missing[0] if missing else ''} holds the grasp pose but is not in the region")
+        # Without a leaf holding it, the grasp pose is outside the domain and a region sealed
+        # anywhere else says nothing about the motions that start at the grasp.
+        self.claim("escape.region: holds every leaf containing the grasp pose (at least one)",
+                   bool(grasp) and not missing,
+                   f"leaf {missing[0]} holds the grasp pose but is not in the region" if missing else
+                   "no leaf holds the grasp pose: the domain does not contain it")
         for i in reg:
             key = leaves[i]
             self.claim_quiet(f"escape.region: leaf {i} does not touch the domain's boundary",
@@ -673,9 +689,11 @@ class ProvedDepthClaims:
         self.depth_unique = None
         if caged:
             self.claim("a caged part has no depth", depth_t is None, "'depth' given for a caged part")
+            self.not_checked(self.cert, ("critical",), "", "a caged part has no depth")
             return
         if depth_t is None:
             # A bracket only: the bounds above are the claim.
+            self.not_checked(self.cert, ("critical",), "", "no depth is stated")
             self.proved_value = None
             return
         if upper is None:
@@ -685,6 +703,8 @@ class ProvedDepthClaims:
         self.claim("depth + h0 lies in the proved bracket (lower, upper]", lower < level <= upper,
                    f"{_text(level)} is outside ({_text(lower)}, {_text(upper)}]")
         crits = _get(self.cert, "critical", list, "")
+        if len(crits) > MAX_CRITICAL:
+            raise _malformed(f"more than {MAX_CRITICAL} critical points", "critical")
         self.claim("the depth is stated with the critical point(s) at it", bool(crits), "'critical' is empty")
         for k, cr in enumerate(crits):
             self._critical_point(cr, f"critical[{k}]", level)
@@ -731,6 +751,9 @@ class ProvedDepthClaims:
         self.claim(f"{where}: kind {kind!r} is a known stratum", kind in CRITICAL_KINDS,
                    f"expected one of {', '.join(CRITICAL_KINDS)}")
 
+
+#: The entries of an ``escape`` proof.
+ESCAPE_KEYS = ("method", "domain", "nodes", "tree", "region", "caged", "lower", "upper", "lift", "chain")
 
 #: The strata of ``proofs/escape_critical_values.md`` section 3.
 CRITICAL_KINDS = tuple(kind.value for kind in LevelKind)
