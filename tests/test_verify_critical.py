@@ -394,8 +394,8 @@ SHORT_ARC = problem_of(load_scene({
     "fingers": [["-727807689/5000000000", "0"], ["-2183423067/20000000000", "-188653/20000000000"]]}))
 
 
-@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(problems())
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(problems().filter(_float_resolvable))  # drawn parts the float reference can see; the slivers are pinned
 @example(SYMMETRIC)
 @example(FALLBACKS[1])
 @example(FALLBACKS[2])
