@@ -333,3 +333,17 @@ def test_proof_budgets_no_proof_can_run_under_are_exit_2(capsys, argv, field):
     rc, out, err = run(capsys, *argv, "--json")
     error = json.loads(out)["error"]
     assert rc == 2 and err == "" and error["exit_status"] == 2 and error["message"].startswith(f"{field}:")
+
+
+def test_verify_with_a_disc_scene_says_what_its_values_are_about(capsys, tmp_path):
+    # The certificate of a disc scene is of the reduced point-finger problem: verify --scene says so.
+    cert = tmp_path / "c.json"
+    scene = os.path.join(EX, "disc-notched-block.json")
+    rc, out, _ = run(capsys, "drop-off", scene, "--certificate", str(cert))
+    assert rc == 0
+    rc, out, _ = run(capsys, "verify", str(cert), "--scene", scene)
+    assert rc == 0 and "note: the scene's disc fingers are matched through the polygonal reduction" in out
+    rc, out, _ = run(capsys, "verify", str(cert), "--scene", scene, "--json")
+    assert rc == 0 and "eta = 3/2000" in json.loads(out)["note"]
+    rc, out, _ = run(capsys, "verify", str(cert))
+    assert rc == 0 and "note:" not in out

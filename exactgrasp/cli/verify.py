@@ -37,8 +37,19 @@ def cmd_verify(args) -> int:
 
         problem = problem_of(load_scene(args.scene))
     rep = verify(cert, problem)
+    # A disc scene is matched through the front door's reduction: the certificate's numbers are
+    # those of the point-finger problem on the grown polygon(s), which this checker does not
+    # relate to the discs (proofs/disc_bound.md bounds the difference).
+    red = None if problem is None else problem.reduction
+    note = None if red is None else (
+        "the scene's disc fingers are matched through the polygonal reduction: the certified values are "
+        f"those of point fingers on the grown polygon(s) (eta = {', '.join(str(e) for e in red.etas)}); how "
+        "far the disc problem's lie from them is bounded in proofs/disc_bound.md, not checked here")
     if args.json:
-        print_json(with_header(rep.to_json()))
+        out = rep.to_json()
+        if note is not None:
+            out["note"] = note
+        print_json(with_header(out))
     elif not rep.ok:
         print(f"certificate REJECTED: {rep.failure}")
     else:
@@ -48,6 +59,8 @@ def cmd_verify(args) -> int:
             print(f"  proved: {claim}")
         for claim in rep.unchecked:
             print(f"  not proved: {claim}")
+        if note is not None:
+            print(f"  note: {note}")
     # 0 verified, 5 partial (what holds is listed, the rest is not proved), 1 rejected.
     return 1 if not rep.ok else (0 if rep.verdict == "verified" else 5)
 
