@@ -136,3 +136,24 @@ def test_plot_depth_of_a_non_basket_exits_like_depth(capsys, tmp_path):
     assert main(["plot", "depth", scene, "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "not a basket grasp" in text and out.stat().st_size > 10000
+
+
+def test_contact_axes_name_vertices_a_label_apart():
+    # A disc finger's grown polygon has clusters of short edges at the part's corners: the axis
+    # names of contact space keep a label's width apart, one or two per cluster, v0 always.
+    import matplotlib.pyplot as plt
+    from exactgrasp.plots.figures import MAX_LABELS, _Boundary, _contact_axes
+
+    P = problem_of(load_scene(EX / "disc-notched-block.json")).polygons[0]
+    B = _Boundary(P)
+    fig, ax = plt.subplots()
+    try:
+        _contact_axes(ax, B, "t")
+        top = [a for a in ax.child_axes if len(a.get_xticks())][0]
+        pos = sorted(top.get_xticks())
+        names = [t.get_text() for t in top.get_xticklabels()]
+    finally:
+        plt.close(fig)
+    gaps = [b - a for a, b in zip(pos, pos[1:])] + [B.L - pos[-1] + pos[0]]
+    assert P.n > 2 * MAX_LABELS and "v0" in names and 4 <= len(pos) <= 2 * MAX_LABELS
+    assert min(gaps) >= B.L / (2 * MAX_LABELS) - 1e-9

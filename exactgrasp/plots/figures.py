@@ -66,6 +66,31 @@ def _labelled(n: int, named: Iterable[int] = ()) -> List[int]:
     return sorted(set(range(0, n, k)) | {int(i) % n for i in named})
 
 
+def spaced_labels(cum: Sequence[float], total: float, named: Iterable[int] = (), most: int = MAX_LABELS) -> List[int]:
+    """The vertices named on a contact-space axis: none closer than ``total / (2 most)`` in
+    arclength to another (about a label's width on the axis; vertices crowd where a polygon
+    rounds a corner with short edges, as a disc finger's grown polygon does), so at most about
+    ``2 most``; the ``named`` ones always.
+
+    Examples
+    --------
+    >>> spaced_labels([0, 1, 2, 3], 4)                        # even edges: every vertex
+    [0, 1, 2, 3]
+    >>> spaced_labels([0, 0.01, 0.02, 2, 2.01, 3], 4, most=2)  # clusters: one name each
+    [0, 3, 5]
+    >>> spaced_labels([0, 0.01, 0.02, 2, 2.01, 3], 4, named=[4], most=2)
+    [0, 4]
+    """
+    n = len(cum)
+    keep = sorted({int(i) % n for i in named})
+    gap = total / (2 * most)
+    for i in range(n):
+        # The circular distance to every kept vertex (the axis is a torus seam: 0 and total meet).
+        if all(min(abs(cum[i] - cum[j]), total - abs(cum[i] - cum[j])) >= gap for j in keep):
+            keep.append(i)
+    return sorted(set(keep))
+
+
 class _Boundary:
     """Float arclength bookkeeping for drawing (never used for decisions)."""
 
@@ -133,7 +158,7 @@ def _contact_axes(ax, B: _Boundary, title: str, B2: _Boundary = None,
     top = ax.secondary_xaxis("top")
     right = ax.secondary_yaxis("right")
     for sec, Bi, nm in ((top, B, named[0]), (right, B2, named[1])):
-        idx = _labelled(Bi.P.n, nm)
+        idx = spaced_labels(Bi.cum[:Bi.P.n], Bi.L, nm)
         pos = [Bi.cum[i] for i in idx]
         labels = [f"v{i}" for i in idx]
         (sec.set_xticks if sec is top else sec.set_yticks)(pos, labels)
