@@ -1064,21 +1064,14 @@ def convex_lemma(problem: Problem, fr: Frame) -> Optional[Rational]:
         det = na[0] * nb[1] - na[1] * nb[0]
         if det == 0 or na[0] * nb[0] / det >= 0:
             return None
-    m2 = None
-    if same:
-        # The minimum width: over the edges, the farthest vertex from the edge's line.
-        n = len(A)
-        for j in range(n):
-            a, c = A[j], A[(j + 1) % n]
-            e = (c[0] - a[0], c[1] - a[1])
-            far = max((e[0] * (v[1] - a[1]) - e[1] * (v[0] - a[0])) ** 2 for v in A) / (e[0] * e[0] + e[1] * e[1])
-            m2 = far if m2 is None or far < m2 else m2
-        return m2
     # The minimum over unit u of h_{P_a}(-u) + h_{P_b}(u) (the support function of P_b + (-P_a),
     # positive: the centre of mass is inside both) is attained at an edge normal of that sum:
     # an outward edge normal of P_b or the reverse of one of P_a (section 9.1).  The edge's own
     # polygon has its support line there; the other's support value is a maximum over vertices.
-    for V, O, s in ((B, A, 1), (A, B, -1)):
+    # With one polygon a normal and its reverse give the same width: the first family is all of
+    # them, and m^2 is section 9's w^2.
+    m2 = None
+    for V, O, s in ((B, A, 1), (A, B, -1))[:1 if same else 2]:
         n = len(V)
         for j in range(n):
             a, c = V[j], V[(j + 1) % n]

@@ -216,6 +216,24 @@ def _scene_mapping(scene_mapping: Optional[dict], stance) -> Optional[dict]:
     return m
 
 
+def check_time_box(seconds, optional: bool = True) -> None:
+    """Refuse a call's time box (``seconds`` of ``place`` and ``select``) that is not positive;
+    ``None`` is no box where the call may have none (``optional``).
+
+    Examples
+    --------
+    >>> check_time_box(None); check_time_box(2.5)
+    >>> check_time_box(0)
+    Traceback (most recent call last):
+    ...
+    exactgrasp.errors.PlanningError: seconds: the time box must be positive, got 0
+    """
+    if seconds is None and optional:
+        return
+    if seconds is None or not seconds > 0:
+        raise PlanningError(f"seconds: the time box must be positive, got {seconds}", option="seconds")
+
+
 def proof_share(left: float, k: int, n: int) -> float:
     """The time the ``k``-th of ``n`` proofs run one after another may take of the ``left`` seconds:
     half of it, the last all of it -- proofs of neighbouring grasps differ by tens of times, so

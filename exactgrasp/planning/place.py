@@ -21,7 +21,7 @@ from ..basket.proof_budget import check_budgets
 from ..errors import PlanningError
 from ..geometry.vector import norm2, sub
 from ..numbers import Rational, parse_rational
-from ._grasp import DepthStatus, PlannedGrasp, evaluate, part_problem, proof_share, short
+from ._grasp import DepthStatus, PlannedGrasp, check_time_box, evaluate, part_problem, proof_share, short
 from ._segments import Segment, _is_rational, _rat, basket_segments, rational_inside, substitution_check
 
 __all__ = ["place", "PlaceResult", "OpeningPiece", "parse_opening", "between"]
@@ -268,8 +268,7 @@ def place(scene, opening, *, mode: str = "auto", prove: bool = True,
     (((mpq(1,1), mpq(-1,1)), (mpq(3,1), mpq(-1,1))), mpq(4,1))
     """
     t0 = time.monotonic()
-    if seconds is not None and not seconds > 0:
-        raise PlanningError(f"seconds: the time box must be positive, got {seconds}", option="seconds")
+    check_time_box(seconds)
     check_budgets(budget_seconds, max_boxes)
     scene, problem = part_problem(scene)
     A, B = parse_opening(opening)

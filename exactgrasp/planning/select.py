@@ -42,7 +42,7 @@ from ..basket.proof_budget import check_budgets
 from ..errors import ExactGraspError, PlanningError
 from ..numbers import Rational, parse_rational
 from ..numbers.kernel import compare
-from ._grasp import DepthStatus, PlannedGrasp, _fast_bounds, evaluate, part_problem, proof_share, short
+from ._grasp import DepthStatus, PlannedGrasp, _fast_bounds, check_time_box, evaluate, part_problem, proof_share, short
 from ._segments import (Segment, basket_segments, rational_inside, rational_rotations, rotated_mapping,
                         stance_problem)
 from .place import opening_pieces, parse_opening
@@ -329,8 +329,7 @@ def select(scene, *, opening=None, margin=None, rotations: int = 1, top: int = 5
         raise PlanningError("tolerance: need 0 < tolerance < 1 (a fraction of each piece)", option="tolerance")
     if top < 1 or samples < 1 or rotations < 1:
         raise PlanningError("top, samples and rotations must be at least 1", option="top")
-    if not seconds > 0:
-        raise PlanningError(f"seconds: the time box must be positive, got {seconds}", option="seconds")
+    check_time_box(seconds, optional=False)
     check_budgets(0.0 if budget_seconds is None else budget_seconds, max_boxes)
     M = None if margin is None else (margin if isinstance(margin, type(Rational(0))) else parse_rational(margin))
     A, B = parse_opening(opening) if opening is not None else (None, None)
